@@ -1,0 +1,8 @@
+#!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
+# The README's test command: install what is needed, build, run every Catch2 case through CTest.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash bringup/install.sh
+cd build
+ctest --output-on-failure -j2 "$@"

@@ -1,0 +1,30 @@
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+
+#include <Eigen/Core>
+
+#include "geometry/rigid3d.h"
+
+namespace nbv::geometry {
+
+// World up for every world frame the project reads (ASE and MPS worlds are Z-up, gravity
+// (0, 0, -9.81)); ADT's Y-up world is converted on load.
+inline const Eigen::Vector3d kWorldUp(0.0, 0.0, 1.0);
+
+// The fixed rig-basis correction of the paper (appendix XVI-A) and the original code
+// (`utils/frames.py::rotate_yaw_cw90`): a local twist of +90 deg about the pose's own +Z
+// (forward) axis, T' = (R * Rz(+90deg), t). On a raw Aria device frame (x down, y left,
+// z forward) it gives x' = left, y' = up, z' = forward (LUF), the frame candidates are sampled in.
+// Despite the name it is a roll. Apply it at most once on any path: this function is the only
+// place in the project that applies it (candidate generation and VIN features both call it).
+Rigid3d RotateYawCw90(const Rigid3d& T_world_frame);
+// The inverse correction, (R * Rz(-90deg), t).
+Rigid3d UndoRotateYawCw90(const Rigid3d& T_world_frame);
+
+// Gravity alignment of a LUF pose (original `_gravity_align_pose`): keep the translation and the
+// heading, remove pitch and roll. The forward axis (+Z column) is projected onto the horizontal
+// plane, then x = up x z and y = z x x, so the result's +Y is world up. If the forward axis is
+// vertical, the heading comes from left x up, and as a last resort from world +X.
+Rigid3d GravityAlign(const Rigid3d& T_world_frame, const Eigen::Vector3d& up = kWorldUp);
+
+}  // namespace nbv::geometry

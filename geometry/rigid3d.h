@@ -1,0 +1,75 @@
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+namespace nbv::geometry {
+
+// A rigid transform in SE(3): the one pose type of the project.
+//
+// Notation: a variable T_a_b maps points from frame b into frame a,
+//   p_a = T_a_b * p_b,   T_a_c = T_a_b * T_b_c,   T_b_a = T_a_b.Inverse(),
+// so frame names cancel when composing. Aria's T_world_device is a device pose in the world.
+// The rotation is a unit Hamilton quaternion (Eigen's convention, as Sophus and Aria use).
+struct Rigid3d {
+  Eigen::Quaterniond rotation = Eigen::Quaterniond::Identity();
+  Eigen::Vector3d translation = Eigen::Vector3d::Zero();
+
+  Rigid3d() = default;
+  Rigid3d(const Eigen::Quaterniond& rotation, const Eigen::Vector3d& translation)
+      : rotation(rotation.normalized()), translation(translation) {}
+  Rigid3d(const Eigen::Matrix3d& rotation_matrix, const Eigen::Vector3d& translation)
+      : rotation(Eigen::Quaterniond(rotation_matrix).normalized()), translation(translation) {}
+
+  // From a 4x4 homogeneous matrix; the rotation block is re-orthonormalised via the quaternion.
+  static Rigid3d FromMatrix(const Eigen::Matrix4d& matrix) {
+    return Rigid3d(Eigen::Matrix3d(matrix.topLeftCorner<3, 3>()), matrix.topRightCorner<3, 1>());
+  }
+
+  Eigen::Matrix3d RotationMatrix() const { return rotation.toRotationMatrix(); }
+  Eigen::Matrix4d ToMatrix() const {
+    Eigen::Matrix4d matrix = Eigen::Matrix4d::Identity();
+    matrix.topLeftCorner<3, 3>() = RotationMatrix();
+    matrix.topRightCorner<3, 1>() = translation;
+    return matrix;
+  }
+
+  Rigid3d Inverse() const {
+    const Eigen::Quaterniond inverse_rotation = rotation.conjugate();
+    return Rigid3d(inverse_rotation, -(inverse_rotation * translation));
+  }
+
+  Eigen::Vector3d operator*(const Eigen::Vector3d& point) const {
+    return rotation * point + translation;
+  }
+  Rigid3d operator*(const Rigid3d& other) const {
+    return Rigid3d(rotation * other.rotation, rotation * other.translation + translation);
+  }
+
+  bool IsFinite() const { return rotation.coeffs().allFinite() && translation.allFinite(); }
+};
+
+// Quaternion storage orders of the Aria files (see docs/file_formats.md):
+//   trajectory CSVs: x,y,z,w;  calibration JSON "UnitQuaternion": [w,[x,y,z]];
+//   ADT scene_objects.csv: w,x,y,z.
+// Eigen's Quaterniond(w,x,y,z) constructor takes w first; these helpers make the order explicit.
+inline Eigen::Quaterniond QuaternionFromXyzw(double x, double y, double z, double w) {
+  return Eigen::Quaterniond(w, x, y, z);
+}
+inline Eigen::Quaterniond QuaternionFromWxyz(double w, double x, double y, double z) {
+  return Eigen::Quaterniond(w, x, y, z);
+}
+inline Eigen::Vector4d QuaternionToXyzw(const Eigen::Quaterniond& q) {
+  return Eigen::Vector4d(q.x(), q.y(), q.z(), q.w());
+}
+inline Eigen::Vector4d QuaternionToWxyz(const Eigen::Quaterniond& q) {
+  return Eigen::Vector4d(q.w(), q.x(), q.y(), q.z());
+}
+
+// Rotation by angle_rad about the +Z axis.
+inline Eigen::Matrix3d RotationZ(double angle_rad) {
+  return Eigen::AngleAxisd(angle_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+}
+
+}  // namespace nbv::geometry
