@@ -1,0 +1,96 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "aria/scene.h"
+
+#include <algorithm>
+#include <filesystem>
+
+#include "aria/calibration.h"
+#include "util/errors.h"
+
+namespace nbv::aria {
+namespace {
+
+namespace fs = std::filesystem;
+
+// The first existing file among names, searched in each folder in turn.
+std::optional<std::string> FindFile(const std::vector<fs::path>& folders,
+                                    const std::vector<std::string>& names) {
+  for (const fs::path& folder : folders) {
+    for (const std::string& name : names) {
+      const fs::path candidate = folder / name;
+      if (fs::is_regular_file(candidate)) return candidate.string();
+    }
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
+AriaScene LoadAriaScene(const std::string& directory, const SceneLoadOptions& options) {
+  const fs::path root(directory);
+  if (!fs::is_directory(root)) throw ParseError(directory, "not a directory");
+  AriaScene scene;
+  scene.directory = directory;
+  scene.scene_id = fs::absolute(root).lexically_normal().filename().string();
+  if (scene.scene_id.empty()) scene.scene_id = fs::absolute(root).lexically_normal().parent_path().filename().string();
+  const std::vector<fs::path> folders = {root, root / "slam", root / "trajectory"};
+
+  if (const auto ase = FindFile({root}, {"trajectory.csv"})) {
+    scene.layout = "ase";
+    scene.trajectory = ReadTrajectoryCsv(*ase);
+  } else if (const auto mps = FindFile(folders, {"closed_loop_trajectory.csv"})) {
+    scene.layout = "mps";
+    scene.trajectory = ReadTrajectoryCsv(*mps);
+  } else {
+    throw ParseError(directory, "no trajectory.csv (ASE) or closed_loop_trajectory.csv (MPS) found");
+  }
+
+  const auto points_path = FindFile(folders, {"semidense_points.csv.gz", "global_points.csv.gz",
+                                              "semidense_points.csv", "global_points.csv"});
+  if (!points_path) throw ParseError(directory, "no semidense_points.csv.gz or global_points.csv.gz found");
+  scene.points = ReadSemidensePoints(*points_path);
+  if (scene.points.empty()) scene.warnings.push_back(*points_path + " has no points");
+
+  const auto observations_path =
+      FindFile(folders, {"semidense_observations.csv.gz", "semidense_observations.csv"});
+  if (observations_path) {
+    scene.observations = ReadSemidenseObservations(*observations_path);
+  } else {
+    scene.warnings.push_back(
+        "no semidense_observations file: snippet points are those inside the snippet cameras' frusta");
+  }
+
+  if (const auto own = FindFile({root}, {"calibration.json"})) {
+    scene.cameras = ReadCalibrationJson(*own);
+    scene.calibration_source = "calibration.json";
+  } else if (const auto online = FindFile(folders, {"online_calibration.jsonl"})) {
+    scene.cameras = ReadOnlineCalibrationJsonl(*online);
+    scene.calibration_source = "online_calibration.jsonl";
+  } else {
+    scene.cameras = {AseRgbCalibration()};
+    scene.calibration_source = "ase-fixed-rgb";
+    if (scene.layout == "mps") {
+      scene.warnings.push_back("no online_calibration.jsonl: using the fixed ASE RGB calibration");
+    }
+  }
+
+  if (options.mesh_path) {
+    if (!fs::is_regular_file(*options.mesh_path)) throw ParseError(*options.mesh_path, "mesh file not found");
+    scene.mesh_path = options.mesh_path;
+  } else if (const auto mesh = FindFile({root}, {"scene_ply_" + scene.scene_id + ".ply"})) {
+    scene.mesh_path = mesh;
+  } else {
+    std::vector<std::string> meshes;  // sorted, so the choice does not depend on the file system
+    for (const fs::directory_entry& entry : fs::directory_iterator(root)) {
+      const std::string name = entry.path().filename().string();
+      if (entry.is_regular_file() && name.rfind("scene_ply_", 0) == 0 && entry.path().extension() == ".ply") {
+        meshes.push_back(entry.path().string());
+      }
+    }
+    std::sort(meshes.begin(), meshes.end());
+    if (!meshes.empty()) scene.mesh_path = meshes.front();
+  }
+  return scene;
+}
+
+}  // namespace nbv::aria

@@ -1,0 +1,41 @@
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "aria/semidense.h"
+#include "aria/trajectory.h"
+#include "geometry/camera_model.h"
+
+namespace nbv::aria {
+
+// An Aria scene as read from disk: an ASE scene directory (trajectory.csv, semidense_*.csv.gz,
+// scene_ply_<id>.ply) or an MPS output folder (closed_loop_trajectory.csv, semidense_points /
+// global_points, semidense_observations, online_calibration.jsonl; directly or under slam/ or
+// trajectory/). Scenes written by this project's generator are ASE scenes plus calibration.json.
+struct AriaScene {
+  std::string scene_id;   // the directory name
+  std::string directory;
+  std::string layout;     // "ase" or "mps"
+  Trajectory trajectory;
+  std::vector<SemidensePoint> points;
+  Observations observations;  // empty when the scene has no observations file
+  std::vector<geometry::CameraCalibration> cameras;
+  // Where the cameras came from: "calibration.json", "online_calibration.jsonl" or "ase-fixed-rgb".
+  std::string calibration_source;
+  std::optional<std::string> mesh_path;  // GT mesh, when given or found
+  std::vector<std::string> warnings;     // what was missing or assumed, for the user
+};
+
+struct SceneLoadOptions {
+  // GT mesh to use instead of looking for scene_ply_<id>.ply in the directory.
+  std::optional<std::string> mesh_path;
+};
+
+// Loads a scene directory. Throws ParseError naming the file (and line, field) on bad input and
+// when no trajectory or points file can be found.
+AriaScene LoadAriaScene(const std::string& directory, const SceneLoadOptions& options = {});
+
+}  // namespace nbv::aria

@@ -1,0 +1,77 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "aria/semidense.h"
+
+#include <algorithm>
+#include <cmath>
+#include <tuple>
+#include <unordered_map>
+#include <unordered_set>
+
+#include "util/csv_reader.h"
+#include "util/errors.h"
+
+namespace nbv::aria {
+
+std::vector<SemidensePoint> ReadSemidensePoints(const std::string& path) {
+  CsvReader csv(path);
+  const int uid = csv.RequireColumn("uid");
+  const int position[3] = {csv.RequireColumn("px_world"), csv.RequireColumn("py_world"),
+                           csv.RequireColumn("pz_world")};
+  const int inv_dist_std = csv.RequireColumn("inv_dist_std");
+  const int dist_std = csv.RequireColumn("dist_std");
+  const int num_observations = csv.Column("num_observations");
+
+  std::vector<SemidensePoint> points;
+  std::unordered_set<uint64_t> seen;
+  while (csv.Next()) {
+    SemidensePoint point;
+    point.uid = csv.UInt64(uid);
+    if (!seen.insert(point.uid).second) csv.Fail(uid, "duplicate uid " + std::to_string(point.uid));
+    for (int i = 0; i < 3; ++i) {
+      point.p_world[i] = csv.Double(position[i]);
+      if (!std::isfinite(point.p_world[i])) csv.Fail(position[i], "non-finite coordinate");
+    }
+    point.inv_dist_std = static_cast<float>(csv.Double(inv_dist_std));
+    point.dist_std = static_cast<float>(csv.Double(dist_std));
+    if (num_observations != CsvReader::kAbsent) {
+      const std::optional<double> count = csv.OptionalDouble(num_observations);
+      if (count) point.num_observations = static_cast<int32_t>(*count);
+    }
+    points.push_back(point);
+  }
+  return points;
+}
+
+Observations ReadSemidenseObservations(const std::string& path) {
+  CsvReader csv(path);
+  const int uid = csv.RequireColumn("uid");
+  const int timestamp = csv.RequireColumn("frame_tracking_timestamp_us");
+  const int serial = csv.RequireColumn("camera_serial");
+  const int u = csv.RequireColumn("u");
+  const int v = csv.RequireColumn("v");
+
+  Observations observations;
+  std::unordered_map<std::string, uint16_t> camera_of;
+  while (csv.Next()) {
+    Observations::Row row;
+    row.uid = csv.UInt64(uid);
+    row.timestamp_us = csv.Int64(timestamp);
+    const std::string camera(csv.String(serial));
+    auto it = camera_of.find(camera);
+    if (it == camera_of.end()) {
+      if (observations.camera_serials.size() >= 0xFFFF) csv.Fail(serial, "too many distinct cameras");
+      it = camera_of.emplace(camera, static_cast<uint16_t>(observations.camera_serials.size())).first;
+      observations.camera_serials.push_back(camera);
+    }
+    row.camera = it->second;
+    row.u = static_cast<float>(csv.Double(u));
+    row.v = static_cast<float>(csv.Double(v));
+    observations.rows.push_back(row);
+  }
+  std::sort(observations.rows.begin(), observations.rows.end(), [](const auto& a, const auto& b) {
+    return std::tie(a.timestamp_us, a.uid, a.camera) < std::tie(b.timestamp_us, b.uid, b.camera);
+  });
+  return observations;
+}
+
+}  // namespace nbv::aria

@@ -1,0 +1,96 @@
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "aria/scene.h"
+#include "geometry/rigid3d.h"
+
+namespace nbv::aria {
+
+struct SnippetOptions {
+  // Frames per snippet (paper IV-B: 20 frames = 2 s at 10 Hz).
+  int frames_per_snippet = 20;
+  // Frames between the starts of consecutive snippets (paper: 10 = 1 s).
+  int stride_frames = 10;
+  // Frame rate of snippets in Hz. Trajectories at another rate (MPS: 1 kHz) are resampled by
+  // nearest timestamp.
+  double frame_rate_hz = 10.0;
+  // Observations within this many seconds of a snippet's first/last frame belong to it; half a
+  // frame period, so that every observation falls into the snippet windows that cover it.
+  double observation_tolerance_s = 0.05;
+  // Without an observations file: a point belongs to a snippet if some snippet camera sees it
+  // within this distance (m), ignoring occlusion.
+  double frustum_max_distance_m = 5.0;
+
+  // Returns false and describes the violated rule, e.g. "SnippetOptions::stride_frames = 0;
+  // violated: stride_frames >= 1".
+  bool Check(std::string* error) const;
+};
+
+// How a snippet's points were selected.
+enum class SnippetPointSource { kObservations, kFrustum };
+std::string ToString(SnippetPointSource source);
+
+// A 2 s window of a scene (paper IV-B) with its semi-dense point set P_t.
+struct Snippet {
+  std::string scene_id;
+  int index = 0;
+  std::vector<int64_t> timestamps_us;          // one per frame
+  std::vector<geometry::Rigid3d> T_world_rig;  // one per frame; rig = Aria device frame
+  Eigen::Vector3d gravity_world{0.0, 0.0, -9.81};
+
+  // P_t: the points observed in the snippet's frames, exact duplicates merged, ordered by uid.
+  std::vector<uint64_t> point_uids;
+  std::vector<Eigen::Vector3f> points_world;
+  std::vector<float> inv_dist_std;
+  std::vector<float> dist_std;
+  std::vector<int32_t> num_observations;  // observations (or camera-frame sightings) in the snippet
+  SnippetPointSource point_source = SnippetPointSource::kObservations;
+
+  // AABB of P_t, the occupancy bounds used for pruning and cropping (as the original's effective
+  // behaviour: the snippet's own point bounds, no margin). Empty when P_t is empty.
+  Eigen::AlignedBox3d occupancy_bounds;
+
+  const geometry::Rigid3d& last_T_world_rig() const { return T_world_rig.back(); }
+  size_t num_points() const { return points_world.size(); }
+};
+
+// Cuts a scene into snippets. Holds references: the scene must outlive it. Construction does the
+// per-scene work once (resampling, observation and uid indices); Make() is const and may be
+// called from several threads.
+class Snippetizer {
+ public:
+  // Throws ConfigError if options.Check fails.
+  Snippetizer(const AriaScene& scene, const SnippetOptions& options);
+
+  // Number of whole snippets (0 when the scene is shorter than one snippet).
+  int num_snippets() const { return num_snippets_; }
+  // Trajectory frames after resampling to frame_rate_hz.
+  int num_frames() const { return static_cast<int>(frame_rows_.size()); }
+  bool resampled() const { return resampled_; }
+  // Observations whose uid is not in the points file (they are skipped).
+  int64_t unmatched_observations() const { return unmatched_observations_; }
+
+  // Snippet `index` in [0, num_snippets()). Throws std::out_of_range otherwise.
+  Snippet Make(int index) const;
+
+ private:
+  void SelectByObservations(int64_t begin_us, int64_t end_us, std::vector<int32_t>* counts) const;
+  void SelectByFrustum(const Snippet& snippet, std::vector<int32_t>* counts) const;
+
+  const AriaScene& scene_;
+  SnippetOptions options_;
+  std::vector<size_t> frame_rows_;     // trajectory row of each resampled frame
+  std::vector<int32_t> point_of_row_;  // observation row -> point index (-1: unknown uid)
+  int num_snippets_ = 0;
+  bool resampled_ = false;
+  int64_t unmatched_observations_ = 0;
+};
+
+}  // namespace nbv::aria
