@@ -83,8 +83,11 @@ Eigen::Vector2d CameraModel::ProjectUnchecked(const Eigen::Vector3d& p_cam) cons
     return Eigen::Vector2d(params_[0] * p_cam.x() / p_cam.z() + params_[2],
                            params_[1] * p_cam.y() / p_cam.z() + params_[3]);
   }
-  const double radius_xy = std::hypot(p_cam.x(), p_cam.y());
-  const double theta = std::atan2(radius_xy, p_cam.z());
+  const double radius_xy = std::sqrt(p_cam.x() * p_cam.x() + p_cam.y() * p_cam.y());
+  return ProjectFisheye(p_cam, radius_xy, std::atan2(radius_xy, p_cam.z()));
+}
+
+Eigen::Vector2d CameraModel::ProjectFisheye(const Eigen::Vector3d& p_cam, double radius_xy, double theta) const {
   // theta_d / r -> 1 as r -> 0 (the paraxial limit), i.e. (xr, yr) = (x/z, y/z).
   const double scale = radius_xy < 1e-12 ? 1.0 / p_cam.z() : RadialDistort(params_, theta) / radius_xy;
   const Eigen::Vector2d distorted = Distort(params_, scale * p_cam.x(), scale * p_cam.y());
@@ -105,13 +108,16 @@ bool CameraModel::IsPixelValid(const Eigen::Vector2d& uv) const {
 
 std::optional<Eigen::Vector2d> CameraModel::Project(const Eigen::Vector3d& p_cam) const {
   if (!p_cam.allFinite()) return std::nullopt;
+  Eigen::Vector2d uv;
   if (type_ == CameraModelType::kPinhole) {
     if (!(p_cam.z() > 0)) return std::nullopt;
+    uv = ProjectUnchecked(p_cam);
   } else {
-    const double angle = std::atan2(std::hypot(p_cam.x(), p_cam.y()), p_cam.z());
-    if (!(angle <= max_solid_angle_rad_)) return std::nullopt;
+    const double radius_xy = std::sqrt(p_cam.x() * p_cam.x() + p_cam.y() * p_cam.y());
+    const double theta = std::atan2(radius_xy, p_cam.z());
+    if (!(theta <= max_solid_angle_rad_)) return std::nullopt;
+    uv = ProjectFisheye(p_cam, radius_xy, theta);
   }
-  const Eigen::Vector2d uv = ProjectUnchecked(p_cam);
   if (!IsPixelValid(uv)) return std::nullopt;
   return uv;
 }

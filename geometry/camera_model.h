@@ -78,6 +78,8 @@ class CameraModel {
 
  private:
   CameraModel() = default;
+  // Fisheye624 projection given the precomputed |(x, y)| and angle to the optical axis.
+  Eigen::Vector2d ProjectFisheye(const Eigen::Vector3d& p_cam, double radius_xy, double theta) const;
 
   CameraModelType type_ = CameraModelType::kPinhole;
   std::array<double, kFisheye624NumParams> params_{};

@@ -1,0 +1,46 @@
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "scene_gen/scene_layout.h"
+#include "scene_gen/slam_simulator.h"
+#include "scene_gen/walk_planner.h"
+
+namespace nbv::scene_gen {
+
+// Everything that defines a generated scene besides its seed. Same options and seed give
+// byte-identical files.
+struct SceneGeneratorOptions {
+  SceneLayoutOptions layout;
+  WalkOptions walk;
+  SlamOptions slam;
+  // Also render per-frame RGB-camera depth PNGs (uint16, mm along the ray, as ASE's depth/).
+  bool depth_images = false;
+
+  bool Check(std::string* error) const;
+};
+
+// Figures of a generated scene, also recorded in its scene.json.
+struct GeneratedScene {
+  std::string scene_id;
+  std::string directory;
+  size_t mesh_vertices = 0, mesh_faces = 0, objects = 0, frames = 0;
+  size_t candidate_features = 0, points = 0, observations = 0;
+};
+
+// The cameras of the synthetic rig: the fixed ASE RGB camera and two Gen1-like SLAM cameras
+// (Fisheye624, 640x480) looking about 38 deg to either side of the RGB axis; camera-slam-left
+// defines the device frame.
+std::vector<geometry::CameraCalibration> SyntheticRigCameras();
+
+// Writes one scene in ASE layout into `directory` (whose last component is the scene id):
+// trajectory.csv, semidense_points.csv.gz, semidense_observations.csv.gz, scene_ply_<id>.ply,
+// calibration.json, scene_objects.csv, 3d_bounding_box.csv, object_instances_to_classes.json,
+// ase_scene_language.txt, scene.json and optionally depth/. The scene is built in a temporary
+// sibling directory and renamed into place when complete, so `directory` either holds a
+// complete scene or does not exist. Throws if `directory` exists.
+GeneratedScene GenerateScene(const SceneGeneratorOptions& options, uint64_t seed, const std::string& directory);
+
+}  // namespace nbv::scene_gen
