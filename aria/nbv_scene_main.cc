@@ -5,6 +5,51 @@
 #include <iostream>
 
 #include "aria/scene_info.h"
+#include "geometry/ply_io.h"
+#include "viz/top_view.h"
+
+namespace {
+
+// Plan view of the scene: mesh, semi-dense points (all, or one snippet's), walk and snippet cameras.
+void WriteTopView(const nbv::aria::AriaScene& scene, const nbv::aria::Snippetizer& snippetizer, int snippet_index,
+                  const std::string& out) {
+  Eigen::AlignedBox2d bounds;
+  std::vector<Eigen::Vector3d> path;
+  for (const auto& pose : scene.trajectory.poses) {
+    path.push_back(pose.T_world_device.translation);
+    bounds.extend(Eigen::Vector2d(path.back().x(), path.back().y()));
+  }
+  nbv::geometry::TriangleMesh mesh;
+  if (scene.mesh_path) {
+    mesh = nbv::geometry::ReadPly(*scene.mesh_path);
+    const Eigen::AlignedBox3f box = mesh.Bounds();
+    bounds.extend(Eigen::Vector2d(box.min().x(), box.min().y()));
+    bounds.extend(Eigen::Vector2d(box.max().x(), box.max().y()));
+  }
+  nbv::viz::TopView view(bounds, 80.0);
+  view.DrawMesh(mesh);
+  std::vector<Eigen::Vector3f> points;
+  if (snippet_index >= 0) {
+    const nbv::aria::Snippet snippet = snippetizer.Make(snippet_index);
+    points = snippet.points_world;
+    view.DrawPoints(points, 0.0, 2.5, 2);
+    view.DrawPath(path, {200, 200, 200}, 1);
+    for (const auto& pose : snippet.T_world_rig) view.DrawCamera(pose, {220, 30, 30}, 0.3);
+    view.DrawText("scene " + scene.scene_id + ", snippet " + std::to_string(snippet_index) + ": " +
+                      std::to_string(points.size()) + " points",
+                  0);
+  } else {
+    for (const auto& point : scene.points) points.push_back(point.p_world.cast<float>());
+    view.DrawPoints(points, 0.0, 2.5, 1);
+    view.DrawPath(path, {220, 30, 30}, 2);
+    view.DrawText("scene " + scene.scene_id + ": " + std::to_string(points.size()) + " points, " +
+                      std::to_string(scene.trajectory.poses.size()) + " poses",
+                  0);
+  }
+  view.Save(out);
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   using namespace nbv::aria;
@@ -19,6 +64,11 @@ int main(int argc, char** argv) {
   snippet->add_option("DIR", directory, "Scene directory")->required();
   snippet->add_option("--index", index, "Snippet index")->required();
   snippet->add_option("--out", out, "Output PLY path")->required();
+  CLI::App* topview = app.add_subcommand("topview", "Draw a plan view PNG: mesh, points, walk (or one snippet)");
+  topview->add_option("DIR", directory, "Scene directory")->required();
+  topview->add_option("--out", out, "Output PNG path")->required();
+  topview->add_option("--snippet", index, "Draw only this snippet's points and cameras");
+  topview->add_option("--mesh", mesh, "GT mesh PLY (default: scene_ply_<id>.ply in DIR)");
   CLI11_PARSE(app, argc, argv);
 
   try {
@@ -28,6 +78,9 @@ int main(int argc, char** argv) {
     const Snippetizer snippetizer(scene, SnippetOptions{});
     if (*info) {
       std::cout << SceneInfoJson(scene, snippetizer) << "\n";
+    } else if (*topview) {
+      WriteTopView(scene, snippetizer, topview->count("--snippet") > 0 ? index : -1, out);
+      std::cout << "{\"out\": \"" << out << "\"}\n";
     } else {
       const Snippet selected = snippetizer.Make(index);
       WriteSnippetPly(selected, out);

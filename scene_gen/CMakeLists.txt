@@ -1,6 +1,4 @@
 # SPDX-License-Identifier: Apache-2.0
-find_package(OpenCV REQUIRED COMPONENTS core imgcodecs)
-
 nbv_add_library(scene_gen
   SOURCES depth_images.cc floor_plan.cc furniture.cc mesh_builder.cc scene_files.cc scene_generator.cc
           scene_layout.cc slam_simulator.cc walk_planner.cc

@@ -10,7 +10,10 @@
 namespace nbv::scene_gen {
 namespace {
 
-constexpr double kOpeningMargin = 0.35;  // from wall ends and other openings, m
+constexpr double kOpeningMargin = 0.35;  // windows: from wall ends and other openings, m
+// Doors keep more distance from the walls that meet theirs, so that a walker passes them with
+// clearance to spare.
+constexpr double kDoorMargin = 0.65;
 
 // Shared boundary of two rooms: axis (0: vertical line x = c, 1: horizontal y = c), the line
 // coordinate and the interval along it. Returns false when they do not touch.
@@ -33,8 +36,8 @@ bool SharedEdge(const Eigen::AlignedBox2d& a, const Eigen::AlignedBox2d& b, int*
 }
 
 // Finds a free interval of `width` on a wall within [from, to] (wall coordinates).
-bool PlaceOpening(const Wall& wall, double from, double to, double width, Rng* rng, double* s_min) {
-  const double low = from + kOpeningMargin, high = to - kOpeningMargin - width;
+bool PlaceOpening(const Wall& wall, double from, double to, double width, double margin, Rng* rng, double* s_min) {
+  const double low = from + margin, high = to - margin - width;
   if (high < low) return false;
   for (int attempt = 0; attempt < 20; ++attempt) {
     const double s = rng->Uniform(low, high);
@@ -80,8 +83,8 @@ bool FloorPlanOptions::Check(std::string* error) const {
   if (!(min_wall_height_m >= door_height_m + 0.2) || !(max_wall_height_m >= min_wall_height_m)) {
     return fail("min/max_wall_height_m; violated: door_height_m + 0.2 <= min <= max");
   }
-  if (!(door_width_m >= 0.8 && door_width_m + 2 * kOpeningMargin <= min_room_side_m)) {
-    return fail("door_width_m; violated: 0.8 <= door_width_m <= min_room_side_m - 0.7");
+  if (!(door_width_m >= 0.8 && door_width_m + 2 * kDoorMargin <= min_room_side_m)) {
+    return fail("door_width_m; violated: 0.8 <= door_width_m <= min_room_side_m - 1.3");
   }
   return true;
 }
@@ -161,7 +164,7 @@ FloorPlan GenerateFloorPlan(const FloorPlanOptions& options, Rng* rng) {
     for (int b = a + 1; b < static_cast<int>(plan.rooms.size()); ++b) {
       Adjacency edge{a, b, 0, 0, 0, 0};
       if (SharedEdge(plan.rooms[a].box, plan.rooms[b].box, &edge.axis, &edge.line, &edge.from, &edge.to) &&
-          edge.to - edge.from >= options.door_width_m + 2 * kOpeningMargin) {
+          edge.to - edge.from >= options.door_width_m + 2 * kDoorMargin) {
         adjacent.push_back(edge);
       }
     }
@@ -191,7 +194,7 @@ FloorPlan GenerateFloorPlan(const FloorPlanOptions& options, Rng* rng) {
     const double s0 = std::min(WallCoordinate(wall, from_point), WallCoordinate(wall, to_point));
     const double s1 = std::max(WallCoordinate(wall, from_point), WallCoordinate(wall, to_point));
     double s_min = 0;
-    if (!PlaceOpening(wall, s0, s1, options.door_width_m, rng, &s_min)) continue;
+    if (!PlaceOpening(wall, s0, s1, options.door_width_m, kDoorMargin, rng, &s_min)) continue;
     wall.openings.push_back({Opening::Kind::kDoor, 1000 + door_count++, s_min, s_min + options.door_width_m, 0.0,
                              options.door_height_m});
     Door door;
@@ -219,7 +222,7 @@ FloorPlan GenerateFloorPlan(const FloorPlanOptions& options, Rng* rng) {
       const double s1 = std::max(WallCoordinate(wall, p0), WallCoordinate(wall, p1));
       const double window_width = std::min(rng->Uniform(0.8, 1.6), s1 - s0 - 2 * kOpeningMargin);
       double s_min = 0;
-      if (window_width < 0.6 || !PlaceOpening(wall, s0, s1, window_width, rng, &s_min)) continue;
+      if (window_width < 0.6 || !PlaceOpening(wall, s0, s1, window_width, kOpeningMargin, rng, &s_min)) continue;
       const double sill = rng->Uniform(0.8, 1.0);
       wall.openings.push_back({Opening::Kind::kWindow, 2000 + window_count++, s_min, s_min + window_width, sill,
                                std::min(sill + rng->Uniform(1.0, 1.3), plan.wall_height_m - 0.2)});
