@@ -68,6 +68,13 @@ void FillRay(const Eigen::Vector3f& origin, const Eigen::Vector3f& direction, fl
   ray->time = 0.0f;
 }
 
+// Unit normal by the right-hand rule on the face's winding (Embree's Ng uses the opposite one).
+Eigen::Vector3f FaceNormal(const TriangleMesh& mesh, uint32_t face) {
+  const TriangleMesh::Face& f = mesh.faces[face];
+  const Eigen::Vector3f& a = mesh.vertices[f[0]];
+  return (mesh.vertices[f[1]] - a).cross(mesh.vertices[f[2]] - a).normalized();
+}
+
 }  // namespace
 
 struct MeshRaycaster::Impl {
@@ -121,7 +128,7 @@ std::optional<MeshRaycaster::Hit> MeshRaycaster::Intersect(const Eigen::Vector3f
   Hit hit;
   hit.distance = rayhit.ray.tfar;
   hit.face = rayhit.hit.primID;
-  hit.normal = Eigen::Vector3f(rayhit.hit.Ng_x, rayhit.hit.Ng_y, rayhit.hit.Ng_z).normalized();
+  hit.normal = FaceNormal(mesh_, hit.face);
   return hit;
 }
 
@@ -160,7 +167,7 @@ void MeshRaycaster::IntersectFromOrigin(const Eigen::Vector3f& origin, const Eig
       }
       hit.distance = packet.ray.tfar[k];
       hit.face = packet.hit.primID[k];
-      hit.normal = Eigen::Vector3f(packet.hit.Ng_x[k], packet.hit.Ng_y[k], packet.hit.Ng_z[k]).normalized();
+      hit.normal = FaceNormal(mesh_, hit.face);
     }
   }
 }

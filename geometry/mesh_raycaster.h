@@ -24,7 +24,7 @@ class MeshRaycaster {
   struct Hit {
     float distance = 0.0f;  // along the (unit) ray direction, m
     uint32_t face = 0;
-    Eigen::Vector3f normal = Eigen::Vector3f::Zero();  // unit geometric normal (winding order)
+    Eigen::Vector3f normal = Eigen::Vector3f::Zero();  // unit normal, right-hand rule on the face winding
   };
   struct ClosestPoint {
     Eigen::Vector3d point = Eigen::Vector3d::Zero();

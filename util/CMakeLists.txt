@@ -1,8 +1,10 @@
 # SPDX-License-Identifier: Apache-2.0
 nbv_add_library(util
-  SOURCES atomic_file.cc csv_reader.cc line_reader.cc
+  SOURCES atomic_file.cc csv_reader.cc line_reader.cc parameters.cc
   DEPS ZLIB::ZLIB)
+# yaml-cpp is private: only parameters.cc includes it.
+target_link_libraries(nbv_util PRIVATE yaml-cpp)
 
 nbv_add_test(nbv_util_test
-  SOURCES csv_reader_test.cc atomic_file_test.cc
+  SOURCES atomic_file_test.cc csv_reader_test.cc parameters_test.cc
   DEPS nbv_util nbv_test_support)

@@ -1,0 +1,110 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "oracle/depth_renderer.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <thread>
+
+#include "util/errors.h"
+
+namespace nbv::oracle {
+
+std::string ToString(CandidateCameraModel model) {
+  return model == CandidateCameraModel::kPinhole ? "pinhole" : "fisheye624";
+}
+
+CandidateCameraModel CandidateCameraModelFromString(const std::string& name) {
+  if (name == "pinhole") return CandidateCameraModel::kPinhole;
+  if (name == "fisheye624") return CandidateCameraModel::kFisheye624;
+  throw ConfigError("unknown candidate camera model '" + name + "'; expected pinhole or fisheye624");
+}
+
+bool RenderOptions::Check(std::string* error) const {
+  auto fail = [error](const std::string& text) {
+    *error = "RenderOptions::" + text;
+    return false;
+  };
+  if (template_width_px < 1) return fail("template_width_px; violated: template_width_px >= 1");
+  if (!(resolution_scale > 0 && resolution_scale <= 4)) return fail("resolution_scale; violated: 0 < s <= 4");
+  if (!(z_near_m > 0 && z_far_m > z_near_m)) return fail("z_near_m, z_far_m; violated: 0 < z_near_m < z_far_m");
+  if (backprojection_stride < 1) return fail("backprojection_stride; violated: >= 1");
+  return true;
+}
+
+geometry::CameraModel CandidateCamera(const geometry::CameraCalibration& rgb, const RenderOptions& options) {
+  const geometry::CameraModel scaled =
+      rgb.model.Rescale(static_cast<double>(options.template_width_px) / rgb.model.width()).Rescale(options.resolution_scale);
+  return options.camera_model == CandidateCameraModel::kPinhole ? scaled.ToPinholeDroppingDistortion() : scaled;
+}
+
+double CandidateRender::hit_ratio() const {
+  return camera_pixels > 0 ? static_cast<double>(valid_pixels) / camera_pixels : 0.0;
+}
+
+std::vector<CandidateRender> RenderCandidates(const geometry::MeshRaycaster& raycaster,
+                                              const geometry::CameraModel& camera,
+                                              const std::vector<geometry::Rigid3d>& T_world_cams,
+                                              const RenderOptions& options, int num_threads) {
+  std::string error;
+  if (!options.Check(&error)) throw ConfigError(error);
+  const int width = camera.width(), height = camera.height();
+  // Pixel-centre rays of the camera's valid area, unit length, in the camera frame: computed once.
+  std::vector<int> pixel_of_ray;
+  std::vector<Eigen::Vector3d> rays;
+  for (int v = 0; v < height; ++v) {
+    for (int u = 0; u < width; ++u) {
+      // A pixel renders if it is valid and its ray is within the camera's field of view, so that
+      // every backprojected point projects back to its pixel.
+      const Eigen::Vector2d uv(u, v);
+      if (!camera.IsPixelValid(uv)) continue;
+      const Eigen::Vector3d ray = camera.Unproject(uv);
+      if (!camera.Project(ray)) continue;
+      pixel_of_ray.push_back(v * width + u);
+      rays.push_back(ray.normalized());
+    }
+  }
+  std::vector<CandidateRender> renders(T_world_cams.size());
+  auto render = [&](size_t c) {
+    const geometry::Rigid3d& T_world_cam = T_world_cams[c];
+    const Eigen::Vector3f origin = T_world_cam.translation.cast<float>();
+    std::vector<Eigen::Vector3f> directions(rays.size());
+    for (size_t i = 0; i < rays.size(); ++i) directions[i] = (T_world_cam.rotation * rays[i]).cast<float>();
+    std::vector<geometry::MeshRaycaster::Hit> hits(rays.size());
+    raycaster.IntersectFromOrigin(origin, directions.data(), directions.size(), 0.0f,
+                                  std::numeric_limits<float>::infinity(), hits.data());
+    CandidateRender& out = renders[c];
+    out.camera_pixels = static_cast<int>(rays.size());
+    out.depth_m.assign(static_cast<size_t>(width) * height, 0.0f);
+    for (size_t i = 0; i < rays.size(); ++i) {
+      geometry::MeshRaycaster::Hit hit = hits[i];
+      if (options.cull_backfaces) {
+        // Embree culls only at compile time: step past back faces along the ray instead.
+        for (int step = 0; step < 16 && std::isfinite(hit.distance) && hit.normal.dot(directions[i]) > 0; ++step) {
+          const auto next = raycaster.Intersect(origin, directions[i], std::nextafter(hit.distance, 1e30f));
+          hit = next ? *next : geometry::MeshRaycaster::Hit{std::numeric_limits<float>::infinity(), 0, {}};
+        }
+      }
+      if (!std::isfinite(hit.distance)) continue;
+      const double z = hit.distance * rays[i].z();
+      if (!(z > options.z_near_m && z < options.z_far_m)) continue;
+      const int pixel = pixel_of_ray[i];
+      out.depth_m[pixel] = static_cast<float>(z);
+      ++out.valid_pixels;
+      const int u = pixel % width, v = pixel / width;
+      if (u % options.backprojection_stride != 0 || v % options.backprojection_stride != 0) continue;
+      out.points_world.push_back(origin + hit.distance * directions[i]);
+      out.point_faces.push_back(hit.face);
+    }
+  };
+  std::vector<std::thread> workers;
+  for (int w = 0; w < std::max(1, num_threads); ++w) {
+    workers.emplace_back([&, w] {
+      for (size_t c = w; c < T_world_cams.size(); c += std::max(1, num_threads)) render(c);
+    });
+  }
+  for (std::thread& worker : workers) worker.join();
+  return renders;
+}
+
+}  // namespace nbv::oracle

@@ -1,0 +1,97 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "oracle/labels_json.h"
+
+#include <nlohmann/json.hpp>
+
+namespace nbv::oracle {
+namespace {
+
+using nlohmann::json;
+
+json MatrixJson(const geometry::Rigid3d& pose) {
+  const Eigen::Matrix4d m = pose.ToMatrix();
+  json values = json::array();
+  for (int r = 0; r < 4; ++r) {
+    for (int c = 0; c < 4; ++c) values.push_back(m(r, c));
+  }
+  return values;
+}
+
+json TermsJson(const ChamferTerms& terms) {
+  return {{"chamfer", terms.chamfer()},
+          {"accuracy", terms.accuracy},
+          {"completeness", terms.completeness},
+          {"num_points", terms.num_points}};
+}
+
+json CameraObject(const geometry::CameraModel& camera) {
+  return {{"model", geometry::ToString(camera.type())},
+          {"width", camera.width()},
+          {"height", camera.height()},
+          {"params", std::vector<double>(camera.params().begin(), camera.params().begin() + camera.num_params())},
+          {"valid_radius_px", camera.valid_radius_px()},
+          {"frame", "RDF: x right, y down, z forward; pixel (0,0) is the centre of the top-left pixel"},
+          {"depth", "metres along the optical axis (z), 0 = invalid"}};
+}
+
+}  // namespace
+
+std::string CameraJson(const geometry::CameraModel& camera) { return CameraObject(camera).dump(); }
+
+std::string SnippetLabelsJsonLine(const SnippetLabels& labels, const aria::Snippet& snippet,
+                                  const geometry::CameraModel& camera) {
+  json line;
+  line["scene_id"] = labels.scene_id;
+  line["snippet_id"] = labels.snippet_index;
+  line["valid"] = labels.valid;
+  line["reason"] = labels.reason;
+  line["num_semidense_points"] = labels.num_semidense_points;
+  if (!snippet.T_world_rig.empty()) {
+    line["reference_pose"] = {{"timestamp_us", snippet.timestamps_us.back()},
+                              {"T_world_rig", MatrixJson(snippet.last_T_world_rig())},
+                              {"T_world_reference", MatrixJson(labels.candidate_set.T_world_reference)},
+                              {"T_world_sampling", MatrixJson(labels.candidate_set.T_world_sampling)}};
+  }
+  line["camera"] = CameraObject(camera);
+  const CandidateSet& set = labels.candidate_set;
+  json rejected = json::object();
+  for (const RejectionReason reason : {RejectionReason::kOutsideOccupancy, RejectionReason::kTooCloseToMesh,
+                                       RejectionReason::kPathCollision, RejectionReason::kOverCap}) {
+    rejected[ToString(reason)] = set.count(reason);
+  }
+  line["shell"] = {{"draws", set.shell.size()}, {"kept", set.kept.size()}, {"rejected", rejected}};
+  if (labels.valid) {
+    line["crop_faces"] = labels.crop_faces;
+    line["scoring_box"] = {{"min", {labels.scoring_box.min().x(), labels.scoring_box.min().y(), labels.scoring_box.min().z()}},
+                           {"max", {labels.scoring_box.max().x(), labels.scoring_box.max().y(), labels.scoring_box.max().z()}}};
+    line["before"] = TermsJson(labels.before);
+  }
+  json candidates = json::array();
+  for (const CandidateLabel& candidate : labels.candidates) {
+    candidates.push_back({{"shell_index", candidate.shell_index},
+                          {"T_world_cam", MatrixJson(candidate.T_world_cam)},
+                          {"valid", candidate.valid},
+                          {"reason", candidate.reason},
+                          {"rri", candidate.rri},
+                          {"after", TermsJson(candidate.after)},
+                          {"num_points", candidate.num_points},
+                          {"hit_ratio", candidate.hit_ratio}});
+  }
+  line["candidates"] = candidates;
+  return line.dump();
+}
+
+std::string SnippetTimesJsonLine(const SnippetLabels& labels) {
+  const StageTimes& t = labels.times;
+  return json{{"scene_id", labels.scene_id},
+              {"snippet_id", labels.snippet_index},
+              {"timings_ms",
+               {{"candidates", t.candidates_ms},
+                {"render", t.render_ms},
+                {"point_to_mesh", t.point_to_mesh_ms},
+                {"mesh_to_points", t.mesh_to_points_ms},
+                {"total", t.total_ms}}}}
+      .dump();
+}
+
+}  // namespace nbv::oracle

@@ -1,0 +1,138 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "oracle/oracle_labeler.h"
+
+#include <chrono>
+#include <cmath>
+#include <thread>
+
+#include "oracle/mesh_crop.h"
+#include "util/errors.h"
+
+namespace nbv::oracle {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double MillisecondsSince(Clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
+
+bool AllFinite(const aria::Snippet& snippet) {
+  for (const geometry::Rigid3d& pose : snippet.T_world_rig) {
+    if (!pose.IsFinite()) return false;
+  }
+  for (const Eigen::Vector3f& p : snippet.points_world) {
+    if (!p.allFinite()) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+bool OracleOptions::Check(std::string* error) const {
+  if (!candidates.Check(error) || !render.Check(error)) return false;
+  if (!(crop_margin_m >= 0)) {
+    *error = "OracleOptions::crop_margin_m = " + std::to_string(crop_margin_m) + "; violated: crop_margin_m >= 0";
+    return false;
+  }
+  if (num_threads < 1) {
+    *error = "OracleOptions::num_threads = " + std::to_string(num_threads) + "; violated: num_threads >= 1";
+    return false;
+  }
+  return true;
+}
+
+OracleLabeler::OracleLabeler(const geometry::TriangleMesh& mesh, const geometry::CameraCalibration& rgb,
+                             const OracleOptions& options)
+    : mesh_(mesh), options_(options), camera_(CandidateCamera(rgb, options.render)) {
+  std::string error;
+  if (!options.Check(&error)) throw ConfigError(error);
+  raycaster_ = std::make_unique<geometry::MeshRaycaster>(mesh_);
+}
+
+OracleLabeler::~OracleLabeler() = default;
+
+SnippetLabels OracleLabeler::Label(const aria::Snippet& snippet) const {
+  const Clock::time_point start = Clock::now();
+  SnippetLabels labels;
+  labels.scene_id = snippet.scene_id;
+  labels.snippet_index = snippet.index;
+  labels.num_semidense_points = static_cast<int>(snippet.num_points());
+  auto invalid = [&](const std::string& reason) {
+    labels.valid = false;
+    labels.reason = reason;
+    labels.times.total_ms = MillisecondsSince(start);
+    return labels;
+  };
+  if (snippet.T_world_rig.empty()) return invalid("no frames");
+  if (!AllFinite(snippet)) return invalid("non_finite_input");
+  if (snippet.points_world.empty()) return invalid("no_semidense_points");
+
+  Clock::time_point stage = Clock::now();
+  labels.candidate_set = GenerateCandidates(snippet.last_T_world_rig(), snippet.occupancy_bounds, snippet.scene_id,
+                                            snippet.index, *raycaster_, options_.candidates);
+  labels.times.candidates_ms = MillisecondsSince(stage);
+  if (labels.candidate_set.kept.empty()) return invalid("no_valid_candidates");
+
+  stage = Clock::now();
+  std::vector<geometry::Rigid3d> poses;
+  for (const int index : labels.candidate_set.kept) poses.push_back(labels.candidate_set.shell[index].T_world_cam);
+  labels.renders = RenderCandidates(*raycaster_, camera_, poses, options_.render, options_.num_threads);
+  labels.times.render_ms = MillisecondsSince(stage);
+
+  // Scoring box: occupancy bounds, candidate points and semi-dense points (original _compute_bounds).
+  Eigen::AlignedBox3d box = snippet.occupancy_bounds;
+  for (const Eigen::Vector3f& p : snippet.points_world) box.extend(p.cast<double>());
+  for (const CandidateRender& render : labels.renders) {
+    for (const Eigen::Vector3f& p : render.points_world) box.extend(p.cast<double>());
+  }
+  box.min().array() -= options_.crop_margin_m;
+  box.max().array() += options_.crop_margin_m;
+  labels.scoring_box = box;
+  const CroppedMesh crop = CropMesh(mesh_, box);
+  labels.crop_faces = static_cast<int>(crop.mesh.num_faces());
+  if (crop.mesh.num_faces() == 0) return invalid("empty_crop");
+
+  const RriScorer scorer(crop, snippet.points_world, options_.num_threads);
+  labels.before = scorer.before();
+
+  // Each direction in its own parallel pass over the candidates, so that both can be timed.
+  const size_t count = poses.size();
+  auto parallel = [&](const auto& body) {
+    std::vector<std::thread> workers;
+    for (int w = 0; w < options_.num_threads; ++w) {
+      workers.emplace_back([&, w] {
+        for (size_t c = w; c < count; c += options_.num_threads) body(c);
+      });
+    }
+    for (std::thread& worker : workers) worker.join();
+  };
+  std::vector<double> accuracy_sums(count), completeness_sums(count);
+  stage = Clock::now();
+  parallel([&](size_t c) { accuracy_sums[c] = scorer.AccuracySum(labels.renders[c].points_world, &labels.renders[c].point_faces); });
+  labels.times.point_to_mesh_ms = scorer.base_point_to_mesh_ms() + MillisecondsSince(stage);
+  stage = Clock::now();
+  parallel([&](size_t c) { completeness_sums[c] = scorer.CompletenessSum(labels.renders[c].points_world); });
+  labels.times.mesh_to_points_ms = scorer.base_mesh_to_points_ms() + MillisecondsSince(stage);
+
+  labels.candidates.resize(count);
+  for (size_t c = 0; c < count; ++c) {
+    CandidateLabel& label = labels.candidates[c];
+    const CandidateRender& render = labels.renders[c];
+    label.shell_index = labels.candidate_set.kept[c];
+    label.T_world_cam = poses[c];
+    label.num_points = static_cast<int>(render.points_world.size());
+    label.hit_ratio = render.hit_ratio();
+    label.after = scorer.Combine(render.points_world.size(), accuracy_sums[c], completeness_sums[c]);
+    label.rri = RelativeReconstructionImprovement(labels.before.chamfer(), label.after.chamfer());
+    label.valid = std::isfinite(label.rri) && label.num_points > 0;
+    label.reason = label.num_points == 0 ? "no_hits" : std::isfinite(label.rri) ? "ok" : "non_finite";
+  }
+
+  labels.valid = true;
+  labels.reason = "ok";
+  labels.times.total_ms = MillisecondsSince(start);
+  return labels;
+}
+
+}  // namespace nbv::oracle

@@ -1,0 +1,83 @@
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "aria/snippets.h"
+#include "geometry/camera_model.h"
+#include "geometry/mesh_raycaster.h"
+#include "oracle/candidate_generator.h"
+#include "oracle/depth_renderer.h"
+#include "oracle/rri_scorer.h"
+
+namespace nbv::oracle {
+
+struct OracleOptions {
+  CandidateOptions candidates;
+  RenderOptions render;
+  // The scoring box (union of occupancy bounds, candidate points and semi-dense points) grows by
+  // this margin on every side before the mesh is cropped to it (m; the original uses none).
+  double crop_margin_m = 0.0;
+  int num_threads = 2;  // rendering and scoring threads; labels are identical for any value
+
+  bool Check(std::string* error) const;
+};
+
+// Oracle outcome for one candidate.
+struct CandidateLabel {
+  int shell_index = 0;
+  geometry::Rigid3d T_world_cam;  // RDF camera frame (x right, y down, z forward)
+  bool valid = false;
+  std::string reason;             // "ok", or why the label is not usable ("no_hits", "non_finite")
+  ChamferTerms after;             // CD terms of P_t u P_q
+  double rri = 0.0;
+  int num_points = 0;             // |P_q|
+  double hit_ratio = 0.0;         // valid pixels / camera pixels
+};
+
+struct StageTimes {
+  double candidates_ms = 0, render_ms = 0, point_to_mesh_ms = 0, mesh_to_points_ms = 0, total_ms = 0;
+};
+
+// Oracle labels of one snippet (paper VI): candidates, their renders' scores and the shared terms.
+struct SnippetLabels {
+  std::string scene_id;
+  int snippet_index = 0;
+  bool valid = false;
+  std::string reason;                     // "ok", or why the snippet has no labels
+  CandidateSet candidate_set;             // the whole shell with rejection reasons
+  ChamferTerms before;                    // CD terms of P_t
+  int num_semidense_points = 0;
+  int crop_faces = 0;
+  Eigen::AlignedBox3d scoring_box;
+  std::vector<CandidateLabel> candidates; // one per kept candidate, in draw order
+  std::vector<CandidateRender> renders;   // same order (depth maps, points); for --dump and figures
+  StageTimes times;                       // wall-clock; reported beside, never inside, the labels
+};
+
+// Labels snippets of one scene against its (prepared) GT mesh. Construction builds the mesh BVH
+// once per scene. Label() is const and deterministic: bit-identical labels for any num_threads.
+// The mesh must outlive the labeler.
+class OracleLabeler {
+ public:
+  // rgb: the calibration the candidate camera is derived from. Throws ConfigError for bad options.
+  OracleLabeler(const geometry::TriangleMesh& mesh, const geometry::CameraCalibration& rgb, const OracleOptions& options);
+  ~OracleLabeler();
+
+  // Never throws for bad snippet data: returns valid = false with a reason (no semi-dense
+  // points, non-finite input, no valid candidates, empty crop).
+  SnippetLabels Label(const aria::Snippet& snippet) const;
+
+  const geometry::CameraModel& camera() const { return camera_; }
+  const OracleOptions& options() const { return options_; }
+
+ private:
+  const geometry::TriangleMesh& mesh_;
+  OracleOptions options_;
+  geometry::CameraModel camera_;
+  std::unique_ptr<geometry::MeshRaycaster> raycaster_;
+};
+
+}  // namespace nbv::oracle

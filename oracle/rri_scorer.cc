@@ -1,0 +1,152 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "oracle/rri_scorer.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <thread>
+
+#include "geometry/point_triangle.h"
+#include "util/check.h"
+
+namespace nbv::oracle {
+namespace {
+
+// Runs body(i) for i in [0, n) on num_threads threads (interleaved chunks); each i is processed
+// exactly once, so writing results into slot i is race-free and independent of the thread count.
+template <typename Body>
+void ParallelFor(size_t n, int num_threads, const Body& body) {
+  constexpr size_t kChunk = 256;
+  if (num_threads <= 1 || n < 2 * kChunk) {
+    for (size_t i = 0; i < n; ++i) body(i);
+    return;
+  }
+  std::vector<std::thread> workers;
+  for (int w = 0; w < num_threads; ++w) {
+    workers.emplace_back([&, w] {
+      for (size_t start = w * kChunk; start < n; start += num_threads * kChunk) {
+        for (size_t i = start; i < std::min(n, start + kChunk); ++i) body(i);
+      }
+    });
+  }
+  for (std::thread& worker : workers) worker.join();
+}
+
+Eigen::Vector3d Vertex(const geometry::TriangleMesh& mesh, size_t face, int k) {
+  return mesh.vertices[mesh.faces[face][k]].cast<double>();
+}
+
+}  // namespace
+
+double RelativeReconstructionImprovement(double chamfer_before, double chamfer_after) {
+  return (chamfer_before - chamfer_after) / std::max(chamfer_before, 1e-12);
+}
+
+RriScorer::RriScorer(const CroppedMesh& crop, const std::vector<Eigen::Vector3f>& base_points, int num_threads)
+    : crop_(crop), num_threads_(std::max(1, num_threads)) {
+  NBV_CHECK(crop.mesh.num_faces() > 0) << "empty crop";
+  NBV_CHECK(!base_points.empty()) << "empty base point cloud";
+  crop_raycaster_ = std::make_unique<geometry::MeshRaycaster>(crop.mesh);
+
+  auto start = std::chrono::steady_clock::now();
+  std::vector<double> point_distance(base_points.size());
+  ParallelFor(base_points.size(), num_threads_,
+              [&](size_t i) { point_distance[i] = PointSquaredDistance(base_points[i], CroppedMesh::kNotInCrop); });
+  for (const double d : point_distance) base_accuracy_sum_ += d;
+  base_point_to_mesh_ms_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  start = std::chrono::steady_clock::now();
+
+  const PointCloudTree tree(base_points);
+  const geometry::TriangleMesh& mesh = crop.mesh;
+  base_face_distance_.resize(mesh.num_faces());
+  ParallelFor(mesh.num_faces(), num_threads_, [&](size_t f) {
+    base_face_distance_[f] = tree.NearestSquaredDistance(Vertex(mesh, f, 0), Vertex(mesh, f, 1), Vertex(mesh, f, 2));
+  });
+  for (const double d : base_face_distance_) base_completeness_sum_ += d;
+  base_mesh_to_points_ms_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+
+  before_.num_points = static_cast<int64_t>(base_points.size());
+  before_.accuracy = base_accuracy_sum_ / before_.num_points;
+  before_.completeness = base_completeness_sum_ / static_cast<double>(mesh.num_faces());
+}
+
+RriScorer::~RriScorer() = default;
+
+double RriScorer::PointSquaredDistance(const Eigen::Vector3f& point, int32_t crop_face_hint) const {
+  const Eigen::Vector3d p = point.cast<double>();
+  if (crop_face_hint != CroppedMesh::kNotInCrop) {
+    // The distance to the hinted face bounds the search radius, so only nearby faces are visited.
+    const double bound = geometry::PointTriangleSquaredDistance(p, Vertex(crop_.mesh, crop_face_hint, 0),
+                                                                Vertex(crop_.mesh, crop_face_hint, 1),
+                                                                Vertex(crop_.mesh, crop_face_hint, 2));
+    const auto closest = crop_raycaster_->Closest(p, std::sqrt(bound) + 1e-9);
+    if (closest) return std::min(bound, closest->squared_distance);
+    return bound;
+  }
+  const auto closest = crop_raycaster_->Closest(p);
+  return closest ? closest->squared_distance : 0.0;
+}
+
+ChamferTerms RriScorer::After(const std::vector<Eigen::Vector3f>& candidate_points,
+                              const std::vector<uint32_t>* source_faces) const {
+  return Combine(candidate_points.size(), AccuracySum(candidate_points, source_faces), CompletenessSum(candidate_points));
+}
+
+double RriScorer::AccuracySum(const std::vector<Eigen::Vector3f>& candidate_points,
+                              const std::vector<uint32_t>* source_faces) const {
+  NBV_CHECK(source_faces == nullptr || source_faces->size() == candidate_points.size())
+      << "source_faces must match the points";
+  double sum = 0.0;
+  for (size_t i = 0; i < candidate_points.size(); ++i) {
+    const int32_t hint = source_faces != nullptr && (*source_faces)[i] < crop_.crop_face_of_face.size()
+                             ? crop_.crop_face_of_face[(*source_faces)[i]]
+                             : CroppedMesh::kNotInCrop;
+    sum += PointSquaredDistance(candidate_points[i], hint);
+  }
+  return sum;
+}
+
+double RriScorer::CompletenessSum(const std::vector<Eigen::Vector3f>& candidate_points) const {
+  if (candidate_points.empty()) return base_completeness_sum_;
+  const PointCloudTree tree(candidate_points);
+  const geometry::TriangleMesh& mesh = crop_.mesh;
+  double sum = 0.0;
+  for (size_t f = 0; f < mesh.num_faces(); ++f) {
+    sum += tree.NearestSquaredDistance(Vertex(mesh, f, 0), Vertex(mesh, f, 1), Vertex(mesh, f, 2),
+                                       base_face_distance_[f]);
+  }
+  return sum;
+}
+
+ChamferTerms RriScorer::Combine(size_t num_candidate_points, double accuracy_sum, double completeness_sum) const {
+  if (num_candidate_points == 0) return before_;
+  ChamferTerms after;
+  after.num_points = before_.num_points + static_cast<int64_t>(num_candidate_points);
+  after.accuracy = (base_accuracy_sum_ + accuracy_sum) / static_cast<double>(after.num_points);
+  after.completeness = completeness_sum / static_cast<double>(crop_.mesh.num_faces());
+  return after;
+}
+
+ChamferTerms BruteForceChamfer(const std::vector<Eigen::Vector3f>& points, const geometry::TriangleMesh& mesh) {
+  ChamferTerms terms;
+  terms.num_points = static_cast<int64_t>(points.size());
+  std::vector<double> face_best(mesh.num_faces(), std::numeric_limits<double>::infinity());
+  double accuracy_sum = 0;
+  for (const Eigen::Vector3f& point : points) {
+    const Eigen::Vector3d p = point.cast<double>();
+    double best = std::numeric_limits<double>::infinity();
+    for (size_t f = 0; f < mesh.num_faces(); ++f) {
+      const double d = geometry::PointTriangleSquaredDistance(p, Vertex(mesh, f, 0), Vertex(mesh, f, 1), Vertex(mesh, f, 2));
+      best = std::min(best, d);
+      face_best[f] = std::min(face_best[f], d);
+    }
+    accuracy_sum += best;
+  }
+  double completeness_sum = 0;
+  for (const double d : face_best) completeness_sum += d;
+  terms.accuracy = points.empty() ? 0.0 : accuracy_sum / points.size();
+  terms.completeness = mesh.num_faces() == 0 ? 0.0 : completeness_sum / mesh.num_faces();
+  return terms;
+}
+
+}  // namespace nbv::oracle
