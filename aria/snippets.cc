@@ -46,6 +46,16 @@ bool SnippetOptions::Check(std::string* error) const {
   return true;
 }
 
+void RegisterParameters(const std::string& prefix, SnippetOptions* o, ParameterSet* p) {
+  p->Add(prefix + ".frames_per_snippet", &o->frames_per_snippet, "frames per snippet (paper: 20 = 2 s at 10 Hz)");
+  p->Add(prefix + ".stride_frames", &o->stride_frames, "frames between snippet starts (paper: 10)");
+  p->Add(prefix + ".frame_rate_hz", &o->frame_rate_hz, "snippet frame rate; other trajectory rates are resampled");
+  p->Add(prefix + ".observation_tolerance_s", &o->observation_tolerance_s,
+         "observations this close to the snippet window belong to it, s");
+  p->Add(prefix + ".frustum_max_distance_m", &o->frustum_max_distance_m,
+         "without observations: points seen within this distance, m");
+}
+
 std::string ToString(SnippetPointSource source) {
   return source == SnippetPointSource::kObservations ? "observations" : "frustum";
 }

@@ -10,6 +10,7 @@
 
 #include "aria/scene.h"
 #include "geometry/rigid3d.h"
+#include "util/parameters.h"
 
 namespace nbv::aria {
 
@@ -32,6 +33,9 @@ struct SnippetOptions {
   // violated: stride_frames >= 1".
   bool Check(std::string* error) const;
 };
+
+// Registers every SnippetOptions field under `prefix` ("snippets.frames_per_snippet", ...).
+void RegisterParameters(const std::string& prefix, SnippetOptions* options, ParameterSet* parameters);
 
 // How a snippet's points were selected.
 enum class SnippetPointSource { kObservations, kFrustum };

@@ -1,10 +1,18 @@
 # SPDX-License-Identifier: Apache-2.0
 nbv_add_library(oracle
-  SOURCES candidate_generator.cc candidate_rules.cc depth_renderer.cc labels_json.cc mesh_crop.cc
-          oracle_labeler.cc point_cloud_tree.cc rri_binning.cc rri_scorer.cc
-  DEPS nbv_aria nbv_geometry nlohmann_json::nlohmann_json Threads::Threads)
+  SOURCES candidate_generator.cc candidate_rules.cc depth_renderer.cc label_dump.cc label_figures.cc label_job.cc
+          labels_json.cc mesh_crop.cc
+          mesh_decimation.cc mesh_preparation.cc oracle_labeler.cc oracle_parameters.cc point_cloud_tree.cc
+          rri_binning.cc rri_scorer.cc
+  DEPS nbv_aria nbv_geometry nbv_viz nlohmann_json::nlohmann_json Threads::Threads)
+# CGAL is private: only mesh_decimation.cc includes it.
+target_link_libraries(nbv_oracle PRIVATE CGAL::CGAL)
 
 nbv_add_test(nbv_oracle_test
   SOURCES candidate_generator_test.cc depth_renderer_test.cc oracle_labeler_test.cc rri_binning_test.cc
           rri_scorer_test.cc
   DEPS nbv_oracle nbv_scene_gen nbv_test_support)
+# Eigen inside CGAL's Garland-Heckbert quadrics trips GCC 12's -Wmaybe-uninitialized.
+set_source_files_properties(mesh_decimation.cc PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
+
+nbv_add_executable(nbv_label SOURCES nbv_label_main.cc DEPS nbv_oracle CLI11::CLI11)

@@ -4,6 +4,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <charconv>
 #include <cstdio>
 #include <sstream>
 #include <stdexcept>
@@ -14,16 +15,11 @@
 namespace nbv {
 namespace {
 
+// Shortest text that reads back to the same double ("20", "0.1", "1e-12").
 std::string FormatDouble(double value) {
   char buffer[64];
-  std::snprintf(buffer, sizeof(buffer), "%.17g", value);
-  // Shortest text that reads back to the same double.
-  for (int precision = 1; precision <= 17; ++precision) {
-    char shorter[64];
-    std::snprintf(shorter, sizeof(shorter), "%.*g", precision, value);
-    if (std::stod(shorter) == value) return shorter;
-  }
-  return buffer;
+  const auto result = std::to_chars(buffer, buffer + sizeof(buffer), value);
+  return std::string(buffer, result.ptr);
 }
 
 void Flatten(const YAML::Node& node, const std::string& prefix, std::vector<std::pair<std::string, YAML::Node>>* out) {

@@ -1,0 +1,82 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "oracle/label_job.h"
+
+#include <chrono>
+#include <filesystem>
+
+#include "aria/scene.h"
+#include "oracle/label_dump.h"
+#include "oracle/label_figures.h"
+#include "oracle/labels_json.h"
+#include "util/atomic_file.h"
+#include "util/errors.h"
+
+namespace nbv::oracle {
+namespace {
+
+namespace fs = std::filesystem;
+
+// The camera candidates are derived from: the RGB camera, else the first one.
+const geometry::CameraCalibration& RgbCamera(const aria::AriaScene& scene) {
+  for (const geometry::CameraCalibration& camera : scene.cameras) {
+    if (camera.label == "camera-rgb") return camera;
+  }
+  return scene.cameras.front();
+}
+
+// "<dir>/<stem>" of labels.jsonl.
+std::string Stem(const std::string& path) {
+  const fs::path p(path);
+  return (p.parent_path() / p.stem()).string();
+}
+
+}  // namespace
+
+LabelJobSummary RunLabelJob(const LabelJobOptions& job, const OracleOptions& oracle, const MeshOptions& mesh_options,
+                            const aria::SnippetOptions& snippet_options, const std::string& config_yaml,
+                            const ProgressCallback& progress) {
+  const auto start = std::chrono::steady_clock::now();
+  std::string error;
+  if (!mesh_options.Check(&error) || !oracle.Check(&error)) throw ConfigError(error);
+  aria::SceneLoadOptions load;
+  if (!job.mesh_path.empty()) load.mesh_path = job.mesh_path;
+  const aria::AriaScene scene = aria::LoadAriaScene(job.scene_dir, load);
+  if (!scene.mesh_path) throw ParseError(job.scene_dir, "no GT mesh: give --mesh or add scene_ply_<id>.ply");
+  const aria::Snippetizer snippetizer(scene, snippet_options);
+  const int end = job.end_snippet < 0 ? snippetizer.num_snippets() : std::min(job.end_snippet, snippetizer.num_snippets());
+  if (job.first_snippet < 0 || job.first_snippet > end) {
+    throw ConfigError("snippet range " + std::to_string(job.first_snippet) + ":" + std::to_string(job.end_snippet) +
+                      " is outside the scene's 0:" + std::to_string(snippetizer.num_snippets()));
+  }
+  const PreparedMesh prepared = PrepareMesh(*scene.mesh_path, mesh_options);
+  const OracleLabeler labeler(prepared.mesh, RgbCamera(scene), oracle);
+  for (const std::string& dir : {job.dump_dir, job.figures_dir}) {
+    if (!dir.empty()) fs::create_directories(dir);
+  }
+
+  AtomicFile labels_file(job.out_path);
+  AtomicFile times_file(Stem(job.out_path) + ".timings.jsonl");
+  LabelJobSummary summary;
+  summary.scene_id = scene.scene_id;
+  const int total = end - job.first_snippet;
+  for (int index = job.first_snippet; index < end; ++index) {
+    const aria::Snippet snippet = snippetizer.Make(index);
+    const SnippetLabels labels = labeler.Label(snippet);
+    labels_file.Write(SnippetLabelsJsonLine(labels, snippet, labeler.camera()) + "\n");
+    times_file.Write(SnippetTimesJsonLine(labels) + "\n");
+    if (!job.dump_dir.empty()) WriteSnippetDump(job.dump_dir, snippet, labels, prepared.mesh, labeler.camera(), job.dump_depths);
+    if (!job.figures_dir.empty()) WriteLabelFigures(job.figures_dir, snippet, labels, prepared.mesh, labeler.camera());
+    ++summary.snippets;
+    (labels.valid ? summary.valid : summary.invalid)++;
+    if (progress) {
+      progress(summary.snippets, total, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+    }
+  }
+  WriteFileAtomically(Stem(job.out_path) + ".config.yaml", config_yaml);
+  times_file.Commit();
+  labels_file.Commit();  // last: the labels exist only once everything else is written
+  summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return summary;
+}
+
+}  // namespace nbv::oracle

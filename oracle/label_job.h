@@ -1,0 +1,42 @@
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+
+#include <functional>
+#include <string>
+
+#include "aria/snippets.h"
+#include "oracle/mesh_preparation.h"
+#include "oracle/oracle_labeler.h"
+
+namespace nbv::oracle {
+
+// Labels the snippets of one scene into a JSONL file: what `nbv_label` runs.
+struct LabelJobOptions {
+  std::string scene_dir;
+  std::string mesh_path;      // empty: the scene's scene_ply_<id>.ply
+  int first_snippet = 0;      // [first, end) of the scene's snippets; end < 0 means all
+  int end_snippet = -1;
+  std::string out_path;       // labels.jsonl; <stem>.timings.jsonl and <stem>.config.yaml beside it
+  std::string dump_dir;       // empty: no dump
+  bool dump_depths = false;
+  std::string figures_dir;    // empty: no figures
+};
+
+struct LabelJobSummary {
+  int snippets = 0, valid = 0, invalid = 0;
+  double seconds = 0;
+  std::string scene_id;
+};
+
+// Called after each snippet with (done, total, seconds so far).
+using ProgressCallback = std::function<void(int, int, double)>;
+
+// Loads the scene and its prepared mesh, labels the snippets in order and writes the outputs
+// atomically (each file appears complete or not at all). A snippet that fails is written as an
+// invalid line with its reason, and the job goes on. `config_yaml` is recorded beside the labels.
+// Throws ParseError / ConfigError for an unreadable scene or mesh, or a bad snippet range.
+LabelJobSummary RunLabelJob(const LabelJobOptions& job, const OracleOptions& oracle, const MeshOptions& mesh,
+                            const aria::SnippetOptions& snippets, const std::string& config_yaml,
+                            const ProgressCallback& progress = {});
+
+}  // namespace nbv::oracle

@@ -1,0 +1,84 @@
+// SPDX-License-Identifier: Apache-2.0
+// nbv_label: oracle RRI labels for the snippets of a scene (paper VI).
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <iostream>
+
+#include "oracle/label_job.h"
+#include "oracle/oracle_parameters.h"
+#include "util/csv_reader.h"
+#include "util/errors.h"
+
+namespace {
+
+// "A:B", "A:" or ":B" -> [first, end); end = -1 means "to the last snippet".
+void ParseRange(const std::string& text, int* first, int* end) {
+  const size_t colon = text.find(':');
+  const auto a = nbv::ParseInt64(text.substr(0, colon));
+  const auto b = colon == std::string::npos ? std::optional<int64_t>() : nbv::ParseInt64(text.substr(colon + 1));
+  const bool a_empty = colon == 0, b_empty = colon != std::string::npos && colon + 1 == text.size();
+  if (colon == std::string::npos || (!a && !a_empty) || (!b && !b_empty)) {
+    throw nbv::ConfigError("--snippets '" + text + "': expected A:B, A: or :B");
+  }
+  *first = a ? static_cast<int>(*a) : 0;
+  *end = b ? static_cast<int>(*b) : -1;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace nbv;
+  oracle::OracleOptions oracle_options;
+  oracle::MeshOptions mesh_options;
+  aria::SnippetOptions snippet_options;
+  ParameterSet parameters;
+  oracle::RegisterParameters(&oracle_options, &mesh_options, &parameters);
+  aria::RegisterParameters("snippets", &snippet_options, &parameters);
+
+  CLI::App app{"Oracle RRI labels: sample candidate views around each snippet's last pose, render them from the GT "
+               "mesh and score each by its Relative Reconstruction Improvement."};
+  oracle::LabelJobOptions job;
+  std::string config, snippets;
+  std::vector<std::string> overrides;
+  bool print_config = false;
+  int threads = 0;
+  app.add_option("--scene", job.scene_dir, "Scene directory (ASE or MPS layout)");
+  app.add_option("--mesh", job.mesh_path, "GT mesh PLY (default: scene_ply_<id>.ply in the scene)");
+  app.add_option("--snippets", snippets, "Snippet range A:B (half-open), A: or :B (default: all)");
+  app.add_option("--config", config, "YAML parameter file (see --print-config)");
+  app.add_option("--set", overrides, "Override a parameter: key=value (repeatable)");
+  app.add_option("--threads", threads, "Worker threads (same as --set num_threads=N)");
+  app.add_option("--out", job.out_path, "Output labels.jsonl (timings and config are written beside it)");
+  app.add_option("--dump", job.dump_dir, "Write per-snippet points, cropped mesh and candidates for outside tools");
+  app.add_flag("--dump-depths", job.dump_depths, "With --dump: also the candidate depth maps (depth_<s>.npy)");
+  app.add_option("--figures", job.figures_dir, "Write diagnostic PNGs per snippet into this directory");
+  app.add_flag("--print-config", print_config, "Print every parameter with its default (YAML) and exit");
+  CLI11_PARSE(app, argc, argv);
+
+  try {
+    if (!config.empty()) parameters.LoadYaml(config);
+    for (const std::string& assignment : overrides) parameters.Set(assignment);
+    if (threads > 0) parameters.Set("num_threads=" + std::to_string(threads));
+    if (print_config) {
+      std::cout << parameters.ToYaml();
+      return 0;
+    }
+    if (job.scene_dir.empty() || job.out_path.empty()) throw ConfigError("--scene and --out are required");
+    if (!snippets.empty()) ParseRange(snippets, &job.first_snippet, &job.end_snippet);
+    const oracle::LabelJobSummary summary = oracle::RunLabelJob(
+        job, oracle_options, mesh_options, snippet_options, parameters.ToYaml(), [](int done, int total, double seconds) {
+          const double rate = done / std::max(seconds, 1e-9);
+          std::fprintf(stderr, "\r[nbv_label] %d/%d snippets, %.2f snippets/s, ETA %.0f s   ", done, total, rate,
+                       (total - done) / rate);
+          if (done == total) std::fprintf(stderr, "\n");
+        });
+    std::cout << "{\"scene_id\": \"" << summary.scene_id << "\", \"snippets\": " << summary.snippets
+              << ", \"valid\": " << summary.valid << ", \"invalid\": " << summary.invalid
+              << ", \"seconds\": " << summary.seconds << ", \"out\": \"" << job.out_path << "\"}\n";
+  } catch (const std::exception& error) {
+    std::cerr << "\nnbv_label: error: " << error.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

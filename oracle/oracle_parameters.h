@@ -1,0 +1,15 @@
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+
+#include "oracle/mesh_preparation.h"
+#include "oracle/oracle_labeler.h"
+#include "util/parameters.h"
+
+namespace nbv::oracle {
+
+// Registers every field of the oracle's options (mesh.*, candidates.*, render.*, scoring.*,
+// num_threads) with its default taken from the structs; shared by nbv_label and the mesh_oracle
+// and candidate_generator components, so parameters are declared once.
+void RegisterParameters(OracleOptions* oracle, MeshOptions* mesh, ParameterSet* parameters);
+
+}  // namespace nbv::oracle

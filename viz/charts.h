@@ -1,0 +1,26 @@
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "viz/top_view.h"
+
+namespace nbv::viz {
+
+// Small PNG charts for diagnostics (OpenCV inside charts.cc). Each writes its file atomically.
+
+// Bars of `values` in order; the bar at `highlight` (if >= 0) is drawn in a second colour.
+void SaveBarChart(const std::string& path, const std::vector<double>& values, const std::string& title,
+                  const std::string& x_label, int highlight = -1);
+
+// A grid of histograms, one per series, over a common [min, max] range with `bins` bins.
+void SaveHistogramGrid(const std::string& path, const std::vector<std::vector<float>>& series,
+                       const std::vector<std::string>& titles, int columns, int bins, const std::string& title);
+
+// A grid of single-channel float images (width x height, row-major) in a colour map over
+// [value_min, value_max]; exact zeros (invalid pixels) are drawn black.
+void SaveImageGrid(const std::string& path, const std::vector<std::vector<float>>& images, int width, int height,
+                   int columns, double value_min, double value_max, const std::vector<std::string>& titles);
+
+}  // namespace nbv::viz
