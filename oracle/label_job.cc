@@ -50,7 +50,8 @@ LabelJobSummary RunLabelJob(const LabelJobOptions& job, const OracleOptions& ora
   }
   const PreparedMesh prepared = PrepareMesh(*scene.mesh_path, mesh_options);
   const OracleLabeler labeler(prepared.mesh, RgbCamera(scene), oracle);
-  for (const std::string& dir : {job.dump_dir, job.figures_dir}) {
+  const std::string out_dir = fs::path(job.out_path).parent_path().string();
+  for (const std::string& dir : {out_dir, job.dump_dir, job.figures_dir}) {
     if (!dir.empty()) fs::create_directories(dir);
   }
 

@@ -41,12 +41,10 @@ int32_t PointCloudTree::Build(uint32_t begin, uint32_t end) {
   int axis = 0;
   box.sizes().maxCoeff(&axis);
   const uint32_t middle = begin + (end - begin) / 2;
-  // nth_element with a total order (coordinate, then the other two) keeps the build deterministic.
+  // nth_element is deterministic for a given input order, and query results do not depend on
+  // how ties are split anyway (the minimum is the same).
   std::nth_element(points_.begin() + begin, points_.begin() + middle, points_.begin() + end,
-                   [axis](const Eigen::Vector3d& p, const Eigen::Vector3d& q) {
-                     if (p[axis] != q[axis]) return p[axis] < q[axis];
-                     return std::lexicographical_compare(p.data(), p.data() + 3, q.data(), q.data() + 3);
-                   });
+                   [axis](const Eigen::Vector3d& p, const Eigen::Vector3d& q) { return p[axis] < q[axis]; });
   const int32_t left = Build(begin, middle);
   const int32_t right = Build(middle, end);
   nodes_[index].left = left;

@@ -75,14 +75,23 @@ RriScorer::~RriScorer() = default;
 double RriScorer::PointSquaredDistance(const Eigen::Vector3f& point, int32_t crop_face_hint) const {
   const Eigen::Vector3d p = point.cast<double>();
   if (crop_face_hint != CroppedMesh::kNotInCrop) {
-    // The distance to the hinted face bounds the search radius, so only nearby faces are visited.
+    // A rendered point lies on the face it was cast against, up to float rounding: its distance to
+    // that face bounds the true minimum from above, and the true minimum is >= 0, so within
+    // kOnSurface^2 the bound is the answer to floating-point noise (the scorer tests check it
+    // against full queries). Farther points (a face shared with the crop only partly) get the
+    // exact search bounded by the hint.
+    constexpr double kOnSurfaceSquared = 1e-10;  // (10 um)^2
     const double bound = geometry::PointTriangleSquaredDistance(p, Vertex(crop_.mesh, crop_face_hint, 0),
                                                                 Vertex(crop_.mesh, crop_face_hint, 1),
                                                                 Vertex(crop_.mesh, crop_face_hint, 2));
+    if (bound <= kOnSurfaceSquared) return bound;
     const auto closest = crop_raycaster_->Closest(p, std::sqrt(bound) + 1e-9);
-    if (closest) return std::min(bound, closest->squared_distance);
-    return bound;
+    return closest ? std::min(bound, closest->squared_distance) : bound;
   }
+  // Most points lie close to the surface: a small search radius first is much cheaper, and exact
+  // whenever it finds a face; otherwise search without a bound.
+  constexpr double kFirstRadius = 0.05;
+  if (const auto near = crop_raycaster_->Closest(p, kFirstRadius)) return near->squared_distance;
   const auto closest = crop_raycaster_->Closest(p);
   return closest ? closest->squared_distance : 0.0;
 }

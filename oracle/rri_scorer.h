@@ -32,7 +32,8 @@ double RelativeReconstructionImprovement(double chamfer_before, double chamfer_a
 //  - the per-point accuracy terms of P_t and their sum are computed once;
 //  - completeness of the union per face is min(d(f, P_t), d(f, P_q)); d(f, P_t) is computed once
 //    and bounds the search in P_q's k-d tree, so faces that P_q cannot improve cost one box test;
-//  - a rendered point lies on the face it was cast against, which bounds its closest-face search.
+//  - a rendered point lies on the face it was cast against, which gives its accuracy term to
+//    floating-point noise (< 1e-10 m^2 per point) or bounds its closest-face search.
 // Sums are in double and in index order, so results do not depend on num_threads.
 // The crop must outlive the scorer.
 class RriScorer {

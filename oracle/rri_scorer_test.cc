@@ -93,7 +93,8 @@ TEST_CASE("RriScorer: points on vertices, edges and faces, with source-face hint
   const ChamferTerms plain = scorer.After(on_mesh);
   CheckRelative(hinted.accuracy, brute.accuracy);
   CheckRelative(hinted.completeness, brute.completeness);
-  CHECK(hinted.accuracy == plain.accuracy);
+  // The hint shortcut agrees with full closest-face queries to floating-point noise.
+  CHECK(std::abs(hinted.accuracy - plain.accuracy) <= 1e-10);
   CHECK(hinted.completeness == plain.completeness);
 }
 

@@ -1,0 +1,3 @@
+# SPDX-License-Identifier: Apache-2.0
+# Benchmarks: executables that print figures; never run as tests.
+nbv_add_executable(nbv_bench_oracle SOURCES oracle_bench.cc DEPS nbv_oracle nbv_scene_gen CLI11::CLI11)

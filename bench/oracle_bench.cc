@@ -1,0 +1,127 @@
+// SPDX-License-Identifier: Apache-2.0
+// nbv_bench_oracle: per-stage oracle labeling times on a synthetic scene, for 1 and 2 threads, and
+// the speed-up over the brute-force Chamfer reference on the same snippet.
+//
+//   build/bin/nbv_bench_oracle [--scene DIR] [--snippets N] [--keep-ratio R]
+//
+// Without an existing --scene it generates a default synthetic scene with 3x denser SLAM points (so that
+// snippets carry >= 20k semi-dense points, like real ASE snippets), into --scene or a temporary directory.
+#include <CLI/CLI.hpp>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+
+#include "aria/scene.h"
+#include "oracle/mesh_crop.h"
+#include "oracle/mesh_preparation.h"
+#include "oracle/oracle_labeler.h"
+#include "scene_gen/scene_generator.h"
+
+namespace {
+
+using namespace nbv;
+using Clock = std::chrono::steady_clock;
+
+double Seconds(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"Benchmark of the oracle labeler: per-stage times and speed-up over brute force."};
+  std::string scene_dir;
+  int snippets = 6;
+  double keep_ratio = 0.45;
+  app.add_option("--scene", scene_dir, "Scene directory; generated there (and kept) if it does not exist");
+  app.add_option("--snippets", snippets, "Snippets to label per thread count")->capture_default_str();
+  app.add_option("--keep-ratio", keep_ratio, "Decimation keep ratio (1 = no decimation)")->capture_default_str();
+  bool skip_brute_force = false;
+  app.add_flag("--no-brute-force", skip_brute_force, "Skip the (minutes long) brute-force comparison");
+  CLI11_PARSE(app, argc, argv);
+  try {
+    const std::string temporary = std::filesystem::temp_directory_path() / ("nbv_bench_" + std::to_string(::getpid()));
+    if (scene_dir.empty() || !std::filesystem::exists(scene_dir)) {
+      scene_gen::SceneGeneratorOptions options;
+      options.layout.floor_plan.num_rooms = 4;
+      options.walk.duration_s = 20;
+      options.slam.furniture_density_per_m2 *= 3;
+      options.slam.clutter_density_per_m2 *= 3;
+      options.slam.wall_density_per_m2 *= 3;
+      options.slam.floor_density_per_m2 *= 3;
+      options.slam.max_observations_per_image *= 3;
+      std::filesystem::create_directories(temporary);
+      if (scene_dir.empty()) scene_dir = temporary + "/bench";
+      std::cerr << "[bench] generating a synthetic scene into " << scene_dir << "\n";
+      scene_gen::GenerateScene(options, 3, scene_dir);
+    }
+    const aria::AriaScene scene = aria::LoadAriaScene(scene_dir);
+    const aria::Snippetizer snippetizer(scene, aria::SnippetOptions{});
+    oracle::MeshOptions mesh_options;
+    mesh_options.decimate = keep_ratio < 1.0;
+    mesh_options.keep_ratio = keep_ratio;
+    mesh_options.cache_dir = temporary + "/cache";
+    const oracle::PreparedMesh prepared = oracle::PrepareMesh(*scene.mesh_path, mesh_options);
+    std::printf("scene %s: %zu mesh faces after decimation (keep %.2f), %d snippets\n", scene.scene_id.c_str(),
+                prepared.mesh.num_faces(), keep_ratio, snippetizer.num_snippets());
+    const int count = std::min(snippets, snippetizer.num_snippets());
+    const int stride = std::max(1, snippetizer.num_snippets() / std::max(count, 1));
+    std::vector<aria::Snippet> selected;
+    for (int i = 0; i < count; ++i) selected.push_back(snippetizer.Make(i * stride));
+
+    std::printf("%-8s %8s %8s %8s %10s %10s %10s %10s %10s %8s\n", "threads", "points", "faces", "cands",
+                "candid_ms", "render_ms", "pt2mesh_ms", "mesh2pt_ms", "total_ms", "rate/s");
+    oracle::SnippetLabels probe;
+    for (const int threads : {1, 2}) {
+      oracle::OracleOptions options;
+      options.num_threads = threads;
+      const oracle::OracleLabeler labeler(prepared.mesh, scene.cameras[0], options);
+      oracle::StageTimes sum;
+      double points = 0, faces = 0, candidates = 0;
+      const auto start = Clock::now();
+      for (const aria::Snippet& snippet : selected) {
+        const oracle::SnippetLabels labels = labeler.Label(snippet);
+        sum.candidates_ms += labels.times.candidates_ms;
+        sum.render_ms += labels.times.render_ms;
+        sum.point_to_mesh_ms += labels.times.point_to_mesh_ms;
+        sum.mesh_to_points_ms += labels.times.mesh_to_points_ms;
+        sum.total_ms += labels.times.total_ms;
+        points += labels.num_semidense_points;
+        faces += labels.crop_faces;
+        candidates += labels.candidates.size();
+        if (threads == 1 && labels.crop_faces > probe.crop_faces) probe = labels;
+      }
+      const double n = static_cast<double>(selected.size());
+      std::printf("%-8d %8.0f %8.0f %8.1f %10.1f %10.1f %10.1f %10.1f %10.1f %8.2f\n", threads, points / n, faces / n,
+                  candidates / n, sum.candidates_ms / n, sum.render_ms / n, sum.point_to_mesh_ms / n,
+                  sum.mesh_to_points_ms / n, sum.total_ms / n, n / Seconds(start));
+    }
+
+    // Brute force on the largest snippet: CD before plus one candidate, scaled to all candidates.
+    for (const aria::Snippet& s : selected) {
+      if (!skip_brute_force && s.index == probe.snippet_index) {
+        const oracle::CroppedMesh crop = oracle::CropMesh(prepared.mesh, probe.scoring_box);
+        auto start = Clock::now();
+        const oracle::ChamferTerms before = oracle::BruteForceChamfer(s.points_world, crop.mesh);
+        const double before_s = Seconds(start);
+        std::vector<Eigen::Vector3f> fused = s.points_world;
+        fused.insert(fused.end(), probe.renders[0].points_world.begin(), probe.renders[0].points_world.end());
+        start = Clock::now();
+        oracle::BruteForceChamfer(fused, crop.mesh);
+        const double candidate_s = Seconds(start);
+        const double brute_s = before_s + candidate_s * probe.candidates.size();
+        std::printf("brute force, snippet %d (%zu points, %zu faces, %zu candidates): before %.1f s + %.1f s per "
+                    "candidate = %.0f s single-threaded; labeler %.3f s on 1 thread: %.0fx faster\n",
+                    s.index, s.points_world.size(), crop.mesh.num_faces(), probe.candidates.size(), before_s,
+                    candidate_s, brute_s, probe.times.total_ms / 1000, brute_s / (probe.times.total_ms / 1000));
+        std::printf("check: labeler CD before %.9g, brute force %.9g\n", probe.before.chamfer(), before.chamfer());
+      }
+    }
+    std::filesystem::remove_all(temporary);
+  } catch (const std::exception& error) {
+    std::cerr << "nbv_bench_oracle: error: " << error.what() << "\n";
+    return 1;
+  }
+  return 0;
+}
