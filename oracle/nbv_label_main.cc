@@ -2,6 +2,9 @@
 // nbv_label: oracle RRI labels for the snippets of a scene (paper VI).
 #include <CLI/CLI.hpp>
 
+#include <unistd.h>
+
+#include <algorithm>
 #include <cstdio>
 #include <iostream>
 
@@ -67,11 +70,13 @@ int main(int argc, char** argv) {
     if (job.scene_dir.empty() || job.out_path.empty()) throw ConfigError("--scene and --out are required");
     if (!snippets.empty()) ParseRange(snippets, &job.first_snippet, &job.end_snippet);
     const oracle::LabelJobSummary summary = oracle::RunLabelJob(
-        job, oracle_options, mesh_options, snippet_options, parameters.ToYaml(), [](int done, int total, double seconds) {
+        job, oracle_options, mesh_options, snippet_options, parameters.ToYaml(),
+        [terminal = isatty(STDERR_FILENO) != 0](int done, int total, double seconds) {
+          // On a terminal the line is redrawn; in a log, one line per tenth of the work.
+          if (!terminal && done != total && done % std::max(1, total / 10) != 0) return;
           const double rate = done / std::max(seconds, 1e-9);
-          std::fprintf(stderr, "\r[nbv_label] %d/%d snippets, %.2f snippets/s, ETA %.0f s   ", done, total, rate,
-                       (total - done) / rate);
-          if (done == total) std::fprintf(stderr, "\n");
+          std::fprintf(stderr, "%s[nbv_label] %d/%d snippets, %.2f snippets/s, ETA %.0f s%s", terminal ? "\r" : "", done,
+                       total, rate, (total - done) / rate, terminal && done != total ? "   " : "\n");
         });
     std::cout << "{\"scene_id\": \"" << summary.scene_id << "\", \"snippets\": " << summary.snippets
               << ", \"valid\": " << summary.valid << ", \"invalid\": " << summary.invalid

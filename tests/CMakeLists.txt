@@ -10,6 +10,6 @@ add_library(nbv_aria_fixtures STATIC support/aria_fixtures.cc)
 target_link_libraries(nbv_aria_fixtures PUBLIC nbv_test_support nbv_geometry)
 
 nbv_add_test(nbv_cli_test
-  SOURCES nbv_scene_cli_test.cc
-  DEPS nbv_aria_fixtures nlohmann_json::nlohmann_json)
-add_dependencies(nbv_cli_test nbv_scene)
+  SOURCES nbv_label_cli_test.cc nbv_scene_cli_test.cc
+  DEPS nbv_aria_fixtures nbv_scene_gen nlohmann_json::nlohmann_json)
+add_dependencies(nbv_cli_test nbv_scene nbv_label)

@@ -1,0 +1,125 @@
+// SPDX-License-Identifier: Apache-2.0
+// End-to-end runs of nbv_label on scenes written to disk.
+#include <catch2/catch.hpp>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "scene_gen/scene_generator.h"
+#include "tests/support/aria_fixtures.h"
+#include "tests/support/temp_dir.h"
+#include "util/atomic_file.h"
+
+namespace nbv {
+namespace {
+
+using testing::RunCommand;
+using testing::TempDir;
+
+const std::string& SyntheticScene() {
+  static TempDir dir;
+  static const std::string path = [] {
+    scene_gen::SceneGeneratorOptions options;
+    options.layout.floor_plan.num_rooms = 2;
+    options.walk.duration_s = 5.0;
+    scene_gen::GenerateScene(options, 9, dir.File("9"));
+    return dir.File("9");
+  }();
+  return path;
+}
+
+std::vector<nlohmann::json> ReadLines(const std::string& path) {
+  std::vector<nlohmann::json> lines;
+  std::ifstream stream(path);
+  for (std::string line; std::getline(stream, line);) lines.push_back(nlohmann::json::parse(line));
+  return lines;
+}
+
+std::string Label(const std::string& arguments, int* code) {
+  std::string output;
+  *code = RunCommand(testing::BinDir() + "/nbv_label " + arguments, &output);
+  return output;
+}
+
+TEST_CASE("nbv_label: labels a synthetic scene, same bytes for 1 and 2 threads", "[cli]") {
+  TempDir out;
+  int code = 0;
+  const std::string common = "--scene " + SyntheticScene() + " --snippets 1:3 --set mesh.cache_dir=" + out.File("cache");
+  std::string log = Label(common + " --threads 1 --out " + out.File("a/labels.jsonl"), &code);
+  INFO(log);
+  REQUIRE(code == 0);
+  log = Label(common + " --threads 2 --out " + out.File("b/labels.jsonl") + " --figures " + out.File("fig") + " --dump " +
+                  out.File("dump") + " --dump-depths",
+              &code);
+  REQUIRE(code == 0);
+  CHECK(ReadFile(out.File("a/labels.jsonl")) == ReadFile(out.File("b/labels.jsonl")));
+  const std::vector<nlohmann::json> lines = ReadLines(out.File("a/labels.jsonl"));
+  REQUIRE(lines.size() == 2);
+  CHECK(lines[0]["snippet_id"] == 1);
+  CHECK(lines[0]["valid"] == true);
+  CHECK(lines[0]["camera"]["width"] == 120);
+  CHECK(lines[0]["candidates"].size() > 0);
+  CHECK(lines[0]["candidates"][0]["T_world_cam"].size() == 16);
+  CHECK(lines[0]["shell"]["draws"] == 120);
+  CHECK(ReadLines(out.File("a/labels.timings.jsonl")).size() == 2);
+  CHECK(std::filesystem::exists(out.File("a/labels.config.yaml")));
+  for (const char* name : {"fig/topview_000001.png", "fig/depth_grid_000001.png", "fig/depth_hist_000001.png",
+                           "fig/rri_000001.png", "dump/points_000001.ply", "dump/mesh_000001.ply",
+                           "dump/candidates_000001.json", "dump/depth_000002.npy"}) {
+    CHECK(std::filesystem::exists(out.File(name)));
+  }
+  // The effective configuration reads back and reproduces the labels.
+  log = Label(common + " --config " + out.File("a/labels.config.yaml") + " --out " + out.File("c/labels.jsonl"), &code);
+  REQUIRE(code == 0);
+  CHECK(ReadFile(out.File("c/labels.jsonl")) == ReadFile(out.File("a/labels.jsonl")));
+}
+
+TEST_CASE("nbv_label: a scene given only as mesh + trajectory + points", "[cli]") {
+  TempDir dir;
+  testing::FixtureOptions options;
+  options.with_observations = false;
+  options.with_mesh = false;
+  testing::WriteAseFixture(dir.File("plain"), options);
+  testing::WriteAseFixture(dir.File("meshsource"));
+  int code = 0;
+  const std::string log = Label("--scene " + dir.File("plain") + " --mesh " + dir.File("meshsource/scene_ply_meshsource.ply") +
+                                    " --set mesh.decimate=false --out " + dir.File("labels.jsonl"),
+                                &code);
+  INFO(log);
+  REQUIRE(code == 0);
+  const std::vector<nlohmann::json> lines = ReadLines(dir.File("labels.jsonl"));
+  REQUIRE(lines.size() == 3);
+  for (const nlohmann::json& line : lines) {
+    // Each snippet is labeled, or reported with its reason; none is dropped.
+    CHECK((line["valid"] == true || !line["reason"].get<std::string>().empty()));
+  }
+}
+
+TEST_CASE("nbv_label: bad input is reported with file, line or key, and leaves no output", "[cli]") {
+  TempDir dir;
+  int code = 0;
+  std::string log = Label("--scene " + dir.File("missing") + " --out " + dir.File("l.jsonl"), &code);
+  CHECK(code == 1);
+  CHECK(log.find("not a directory") != std::string::npos);
+  testing::WriteText(dir.File("bad.yaml"), "candidates:\n  num_candidate: 5\n");
+  log = Label("--scene " + SyntheticScene() + " --config " + dir.File("bad.yaml") + " --out " + dir.File("l.jsonl"), &code);
+  CHECK(code == 1);
+  CHECK(log.find("bad.yaml:2") != std::string::npos);
+  CHECK(log.find("unknown parameter 'candidates.num_candidate'") != std::string::npos);
+  log = Label("--scene " + SyntheticScene() + " --set candidates.max_radius_m=0.1 --out " + dir.File("l.jsonl"), &code);
+  CHECK(code == 1);
+  CHECK(log.find("CandidateOptions::max_radius_m") != std::string::npos);
+  log = Label("--scene " + SyntheticScene() + " --snippets 9:x --out " + dir.File("l.jsonl"), &code);
+  CHECK(code == 1);
+  CHECK(log.find("--snippets") != std::string::npos);
+  CHECK_FALSE(std::filesystem::exists(dir.File("l.jsonl")));
+  log = Label("--print-config", &code);
+  CHECK(code == 0);
+  CHECK(log.find("num_candidates: 60") != std::string::npos);
+  CHECK(Label("--help", &code).find("--snippets") != std::string::npos);
+  CHECK(code == 0);
+}
+
+}  // namespace
+}  // namespace nbv
