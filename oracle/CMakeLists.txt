@@ -11,7 +11,7 @@ target_link_libraries(nbv_oracle PRIVATE CGAL::CGAL)
 nbv_add_test(nbv_oracle_test
   SOURCES candidate_generator_test.cc depth_renderer_test.cc oracle_labeler_test.cc rri_binning_test.cc
           rri_scorer_test.cc
-  DEPS nbv_oracle nbv_scene_gen nbv_test_support)
+  DEPS nbv_oracle nbv_synthetic_scene)
 # Eigen inside CGAL's Garland-Heckbert quadrics trips GCC 12's -Wmaybe-uninitialized.
 set_source_files_properties(mesh_decimation.cc PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
 

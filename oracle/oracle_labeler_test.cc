@@ -7,26 +7,13 @@
 #include "aria/scene.h"
 #include "geometry/ply_io.h"
 #include "oracle/labels_json.h"
-#include "scene_gen/scene_generator.h"
-#include "tests/support/temp_dir.h"
+#include "tests/support/synthetic_scene.h"
 
 namespace nbv::oracle {
 namespace {
 
-const std::string& SceneDir() {
-  static testing::TempDir dir;
-  static const std::string path = [] {
-    scene_gen::SceneGeneratorOptions options;
-    options.layout.floor_plan.num_rooms = 2;
-    options.walk.duration_s = 6.0;
-    scene_gen::GenerateScene(options, 5, dir.File("5"));
-    return dir.File("5");
-  }();
-  return path;
-}
-
 TEST_CASE("OracleLabeler: labels a synthetic snippet, identically for 1 and 2 threads", "[oracle]") {
-  const aria::AriaScene scene = aria::LoadAriaScene(SceneDir());
+  const aria::AriaScene scene = aria::LoadAriaScene(testing::SmallSyntheticScene());
   const aria::Snippetizer snippetizer(scene, aria::SnippetOptions{});
   REQUIRE(snippetizer.num_snippets() >= 3);
   const geometry::TriangleMesh mesh = geometry::ReadPly(*scene.mesh_path);
@@ -57,7 +44,7 @@ TEST_CASE("OracleLabeler: labels a synthetic snippet, identically for 1 and 2 th
 }
 
 TEST_CASE("OracleLabeler: bad snippets are reported, not thrown", "[oracle]") {
-  const aria::AriaScene scene = aria::LoadAriaScene(SceneDir());
+  const aria::AriaScene scene = aria::LoadAriaScene(testing::SmallSyntheticScene());
   const geometry::TriangleMesh mesh = geometry::ReadPly(*scene.mesh_path);
   const OracleLabeler labeler(mesh, scene.cameras[0], OracleOptions{});
   aria::Snippet snippet = aria::Snippetizer(scene, aria::SnippetOptions{}).Make(0);

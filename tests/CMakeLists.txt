@@ -9,7 +9,10 @@ target_link_libraries(nbv_test_support PUBLIC nbv_util)
 add_library(nbv_aria_fixtures STATIC support/aria_fixtures.cc)
 target_link_libraries(nbv_aria_fixtures PUBLIC nbv_test_support nbv_geometry)
 
+add_library(nbv_synthetic_scene STATIC support/synthetic_scene.cc)
+target_link_libraries(nbv_synthetic_scene PUBLIC nbv_test_support nbv_scene_gen)
+
 nbv_add_test(nbv_cli_test
   SOURCES nbv_label_cli_test.cc nbv_scene_cli_test.cc
-  DEPS nbv_aria_fixtures nbv_scene_gen nlohmann_json::nlohmann_json)
+  DEPS nbv_aria_fixtures nbv_synthetic_scene nlohmann_json::nlohmann_json)
 add_dependencies(nbv_cli_test nbv_scene nbv_label)

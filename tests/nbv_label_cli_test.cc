@@ -6,8 +6,8 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "scene_gen/scene_generator.h"
 #include "tests/support/aria_fixtures.h"
+#include "tests/support/synthetic_scene.h"
 #include "tests/support/temp_dir.h"
 #include "util/atomic_file.h"
 
@@ -16,18 +16,6 @@ namespace {
 
 using testing::RunCommand;
 using testing::TempDir;
-
-const std::string& SyntheticScene() {
-  static TempDir dir;
-  static const std::string path = [] {
-    scene_gen::SceneGeneratorOptions options;
-    options.layout.floor_plan.num_rooms = 2;
-    options.walk.duration_s = 5.0;
-    scene_gen::GenerateScene(options, 9, dir.File("9"));
-    return dir.File("9");
-  }();
-  return path;
-}
 
 std::vector<nlohmann::json> ReadLines(const std::string& path) {
   std::vector<nlohmann::json> lines;
@@ -45,7 +33,7 @@ std::string Label(const std::string& arguments, int* code) {
 TEST_CASE("nbv_label: labels a synthetic scene, same bytes for 1 and 2 threads", "[cli]") {
   TempDir out;
   int code = 0;
-  const std::string common = "--scene " + SyntheticScene() + " --snippets 1:3 --set mesh.cache_dir=" + out.File("cache");
+  const std::string common = "--scene " + testing::SmallSyntheticScene() + " --snippets 1:3 --set mesh.cache_dir=" + out.File("cache");
   std::string log = Label(common + " --threads 1 --out " + out.File("a/labels.jsonl"), &code);
   INFO(log);
   REQUIRE(code == 0);
@@ -103,14 +91,14 @@ TEST_CASE("nbv_label: bad input is reported with file, line or key, and leaves n
   CHECK(code == 1);
   CHECK(log.find("not a directory") != std::string::npos);
   testing::WriteText(dir.File("bad.yaml"), "candidates:\n  num_candidate: 5\n");
-  log = Label("--scene " + SyntheticScene() + " --config " + dir.File("bad.yaml") + " --out " + dir.File("l.jsonl"), &code);
+  log = Label("--scene " + testing::SmallSyntheticScene() + " --config " + dir.File("bad.yaml") + " --out " + dir.File("l.jsonl"), &code);
   CHECK(code == 1);
   CHECK(log.find("bad.yaml:2") != std::string::npos);
   CHECK(log.find("unknown parameter 'candidates.num_candidate'") != std::string::npos);
-  log = Label("--scene " + SyntheticScene() + " --set candidates.max_radius_m=0.1 --out " + dir.File("l.jsonl"), &code);
+  log = Label("--scene " + testing::SmallSyntheticScene() + " --set candidates.max_radius_m=0.1 --out " + dir.File("l.jsonl"), &code);
   CHECK(code == 1);
   CHECK(log.find("CandidateOptions::max_radius_m") != std::string::npos);
-  log = Label("--scene " + SyntheticScene() + " --snippets 9:x --out " + dir.File("l.jsonl"), &code);
+  log = Label("--scene " + testing::SmallSyntheticScene() + " --snippets 9:x --out " + dir.File("l.jsonl"), &code);
   CHECK(code == 1);
   CHECK(log.find("--snippets") != std::string::npos);
   CHECK_FALSE(std::filesystem::exists(dir.File("l.jsonl")));
