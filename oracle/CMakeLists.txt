@@ -15,4 +15,4 @@ nbv_add_test(nbv_oracle_test
 # Eigen inside CGAL's Garland-Heckbert quadrics trips GCC 12's -Wmaybe-uninitialized.
 set_source_files_properties(mesh_decimation.cc PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
 
-nbv_add_executable(nbv_label SOURCES nbv_label_main.cc DEPS nbv_oracle CLI11::CLI11)
+nbv_add_executable(nbv_label SOURCES nbv_label_main.cc DEPS nbv_oracle nbv_store CLI11::CLI11)

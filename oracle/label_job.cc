@@ -2,6 +2,7 @@
 #include "oracle/label_job.h"
 
 #include <chrono>
+#include <memory>
 #include <filesystem>
 
 #include "aria/scene.h"
@@ -34,7 +35,7 @@ std::string Stem(const std::string& path) {
 
 LabelJobSummary RunLabelJob(const LabelJobOptions& job, const OracleOptions& oracle, const MeshOptions& mesh_options,
                             const aria::SnippetOptions& snippet_options, const std::string& config_yaml,
-                            const ProgressCallback& progress) {
+                            const ProgressCallback& progress, const LabelSink* sink) {
   const auto start = std::chrono::steady_clock::now();
   std::string error;
   if (!mesh_options.Check(&error) || !oracle.Check(&error)) throw ConfigError(error);
@@ -50,32 +51,45 @@ LabelJobSummary RunLabelJob(const LabelJobOptions& job, const OracleOptions& ora
   }
   const PreparedMesh prepared = PrepareMesh(*scene.mesh_path, mesh_options);
   const OracleLabeler labeler(prepared.mesh, RgbCamera(scene), oracle);
-  const std::string out_dir = fs::path(job.out_path).parent_path().string();
+  const bool write_jsonl = !job.out_path.empty();
+  const std::string out_dir = write_jsonl ? fs::path(job.out_path).parent_path().string() : "";
   for (const std::string& dir : {out_dir, job.dump_dir, job.figures_dir}) {
     if (!dir.empty()) fs::create_directories(dir);
   }
-
-  AtomicFile labels_file(job.out_path);
-  AtomicFile times_file(Stem(job.out_path) + ".timings.jsonl");
+  std::unique_ptr<AtomicFile> labels_file, times_file;
+  if (write_jsonl) {
+    labels_file = std::make_unique<AtomicFile>(job.out_path);
+    times_file = std::make_unique<AtomicFile>(Stem(job.out_path) + ".timings.jsonl");
+  }
   LabelJobSummary summary;
   summary.scene_id = scene.scene_id;
   const int total = end - job.first_snippet;
   for (int index = job.first_snippet; index < end; ++index) {
+    if (sink != nullptr && sink->done && sink->done(scene.scene_id, index)) {
+      ++summary.skipped;
+      continue;
+    }
     const aria::Snippet snippet = snippetizer.Make(index);
     const SnippetLabels labels = labeler.Label(snippet);
-    labels_file.Write(SnippetLabelsJsonLine(labels, snippet, labeler.camera()) + "\n");
-    times_file.Write(SnippetTimesJsonLine(labels) + "\n");
+    if (write_jsonl) {
+      labels_file->Write(SnippetLabelsJsonLine(labels, snippet, labeler.camera()) + "\n");
+      times_file->Write(SnippetTimesJsonLine(labels) + "\n");
+    }
+    if (sink != nullptr && sink->consume && labels.valid) sink->consume(snippet, labels, labeler.camera());
     if (!job.dump_dir.empty()) WriteSnippetDump(job.dump_dir, snippet, labels, prepared.mesh, labeler.camera(), job.dump_depths);
     if (!job.figures_dir.empty()) WriteLabelFigures(job.figures_dir, snippet, labels, prepared.mesh, labeler.camera());
     ++summary.snippets;
     (labels.valid ? summary.valid : summary.invalid)++;
     if (progress) {
-      progress(summary.snippets, total, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+      progress(summary.snippets + summary.skipped, total,
+               std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
     }
   }
-  WriteFileAtomically(Stem(job.out_path) + ".config.yaml", config_yaml);
-  times_file.Commit();
-  labels_file.Commit();  // last: the labels exist only once everything else is written
+  if (write_jsonl) {
+    WriteFileAtomically(Stem(job.out_path) + ".config.yaml", config_yaml);
+    times_file->Commit();
+    labels_file->Commit();  // last: the labels exist only once everything else is written
+  }
   summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return summary;
 }

@@ -6,10 +6,15 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
+#include <memory>
 
 #include "oracle/label_job.h"
 #include "oracle/oracle_parameters.h"
+#include "store/sample.h"
+#include "store/store_writer.h"
+#include "util/sha256.h"
 #include "util/csv_reader.h"
 #include "util/errors.h"
 
@@ -38,21 +43,30 @@ int main(int argc, char** argv) {
   ParameterSet parameters;
   oracle::RegisterParameters(&oracle_options, &mesh_options, &parameters);
   aria::RegisterParameters("snippets", &snippet_options, &parameters);
+  store::StoreOptions store_options;
+  store::RegisterParameters(&store_options, &parameters);
 
   CLI::App app{"Oracle RRI labels: sample candidate views around each snippet's last pose, render them from the GT "
                "mesh and score each by its Relative Reconstruction Improvement."};
   oracle::LabelJobOptions job;
-  std::string config, snippets;
+  std::vector<std::string> scenes;
+  std::string config, snippets, store_dir;
+  bool no_finalize = false;
   std::vector<std::string> overrides;
   bool print_config = false;
   int threads = 0;
-  app.add_option("--scene", job.scene_dir, "Scene directory (ASE or MPS layout)");
+  app.add_option("--scene", scenes, "Scene directory (ASE or MPS layout); repeat for several scenes");
   app.add_option("--mesh", job.mesh_path, "GT mesh PLY (default: scene_ply_<id>.ply in the scene)");
   app.add_option("--snippets", snippets, "Snippet range A:B (half-open), A: or :B (default: all)");
   app.add_option("--config", config, "YAML parameter file (see --print-config)");
   app.add_option("--set", overrides, "Override a parameter: key=value (repeatable)");
   app.add_option("--threads", threads, "Worker threads (same as --set num_threads=N)");
-  app.add_option("--out", job.out_path, "Output labels.jsonl (timings and config are written beside it)");
+  app.add_option("--out", job.out_path,
+                 "Output labels.jsonl (timings and config beside it); with several scenes a directory of "
+                 "<scene>.jsonl");
+  app.add_option("--store", store_dir, "Write the labeled snippets into this offline store (resumes an unfinished one)");
+  app.add_option("--store-blocks", store_options.blocks, "Optional store blocks to materialise (depths)");
+  app.add_flag("--no-finalize", no_finalize, "Leave the store open for more scenes (finalise with a later run)");
   app.add_option("--dump", job.dump_dir, "Write per-snippet points, cropped mesh and candidates for outside tools");
   app.add_flag("--dump-depths", job.dump_depths, "With --dump: also the candidate depth maps (depth_<s>.npy)");
   app.add_option("--figures", job.figures_dir, "Write diagnostic PNGs per snippet into this directory");
@@ -67,20 +81,47 @@ int main(int argc, char** argv) {
       std::cout << parameters.ToYaml();
       return 0;
     }
-    if (job.scene_dir.empty() || job.out_path.empty()) throw ConfigError("--scene and --out are required");
+    if (scenes.empty() || (job.out_path.empty() && store_dir.empty())) {
+      throw ConfigError("--scene and at least one of --out and --store are required");
+    }
     if (!snippets.empty()) ParseRange(snippets, &job.first_snippet, &job.end_snippet);
-    const oracle::LabelJobSummary summary = oracle::RunLabelJob(
-        job, oracle_options, mesh_options, snippet_options, parameters.ToYaml(),
-        [terminal = isatty(STDERR_FILENO) != 0](int done, int total, double seconds) {
-          // On a terminal the line is redrawn; in a log, one line per tenth of the work.
-          if (!terminal && done != total && done % std::max(1, total / 10) != 0) return;
-          const double rate = done / std::max(seconds, 1e-9);
-          std::fprintf(stderr, "%s[nbv_label] %d/%d snippets, %.2f snippets/s, ETA %.0f s%s", terminal ? "\r" : "", done,
-                       total, rate, (total - done) / rate, terminal && done != total ? "   " : "\n");
-        });
-    std::cout << "{\"scene_id\": \"" << summary.scene_id << "\", \"snippets\": " << summary.snippets
-              << ", \"valid\": " << summary.valid << ", \"invalid\": " << summary.invalid
-              << ", \"seconds\": " << summary.seconds << ", \"out\": \"" << job.out_path << "\"}\n";
+    const std::string config_yaml = parameters.ToYaml();
+    std::unique_ptr<store::StoreWriter> writer;
+    oracle::LabelSink sink;
+    if (!store_dir.empty()) {
+      store_options.signatures["labeler_config_sha256"] = Sha256Hex(config_yaml);
+      writer = std::make_unique<store::StoreWriter>(store_dir, store_options);
+      sink.done = [&](const std::string& scene_id, int index) { return writer->Contains(store::SampleKey(scene_id, index)); };
+      sink.consume = [&](const aria::Snippet& snippet, const oracle::SnippetLabels& labels, const geometry::CameraModel& camera) {
+        writer->Add(store::MakeSample(snippet, labels, camera, store_options.blocks));
+      };
+    }
+    const bool terminal = isatty(STDERR_FILENO) != 0;
+    const std::string out_base = job.out_path;
+    for (const std::string& scene : scenes) {
+      job.scene_dir = scene;
+      if (!out_base.empty() && scenes.size() > 1) {
+        job.out_path = out_base + "/" + std::filesystem::path(scene).lexically_normal().filename().string() + ".jsonl";
+      }
+      const oracle::LabelJobSummary summary = oracle::RunLabelJob(
+          job, oracle_options, mesh_options, snippet_options, config_yaml,
+          [terminal](int done, int total, double seconds) {
+            // On a terminal the line is redrawn; in a log, one line per tenth of the work.
+            if (!terminal && done != total && done % std::max(1, total / 10) != 0) return;
+            const double rate = done / std::max(seconds, 1e-9);
+            std::fprintf(stderr, "%s[nbv_label] %d/%d snippets, %.2f snippets/s, ETA %.0f s%s", terminal ? "\r" : "",
+                         done, total, rate, (total - done) / rate, terminal && done != total ? "   " : "\n");
+          },
+          writer ? &sink : nullptr);
+      std::cout << "{\"scene_id\": \"" << summary.scene_id << "\", \"snippets\": " << summary.snippets
+                << ", \"valid\": " << summary.valid << ", \"invalid\": " << summary.invalid
+                << ", \"already_stored\": " << summary.skipped << ", \"seconds\": " << summary.seconds << "}" << std::endl;
+    }
+    if (writer && !no_finalize) {
+      const store::FinalizeSummary done = writer->Finalize();
+      std::cout << "{\"store\": \"" << store_dir << "\", \"samples\": " << done.samples << ", \"shards\": " << done.shards
+                << "}" << std::endl;
+    }
   } catch (const std::exception& error) {
     std::cerr << "\nnbv_label: error: " << error.what() << "\n";
     return 1;

@@ -2,7 +2,7 @@
 add_library(nbv_catch_main STATIC support/catch_main.cc)
 target_link_libraries(nbv_catch_main PUBLIC Catch2::Catch2)
 
-add_library(nbv_test_support STATIC support/temp_dir.cc)
+add_library(nbv_test_support STATIC support/child_process.cc support/temp_dir.cc)
 target_include_directories(nbv_test_support PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(nbv_test_support PUBLIC nbv_util)
 
@@ -16,3 +16,16 @@ nbv_add_test(nbv_cli_test
   SOURCES nbv_label_cli_test.cc nbv_scene_cli_test.cc
   DEPS nbv_aria_fixtures nbv_synthetic_scene nlohmann_json::nlohmann_json)
 add_dependencies(nbv_cli_test nbv_scene nbv_label)
+
+add_library(nbv_fake_sample STATIC support/fake_sample.cc)
+target_link_libraries(nbv_fake_sample PUBLIC nbv_test_support nbv_store)
+
+add_executable(store_writer_child store_writer_child.cc)
+target_link_libraries(store_writer_child PRIVATE nbv_fake_sample)
+set_target_properties(store_writer_child PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+
+nbv_add_test(nbv_store_crash_test SOURCES store_crash_test.cc DEPS nbv_fake_sample)
+add_dependencies(nbv_store_crash_test store_writer_child)
+
+add_test(NAME "python store reader example reads a store built by nbv_label --store"
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/python_store_reader_test.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})

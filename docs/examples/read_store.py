@@ -1,0 +1,97 @@
+#!/usr/bin/env python3
+# SPDX-License-Identifier: Apache-2.0
+"""Read an nbv offline store with numpy and the standard library only.
+
+    python3 read_store.py STORE_DIR [--split train]
+
+Shows both access paths: random access through index.jsonl offsets (a member is a contiguous byte
+range of an uncompressed tar, so it can be memory-mapped), and plain sequential iteration of the
+WebDataset-style tar shards. Prints one line per sample and a summary.
+"""
+import argparse
+import io
+import json
+import mmap
+import os
+import tarfile
+
+import numpy as np
+
+
+class Store:
+    def __init__(self, directory):
+        self.directory = directory
+        with open(os.path.join(directory, "manifest.json")) as f:
+            self.manifest = json.load(f)
+        if self.manifest.get("format") != "nbv-store" or self.manifest.get("version") != 1:
+            raise ValueError(f"{directory}: unsupported store (format {self.manifest.get('format')}, "
+                             f"version {self.manifest.get('version')}); rebuild it with this version of nbv_label")
+        with open(os.path.join(directory, "index.jsonl")) as f:
+            self.records = [json.loads(line) for line in f]
+        self._maps = {}
+
+    def split(self, name):
+        return [r for r in self.records if r["split"] == name]
+
+    def _member(self, record, field):
+        shard = record["shard"]
+        if shard not in self._maps:
+            f = open(os.path.join(self.directory, "shards", shard), "rb")
+            self._maps[shard] = mmap.mmap(f.fileno(), 0, access=mmap.ACCESS_READ)
+        offset, size = record["members"][field]
+        return self._maps[shard][offset:offset + size]
+
+    def load(self, record):
+        """A sample as a dict: every .npy member as an array, plus 'meta'."""
+        sample = {}
+        for field in record["members"]:
+            data = self._member(record, field)
+            if field.endswith(".npy"):
+                sample[field[:-4]] = np.load(io.BytesIO(data))
+            else:
+                sample["meta"] = json.loads(data)
+        return sample
+
+
+def iterate_tar(path):
+    """WebDataset-style iteration: group members by key (text before the first '.')."""
+    current, sample = None, {}
+    with tarfile.open(path) as tar:
+        for member in tar:
+            key, field = member.name.split(".", 1)
+            if key != current and sample:
+                yield current, sample
+                sample = {}
+            current = key
+            sample[field] = tar.extractfile(member).read()
+    if sample:
+        yield current, sample
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("store")
+    parser.add_argument("--split", default="train")
+    args = parser.parse_args()
+    store = Store(args.store)
+    records = store.split(args.split) or store.records
+    rris = []
+    for record in records:
+        sample = store.load(record)
+        points, rri, valid = sample["points_world"], sample["rri"], sample["candidates_valid"].astype(bool)
+        assert points.dtype == np.float32 and points.shape[1] == 3
+        assert sample["candidates_T_world_cam"].shape == (rri.shape[0], 3, 4)
+        rris.extend(rri[valid].tolist())
+        best = int(np.argmax(np.where(valid, rri, -np.inf)))
+        print(f"{record['key']}: {points.shape[0]} points, {rri.shape[0]} candidates, "
+              f"best shell #{sample['candidates_shell_index'][best]} rri {rri[best]:.4f}, "
+              f"CD before {sample['meta']['before']['chamfer']:.4f}")
+    tar_samples = sum(1 for shard in store.manifest["shards"]
+                      for _ in iterate_tar(os.path.join(args.store, shard["name"])))
+    assert tar_samples == len(store.records), (tar_samples, len(store.records))
+    print(f"summary: {len(records)} samples read by offset, {tar_samples} by tar iteration, "
+          f"mean valid rri {np.mean(rris):.4f}")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,36 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "store/sample_schema.h"
+
+namespace nbv::store {
+
+const std::vector<FieldSpec>& SampleFields() {
+  static const std::vector<FieldSpec> kFields = {
+      {"points_world", "<f4", {"N", "3"}, "snippet", "P_t, world frame, m"},
+      {"points_inv_dist_std", "<f4", {"N"}, "snippet", "per point, 1/m"},
+      {"points_dist_std", "<f4", {"N"}, "snippet", "per point, m"},
+      {"points_num_obs", "<i4", {"N"}, "snippet", "observations of the point in the snippet"},
+      {"frames_timestamp_us", "<i8", {"F"}, "snippet", "frame times"},
+      {"frames_T_world_rig", "<f8", {"F", "3", "4"}, "snippet", "rig (device) poses, [R|t] row-major"},
+      {"gravity_world", "<f8", {"3"}, "snippet", "m/s^2"},
+      {"occupancy_bounds", "<f8", {"2", "3"}, "snippet", "AABB of P_t: min row, max row"},
+      {"T_world_reference", "<f8", {"3", "4"}, "candidates", "last rig pose after RotateYawCw90 (LUF)"},
+      {"candidates_T_world_cam", "<f8", {"C", "3", "4"}, "candidates", "kept candidates, RDF camera frame"},
+      {"candidates_shell_index", "<i4", {"C"}, "candidates", "index in the oversampled shell"},
+      {"candidates_valid", "|u1", {"C"}, "oracle", "label usable (reason in meta.json)"},
+      {"rri", "<f8", {"C"}, "oracle", "oracle RRI, eq. 26"},
+      {"chamfer_after", "<f8", {"C"}, "oracle", "CD(P_t u P_q), m^2"},
+      {"accuracy_after", "<f8", {"C"}, "oracle", "accuracy of P_t u P_q, m^2"},
+      {"completeness_after", "<f8", {"C"}, "oracle", "completeness of P_t u P_q, m^2"},
+      {"candidates_num_points", "<i4", {"C"}, "oracle", "|P_q|"},
+      {"candidates_hit_ratio", "<f4", {"C"}, "oracle", "valid pixels / camera pixels"},
+      {"depths", "<f4", {"C", "H", "W"}, "depths", "candidate depth maps, z in m, 0 = invalid"},
+  };
+  return kFields;
+}
+
+const std::vector<std::string>& OptionalBlocks() {
+  static const std::vector<std::string> kBlocks = {"depths"};
+  return kBlocks;
+}
+
+}  // namespace nbv::store

@@ -1,0 +1,28 @@
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace nbv::store {
+
+// The store's format version. Any change to the layout or to a field bumps it; readers refuse
+// other versions ("rebuild the store with this version of nbv_label").
+constexpr int kStoreFormatVersion = 1;
+
+// One .npy member of a sample: `<key>.<name>.npy`. Shapes use symbolic sizes: N = semi-dense
+// points, F = frames (20), C = kept candidates, H x W = candidate image size.
+struct FieldSpec {
+  std::string name;
+  std::string dtype;               // numpy descriptor, e.g. "<f4"
+  std::vector<std::string> shape;  // e.g. {"N", "3"}
+  std::string block;               // "snippet", "candidates", "oracle" (minimal payload) or an optional block
+  std::string description;
+};
+
+// Every field of format version 1, in member order. Optional blocks: "depths".
+const std::vector<FieldSpec>& SampleFields();
+// The optional blocks a store may declare in its manifest.
+const std::vector<std::string>& OptionalBlocks();
+
+}  // namespace nbv::store

@@ -1,0 +1,47 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "store/store_options.h"
+
+#include "util/errors.h"
+#include "util/sha256.h"
+
+namespace nbv::store {
+
+std::string ToString(SplitLevel level) { return level == SplitLevel::kScene ? "scene" : "snippet"; }
+
+SplitLevel SplitLevelFromString(const std::string& name) {
+  if (name == "scene") return SplitLevel::kScene;
+  if (name == "snippet") return SplitLevel::kSnippet;
+  throw ConfigError("unknown split level '" + name + "'; expected scene or snippet");
+}
+
+bool StoreOptions::Check(std::string* error) const {
+  if (samples_per_shard < 1) {
+    *error = "StoreOptions::samples_per_shard = " + std::to_string(samples_per_shard) + "; violated: >= 1";
+    return false;
+  }
+  if (!(train_fraction >= 0 && val_fraction >= 0 && train_fraction + val_fraction <= 1)) {
+    *error = "StoreOptions::train_fraction / val_fraction; violated: both >= 0 and train + val <= 1";
+    return false;
+  }
+  return true;
+}
+
+void RegisterParameters(StoreOptions* o, ParameterSet* p) {
+  p->Add("store.samples_per_shard", &o->samples_per_shard, "samples per tar shard");
+  p->AddText(
+      "store.split_level", [o] { return ToString(o->split_level); },
+      [o](const std::string& v) { o->split_level = SplitLevelFromString(v); }, {"scene", "snippet"},
+      "scene: scene-disjoint splits (default); snippet: per-sample, as the original (leaky)");
+  p->Add("store.train_fraction", &o->train_fraction, "fraction of scenes (or samples) in train");
+  p->Add("store.val_fraction", &o->val_fraction, "fraction in val; the rest is test");
+}
+
+std::string SplitOf(const StoreOptions& options, const std::string& scene_id, const std::string& key) {
+  const std::string hash = Sha256Hex("split|" + (options.split_level == SplitLevel::kScene ? scene_id : key));
+  const double u = static_cast<double>(std::stoull(hash.substr(0, 13), nullptr, 16)) / static_cast<double>(1ull << 52);
+  if (u < options.train_fraction) return "train";
+  if (u < options.train_fraction + options.val_fraction) return "val";
+  return "test";
+}
+
+}  // namespace nbv::store

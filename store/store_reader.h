@@ -1,0 +1,57 @@
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json_fwd.hpp>
+
+#include "util/npy.h"
+
+namespace nbv::store {
+
+// One line of index.jsonl.
+struct IndexRecord {
+  std::string key, scene_id, split, shard;
+  int snippet_id = 0;
+  std::map<std::string, std::pair<int64_t, int64_t>> members;  // field ("rri.npy") -> (offset, size) in shard
+};
+
+// A loaded sample: its members by field name ("rri.npy", "meta.json").
+struct LoadedSample {
+  IndexRecord record;
+  std::map<std::string, std::string> members;
+  // The .npy member `field` ("rri"), parsed; throws ParseError if absent.
+  NpyArray Array(const std::string& field) const;
+  const std::string& Meta() const;
+};
+
+// Read access to a finalised store: index, splits, samples by key or position. Refuses another
+// format version, or a schema it does not know, with a message saying what to rebuild. Members
+// are read with one positioned read each (shards are uncompressed). Const methods are
+// thread-safe.
+class StoreReader {
+ public:
+  explicit StoreReader(const std::string& directory);
+  ~StoreReader();
+
+  const std::string& directory() const { return directory_; }
+  const std::vector<IndexRecord>& records() const { return records_; }
+  // Positions in records() of a split ("train", "val", "test"), in key order.
+  std::vector<size_t> Split(const std::string& split) const;
+  LoadedSample Load(size_t position) const;
+  LoadedSample Load(const std::string& key) const;  // throws std::out_of_range for an unknown key
+  const nlohmann::json& manifest() const;
+  const std::vector<std::string>& blocks() const { return blocks_; }
+
+ private:
+  std::string directory_;
+  std::unique_ptr<nlohmann::json> manifest_;
+  std::vector<IndexRecord> records_;
+  std::map<std::string, size_t> position_of_;
+  std::vector<std::string> blocks_;
+};
+
+}  // namespace nbv::store

@@ -1,0 +1,213 @@
+// SPDX-License-Identifier: Apache-2.0
+#include <catch2/catch.hpp>
+
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <set>
+
+#include <nlohmann/json.hpp>
+
+#include "store/store_reader.h"
+#include "store/store_verify.h"
+#include "store/store_writer.h"
+#include "store/tar_io.h"
+#include "tests/support/fake_sample.h"
+#include "tests/support/temp_dir.h"
+#include "util/atomic_file.h"
+#include "util/errors.h"
+#include "util/sha256.h"
+
+namespace nbv::store {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::TempDir;
+
+StoreOptions SmallShards() {
+  StoreOptions options;
+  options.samples_per_shard = 3;
+  return options;
+}
+
+// Writes samples (scene i % scenes, snippet i) in the given order and finalises.
+void BuildStore(const std::string& dir, const std::vector<int>& order, int scenes = 4, StoreOptions options = SmallShards()) {
+  StoreWriter writer(dir, options);
+  for (const int i : order) CHECK(writer.Add(testing::FakeSample("scene" + std::to_string(i % scenes), i, !options.blocks.empty())));
+  writer.Finalize();
+}
+
+template <typename T>
+std::vector<T> Values(const NpyArray& array) {
+  std::vector<T> values(static_cast<size_t>(array.num_elements()));
+  std::memcpy(values.data(), array.data.data(), values.size() * sizeof(T));
+  return values;
+}
+
+TEST_CASE("Store: every field round-trips through the shards", "[store]") {
+  TempDir dir;
+  StoreOptions options = SmallShards();
+  options.blocks = {"depths"};
+  BuildStore(dir.File("s"), {0, 1, 2, 3, 4, 5, 6}, 4, options);
+  const StoreReader reader(dir.File("s"));
+  REQUIRE(reader.records().size() == 7);
+  CHECK(reader.manifest()["shards"].size() == 3);
+  for (int i = 0; i < 7; ++i) {
+    const testing::FakeLabeledSnippet fake = testing::MakeFakeLabeledSnippet("scene" + std::to_string(i % 4), i);
+    const Sample expected = MakeSample(fake.snippet, fake.labels, fake.camera, {"depths"});
+    const LoadedSample loaded = reader.Load(expected.key);
+    REQUIRE(loaded.members.size() == expected.members.size());
+    for (const auto& [name, bytes] : expected.members) {
+      CHECK(loaded.members.at(name.substr(expected.key.size() + 1)) == bytes);
+    }
+    const std::vector<float> xyz = Values<float>(loaded.Array("points_world"));
+    REQUIRE(xyz.size() == 3 * fake.snippet.num_points());
+    CHECK(xyz[3] == fake.snippet.points_world[1].x());
+    const std::vector<double> rri = Values<double>(loaded.Array("rri"));
+    CHECK(rri.back() == fake.labels.candidates.back().rri);
+    const std::vector<double> poses = Values<double>(loaded.Array("candidates_T_world_cam"));
+    CHECK(poses[3] == fake.labels.candidates[0].T_world_cam.translation.x());
+    CHECK(loaded.Array("depths").shape == std::vector<int64_t>{static_cast<int64_t>(fake.labels.candidates.size()), 6, 8});
+    const nlohmann::json meta = nlohmann::json::parse(loaded.Meta());
+    CHECK(meta["snippet_id"] == i);
+    CHECK(meta["candidates"].size() == fake.labels.candidates.size());
+  }
+  CHECK(VerifyStore(dir.File("s")).empty());
+  CHECK_THROWS_AS(reader.Load("nope_000000"), std::out_of_range);
+}
+
+TEST_CASE("Store: byte-identical shards and manifest whatever the arrival order", "[store]") {
+  TempDir dir;
+  BuildStore(dir.File("a"), {0, 1, 2, 3, 4, 5, 6, 7, 8, 9});
+  BuildStore(dir.File("b"), {9, 3, 7, 1, 0, 8, 2, 6, 4, 5});
+  for (const std::string name : {"manifest.json", "index.jsonl", "splits/train.txt", "splits/val.txt", "splits/test.txt"}) {
+    CHECK(ReadFile(dir.File("a/" + name)) == ReadFile(dir.File("b/" + name)));
+  }
+  for (const auto& entry : fs::directory_iterator(dir.File("a/shards"))) {
+    CHECK(ReadFile(entry.path().string()) == ReadFile(dir.File("b/shards/" + entry.path().filename().string())));
+  }
+  CHECK_FALSE(fs::exists(dir.File("a/pending")));
+}
+
+TEST_CASE("Store: immutable once finalised; resume only with the same options", "[store]") {
+  TempDir dir;
+  BuildStore(dir.File("s"), {0, 1});
+  CHECK_THROWS_WITH(StoreWriter(dir.File("s"), SmallShards()), Catch::Contains("finalised store"));
+  {
+    StoreWriter writer(dir.File("open"), SmallShards());
+    writer.Add(testing::FakeSample("scene0", 0));
+  }
+  StoreOptions other = SmallShards();
+  other.samples_per_shard = 5;
+  CHECK_THROWS_WITH(StoreWriter(dir.File("open"), other), Catch::Contains("samples_per_shard"));
+  StoreWriter resumed(dir.File("open"), SmallShards());
+  CHECK(resumed.Contains("scene0_000000"));
+  CHECK_FALSE(resumed.Add(testing::FakeSample("scene0", 0)));  // no duplicate
+  fs::create_directories(dir.File("junk"));
+  testing::WriteText(dir.File("junk/file.txt"), "x");
+  CHECK_THROWS_WITH(StoreWriter(dir.File("junk"), SmallShards()), Catch::Contains("not a store"));
+}
+
+TEST_CASE("Store: scene-disjoint splits by default, snippet-level on request", "[store]") {
+  TempDir dir;
+  std::vector<int> all;
+  for (int i = 0; i < 60; ++i) all.push_back(i);
+  BuildStore(dir.File("scene"), all, 20);
+  const StoreReader reader(dir.File("scene"));
+  std::map<std::string, std::set<std::string>> splits_of_scene;
+  for (const IndexRecord& record : reader.records()) splits_of_scene[record.scene_id].insert(record.split);
+  CHECK(splits_of_scene.size() == 20);
+  std::set<std::string> used;
+  for (const auto& [scene, splits] : splits_of_scene) {
+    CHECK(splits.size() == 1);
+    used.insert(*splits.begin());
+  }
+  CHECK(used.count("train") == 1);
+  CHECK(used.size() >= 2);
+  StoreOptions snippet_level = SmallShards();
+  snippet_level.split_level = SplitLevel::kSnippet;
+  BuildStore(dir.File("snippet"), all, 20, snippet_level);
+  const StoreReader leaky(dir.File("snippet"));
+  std::map<std::string, std::set<std::string>> leaky_splits;
+  for (const IndexRecord& record : leaky.records()) leaky_splits[record.scene_id].insert(record.split);
+  int mixed = 0;
+  for (const auto& [scene, splits] : leaky_splits) mixed += splits.size() > 1 ? 1 : 0;
+  CHECK(mixed > 0);  // what the scene-level policy prevents
+}
+
+TEST_CASE("Store: readers refuse an unknown version or schema", "[store]") {
+  TempDir dir;
+  BuildStore(dir.File("s"), {0});
+  const std::string manifest_path = dir.File("s/manifest.json");
+  nlohmann::json manifest = nlohmann::json::parse(ReadFile(manifest_path));
+  nlohmann::json newer = manifest;
+  newer["version"] = 99;
+  WriteFileAtomically(manifest_path, newer.dump());
+  CHECK_THROWS_WITH(StoreReader(dir.File("s")), Catch::Contains("version 99") && Catch::Contains("rebuild the store"));
+  nlohmann::json changed = manifest;
+  changed["schema"][0]["dtype"] = "<f8";
+  WriteFileAtomically(manifest_path, changed.dump());
+  CHECK_THROWS_WITH(StoreReader(dir.File("s")), Catch::Contains("schema.points_world") && Catch::Contains("rebuild"));
+  CHECK_FALSE(VerifyStore(dir.File("s")).empty());
+}
+
+std::string Problems(const std::string& dir) {
+  std::string text;
+  for (const StoreProblem& p : VerifyStore(dir)) text += p.shard + " | " + p.key + " | " + p.message + "\n";
+  return text;
+}
+
+TEST_CASE("Store: verify reports a flipped byte, a truncated shard, a missing member, a duplicate key", "[store]") {
+  TempDir dir;
+  const auto fresh = [&](const std::string& name) {
+    BuildStore(dir.File(name), {0, 1, 2, 3, 4});
+    return dir.File(name);
+  };
+  {
+    const std::string s = fresh("flip");
+    std::string bytes = ReadFile(s + "/shards/shard-000001.tar");
+    bytes[2000] ^= 0x40;
+    WriteFileAtomically(s + "/shards/shard-000001.tar", bytes);
+    const std::string problems = Problems(s);
+    CHECK(problems.find("shard-000001.tar") != std::string::npos);
+    CHECK(problems.find("SHA-256") != std::string::npos);
+  }
+  {
+    const std::string s = fresh("cut");
+    const std::string bytes = ReadFile(s + "/shards/shard-000000.tar");
+    WriteFileAtomically(s + "/shards/shard-000000.tar", bytes.substr(0, bytes.size() / 2));
+    const std::string problems = Problems(s);
+    CHECK(problems.find("shard-000000.tar") != std::string::npos);
+    CHECK(problems.find("truncated") != std::string::npos);
+  }
+  {
+    // A shard rebuilt without one member (hash updated, so only the structure check can see it).
+    const std::string s = fresh("missing");
+    auto members = ReadTar(s + "/shards/shard-000000.tar");
+    const std::string dropped = members[2].first;
+    members.erase(members.begin() + 2);
+    WriteTar(s + "/shards/shard-000000.tar", members);
+    nlohmann::json manifest = nlohmann::json::parse(ReadFile(s + "/manifest.json"));
+    manifest["shards"][0]["sha256"] = Sha256OfFile(s + "/shards/shard-000000.tar");
+    WriteFileAtomically(s + "/manifest.json", manifest.dump());
+    const std::string problems = Problems(s);
+    CHECK(problems.find("missing member " + dropped) != std::string::npos);
+  }
+  {
+    // The same sample placed in two shards.
+    const std::string s = fresh("duplicate");
+    auto first = ReadTar(s + "/shards/shard-000000.tar");
+    auto second = ReadTar(s + "/shards/shard-000001.tar");
+    for (const auto& member : first) {
+      if (member.first.rfind("scene0_000000.", 0) == 0) second.push_back(member);
+    }
+    WriteTar(s + "/shards/shard-000001.tar", second);
+    const std::string problems = Problems(s);
+    CHECK(problems.find("scene0_000000") != std::string::npos);
+    CHECK(problems.find("two shards") != std::string::npos);
+  }
+  CHECK(Problems(fresh("clean")).empty());
+}
+
+}  // namespace
+}  // namespace nbv::store

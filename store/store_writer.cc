@@ -1,0 +1,200 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "store/store_writer.h"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <ctime>
+#include <filesystem>
+#include <stdexcept>
+
+#include <nlohmann/json.hpp>
+
+#include "store/sample_schema.h"
+#include "store/tar_io.h"
+#include "util/atomic_file.h"
+#include "util/errors.h"
+#include "util/sha256.h"
+
+namespace nbv::store {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+constexpr char kPending[] = "pending";
+constexpr char kWriting[] = "writing.json";
+constexpr char kManifest[] = "manifest.json";
+
+json OptionsJson(const StoreOptions& o) {
+  return {{"samples_per_shard", o.samples_per_shard},
+          {"split_policy",
+           {{"level", ToString(o.split_level)},
+            {"hash", "sha256('split|' + (scene id or key)), first 52 bits as a fraction"},
+            {"train", o.train_fraction},
+            {"val", o.val_fraction},
+            {"test", 1.0 - o.train_fraction - o.val_fraction}}},
+          {"blocks", o.blocks},
+          {"signatures", o.signatures}};
+}
+
+json SchemaJson(const std::vector<std::string>& blocks) {
+  json fields = json::array();
+  for (const FieldSpec& field : SampleFields()) {
+    const bool optional = field.block == "depths";
+    if (optional && std::find(blocks.begin(), blocks.end(), field.block) == blocks.end()) continue;
+    fields.push_back({{"name", field.name},
+                      {"member", "<key>." + field.name + ".npy"},
+                      {"dtype", field.dtype},
+                      {"shape", field.shape},
+                      {"block", field.block},
+                      {"description", field.description}});
+  }
+  fields.push_back({{"name", "meta"}, {"member", "<key>.meta.json"}, {"dtype", "json"}, {"shape", json::array()},
+                    {"block", "meta"}, {"description", "ids, camera, CD before, shell counts, per-candidate reasons"}});
+  return fields;
+}
+
+std::string PendingPath(const std::string& directory, const std::string& key) {
+  return directory + "/" + kPending + "/" + key + ".tar";
+}
+
+}  // namespace
+
+bool IsFinalizedStore(const std::string& directory) { return fs::is_regular_file(fs::path(directory) / kManifest); }
+
+StoreWriter::StoreWriter(const std::string& directory, const StoreOptions& options)
+    : directory_(directory), options_(options) {
+  std::string error;
+  if (!options.Check(&error)) throw ConfigError(error);
+  for (const std::string& block : options.blocks) {
+    if (std::find(OptionalBlocks().begin(), OptionalBlocks().end(), block) == OptionalBlocks().end()) {
+      throw ConfigError("unknown optional store block '" + block + "'");
+    }
+  }
+  if (IsFinalizedStore(directory)) {
+    throw std::runtime_error(directory + " is a finalised store; stores are immutable: write a new one");
+  }
+  const json wanted = {{"format", "nbv-store"}, {"version", kStoreFormatVersion}, {"options", OptionsJson(options)}};
+  const fs::path writing = fs::path(directory) / kWriting;
+  if (fs::exists(writing)) {
+    const json existing = json::parse(ReadFile(writing.string()));
+    if (existing != wanted) {
+      std::string differs = "options";
+      for (const auto& [name, value] : wanted["options"].items()) {
+        if (existing["options"][name] != value) differs = name;
+      }
+      throw std::runtime_error(directory + " was started with other '" + differs + "' (" +
+                               existing["options"][differs].dump() + "); resume it with the same configuration or "
+                               "write a new store");
+    }
+  } else {
+    if (fs::exists(directory) && !fs::is_empty(directory)) {
+      throw std::runtime_error(directory + " exists and is not a store; choose a new directory");
+    }
+    fs::create_directories(fs::path(directory) / kPending);
+    WriteFileAtomically(writing.string(), wanted.dump(2) + "\n");
+  }
+  for (const fs::directory_entry& entry : fs::directory_iterator(fs::path(directory) / kPending)) {
+    const std::string name = entry.path().filename().string();
+    if (name.find(".tmp.") != std::string::npos) {
+      fs::remove(entry.path());  // a write that never completed: the sample was not stored
+    } else if (entry.path().extension() == ".tar") {
+      stored_.insert(entry.path().stem().string());
+    }
+  }
+}
+
+bool StoreWriter::Add(const Sample& sample) {
+  if (Contains(sample.key)) return false;
+  std::vector<std::pair<std::string, std::string>> members(sample.members.begin(), sample.members.end());
+  WriteTar(PendingPath(directory_, sample.key), members);  // durable once this returns
+  stored_.insert(sample.key);
+  return true;
+}
+
+FinalizeSummary StoreWriter::Finalize() {
+  const auto start = std::chrono::steady_clock::now();
+  const fs::path root(directory_);
+  fs::remove_all(root / "shards");  // leftovers of an interrupted Finalize are rebuilt from pending/
+  fs::create_directories(root / "shards");
+  fs::create_directories(root / "splits");
+  FinalizeSummary summary;
+  json shards = json::array();
+  std::string index;
+  std::map<std::string, std::string> split_lists;
+  std::vector<std::string> keys(stored_.begin(), stored_.end());  // sorted
+  for (size_t first = 0; first < keys.size(); first += options_.samples_per_shard) {
+    char name[32];
+    std::snprintf(name, sizeof(name), "shard-%06zu.tar", shards.size());
+    std::vector<std::pair<std::string, std::string>> members;
+    std::vector<json> records;
+    const size_t last = std::min(keys.size(), first + options_.samples_per_shard);
+    for (size_t k = first; k < last; ++k) {
+      const auto sample_members = ReadTar(PendingPath(directory_, keys[k]));
+      const auto meta_member = std::find_if(sample_members.begin(), sample_members.end(),
+                                            [&](const auto& m) { return m.first == keys[k] + ".meta.json"; });
+      if (meta_member == sample_members.end()) throw std::runtime_error("pending sample " + keys[k] + " has no meta.json");
+      const json meta = json::parse(meta_member->second);
+      const std::string scene_id = meta.at("scene_id");
+      const std::string split = SplitOf(options_, scene_id, keys[k]);
+      records.push_back({{"key", keys[k]},
+                         {"scene_id", scene_id},
+                         {"snippet_id", meta.at("snippet_id")},
+                         {"split", split},
+                         {"shard", name},
+                         {"members", json::object()}});
+      split_lists[split] += keys[k] + "\n";
+      ++summary.per_split[split];
+      members.insert(members.end(), sample_members.begin(), sample_members.end());
+    }
+    const std::string shard_path = (root / "shards" / name).string();
+    const std::vector<TarMember> listing = WriteTar(shard_path, members);
+    size_t record = 0;
+    for (const TarMember& member : listing) {
+      while (member.name.rfind(records[record]["key"].get<std::string>() + ".", 0) != 0) ++record;
+      const std::string field = member.name.substr(records[record]["key"].get<std::string>().size() + 1);
+      records[record]["members"][field] = {member.data_offset, member.size};
+    }
+    for (const json& r : records) index += r.dump() + "\n";
+    shards.push_back({{"name", std::string("shards/") + name},
+                      {"sha256", Sha256OfFile(shard_path)},
+                      {"samples", records.size()},
+                      {"bytes", fs::file_size(shard_path)}});
+  }
+  WriteFileAtomically((root / "index.jsonl").string(), index);
+  for (const char* split : {"train", "val", "test"}) {
+    WriteFileAtomically((root / "splits" / (std::string(split) + ".txt")).string(), split_lists[split]);
+  }
+  char host[256] = "";
+  gethostname(host, sizeof(host) - 1);
+  const std::time_t now = std::time(nullptr);
+  char created[32];
+  std::strftime(created, sizeof(created), "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
+  WriteFileAtomically((root / "provenance.json").string(),
+                      json{{"created_utc", created},
+                           {"host", host},
+                           {"finalize_seconds", std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()}}
+                              .dump(2) +
+                          "\n");
+  json counts = json::object();
+  for (const auto& [split, n] : summary.per_split) counts[split] = n;
+  const json manifest = {{"format", "nbv-store"},
+                         {"version", kStoreFormatVersion},
+                         {"options", OptionsJson(options_)},
+                         {"schema", SchemaJson(options_.blocks)},
+                         {"samples", keys.size()},
+                         {"splits", counts},
+                         {"index", "index.jsonl"},
+                         {"index_sha256", Sha256OfFile((root / "index.jsonl").string())},
+                         {"shards", shards}};
+  WriteFileAtomically((root / kManifest).string(), manifest.dump(2) + "\n");  // the commit point
+  fs::remove_all(root / kPending);
+  fs::remove(root / kWriting);
+  summary.samples = keys.size();
+  summary.shards = shards.size();
+  return summary;
+}
+
+}  // namespace nbv::store

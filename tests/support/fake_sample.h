@@ -1,0 +1,25 @@
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+
+#include <string>
+
+#include "aria/snippets.h"
+#include "geometry/camera_model.h"
+#include "oracle/oracle_labeler.h"
+#include "store/sample.h"
+
+namespace nbv::testing {
+
+// A labeled snippet with pseudo-random but deterministic content (from scene id and index), for
+// store tests that need many samples without running the oracle.
+struct FakeLabeledSnippet {
+  aria::Snippet snippet;
+  oracle::SnippetLabels labels;
+  geometry::CameraModel camera = geometry::CameraModel::Pinhole(50, 50, 59.5, 59.5, 8, 6);
+};
+FakeLabeledSnippet MakeFakeLabeledSnippet(const std::string& scene_id, int snippet_index);
+
+// MakeSample of the fake snippet (with the depths block when asked).
+store::Sample FakeSample(const std::string& scene_id, int snippet_index, bool with_depths = false);
+
+}  // namespace nbv::testing
