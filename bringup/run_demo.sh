@@ -17,12 +17,20 @@ mkdir -p "$out/scenes" "$out/figures" "$out/labels"
 echo "[demo] generating ${scenes} synthetic scenes into ${out}/scenes (existing ones are kept)"
 "$bin/nbv_sim" --out "$out/scenes" --seed 1 --count "$scenes" > "$out/scenes.jsonl"
 
+# Label the first snippets of every scene into per-scene JSONL files and one offline store. The
+# store is rebuilt on every run (stores are immutable; labels are deterministic).
+rm -rf "$out/store"
+scene_args=()
+for dir in "$out"/scenes/*/; do scene_args+=(--scene "${dir%/}"); done
+"$bin/nbv_label" "${scene_args[@]}" --snippets "0:${snippets}" --out "$out/labels" --figures "$out/figures/labels" \
+  --store "$out/store" > /dev/null
+"$bin/nbv_store" verify "$out/store" > /dev/null
+"$bin/nbv_store" info "$out/store" > "$out/store_info.json"
+
 for dir in "$out"/scenes/*/; do
   id=$(basename "$dir")
   "$bin/nbv_scene" info "$dir" > "$out/scene_${id}.json"
   "$bin/nbv_scene" topview "$dir" --out "$out/figures/topview_${id}.png" > /dev/null
-  "$bin/nbv_label" --scene "$dir" --snippets "0:${snippets}" --out "$out/labels/${id}.jsonl" \
-    --figures "$out/figures/labels_${id}" > /dev/null
   python3 - "$out/scene_${id}.json" "$out/labels/${id}.jsonl" <<'PY'
 import json, sys
 info = json.load(open(sys.argv[1]))
@@ -38,4 +46,11 @@ for line in open(sys.argv[2]):
           f"{label['before']['chamfer']:.3f} m^2, oracle best #{best['shell_index']} RRI {best['rri']:.3f}")
 PY
 done
-echo "[demo] done: ${out}/scene_*.json, labels in ${out}/labels/, figures in ${out}/figures/"
+python3 - "$out/store_info.json" <<'PY'
+import json, sys
+info = json.load(open(sys.argv[1]))
+splits = ", ".join(f"{name} {s['samples']}" for name, s in info["splits"].items())
+print(f"[demo] store {info['directory']}: verified, {info['samples']} samples from {info['scenes']} scenes "
+      f"({splits}), {info['bytes_per_sample'] / 1e6:.2f} MB per sample, median RRI {info['rri']['median']:.4f}")
+PY
+echo "[demo] done: ${out}/scene_*.json, labels in ${out}/labels/, store in ${out}/store, figures in ${out}/figures/"

@@ -67,7 +67,8 @@ int main(int argc, char** argv) {
   app.add_option("--store", store_dir, "Write the labeled snippets into this offline store (resumes an unfinished one)");
   app.add_option("--store-blocks", store_options.blocks, "Optional store blocks to materialise (depths)");
   app.add_flag("--no-finalize", no_finalize, "Leave the store open for more scenes (finalise with a later run)");
-  app.add_option("--dump", job.dump_dir, "Write per-snippet points, cropped mesh and candidates for outside tools");
+  app.add_option("--dump", job.dump_dir,
+                 "Write per-snippet points, cropped mesh and candidates for outside tools (per scene with several)");
   app.add_flag("--dump-depths", job.dump_depths, "With --dump: also the candidate depth maps (depth_<s>.npy)");
   app.add_option("--figures", job.figures_dir, "Write diagnostic PNGs per snippet into this directory");
   app.add_flag("--print-config", print_config, "Print every parameter with its default (YAML) and exit");
@@ -89,7 +90,12 @@ int main(int argc, char** argv) {
     std::unique_ptr<store::StoreWriter> writer;
     oracle::LabelSink sink;
     if (!store_dir.empty()) {
-      store_options.signatures["labeler_config_sha256"] = Sha256Hex(config_yaml);
+      // Every parameter that can change a label; thread count and cache location cannot.
+      std::string signed_config;
+      for (const auto& [key, value] : parameters.Values()) {
+        if (key != "num_threads" && key != "mesh.cache_dir") signed_config += key + "=" + value + "\n";
+      }
+      store_options.signatures["labeler_config_sha256"] = Sha256Hex(signed_config);
       writer = std::make_unique<store::StoreWriter>(store_dir, store_options);
       sink.done = [&](const std::string& scene_id, int index) { return writer->Contains(store::SampleKey(scene_id, index)); };
       sink.consume = [&](const aria::Snippet& snippet, const oracle::SnippetLabels& labels, const geometry::CameraModel& camera) {
@@ -97,11 +103,14 @@ int main(int argc, char** argv) {
       };
     }
     const bool terminal = isatty(STDERR_FILENO) != 0;
-    const std::string out_base = job.out_path;
+    const std::string out_base = job.out_path, figures_base = job.figures_dir, dump_base = job.dump_dir;
     for (const std::string& scene : scenes) {
       job.scene_dir = scene;
-      if (!out_base.empty() && scenes.size() > 1) {
-        job.out_path = out_base + "/" + std::filesystem::path(scene).lexically_normal().filename().string() + ".jsonl";
+      if (scenes.size() > 1) {  // per-scene outputs: <out>/<scene>.jsonl, <figures>/<scene>/, <dump>/<scene>/
+        const std::string name = std::filesystem::path(scene).lexically_normal().filename().string();
+        if (!out_base.empty()) job.out_path = out_base + "/" + name + ".jsonl";
+        if (!figures_base.empty()) job.figures_dir = figures_base + "/" + name;
+        if (!dump_base.empty()) job.dump_dir = dump_base + "/" + name;
       }
       const oracle::LabelJobSummary summary = oracle::RunLabelJob(
           job, oracle_options, mesh_options, snippet_options, config_yaml,

@@ -63,6 +63,38 @@ TEST_CASE("nbv_label: labels a synthetic scene, same bytes for 1 and 2 threads",
   CHECK(ReadFile(out.File("c/labels.jsonl")) == ReadFile(out.File("a/labels.jsonl")));
 }
 
+TEST_CASE("nbv_label --store: a verified store, byte-identical for 1 and 2 threads, resumable", "[cli]") {
+  TempDir out;
+  int code = 0;
+  const std::string common = "--scene " + testing::SmallSyntheticScene() + " --set mesh.cache_dir=" + out.File("cache");
+  std::string log = Label(common + " --threads 1 --store " + out.File("a"), &code);
+  INFO(log);
+  REQUIRE(code == 0);
+  // Resumable: a first run that does not finalise, then a run that stores only what is missing.
+  REQUIRE(Label(common + " --threads 2 --snippets 0:2 --no-finalize --store " + out.File("b"), &code).find("\"valid\": 2") !=
+          std::string::npos);
+  log = Label(common + " --threads 2 --store " + out.File("b"), &code);
+  REQUIRE(code == 0);
+  CHECK(log.find("\"already_stored\": 2") != std::string::npos);
+  CHECK(ReadFile(out.File("a/manifest.json")) == ReadFile(out.File("b/manifest.json")));
+  CHECK(ReadFile(out.File("a/shards/shard-000000.tar")) == ReadFile(out.File("b/shards/shard-000000.tar")));
+  std::string output;
+  CHECK(RunCommand(testing::BinDir() + "/nbv_store verify " + out.File("a"), &output) == 0);
+  CHECK(RunCommand(testing::BinDir() + "/nbv_store info " + out.File("a"), &output, false) == 0);
+  const nlohmann::json info = nlohmann::json::parse(output);
+  CHECK(info["samples"] == 5);
+  CHECK(info["bytes_per_sample"].get<int64_t>() < 1000000);  // the minimal payload stays under 1 MB
+  CHECK(RunCommand(testing::BinDir() + "/nbv_store fit-bins " + out.File("a") + " --k 15 --out " + out.File("bins.json"),
+                   &output) == 0);
+  CHECK(nlohmann::json::parse(ReadFile(out.File("bins.json")))["edges"].size() == 14);
+  CHECK(RunCommand(testing::BinDir() + "/nbv_store export " + out.File("a") + " --key 5_000001 --out " + out.File("x"),
+                   &output) == 0);
+  CHECK(std::filesystem::exists(out.File("x/5_000001_points.ply")));
+  // Stores are immutable.
+  CHECK(Label(common + " --store " + out.File("a"), &code).find("immutable") != std::string::npos);
+  CHECK(code == 1);
+}
+
 TEST_CASE("nbv_label: a scene given only as mesh + trajectory + points", "[cli]") {
   TempDir dir;
   testing::FixtureOptions options;
