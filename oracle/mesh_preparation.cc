@@ -33,27 +33,29 @@ bool MeshOptions::Check(std::string* error) const {
 }
 
 PreparedMesh PrepareMesh(const std::string& path, const MeshOptions& options) {
+  return PrepareMesh(geometry::ReadPly(path), options);
+}
+
+PreparedMesh PrepareMesh(const geometry::TriangleMesh& source, const MeshOptions& options) {
   PreparedMesh prepared;
+  prepared.source_faces = source.num_faces();
   if (!options.decimate) {
-    prepared.mesh = geometry::ReadPly(path);
-    prepared.source_faces = prepared.mesh.num_faces();
+    prepared.mesh = source;
     return prepared;
   }
   char ratio[32];
   std::snprintf(ratio, sizeof(ratio), "%.9g", options.keep_ratio);
   Sha256 key;
-  key.Update(Sha256OfFile(path));
+  key.Update(source.vertices.data(), source.vertices.size() * sizeof(Eigen::Vector3f));
+  key.Update(source.faces.data(), source.faces.size() * sizeof(geometry::TriangleMesh::Face));
   key.Update(std::string("|") + kDecimationVersion + "|keep_ratio=" + ratio);
   const std::string directory = options.cache_dir.empty() ? DefaultCacheDir() : options.cache_dir;
   prepared.cache_path = directory + "/" + key.HexDigest() + ".ply";
   if (fs::is_regular_file(prepared.cache_path)) {
     prepared.mesh = geometry::ReadPly(prepared.cache_path);
     prepared.from_cache = true;
-    // The source face count is not needed again; read it only when decimating.
     return prepared;
   }
-  const geometry::TriangleMesh source = geometry::ReadPly(path);
-  prepared.source_faces = source.num_faces();
   prepared.mesh = DecimateMesh(source, options.keep_ratio);
   fs::create_directories(directory);
   geometry::WritePly(prepared.cache_path, prepared.mesh);  // atomic: concurrent writers are safe

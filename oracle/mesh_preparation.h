@@ -29,6 +29,9 @@ struct PreparedMesh {
 
 // Reads the mesh at `path` and prepares it. Throws ParseError for an unreadable mesh.
 PreparedMesh PrepareMesh(const std::string& path, const MeshOptions& options);
+// Prepares a mesh already in memory. The cache key is the SHA-256 of its vertex and face arrays
+// and the options, so a mesh read from a file and the same mesh received over DDS share it.
+PreparedMesh PrepareMesh(const geometry::TriangleMesh& source, const MeshOptions& options);
 
 // Quadric edge-collapse decimation keeping about keep_ratio of the edges. The input may be a
 // polygon soup: it is repaired and oriented into a manifold mesh first. Deterministic.

@@ -90,12 +90,7 @@ int main(int argc, char** argv) {
     std::unique_ptr<store::StoreWriter> writer;
     oracle::LabelSink sink;
     if (!store_dir.empty()) {
-      // Every parameter that can change a label; thread count and cache location cannot.
-      std::string signed_config;
-      for (const auto& [key, value] : parameters.Values()) {
-        if (key != "num_threads" && key != "mesh.cache_dir") signed_config += key + "=" + value + "\n";
-      }
-      store_options.signatures["labeler_config_sha256"] = Sha256Hex(signed_config);
+      store_options.signatures["labeler_config_sha256"] = oracle::LabelerConfigSignature(parameters);
       writer = std::make_unique<store::StoreWriter>(store_dir, store_options);
       sink.done = [&](const std::string& scene_id, int index) { return writer->Contains(store::SampleKey(scene_id, index)); };
       sink.consume = [&](const aria::Snippet& snippet, const oracle::SnippetLabels& labels, const geometry::CameraModel& camera) {

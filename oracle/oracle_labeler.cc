@@ -52,7 +52,13 @@ OracleLabeler::OracleLabeler(const geometry::TriangleMesh& mesh, const geometry:
 
 OracleLabeler::~OracleLabeler() = default;
 
-SnippetLabels OracleLabeler::Label(const aria::Snippet& snippet) const {
+SnippetLabels OracleLabeler::Label(const aria::Snippet& snippet) const { return LabelImpl(snippet, nullptr); }
+
+SnippetLabels OracleLabeler::Label(const aria::Snippet& snippet, const CandidateSet& candidates) const {
+  return LabelImpl(snippet, &candidates);
+}
+
+SnippetLabels OracleLabeler::LabelImpl(const aria::Snippet& snippet, const CandidateSet* candidates) const {
   const Clock::time_point start = Clock::now();
   SnippetLabels labels;
   labels.scene_id = snippet.scene_id;
@@ -69,8 +75,10 @@ SnippetLabels OracleLabeler::Label(const aria::Snippet& snippet) const {
   if (snippet.points_world.empty()) return invalid("no_semidense_points");
 
   Clock::time_point stage = Clock::now();
-  labels.candidate_set = GenerateCandidates(snippet.last_T_world_rig(), snippet.occupancy_bounds, snippet.scene_id,
-                                            snippet.index, *raycaster_, options_.candidates);
+  labels.candidate_set = candidates != nullptr
+                             ? *candidates
+                             : GenerateCandidates(snippet.last_T_world_rig(), snippet.occupancy_bounds, snippet.scene_id,
+                                                  snippet.index, *raycaster_, options_.candidates);
   labels.times.candidates_ms = MillisecondsSince(stage);
   if (labels.candidate_set.kept.empty()) return invalid("no_valid_candidates");
 

@@ -69,11 +69,16 @@ class OracleLabeler {
   // Never throws for bad snippet data: returns valid = false with a reason (no semi-dense
   // points, non-finite input, no valid candidates, empty crop).
   SnippetLabels Label(const aria::Snippet& snippet) const;
+  // The same with candidates generated elsewhere (the candidate_generator component) from the same
+  // options; `candidates` must be GenerateCandidates' result for this snippet.
+  SnippetLabels Label(const aria::Snippet& snippet, const CandidateSet& candidates) const;
 
   const geometry::CameraModel& camera() const { return camera_; }
   const OracleOptions& options() const { return options_; }
 
  private:
+  SnippetLabels LabelImpl(const aria::Snippet& snippet, const CandidateSet* candidates) const;
+
   const geometry::TriangleMesh& mesh_;
   OracleOptions options_;
   geometry::CameraModel camera_;

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "oracle/oracle_parameters.h"
 
+#include "util/sha256.h"
+
 namespace nbv::oracle {
 
 void RegisterParameters(OracleOptions* oracle, MeshOptions* mesh, ParameterSet* p) {
@@ -57,6 +59,20 @@ void RegisterParameters(OracleOptions* oracle, MeshOptions* mesh, ParameterSet* 
 
   p->Add("scoring.crop_margin_m", &oracle->crop_margin_m, "margin added to the scoring box before cropping, m");
   p->Add("num_threads", &oracle->num_threads, "worker threads; labels are identical for any value");
+}
+
+}  // namespace nbv::oracle
+
+namespace nbv::oracle {
+
+std::string LabelerConfigSignature(const ParameterSet& parameters) {
+  std::string text;
+  for (const auto& [key, value] : parameters.Values()) {
+    const bool labeler = key.rfind("mesh.", 0) == 0 || key.rfind("candidates.", 0) == 0 || key.rfind("render.", 0) == 0 ||
+                         key.rfind("scoring.", 0) == 0 || key.rfind("snippets.", 0) == 0;
+    if (labeler && key != "mesh.cache_dir") text += key + "=" + value + "\n";
+  }
+  return Sha256Hex(text);
 }
 
 }  // namespace nbv::oracle

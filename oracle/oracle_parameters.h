@@ -12,4 +12,9 @@ namespace nbv::oracle {
 // and candidate_generator components, so parameters are declared once.
 void RegisterParameters(OracleOptions* oracle, MeshOptions* mesh, ParameterSet* parameters);
 
+// SHA-256 over every registered parameter that can change a label (mesh.*, candidates.*,
+// render.*, scoring.*, snippets.*; not the thread count or the cache directory): the signature a
+// store records, equal for nbv_label and the DDS pipeline when their configurations agree.
+std::string LabelerConfigSignature(const ParameterSet& parameters);
+
 }  // namespace nbv::oracle

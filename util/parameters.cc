@@ -122,23 +122,50 @@ void ParameterSet::Apply(const std::string& key, const std::string& value, const
   }
 }
 
-void ParameterSet::LoadYaml(const std::string& path) {
-  YAML::Node root;
+namespace {
+
+YAML::Node LoadFile(const std::string& path) {
   try {
-    root = YAML::LoadFile(path);
+    return YAML::LoadFile(path);
   } catch (const YAML::BadFile&) {
     throw ConfigError(path + ": cannot open");
   } catch (const YAML::Exception& error) {
     throw ConfigError(path + ":" + std::to_string(error.mark.line + 1) + ": invalid YAML: " + error.msg);
   }
+}
+
+}  // namespace
+
+void ParameterSet::ApplyNode(const std::string& path, const void* opaque) {
+  const YAML::Node& root = *static_cast<const YAML::Node*>(opaque);
   if (root.IsNull()) return;
-  if (!root.IsMap()) throw ConfigError(path + ": expected a mapping of parameters");
+  if (!root.IsMap()) throw ConfigError(path + ":" + std::to_string(root.Mark().line + 1) + ": expected a mapping of parameters");
   std::vector<std::pair<std::string, YAML::Node>> values;
   Flatten(root, "", &values);
   for (const auto& [key, node] : values) {
     const std::string where = path + ":" + std::to_string(node.Mark().line + 1);
     if (!node.IsScalar()) throw ConfigError(where + ": parameter '" + key + "' must be a single value");
     Apply(key, node.Scalar(), where);
+  }
+}
+
+void ParameterSet::LoadYaml(const std::string& path) {
+  const YAML::Node root = LoadFile(path);
+  ApplyNode(path, &root);
+}
+
+void ParameterSet::LoadRosYaml(const std::string& path, const std::string& node) {
+  const YAML::Node root = LoadFile(path);
+  if (root.IsNull()) return;
+  if (!root.IsMap()) throw ConfigError(path + ": expected '<node>: ros__parameters: {...}' sections");
+  for (const std::string section : {std::string("/**"), node}) {
+    if (!root[section]) continue;
+    const YAML::Node parameters = root[section]["ros__parameters"];
+    if (!parameters) {
+      throw ConfigError(path + ":" + std::to_string(root[section].Mark().line + 1) + ": section '" + section +
+                        "' has no ros__parameters");
+    }
+    ApplyNode(path, &parameters);
   }
 }
 

@@ -27,6 +27,9 @@ class ParameterSet {
 
   // Applies a YAML file. Throws ConfigError("<file>:<line>: unknown parameter 'x'") etc.
   void LoadYaml(const std::string& path);
+  // Applies a ROS 2 style parameter file: the maps under "/**: ros__parameters" (every node) and
+  // then "<node>: ros__parameters"; other nodes' sections are ignored.
+  void LoadRosYaml(const std::string& path, const std::string& node);
   // Applies one "key=value" override (value in YAML syntax).
   void Set(const std::string& assignment);
 
@@ -42,6 +45,7 @@ class ParameterSet {
     std::string help;
   };
   void Apply(const std::string& key, const std::string& value, const std::string& where);
+  void ApplyNode(const std::string& path, const void* node);  // a YAML::Node of parameters
 
   std::map<std::string, Entry> entries_;
   std::vector<std::string> order_;  // registration order, for printing

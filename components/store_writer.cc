@@ -1,0 +1,162 @@
+// SPDX-License-Identifier: Apache-2.0
+// store_writer: joins each snippet with its candidates and labels, writes the sample through
+// store::StoreWriter, and acknowledges it only once it is durable. Finalises the store when the
+// replay reports the dataset complete (every snippet acknowledged). Restarting resumes the store.
+#include <map>
+#include <memory>
+#include <set>
+
+#include "components/conversions.h"
+#include "components/runtime.h"
+#include "components/snippet_key.h"
+#include "oracle/oracle_parameters.h"
+#include "store/sample.h"
+#include "store/store_writer.h"
+#include "util/errors.h"
+
+namespace nbv::components {
+namespace {
+
+class StoreWriterNode {
+ public:
+  StoreWriterNode(Runtime* runtime, const std::string& store_dir, const store::StoreOptions& options)
+      : runtime_(runtime),
+        store_dir_(store_dir),
+        writer_(store_dir, options),
+        dataset_topic_(runtime->participant(), &nbv_msg_Dataset_desc, dds::kDatasetTopic, dds::WorkItemQos()),
+        snippet_topic_(runtime->participant(), &nbv_msg_Snippet_desc, dds::kSnippetTopic, dds::WorkItemQos()),
+        candidates_topic_(runtime->participant(), &nbv_msg_CandidateSet_desc, dds::kCandidatesTopic, dds::WorkItemQos()),
+        labels_topic_(runtime->participant(), &nbv_msg_OracleLabels_desc, dds::kOracleLabelsTopic, dds::WorkItemQos()),
+        ack_topic_(runtime->participant(), &nbv_msg_StoreAck_desc, dds::kStoreAckTopic, dds::WorkItemQos()),
+        dataset_reader_(runtime->participant(), dataset_topic_, dds::WorkItemQos()),
+        snippet_reader_(runtime->participant(), snippet_topic_, dds::WorkItemQos()),
+        candidates_reader_(runtime->participant(), candidates_topic_, dds::WorkItemQos()),
+        labels_reader_(runtime->participant(), labels_topic_, dds::WorkItemQos()),
+        ack_writer_(runtime->participant(), ack_topic_, dds::WorkItemQos()),
+        waitset_(runtime->participant()) {
+    for (const dds_entity_t reader : {dataset_reader_.get(), snippet_reader_.get(), candidates_reader_.get(),
+                                      labels_reader_.get()}) {
+      waitset_.Attach(reader);
+    }
+    runtime_->Log("info", "store " + store_dir + ": " + std::to_string(writer_.size()) + " samples already stored");
+  }
+
+  int Run() {
+    while (!runtime_->ShouldStop()) {
+      waitset_.Wait(std::chrono::milliseconds(200));
+      dataset_reader_.Take([&](const nbv_msg_Dataset& msg) { dataset_complete_ = msg.complete; });
+      snippet_reader_.Take([&](const nbv_msg_Snippet& msg) {
+        work_[{msg.scene_id, msg.snippet_id}].snippet = std::make_unique<aria::Snippet>(FromMessage(msg));
+      }, [&](const nbv_msg_Snippet& msg) { work_.erase({msg.scene_id, msg.snippet_id}); });
+      candidates_reader_.Take([&](const nbv_msg_CandidateSet& msg) {
+        work_[{msg.scene_id, msg.snippet_id}].candidates = std::make_unique<oracle::CandidateSet>(FromMessage(msg));
+      });
+      labels_reader_.Take([&](const nbv_msg_OracleLabels& msg) {
+        Work& work = work_[{msg.scene_id, msg.snippet_id}];
+        work.camera = std::make_unique<geometry::CameraModel>(CameraFromMessage(msg.camera));
+        work.labels_valid = msg.valid;
+        // The labels need their candidate set; keep the message content until both are here.
+        work.labels = std::make_unique<LabelsCopy>(msg);
+      });
+      for (auto it = work_.begin(); it != work_.end();) {
+        Work& work = it->second;
+        if (!work.snippet || !work.candidates || !work.labels) {
+          ++it;
+          continue;
+        }
+        Store(it->first, work);
+        it = work_.erase(it);
+      }
+      runtime_->Heartbeat("running", writer_.size(), 0, "");
+      if (dataset_complete_) {
+        const store::FinalizeSummary summary = writer_.Finalize();
+        runtime_->Log("info", "store " + store_dir_ + " finalised: " + std::to_string(summary.samples) + " samples, " +
+                                  std::to_string(summary.shards) + " shards");
+        runtime_->Heartbeat("finished", summary.samples, 0, "", true);
+        return 0;
+      }
+    }
+    return 0;
+  }
+
+ private:
+  // A deep copy of an OracleLabels message (the loan is returned after Take).
+  struct LabelsCopy {
+    explicit LabelsCopy(const nbv_msg_OracleLabels& msg) {
+      // Rebuild through the library type and back: the one conversion path, no manual copy.
+      placeholder_set.kept.resize(msg.rri._length);
+      for (uint32_t c = 0; c < msg.rri._length; ++c) placeholder_set.kept[c] = static_cast<int>(c);
+      placeholder_set.shell.resize(msg.rri._length);
+      labels = FromMessage(msg, placeholder_set);
+    }
+    oracle::CandidateSet placeholder_set;
+    oracle::SnippetLabels labels;  // candidate poses and shell indices filled in Store()
+  };
+  struct Work {
+    std::unique_ptr<aria::Snippet> snippet;
+    std::unique_ptr<oracle::CandidateSet> candidates;
+    std::unique_ptr<LabelsCopy> labels;
+    std::unique_ptr<geometry::CameraModel> camera;
+    bool labels_valid = false;
+  };
+
+  void Store(const SnippetKey& key, Work& work) {
+    oracle::SnippetLabels labels = work.labels->labels;
+    labels.candidate_set = *work.candidates;
+    for (size_t c = 0; c < labels.candidates.size(); ++c) {
+      labels.candidates[c].shell_index = work.candidates->kept.at(c);
+      labels.candidates[c].T_world_cam = work.candidates->shell.at(labels.candidates[c].shell_index).T_world_cam;
+    }
+    const bool stored = labels.valid;
+    if (stored) writer_.Add(store::MakeSample(*work.snippet, labels, *work.camera, {}));  // durable on return
+    Outgoing<nbv_msg_StoreAck> ack;
+    ack.msg.scene_id = ack.storage.String(key.first);
+    ack.msg.snippet_id = key.second;
+    FillHeader(&ack.msg.header, &ack.storage, runtime_->name(), runtime_->NextSeq());
+    ack.msg.stored = stored;
+    ack.msg.store = ack.storage.String(store_dir_);
+    while (ack_writer_.Write(ack.msg) == dds::WriteStatus::kTimeout) {
+    }
+    if (!stored) runtime_->Log("warning", key.first + "/" + std::to_string(key.second) + " not stored: " + labels.reason);
+  }
+
+  Runtime* runtime_;
+  std::string store_dir_;
+  store::StoreWriter writer_;
+  dds::Topic dataset_topic_, snippet_topic_, candidates_topic_, labels_topic_, ack_topic_;
+  dds::Reader<nbv_msg_Dataset> dataset_reader_;
+  dds::Reader<nbv_msg_Snippet> snippet_reader_;
+  dds::Reader<nbv_msg_CandidateSet> candidates_reader_;
+  dds::Reader<nbv_msg_OracleLabels> labels_reader_;
+  dds::Writer<nbv_msg_StoreAck> ack_writer_;
+  dds::WaitSet waitset_;
+  std::map<SnippetKey, Work> work_;
+  bool dataset_complete_ = false;
+};
+
+}  // namespace
+}  // namespace nbv::components
+
+int main(int argc, char** argv) {
+  using namespace nbv::components;
+  nbv::oracle::OracleOptions oracle;
+  nbv::oracle::MeshOptions mesh;
+  nbv::aria::SnippetOptions snippets;
+  nbv::store::StoreOptions store_options;
+  std::string store_dir;
+  nbv::ParameterSet* registered = nullptr;
+  return RunComponentMain(
+      argc, argv, "store_writer", "Record labeled snippets into an offline store; acknowledge what is durable.",
+      [&](nbv::ParameterSet* p) {
+        p->Add("store_dir", &store_dir, "offline store directory (created or resumed)");
+        nbv::store::RegisterParameters(&store_options, p);
+        nbv::oracle::RegisterParameters(&oracle, &mesh, p);  // for the labeler signature
+        nbv::aria::RegisterParameters("snippets", &snippets, p);
+        registered = p;
+      },
+      [&](Runtime* runtime) {
+        if (store_dir.empty()) throw nbv::ConfigError("store_dir is required (--set store_dir=DIR)");
+        store_options.signatures["labeler_config_sha256"] = nbv::oracle::LabelerConfigSignature(*registered);
+        return StoreWriterNode(runtime, store_dir, store_options).Run();
+      });
+}
