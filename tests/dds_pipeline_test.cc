@@ -1,0 +1,201 @@
+// SPDX-License-Identifier: Apache-2.0
+// The labeling pipeline as real processes exchanging DDS samples on loopback: the store they
+// build must equal `nbv_label --store` on the same scenes, whatever the start order, crashes,
+// restarts and sharding. Each test case runs on its own DDS domain and discovery tag.
+#include <catch2/catch.hpp>
+
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <thread>
+
+#include "scene_gen/scene_generator.h"
+#include "store/store_verify.h"
+#include "tests/support/child_process.h"
+#include "tests/support/synthetic_scene.h"
+#include "tests/support/temp_dir.h"
+#include "util/atomic_file.h"
+#include "util/random.h"
+
+namespace nbv {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::ChildProcess;
+using testing::TempDir;
+
+struct Fixture {
+  TempDir dir;
+  std::vector<std::string> scenes;
+  std::string reference_store;
+};
+
+// Two small synthetic scenes and their store built offline by nbv_label, once per process.
+const Fixture& Scenes() {
+  static Fixture f;
+  static const bool ready = [] {
+    setenv("NBV_CACHE_DIR", f.dir.File("cache").c_str(), 1);
+    f.scenes.push_back(testing::SmallSyntheticScene());
+    scene_gen::SceneGeneratorOptions options;
+    options.layout.floor_plan.num_rooms = 2;
+    options.walk.duration_s = 5.0;
+    scene_gen::GenerateScene(options, 6, f.dir.File("6"));
+    f.scenes.push_back(f.dir.File("6"));
+    f.reference_store = f.dir.File("reference");
+    std::string output;
+    const int code = testing::RunCommand(testing::BinDir() + "/nbv_label --scene " + f.scenes[0] + " --scene " + f.scenes[1] +
+                                             " --store " + f.reference_store,
+                                         &output);
+    if (code != 0) throw std::runtime_error("reference labeling failed: " + output);
+    return true;
+  }();
+  (void)ready;
+  return f;
+}
+
+// Environment for one test case: loopback config, its own domain and tag.
+void IsolateDds(const std::string& test_name) {
+  const std::string config = std::string(NBV_SOURCE_DIR) + "/bringup/cyclonedds_loopback.xml";
+  setenv("CYCLONEDDS_URI", ("file://" + config).c_str(), 1);
+  const int domain = 1 + static_cast<int>(HashString(test_name) % 100);
+  setenv("NBV_DDS_DOMAIN", std::to_string(domain).c_str(), 1);
+  setenv("NBV_DDS_TAG", (test_name + "_" + std::to_string(getpid())).c_str(), 1);
+}
+
+std::unique_ptr<ChildProcess> Start(const std::string& component, const std::vector<std::string>& sets = {}) {
+  std::vector<std::string> argv = {testing::BinDir() + "/" + component};
+  for (const std::string& set : sets) {
+    argv.push_back("--set");
+    argv.push_back(set);
+  }
+  return std::make_unique<ChildProcess>(argv);
+}
+
+std::string SceneList(const std::vector<std::string>& scenes) {
+  std::string list;
+  for (const std::string& scene : scenes) list += (list.empty() ? "" : ",") + scene;
+  return "scene_dirs=" + list;
+}
+
+// Waits for a process to exit by polling, killing it after the deadline; returns its exit code.
+int WaitOrKill(ChildProcess* process, std::chrono::seconds deadline) {
+  const auto end = std::chrono::steady_clock::now() + deadline;
+  while (std::chrono::steady_clock::now() < end) {
+    if (kill(process->pid(), 0) != 0) break;
+    int status = 0;
+    if (waitpid(process->pid(), &status, WNOHANG) == process->pid()) {
+      return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  process->Kill(SIGKILL);
+  return process->Wait() == -SIGKILL ? -999 : process->Wait();
+}
+
+size_t Pending(const std::string& store) {
+  size_t count = 0;
+  std::error_code error;
+  for (const auto& entry : fs::directory_iterator(store + "/pending", error)) count += entry.path().extension() == ".tar" ? 1 : 0;
+  return count;
+}
+
+void WaitForPending(const std::string& store, size_t count) {
+  const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (Pending(store) < count && std::chrono::steady_clock::now() < end) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+}
+
+// The DDS store equals the offline one byte for byte (manifest, index, shards).
+void CheckSameAsReference(const std::string& store) {
+  const std::string& reference = Scenes().reference_store;
+  REQUIRE(fs::exists(store + "/manifest.json"));
+  CHECK(ReadFile(store + "/manifest.json") == ReadFile(reference + "/manifest.json"));
+  CHECK(ReadFile(store + "/index.jsonl") == ReadFile(reference + "/index.jsonl"));
+  for (const auto& entry : fs::directory_iterator(reference + "/shards")) {
+    CHECK(ReadFile(entry.path().string()) == ReadFile(store + "/shards/" + entry.path().filename().string()));
+  }
+  CHECK(store::VerifyStore(store).empty());
+}
+
+TEST_CASE("DDS pipeline: four processes build the same store as nbv_label --store", "[dds]") {
+  const Fixture& fixture = Scenes();
+  IsolateDds("pipeline");
+  TempDir out;
+  auto writer = Start("store_writer", {"store_dir=" + out.File("store")});
+  auto oracle = Start("mesh_oracle");
+  auto candidates = Start("candidate_generator");
+  auto replay = Start("sensor_replay", {SceneList(fixture.scenes), "max_in_flight=4"});
+  CHECK(WaitOrKill(writer.get(), std::chrono::seconds(240)) == 0);
+  CHECK(WaitOrKill(replay.get(), std::chrono::seconds(60)) == 0);
+  CheckSameAsReference(out.File("store"));
+}
+
+TEST_CASE("DDS pipeline: a store_writer started late still receives everything", "[dds]") {
+  const Fixture& fixture = Scenes();
+  IsolateDds("late_writer");
+  TempDir out;
+  auto oracle = Start("mesh_oracle");
+  auto candidates = Start("candidate_generator");
+  auto replay = Start("sensor_replay", {SceneList(fixture.scenes), "max_in_flight=3"});
+  std::this_thread::sleep_for(std::chrono::seconds(4));  // snippets, candidates and labels are out
+  auto writer = Start("store_writer", {"store_dir=" + out.File("store")});
+  CHECK(WaitOrKill(writer.get(), std::chrono::seconds(240)) == 0);
+  CheckSameAsReference(out.File("store"));
+}
+
+TEST_CASE("DDS pipeline: SIGKILL mesh_oracle, then store_writer, restart each: nothing lost or duplicated", "[dds]") {
+  const Fixture& fixture = Scenes();
+  IsolateDds("kill_restart");
+  TempDir out;
+  const std::string store = out.File("store");
+  auto writer = Start("store_writer", {"store_dir=" + store});
+  auto oracle = Start("mesh_oracle");
+  auto candidates = Start("candidate_generator");
+  auto replay = Start("sensor_replay", {SceneList(fixture.scenes), "max_in_flight=3"});
+  WaitForPending(store, 1);
+  oracle->Kill(SIGKILL);
+  oracle->Wait();
+  oracle = Start("mesh_oracle");
+  WaitForPending(store, 4);
+  writer->Kill(SIGKILL);
+  writer->Wait();
+  writer = Start("store_writer", {"store_dir=" + store});
+  CHECK(WaitOrKill(writer.get(), std::chrono::seconds(240)) == 0);
+  CheckSameAsReference(store);
+}
+
+TEST_CASE("DDS pipeline: two mesh_oracle workers with shards give the same store", "[dds]") {
+  const Fixture& fixture = Scenes();
+  IsolateDds("shards");
+  TempDir out;
+  auto writer = Start("store_writer", {"store_dir=" + out.File("store")});
+  auto first = Start("mesh_oracle", {"shard=0/2"});
+  auto second = Start("mesh_oracle", {"shard=1/2"});
+  auto candidates = Start("candidate_generator");
+  auto replay = Start("sensor_replay", {SceneList(fixture.scenes), "max_in_flight=4"});
+  CHECK(WaitOrKill(writer.get(), std::chrono::seconds(240)) == 0);
+  CheckSameAsReference(out.File("store"));
+}
+
+TEST_CASE("DDS pipeline: a malformed scene is reported and skipped, the others are labeled", "[dds]") {
+  const Fixture& fixture = Scenes();
+  IsolateDds("malformed");
+  TempDir out;
+  fs::create_directories(out.File("broken"));
+  testing::WriteText(out.File("broken/trajectory.csv"), "graph_uid,tracking_timestamp_us\nsimulated,zero\n");
+  auto writer = Start("store_writer", {"store_dir=" + out.File("store")});
+  auto oracle = Start("mesh_oracle");
+  auto candidates = Start("candidate_generator");
+  auto replay = Start("sensor_replay", {SceneList({fixture.scenes[0], out.File("broken"), fixture.scenes[1]})});
+  CHECK(WaitOrKill(writer.get(), std::chrono::seconds(240)) == 0);
+  CHECK(WaitOrKill(replay.get(), std::chrono::seconds(60)) == 0);
+  CheckSameAsReference(out.File("store"));
+}
+
+}  // namespace
+}  // namespace nbv
