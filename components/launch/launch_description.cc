@@ -1,0 +1,81 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "components/launch/launch_description.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cstdlib>
+
+#include "util/errors.h"
+
+namespace nbv::launch {
+namespace {
+
+std::string Where(const std::string& path, const YAML::Node& node) {
+  return path + ":" + std::to_string(node.Mark().line + 1);
+}
+
+}  // namespace
+
+std::string ExpandVariables(const std::string& text) {
+  std::string out;
+  for (size_t i = 0; i < text.size();) {
+    if (text.compare(i, 2, "${") != 0) {
+      out += text[i++];
+      continue;
+    }
+    const size_t close = text.find('}', i);
+    if (close == std::string::npos) throw ConfigError("unterminated ${ in '" + text + "'");
+    std::string name = text.substr(i + 2, close - i - 2), fallback;
+    const size_t dash = name.find(":-");
+    const bool has_default = dash != std::string::npos;
+    if (has_default) {
+      fallback = name.substr(dash + 2);
+      name = name.substr(0, dash);
+    }
+    const char* value = std::getenv(name.c_str());
+    if (value == nullptr && !has_default) throw ConfigError("environment variable " + name + " is not set (in '" + text + "')");
+    out += value != nullptr ? value : fallback;
+    i = close + 1;
+  }
+  return out;
+}
+
+LaunchDescription LoadLaunchDescription(const std::string& path) {
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::BadFile&) {
+    throw ConfigError(path + ": cannot open");
+  } catch (const YAML::Exception& error) {
+    throw ConfigError(path + ":" + std::to_string(error.mark.line + 1) + ": invalid YAML: " + error.msg);
+  }
+  LaunchDescription description;
+  if (root["environment"]) {
+    for (const auto& item : root["environment"]) {
+      description.environment[item.first.as<std::string>()] = ExpandVariables(item.second.as<std::string>());
+    }
+  }
+  if (root["max_restarts"]) description.max_restarts = root["max_restarts"].as<int>();
+  const YAML::Node processes = root["processes"];
+  if (!processes || !processes.IsSequence() || processes.size() == 0) {
+    throw ConfigError(path + ": field 'processes' must list at least one process");
+  }
+  for (const YAML::Node& node : processes) {
+    ProcessSpec spec;
+    if (!node["name"] || !node["command"] || !node["command"].IsSequence() || node["command"].size() == 0) {
+      throw ConfigError(Where(path, node) + ": every process needs 'name' and a non-empty 'command' list");
+    }
+    spec.name = node["name"].as<std::string>();
+    for (const YAML::Node& arg : node["command"]) spec.command.push_back(ExpandVariables(arg.as<std::string>()));
+    const std::string restart = node["restart"] ? node["restart"].as<std::string>() : "never";
+    if (restart != "never" && restart != "on-failure") {
+      throw ConfigError(Where(path, node["restart"]) + ": field 'restart' must be never or on-failure, not '" + restart + "'");
+    }
+    spec.restart_on_failure = restart == "on-failure";
+    spec.required = node["required"] && node["required"].as<bool>();
+    description.processes.push_back(spec);
+  }
+  return description;
+}
+
+}  // namespace nbv::launch
