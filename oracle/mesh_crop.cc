@@ -6,12 +6,12 @@ namespace nbv::oracle {
 CroppedMesh CropMesh(const geometry::TriangleMesh& mesh, const Eigen::AlignedBox3d& box) {
   CroppedMesh crop;
   crop.crop_face_of_face.assign(mesh.num_faces(), CroppedMesh::kNotInCrop);
-  std::vector<uint8_t> inside(mesh.num_vertices());
-  for (size_t v = 0; v < mesh.num_vertices(); ++v) inside[v] = box.contains(mesh.vertices[v].cast<double>()) ? 1 : 0;
   std::vector<int32_t> new_index(mesh.num_vertices(), -1);
   for (size_t f = 0; f < mesh.num_faces(); ++f) {
     const geometry::TriangleMesh::Face& face = mesh.faces[f];
-    if (!inside[face[0]] && !inside[face[1]] && !inside[face[2]]) continue;
+    Eigen::AlignedBox3d face_box;
+    for (const uint32_t v : face) face_box.extend(mesh.vertices[v].cast<double>());
+    if (!face_box.intersects(box)) continue;
     geometry::TriangleMesh::Face kept;
     for (int k = 0; k < 3; ++k) {
       if (new_index[face[k]] < 0) {

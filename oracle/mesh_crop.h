@@ -17,8 +17,11 @@ struct CroppedMesh {
   std::vector<int32_t> crop_face_of_face;  // per source face: its index in `mesh`, or kNotInCrop
 };
 
-// Keeps the faces with any vertex inside `box` (inclusive), as the original's _crop_mesh_to_aabb.
-// The result may be empty; the caller decides what an empty crop means.
+// Keeps the faces whose bounding box intersects `box` (inclusive). The original keeps faces with
+// any vertex inside the box, which drops faces larger than the box that cross it (typical of
+// decimated walls and floors): points rendered on such a face then seem far from the mesh and the
+// RRI can turn strongly negative. Every face with a vertex inside is kept here too, so the crop is a
+// superset of the original's. The result may be empty; the caller decides what that means.
 CroppedMesh CropMesh(const geometry::TriangleMesh& mesh, const Eigen::AlignedBox3d& box);
 
 }  // namespace nbv::oracle

@@ -33,3 +33,6 @@ add_test(NAME "python store reader example reads a store built by nbv_label --st
 nbv_add_test(nbv_dds_pipeline_test SOURCES dds_pipeline_test.cc DEPS nbv_synthetic_scene nbv_store)
 target_compile_definitions(nbv_dds_pipeline_test PRIVATE NBV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(nbv_dds_pipeline_test sensor_replay candidate_generator mesh_oracle store_writer nbv_label)
+
+nbv_add_test(nbv_launch_test SOURCES nbv_launch_test.cc DEPS nbv_test_support)
+add_dependencies(nbv_launch_test nbv_launch)
