@@ -38,7 +38,7 @@ class CandidateGeneratorNode {
       waitset_.Wait(std::chrono::milliseconds(200));
       mesh_reader_.Take([&](const nbv_msg_SceneMesh& msg) {
         Scene& scene = scenes_[msg.scene_id];
-        scene.mesh = std::make_unique<geometry::TriangleMesh>(oracle::PrepareMesh(MeshFromMessage(msg), mesh_options_).mesh);
+        scene.mesh = PreparedMeshFromMessage(msg, mesh_options_);
         scene.raycaster = std::make_unique<geometry::MeshRaycaster>(*scene.mesh);
       });
       snippet_reader_.Take([&](const nbv_msg_Snippet& msg) { waiting_[{msg.scene_id, msg.snippet_id}] = FromMessage(msg); },
@@ -83,10 +83,7 @@ class CandidateGeneratorNode {
 
   void Dispose(const SnippetKey& key) {
     waiting_.erase(key);
-    nbv_msg_CandidateSet key_sample{};
-    key_sample.scene_id = const_cast<char*>(key.first.c_str());
-    key_sample.snippet_id = key.second;
-    candidates_writer_.Dispose(key_sample);
+    DisposeSnippet(&candidates_writer_, key);
   }
 
   Runtime* runtime_;
@@ -109,18 +106,16 @@ class CandidateGeneratorNode {
 
 int main(int argc, char** argv) {
   using namespace nbv::components;
-  nbv::oracle::OracleOptions oracle;
-  nbv::oracle::MeshOptions mesh;
-  nbv::aria::SnippetOptions snippets;
+  nbv::oracle::LabelerOptions labeler;
   nbv::ParameterSet* registered = nullptr;
   return RunComponentMain(
       argc, argv, "candidate_generator", "Sample and prune candidate views for every snippet.",
       [&](nbv::ParameterSet* p) {
-        nbv::oracle::RegisterParameters(&oracle, &mesh, p);
-        nbv::aria::RegisterParameters("snippets", &snippets, p);
+        nbv::oracle::RegisterParameters(&labeler, p);
         registered = p;
       },
       [&](Runtime* runtime) {
-        return CandidateGeneratorNode(runtime, oracle, mesh, nbv::oracle::LabelerConfigSignature(*registered)).Run();
+        return CandidateGeneratorNode(runtime, labeler.oracle, labeler.mesh, nbv::oracle::LabelerConfigSignature(*registered))
+            .Run();
       });
 }

@@ -108,6 +108,10 @@ geometry::TriangleMesh MeshFromMessage(const nbv_msg_SceneMesh& msg) {
   return mesh;
 }
 
+std::unique_ptr<geometry::TriangleMesh> PreparedMeshFromMessage(const nbv_msg_SceneMesh& msg, const oracle::MeshOptions& options) {
+  return std::make_unique<geometry::TriangleMesh>(oracle::PrepareMesh(MeshFromMessage(msg), options).mesh);
+}
+
 geometry::CameraCalibration CalibrationFromMessage(const nbv_msg_Calibration& msg) {
   geometry::CameraCalibration calibration;
   calibration.label = msg.label;

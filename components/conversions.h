@@ -13,6 +13,7 @@
 #include "geometry/triangle_mesh.h"
 #include "nbv.h"  // idlc-generated C types
 #include "oracle/candidate_generator.h"
+#include "oracle/mesh_preparation.h"
 #include "oracle/oracle_labeler.h"
 
 namespace nbv::components {
@@ -50,6 +51,8 @@ void FillHeader(nbv_msg_Header* header, MessageStorage* storage, const std::stri
 std::unique_ptr<Outgoing<nbv_msg_SceneMesh>> ToMessage(const std::string& scene_id, const geometry::TriangleMesh& mesh,
                                                        const geometry::CameraCalibration& rgb);
 geometry::TriangleMesh MeshFromMessage(const nbv_msg_SceneMesh& msg);
+// The scene's mesh prepared (decimated, cached) as the offline labeler prepares it.
+std::unique_ptr<geometry::TriangleMesh> PreparedMeshFromMessage(const nbv_msg_SceneMesh& msg, const oracle::MeshOptions& options);
 geometry::CameraCalibration CalibrationFromMessage(const nbv_msg_Calibration& msg);
 
 std::unique_ptr<Outgoing<nbv_msg_Snippet>> ToMessage(const aria::Snippet& snippet);

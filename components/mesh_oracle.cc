@@ -42,7 +42,7 @@ class MeshOracleNode {
       waitset_.Wait(std::chrono::milliseconds(200));
       mesh_reader_.Take([&](const nbv_msg_SceneMesh& msg) {
         Scene& scene = scenes_[msg.scene_id];
-        scene.mesh = std::make_unique<geometry::TriangleMesh>(oracle::PrepareMesh(MeshFromMessage(msg), mesh_options_).mesh);
+        scene.mesh = PreparedMeshFromMessage(msg, mesh_options_);
         scene.labeler = std::make_unique<oracle::OracleLabeler>(*scene.mesh, CalibrationFromMessage(msg.rgb), oracle_);
       });
       snippet_reader_.Take(
@@ -103,10 +103,7 @@ class MeshOracleNode {
   void Dispose(const SnippetKey& key) {
     work_.erase(key);
     if (ShardOf(key, shards_) != shard_) return;
-    nbv_msg_OracleLabels key_sample{};
-    key_sample.scene_id = const_cast<char*>(key.first.c_str());
-    key_sample.snippet_id = key.second;
-    labels_writer_.Dispose(key_sample);
+    DisposeSnippet(&labels_writer_, key);
   }
 
   Runtime* runtime_;
@@ -137,20 +134,17 @@ void ParseShard(const std::string& text, int* shard, int* shards) {
 
 int main(int argc, char** argv) {
   using namespace nbv::components;
-  nbv::oracle::OracleOptions oracle;
-  nbv::oracle::MeshOptions mesh;
-  nbv::aria::SnippetOptions snippets;
+  nbv::oracle::LabelerOptions labeler;
   std::string shard = "0/1";
   return RunComponentMain(
       argc, argv, "mesh_oracle", "Label candidate views with the oracle RRI from the GT mesh.",
       [&](nbv::ParameterSet* p) {
-        nbv::oracle::RegisterParameters(&oracle, &mesh, p);
-        nbv::aria::RegisterParameters("snippets", &snippets, p);
+        nbv::oracle::RegisterParameters(&labeler, p);
         p->Add("shard", &shard, "this worker's share i/N of the snippets (hash of the key)");
       },
       [&](Runtime* runtime) {
         int index = 0, count = 1;
         ParseShard(shard, &index, &count);
-        return MeshOracleNode(runtime, oracle, mesh, index, count).Run();
+        return MeshOracleNode(runtime, labeler.oracle, labeler.mesh, index, count).Run();
       });
 }

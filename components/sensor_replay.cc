@@ -108,10 +108,7 @@ class SensorReplay {
       const SnippetKey key{ack.scene_id, ack.snippet_id};
       if (pending_.erase(key) == 0) return;
       ++acknowledged_;
-      nbv_msg_Snippet key_sample{};
-      key_sample.scene_id = const_cast<char*>(key.first.c_str());
-      key_sample.snippet_id = key.second;
-      snippet_writer_.Dispose(key_sample);  // stored: late joiners no longer need it
+      DisposeSnippet(&snippet_writer_, key);  // stored: late joiners no longer need it
     });
     runtime_->Heartbeat("running", acknowledged_, skipped_.size(), "");
   }

@@ -4,6 +4,7 @@
 #include <string>
 #include <utility>
 
+#include "components/dds/dds.h"
 #include "util/random.h"
 
 namespace nbv::components {
@@ -14,6 +15,15 @@ using SnippetKey = std::pair<std::string, int>;
 // Which of `count` workers owns a snippet (mesh_oracle --shard i/N): a stable hash of the key.
 inline int ShardOf(const SnippetKey& key, int count) {
   return static_cast<int>(DeriveSeed(HashString(key.first), static_cast<uint64_t>(key.second)) % static_cast<uint64_t>(count));
+}
+
+// Disposes the instance of `key` on a writer of any snippet-keyed message type.
+template <typename Message>
+void DisposeSnippet(dds::Writer<Message>* writer, const SnippetKey& key) {
+  Message key_sample{};
+  key_sample.scene_id = const_cast<char*>(key.first.c_str());
+  key_sample.snippet_id = key.second;
+  writer->Dispose(key_sample);
 }
 
 }  // namespace nbv::components

@@ -139,9 +139,7 @@ class StoreWriterNode {
 
 int main(int argc, char** argv) {
   using namespace nbv::components;
-  nbv::oracle::OracleOptions oracle;
-  nbv::oracle::MeshOptions mesh;
-  nbv::aria::SnippetOptions snippets;
+  nbv::oracle::LabelerOptions labeler;  // registered for the signature the store records
   nbv::store::StoreOptions store_options;
   std::string store_dir;
   nbv::ParameterSet* registered = nullptr;
@@ -150,8 +148,7 @@ int main(int argc, char** argv) {
       [&](nbv::ParameterSet* p) {
         p->Add("store_dir", &store_dir, "offline store directory (created or resumed)");
         nbv::store::RegisterParameters(&store_options, p);
-        nbv::oracle::RegisterParameters(&oracle, &mesh, p);  // for the labeler signature
-        nbv::aria::RegisterParameters("snippets", &snippets, p);
+        nbv::oracle::RegisterParameters(&labeler, p);
         registered = p;
       },
       [&](Runtime* runtime) {

@@ -37,12 +37,12 @@ void ParseRange(const std::string& text, int* first, int* end) {
 
 int main(int argc, char** argv) {
   using namespace nbv;
-  oracle::OracleOptions oracle_options;
-  oracle::MeshOptions mesh_options;
-  aria::SnippetOptions snippet_options;
+  oracle::LabelerOptions labeler;
+  oracle::OracleOptions& oracle_options = labeler.oracle;
+  oracle::MeshOptions& mesh_options = labeler.mesh;
+  aria::SnippetOptions& snippet_options = labeler.snippets;
   ParameterSet parameters;
-  oracle::RegisterParameters(&oracle_options, &mesh_options, &parameters);
-  aria::RegisterParameters("snippets", &snippet_options, &parameters);
+  oracle::RegisterParameters(&labeler, &parameters);
   store::StoreOptions store_options;
   store::RegisterParameters(&store_options, &parameters);
 

@@ -65,6 +65,11 @@ void RegisterParameters(OracleOptions* oracle, MeshOptions* mesh, ParameterSet* 
 
 namespace nbv::oracle {
 
+void RegisterParameters(LabelerOptions* options, ParameterSet* parameters) {
+  RegisterParameters(&options->oracle, &options->mesh, parameters);
+  aria::RegisterParameters("snippets", &options->snippets, parameters);
+}
+
 std::string LabelerConfigSignature(const ParameterSet& parameters) {
   std::string text;
   for (const auto& [key, value] : parameters.Values()) {

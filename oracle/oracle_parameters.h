@@ -12,6 +12,15 @@ namespace nbv::oracle {
 // and candidate_generator components, so parameters are declared once.
 void RegisterParameters(OracleOptions* oracle, MeshOptions* mesh, ParameterSet* parameters);
 
+// Everything that decides a label: the oracle's options (above) and the snippet options
+// (snippets.*). nbv_label and the components register exactly this set.
+struct LabelerOptions {
+  OracleOptions oracle;
+  MeshOptions mesh;
+  aria::SnippetOptions snippets;
+};
+void RegisterParameters(LabelerOptions* options, ParameterSet* parameters);
+
 // SHA-256 over every registered parameter that can change a label (mesh.*, candidates.*,
 // render.*, scoring.*, snippets.*; not the thread count or the cache directory): the signature a
 // store records, equal for nbv_label and the DDS pipeline when their configurations agree.
