@@ -158,7 +158,7 @@ void ParameterSet::LoadRosYaml(const std::string& path, const std::string& node)
   const YAML::Node root = LoadFile(path);
   if (root.IsNull()) return;
   if (!root.IsMap()) throw ConfigError(path + ": expected '<node>: ros__parameters: {...}' sections");
-  for (const std::string section : {std::string("/**"), node}) {
+  for (const std::string& section : {std::string("/**"), node}) {
     if (!root[section]) continue;
     const YAML::Node parameters = root[section]["ros__parameters"];
     if (!parameters) {
