@@ -5,4 +5,4 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 bash bringup/install.sh
 cd build
-ctest --output-on-failure -j2 "$@"
+ctest --output-on-failure --no-tests=error -j2 "$@"
