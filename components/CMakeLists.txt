@@ -13,3 +13,5 @@ nbv_add_executable(nbv_topic SOURCES nbv_topic.cc DEPS nbv_components_dds)
 nbv_add_library(launch_description SOURCES launch/launch_description.cc DEPS nbv_util)
 target_link_libraries(nbv_launch_description PRIVATE yaml-cpp)
 nbv_add_executable(nbv_launch SOURCES launch/nbv_launch.cc DEPS nbv_launch_description CLI11::CLI11)
+
+nbv_add_test(nbv_components_test SOURCES conversions_test.cc DEPS nbv_components_dds nbv_fake_sample)

@@ -253,13 +253,12 @@ std::unique_ptr<Outgoing<nbv_msg_OracleLabels>> ToMessage(const oracle::SnippetL
   return out;
 }
 
-oracle::SnippetLabels FromMessage(const nbv_msg_OracleLabels& m, const oracle::CandidateSet& set) {
+oracle::SnippetLabels FromMessage(const nbv_msg_OracleLabels& m) {
   oracle::SnippetLabels labels;
   labels.scene_id = m.scene_id;
   labels.snippet_index = m.snippet_id;
   labels.valid = m.valid;
   labels.reason = m.reason;
-  labels.candidate_set = set;
   labels.num_semidense_points = m.num_semidense_points;
   labels.crop_faces = m.crop_faces;
   labels.scoring_box = Eigen::AlignedBox3d(Eigen::Vector3d(m.scoring_box[0], m.scoring_box[1], m.scoring_box[2]),
@@ -267,8 +266,6 @@ oracle::SnippetLabels FromMessage(const nbv_msg_OracleLabels& m, const oracle::C
   labels.before = {m.accuracy_before, m.completeness_before, m.points_before};
   for (uint32_t c = 0; c < m.rri._length; ++c) {
     oracle::CandidateLabel label;
-    label.shell_index = set.kept.at(c);
-    label.T_world_cam = set.shell.at(label.shell_index).T_world_cam;
     label.valid = m.candidate_valid._buffer[c];
     label.reason = m.candidate_reason._buffer[c];
     label.rri = m.rri._buffer[c];
@@ -280,6 +277,15 @@ oracle::SnippetLabels FromMessage(const nbv_msg_OracleLabels& m, const oracle::C
   }
   labels.times = {m.timings_ms[0], m.timings_ms[1], m.timings_ms[2], m.timings_ms[3], m.timings_ms[4]};
   return labels;
+}
+
+void AttachCandidates(const oracle::CandidateSet& set, oracle::SnippetLabels* labels) {
+  labels->candidate_set = set;
+  for (size_t c = 0; c < labels->candidates.size(); ++c) {
+    oracle::CandidateLabel& label = labels->candidates[c];
+    label.shell_index = set.kept.at(c);
+    label.T_world_cam = set.shell.at(static_cast<size_t>(label.shell_index)).T_world_cam;
+  }
 }
 
 }  // namespace nbv::components

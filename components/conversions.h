@@ -1,7 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
 
-#include <any>
 #include <cstdint>
 #include <deque>
 #include <memory>
@@ -65,8 +64,12 @@ oracle::CandidateSet FromMessage(const nbv_msg_CandidateSet& msg);
 // Labels travel without the renders and the candidate set (on its own topic).
 std::unique_ptr<Outgoing<nbv_msg_OracleLabels>> ToMessage(const oracle::SnippetLabels& labels,
                                                           const geometry::CameraModel& camera);
-// Rebuilds SnippetLabels from the labels and the candidate set they were computed for.
-oracle::SnippetLabels FromMessage(const nbv_msg_OracleLabels& msg, const oracle::CandidateSet& set);
+// Rebuilds SnippetLabels from a labels message; the candidates' shell indices and poses, and the
+// candidate set itself, come from the CandidateSet they were computed for (AttachCandidates), which
+// may arrive later.
+oracle::SnippetLabels FromMessage(const nbv_msg_OracleLabels& msg);
+// Throws std::out_of_range if the set does not match the labels (fewer kept candidates).
+void AttachCandidates(const oracle::CandidateSet& set, oracle::SnippetLabels* labels);
 geometry::CameraModel CameraFromMessage(const nbv_msg_CameraModel& msg);
 
 }  // namespace nbv::components

@@ -54,9 +54,7 @@ class StoreWriterNode {
       labels_reader_.Take([&](const nbv_msg_OracleLabels& msg) {
         Work& work = work_[{msg.scene_id, msg.snippet_id}];
         work.camera = std::make_unique<geometry::CameraModel>(CameraFromMessage(msg.camera));
-        work.labels_valid = msg.valid;
-        // The labels need their candidate set; keep the message content until both are here.
-        work.labels = std::make_unique<LabelsCopy>(msg);
+        work.labels = std::make_unique<oracle::SnippetLabels>(FromMessage(msg));
       });
       for (auto it = work_.begin(); it != work_.end();) {
         Work& work = it->second;
@@ -80,33 +78,16 @@ class StoreWriterNode {
   }
 
  private:
-  // A deep copy of an OracleLabels message (the loan is returned after Take).
-  struct LabelsCopy {
-    explicit LabelsCopy(const nbv_msg_OracleLabels& msg) {
-      // Rebuild through the library type and back: the one conversion path, no manual copy.
-      placeholder_set.kept.resize(msg.rri._length);
-      for (uint32_t c = 0; c < msg.rri._length; ++c) placeholder_set.kept[c] = static_cast<int>(c);
-      placeholder_set.shell.resize(msg.rri._length);
-      labels = FromMessage(msg, placeholder_set);
-    }
-    oracle::CandidateSet placeholder_set;
-    oracle::SnippetLabels labels;  // candidate poses and shell indices filled in Store()
-  };
   struct Work {
     std::unique_ptr<aria::Snippet> snippet;
     std::unique_ptr<oracle::CandidateSet> candidates;
-    std::unique_ptr<LabelsCopy> labels;
+    std::unique_ptr<oracle::SnippetLabels> labels;  // without candidates until both have arrived
     std::unique_ptr<geometry::CameraModel> camera;
-    bool labels_valid = false;
   };
 
   void Store(const SnippetKey& key, Work& work) {
-    oracle::SnippetLabels labels = work.labels->labels;
-    labels.candidate_set = *work.candidates;
-    for (size_t c = 0; c < labels.candidates.size(); ++c) {
-      labels.candidates[c].shell_index = work.candidates->kept.at(c);
-      labels.candidates[c].T_world_cam = work.candidates->shell.at(labels.candidates[c].shell_index).T_world_cam;
-    }
+    oracle::SnippetLabels& labels = *work.labels;
+    AttachCandidates(*work.candidates, &labels);
     const bool stored = labels.valid;
     if (stored) writer_.Add(store::MakeSample(*work.snippet, labels, *work.camera, {}));  // durable on return
     Outgoing<nbv_msg_StoreAck> ack;

@@ -41,6 +41,10 @@ FakeLabeledSnippet MakeFakeLabeledSnippet(const std::string& scene_id, int snipp
     candidate.T_world_cam = geometry::Rigid3d(Eigen::Quaterniond(rng.Normal(), rng.Normal(), rng.Normal(), rng.Normal()),
                                               Eigen::Vector3d(rng.Uniform(), rng.Uniform(), rng.Uniform()));
     l.candidate_set.shell.push_back(candidate);
+    oracle::Candidate rejected = candidate;  // every other shell draw was pruned
+    rejected.shell_index = 2 * c + 1;
+    rejected.rejection = oracle::RejectionReason::kTooCloseToMesh;
+    l.candidate_set.shell.push_back(rejected);
     l.candidate_set.kept.push_back(2 * c);
     oracle::CandidateLabel label;
     label.shell_index = 2 * c;

@@ -1,0 +1,63 @@
+// SPDX-License-Identifier: Apache-2.0
+// IDL <-> library conversions round-trip bit for bit (no DDS involved: the C structs only).
+#include "components/conversions.h"
+
+#include <catch2/catch.hpp>
+
+#include "aria/calibration.h"
+#include "oracle/labels_json.h"
+#include "tests/support/fake_sample.h"
+
+namespace nbv::components {
+namespace {
+
+TEST_CASE("Conversions: snippets round-trip exactly", "[components]") {
+  const testing::FakeLabeledSnippet fake = testing::MakeFakeLabeledSnippet("scene", 3);
+  const auto message = ToMessage(fake.snippet);
+  const aria::Snippet back = FromMessage(message->msg);
+  CHECK(back.scene_id == "scene");
+  CHECK(back.index == 3);
+  CHECK(back.timestamps_us == fake.snippet.timestamps_us);
+  REQUIRE(back.T_world_rig.size() == fake.snippet.T_world_rig.size());
+  for (size_t f = 0; f < back.T_world_rig.size(); ++f) {
+    CHECK(back.T_world_rig[f].rotation.coeffs() == fake.snippet.T_world_rig[f].rotation.coeffs());
+    CHECK(back.T_world_rig[f].translation == fake.snippet.T_world_rig[f].translation);
+  }
+  CHECK(back.points_world == fake.snippet.points_world);
+  CHECK(back.inv_dist_std == fake.snippet.inv_dist_std);
+  CHECK(back.num_observations == fake.snippet.num_observations);
+  CHECK(back.occupancy_bounds.min() == fake.snippet.occupancy_bounds.min());
+}
+
+TEST_CASE("Conversions: candidates and labels rebuild the same labels line", "[components]") {
+  const testing::FakeLabeledSnippet fake = testing::MakeFakeLabeledSnippet("scene", 4);
+  const auto candidates = ToMessage("scene", 4, fake.labels.candidate_set, "sig");
+  const auto labels = ToMessage(fake.labels, fake.camera);
+  oracle::SnippetLabels back = FromMessage(labels->msg);
+  AttachCandidates(FromMessage(candidates->msg), &back);
+  const geometry::CameraModel camera = CameraFromMessage(labels->msg.camera);
+  CHECK(oracle::SnippetLabelsJsonLine(back, fake.snippet, camera) ==
+        oracle::SnippetLabelsJsonLine(fake.labels, fake.snippet, fake.camera));
+  oracle::CandidateSet short_set = FromMessage(candidates->msg);
+  short_set.kept.pop_back();
+  CHECK_THROWS_AS(AttachCandidates(short_set, &back), std::out_of_range);
+}
+
+TEST_CASE("Conversions: meshes and calibrations", "[components]") {
+  geometry::TriangleMesh mesh;
+  mesh.vertices = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0.5f}};
+  mesh.faces = {{0, 1, 2}};
+  const geometry::CameraCalibration rgb = aria::AseRgbCalibration();
+  const auto message = ToMessage("s", mesh, rgb);
+  const geometry::TriangleMesh back = MeshFromMessage(message->msg);
+  CHECK(back.vertices == mesh.vertices);
+  CHECK(back.faces == mesh.faces);
+  const geometry::CameraCalibration calibration = CalibrationFromMessage(message->msg.rgb);
+  CHECK(calibration.label == "camera-rgb");
+  CHECK(calibration.model.params() == rgb.model.params());
+  CHECK(calibration.model.valid_radius_px() == rgb.model.valid_radius_px());
+  CHECK(calibration.T_device_camera.rotation.coeffs() == rgb.T_device_camera.rotation.coeffs());
+}
+
+}  // namespace
+}  // namespace nbv::components
