@@ -81,6 +81,7 @@ class SensorReplay {
     auto mesh_message = ToMessage(scene->scene_id, mesh, *rgb);
     FillHeader(&mesh_message->msg.header, &mesh_message->storage, runtime_->name(), runtime_->NextSeq());
     mesh_writer_.Write(mesh_message->msg);
+    current_scene_ = scene->scene_id;
     scenes_.push_back(scene->scene_id);
     counts_.push_back(snippetizer->num_snippets());
     PublishDataset();
@@ -97,9 +98,18 @@ class SensorReplay {
         runtime_->Log("warning", "snippet writer blocked (back-pressure), retrying");
       }
       pending_.insert({scene->scene_id, i});
+      ++unacknowledged_in_scene_[scene->scene_id];
       ProcessAcks(std::chrono::milliseconds(0));
       if (period.count() > 0) std::this_thread::sleep_for(period);
     }
+    current_scene_.clear();
+    if (unacknowledged_in_scene_[scene->scene_id] == 0) DisposeMesh(scene->scene_id);
+  }
+
+  void DisposeMesh(const std::string& scene_id) {
+    nbv_msg_SceneMesh key_sample{};
+    key_sample.scene_id = const_cast<char*>(scene_id.c_str());
+    mesh_writer_.Dispose(key_sample);
   }
 
   void ProcessAcks(std::chrono::milliseconds wait) {
@@ -109,6 +119,8 @@ class SensorReplay {
       if (pending_.erase(key) == 0) return;
       ++acknowledged_;
       DisposeSnippet(&snippet_writer_, key);  // stored: late joiners no longer need it
+      // A scene's mesh goes once all its snippets are published and acknowledged.
+      if (--unacknowledged_in_scene_[key.first] == 0 && key.first != current_scene_) DisposeMesh(key.first);
     });
     runtime_->Heartbeat("running", acknowledged_, skipped_.size(), "");
   }
@@ -133,6 +145,8 @@ class SensorReplay {
   dds::Reader<nbv_msg_StoreAck> ack_reader_;
   dds::WaitSet waitset_;
   std::set<SnippetKey> pending_;
+  std::map<std::string, int> unacknowledged_in_scene_;
+  std::string current_scene_;  // the scene being published (its mesh stays)
   std::vector<std::string> scenes_, skipped_;
   std::vector<int32_t> counts_;
   uint64_t acknowledged_ = 0;
