@@ -4,7 +4,7 @@ find_package(LibArchive REQUIRED)
 nbv_add_library(store
   SOURCES sample.cc sample_schema.cc store_info.cc store_options.cc store_reader.cc store_verify.cc store_writer.cc
           tar_io.cc
-  DEPS nbv_oracle nlohmann_json::nlohmann_json)
+  DEPS nbv_oracle nbv_vin nlohmann_json::nlohmann_json)
 # libarchive is private: only tar_io.cc includes it.
 target_link_libraries(nbv_store PRIVATE LibArchive::LibArchive)
 

@@ -8,6 +8,7 @@
 #include "oracle/labels_json.h"
 #include "util/errors.h"
 #include "util/npy.h"
+#include "vin/vin_features.h"
 
 namespace nbv::store {
 namespace {
@@ -92,10 +93,32 @@ Sample MakeSample(const aria::Snippet& snippet, const oracle::SnippetLabels& lab
   put("candidates_num_points", NpyBytes<int32_t>({count}, points));
   put("candidates_hit_ratio", NpyBytes<float>({count}, hit_ratio));
   for (const std::string& block : blocks) {
-    if (block != "depths") throw ConfigError("unknown optional store block '" + block + "'; known: depths");
-    std::vector<float> depths;
-    for (const oracle::CandidateRender& render : labels.renders) depths.insert(depths.end(), render.depth_m.begin(), render.depth_m.end());
-    put("depths", NpyBytes<float>({count, camera.height(), camera.width()}, depths));
+    if (block == "depths") {
+      std::vector<float> depths;
+      for (const oracle::CandidateRender& render : labels.renders) {
+        depths.insert(depths.end(), render.depth_m.begin(), render.depth_m.end());
+      }
+      put("depths", NpyBytes<float>({count, camera.height(), camera.width()}, depths));
+    } else if (block == "vin_features") {
+      const vin::FeatureOptions options;
+      std::vector<geometry::Rigid3d> cameras;
+      for (const oracle::CandidateLabel& c : labels.candidates) cameras.push_back(c.T_world_cam);
+      const vin::SnippetFeatures features = vin::ComputeSnippetFeatures(snippet, cameras, camera, options);
+      const int64_t v = options.grid_size, g = options.semidense_grid;
+      put("vin_T_world_voxel", NpyBytes<double>({3, 4}, Pose34(features.field.T_world_voxel)));
+      put("vin_scene_field", NpyBytes<float>({vin::kNumSceneChannels, v, v, v}, features.field.channels));
+      std::vector<float> stats, voxel_stats;
+      for (size_t c = 0; c < cameras.size(); ++c) {
+        stats.insert(stats.end(), features.semidense_stats[c].begin(), features.semidense_stats[c].end());
+        voxel_stats.insert(voxel_stats.end(), features.voxel_stats[c].begin(), features.voxel_stats[c].end());
+      }
+      put("vin_semidense_stats", NpyBytes<float>({count, 5}, stats));
+      put("vin_semidense_grid", NpyBytes<float>({count, 3, g, g}, features.semidense_grids));
+      put("vin_voxel_valid", NpyBytes<float>({count}, features.voxel_valid));
+      put("vin_voxel_stats", NpyBytes<float>({count, 5}, voxel_stats));
+    } else {
+      throw ConfigError("unknown optional store block '" + block + "'; known: depths, vin_features");
+    }
   }
 
   // meta.json: the labels line (ids, camera, shell counts, CD before, per-candidate reasons).

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "store/sample_schema.h"
 
+#include <algorithm>
+
 namespace nbv::store {
 
 const std::vector<FieldSpec>& SampleFields() {
@@ -24,13 +26,24 @@ const std::vector<FieldSpec>& SampleFields() {
       {"candidates_num_points", "<i4", {"C"}, "oracle", "|P_q|"},
       {"candidates_hit_ratio", "<f4", {"C"}, "oracle", "valid pixels / camera pixels"},
       {"depths", "<f4", {"C", "H", "W"}, "depths", "candidate depth maps, z in m, 0 = invalid"},
+      {"vin_T_world_voxel", "<f8", {"3", "4"}, "vin_features", "voxel frame (x left, y forward, z down)"},
+      {"vin_scene_field", "<f4", {"6", "V", "V", "V"}, "vin_features",
+       "occ_pr, occ_input, counts_norm, unknown, free, new_surface_prior; [channel][z][y][x]"},
+      {"vin_semidense_stats", "<f4", {"C", "5"}, "vin_features", "coverage, empty, visibility, depth mean, depth std"},
+      {"vin_semidense_grid", "<f4", {"C", "3", "G", "G"}, "vin_features", "occupancy, depth mean, depth std per bin"},
+      {"vin_voxel_valid", "<f4", {"C"}, "vin_features", "counts_norm at the candidate centre"},
+      {"vin_voxel_stats", "<f4", {"C", "5"}, "vin_features", "projection statistics of the pooled voxel centres"},
   };
   return kFields;
 }
 
 const std::vector<std::string>& OptionalBlocks() {
-  static const std::vector<std::string> kBlocks = {"depths"};
+  static const std::vector<std::string> kBlocks = {"depths", "vin_features"};
   return kBlocks;
+}
+
+bool IsOptionalBlock(const std::string& block) {
+  return std::find(OptionalBlocks().begin(), OptionalBlocks().end(), block) != OptionalBlocks().end();
 }
 
 }  // namespace nbv::store

@@ -20,9 +20,10 @@ struct FieldSpec {
   std::string description;
 };
 
-// Every field of format version 1, in member order. Optional blocks: "depths".
+// Every field of format version 1. Optional blocks: "depths", "vin_features".
 const std::vector<FieldSpec>& SampleFields();
 // The optional blocks a store may declare in its manifest.
 const std::vector<std::string>& OptionalBlocks();
+bool IsOptionalBlock(const std::string& block);
 
 }  // namespace nbv::store

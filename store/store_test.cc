@@ -47,14 +47,14 @@ std::vector<T> Values(const NpyArray& array) {
 TEST_CASE("Store: every field round-trips through the shards", "[store]") {
   TempDir dir;
   StoreOptions options = SmallShards();
-  options.blocks = {"depths"};
+  options.blocks = {"depths", "vin_features"};
   BuildStore(dir.File("s"), {0, 1, 2, 3, 4, 5, 6}, 4, options);
   const StoreReader reader(dir.File("s"));
   REQUIRE(reader.records().size() == 7);
   CHECK(reader.manifest()["shards"].size() == 3);
   for (int i = 0; i < 7; ++i) {
     const testing::FakeLabeledSnippet fake = testing::MakeFakeLabeledSnippet("scene" + std::to_string(i % 4), i);
-    const Sample expected = MakeSample(fake.snippet, fake.labels, fake.camera, {"depths"});
+    const Sample expected = MakeSample(fake.snippet, fake.labels, fake.camera, {"depths", "vin_features"});
     const LoadedSample loaded = reader.Load(expected.key);
     REQUIRE(loaded.members.size() == expected.members.size());
     for (const auto& [name, bytes] : expected.members) {
@@ -67,7 +67,10 @@ TEST_CASE("Store: every field round-trips through the shards", "[store]") {
     CHECK(rri.back() == fake.labels.candidates.back().rri);
     const std::vector<double> poses = Values<double>(loaded.Array("candidates_T_world_cam"));
     CHECK(poses[3] == fake.labels.candidates[0].T_world_cam.translation.x());
-    CHECK(loaded.Array("depths").shape == std::vector<int64_t>{static_cast<int64_t>(fake.labels.candidates.size()), 6, 8});
+    const int64_t candidates = static_cast<int64_t>(fake.labels.candidates.size());
+    CHECK(loaded.Array("depths").shape == std::vector<int64_t>{candidates, 6, 8});
+    CHECK(loaded.Array("vin_scene_field").shape == std::vector<int64_t>{6, 48, 48, 48});
+    CHECK(loaded.Array("vin_semidense_grid").shape == std::vector<int64_t>{candidates, 3, 12, 12});
     const nlohmann::json meta = nlohmann::json::parse(loaded.Meta());
     CHECK(meta["snippet_id"] == i);
     CHECK(meta["candidates"].size() == fake.labels.candidates.size());

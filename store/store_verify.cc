@@ -24,7 +24,7 @@ void CheckSample(const std::string& shard, const std::string& key, const std::ma
                  const std::vector<std::string>& blocks, std::vector<StoreProblem>* problems) {
   std::map<std::string, int64_t> sizes;
   for (const FieldSpec& field : SampleFields()) {
-    const bool optional = field.block == "depths";
+    const bool optional = IsOptionalBlock(field.block);
     const bool declared = !optional || std::find(blocks.begin(), blocks.end(), field.block) != blocks.end();
     const auto it = members.find(field.name + ".npy");
     if (it == members.end()) {

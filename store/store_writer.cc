@@ -42,7 +42,7 @@ json OptionsJson(const StoreOptions& o) {
 json SchemaJson(const std::vector<std::string>& blocks) {
   json fields = json::array();
   for (const FieldSpec& field : SampleFields()) {
-    const bool optional = field.block == "depths";
+    const bool optional = IsOptionalBlock(field.block);
     if (optional && std::find(blocks.begin(), blocks.end(), field.block) == blocks.end()) continue;
     fields.push_back({{"name", field.name},
                       {"member", "<key>." + field.name + ".npy"},

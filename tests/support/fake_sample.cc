@@ -64,10 +64,10 @@ FakeLabeledSnippet MakeFakeLabeledSnippet(const std::string& scene_id, int snipp
   return fake;
 }
 
-store::Sample FakeSample(const std::string& scene_id, int snippet_index, bool with_depths) {
+store::Sample FakeSample(const std::string& scene_id, int snippet_index, bool with_blocks) {
   const FakeLabeledSnippet fake = MakeFakeLabeledSnippet(scene_id, snippet_index);
   return store::MakeSample(fake.snippet, fake.labels, fake.camera,
-                           with_depths ? std::vector<std::string>{"depths"} : std::vector<std::string>{});
+                           with_blocks ? std::vector<std::string>{"depths", "vin_features"} : std::vector<std::string>{});
 }
 
 }  // namespace nbv::testing

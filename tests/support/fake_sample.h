@@ -19,7 +19,7 @@ struct FakeLabeledSnippet {
 };
 FakeLabeledSnippet MakeFakeLabeledSnippet(const std::string& scene_id, int snippet_index);
 
-// MakeSample of the fake snippet (with the depths block when asked).
-store::Sample FakeSample(const std::string& scene_id, int snippet_index, bool with_depths = false);
+// MakeSample of the fake snippet (with the optional depths and vin_features blocks when asked).
+store::Sample FakeSample(const std::string& scene_id, int snippet_index, bool with_blocks = false);
 
 }  // namespace nbv::testing

@@ -1,0 +1,242 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "vin/vin_features.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "geometry/rig_frames.h"
+#include "util/errors.h"
+
+namespace nbv::vin {
+
+bool FeatureOptions::Check(std::string* error) const {
+  auto fail = [error](const std::string& text) {
+    *error = "FeatureOptions::" + text;
+    return false;
+  };
+  if (grid_size < 2) return fail("grid_size = " + std::to_string(grid_size) + "; violated: grid_size >= 2");
+  if (!(half_extent_m > 0)) return fail("half_extent_m; violated: half_extent_m > 0");
+  if (semidense_grid < 1 || pool_grid < 1) return fail("semidense_grid, pool_grid; violated: >= 1");
+  if (max_points < 1) return fail("max_points; violated: max_points >= 1");
+  if (carve_frame_stride < 1) return fail("carve_frame_stride; violated: >= 1");
+  if (!(max_observations > 0 && max_inv_dist_std > 0)) return fail("max_observations, max_inv_dist_std; violated: > 0");
+  return true;
+}
+
+geometry::Rigid3d VoxelFrame(const geometry::Rigid3d& T_world_last_rig) {
+  const Eigen::Matrix3d luf = geometry::GravityAlign(geometry::RotateYawCw90(T_world_last_rig)).RotationMatrix();
+  Eigen::Matrix3d voxel;
+  voxel.col(0) = luf.col(0);   // left
+  voxel.col(1) = luf.col(2);   // forward
+  voxel.col(2) = -luf.col(1);  // down
+  return geometry::Rigid3d(voxel, T_world_last_rig.translation);
+}
+
+bool SceneField::VoxelOf(const Eigen::Vector3d& p, int* x, int* y, int* z) const {
+  const double voxel = 2.0 * half_extent_m / size;
+  const double fx = (p.x() + half_extent_m) / voxel, fy = p.y() / voxel, fz = (p.z() + half_extent_m) / voxel;
+  if (!(fx >= 0 && fy >= 0 && fz >= 0 && fx < size && fy < size && fz < size)) return false;
+  *x = static_cast<int>(fx);
+  *y = static_cast<int>(fy);
+  *z = static_cast<int>(fz);
+  return true;
+}
+
+Eigen::Vector3d SceneField::VoxelCentre(int x, int y, int z) const {
+  const double voxel = 2.0 * half_extent_m / size;
+  return Eigen::Vector3d(-half_extent_m + (x + 0.5) * voxel, (y + 0.5) * voxel, -half_extent_m + (z + 0.5) * voxel);
+}
+
+double SceneField::Sample(int channel, const Eigen::Vector3d& p_world) const {
+  const Eigen::Vector3d p = T_world_voxel.Inverse() * p_world;
+  const double voxel = 2.0 * half_extent_m / size;
+  // Continuous voxel coordinates of the point, relative to voxel centres.
+  const Eigen::Vector3d f((p.x() + half_extent_m) / voxel - 0.5, p.y() / voxel - 0.5, (p.z() + half_extent_m) / voxel - 0.5);
+  if (!(f.minCoeff() >= -0.5 && f.maxCoeff() <= size - 0.5)) return 0.0;
+  const Eigen::Vector3d clamped = f.cwiseMax(0.0).cwiseMin(size - 1.0);
+  const int x0 = std::min(size - 2, static_cast<int>(clamped.x())), y0 = std::min(size - 2, static_cast<int>(clamped.y())),
+            z0 = std::min(size - 2, static_cast<int>(clamped.z()));
+  const Eigen::Vector3d t = clamped - Eigen::Vector3d(x0, y0, z0);
+  double value = 0;
+  for (int corner = 0; corner < 8; ++corner) {
+    const int dx = corner & 1, dy = (corner >> 1) & 1, dz = (corner >> 2) & 1;
+    value += at(channel, x0 + dx, y0 + dy, z0 + dz) * (dx ? t.x() : 1 - t.x()) * (dy ? t.y() : 1 - t.y()) *
+             (dz ? t.z() : 1 - t.z());
+  }
+  return value;
+}
+
+SceneField ComputeSceneField(const aria::Snippet& snippet, const FeatureOptions& options) {
+  std::string error;
+  if (!options.Check(&error)) throw ConfigError(error);
+  if (snippet.T_world_rig.empty()) throw std::invalid_argument("ComputeSceneField: snippet has no frames");
+  SceneField field;
+  field.size = options.grid_size;
+  field.half_extent_m = options.half_extent_m;
+  field.T_world_voxel = VoxelFrame(snippet.last_T_world_rig());
+  const int n = field.size;
+  const size_t cells = static_cast<size_t>(n) * n * n;
+  field.channels.assign(kNumSceneChannels * cells, 0.0f);
+  auto index = [n](int x, int y, int z) { return (static_cast<size_t>(z) * n + y) * n + x; };
+  float* occupied = &field.channels[kOccupiedByPoints * cells];
+  std::vector<double> counts(cells, 0.0);
+  std::vector<uint8_t> observed(cells, 0);
+  const geometry::Rigid3d T_voxel_world = field.T_world_voxel.Inverse();
+  std::vector<Eigen::Vector3d> points_voxel;
+  points_voxel.reserve(snippet.num_points());
+  for (size_t i = 0; i < snippet.num_points(); ++i) {
+    points_voxel.push_back(T_voxel_world * snippet.points_world[i].cast<double>());
+    int x, y, z;
+    if (!field.VoxelOf(points_voxel.back(), &x, &y, &z)) continue;
+    occupied[index(x, y, z)] = 1.0f;
+    counts[index(x, y, z)] += std::max(1, snippet.num_observations.empty() ? 1 : snippet.num_observations[i]);
+  }
+  // Free space: march from the frames' positions towards the points they face, marking the voxels
+  // passed before the point's own voxel.
+  const double step = 0.5 * 2.0 * options.half_extent_m / n;
+  for (size_t f = 0; f < snippet.T_world_rig.size(); f += options.carve_frame_stride) {
+    const Eigen::Vector3d origin = T_voxel_world * snippet.T_world_rig[f].translation;
+    const Eigen::Vector3d forward = T_voxel_world.rotation * snippet.T_world_rig[f].RotationMatrix().col(2);
+    for (const Eigen::Vector3d& p : points_voxel) {
+      const Eigen::Vector3d ray = p - origin;
+      const double length = ray.norm();
+      if (length > options.carve_range_m || length < 1e-6 || ray.dot(forward) <= 0) continue;
+      int px, py, pz;
+      const bool point_inside = field.VoxelOf(p, &px, &py, &pz);
+      const int steps = static_cast<int>(length / step);
+      for (int k = 0; k < steps; ++k) {
+        int x, y, z;
+        if (!field.VoxelOf(origin + ray * (k * step / length), &x, &y, &z)) continue;
+        if (point_inside && x == px && y == py && z == pz) break;
+        observed[index(x, y, z)] = 1;
+      }
+    }
+  }
+  const double max_count = *std::max_element(counts.begin(), counts.end());
+  for (int z = 0; z < n; ++z) {
+    for (int y = 0; y < n; ++y) {
+      for (int x = 0; x < n; ++x) {
+        const size_t i = index(x, y, z);
+        float prior = occupied[i];
+        for (int dz = -1; dz <= 1 && prior < 0.5f; ++dz) {
+          for (int dy = -1; dy <= 1 && prior < 0.5f; ++dy) {
+            for (int dx = -1; dx <= 1 && prior < 0.5f; ++dx) {
+              const int nx = x + dx, ny = y + dy, nz = z + dz;
+              if (nx >= 0 && ny >= 0 && nz >= 0 && nx < n && ny < n && nz < n && occupied[index(nx, ny, nz)] > 0) prior = 0.5f;
+            }
+          }
+        }
+        const float counts_norm =
+            max_count > 0 ? static_cast<float>(std::clamp(std::log1p(counts[i]) / std::log1p(max_count), 0.0, 1.0)) : 0.0f;
+        const float unknown = 1.0f - counts_norm;
+        field.channels[kOccupancyPrior * cells + i] = prior;
+        field.channels[kCountsNorm * cells + i] = counts_norm;
+        field.channels[kUnknown * cells + i] = unknown;
+        field.channels[kFree * cells + i] = observed[i] && occupied[i] == 0 ? 1.0f : 0.0f;
+        field.channels[kNewSurfacePrior * cells + i] = unknown * prior;
+      }
+    }
+  }
+  return field;
+}
+
+std::array<float, 5> ProjectionStats::ToArray() const {
+  return {static_cast<float>(coverage), static_cast<float>(empty_fraction), static_cast<float>(visibility),
+          static_cast<float>(depth_mean), static_cast<float>(depth_std)};
+}
+
+float ReliabilityWeight(int num_observations, float inv_dist_std, const FeatureOptions& options) {
+  const double count = std::clamp(std::log1p(std::max(0, num_observations)) / std::log1p(options.max_observations), 0.0, 1.0);
+  const double certainty = std::clamp(1.0 - inv_dist_std / options.max_inv_dist_std, 0.0, 1.0);
+  return static_cast<float>(count * certainty);
+}
+
+ProjectionStats ProjectPoints(const std::vector<Eigen::Vector3f>& points, const std::vector<float>& weights,
+                              const geometry::CameraModel& camera, const geometry::Rigid3d& T_world_cam, int grid_size,
+                              std::vector<float>* grid) {
+  const geometry::Rigid3d T_cam_world = T_world_cam.Inverse();
+  const int bins = grid_size * grid_size;
+  std::vector<int> count(bins, 0);
+  std::vector<double> sum(bins, 0.0), sum2(bins, 0.0);
+  double weight_finite = 0, weight_valid = 0, depth_sum = 0, depth_sum2 = 0;
+  for (size_t i = 0; i < points.size(); ++i) {
+    if (!points[i].allFinite()) continue;
+    const double w = weights.empty() ? 1.0 : weights[i];
+    weight_finite += w;
+    const Eigen::Vector3d p = T_cam_world * points[i].cast<double>();
+    if (!(p.z() > 0)) continue;
+    if (camera.type() == geometry::CameraModelType::kFisheye624 &&
+        std::atan2(std::hypot(p.x(), p.y()), p.z()) > camera.max_solid_angle_rad()) {
+      continue;
+    }
+    const Eigen::Vector2d uv = camera.ProjectUnchecked(p);
+    if (!(uv.x() >= 0 && uv.x() < camera.width() && uv.y() >= 0 && uv.y() < camera.height())) continue;
+    weight_valid += w;
+    depth_sum += w * p.z();
+    depth_sum2 += w * p.z() * p.z();
+    const int bx = std::min(grid_size - 1, static_cast<int>(uv.x() * grid_size / camera.width()));
+    const int by = std::min(grid_size - 1, static_cast<int>(uv.y() * grid_size / camera.height()));
+    const int bin = by * grid_size + bx;
+    ++count[bin];
+    sum[bin] += p.z();
+    sum2[bin] += p.z() * p.z();
+  }
+  ProjectionStats stats;
+  const int covered = static_cast<int>(std::count_if(count.begin(), count.end(), [](int c) { return c > 0; }));
+  stats.coverage = static_cast<double>(covered) / bins;
+  stats.empty_fraction = 1.0 - stats.coverage;
+  stats.visibility = weight_finite > 0 ? weight_valid / weight_finite : 0.0;
+  if (weight_valid > 0) {
+    stats.depth_mean = depth_sum / weight_valid;
+    stats.depth_std = std::sqrt(std::max(0.0, depth_sum2 / weight_valid - stats.depth_mean * stats.depth_mean));
+  }
+  if (grid != nullptr) {
+    grid->assign(3 * static_cast<size_t>(bins), 0.0f);
+    for (int bin = 0; bin < bins; ++bin) {
+      if (count[bin] == 0) continue;
+      const double mean = sum[bin] / count[bin];
+      (*grid)[bin] = 1.0f;
+      (*grid)[bins + bin] = static_cast<float>(mean);
+      (*grid)[2 * bins + bin] = static_cast<float>(std::sqrt(std::max(0.0, sum2[bin] / count[bin] - mean * mean)));
+    }
+  }
+  return stats;
+}
+
+SnippetFeatures ComputeSnippetFeatures(const aria::Snippet& snippet, const std::vector<geometry::Rigid3d>& T_world_cams,
+                                       const geometry::CameraModel& camera, const FeatureOptions& options) {
+  SnippetFeatures features;
+  features.field = ComputeSceneField(snippet, options);
+  // A deterministic subset of at most max_points points, with their reliability weights.
+  const size_t stride = std::max<size_t>(1, (snippet.num_points() + options.max_points - 1) / options.max_points);
+  std::vector<Eigen::Vector3f> points;
+  std::vector<float> weights;
+  for (size_t i = 0; i < snippet.num_points(); i += stride) {
+    points.push_back(snippet.points_world[i]);
+    weights.push_back(ReliabilityWeight(snippet.num_observations.empty() ? 1 : snippet.num_observations[i],
+                                        snippet.inv_dist_std.empty() ? 0.0f : snippet.inv_dist_std[i], options));
+  }
+  // Pooled voxel centres: the centres of the G_pool^3 coarse cells of the cube, in the world frame.
+  std::vector<Eigen::Vector3f> pooled;
+  const double coarse = 2.0 * options.half_extent_m / options.pool_grid;
+  for (int z = 0; z < options.pool_grid; ++z) {
+    for (int y = 0; y < options.pool_grid; ++y) {
+      for (int x = 0; x < options.pool_grid; ++x) {
+        const Eigen::Vector3d centre(-options.half_extent_m + (x + 0.5) * coarse, (y + 0.5) * coarse,
+                                     -options.half_extent_m + (z + 0.5) * coarse);
+        pooled.push_back((features.field.T_world_voxel * centre).cast<float>());
+      }
+    }
+  }
+  for (const geometry::Rigid3d& T_world_cam : T_world_cams) {
+    std::vector<float> grid;
+    features.semidense_stats.push_back(
+        ProjectPoints(points, weights, camera, T_world_cam, options.semidense_grid, &grid).ToArray());
+    features.semidense_grids.insert(features.semidense_grids.end(), grid.begin(), grid.end());
+    features.voxel_valid.push_back(static_cast<float>(features.field.Sample(kCountsNorm, T_world_cam.translation)));
+    features.voxel_stats.push_back(ProjectPoints(pooled, {}, camera, T_world_cam, options.semidense_grid, nullptr).ToArray());
+  }
+  return features;
+}
+
+}  // namespace nbv::vin

@@ -1,0 +1,101 @@
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "aria/snippets.h"
+#include "geometry/camera_model.h"
+#include "geometry/rigid3d.h"
+
+namespace nbv::vin {
+
+// Parameter-free inputs of the VIN v3 scorer (paper VII-B, E, F, G, H), computed once per snippet
+// from its semi-dense points and poses and the candidates' poses, with the oracle's camera model.
+// EVL cannot run here, so the scene field is a geometric voxel backbone with EVL's contract.
+struct FeatureOptions {
+  int grid_size = 48;              // V: voxels per side
+  double half_extent_m = 2.0;      // the cube spans [-2, 2] x [0, 4] x [-2, 2] m in the voxel frame
+  int semidense_grid = 12;         // G_sem: image grid of the projection statistics and grid CNN
+  int max_points = 16384;          // P_max: semi-dense points projected (a deterministic stride subset)
+  int pool_grid = 5;               // G_pool: coarse voxel grid of the voxel-projection statistics
+  double carve_range_m = 6.0;      // free-space carving reaches points this close to a frame
+  int carve_frame_stride = 5;      // carve from every n-th frame of the snippet
+  double max_observations = 40.0;  // n_obs normalisation (original cache statistics)
+  double max_inv_dist_std = 0.011; // inv_dist_std normalisation (p95 of the original cache)
+
+  bool Check(std::string* error) const;
+};
+
+// Scene-field channels, in this order (6, as the paper's parameter count assumes).
+enum SceneChannel {
+  kOccupancyPrior = 0,    // occ_pr: occupied voxels dilated by one voxel (our choice, docs/vin.md)
+  kOccupiedByPoints = 1,  // occ_input / V_surf: a P_t point lies in the voxel
+  kCountsNorm = 2,        // eq. 30: log1p(counts) / log1p(max counts), counts = observations of its points
+  kUnknown = 3,           // eq. 31: 1 - counts_norm (in place of EVL's centerness)
+  kFree = 4,              // eq. 32: observed (carved by a ray to a point) and not occupied
+  kNewSurfacePrior = 5,   // eq. 31: unknown * occ_pr
+  kNumSceneChannels = 6,
+};
+
+// Voxel frame: the last rig pose after RotateYawCw90, gravity-aligned, with axes relabelled so that
+// x is left, y forward and z down; the cube [-2,2] x [0,4] x [-2,2] lies ahead of the wearer.
+geometry::Rigid3d VoxelFrame(const geometry::Rigid3d& T_world_last_rig);
+
+struct SceneField {
+  geometry::Rigid3d T_world_voxel;
+  int size = 48;
+  double half_extent_m = 2.0;
+  std::vector<float> channels;  // [channel][z][y][x], kNumSceneChannels * size^3
+
+  float at(int channel, int x, int y, int z) const {
+    return channels[((static_cast<size_t>(channel) * size + z) * size + y) * size + x];
+  }
+  // Voxel indices of a voxel-frame point, false when outside the cube.
+  bool VoxelOf(const Eigen::Vector3d& p_voxel, int* x, int* y, int* z) const;
+  Eigen::Vector3d VoxelCentre(int x, int y, int z) const;  // in the voxel frame
+  // Trilinear sample of a channel at a world point; 0 outside the cube.
+  double Sample(int channel, const Eigen::Vector3d& p_world) const;
+};
+
+SceneField ComputeSceneField(const aria::Snippet& snippet, const FeatureOptions& options);
+
+// Per-candidate projection statistics (eq. 37): coverage and empty fraction of the G_sem x G_sem
+// grid, (reliability-weighted) visibility fraction (eq. 39), depth mean and std over valid points.
+struct ProjectionStats {
+  double coverage = 0, empty_fraction = 1, visibility = 0, depth_mean = 0, depth_std = 0;
+  std::array<float, 5> ToArray() const;
+};
+
+// Projects points (world) into a candidate (T_world_cam, RDF) with the camera model; a point is
+// valid when finite, in front (z > 0) and inside [0, W) x [0, H) (eq. 38). `weights` may be empty
+// (uniform). `grid` (optional) receives the 3 x G x G occupancy / depth mean / depth std grid of the
+// valid points (unweighted, as the original's grid CNN input).
+ProjectionStats ProjectPoints(const std::vector<Eigen::Vector3f>& points, const std::vector<float>& weights,
+                              const geometry::CameraModel& camera, const geometry::Rigid3d& T_world_cam, int grid_size,
+                              std::vector<float>* grid);
+
+// Reliability weight of a semi-dense point: normalised observation count times (1 - normalised
+// inverse-distance uncertainty), both clamped to [0, 1]. (The original multiplies by the normalised
+// uncertainty itself, which favours the least reliable points; see docs/vin.md.)
+float ReliabilityWeight(int num_observations, float inv_dist_std, const FeatureOptions& options);
+
+// Everything the VIN needs per snippet besides the network: the scene field and, per candidate,
+// the semi-dense projection statistics and grid, the voxel evidence at the centre (v_q) and the
+// statistics of the pooled voxel centres' projection (FiLM input).
+struct SnippetFeatures {
+  SceneField field;
+  std::vector<std::array<float, 5>> semidense_stats;  // per candidate
+  std::vector<float> semidense_grids;                 // per candidate 3 x G x G
+  std::vector<float> voxel_valid;                     // per candidate: counts_norm at the centre
+  std::vector<std::array<float, 5>> voxel_stats;      // per candidate
+};
+
+SnippetFeatures ComputeSnippetFeatures(const aria::Snippet& snippet, const std::vector<geometry::Rigid3d>& T_world_cams,
+                                       const geometry::CameraModel& camera, const FeatureOptions& options);
+
+}  // namespace nbv::vin

@@ -1,0 +1,132 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "vin/vin_features.h"
+
+#include <catch2/catch.hpp>
+
+#include "geometry/rig_frames.h"
+
+namespace nbv::vin {
+namespace {
+
+using Eigen::Vector3d;
+using Eigen::Vector3f;
+
+// A raw Aria device at the origin, upright, looking along world +Y: x down, y left, z forward.
+geometry::Rigid3d Device() {
+  Eigen::Matrix3d R;
+  R.col(0) = -Vector3d::UnitZ();
+  R.col(1) = -Vector3d::UnitX();
+  R.col(2) = Vector3d::UnitY();
+  return geometry::Rigid3d(R, Vector3d::Zero());
+}
+
+aria::Snippet TwoPointSnippet() {
+  aria::Snippet snippet;
+  snippet.scene_id = "s";
+  for (int f = 0; f < 20; ++f) {
+    snippet.T_world_rig.push_back(Device());
+    snippet.timestamps_us.push_back(f * 100000);
+  }
+  snippet.points_world = {Vector3f(0, 2.04f, 0), Vector3f(0.5f, 3, -0.2f)};
+  snippet.num_observations = {3, 1};
+  snippet.inv_dist_std = {0.001f, 0.002f};
+  snippet.dist_std = {0.01f, 0.01f};
+  return snippet;
+}
+
+TEST_CASE("VIN features: the voxel frame is left / forward / down at the last rig pose", "[vin]") {
+  const Eigen::Matrix3d R = VoxelFrame(Device()).RotationMatrix();
+  CHECK((R.col(0) - (-Vector3d::UnitX())).norm() < 1e-9);  // left
+  CHECK((R.col(1) - Vector3d::UnitY()).norm() < 1e-9);     // forward
+  CHECK((R.col(2) - (-Vector3d::UnitZ())).norm() < 1e-9);  // down
+}
+
+TEST_CASE("VIN features: scene-field channels on a known configuration", "[vin]") {
+  FeatureOptions options;
+  const SceneField field = ComputeSceneField(TwoPointSnippet(), options);
+  REQUIRE(field.channels.size() == 6u * 48 * 48 * 48);
+  int x0, y0, z0, x1, y1, z1;
+  const geometry::Rigid3d T_voxel_world = field.T_world_voxel.Inverse();
+  REQUIRE(field.VoxelOf(T_voxel_world * Vector3d(0, 2.04, 0), &x0, &y0, &z0));
+  REQUIRE(field.VoxelOf(T_voxel_world * Vector3d(0.5, 3, -0.2), &x1, &y1, &z1));
+  CHECK(field.at(kOccupiedByPoints, x0, y0, z0) == 1.0f);
+  CHECK(field.at(kCountsNorm, x0, y0, z0) == 1.0f);  // the most observed voxel
+  CHECK(field.at(kCountsNorm, x1, y1, z1) == Approx(std::log1p(1.0) / std::log1p(3.0)));
+  CHECK(field.at(kUnknown, x1, y1, z1) == Approx(1.0 - std::log1p(1.0) / std::log1p(3.0)));
+  CHECK(field.at(kOccupancyPrior, x0, y0, z0) == 1.0f);
+  CHECK(field.at(kOccupancyPrior, x0 + 1, y0, z0) == 0.5f);  // dilated by one voxel
+  CHECK(field.at(kNewSurfacePrior, x0 + 1, y0, z0) == Approx(0.5f * field.at(kUnknown, x0 + 1, y0, z0)));
+  // Free space: carved between the camera and the point, not at the point, not elsewhere.
+  int xm, ym, zm;
+  REQUIRE(field.VoxelOf(T_voxel_world * Vector3d(0, 1, 0), &xm, &ym, &zm));
+  CHECK(field.at(kFree, xm, ym, zm) == 1.0f);
+  CHECK(field.at(kFree, x0, y0, z0) == 0.0f);
+  CHECK(field.at(kFree, x0, y0 + 5, z0) == 0.0f);  // beyond the point
+  CHECK(field.at(kFree, 0, 0, 0) == 0.0f);
+  CHECK(field.at(kOccupiedByPoints, 0, 0, 0) == 0.0f);
+  CHECK(field.at(kUnknown, 0, 0, 0) == 1.0f);
+  // Trilinear sampling: full evidence at the most observed voxel's centre, none outside the cube.
+  CHECK(field.Sample(kCountsNorm, field.T_world_voxel * field.VoxelCentre(x0, y0, z0)) == Approx(1.0));
+  CHECK(field.Sample(kCountsNorm, Vector3d(0, -3, 0)) == 0.0);
+}
+
+TEST_CASE("VIN features: projection statistics and grid on hand-made points", "[vin]") {
+  const geometry::CameraModel camera = geometry::CameraModel::Pinhole(50, 50, 59.5, 59.5, 120, 120);
+  std::vector<Vector3f> plane;  // fills the whole image at depth 2
+  for (int v = 0; v < 120; v += 2) {
+    for (int u = 0; u < 120; u += 2) {
+      plane.emplace_back((u + 0.25f - 59.5f) / 50 * 2, (v + 0.25f - 59.5f) / 50 * 2, 2.0f);
+    }
+  }
+  std::vector<float> grid;
+  ProjectionStats stats = ProjectPoints(plane, {}, camera, geometry::Rigid3d(), 12, &grid);
+  CHECK(stats.coverage == 1.0);
+  CHECK(stats.empty_fraction == 0.0);
+  CHECK(stats.visibility == 1.0);
+  CHECK(stats.depth_mean == Approx(2.0));
+  CHECK(stats.depth_std == Approx(0.0).margin(1e-6));
+  REQUIRE(grid.size() == 3u * 144);
+  CHECK(grid[0] == 1.0f);
+  CHECK(grid[144 + 77] == Approx(2.0f));
+  // Half the points behind the camera: visibility halves unless they weigh nothing.
+  std::vector<Vector3f> mixed = plane;
+  std::vector<float> weights(plane.size(), 1.0f);
+  for (const Vector3f& p : plane) {
+    mixed.emplace_back(p.x(), p.y(), -2.0f);
+    weights.push_back(0.0f);
+  }
+  CHECK(ProjectPoints(mixed, {}, camera, geometry::Rigid3d(), 12, nullptr).visibility == Approx(0.5));
+  CHECK(ProjectPoints(mixed, weights, camera, geometry::Rigid3d(), 12, nullptr).visibility == Approx(1.0));
+  // Points in one corner: one bin of 144.
+  const std::vector<Vector3f> corner = {Vector3f(-1.15f, -1.15f, 1.0f)};
+  stats = ProjectPoints(corner, {}, camera, geometry::Rigid3d(), 12, nullptr);
+  CHECK(stats.coverage == Approx(1.0 / 144));
+  CHECK(ProjectPoints({Vector3f(NAN, 0, 1)}, {}, camera, geometry::Rigid3d(), 12, nullptr).visibility == 0.0);
+}
+
+TEST_CASE("VIN features: reliability weights and per-candidate features", "[vin]") {
+  const FeatureOptions options;
+  CHECK(ReliabilityWeight(40, 0.0f, options) == Approx(1.0f));
+  CHECK(ReliabilityWeight(40, 0.011f, options) == Approx(0.0f).margin(1e-6));
+  CHECK(ReliabilityWeight(0, 0.0f, options) == 0.0f);
+  CHECK(ReliabilityWeight(5, 0.004f, options) < ReliabilityWeight(5, 0.001f, options));
+  const aria::Snippet snippet = TwoPointSnippet();
+  const geometry::CameraModel camera = geometry::CameraModel::Pinhole(50, 50, 59.5, 59.5, 120, 120);
+  // An RDF camera at the rig looking at the points, and one far outside the voxel cube.
+  Eigen::Matrix3d R;
+  R.col(0) = Vector3d::UnitX();
+  R.col(1) = -Vector3d::UnitZ();
+  R.col(2) = Vector3d::UnitY();
+  const std::vector<geometry::Rigid3d> cameras = {geometry::Rigid3d(R, Vector3d(0, 2.0, 0)),
+                                                  geometry::Rigid3d(R, Vector3d(20, 0, 0))};
+  const SnippetFeatures features = ComputeSnippetFeatures(snippet, cameras, camera, options);
+  REQUIRE(features.semidense_stats.size() == 2);
+  CHECK(features.semidense_grids.size() == 2u * 3 * 144);
+  CHECK(features.semidense_stats[0][2] == Approx(1.0));  // both points visible
+  CHECK(features.voxel_valid[0] > 0.0f);                 // next to the most observed voxel
+  CHECK(features.voxel_valid[1] == 0.0f);                // outside the cube
+  CHECK(features.voxel_stats[0][0] > 0.0f);              // pooled centres ahead are in view
+}
+
+}  // namespace
+}  // namespace nbv::vin
