@@ -89,7 +89,22 @@ SceneField ComputeSceneField(const aria::Snippet& snippet, const FeatureOptions&
     int x, y, z;
     if (!field.VoxelOf(points_voxel.back(), &x, &y, &z)) continue;
     occupied[index(x, y, z)] = 1.0f;
-    counts[index(x, y, z)] += std::max(1, snippet.num_observations.empty() ? 1 : snippet.num_observations[i]);
+  }
+  // Observation counts, as EVL's: how many of the snippet's frames have the voxel centre within
+  // range and field of view (no occlusion test; the carving below is occlusion-aware).
+  const double min_cos = std::cos(options.view_half_angle_deg * M_PI / 180.0);
+  for (const geometry::Rigid3d& pose : snippet.T_world_rig) {
+    const Eigen::Vector3d origin = T_voxel_world * pose.translation;
+    const Eigen::Vector3d forward = T_voxel_world.rotation * pose.RotationMatrix().col(2);
+    for (int z = 0; z < n; ++z) {
+      for (int y = 0; y < n; ++y) {
+        for (int x = 0; x < n; ++x) {
+          const Eigen::Vector3d ray = field.VoxelCentre(x, y, z) - origin;
+          const double length = ray.norm();
+          if (length <= options.carve_range_m && ray.dot(forward) >= min_cos * length) counts[index(x, y, z)] += 1.0;
+        }
+      }
+    }
   }
   // Free space: march from the frames' positions towards the points they face, marking the voxels
   // passed before the point's own voxel.

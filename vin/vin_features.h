@@ -23,7 +23,8 @@ struct FeatureOptions {
   int semidense_grid = 12;         // G_sem: image grid of the projection statistics and grid CNN
   int max_points = 16384;          // P_max: semi-dense points projected (a deterministic stride subset)
   int pool_grid = 5;               // G_pool: coarse voxel grid of the voxel-projection statistics
-  double carve_range_m = 6.0;      // free-space carving reaches points this close to a frame
+  double carve_range_m = 6.0;      // free-space carving and view counts reach this far from a frame, m
+  double view_half_angle_deg = 70.0;  // a frame sees a voxel within this angle of its forward axis
   int carve_frame_stride = 5;      // carve from every n-th frame of the snippet
   double max_observations = 40.0;  // n_obs normalisation (original cache statistics)
   double max_inv_dist_std = 0.011; // inv_dist_std normalisation (p95 of the original cache)
@@ -35,7 +36,7 @@ struct FeatureOptions {
 enum SceneChannel {
   kOccupancyPrior = 0,    // occ_pr: occupied voxels dilated by one voxel (our choice, docs/vin.md)
   kOccupiedByPoints = 1,  // occ_input / V_surf: a P_t point lies in the voxel
-  kCountsNorm = 2,        // eq. 30: log1p(counts) / log1p(max counts), counts = observations of its points
+  kCountsNorm = 2,        // eq. 30: log1p(counts) / log1p(max counts), counts = frames that see the voxel
   kUnknown = 3,           // eq. 31: 1 - counts_norm (in place of EVL's centerness)
   kFree = 4,              // eq. 32: observed (carved by a ray to a point) and not occupied
   kNewSurfacePrior = 5,   // eq. 31: unknown * occ_pr

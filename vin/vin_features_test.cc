@@ -50,9 +50,13 @@ TEST_CASE("VIN features: scene-field channels on a known configuration", "[vin]"
   REQUIRE(field.VoxelOf(T_voxel_world * Vector3d(0, 2.04, 0), &x0, &y0, &z0));
   REQUIRE(field.VoxelOf(T_voxel_world * Vector3d(0.5, 3, -0.2), &x1, &y1, &z1));
   CHECK(field.at(kOccupiedByPoints, x0, y0, z0) == 1.0f);
-  CHECK(field.at(kCountsNorm, x0, y0, z0) == 1.0f);  // the most observed voxel
-  CHECK(field.at(kCountsNorm, x1, y1, z1) == Approx(std::log1p(1.0) / std::log1p(3.0)));
-  CHECK(field.at(kUnknown, x1, y1, z1) == Approx(1.0 - std::log1p(1.0) / std::log1p(3.0)));
+  CHECK(field.at(kCountsNorm, x0, y0, z0) == 1.0f);  // seen by all 20 frames
+  CHECK(field.at(kUnknown, x0, y0, z0) == 0.0f);
+  // Behind the rig (y < 0 is outside the cube) and far to the side: not seen.
+  int xs, ys, zs;
+  REQUIRE(field.VoxelOf(T_voxel_world * Vector3d(1.9, 0.2, 0), &xs, &ys, &zs));
+  CHECK(field.at(kCountsNorm, xs, ys, zs) == 0.0f);
+  CHECK(field.at(kUnknown, xs, ys, zs) == 1.0f);
   CHECK(field.at(kOccupancyPrior, x0, y0, z0) == 1.0f);
   CHECK(field.at(kOccupancyPrior, x0 + 1, y0, z0) == 0.5f);  // dilated by one voxel
   CHECK(field.at(kNewSurfacePrior, x0 + 1, y0, z0) == Approx(0.5f * field.at(kUnknown, x0 + 1, y0, z0)));
@@ -64,8 +68,7 @@ TEST_CASE("VIN features: scene-field channels on a known configuration", "[vin]"
   CHECK(field.at(kFree, x0, y0 + 5, z0) == 0.0f);  // beyond the point
   CHECK(field.at(kFree, 0, 0, 0) == 0.0f);
   CHECK(field.at(kOccupiedByPoints, 0, 0, 0) == 0.0f);
-  CHECK(field.at(kUnknown, 0, 0, 0) == 1.0f);
-  // Trilinear sampling: full evidence at the most observed voxel's centre, none outside the cube.
+  // Trilinear sampling: full evidence at a voxel all frames see, none outside the cube.
   CHECK(field.Sample(kCountsNorm, field.T_world_voxel * field.VoxelCentre(x0, y0, z0)) == Approx(1.0));
   CHECK(field.Sample(kCountsNorm, Vector3d(0, -3, 0)) == 0.0);
 }
@@ -123,7 +126,7 @@ TEST_CASE("VIN features: reliability weights and per-candidate features", "[vin]
   REQUIRE(features.semidense_stats.size() == 2);
   CHECK(features.semidense_grids.size() == 2u * 3 * 144);
   CHECK(features.semidense_stats[0][2] == Approx(1.0));  // both points visible
-  CHECK(features.voxel_valid[0] > 0.0f);                 // next to the most observed voxel
+  CHECK(features.voxel_valid[0] == Approx(1.0f));        // in view of every frame
   CHECK(features.voxel_valid[1] == 0.0f);                // outside the cube
   CHECK(features.voxel_stats[0][0] > 0.0f);              // pooled centres ahead are in view
 }
