@@ -1,7 +1,7 @@
 # SPDX-License-Identifier: Apache-2.0
 # Only this folder includes <dds/dds.h>: the DDS wrapper, the IDL conversions and the components.
 nbv_add_library(components_dds
-  SOURCES conversions.cc dds/dds.cc dds/qos_profiles.cc runtime.cc topic_registry.cc
+  SOURCES conversions.cc dds/dds.cc dds/qos_profiles.cc pipeline_topics.cc runtime.cc topic_registry.cc
   DEPS nbv_idl nbv_oracle CLI11::CLI11)
 
 foreach(component sensor_replay candidate_generator mesh_oracle store_writer)

@@ -6,6 +6,7 @@
 #include <memory>
 
 #include "components/conversions.h"
+#include "components/pipeline_topics.h"
 #include "components/runtime.h"
 #include "components/snippet_key.h"
 #include "geometry/mesh_raycaster.h"
@@ -22,12 +23,10 @@ class CandidateGeneratorNode {
         oracle_(oracle),
         mesh_options_(mesh),
         signature_(signature),
-        mesh_topic_(runtime->participant(), &nbv_msg_SceneMesh_desc, dds::kSceneMeshTopic, dds::WorkItemQos()),
-        snippet_topic_(runtime->participant(), &nbv_msg_Snippet_desc, dds::kSnippetTopic, dds::WorkItemQos()),
-        candidates_topic_(runtime->participant(), &nbv_msg_CandidateSet_desc, dds::kCandidatesTopic, dds::WorkItemQos()),
-        mesh_reader_(runtime->participant(), mesh_topic_, dds::WorkItemQos()),
-        snippet_reader_(runtime->participant(), snippet_topic_, dds::WorkItemQos()),
-        candidates_writer_(runtime->participant(), candidates_topic_, dds::WorkItemQos()),
+        topics_(runtime->participant()),
+        mesh_reader_(runtime->participant(), topics_.scene_mesh, dds::WorkItemQos()),
+        snippet_reader_(runtime->participant(), topics_.snippets, dds::WorkItemQos()),
+        candidates_writer_(runtime->participant(), topics_.candidates, dds::WorkItemQos()),
         waitset_(runtime->participant()) {
     waitset_.Attach(mesh_reader_.get());
     waitset_.Attach(snippet_reader_.get());
@@ -90,7 +89,7 @@ class CandidateGeneratorNode {
   oracle::OracleOptions oracle_;
   oracle::MeshOptions mesh_options_;
   std::string signature_;
-  dds::Topic mesh_topic_, snippet_topic_, candidates_topic_;
+  PipelineTopics topics_;
   dds::Reader<nbv_msg_SceneMesh> mesh_reader_;
   dds::Reader<nbv_msg_Snippet> snippet_reader_;
   dds::Writer<nbv_msg_CandidateSet> candidates_writer_;

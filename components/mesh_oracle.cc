@@ -6,6 +6,7 @@
 #include <memory>
 
 #include "components/conversions.h"
+#include "components/pipeline_topics.h"
 #include "components/runtime.h"
 #include "components/snippet_key.h"
 #include "oracle/oracle_parameters.h"
@@ -23,14 +24,11 @@ class MeshOracleNode {
         mesh_options_(mesh),
         shard_(shard),
         shards_(shards),
-        mesh_topic_(runtime->participant(), &nbv_msg_SceneMesh_desc, dds::kSceneMeshTopic, dds::WorkItemQos()),
-        snippet_topic_(runtime->participant(), &nbv_msg_Snippet_desc, dds::kSnippetTopic, dds::WorkItemQos()),
-        candidates_topic_(runtime->participant(), &nbv_msg_CandidateSet_desc, dds::kCandidatesTopic, dds::WorkItemQos()),
-        labels_topic_(runtime->participant(), &nbv_msg_OracleLabels_desc, dds::kOracleLabelsTopic, dds::WorkItemQos()),
-        mesh_reader_(runtime->participant(), mesh_topic_, dds::WorkItemQos()),
-        snippet_reader_(runtime->participant(), snippet_topic_, dds::WorkItemQos()),
-        candidates_reader_(runtime->participant(), candidates_topic_, dds::WorkItemQos()),
-        labels_writer_(runtime->participant(), labels_topic_, dds::WorkItemQos()),
+        topics_(runtime->participant()),
+        mesh_reader_(runtime->participant(), topics_.scene_mesh, dds::WorkItemQos()),
+        snippet_reader_(runtime->participant(), topics_.snippets, dds::WorkItemQos()),
+        candidates_reader_(runtime->participant(), topics_.candidates, dds::WorkItemQos()),
+        labels_writer_(runtime->participant(), topics_.oracle_labels, dds::WorkItemQos()),
         waitset_(runtime->participant()) {
     for (const dds_entity_t reader : {mesh_reader_.get(), snippet_reader_.get(), candidates_reader_.get()}) {
       waitset_.Attach(reader);
@@ -110,7 +108,7 @@ class MeshOracleNode {
   oracle::OracleOptions oracle_;
   oracle::MeshOptions mesh_options_;
   int shard_, shards_;
-  dds::Topic mesh_topic_, snippet_topic_, candidates_topic_, labels_topic_;
+  PipelineTopics topics_;
   dds::Reader<nbv_msg_SceneMesh> mesh_reader_;
   dds::Reader<nbv_msg_Snippet> snippet_reader_;
   dds::Reader<nbv_msg_CandidateSet> candidates_reader_;

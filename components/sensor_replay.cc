@@ -10,6 +10,7 @@
 
 #include "aria/scene.h"
 #include "components/conversions.h"
+#include "components/pipeline_topics.h"
 #include "components/runtime.h"
 #include "components/snippet_key.h"
 #include "geometry/ply_io.h"
@@ -29,14 +30,11 @@ class SensorReplay {
   SensorReplay(Runtime* runtime, const ReplayOptions& options)
       : runtime_(runtime),
         options_(options),
-        mesh_topic_(runtime->participant(), &nbv_msg_SceneMesh_desc, dds::kSceneMeshTopic, dds::WorkItemQos()),
-        dataset_topic_(runtime->participant(), &nbv_msg_Dataset_desc, dds::kDatasetTopic, dds::WorkItemQos()),
-        snippet_topic_(runtime->participant(), &nbv_msg_Snippet_desc, dds::kSnippetTopic, dds::WorkItemQos()),
-        ack_topic_(runtime->participant(), &nbv_msg_StoreAck_desc, dds::kStoreAckTopic, dds::WorkItemQos()),
-        mesh_writer_(runtime->participant(), mesh_topic_, dds::WorkItemQos()),
-        dataset_writer_(runtime->participant(), dataset_topic_, dds::WorkItemQos()),
-        snippet_writer_(runtime->participant(), snippet_topic_, dds::WorkItemQos()),
-        ack_reader_(runtime->participant(), ack_topic_, dds::WorkItemQos()),
+        topics_(runtime->participant()),
+        mesh_writer_(runtime->participant(), topics_.scene_mesh, dds::WorkItemQos()),
+        dataset_writer_(runtime->participant(), topics_.dataset, dds::WorkItemQos()),
+        snippet_writer_(runtime->participant(), topics_.snippets, dds::WorkItemQos()),
+        ack_reader_(runtime->participant(), topics_.store_acks, dds::WorkItemQos()),
         waitset_(runtime->participant()) {
     waitset_.Attach(ack_reader_.get());
   }
@@ -138,7 +136,7 @@ class SensorReplay {
 
   Runtime* runtime_;
   ReplayOptions options_;
-  dds::Topic mesh_topic_, dataset_topic_, snippet_topic_, ack_topic_;
+  PipelineTopics topics_;
   dds::Writer<nbv_msg_SceneMesh> mesh_writer_;
   dds::Writer<nbv_msg_Dataset> dataset_writer_;
   dds::Writer<nbv_msg_Snippet> snippet_writer_;

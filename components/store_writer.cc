@@ -7,6 +7,7 @@
 #include <set>
 
 #include "components/conversions.h"
+#include "components/pipeline_topics.h"
 #include "components/runtime.h"
 #include "components/snippet_key.h"
 #include "oracle/oracle_parameters.h"
@@ -23,16 +24,12 @@ class StoreWriterNode {
       : runtime_(runtime),
         store_dir_(store_dir),
         writer_(store_dir, options),
-        dataset_topic_(runtime->participant(), &nbv_msg_Dataset_desc, dds::kDatasetTopic, dds::WorkItemQos()),
-        snippet_topic_(runtime->participant(), &nbv_msg_Snippet_desc, dds::kSnippetTopic, dds::WorkItemQos()),
-        candidates_topic_(runtime->participant(), &nbv_msg_CandidateSet_desc, dds::kCandidatesTopic, dds::WorkItemQos()),
-        labels_topic_(runtime->participant(), &nbv_msg_OracleLabels_desc, dds::kOracleLabelsTopic, dds::WorkItemQos()),
-        ack_topic_(runtime->participant(), &nbv_msg_StoreAck_desc, dds::kStoreAckTopic, dds::WorkItemQos()),
-        dataset_reader_(runtime->participant(), dataset_topic_, dds::WorkItemQos()),
-        snippet_reader_(runtime->participant(), snippet_topic_, dds::WorkItemQos()),
-        candidates_reader_(runtime->participant(), candidates_topic_, dds::WorkItemQos()),
-        labels_reader_(runtime->participant(), labels_topic_, dds::WorkItemQos()),
-        ack_writer_(runtime->participant(), ack_topic_, dds::WorkItemQos()),
+        topics_(runtime->participant()),
+        dataset_reader_(runtime->participant(), topics_.dataset, dds::WorkItemQos()),
+        snippet_reader_(runtime->participant(), topics_.snippets, dds::WorkItemQos()),
+        candidates_reader_(runtime->participant(), topics_.candidates, dds::WorkItemQos()),
+        labels_reader_(runtime->participant(), topics_.oracle_labels, dds::WorkItemQos()),
+        ack_writer_(runtime->participant(), topics_.store_acks, dds::WorkItemQos()),
         waitset_(runtime->participant()) {
     for (const dds_entity_t reader : {dataset_reader_.get(), snippet_reader_.get(), candidates_reader_.get(),
                                       labels_reader_.get()}) {
@@ -104,7 +101,7 @@ class StoreWriterNode {
   Runtime* runtime_;
   std::string store_dir_;
   store::StoreWriter writer_;
-  dds::Topic dataset_topic_, snippet_topic_, candidates_topic_, labels_topic_, ack_topic_;
+  PipelineTopics topics_;
   dds::Reader<nbv_msg_Dataset> dataset_reader_;
   dds::Reader<nbv_msg_Snippet> snippet_reader_;
   dds::Reader<nbv_msg_CandidateSet> candidates_reader_;

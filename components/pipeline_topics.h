@@ -1,0 +1,16 @@
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+
+#include "components/dds/dds.h"
+
+namespace nbv::components {
+
+// The work-item topics of the labeling pipeline, created once per participant with their one QoS
+// profile (components/dds/qos_profiles.h); each component makes readers and writers on the ones it uses.
+struct PipelineTopics {
+  explicit PipelineTopics(const dds::Participant& participant);
+
+  dds::Topic scene_mesh, dataset, snippets, candidates, oracle_labels, store_acks;
+};
+
+}  // namespace nbv::components
