@@ -1,0 +1,152 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "vin/vin_model.h"
+
+#include <cmath>
+#include <string>
+
+namespace nbv::vin {
+namespace {
+
+namespace F = torch::nn::functional;
+
+// Learnable Fourier features: [cos(x W^T), sin(x W^T)] / sqrt(2 F) for W of F x D.
+torch::Tensor FourierFeatures(const torch::Tensor& x, const torch::Tensor& frequencies) {
+  const torch::Tensor projected = torch::matmul(x, frequencies.t());
+  return torch::cat({torch::cos(projected), torch::sin(projected)}, -1) / std::sqrt(2.0 * frequencies.size(0));
+}
+
+}  // namespace
+
+bool VinModelOptions::Check(std::string* error) const {
+  auto fail = [error](const std::string& text) {
+    *error = "VinModelOptions::" + text;
+    return false;
+  };
+  if (scene_channels < 1) return fail("scene_channels; violated: >= 1");
+  if (field_dim % field_groups != 0 || field_dim % 4 != 0) return fail("field_dim; violated: divisible by field_groups and 4");
+  if (field_dim % attention_heads != 0) return fail("attention_heads; violated: divides field_dim");
+  if (num_classes < 2) return fail("num_classes; violated: >= 2");
+  if (semidense_grid < 3) return fail("semidense_grid; violated: >= 3");
+  if (!(head_dropout >= 0 && head_dropout < 1)) return fail("head_dropout; violated: 0 <= p < 1");
+  return true;
+}
+
+torch::Tensor CoralLevels(const torch::Tensor& labels, int num_classes) {
+  const torch::Tensor thresholds = torch::arange(num_classes - 1, labels.options().dtype(torch::kLong));
+  return (labels.unsqueeze(-1).to(torch::kLong) > thresholds).to(torch::kFloat);
+}
+
+torch::Tensor CoralProbabilities(const torch::Tensor& logits) {
+  const torch::Tensor s = torch::sigmoid(logits);
+  const int64_t k = logits.size(-1);
+  const torch::Tensor first = 1 - s.narrow(-1, 0, 1);
+  const torch::Tensor middle = s.narrow(-1, 0, k - 1) - s.narrow(-1, 1, k - 1);
+  const torch::Tensor last = s.narrow(-1, k - 1, 1);
+  const torch::Tensor probabilities = torch::cat({first, middle, last}, -1).clamp_min(0);
+  return probabilities / probabilities.sum(-1, true).clamp_min(1e-12);
+}
+
+torch::Tensor CoralLoss(const torch::Tensor& logits, const torch::Tensor& labels) {
+  const torch::Tensor levels = CoralLevels(labels, static_cast<int>(logits.size(-1)) + 1);
+  // -[t log s + (1 - t) log(1 - s)] with log s = logsigmoid(l), log(1 - s) = logsigmoid(l) - l.
+  const torch::Tensor per_threshold = -(levels * F::logsigmoid(logits) + (1 - levels) * (F::logsigmoid(logits) - logits));
+  return per_threshold.sum(-1).mean();
+}
+
+VinModelImpl::VinModelImpl(const VinModelOptions& options) : options_(options) {
+  std::string error;
+  if (!options.Check(&error)) throw std::invalid_argument(error);
+  const int fd = options.field_dim;
+  pose_log_scales_ = register_parameter("pose_log_scales", torch::zeros({2}));
+  pose_frequencies_ = register_parameter("pose_frequencies", torch::randn({options.pose_fourier, 9}));
+  pose_fc1_ = register_module("pose_fc1", torch::nn::Linear(2 * options.pose_fourier, options.pose_hidden));
+  pose_fc2_ = register_module("pose_fc2", torch::nn::Linear(options.pose_hidden, options.pose_dim));
+  field_conv_ = register_module("field_conv",
+                                torch::nn::Conv3d(torch::nn::Conv3dOptions(options.scene_channels, fd, 1).bias(false)));
+  field_norm_ = register_module("field_norm", torch::nn::GroupNorm(options.field_groups, fd));
+  kv_proj_ = register_module("kv_proj", torch::nn::Linear(fd, fd));
+  q_proj_ = register_module("q_proj", torch::nn::Linear(options.pose_dim, fd));
+  position_frequencies_ = register_parameter("position_frequencies", torch::randn({options.position_fourier, 3}));
+  position_fc1_ = register_module("position_fc1", torch::nn::Linear(2 * options.position_fourier, 16));
+  position_fc2_ = register_module("position_fc2", torch::nn::Linear(16, options.position_fourier));
+  position_proj_ = register_module("position_proj", torch::nn::Linear(options.position_fourier, fd));
+  attention_ = register_module("attention", torch::nn::MultiheadAttention(torch::nn::MultiheadAttentionOptions(fd, options.attention_heads)));
+  query_norm_ = register_module("query_norm", torch::nn::LayerNorm(torch::nn::LayerNormOptions({fd})));
+  key_value_norm_ = register_module("key_value_norm", torch::nn::LayerNorm(torch::nn::LayerNormOptions({fd})));
+  mlp_norm_ = register_module("mlp_norm", torch::nn::LayerNorm(torch::nn::LayerNormOptions({fd})));
+  mlp_fc1_ = register_module("mlp_fc1", torch::nn::Linear(fd, 2 * fd));
+  mlp_fc2_ = register_module("mlp_fc2", torch::nn::Linear(2 * fd, fd));
+  film_ = register_module("film", torch::nn::Linear(5, 2 * fd));
+  film_norm_ = register_module("film_norm", torch::nn::GroupNorm(4, fd));
+  grid_conv1_ = register_module("grid_conv1",
+                                torch::nn::Conv2d(torch::nn::Conv2dOptions(3, options.grid_channels, 3).padding(1)));
+  grid_conv2_ = register_module("grid_conv2", torch::nn::Conv2d(torch::nn::Conv2dOptions(options.grid_channels, options.grid_channels, 3)));
+  grid_fc_ = register_module("grid_fc", torch::nn::Linear(4 * options.grid_channels, options.grid_dim));
+  const int head_input = options.pose_dim + fd + 5 + options.grid_dim;  // 77 with the defaults
+  head_fc1_ = register_module("head_fc1", torch::nn::Linear(head_input, options.head_hidden));
+  head_fc2_ = register_module("head_fc2", torch::nn::Linear(options.head_hidden, options.head_hidden));
+  coral_weight_ = register_module("coral_weight", torch::nn::Linear(torch::nn::LinearOptions(options.head_hidden, 1).bias(false)));
+  coral_bias_ = register_parameter("coral_bias", torch::zeros({options.num_classes - 1}));
+  dropout_ = register_module("dropout", torch::nn::Dropout(options.head_dropout));
+}
+
+int64_t VinModelImpl::NumParameters() const {
+  int64_t count = 0;
+  for (const torch::Tensor& p : parameters()) {
+    if (p.requires_grad()) count += p.numel();
+  }
+  return count;
+}
+
+torch::Tensor VinModelImpl::EncodePose(const torch::Tensor& T_rig_cam) {
+  const torch::Tensor scales = torch::exp(pose_log_scales_) + 1e-6;
+  const torch::Tensor translation = T_rig_cam.index({"...", torch::indexing::Slice(0, 3), 3});
+  // 6D rotation: the first two rows of R (PyTorch3D matrix_to_rotation_6d).
+  const torch::Tensor r6d = T_rig_cam.index({"...", torch::indexing::Slice(0, 2), torch::indexing::Slice(0, 3)}).flatten(-2);
+  const torch::Tensor pose = torch::cat({translation * scales[0], r6d * scales[1]}, -1);
+  return pose_fc2_(F::gelu(pose_fc1_(FourierFeatures(pose, pose_frequencies_))));
+}
+
+VinOutputs VinModelImpl::forward(const VinInputs& in) {
+  const int64_t batch = in.T_rig_cam.size(0), candidates = in.T_rig_cam.size(1);
+  const int fd = options_.field_dim;
+  const torch::Tensor pose = EncodePose(in.T_rig_cam);  // [B, Nq, 32]
+
+  // Scene field -> 5^3 tokens with positional keys; candidate poses query them.
+  const torch::Tensor field = F::gelu(field_norm_(field_conv_(in.scene_field)));
+  const torch::Tensor tokens = F::adaptive_avg_pool3d(field, F::AdaptiveAvgPool3dFuncOptions(options_.pool_grid))
+                                   .flatten(2)
+                                   .transpose(1, 2);  // [B, 125, fd]
+  const torch::Tensor positions =
+      position_proj_(position_fc2_(F::gelu(position_fc1_(FourierFeatures(in.token_positions, position_frequencies_)))));
+  const torch::Tensor values = key_value_norm_(kv_proj_(tokens));
+  const torch::Tensor keys = key_value_norm_(kv_proj_(tokens) + positions);
+  const torch::Tensor queries = query_norm_(q_proj_(pose));  // [B, Nq, fd]
+  // LibTorch's attention takes [sequence, batch, features].
+  const torch::Tensor attended =
+      std::get<0>(attention_(queries.transpose(0, 1), keys.transpose(0, 1), values.transpose(0, 1))).transpose(0, 1);
+  torch::Tensor global = queries + attended;
+  global = global + mlp_fc2_(F::gelu(mlp_fc1_(mlp_norm_(global))));
+  // Voxel-projection FiLM (eq. 36).
+  const std::vector<torch::Tensor> film = film_(in.voxel_stats).chunk(2, -1);
+  global = global * (1 + film[0]) + film[1];
+  global = film_norm_(global.reshape({batch * candidates, fd})).reshape({batch, candidates, fd});
+
+  // Semi-dense grid CNN.
+  const int g = options_.semidense_grid;
+  torch::Tensor grid = in.semidense_grid.reshape({batch * candidates, 3, g, g});
+  grid = F::gelu(grid_conv2_(F::gelu(grid_conv1_(grid))));
+  grid = grid_fc_(F::adaptive_avg_pool2d(grid, F::AdaptiveAvgPool2dFuncOptions(2)).flatten(1)).reshape({batch, candidates, -1});
+
+  torch::Tensor hidden = torch::cat({pose, global, in.semidense_stats, grid}, -1);
+  hidden = dropout_(F::gelu(head_fc1_(hidden)));
+  hidden = dropout_(F::gelu(head_fc2_(hidden)));
+  VinOutputs out;
+  out.logits = coral_weight_(hidden) + coral_bias_;
+  out.probabilities = CoralProbabilities(out.logits);
+  out.expected = torch::sigmoid(out.logits).sum(-1);
+  out.expected_normalized = out.expected / (options_.num_classes - 1);
+  return out;
+}
+
+}  // namespace nbv::vin
