@@ -1,0 +1,29 @@
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+
+#include <vector>
+
+namespace nbv::vin {
+
+// Evaluation metrics of the scorer (paper IX and appendix XVIII-B). Plain C++: no LibTorch.
+
+// Ranks from 1 with ties sharing their average rank.
+std::vector<double> AverageRanks(const std::vector<double>& values);
+
+// Spearman's rank correlation with average ranks for ties (the Pearson correlation of the ranks).
+// Returns 0 when either side is constant or there are fewer than two values.
+double Spearman(const std::vector<double>& a, const std::vector<double>& b);
+
+// Fraction of samples whose true class is among the k most probable classes. `probabilities`
+// holds num_classes values per sample, row-major.
+double TopKAccuracy(const std::vector<float>& probabilities, const std::vector<int>& labels, int num_classes, int k);
+
+// For one snippet: the oracle RRI of the candidate the scores rank first, divided by the best
+// oracle RRI (1 for a perfect pick; 0 when the best RRI is not positive).
+double BestPickFraction(const std::vector<double>& scores, const std::vector<double>& rri);
+
+// Fraction of samples whose CORAL cumulative probabilities sigmoid(logit_k) increase somewhere
+// along k (they should not). `logits` holds num_thresholds values per sample.
+double MonotonicityViolationRate(const std::vector<float>& logits, int num_thresholds);
+
+}  // namespace nbv::vin
