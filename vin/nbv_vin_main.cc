@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <iostream>
 
+#include "vin/vin_evaluation.h"
 #include "vin/vin_training.h"
 
 int main(int argc, char** argv) {
@@ -19,10 +20,19 @@ int main(int argc, char** argv) {
   train->add_option("--epochs", options.epochs, "Epochs")->capture_default_str();
   train->add_option("--lr", options.learning_rate, "AdamW learning rate")->capture_default_str();
   train->add_option("--seed", options.seed, "Seed")->capture_default_str();
+  std::string run, split = "test";
+  CLI::App* eval = app.add_subcommand("eval", "Compare the model with baselines and the oracle on a split (JSON table)");
+  eval->add_option("--store", store_dir, "Offline store with the vin_features block")->required();
+  eval->add_option("--model", run, "Run directory written by train (model.pt, bins.json, config.json)");
+  eval->add_option("--split", split, "Split to evaluate")->capture_default_str();
   CLI11_PARSE(app, argc, argv);
   try {
     torch::set_num_threads(2);
     const nbv::store::StoreReader reader(store_dir);
+    if (*eval) {
+      std::cout << EvaluationJson(Evaluate(reader, split, run), split) << "\n";
+      return 0;
+    }
     Train(reader, options, out, [&](const EpochMetrics& m) {
       std::fprintf(stderr, "[nbv_vin] epoch %d/%d: train loss %.4f, val loss %.4f (rel %.3f), Spearman %.3f, top-3 %.3f\n",
                    m.epoch, options.epochs, m.train_loss, m.val_loss, m.val_coral_relative, m.val_spearman, m.val_top3);

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "vin/vin_training.h"
 
+#include "vin/vin_evaluation.h"
+
 #include <catch2/catch.hpp>
 
 #include <filesystem>
@@ -36,6 +38,15 @@ TEST_CASE("VIN training: a short run on a tiny store lowers the loss and writes 
   for (const char* name : {"model.pt", "bins.json", "metrics.jsonl", "config.json"}) {
     CHECK(std::filesystem::exists(dir.File(std::string("run/") + name)));
   }
+  // The evaluation table compares the saved model with the baselines and the oracle.
+  const std::vector<MethodResult> results = Evaluate(reader, "train", dir.File("run"));
+  REQUIRE(results.size() == 5);
+  CHECK(results[0].method == "model");
+  CHECK(results[0].top3.has_value());
+  CHECK(results.back().method == "oracle");
+  CHECK(results.back().spearman == Approx(1.0));
+  CHECK(results.back().best_pick_fraction == Approx(1.0));
+  CHECK(EvaluationJson(results, "train").find("\"semidense_emptiness\"") != std::string::npos);
 }
 
 }  // namespace

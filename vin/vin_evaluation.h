@@ -1,0 +1,31 @@
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "store/store_reader.h"
+
+namespace nbv::vin {
+
+// One row of the evaluation table (paper IX): how a method ranks the candidates of a split.
+struct MethodResult {
+  std::string method;
+  double spearman = 0;               // over all valid candidates of the split
+  std::optional<double> top3;        // ordinal methods only (model, oracle)
+  double best_pick_fraction = 0;     // mean over snippets of RRI(top-1 pick) / best RRI
+  size_t candidates = 0;
+};
+
+// Compares on the same candidates: the trained model in run_dir (model.pt, bins.json, config.json;
+// empty: skipped), a seeded random ranking, a coverage heuristic (mean `unknown` evidence of the
+// voxels in the candidate's view cone), a semi-dense emptiness heuristic (the empty fraction of its
+// projection grid), and the oracle itself. Throws std::runtime_error for a missing vin_features
+// block or a run whose bins do not match its model.
+std::vector<MethodResult> Evaluate(const store::StoreReader& reader, const std::string& split, const std::string& run_dir,
+                                   uint64_t seed = 0);
+
+std::string EvaluationJson(const std::vector<MethodResult>& results, const std::string& split);
+
+}  // namespace nbv::vin
