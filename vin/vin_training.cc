@@ -28,13 +28,64 @@ torch::Tensor FromNpy(const NpyArray& array) {
   return tensor;
 }
 
-// [.., 3, 4] poses to [.., 4, 4].
-torch::Tensor Homogeneous(const torch::Tensor& pose34) {
-  auto sizes = pose34.sizes().vec();
-  sizes[sizes.size() - 2] = 1;
-  torch::Tensor last = torch::zeros(sizes, pose34.options());
-  last.index_put_({"...", 0, 3}, 1.0);
-  return torch::cat({pose34, last}, -2);
+}  // namespace
+
+VinInputs MakeInputs(const SnippetFeatures& features, const geometry::Rigid3d& T_world_reference,
+                     const std::vector<geometry::Rigid3d>& T_world_cams) {
+  const geometry::Rigid3d T_reference_world = T_world_reference.Inverse();
+  const int64_t count = static_cast<int64_t>(T_world_cams.size());
+  std::vector<float> poses;
+  for (const geometry::Rigid3d& T_world_cam : T_world_cams) {
+    const Eigen::Matrix4d m = (T_reference_world * T_world_cam).ToMatrix();
+    for (int r = 0; r < 4; ++r) {
+      for (int c = 0; c < 4; ++c) poses.push_back(static_cast<float>(m(r, c)));
+    }
+  }
+  // Pooled voxel centres in the reference frame, normalised by the half extent.
+  const SceneField& field = features.field;
+  const double cell = 2.0 * field.half_extent_m / kPoolGrid;
+  std::vector<float> positions;
+  for (int z = 0; z < kPoolGrid; ++z) {
+    for (int y = 0; y < kPoolGrid; ++y) {
+      for (int x = 0; x < kPoolGrid; ++x) {
+        const Eigen::Vector3d centre(-field.half_extent_m + (x + 0.5) * cell, (y + 0.5) * cell,
+                                     -field.half_extent_m + (z + 0.5) * cell);
+        const Eigen::Vector3d p = T_reference_world * (field.T_world_voxel * centre) / field.half_extent_m;
+        positions.insert(positions.end(), {static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z())});
+      }
+    }
+  }
+  std::vector<float> stats, voxel_stats;
+  for (int64_t c = 0; c < count; ++c) {
+    stats.insert(stats.end(), features.semidense_stats[c].begin(), features.semidense_stats[c].end());
+    voxel_stats.insert(voxel_stats.end(), features.voxel_stats[c].begin(), features.voxel_stats[c].end());
+  }
+  const int64_t v = field.size, g = static_cast<int64_t>(std::lround(std::sqrt(features.semidense_grids.size() / std::max<int64_t>(1, 3 * count))));
+  VinInputs in;
+  in.T_rig_cam = torch::tensor(poses).reshape({1, count, 4, 4});
+  in.token_positions = torch::tensor(positions).reshape({1, -1, 3});
+  in.scene_field = torch::tensor(field.channels).reshape({1, kNumSceneChannels, v, v, v});
+  in.semidense_stats = torch::tensor(stats).reshape({1, count, 5});
+  in.semidense_grid = torch::tensor(features.semidense_grids).reshape({1, count, 3, g, g});
+  in.voxel_stats = torch::tensor(voxel_stats).reshape({1, count, 5});
+  return in;
+}
+
+namespace {
+
+geometry::Rigid3d PoseFrom34(const double* m) {
+  Eigen::Matrix4d matrix = Eigen::Matrix4d::Identity();
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 4; ++c) matrix(r, c) = m[4 * r + c];
+  }
+  return geometry::Rigid3d::FromMatrix(matrix);
+}
+
+template <typename T>
+std::vector<T> Values(const NpyArray& array) {
+  std::vector<T> values(static_cast<size_t>(array.num_elements()));
+  std::memcpy(values.data(), array.data.data(), values.size() * sizeof(T));
+  return values;
 }
 
 }  // namespace
@@ -45,29 +96,27 @@ VinExample LoadExample(const store::StoreReader& reader, size_t position, const 
                              " has no vin_features block: rebuild it with nbv_label --store-blocks vin_features");
   }
   const store::LoadedSample sample = reader.Load(position);
-  const torch::Tensor reference = Homogeneous(FromNpy(sample.Array("T_world_reference")));   // [4, 4] double
-  const torch::Tensor cams = Homogeneous(FromNpy(sample.Array("candidates_T_world_cam")));   // [C, 4, 4]
-  const torch::Tensor voxel = Homogeneous(FromNpy(sample.Array("vin_T_world_voxel")));
-  const torch::Tensor reference_inverse = torch::inverse(reference);
-  VinExample example;
-  example.inputs.T_rig_cam = torch::matmul(reference_inverse, cams).to(torch::kFloat).unsqueeze(0);
-  // Pooled voxel centres in the reference frame, normalised by the half extent.
-  std::vector<double> centres;
-  const double cell = 2.0 * kHalfExtent / kPoolGrid;
-  for (int z = 0; z < kPoolGrid; ++z) {
-    for (int y = 0; y < kPoolGrid; ++y) {
-      for (int x = 0; x < kPoolGrid; ++x) {
-        centres.insert(centres.end(), {-kHalfExtent + (x + 0.5) * cell, (y + 0.5) * cell, -kHalfExtent + (z + 0.5) * cell, 1.0});
-      }
-    }
+  // The stored block is a SnippetFeatures; rebuild it and share MakeInputs with vin_scorer.
+  SnippetFeatures features;
+  const NpyArray field = sample.Array("vin_scene_field");
+  features.field.size = static_cast<int>(field.shape.at(1));
+  features.field.half_extent_m = kHalfExtent;
+  features.field.channels = Values<float>(field);
+  features.field.T_world_voxel = PoseFrom34(Values<double>(sample.Array("vin_T_world_voxel")).data());
+  const std::vector<float> stats = Values<float>(sample.Array("vin_semidense_stats"));
+  const std::vector<float> voxel_stats = Values<float>(sample.Array("vin_voxel_stats"));
+  for (size_t c = 0; c + 4 < stats.size(); c += 5) {
+    features.semidense_stats.push_back({stats[c], stats[c + 1], stats[c + 2], stats[c + 3], stats[c + 4]});
+    features.voxel_stats.push_back(
+        {voxel_stats[c], voxel_stats[c + 1], voxel_stats[c + 2], voxel_stats[c + 3], voxel_stats[c + 4]});
   }
-  const torch::Tensor voxel_points = torch::tensor(centres, torch::kDouble).reshape({-1, 4});
-  const torch::Tensor in_reference = torch::matmul(torch::matmul(reference_inverse, voxel), voxel_points.t()).t();
-  example.inputs.token_positions = (in_reference.narrow(1, 0, 3) / kHalfExtent).to(torch::kFloat).unsqueeze(0);
-  example.inputs.scene_field = FromNpy(sample.Array("vin_scene_field")).unsqueeze(0);
-  example.inputs.semidense_stats = FromNpy(sample.Array("vin_semidense_stats")).unsqueeze(0);
-  example.inputs.semidense_grid = FromNpy(sample.Array("vin_semidense_grid")).unsqueeze(0);
-  example.inputs.voxel_stats = FromNpy(sample.Array("vin_voxel_stats")).unsqueeze(0);
+  features.semidense_grids = Values<float>(sample.Array("vin_semidense_grid"));
+  features.voxel_valid = Values<float>(sample.Array("vin_voxel_valid"));
+  const std::vector<double> cams = Values<double>(sample.Array("candidates_T_world_cam"));
+  std::vector<geometry::Rigid3d> T_world_cams;
+  for (size_t c = 0; c + 11 < cams.size(); c += 12) T_world_cams.push_back(PoseFrom34(cams.data() + c));
+  VinExample example;
+  example.inputs = MakeInputs(features, PoseFrom34(Values<double>(sample.Array("T_world_reference")).data()), T_world_cams);
   const torch::Tensor rri = FromNpy(sample.Array("rri"));
   example.rri = rri.to(torch::kFloat).unsqueeze(0);
   std::vector<int64_t> labels;

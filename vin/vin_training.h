@@ -7,9 +7,15 @@
 
 #include "oracle/rri_binning.h"
 #include "store/store_reader.h"
+#include "vin/vin_features.h"
 #include "vin/vin_model.h"
 
 namespace nbv::vin {
+
+// Network inputs (B = 1) of one snippet from its parameter-free features and candidate poses; the
+// one place that turns features into tensors, for training, evaluation and vin_scorer.
+VinInputs MakeInputs(const SnippetFeatures& features, const geometry::Rigid3d& T_world_reference,
+                     const std::vector<geometry::Rigid3d>& T_world_cams);
 
 // One snippet of a store as network inputs (B = 1) with its labels. Needs the store's
 // vin_features block (nbv_label --store-blocks vin_features).
