@@ -15,3 +15,4 @@ target_link_libraries(nbv_launch_description PRIVATE yaml-cpp)
 nbv_add_executable(nbv_launch SOURCES launch/nbv_launch.cc DEPS nbv_launch_description CLI11::CLI11)
 
 nbv_add_test(nbv_components_test SOURCES conversions_test.cc DEPS nbv_components_dds nbv_fake_sample)
+nbv_add_executable(vin_scorer SOURCES vin_scorer.cc DEPS nbv_components_dds nbv_vin_model)

@@ -2,10 +2,13 @@
 #include "vin/vin_training.h"
 
 #include "vin/vin_evaluation.h"
+#include "vin/vin_scorer.h"
 
 #include <catch2/catch.hpp>
 
 #include <filesystem>
+#include <fstream>
+#include <numeric>
 
 #include "store/store_writer.h"
 #include "tests/support/fake_sample.h"
@@ -47,6 +50,30 @@ TEST_CASE("VIN training: a short run on a tiny store lowers the loss and writes 
   CHECK(results.back().spearman == Approx(1.0));
   CHECK(results.back().best_pick_fraction == Approx(1.0));
   CHECK(EvaluationJson(results, "train").find("\"semidense_emptiness\"") != std::string::npos);
+
+  // The online scorer loads the same run and scores a snippet's kept candidates.
+  VinScorer scorer(dir.File("run"));
+  const testing::FakeLabeledSnippet fake = testing::MakeFakeLabeledSnippet("scene0", 0);
+  std::vector<geometry::Rigid3d> poses;
+  for (const int index : fake.labels.candidate_set.kept) {
+    poses.push_back(fake.labels.candidate_set.shell.at(static_cast<size_t>(index)).T_world_cam);
+  }
+  REQUIRE_FALSE(poses.empty());
+  const CandidateScores scores = scorer.Score(fake.snippet, fake.labels.candidate_set.T_world_reference, poses, fake.camera);
+  REQUIRE(scores.expected_score.size() == poses.size());
+  REQUIRE(scores.probabilities.size() == poses.size() * 5);
+  for (size_t c = 0; c < poses.size(); ++c) {
+    CHECK(scores.expected_score[c] >= 0.0f);
+    CHECK(scores.expected_score[c] <= 1.0f);
+    const auto first = scores.probabilities.begin() + static_cast<long>(c * 5);
+    CHECK(std::accumulate(first, first + 5, 0.0) == Approx(1.0).margin(1e-4));
+  }
+  CHECK(scores.best_index < static_cast<int>(poses.size()));
+  CHECK(scorer.model_id().rfind("run@", 0) == 0);
+
+  // A run whose config disagrees with its bins is refused with the file named.
+  std::ofstream(dir.File("run/config.json")) << R"({"num_classes": 7})";
+  CHECK_THROWS_WITH(VinScorer(dir.File("run")), Catch::Contains("config.json"));
 }
 
 }  // namespace

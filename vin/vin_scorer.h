@@ -1,0 +1,42 @@
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "aria/snippets.h"
+#include "geometry/camera_model.h"
+#include "oracle/rri_binning.h"
+#include "vin/vin_features.h"
+#include "vin/vin_model.h"
+
+namespace nbv::vin {
+
+// VIN predictions for one snippet's candidates.
+struct CandidateScores {
+  std::vector<float> expected_score;  // in [0, 1], the ranking score
+  std::vector<float> expected_rri;    // sum_k p_k * mean RRI of bin k
+  std::vector<float> probabilities;   // K per candidate
+  std::vector<bool> valid;            // eq. 35: voxel evidence > 0 and semi-dense visibility > 0
+  int best_index = -1;                // highest expected score among valid candidates
+};
+
+// A trained scorer loaded from a run directory (model.pt, bins.json, config.json, as nbv_vin train
+// writes). Refuses a run whose config and bins disagree, or a model file that does not load, with a
+// message naming the file. Not thread-safe.
+class VinScorer {
+ public:
+  explicit VinScorer(const std::string& run_dir);
+  CandidateScores Score(const aria::Snippet& snippet, const geometry::Rigid3d& T_world_reference,
+                        const std::vector<geometry::Rigid3d>& T_world_cams, const geometry::CameraModel& camera);
+  const std::string& model_id() const { return model_id_; }
+  const oracle::RriBinner& bins() const { return bins_; }
+
+ private:
+  VinModel model_{nullptr};
+  oracle::RriBinner bins_;
+  FeatureOptions features_;
+  std::string model_id_;
+};
+
+}  // namespace nbv::vin
