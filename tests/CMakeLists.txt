@@ -30,9 +30,9 @@ add_dependencies(nbv_store_crash_test store_writer_child)
 add_test(NAME "python store reader example reads a store built by nbv_label --store"
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/python_store_reader_test.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
 
-nbv_add_test(nbv_dds_pipeline_test SOURCES dds_pipeline_test.cc DEPS nbv_synthetic_scene nbv_store)
+nbv_add_test(nbv_dds_pipeline_test SOURCES dds_pipeline_test.cc DEPS nbv_synthetic_scene nbv_store nlohmann_json::nlohmann_json)
 target_compile_definitions(nbv_dds_pipeline_test PRIVATE NBV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-add_dependencies(nbv_dds_pipeline_test sensor_replay candidate_generator mesh_oracle store_writer nbv_label)
+add_dependencies(nbv_dds_pipeline_test sensor_replay candidate_generator mesh_oracle store_writer nbv_label vin_scorer nbv_vin_tool nbv_topic)
 
 nbv_add_test(nbv_launch_test SOURCES nbv_launch_test.cc DEPS nbv_test_support)
 add_dependencies(nbv_launch_test nbv_launch)

@@ -13,7 +13,11 @@
 #include <filesystem>
 #include <map>
 #include <memory>
+#include <set>
+#include <sstream>
 #include <thread>
+
+#include <nlohmann/json.hpp>
 
 #include "scene_gen/scene_generator.h"
 #include "store/store_verify.h"
@@ -195,6 +199,50 @@ TEST_CASE("DDS pipeline: a malformed scene is reported and skipped, the others a
   CHECK(WaitOrKill(writer.get(), std::chrono::seconds(240)) == 0);
   CHECK(WaitOrKill(replay.get(), std::chrono::seconds(60)) == 0);
   CheckSameAsReference(out.File("store"));
+}
+
+TEST_CASE("DDS pipeline: vin_scorer publishes one score set per snippet from a trained run", "[dds][vin]") {
+  const Fixture& fixture = Scenes();
+  IsolateDds("vin_scorer");
+  TempDir out;
+  std::string output;
+  const std::string& scene = fixture.scenes[0];
+  REQUIRE(testing::RunCommand(testing::BinDir() + "/nbv_label --scene " + scene + " --store " + out.File("store") +
+                                  " --store-blocks vin_features",
+                              &output, false) == 0);
+  int num_snippets = 0;  // from the per-scene summary line
+  std::istringstream summary(output);
+  for (std::string line; std::getline(summary, line);) {
+    const nlohmann::json entry = nlohmann::json::parse(line);
+    if (entry.contains("snippets") && entry.contains("scene_id")) num_snippets = entry.at("snippets").get<int>();
+  }
+  REQUIRE(testing::RunCommand(testing::BinDir() + "/nbv_vin train --epochs 1 --store " + out.File("store") + " --out " +
+                                  out.File("run"),
+                              &output) == 0);
+  std::set<int> expected;  // every snippet of the scene gets scores, valid candidates or not
+  for (int i = 0; i < num_snippets; ++i) expected.insert(i);
+  REQUIRE_FALSE(expected.empty());
+
+  auto scorer = Start("vin_scorer", {"model_dir=" + out.File("run")});
+  auto candidates = Start("candidate_generator");
+  auto replay = Start("sensor_replay", {SceneList({scene})});
+  // Scores are transient-local: a subscriber that starts now still gets every snippet's scores.
+  std::string echoed;
+  REQUIRE(testing::RunCommand(testing::BinDir() + "/nbv_topic echo --json --timeout 120 --count " +
+                                  std::to_string(expected.size()) + " nbv/vin_scores",
+                              &echoed, false) == 0);
+  std::set<int> scored;
+  std::istringstream lines(echoed);
+  for (std::string line; std::getline(lines, line);) {
+    const nlohmann::json sample = nlohmann::json::parse(line.substr(line.find('{')));
+    CHECK(sample.at("scene_id") == fs::path(scene).filename().string());
+    CHECK(sample.at("model_id").get<std::string>().rfind("run@", 0) == 0);
+    const auto& scores = sample.at("expected_score");
+    for (const auto& score : scores) CHECK((score.get<double>() >= 0.0 && score.get<double>() <= 1.0));
+    CHECK(sample.at("best_index").get<int>() < static_cast<int>(scores.size()));
+    scored.insert(sample.at("snippet_id").get<int>());
+  }
+  CHECK(scored == expected);
 }
 
 }  // namespace
