@@ -57,16 +57,9 @@ std::vector<MethodResult> Evaluate(const store::StoreReader& reader, const std::
   std::optional<oracle::RriBinner> binner;
   VinModel model{nullptr};
   if (!run_dir.empty()) {
-    binner = oracle::RriBinner::FromJson(ReadFile(run_dir + "/bins.json"), run_dir + "/bins.json");
-    const nlohmann::json config = nlohmann::json::parse(ReadFile(run_dir + "/config.json"));
-    if (config.value("num_classes", -1) != binner->num_classes) {
-      throw std::runtime_error(run_dir + ": config.json and bins.json disagree on the number of classes");
-    }
-    VinModelOptions options;
-    options.num_classes = binner->num_classes;
-    model = VinModel(options);
-    torch::load(model, run_dir + "/model.pt");
-    model->eval();
+    TrainedRun run = LoadTrainedRun(run_dir);
+    model = run.model;
+    binner = std::move(run.bins);
   }
   const oracle::RriBinner labels_binner = binner ? *binner : oracle::RriBinner::Fit({0.0, 1.0}, 15);
   std::map<std::string, std::vector<double>> scores;
@@ -77,8 +70,8 @@ std::vector<MethodResult> Evaluate(const store::StoreReader& reader, const std::
   Rng rng(seed);
   torch::NoGradGuard no_grad;
   for (const size_t position : positions) {
-    const VinExample example = LoadExample(reader, position, labels_binner);
     const store::LoadedSample sample = reader.Load(position);
+    const VinExample example = LoadExample(reader, sample, labels_binner);
     const torch::Tensor mask = example.valid.reshape({-1});
     const torch::Tensor rri = example.rri.reshape({-1}).index({mask}).to(torch::kDouble);
     if (rri.numel() == 0) continue;

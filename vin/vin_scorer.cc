@@ -3,33 +3,16 @@
 
 #include <cmath>
 #include <filesystem>
-#include <stdexcept>
 
-#include <nlohmann/json.hpp>
-
-#include "util/atomic_file.h"
 #include "util/sha256.h"
 #include "vin/vin_training.h"
 
 namespace nbv::vin {
 
 VinScorer::VinScorer(const std::string& run_dir) {
-  bins_ = oracle::RriBinner::FromJson(ReadFile(run_dir + "/bins.json"), run_dir + "/bins.json");
-  const nlohmann::json config = nlohmann::json::parse(ReadFile(run_dir + "/config.json"));
-  if (config.value("num_classes", -1) != bins_.num_classes) {
-    throw std::runtime_error(run_dir + "/config.json: num_classes " + config.value("num_classes", nlohmann::json(-1)).dump() +
-                             " does not match the " + std::to_string(bins_.num_classes) + " classes of bins.json");
-  }
-  VinModelOptions options;
-  options.num_classes = bins_.num_classes;
-  model_ = VinModel(options);
-  try {
-    torch::load(model_, run_dir + "/model.pt");
-  } catch (const std::exception& error) {
-    throw std::runtime_error(run_dir + "/model.pt: cannot load a VIN v3 model with " + std::to_string(bins_.num_classes) +
-                             " classes: " + error.what());
-  }
-  model_->eval();
+  TrainedRun run = LoadTrainedRun(run_dir);
+  model_ = run.model;
+  bins_ = std::move(run.bins);
   model_id_ = std::filesystem::path(run_dir).filename().string() + "@" + Sha256OfFile(run_dir + "/model.pt").substr(0, 12);
 }
 

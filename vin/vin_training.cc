@@ -90,12 +90,11 @@ std::vector<T> Values(const NpyArray& array) {
 
 }  // namespace
 
-VinExample LoadExample(const store::StoreReader& reader, size_t position, const oracle::RriBinner& binner) {
+VinExample LoadExample(const store::StoreReader& reader, const store::LoadedSample& sample, const oracle::RriBinner& binner) {
   if (std::find(reader.blocks().begin(), reader.blocks().end(), "vin_features") == reader.blocks().end()) {
     throw std::runtime_error(reader.directory() +
                              " has no vin_features block: rebuild it with nbv_label --store-blocks vin_features");
   }
-  const store::LoadedSample sample = reader.Load(position);
   // The stored block is a SnippetFeatures; rebuild it and share MakeInputs with vin_scorer.
   SnippetFeatures features;
   const NpyArray field = sample.Array("vin_scene_field");
@@ -139,8 +138,8 @@ std::vector<EpochMetrics> Train(const store::StoreReader& reader, const TrainOpt
   VinModel model(model_options);
   // CORAL bias initialised to the prior logits logit(P(y > k)) of the train labels.
   std::vector<VinExample> train_examples, val_examples;
-  for (const size_t p : train) train_examples.push_back(LoadExample(reader, p, binner));
-  for (const size_t p : val) val_examples.push_back(LoadExample(reader, p, binner));
+  for (const size_t p : train) train_examples.push_back(LoadExample(reader, reader.Load(p), binner));
+  for (const size_t p : val) val_examples.push_back(LoadExample(reader, reader.Load(p), binner));
   {
     std::vector<double> above(options.num_classes - 1, 0.0);
     double total = 0;
@@ -258,6 +257,27 @@ std::vector<EpochMetrics> Train(const store::StoreReader& reader, const TrainOpt
                               .dump(2) +
                           "\n");
   return history;
+}
+
+TrainedRun LoadTrainedRun(const std::string& run_dir) {
+  TrainedRun run;
+  run.bins = oracle::RriBinner::FromJson(ReadFile(run_dir + "/bins.json"), run_dir + "/bins.json");
+  const nlohmann::json config = nlohmann::json::parse(ReadFile(run_dir + "/config.json"));
+  if (config.value("num_classes", -1) != run.bins.num_classes) {
+    throw std::runtime_error(run_dir + "/config.json: num_classes " + config.value("num_classes", nlohmann::json(-1)).dump() +
+                             " does not match the " + std::to_string(run.bins.num_classes) + " classes of bins.json");
+  }
+  VinModelOptions options;
+  options.num_classes = run.bins.num_classes;
+  run.model = VinModel(options);
+  try {
+    torch::load(run.model, run_dir + "/model.pt");
+  } catch (const std::exception& error) {
+    throw std::runtime_error(run_dir + "/model.pt: cannot load a VIN v3 model with " + std::to_string(run.bins.num_classes) +
+                             " classes: " + error.what());
+  }
+  run.model->eval();
+  return run;
 }
 
 }  // namespace nbv::vin

@@ -26,9 +26,9 @@ struct VinExample {
   torch::Tensor valid;   // [1, C] bool
 };
 
-// Loads sample `position` of the store. Throws std::runtime_error naming the store and what to
-// rebuild when the vin_features block is missing.
-VinExample LoadExample(const store::StoreReader& reader, size_t position, const oracle::RriBinner& binner);
+// The example of a sample loaded from `reader`. Throws std::runtime_error naming the store and what
+// to rebuild when the vin_features block is missing.
+VinExample LoadExample(const store::StoreReader& reader, const store::LoadedSample& sample, const oracle::RriBinner& binner);
 
 struct TrainOptions {
   int epochs = 20;
@@ -54,5 +54,13 @@ struct EpochMetrics {
 // metrics.jsonl and config.json into out_dir. Seeded.
 std::vector<EpochMetrics> Train(const store::StoreReader& reader, const TrainOptions& options, const std::string& out_dir,
                                 const std::function<void(const EpochMetrics&)>& on_epoch = {});
+
+// A run directory written by Train, loaded for inference (model in eval mode). Throws
+// std::runtime_error naming the file when config.json and bins.json disagree or model.pt does not load.
+struct TrainedRun {
+  VinModel model{nullptr};
+  oracle::RriBinner bins;
+};
+TrainedRun LoadTrainedRun(const std::string& run_dir);
 
 }  // namespace nbv::vin
