@@ -75,8 +75,7 @@ class CandidateGeneratorNode {
     }
     auto out = ToMessage(snippet.scene_id, snippet.index, set, signature_);
     FillHeader(&out->msg.header, &out->storage, runtime_->name(), runtime_->NextSeq());
-    while (candidates_writer_.Write(out->msg) == dds::WriteStatus::kTimeout) {
-    }
+    candidates_writer_.Write(out->msg);
     ++processed_;
   }
 

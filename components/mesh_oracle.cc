@@ -93,8 +93,7 @@ class MeshOracleNode {
     }
     auto out = ToMessage(labels, labeler.camera());
     FillHeader(&out->msg.header, &out->storage, runtime_->name(), runtime_->NextSeq());
-    while (labels_writer_.Write(out->msg) == dds::WriteStatus::kTimeout) {
-    }
+    labels_writer_.Write(out->msg);
     ++processed_;
   }
 

@@ -92,9 +92,7 @@ class SensorReplay {
       }
       auto message = ToMessage(snippetizer->Make(i));
       FillHeader(&message->msg.header, &message->storage, runtime_->name(), runtime_->NextSeq());
-      while (snippet_writer_.Write(message->msg) == dds::WriteStatus::kTimeout) {
-        runtime_->Log("warning", "snippet writer blocked (back-pressure), retrying");
-      }
+      snippet_writer_.Write(message->msg, [&] { runtime_->Log("warning", "snippet writer blocked (back-pressure), retrying"); });
       pending_.insert({scene->scene_id, i});
       ++unacknowledged_in_scene_[scene->scene_id];
       ProcessAcks(std::chrono::milliseconds(0));

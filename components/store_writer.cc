@@ -93,8 +93,7 @@ class StoreWriterNode {
     FillHeader(&ack.msg.header, &ack.storage, runtime_->name(), runtime_->NextSeq());
     ack.msg.stored = stored;
     ack.msg.store = ack.storage.String(store_dir_);
-    while (ack_writer_.Write(ack.msg) == dds::WriteStatus::kTimeout) {
-    }
+    ack_writer_.Write(ack.msg);
     if (!stored) runtime_->Log("warning", key.first + "/" + std::to_string(key.second) + " not stored: " + labels.reason);
   }
 

@@ -86,8 +86,7 @@ class VinScorerNode {
     out.storage.Set(&out.msg.probabilities, scores.probabilities);
     out.storage.Bools(&out.msg.valid, scores.valid);
     out.msg.best_index = scores.best_index;
-    while (scores_writer_.Write(out.msg) == dds::WriteStatus::kTimeout) {
-    }
+    scores_writer_.Write(out.msg);
     ++processed_;
   }
 

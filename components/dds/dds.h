@@ -89,9 +89,6 @@ class Topic {
   std::string name_;
 };
 
-// Outcome of a write: kTimeout is back-pressure (the reliable history is full), retry later.
-enum class WriteStatus { kOk, kTimeout };
-
 template <typename T>
 class Writer {
  public:
@@ -100,11 +97,14 @@ class Writer {
         topic_name_(topic.name()) {
     Check(dds_set_status_mask(entity_.get(), DDS_PUBLICATION_MATCHED_STATUS), "set status mask");
   }
-  WriteStatus Write(const T& sample) {
-    const dds_return_t rc = dds_write(entity_.get(), &sample);
-    if (rc == DDS_RETCODE_TIMEOUT) return WriteStatus::kTimeout;
+  // Writes the sample, never dropping it: a timeout is back-pressure (the reliable history is full
+  // for max_blocking_time), so the write is retried, calling `on_blocked` before each retry.
+  void Write(const T& sample, const std::function<void()>& on_blocked = {}) {
+    dds_return_t rc;
+    while ((rc = dds_write(entity_.get(), &sample)) == DDS_RETCODE_TIMEOUT) {
+      if (on_blocked) on_blocked();
+    }
     Check(rc, "write " + topic_name_);
-    return WriteStatus::kOk;
   }
   // Disposes the instance whose key fields are set in `key_sample`.
   void Dispose(const T& key_sample) { Check(dds_dispose(entity_.get(), &key_sample), "dispose on " + topic_name_); }
