@@ -47,10 +47,59 @@ torch::Tensor CoralProbabilities(const torch::Tensor& logits) {
 }
 
 torch::Tensor CoralLoss(const torch::Tensor& logits, const torch::Tensor& labels) {
-  const torch::Tensor levels = CoralLevels(labels, static_cast<int>(logits.size(-1)) + 1);
-  // -[t log s + (1 - t) log(1 - s)] with log s = logsigmoid(l), log(1 - s) = logsigmoid(l) - l.
-  const torch::Tensor per_threshold = -(levels * F::logsigmoid(logits) + (1 - levels) * (F::logsigmoid(logits) - logits));
-  return per_threshold.sum(-1).mean();
+  return ThresholdLossPerSample(logits, labels, ThresholdLoss::kCoral).mean();
+}
+
+ThresholdLoss ThresholdLossFromName(const std::string& name) {
+  if (name == "coral") return ThresholdLoss::kCoral;
+  if (name == "balanced_bce") return ThresholdLoss::kBalancedBce;
+  if (name == "focal") return ThresholdLoss::kFocal;
+  throw std::invalid_argument("unknown threshold loss '" + name + "' (coral | balanced_bce | focal)");
+}
+
+torch::Tensor ThresholdLossPerSample(const torch::Tensor& logits, const torch::Tensor& labels, ThresholdLoss kind,
+                                     const torch::Tensor& priors, double focal_gamma) {
+  const torch::Tensor t = CoralLevels(labels, static_cast<int>(logits.size(-1)) + 1);
+  // log s = logsigmoid(l) and log(1 - s) = logsigmoid(l) - l, stable for any logit.
+  const torch::Tensor log_p = F::logsigmoid(logits), log_not_p = log_p - logits;
+  if (kind == ThresholdLoss::kCoral) return -(t * log_p + (1 - t) * log_not_p).sum(-1);
+  if (!priors.defined()) throw std::invalid_argument("balanced and focal threshold losses need the priors P(y > k)");
+  const torch::Tensor pi = priors.to(logits.dtype()).clamp(1e-4, 1 - 1e-4);
+  if (kind == ThresholdLoss::kBalancedBce) return -((1 - pi) / pi * t * log_p + (1 - t) * log_not_p).mean(-1);
+  const torch::Tensor log_p_t = t * log_p + (1 - t) * log_not_p;
+  const torch::Tensor alpha_t = (1 - pi) * t + pi * (1 - t);
+  return -(alpha_t * (1 - torch::exp(log_p_t)).pow(focal_gamma) * log_p_t).mean(-1);
+}
+
+MonotoneBinValuesImpl::MonotoneBinValuesImpl(const std::vector<double>& bin_means) {
+  if (bin_means.size() < 2) throw std::invalid_argument("MonotoneBinValues: needs at least two bins");
+  std::vector<double> means = bin_means;
+  double first = 0;
+  for (const double m : means) {
+    if (std::isfinite(m)) {
+      first = m;
+      break;
+    }
+  }
+  std::vector<float> deltas;
+  double previous = std::isfinite(means[0]) ? means[0] : first;
+  const double u0 = previous;
+  for (size_t k = 1; k < means.size(); ++k) {
+    const double current = std::isfinite(means[k]) ? std::max(means[k], previous) : previous;
+    const double step = std::max(current - previous, 1e-4);  // softplus^-1 needs a positive step
+    deltas.push_back(static_cast<float>(step + std::log(-std::expm1(-step))));  // log(exp(step) - 1)
+    previous = current;
+  }
+  u0_ = register_parameter("u0", torch::tensor({static_cast<float>(u0)}));
+  deltas_ = register_parameter("deltas", torch::tensor(deltas));
+}
+
+torch::Tensor MonotoneBinValuesImpl::values() const {
+  return torch::cat({u0_, u0_ + torch::cumsum(F::softplus(deltas_), 0)});
+}
+
+torch::Tensor MonotoneBinValuesImpl::ExpectedRri(const torch::Tensor& probabilities) const {
+  return (probabilities * values()).sum(-1);
 }
 
 VinModelImpl::VinModelImpl(const VinModelOptions& options) : options_(options) {

@@ -5,6 +5,9 @@
 // this header (keep it out of widely included headers).
 #include <torch/torch.h>
 
+#include <string>
+#include <vector>
+
 namespace nbv::vin {
 
 // VIN v3 configuration (paper VII and the original's R2026-01-27 run; defaults give the paper's
@@ -54,6 +57,30 @@ torch::Tensor CoralLevels(const torch::Tensor& labels, int num_classes);
 torch::Tensor CoralProbabilities(const torch::Tensor& logits);
 // Per-sample sum over thresholds of binary cross-entropy (eq. 41), averaged over samples.
 torch::Tensor CoralLoss(const torch::Tensor& logits, const torch::Tensor& labels);
+
+// The threshold losses of paper VIII-D and appendix XVIII-B, per sample ([N, K-1] logits -> [N]):
+// CORAL (eq. 54, a sum over thresholds), balanced BCE (eq. 58, positive weights (1 - pi_k) / pi_k)
+// and focal (eq. 60, alpha_k = 1 - pi_k), both means over thresholds. pi_k = P(y > k) are the train
+// priors ([K-1]); CORAL does not use them.
+enum class ThresholdLoss { kCoral, kBalancedBce, kFocal };
+ThresholdLoss ThresholdLossFromName(const std::string& name);  // coral | balanced_bce | focal
+torch::Tensor ThresholdLossPerSample(const torch::Tensor& logits, const torch::Tensor& labels, ThresholdLoss kind,
+                                     const torch::Tensor& priors = {}, double focal_gamma = 2.0);
+
+// Monotone representative values of the K bins (eq. 45): u_k = u_0 + sum_{j<=k} softplus(delta_j),
+// initialised from the bin means (empty bins continue their neighbours). They decode the expected RRI
+// r = sum_k pi_k u_k (eq. 43); they learn only through the auxiliary regression loss. Kept outside
+// VinModel, as in the original, so that the model has the paper's 74,104 parameters.
+class MonotoneBinValuesImpl : public torch::nn::Module {
+ public:
+  explicit MonotoneBinValuesImpl(const std::vector<double>& bin_means);
+  torch::Tensor values() const;                                     // [K], non-decreasing
+  torch::Tensor ExpectedRri(const torch::Tensor& probabilities) const;  // [..., K] -> [...]
+
+ private:
+  torch::Tensor u0_, deltas_;
+};
+TORCH_MODULE(MonotoneBinValues);
 
 // The VIN v3 candidate scorer.
 class VinModelImpl : public torch::nn::Module {

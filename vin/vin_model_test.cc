@@ -56,6 +56,51 @@ TEST_CASE("CORAL: levels, marginals, and the loss of a uniform predictor is (K-1
   CHECK(p.sum().item<float>() == Approx(1.0f));
 }
 
+TEST_CASE("Threshold losses: balanced BCE and focal weight rare thresholds up, as eq. 58-61", "[vin]") {
+  const torch::Tensor labels = torch::tensor({0, 2}, torch::kLong);  // K = 4: levels [0,0,0] and [1,1,0]
+  const torch::Tensor zero = torch::zeros({2, 3});
+  const torch::Tensor priors = torch::tensor({0.8f, 0.5f, 0.2f});
+  // CORAL: a sum over thresholds of ln 2 at zero logits.
+  CHECK(ThresholdLossPerSample(zero, labels, ThresholdLoss::kCoral)[0].item<double>() == Approx(3 * std::log(2.0)));
+  // Balanced BCE, sample 1 (t = 1,1,0): mean of ln2 * [(1-0.8)/0.8, (1-0.5)/0.5, 1].
+  const double balanced = std::log(2.0) * (0.25 + 1.0 + 1.0) / 3;
+  CHECK(ThresholdLossPerSample(zero, labels, ThresholdLoss::kBalancedBce, priors)[1].item<double>() == Approx(balanced));
+  // Focal at p = 0.5, gamma 2: alpha_t * 0.25 * ln 2, alpha_t = 1 - pi for positives, pi for negatives.
+  const double focal = 0.25 * std::log(2.0) * (0.2 + 0.5 + 0.2) / 3;
+  CHECK(ThresholdLossPerSample(zero, labels, ThresholdLoss::kFocal, priors, 2.0)[1].item<double>() == Approx(focal));
+  // A confident correct prediction costs less under focal than under plain BCE per threshold.
+  const torch::Tensor confident = torch::tensor({{-4.0f, -4.0f, -4.0f}});
+  const torch::Tensor y0 = torch::tensor({0}, torch::kLong);
+  CHECK(ThresholdLossPerSample(confident, y0, ThresholdLoss::kFocal, priors).item<double>() <
+        ThresholdLossPerSample(confident, y0, ThresholdLoss::kCoral).item<double>() / 3);
+  CHECK_THROWS(ThresholdLossPerSample(zero, labels, ThresholdLoss::kFocal));  // priors required
+  CHECK(ThresholdLossFromName("balanced_bce") == ThresholdLoss::kBalancedBce);
+  CHECK_THROWS_WITH(ThresholdLossFromName("hinge"), Catch::Contains("coral | balanced_bce | focal"));
+}
+
+TEST_CASE("Monotone bin values start at the bin means, stay ordered and decode the expected RRI", "[vin]") {
+  const double nan = std::nan("");
+  MonotoneBinValues values(std::vector<double>{-0.1, 0.0, nan, 0.3});
+  const torch::Tensor u = values->values();
+  REQUIRE(u.size(0) == 4);
+  CHECK(u[0].item<double>() == Approx(-0.1).margin(1e-6));
+  CHECK(u[1].item<double>() == Approx(0.0).margin(1e-4));
+  CHECK(u[3].item<double>() == Approx(0.3).margin(1e-3));
+  CHECK(values->parameters().size() == 2);
+  int64_t count = 0;
+  for (const torch::Tensor& p : values->parameters()) count += p.numel();
+  CHECK(count == 4);  // u_0 and K-1 deltas: kept out of the model's 74,104
+  // Any parameter values keep the order (softplus deltas).
+  {
+    torch::NoGradGuard no_grad;
+    for (torch::Tensor p : values->parameters()) p.uniform_(-5, 5);
+  }
+  const torch::Tensor shuffled = values->values();
+  CHECK((shuffled.slice(0, 1) >= shuffled.slice(0, 0, 3)).all().item<bool>());
+  const torch::Tensor one_hot = torch::tensor({{0.0f, 0.0f, 1.0f, 0.0f}});
+  CHECK(values->ExpectedRri(one_hot).item<double>() == Approx(shuffled[2].item<double>()));
+}
+
 TEST_CASE("VIN v3: gradients reach every parameter and a small fit lowers the loss", "[vin]") {
   torch::manual_seed(2);
   VinModelOptions options;

@@ -12,6 +12,7 @@ namespace nbv::vin {
 VinScorer::VinScorer(const std::string& run_dir) {
   TrainedRun run = LoadTrainedRun(run_dir);
   model_ = run.model;
+  bin_values_ = run.bin_values;
   bins_ = std::move(run.bins);
   model_id_ = std::filesystem::path(run_dir).filename().string() + "@" + Sha256OfFile(run_dir + "/model.pt").substr(0, 12);
 }
@@ -27,14 +28,10 @@ CandidateScores VinScorer::Score(const aria::Snippet& snippet, const geometry::R
   const torch::Tensor p = out.probabilities.reshape({-1, bins_.num_classes}).contiguous();
   scores.expected_score.assign(score.data_ptr<float>(), score.data_ptr<float>() + score.numel());
   scores.probabilities.assign(p.data_ptr<float>(), p.data_ptr<float>() + p.numel());
+  const torch::Tensor rri = bin_values_->ExpectedRri(out.probabilities).reshape({-1}).contiguous();
+  scores.expected_rri.assign(rri.data_ptr<float>(), rri.data_ptr<float>() + rri.numel());
   float best = -1;
   for (size_t c = 0; c < T_world_cams.size(); ++c) {
-    double rri = 0;
-    for (int k = 0; k < bins_.num_classes; ++k) {
-      const double mean = std::isfinite(bins_.bin_means[k]) ? bins_.bin_means[k] : 0.0;
-      rri += scores.probabilities[c * bins_.num_classes + k] * mean;
-    }
-    scores.expected_rri.push_back(static_cast<float>(rri));
     const bool valid = features.voxel_valid[c] > 0 && features.semidense_stats[c][2] > 0;
     scores.valid.push_back(valid);
     if (valid && scores.expected_score[c] > best) {

@@ -15,7 +15,7 @@ namespace nbv::vin {
 // VIN predictions for one snippet's candidates.
 struct CandidateScores {
   std::vector<float> expected_score;  // in [0, 1], the ranking score
-  std::vector<float> expected_rri;    // sum_k p_k * mean RRI of bin k
+  std::vector<float> expected_rri;    // sum_k p_k u_k with the run's monotone bin values (eq. 43)
   std::vector<float> probabilities;   // K per candidate
   std::vector<bool> valid;            // eq. 35: voxel evidence > 0 and semi-dense visibility > 0
   int best_index = -1;                // highest expected score among valid candidates
@@ -34,6 +34,7 @@ class VinScorer {
 
  private:
   VinModel model_{nullptr};
+  MonotoneBinValues bin_values_{nullptr};
   oracle::RriBinner bins_;
   FeatureOptions features_;
   std::string model_id_;

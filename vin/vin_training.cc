@@ -1,9 +1,11 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "vin/vin_training.h"
 
+#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <numeric>
 #include <random>
 #include <stdexcept>
 
@@ -11,6 +13,7 @@
 
 #include "store/store_info.h"
 #include "util/atomic_file.h"
+#include "viz/charts.h"
 #include "vin/metrics.h"
 
 namespace nbv::vin {
@@ -122,55 +125,237 @@ VinExample LoadExample(const store::StoreReader& reader, const store::LoadedSamp
   for (int64_t c = 0; c < rri.size(0); ++c) labels.push_back(binner.Label(rri[c].item<double>()));
   example.labels = torch::tensor(labels, torch::kLong).unsqueeze(0);
   example.valid = FromNpy(sample.Array("candidates_valid")).to(torch::kBool).unsqueeze(0) & torch::isfinite(example.rri);
+  example.voxel_evidence = torch::tensor(features.voxel_valid).unsqueeze(0);
   return example;
 }
 
+bool TrainOptions::Check(std::string* error) const {
+  auto fail = [error](const std::string& text) {
+    *error = "TrainOptions::" + text;
+    return false;
+  };
+  if (epochs < 1) return fail("epochs; violated: >= 1");
+  if (snippets_per_step < 1) return fail("snippets_per_step; violated: >= 1");
+  if (!(learning_rate > 0)) return fail("learning_rate; violated: > 0");
+  if (num_classes < 3) return fail("num_classes; violated: >= 3");
+  if (loss != "coral" && loss != "balanced_bce" && loss != "focal") return fail("loss; violated: coral | balanced_bce | focal");
+  if (aux_weight < 0 || aux_min_weight < 0 || !(aux_decay > 0 && aux_decay <= 1)) {
+    return fail("aux_weight, aux_min_weight, aux_decay; violated: weights >= 0, 0 < decay <= 1");
+  }
+  if (!(coverage_strength >= 0 && coverage_strength <= 1) || coverage_anneal_epochs < 1) {
+    return fail("coverage_strength, coverage_anneal_epochs; violated: strength in [0, 1], epochs >= 1");
+  }
+  if (!(coverage_floor >= 0 && coverage_floor <= 1)) return fail("coverage_floor; violated: in [0, 1]");
+  if (!(lr_factor > 0 && lr_factor < 1) || lr_patience < 0 || lr_cooldown < 0) {
+    return fail("lr_factor, lr_patience, lr_cooldown; violated: 0 < factor < 1, patience and cooldown >= 0");
+  }
+  return model.Check(error);
+}
+
+void RegisterTrainOptions(TrainOptions* o, ParameterSet* p) {
+  p->Add("epochs", &o->epochs, "maximum number of epochs");
+  p->Add("snippets_per_step", &o->snippets_per_step, "snippets per optimiser step (gradient accumulation)");
+  p->Add("learning_rate", &o->learning_rate, "AdamW learning rate");
+  p->Add("weight_decay", &o->weight_decay, "AdamW weight decay");
+  p->Add("grad_clip", &o->grad_clip, "gradient norm clip");
+  p->Add("num_classes", &o->num_classes, "ordinal bins K (quantiles of the train RRI)");
+  p->Add("seed", &o->seed, "seed of initialisation and shuffling");
+  p->Add("shuffle_candidates", &o->shuffle_candidates, "permute candidates within each snippet");
+  p->Add("early_stopping_patience", &o->early_stopping_patience, "epochs without a better validation loss before stopping");
+  p->Add("loss", &o->loss, "threshold loss: coral | balanced_bce | focal");
+  p->Add("focal_gamma", &o->focal_gamma, "focal loss exponent");
+  p->Add("aux_weight", &o->aux_weight, "initial weight of the auxiliary Huber loss on the expected RRI (0: off)");
+  p->Add("aux_decay", &o->aux_decay, "per-epoch decay of the auxiliary weight");
+  p->Add("aux_min_weight", &o->aux_min_weight, "floor of the decayed auxiliary weight");
+  p->Add("coverage_strength", &o->coverage_strength, "initial coverage-weight strength lambda_0 (0: off)");
+  p->Add("coverage_anneal_epochs", &o->coverage_anneal_epochs, "epochs over which the strength falls to 0");
+  p->Add("coverage_floor", &o->coverage_floor, "weight of a candidate with no voxel evidence at full strength");
+  p->Add("coverage_power", &o->coverage_power, "exponent of the voxel evidence in the weight");
+  p->Add("lr_factor", &o->lr_factor, "ReduceLROnPlateau factor");
+  p->Add("lr_patience", &o->lr_patience, "ReduceLROnPlateau patience, epochs");
+  p->Add("lr_threshold", &o->lr_threshold, "ReduceLROnPlateau relative improvement threshold");
+  p->Add("lr_cooldown", &o->lr_cooldown, "ReduceLROnPlateau cooldown, epochs");
+  p->Add("min_lr", &o->min_lr, "smallest learning rate");
+  p->Add("model.head_dropout", &o->model.head_dropout, "dropout of the scoring head");
+}
+
+namespace {
+
+// ReduceLROnPlateau (mode min, relative threshold), as PyTorch's.
+class PlateauSchedule {
+ public:
+  explicit PlateauSchedule(const TrainOptions& options) : options_(options), lr_(options.learning_rate) {}
+  // The learning rate for the next epoch after a validation loss.
+  double Step(double loss) {
+    if (loss < best_ * (1 - options_.lr_threshold)) {
+      best_ = loss;
+      bad_epochs_ = 0;
+    } else {
+      ++bad_epochs_;
+    }
+    if (cooldown_ > 0) {
+      --cooldown_;
+      bad_epochs_ = 0;
+    }
+    if (bad_epochs_ > options_.lr_patience) {
+      lr_ = std::max(lr_ * options_.lr_factor, options_.min_lr);
+      cooldown_ = options_.lr_cooldown;
+      bad_epochs_ = 0;
+    }
+    return lr_;
+  }
+
+ private:
+  const TrainOptions& options_;
+  double lr_, best_ = INFINITY;
+  int bad_epochs_ = 0, cooldown_ = 0;
+};
+
+VinExample ShuffledCandidates(VinExample e) {
+  const torch::Tensor permutation = torch::randperm(e.labels.size(1));
+  e.inputs.T_rig_cam = e.inputs.T_rig_cam.index_select(1, permutation);
+  e.inputs.semidense_stats = e.inputs.semidense_stats.index_select(1, permutation);
+  e.inputs.semidense_grid = e.inputs.semidense_grid.index_select(1, permutation);
+  e.inputs.voxel_stats = e.inputs.voxel_stats.index_select(1, permutation);
+  e.rri = e.rri.index_select(1, permutation);
+  e.labels = e.labels.index_select(1, permutation);
+  e.valid = e.valid.index_select(1, permutation);
+  e.voxel_evidence = e.voxel_evidence.index_select(1, permutation);
+  return e;
+}
+
+// The objective of one snippet over its valid candidates: the (coverage-weighted) threshold loss
+// plus the weighted auxiliary Huber loss.
+struct Objective {
+  ThresholdLoss kind;
+  torch::Tensor priors;  // P(y > k) of the train labels
+  double focal_gamma = 2;
+
+  struct Terms {
+    torch::Tensor total, threshold, huber;
+  };
+  Terms operator()(const VinOutputs& out, const VinExample& e, MonotoneBinValues& bin_values, double coverage_strength,
+                   double aux_weight, const TrainOptions& options) const {
+    const torch::Tensor mask = e.valid.reshape({-1});
+    const torch::Tensor logits = out.logits.reshape({-1, out.logits.size(-1)}).index({mask});
+    const torch::Tensor per_sample = ThresholdLossPerSample(logits, e.labels.reshape({-1}).index({mask}), kind, priors, focal_gamma);
+    Terms terms;
+    if (coverage_strength > 0) {
+      const torch::Tensor coverage = e.voxel_evidence.reshape({-1}).index({mask}).clamp(0, 1);
+      const torch::Tensor base = options.coverage_floor + (1 - options.coverage_floor) * coverage.pow(options.coverage_power);
+      const torch::Tensor weights = 1 + coverage_strength * (base - 1);
+      terms.threshold = (weights * per_sample).sum() / weights.sum().clamp_min(1e-12);
+    } else {
+      terms.threshold = per_sample.mean();
+    }
+    terms.total = terms.threshold;
+    if (aux_weight > 0) {
+      const torch::Tensor predicted = bin_values->ExpectedRri(out.probabilities.reshape({-1, out.probabilities.size(-1)}).index({mask}));
+      terms.huber = torch::nn::functional::huber_loss(predicted, e.rri.reshape({-1}).index({mask}));
+      terms.total = terms.total + aux_weight * terms.huber;
+    }
+    return terms;
+  }
+};
+
+std::vector<double> ToVector(const torch::Tensor& t) {
+  const torch::Tensor d = t.to(torch::kDouble).contiguous().reshape({-1});
+  return std::vector<double>(d.data_ptr<double>(), d.data_ptr<double>() + d.numel());
+}
+
+void WriteFigures(const std::string& dir, const std::vector<EpochMetrics>& history, const std::vector<std::vector<double>>& confusion,
+                  const std::vector<double>& label_counts, const std::vector<float>& train_rri, const oracle::RriBinner& bins) {
+  std::filesystem::create_directories(dir);
+  std::vector<double> epochs;
+  std::vector<double> train_loss, val_loss, spearman, top3, relative;
+  for (const EpochMetrics& m : history) {
+    epochs.push_back(m.epoch);
+    train_loss.push_back(m.train_loss);
+    val_loss.push_back(m.val_loss);
+    relative.push_back(m.val_coral_relative);
+    spearman.push_back(m.val_spearman);
+    top3.push_back(m.val_top3);
+  }
+  viz::SaveLineChart(dir + "/learning_curves.png", epochs,
+                     {{"train loss", train_loss}, {"val loss", val_loss}},
+                     {{"val CORAL rel", relative}, {"val Spearman", spearman}, {"val top-3", top3}}, "VIN v3 training", "epoch");
+  viz::SaveMatrix(dir + "/confusion_matrix.png", confusion, "validation confusion (best epoch), rows: true bin, columns: predicted",
+                  "predicted bin", "true bin");
+  viz::SaveBarChart(dir + "/label_histogram.png", label_counts, "train labels per ordinal bin", "bin");
+  viz::SaveHistogramWithMarkers(dir + "/rri_distribution.png", train_rri, 60,
+                                std::vector<double>(bins.edges.begin(), bins.edges.end()), "train oracle RRI with the bin edges",
+                                "RRI");
+}
+
+}  // namespace
+
 std::vector<EpochMetrics> Train(const store::StoreReader& reader, const TrainOptions& options, const std::string& out_dir,
-                                const std::function<void(const EpochMetrics&)>& on_epoch) {
+                                const TrainCallbacks& callbacks) {
+  std::string error;
+  if (!options.Check(&error)) throw std::invalid_argument(error);
   torch::manual_seed(options.seed);
   std::mt19937_64 shuffle_rng(options.seed);
   std::vector<size_t> train = reader.Split("train"), val = reader.Split("val");
   if (train.empty()) throw std::runtime_error(reader.directory() + ": the train split is empty");
   if (val.empty()) val = train;  // tiny stores: validate on train, and say so in config.json
   const oracle::RriBinner binner = store::FitBinsOnTrain(reader, options.num_classes);
+  const int K = options.num_classes;
   VinModelOptions model_options = options.model;
-  model_options.num_classes = options.num_classes;
+  model_options.num_classes = K;
   VinModel model(model_options);
-  // CORAL bias initialised to the prior logits logit(P(y > k)) of the train labels.
+  MonotoneBinValues bin_values(std::vector<double>(binner.bin_means.begin(), binner.bin_means.end()));
   std::vector<VinExample> train_examples, val_examples;
   for (const size_t p : train) train_examples.push_back(LoadExample(reader, reader.Load(p), binner));
   for (const size_t p : val) val_examples.push_back(LoadExample(reader, reader.Load(p), binner));
+
+  // Class priors P(y > k) of the train labels: the CORAL bias starts at their logits, and the
+  // balanced and focal losses weight thresholds by them.
+  std::vector<double> label_counts(K, 0.0);
+  std::vector<float> train_rri;
+  for (const VinExample& e : train_examples) {
+    for (const double y : ToVector(e.labels.masked_select(e.valid))) label_counts[static_cast<size_t>(y)] += 1;
+    for (const double r : ToVector(e.rri.masked_select(e.valid))) train_rri.push_back(static_cast<float>(r));
+  }
+  const double total = std::max(1.0, std::accumulate(label_counts.begin(), label_counts.end(), 0.0));
+  std::vector<float> priors;
+  for (int k = 0; k + 1 < K; ++k) {
+    const double above = std::accumulate(label_counts.begin() + k + 1, label_counts.end(), 0.0);
+    priors.push_back(static_cast<float>(std::clamp(above / total, 1e-4, 1 - 1e-4)));
+  }
   {
-    std::vector<double> above(options.num_classes - 1, 0.0);
-    double total = 0;
-    for (const VinExample& e : train_examples) {
-      const torch::Tensor labels = e.labels.masked_select(e.valid);
-      total += labels.numel();
-      for (int k = 0; k + 1 < options.num_classes; ++k) above[k] += (labels > k).sum().item<double>();
-    }
     torch::NoGradGuard no_grad;
     for (const auto& named : model->named_parameters()) {
       if (named.key() != "coral_bias") continue;
-      for (int k = 0; k + 1 < options.num_classes; ++k) {
-        const double p = std::clamp(above[k] / std::max(total, 1.0), 1e-4, 1 - 1e-4);
-        named.value()[k] = std::log(p / (1 - p));
-      }
+      for (int k = 0; k + 1 < K; ++k) named.value()[k] = std::log(priors[k] / (1 - priors[k]));
     }
   }
-  torch::optim::AdamW optimizer(model->parameters(),
-                                torch::optim::AdamWOptions(options.learning_rate).weight_decay(options.weight_decay));
-  auto masked_loss = [](const VinOutputs& out, const VinExample& e) {
-    const torch::Tensor mask = e.valid.reshape({-1});
-    return CoralLoss(out.logits.reshape({-1, out.logits.size(-1)}).index({mask}), e.labels.reshape({-1}).index({mask}));
-  };
+  const Objective objective{ThresholdLossFromName(options.loss), torch::tensor(priors), options.focal_gamma};
+
+  std::vector<torch::Tensor> parameters = model->parameters();
+  for (const torch::Tensor& p : bin_values->parameters()) parameters.push_back(p);
+  torch::optim::AdamW optimizer(parameters, torch::optim::AdamWOptions(options.learning_rate).weight_decay(options.weight_decay));
+  PlateauSchedule schedule(options);
+  double learning_rate = options.learning_rate;
+
+  std::filesystem::create_directories(out_dir);
   std::vector<EpochMetrics> history;
+  std::vector<std::vector<double>> best_confusion(K, std::vector<double>(K, 0.0));
   double best_val = INFINITY;
   int since_best = 0;
-  std::filesystem::create_directories(out_dir);
   std::string metrics_lines;
+  const auto start = std::chrono::steady_clock::now();
+  const double work_per_epoch = static_cast<double>(train_examples.size() + val_examples.size());
   for (int epoch = 1; epoch <= options.epochs; ++epoch) {
-    EpochMetrics metrics;
-    metrics.epoch = epoch;
+    const auto epoch_start = std::chrono::steady_clock::now();
+    EpochMetrics m;
+    m.epoch = epoch;
+    m.learning_rate = learning_rate;
+    m.coverage_strength =
+        options.coverage_strength * std::max(0.0, 1.0 - static_cast<double>(epoch - 1) / options.coverage_anneal_epochs);
+    m.aux_weight = options.aux_weight > 0 ? std::max(options.aux_weight * std::pow(options.aux_decay, epoch - 1), options.aux_min_weight)
+                                          : 0.0;
+    for (auto& group : optimizer.param_groups()) static_cast<torch::optim::AdamWOptions&>(group.options()).lr(learning_rate);
+
     model->train();
     std::vector<size_t> order(train_examples.size());
     std::iota(order.begin(), order.end(), size_t{0});
@@ -178,84 +363,114 @@ std::vector<EpochMetrics> Train(const store::StoreReader& reader, const TrainOpt
     optimizer.zero_grad();
     double loss_sum = 0, norm_sum = 0;
     int steps = 0;
+    std::vector<double> train_scores, train_rris;
     for (size_t i = 0; i < order.size(); ++i) {
-      VinExample e = train_examples[order[i]];
-      if (options.shuffle_candidates) {
-        const torch::Tensor permutation = torch::randperm(e.labels.size(1));
-        e.inputs.T_rig_cam = e.inputs.T_rig_cam.index_select(1, permutation);
-        e.inputs.semidense_stats = e.inputs.semidense_stats.index_select(1, permutation);
-        e.inputs.semidense_grid = e.inputs.semidense_grid.index_select(1, permutation);
-        e.inputs.voxel_stats = e.inputs.voxel_stats.index_select(1, permutation);
-        e.labels = e.labels.index_select(1, permutation);
-        e.valid = e.valid.index_select(1, permutation);
-      }
-      const torch::Tensor loss = masked_loss(model->forward(e.inputs), e) / options.snippets_per_step;
-      loss.backward();
-      loss_sum += loss.item<double>() * options.snippets_per_step;
+      const VinExample e = options.shuffle_candidates ? ShuffledCandidates(train_examples[order[i]]) : train_examples[order[i]];
+      const VinOutputs out = model->forward(e.inputs);
+      const torch::Tensor loss = objective(out, e, bin_values, m.coverage_strength, m.aux_weight, options).total;
+      (loss / options.snippets_per_step).backward();
+      loss_sum += loss.item<double>();
+      for (const double s : ToVector(out.expected_normalized.detach().masked_select(e.valid))) train_scores.push_back(s);
+      for (const double r : ToVector(e.rri.masked_select(e.valid))) train_rris.push_back(r);
       if ((i + 1) % options.snippets_per_step == 0 || i + 1 == order.size()) {
-        norm_sum += torch::nn::utils::clip_grad_norm_(model->parameters(), options.grad_clip);
+        norm_sum += torch::nn::utils::clip_grad_norm_(parameters, options.grad_clip);
         optimizer.step();
         optimizer.zero_grad();
         ++steps;
       }
+      if (callbacks.on_progress) {
+        const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        const double done = (epoch - 1) * work_per_epoch + static_cast<double>(i + 1);
+        callbacks.on_progress({epoch, options.epochs, static_cast<int>(i + 1), static_cast<int>(order.size()), loss_sum / (i + 1),
+                               elapsed / done * (options.epochs * work_per_epoch - done)});
+      }
     }
-    metrics.train_loss = loss_sum / order.size();
-    metrics.grad_norm = norm_sum / std::max(steps, 1);
+    m.train_loss = loss_sum / order.size();
+    m.train_spearman = Spearman(train_scores, train_rris);
+    m.grad_norm = norm_sum / std::max(steps, 1);
+
     model->eval();
     torch::NoGradGuard no_grad;
     std::vector<double> scores, rris;
     std::vector<float> probabilities, logits;
-    std::vector<int> labels;
-    double val_loss = 0;
+    std::vector<int> labels, predicted;
+    double candidates = 0, valid = 0;
     for (const VinExample& e : val_examples) {
       const VinOutputs out = model->forward(e.inputs);
-      val_loss += masked_loss(out, e).item<double>();
+      const Objective::Terms terms = objective(out, e, bin_values, 0.0, m.aux_weight, options);
+      m.val_loss += terms.total.item<double>();
+      if (terms.huber.defined()) m.val_aux_huber += terms.huber.item<double>();
       const torch::Tensor mask = e.valid.reshape({-1});
-      const torch::Tensor s = out.expected_normalized.reshape({-1}).index({mask}), r = e.rri.reshape({-1}).index({mask});
-      for (int64_t c = 0; c < s.numel(); ++c) {
-        scores.push_back(s[c].item<double>());
-        rris.push_back(r[c].item<double>());
-      }
-      const torch::Tensor p = out.probabilities.reshape({-1, options.num_classes}).index({mask}).contiguous();
-      probabilities.insert(probabilities.end(), p.data_ptr<float>(), p.data_ptr<float>() + p.numel());
-      const torch::Tensor l = out.logits.reshape({-1, options.num_classes - 1}).index({mask}).contiguous();
-      logits.insert(logits.end(), l.data_ptr<float>(), l.data_ptr<float>() + l.numel());
+      const torch::Tensor l = out.logits.reshape({-1, K - 1}).index({mask}).contiguous();
       const torch::Tensor y = e.labels.reshape({-1}).index({mask});
-      for (int64_t c = 0; c < y.numel(); ++c) labels.push_back(static_cast<int>(y[c].item<int64_t>()));
+      m.val_coral += ThresholdLossPerSample(l, y, ThresholdLoss::kCoral).mean().item<double>();
+      m.val_balanced_bce += ThresholdLossPerSample(l, y, ThresholdLoss::kBalancedBce, objective.priors).mean().item<double>();
+      m.val_focal += ThresholdLossPerSample(l, y, ThresholdLoss::kFocal, objective.priors, options.focal_gamma).mean().item<double>();
+      for (const double s : ToVector(out.expected_normalized.masked_select(e.valid))) scores.push_back(s);
+      for (const double r : ToVector(e.rri.masked_select(e.valid))) rris.push_back(r);
+      const torch::Tensor p = out.probabilities.reshape({-1, K}).index({mask}).contiguous();
+      probabilities.insert(probabilities.end(), p.data_ptr<float>(), p.data_ptr<float>() + p.numel());
+      logits.insert(logits.end(), l.data_ptr<float>(), l.data_ptr<float>() + l.numel());
+      for (const double v : ToVector(y)) labels.push_back(static_cast<int>(v));
+      for (const double v : ToVector(p.argmax(-1))) predicted.push_back(static_cast<int>(v));
+      candidates += static_cast<double>(e.valid.numel());
+      valid += e.valid.sum().item<double>();
+      m.val_voxel_evidence_mean += e.voxel_evidence.masked_select(e.valid).sum().item<double>();
+      m.val_semidense_visibility_mean += e.inputs.semidense_stats.select(-1, 2).masked_select(e.valid).sum().item<double>();
     }
-    metrics.val_loss = val_loss / val_examples.size();
-    metrics.val_coral_relative = metrics.val_loss / ((options.num_classes - 1) * std::log(2.0));
-    metrics.val_spearman = Spearman(scores, rris);
-    metrics.val_top3 = TopKAccuracy(probabilities, labels, options.num_classes, 3);
-    metrics.val_monotonicity_violations = MonotonicityViolationRate(logits, options.num_classes - 1);
-    history.push_back(metrics);
-    metrics_lines += nlohmann::json{{"epoch", metrics.epoch}, {"train_loss", metrics.train_loss}, {"val_loss", metrics.val_loss},
-                                    {"val_coral_relative", metrics.val_coral_relative}, {"val_spearman", metrics.val_spearman},
-                                    {"val_top3", metrics.val_top3},
-                                    {"val_monotonicity_violations", metrics.val_monotonicity_violations},
-                                    {"grad_norm", metrics.grad_norm}}
+    const double snippets = static_cast<double>(val_examples.size());
+    m.val_loss /= snippets;
+    m.val_aux_huber /= snippets;
+    m.val_coral /= snippets;
+    m.val_balanced_bce /= snippets;
+    m.val_focal /= snippets;
+    m.val_coral_relative = m.val_coral / ((K - 1) * std::log(2.0));
+    m.val_spearman = Spearman(scores, rris);
+    m.val_top3 = TopKAccuracy(probabilities, labels, K, 3);
+    m.val_monotonicity_violations = MonotonicityViolationRate(logits, K - 1);
+    m.val_candidate_valid_fraction = valid / std::max(candidates, 1.0);
+    m.val_voxel_evidence_mean /= std::max(valid, 1.0);
+    m.val_semidense_visibility_mean /= std::max(valid, 1.0);
+    m.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - epoch_start).count();
+    history.push_back(m);
+    metrics_lines += nlohmann::json{{"epoch", m.epoch}, {"learning_rate", m.learning_rate}, {"coverage_strength", m.coverage_strength},
+                                    {"aux_weight", m.aux_weight}, {"seconds", m.seconds}, {"train_loss", m.train_loss},
+                                    {"train_spearman", m.train_spearman}, {"grad_norm", m.grad_norm}, {"val_loss", m.val_loss},
+                                    {"val_coral", m.val_coral}, {"val_coral_relative", m.val_coral_relative},
+                                    {"val_balanced_bce", m.val_balanced_bce}, {"val_focal", m.val_focal},
+                                    {"val_aux_huber", m.val_aux_huber}, {"val_spearman", m.val_spearman}, {"val_top3", m.val_top3},
+                                    {"val_monotonicity_violations", m.val_monotonicity_violations},
+                                    {"val_candidate_valid_fraction", m.val_candidate_valid_fraction},
+                                    {"val_voxel_evidence_mean", m.val_voxel_evidence_mean},
+                                    {"val_semidense_visibility_mean", m.val_semidense_visibility_mean}}
                          .dump() +
                      "\n";
-    if (on_epoch) on_epoch(metrics);
-    if (metrics.val_loss < best_val - 1e-9) {
-      best_val = metrics.val_loss;
+    WriteFileAtomically(out_dir + "/metrics.jsonl", metrics_lines);
+    if (callbacks.on_epoch) callbacks.on_epoch(m);
+    learning_rate = schedule.Step(m.val_loss);
+    if (m.val_loss < best_val - 1e-9) {
+      best_val = m.val_loss;
       since_best = 0;
-      torch::save(model, out_dir + "/model.pt");
+      for (auto& row : best_confusion) std::fill(row.begin(), row.end(), 0.0);
+      for (size_t i = 0; i < labels.size(); ++i) best_confusion[labels[i]][predicted[i]] += 1;
+      // Write-then-rename, so that an interrupted run never leaves a half-written model.
+      torch::save(model, out_dir + "/model.pt.partial");
+      torch::save(bin_values, out_dir + "/bin_values.pt.partial");
+      std::filesystem::rename(out_dir + "/model.pt.partial", out_dir + "/model.pt");
+      std::filesystem::rename(out_dir + "/bin_values.pt.partial", out_dir + "/bin_values.pt");
     } else if (++since_best >= options.early_stopping_patience) {
       break;
     }
   }
-  WriteFileAtomically(out_dir + "/metrics.jsonl", metrics_lines);
   WriteFileAtomically(out_dir + "/bins.json", store::BinsJsonWithProvenance(binner, reader));
-  WriteFileAtomically(out_dir + "/config.json",
-                      nlohmann::json{{"epochs", options.epochs}, {"learning_rate", options.learning_rate},
-                                     {"weight_decay", options.weight_decay}, {"grad_clip", options.grad_clip},
-                                     {"num_classes", options.num_classes}, {"seed", options.seed},
-                                     {"snippets_per_step", options.snippets_per_step},
-                                     {"validated_on", reader.Split("val").empty() ? "train (no val split)" : "val"},
-                                     {"parameters", model->NumParameters()}}
-                              .dump(2) +
-                          "\n");
+  ParameterSet parameters_set;
+  TrainOptions recorded = options;
+  RegisterTrainOptions(&recorded, &parameters_set);
+  nlohmann::json config{{"num_classes", K}, {"validated_on", reader.Split("val").empty() ? "train (no val split)" : "val"},
+                        {"parameters", model->NumParameters()}, {"store", reader.directory()}};
+  for (const auto& [key, value] : parameters_set.Values()) config["train"][key] = value;
+  WriteFileAtomically(out_dir + "/config.json", config.dump(2) + "\n");
+  WriteFigures(out_dir + "/figures", history, best_confusion, label_counts, train_rri, binner);
   return history;
 }
 
@@ -270,11 +485,18 @@ TrainedRun LoadTrainedRun(const std::string& run_dir) {
   VinModelOptions options;
   options.num_classes = run.bins.num_classes;
   run.model = VinModel(options);
+  run.bin_values = MonotoneBinValues(std::vector<double>(run.bins.bin_means.begin(), run.bins.bin_means.end()));
   try {
     torch::load(run.model, run_dir + "/model.pt");
   } catch (const std::exception& error) {
     throw std::runtime_error(run_dir + "/model.pt: cannot load a VIN v3 model with " + std::to_string(run.bins.num_classes) +
                              " classes: " + error.what());
+  }
+  try {
+    torch::load(run.bin_values, run_dir + "/bin_values.pt");
+  } catch (const std::exception& error) {
+    throw std::runtime_error(run_dir + "/bin_values.pt: cannot load " + std::to_string(run.bins.num_classes) +
+                             " monotone bin values: " + error.what());
   }
   run.model->eval();
   return run;

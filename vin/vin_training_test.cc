@@ -6,6 +6,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <numeric>
@@ -38,9 +39,15 @@ TEST_CASE("VIN training: a short run on a tiny store lowers the loss and writes 
   const std::vector<EpochMetrics> history = Train(reader, options, dir.File("run"));
   REQUIRE(history.size() == 12);
   CHECK(history.back().train_loss < 0.8 * history.front().train_loss);
-  for (const char* name : {"model.pt", "bins.json", "metrics.jsonl", "config.json"}) {
+  for (const char* name : {"model.pt", "bin_values.pt", "bins.json", "metrics.jsonl", "config.json", "figures/learning_curves.png",
+                           "figures/confusion_matrix.png", "figures/label_histogram.png", "figures/rri_distribution.png"}) {
     CHECK(std::filesystem::exists(dir.File(std::string("run/") + name)));
   }
+  // The coverage curriculum anneals to 0 over its epochs; the plateau schedule only ever lowers the rate.
+  CHECK(history[0].coverage_strength == Approx(0.6));
+  CHECK(history[6].coverage_strength == 0.0);
+  for (size_t e = 1; e < history.size(); ++e) CHECK(history[e].learning_rate <= history[e - 1].learning_rate);
+  CHECK(history.back().val_candidate_valid_fraction > 0.0);
   // The evaluation table compares the saved model with the baselines and the oracle.
   const std::vector<MethodResult> results = Evaluate(reader, "train", dir.File("run"));
   REQUIRE(results.size() == 5);
@@ -70,6 +77,20 @@ TEST_CASE("VIN training: a short run on a tiny store lowers the loss and writes 
   }
   CHECK(scores.best_index < static_cast<int>(poses.size()));
   CHECK(scorer.model_id().rfind("run@", 0) == 0);
+
+  // Focal loss with the auxiliary Huber term trains too and learns the bin values.
+  TrainOptions focal = options;
+  focal.epochs = 3;
+  focal.loss = "focal";
+  focal.aux_weight = 10;
+  const std::vector<EpochMetrics> focal_history = Train(reader, focal, dir.File("focal_run"));
+  REQUIRE(focal_history.size() == 3);
+  CHECK(focal_history[1].aux_weight == Approx(9.0));
+  CHECK(focal_history[0].val_aux_huber > 0.0);
+  CHECK(std::isfinite(focal_history.back().val_loss));
+  TrainOptions bad = options;
+  bad.loss = "hinge";
+  CHECK_THROWS_WITH(Train(reader, bad, dir.File("bad_run")), Catch::Contains("loss"));
 
   // A run whose config disagrees with its bins is refused with the file named.
   std::ofstream(dir.File("run/config.json")) << R"({"num_classes": 7})";

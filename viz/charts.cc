@@ -118,4 +118,128 @@ void SaveImageGrid(const std::string& path, const std::vector<std::vector<float>
   Save(path, canvas);
 }
 
+namespace {
+
+const cv::Scalar kPalette[] = {{200, 120, 40}, {40, 40, 220}, {60, 160, 60}, {160, 60, 160}, {0, 150, 220}, {90, 90, 90}};
+
+// One line panel in `area` of `image`.
+void DrawLines(cv::Mat* image, const cv::Rect& area, const std::vector<double>& x, const std::vector<Series>& series,
+               const std::string& x_label) {
+  double x_low = INFINITY, x_high = -INFINITY, y_low = INFINITY, y_high = -INFINITY;
+  for (const double v : x) {
+    x_low = std::min(x_low, v);
+    x_high = std::max(x_high, v);
+  }
+  for (const Series& s : series) {
+    for (const double v : s.values) {
+      if (!std::isfinite(v)) continue;
+      y_low = std::min(y_low, v);
+      y_high = std::max(y_high, v);
+    }
+  }
+  if (!(x_high > x_low)) x_high = x_low + 1;
+  if (!(y_high > y_low)) y_high = y_low + 1;
+  const int left = area.x + 55, right = area.x + area.width - 10, top = area.y + 10, bottom = area.y + area.height - 40;
+  auto point = [&](double px, double py) {
+    return cv::Point(left + static_cast<int>((px - x_low) / (x_high - x_low) * (right - left)),
+                     bottom - static_cast<int>((py - y_low) / (y_high - y_low) * (bottom - top)));
+  };
+  cv::rectangle(*image, cv::Point(left, top), cv::Point(right, bottom), cv::Scalar(0, 0, 0));
+  for (const double tick : {y_low, 0.5 * (y_low + y_high), y_high}) Text(image, Format(tick), cv::Point(area.x + 2, point(x_low, tick).y + 4), 0.4);
+  Text(image, Format(x_low), cv::Point(left, bottom + 15), 0.4);
+  Text(image, Format(x_high), cv::Point(right - 25, bottom + 15), 0.4);
+  Text(image, x_label, cv::Point((left + right) / 2 - 20, bottom + 32), 0.45);
+  for (size_t s = 0; s < series.size(); ++s) {
+    const cv::Scalar colour = kPalette[s % (sizeof(kPalette) / sizeof(kPalette[0]))];
+    for (size_t i = 0; i + 1 < std::min(x.size(), series[s].values.size()); ++i) {
+      if (std::isfinite(series[s].values[i]) && std::isfinite(series[s].values[i + 1])) {
+        cv::line(*image, point(x[i], series[s].values[i]), point(x[i + 1], series[s].values[i + 1]), colour, 2, cv::LINE_AA);
+      }
+    }
+    if (series[s].values.size() == 1) cv::circle(*image, point(x[0], series[s].values[0]), 3, colour, cv::FILLED);
+    cv::line(*image, cv::Point(left + 10, top + 15 + 18 * static_cast<int>(s)), cv::Point(left + 30, top + 15 + 18 * static_cast<int>(s)),
+             colour, 2);
+    Text(image, series[s].name, cv::Point(left + 35, top + 19 + 18 * static_cast<int>(s)), 0.4);
+  }
+}
+
+}  // namespace
+
+void SaveLineChart(const std::string& path, const std::vector<double>& x, const std::vector<Series>& left,
+                   const std::vector<Series>& right, const std::string& title, const std::string& x_label) {
+  const int panel_w = 520, height = 380, header = 30;
+  cv::Mat image(height + header, 2 * panel_w, CV_8UC3, cv::Scalar(255, 255, 255));
+  Text(&image, title, cv::Point(10, 20), 0.55);
+  DrawLines(&image, cv::Rect(0, header, panel_w, height), x, left, x_label);
+  DrawLines(&image, cv::Rect(panel_w, header, panel_w, height), x, right, x_label);
+  Save(path, image);
+}
+
+void SaveMatrix(const std::string& path, const std::vector<std::vector<double>>& matrix, const std::string& title,
+                const std::string& x_label, const std::string& y_label) {
+  const int rows = static_cast<int>(matrix.size()), columns = rows > 0 ? static_cast<int>(matrix[0].size()) : 0;
+  const int cell = 40, left = 60, top = 50;
+  cv::Mat image(top + rows * cell + 40, std::max(left + columns * cell + 20, 560), CV_8UC3, cv::Scalar(255, 255, 255));
+  Text(&image, title, cv::Point(10, 20), 0.5);
+  double peak = 0;
+  for (const auto& row : matrix) {
+    for (const double v : row) peak = std::max(peak, v);
+  }
+  for (int r = 0; r < rows; ++r) {
+    // Rows are normalised for colour so that rare true bins stay readable.
+    double row_sum = 0;
+    for (const double v : matrix[r]) row_sum += v;
+    for (int c = 0; c < columns; ++c) {
+      const double share = row_sum > 0 ? matrix[r][c] / row_sum : 0;
+      cv::Mat pixel(1, 1, CV_8UC1, cv::Scalar(static_cast<int>(std::clamp(share, 0.0, 1.0) * 255)));
+      cv::Mat colour;
+      cv::applyColorMap(pixel, colour, cv::COLORMAP_VIRIDIS);
+      const cv::Vec3b bgr = colour.at<cv::Vec3b>(0, 0);
+      const cv::Rect box(left + c * cell, top + r * cell, cell - 1, cell - 1);
+      cv::rectangle(image, box, cv::Scalar(bgr[0], bgr[1], bgr[2]), cv::FILLED);
+      if (matrix[r][c] > 0) {
+        cv::putText(image, Format(matrix[r][c]), cv::Point(box.x + 3, box.y + 24), cv::FONT_HERSHEY_SIMPLEX, 0.35,
+                    share > 0.5 ? cv::Scalar(0, 0, 0) : cv::Scalar(255, 255, 255), 1, cv::LINE_AA);
+      }
+    }
+    Text(&image, std::to_string(r), cv::Point(left - 25, top + r * cell + 25), 0.4);
+  }
+  for (int c = 0; c < columns; ++c) Text(&image, std::to_string(c), cv::Point(left + c * cell + 12, top - 5), 0.4);
+  Text(&image, x_label + " (columns), " + y_label + " (rows)", cv::Point(left, top + rows * cell + 25), 0.45);
+  Save(path, image);
+}
+
+void SaveHistogramWithMarkers(const std::string& path, const std::vector<float>& values, int bins,
+                              const std::vector<double>& markers, const std::string& title, const std::string& x_label) {
+  const int width = 900, height = 420, left = 60, right = 20, top = 40, bottom = 50;
+  cv::Mat image(height, width, CV_8UC3, cv::Scalar(255, 255, 255));
+  Text(&image, title, cv::Point(left, 25), 0.55);
+  double low = INFINITY, high = -INFINITY;
+  for (const float v : values) {
+    if (!std::isfinite(v)) continue;
+    low = std::min<double>(low, v);
+    high = std::max<double>(high, v);
+  }
+  if (!(high > low)) high = low + 1;
+  std::vector<int> counts(std::max(bins, 1), 0);
+  for (const float v : values) {
+    if (std::isfinite(v)) counts[std::min(bins - 1, static_cast<int>((v - low) / (high - low) * bins))]++;
+  }
+  const int peak = std::max(1, *std::max_element(counts.begin(), counts.end()));
+  auto x_of = [&](double v) { return left + static_cast<int>((v - low) / (high - low) * (width - left - right)); };
+  for (int b = 0; b < bins; ++b) {
+    const int h = counts[b] * (height - top - bottom) / peak;
+    cv::rectangle(image, cv::Point(x_of(low + b * (high - low) / bins), height - bottom - h),
+                  cv::Point(x_of(low + (b + 1) * (high - low) / bins) - 1, height - bottom), cv::Scalar(200, 120, 40), cv::FILLED);
+  }
+  for (const double m : markers) {
+    if (m >= low && m <= high) cv::line(image, cv::Point(x_of(m), top), cv::Point(x_of(m), height - bottom), cv::Scalar(40, 40, 220), 1);
+  }
+  Text(&image, Format(low), cv::Point(left, height - bottom + 15), 0.4);
+  Text(&image, Format(high), cv::Point(width - right - 40, height - bottom + 15), 0.4);
+  Text(&image, std::to_string(peak), cv::Point(5, top + 5), 0.4);
+  Text(&image, x_label, cv::Point(width / 2, height - 15));
+  Save(path, image);
+}
+
 }  // namespace nbv::viz

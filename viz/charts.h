@@ -23,4 +23,23 @@ void SaveHistogramGrid(const std::string& path, const std::vector<std::vector<fl
 void SaveImageGrid(const std::string& path, const std::vector<std::vector<float>>& images, int width, int height,
                    int columns, double value_min, double value_max, const std::vector<std::string>& titles);
 
+// Named y values over common x values.
+struct Series {
+  std::string name;
+  std::vector<double> values;
+};
+
+// Two line-chart panels side by side over the same x (e.g. losses left, metrics right), each with
+// its own y range and a legend.
+void SaveLineChart(const std::string& path, const std::vector<double>& x, const std::vector<Series>& left,
+                   const std::vector<Series>& right, const std::string& title, const std::string& x_label);
+
+// A matrix (rows x columns, e.g. a confusion matrix) as a heat map with its counts written in.
+void SaveMatrix(const std::string& path, const std::vector<std::vector<double>>& matrix, const std::string& title,
+                const std::string& x_label, const std::string& y_label);
+
+// One histogram of `values` with vertical lines at `markers` (e.g. bin edges).
+void SaveHistogramWithMarkers(const std::string& path, const std::vector<float>& values, int bins,
+                              const std::vector<double>& markers, const std::string& title, const std::string& x_label);
+
 }  // namespace nbv::viz
