@@ -17,10 +17,11 @@ namespace {
 
 class VinScorerNode {
  public:
-  VinScorerNode(Runtime* runtime, const std::string& model_dir, const oracle::RenderOptions& render)
+  VinScorerNode(Runtime* runtime, const std::string& model_dir, const vin::FeatureOptions& features,
+                const oracle::RenderOptions& render)
       : runtime_(runtime),
         render_(render),
-        scorer_(model_dir),
+        scorer_(model_dir, features),
         topics_(runtime->participant()),
         scores_topic_(runtime->participant(), &nbv_msg_VinScores_desc, dds::kVinScoresTopic, dds::WorkItemQos()),
         mesh_reader_(runtime->participant(), topics_.scene_mesh, dds::WorkItemQos()),
@@ -111,15 +112,16 @@ class VinScorerNode {
 int main(int argc, char** argv) {
   using namespace nbv::components;
   nbv::oracle::LabelerOptions labeler;  // render.* decides the candidate camera, as for the oracle
-  std::string model_dir;
+  std::string model_dir = nbv::vin::DefaultModelDir();
+  nbv::vin::FeatureOptions features;
   return RunComponentMain(
       argc, argv, "vin_scorer", "Score candidate views with a trained VIN v3 model; publish nbv/vin_scores.",
       [&](nbv::ParameterSet* p) {
-        p->Add("model_dir", &model_dir, "run directory of nbv_vin train (model.pt, bins.json, config.json)");
+        p->Add("model_dir", &model_dir, "run directory of nbv_vin train (model.pt, bin_values.pt, bins.json, config.json); default: the committed model");
         nbv::oracle::RegisterParameters(&labeler, p);
+        nbv::vin::RegisterParameters(&features, p);
       },
       [&](Runtime* runtime) {
-        if (model_dir.empty()) throw nbv::ConfigError("model_dir is required (--set model_dir=RUN)");
-        return VinScorerNode(runtime, model_dir, labeler.oracle.render).Run();
+        return VinScorerNode(runtime, model_dir, features, labeler.oracle.render).Run();
       });
 }

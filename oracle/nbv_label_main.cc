@@ -45,6 +45,8 @@ int main(int argc, char** argv) {
   oracle::RegisterParameters(&labeler, &parameters);
   store::StoreOptions store_options;
   store::RegisterParameters(&store_options, &parameters);
+  vin::FeatureOptions feature_options;
+  vin::RegisterParameters(&feature_options, &parameters);
 
   CLI::App app{"Oracle RRI labels: sample candidate views around each snippet's last pose, render them from the GT "
                "mesh and score each by its Relative Reconstruction Improvement."};
@@ -94,7 +96,7 @@ int main(int argc, char** argv) {
       writer = std::make_unique<store::StoreWriter>(store_dir, store_options);
       sink.done = [&](const std::string& scene_id, int index) { return writer->Contains(store::SampleKey(scene_id, index)); };
       sink.consume = [&](const aria::Snippet& snippet, const oracle::SnippetLabels& labels, const geometry::CameraModel& camera) {
-        writer->Add(store::MakeSample(snippet, labels, camera, store_options.blocks));
+        writer->Add(store::MakeSample(snippet, labels, camera, store_options.blocks, feature_options));
       };
     }
     const bool terminal = isatty(STDERR_FILENO) != 0;

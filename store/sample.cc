@@ -34,7 +34,7 @@ std::string SampleKey(const std::string& scene_id, int snippet_id) {
 }
 
 Sample MakeSample(const aria::Snippet& snippet, const oracle::SnippetLabels& labels, const geometry::CameraModel& camera,
-                  const std::vector<std::string>& blocks) {
+                  const std::vector<std::string>& blocks, const vin::FeatureOptions& feature_options) {
   Sample sample;
   sample.scene_id = snippet.scene_id;
   sample.snippet_id = snippet.index;
@@ -100,11 +100,10 @@ Sample MakeSample(const aria::Snippet& snippet, const oracle::SnippetLabels& lab
       }
       put("depths", NpyBytes<float>({count, camera.height(), camera.width()}, depths));
     } else if (block == "vin_features") {
-      const vin::FeatureOptions options;
       std::vector<geometry::Rigid3d> cameras;
       for (const oracle::CandidateLabel& c : labels.candidates) cameras.push_back(c.T_world_cam);
-      const vin::SnippetFeatures features = vin::ComputeSnippetFeatures(snippet, cameras, camera, options);
-      const int64_t v = options.grid_size, g = options.semidense_grid;
+      const vin::SnippetFeatures features = vin::ComputeSnippetFeatures(snippet, cameras, camera, feature_options);
+      const int64_t v = features.field.size, g = feature_options.semidense_grid;
       put("vin_T_world_voxel", NpyBytes<double>({3, 4}, Pose34(features.field.T_world_voxel)));
       put("vin_scene_field", NpyBytes<float>({vin::kNumSceneChannels, v, v, v}, features.field.channels));
       std::vector<float> stats, voxel_stats;

@@ -8,6 +8,7 @@
 #include "aria/snippets.h"
 #include "geometry/camera_model.h"
 #include "oracle/oracle_labeler.h"
+#include "vin/vin_features.h"
 
 namespace nbv::store {
 
@@ -23,8 +24,9 @@ struct Sample {
 // The store key of a snippet. Scene ids may not contain '.', '/' or whitespace (ConfigError).
 std::string SampleKey(const std::string& scene_id, int snippet_id);
 
-// Builds the sample of a labeled snippet. `blocks` names the optional blocks to include.
+// Builds the sample of a labeled snippet. `blocks` names the optional blocks to include;
+// `features` configures the vin_features block.
 Sample MakeSample(const aria::Snippet& snippet, const oracle::SnippetLabels& labels, const geometry::CameraModel& camera,
-                  const std::vector<std::string>& blocks);
+                  const std::vector<std::string>& blocks, const vin::FeatureOptions& features = {});
 
 }  // namespace nbv::store

@@ -10,3 +10,4 @@ set_target_properties(nbv_vin_tool PROPERTIES OUTPUT_NAME nbv_vin)
 
 nbv_add_test(nbv_vin_test SOURCES metrics_test.cc vin_features_test.cc vin_model_test.cc vin_training_test.cc
   DEPS nbv_vin nbv_vin_model nbv_fake_sample)
+target_compile_definitions(nbv_vin_model PRIVATE NBV_DEFAULT_MODEL_DIR="${CMAKE_CURRENT_SOURCE_DIR}/models/default")

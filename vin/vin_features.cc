@@ -3,9 +3,15 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstring>
+
+#include <nlohmann/json.hpp>
 
 #include "geometry/rig_frames.h"
+#include "util/atomic_file.h"
 #include "util/errors.h"
+#include "util/npy.h"
 
 namespace nbv::vin {
 
@@ -64,6 +70,11 @@ double SceneField::Sample(int channel, const Eigen::Vector3d& p_world) const {
              (dz ? t.z() : 1 - t.z());
   }
   return value;
+}
+
+void RegisterParameters(FeatureOptions* options, ParameterSet* parameters) {
+  parameters->Add("vin.external_field_dir", &options->external_field_dir,
+                  "read each snippet's scene field from DIR/<scene_id>/<index>_field.{npy,json} instead of computing it");
 }
 
 SceneField ComputeSceneField(const aria::Snippet& snippet, const FeatureOptions& options) {
@@ -218,10 +229,55 @@ ProjectionStats ProjectPoints(const std::vector<Eigen::Vector3f>& points, const 
   return stats;
 }
 
+SceneField LoadExternalSceneField(const std::string& dir, const std::string& scene_id, int snippet_index,
+                                  double expected_half_extent_m) {
+  char name[32];
+  std::snprintf(name, sizeof(name), "%06d_field", snippet_index);
+  const std::string base = dir + "/" + scene_id + "/" + name;
+  const NpyArray array = ParseNpy(ReadFile(base + ".npy"), base + ".npy");
+  const std::vector<int64_t>& shape = array.shape;
+  if (array.descriptor != "<f4") throw ParseError(base + ".npy", "dtype '" + array.descriptor + "', expected float32 ('<f4')");
+  if (shape.size() != 4 || shape[0] != kNumSceneChannels || shape[1] != shape[2] || shape[1] != shape[3] || shape[1] < 2) {
+    throw ParseError(base + ".npy", "shape: expected [6, V, V, V] with V >= 2");
+  }
+  SceneField field;
+  field.size = static_cast<int>(shape[1]);
+  field.channels.resize(static_cast<size_t>(array.num_elements()));
+  std::memcpy(field.channels.data(), array.data.data(), field.channels.size() * sizeof(float));
+  for (const float v : field.channels) {
+    if (!std::isfinite(v)) throw ParseError(base + ".npy", "holds a non-finite value");
+  }
+  nlohmann::json meta;
+  try {
+    meta = nlohmann::json::parse(ReadFile(base + ".json"));
+  } catch (const nlohmann::json::exception& error) {
+    throw ParseError(base + ".json", error.what());
+  }
+  const nlohmann::json& pose = meta["T_world_voxel"];
+  if (!pose.is_array() || pose.size() != 12) throw ParseError(base + ".json", 0, "T_world_voxel", "expected 12 numbers (3 x 4 row-major)");
+  Eigen::Matrix4d m = Eigen::Matrix4d::Identity();
+  for (int i = 0; i < 12; ++i) {
+    if (!pose[i].is_number()) throw ParseError(base + ".json", 0, "T_world_voxel", "entry " + std::to_string(i) + " is not a number");
+    m(i / 4, i % 4) = pose[i].get<double>();
+  }
+  const Eigen::Matrix3d R = m.topLeftCorner<3, 3>();
+  if (!(R.transpose() * R).isIdentity(1e-4) || R.determinant() < 0) {
+    throw ParseError(base + ".json", 0, "T_world_voxel", "the 3 x 3 part is not a rotation");
+  }
+  field.T_world_voxel = geometry::Rigid3d::FromMatrix(m);
+  if (!meta["half_extent_m"].is_number() || std::abs(meta["half_extent_m"].get<double>() - expected_half_extent_m) > 1e-6) {
+    throw ParseError(base + ".json", 0, "half_extent_m",
+                     "expected " + std::to_string(expected_half_extent_m) + " (the cube the network was trained on)");
+  }
+  field.half_extent_m = meta["half_extent_m"].get<double>();
+  return field;
+}
+
 SnippetFeatures ComputeSnippetFeatures(const aria::Snippet& snippet, const std::vector<geometry::Rigid3d>& T_world_cams,
                                        const geometry::CameraModel& camera, const FeatureOptions& options) {
   SnippetFeatures features;
-  features.field = ComputeSceneField(snippet, options);
+  features.field = options.external_field_dir.empty() ? ComputeSceneField(snippet, options)
+                                                      : LoadExternalSceneField(options.external_field_dir, snippet.scene_id, snippet.index, options.half_extent_m);
   // A deterministic subset of at most max_points points, with their reliability weights.
   const size_t stride = std::max<size_t>(1, (snippet.num_points() + options.max_points - 1) / options.max_points);
   std::vector<Eigen::Vector3f> points;
@@ -233,12 +289,11 @@ SnippetFeatures ComputeSnippetFeatures(const aria::Snippet& snippet, const std::
   }
   // Pooled voxel centres: the centres of the G_pool^3 coarse cells of the cube, in the world frame.
   std::vector<Eigen::Vector3f> pooled;
-  const double coarse = 2.0 * options.half_extent_m / options.pool_grid;
+  const double half = features.field.half_extent_m, coarse = 2.0 * half / options.pool_grid;
   for (int z = 0; z < options.pool_grid; ++z) {
     for (int y = 0; y < options.pool_grid; ++y) {
       for (int x = 0; x < options.pool_grid; ++x) {
-        const Eigen::Vector3d centre(-options.half_extent_m + (x + 0.5) * coarse, (y + 0.5) * coarse,
-                                     -options.half_extent_m + (z + 0.5) * coarse);
+        const Eigen::Vector3d centre(-half + (x + 0.5) * coarse, (y + 0.5) * coarse, -half + (z + 0.5) * coarse);
         pooled.push_back((features.field.T_world_voxel * centre).cast<float>());
       }
     }

@@ -11,6 +11,7 @@
 #include "aria/snippets.h"
 #include "geometry/camera_model.h"
 #include "geometry/rigid3d.h"
+#include "util/parameters.h"
 
 namespace nbv::vin {
 
@@ -28,6 +29,9 @@ struct FeatureOptions {
   int carve_frame_stride = 5;      // carve from every n-th frame of the snippet
   double max_observations = 40.0;  // n_obs normalisation (original cache statistics)
   double max_inv_dist_std = 0.011; // inv_dist_std normalisation (p95 of the original cache)
+  // When set, the scene field of each snippet is read from here (LoadExternalSceneField) instead of
+  // computed: the way to plug in EVL features exported elsewhere.
+  std::string external_field_dir;
 
   bool Check(std::string* error) const;
 };
@@ -63,7 +67,20 @@ struct SceneField {
   double Sample(int channel, const Eigen::Vector3d& p_world) const;
 };
 
+// Registers the user-facing feature option vin.external_field_dir (the others are fixed by the
+// network and the store layout).
+void RegisterParameters(FeatureOptions* options, ParameterSet* parameters);
+
 SceneField ComputeSceneField(const aria::Snippet& snippet, const FeatureOptions& options);
+
+// An externally computed scene field (docs/vin.md, "External scene fields"): in
+// `dir`/<scene_id>/ the files <index as %06d>_field.npy, float32 [6, V, V, V] in SceneChannel order
+// and [channel][z][y][x] layout, and <index>_field.json, {"T_world_voxel": 12 numbers (3 x 4
+// row-major, voxel frame as VoxelFrame's: cube [-h, h] x [0, 2h] x [-h, h]), "half_extent_m": h}.
+// h must equal `expected_half_extent_m` (2 m, EVL's 4 m cube, on which the network is trained).
+// Throws ParseError naming the file and field for anything that breaks the contract.
+SceneField LoadExternalSceneField(const std::string& dir, const std::string& scene_id, int snippet_index,
+                                  double expected_half_extent_m);
 
 // Per-candidate projection statistics (eq. 37): coverage and empty fraction of the G_sem x G_sem
 // grid, (reliability-weighted) visibility fraction (eq. 39), depth mean and std over valid points.

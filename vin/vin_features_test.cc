@@ -3,7 +3,13 @@
 
 #include <catch2/catch.hpp>
 
+#include <filesystem>
+#include <fstream>
+
 #include "geometry/rig_frames.h"
+#include "tests/support/temp_dir.h"
+#include "util/atomic_file.h"
+#include "util/npy.h"
 
 namespace nbv::vin {
 namespace {
@@ -129,6 +135,40 @@ TEST_CASE("VIN features: reliability weights and per-candidate features", "[vin]
   CHECK(features.voxel_valid[0] == Approx(1.0f));        // in view of every frame
   CHECK(features.voxel_valid[1] == 0.0f);                // outside the cube
   CHECK(features.voxel_stats[0][0] > 0.0f);              // pooled centres ahead are in view
+}
+
+TEST_CASE("VIN features: an external scene field in the .npy contract replaces the computed one", "[vin]") {
+  const aria::Snippet snippet = TwoPointSnippet();
+  FeatureOptions options;
+  const SceneField computed = ComputeSceneField(snippet, options);
+  testing::TempDir dir;
+  std::filesystem::create_directories(dir.File("s"));
+  const int64_t v = computed.size;
+  std::vector<float> shifted = computed.channels;
+  for (float& value : shifted) value = 1.0f - value;  // a field the geometry would not give
+  WriteFileAtomically(dir.File("s/000000_field.npy"), NpyBytes<float>({kNumSceneChannels, v, v, v}, shifted));
+  const Eigen::Matrix4d m = computed.T_world_voxel.ToMatrix();
+  std::ofstream(dir.File("s/000000_field.json")) << "{\"half_extent_m\": 2.0, \"T_world_voxel\": [" << m(0, 0) << "," << m(0, 1) << ","
+                                                 << m(0, 2) << "," << m(0, 3) << "," << m(1, 0) << "," << m(1, 1) << "," << m(1, 2)
+                                                 << "," << m(1, 3) << "," << m(2, 0) << "," << m(2, 1) << "," << m(2, 2) << ","
+                                                 << m(2, 3) << "]}";
+  options.external_field_dir = dir.path();
+  const geometry::CameraModel camera = geometry::CameraModel::Pinhole(50, 50, 59.5, 59.5, 120, 120);
+  const SnippetFeatures features = ComputeSnippetFeatures(snippet, {Device()}, camera, options);
+  CHECK(features.field.channels == shifted);
+  CHECK((features.field.T_world_voxel.translation - computed.T_world_voxel.translation).norm() < 1e-9);
+  // v_q comes from the external counts channel: 1 - computed counts at the camera centre.
+  CHECK(features.voxel_valid[0] == Approx(1.0 - computed.Sample(kCountsNorm, Device().translation)).margin(1e-5));
+
+  // Contract violations name the file and the field.
+  std::ofstream(dir.File("s/000000_field.json")) << R"({"half_extent_m": 3.0, "T_world_voxel": [1,0,0,0, 0,1,0,0, 0,0,1,0]})";
+  CHECK_THROWS_WITH(ComputeSnippetFeatures(snippet, {Device()}, camera, options),
+                    Catch::Contains("000000_field.json") && Catch::Contains("half_extent_m"));
+  std::ofstream(dir.File("s/000000_field.json")) << R"({"half_extent_m": 2.0, "T_world_voxel": [2,0,0,0, 0,1,0,0, 0,0,1,0]})";
+  CHECK_THROWS_WITH(ComputeSnippetFeatures(snippet, {Device()}, camera, options), Catch::Contains("not a rotation"));
+  WriteFileAtomically(dir.File("s/000000_field.npy"), NpyBytes<float>({5, v, v, v}, std::vector<float>(5 * v * v * v, 0.0f)));
+  CHECK_THROWS_WITH(ComputeSnippetFeatures(snippet, {Device()}, camera, options),
+                    Catch::Contains("000000_field.npy") && Catch::Contains("shape"));
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "vin/vin_scorer.h"
 
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 
@@ -9,7 +10,9 @@
 
 namespace nbv::vin {
 
-VinScorer::VinScorer(const std::string& run_dir) {
+std::string DefaultModelDir() { return NBV_DEFAULT_MODEL_DIR; }
+
+VinScorer::VinScorer(const std::string& run_dir, const FeatureOptions& features) : features_(features) {
   TrainedRun run = LoadTrainedRun(run_dir);
   model_ = run.model;
   bin_values_ = run.bin_values;
@@ -21,7 +24,10 @@ CandidateScores VinScorer::Score(const aria::Snippet& snippet, const geometry::R
                                  const std::vector<geometry::Rigid3d>& T_world_cams, const geometry::CameraModel& camera) {
   CandidateScores scores;
   if (T_world_cams.empty()) return scores;
+  using Clock = std::chrono::steady_clock;
+  const auto start = Clock::now();
   const SnippetFeatures features = ComputeSnippetFeatures(snippet, T_world_cams, camera, features_);
+  const auto features_done = Clock::now();
   torch::NoGradGuard no_grad;
   const VinOutputs out = model_->forward(MakeInputs(features, T_world_reference, T_world_cams));
   const torch::Tensor score = out.expected_normalized.reshape({-1}).contiguous();
@@ -30,6 +36,8 @@ CandidateScores VinScorer::Score(const aria::Snippet& snippet, const geometry::R
   scores.probabilities.assign(p.data_ptr<float>(), p.data_ptr<float>() + p.numel());
   const torch::Tensor rri = bin_values_->ExpectedRri(out.probabilities).reshape({-1}).contiguous();
   scores.expected_rri.assign(rri.data_ptr<float>(), rri.data_ptr<float>() + rri.numel());
+  scores.features_ms = std::chrono::duration<double, std::milli>(features_done - start).count();
+  scores.network_ms = std::chrono::duration<double, std::milli>(Clock::now() - features_done).count();
   float best = -1;
   for (size_t c = 0; c < T_world_cams.size(); ++c) {
     const bool valid = features.voxel_valid[c] > 0 && features.semidense_stats[c][2] > 0;

@@ -19,14 +19,18 @@ struct CandidateScores {
   std::vector<float> probabilities;   // K per candidate
   std::vector<bool> valid;            // eq. 35: voxel evidence > 0 and semi-dense visibility > 0
   int best_index = -1;                // highest expected score among valid candidates
+  double features_ms = 0, network_ms = 0;  // where the time went
 };
+
+// The committed default run, vin/models/default (trained by bringup/train_vin.sh; docs/vin.md).
+std::string DefaultModelDir();
 
 // A trained scorer loaded from a run directory (model.pt, bins.json, config.json, as nbv_vin train
 // writes). Refuses a run whose config and bins disagree, or a model file that does not load, with a
 // message naming the file. Not thread-safe.
 class VinScorer {
  public:
-  explicit VinScorer(const std::string& run_dir);
+  explicit VinScorer(const std::string& run_dir, const FeatureOptions& features = {});
   CandidateScores Score(const aria::Snippet& snippet, const geometry::Rigid3d& T_world_reference,
                         const std::vector<geometry::Rigid3d>& T_world_cams, const geometry::CameraModel& camera);
   const std::string& model_id() const { return model_id_; }

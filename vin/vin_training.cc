@@ -19,7 +19,6 @@
 namespace nbv::vin {
 namespace {
 
-constexpr double kHalfExtent = 2.0;  // the vin_features defaults (FeatureOptions)
 constexpr int kPoolGrid = 5;
 
 torch::Tensor FromNpy(const NpyArray& array) {
@@ -102,7 +101,7 @@ VinExample LoadExample(const store::StoreReader& reader, const store::LoadedSamp
   SnippetFeatures features;
   const NpyArray field = sample.Array("vin_scene_field");
   features.field.size = static_cast<int>(field.shape.at(1));
-  features.field.half_extent_m = kHalfExtent;
+  features.field.half_extent_m = FeatureOptions{}.half_extent_m;  // external fields must match it
   features.field.channels = Values<float>(field);
   features.field.T_world_voxel = PoseFrom34(Values<double>(sample.Array("vin_T_world_voxel")).data());
   const std::vector<float> stats = Values<float>(sample.Array("vin_semidense_stats"));
