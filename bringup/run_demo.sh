@@ -3,7 +3,8 @@
 # The README's main command: install what is needed, build, then run the main job end to end on the
 # embedded default data: synthetic scenes in ASE format, labeled by the DDS pipeline (sensor_replay
 # -> candidate_generator -> mesh_oracle -> store_writer, as independent processes) into a verified
-# offline store.
+# offline store, while vin_scorer scores every snippet's candidates with the default model and
+# next_view_listener prints the VIN's pick next to the oracle's best.
 #   NBV_DEMO_SCENES  number of scenes (default 2)        NBV_DEMO_OUT  output folder (default out/demo)
 #   NBV_DDS_DOMAIN   DDS domain of the run (default 42)
 set -euo pipefail
@@ -32,17 +33,30 @@ print(f"[demo] scene {info['scene_id']}: {info['snippets']} snippets, {info['poi
 PY
 done
 
-echo "[demo] labeling every snippet with the DDS pipeline (log: ${out}/pipeline.log)"
+echo "[demo] labeling every snippet with the DDS pipeline (log: ${out}/pipeline.log), scoring it with the VIN"
 rm -rf "$out/store"   # stores are immutable; labels are deterministic, so a rerun rebuilds the same store
-CYCLONEDDS_URI="file://$root/bringup/cyclonedds_loopback.xml" \
-  timeout 30 "$bin/nbv_topic" echo nbv/oracle_labels --count 3 > "$out/oracle_labels_echo.txt" 2>/dev/null &
+export CYCLONEDDS_URI="file://$root/bringup/cyclonedds_loopback.xml"
+total=$($py -c "import json,sys; print(sum(json.load(open(f))['snippets'] for f in sys.argv[1:]))" "$out"/scene_*.json)
+timeout 30 "$bin/nbv_topic" echo nbv/oracle_labels --count 3 > "$out/oracle_labels_echo.txt" 2>/dev/null &
 echo_pid=$!
+# vin_scorer (the committed default model) and a subscriber that puts its pick next to the oracle's.
+"$bin/vin_scorer" --params bringup/params/pipeline.yaml > "$out/vin_scorer.log" 2>&1 &
+scorer_pid=$!
+timeout 300 "$bin/next_view_listener" --set count="$total" --set compare_with_oracle=true \
+  > "$out/next_views.txt" 2> "$out/next_view_listener.log" &
+listener_pid=$!
 start=$(date +%s)
 bash bringup/label_scenes.sh "$out/scenes" "$out/store" > "$out/pipeline.log" 2>&1 \
-  || { tail -n 30 "$out/pipeline.log"; exit 1; }
+  || { tail -n 30 "$out/pipeline.log"; kill "$scorer_pid" "$listener_pid" 2>/dev/null; exit 1; }
 echo "[demo] pipeline done in $(( $(date +%s) - start )) s; first labels seen on nbv/oracle_labels:"
 wait "$echo_pid" || true
 cut -c1-160 "$out/oracle_labels_echo.txt" | sed 's/^/[demo]   /'
+wait "$listener_pid" || true
+kill "$scorer_pid" 2>/dev/null || true
+wait "$scorer_pid" 2>/dev/null || true
+echo "[demo] VIN next views (nbv/vin_scores) next to the oracle's best (all ${total} in ${out}/next_views.txt):"
+head -n 4 "$out/next_views.txt" | sed 's/^/[demo]   /'
+tail -n 1 "$out/next_views.txt" | sed 's/^/[demo]   /'
 
 "$bin/nbv_store" verify "$out/store" > /dev/null
 "$bin/nbv_store" info "$out/store" > "$out/store_info.json"

@@ -16,3 +16,5 @@ nbv_add_executable(nbv_launch SOURCES launch/nbv_launch.cc DEPS nbv_launch_descr
 
 nbv_add_test(nbv_components_test SOURCES conversions_test.cc DEPS nbv_components_dds nbv_fake_sample)
 nbv_add_executable(vin_scorer SOURCES vin_scorer.cc DEPS nbv_components_dds nbv_vin_model)
+# The documented example of a score subscriber (docs/pipeline.md, "Subscribing to the scores").
+nbv_add_executable(next_view_listener SOURCES examples/next_view_listener.cc DEPS nbv_components_dds)

@@ -4,9 +4,9 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <thread>
 
 #include "util/errors.h"
+#include "util/parallel.h"
 
 namespace nbv::oracle {
 
@@ -97,13 +97,7 @@ std::vector<CandidateRender> RenderCandidates(const geometry::MeshRaycaster& ray
       out.point_faces.push_back(hit.face);
     }
   };
-  std::vector<std::thread> workers;
-  for (int w = 0; w < std::max(1, num_threads); ++w) {
-    workers.emplace_back([&, w] {
-      for (size_t c = w; c < T_world_cams.size(); c += std::max(1, num_threads)) render(c);
-    });
-  }
-  for (std::thread& worker : workers) worker.join();
+  ParallelFor(T_world_cams.size(), num_threads, render);
   return renders;
 }
 

@@ -3,10 +3,10 @@
 
 #include <chrono>
 #include <cmath>
-#include <thread>
 
 #include "oracle/mesh_crop.h"
 #include "util/errors.h"
+#include "util/parallel.h"
 
 namespace nbv::oracle {
 namespace {
@@ -106,21 +106,12 @@ SnippetLabels OracleLabeler::LabelImpl(const aria::Snippet& snippet, const Candi
 
   // Each direction in its own parallel pass over the candidates, so that both can be timed.
   const size_t count = poses.size();
-  auto parallel = [&](const auto& body) {
-    std::vector<std::thread> workers;
-    for (int w = 0; w < options_.num_threads; ++w) {
-      workers.emplace_back([&, w] {
-        for (size_t c = w; c < count; c += options_.num_threads) body(c);
-      });
-    }
-    for (std::thread& worker : workers) worker.join();
-  };
   std::vector<double> accuracy_sums(count), completeness_sums(count);
   stage = Clock::now();
-  parallel([&](size_t c) { accuracy_sums[c] = scorer.AccuracySum(labels.renders[c].points_world, &labels.renders[c].point_faces); });
+  ParallelFor(count, options_.num_threads, [&](size_t c) { accuracy_sums[c] = scorer.AccuracySum(labels.renders[c].points_world, &labels.renders[c].point_faces); });
   labels.times.point_to_mesh_ms = scorer.base_point_to_mesh_ms() + MillisecondsSince(stage);
   stage = Clock::now();
-  parallel([&](size_t c) { completeness_sums[c] = scorer.CompletenessSum(labels.renders[c].points_world); });
+  ParallelFor(count, options_.num_threads, [&](size_t c) { completeness_sums[c] = scorer.CompletenessSum(labels.renders[c].points_world); });
   labels.times.mesh_to_points_ms = scorer.base_mesh_to_points_ms() + MillisecondsSince(stage);
 
   labels.candidates.resize(count);

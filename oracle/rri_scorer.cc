@@ -4,33 +4,15 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <thread>
 
 #include "geometry/point_triangle.h"
 #include "util/check.h"
+#include "util/parallel.h"
 
 namespace nbv::oracle {
 namespace {
 
-// Runs body(i) for i in [0, n) on num_threads threads (interleaved chunks); each i is processed
-// exactly once, so writing results into slot i is race-free and independent of the thread count.
-template <typename Body>
-void ParallelFor(size_t n, int num_threads, const Body& body) {
-  constexpr size_t kChunk = 256;
-  if (num_threads <= 1 || n < 2 * kChunk) {
-    for (size_t i = 0; i < n; ++i) body(i);
-    return;
-  }
-  std::vector<std::thread> workers;
-  for (int w = 0; w < num_threads; ++w) {
-    workers.emplace_back([&, w] {
-      for (size_t start = w * kChunk; start < n; start += num_threads * kChunk) {
-        for (size_t i = start; i < std::min(n, start + kChunk); ++i) body(i);
-      }
-    });
-  }
-  for (std::thread& worker : workers) worker.join();
-}
+constexpr size_t kChunk = 256;  // points or faces per scheduling unit
 
 Eigen::Vector3d Vertex(const geometry::TriangleMesh& mesh, size_t face, int k) {
   return mesh.vertices[mesh.faces[face][k]].cast<double>();
@@ -50,8 +32,9 @@ RriScorer::RriScorer(const CroppedMesh& crop, const std::vector<Eigen::Vector3f>
 
   auto start = std::chrono::steady_clock::now();
   std::vector<double> point_distance(base_points.size());
-  ParallelFor(base_points.size(), num_threads_,
-              [&](size_t i) { point_distance[i] = PointSquaredDistance(base_points[i], CroppedMesh::kNotInCrop); });
+  ParallelFor(
+      base_points.size(), num_threads_,
+      [&](size_t i) { point_distance[i] = PointSquaredDistance(base_points[i], CroppedMesh::kNotInCrop); }, kChunk);
   for (const double d : point_distance) base_accuracy_sum_ += d;
   base_point_to_mesh_ms_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   start = std::chrono::steady_clock::now();
@@ -59,9 +42,10 @@ RriScorer::RriScorer(const CroppedMesh& crop, const std::vector<Eigen::Vector3f>
   const PointCloudTree tree(base_points);
   const geometry::TriangleMesh& mesh = crop.mesh;
   base_face_distance_.resize(mesh.num_faces());
-  ParallelFor(mesh.num_faces(), num_threads_, [&](size_t f) {
-    base_face_distance_[f] = tree.NearestSquaredDistance(Vertex(mesh, f, 0), Vertex(mesh, f, 1), Vertex(mesh, f, 2));
-  });
+  ParallelFor(
+      mesh.num_faces(), num_threads_,
+      [&](size_t f) { base_face_distance_[f] = tree.NearestSquaredDistance(Vertex(mesh, f, 0), Vertex(mesh, f, 1), Vertex(mesh, f, 2)); },
+      kChunk);
   for (const double d : base_face_distance_) base_completeness_sum_ += d;
   base_mesh_to_points_ms_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 

@@ -1,10 +1,10 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "scene_gen/depth_images.h"
+#include "util/parallel.h"
 
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
-#include <thread>
 
 #include <opencv2/imgcodecs.hpp>
 
@@ -41,21 +41,7 @@ void WriteDepthImages(const std::string& directory, const geometry::MeshRaycaste
     std::snprintf(name, sizeof(name), "/depth%07zu.png", f);
     if (!cv::imwrite(directory + name, depth)) throw std::runtime_error("cannot write " + directory + name);
   };
-  std::vector<std::thread> workers;
-  std::vector<std::exception_ptr> errors(num_threads);
-  for (int w = 0; w < num_threads; ++w) {
-    workers.emplace_back([&, w] {
-      try {
-        for (size_t f = w; f < frames.size(); f += num_threads) render(f);
-      } catch (...) {
-        errors[w] = std::current_exception();
-      }
-    });
-  }
-  for (std::thread& worker : workers) worker.join();
-  for (const std::exception_ptr& error : errors) {
-    if (error) std::rethrow_exception(error);
-  }
+  ParallelFor(frames.size(), num_threads, render);
 }
 
 }  // namespace nbv::scene_gen

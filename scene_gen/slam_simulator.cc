@@ -3,11 +3,11 @@
 
 #include <algorithm>
 #include <cmath>
-#include <thread>
 #include <tuple>
 
 #include "util/errors.h"
 #include "util/random.h"
+#include "util/parallel.h"
 
 namespace nbv::scene_gen {
 namespace {
@@ -164,15 +164,9 @@ SlamResult SimulateSlam(const MeshBuilder& geometry, const geometry::MeshRaycast
 
   // Per-frame visibility, in parallel; each frame's result depends only on its inputs.
   std::vector<std::vector<RawObservation>> per_frame(frames.size());
-  std::vector<std::thread> workers;
-  for (int w = 0; w < options.num_threads; ++w) {
-    workers.emplace_back([&, w] {
-      for (size_t f = w; f < frames.size(); f += options.num_threads) {
-        per_frame[f] = ObserveFrame(features, raycaster, frames[f], static_cast<int>(f), cameras, options, seed);
-      }
-    });
-  }
-  for (std::thread& worker : workers) worker.join();
+  ParallelFor(frames.size(), options.num_threads, [&](size_t f) {
+    per_frame[f] = ObserveFrame(features, raycaster, frames[f], static_cast<int>(f), cameras, options, seed);
+  });
 
   // Tracking, in frame order: each image keeps its max_observations_per_image preferred
   // candidates among the features whose track is not over yet.

@@ -243,6 +243,25 @@ TEST_CASE("DDS pipeline: vin_scorer publishes one score set per snippet from a t
     scored.insert(sample.at("snippet_id").get<int>());
   }
   CHECK(scored == expected);
+
+  // The documented example subscriber prints one next view per snippet, joined with its candidates.
+  std::string views;
+  REQUIRE(testing::RunCommand("timeout 60 " + testing::BinDir() + "/next_view_listener --set count=" +
+                                  std::to_string(expected.size()),
+                              &views, false) == 0);
+  std::set<int> listed;
+  std::istringstream view_lines(views);
+  for (std::string line; std::getline(view_lines, line);) {
+    INFO(line);
+    const size_t slash = line.find('/'), colon = line.find(':');
+    REQUIRE(slash != std::string::npos);
+    REQUIRE(colon != std::string::npos);
+    listed.insert(std::stoi(line.substr(slash + 1, colon - slash - 1)));
+    const bool picked = line.find("next view = candidate") != std::string::npos;
+    CHECK((picked || line.find("no valid candidate") != std::string::npos));
+    if (picked) CHECK(line.find(" m") != std::string::npos);  // the pick's position from nbv/candidates
+  }
+  CHECK(listed == expected);
 }
 
 }  // namespace

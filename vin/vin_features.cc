@@ -12,6 +12,7 @@
 #include "util/atomic_file.h"
 #include "util/errors.h"
 #include "util/npy.h"
+#include "util/parallel.h"
 
 namespace nbv::vin {
 
@@ -24,6 +25,7 @@ bool FeatureOptions::Check(std::string* error) const {
   if (!(half_extent_m > 0)) return fail("half_extent_m; violated: half_extent_m > 0");
   if (semidense_grid < 1 || pool_grid < 1) return fail("semidense_grid, pool_grid; violated: >= 1");
   if (max_points < 1) return fail("max_points; violated: max_points >= 1");
+  if (num_threads < 1) return fail("num_threads = " + std::to_string(num_threads) + "; violated: num_threads >= 1");
   if (carve_frame_stride < 1) return fail("carve_frame_stride; violated: >= 1");
   if (!(max_observations > 0 && max_inv_dist_std > 0)) return fail("max_observations, max_inv_dist_std; violated: > 0");
   return true;
@@ -75,6 +77,7 @@ double SceneField::Sample(int channel, const Eigen::Vector3d& p_world) const {
 void RegisterParameters(FeatureOptions* options, ParameterSet* parameters) {
   parameters->Add("vin.external_field_dir", &options->external_field_dir,
                   "read each snippet's scene field from DIR/<scene_id>/<index>_field.{npy,json} instead of computing it");
+  parameters->Add("vin.num_threads", &options->num_threads, "threads of the feature computation (same results for any count)");
 }
 
 SceneField ComputeSceneField(const aria::Snippet& snippet, const FeatureOptions& options) {
@@ -104,19 +107,25 @@ SceneField ComputeSceneField(const aria::Snippet& snippet, const FeatureOptions&
   // Observation counts, as EVL's: how many of the snippet's frames have the voxel centre within
   // range and field of view (no occlusion test; the carving below is occlusion-aware).
   const double min_cos = std::cos(options.view_half_angle_deg * M_PI / 180.0);
+  std::vector<Eigen::Vector3d> origins, forwards;
   for (const geometry::Rigid3d& pose : snippet.T_world_rig) {
-    const Eigen::Vector3d origin = T_voxel_world * pose.translation;
-    const Eigen::Vector3d forward = T_voxel_world.rotation * pose.RotationMatrix().col(2);
-    for (int z = 0; z < n; ++z) {
-      for (int y = 0; y < n; ++y) {
-        for (int x = 0; x < n; ++x) {
-          const Eigen::Vector3d ray = field.VoxelCentre(x, y, z) - origin;
+    origins.push_back(T_voxel_world * pose.translation);
+    forwards.push_back(T_voxel_world.rotation * pose.RotationMatrix().col(2));
+  }
+  ParallelFor(static_cast<size_t>(n), options.num_threads, [&](size_t z) {  // each voxel in one slice
+    for (int y = 0; y < n; ++y) {
+      for (int x = 0; x < n; ++x) {
+        const Eigen::Vector3d centre = field.VoxelCentre(x, y, static_cast<int>(z));
+        double count = 0;
+        for (size_t f = 0; f < origins.size(); ++f) {
+          const Eigen::Vector3d ray = centre - origins[f];
           const double length = ray.norm();
-          if (length <= options.carve_range_m && ray.dot(forward) >= min_cos * length) counts[index(x, y, z)] += 1.0;
+          if (length <= options.carve_range_m && ray.dot(forwards[f]) >= min_cos * length) count += 1.0;
         }
+        counts[index(x, y, static_cast<int>(z))] = count;
       }
     }
-  }
+  });
   // Free space: march from the frames' positions towards the points they face, marking the voxels
   // passed before the point's own voxel.
   const double step = 0.5 * 2.0 * options.half_extent_m / n;
@@ -298,14 +307,20 @@ SnippetFeatures ComputeSnippetFeatures(const aria::Snippet& snippet, const std::
       }
     }
   }
-  for (const geometry::Rigid3d& T_world_cam : T_world_cams) {
+  // Candidates in parallel, each into its own slots.
+  const size_t count = T_world_cams.size(), grid_values = 3 * static_cast<size_t>(options.semidense_grid * options.semidense_grid);
+  features.semidense_stats.resize(count);
+  features.semidense_grids.resize(count * grid_values);
+  features.voxel_valid.resize(count);
+  features.voxel_stats.resize(count);
+  ParallelFor(count, options.num_threads, [&](size_t c) {
+    const geometry::Rigid3d& T_world_cam = T_world_cams[c];
     std::vector<float> grid;
-    features.semidense_stats.push_back(
-        ProjectPoints(points, weights, camera, T_world_cam, options.semidense_grid, &grid).ToArray());
-    features.semidense_grids.insert(features.semidense_grids.end(), grid.begin(), grid.end());
-    features.voxel_valid.push_back(static_cast<float>(features.field.Sample(kCountsNorm, T_world_cam.translation)));
-    features.voxel_stats.push_back(ProjectPoints(pooled, {}, camera, T_world_cam, options.semidense_grid, nullptr).ToArray());
-  }
+    features.semidense_stats[c] = ProjectPoints(points, weights, camera, T_world_cam, options.semidense_grid, &grid).ToArray();
+    std::copy(grid.begin(), grid.end(), features.semidense_grids.begin() + static_cast<std::ptrdiff_t>(c * grid_values));
+    features.voxel_valid[c] = static_cast<float>(features.field.Sample(kCountsNorm, T_world_cam.translation));
+    features.voxel_stats[c] = ProjectPoints(pooled, {}, camera, T_world_cam, options.semidense_grid, nullptr).ToArray();
+  });
   return features;
 }
 

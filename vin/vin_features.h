@@ -32,6 +32,8 @@ struct FeatureOptions {
   // When set, the scene field of each snippet is read from here (LoadExternalSceneField) instead of
   // computed: the way to plug in EVL features exported elsewhere.
   std::string external_field_dir;
+  int num_threads = 2;  // results are identical for any count
+
 
   bool Check(std::string* error) const;
 };
@@ -67,8 +69,8 @@ struct SceneField {
   double Sample(int channel, const Eigen::Vector3d& p_world) const;
 };
 
-// Registers the user-facing feature option vin.external_field_dir (the others are fixed by the
-// network and the store layout).
+// Registers the user-facing feature options vin.external_field_dir and vin.num_threads (the others
+// are fixed by the network and the store layout).
 void RegisterParameters(FeatureOptions* options, ParameterSet* parameters);
 
 SceneField ComputeSceneField(const aria::Snippet& snippet, const FeatureOptions& options);

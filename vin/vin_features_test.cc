@@ -171,5 +171,29 @@ TEST_CASE("VIN features: an external scene field in the .npy contract replaces t
                     Catch::Contains("000000_field.npy") && Catch::Contains("shape"));
 }
 
+TEST_CASE("VIN features: identical for 1 and 2 threads", "[vin]") {
+  aria::Snippet snippet = TwoPointSnippet();
+  for (int i = 0; i < 500; ++i) {
+    snippet.points_world.push_back(Vector3f(0.01f * (i % 50) - 0.25f, 1.5f + 0.002f * i, 0.1f * (i % 7) - 0.3f));
+    snippet.num_observations.push_back(1 + i % 9);
+    snippet.inv_dist_std.push_back(0.001f * (i % 11));
+    snippet.dist_std.push_back(0.01f);
+  }
+  std::vector<geometry::Rigid3d> cams;
+  for (int c = 0; c < 9; ++c) cams.push_back(geometry::Rigid3d(Device().RotationMatrix(), Vector3d(0.1 * c - 0.4, 0.2, -0.1)));
+  const geometry::CameraModel camera = geometry::CameraModel::Pinhole(50, 50, 59.5, 59.5, 120, 120);
+  FeatureOptions one, two;
+  one.num_threads = 1;
+  two.num_threads = 2;
+  const SnippetFeatures a = ComputeSnippetFeatures(snippet, cams, camera, one);
+  const SnippetFeatures b = ComputeSnippetFeatures(snippet, cams, camera, two);
+  CHECK(a.field.channels == b.field.channels);
+  CHECK(a.semidense_stats == b.semidense_stats);
+  CHECK(a.semidense_grids == b.semidense_grids);
+  CHECK(a.voxel_valid == b.voxel_valid);
+  CHECK(a.voxel_stats == b.voxel_stats);
+  CHECK(a.semidense_stats[4][2] > 0.0f);  // some points are visible, so the comparison is not vacuous
+}
+
 }  // namespace
 }  // namespace nbv::vin
