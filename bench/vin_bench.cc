@@ -33,7 +33,7 @@ int main(int argc, char** argv) {
   app.add_option("--threads", threads, "Torch and feature threads")->capture_default_str();
   CLI11_PARSE(app, argc, argv);
   try {
-    torch::set_num_threads(threads);
+    vin::SetCpuThreads(threads);
     if (scene_dir.empty() || !std::filesystem::exists(scene_dir)) {
       if (scene_dir.empty()) scene_dir = std::filesystem::temp_directory_path() / ("nbv_bench_vin_" + std::to_string(::getpid()));
       std::cerr << "[bench] generating a synthetic scene into " << scene_dir << "\n";

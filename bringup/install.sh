@@ -10,7 +10,7 @@ PACKAGES=(
   build-essential cmake ccache pkg-config
   zlib1g-dev libeigen3-dev nlohmann-json3-dev libcli11-dev catch2
   libembree-dev libopencv-dev libyaml-cpp-dev libssl-dev libcgal-dev libarchive-dev
-  cyclonedds-dev cyclonedds-tools libtorch-dev python3 python3-numpy
+  cyclonedds-dev cyclonedds-tools libtorch-dev libopenblas0-pthread python3 python3-numpy
 )
 
 missing=()

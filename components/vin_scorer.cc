@@ -122,6 +122,7 @@ int main(int argc, char** argv) {
         nbv::vin::RegisterParameters(&features, p);
       },
       [&](Runtime* runtime) {
+        nbv::vin::SetCpuThreads(features.num_threads);
         return VinScorerNode(runtime, model_dir, features, labeler.oracle.render).Run();
       });
 }

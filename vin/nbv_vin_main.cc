@@ -36,7 +36,7 @@ int main(int argc, char** argv) {
   eval->add_option("--split", split, "Split to evaluate")->capture_default_str();
   CLI11_PARSE(app, argc, argv);
   try {
-    torch::set_num_threads(2);
+    SetCpuThreads(2);
     if (*eval) {
       const nbv::store::StoreReader reader(store_dir);
       std::cout << EvaluationJson(Evaluate(reader, split, run), split) << "\n";

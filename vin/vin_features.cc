@@ -27,6 +27,7 @@ bool FeatureOptions::Check(std::string* error) const {
   if (max_points < 1) return fail("max_points; violated: max_points >= 1");
   if (num_threads < 1) return fail("num_threads = " + std::to_string(num_threads) + "; violated: num_threads >= 1");
   if (carve_frame_stride < 1) return fail("carve_frame_stride; violated: >= 1");
+  if (!(view_half_angle_deg > 0 && view_half_angle_deg < 90)) return fail("view_half_angle_deg; violated: 0 < angle < 90");
   if (!(max_observations > 0 && max_inv_dist_std > 0)) return fail("max_observations, max_inv_dist_std; violated: > 0");
   return true;
 }
@@ -93,7 +94,7 @@ SceneField ComputeSceneField(const aria::Snippet& snippet, const FeatureOptions&
   field.channels.assign(kNumSceneChannels * cells, 0.0f);
   auto index = [n](int x, int y, int z) { return (static_cast<size_t>(z) * n + y) * n + x; };
   float* occupied = &field.channels[kOccupiedByPoints * cells];
-  std::vector<double> counts(cells, 0.0);
+  std::vector<int> counts(cells, 0);
   std::vector<uint8_t> observed(cells, 0);
   const geometry::Rigid3d T_voxel_world = field.T_world_voxel.Inverse();
   std::vector<Eigen::Vector3d> points_voxel;
@@ -107,6 +108,7 @@ SceneField ComputeSceneField(const aria::Snippet& snippet, const FeatureOptions&
   // Observation counts, as EVL's: how many of the snippet's frames have the voxel centre within
   // range and field of view (no occlusion test; the carving below is occlusion-aware).
   const double min_cos = std::cos(options.view_half_angle_deg * M_PI / 180.0);
+  const double min_cos2 = min_cos * min_cos, range2 = options.carve_range_m * options.carve_range_m;
   std::vector<Eigen::Vector3d> origins, forwards;
   for (const geometry::Rigid3d& pose : snippet.T_world_rig) {
     origins.push_back(T_voxel_world * pose.translation);
@@ -116,22 +118,28 @@ SceneField ComputeSceneField(const aria::Snippet& snippet, const FeatureOptions&
     for (int y = 0; y < n; ++y) {
       for (int x = 0; x < n; ++x) {
         const Eigen::Vector3d centre = field.VoxelCentre(x, y, static_cast<int>(z));
-        double count = 0;
+        int count = 0;
         for (size_t f = 0; f < origins.size(); ++f) {
+          // length <= range and ray . forward >= cos(angle) length, without the square root.
           const Eigen::Vector3d ray = centre - origins[f];
-          const double length = ray.norm();
-          if (length <= options.carve_range_m && ray.dot(forwards[f]) >= min_cos * length) count += 1.0;
+          const double squared = ray.squaredNorm(), along = ray.dot(forwards[f]);
+          if (squared <= range2 && along >= 0 && along * along >= min_cos2 * squared) ++count;
         }
         counts[index(x, y, static_cast<int>(z))] = count;
       }
     }
   });
   // Free space: march from the frames' positions towards the points they face, marking the voxels
-  // passed before the point's own voxel.
+  // passed before the point's own voxel. Each carving frame marks its own grid (in parallel); their
+  // union is the same for any thread count.
   const double step = 0.5 * 2.0 * options.half_extent_m / n;
-  for (size_t f = 0; f < snippet.T_world_rig.size(); f += options.carve_frame_stride) {
-    const Eigen::Vector3d origin = T_voxel_world * snippet.T_world_rig[f].translation;
-    const Eigen::Vector3d forward = T_voxel_world.rotation * snippet.T_world_rig[f].RotationMatrix().col(2);
+  std::vector<size_t> carve_frames;
+  for (size_t f = 0; f < snippet.T_world_rig.size(); f += options.carve_frame_stride) carve_frames.push_back(f);
+  std::vector<std::vector<uint8_t>> carved(carve_frames.size(), std::vector<uint8_t>(cells, 0));
+  ParallelFor(carve_frames.size(), options.num_threads, [&](size_t c) {
+    const Eigen::Vector3d& origin = origins[carve_frames[c]];
+    const Eigen::Vector3d& forward = forwards[carve_frames[c]];
+    std::vector<uint8_t>& observed = carved[c];
     for (const Eigen::Vector3d& p : points_voxel) {
       const Eigen::Vector3d ray = p - origin;
       const double length = ray.norm();
@@ -146,31 +154,39 @@ SceneField ComputeSceneField(const aria::Snippet& snippet, const FeatureOptions&
         observed[index(x, y, z)] = 1;
       }
     }
+  });
+  for (const std::vector<uint8_t>& grid : carved) {
+    for (size_t i = 0; i < cells; ++i) observed[i] |= grid[i];
   }
-  const double max_count = *std::max_element(counts.begin(), counts.end());
+  // Occupancy prior: 1 in occupied voxels, 0.5 in their 26 neighbours (dilating the few occupied
+  // voxels is much cheaper than testing every voxel's neighbourhood).
+  float* prior = &field.channels[kOccupancyPrior * cells];
   for (int z = 0; z < n; ++z) {
     for (int y = 0; y < n; ++y) {
       for (int x = 0; x < n; ++x) {
-        const size_t i = index(x, y, z);
-        float prior = occupied[i];
-        for (int dz = -1; dz <= 1 && prior < 0.5f; ++dz) {
-          for (int dy = -1; dy <= 1 && prior < 0.5f; ++dy) {
-            for (int dx = -1; dx <= 1 && prior < 0.5f; ++dx) {
-              const int nx = x + dx, ny = y + dy, nz = z + dz;
-              if (nx >= 0 && ny >= 0 && nz >= 0 && nx < n && ny < n && nz < n && occupied[index(nx, ny, nz)] > 0) prior = 0.5f;
+        if (occupied[index(x, y, z)] == 0) continue;
+        for (int nz = std::max(z - 1, 0); nz <= std::min(z + 1, n - 1); ++nz) {
+          for (int ny = std::max(y - 1, 0); ny <= std::min(y + 1, n - 1); ++ny) {
+            for (int nx = std::max(x - 1, 0); nx <= std::min(x + 1, n - 1); ++nx) {
+              float& p = prior[index(nx, ny, nz)];
+              p = std::max(p, occupied[index(nx, ny, nz)] > 0 ? 1.0f : 0.5f);
             }
           }
         }
-        const float counts_norm =
-            max_count > 0 ? static_cast<float>(std::clamp(std::log1p(counts[i]) / std::log1p(max_count), 0.0, 1.0)) : 0.0f;
-        const float unknown = 1.0f - counts_norm;
-        field.channels[kOccupancyPrior * cells + i] = prior;
-        field.channels[kCountsNorm * cells + i] = counts_norm;
-        field.channels[kUnknown * cells + i] = unknown;
-        field.channels[kFree * cells + i] = observed[i] && occupied[i] == 0 ? 1.0f : 0.0f;
-        field.channels[kNewSurfacePrior * cells + i] = unknown * prior;
       }
     }
+  }
+  // counts_norm = log1p(count) / log1p(max count); counts are frame counts, so a table serves.
+  const int max_count = *std::max_element(counts.begin(), counts.end());
+  std::vector<float> counts_norm_of(static_cast<size_t>(max_count) + 1, 0.0f);
+  for (int k = 1; k <= max_count; ++k) counts_norm_of[k] = static_cast<float>(std::log1p(k) / std::log1p(max_count));
+  for (size_t i = 0; i < cells; ++i) {
+    const float counts_norm = counts_norm_of[counts[i]];
+    const float unknown = 1.0f - counts_norm;
+    field.channels[kCountsNorm * cells + i] = counts_norm;
+    field.channels[kUnknown * cells + i] = unknown;
+    field.channels[kFree * cells + i] = observed[i] && occupied[i] == 0 ? 1.0f : 0.0f;
+    field.channels[kNewSurfacePrior * cells + i] = unknown * prior[i];
   }
   return field;
 }

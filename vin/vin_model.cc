@@ -1,6 +1,9 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "vin/vin_model.h"
 
+#include <dlfcn.h>
+
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -16,6 +19,16 @@ torch::Tensor FourierFeatures(const torch::Tensor& x, const torch::Tensor& frequ
 }
 
 }  // namespace
+
+void SetCpuThreads(int num_threads) {
+  torch::set_num_threads(std::max(1, num_threads));
+  // openblas_set_num_threads, looked up so that any libblas.so.3 alternative works (reference BLAS
+  // has no threads of its own).
+  using SetThreads = void (*)(int);
+  if (const auto set_blas_threads = reinterpret_cast<SetThreads>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads"))) {
+    set_blas_threads(1);
+  }
+}
 
 bool VinModelOptions::Check(std::string* error) const {
   auto fail = [error](const std::string& text) {

@@ -32,6 +32,11 @@ struct VinModelOptions {
   bool Check(std::string* error) const;
 };
 
+// Sets LibTorch's intra-op threads and makes the BLAS underneath single-threaded: LibTorch already
+// splits work over its threads, and OpenBLAS (docs/dependencies.md) starting its own threads inside
+// each of them oversubscribes the cores (on 2 cores the network then takes 2.5x longer).
+void SetCpuThreads(int num_threads);
+
 // Inputs for B snippets with Nq candidates each (parameter-free features from vin_features.h).
 struct VinInputs {
   torch::Tensor scene_field;      // [B, F_in, V, V, V]
