@@ -281,9 +281,14 @@ void WriteFigures(const std::string& dir, const std::vector<EpochMetrics>& histo
   viz::SaveMatrix(dir + "/confusion_matrix.png", confusion, "validation confusion (best epoch), rows: true bin, columns: predicted",
                   "predicted bin", "true bin");
   viz::SaveBarChart(dir + "/label_histogram.png", label_counts, "train labels per ordinal bin", "bin");
-  viz::SaveHistogramWithMarkers(dir + "/rri_distribution.png", train_rri, 60,
-                                std::vector<double>(bins.edges.begin(), bins.edges.end()), "train oracle RRI with the bin edges",
-                                "RRI");
+  // RRI is heavy-tailed (most candidates add little), so the histogram is over log10 RRI.
+  constexpr double kSmallest = 1e-6;
+  std::vector<float> log_rri;
+  for (const float r : train_rri) log_rri.push_back(static_cast<float>(std::log10(std::max<double>(r, kSmallest))));
+  std::vector<double> log_edges;
+  for (const double e : bins.edges) log_edges.push_back(std::log10(std::max(e, kSmallest)));
+  viz::SaveHistogramWithMarkers(dir + "/rri_distribution.png", log_rri, 60, log_edges,
+                                "train oracle RRI with the bin edges (log10, RRI below 1e-6 at -6)", "log10 RRI");
 }
 
 }  // namespace
@@ -336,7 +341,17 @@ std::vector<EpochMetrics> Train(const store::StoreReader& reader, const TrainOpt
   PlateauSchedule schedule(options);
   double learning_rate = options.learning_rate;
 
+  // Bins and configuration first, so that the best model so far is a loadable run even if training
+  // is interrupted.
   std::filesystem::create_directories(out_dir);
+  WriteFileAtomically(out_dir + "/bins.json", store::BinsJsonWithProvenance(binner, reader));
+  ParameterSet parameters_set;
+  TrainOptions recorded = options;
+  RegisterTrainOptions(&recorded, &parameters_set);
+  nlohmann::json config{{"num_classes", K}, {"validated_on", reader.Split("val").empty() ? "train (no val split)" : "val"},
+                        {"parameters", model->NumParameters()}, {"store", reader.directory()}};
+  for (const auto& [key, value] : parameters_set.Values()) config["train"][key] = value;
+  WriteFileAtomically(out_dir + "/config.json", config.dump(2) + "\n");
   std::vector<EpochMetrics> history;
   std::vector<std::vector<double>> best_confusion(K, std::vector<double>(K, 0.0));
   double best_val = INFINITY;
@@ -461,14 +476,6 @@ std::vector<EpochMetrics> Train(const store::StoreReader& reader, const TrainOpt
       break;
     }
   }
-  WriteFileAtomically(out_dir + "/bins.json", store::BinsJsonWithProvenance(binner, reader));
-  ParameterSet parameters_set;
-  TrainOptions recorded = options;
-  RegisterTrainOptions(&recorded, &parameters_set);
-  nlohmann::json config{{"num_classes", K}, {"validated_on", reader.Split("val").empty() ? "train (no val split)" : "val"},
-                        {"parameters", model->NumParameters()}, {"store", reader.directory()}};
-  for (const auto& [key, value] : parameters_set.Values()) config["train"][key] = value;
-  WriteFileAtomically(out_dir + "/config.json", config.dump(2) + "\n");
   WriteFigures(out_dir + "/figures", history, best_confusion, label_counts, train_rri, binner);
   return history;
 }

@@ -9,9 +9,13 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <numeric>
 
+#include <nlohmann/json.hpp>
+
 #include "store/store_writer.h"
+#include "util/atomic_file.h"
 #include "tests/support/fake_sample.h"
 #include "tests/support/temp_dir.h"
 
@@ -95,6 +99,22 @@ TEST_CASE("VIN training: a short run on a tiny store lowers the loss and writes 
   // A run whose config disagrees with its bins is refused with the file named.
   std::ofstream(dir.File("run/config.json")) << R"({"num_classes": 7})";
   CHECK_THROWS_WITH(VinScorer(dir.File("run")), Catch::Contains("config.json"));
+}
+
+TEST_CASE("The committed default model loads and its recorded evaluation meets the issue's target", "[vin]") {
+  const TrainedRun run = LoadTrainedRun(DefaultModelDir());
+  CHECK(run.model->NumParameters() == 74104);
+  CHECK(run.bins.num_classes == 15);
+  const torch::Tensor u = run.bin_values->values();
+  CHECK((u.slice(0, 1) >= u.slice(0, 0, 14)).all().item<bool>());
+  // The table the model was published with (bringup/train_vin.sh, docs/vin.md): test scenes unseen
+  // in training, Spearman >= 0.5 and above every heuristic.
+  const nlohmann::json table = nlohmann::json::parse(ReadFile(DefaultModelDir() + "/eval_test.json"));
+  CHECK(table.at("split") == "test");
+  std::map<std::string, double> spearman;
+  for (const nlohmann::json& row : table.at("methods")) spearman[row.at("method")] = row.at("spearman").get<double>();
+  CHECK(spearman.at("model") >= 0.5);
+  for (const char* heuristic : {"random", "coverage", "semidense_emptiness"}) CHECK(spearman.at("model") > spearman.at(heuristic) + 0.1);
 }
 
 }  // namespace
