@@ -34,7 +34,6 @@ struct FeatureOptions {
   std::string external_field_dir;
   int num_threads = 2;  // results are identical for any count
 
-
   bool Check(std::string* error) const;
 };
 

@@ -25,9 +25,10 @@ struct CandidateScores {
 // The committed default run, vin/models/default (trained by bringup/train_vin.sh; docs/vin.md).
 std::string DefaultModelDir();
 
-// A trained scorer loaded from a run directory (model.pt, bins.json, config.json, as nbv_vin train
-// writes). Refuses a run whose config and bins disagree, or a model file that does not load, with a
-// message naming the file. Not thread-safe.
+// A trained scorer loaded from a run directory (model.pt, bin_values.pt, bins.json, config.json, as
+// nbv_vin train writes). Refuses a run whose config and bins disagree, or a model or bin-values file
+// that does not load, with a message naming the file. `features` are the feature options (an
+// external scene-field directory, threads). Not thread-safe.
 class VinScorer {
  public:
   explicit VinScorer(const std::string& run_dir, const FeatureOptions& features = {});
