@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <numeric>
 #include <random>
+#include <sstream>
 #include <stdexcept>
 
 #include <nlohmann/json.hpp>
@@ -137,7 +138,11 @@ bool TrainOptions::Check(std::string* error) const {
   if (snippets_per_step < 1) return fail("snippets_per_step; violated: >= 1");
   if (!(learning_rate > 0)) return fail("learning_rate; violated: > 0");
   if (num_classes < 3) return fail("num_classes; violated: >= 3");
-  if (loss != "coral" && loss != "balanced_bce" && loss != "focal") return fail("loss; violated: coral | balanced_bce | focal");
+  try {
+    ThresholdLossFromName(loss);
+  } catch (const std::invalid_argument& bad) {
+    return fail(std::string("loss; violated: ") + bad.what());
+  }
   if (aux_weight < 0 || aux_min_weight < 0 || !(aux_decay > 0 && aux_decay <= 1)) {
     return fail("aux_weight, aux_min_weight, aux_decay; violated: weights >= 0, 0 < decay <= 1");
   }
@@ -467,11 +472,12 @@ std::vector<EpochMetrics> Train(const store::StoreReader& reader, const TrainOpt
       since_best = 0;
       for (auto& row : best_confusion) std::fill(row.begin(), row.end(), 0.0);
       for (size_t i = 0; i < labels.size(); ++i) best_confusion[labels[i]][predicted[i]] += 1;
-      // Write-then-rename, so that an interrupted run never leaves a half-written model.
-      torch::save(model, out_dir + "/model.pt.partial");
-      torch::save(bin_values, out_dir + "/bin_values.pt.partial");
-      std::filesystem::rename(out_dir + "/model.pt.partial", out_dir + "/model.pt");
-      std::filesystem::rename(out_dir + "/bin_values.pt.partial", out_dir + "/bin_values.pt");
+      // Atomic writes, so that an interrupted run never leaves a half-written model.
+      std::ostringstream model_bytes, bin_value_bytes;
+      torch::save(model, model_bytes);
+      torch::save(bin_values, bin_value_bytes);
+      WriteFileAtomically(out_dir + "/model.pt", model_bytes.str());
+      WriteFileAtomically(out_dir + "/bin_values.pt", bin_value_bytes.str());
     } else if (++since_best >= options.early_stopping_patience) {
       break;
     }
