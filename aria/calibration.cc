@@ -30,36 +30,47 @@ CameraDefaults Gen1Defaults(const std::string& label) {
 }
 
 // Reads "key" from an object or throws ParseError naming the field path.
-const json& Field(const json& object, const char* key, const std::string& where,
-                  const std::string& path, int64_t line) {
+const json& Field(const json& object,
+                  const char* key,
+                  const std::string& where,
+                  const std::string& path,
+                  int64_t line) {
   if (!object.is_object() || !object.contains(key)) {
     throw ParseError(path, line, where + key, "missing field");
   }
   return object.at(key);
 }
 
-geometry::Rigid3d ParsePose(const json& pose, const std::string& where, const std::string& path,
+geometry::Rigid3d ParsePose(const json& pose,
+                            const std::string& where,
+                            const std::string& path,
                             int64_t line) {
   const json& t = Field(pose, "Translation", where, path, line);
   const json& q = Field(pose, "UnitQuaternion", where, path, line);
   if (!t.is_array() || t.size() != 3 || !q.is_array() || q.size() != 2 || !q[1].is_array() ||
       q[1].size() != 3) {
-    throw ParseError(path, line, where + "UnitQuaternion",
+    throw ParseError(path,
+                     line,
+                     where + "UnitQuaternion",
                      "expected Translation [x,y,z] and UnitQuaternion [w,[x,y,z]]");
   }
   const Eigen::Quaterniond rotation = geometry::QuaternionFromWxyz(
       q[0].get<double>(), q[1][0].get<double>(), q[1][1].get<double>(), q[1][2].get<double>());
-  return geometry::Rigid3d(rotation, Eigen::Vector3d(t[0].get<double>(), t[1].get<double>(),
-                                                     t[2].get<double>()));
+  return geometry::Rigid3d(
+      rotation, Eigen::Vector3d(t[0].get<double>(), t[1].get<double>(), t[2].get<double>()));
 }
 
-CameraCalibration ParseCamera(const json& entry, const CameraDefaults& fallback,
-                              const std::string& where, const std::string& path, int64_t line) {
+CameraCalibration ParseCamera(const json& entry,
+                              const CameraDefaults& fallback,
+                              const std::string& where,
+                              const std::string& path,
+                              int64_t line) {
   CameraCalibration camera;
   camera.label = Field(entry, "Label", where, path, line).get<std::string>();
   camera.serial_number = entry.value("SerialNumber", "");
   const json& projection = Field(entry, "Projection", where, path, line);
-  const std::string name = Field(projection, "Name", where + "Projection.", path, line).get<std::string>();
+  const std::string name =
+      Field(projection, "Name", where + "Projection.", path, line).get<std::string>();
   const std::vector<double> params =
       Field(projection, "Params", where + "Projection.", path, line).get<std::vector<double>>();
   CameraDefaults size = fallback;
@@ -74,29 +85,35 @@ CameraCalibration ParseCamera(const json& entry, const CameraDefaults& fallback,
   }
   if (name == kFisheyeName) {
     if (params.size() != CameraModel::kFisheye624NumParams) {
-      throw ParseError(path, line, where + "Projection.Params",
+      throw ParseError(path,
+                       line,
+                       where + "Projection.Params",
                        "expected 15 Fisheye624 parameters, got " + std::to_string(params.size()));
     }
     std::array<double, CameraModel::kFisheye624NumParams> values;
     std::copy(params.begin(), params.end(), values.begin());
-    camera.model = CameraModel::Fisheye624(values, size.width, size.height, size.valid_radius_px,
-                                           size.max_solid_angle_rad);
+    camera.model = CameraModel::Fisheye624(
+        values, size.width, size.height, size.valid_radius_px, size.max_solid_angle_rad);
   } else if (name == kPinholeName) {
     if (params.size() != 4) {
       throw ParseError(path, line, where + "Projection.Params", "expected 4 pinhole parameters");
     }
-    camera.model = CameraModel::Pinhole(params[0], params[1], params[2], params[3], size.width, size.height);
+    camera.model =
+        CameraModel::Pinhole(params[0], params[1], params[2], params[3], size.width, size.height);
   } else {
-    throw ParseError(path, line, where + "Projection.Name", "unsupported camera model '" + name + "'");
+    throw ParseError(
+        path, line, where + "Projection.Name", "unsupported camera model '" + name + "'");
   }
-  camera.T_device_camera = ParsePose(Field(entry, "T_Device_Camera", where, path, line),
-                                     where + "T_Device_Camera.", path, line);
+  camera.T_device_camera = ParsePose(
+      Field(entry, "T_Device_Camera", where, path, line), where + "T_Device_Camera.", path, line);
   return camera;
 }
 
 // Parses {"CameraCalibrations": [...], optional "ImageSizes": [[w,h],...]}.
-std::vector<CameraCalibration> ParseCameras(const json& document, bool gen1_defaults,
-                                            const std::string& path, int64_t line) {
+std::vector<CameraCalibration> ParseCameras(const json& document,
+                                            bool gen1_defaults,
+                                            const std::string& path,
+                                            int64_t line) {
   const json& entries = Field(document, "CameraCalibrations", "", path, line);
   if (!entries.is_array() || entries.empty()) {
     throw ParseError(path, line, "CameraCalibrations", "expected a non-empty array");
@@ -131,14 +148,28 @@ json PoseJson(const geometry::Rigid3d& pose) {
 CameraCalibration AseRgbCalibration() {
   CameraCalibration camera;
   camera.label = "camera-rgb";
-  camera.model = CameraModel::Fisheye624(
-      {297.6375381033778, 357.6599197217746, 349.1922497127481, 0.3650890375644368,
-       -0.1738082418112771, -0.7534945484033189, 2.434788882752295, -2.57786220300886,
-       0.8788483538598834, 0.0008005198595407136, -0.000294237814554143, 0.0, 0.0, 0.0, 0.0},
-      704, 704, 1415.0 / 4.0, 1.0);
+  camera.model = CameraModel::Fisheye624({297.6375381033778,
+                                          357.6599197217746,
+                                          349.1922497127481,
+                                          0.3650890375644368,
+                                          -0.1738082418112771,
+                                          -0.7534945484033189,
+                                          2.434788882752295,
+                                          -2.57786220300886,
+                                          0.8788483538598834,
+                                          0.0008005198595407136,
+                                          -0.000294237814554143,
+                                          0.0,
+                                          0.0,
+                                          0.0,
+                                          0.0},
+                                         704,
+                                         704,
+                                         1415.0 / 4.0,
+                                         1.0);
   camera.T_device_camera = geometry::Rigid3d(
-      geometry::QuaternionFromWxyz(0.9441858687689326, 0.32640934382849085, 0.029274992008313648,
-                                   0.033361059956531547),
+      geometry::QuaternionFromWxyz(
+          0.9441858687689326, 0.32640934382849085, 0.029274992008313648, 0.033361059956531547),
       Eigen::Vector3d(-0.007530096566173914, -0.010908549841580260, -0.003598063315542823));
   return camera;
 }
@@ -152,8 +183,10 @@ std::vector<CameraCalibration> ReadOnlineCalibrationJsonl(const std::string& pat
     for (char& c : line) {
       if (c == '\'') c = '"';
     }
-    for (const auto& [from, to] : {std::pair<std::string, std::string>{"True", "true"}, {"False", "false"}}) {
-      for (size_t at = line.find(from); at != std::string::npos; at = line.find(from, at + to.size())) {
+    for (const auto& [from, to] :
+         {std::pair<std::string, std::string>{"True", "true"}, {"False", "false"}}) {
+      for (size_t at = line.find(from); at != std::string::npos;
+           at = line.find(from, at + to.size())) {
         line.replace(at, from.size(), to);
       }
     }
@@ -161,7 +194,8 @@ std::vector<CameraCalibration> ReadOnlineCalibrationJsonl(const std::string& pat
     try {
       document = json::parse(line);
     } catch (const json::exception& error) {
-      throw ParseError(path, reader.line_number(), "", std::string("invalid JSON: ") + error.what());
+      throw ParseError(
+          path, reader.line_number(), "", std::string("invalid JSON: ") + error.what());
     }
     try {
       return ParseCameras(document, /*gen1_defaults=*/true, path, reader.line_number());
@@ -193,11 +227,12 @@ std::string CalibrationJson(const std::vector<CameraCalibration>& cameras) {
     const CameraModel& model = camera.model;
     const bool fisheye = model.type() == geometry::CameraModelType::kFisheye624;
     std::vector<double> params(model.params().begin(), model.params().begin() + model.num_params());
-    json entry = {{"Label", camera.label},
-                  {"SerialNumber", camera.serial_number},
-                  {"Projection", {{"Name", fisheye ? kFisheyeName : kPinholeName}, {"Params", params}}},
-                  {"T_Device_Camera", PoseJson(camera.T_device_camera)},
-                  {"ImageSize", {model.width(), model.height()}}};
+    json entry = {
+        {"Label", camera.label},
+        {"SerialNumber", camera.serial_number},
+        {"Projection", {{"Name", fisheye ? kFisheyeName : kPinholeName}, {"Params", params}}},
+        {"T_Device_Camera", PoseJson(camera.T_device_camera)},
+        {"ImageSize", {model.width(), model.height()}}};
     if (fisheye) {
       entry["ValidRadius"] = model.valid_radius_px();
       entry["MaxSolidAngle"] = model.max_solid_angle_rad();

@@ -41,10 +41,12 @@ TEST_CASE("calibration.json: write/read round trip", "[aria]") {
   pinhole.label = "camera-test";
   pinhole.serial_number = "42";
   pinhole.model = geometry::CameraModel::Pinhole(50, 51, 60, 59, 120, 118);
-  pinhole.T_device_camera = geometry::Rigid3d(Eigen::Quaterniond(0.9, 0.1, 0.2, 0.3), Eigen::Vector3d(1, 2, 3));
+  pinhole.T_device_camera =
+      geometry::Rigid3d(Eigen::Quaterniond(0.9, 0.1, 0.2, 0.3), Eigen::Vector3d(1, 2, 3));
   const std::vector<geometry::CameraCalibration> cameras = {AseRgbCalibration(), pinhole};
   WriteText(dir.File("calibration.json"), CalibrationJson(cameras));
-  const std::vector<geometry::CameraCalibration> read = ReadCalibrationJson(dir.File("calibration.json"));
+  const std::vector<geometry::CameraCalibration> read =
+      ReadCalibrationJson(dir.File("calibration.json"));
   REQUIRE(read.size() == 2);
   for (size_t i = 0; i < 2; ++i) {
     CHECK(read[i].label == cameras[i].label);
@@ -53,20 +55,25 @@ TEST_CASE("calibration.json: write/read round trip", "[aria]") {
     CHECK(read[i].model.params() == cameras[i].model.params());
     CHECK(read[i].model.width() == cameras[i].model.width());
     CHECK(read[i].model.valid_radius_px() == cameras[i].model.valid_radius_px());
-    CHECK((read[i].T_device_camera.ToMatrix() - cameras[i].T_device_camera.ToMatrix()).norm() < 1e-12);
+    CHECK((read[i].T_device_camera.ToMatrix() - cameras[i].T_device_camera.ToMatrix()).norm() <
+          1e-12);
   }
 }
 
 TEST_CASE("online_calibration.jsonl: Python-style JSON, Gen1 defaults, [w,[x,y,z]]", "[aria]") {
   TempDir dir;
-  WriteText(dir.File("online_calibration.jsonl"),
-            "\n{'ImageSizes': [[640, 480], [1408, 1408]], 'CameraCalibrations': ["
-            "{'Label': 'camera-slam-left', 'SerialNumber': 'abc', 'Calibrated': True, 'Projection': {'Name': "
-            "'FisheyeRadTanThinPrism', 'Params': [241.0, 319.5, 239.5, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0]}, "
-            "'T_Device_Camera': {'Translation': [0, 0, 0], 'UnitQuaternion': [0.0, [0.0, 0.0, 1.0]]}},"
-            "{'Label': 'camera-rgb', 'Projection': {'Name': 'FisheyeRadTanThinPrism', 'Params': [610, 703.5, "
-            "703.5, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0]}, 'T_Device_Camera': {'Translation': [0, 0, 0], "
-            "'UnitQuaternion': [1, [0, 0, 0]]}}]}\n");
+  WriteText(
+      dir.File("online_calibration.jsonl"),
+      "\n{'ImageSizes': [[640, 480], [1408, 1408]], 'CameraCalibrations': ["
+      "{'Label': 'camera-slam-left', 'SerialNumber': 'abc', 'Calibrated': True, 'Projection': "
+      "{'Name': "
+      "'FisheyeRadTanThinPrism', 'Params': [241.0, 319.5, 239.5, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, "
+      "0]}, "
+      "'T_Device_Camera': {'Translation': [0, 0, 0], 'UnitQuaternion': [0.0, [0.0, 0.0, 1.0]]}},"
+      "{'Label': 'camera-rgb', 'Projection': {'Name': 'FisheyeRadTanThinPrism', 'Params': [610, "
+      "703.5, "
+      "703.5, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0]}, 'T_Device_Camera': {'Translation': [0, 0, 0], "
+      "'UnitQuaternion': [1, [0, 0, 0]]}}]}\n");
   const auto cameras = ReadOnlineCalibrationJsonl(dir.File("online_calibration.jsonl"));
   REQUIRE(cameras.size() == 2);
   CHECK(cameras[0].serial_number == "abc");
@@ -74,22 +81,26 @@ TEST_CASE("online_calibration.jsonl: Python-style JSON, Gen1 defaults, [w,[x,y,z
   CHECK(cameras[0].model.max_solid_angle_rad() == 1.4);
   CHECK(cameras[0].model.valid_radius_px() == 330.0);
   // w = 0, z = 1: 180 deg about z.
-  CHECK((cameras[0].T_device_camera * Eigen::Vector3d::UnitX() + Eigen::Vector3d::UnitX()).norm() < 1e-12);
+  CHECK((cameras[0].T_device_camera * Eigen::Vector3d::UnitX() + Eigen::Vector3d::UnitX()).norm() <
+        1e-12);
   CHECK(cameras[1].model.width() == 1408);
   CHECK(cameras[1].model.valid_radius_px() == Approx(1415.0 * 1408 / 2880));
 }
 
 TEST_CASE("calibration readers: errors name the file and field", "[aria]") {
   TempDir dir;
-  WriteText(dir.File("bad.json"), "{\"CameraCalibrations\": [{\"Label\": \"x\", \"Projection\": {\"Name\": "
-                                  "\"FisheyeRadTanThinPrism\", \"Params\": [1, 2]}, \"ImageSize\": [10, 10]}]}");
-  CHECK_THROWS_WITH(ReadCalibrationJson(dir.File("bad.json")),
-                    Catch::Contains("bad.json") && Catch::Contains("CameraCalibrations[0].Projection.Params"));
+  WriteText(dir.File("bad.json"),
+            "{\"CameraCalibrations\": [{\"Label\": \"x\", \"Projection\": {\"Name\": "
+            "\"FisheyeRadTanThinPrism\", \"Params\": [1, 2]}, \"ImageSize\": [10, 10]}]}");
+  CHECK_THROWS_WITH(
+      ReadCalibrationJson(dir.File("bad.json")),
+      Catch::Contains("bad.json") && Catch::Contains("CameraCalibrations[0].Projection.Params"));
   WriteText(dir.File("broken.jsonl"), "{not json\n");
   CHECK_THROWS_WITH(ReadOnlineCalibrationJsonl(dir.File("broken.jsonl")),
                     Catch::Contains("broken.jsonl:1") && Catch::Contains("invalid JSON"));
-  WriteText(dir.File("nosize.json"), "{\"CameraCalibrations\": [{\"Label\": \"x\", \"Projection\": {\"Name\": "
-                                     "\"Pinhole\", \"Params\": [1, 1, 0, 0]}}]}");
+  WriteText(dir.File("nosize.json"),
+            "{\"CameraCalibrations\": [{\"Label\": \"x\", \"Projection\": {\"Name\": "
+            "\"Pinhole\", \"Params\": [1, 1, 0, 0]}}]}");
   CHECK_THROWS_WITH(ReadCalibrationJson(dir.File("nosize.json")), Catch::Contains("ImageSize"));
 }
 

@@ -1,7 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
 // nbv_scene: inspect an Aria scene (ASE or MPS layout) and its 2 s snippets.
 #include <CLI/CLI.hpp>
-
 #include <iostream>
 
 #include "aria/scene_info.h"
@@ -10,8 +9,11 @@
 
 namespace {
 
-// Plan view of the scene: mesh, semi-dense points (all, or one snippet's), walk and snippet cameras.
-void WriteTopView(const nbv::aria::AriaScene& scene, const nbv::aria::Snippetizer& snippetizer, int snippet_index,
+// Plan view of the scene: mesh, semi-dense points (all, or one snippet's), walk and snippet
+// cameras.
+void WriteTopView(const nbv::aria::AriaScene& scene,
+                  const nbv::aria::Snippetizer& snippetizer,
+                  int snippet_index,
                   const std::string& out) {
   Eigen::AlignedBox2d bounds;
   std::vector<Eigen::Vector3d> path;
@@ -60,11 +62,13 @@ int main(int argc, char** argv) {
   CLI::App* info = app.add_subcommand("info", "Print a JSON summary of the scene");
   info->add_option("DIR", directory, "Scene directory")->required();
   info->add_option("--mesh", mesh, "GT mesh PLY (default: scene_ply_<id>.ply in DIR)");
-  CLI::App* snippet = app.add_subcommand("snippet", "Write one snippet's points P_t as a PLY point cloud");
+  CLI::App* snippet =
+      app.add_subcommand("snippet", "Write one snippet's points P_t as a PLY point cloud");
   snippet->add_option("DIR", directory, "Scene directory")->required();
   snippet->add_option("--index", index, "Snippet index")->required();
   snippet->add_option("--out", out, "Output PLY path")->required();
-  CLI::App* topview = app.add_subcommand("topview", "Draw a plan view PNG: mesh, points, walk (or one snippet)");
+  CLI::App* topview =
+      app.add_subcommand("topview", "Draw a plan view PNG: mesh, points, walk (or one snippet)");
   topview->add_option("DIR", directory, "Scene directory")->required();
   topview->add_option("--out", out, "Output PNG path")->required();
   topview->add_option("--snippet", index, "Draw only this snippet's points and cameras");

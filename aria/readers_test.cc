@@ -16,14 +16,17 @@ using testing::TempDir;
 using testing::WriteText;
 
 const char kAseHeader[] =
-    "graph_uid,tracking_timestamp_us,utc_timestamp_ns,tx_world_device,ty_world_device,tz_world_device,"
+    "graph_uid,tracking_timestamp_us,utc_timestamp_ns,tx_world_device,ty_world_device,tz_world_"
+    "device,"
     "qx_world_device,qy_world_device,qz_world_device,qw_world_device\n";
 
 TEST_CASE("Trajectory: ASE 10-column file", "[aria]") {
   TempDir dir;
-  WriteText(dir.File("trajectory.csv"),
-            std::string(kAseHeader) + "simulated,0,-1,1.5,3.8,1.4,0.17498913549,0.64200835397,-0.29180630147,0.68706124785\n"
-                                      "simulated,100000,-1,1.6,3.8,1.4,0,0,0,1\n");
+  WriteText(
+      dir.File("trajectory.csv"),
+      std::string(kAseHeader) +
+          "simulated,0,-1,1.5,3.8,1.4,0.17498913549,0.64200835397,-0.29180630147,0.68706124785\n"
+          "simulated,100000,-1,1.6,3.8,1.4,0,0,0,1\n");
   const Trajectory trajectory = ReadTrajectoryCsv(dir.File("trajectory.csv"));
   REQUIRE(trajectory.poses.size() == 2);
   CHECK(trajectory.graph_uid == "simulated");
@@ -57,19 +60,24 @@ TEST_CASE("Trajectory: malformed files give file, line and column", "[aria]") {
   TempDir dir;
   WriteText(dir.File("nocol.csv"), "graph_uid,tracking_timestamp_us,tx_world_device\n");
   CHECK_THROWS_WITH(ReadTrajectoryCsv(dir.File("nocol.csv")),
-                    Catch::Contains("nocol.csv:1") && Catch::Contains("missing required column 'ty_world_device'"));
-  WriteText(dir.File("text.csv"), std::string(kAseHeader) + "s,0,-1,1,2,3,0,0,0,1\ns,100000,-1,1,two,3,0,0,0,1\n");
+                    Catch::Contains("nocol.csv:1") &&
+                        Catch::Contains("missing required column 'ty_world_device'"));
+  WriteText(dir.File("text.csv"),
+            std::string(kAseHeader) + "s,0,-1,1,2,3,0,0,0,1\ns,100000,-1,1,two,3,0,0,0,1\n");
   CHECK_THROWS_WITH(ReadTrajectoryCsv(dir.File("text.csv")),
                     Catch::Contains("text.csv:3: column 'ty_world_device': not a number: 'two'"));
   WriteText(dir.File("nan.csv"), std::string(kAseHeader) + "s,0,-1,1,2,3,nan,0,0,1\n");
   CHECK_THROWS_WITH(ReadTrajectoryCsv(dir.File("nan.csv")),
                     Catch::Contains("nan.csv:2: column 'qx_world_device': non-finite pose"));
   WriteText(dir.File("empty.csv"), "");
-  CHECK_THROWS_WITH(ReadTrajectoryCsv(dir.File("empty.csv")), Catch::Contains("empty.csv") && Catch::Contains("empty"));
+  CHECK_THROWS_WITH(ReadTrajectoryCsv(dir.File("empty.csv")),
+                    Catch::Contains("empty.csv") && Catch::Contains("empty"));
   WriteText(dir.File("header.csv"), kAseHeader);
   CHECK_THROWS_WITH(ReadTrajectoryCsv(dir.File("header.csv")), Catch::Contains("no rows"));
-  WriteText(dir.File("order.csv"), std::string(kAseHeader) + "s,5,-1,1,2,3,0,0,0,1\ns,5,-1,1,2,3,0,0,0,1\n");
-  CHECK_THROWS_WITH(ReadTrajectoryCsv(dir.File("order.csv")), Catch::Contains("order.csv:3") && Catch::Contains("increase"));
+  WriteText(dir.File("order.csv"),
+            std::string(kAseHeader) + "s,5,-1,1,2,3,0,0,0,1\ns,5,-1,1,2,3,0,0,0,1\n");
+  CHECK_THROWS_WITH(ReadTrajectoryCsv(dir.File("order.csv")),
+                    Catch::Contains("order.csv:3") && Catch::Contains("increase"));
 }
 
 TEST_CASE("Semi-dense points and observations: columns by name, gzip, errors", "[aria]") {
@@ -85,12 +93,18 @@ TEST_CASE("Semi-dense points and observations: columns by name, gzip, errors", "
   CHECK(points[0].num_observations == 7);
   CHECK(points[1].num_observations == SemidensePoint::kUnknownObservations);
 
-  WriteText(dir.File("dup.csv"), "uid,px_world,py_world,pz_world,inv_dist_std,dist_std\n1,0,0,0,0,0\n1,1,1,1,0,0\n");
-  CHECK_THROWS_WITH(ReadSemidensePoints(dir.File("dup.csv")), Catch::Contains("dup.csv:3") && Catch::Contains("duplicate uid"));
-  WriteText(dir.File("inf.csv"), "uid,px_world,py_world,pz_world,inv_dist_std,dist_std\n1,0,inf,0,0,0\n");
-  CHECK_THROWS_WITH(ReadSemidensePoints(dir.File("inf.csv")), Catch::Contains("column 'py_world': non-finite"));
+  WriteText(dir.File("dup.csv"),
+            "uid,px_world,py_world,pz_world,inv_dist_std,dist_std\n1,0,0,0,0,0\n1,1,1,1,0,0\n");
+  CHECK_THROWS_WITH(ReadSemidensePoints(dir.File("dup.csv")),
+                    Catch::Contains("dup.csv:3") && Catch::Contains("duplicate uid"));
+  WriteText(dir.File("inf.csv"),
+            "uid,px_world,py_world,pz_world,inv_dist_std,dist_std\n1,0,inf,0,0,0\n");
+  CHECK_THROWS_WITH(ReadSemidensePoints(dir.File("inf.csv")),
+                    Catch::Contains("column 'py_world': non-finite"));
 
-  WriteText(dir.File("o.csv"), "uid,frame_tracking_timestamp_us,camera_serial,u,v\n5,200,camB,1.5,2.5\n4,100,camA,3,4\n5,100,camB,0,0\n");
+  WriteText(dir.File("o.csv"),
+            "uid,frame_tracking_timestamp_us,camera_serial,u,v\n5,200,camB,1.5,2.5\n4,100,camA,3,"
+            "4\n5,100,camB,0,0\n");
   const Observations observations = ReadSemidenseObservations(dir.File("o.csv"));
   REQUIRE(observations.rows.size() == 3);
   CHECK(observations.camera_serials == std::vector<std::string>{"camB", "camA"});
@@ -100,12 +114,14 @@ TEST_CASE("Semi-dense points and observations: columns by name, gzip, errors", "
 
   // A truncated gzip stream.
   std::string many = "uid,frame_tracking_timestamp_us,camera_serial,u,v\n";
-  for (int i = 0; i < 50000; ++i) many += std::to_string(i) + "," + std::to_string(i * 37) + ",cam,1.25,2.5\n";
+  for (int i = 0; i < 50000; ++i)
+    many += std::to_string(i) + "," + std::to_string(i * 37) + ",cam,1.25,2.5\n";
   WriteText(dir.File("full.csv.gz"), many);
   const std::string bytes = ReadFile(dir.File("full.csv.gz"));
   WriteText(dir.File("semidense_observations_cut.csv"), bytes.substr(0, bytes.size() * 2 / 3));
-  CHECK_THROWS_WITH(ReadSemidenseObservations(dir.File("semidense_observations_cut.csv")),
-                    Catch::Contains("semidense_observations_cut.csv:") && Catch::Contains("truncated"));
+  CHECK_THROWS_WITH(
+      ReadSemidenseObservations(dir.File("semidense_observations_cut.csv")),
+      Catch::Contains("semidense_observations_cut.csv:") && Catch::Contains("truncated"));
 }
 
 TEST_CASE("LoadAriaScene: ASE and MPS layouts", "[aria]") {
@@ -133,7 +149,8 @@ TEST_CASE("LoadAriaScene: ASE and MPS layouts", "[aria]") {
   CHECK_THROWS_WITH(LoadAriaScene(dir.File("missing")), Catch::Contains("not a directory"));
   testing::TempDir empty;
   CHECK_THROWS_WITH(LoadAriaScene(empty.path()), Catch::Contains("no trajectory.csv"));
-  CHECK_THROWS_WITH(LoadAriaScene(dir.File("4242"), {dir.File("nope.ply")}), Catch::Contains("mesh file not found"));
+  CHECK_THROWS_WITH(LoadAriaScene(dir.File("4242"), {dir.File("nope.ply")}),
+                    Catch::Contains("mesh file not found"));
 }
 
 }  // namespace

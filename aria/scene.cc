@@ -32,7 +32,8 @@ AriaScene LoadAriaScene(const std::string& directory, const SceneLoadOptions& op
   AriaScene scene;
   scene.directory = directory;
   scene.scene_id = fs::absolute(root).lexically_normal().filename().string();
-  if (scene.scene_id.empty()) scene.scene_id = fs::absolute(root).lexically_normal().parent_path().filename().string();
+  if (scene.scene_id.empty())
+    scene.scene_id = fs::absolute(root).lexically_normal().parent_path().filename().string();
   const std::vector<fs::path> folders = {root, root / "slam", root / "trajectory"};
 
   if (const auto ase = FindFile({root}, {"trajectory.csv"})) {
@@ -42,12 +43,17 @@ AriaScene LoadAriaScene(const std::string& directory, const SceneLoadOptions& op
     scene.layout = "mps";
     scene.trajectory = ReadTrajectoryCsv(*mps);
   } else {
-    throw ParseError(directory, "no trajectory.csv (ASE) or closed_loop_trajectory.csv (MPS) found");
+    throw ParseError(directory,
+                     "no trajectory.csv (ASE) or closed_loop_trajectory.csv (MPS) found");
   }
 
-  const auto points_path = FindFile(folders, {"semidense_points.csv.gz", "global_points.csv.gz",
-                                              "semidense_points.csv", "global_points.csv"});
-  if (!points_path) throw ParseError(directory, "no semidense_points.csv.gz or global_points.csv.gz found");
+  const auto points_path = FindFile(folders,
+                                    {"semidense_points.csv.gz",
+                                     "global_points.csv.gz",
+                                     "semidense_points.csv",
+                                     "global_points.csv"});
+  if (!points_path)
+    throw ParseError(directory, "no semidense_points.csv.gz or global_points.csv.gz found");
   scene.points = ReadSemidensePoints(*points_path);
   if (scene.points.empty()) scene.warnings.push_back(*points_path + " has no points");
 
@@ -57,7 +63,8 @@ AriaScene LoadAriaScene(const std::string& directory, const SceneLoadOptions& op
     scene.observations = ReadSemidenseObservations(*observations_path);
   } else {
     scene.warnings.push_back(
-        "no semidense_observations file: snippet points are those inside the snippet cameras' frusta");
+        "no semidense_observations file: snippet points are those inside the snippet cameras' "
+        "frusta");
   }
 
   if (const auto own = FindFile({root}, {"calibration.json"})) {
@@ -75,7 +82,8 @@ AriaScene LoadAriaScene(const std::string& directory, const SceneLoadOptions& op
   }
 
   if (options.mesh_path) {
-    if (!fs::is_regular_file(*options.mesh_path)) throw ParseError(*options.mesh_path, "mesh file not found");
+    if (!fs::is_regular_file(*options.mesh_path))
+      throw ParseError(*options.mesh_path, "mesh file not found");
     scene.mesh_path = options.mesh_path;
   } else if (const auto mesh = FindFile({root}, {"scene_ply_" + scene.scene_id + ".ply"})) {
     scene.mesh_path = mesh;
@@ -83,7 +91,8 @@ AriaScene LoadAriaScene(const std::string& directory, const SceneLoadOptions& op
     std::vector<std::string> meshes;  // sorted, so the choice does not depend on the file system
     for (const fs::directory_entry& entry : fs::directory_iterator(root)) {
       const std::string name = entry.path().filename().string();
-      if (entry.is_regular_file() && name.rfind("scene_ply_", 0) == 0 && entry.path().extension() == ".ply") {
+      if (entry.is_regular_file() && name.rfind("scene_ply_", 0) == 0 &&
+          entry.path().extension() == ".ply") {
         meshes.push_back(entry.path().string());
       }
     }
@@ -91,6 +100,14 @@ AriaScene LoadAriaScene(const std::string& directory, const SceneLoadOptions& op
     if (!meshes.empty()) scene.mesh_path = meshes.front();
   }
   return scene;
+}
+
+const geometry::CameraCalibration& AriaScene::RgbCamera() const {
+  for (const geometry::CameraCalibration& camera : cameras) {
+    if (camera.label == "camera-rgb") return camera;
+  }
+  if (cameras.empty()) throw ParseError(directory, "the scene has no camera calibration");
+  return cameras.front();
 }
 
 }  // namespace nbv::aria

@@ -16,9 +16,9 @@ namespace nbv::aria {
 // global_points, semidense_observations, online_calibration.jsonl; directly or under slam/ or
 // trajectory/). Scenes written by this project's generator are ASE scenes plus calibration.json.
 struct AriaScene {
-  std::string scene_id;   // the directory name
+  std::string scene_id;  // the directory name
   std::string directory;
-  std::string layout;     // "ase" or "mps"
+  std::string layout;  // "ase" or "mps"
   Trajectory trajectory;
   std::vector<SemidensePoint> points;
   Observations observations;  // empty when the scene has no observations file
@@ -27,6 +27,10 @@ struct AriaScene {
   std::string calibration_source;
   std::optional<std::string> mesh_path;  // GT mesh, when given or found
   std::vector<std::string> warnings;     // what was missing or assumed, for the user
+
+  // The camera candidates are rendered with: the first camera labelled "camera-rgb", else the first
+  // camera. Throws ParseError naming the directory when the scene has no camera.
+  const geometry::CameraCalibration& RgbCamera() const;
 };
 
 struct SceneLoadOptions {

@@ -31,8 +31,8 @@ std::string SceneInfoJson(const AriaScene& scene, const Snippetizer& snippetizer
   }
   info["cameras"] = cameras;
   if (snippetizer.num_snippets() == 0) {
-    warnings.push_back("scene is shorter than one snippet (" + std::to_string(snippetizer.num_frames()) +
-                       " frames)");
+    warnings.push_back("scene is shorter than one snippet (" +
+                       std::to_string(snippetizer.num_frames()) + " frames)");
   }
   if (snippetizer.unmatched_observations() > 0) {
     warnings.push_back(std::to_string(snippetizer.unmatched_observations()) +
@@ -55,7 +55,8 @@ std::string SceneInfoJson(const AriaScene& scene, const Snippetizer& snippetizer
 
 void WriteSnippetPly(const Snippet& snippet, const std::string& path) {
   std::vector<float> observations(snippet.num_observations.begin(), snippet.num_observations.end());
-  geometry::WritePointCloudPly(path, snippet.points_world,
+  geometry::WritePointCloudPly(path,
+                               snippet.points_world,
                                {{"inv_dist_std", snippet.inv_dist_std},
                                 {"dist_std", snippet.dist_std},
                                 {"num_observations", observations}});

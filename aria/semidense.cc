@@ -15,8 +15,8 @@ namespace nbv::aria {
 std::vector<SemidensePoint> ReadSemidensePoints(const std::string& path) {
   CsvReader csv(path);
   const int uid = csv.RequireColumn("uid");
-  const int position[3] = {csv.RequireColumn("px_world"), csv.RequireColumn("py_world"),
-                           csv.RequireColumn("pz_world")};
+  const int position[3] = {
+      csv.RequireColumn("px_world"), csv.RequireColumn("py_world"), csv.RequireColumn("pz_world")};
   const int inv_dist_std = csv.RequireColumn("inv_dist_std");
   const int dist_std = csv.RequireColumn("dist_std");
   const int num_observations = csv.Column("num_observations");
@@ -59,8 +59,10 @@ Observations ReadSemidenseObservations(const std::string& path) {
     const std::string camera(csv.String(serial));
     auto it = camera_of.find(camera);
     if (it == camera_of.end()) {
-      if (observations.camera_serials.size() >= 0xFFFF) csv.Fail(serial, "too many distinct cameras");
-      it = camera_of.emplace(camera, static_cast<uint16_t>(observations.camera_serials.size())).first;
+      if (observations.camera_serials.size() >= 0xFFFF)
+        csv.Fail(serial, "too many distinct cameras");
+      it = camera_of.emplace(camera, static_cast<uint16_t>(observations.camera_serials.size()))
+               .first;
       observations.camera_serials.push_back(camera);
     }
     row.camera = it->second;

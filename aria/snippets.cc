@@ -34,7 +34,8 @@ bool SnippetOptions::Check(std::string* error) const {
     *error = "SnippetOptions::" + field + " = " + std::to_string(value) + "; violated: " + rule;
     return false;
   };
-  if (frames_per_snippet < 2) return fail("frames_per_snippet", frames_per_snippet, "frames_per_snippet >= 2");
+  if (frames_per_snippet < 2)
+    return fail("frames_per_snippet", frames_per_snippet, "frames_per_snippet >= 2");
   if (stride_frames < 1) return fail("stride_frames", stride_frames, "stride_frames >= 1");
   if (!(frame_rate_hz > 0)) return fail("frame_rate_hz", frame_rate_hz, "frame_rate_hz > 0");
   if (!(observation_tolerance_s >= 0)) {
@@ -47,12 +48,18 @@ bool SnippetOptions::Check(std::string* error) const {
 }
 
 void RegisterParameters(const std::string& prefix, SnippetOptions* o, ParameterSet* p) {
-  p->Add(prefix + ".frames_per_snippet", &o->frames_per_snippet, "frames per snippet (paper: 20 = 2 s at 10 Hz)");
+  p->Add(prefix + ".frames_per_snippet",
+         &o->frames_per_snippet,
+         "frames per snippet (paper: 20 = 2 s at 10 Hz)");
   p->Add(prefix + ".stride_frames", &o->stride_frames, "frames between snippet starts (paper: 10)");
-  p->Add(prefix + ".frame_rate_hz", &o->frame_rate_hz, "snippet frame rate; other trajectory rates are resampled");
-  p->Add(prefix + ".observation_tolerance_s", &o->observation_tolerance_s,
+  p->Add(prefix + ".frame_rate_hz",
+         &o->frame_rate_hz,
+         "snippet frame rate; other trajectory rates are resampled");
+  p->Add(prefix + ".observation_tolerance_s",
+         &o->observation_tolerance_s,
          "observations this close to the snippet window belong to it, s");
-  p->Add(prefix + ".frustum_max_distance_m", &o->frustum_max_distance_m,
+  p->Add(prefix + ".frustum_max_distance_m",
+         &o->frustum_max_distance_m,
          "without observations: points seen within this distance, m");
 }
 
@@ -75,8 +82,8 @@ Snippetizer::Snippetizer(const AriaScene& scene, const SnippetOptions& options)
     for (int64_t k = 0;; ++k) {
       const double target = first + k * period_us;
       if (target > poses.back().timestamp_us) break;
-      while (row + 1 < poses.size() &&
-             std::abs(poses[row + 1].timestamp_us - target) <= std::abs(poses[row].timestamp_us - target)) {
+      while (row + 1 < poses.size() && std::abs(poses[row + 1].timestamp_us - target) <=
+                                           std::abs(poses[row].timestamp_us - target)) {
         ++row;
       }
       frame_rows_.push_back(row);
@@ -92,7 +99,8 @@ Snippetizer::Snippetizer(const AriaScene& scene, const SnippetOptions& options)
 
   std::unordered_map<uint64_t, int32_t> point_of_uid;
   point_of_uid.reserve(scene.points.size());
-  for (size_t i = 0; i < scene.points.size(); ++i) point_of_uid.emplace(scene.points[i].uid, static_cast<int32_t>(i));
+  for (size_t i = 0; i < scene.points.size(); ++i)
+    point_of_uid.emplace(scene.points[i].uid, static_cast<int32_t>(i));
   point_of_row_.reserve(scene.observations.rows.size());
   for (const Observations::Row& row : scene.observations.rows) {
     const auto it = point_of_uid.find(row.uid);
@@ -101,11 +109,14 @@ Snippetizer::Snippetizer(const AriaScene& scene, const SnippetOptions& options)
   }
 }
 
-void Snippetizer::SelectByObservations(int64_t begin_us, int64_t end_us,
+void Snippetizer::SelectByObservations(int64_t begin_us,
+                                       int64_t end_us,
                                        std::vector<int32_t>* counts) const {
   const auto& rows = scene_.observations.rows;
-  auto first = std::lower_bound(rows.begin(), rows.end(), begin_us,
-                                [](const Observations::Row& row, int64_t t) { return row.timestamp_us < t; });
+  auto first = std::lower_bound(
+      rows.begin(), rows.end(), begin_us, [](const Observations::Row& row, int64_t t) {
+        return row.timestamp_us < t;
+      });
   for (auto it = first; it != rows.end() && it->timestamp_us <= end_us; ++it) {
     const int32_t point = point_of_row_[static_cast<size_t>(it - rows.begin())];
     if (point >= 0) ++(*counts)[point];
@@ -119,7 +130,8 @@ void Snippetizer::SelectByFrustum(const Snippet& snippet, std::vector<int32_t>* 
       const geometry::Rigid3d T_camera_world = (T_world_rig * camera.T_device_camera).Inverse();
       for (size_t i = 0; i < scene_.points.size(); ++i) {
         const Eigen::Vector3d p_camera = T_camera_world * scene_.points[i].p_world;
-        if (p_camera.squaredNorm() <= max_distance2 && camera.model.Project(p_camera)) ++(*counts)[i];
+        if (p_camera.squaredNorm() <= max_distance2 && camera.model.Project(p_camera))
+          ++(*counts)[i];
       }
     }
   }
@@ -128,7 +140,8 @@ void Snippetizer::SelectByFrustum(const Snippet& snippet, std::vector<int32_t>* 
 Snippet Snippetizer::Make(int index) const {
   if (index < 0 || index >= num_snippets_) {
     throw std::out_of_range("snippet index " + std::to_string(index) + " out of range: scene '" +
-                            scene_.scene_id + "' has " + std::to_string(num_snippets_) + " snippets");
+                            scene_.scene_id + "' has " + std::to_string(num_snippets_) +
+                            " snippets");
   }
   Snippet snippet;
   snippet.scene_id = scene_.scene_id;
@@ -148,15 +161,17 @@ Snippet Snippetizer::Make(int index) const {
   } else {
     const int64_t tolerance_us = std::llround(options_.observation_tolerance_s * 1e6);
     SelectByObservations(snippet.timestamps_us.front() - tolerance_us,
-                         snippet.timestamps_us.back() + tolerance_us, &counts);
+                         snippet.timestamps_us.back() + tolerance_us,
+                         &counts);
   }
 
   std::vector<int32_t> selected;
   for (size_t i = 0; i < counts.size(); ++i) {
     if (counts[i] > 0) selected.push_back(static_cast<int32_t>(i));
   }
-  std::sort(selected.begin(), selected.end(),
-            [&](int32_t a, int32_t b) { return scene_.points[a].uid < scene_.points[b].uid; });
+  std::sort(selected.begin(), selected.end(), [&](int32_t a, int32_t b) {
+    return scene_.points[a].uid < scene_.points[b].uid;
+  });
 
   // Exact duplicates (same coordinates, different uids) are merged: counts add up, the
   // uncertainties are averaged (as the original's collapse with observation counts).

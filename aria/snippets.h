@@ -1,12 +1,11 @@
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
 
+#include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <cstdint>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
-#include <Eigen/Geometry>
 
 #include "aria/scene.h"
 #include "geometry/rigid3d.h"
@@ -35,7 +34,9 @@ struct SnippetOptions {
 };
 
 // Registers every SnippetOptions field under `prefix` ("snippets.frames_per_snippet", ...).
-void RegisterParameters(const std::string& prefix, SnippetOptions* options, ParameterSet* parameters);
+void RegisterParameters(const std::string& prefix,
+                        SnippetOptions* options,
+                        ParameterSet* parameters);
 
 // How a snippet's points were selected.
 enum class SnippetPointSource { kObservations, kFrustum };

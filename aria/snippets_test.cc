@@ -1,9 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "aria/snippets.h"
 
-#include <catch2/catch.hpp>
-
 #include <algorithm>
+#include <catch2/catch.hpp>
 
 #include "tests/support/aria_fixtures.h"
 #include "tests/support/temp_dir.h"
@@ -27,14 +26,18 @@ void CheckFirstSnippet(const Snippet& snippet) {
   REQUIRE(snippet.num_points() == 35);
   CHECK(snippet.point_uids.front() == 1000);
   CHECK(std::is_sorted(snippet.point_uids.begin(), snippet.point_uids.end()));
-  CHECK(std::find(snippet.point_uids.begin(), snippet.point_uids.end(), 1059) == snippet.point_uids.end());
-  CHECK(std::find(snippet.point_uids.begin(), snippet.point_uids.end(), 1020) == snippet.point_uids.end());
-  CHECK(std::find(snippet.point_uids.begin(), snippet.point_uids.end(), 1044) != snippet.point_uids.end());
+  CHECK(std::find(snippet.point_uids.begin(), snippet.point_uids.end(), 1059) ==
+        snippet.point_uids.end());
+  CHECK(std::find(snippet.point_uids.begin(), snippet.point_uids.end(), 1020) ==
+        snippet.point_uids.end());
+  CHECK(std::find(snippet.point_uids.begin(), snippet.point_uids.end(), 1044) !=
+        snippet.point_uids.end());
   // uid 1000 (frames 0, 1) merged with its duplicate 1059 (frames 14, 15).
   CHECK(snippet.num_observations[0] == 4);
   CHECK(snippet.inv_dist_std[0] == Approx((0.001f + 0.005f) / 2));
   const auto at = [&](uint64_t uid) {
-    return std::find(snippet.point_uids.begin(), snippet.point_uids.end(), uid) - snippet.point_uids.begin();
+    return std::find(snippet.point_uids.begin(), snippet.point_uids.end(), uid) -
+           snippet.point_uids.begin();
   };
   CHECK(snippet.num_observations[at(1019)] == 1);
   CHECK(snippet.num_observations[at(1044)] == 1);
@@ -77,12 +80,14 @@ TEST_CASE("Snippetizer: without observations, points come from the camera frusta
   options.with_observations = false;
   testing::WriteAseFixture(dir.File("9"), options);
   const AriaScene scene = LoadAriaScene(dir.File("9"));
-  CHECK(std::any_of(scene.warnings.begin(), scene.warnings.end(),
-                    [](const std::string& w) { return w.find("frusta") != std::string::npos; }));
+  CHECK(std::any_of(scene.warnings.begin(), scene.warnings.end(), [](const std::string& w) {
+    return w.find("frusta") != std::string::npos;
+  }));
   const Snippet snippet = Snippetizer(scene, SnippetOptions{}).Make(0);
   CHECK(snippet.point_source == SnippetPointSource::kFrustum);
   // The device passes x = 1.0 at frame 5, 2 m in front of uid 1004 (x = 1.0 on the wall).
-  CHECK(std::find(snippet.point_uids.begin(), snippet.point_uids.end(), 1004) != snippet.point_uids.end());
+  CHECK(std::find(snippet.point_uids.begin(), snippet.point_uids.end(), 1004) !=
+        snippet.point_uids.end());
   SnippetOptions limited;
   limited.frustum_max_distance_m = 2.3;
   const Snippet within = Snippetizer(scene, limited).Make(0);

@@ -32,7 +32,8 @@ double Trajectory::median_rate_hz() const {
   if (poses.size() < 2) return 0.0;
   std::vector<int64_t> steps;
   steps.reserve(poses.size() - 1);
-  for (size_t i = 1; i < poses.size(); ++i) steps.push_back(poses[i].timestamp_us - poses[i - 1].timestamp_us);
+  for (size_t i = 1; i < poses.size(); ++i)
+    steps.push_back(poses[i].timestamp_us - poses[i - 1].timestamp_us);
   std::nth_element(steps.begin(), steps.begin() + steps.size() / 2, steps.end());
   return 1e6 / static_cast<double>(steps[steps.size() / 2]);
 }
@@ -41,12 +42,15 @@ Trajectory ReadTrajectoryCsv(const std::string& path) {
   CsvReader csv(path);
   const int timestamp = csv.RequireColumn("tracking_timestamp_us");
   const int graph_uid = csv.Column("graph_uid");
-  const int position[3] = {csv.RequireColumn("tx_world_device"), csv.RequireColumn("ty_world_device"),
+  const int position[3] = {csv.RequireColumn("tx_world_device"),
+                           csv.RequireColumn("ty_world_device"),
                            csv.RequireColumn("tz_world_device")};
-  const int quaternion[4] = {csv.RequireColumn("qx_world_device"), csv.RequireColumn("qy_world_device"),
-                             csv.RequireColumn("qz_world_device"), csv.RequireColumn("qw_world_device")};
-  const int gravity[3] = {csv.Column("gravity_x_world"), csv.Column("gravity_y_world"),
-                          csv.Column("gravity_z_world")};
+  const int quaternion[4] = {csv.RequireColumn("qx_world_device"),
+                             csv.RequireColumn("qy_world_device"),
+                             csv.RequireColumn("qz_world_device"),
+                             csv.RequireColumn("qw_world_device")};
+  const int gravity[3] = {
+      csv.Column("gravity_x_world"), csv.Column("gravity_y_world"), csv.Column("gravity_z_world")};
   const int linear_velocity[3] = {csv.Column("device_linear_velocity_x_device"),
                                   csv.Column("device_linear_velocity_y_device"),
                                   csv.Column("device_linear_velocity_z_device")};
@@ -81,8 +85,9 @@ Trajectory ReadTrajectoryCsv(const std::string& path) {
     pose.angular_velocity_device = OptionalVector(csv, angular_velocity);
     pose.quality_score = csv.OptionalDouble(quality);
     if (!trajectory.poses.empty() && pose.timestamp_us <= trajectory.poses.back().timestamp_us) {
-      csv.Fail(timestamp, "timestamps must strictly increase (previous row: " +
-                              std::to_string(trajectory.poses.back().timestamp_us) + ")");
+      csv.Fail(timestamp,
+               "timestamps must strictly increase (previous row: " +
+                   std::to_string(trajectory.poses.back().timestamp_us) + ")");
     }
     trajectory.poses.push_back(pose);
   }

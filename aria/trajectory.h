@@ -1,12 +1,11 @@
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "geometry/rigid3d.h"
 
@@ -25,7 +24,7 @@ struct TrajectoryPose {
 
 struct Trajectory {
   std::string path;
-  std::string graph_uid;  // of the first row; "simulated" in ASE
+  std::string graph_uid;              // of the first row; "simulated" in ASE
   std::vector<TrajectoryPose> poses;  // in file order; timestamps strictly increase
 
   double duration_s() const;

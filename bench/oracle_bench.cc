@@ -4,11 +4,12 @@
 //
 //   build/bin/nbv_bench_oracle [--scene DIR] [--snippets N] [--keep-ratio R]
 //
-// Without an existing --scene it generates a default synthetic scene with 3x denser SLAM points (so that
-// snippets carry >= 20k semi-dense points, like real ASE snippets), into --scene or a temporary directory.
-#include <CLI/CLI.hpp>
+// Without an existing --scene it generates a default synthetic scene with 3x denser SLAM points (so
+// that snippets carry >= 20k semi-dense points, like real ASE snippets), into --scene or a
+// temporary directory.
 #include <unistd.h>
 
+#include <CLI/CLI.hpp>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -25,7 +26,9 @@ namespace {
 using namespace nbv;
 using Clock = std::chrono::steady_clock;
 
-double Seconds(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
+double Seconds(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
 
 }  // namespace
 
@@ -34,14 +37,19 @@ int main(int argc, char** argv) {
   std::string scene_dir;
   int snippets = 6;
   double keep_ratio = 0.45;
-  app.add_option("--scene", scene_dir, "Scene directory; generated there (and kept) if it does not exist");
-  app.add_option("--snippets", snippets, "Snippets to label per thread count")->capture_default_str();
-  app.add_option("--keep-ratio", keep_ratio, "Decimation keep ratio (1 = no decimation)")->capture_default_str();
+  app.add_option(
+      "--scene", scene_dir, "Scene directory; generated there (and kept) if it does not exist");
+  app.add_option("--snippets", snippets, "Snippets to label per thread count")
+      ->capture_default_str();
+  app.add_option("--keep-ratio", keep_ratio, "Decimation keep ratio (1 = no decimation)")
+      ->capture_default_str();
   bool skip_brute_force = false;
-  app.add_flag("--no-brute-force", skip_brute_force, "Skip the (minutes long) brute-force comparison");
+  app.add_flag(
+      "--no-brute-force", skip_brute_force, "Skip the (minutes long) brute-force comparison");
   CLI11_PARSE(app, argc, argv);
   try {
-    const std::string temporary = std::filesystem::temp_directory_path() / ("nbv_bench_" + std::to_string(::getpid()));
+    const std::string temporary =
+        std::filesystem::temp_directory_path() / ("nbv_bench_" + std::to_string(::getpid()));
     if (scene_dir.empty() || !std::filesystem::exists(scene_dir)) {
       scene_gen::SceneGeneratorOptions options;
       options.layout.floor_plan.num_rooms = 4;
@@ -63,15 +71,27 @@ int main(int argc, char** argv) {
     mesh_options.keep_ratio = keep_ratio;
     mesh_options.cache_dir = temporary + "/cache";
     const oracle::PreparedMesh prepared = oracle::PrepareMesh(*scene.mesh_path, mesh_options);
-    std::printf("scene %s: %zu mesh faces after decimation (keep %.2f), %d snippets\n", scene.scene_id.c_str(),
-                prepared.mesh.num_faces(), keep_ratio, snippetizer.num_snippets());
+    std::printf("scene %s: %zu mesh faces after decimation (keep %.2f), %d snippets\n",
+                scene.scene_id.c_str(),
+                prepared.mesh.num_faces(),
+                keep_ratio,
+                snippetizer.num_snippets());
     const int count = std::min(snippets, snippetizer.num_snippets());
     const int stride = std::max(1, snippetizer.num_snippets() / std::max(count, 1));
     std::vector<aria::Snippet> selected;
     for (int i = 0; i < count; ++i) selected.push_back(snippetizer.Make(i * stride));
 
-    std::printf("%-8s %8s %8s %8s %10s %10s %10s %10s %10s %8s\n", "threads", "points", "faces", "cands",
-                "candid_ms", "render_ms", "pt2mesh_ms", "mesh2pt_ms", "total_ms", "rate/s");
+    std::printf("%-8s %8s %8s %8s %10s %10s %10s %10s %10s %8s\n",
+                "threads",
+                "points",
+                "faces",
+                "cands",
+                "candid_ms",
+                "render_ms",
+                "pt2mesh_ms",
+                "mesh2pt_ms",
+                "total_ms",
+                "rate/s");
     oracle::SnippetLabels probe;
     for (const int threads : {1, 2}) {
       oracle::OracleOptions options;
@@ -93,9 +113,17 @@ int main(int argc, char** argv) {
         if (threads == 1 && labels.crop_faces > probe.crop_faces) probe = labels;
       }
       const double n = static_cast<double>(selected.size());
-      std::printf("%-8d %8.0f %8.0f %8.1f %10.1f %10.1f %10.1f %10.1f %10.1f %8.2f\n", threads, points / n, faces / n,
-                  candidates / n, sum.candidates_ms / n, sum.render_ms / n, sum.point_to_mesh_ms / n,
-                  sum.mesh_to_points_ms / n, sum.total_ms / n, n / Seconds(start));
+      std::printf("%-8d %8.0f %8.0f %8.1f %10.1f %10.1f %10.1f %10.1f %10.1f %8.2f\n",
+                  threads,
+                  points / n,
+                  faces / n,
+                  candidates / n,
+                  sum.candidates_ms / n,
+                  sum.render_ms / n,
+                  sum.point_to_mesh_ms / n,
+                  sum.mesh_to_points_ms / n,
+                  sum.total_ms / n,
+                  n / Seconds(start));
     }
 
     // Brute force on the largest snippet: CD before plus one candidate, scaled to all candidates.
@@ -106,16 +134,29 @@ int main(int argc, char** argv) {
         const oracle::ChamferTerms before = oracle::BruteForceChamfer(s.points_world, crop.mesh);
         const double before_s = Seconds(start);
         std::vector<Eigen::Vector3f> fused = s.points_world;
-        fused.insert(fused.end(), probe.renders[0].points_world.begin(), probe.renders[0].points_world.end());
+        fused.insert(fused.end(),
+                     probe.renders[0].points_world.begin(),
+                     probe.renders[0].points_world.end());
         start = Clock::now();
         oracle::BruteForceChamfer(fused, crop.mesh);
         const double candidate_s = Seconds(start);
         const double brute_s = before_s + candidate_s * probe.candidates.size();
-        std::printf("brute force, snippet %d (%zu points, %zu faces, %zu candidates): before %.1f s + %.1f s per "
-                    "candidate = %.0f s single-threaded; labeler %.3f s on 1 thread: %.0fx faster\n",
-                    s.index, s.points_world.size(), crop.mesh.num_faces(), probe.candidates.size(), before_s,
-                    candidate_s, brute_s, probe.times.total_ms / 1000, brute_s / (probe.times.total_ms / 1000));
-        std::printf("check: labeler CD before %.9g, brute force %.9g\n", probe.before.chamfer(), before.chamfer());
+        std::printf(
+            "brute force, snippet %d (%zu points, %zu faces, %zu candidates): before %.1f s + %.1f "
+            "s per "
+            "candidate = %.0f s single-threaded; labeler %.3f s on 1 thread: %.0fx faster\n",
+            s.index,
+            s.points_world.size(),
+            crop.mesh.num_faces(),
+            probe.candidates.size(),
+            before_s,
+            candidate_s,
+            brute_s,
+            probe.times.total_ms / 1000,
+            brute_s / (probe.times.total_ms / 1000));
+        std::printf("check: labeler CD before %.9g, brute force %.9g\n",
+                    probe.before.chamfer(),
+                    before.chamfer());
       }
     }
     std::filesystem::remove_all(temporary);

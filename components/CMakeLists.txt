@@ -1,20 +1,34 @@
 # SPDX-License-Identifier: Apache-2.0
-# Only this folder includes <dds/dds.h>: the DDS wrapper, the IDL conversions and the components.
-nbv_add_library(components_dds
-  SOURCES conversions.cc dds/dds.cc dds/qos_profiles.cc pipeline_topics.cc runtime.cc topic_registry.cc
-  DEPS nbv_idl nbv_oracle CLI11::CLI11)
+# Only this folder includes <dds/dds.h>. Libraries, bottom up:
+#   nbv_dds                the RAII Cyclone wrapper and the QoS profiles; knows no project type
+#   nbv_component_runtime  parameters, logs, heartbeat, shutdown, Publisher, message storage, the
+#                          topic table and registry, RunComponentMain / RunContainerMain
+#   nbv_messages           IDL <-> library conversions (the one place they meet)
+#   nbv_components         the labeling nodes; nbv_components_vin the VIN scorer node (LibTorch)
+nbv_add_library(dds SOURCES dds/dds.cc dds/qos_profiles.cc DEPS CycloneDDS::ddsc)
+nbv_add_library(component_runtime
+  SOURCES message_storage.cc pipeline_topics.cc runtime.cc topic_registry.cc
+  DEPS nbv_dds nbv_idl nbv_util)
+target_link_libraries(nbv_component_runtime PRIVATE CLI11::CLI11)
+nbv_add_library(messages SOURCES conversions.cc DEPS nbv_component_runtime nbv_oracle)
+nbv_add_library(components
+  SOURCES candidate_generator_node.cc mesh_oracle_node.cc sensor_replay_node.cc store_writer_node.cc
+  DEPS nbv_messages nbv_dataset)
+nbv_add_library(components_vin SOURCES vin_scorer_node.cc DEPS nbv_messages nbv_vin_net)
 
 foreach(component sensor_replay candidate_generator mesh_oracle store_writer)
-  nbv_add_executable(${component} SOURCES ${component}.cc DEPS nbv_components_dds)
+  nbv_add_executable(${component} SOURCES ${component}_main.cc DEPS nbv_components)
 endforeach()
-target_link_libraries(store_writer PRIVATE nbv_store)
-nbv_add_executable(nbv_topic SOURCES nbv_topic.cc DEPS nbv_components_dds)
+nbv_add_executable(vin_scorer SOURCES vin_scorer_main.cc DEPS nbv_components_vin)
+nbv_add_executable(nbv_container SOURCES nbv_container_main.cc DEPS nbv_components nbv_components_vin)
+nbv_add_executable(nbv_topic SOURCES nbv_topic.cc DEPS nbv_component_runtime CLI11::CLI11)
+# The documented example of a score subscriber (docs/pipeline.md, "Subscribing to the scores").
+nbv_add_executable(next_view_listener SOURCES examples/next_view_listener.cc DEPS nbv_messages nbv_vin)
 
 nbv_add_library(launch_description SOURCES launch/launch_description.cc DEPS nbv_util)
 target_link_libraries(nbv_launch_description PRIVATE yaml-cpp)
 nbv_add_executable(nbv_launch SOURCES launch/nbv_launch.cc DEPS nbv_launch_description CLI11::CLI11)
 
-nbv_add_test(nbv_components_test SOURCES conversions_test.cc DEPS nbv_components_dds nbv_fake_sample)
-nbv_add_executable(vin_scorer SOURCES vin_scorer.cc DEPS nbv_components_dds nbv_vin_model)
-# The documented example of a score subscriber (docs/pipeline.md, "Subscribing to the scores").
-nbv_add_executable(next_view_listener SOURCES examples/next_view_listener.cc DEPS nbv_components_dds)
+nbv_add_test(nbv_components_test
+  SOURCES conversions_test.cc snippet_join_test.cc
+  DEPS nbv_messages nbv_fake_sample)

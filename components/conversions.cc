@@ -11,7 +11,8 @@ constexpr int kPoseSize = 7;
 
 void PoseTo7(const geometry::Rigid3d& pose, double* out) {
   const Eigen::Quaterniond& q = pose.rotation;
-  const double values[kPoseSize] = {q.w(), q.x(), q.y(), q.z(), pose.translation.x(), pose.translation.y(), pose.translation.z()};
+  const double values[kPoseSize] = {
+      q.w(), q.x(), q.y(), q.z(), pose.translation.x(), pose.translation.y(), pose.translation.z()};
   std::copy(values, values + kPoseSize, out);
 }
 
@@ -29,61 +30,42 @@ auto Values(const Sequence& sequence) {
   return std::vector<T>(sequence._buffer, sequence._buffer + sequence._length);
 }
 
-void CameraToMessage(const geometry::CameraModel& camera, nbv_msg_CameraModel* msg, MessageStorage* storage) {
+void CameraToMessage(const geometry::CameraModel& camera,
+                     nbv_msg_CameraModel* msg,
+                     MessageStorage* storage) {
   msg->model = storage->String(geometry::ToString(camera.type()));
   msg->width = camera.width();
   msg->height = camera.height();
-  storage->Set(&msg->params, std::vector<double>(camera.params().begin(), camera.params().begin() + camera.num_params()));
+  storage->Set(
+      &msg->params,
+      std::vector<double>(camera.params().begin(), camera.params().begin() + camera.num_params()));
   msg->valid_radius_px = camera.valid_radius_px();
   msg->max_solid_angle_rad = camera.max_solid_angle_rad();
 }
 
 }  // namespace
 
-char* MessageStorage::String(const std::string& text) {
-  auto owned = std::make_shared<std::string>(text);
-  keep_.push_back(owned);
-  return owned->data();
-}
-
-void MessageStorage::Bools(dds_sequence_bool* sequence, const std::vector<bool>& values) {
-  auto owned = std::shared_ptr<bool[]>(new bool[std::max<size_t>(1, values.size())]);
-  std::copy(values.begin(), values.end(), owned.get());
-  sequence->_buffer = owned.get();
-  sequence->_length = sequence->_maximum = static_cast<uint32_t>(values.size());
-  sequence->_release = false;
-  keep_.push_back(owned);
-}
-
-void MessageStorage::Strings(dds_sequence_string* sequence, const std::vector<std::string>& texts) {
-  std::vector<char*> pointers;
-  for (const std::string& text : texts) pointers.push_back(String(text));
-  Set(sequence, pointers);
-}
-
-void FillHeader(nbv_msg_Header* header, MessageStorage* storage, const std::string& source, uint64_t seq) {
-  header->source = storage->String(source);
-  header->seq = seq;
-  header->stamp_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count();
-}
-
 geometry::CameraModel CameraFromMessage(const nbv_msg_CameraModel& msg) {
   const std::vector<double> p = Values(msg.params);
   if (geometry::CameraModelTypeFromString(msg.model) == geometry::CameraModelType::kPinhole) {
-    return geometry::CameraModel::Pinhole(p.at(0), p.at(1), p.at(2), p.at(3), msg.width, msg.height);
+    return geometry::CameraModel::Pinhole(
+        p.at(0), p.at(1), p.at(2), p.at(3), msg.width, msg.height);
   }
   std::array<double, geometry::CameraModel::kFisheye624NumParams> params{};
   std::copy(p.begin(), p.end(), params.begin());
-  return geometry::CameraModel::Fisheye624(params, msg.width, msg.height, msg.valid_radius_px, msg.max_solid_angle_rad);
+  return geometry::CameraModel::Fisheye624(
+      params, msg.width, msg.height, msg.valid_radius_px, msg.max_solid_angle_rad);
 }
 
-std::unique_ptr<Outgoing<nbv_msg_SceneMesh>> ToMessage(const std::string& scene_id, const geometry::TriangleMesh& mesh,
+std::unique_ptr<Outgoing<nbv_msg_SceneMesh>> ToMessage(const std::string& scene_id,
+                                                       const geometry::TriangleMesh& mesh,
                                                        const geometry::CameraCalibration& rgb) {
   auto out = std::make_unique<Outgoing<nbv_msg_SceneMesh>>();
   out->msg.scene_id = out->storage.String(scene_id);
   std::vector<float> vertices;
   vertices.reserve(3 * mesh.num_vertices());
-  for (const Eigen::Vector3f& v : mesh.vertices) vertices.insert(vertices.end(), {v.x(), v.y(), v.z()});
+  for (const Eigen::Vector3f& v : mesh.vertices)
+    vertices.insert(vertices.end(), {v.x(), v.y(), v.z()});
   out->storage.Set(&out->msg.vertices, vertices);
   std::vector<uint32_t> faces;
   faces.reserve(3 * mesh.num_faces());
@@ -99,17 +81,21 @@ std::unique_ptr<Outgoing<nbv_msg_SceneMesh>> ToMessage(const std::string& scene_
 geometry::TriangleMesh MeshFromMessage(const nbv_msg_SceneMesh& msg) {
   geometry::TriangleMesh mesh;
   for (uint32_t i = 0; i + 2 < msg.vertices._length; i += 3) {
-    mesh.vertices.emplace_back(msg.vertices._buffer[i], msg.vertices._buffer[i + 1], msg.vertices._buffer[i + 2]);
+    mesh.vertices.emplace_back(
+        msg.vertices._buffer[i], msg.vertices._buffer[i + 1], msg.vertices._buffer[i + 2]);
   }
   for (uint32_t i = 0; i + 2 < msg.faces._length; i += 3) {
-    mesh.faces.push_back({msg.faces._buffer[i], msg.faces._buffer[i + 1], msg.faces._buffer[i + 2]});
+    mesh.faces.push_back(
+        {msg.faces._buffer[i], msg.faces._buffer[i + 1], msg.faces._buffer[i + 2]});
   }
   mesh.CheckIndices();
   return mesh;
 }
 
-std::unique_ptr<geometry::TriangleMesh> PreparedMeshFromMessage(const nbv_msg_SceneMesh& msg, const oracle::MeshOptions& options) {
-  return std::make_unique<geometry::TriangleMesh>(oracle::PrepareMesh(MeshFromMessage(msg), options).mesh);
+std::unique_ptr<geometry::TriangleMesh> PreparedMeshFromMessage(
+    const nbv_msg_SceneMesh& msg, const oracle::MeshOptions& options) {
+  return std::make_unique<geometry::TriangleMesh>(
+      oracle::PrepareMesh(MeshFromMessage(msg), options).mesh);
 }
 
 geometry::CameraCalibration CalibrationFromMessage(const nbv_msg_Calibration& msg) {
@@ -126,15 +112,20 @@ std::unique_ptr<Outgoing<nbv_msg_Snippet>> ToMessage(const aria::Snippet& snippe
   nbv_msg_Snippet& m = out->msg;
   m.scene_id = out->storage.String(snippet.scene_id);
   m.snippet_id = snippet.index;
-  out->storage.Set(&m.timestamps_us, std::vector<int64_t>(snippet.timestamps_us.begin(), snippet.timestamps_us.end()));
+  out->storage.Set(
+      &m.timestamps_us,
+      std::vector<int64_t>(snippet.timestamps_us.begin(), snippet.timestamps_us.end()));
   std::vector<double> poses(kPoseSize * snippet.T_world_rig.size());
-  for (size_t f = 0; f < snippet.T_world_rig.size(); ++f) PoseTo7(snippet.T_world_rig[f], poses.data() + kPoseSize * f);
+  for (size_t f = 0; f < snippet.T_world_rig.size(); ++f)
+    PoseTo7(snippet.T_world_rig[f], poses.data() + kPoseSize * f);
   out->storage.Set(&m.T_world_rig, poses);
   for (int k = 0; k < 3; ++k) m.gravity_world[k] = snippet.gravity_world[k];
-  out->storage.Set(&m.point_uids, std::vector<uint64_t>(snippet.point_uids.begin(), snippet.point_uids.end()));
+  out->storage.Set(&m.point_uids,
+                   std::vector<uint64_t>(snippet.point_uids.begin(), snippet.point_uids.end()));
   std::vector<float> xyz;
   xyz.reserve(3 * snippet.num_points());
-  for (const Eigen::Vector3f& p : snippet.points_world) xyz.insert(xyz.end(), {p.x(), p.y(), p.z()});
+  for (const Eigen::Vector3f& p : snippet.points_world)
+    xyz.insert(xyz.end(), {p.x(), p.y(), p.z()});
   out->storage.Set(&m.points_world, xyz);
   out->storage.Set(&m.inv_dist_std, snippet.inv_dist_std);
   out->storage.Set(&m.dist_std, snippet.dist_std);
@@ -156,24 +147,30 @@ aria::Snippet FromMessage(const nbv_msg_Snippet& m) {
   for (uint32_t i = 0; i + kPoseSize <= m.T_world_rig._length; i += kPoseSize) {
     snippet.T_world_rig.push_back(PoseFrom7(m.T_world_rig._buffer + i));
   }
-  snippet.gravity_world = Eigen::Vector3d(m.gravity_world[0], m.gravity_world[1], m.gravity_world[2]);
+  snippet.gravity_world =
+      Eigen::Vector3d(m.gravity_world[0], m.gravity_world[1], m.gravity_world[2]);
   snippet.point_uids = Values(m.point_uids);
   for (uint32_t i = 0; i + 2 < m.points_world._length; i += 3) {
-    snippet.points_world.emplace_back(m.points_world._buffer[i], m.points_world._buffer[i + 1], m.points_world._buffer[i + 2]);
+    snippet.points_world.emplace_back(
+        m.points_world._buffer[i], m.points_world._buffer[i + 1], m.points_world._buffer[i + 2]);
   }
   snippet.inv_dist_std = Values(m.inv_dist_std);
   snippet.dist_std = Values(m.dist_std);
   snippet.num_observations = Values(m.num_observations);
-  snippet.point_source = m.point_source == 0 ? aria::SnippetPointSource::kObservations : aria::SnippetPointSource::kFrustum;
+  snippet.point_source = m.point_source == 0 ? aria::SnippetPointSource::kObservations
+                                             : aria::SnippetPointSource::kFrustum;
   if (m.has_bounds) {
-    snippet.occupancy_bounds = Eigen::AlignedBox3d(Eigen::Vector3d(m.occupancy_bounds[0], m.occupancy_bounds[1], m.occupancy_bounds[2]),
-                                                   Eigen::Vector3d(m.occupancy_bounds[3], m.occupancy_bounds[4], m.occupancy_bounds[5]));
+    snippet.occupancy_bounds = Eigen::AlignedBox3d(
+        Eigen::Vector3d(m.occupancy_bounds[0], m.occupancy_bounds[1], m.occupancy_bounds[2]),
+        Eigen::Vector3d(m.occupancy_bounds[3], m.occupancy_bounds[4], m.occupancy_bounds[5]));
   }
   return snippet;
 }
 
-std::unique_ptr<Outgoing<nbv_msg_CandidateSet>> ToMessage(const std::string& scene_id, int snippet_id,
-                                                          const oracle::CandidateSet& set, const std::string& config_sha256) {
+std::unique_ptr<Outgoing<nbv_msg_CandidateSet>> ToMessage(const std::string& scene_id,
+                                                          int snippet_id,
+                                                          const oracle::CandidateSet& set,
+                                                          const std::string& config_sha256) {
   auto out = std::make_unique<Outgoing<nbv_msg_CandidateSet>>();
   nbv_msg_CandidateSet& m = out->msg;
   m.scene_id = out->storage.String(scene_id);
@@ -248,7 +245,8 @@ std::unique_ptr<Outgoing<nbv_msg_OracleLabels>> ToMessage(const oracle::SnippetL
   out->storage.Set(&m.num_points, points);
   out->storage.Set(&m.hit_ratio, hit_ratio);
   const oracle::StageTimes& t = labels.times;
-  const double times[5] = {t.candidates_ms, t.render_ms, t.point_to_mesh_ms, t.mesh_to_points_ms, t.total_ms};
+  const double times[5] = {
+      t.candidates_ms, t.render_ms, t.point_to_mesh_ms, t.mesh_to_points_ms, t.total_ms};
   std::copy(times, times + 5, m.timings_ms);
   return out;
 }
@@ -261,8 +259,9 @@ oracle::SnippetLabels FromMessage(const nbv_msg_OracleLabels& m) {
   labels.reason = m.reason;
   labels.num_semidense_points = m.num_semidense_points;
   labels.crop_faces = m.crop_faces;
-  labels.scoring_box = Eigen::AlignedBox3d(Eigen::Vector3d(m.scoring_box[0], m.scoring_box[1], m.scoring_box[2]),
-                                           Eigen::Vector3d(m.scoring_box[3], m.scoring_box[4], m.scoring_box[5]));
+  labels.scoring_box =
+      Eigen::AlignedBox3d(Eigen::Vector3d(m.scoring_box[0], m.scoring_box[1], m.scoring_box[2]),
+                          Eigen::Vector3d(m.scoring_box[3], m.scoring_box[4], m.scoring_box[5]));
   labels.before = {m.accuracy_before, m.completeness_before, m.points_before};
   for (uint32_t c = 0; c < m.rri._length; ++c) {
     oracle::CandidateLabel label;
@@ -270,12 +269,14 @@ oracle::SnippetLabels FromMessage(const nbv_msg_OracleLabels& m) {
     label.reason = m.candidate_reason._buffer[c];
     label.rri = m.rri._buffer[c];
     label.num_points = m.num_points._buffer[c];
-    label.after = {m.accuracy_after._buffer[c], m.completeness_after._buffer[c],
+    label.after = {m.accuracy_after._buffer[c],
+                   m.completeness_after._buffer[c],
                    labels.before.num_points + label.num_points};
     label.hit_ratio = m.hit_ratio._buffer[c];
     labels.candidates.push_back(label);
   }
-  labels.times = {m.timings_ms[0], m.timings_ms[1], m.timings_ms[2], m.timings_ms[3], m.timings_ms[4]};
+  labels.times = {
+      m.timings_ms[0], m.timings_ms[1], m.timings_ms[2], m.timings_ms[3], m.timings_ms[4]};
   return labels;
 }
 

@@ -2,12 +2,12 @@
 #pragma once
 
 #include <cstdint>
-#include <deque>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "aria/snippets.h"
+#include "components/message_storage.h"
 #include "geometry/camera_model.h"
 #include "geometry/triangle_mesh.h"
 #include "nbv.h"  // idlc-generated C types
@@ -17,48 +17,24 @@
 
 namespace nbv::components {
 
-// The one place where IDL messages and library types meet. Outgoing messages point into memory
-// owned by the Outgoing wrapper (sequences with _release = false), so no DDS allocation is needed
-// and the message stays valid as long as the wrapper.
-class MessageStorage {
- public:
-  template <typename Sequence, typename T>
-  void Set(Sequence* sequence, std::vector<T> values) {
-    auto owned = std::make_shared<std::vector<T>>(std::move(values));
-    sequence->_buffer = owned->data();
-    sequence->_length = sequence->_maximum = static_cast<uint32_t>(owned->size());
-    sequence->_release = false;
-    keep_.push_back(owned);
-  }
-  void Bools(dds_sequence_bool* sequence, const std::vector<bool>& values);
-  char* String(const std::string& text);
-  void Strings(dds_sequence_string* sequence, const std::vector<std::string>& texts);
-
- private:
-  std::deque<std::shared_ptr<void>> keep_;
-};
-
-template <typename Message>
-struct Outgoing {
-  Message msg{};
-  MessageStorage storage;
-};
-
-// Sets header fields; `seq` counts the writer's samples.
-void FillHeader(nbv_msg_Header* header, MessageStorage* storage, const std::string& source, uint64_t seq);
-
-std::unique_ptr<Outgoing<nbv_msg_SceneMesh>> ToMessage(const std::string& scene_id, const geometry::TriangleMesh& mesh,
+// The one place where IDL messages and library types meet (outgoing messages in Outgoing, from
+// components/message_storage.h).
+std::unique_ptr<Outgoing<nbv_msg_SceneMesh>> ToMessage(const std::string& scene_id,
+                                                       const geometry::TriangleMesh& mesh,
                                                        const geometry::CameraCalibration& rgb);
 geometry::TriangleMesh MeshFromMessage(const nbv_msg_SceneMesh& msg);
 // The scene's mesh prepared (decimated, cached) as the offline labeler prepares it.
-std::unique_ptr<geometry::TriangleMesh> PreparedMeshFromMessage(const nbv_msg_SceneMesh& msg, const oracle::MeshOptions& options);
+std::unique_ptr<geometry::TriangleMesh> PreparedMeshFromMessage(const nbv_msg_SceneMesh& msg,
+                                                                const oracle::MeshOptions& options);
 geometry::CameraCalibration CalibrationFromMessage(const nbv_msg_Calibration& msg);
 
 std::unique_ptr<Outgoing<nbv_msg_Snippet>> ToMessage(const aria::Snippet& snippet);
 aria::Snippet FromMessage(const nbv_msg_Snippet& msg);
 
-std::unique_ptr<Outgoing<nbv_msg_CandidateSet>> ToMessage(const std::string& scene_id, int snippet_id,
-                                                          const oracle::CandidateSet& set, const std::string& config_sha256);
+std::unique_ptr<Outgoing<nbv_msg_CandidateSet>> ToMessage(const std::string& scene_id,
+                                                          int snippet_id,
+                                                          const oracle::CandidateSet& set,
+                                                          const std::string& config_sha256);
 oracle::CandidateSet FromMessage(const nbv_msg_CandidateSet& msg);
 
 // Labels travel without the renders and the candidate set (on its own topic).

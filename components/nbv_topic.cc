@@ -1,7 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
 // nbv_topic: list the project's topics, print their samples, or measure their rate.
 #include <CLI/CLI.hpp>
-
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -10,13 +9,20 @@
 
 #include "components/runtime.h"
 #include "components/topic_registry.h"
+#include "util/errors.h"
 
 int main(int argc, char** argv) {
   using namespace nbv::components;
   CLI::App app{"Inspect the nbv topics from a shell (DDS domain: $NBV_DDS_DOMAIN or --domain)."};
   app.require_subcommand(1);
   std::string name;
-  int domain = std::getenv("NBV_DDS_DOMAIN") ? std::atoi(std::getenv("NBV_DDS_DOMAIN")) : 0;
+  int domain = 0;
+  try {
+    domain = nbv::components::DefaultDomainId();
+  } catch (const std::exception& error) {
+    std::cerr << "nbv_topic: error: " << error.what() << "\n";
+    return 1;
+  }
   int count = 0;
   double seconds = 0;
   bool json = false;
@@ -34,17 +40,26 @@ int main(int argc, char** argv) {
   try {
     if (app.got_subcommand("list")) {
       for (const TopicInfo& topic : Topics()) {
-        std::printf("%-22s %-26s key: %-22s %s\n", topic.name.substr(2).c_str(), topic.type.c_str(), topic.key.c_str(),
+        std::printf("%-22s %-26s key: %-22s %s\n",
+                    topic.name.substr(2).c_str(),
+                    topic.type.c_str(),
+                    topic.key.c_str(),
                     topic.qos.c_str());
       }
       return 0;
     }
     const TopicInfo* topic = FindTopic(name);
-    if (topic == nullptr) throw std::runtime_error("unknown topic '" + name + "' (see nbv_topic list)");
+    if (topic == nullptr)
+      throw nbv::ConfigError("unknown topic '" + name + "' (see nbv_topic list)");
     InstallShutdownHandlers();
-    Runtime runtime("nbv_topic", RuntimeOptions{domain, 1e9});
+    RuntimeOptions options;
+    options.domain_id = domain;
+    options.status_period_s = 1e9;  // a tool, not a component: no heartbeats
+    Runtime runtime("nbv_topic", options);
     const auto start = std::chrono::steady_clock::now();
-    auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
+    auto elapsed = [&] {
+      return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    };
     int received = 0;
     std::deque<double> arrivals;
     double last_print = 0;
@@ -67,12 +82,17 @@ int main(int argc, char** argv) {
           }
         },
         [&] {
-          if (runtime.ShouldStop() || (count > 0 && received >= count) || (seconds > 0 && elapsed() > seconds)) return false;
+          if (runtime.ShouldStop() || (count > 0 && received >= count) ||
+              (seconds > 0 && elapsed() > seconds))
+            return false;
           if (app.got_subcommand("hz") && elapsed() - last_print >= 1.0) {
             last_print = elapsed();
             while (!arrivals.empty() && arrivals.front() < last_print - 5.0) arrivals.pop_front();
-            std::printf("%s: %.2f Hz over the last %.0f s (%d samples in all)\n", topic->name.substr(2).c_str(),
-                        arrivals.size() / std::min(5.0, std::max(last_print, 1e-3)), std::min(5.0, last_print), received);
+            std::printf("%s: %.2f Hz over the last %.0f s (%d samples in all)\n",
+                        topic->name.substr(2).c_str(),
+                        arrivals.size() / std::min(5.0, std::max(last_print, 1e-3)),
+                        std::min(5.0, last_print),
+                        received);
             std::fflush(stdout);
           }
           return true;

@@ -12,6 +12,7 @@ PipelineTopics::PipelineTopics(const dds::Participant& p)
       snippets(p, &nbv_msg_Snippet_desc, dds::kSnippetTopic, dds::WorkItemQos()),
       candidates(p, &nbv_msg_CandidateSet_desc, dds::kCandidatesTopic, dds::WorkItemQos()),
       oracle_labels(p, &nbv_msg_OracleLabels_desc, dds::kOracleLabelsTopic, dds::WorkItemQos()),
+      vin_scores(p, &nbv_msg_VinScores_desc, dds::kVinScoresTopic, dds::WorkItemQos()),
       store_acks(p, &nbv_msg_StoreAck_desc, dds::kStoreAckTopic, dds::WorkItemQos()) {}
 
 }  // namespace nbv::components

@@ -6,11 +6,12 @@
 namespace nbv::components {
 
 // The work-item topics of the labeling pipeline, created once per participant with their one QoS
-// profile (components/dds/qos_profiles.h); each component makes readers and writers on the ones it uses.
+// profile (components/dds/qos_profiles.h); each component makes readers and writers on the ones it
+// uses.
 struct PipelineTopics {
   explicit PipelineTopics(const dds::Participant& participant);
 
-  dds::Topic scene_mesh, dataset, snippets, candidates, oracle_labels, store_acks;
+  dds::Topic scene_mesh, dataset, snippets, candidates, oracle_labels, vin_scores, store_acks;
 };
 
 }  // namespace nbv::components

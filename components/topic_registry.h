@@ -2,10 +2,9 @@
 #pragma once
 
 #include <functional>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "components/dds/dds.h"
 
@@ -13,14 +12,15 @@ namespace nbv::components {
 
 // The project's topics, for nbv_topic: name, IDL type, key, QoS summary, and a way to subscribe
 // with the topic's own QoS and turn each sample into JSON. Mirrors the topic table in
-// docs/architecture.md.
+// docs/pipeline.md.
 struct TopicInfo {
-  std::string name;       // DDS name, e.g. rt/nbv/snippets
-  std::string type;       // IDL type
+  std::string name;  // DDS name, e.g. rt/nbv/snippets
+  std::string type;  // IDL type
   std::string key;
-  std::string qos;        // human-readable summary
+  std::string qos;  // human-readable summary
   // Subscribes and calls on_sample with each sample as JSON until `keep_going` returns false.
-  std::function<void(const dds::Participant&, const std::function<void(const nlohmann::json&)>& on_sample,
+  std::function<void(const dds::Participant&,
+                     const std::function<void(const nlohmann::json&)>& on_sample,
                      const std::function<bool()>& keep_going)>
       subscribe;
 };

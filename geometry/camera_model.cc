@@ -49,8 +49,8 @@ CameraModelType CameraModelTypeFromString(const std::string& name) {
   throw ConfigError("unknown camera model '" + name + "'; expected pinhole or fisheye624");
 }
 
-CameraModel CameraModel::Pinhole(double fx, double fy, double cx, double cy, int width,
-                                 int height) {
+CameraModel CameraModel::Pinhole(
+    double fx, double fy, double cx, double cy, int width, int height) {
   NBV_CHECK(fx > 0 && fy > 0) << "focal lengths must be positive";
   NBV_CHECK(width > 0 && height > 0) << "image size must be positive";
   CameraModel model;
@@ -62,7 +62,9 @@ CameraModel CameraModel::Pinhole(double fx, double fy, double cx, double cy, int
 }
 
 CameraModel CameraModel::Fisheye624(const std::array<double, kFisheye624NumParams>& params,
-                                    int width, int height, double valid_radius_px,
+                                    int width,
+                                    int height,
+                                    double valid_radius_px,
                                     double max_solid_angle_rad) {
   NBV_CHECK(params[0] > 0) << "focal length must be positive";
   NBV_CHECK(width > 0 && height > 0) << "image size must be positive";
@@ -87,9 +89,12 @@ Eigen::Vector2d CameraModel::ProjectUnchecked(const Eigen::Vector3d& p_cam) cons
   return ProjectFisheye(p_cam, radius_xy, std::atan2(radius_xy, p_cam.z()));
 }
 
-Eigen::Vector2d CameraModel::ProjectFisheye(const Eigen::Vector3d& p_cam, double radius_xy, double theta) const {
+Eigen::Vector2d CameraModel::ProjectFisheye(const Eigen::Vector3d& p_cam,
+                                            double radius_xy,
+                                            double theta) const {
   // theta_d / r -> 1 as r -> 0 (the paraxial limit), i.e. (xr, yr) = (x/z, y/z).
-  const double scale = radius_xy < 1e-12 ? 1.0 / p_cam.z() : RadialDistort(params_, theta) / radius_xy;
+  const double scale =
+      radius_xy < 1e-12 ? 1.0 / p_cam.z() : RadialDistort(params_, theta) / radius_xy;
   const Eigen::Vector2d distorted = Distort(params_, scale * p_cam.x(), scale * p_cam.y());
   return Eigen::Vector2d(params_[0] * distorted.x() + params_[1],
                          params_[0] * distorted.y() + params_[2]);
@@ -124,8 +129,8 @@ std::optional<Eigen::Vector2d> CameraModel::Project(const Eigen::Vector3d& p_cam
 
 Eigen::Vector3d CameraModel::Unproject(const Eigen::Vector2d& uv) const {
   if (type_ == CameraModelType::kPinhole) {
-    return Eigen::Vector3d((uv.x() - params_[2]) / params_[0], (uv.y() - params_[3]) / params_[1],
-                           1.0);
+    return Eigen::Vector3d(
+        (uv.x() - params_[2]) / params_[0], (uv.y() - params_[3]) / params_[1], 1.0);
   }
   const double f = params_[0];
   const Eigen::Vector2d target((uv.x() - params_[1]) / f, (uv.y() - params_[2]) / f);
@@ -185,7 +190,8 @@ CameraModel CameraModel::Rescale(double scale) const {
   // A small epsilon so that e.g. 240 * 0.5 stays 120 despite rounding of the scale.
   scaled.width_ = static_cast<int>(std::floor(width_ * scale + 1e-9));
   scaled.height_ = static_cast<int>(std::floor(height_ * scale + 1e-9));
-  NBV_CHECK(scaled.width_ > 0 && scaled.height_ > 0) << "rescale by " << scale << " gives no pixels";
+  NBV_CHECK(scaled.width_ > 0 && scaled.height_ > 0)
+      << "rescale by " << scale << " gives no pixels";
   return scaled;
 }
 
@@ -198,8 +204,21 @@ CameraModel CameraModel::RotateCw90() const {
     rotated.params_ = {params_[1], params_[0], h - 1 - params_[3], params_[2]};
   } else {
     const auto& p = params_;
-    rotated.params_ = {p[0], h - 1 - p[2], p[1], p[3], p[4], p[5], p[6], p[7], p[8],
-                       -p[10], p[9], -p[13], -p[14], p[11], p[12]};
+    rotated.params_ = {p[0],
+                       h - 1 - p[2],
+                       p[1],
+                       p[3],
+                       p[4],
+                       p[5],
+                       p[6],
+                       p[7],
+                       p[8],
+                       -p[10],
+                       p[9],
+                       -p[13],
+                       -p[14],
+                       p[11],
+                       p[12]};
   }
   return rotated;
 }
@@ -211,7 +230,8 @@ CameraModel CameraModel::ToPinholeDroppingDistortion() const {
 CameraCalibration CameraCalibration::RotateCw90() const {
   CameraCalibration rotated = *this;
   rotated.model = model.RotateCw90();
-  rotated.T_device_camera = T_device_camera * Rigid3d(RotationZ(-M_PI / 2.0), Eigen::Vector3d::Zero());
+  rotated.T_device_camera =
+      T_device_camera * Rigid3d(RotationZ(-M_PI / 2.0), Eigen::Vector3d::Zero());
   return rotated;
 }
 

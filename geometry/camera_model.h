@@ -1,11 +1,10 @@
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
 
+#include <Eigen/Core>
 #include <array>
 #include <optional>
 #include <string>
-
-#include <Eigen/Core>
 
 #include "geometry/rigid3d.h"
 
@@ -36,8 +35,11 @@ class CameraModel {
 
   static CameraModel Pinhole(double fx, double fy, double cx, double cy, int width, int height);
   // valid_radius_px <= 0 disables the radius check.
-  static CameraModel Fisheye624(const std::array<double, kFisheye624NumParams>& params, int width,
-                                int height, double valid_radius_px, double max_solid_angle_rad);
+  static CameraModel Fisheye624(const std::array<double, kFisheye624NumParams>& params,
+                                int width,
+                                int height,
+                                double valid_radius_px,
+                                double max_solid_angle_rad);
 
   CameraModelType type() const { return type_; }
   int width() const { return width_; }
@@ -79,7 +81,9 @@ class CameraModel {
  private:
   CameraModel() = default;
   // Fisheye624 projection given the precomputed |(x, y)| and angle to the optical axis.
-  Eigen::Vector2d ProjectFisheye(const Eigen::Vector3d& p_cam, double radius_xy, double theta) const;
+  Eigen::Vector2d ProjectFisheye(const Eigen::Vector3d& p_cam,
+                                 double radius_xy,
+                                 double theta) const;
 
   CameraModelType type_ = CameraModelType::kPinhole;
   std::array<double, kFisheye624NumParams> params_{};

@@ -2,7 +2,6 @@
 #include "geometry/camera_model.h"
 
 #include <catch2/catch.hpp>
-
 #include <random>
 
 #include "util/errors.h"
@@ -12,9 +11,25 @@ namespace {
 
 // A strongly distorted fisheye (Aria-like values with non-zero thin-prism terms).
 CameraModel TestFisheye() {
-  return CameraModel::Fisheye624({240.0, 318.2, 241.7, 0.39, -0.31, -0.25, 1.3, -1.6, 0.62, 0.0012,
-                                  -0.0007, 0.0009, -0.0002, -0.0011, 0.0003},
-                                 640, 480, 330.0, 1.4);
+  return CameraModel::Fisheye624({240.0,
+                                  318.2,
+                                  241.7,
+                                  0.39,
+                                  -0.31,
+                                  -0.25,
+                                  1.3,
+                                  -1.6,
+                                  0.62,
+                                  0.0012,
+                                  -0.0007,
+                                  0.0009,
+                                  -0.0002,
+                                  -0.0011,
+                                  0.0003},
+                                 640,
+                                 480,
+                                 330.0,
+                                 1.4);
 }
 
 std::vector<CameraModel> Models() {
@@ -53,10 +68,11 @@ TEST_CASE("CameraModel: project(unproject(uv)) recovers the pixel", "[geometry]"
 
 TEST_CASE("CameraModel: validity rules", "[geometry]") {
   const CameraModel fisheye = TestFisheye();
-  CHECK_FALSE(fisheye.Project(Eigen::Vector3d(0, 0, -1)).has_value());          // behind
+  CHECK_FALSE(fisheye.Project(Eigen::Vector3d(0, 0, -1)).has_value());              // behind
   CHECK_FALSE(fisheye.Project(Eigen::Vector3d(std::tan(1.45), 0, 1)).has_value());  // > 1.4 rad
   CHECK(fisheye.Project(Eigen::Vector3d(0, 0, 1)).has_value());
-  CHECK((*fisheye.Project(Eigen::Vector3d(0, 0, 1)) - Eigen::Vector2d(318.2, 241.7)).norm() < 1e-12);
+  CHECK((*fisheye.Project(Eigen::Vector3d(0, 0, 1)) - Eigen::Vector2d(318.2, 241.7)).norm() <
+        1e-12);
   CHECK_FALSE(fisheye.IsPixelValid(Eigen::Vector2d(-0.6, 240)));
   CHECK(fisheye.IsPixelValid(Eigen::Vector2d(-0.5, 240)));
   CHECK_FALSE(fisheye.IsPixelValid(Eigen::Vector2d(639.5, 240)));
@@ -91,7 +107,8 @@ TEST_CASE("CameraModel: rotating 90 deg CW moves pixel (u, v) to (H-1-v, u)", "[
     CHECK(rotated.model.height() == camera.width());
     for (int trial = 0; trial < 100; ++trial) {
       const Eigen::Vector3d p_device(uniform(rng), uniform(rng), 1.0);
-      const Eigen::Vector2d uv = camera.ProjectUnchecked(calibration.T_device_camera.Inverse() * p_device);
+      const Eigen::Vector2d uv =
+          camera.ProjectUnchecked(calibration.T_device_camera.Inverse() * p_device);
       const Eigen::Vector2d uv_rotated =
           rotated.model.ProjectUnchecked(rotated.T_device_camera.Inverse() * p_device);
       CHECK((uv_rotated - Eigen::Vector2d(camera.height() - 1 - uv.y(), uv.x())).norm() < 1e-9);

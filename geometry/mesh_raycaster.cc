@@ -17,7 +17,8 @@ namespace {
 // One Embree device per process, created on first use (it owns Embree's thread pool).
 RTCDevice SharedDevice() {
   static RTCDevice device = [] {
-    RTCDevice created = rtcNewDevice("threads=1");  // building is per mesh; queries use caller threads
+    RTCDevice created =
+        rtcNewDevice("threads=1");  // building is per mesh; queries use caller threads
     if (created == nullptr) throw std::runtime_error("cannot create an Embree device");
     return created;
   }();
@@ -34,9 +35,11 @@ struct PointQueryState {
 bool ClosestPointCallback(RTCPointQueryFunctionArguments* args) {
   auto* state = static_cast<PointQueryState*>(args->userPtr);
   const TriangleMesh::Face& face = state->mesh->faces[args->primID];
-  const Eigen::Vector3d point = ClosestPointOnTriangle(state->query, state->mesh->vertices[face[0]].cast<double>(),
-                                                       state->mesh->vertices[face[1]].cast<double>(),
-                                                       state->mesh->vertices[face[2]].cast<double>());
+  const Eigen::Vector3d point =
+      ClosestPointOnTriangle(state->query,
+                             state->mesh->vertices[face[0]].cast<double>(),
+                             state->mesh->vertices[face[1]].cast<double>(),
+                             state->mesh->vertices[face[2]].cast<double>());
   const double squared = (point - state->query).squaredNorm();
   // Ties go to the lower face id so the answer does not depend on the BVH's traversal order.
   if (!state->found || squared < state->best.squared_distance ||
@@ -53,7 +56,10 @@ bool ClosestPointCallback(RTCPointQueryFunctionArguments* args) {
   return false;
 }
 
-void FillRay(const Eigen::Vector3f& origin, const Eigen::Vector3f& direction, float t_near, float t_far,
+void FillRay(const Eigen::Vector3f& origin,
+             const Eigen::Vector3f& direction,
+             float t_near,
+             float t_far,
              RTCRay* ray) {
   ray->org_x = origin.x();
   ray->org_y = origin.y();
@@ -84,7 +90,8 @@ struct MeshRaycaster::Impl {
   }
 };
 
-MeshRaycaster::MeshRaycaster(const TriangleMesh& mesh) : mesh_(mesh), impl_(std::make_unique<Impl>()) {
+MeshRaycaster::MeshRaycaster(const TriangleMesh& mesh)
+    : mesh_(mesh), impl_(std::make_unique<Impl>()) {
   mesh.CheckIndices();
   RTCDevice device = SharedDevice();
   impl_->scene = rtcNewScene(device);
@@ -94,29 +101,41 @@ MeshRaycaster::MeshRaycaster(const TriangleMesh& mesh) : mesh_(mesh), impl_(std:
     RTCGeometry geometry = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
     // Embree reads vertices with 16-byte loads: a copy with one float of padding is safe, sharing
     // the 12-byte-stride array of the mesh would read past its end.
-    float* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(
-        geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 4 * sizeof(float), mesh.num_vertices()));
+    float* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(geometry,
+                                                                  RTC_BUFFER_TYPE_VERTEX,
+                                                                  0,
+                                                                  RTC_FORMAT_FLOAT3,
+                                                                  4 * sizeof(float),
+                                                                  mesh.num_vertices()));
     for (size_t i = 0; i < mesh.num_vertices(); ++i) {
       vertices[4 * i + 0] = mesh.vertices[i].x();
       vertices[4 * i + 1] = mesh.vertices[i].y();
       vertices[4 * i + 2] = mesh.vertices[i].z();
       vertices[4 * i + 3] = 0.0f;
     }
-    rtcSetSharedGeometryBuffer(geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, mesh.faces.data(), 0,
-                               3 * sizeof(uint32_t), mesh.num_faces());
+    rtcSetSharedGeometryBuffer(geometry,
+                               RTC_BUFFER_TYPE_INDEX,
+                               0,
+                               RTC_FORMAT_UINT3,
+                               mesh.faces.data(),
+                               0,
+                               3 * sizeof(uint32_t),
+                               mesh.num_faces());
     rtcCommitGeometry(geometry);
     rtcAttachGeometry(impl_->scene, geometry);
     rtcReleaseGeometry(geometry);
   }
   rtcCommitScene(impl_->scene);
   const RTCError error = rtcGetDeviceError(device);
-  NBV_CHECK(error == RTC_ERROR_NONE) << "Embree error " << static_cast<int>(error) << " while building the scene";
+  NBV_CHECK(error == RTC_ERROR_NONE)
+      << "Embree error " << static_cast<int>(error) << " while building the scene";
 }
 
 MeshRaycaster::~MeshRaycaster() = default;
 
 std::optional<MeshRaycaster::Hit> MeshRaycaster::Intersect(const Eigen::Vector3f& origin,
-                                                           const Eigen::Vector3f& direction, float t_near,
+                                                           const Eigen::Vector3f& direction,
+                                                           float t_near,
                                                            float t_far) const {
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
@@ -132,8 +151,12 @@ std::optional<MeshRaycaster::Hit> MeshRaycaster::Intersect(const Eigen::Vector3f
   return hit;
 }
 
-void MeshRaycaster::IntersectFromOrigin(const Eigen::Vector3f& origin, const Eigen::Vector3f* directions,
-                                        size_t count, float t_near, float t_far, Hit* hits) const {
+void MeshRaycaster::IntersectFromOrigin(const Eigen::Vector3f& origin,
+                                        const Eigen::Vector3f* directions,
+                                        size_t count,
+                                        float t_near,
+                                        float t_far,
+                                        Hit* hits) const {
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
   context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
@@ -172,7 +195,9 @@ void MeshRaycaster::IntersectFromOrigin(const Eigen::Vector3f& origin, const Eig
   }
 }
 
-bool MeshRaycaster::Occluded(const Eigen::Vector3f& origin, const Eigen::Vector3f& direction, float t_near,
+bool MeshRaycaster::Occluded(const Eigen::Vector3f& origin,
+                             const Eigen::Vector3f& direction,
+                             float t_near,
                              float t_far) const {
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
@@ -191,13 +216,15 @@ std::optional<MeshRaycaster::ClosestPoint> MeshRaycaster::Closest(const Eigen::V
   query.z = static_cast<float>(p.z());
   query.time = 0.0f;
   // Embree prunes boxes in float: pad the radius so that no triangle within max_distance is lost.
-  query.radius = std::isfinite(max_distance) ? static_cast<float>(max_distance * (1.0 + 1e-6) + 1e-6)
-                                             : std::numeric_limits<float>::infinity();
+  query.radius = std::isfinite(max_distance)
+                     ? static_cast<float>(max_distance * (1.0 + 1e-6) + 1e-6)
+                     : std::numeric_limits<float>::infinity();
   RTCPointQueryContext context;
   rtcInitPointQueryContext(&context);
   PointQueryState state{&mesh_, p, {}, false};
   rtcPointQuery(impl_->scene, &query, &context, ClosestPointCallback, &state);
-  if (!state.found || state.best.squared_distance > max_distance * max_distance) return std::nullopt;
+  if (!state.found || state.best.squared_distance > max_distance * max_distance)
+    return std::nullopt;
   return state.best;
 }
 

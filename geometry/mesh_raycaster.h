@@ -1,12 +1,11 @@
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <limits>
 #include <memory>
 #include <optional>
-
-#include <Eigen/Core>
 
 #include "geometry/triangle_mesh.h"
 
@@ -24,7 +23,8 @@ class MeshRaycaster {
   struct Hit {
     float distance = 0.0f;  // along the (unit) ray direction, m
     uint32_t face = 0;
-    Eigen::Vector3f normal = Eigen::Vector3f::Zero();  // unit normal, right-hand rule on the face winding
+    Eigen::Vector3f normal =
+        Eigen::Vector3f::Zero();  // unit normal, right-hand rule on the face winding
   };
   struct ClosestPoint {
     Eigen::Vector3d point = Eigen::Vector3d::Zero();
@@ -41,20 +41,28 @@ class MeshRaycaster {
   MeshRaycaster& operator=(const MeshRaycaster&) = delete;
 
   // First hit along origin + t * direction for t in [t_near, t_far]; direction must be unit.
-  std::optional<Hit> Intersect(const Eigen::Vector3f& origin, const Eigen::Vector3f& direction,
+  std::optional<Hit> Intersect(const Eigen::Vector3f& origin,
+                               const Eigen::Vector3f& direction,
                                float t_near = 0.0f,
                                float t_far = std::numeric_limits<float>::infinity()) const;
   // Casts count rays that share one origin (a camera) in packets of kPacketSize; hits[i] is the
   // first hit of directions[i] (unit) within [t_near, t_far], or distance = +inf when none.
-  void IntersectFromOrigin(const Eigen::Vector3f& origin, const Eigen::Vector3f* directions, size_t count,
-                           float t_near, float t_far, Hit* hits) const;
+  void IntersectFromOrigin(const Eigen::Vector3f& origin,
+                           const Eigen::Vector3f* directions,
+                           size_t count,
+                           float t_near,
+                           float t_far,
+                           Hit* hits) const;
   // Whether anything is hit along the ray within [t_near, t_far].
-  bool Occluded(const Eigen::Vector3f& origin, const Eigen::Vector3f& direction, float t_near,
+  bool Occluded(const Eigen::Vector3f& origin,
+                const Eigen::Vector3f& direction,
+                float t_near,
                 float t_far) const;
   // The closest point of the mesh to p within max_distance (exact point-triangle distances in
   // double), or nullopt when no triangle is that close.
-  std::optional<ClosestPoint> Closest(const Eigen::Vector3d& p,
-                                      double max_distance = std::numeric_limits<double>::infinity()) const;
+  std::optional<ClosestPoint> Closest(
+      const Eigen::Vector3d& p,
+      double max_distance = std::numeric_limits<double>::infinity()) const;
   // Distance from p to the mesh (+inf for an empty mesh).
   double Distance(const Eigen::Vector3d& p) const;
 

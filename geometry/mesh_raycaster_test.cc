@@ -16,7 +16,8 @@ TriangleMesh RandomSoup(int faces, uint64_t seed) {
   for (int f = 0; f < faces; ++f) {
     const Eigen::Vector3f centre(rng.Uniform(), rng.Uniform(), rng.Uniform());
     for (int k = 0; k < 3; ++k) {
-      mesh.vertices.push_back(centre + 0.1f * Eigen::Vector3f(rng.Normal(), rng.Normal(), rng.Normal()));
+      mesh.vertices.push_back(centre +
+                              0.1f * Eigen::Vector3f(rng.Normal(), rng.Normal(), rng.Normal()));
     }
     mesh.faces.push_back({uint32_t(3 * f), uint32_t(3 * f + 1), uint32_t(3 * f + 2)});
   }
@@ -50,10 +51,12 @@ TEST_CASE("MeshRaycaster: packets give the same hits as single rays", "[geometry
   const Eigen::Vector3f origin(0.5f, 0.5f, -1.0f);
   std::vector<Eigen::Vector3f> directions;
   for (int i = 0; i < 203; ++i) {
-    directions.push_back(Eigen::Vector3f(0.4f * rng.Normal(), 0.4f * rng.Normal(), 1.0f).normalized());
+    directions.push_back(
+        Eigen::Vector3f(0.4f * rng.Normal(), 0.4f * rng.Normal(), 1.0f).normalized());
   }
   std::vector<MeshRaycaster::Hit> hits(directions.size());
-  raycaster.IntersectFromOrigin(origin, directions.data(), directions.size(), 0.0f, 100.0f, hits.data());
+  raycaster.IntersectFromOrigin(
+      origin, directions.data(), directions.size(), 0.0f, 100.0f, hits.data());
   int hit_count = 0;
   for (size_t i = 0; i < directions.size(); ++i) {
     const auto single = raycaster.Intersect(origin, directions[i], 0.0f, 100.0f);
@@ -75,9 +78,11 @@ TEST_CASE("MeshRaycaster: closest point equals brute force", "[geometry]") {
     const Eigen::Vector3d p(rng.Uniform(-0.5, 1.5), rng.Uniform(-0.5, 1.5), rng.Uniform(-0.5, 1.5));
     double best = 1e300;
     for (const auto& face : mesh.faces) {
-      best = std::min(best, PointTriangleSquaredDistance(p, mesh.vertices[face[0]].cast<double>(),
-                                                         mesh.vertices[face[1]].cast<double>(),
-                                                         mesh.vertices[face[2]].cast<double>()));
+      best = std::min(best,
+                      PointTriangleSquaredDistance(p,
+                                                   mesh.vertices[face[0]].cast<double>(),
+                                                   mesh.vertices[face[1]].cast<double>(),
+                                                   mesh.vertices[face[2]].cast<double>()));
     }
     const auto closest = raycaster.Closest(p);
     REQUIRE(closest.has_value());

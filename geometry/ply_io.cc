@@ -29,13 +29,22 @@ struct Element {
 };
 
 bool ParseScalar(const std::string& name, Scalar* type) {
-  static const std::pair<const char*, Scalar> kNames[] = {
-      {"char", Scalar::kInt8},      {"int8", Scalar::kInt8},     {"uchar", Scalar::kUInt8},
-      {"uint8", Scalar::kUInt8},    {"short", Scalar::kInt16},   {"int16", Scalar::kInt16},
-      {"ushort", Scalar::kUInt16},  {"uint16", Scalar::kUInt16}, {"int", Scalar::kInt32},
-      {"int32", Scalar::kInt32},    {"uint", Scalar::kUInt32},   {"uint32", Scalar::kUInt32},
-      {"float", Scalar::kFloat32},  {"float32", Scalar::kFloat32}, {"double", Scalar::kFloat64},
-      {"float64", Scalar::kFloat64}};
+  static const std::pair<const char*, Scalar> kNames[] = {{"char", Scalar::kInt8},
+                                                          {"int8", Scalar::kInt8},
+                                                          {"uchar", Scalar::kUInt8},
+                                                          {"uint8", Scalar::kUInt8},
+                                                          {"short", Scalar::kInt16},
+                                                          {"int16", Scalar::kInt16},
+                                                          {"ushort", Scalar::kUInt16},
+                                                          {"uint16", Scalar::kUInt16},
+                                                          {"int", Scalar::kInt32},
+                                                          {"int32", Scalar::kInt32},
+                                                          {"uint", Scalar::kUInt32},
+                                                          {"uint32", Scalar::kUInt32},
+                                                          {"float", Scalar::kFloat32},
+                                                          {"float32", Scalar::kFloat32},
+                                                          {"double", Scalar::kFloat64},
+                                                          {"float64", Scalar::kFloat64}};
   for (const auto& [text, value] : kNames) {
     if (name == text) {
       *type = value;
@@ -48,13 +57,17 @@ bool ParseScalar(const std::string& name, Scalar* type) {
 size_t SizeOf(Scalar type) {
   switch (type) {
     case Scalar::kInt8:
-    case Scalar::kUInt8: return 1;
+    case Scalar::kUInt8:
+      return 1;
     case Scalar::kInt16:
-    case Scalar::kUInt16: return 2;
+    case Scalar::kUInt16:
+      return 2;
     case Scalar::kInt32:
     case Scalar::kUInt32:
-    case Scalar::kFloat32: return 4;
-    case Scalar::kFloat64: return 8;
+    case Scalar::kFloat32:
+      return 4;
+    case Scalar::kFloat64:
+      return 8;
   }
   return 0;
 }
@@ -80,14 +93,22 @@ class BodyCursor {
       for (size_t i = 0; i < size / 2; ++i) std::swap(bytes[i], bytes[size - 1 - i]);
     }
     switch (type) {
-      case Scalar::kInt8: return static_cast<int8_t>(bytes[0]);
-      case Scalar::kUInt8: return bytes[0];
-      case Scalar::kInt16: return Load<int16_t>(bytes);
-      case Scalar::kUInt16: return Load<uint16_t>(bytes);
-      case Scalar::kInt32: return Load<int32_t>(bytes);
-      case Scalar::kUInt32: return Load<uint32_t>(bytes);
-      case Scalar::kFloat32: return Load<float>(bytes);
-      case Scalar::kFloat64: return Load<double>(bytes);
+      case Scalar::kInt8:
+        return static_cast<int8_t>(bytes[0]);
+      case Scalar::kUInt8:
+        return bytes[0];
+      case Scalar::kInt16:
+        return Load<int16_t>(bytes);
+      case Scalar::kUInt16:
+        return Load<uint16_t>(bytes);
+      case Scalar::kInt32:
+        return Load<int32_t>(bytes);
+      case Scalar::kUInt32:
+        return Load<uint32_t>(bytes);
+      case Scalar::kFloat32:
+        return Load<float>(bytes);
+      case Scalar::kFloat64:
+        return Load<double>(bytes);
     }
     return 0;
   }
@@ -111,8 +132,9 @@ class BodyCursor {
     char* end = nullptr;
     const double value = std::strtod(start, &end);
     if (end == start) {
-      throw ParseError(path_, "not a number in element '" + element + "': '" +
-                                  std::string(start, std::min<size_t>(16, std::strlen(start))) + "'");
+      throw ParseError(path_,
+                       "not a number in element '" + element + "': '" +
+                           std::string(start, std::min<size_t>(16, std::strlen(start))) + "'");
     }
     offset_ += static_cast<size_t>(end - start);
     return value;
@@ -125,7 +147,9 @@ class BodyCursor {
 };
 
 // Parses the header; returns the offset of the body.
-size_t ParseHeader(const std::string& path, const std::string& data, Format* format,
+size_t ParseHeader(const std::string& path,
+                   const std::string& data,
+                   Format* format,
                    std::vector<Element>* elements) {
   std::istringstream stream(data);
   std::string line;
@@ -228,7 +252,8 @@ TriangleMesh ReadPly(const std::string& path, PlyReadSummary* summary) {
       }
       for (int axis = 0; axis < 3; ++axis) {
         if (axis_of[axis] < 0) {
-          throw ParseError(path, 0, "vertex", std::string("missing property '") + char('x' + axis) + "'");
+          throw ParseError(
+              path, 0, "vertex", std::string("missing property '") + char('x' + axis) + "'");
         }
       }
       mesh.vertices.resize(static_cast<size_t>(element.count));
@@ -237,12 +262,14 @@ TriangleMesh ReadPly(const std::string& path, PlyReadSummary* summary) {
           const Property& property = element.properties[i];
           if (property.is_list) {
             const double count = cursor.Read(property.count_type, element.name);
-            for (int64_t k = 0; k < static_cast<int64_t>(count); ++k) cursor.Read(property.type, element.name);
+            for (int64_t k = 0; k < static_cast<int64_t>(count); ++k)
+              cursor.Read(property.type, element.name);
             continue;
           }
           const double value = cursor.Read(property.type, element.name);
           for (int axis = 0; axis < 3; ++axis) {
-            if (axis_of[axis] == static_cast<int>(i)) mesh.vertices[v][axis] = static_cast<float>(value);
+            if (axis_of[axis] == static_cast<int>(i))
+              mesh.vertices[v][axis] = static_cast<float>(value);
           }
         }
         if (!mesh.vertices[v].allFinite()) {
@@ -254,7 +281,8 @@ TriangleMesh ReadPly(const std::string& path, PlyReadSummary* summary) {
       int indices_property = -1;
       for (size_t i = 0; i < element.properties.size(); ++i) {
         const Property& property = element.properties[i];
-        if (property.is_list && (property.name == "vertex_indices" || property.name == "vertex_index")) {
+        if (property.is_list &&
+            (property.name == "vertex_indices" || property.name == "vertex_index")) {
           indices_property = static_cast<int>(i);
         }
       }
@@ -273,7 +301,8 @@ TriangleMesh ReadPly(const std::string& path, PlyReadSummary* summary) {
             cursor.Read(property.type, element.name);
             continue;
           }
-          const int64_t count = static_cast<int64_t>(cursor.Read(property.count_type, element.name));
+          const int64_t count =
+              static_cast<int64_t>(cursor.Read(property.count_type, element.name));
           if (static_cast<int>(i) != indices_property) {
             for (int64_t k = 0; k < count; ++k) cursor.Read(property.type, element.name);
             continue;
@@ -282,7 +311,9 @@ TriangleMesh ReadPly(const std::string& path, PlyReadSummary* summary) {
           for (int64_t k = 0; k < count; ++k) {
             const double index = cursor.Read(property.type, element.name);
             if (index < 0 || index >= static_cast<double>(mesh.vertices.size())) {
-              throw ParseError(path, 0, "face " + std::to_string(f),
+              throw ParseError(path,
+                               0,
+                               "face " + std::to_string(f),
                                "vertex index " + std::to_string(static_cast<int64_t>(index)) +
                                    " out of range (" + std::to_string(mesh.vertices.size()) +
                                    " vertices)");
@@ -308,7 +339,9 @@ TriangleMesh ReadPly(const std::string& path, PlyReadSummary* summary) {
       for (int64_t item = 0; item < element.count; ++item) {
         for (const Property& property : element.properties) {
           const int64_t count =
-              property.is_list ? static_cast<int64_t>(cursor.Read(property.count_type, element.name)) : 1;
+              property.is_list
+                  ? static_cast<int64_t>(cursor.Read(property.count_type, element.name))
+                  : 1;
           for (int64_t k = 0; k < count; ++k) cursor.Read(property.type, element.name);
         }
       }
@@ -350,7 +383,8 @@ void WritePly(const std::string& path, const TriangleMesh& mesh) {
   WriteFileAtomically(path, out);
 }
 
-void WritePointCloudPly(const std::string& path, const std::vector<Eigen::Vector3f>& points,
+void WritePointCloudPly(const std::string& path,
+                        const std::vector<Eigen::Vector3f>& points,
                         const std::vector<PointAttribute>& attributes) {
   for (const PointAttribute& attribute : attributes) {
     if (attribute.second.size() != points.size()) {
@@ -361,7 +395,8 @@ void WritePointCloudPly(const std::string& path, const std::vector<Eigen::Vector
   std::string out = "ply\nformat binary_little_endian 1.0\n";
   out += "element vertex " + std::to_string(points.size()) + "\n";
   out += "property float x\nproperty float y\nproperty float z\n";
-  for (const PointAttribute& attribute : attributes) out += "property float " + attribute.first + "\n";
+  for (const PointAttribute& attribute : attributes)
+    out += "property float " + attribute.first + "\n";
   out += "end_header\n";
   for (size_t i = 0; i < points.size(); ++i) {
     Append(&out, points[i].x());

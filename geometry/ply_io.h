@@ -1,11 +1,10 @@
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
 
+#include <Eigen/Core>
 #include <string>
 #include <utility>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "geometry/triangle_mesh.h"
 
@@ -34,7 +33,8 @@ using PointAttribute = std::pair<std::string, std::vector<float>>;
 
 // Writes points (and optional per-point float attributes of the same length) as a binary PLY
 // point cloud, atomically, for inspection in any viewer.
-void WritePointCloudPly(const std::string& path, const std::vector<Eigen::Vector3f>& points,
+void WritePointCloudPly(const std::string& path,
+                        const std::vector<Eigen::Vector3f>& points,
                         const std::vector<PointAttribute>& attributes = {});
 
 }  // namespace nbv::geometry

@@ -2,7 +2,6 @@
 #include "geometry/ply_io.h"
 
 #include <catch2/catch.hpp>
-
 #include <cstring>
 
 #include "tests/support/temp_dir.h"
@@ -84,21 +83,26 @@ TEST_CASE("PLY: binary big endian with uint indices and extra face properties", 
 TEST_CASE("PLY: malformed files name the file and the problem", "[geometry]") {
   TempDir dir;
   const std::string header =
-      "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+      "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float "
+      "z\n"
       "element face 1\nproperty list uchar int vertex_indices\nend_header\n";
   WriteText(dir.File("range.ply"), header + "0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n");
-  CHECK_THROWS_WITH(ReadPly(dir.File("range.ply")),
-                    Catch::Contains("range.ply") && Catch::Contains("face 0") &&
-                        Catch::Contains("out of range"));
+  CHECK_THROWS_WITH(
+      ReadPly(dir.File("range.ply")),
+      Catch::Contains("range.ply") && Catch::Contains("face 0") && Catch::Contains("out of range"));
   WriteText(dir.File("short.ply"), header + "0 0 0\n1 0 0\n");
   CHECK_THROWS_WITH(ReadPly(dir.File("short.ply")), Catch::Contains("unexpected end of data"));
   WriteText(dir.File("magic.ply"), "plx\n");
   CHECK_THROWS_WITH(ReadPly(dir.File("magic.ply")), Catch::Contains("not a PLY file"));
   WriteText(dir.File("noend.ply"), "ply\nformat ascii 1.0\nelement vertex 0\n");
   CHECK_THROWS_WITH(ReadPly(dir.File("noend.ply")), Catch::Contains("end_header"));
-  WriteText(dir.File("type.ply"), "ply\nformat ascii 1.0\nelement vertex 1\nproperty quad x\nend_header\n");
-  CHECK_THROWS_WITH(ReadPly(dir.File("type.ply")), Catch::Contains("type.ply:4") && Catch::Contains("quad"));
-  WriteText(dir.File("noz.ply"), "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\nend_header\n0 0\n");
+  WriteText(dir.File("type.ply"),
+            "ply\nformat ascii 1.0\nelement vertex 1\nproperty quad x\nend_header\n");
+  CHECK_THROWS_WITH(ReadPly(dir.File("type.ply")),
+                    Catch::Contains("type.ply:4") && Catch::Contains("quad"));
+  WriteText(dir.File("noz.ply"),
+            "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float "
+            "y\nend_header\n0 0\n");
   CHECK_THROWS_WITH(ReadPly(dir.File("noz.ply")), Catch::Contains("missing property 'z'"));
   CHECK_THROWS_AS(ReadPly(dir.File("absent.ply")), ParseError);
 }

@@ -1,14 +1,14 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "geometry/point_triangle.h"
 
-#include <algorithm>
-
 #include <Eigen/Geometry>
+#include <algorithm>
 
 namespace nbv::geometry {
 namespace {
 
-Eigen::Vector3d ClosestPointOnSegment(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
+Eigen::Vector3d ClosestPointOnSegment(const Eigen::Vector3d& p,
+                                      const Eigen::Vector3d& a,
                                       const Eigen::Vector3d& b) {
   const Eigen::Vector3d ab = b - a;
   const double length2 = ab.squaredNorm();
@@ -19,14 +19,18 @@ Eigen::Vector3d ClosestPointOnSegment(const Eigen::Vector3d& p, const Eigen::Vec
 
 }  // namespace
 
-Eigen::Vector3d ClosestPointOnTriangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
-                                       const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
+Eigen::Vector3d ClosestPointOnTriangle(const Eigen::Vector3d& p,
+                                       const Eigen::Vector3d& a,
+                                       const Eigen::Vector3d& b,
+                                       const Eigen::Vector3d& c) {
   const Eigen::Vector3d ab = b - a, ac = c - a, ap = p - a;
   if (ab.cross(ac).squaredNorm() == 0.0) {
     // Degenerate: the closest point of the three edges.
-    const Eigen::Vector3d candidates[3] = {ClosestPointOnSegment(p, a, b), ClosestPointOnSegment(p, b, c),
+    const Eigen::Vector3d candidates[3] = {ClosestPointOnSegment(p, a, b),
+                                           ClosestPointOnSegment(p, b, c),
                                            ClosestPointOnSegment(p, a, c)};
-    return *std::min_element(std::begin(candidates), std::end(candidates),
+    return *std::min_element(std::begin(candidates),
+                             std::end(candidates),
                              [&](const Eigen::Vector3d& x, const Eigen::Vector3d& y) {
                                return (x - p).squaredNorm() < (y - p).squaredNorm();
                              });

@@ -10,11 +10,15 @@ namespace nbv::geometry {
 // coincident vertices) are handled: the result is the closest point of the degenerate segment or
 // vertex. Unlike PyTorch3D's point_face_distance (which the original inherits), there is no
 // small-area shortcut that treats tiny triangles as their vertices only.
-Eigen::Vector3d ClosestPointOnTriangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
-                                       const Eigen::Vector3d& b, const Eigen::Vector3d& c);
+Eigen::Vector3d ClosestPointOnTriangle(const Eigen::Vector3d& p,
+                                       const Eigen::Vector3d& a,
+                                       const Eigen::Vector3d& b,
+                                       const Eigen::Vector3d& c);
 
-inline double PointTriangleSquaredDistance(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
-                                           const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
+inline double PointTriangleSquaredDistance(const Eigen::Vector3d& p,
+                                           const Eigen::Vector3d& a,
+                                           const Eigen::Vector3d& b,
+                                           const Eigen::Vector3d& c) {
   return (ClosestPointOnTriangle(p, a, b, c) - p).squaredNorm();
 }
 

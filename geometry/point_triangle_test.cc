@@ -10,8 +10,11 @@ namespace {
 
 // Minimum squared distance over a dense barycentric sampling of the triangle: an upper bound on
 // the exact value that converges to it.
-double SampledSquaredDistance(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
-                              const Eigen::Vector3d& c, int steps) {
+double SampledSquaredDistance(const Eigen::Vector3d& p,
+                              const Eigen::Vector3d& a,
+                              const Eigen::Vector3d& b,
+                              const Eigen::Vector3d& c,
+                              int steps) {
   double best = 1e300;
   for (int i = 0; i <= steps; ++i) {
     for (int j = 0; i + j <= steps; ++j) {
@@ -34,7 +37,8 @@ TEST_CASE("ClosestPointOnTriangle: matches dense sampling in every Voronoi regio
   }
 }
 
-TEST_CASE("ClosestPointOnTriangle: vertices, edges, interior and degenerate triangles", "[geometry]") {
+TEST_CASE("ClosestPointOnTriangle: vertices, edges, interior and degenerate triangles",
+          "[geometry]") {
   const Eigen::Vector3d a(0, 0, 0), b(1, 0, 0), c(0, 1, 0);
   CHECK(PointTriangleSquaredDistance(a, a, b, c) == 0.0);
   CHECK(PointTriangleSquaredDistance(Eigen::Vector3d(0.5, 0, 0), a, b, c) == 0.0);
@@ -43,7 +47,8 @@ TEST_CASE("ClosestPointOnTriangle: vertices, edges, interior and degenerate tria
   CHECK(PointTriangleSquaredDistance(Eigen::Vector3d(1, 1, 0), a, b, c) == Approx(0.5));
   CHECK(PointTriangleSquaredDistance(Eigen::Vector3d(0.5, -2, 0), a, b, c) == Approx(4.0));
   // Collinear and coincident vertices.
-  CHECK(PointTriangleSquaredDistance(Eigen::Vector3d(0.5, 1, 0), a, b, Eigen::Vector3d(2, 0, 0)) == Approx(1.0));
+  CHECK(PointTriangleSquaredDistance(Eigen::Vector3d(0.5, 1, 0), a, b, Eigen::Vector3d(2, 0, 0)) ==
+        Approx(1.0));
   CHECK(PointTriangleSquaredDistance(Eigen::Vector3d(0, 0, 3), a, a, a) == Approx(9.0));
   // A tiny triangle is still a triangle: the interior point is closer than any vertex.
   const double s = 1e-4;

@@ -18,7 +18,9 @@ Rigid3d GravityAlign(const Rigid3d& T_world_frame, const Eigen::Vector3d& up) {
   constexpr double kMinHorizontalNorm = 1e-6;
   const Eigen::Vector3d unit_up = up.normalized();
   const Eigen::Matrix3d rotation = T_world_frame.RotationMatrix();
-  auto horizontal = [&](const Eigen::Vector3d& v) { return Eigen::Vector3d(v - v.dot(unit_up) * unit_up); };
+  auto horizontal = [&](const Eigen::Vector3d& v) {
+    return Eigen::Vector3d(v - v.dot(unit_up) * unit_up);
+  };
 
   Eigen::Vector3d forward = horizontal(rotation.col(2));
   if (forward.norm() < kMinHorizontalNorm) forward = horizontal(rotation.col(0).cross(unit_up));

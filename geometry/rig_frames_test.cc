@@ -2,7 +2,6 @@
 #include "geometry/rig_frames.h"
 
 #include <catch2/catch.hpp>
-
 #include <random>
 
 namespace nbv::geometry {
@@ -53,9 +52,9 @@ TEST_CASE("GravityAlign: keeps heading and translation, +Y is world up", "[geome
 
 TEST_CASE("GravityAlign: a vertical forward axis falls back to left x up", "[geometry]") {
   Eigen::Matrix3d R;
-  R.col(0) = Eigen::Vector3d::UnitX();   // left
-  R.col(1) = Eigen::Vector3d::UnitY();   // "up" tilted to horizontal
-  R.col(2) = Eigen::Vector3d::UnitZ();   // looking straight up
+  R.col(0) = Eigen::Vector3d::UnitX();  // left
+  R.col(1) = Eigen::Vector3d::UnitY();  // "up" tilted to horizontal
+  R.col(2) = Eigen::Vector3d::UnitZ();  // looking straight up
   const Rigid3d aligned = GravityAlign(Rigid3d(R, Eigen::Vector3d::Zero()));
   CHECK((aligned.RotationMatrix().col(2) - Eigen::Vector3d::UnitX().cross(kWorldUp)).norm() < 1e-9);
   CHECK((aligned.RotationMatrix().col(1) - kWorldUp).norm() < 1e-9);

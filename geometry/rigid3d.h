@@ -3,6 +3,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <array>
 
 namespace nbv::geometry {
 
@@ -33,6 +34,23 @@ struct Rigid3d {
     matrix.topLeftCorner<3, 3>() = RotationMatrix();
     matrix.topRightCorner<3, 1>() = translation;
     return matrix;
+  }
+
+  // Row-major [R | t], the layout of every pose array in the store and the dumps.
+  std::array<double, 12> ToRowMajor3x4() const {
+    const Eigen::Matrix4d matrix = ToMatrix();
+    std::array<double, 12> values;
+    for (int r = 0; r < 3; ++r) {
+      for (int c = 0; c < 4; ++c) values[4 * r + c] = matrix(r, c);
+    }
+    return values;
+  }
+  static Rigid3d FromRowMajor3x4(const double* values) {
+    Eigen::Matrix4d matrix = Eigen::Matrix4d::Identity();
+    for (int r = 0; r < 3; ++r) {
+      for (int c = 0; c < 4; ++c) matrix(r, c) = values[4 * r + c];
+    }
+    return FromMatrix(matrix);
   }
 
   Rigid3d Inverse() const {

@@ -2,7 +2,6 @@
 #include "geometry/rigid3d.h"
 
 #include <catch2/catch.hpp>
-
 #include <random>
 
 namespace nbv::geometry {
@@ -24,7 +23,8 @@ TEST_CASE("Rigid3d: group axioms and point action", "[geometry]") {
     // Composition acts like applying the transforms in turn.
     CHECK(((T_a_b * T_b_c) * p_d - T_a_b * (T_b_c * p_d)).norm() < 1e-12);
     // Associativity.
-    CHECK((((T_a_b * T_b_c) * T_c_d).ToMatrix() - (T_a_b * (T_b_c * T_c_d)).ToMatrix()).norm() < 1e-12);
+    CHECK((((T_a_b * T_b_c) * T_c_d).ToMatrix() - (T_a_b * (T_b_c * T_c_d)).ToMatrix()).norm() <
+          1e-12);
     // Inverse.
     CHECK(((T_a_b * T_a_b.Inverse()).ToMatrix() - Eigen::Matrix4d::Identity()).norm() < 1e-12);
     CHECK((T_a_b.Inverse() * (T_a_b * p_d) - p_d).norm() < 1e-12);
@@ -42,7 +42,8 @@ TEST_CASE("Rigid3d: quaternion storage orders", "[geometry]") {
   CHECK(QuaternionFromWxyz(wxyz[0], wxyz[1], wxyz[2], wxyz[3]).isApprox(q));
   CHECK(wxyz[0] == xyzw[3]);
   // A 90 deg turn about z given as x,y,z,w maps +x to +y.
-  const Rigid3d rotation(QuaternionFromXyzw(0, 0, std::sqrt(0.5), std::sqrt(0.5)), Eigen::Vector3d::Zero());
+  const Rigid3d rotation(QuaternionFromXyzw(0, 0, std::sqrt(0.5), std::sqrt(0.5)),
+                         Eigen::Vector3d::Zero());
   CHECK((rotation * Eigen::Vector3d::UnitX() - Eigen::Vector3d::UnitY()).norm() < 1e-12);
 }
 

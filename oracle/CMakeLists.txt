@@ -1,18 +1,23 @@
 # SPDX-License-Identifier: Apache-2.0
+# The oracle core: candidates, rendering, exact Chamfer / RRI, binning, mesh preparation. It draws
+# nothing, so it does not link viz/ or OpenCV.
 nbv_add_library(oracle
-  SOURCES candidate_generator.cc candidate_rules.cc depth_renderer.cc label_dump.cc label_figures.cc label_job.cc
-          labels_json.cc mesh_crop.cc
+  SOURCES candidate_generator.cc candidate_rules.cc depth_renderer.cc labels_json.cc mesh_crop.cc
           mesh_decimation.cc mesh_preparation.cc oracle_labeler.cc oracle_parameters.cc point_cloud_tree.cc
           rri_binning.cc rri_scorer.cc
-  DEPS nbv_aria nbv_geometry nbv_viz nlohmann_json::nlohmann_json Threads::Threads)
+  DEPS nbv_aria nbv_geometry nlohmann_json::nlohmann_json Threads::Threads)
 # CGAL is private: only mesh_decimation.cc includes it.
 target_link_libraries(nbv_oracle PRIVATE CGAL::CGAL)
+# Eigen inside CGAL's Garland-Heckbert quadrics trips GCC 12's -Wmaybe-uninitialized.
+set_source_files_properties(mesh_decimation.cc PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
+
+# The labeling job of nbv_label: a scene's snippets labeled in order, with its optional outputs
+# (--dump for outside tools, --figures drawn with viz/).
+nbv_add_library(oracle_job SOURCES label_dump.cc label_figures.cc label_job.cc DEPS nbv_oracle nbv_viz)
 
 nbv_add_test(nbv_oracle_test
   SOURCES candidate_generator_test.cc depth_renderer_test.cc oracle_labeler_test.cc rri_binning_test.cc
           rri_scorer_test.cc
   DEPS nbv_oracle nbv_synthetic_scene)
-# Eigen inside CGAL's Garland-Heckbert quadrics trips GCC 12's -Wmaybe-uninitialized.
-set_source_files_properties(mesh_decimation.cc PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
 
-nbv_add_executable(nbv_label SOURCES nbv_label_main.cc DEPS nbv_oracle nbv_store CLI11::CLI11)
+nbv_add_executable(nbv_label SOURCES nbv_label_main.cc DEPS nbv_oracle_job nbv_dataset CLI11::CLI11)

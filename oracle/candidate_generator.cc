@@ -46,7 +46,8 @@ Vector3d DrawDirection(const CandidateOptions& options, Rng* rng) {
 // _scale_into_caps): azimuth atan2(x, z) scaled by span / 360 deg; sin(elevation) mapped
 // linearly from [-1, 1] onto [sin(min), sin(max)], which keeps the band area-uniform.
 Vector3d ScaleIntoCaps(const Vector3d& direction, const CandidateOptions& options) {
-  const double azimuth = std::atan2(direction.x(), direction.z()) * options.azimuth_span_deg / 360.0;
+  const double azimuth =
+      std::atan2(direction.x(), direction.z()) * options.azimuth_span_deg / 360.0;
   const double low = std::sin(options.min_elevation_deg * kDegToRad);
   const double high = std::sin(options.max_elevation_deg * kDegToRad);
   const double y = low + (std::clamp(direction.y(), -1.0, 1.0) + 1.0) * 0.5 * (high - low);
@@ -58,7 +59,8 @@ Vector3d ScaleIntoCaps(const Vector3d& direction, const CandidateOptions& option
 Eigen::Matrix3d LookAlong(const Vector3d& forward) {
   const Vector3d z = forward.normalized();
   Vector3d y = geometry::kWorldUp - geometry::kWorldUp.dot(z) * z;
-  if (y.norm() < 1e-9) y = Vector3d::UnitX() - Vector3d::UnitX().dot(z) * z;  // looking straight up or down
+  if (y.norm() < 1e-9)
+    y = Vector3d::UnitX() - Vector3d::UnitX().dot(z) * z;  // looking straight up or down
   y.normalize();
   Eigen::Matrix3d R;
   R.col(0) = y.cross(z);
@@ -74,22 +76,31 @@ std::string ToString(SamplingStrategy value) {
 }
 std::string ToString(ViewDirectionMode value) {
   switch (value) {
-    case ViewDirectionMode::kRadialAway: return "radial_away";
-    case ViewDirectionMode::kForward: return "forward_rig";
-    case ViewDirectionMode::kRadialTowards: return "radial_towards";
-    case ViewDirectionMode::kTargetPoint: return "target_point";
+    case ViewDirectionMode::kRadialAway:
+      return "radial_away";
+    case ViewDirectionMode::kForward:
+      return "forward_rig";
+    case ViewDirectionMode::kRadialTowards:
+      return "radial_towards";
+    case ViewDirectionMode::kTargetPoint:
+      return "target_point";
   }
   return "";
 }
-std::string ToString(SeedMode value) { return value == SeedMode::kPerSnippet ? "per_snippet" : "shared_shell"; }
+std::string ToString(SeedMode value) {
+  return value == SeedMode::kPerSnippet ? "per_snippet" : "shared_shell";
+}
 
 SamplingStrategy SamplingStrategyFromString(const std::string& name) {
-  return FromString(name, {SamplingStrategy::kUniformSphere, SamplingStrategy::kForwardPowerSpherical},
+  return FromString(name,
+                    {SamplingStrategy::kUniformSphere, SamplingStrategy::kForwardPowerSpherical},
                     "sampling strategy");
 }
 ViewDirectionMode ViewDirectionModeFromString(const std::string& name) {
   return FromString(name,
-                    {ViewDirectionMode::kRadialAway, ViewDirectionMode::kForward, ViewDirectionMode::kRadialTowards,
+                    {ViewDirectionMode::kRadialAway,
+                     ViewDirectionMode::kForward,
+                     ViewDirectionMode::kRadialTowards,
                      ViewDirectionMode::kTargetPoint},
                     "view direction mode");
 }
@@ -103,25 +114,33 @@ bool CandidateOptions::Check(std::string* error) const {
     return false;
   };
   if (num_candidates < 1) return fail("num_candidates", num_candidates, "num_candidates >= 1");
-  if (!(oversample_factor >= 1.0)) return fail("oversample_factor", oversample_factor, "oversample_factor >= 1");
+  if (!(oversample_factor >= 1.0))
+    return fail("oversample_factor", oversample_factor, "oversample_factor >= 1");
   if (!(min_radius_m > 0)) return fail("min_radius_m", min_radius_m, "min_radius_m > 0");
-  if (!(max_radius_m >= min_radius_m)) return fail("max_radius_m", max_radius_m, "max_radius_m >= min_radius_m");
+  if (!(max_radius_m >= min_radius_m))
+    return fail("max_radius_m", max_radius_m, "max_radius_m >= min_radius_m");
   if (!(min_elevation_deg >= -90 && min_elevation_deg <= max_elevation_deg)) {
-    return fail("min_elevation_deg", min_elevation_deg, "-90 <= min_elevation_deg <= max_elevation_deg");
+    return fail(
+        "min_elevation_deg", min_elevation_deg, "-90 <= min_elevation_deg <= max_elevation_deg");
   }
-  if (!(max_elevation_deg <= 90)) return fail("max_elevation_deg", max_elevation_deg, "max_elevation_deg <= 90");
+  if (!(max_elevation_deg <= 90))
+    return fail("max_elevation_deg", max_elevation_deg, "max_elevation_deg <= 90");
   if (!(azimuth_span_deg > 0 && azimuth_span_deg <= 360)) {
     return fail("azimuth_span_deg", azimuth_span_deg, "0 < azimuth_span_deg <= 360");
   }
   if (!(kappa >= 0)) return fail("kappa", kappa, "kappa >= 0");
-  if (!(yaw_jitter_deg >= 0 && yaw_jitter_deg <= 180)) return fail("yaw_jitter_deg", yaw_jitter_deg, "0 <= yaw <= 180");
+  if (!(yaw_jitter_deg >= 0 && yaw_jitter_deg <= 180))
+    return fail("yaw_jitter_deg", yaw_jitter_deg, "0 <= yaw <= 180");
   if (!(pitch_jitter_deg >= 0 && pitch_jitter_deg <= 90)) {
     return fail("pitch_jitter_deg", pitch_jitter_deg, "0 <= pitch <= 90");
   }
-  if (!(roll_jitter_deg >= 0 && roll_jitter_deg <= 180)) return fail("roll_jitter_deg", roll_jitter_deg, "0 <= roll <= 180");
-  if (!(min_distance_to_mesh_m >= 0)) return fail("min_distance_to_mesh_m", min_distance_to_mesh_m, ">= 0");
+  if (!(roll_jitter_deg >= 0 && roll_jitter_deg <= 180))
+    return fail("roll_jitter_deg", roll_jitter_deg, "0 <= roll <= 180");
+  if (!(min_distance_to_mesh_m >= 0))
+    return fail("min_distance_to_mesh_m", min_distance_to_mesh_m, ">= 0");
   if (path_samples < 2) return fail("path_samples", path_samples, "path_samples >= 2");
-  if (!(path_clearance_m >= 0)) return fail("path_clearance_m", path_clearance_m, "path_clearance_m >= 0");
+  if (!(path_clearance_m >= 0))
+    return fail("path_clearance_m", path_clearance_m, "path_clearance_m >= 0");
   return true;
 }
 
@@ -135,32 +154,40 @@ Rigid3d LufToRdf(const Rigid3d& T_world_luf) {
   return T_world_luf * Rigid3d(geometry::RotationZ(M_PI), Vector3d::Zero());
 }
 
-CandidateSet GenerateCandidates(const Rigid3d& T_world_last_rig, const Eigen::AlignedBox3d& occupancy_bounds,
-                                const std::string& scene_id, int snippet_index, const geometry::MeshRaycaster& raycaster,
+CandidateSet GenerateCandidates(const Rigid3d& T_world_last_rig,
+                                const Eigen::AlignedBox3d& occupancy_bounds,
+                                const std::string& scene_id,
+                                int snippet_index,
+                                const geometry::MeshRaycaster& raycaster,
                                 const CandidateOptions& options) {
   std::string error;
   if (!options.Check(&error)) throw ConfigError(error);
   CandidateSet result;
   // The rig-basis correction is applied here, once (appendix XVI-A).
   result.T_world_reference = geometry::RotateYawCw90(T_world_last_rig);
-  result.T_world_sampling =
-      options.align_to_gravity ? geometry::GravityAlign(result.T_world_reference) : result.T_world_reference;
+  result.T_world_sampling = options.align_to_gravity
+                                ? geometry::GravityAlign(result.T_world_reference)
+                                : result.T_world_reference;
   const Vector3d reference = result.T_world_reference.translation;
 
   std::vector<std::unique_ptr<CandidateRule>> rules;
   if (options.ensure_free_space) rules.push_back(std::make_unique<FreeSpaceRule>(occupancy_bounds));
   if (options.min_distance_to_mesh_m > 0) {
-    rules.push_back(std::make_unique<MinDistanceToMeshRule>(raycaster, options.min_distance_to_mesh_m));
+    rules.push_back(
+        std::make_unique<MinDistanceToMeshRule>(raycaster, options.min_distance_to_mesh_m));
   }
   if (options.ensure_collision_free) {
-    rules.push_back(std::make_unique<PathCollisionRule>(raycaster, options.path_samples, options.path_clearance_m));
+    rules.push_back(std::make_unique<PathCollisionRule>(
+        raycaster, options.path_samples, options.path_clearance_m));
   }
 
   const uint64_t seed = options.seed_mode == SeedMode::kSharedShell
                             ? options.seed
-                            : DeriveSeed(DeriveSeed(options.seed, HashString(scene_id)), static_cast<uint64_t>(snippet_index));
+                            : DeriveSeed(DeriveSeed(options.seed, HashString(scene_id)),
+                                         static_cast<uint64_t>(snippet_index));
   Rng rng(seed);
-  const int draws = static_cast<int>(std::ceil(options.num_candidates * options.oversample_factor - 1e-9));
+  const int draws =
+      static_cast<int>(std::ceil(options.num_candidates * options.oversample_factor - 1e-9));
   for (int i = 0; i < draws; ++i) {
     const Vector3d direction = ScaleIntoCaps(DrawDirection(options, &rng), options);
     const double radius = rng.Uniform(options.min_radius_m, options.max_radius_m);
@@ -171,16 +198,25 @@ CandidateSet GenerateCandidates(const Rigid3d& T_world_last_rig, const Eigen::Al
 
     Vector3d forward;
     switch (options.view_mode) {
-      case ViewDirectionMode::kRadialAway: forward = centre - reference; break;
-      case ViewDirectionMode::kRadialTowards: forward = reference - centre; break;
-      case ViewDirectionMode::kForward: forward = result.T_world_sampling.RotationMatrix().col(2); break;
-      case ViewDirectionMode::kTargetPoint: forward = options.target_point_world - centre; break;
+      case ViewDirectionMode::kRadialAway:
+        forward = centre - reference;
+        break;
+      case ViewDirectionMode::kRadialTowards:
+        forward = reference - centre;
+        break;
+      case ViewDirectionMode::kForward:
+        forward = result.T_world_sampling.RotationMatrix().col(2);
+        break;
+      case ViewDirectionMode::kTargetPoint:
+        forward = options.target_point_world - centre;
+        break;
     }
     if (forward.norm() < 1e-9) forward = result.T_world_sampling.RotationMatrix().col(2);
     // Jitter in the local frame: yaw about +Y, then pitch about +X, then roll about +Z.
-    const Eigen::Matrix3d delta = (Eigen::AngleAxisd(yaw, Vector3d::UnitY()) * Eigen::AngleAxisd(pitch, Vector3d::UnitX()) *
-                                   Eigen::AngleAxisd(roll, Vector3d::UnitZ()))
-                                      .toRotationMatrix();
+    const Eigen::Matrix3d delta =
+        (Eigen::AngleAxisd(yaw, Vector3d::UnitY()) * Eigen::AngleAxisd(pitch, Vector3d::UnitX()) *
+         Eigen::AngleAxisd(roll, Vector3d::UnitZ()))
+            .toRotationMatrix();
     Candidate candidate;
     candidate.shell_index = i;
     candidate.T_world_cam = LufToRdf(Rigid3d(LookAlong(forward) * delta, centre));

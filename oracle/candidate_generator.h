@@ -1,12 +1,11 @@
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
 
+#include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <cstdint>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
-#include <Eigen/Geometry>
 
 #include "geometry/mesh_raycaster.h"
 #include "geometry/rigid3d.h"
@@ -27,30 +26,31 @@ SamplingStrategy SamplingStrategyFromString(const std::string& name);
 ViewDirectionMode ViewDirectionModeFromString(const std::string& name);
 SeedMode SeedModeFromString(const std::string& name);
 
-// Candidate generation (paper VI-B, Tables 1-2; defaults of the original's CandidateViewGeneratorConfig).
+// Candidate generation (paper VI-B, Tables 1-2; defaults of the original's
+// CandidateViewGeneratorConfig).
 struct CandidateOptions {
-  int num_candidates = 60;             // N_q: candidates kept (the first valid ones in draw order)
-  double oversample_factor = 2.0;      // shell draws = ceil(N_q * factor)
-  double min_radius_m = 0.5;           // r_min; radii ~ U(r_min, r_max), linear as the original
-  double max_radius_m = 1.8;           // r_max
-  double min_elevation_deg = -20.0;    // theta_min, in the gravity-aligned sampling frame
-  double max_elevation_deg = 25.0;     // theta_max
-  double azimuth_span_deg = 170.0;     // psi_span (total, so +-85 deg)
+  int num_candidates = 60;           // N_q: candidates kept (the first valid ones in draw order)
+  double oversample_factor = 2.0;    // shell draws = ceil(N_q * factor)
+  double min_radius_m = 0.5;         // r_min; radii ~ U(r_min, r_max), linear as the original
+  double max_radius_m = 1.8;         // r_max
+  double min_elevation_deg = -20.0;  // theta_min, in the gravity-aligned sampling frame
+  double max_elevation_deg = 25.0;   // theta_max
+  double azimuth_span_deg = 170.0;   // psi_span (total, so +-85 deg)
   SamplingStrategy sampling = SamplingStrategy::kUniformSphere;
-  double kappa = 4.0;                  // Power Spherical concentration about the forward axis
-  bool align_to_gravity = true;        // sample in the gravity-aligned reference frame
+  double kappa = 4.0;            // Power Spherical concentration about the forward axis
+  bool align_to_gravity = true;  // sample in the gravity-aligned reference frame
   ViewDirectionMode view_mode = ViewDirectionMode::kRadialAway;
   Eigen::Vector3d target_point_world = Eigen::Vector3d::Zero();  // for kTargetPoint
   // Box-uniform jitter: yaw ~ U(-yaw, yaw), pitch ~ U(-pitch, pitch), roll ~ U(-roll, roll), deg.
   // The full configured value on each side, as the original does (the paper's eq. 16 writes
   // U(-psi/2, psi/2); halve these values to get that reading).
-  double yaw_jitter_deg = 60.0;        // psi_delta
-  double pitch_jitter_deg = 30.0;      // theta_delta
-  double roll_jitter_deg = 0.0;        // phi_delta
+  double yaw_jitter_deg = 60.0;    // psi_delta
+  double pitch_jitter_deg = 30.0;  // theta_delta
+  double roll_jitter_deg = 0.0;    // phi_delta
   // Pruning rules, in this order.
-  bool ensure_free_space = true;       // centre inside the occupancy bounds
-  double min_distance_to_mesh_m = 0.2; // centre strictly farther from the mesh (0 disables)
-  bool ensure_collision_free = true;   // straight path from the rig keeps path_clearance_m
+  bool ensure_free_space = true;        // centre inside the occupancy bounds
+  double min_distance_to_mesh_m = 0.2;  // centre strictly farther from the mesh (0 disables)
+  bool ensure_collision_free = true;    // straight path from the rig keeps path_clearance_m
   int path_samples = 32;
   double path_clearance_m = 0.1;
   uint64_t seed = 0;
@@ -77,8 +77,11 @@ struct CandidateSet {
 
 // Draws the shell around the snippet's last rig pose and prunes it. `raycaster` serves the mesh
 // rules; `occupancy_bounds` the free-space rule. Deterministic for given inputs and options.
-CandidateSet GenerateCandidates(const geometry::Rigid3d& T_world_last_rig, const Eigen::AlignedBox3d& occupancy_bounds,
-                                const std::string& scene_id, int snippet_index, const geometry::MeshRaycaster& raycaster,
+CandidateSet GenerateCandidates(const geometry::Rigid3d& T_world_last_rig,
+                                const Eigen::AlignedBox3d& occupancy_bounds,
+                                const std::string& scene_id,
+                                int snippet_index,
+                                const geometry::MeshRaycaster& raycaster,
                                 const CandidateOptions& options);
 
 // LUF <-> RDF camera frames (a 180 deg turn about z).

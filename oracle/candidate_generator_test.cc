@@ -2,7 +2,6 @@
 #include "oracle/candidate_generator.h"
 
 #include <catch2/catch.hpp>
-
 #include <cmath>
 
 #include "geometry/rig_frames.h"
@@ -83,7 +82,8 @@ TEST_CASE("Candidates: look-away orientation with box-uniform jitter, roll-free"
   for (const Candidate& candidate : set.shell) {
     const Eigen::Matrix3d R = candidate.T_world_cam.RotationMatrix();
     // The base (look-away) frame: z radial from the reference, y towards up.
-    const Vector3d radial = (candidate.T_world_cam.translation - set.T_world_reference.translation).normalized();
+    const Vector3d radial =
+        (candidate.T_world_cam.translation - set.T_world_reference.translation).normalized();
     Eigen::Matrix3d base;
     base.col(2) = radial;
     base.col(1) = (geometry::kWorldUp - geometry::kWorldUp.dot(radial) * radial).normalized();
@@ -105,7 +105,8 @@ TEST_CASE("Candidates: look-away orientation with box-uniform jitter, roll-free"
   options.yaw_jitter_deg = options.pitch_jitter_deg = 0;
   const CandidateSet straight = GenerateCandidates(Device(), kHuge, "scene", 3, raycaster, options);
   for (const Candidate& candidate : straight.shell) {
-    const Vector3d radial = (candidate.T_world_cam.translation - straight.T_world_reference.translation).normalized();
+    const Vector3d radial =
+        (candidate.T_world_cam.translation - straight.T_world_reference.translation).normalized();
     CHECK((candidate.T_world_cam.RotationMatrix().col(2) - radial).norm() < 1e-9);
   }
 }
@@ -130,7 +131,9 @@ TEST_CASE("Candidates: pruning rules record why a candidate was rejected", "[ora
   for (const Candidate& candidate : set.shell) {
     const Vector3d c = candidate.T_world_cam.translation;
     switch (candidate.rejection) {
-      case RejectionReason::kOutsideOccupancy: CHECK_FALSE(bounds.contains(c)); break;
+      case RejectionReason::kOutsideOccupancy:
+        CHECK_FALSE(bounds.contains(c));
+        break;
       case RejectionReason::kTooCloseToMesh:
         CHECK(bounds.contains(c));
         CHECK(std::abs(c.x() - 0.8) <= 0.2);
@@ -153,17 +156,21 @@ TEST_CASE("Candidates: seeding per snippet or one shared shell, deterministic", 
   CandidateOptions options;
   const auto local_centres = [&](const CandidateSet& set) {
     std::vector<Vector3d> centres;
-    for (const Candidate& c : set.shell) centres.push_back(set.T_world_sampling.Inverse() * c.T_world_cam.translation);
+    for (const Candidate& c : set.shell)
+      centres.push_back(set.T_world_sampling.Inverse() * c.T_world_cam.translation);
     return centres;
   };
   const auto a = local_centres(GenerateCandidates(Device(), kHuge, "scene", 0, raycaster, options));
-  const auto a_again = local_centres(GenerateCandidates(Device(), kHuge, "scene", 0, raycaster, options));
+  const auto a_again =
+      local_centres(GenerateCandidates(Device(), kHuge, "scene", 0, raycaster, options));
   const auto b = local_centres(GenerateCandidates(Device(), kHuge, "scene", 1, raycaster, options));
   CHECK(a == a_again);
   CHECK((a[0] - b[0]).norm() > 1e-6);
   options.seed_mode = SeedMode::kSharedShell;
-  const auto shared0 = local_centres(GenerateCandidates(Device(), kHuge, "scene", 0, raycaster, options));
-  const auto shared1 = local_centres(GenerateCandidates(Device(), kHuge, "other", 7, raycaster, options));
+  const auto shared0 =
+      local_centres(GenerateCandidates(Device(), kHuge, "scene", 0, raycaster, options));
+  const auto shared1 =
+      local_centres(GenerateCandidates(Device(), kHuge, "other", 7, raycaster, options));
   for (size_t i = 0; i < shared0.size(); ++i) CHECK((shared0[i] - shared1[i]).norm() < 1e-12);
 }
 
@@ -178,7 +185,8 @@ TEST_CASE("CandidateOptions::Check and enum names", "[oracle]") {
   options.path_samples = 1;
   CHECK_FALSE(options.Check(&error));
   CHECK(ViewDirectionModeFromString("radial_towards") == ViewDirectionMode::kRadialTowards);
-  CHECK(SamplingStrategyFromString("forward_powerspherical") == SamplingStrategy::kForwardPowerSpherical);
+  CHECK(SamplingStrategyFromString("forward_powerspherical") ==
+        SamplingStrategy::kForwardPowerSpherical);
   CHECK_THROWS_WITH(SeedModeFromString("random"), Catch::Contains("per_snippet, shared_shell"));
 }
 
@@ -198,7 +206,8 @@ TEST_CASE("Candidates: forward Power Spherical concentrates around the heading",
     }
     return sum / set.shell.size();
   };
-  CHECK(mean_abs_azimuth(SamplingStrategy::kForwardPowerSpherical) < 0.6 * mean_abs_azimuth(SamplingStrategy::kUniformSphere));
+  CHECK(mean_abs_azimuth(SamplingStrategy::kForwardPowerSpherical) <
+        0.6 * mean_abs_azimuth(SamplingStrategy::kUniformSphere));
 }
 
 }  // namespace

@@ -1,19 +1,24 @@
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
 
+#include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <memory>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
-#include <Eigen/Geometry>
 
 #include "geometry/mesh_raycaster.h"
 
 namespace nbv::oracle {
 
 // Why a candidate was not kept. kNone: it passed every rule.
-enum class RejectionReason : uint8_t { kNone, kOutsideOccupancy, kTooCloseToMesh, kPathCollision, kOverCap };
+enum class RejectionReason : uint8_t {
+  kNone,
+  kOutsideOccupancy,
+  kTooCloseToMesh,
+  kPathCollision,
+  kOverCap
+};
 std::string ToString(RejectionReason reason);
 
 // A pruning rule (paper VI-B d). Rules are independent objects, applied in order; the first that
@@ -26,7 +31,8 @@ class CandidateRule {
   virtual bool Accept(const Eigen::Vector3d& centre, const Eigen::Vector3d& reference) const = 0;
 };
 
-// Free space: the centre lies inside the snippet's occupancy bounds, inclusive (original FreeSpaceRule).
+// Free space: the centre lies inside the snippet's occupancy bounds, inclusive (original
+// FreeSpaceRule).
 class FreeSpaceRule : public CandidateRule {
  public:
   explicit FreeSpaceRule(const Eigen::AlignedBox3d& occupancy_bounds) : bounds_(occupancy_bounds) {}

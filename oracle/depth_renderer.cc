@@ -17,7 +17,8 @@ std::string ToString(CandidateCameraModel model) {
 CandidateCameraModel CandidateCameraModelFromString(const std::string& name) {
   if (name == "pinhole") return CandidateCameraModel::kPinhole;
   if (name == "fisheye624") return CandidateCameraModel::kFisheye624;
-  throw ConfigError("unknown candidate camera model '" + name + "'; expected pinhole or fisheye624");
+  throw ConfigError("unknown candidate camera model '" + name +
+                    "'; expected pinhole or fisheye624");
 }
 
 bool RenderOptions::Check(std::string* error) const {
@@ -26,16 +27,22 @@ bool RenderOptions::Check(std::string* error) const {
     return false;
   };
   if (template_width_px < 1) return fail("template_width_px; violated: template_width_px >= 1");
-  if (!(resolution_scale > 0 && resolution_scale <= 4)) return fail("resolution_scale; violated: 0 < s <= 4");
-  if (!(z_near_m > 0 && z_far_m > z_near_m)) return fail("z_near_m, z_far_m; violated: 0 < z_near_m < z_far_m");
+  if (!(resolution_scale > 0 && resolution_scale <= 4))
+    return fail("resolution_scale; violated: 0 < s <= 4");
+  if (!(z_near_m > 0 && z_far_m > z_near_m))
+    return fail("z_near_m, z_far_m; violated: 0 < z_near_m < z_far_m");
   if (backprojection_stride < 1) return fail("backprojection_stride; violated: >= 1");
   return true;
 }
 
-geometry::CameraModel CandidateCamera(const geometry::CameraCalibration& rgb, const RenderOptions& options) {
+geometry::CameraModel CandidateCamera(const geometry::CameraCalibration& rgb,
+                                      const RenderOptions& options) {
   const geometry::CameraModel scaled =
-      rgb.model.Rescale(static_cast<double>(options.template_width_px) / rgb.model.width()).Rescale(options.resolution_scale);
-  return options.camera_model == CandidateCameraModel::kPinhole ? scaled.ToPinholeDroppingDistortion() : scaled;
+      rgb.model.Rescale(static_cast<double>(options.template_width_px) / rgb.model.width())
+          .Rescale(options.resolution_scale);
+  return options.camera_model == CandidateCameraModel::kPinhole
+             ? scaled.ToPinholeDroppingDistortion()
+             : scaled;
 }
 
 double CandidateRender::hit_ratio() const {
@@ -45,7 +52,8 @@ double CandidateRender::hit_ratio() const {
 std::vector<CandidateRender> RenderCandidates(const geometry::MeshRaycaster& raycaster,
                                               const geometry::CameraModel& camera,
                                               const std::vector<geometry::Rigid3d>& T_world_cams,
-                                              const RenderOptions& options, int num_threads) {
+                                              const RenderOptions& options,
+                                              int num_threads) {
   std::string error;
   if (!options.Check(&error)) throw ConfigError(error);
   const int width = camera.width(), height = camera.height();
@@ -69,10 +77,15 @@ std::vector<CandidateRender> RenderCandidates(const geometry::MeshRaycaster& ray
     const geometry::Rigid3d& T_world_cam = T_world_cams[c];
     const Eigen::Vector3f origin = T_world_cam.translation.cast<float>();
     std::vector<Eigen::Vector3f> directions(rays.size());
-    for (size_t i = 0; i < rays.size(); ++i) directions[i] = (T_world_cam.rotation * rays[i]).cast<float>();
+    for (size_t i = 0; i < rays.size(); ++i)
+      directions[i] = (T_world_cam.rotation * rays[i]).cast<float>();
     std::vector<geometry::MeshRaycaster::Hit> hits(rays.size());
-    raycaster.IntersectFromOrigin(origin, directions.data(), directions.size(), 0.0f,
-                                  std::numeric_limits<float>::infinity(), hits.data());
+    raycaster.IntersectFromOrigin(origin,
+                                  directions.data(),
+                                  directions.size(),
+                                  0.0f,
+                                  std::numeric_limits<float>::infinity(),
+                                  hits.data());
     CandidateRender& out = renders[c];
     out.camera_pixels = static_cast<int>(rays.size());
     out.depth_m.assign(static_cast<size_t>(width) * height, 0.0f);
@@ -80,9 +93,13 @@ std::vector<CandidateRender> RenderCandidates(const geometry::MeshRaycaster& ray
       geometry::MeshRaycaster::Hit hit = hits[i];
       if (options.cull_backfaces) {
         // Embree culls only at compile time: step past back faces along the ray instead.
-        for (int step = 0; step < 16 && std::isfinite(hit.distance) && hit.normal.dot(directions[i]) > 0; ++step) {
-          const auto next = raycaster.Intersect(origin, directions[i], std::nextafter(hit.distance, 1e30f));
-          hit = next ? *next : geometry::MeshRaycaster::Hit{std::numeric_limits<float>::infinity(), 0, {}};
+        for (int step = 0;
+             step < 16 && std::isfinite(hit.distance) && hit.normal.dot(directions[i]) > 0;
+             ++step) {
+          const auto next =
+              raycaster.Intersect(origin, directions[i], std::nextafter(hit.distance, 1e30f));
+          hit = next ? *next
+                     : geometry::MeshRaycaster::Hit{std::numeric_limits<float>::infinity(), 0, {}};
         }
       }
       if (!std::isfinite(hit.distance)) continue;
@@ -92,7 +109,8 @@ std::vector<CandidateRender> RenderCandidates(const geometry::MeshRaycaster& ray
       out.depth_m[pixel] = static_cast<float>(z);
       ++out.valid_pixels;
       const int u = pixel % width, v = pixel / width;
-      if (u % options.backprojection_stride != 0 || v % options.backprojection_stride != 0) continue;
+      if (u % options.backprojection_stride != 0 || v % options.backprojection_stride != 0)
+        continue;
       out.points_world.push_back(origin + hit.distance * directions[i]);
       out.point_faces.push_back(hit.face);
     }

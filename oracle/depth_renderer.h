@@ -1,11 +1,10 @@
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "geometry/camera_model.h"
 #include "geometry/mesh_raycaster.h"
@@ -27,7 +26,7 @@ struct RenderOptions {
   // resolution_scale (0.5: 120 x 120).
   int template_width_px = 240;
   double resolution_scale = 0.5;
-  double z_near_m = 1e-3;   // valid pixel: hit with z_near < z < z_far (z along the optical axis)
+  double z_near_m = 1e-3;  // valid pixel: hit with z_near < z < z_far (z along the optical axis)
   double z_far_m = 20.0;
   // The original hard-codes culling off despite its config; off by default here too.
   bool cull_backfaces = false;
@@ -37,24 +36,27 @@ struct RenderOptions {
 };
 
 // The candidate camera (intrinsics) derived from the RGB calibration.
-geometry::CameraModel CandidateCamera(const geometry::CameraCalibration& rgb, const RenderOptions& options);
+geometry::CameraModel CandidateCamera(const geometry::CameraCalibration& rgb,
+                                      const RenderOptions& options);
 
 // One candidate's render.
 struct CandidateRender {
-  std::vector<float> depth_m;               // width x height, row-major; z along the axis; 0 = invalid
-  std::vector<Eigen::Vector3f> points_world;  // backprojected valid pixels (with stride), row-major order
-  std::vector<uint32_t> point_faces;        // the mesh face each point lies on
+  std::vector<float> depth_m;  // width x height, row-major; z along the axis; 0 = invalid
+  std::vector<Eigen::Vector3f>
+      points_world;                   // backprojected valid pixels (with stride), row-major order
+  std::vector<uint32_t> point_faces;  // the mesh face each point lies on
   int valid_pixels = 0;
-  int camera_pixels = 0;                    // pixels of the camera's valid area (inside its field of view)
-  double hit_ratio() const;                 // valid_pixels / camera_pixels
+  int camera_pixels = 0;     // pixels of the camera's valid area (inside its field of view)
+  double hit_ratio() const;  // valid_pixels / camera_pixels
 };
 
 // Renders every candidate by casting the camera's pixel-centre rays (packets of 16, candidates
-// split over num_threads) and backprojects valid pixels with the same rays, so the points lie on the
-// mesh. Identical output for any num_threads.
+// split over num_threads) and backprojects valid pixels with the same rays, so the points lie on
+// the mesh. Identical output for any num_threads.
 std::vector<CandidateRender> RenderCandidates(const geometry::MeshRaycaster& raycaster,
                                               const geometry::CameraModel& camera,
                                               const std::vector<geometry::Rigid3d>& T_world_cams,
-                                              const RenderOptions& options, int num_threads);
+                                              const RenderOptions& options,
+                                              int num_threads);
 
 }  // namespace nbv::oracle

@@ -16,9 +16,11 @@ geometry::TriangleMesh Room() {
   auto box = [&](Eigen::Vector3f lo, Eigen::Vector3f hi) {
     const uint32_t first = static_cast<uint32_t>(mesh.vertices.size());
     for (int corner = 0; corner < 8; ++corner) {
-      mesh.vertices.emplace_back(corner & 1 ? hi.x() : lo.x(), corner & 2 ? hi.y() : lo.y(), corner & 4 ? hi.z() : lo.z());
+      mesh.vertices.emplace_back(
+          corner & 1 ? hi.x() : lo.x(), corner & 2 ? hi.y() : lo.y(), corner & 4 ? hi.z() : lo.z());
     }
-    const uint32_t quads[6][4] = {{0, 1, 3, 2}, {4, 6, 7, 5}, {0, 4, 5, 1}, {2, 3, 7, 6}, {0, 2, 6, 4}, {1, 5, 7, 3}};
+    const uint32_t quads[6][4] = {
+        {0, 1, 3, 2}, {4, 6, 7, 5}, {0, 4, 5, 1}, {2, 3, 7, 6}, {0, 2, 6, 4}, {1, 5, 7, 3}};
     for (const auto& q : quads) {
       mesh.faces.push_back({first + q[0], first + q[1], first + q[2]});
       mesh.faces.push_back({first + q[0], first + q[2], first + q[3]});
@@ -34,12 +36,14 @@ std::vector<geometry::Rigid3d> RandomCameras(int count) {
   std::vector<geometry::Rigid3d> poses;
   for (int i = 0; i < count; ++i) {
     const Eigen::Quaterniond q(rng.Normal(), rng.Normal(), rng.Normal(), rng.Normal());
-    poses.emplace_back(q, Eigen::Vector3d(rng.Uniform(-2, 0.5), rng.Uniform(-2, 0.5), rng.Uniform(0.5, 2.5)));
+    poses.emplace_back(
+        q, Eigen::Vector3d(rng.Uniform(-2, 0.5), rng.Uniform(-2, 0.5), rng.Uniform(0.5, 2.5)));
   }
   return poses;
 }
 
-TEST_CASE("Candidate camera: the original's 120 x 120 pinhole from the ASE RGB calibration", "[oracle]") {
+TEST_CASE("Candidate camera: the original's 120 x 120 pinhole from the ASE RGB calibration",
+          "[oracle]") {
   const geometry::CameraModel camera = CandidateCamera(aria::AseRgbCalibration(), RenderOptions{});
   CHECK(camera.type() == geometry::CameraModelType::kPinhole);
   CHECK(camera.width() == 120);
@@ -49,18 +53,22 @@ TEST_CASE("Candidate camera: the original's 120 x 120 pinhole from the ASE RGB c
   CHECK(camera.cy() == Approx(59.11).margin(0.01));
   RenderOptions fisheye;
   fisheye.camera_model = CandidateCameraModel::kFisheye624;
-  CHECK(CandidateCamera(aria::AseRgbCalibration(), fisheye).type() == geometry::CameraModelType::kFisheye624);
+  CHECK(CandidateCamera(aria::AseRgbCalibration(), fisheye).type() ==
+        geometry::CameraModelType::kFisheye624);
 }
 
-TEST_CASE("Depth rendering: backprojected points lie on the mesh and reproject to their pixels", "[oracle]") {
+TEST_CASE("Depth rendering: backprojected points lie on the mesh and reproject to their pixels",
+          "[oracle]") {
   const geometry::TriangleMesh mesh = Room();
   const geometry::MeshRaycaster raycaster(mesh);
-  for (const CandidateCameraModel model : {CandidateCameraModel::kPinhole, CandidateCameraModel::kFisheye624}) {
+  for (const CandidateCameraModel model :
+       {CandidateCameraModel::kPinhole, CandidateCameraModel::kFisheye624}) {
     RenderOptions options;
     options.camera_model = model;
     const geometry::CameraModel camera = CandidateCamera(aria::AseRgbCalibration(), options);
     const std::vector<geometry::Rigid3d> poses = RandomCameras(6);
-    const std::vector<CandidateRender> renders = RenderCandidates(raycaster, camera, poses, options, 2);
+    const std::vector<CandidateRender> renders =
+        RenderCandidates(raycaster, camera, poses, options, 2);
     for (size_t c = 0; c < poses.size(); ++c) {
       const CandidateRender& render = renders[c];
       CHECK(render.hit_ratio() == 1.0);  // closed room: every ray hits
@@ -83,7 +91,8 @@ TEST_CASE("Depth rendering: backprojected points lie on the mesh and reproject t
       }
     }
     // Thread count does not change a bit.
-    const std::vector<CandidateRender> single = RenderCandidates(raycaster, camera, poses, options, 1);
+    const std::vector<CandidateRender> single =
+        RenderCandidates(raycaster, camera, poses, options, 1);
     for (size_t c = 0; c < poses.size(); ++c) {
       CHECK(single[c].depth_m == renders[c].depth_m);
       CHECK(single[c].points_world == renders[c].points_world);
@@ -97,7 +106,8 @@ TEST_CASE("Depth rendering: z-far clips and back faces can be culled", "[oracle]
   RenderOptions options;
   options.z_far_m = 0.5;
   const geometry::CameraModel camera = CandidateCamera(aria::AseRgbCalibration(), options);
-  const std::vector<geometry::Rigid3d> poses = {geometry::Rigid3d()};  // at the origin, looking along +z (ceiling 3 m)
+  const std::vector<geometry::Rigid3d> poses = {
+      geometry::Rigid3d()};  // at the origin, looking along +z (ceiling 3 m)
   CHECK(RenderCandidates(raycaster, camera, poses, options, 1)[0].valid_pixels == 0);
   // The room's faces are wound to face inwards. From inside, every first hit is a front face and
   // culling changes nothing; from below the floor, culling sees through it to the ceiling.

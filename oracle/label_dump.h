@@ -15,7 +15,11 @@ namespace nbv::oracle {
 // (poses, intrinsics, conventions, labels) and, with depths, depth_<s>.npy (float32
 // [candidates, height, width], metres along the optical axis, 0 = invalid). <s> is the
 // zero-padded snippet index. `mesh` is the prepared mesh the labels were computed on.
-void WriteSnippetDump(const std::string& directory, const aria::Snippet& snippet, const SnippetLabels& labels,
-                      const geometry::TriangleMesh& mesh, const geometry::CameraModel& camera, bool with_depths);
+void WriteSnippetDump(const std::string& directory,
+                      const aria::Snippet& snippet,
+                      const SnippetLabels& labels,
+                      const geometry::TriangleMesh& mesh,
+                      const geometry::CameraModel& camera,
+                      bool with_depths);
 
 }  // namespace nbv::oracle

@@ -9,8 +9,11 @@
 
 namespace nbv::oracle {
 
-void WriteLabelFigures(const std::string& directory, const aria::Snippet& snippet, const SnippetLabels& labels,
-                       const geometry::TriangleMesh& mesh, const geometry::CameraModel& camera) {
+void WriteLabelFigures(const std::string& directory,
+                       const aria::Snippet& snippet,
+                       const SnippetLabels& labels,
+                       const geometry::TriangleMesh& mesh,
+                       const geometry::CameraModel& camera) {
   char id[16];
   std::snprintf(id, sizeof(id), "%06d", snippet.index);
   const std::string prefix = directory + "/";
@@ -28,11 +31,15 @@ void WriteLabelFigures(const std::string& directory, const aria::Snippet& snippe
     high = std::max(high, c.rri);
   }
   for (const Candidate& c : labels.candidate_set.shell) {
-    if (c.rejection != RejectionReason::kNone) view.DrawCamera(c.T_world_cam, {170, 170, 170}, 0.15);
+    if (c.rejection != RejectionReason::kNone)
+      view.DrawCamera(c.T_world_cam, {170, 170, 170}, 0.15);
   }
   for (const CandidateLabel& c : labels.candidates) {
     const double t = (c.rri - low) / (high - low);
-    view.DrawCamera(c.T_world_cam, {static_cast<unsigned char>(255 * t), 40, static_cast<unsigned char>(255 * (1 - t))}, 0.3);
+    view.DrawCamera(
+        c.T_world_cam,
+        {static_cast<unsigned char>(255 * t), 40, static_cast<unsigned char>(255 * (1 - t))},
+        0.3);
   }
   view.DrawCamera(labels.candidate_set.T_world_reference, {0, 0, 0}, 0.5);
   view.DrawText("scene " + snippet.scene_id + " snippet " + std::to_string(snippet.index) + ": " +
@@ -50,8 +57,12 @@ void WriteLabelFigures(const std::string& directory, const aria::Snippet& snippe
     if (c < 12) {
       depths.push_back(labels.renders[c].depth_m);
       char title[64];
-      std::snprintf(title, sizeof(title), "#%d rri %.3f hit %.2f", labels.candidates[c].shell_index,
-                    labels.candidates[c].rri, labels.candidates[c].hit_ratio);
+      std::snprintf(title,
+                    sizeof(title),
+                    "#%d rri %.3f hit %.2f",
+                    labels.candidates[c].shell_index,
+                    labels.candidates[c].rri,
+                    labels.candidates[c].hit_ratio);
       titles.push_back(title);
     }
     if (c < 9) {
@@ -63,17 +74,30 @@ void WriteLabelFigures(const std::string& directory, const aria::Snippet& snippe
     }
     for (const float d : labels.renders[c].depth_m) far = std::max(far, d);
   }
-  viz::SaveImageGrid(prefix + "depth_grid_" + id + ".png", depths, camera.width(), camera.height(), 4, 0.0, far, titles);
-  viz::SaveHistogramGrid(prefix + "depth_hist_" + id + ".png", valid_depths,
-                         std::vector<std::string>(titles.begin(), titles.begin() + std::min<size_t>(9, titles.size())), 3,
-                         40, "candidate depth histograms (m), snippet " + std::to_string(snippet.index));
+  viz::SaveImageGrid(prefix + "depth_grid_" + id + ".png",
+                     depths,
+                     camera.width(),
+                     camera.height(),
+                     4,
+                     0.0,
+                     far,
+                     titles);
+  viz::SaveHistogramGrid(
+      prefix + "depth_hist_" + id + ".png",
+      valid_depths,
+      std::vector<std::string>(titles.begin(), titles.begin() + std::min<size_t>(9, titles.size())),
+      3,
+      40,
+      "candidate depth histograms (m), snippet " + std::to_string(snippet.index));
   std::vector<double> rris;
   for (const CandidateLabel& c : labels.candidates) rris.push_back(c.rri);
   const int best = static_cast<int>(std::max_element(rris.begin(), rris.end()) - rris.begin());
-  viz::SaveBarChart(prefix + "rri_" + id + ".png", rris,
-                    "oracle RRI per candidate, snippet " + std::to_string(snippet.index) + " (best: #" +
-                        std::to_string(labels.candidates[best].shell_index) + ")",
-                    "candidates in draw order", best);
+  viz::SaveBarChart(prefix + "rri_" + id + ".png",
+                    rris,
+                    "oracle RRI per candidate, snippet " + std::to_string(snippet.index) +
+                        " (best: #" + std::to_string(labels.candidates[best].shell_index) + ")",
+                    "candidates in draw order",
+                    best);
 }
 
 }  // namespace nbv::oracle

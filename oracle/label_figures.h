@@ -17,7 +17,10 @@ namespace nbv::oracle {
 //  - depth_grid_<s>.png: depth renders of the first 12 candidates;
 //  - depth_hist_<s>.png: depth histograms of the first 9 candidates;
 //  - rri_<s>.png: per-candidate RRI bars, the best highlighted.
-void WriteLabelFigures(const std::string& directory, const aria::Snippet& snippet, const SnippetLabels& labels,
-                       const geometry::TriangleMesh& mesh, const geometry::CameraModel& camera);
+void WriteLabelFigures(const std::string& directory,
+                       const aria::Snippet& snippet,
+                       const SnippetLabels& labels,
+                       const geometry::TriangleMesh& mesh,
+                       const geometry::CameraModel& camera);
 
 }  // namespace nbv::oracle

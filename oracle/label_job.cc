@@ -2,8 +2,8 @@
 #include "oracle/label_job.h"
 
 #include <chrono>
-#include <memory>
 #include <filesystem>
+#include <memory>
 
 #include "aria/scene.h"
 #include "oracle/label_dump.h"
@@ -17,14 +17,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// The camera candidates are derived from: the RGB camera, else the first one.
-const geometry::CameraCalibration& RgbCamera(const aria::AriaScene& scene) {
-  for (const geometry::CameraCalibration& camera : scene.cameras) {
-    if (camera.label == "camera-rgb") return camera;
-  }
-  return scene.cameras.front();
-}
-
 // "<dir>/<stem>" of labels.jsonl.
 std::string Stem(const std::string& path) {
   const fs::path p(path);
@@ -33,24 +25,31 @@ std::string Stem(const std::string& path) {
 
 }  // namespace
 
-LabelJobSummary RunLabelJob(const LabelJobOptions& job, const OracleOptions& oracle, const MeshOptions& mesh_options,
-                            const aria::SnippetOptions& snippet_options, const std::string& config_yaml,
-                            const ProgressCallback& progress, const LabelSink* sink) {
+LabelJobSummary RunLabelJob(const LabelJobOptions& job,
+                            const OracleOptions& oracle,
+                            const MeshOptions& mesh_options,
+                            const aria::SnippetOptions& snippet_options,
+                            const std::string& config_yaml,
+                            const ProgressCallback& progress,
+                            const LabelSink* sink) {
   const auto start = std::chrono::steady_clock::now();
   std::string error;
   if (!mesh_options.Check(&error) || !oracle.Check(&error)) throw ConfigError(error);
   aria::SceneLoadOptions load;
   if (!job.mesh_path.empty()) load.mesh_path = job.mesh_path;
   const aria::AriaScene scene = aria::LoadAriaScene(job.scene_dir, load);
-  if (!scene.mesh_path) throw ParseError(job.scene_dir, "no GT mesh: give --mesh or add scene_ply_<id>.ply");
+  if (!scene.mesh_path)
+    throw ParseError(job.scene_dir, "no GT mesh: give --mesh or add scene_ply_<id>.ply");
   const aria::Snippetizer snippetizer(scene, snippet_options);
-  const int end = job.end_snippet < 0 ? snippetizer.num_snippets() : std::min(job.end_snippet, snippetizer.num_snippets());
+  const int end = job.end_snippet < 0 ? snippetizer.num_snippets()
+                                      : std::min(job.end_snippet, snippetizer.num_snippets());
   if (job.first_snippet < 0 || job.first_snippet > end) {
-    throw ConfigError("snippet range " + std::to_string(job.first_snippet) + ":" + std::to_string(job.end_snippet) +
+    throw ConfigError("snippet range " + std::to_string(job.first_snippet) + ":" +
+                      std::to_string(job.end_snippet) +
                       " is outside the scene's 0:" + std::to_string(snippetizer.num_snippets()));
   }
   const PreparedMesh prepared = PrepareMesh(*scene.mesh_path, mesh_options);
-  const OracleLabeler labeler(prepared.mesh, RgbCamera(scene), oracle);
+  const OracleLabeler labeler(prepared.mesh, scene.RgbCamera(), oracle);
   const bool write_jsonl = !job.out_path.empty();
   const std::string out_dir = write_jsonl ? fs::path(job.out_path).parent_path().string() : "";
   for (const std::string& dir : {out_dir, job.dump_dir, job.figures_dir}) {
@@ -75,13 +74,18 @@ LabelJobSummary RunLabelJob(const LabelJobOptions& job, const OracleOptions& ora
       labels_file->Write(SnippetLabelsJsonLine(labels, snippet, labeler.camera()) + "\n");
       times_file->Write(SnippetTimesJsonLine(labels) + "\n");
     }
-    if (sink != nullptr && sink->consume && labels.valid) sink->consume(snippet, labels, labeler.camera());
-    if (!job.dump_dir.empty()) WriteSnippetDump(job.dump_dir, snippet, labels, prepared.mesh, labeler.camera(), job.dump_depths);
-    if (!job.figures_dir.empty()) WriteLabelFigures(job.figures_dir, snippet, labels, prepared.mesh, labeler.camera());
+    if (sink != nullptr && sink->consume && labels.valid)
+      sink->consume(snippet, labels, labeler.camera());
+    if (!job.dump_dir.empty())
+      WriteSnippetDump(
+          job.dump_dir, snippet, labels, prepared.mesh, labeler.camera(), job.dump_depths);
+    if (!job.figures_dir.empty())
+      WriteLabelFigures(job.figures_dir, snippet, labels, prepared.mesh, labeler.camera());
     ++summary.snippets;
     (labels.valid ? summary.valid : summary.invalid)++;
     if (progress) {
-      progress(summary.snippets + summary.skipped, total,
+      progress(summary.snippets + summary.skipped,
+               total,
                std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
     }
   }

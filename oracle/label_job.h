@@ -13,13 +13,14 @@ namespace nbv::oracle {
 // Labels the snippets of one scene into a JSONL file: what `nbv_label` runs.
 struct LabelJobOptions {
   std::string scene_dir;
-  std::string mesh_path;      // empty: the scene's scene_ply_<id>.ply
-  int first_snippet = 0;      // [first, end) of the scene's snippets; end < 0 means all
+  std::string mesh_path;  // empty: the scene's scene_ply_<id>.ply
+  int first_snippet = 0;  // [first, end) of the scene's snippets; end < 0 means all
   int end_snippet = -1;
-  std::string out_path;       // labels.jsonl (<stem>.timings.jsonl and <stem>.config.yaml beside it); may be empty
-  std::string dump_dir;       // empty: no dump
+  std::string out_path;  // labels.jsonl (<stem>.timings.jsonl and <stem>.config.yaml beside it);
+                         // may be empty
+  std::string dump_dir;  // empty: no dump
   bool dump_depths = false;
-  std::string figures_dir;    // empty: no figures
+  std::string figures_dir;  // empty: no figures
 };
 
 struct LabelJobSummary {
@@ -36,15 +37,20 @@ using ProgressCallback = std::function<void(int, int, double)>;
 // `consume` receives each valid labeled snippet.
 struct LabelSink {
   std::function<bool(const std::string& scene_id, int snippet_index)> done;
-  std::function<void(const aria::Snippet&, const SnippetLabels&, const geometry::CameraModel&)> consume;
+  std::function<void(const aria::Snippet&, const SnippetLabels&, const geometry::CameraModel&)>
+      consume;
 };
 
 // Loads the scene and its prepared mesh, labels the snippets in order and writes the outputs
 // atomically (each file appears complete or not at all). A snippet that fails is written as an
 // invalid line with its reason, and the job goes on. `config_yaml` is recorded beside the labels.
 // Throws ParseError / ConfigError for an unreadable scene or mesh, or a bad snippet range.
-LabelJobSummary RunLabelJob(const LabelJobOptions& job, const OracleOptions& oracle, const MeshOptions& mesh,
-                            const aria::SnippetOptions& snippets, const std::string& config_yaml,
-                            const ProgressCallback& progress = {}, const LabelSink* sink = nullptr);
+LabelJobSummary RunLabelJob(const LabelJobOptions& job,
+                            const OracleOptions& oracle,
+                            const MeshOptions& mesh,
+                            const aria::SnippetOptions& snippets,
+                            const std::string& config_yaml,
+                            const ProgressCallback& progress = {},
+                            const LabelSink* sink = nullptr);
 
 }  // namespace nbv::oracle

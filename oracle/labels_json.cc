@@ -25,20 +25,23 @@ json TermsJson(const ChamferTerms& terms) {
 }
 
 json CameraObject(const geometry::CameraModel& camera) {
-  return {{"model", geometry::ToString(camera.type())},
-          {"width", camera.width()},
-          {"height", camera.height()},
-          {"params", std::vector<double>(camera.params().begin(), camera.params().begin() + camera.num_params())},
-          {"valid_radius_px", camera.valid_radius_px()},
-          {"frame", "RDF: x right, y down, z forward; pixel (0,0) is the centre of the top-left pixel"},
-          {"depth", "metres along the optical axis (z), 0 = invalid"}};
+  return {
+      {"model", geometry::ToString(camera.type())},
+      {"width", camera.width()},
+      {"height", camera.height()},
+      {"params",
+       std::vector<double>(camera.params().begin(), camera.params().begin() + camera.num_params())},
+      {"valid_radius_px", camera.valid_radius_px()},
+      {"frame", "RDF: x right, y down, z forward; pixel (0,0) is the centre of the top-left pixel"},
+      {"depth", "metres along the optical axis (z), 0 = invalid"}};
 }
 
 }  // namespace
 
 std::string CameraJson(const geometry::CameraModel& camera) { return CameraObject(camera).dump(); }
 
-std::string SnippetLabelsJsonLine(const SnippetLabels& labels, const aria::Snippet& snippet,
+std::string SnippetLabelsJsonLine(const SnippetLabels& labels,
+                                  const aria::Snippet& snippet,
                                   const geometry::CameraModel& camera) {
   json line;
   line["scene_id"] = labels.scene_id;
@@ -47,23 +50,32 @@ std::string SnippetLabelsJsonLine(const SnippetLabels& labels, const aria::Snipp
   line["reason"] = labels.reason;
   line["num_semidense_points"] = labels.num_semidense_points;
   if (!snippet.T_world_rig.empty()) {
-    line["reference_pose"] = {{"timestamp_us", snippet.timestamps_us.back()},
-                              {"T_world_rig", MatrixJson(snippet.last_T_world_rig())},
-                              {"T_world_reference", MatrixJson(labels.candidate_set.T_world_reference)},
-                              {"T_world_sampling", MatrixJson(labels.candidate_set.T_world_sampling)}};
+    line["reference_pose"] = {
+        {"timestamp_us", snippet.timestamps_us.back()},
+        {"T_world_rig", MatrixJson(snippet.last_T_world_rig())},
+        {"T_world_reference", MatrixJson(labels.candidate_set.T_world_reference)},
+        {"T_world_sampling", MatrixJson(labels.candidate_set.T_world_sampling)}};
   }
   line["camera"] = CameraObject(camera);
   const CandidateSet& set = labels.candidate_set;
   json rejected = json::object();
-  for (const RejectionReason reason : {RejectionReason::kOutsideOccupancy, RejectionReason::kTooCloseToMesh,
-                                       RejectionReason::kPathCollision, RejectionReason::kOverCap}) {
+  for (const RejectionReason reason : {RejectionReason::kOutsideOccupancy,
+                                       RejectionReason::kTooCloseToMesh,
+                                       RejectionReason::kPathCollision,
+                                       RejectionReason::kOverCap}) {
     rejected[ToString(reason)] = set.count(reason);
   }
   line["shell"] = {{"draws", set.shell.size()}, {"kept", set.kept.size()}, {"rejected", rejected}};
   if (labels.valid) {
     line["crop_faces"] = labels.crop_faces;
-    line["scoring_box"] = {{"min", {labels.scoring_box.min().x(), labels.scoring_box.min().y(), labels.scoring_box.min().z()}},
-                           {"max", {labels.scoring_box.max().x(), labels.scoring_box.max().y(), labels.scoring_box.max().z()}}};
+    line["scoring_box"] = {{"min",
+                            {labels.scoring_box.min().x(),
+                             labels.scoring_box.min().y(),
+                             labels.scoring_box.min().z()}},
+                           {"max",
+                            {labels.scoring_box.max().x(),
+                             labels.scoring_box.max().y(),
+                             labels.scoring_box.max().z()}}};
     line["before"] = TermsJson(labels.before);
   }
   json candidates = json::array();

@@ -12,7 +12,8 @@ namespace nbv::oracle {
 // candidate camera, shared CD terms, shell counts by rejection reason, and per kept candidate its
 // pose T_world_cam (4x4 row-major), shell index, validity, RRI and CD terms after. Contains no
 // timings, so that the same inputs and config give the same bytes.
-std::string SnippetLabelsJsonLine(const SnippetLabels& labels, const aria::Snippet& snippet,
+std::string SnippetLabelsJsonLine(const SnippetLabels& labels,
+                                  const aria::Snippet& snippet,
                                   const geometry::CameraModel& camera);
 
 // The wall-clock stage times of a snippet, as one JSON line (written beside the labels).

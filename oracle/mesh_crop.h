@@ -1,10 +1,9 @@
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
 
+#include <Eigen/Geometry>
 #include <cstdint>
 #include <vector>
-
-#include <Eigen/Geometry>
 
 #include "geometry/triangle_mesh.h"
 
@@ -20,8 +19,8 @@ struct CroppedMesh {
 // Keeps the faces whose bounding box intersects `box` (inclusive). The original keeps faces with
 // any vertex inside the box, which drops faces larger than the box that cross it (typical of
 // decimated walls and floors): points rendered on such a face then seem far from the mesh and the
-// RRI can turn strongly negative. Every face with a vertex inside is kept here too, so the crop is a
-// superset of the original's. The result may be empty; the caller decides what that means.
+// RRI can turn strongly negative. Every face with a vertex inside is kept here too, so the crop is
+// a superset of the original's. The result may be empty; the caller decides what that means.
 CroppedMesh CropMesh(const geometry::TriangleMesh& mesh, const Eigen::AlignedBox3d& box);
 
 }  // namespace nbv::oracle

@@ -37,8 +37,10 @@ geometry::TriangleMesh DecimateMesh(const geometry::TriangleMesh& mesh, double k
 
   using Policies = SMS::GarlandHeckbert_plane_policies<SurfaceMesh, Kernel>;
   Policies policies(surface);
-  const SMS::Bounded_normal_change_placement<Policies::Get_placement> placement(policies.get_placement());
-  SMS::edge_collapse(surface, SMS::Count_ratio_stop_predicate<SurfaceMesh>(keep_ratio),
+  const SMS::Bounded_normal_change_placement<Policies::Get_placement> placement(
+      policies.get_placement());
+  SMS::edge_collapse(surface,
+                     SMS::Count_ratio_stop_predicate<SurfaceMesh>(keep_ratio),
                      CGAL::parameters::get_cost(policies.get_cost()).get_placement(placement));
   surface.collect_garbage();
 
@@ -46,7 +48,8 @@ geometry::TriangleMesh DecimateMesh(const geometry::TriangleMesh& mesh, double k
   out.vertices.reserve(surface.number_of_vertices());
   for (const auto vertex : surface.vertices()) {
     const Point& p = surface.point(vertex);
-    out.vertices.emplace_back(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()));
+    out.vertices.emplace_back(
+        static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()));
   }
   for (const auto face : surface.faces()) {
     geometry::TriangleMesh::Face triangle{};

@@ -26,7 +26,8 @@ std::string DefaultCacheDir() {
 
 bool MeshOptions::Check(std::string* error) const {
   if (!(keep_ratio > 0 && keep_ratio <= 1)) {
-    *error = "MeshOptions::keep_ratio = " + std::to_string(keep_ratio) + "; violated: 0 < keep_ratio <= 1";
+    *error = "MeshOptions::keep_ratio = " + std::to_string(keep_ratio) +
+             "; violated: 0 < keep_ratio <= 1";
     return false;
   }
   return true;

@@ -11,8 +11,8 @@ namespace nbv::oracle {
 // quadric decimation, cached on disk by content hash, before collision checks, rendering and
 // Chamfer all use the same mesh.
 struct MeshOptions {
-  bool decimate = true;       // Garland-Heckbert quadric decimation (CGAL)
-  double keep_ratio = 0.1;    // of the edges (~ faces) to keep, (0, 1] (original: 10 % of faces)
+  bool decimate = true;     // Garland-Heckbert quadric decimation (CGAL)
+  double keep_ratio = 0.1;  // of the edges (~ faces) to keep, (0, 1] (original: 10 % of faces)
   // Decimated meshes are cached here by SHA-256 of the mesh file and these options; empty:
   // $NBV_CACHE_DIR, else $XDG_CACHE_HOME/nbv, else ~/.cache/nbv (under meshes/).
   std::string cache_dir;

@@ -1,22 +1,21 @@
 // SPDX-License-Identifier: Apache-2.0
 // nbv_label: oracle RRI labels for the snippets of a scene (paper VI).
-#include <CLI/CLI.hpp>
-
 #include <unistd.h>
 
+#include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <memory>
 
+#include "dataset/labeled_sample.h"
 #include "oracle/label_job.h"
 #include "oracle/oracle_parameters.h"
-#include "store/sample.h"
 #include "store/store_writer.h"
-#include "util/sha256.h"
 #include "util/csv_reader.h"
 #include "util/errors.h"
+#include "util/sha256.h"
 
 namespace {
 
@@ -24,7 +23,8 @@ namespace {
 void ParseRange(const std::string& text, int* first, int* end) {
   const size_t colon = text.find(':');
   const auto a = nbv::ParseInt64(text.substr(0, colon));
-  const auto b = colon == std::string::npos ? std::optional<int64_t>() : nbv::ParseInt64(text.substr(colon + 1));
+  const auto b = colon == std::string::npos ? std::optional<int64_t>()
+                                            : nbv::ParseInt64(text.substr(colon + 1));
   const bool a_empty = colon == 0, b_empty = colon != std::string::npos && colon + 1 == text.size();
   if (colon == std::string::npos || (!a && !a_empty) || (!b && !b_empty)) {
     throw nbv::ConfigError("--snippets '" + text + "': expected A:B, A: or :B");
@@ -48,8 +48,10 @@ int main(int argc, char** argv) {
   vin::FeatureOptions feature_options;
   vin::RegisterParameters(&feature_options, &parameters);
 
-  CLI::App app{"Oracle RRI labels: sample candidate views around each snippet's last pose, render them from the GT "
-               "mesh and score each by its Relative Reconstruction Improvement."};
+  CLI::App app{
+      "Oracle RRI labels: sample candidate views around each snippet's last pose, render them from "
+      "the GT "
+      "mesh and score each by its Relative Reconstruction Improvement."};
   oracle::LabelJobOptions job;
   std::vector<std::string> scenes;
   std::string config, snippets, store_dir;
@@ -57,23 +59,37 @@ int main(int argc, char** argv) {
   std::vector<std::string> overrides;
   bool print_config = false;
   int threads = 0;
-  app.add_option("--scene", scenes, "Scene directory (ASE or MPS layout); repeat for several scenes");
+  app.add_option(
+      "--scene", scenes, "Scene directory (ASE or MPS layout); repeat for several scenes");
   app.add_option("--mesh", job.mesh_path, "GT mesh PLY (default: scene_ply_<id>.ply in the scene)");
   app.add_option("--snippets", snippets, "Snippet range A:B (half-open), A: or :B (default: all)");
   app.add_option("--config", config, "YAML parameter file (see --print-config)");
   app.add_option("--set", overrides, "Override a parameter: key=value (repeatable)");
   app.add_option("--threads", threads, "Worker threads (same as --set num_threads=N)");
-  app.add_option("--out", job.out_path,
-                 "Output labels.jsonl (timings and config beside it); with several scenes a directory of "
-                 "<scene>.jsonl");
-  app.add_option("--store", store_dir, "Write the labeled snippets into this offline store (resumes an unfinished one)");
-  app.add_option("--store-blocks", store_options.blocks, "Optional store blocks to materialise (depths)");
-  app.add_flag("--no-finalize", no_finalize, "Leave the store open for more scenes (finalise with a later run)");
-  app.add_option("--dump", job.dump_dir,
-                 "Write per-snippet points, cropped mesh and candidates for outside tools (per scene with several)");
-  app.add_flag("--dump-depths", job.dump_depths, "With --dump: also the candidate depth maps (depth_<s>.npy)");
-  app.add_option("--figures", job.figures_dir, "Write diagnostic PNGs per snippet into this directory");
-  app.add_flag("--print-config", print_config, "Print every parameter with its default (YAML) and exit");
+  app.add_option(
+      "--out",
+      job.out_path,
+      "Output labels.jsonl (timings and config beside it); with several scenes a directory of "
+      "<scene>.jsonl");
+  app.add_option("--store",
+                 store_dir,
+                 "Write the labeled snippets into this offline store (resumes an unfinished one)");
+  app.add_option(
+      "--store-blocks", store_options.blocks, "Optional store blocks to materialise (depths)");
+  app.add_flag("--no-finalize",
+               no_finalize,
+               "Leave the store open for more scenes (finalise with a later run)");
+  app.add_option("--dump",
+                 job.dump_dir,
+                 "Write per-snippet points, cropped mesh and candidates for outside tools (per "
+                 "scene with several)");
+  app.add_flag("--dump-depths",
+               job.dump_depths,
+               "With --dump: also the candidate depth maps (depth_<s>.npy)");
+  app.add_option(
+      "--figures", job.figures_dir, "Write diagnostic PNGs per snippet into this directory");
+  app.add_flag(
+      "--print-config", print_config, "Print every parameter with its default (YAML) and exit");
   CLI11_PARSE(app, argc, argv);
 
   try {
@@ -92,41 +108,62 @@ int main(int argc, char** argv) {
     std::unique_ptr<store::StoreWriter> writer;
     oracle::LabelSink sink;
     if (!store_dir.empty()) {
-      store_options.signatures["labeler_config_sha256"] = oracle::LabelerConfigSignature(parameters);
+      store_options.signatures["labeler_config_sha256"] =
+          oracle::LabelerConfigSignature(parameters);
       writer = std::make_unique<store::StoreWriter>(store_dir, store_options);
-      sink.done = [&](const std::string& scene_id, int index) { return writer->Contains(store::SampleKey(scene_id, index)); };
-      sink.consume = [&](const aria::Snippet& snippet, const oracle::SnippetLabels& labels, const geometry::CameraModel& camera) {
-        writer->Add(store::MakeSample(snippet, labels, camera, store_options.blocks, feature_options));
+      sink.done = [&](const std::string& scene_id, int index) {
+        return writer->Contains(store::SampleKey(scene_id, index));
+      };
+      sink.consume = [&](const aria::Snippet& snippet,
+                         const oracle::SnippetLabels& labels,
+                         const geometry::CameraModel& camera) {
+        writer->Add(
+            dataset::MakeSample(snippet, labels, camera, store_options.blocks, feature_options));
       };
     }
     const bool terminal = isatty(STDERR_FILENO) != 0;
-    const std::string out_base = job.out_path, figures_base = job.figures_dir, dump_base = job.dump_dir;
+    const std::string out_base = job.out_path, figures_base = job.figures_dir,
+                      dump_base = job.dump_dir;
     for (const std::string& scene : scenes) {
       job.scene_dir = scene;
-      if (scenes.size() > 1) {  // per-scene outputs: <out>/<scene>.jsonl, <figures>/<scene>/, <dump>/<scene>/
-        const std::string name = std::filesystem::path(scene).lexically_normal().filename().string();
+      if (scenes.size() >
+          1) {  // per-scene outputs: <out>/<scene>.jsonl, <figures>/<scene>/, <dump>/<scene>/
+        const std::string name =
+            std::filesystem::path(scene).lexically_normal().filename().string();
         if (!out_base.empty()) job.out_path = out_base + "/" + name + ".jsonl";
         if (!figures_base.empty()) job.figures_dir = figures_base + "/" + name;
         if (!dump_base.empty()) job.dump_dir = dump_base + "/" + name;
       }
       const oracle::LabelJobSummary summary = oracle::RunLabelJob(
-          job, oracle_options, mesh_options, snippet_options, config_yaml,
+          job,
+          oracle_options,
+          mesh_options,
+          snippet_options,
+          config_yaml,
           [terminal](int done, int total, double seconds) {
             // On a terminal the line is redrawn; in a log, one line per tenth of the work.
             if (!terminal && done != total && done % std::max(1, total / 10) != 0) return;
             const double rate = done / std::max(seconds, 1e-9);
-            std::fprintf(stderr, "%s[nbv_label] %d/%d snippets, %.2f snippets/s, ETA %.0f s%s", terminal ? "\r" : "",
-                         done, total, rate, (total - done) / rate, terminal && done != total ? "   " : "\n");
+            std::fprintf(stderr,
+                         "%s[nbv_label] %d/%d snippets, %.2f snippets/s, ETA %.0f s%s",
+                         terminal ? "\r" : "",
+                         done,
+                         total,
+                         rate,
+                         (total - done) / rate,
+                         terminal && done != total ? "   " : "\n");
           },
           writer ? &sink : nullptr);
-      std::cout << "{\"scene_id\": \"" << summary.scene_id << "\", \"snippets\": " << summary.snippets
-                << ", \"valid\": " << summary.valid << ", \"invalid\": " << summary.invalid
-                << ", \"already_stored\": " << summary.skipped << ", \"seconds\": " << summary.seconds << "}" << std::endl;
+      std::cout << "{\"scene_id\": \"" << summary.scene_id
+                << "\", \"snippets\": " << summary.snippets << ", \"valid\": " << summary.valid
+                << ", \"invalid\": " << summary.invalid
+                << ", \"already_stored\": " << summary.skipped
+                << ", \"seconds\": " << summary.seconds << "}" << std::endl;
     }
     if (writer && !no_finalize) {
       const store::FinalizeSummary done = writer->Finalize();
-      std::cout << "{\"store\": \"" << store_dir << "\", \"samples\": " << done.samples << ", \"shards\": " << done.shards
-                << "}" << std::endl;
+      std::cout << "{\"store\": \"" << store_dir << "\", \"samples\": " << done.samples
+                << ", \"shards\": " << done.shards << "}" << std::endl;
     }
   } catch (const std::exception& error) {
     std::cerr << "\nnbv_label: error: " << error.what() << "\n";

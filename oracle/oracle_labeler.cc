@@ -32,17 +32,20 @@ bool AllFinite(const aria::Snippet& snippet) {
 bool OracleOptions::Check(std::string* error) const {
   if (!candidates.Check(error) || !render.Check(error)) return false;
   if (!(crop_margin_m >= 0)) {
-    *error = "OracleOptions::crop_margin_m = " + std::to_string(crop_margin_m) + "; violated: crop_margin_m >= 0";
+    *error = "OracleOptions::crop_margin_m = " + std::to_string(crop_margin_m) +
+             "; violated: crop_margin_m >= 0";
     return false;
   }
   if (num_threads < 1) {
-    *error = "OracleOptions::num_threads = " + std::to_string(num_threads) + "; violated: num_threads >= 1";
+    *error = "OracleOptions::num_threads = " + std::to_string(num_threads) +
+             "; violated: num_threads >= 1";
     return false;
   }
   return true;
 }
 
-OracleLabeler::OracleLabeler(const geometry::TriangleMesh& mesh, const geometry::CameraCalibration& rgb,
+OracleLabeler::OracleLabeler(const geometry::TriangleMesh& mesh,
+                             const geometry::CameraCalibration& rgb,
                              const OracleOptions& options)
     : mesh_(mesh), options_(options), camera_(CandidateCamera(rgb, options.render)) {
   std::string error;
@@ -52,13 +55,17 @@ OracleLabeler::OracleLabeler(const geometry::TriangleMesh& mesh, const geometry:
 
 OracleLabeler::~OracleLabeler() = default;
 
-SnippetLabels OracleLabeler::Label(const aria::Snippet& snippet) const { return LabelImpl(snippet, nullptr); }
+SnippetLabels OracleLabeler::Label(const aria::Snippet& snippet) const {
+  return LabelImpl(snippet, nullptr);
+}
 
-SnippetLabels OracleLabeler::Label(const aria::Snippet& snippet, const CandidateSet& candidates) const {
+SnippetLabels OracleLabeler::Label(const aria::Snippet& snippet,
+                                   const CandidateSet& candidates) const {
   return LabelImpl(snippet, &candidates);
 }
 
-SnippetLabels OracleLabeler::LabelImpl(const aria::Snippet& snippet, const CandidateSet* candidates) const {
+SnippetLabels OracleLabeler::LabelImpl(const aria::Snippet& snippet,
+                                       const CandidateSet* candidates) const {
   const Clock::time_point start = Clock::now();
   SnippetLabels labels;
   labels.scene_id = snippet.scene_id;
@@ -75,20 +82,26 @@ SnippetLabels OracleLabeler::LabelImpl(const aria::Snippet& snippet, const Candi
   if (snippet.points_world.empty()) return invalid("no_semidense_points");
 
   Clock::time_point stage = Clock::now();
-  labels.candidate_set = candidates != nullptr
-                             ? *candidates
-                             : GenerateCandidates(snippet.last_T_world_rig(), snippet.occupancy_bounds, snippet.scene_id,
-                                                  snippet.index, *raycaster_, options_.candidates);
+  labels.candidate_set = candidates != nullptr ? *candidates
+                                               : GenerateCandidates(snippet.last_T_world_rig(),
+                                                                    snippet.occupancy_bounds,
+                                                                    snippet.scene_id,
+                                                                    snippet.index,
+                                                                    *raycaster_,
+                                                                    options_.candidates);
   labels.times.candidates_ms = MillisecondsSince(stage);
   if (labels.candidate_set.kept.empty()) return invalid("no_valid_candidates");
 
   stage = Clock::now();
   std::vector<geometry::Rigid3d> poses;
-  for (const int index : labels.candidate_set.kept) poses.push_back(labels.candidate_set.shell[index].T_world_cam);
-  labels.renders = RenderCandidates(*raycaster_, camera_, poses, options_.render, options_.num_threads);
+  for (const int index : labels.candidate_set.kept)
+    poses.push_back(labels.candidate_set.shell[index].T_world_cam);
+  labels.renders =
+      RenderCandidates(*raycaster_, camera_, poses, options_.render, options_.num_threads);
   labels.times.render_ms = MillisecondsSince(stage);
 
-  // Scoring box: occupancy bounds, candidate points and semi-dense points (original _compute_bounds).
+  // Scoring box: occupancy bounds, candidate points and semi-dense points (original
+  // _compute_bounds).
   Eigen::AlignedBox3d box = snippet.occupancy_bounds;
   for (const Eigen::Vector3f& p : snippet.points_world) box.extend(p.cast<double>());
   for (const CandidateRender& render : labels.renders) {
@@ -108,10 +121,15 @@ SnippetLabels OracleLabeler::LabelImpl(const aria::Snippet& snippet, const Candi
   const size_t count = poses.size();
   std::vector<double> accuracy_sums(count), completeness_sums(count);
   stage = Clock::now();
-  ParallelFor(count, options_.num_threads, [&](size_t c) { accuracy_sums[c] = scorer.AccuracySum(labels.renders[c].points_world, &labels.renders[c].point_faces); });
+  ParallelFor(count, options_.num_threads, [&](size_t c) {
+    accuracy_sums[c] =
+        scorer.AccuracySum(labels.renders[c].points_world, &labels.renders[c].point_faces);
+  });
   labels.times.point_to_mesh_ms = scorer.base_point_to_mesh_ms() + MillisecondsSince(stage);
   stage = Clock::now();
-  ParallelFor(count, options_.num_threads, [&](size_t c) { completeness_sums[c] = scorer.CompletenessSum(labels.renders[c].points_world); });
+  ParallelFor(count, options_.num_threads, [&](size_t c) {
+    completeness_sums[c] = scorer.CompletenessSum(labels.renders[c].points_world);
+  });
   labels.times.mesh_to_points_ms = scorer.base_mesh_to_points_ms() + MillisecondsSince(stage);
 
   labels.candidates.resize(count);
@@ -122,10 +140,13 @@ SnippetLabels OracleLabeler::LabelImpl(const aria::Snippet& snippet, const Candi
     label.T_world_cam = poses[c];
     label.num_points = static_cast<int>(render.points_world.size());
     label.hit_ratio = render.hit_ratio();
-    label.after = scorer.Combine(render.points_world.size(), accuracy_sums[c], completeness_sums[c]);
+    label.after =
+        scorer.Combine(render.points_world.size(), accuracy_sums[c], completeness_sums[c]);
     label.rri = RelativeReconstructionImprovement(labels.before.chamfer(), label.after.chamfer());
     label.valid = std::isfinite(label.rri) && label.num_points > 0;
-    label.reason = label.num_points == 0 ? "no_hits" : std::isfinite(label.rri) ? "ok" : "non_finite";
+    label.reason = label.num_points == 0      ? "no_hits"
+                   : std::isfinite(label.rri) ? "ok"
+                                              : "non_finite";
   }
 
   labels.valid = true;

@@ -30,15 +30,16 @@ struct CandidateLabel {
   int shell_index = 0;
   geometry::Rigid3d T_world_cam;  // RDF camera frame (x right, y down, z forward)
   bool valid = false;
-  std::string reason;             // "ok", or why the label is not usable ("no_hits", "non_finite")
-  ChamferTerms after;             // CD terms of P_t u P_q
+  std::string reason;  // "ok", or why the label is not usable ("no_hits", "non_finite")
+  ChamferTerms after;  // CD terms of P_t u P_q
   double rri = 0.0;
-  int num_points = 0;             // |P_q|
-  double hit_ratio = 0.0;         // valid pixels / camera pixels
+  int num_points = 0;      // |P_q|
+  double hit_ratio = 0.0;  // valid pixels / camera pixels
 };
 
 struct StageTimes {
-  double candidates_ms = 0, render_ms = 0, point_to_mesh_ms = 0, mesh_to_points_ms = 0, total_ms = 0;
+  double candidates_ms = 0, render_ms = 0, point_to_mesh_ms = 0, mesh_to_points_ms = 0,
+         total_ms = 0;
 };
 
 // Oracle labels of one snippet (paper VI): candidates, their renders' scores and the shared terms.
@@ -46,15 +47,15 @@ struct SnippetLabels {
   std::string scene_id;
   int snippet_index = 0;
   bool valid = false;
-  std::string reason;                     // "ok", or why the snippet has no labels
-  CandidateSet candidate_set;             // the whole shell with rejection reasons
-  ChamferTerms before;                    // CD terms of P_t
+  std::string reason;          // "ok", or why the snippet has no labels
+  CandidateSet candidate_set;  // the whole shell with rejection reasons
+  ChamferTerms before;         // CD terms of P_t
   int num_semidense_points = 0;
   int crop_faces = 0;
   Eigen::AlignedBox3d scoring_box;
-  std::vector<CandidateLabel> candidates; // one per kept candidate, in draw order
-  std::vector<CandidateRender> renders;   // same order (depth maps, points); for --dump and figures
-  StageTimes times;                       // wall-clock; reported beside, never inside, the labels
+  std::vector<CandidateLabel> candidates;  // one per kept candidate, in draw order
+  std::vector<CandidateRender> renders;  // same order (depth maps, points); for --dump and figures
+  StageTimes times;                      // wall-clock; reported beside, never inside, the labels
 };
 
 // Labels snippets of one scene against its (prepared) GT mesh. Construction builds the mesh BVH
@@ -63,7 +64,9 @@ struct SnippetLabels {
 class OracleLabeler {
  public:
   // rgb: the calibration the candidate camera is derived from. Throws ConfigError for bad options.
-  OracleLabeler(const geometry::TriangleMesh& mesh, const geometry::CameraCalibration& rgb, const OracleOptions& options);
+  OracleLabeler(const geometry::TriangleMesh& mesh,
+                const geometry::CameraCalibration& rgb,
+                const OracleOptions& options);
   ~OracleLabeler();
 
   // Never throws for bad snippet data: returns valid = false with a reason (no semi-dense

@@ -12,7 +12,8 @@
 namespace nbv::oracle {
 namespace {
 
-TEST_CASE("OracleLabeler: labels a synthetic snippet, identically for 1 and 2 threads", "[oracle]") {
+TEST_CASE("OracleLabeler: labels a synthetic snippet, identically for 1 and 2 threads",
+          "[oracle]") {
   const aria::AriaScene scene = aria::LoadAriaScene(testing::SmallSyntheticScene());
   const aria::Snippetizer snippetizer(scene, aria::SnippetOptions{});
   REQUIRE(snippetizer.num_snippets() >= 3);
@@ -27,7 +28,8 @@ TEST_CASE("OracleLabeler: labels a synthetic snippet, identically for 1 and 2 th
   const SnippetLabels b = dual.Label(snippet);
   REQUIRE(a.valid);
   CHECK(a.reason == "ok");
-  CHECK(SnippetLabelsJsonLine(a, snippet, single.camera()) == SnippetLabelsJsonLine(b, snippet, dual.camera()));
+  CHECK(SnippetLabelsJsonLine(a, snippet, single.camera()) ==
+        SnippetLabelsJsonLine(b, snippet, dual.camera()));
   CHECK(a.candidate_set.shell.size() == 120);
   CHECK(a.candidates.size() == a.candidate_set.kept.size());
   CHECK(a.candidates.size() <= 60);
@@ -55,7 +57,8 @@ TEST_CASE("OracleLabeler: bad snippets are reported, not thrown", "[oracle]") {
   broken.points_world[0].x() = NAN;
   CHECK(labeler.Label(broken).reason == "non_finite_input");
   aria::Snippet outside = snippet;
-  outside.occupancy_bounds = Eigen::AlignedBox3d(Eigen::Vector3d::Constant(500), Eigen::Vector3d::Constant(501));
+  outside.occupancy_bounds =
+      Eigen::AlignedBox3d(Eigen::Vector3d::Constant(500), Eigen::Vector3d::Constant(501));
   CHECK(labeler.Label(outside).reason == "no_valid_candidates");
   CHECK_FALSE(labeler.Label(outside).valid);
 }

@@ -6,9 +6,12 @@
 namespace nbv::oracle {
 
 void RegisterParameters(OracleOptions* oracle, MeshOptions* mesh, ParameterSet* p) {
-  p->Add("mesh.decimate", &mesh->decimate, "quadric decimation before everything else (original: on)");
+  p->Add(
+      "mesh.decimate", &mesh->decimate, "quadric decimation before everything else (original: on)");
   p->Add("mesh.keep_ratio", &mesh->keep_ratio, "fraction of edges kept by decimation, (0, 1]");
-  p->Add("mesh.cache_dir", &mesh->cache_dir, "decimated mesh cache; empty: $NBV_CACHE_DIR or ~/.cache/nbv");
+  p->Add("mesh.cache_dir",
+         &mesh->cache_dir,
+         "decimated mesh cache; empty: $NBV_CACHE_DIR or ~/.cache/nbv");
 
   CandidateOptions* c = &oracle->candidates;
   p->Add("candidates.num_candidates", &c->num_candidates, "N_q, candidates kept per snippet");
@@ -19,45 +22,76 @@ void RegisterParameters(OracleOptions* oracle, MeshOptions* mesh, ParameterSet* 
   p->Add("candidates.max_elevation_deg", &c->max_elevation_deg, "theta_max, deg");
   p->Add("candidates.azimuth_span_deg", &c->azimuth_span_deg, "psi_span (total), deg");
   p->AddText(
-      "candidates.sampling", [c] { return ToString(c->sampling); },
+      "candidates.sampling",
+      [c] { return ToString(c->sampling); },
       [c](const std::string& v) { c->sampling = SamplingStrategyFromString(v); },
-      {"uniform_sphere", "forward_powerspherical"}, "direction distribution");
+      {"uniform_sphere", "forward_powerspherical"},
+      "direction distribution");
   p->Add("candidates.kappa", &c->kappa, "Power Spherical concentration");
-  p->Add("candidates.align_to_gravity", &c->align_to_gravity, "sample in the gravity-aligned reference frame");
+  p->Add("candidates.align_to_gravity",
+         &c->align_to_gravity,
+         "sample in the gravity-aligned reference frame");
   p->AddText(
-      "candidates.view_mode", [c] { return ToString(c->view_mode); },
+      "candidates.view_mode",
+      [c] { return ToString(c->view_mode); },
       [c](const std::string& v) { c->view_mode = ViewDirectionModeFromString(v); },
-      {"radial_away", "forward_rig", "radial_towards", "target_point"}, "base view direction");
-  p->Add("candidates.target_point_world.x", &c->target_point_world.x(), "target_point mode: world x, m");
-  p->Add("candidates.target_point_world.y", &c->target_point_world.y(), "target_point mode: world y, m");
-  p->Add("candidates.target_point_world.z", &c->target_point_world.z(), "target_point mode: world z, m");
-  p->Add("candidates.yaw_jitter_deg", &c->yaw_jitter_deg, "yaw ~ U(-v, v), deg (paper eq. 16 reads v/2)");
+      {"radial_away", "forward_rig", "radial_towards", "target_point"},
+      "base view direction");
+  p->Add("candidates.target_point_world.x",
+         &c->target_point_world.x(),
+         "target_point mode: world x, m");
+  p->Add("candidates.target_point_world.y",
+         &c->target_point_world.y(),
+         "target_point mode: world y, m");
+  p->Add("candidates.target_point_world.z",
+         &c->target_point_world.z(),
+         "target_point mode: world z, m");
+  p->Add("candidates.yaw_jitter_deg",
+         &c->yaw_jitter_deg,
+         "yaw ~ U(-v, v), deg (paper eq. 16 reads v/2)");
   p->Add("candidates.pitch_jitter_deg", &c->pitch_jitter_deg, "pitch ~ U(-v, v), deg");
   p->Add("candidates.roll_jitter_deg", &c->roll_jitter_deg, "roll ~ U(-v, v), deg");
-  p->Add("candidates.ensure_free_space", &c->ensure_free_space, "reject centres outside the occupancy bounds");
-  p->Add("candidates.min_distance_to_mesh_m", &c->min_distance_to_mesh_m, "reject centres this close to the mesh, m");
-  p->Add("candidates.ensure_collision_free", &c->ensure_collision_free, "reject blocked straight paths");
+  p->Add("candidates.ensure_free_space",
+         &c->ensure_free_space,
+         "reject centres outside the occupancy bounds");
+  p->Add("candidates.min_distance_to_mesh_m",
+         &c->min_distance_to_mesh_m,
+         "reject centres this close to the mesh, m");
+  p->Add("candidates.ensure_collision_free",
+         &c->ensure_collision_free,
+         "reject blocked straight paths");
   p->Add("candidates.path_samples", &c->path_samples, "samples on the path, both ends included");
   p->Add("candidates.path_clearance_m", &c->path_clearance_m, "clearance of every path sample, m");
   p->Add("candidates.seed", &c->seed, "base seed of the candidate shells");
   p->AddText(
-      "candidates.seed_mode", [c] { return ToString(c->seed_mode); },
-      [c](const std::string& v) { c->seed_mode = SeedModeFromString(v); }, {"per_snippet", "shared_shell"},
+      "candidates.seed_mode",
+      [c] { return ToString(c->seed_mode); },
+      [c](const std::string& v) { c->seed_mode = SeedModeFromString(v); },
+      {"per_snippet", "shared_shell"},
       "per_snippet: seed from (seed, scene, snippet); shared_shell: one shell for all (original)");
 
   RenderOptions* r = &oracle->render;
   p->AddText(
-      "render.camera_model", [r] { return ToString(r->camera_model); },
-      [r](const std::string& v) { r->camera_model = CandidateCameraModelFromString(v); }, {"pinhole", "fisheye624"},
+      "render.camera_model",
+      [r] { return ToString(r->camera_model); },
+      [r](const std::string& v) { r->camera_model = CandidateCameraModelFromString(v); },
+      {"pinhole", "fisheye624"},
       "candidate camera: pinhole (original, distortion dropped) or fisheye624 (exact)");
-  p->Add("render.template_width_px", &r->template_width_px, "RGB calibration first rescaled to this width, px");
+  p->Add("render.template_width_px",
+         &r->template_width_px,
+         "RGB calibration first rescaled to this width, px");
   p->Add("render.resolution_scale", &r->resolution_scale, "then scaled by this (0.5: 120 x 120)");
   p->Add("render.z_near_m", &r->z_near_m, "valid depth > z_near, m");
   p->Add("render.z_far_m", &r->z_far_m, "valid depth < z_far, m");
-  p->Add("render.cull_backfaces", &r->cull_backfaces, "skip back faces (the original renders them)");
-  p->Add("render.backprojection_stride", &r->backprojection_stride, "keep every n-th pixel per direction");
+  p->Add(
+      "render.cull_backfaces", &r->cull_backfaces, "skip back faces (the original renders them)");
+  p->Add("render.backprojection_stride",
+         &r->backprojection_stride,
+         "keep every n-th pixel per direction");
 
-  p->Add("scoring.crop_margin_m", &oracle->crop_margin_m, "margin added to the scoring box before cropping, m");
+  p->Add("scoring.crop_margin_m",
+         &oracle->crop_margin_m,
+         "margin added to the scoring box before cropping, m");
   p->Add("num_threads", &oracle->num_threads, "worker threads; labels are identical for any value");
 }
 
@@ -73,8 +107,9 @@ void RegisterParameters(LabelerOptions* options, ParameterSet* parameters) {
 std::string LabelerConfigSignature(const ParameterSet& parameters) {
   std::string text;
   for (const auto& [key, value] : parameters.Values()) {
-    const bool labeler = key.rfind("mesh.", 0) == 0 || key.rfind("candidates.", 0) == 0 || key.rfind("render.", 0) == 0 ||
-                         key.rfind("scoring.", 0) == 0 || key.rfind("snippets.", 0) == 0;
+    const bool labeler = key.rfind("mesh.", 0) == 0 || key.rfind("candidates.", 0) == 0 ||
+                         key.rfind("render.", 0) == 0 || key.rfind("scoring.", 0) == 0 ||
+                         key.rfind("snippets.", 0) == 0;
     if (labeler && key != "mesh.cache_dir") text += key + "=" + value + "\n";
   }
   return Sha256Hex(text);

@@ -1,12 +1,11 @@
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
 
+#include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <cstdint>
 #include <limits>
 #include <vector>
-
-#include <Eigen/Core>
-#include <Eigen/Geometry>
 
 namespace nbv::oracle {
 
@@ -20,7 +19,9 @@ class PointCloudTree {
 
   // min over points p of d(p, triangle abc)^2, or `upper_bound` when no point is closer than it
   // (pass the current best to skip all work for triangles that no point can improve).
-  double NearestSquaredDistance(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c,
+  double NearestSquaredDistance(const Eigen::Vector3d& a,
+                                const Eigen::Vector3d& b,
+                                const Eigen::Vector3d& c,
                                 double upper_bound = std::numeric_limits<double>::infinity()) const;
 
   bool empty() const { return points_.empty(); }
@@ -34,8 +35,12 @@ class PointCloudTree {
     uint32_t begin = 0, end = 0;    // leaf range in points_
   };
   int32_t Build(uint32_t begin, uint32_t end);
-  void Search(int32_t node, const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c,
-              const Eigen::AlignedBox3d& triangle_box, double* best) const;
+  void Search(int32_t node,
+              const Eigen::Vector3d& a,
+              const Eigen::Vector3d& b,
+              const Eigen::Vector3d& c,
+              const Eigen::AlignedBox3d& triangle_box,
+              double* best) const;
 
   std::vector<Eigen::Vector3d> points_;  // reordered into leaves
   std::vector<Node> nodes_;

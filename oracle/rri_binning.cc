@@ -4,26 +4,13 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <nlohmann/json.hpp>
 #include <stdexcept>
 
-#include <nlohmann/json.hpp>
-
 #include "util/errors.h"
+#include "util/statistics.h"
 
 namespace nbv::oracle {
-namespace {
-
-// Linear-interpolation quantile of sorted values (numpy / torch "linear").
-double Quantile(const std::vector<double>& sorted, double q) {
-  const double position = q * static_cast<double>(sorted.size() - 1);
-  const size_t below = static_cast<size_t>(std::floor(position));
-  const size_t above = std::min(sorted.size() - 1, below + 1);
-  const double fraction = position - static_cast<double>(below);
-  return sorted[below] + fraction * (sorted[above] - sorted[below]);
-}
-
-}  // namespace
-
 RriBinner RriBinner::Fit(const std::vector<double>& rris, int num_classes) {
   if (num_classes < 2) throw std::invalid_argument("RriBinner: num_classes must be >= 2");
   std::vector<double> values;
@@ -35,7 +22,7 @@ RriBinner RriBinner::Fit(const std::vector<double>& rris, int num_classes) {
   RriBinner binner;
   binner.num_classes = num_classes;
   for (int k = 1; k < num_classes; ++k) {
-    const double edge = Quantile(values, static_cast<double>(k) / num_classes);
+    const double edge = QuantileOfSorted(values, static_cast<double>(k) / num_classes);
     if (binner.edges.empty() || edge != binner.edges.back()) binner.edges.push_back(edge);
   }
   if (static_cast<int>(binner.edges.size()) < num_classes - 1) {
@@ -45,7 +32,8 @@ RriBinner RriBinner::Fit(const std::vector<double>& rris, int num_classes) {
       high += 1.0;
     }
     binner.edges.clear();
-    for (int k = 1; k < num_classes; ++k) binner.edges.push_back(low + (high - low) * k / num_classes);
+    for (int k = 1; k < num_classes; ++k)
+      binner.edges.push_back(low + (high - low) * k / num_classes);
   }
   std::vector<double> sum(num_classes, 0.0), sum2(num_classes, 0.0);
   binner.bin_counts.assign(num_classes, 0);
@@ -77,7 +65,8 @@ int RriBinner::Label(double rri) const {
 
 std::string RriBinner::ToJson() const {
   nlohmann::json means = nlohmann::json::array();
-  for (const double m : bin_means) means.push_back(std::isfinite(m) ? nlohmann::json(m) : nlohmann::json(nullptr));
+  for (const double m : bin_means)
+    means.push_back(std::isfinite(m) ? nlohmann::json(m) : nlohmann::json(nullptr));
   return nlohmann::json{{"num_classes", num_classes},
                         {"edges", edges},
                         {"bin_means", means},
@@ -94,7 +83,8 @@ RriBinner RriBinner::FromJson(const std::string& text, const std::string& path) 
     binner.num_classes = json.at("num_classes").get<int>();
     binner.edges = json.at("edges").get<std::vector<double>>();
     for (const auto& m : json.at("bin_means")) {
-      binner.bin_means.push_back(m.is_null() ? std::numeric_limits<double>::quiet_NaN() : m.get<double>());
+      binner.bin_means.push_back(m.is_null() ? std::numeric_limits<double>::quiet_NaN()
+                                             : m.get<double>());
     }
     binner.bin_stds = json.at("bin_stds").get<std::vector<double>>();
     binner.bin_counts = json.at("bin_counts").get<std::vector<int64_t>>();
@@ -105,7 +95,9 @@ RriBinner RriBinner::FromJson(const std::string& text, const std::string& path) 
       static_cast<int>(binner.bin_means.size()) != binner.num_classes ||
       static_cast<int>(binner.bin_counts.size()) != binner.num_classes ||
       !std::is_sorted(binner.edges.begin(), binner.edges.end())) {
-    throw ParseError(path, "inconsistent bins: need num_classes - 1 ascending edges and num_classes bin statistics");
+    throw ParseError(
+        path,
+        "inconsistent bins: need num_classes - 1 ascending edges and num_classes bin statistics");
   }
   return binner;
 }

@@ -2,7 +2,6 @@
 #include "oracle/rri_binning.h"
 
 #include <catch2/catch.hpp>
-
 #include <cmath>
 
 #include "util/errors.h"
@@ -48,9 +47,10 @@ TEST_CASE("RriBinner: JSON round trip and validation", "[oracle]") {
   CHECK(read.edges == binner.edges);
   CHECK(read.bin_counts == binner.bin_counts);
   CHECK(read.num_classes == 15);
-  CHECK_THROWS_WITH(RriBinner::FromJson("{\"num_classes\": 3, \"edges\": [1], \"bin_means\": [], \"bin_stds\": [], "
-                                        "\"bin_counts\": []}",
-                                        "bins.json"),
+  CHECK_THROWS_WITH(RriBinner::FromJson(
+                        "{\"num_classes\": 3, \"edges\": [1], \"bin_means\": [], \"bin_stds\": [], "
+                        "\"bin_counts\": []}",
+                        "bins.json"),
                     Catch::Contains("bins.json") && Catch::Contains("inconsistent"));
   CHECK_THROWS_WITH(RriBinner::FromJson("not json", "b.json"), Catch::Contains("b.json"));
 }

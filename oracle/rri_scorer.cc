@@ -24,7 +24,9 @@ double RelativeReconstructionImprovement(double chamfer_before, double chamfer_a
   return (chamfer_before - chamfer_after) / std::max(chamfer_before, 1e-12);
 }
 
-RriScorer::RriScorer(const CroppedMesh& crop, const std::vector<Eigen::Vector3f>& base_points, int num_threads)
+RriScorer::RriScorer(const CroppedMesh& crop,
+                     const std::vector<Eigen::Vector3f>& base_points,
+                     int num_threads)
     : crop_(crop), num_threads_(std::max(1, num_threads)) {
   NBV_CHECK(crop.mesh.num_faces() > 0) << "empty crop";
   NBV_CHECK(!base_points.empty()) << "empty base point cloud";
@@ -33,21 +35,31 @@ RriScorer::RriScorer(const CroppedMesh& crop, const std::vector<Eigen::Vector3f>
   auto start = std::chrono::steady_clock::now();
   std::vector<double> point_distance(base_points.size());
   ParallelFor(
-      base_points.size(), num_threads_,
-      [&](size_t i) { point_distance[i] = PointSquaredDistance(base_points[i], CroppedMesh::kNotInCrop); }, kChunk);
+      base_points.size(),
+      num_threads_,
+      [&](size_t i) {
+        point_distance[i] = PointSquaredDistance(base_points[i], CroppedMesh::kNotInCrop);
+      },
+      kChunk);
   for (const double d : point_distance) base_accuracy_sum_ += d;
-  base_point_to_mesh_ms_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  base_point_to_mesh_ms_ =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   start = std::chrono::steady_clock::now();
 
   const PointCloudTree tree(base_points);
   const geometry::TriangleMesh& mesh = crop.mesh;
   base_face_distance_.resize(mesh.num_faces());
   ParallelFor(
-      mesh.num_faces(), num_threads_,
-      [&](size_t f) { base_face_distance_[f] = tree.NearestSquaredDistance(Vertex(mesh, f, 0), Vertex(mesh, f, 1), Vertex(mesh, f, 2)); },
+      mesh.num_faces(),
+      num_threads_,
+      [&](size_t f) {
+        base_face_distance_[f] =
+            tree.NearestSquaredDistance(Vertex(mesh, f, 0), Vertex(mesh, f, 1), Vertex(mesh, f, 2));
+      },
       kChunk);
   for (const double d : base_face_distance_) base_completeness_sum_ += d;
-  base_mesh_to_points_ms_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  base_mesh_to_points_ms_ =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 
   before_.num_points = static_cast<int64_t>(base_points.size());
   before_.accuracy = base_accuracy_sum_ / before_.num_points;
@@ -65,9 +77,11 @@ double RriScorer::PointSquaredDistance(const Eigen::Vector3f& point, int32_t cro
     // against full queries). Farther points (a face shared with the crop only partly) get the
     // exact search bounded by the hint.
     constexpr double kOnSurfaceSquared = 1e-10;  // (10 um)^2
-    const double bound = geometry::PointTriangleSquaredDistance(p, Vertex(crop_.mesh, crop_face_hint, 0),
-                                                                Vertex(crop_.mesh, crop_face_hint, 1),
-                                                                Vertex(crop_.mesh, crop_face_hint, 2));
+    const double bound =
+        geometry::PointTriangleSquaredDistance(p,
+                                               Vertex(crop_.mesh, crop_face_hint, 0),
+                                               Vertex(crop_.mesh, crop_face_hint, 1),
+                                               Vertex(crop_.mesh, crop_face_hint, 2));
     if (bound <= kOnSurfaceSquared) return bound;
     const auto closest = crop_raycaster_->Closest(p, std::sqrt(bound) + 1e-9);
     return closest ? std::min(bound, closest->squared_distance) : bound;
@@ -82,7 +96,9 @@ double RriScorer::PointSquaredDistance(const Eigen::Vector3f& point, int32_t cro
 
 ChamferTerms RriScorer::After(const std::vector<Eigen::Vector3f>& candidate_points,
                               const std::vector<uint32_t>* source_faces) const {
-  return Combine(candidate_points.size(), AccuracySum(candidate_points, source_faces), CompletenessSum(candidate_points));
+  return Combine(candidate_points.size(),
+                 AccuracySum(candidate_points, source_faces),
+                 CompletenessSum(candidate_points));
 }
 
 double RriScorer::AccuracySum(const std::vector<Eigen::Vector3f>& candidate_points,
@@ -91,9 +107,10 @@ double RriScorer::AccuracySum(const std::vector<Eigen::Vector3f>& candidate_poin
       << "source_faces must match the points";
   double sum = 0.0;
   for (size_t i = 0; i < candidate_points.size(); ++i) {
-    const int32_t hint = source_faces != nullptr && (*source_faces)[i] < crop_.crop_face_of_face.size()
-                             ? crop_.crop_face_of_face[(*source_faces)[i]]
-                             : CroppedMesh::kNotInCrop;
+    const int32_t hint =
+        source_faces != nullptr && (*source_faces)[i] < crop_.crop_face_of_face.size()
+            ? crop_.crop_face_of_face[(*source_faces)[i]]
+            : CroppedMesh::kNotInCrop;
     sum += PointSquaredDistance(candidate_points[i], hint);
   }
   return sum;
@@ -105,13 +122,15 @@ double RriScorer::CompletenessSum(const std::vector<Eigen::Vector3f>& candidate_
   const geometry::TriangleMesh& mesh = crop_.mesh;
   double sum = 0.0;
   for (size_t f = 0; f < mesh.num_faces(); ++f) {
-    sum += tree.NearestSquaredDistance(Vertex(mesh, f, 0), Vertex(mesh, f, 1), Vertex(mesh, f, 2),
-                                       base_face_distance_[f]);
+    sum += tree.NearestSquaredDistance(
+        Vertex(mesh, f, 0), Vertex(mesh, f, 1), Vertex(mesh, f, 2), base_face_distance_[f]);
   }
   return sum;
 }
 
-ChamferTerms RriScorer::Combine(size_t num_candidate_points, double accuracy_sum, double completeness_sum) const {
+ChamferTerms RriScorer::Combine(size_t num_candidate_points,
+                                double accuracy_sum,
+                                double completeness_sum) const {
   if (num_candidate_points == 0) return before_;
   ChamferTerms after;
   after.num_points = before_.num_points + static_cast<int64_t>(num_candidate_points);
@@ -120,7 +139,8 @@ ChamferTerms RriScorer::Combine(size_t num_candidate_points, double accuracy_sum
   return after;
 }
 
-ChamferTerms BruteForceChamfer(const std::vector<Eigen::Vector3f>& points, const geometry::TriangleMesh& mesh) {
+ChamferTerms BruteForceChamfer(const std::vector<Eigen::Vector3f>& points,
+                               const geometry::TriangleMesh& mesh) {
   ChamferTerms terms;
   terms.num_points = static_cast<int64_t>(points.size());
   std::vector<double> face_best(mesh.num_faces(), std::numeric_limits<double>::infinity());
@@ -129,7 +149,8 @@ ChamferTerms BruteForceChamfer(const std::vector<Eigen::Vector3f>& points, const
     const Eigen::Vector3d p = point.cast<double>();
     double best = std::numeric_limits<double>::infinity();
     for (size_t f = 0; f < mesh.num_faces(); ++f) {
-      const double d = geometry::PointTriangleSquaredDistance(p, Vertex(mesh, f, 0), Vertex(mesh, f, 1), Vertex(mesh, f, 2));
+      const double d = geometry::PointTriangleSquaredDistance(
+          p, Vertex(mesh, f, 0), Vertex(mesh, f, 1), Vertex(mesh, f, 2));
       best = std::min(best, d);
       face_best[f] = std::min(face_best[f], d);
     }

@@ -1,11 +1,10 @@
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <memory>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "geometry/mesh_raycaster.h"
 #include "oracle/mesh_crop.h"
@@ -40,7 +39,9 @@ class RriScorer {
  public:
   // Throws CheckError for an empty crop or an empty base cloud (callers report those as invalid
   // snippets before constructing a scorer).
-  RriScorer(const CroppedMesh& crop, const std::vector<Eigen::Vector3f>& base_points, int num_threads);
+  RriScorer(const CroppedMesh& crop,
+            const std::vector<Eigen::Vector3f>& base_points,
+            int num_threads);
   ~RriScorer();
 
   const ChamferTerms& before() const { return before_; }
@@ -58,7 +59,9 @@ class RriScorer {
   double AccuracySum(const std::vector<Eigen::Vector3f>& candidate_points,
                      const std::vector<uint32_t>* source_faces = nullptr) const;
   double CompletenessSum(const std::vector<Eigen::Vector3f>& candidate_points) const;
-  ChamferTerms Combine(size_t num_candidate_points, double accuracy_sum, double completeness_sum) const;
+  ChamferTerms Combine(size_t num_candidate_points,
+                       double accuracy_sum,
+                       double completeness_sum) const;
 
  private:
   double PointSquaredDistance(const Eigen::Vector3f& point, int32_t crop_face_hint) const;
@@ -75,6 +78,7 @@ class RriScorer {
 };
 
 // Brute-force Chamfer terms, O(|P| |F|): the reference the tests compare the scorer with.
-ChamferTerms BruteForceChamfer(const std::vector<Eigen::Vector3f>& points, const geometry::TriangleMesh& mesh);
+ChamferTerms BruteForceChamfer(const std::vector<Eigen::Vector3f>& points,
+                               const geometry::TriangleMesh& mesh);
 
 }  // namespace nbv::oracle

@@ -14,7 +14,9 @@ geometry::TriangleMesh RandomMesh(int faces, Rng* rng, bool with_degenerate) {
   geometry::TriangleMesh mesh;
   for (int f = 0; f < faces; ++f) {
     const Vector3f centre(rng->Uniform(), rng->Uniform(), rng->Uniform());
-    for (int k = 0; k < 3; ++k) mesh.vertices.push_back(centre + 0.15f * Vector3f(rng->Normal(), rng->Normal(), rng->Normal()));
+    for (int k = 0; k < 3; ++k)
+      mesh.vertices.push_back(centre +
+                              0.15f * Vector3f(rng->Normal(), rng->Normal(), rng->Normal()));
     mesh.faces.push_back({uint32_t(3 * f), uint32_t(3 * f + 1), uint32_t(3 * f + 2)});
   }
   if (with_degenerate) {
@@ -30,14 +32,16 @@ geometry::TriangleMesh RandomMesh(int faces, Rng* rng, bool with_degenerate) {
 
 std::vector<Vector3f> RandomPoints(int count, Rng* rng) {
   std::vector<Vector3f> points;
-  for (int i = 0; i < count; ++i) points.emplace_back(rng->Uniform(-0.2, 1.2), rng->Uniform(-0.2, 1.2), rng->Uniform(-0.2, 1.2));
+  for (int i = 0; i < count; ++i)
+    points.emplace_back(rng->Uniform(-0.2, 1.2), rng->Uniform(-0.2, 1.2), rng->Uniform(-0.2, 1.2));
   return points;
 }
 
 CroppedMesh WholeMesh(const geometry::TriangleMesh& mesh) {
   CroppedMesh crop;
   crop.mesh = mesh;
-  for (size_t f = 0; f < mesh.num_faces(); ++f) crop.crop_face_of_face.push_back(static_cast<int32_t>(f));
+  for (size_t f = 0; f < mesh.num_faces(); ++f)
+    crop.crop_face_of_face.push_back(static_cast<int32_t>(f));
   return crop;
 }
 
@@ -64,8 +68,9 @@ TEST_CASE("RriScorer: equals the brute-force formulas on random clouds", "[oracl
       CHECK(after.num_points == static_cast<int64_t>(all.size()));
       CheckRelative(after.accuracy, brute_after.accuracy);
       CheckRelative(after.completeness, brute_after.completeness);
-      CheckRelative(RelativeReconstructionImprovement(scorer.before().chamfer(), after.chamfer()),
-                    RelativeReconstructionImprovement(brute_before.chamfer(), brute_after.chamfer()));
+      CheckRelative(
+          RelativeReconstructionImprovement(scorer.before().chamfer(), after.chamfer()),
+          RelativeReconstructionImprovement(brute_before.chamfer(), brute_after.chamfer()));
     }
   }
 }
@@ -80,7 +85,8 @@ TEST_CASE("RriScorer: points on vertices, edges and faces, with source-face hint
   std::vector<uint32_t> faces;
   for (uint32_t f = 0; f < 80; ++f) {
     const auto& face = mesh.faces[f];
-    const Vector3f a = mesh.vertices[face[0]], b = mesh.vertices[face[1]], c = mesh.vertices[face[2]];
+    const Vector3f a = mesh.vertices[face[0]], b = mesh.vertices[face[1]],
+                   c = mesh.vertices[face[2]];
     for (const Vector3f& p : {a, Vector3f(0.5f * (a + b)), Vector3f((a + b + c) / 3.0f)}) {
       on_mesh.push_back(p);
       faces.push_back(f);
@@ -98,7 +104,8 @@ TEST_CASE("RriScorer: points on vertices, edges and faces, with source-face hint
   CHECK(hinted.completeness == plain.completeness);
 }
 
-TEST_CASE("RriScorer: an empty candidate cloud gives RRI 0; covering the mesh gives RRI > 0", "[oracle]") {
+TEST_CASE("RriScorer: an empty candidate cloud gives RRI 0; covering the mesh gives RRI > 0",
+          "[oracle]") {
   Rng rng(8);
   const geometry::TriangleMesh mesh = RandomMesh(40, &rng, false);
   const CroppedMesh crop = WholeMesh(mesh);

@@ -1,17 +1,19 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "scene_gen/depth_images.h"
-#include "util/parallel.h"
 
 #include <cmath>
 #include <cstdio>
+#include <opencv2/imgcodecs.hpp>
 #include <stdexcept>
 
-#include <opencv2/imgcodecs.hpp>
+#include "util/parallel.h"
 
 namespace nbv::scene_gen {
 
-void WriteDepthImages(const std::string& directory, const geometry::MeshRaycaster& raycaster,
-                      const geometry::CameraCalibration& camera, const std::vector<DeviceFrame>& frames,
+void WriteDepthImages(const std::string& directory,
+                      const geometry::MeshRaycaster& raycaster,
+                      const geometry::CameraCalibration& camera,
+                      const std::vector<DeviceFrame>& frames,
                       int num_threads) {
   const geometry::CameraModel& model = camera.model;
   // Unit rays of the valid pixels in the camera frame, computed once.
@@ -27,10 +29,15 @@ void WriteDepthImages(const std::string& directory, const geometry::MeshRaycaste
   auto render = [&](size_t f) {
     const geometry::Rigid3d T_world_camera = frames[f].T_world_device * camera.T_device_camera;
     std::vector<Eigen::Vector3f> directions(rays_camera.size());
-    for (size_t i = 0; i < rays_camera.size(); ++i) directions[i] = (T_world_camera.rotation * rays_camera[i]).cast<float>();
+    for (size_t i = 0; i < rays_camera.size(); ++i)
+      directions[i] = (T_world_camera.rotation * rays_camera[i]).cast<float>();
     std::vector<geometry::MeshRaycaster::Hit> hits(directions.size());
-    raycaster.IntersectFromOrigin(T_world_camera.translation.cast<float>(), directions.data(), directions.size(), 0.0f,
-                                  65.535f, hits.data());
+    raycaster.IntersectFromOrigin(T_world_camera.translation.cast<float>(),
+                                  directions.data(),
+                                  directions.size(),
+                                  0.0f,
+                                  65.535f,
+                                  hits.data());
     cv::Mat depth(model.height(), model.width(), CV_16UC1, cv::Scalar(0));
     for (size_t i = 0; i < hits.size(); ++i) {
       if (!std::isfinite(hits[i].distance)) continue;
@@ -39,7 +46,8 @@ void WriteDepthImages(const std::string& directory, const geometry::MeshRaycaste
     }
     char name[32];
     std::snprintf(name, sizeof(name), "/depth%07zu.png", f);
-    if (!cv::imwrite(directory + name, depth)) throw std::runtime_error("cannot write " + directory + name);
+    if (!cv::imwrite(directory + name, depth))
+      throw std::runtime_error("cannot write " + directory + name);
   };
   ParallelFor(frames.size(), num_threads, render);
 }

@@ -17,12 +17,17 @@ constexpr double kDoorMargin = 0.65;
 
 // Shared boundary of two rooms: axis (0: vertical line x = c, 1: horizontal y = c), the line
 // coordinate and the interval along it. Returns false when they do not touch.
-bool SharedEdge(const Eigen::AlignedBox2d& a, const Eigen::AlignedBox2d& b, int* axis, double* line,
-                double* from, double* to) {
+bool SharedEdge(const Eigen::AlignedBox2d& a,
+                const Eigen::AlignedBox2d& b,
+                int* axis,
+                double* line,
+                double* from,
+                double* to) {
   constexpr double kTolerance = 1e-9;
   for (int k = 0; k < 2; ++k) {
     const int other = 1 - k;
-    for (const auto& [p, q] : {std::pair{a.max()[k], b.min()[k]}, std::pair{a.min()[k], b.max()[k]}}) {
+    for (const auto& [p, q] :
+         {std::pair{a.max()[k], b.min()[k]}, std::pair{a.min()[k], b.max()[k]}}) {
       if (std::abs(p - q) < kTolerance) {
         *axis = k;
         *line = p;
@@ -36,14 +41,21 @@ bool SharedEdge(const Eigen::AlignedBox2d& a, const Eigen::AlignedBox2d& b, int*
 }
 
 // Finds a free interval of `width` on a wall within [from, to] (wall coordinates).
-bool PlaceOpening(const Wall& wall, double from, double to, double width, double margin, Rng* rng, double* s_min) {
+bool PlaceOpening(const Wall& wall,
+                  double from,
+                  double to,
+                  double width,
+                  double margin,
+                  Rng* rng,
+                  double* s_min) {
   const double low = from + margin, high = to - margin - width;
   if (high < low) return false;
   for (int attempt = 0; attempt < 20; ++attempt) {
     const double s = rng->Uniform(low, high);
-    const bool clear = std::all_of(wall.openings.begin(), wall.openings.end(), [&](const Opening& o) {
-      return s + width + kOpeningMargin <= o.s_min || s >= o.s_max + kOpeningMargin;
-    });
+    const bool clear =
+        std::all_of(wall.openings.begin(), wall.openings.end(), [&](const Opening& o) {
+          return s + width + kOpeningMargin <= o.s_min || s >= o.s_max + kOpeningMargin;
+        });
     if (clear) {
       *s_min = s;
       return true;
@@ -58,14 +70,17 @@ int FindWall(const std::vector<Wall>& walls, int axis, double line, double from,
   for (size_t w = 0; w < walls.size(); ++w) {
     const Wall& wall = walls[w];
     if (std::abs(wall.a[axis] - line) > 1e-9 || std::abs(wall.b[axis] - line) > 1e-9) continue;
-    const double lo = std::min(wall.a[other], wall.b[other]), hi = std::max(wall.a[other], wall.b[other]);
+    const double lo = std::min(wall.a[other], wall.b[other]),
+                 hi = std::max(wall.a[other], wall.b[other]);
     if (lo <= from + 1e-9 && hi >= to - 1e-9) return static_cast<int>(w);
   }
   return -1;
 }
 
 // Wall coordinate s of a point on the wall's line.
-double WallCoordinate(const Wall& wall, const Eigen::Vector2d& p) { return (p - wall.a).dot(wall.direction()); }
+double WallCoordinate(const Wall& wall, const Eigen::Vector2d& p) {
+  return (p - wall.a).dot(wall.direction());
+}
 
 }  // namespace
 
@@ -74,12 +89,17 @@ bool FloorPlanOptions::Check(std::string* error) const {
     *error = "FloorPlanOptions::" + text;
     return false;
   };
-  if (num_rooms < 1 || num_rooms > 8) return fail("num_rooms = " + std::to_string(num_rooms) + "; violated: 1 <= num_rooms <= 8");
+  if (num_rooms < 1 || num_rooms > 8)
+    return fail("num_rooms = " + std::to_string(num_rooms) + "; violated: 1 <= num_rooms <= 8");
   if (!(min_room_side_m >= 2.0)) return fail("min_room_side_m; violated: min_room_side_m >= 2");
-  if (!(min_room_area_m2 >= min_room_side_m * min_room_side_m) || !(max_room_area_m2 >= min_room_area_m2)) {
-    return fail("min/max_room_area_m2; violated: min_room_side_m^2 <= min_room_area_m2 <= max_room_area_m2");
+  if (!(min_room_area_m2 >= min_room_side_m * min_room_side_m) ||
+      !(max_room_area_m2 >= min_room_area_m2)) {
+    return fail(
+        "min/max_room_area_m2; violated: min_room_side_m^2 <= min_room_area_m2 <= "
+        "max_room_area_m2");
   }
-  if (!(wall_thickness_m > 0 && wall_thickness_m < 0.5)) return fail("wall_thickness_m; violated: 0 < t < 0.5");
+  if (!(wall_thickness_m > 0 && wall_thickness_m < 0.5))
+    return fail("wall_thickness_m; violated: 0 < t < 0.5");
   if (!(min_wall_height_m >= door_height_m + 0.2) || !(max_wall_height_m >= min_wall_height_m)) {
     return fail("min/max_wall_height_m; violated: door_height_m + 0.2 <= min <= max");
   }
@@ -98,11 +118,13 @@ FloorPlan GenerateFloorPlan(const FloorPlanOptions& options, Rng* rng) {
 
   // House rectangle: total area from the room areas, aspect ratio in [1, 1.6].
   double area = 0;
-  for (int r = 0; r < options.num_rooms; ++r) area += rng->Uniform(options.min_room_area_m2, options.max_room_area_m2);
+  for (int r = 0; r < options.num_rooms; ++r)
+    area += rng->Uniform(options.min_room_area_m2, options.max_room_area_m2);
   const double aspect = rng->Uniform(1.0, 1.6);
   double width = std::sqrt(area * aspect), depth = std::sqrt(area / aspect);
   const int min_cells = options.num_rooms >= 4 ? 2 : 1;  // 4+ rooms need two rows of rooms
-  width = std::max(width, options.min_room_side_m * ((options.num_rooms + min_cells - 1) / min_cells));
+  width =
+      std::max(width, options.min_room_side_m * ((options.num_rooms + min_cells - 1) / min_cells));
   depth = std::max(depth, options.min_room_side_m * min_cells);
   plan.bounds = Eigen::AlignedBox2d(Eigen::Vector2d(0, 0), Eigen::Vector2d(width, depth));
   plan.rooms.push_back({plan.bounds, ""});
@@ -128,9 +150,11 @@ FloorPlan GenerateFloorPlan(const FloorPlanOptions& options, Rng* rng) {
     if (best < 0) break;  // no room can be split further
     const Eigen::AlignedBox2d box = plan.rooms[best].box;
     const int axis = box.sizes().x() >= box.sizes().y() ? 0 : 1;
-    const double low = box.min()[axis] + options.min_room_side_m, high = box.max()[axis] - options.min_room_side_m;
+    const double low = box.min()[axis] + options.min_room_side_m,
+                 high = box.max()[axis] - options.min_room_side_m;
     const double mid = 0.5 * (box.min()[axis] + box.max()[axis]);
-    const double cut = std::clamp(rng->Uniform(mid - 0.12 * box.sizes()[axis], mid + 0.12 * box.sizes()[axis]), low, high);
+    const double cut = std::clamp(
+        rng->Uniform(mid - 0.12 * box.sizes()[axis], mid + 0.12 * box.sizes()[axis]), low, high);
     Eigen::AlignedBox2d first = box, second = box;
     first.max()[axis] = cut;
     second.min()[axis] = cut;
@@ -163,13 +187,15 @@ FloorPlan GenerateFloorPlan(const FloorPlanOptions& options, Rng* rng) {
   for (int a = 0; a < static_cast<int>(plan.rooms.size()); ++a) {
     for (int b = a + 1; b < static_cast<int>(plan.rooms.size()); ++b) {
       Adjacency edge{a, b, 0, 0, 0, 0};
-      if (SharedEdge(plan.rooms[a].box, plan.rooms[b].box, &edge.axis, &edge.line, &edge.from, &edge.to) &&
+      if (SharedEdge(
+              plan.rooms[a].box, plan.rooms[b].box, &edge.axis, &edge.line, &edge.from, &edge.to) &&
           edge.to - edge.from >= options.door_width_m + 2 * kDoorMargin) {
         adjacent.push_back(edge);
       }
     }
   }
-  for (size_t i = adjacent.size(); i > 1; --i) std::swap(adjacent[i - 1], adjacent[rng->UniformInt(i)]);
+  for (size_t i = adjacent.size(); i > 1; --i)
+    std::swap(adjacent[i - 1], adjacent[rng->UniformInt(i)]);
   std::vector<int> parent(plan.rooms.size());
   std::iota(parent.begin(), parent.end(), 0);
   auto find = [&](int x) {
@@ -195,7 +221,11 @@ FloorPlan GenerateFloorPlan(const FloorPlanOptions& options, Rng* rng) {
     const double s1 = std::max(WallCoordinate(wall, from_point), WallCoordinate(wall, to_point));
     double s_min = 0;
     if (!PlaceOpening(wall, s0, s1, options.door_width_m, kDoorMargin, rng, &s_min)) continue;
-    wall.openings.push_back({Opening::Kind::kDoor, 1000 + door_count++, s_min, s_min + options.door_width_m, 0.0,
+    wall.openings.push_back({Opening::Kind::kDoor,
+                             1000 + door_count++,
+                             s_min,
+                             s_min + options.door_width_m,
+                             0.0,
                              options.door_height_m});
     Door door;
     door.wall = w;
@@ -214,7 +244,9 @@ FloorPlan GenerateFloorPlan(const FloorPlanOptions& options, Rng* rng) {
       Wall& wall = plan.walls[w];
       const int axis = std::abs(wall.a.x() - wall.b.x()) < 1e-9 ? 0 : 1;
       const double line = wall.a[axis];
-      if (std::abs(room.box.min()[axis] - line) > 1e-9 && std::abs(room.box.max()[axis] - line) > 1e-9) continue;
+      if (std::abs(room.box.min()[axis] - line) > 1e-9 &&
+          std::abs(room.box.max()[axis] - line) > 1e-9)
+        continue;
       if (!rng->Bernoulli(options.window_probability)) continue;
       Eigen::Vector2d p0 = room.box.min(), p1 = room.box.max();
       p0[axis] = p1[axis] = line;
@@ -222,15 +254,22 @@ FloorPlan GenerateFloorPlan(const FloorPlanOptions& options, Rng* rng) {
       const double s1 = std::max(WallCoordinate(wall, p0), WallCoordinate(wall, p1));
       const double window_width = std::min(rng->Uniform(0.8, 1.6), s1 - s0 - 2 * kOpeningMargin);
       double s_min = 0;
-      if (window_width < 0.6 || !PlaceOpening(wall, s0, s1, window_width, kOpeningMargin, rng, &s_min)) continue;
+      if (window_width < 0.6 ||
+          !PlaceOpening(wall, s0, s1, window_width, kOpeningMargin, rng, &s_min))
+        continue;
       const double sill = rng->Uniform(0.8, 1.0);
-      wall.openings.push_back({Opening::Kind::kWindow, 2000 + window_count++, s_min, s_min + window_width, sill,
+      wall.openings.push_back({Opening::Kind::kWindow,
+                               2000 + window_count++,
+                               s_min,
+                               s_min + window_width,
+                               sill,
                                std::min(sill + rng->Uniform(1.0, 1.3), plan.wall_height_m - 0.2)});
     }
   }
   for (Wall& wall : plan.walls) {
-    std::sort(wall.openings.begin(), wall.openings.end(),
-              [](const Opening& x, const Opening& y) { return x.s_min < y.s_min; });
+    std::sort(wall.openings.begin(), wall.openings.end(), [](const Opening& x, const Opening& y) {
+      return x.s_min < y.s_min;
+    });
   }
   return plan;
 }

@@ -1,27 +1,26 @@
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
 
-#include <string>
-#include <vector>
-
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <string>
+#include <vector>
 
 #include "util/random.h"
 
 namespace nbv::scene_gen {
 
 struct FloorPlanOptions {
-  int num_rooms = 3;                 // rooms on the plan, [1, 8]
-  double min_room_side_m = 2.8;      // no room is narrower
-  double min_room_area_m2 = 12.0;    // room areas are drawn in [min, max]
+  int num_rooms = 3;               // rooms on the plan, [1, 8]
+  double min_room_side_m = 2.8;    // no room is narrower
+  double min_room_area_m2 = 12.0;  // room areas are drawn in [min, max]
   double max_room_area_m2 = 22.0;
   double wall_thickness_m = 0.10;
-  double min_wall_height_m = 2.5;    // ceiling height is drawn in [min, max]
+  double min_wall_height_m = 2.5;  // ceiling height is drawn in [min, max]
   double max_wall_height_m = 2.9;
-  double door_width_m = 1.1;         // wide enough to walk through with 0.3 m camera clearance
+  double door_width_m = 1.1;  // wide enough to walk through with 0.3 m camera clearance
   double door_height_m = 2.1;
-  double window_probability = 0.7;   // per exterior wall of a room
+  double window_probability = 0.7;  // per exterior wall of a room
 
   bool Check(std::string* error) const;
 };

@@ -1,11 +1,10 @@
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
 
-#include <string>
-#include <vector>
-
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <string>
+#include <vector>
 
 #include "geometry/rigid3d.h"
 #include "scene_gen/mesh_builder.h"
@@ -22,7 +21,19 @@ struct SceneObject {
   Eigen::AlignedBox3d box_in_object;
 };
 
-enum class FurnitureKind { kTable, kCoffeeTable, kDesk, kChair, kSofa, kBed, kShelf, kCabinet, kLamp, kPlant, kBoxes };
+enum class FurnitureKind {
+  kTable,
+  kCoffeeTable,
+  kDesk,
+  kChair,
+  kSofa,
+  kBed,
+  kShelf,
+  kCabinet,
+  kLamp,
+  kPlant,
+  kBoxes
+};
 std::string ToString(FurnitureKind kind);
 
 // Sizes of one piece of furniture, drawn from realistic ranges. Object frame: origin at the
@@ -42,7 +53,11 @@ struct FurnitureDetail {
 
 // Builds the furniture at T_world_object into the mesh, with small items on its surfaces, and
 // appends the objects (the furniture first, then its items) with consecutive uids.
-void BuildFurniture(const FurnitureSpec& spec, const geometry::Rigid3d& T_world_object, const FurnitureDetail& detail,
-                    MeshBuilder* builder, Rng* rng, std::vector<SceneObject>* objects);
+void BuildFurniture(const FurnitureSpec& spec,
+                    const geometry::Rigid3d& T_world_object,
+                    const FurnitureDetail& detail,
+                    MeshBuilder* builder,
+                    Rng* rng,
+                    std::vector<SceneObject>* objects);
 
 }  // namespace nbv::scene_gen

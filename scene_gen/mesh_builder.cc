@@ -1,10 +1,9 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "scene_gen/mesh_builder.h"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
-
-#include <Eigen/Geometry>
 
 namespace nbv::scene_gen {
 
@@ -24,8 +23,12 @@ void MeshBuilder::AddTriangle(uint32_t a, uint32_t b, uint32_t c, Material mater
   face_materials_.push_back(material);
 }
 
-void MeshBuilder::AddGrid(const Eigen::Vector3d& origin, const Eigen::Vector3d& u, const Eigen::Vector3d& v, int nu,
-                          int nv, Material material) {
+void MeshBuilder::AddGrid(const Eigen::Vector3d& origin,
+                          const Eigen::Vector3d& u,
+                          const Eigen::Vector3d& v,
+                          int nu,
+                          int nv,
+                          Material material) {
   const uint32_t first = static_cast<uint32_t>(mesh_.vertices.size());
   for (int j = 0; j <= nv; ++j) {
     for (int i = 0; i <= nu; ++i) AddVertex(origin + u * (double(i) / nu) + v * (double(j) / nv));
@@ -39,17 +42,29 @@ void MeshBuilder::AddGrid(const Eigen::Vector3d& origin, const Eigen::Vector3d& 
   }
 }
 
-void MeshBuilder::AddQuad(const Eigen::Vector3d& origin, const Eigen::Vector3d& u, const Eigen::Vector3d& v,
-                          double max_edge_m, Material material) {
-  AddGrid(origin, u, v, Subdivisions(u.norm(), max_edge_m), Subdivisions(v.norm(), max_edge_m), material);
+void MeshBuilder::AddQuad(const Eigen::Vector3d& origin,
+                          const Eigen::Vector3d& u,
+                          const Eigen::Vector3d& v,
+                          double max_edge_m,
+                          Material material) {
+  AddGrid(origin,
+          u,
+          v,
+          Subdivisions(u.norm(), max_edge_m),
+          Subdivisions(v.norm(), max_edge_m),
+          material);
 }
 
-void MeshBuilder::AddBox(const geometry::Rigid3d& T_world_local, const Eigen::Vector3d& min,
-                         const Eigen::Vector3d& max, double max_edge_m, Material material) {
+void MeshBuilder::AddBox(const geometry::Rigid3d& T_world_local,
+                         const Eigen::Vector3d& min,
+                         const Eigen::Vector3d& max,
+                         double max_edge_m,
+                         Material material) {
   const Eigen::Vector3d size = max - min;
   const Eigen::Matrix3d R = T_world_local.RotationMatrix();
   const Eigen::Vector3d axis[3] = {R.col(0) * size.x(), R.col(1) * size.y(), R.col(2) * size.z()};
-  const int n[3] = {Subdivisions(size.x(), max_edge_m), Subdivisions(size.y(), max_edge_m),
+  const int n[3] = {Subdivisions(size.x(), max_edge_m),
+                    Subdivisions(size.y(), max_edge_m),
                     Subdivisions(size.z(), max_edge_m)};
   const Eigen::Vector3d corner = T_world_local * min;
   // Each pair of opposite faces, wound so that normals point outwards.
@@ -62,27 +77,37 @@ void MeshBuilder::AddBox(const geometry::Rigid3d& T_world_local, const Eigen::Ve
   for (int k = 0; k < 3; ++k) {
     const int i = (k + 1) % 3, j = (k + 2) % 3;
     for (int corner_bits = 0; corner_bits < 4; ++corner_bits) {
-      const Eigen::Vector3d start = corner + ((corner_bits & 1) ? axis[i] : Eigen::Vector3d::Zero()) +
+      const Eigen::Vector3d start = corner +
+                                    ((corner_bits & 1) ? axis[i] : Eigen::Vector3d::Zero()) +
                                     ((corner_bits & 2) ? axis[j] : Eigen::Vector3d::Zero());
       feature_edges_.push_back({start, start + axis[k]});
     }
   }
 }
 
-void MeshBuilder::AddFrustum(const geometry::Rigid3d& T_world_local, double radius_bottom, double radius_top,
-                             double z_min, double z_max, int segments, double max_edge_m, Material material) {
+void MeshBuilder::AddFrustum(const geometry::Rigid3d& T_world_local,
+                             double radius_bottom,
+                             double radius_top,
+                             double z_min,
+                             double z_max,
+                             int segments,
+                             double max_edge_m,
+                             Material material) {
   const int rings = Subdivisions(z_max - z_min, max_edge_m);
   const uint32_t first = static_cast<uint32_t>(mesh_.vertices.size());
   auto rim = [&](int ring, int s) {
     const double t = double(ring) / rings;
     const double radius = radius_bottom + t * (radius_top - radius_bottom);
     const double angle = 2.0 * M_PI * s / segments;
-    return Eigen::Vector3d(radius * std::cos(angle), radius * std::sin(angle), z_min + t * (z_max - z_min));
+    return Eigen::Vector3d(
+        radius * std::cos(angle), radius * std::sin(angle), z_min + t * (z_max - z_min));
   };
   for (int ring = 0; ring <= rings; ++ring) {
     for (int s = 0; s < segments; ++s) AddVertex(T_world_local * rim(ring, s));
   }
-  auto index = [&](int ring, int s) { return first + static_cast<uint32_t>(ring * segments + (s % segments)); };
+  auto index = [&](int ring, int s) {
+    return first + static_cast<uint32_t>(ring * segments + (s % segments));
+  };
   for (int ring = 0; ring < rings; ++ring) {
     for (int s = 0; s < segments; ++s) {
       AddTriangle(index(ring, s), index(ring, s + 1), index(ring + 1, s + 1), material);
@@ -100,7 +125,10 @@ void MeshBuilder::AddFrustum(const geometry::Rigid3d& T_world_local, double radi
   }
 }
 
-void MeshBuilder::AddSphere(const Eigen::Vector3d& centre, double radius, int segments, Material material) {
+void MeshBuilder::AddSphere(const Eigen::Vector3d& centre,
+                            double radius,
+                            int segments,
+                            Material material) {
   const int rings = std::max(3, segments / 2);
   const uint32_t north = AddVertex(centre + Eigen::Vector3d(0, 0, radius));
   const uint32_t first = static_cast<uint32_t>(mesh_.vertices.size());
@@ -109,11 +137,14 @@ void MeshBuilder::AddSphere(const Eigen::Vector3d& centre, double radius, int se
     for (int s = 0; s < segments; ++s) {
       const double azimuth = 2.0 * M_PI * s / segments;
       AddVertex(centre + radius * Eigen::Vector3d(std::sin(polar) * std::cos(azimuth),
-                                                  std::sin(polar) * std::sin(azimuth), std::cos(polar)));
+                                                  std::sin(polar) * std::sin(azimuth),
+                                                  std::cos(polar)));
     }
   }
   const uint32_t south = AddVertex(centre - Eigen::Vector3d(0, 0, radius));
-  auto index = [&](int ring, int s) { return first + static_cast<uint32_t>((ring - 1) * segments + (s % segments)); };
+  auto index = [&](int ring, int s) {
+    return first + static_cast<uint32_t>((ring - 1) * segments + (s % segments));
+  };
   for (int s = 0; s < segments; ++s) {
     AddTriangle(north, index(1, s), index(1, s + 1), material);
     AddTriangle(south, index(rings - 1, s + 1), index(rings - 1, s), material);

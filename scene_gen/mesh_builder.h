@@ -1,10 +1,9 @@
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "geometry/rigid3d.h"
 #include "geometry/triangle_mesh.h"
@@ -29,14 +28,26 @@ class MeshBuilder {
   MeshBuilder() = default;
 
   // Box [min, max] in a local frame placed by T_world_local.
-  void AddBox(const geometry::Rigid3d& T_world_local, const Eigen::Vector3d& min, const Eigen::Vector3d& max,
-              double max_edge_m, Material material);
+  void AddBox(const geometry::Rigid3d& T_world_local,
+              const Eigen::Vector3d& min,
+              const Eigen::Vector3d& max,
+              double max_edge_m,
+              Material material);
   // Frustum of a cone around the local +Z axis (radius_bottom at z_min, radius_top at z_max),
   // with caps; a cylinder when both radii are equal.
-  void AddFrustum(const geometry::Rigid3d& T_world_local, double radius_bottom, double radius_top, double z_min,
-                  double z_max, int segments, double max_edge_m, Material material);
+  void AddFrustum(const geometry::Rigid3d& T_world_local,
+                  double radius_bottom,
+                  double radius_top,
+                  double z_min,
+                  double z_max,
+                  int segments,
+                  double max_edge_m,
+                  Material material);
   // A flat rectangle origin + a u + b v (a, b in [0, 1]); one-sided geometry, normal u x v.
-  void AddQuad(const Eigen::Vector3d& origin, const Eigen::Vector3d& u, const Eigen::Vector3d& v, double max_edge_m,
+  void AddQuad(const Eigen::Vector3d& origin,
+               const Eigen::Vector3d& u,
+               const Eigen::Vector3d& v,
+               double max_edge_m,
                Material material);
   // UV sphere.
   void AddSphere(const Eigen::Vector3d& centre, double radius, int segments, Material material);
@@ -47,7 +58,11 @@ class MeshBuilder {
 
  private:
   // A grid quad origin + [0,1]^2 (u, v) subdivided into nu x nv cells.
-  void AddGrid(const Eigen::Vector3d& origin, const Eigen::Vector3d& u, const Eigen::Vector3d& v, int nu, int nv,
+  void AddGrid(const Eigen::Vector3d& origin,
+               const Eigen::Vector3d& u,
+               const Eigen::Vector3d& v,
+               int nu,
+               int nv,
                Material material);
   uint32_t AddVertex(const Eigen::Vector3d& p);
   void AddTriangle(uint32_t a, uint32_t b, uint32_t c, Material material);

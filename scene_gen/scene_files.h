@@ -14,7 +14,8 @@ namespace nbv::scene_gen {
 // Writers for the ASE / ADT files of a generated scene (formats in docs/file_formats.md). Each
 // writes atomically and formats numbers with fixed precision, so output bytes are deterministic.
 void WriteTrajectoryCsv(const std::string& path, const std::vector<DeviceFrame>& frames);
-void WriteSemidensePointsCsv(const std::string& path, const std::vector<aria::SemidensePoint>& points);
+void WriteSemidensePointsCsv(const std::string& path,
+                             const std::vector<aria::SemidensePoint>& points);
 void WriteObservationsCsv(const std::string& path, const aria::Observations& observations);
 // scene_objects.csv, 3d_bounding_box.csv and object_instances_to_classes.json into directory.
 void WriteObjectFiles(const std::string& directory, const std::vector<SceneObject>& objects);

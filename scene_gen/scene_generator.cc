@@ -4,9 +4,8 @@
 #include <unistd.h>
 
 #include <filesystem>
-#include <stdexcept>
-
 #include <nlohmann/json.hpp>
+#include <stdexcept>
 
 #include "aria/calibration.h"
 #include "geometry/mesh_raycaster.h"
@@ -29,7 +28,9 @@ constexpr int kMaxWalkAttempts = 6;
 // Removes a directory tree on destruction unless released.
 class TemporaryDirectory {
  public:
-  explicit TemporaryDirectory(fs::path path) : path_(std::move(path)) { fs::create_directories(path_); }
+  explicit TemporaryDirectory(fs::path path) : path_(std::move(path)) {
+    fs::create_directories(path_);
+  }
   ~TemporaryDirectory() {
     if (!path_.empty()) {
       std::error_code ignored;
@@ -43,11 +44,15 @@ class TemporaryDirectory {
   fs::path path_;
 };
 
-bool WalkKeepsClearance(const std::vector<DeviceFrame>& frames, const geometry::MeshRaycaster& raycaster,
-                        const FloorPlan& plan, double clearance) {
+bool WalkKeepsClearance(const std::vector<DeviceFrame>& frames,
+                        const geometry::MeshRaycaster& raycaster,
+                        const FloorPlan& plan,
+                        double clearance) {
   for (const DeviceFrame& frame : frames) {
     const Eigen::Vector3d& p = frame.T_world_device.translation;
-    if (!plan.bounds.contains(Eigen::Vector2d(p.x(), p.y())) || p.z() <= 0 || p.z() >= plan.wall_height_m) return false;
+    if (!plan.bounds.contains(Eigen::Vector2d(p.x(), p.y())) || p.z() <= 0 ||
+        p.z() >= plan.wall_height_m)
+      return false;
     if (raycaster.Distance(p) < clearance) return false;
   }
   return true;
@@ -57,33 +62,52 @@ nlohmann::json OptionsJson(const SceneGeneratorOptions& o) {
   const FloorPlanOptions& f = o.layout.floor_plan;
   const WalkOptions& w = o.walk;
   const SlamOptions& s = o.slam;
-  return {
-      {"floor_plan",
-       {{"num_rooms", f.num_rooms}, {"min_room_side_m", f.min_room_side_m}, {"min_room_area_m2", f.min_room_area_m2},
-        {"max_room_area_m2", f.max_room_area_m2}, {"wall_thickness_m", f.wall_thickness_m},
-        {"min_wall_height_m", f.min_wall_height_m}, {"max_wall_height_m", f.max_wall_height_m},
-        {"door_width_m", f.door_width_m}, {"door_height_m", f.door_height_m},
-        {"window_probability", f.window_probability}}},
-      {"layout",
-       {{"object_max_edge_m", o.layout.furniture.max_edge_m}, {"clutter", o.layout.furniture.clutter},
-        {"wall_max_edge_m", o.layout.wall_max_edge_m}, {"door_clearance_m", o.layout.door_clearance_m}}},
-      {"walk",
-       {{"duration_s", w.duration_s}, {"frame_rate_hz", w.frame_rate_hz}, {"min_eye_height_m", w.min_eye_height_m},
-        {"max_eye_height_m", w.max_eye_height_m}, {"walking_speed_mps", w.walking_speed_mps},
-        {"clearance_m", w.clearance_m}, {"planning_margin_m", w.planning_margin_m},
-        {"grid_resolution_m", w.grid_resolution_m}, {"look_around_deg", w.look_around_deg},
-        {"pause_probability", w.pause_probability}}},
-      {"slam",
-       {{"wall_density_per_m2", s.wall_density_per_m2}, {"floor_density_per_m2", s.floor_density_per_m2},
-        {"ceiling_density_per_m2", s.ceiling_density_per_m2}, {"furniture_density_per_m2", s.furniture_density_per_m2},
-        {"clutter_density_per_m2", s.clutter_density_per_m2}, {"edge_spacing_m", s.edge_spacing_m},
-        {"max_range_m", s.max_range_m}, {"max_incidence_deg", s.max_incidence_deg},
-        {"detection_probability", s.detection_probability}, {"max_observations_per_image", s.max_observations_per_image},
-        {"mean_track_length", s.mean_track_length},
-        {"min_observations", s.min_observations}, {"min_baseline_m", s.min_baseline_m},
-        {"dist_std_base_m", s.dist_std_base_m}, {"dist_std_per_m2", s.dist_std_per_m2},
-        {"lateral_std_m", s.lateral_std_m}, {"pixel_noise_px", s.pixel_noise_px}}},
-      {"depth_images", o.depth_images}};
+  return {{"floor_plan",
+           {{"num_rooms", f.num_rooms},
+            {"min_room_side_m", f.min_room_side_m},
+            {"min_room_area_m2", f.min_room_area_m2},
+            {"max_room_area_m2", f.max_room_area_m2},
+            {"wall_thickness_m", f.wall_thickness_m},
+            {"min_wall_height_m", f.min_wall_height_m},
+            {"max_wall_height_m", f.max_wall_height_m},
+            {"door_width_m", f.door_width_m},
+            {"door_height_m", f.door_height_m},
+            {"window_probability", f.window_probability}}},
+          {"layout",
+           {{"object_max_edge_m", o.layout.furniture.max_edge_m},
+            {"clutter", o.layout.furniture.clutter},
+            {"wall_max_edge_m", o.layout.wall_max_edge_m},
+            {"door_clearance_m", o.layout.door_clearance_m}}},
+          {"walk",
+           {{"duration_s", w.duration_s},
+            {"frame_rate_hz", w.frame_rate_hz},
+            {"min_eye_height_m", w.min_eye_height_m},
+            {"max_eye_height_m", w.max_eye_height_m},
+            {"walking_speed_mps", w.walking_speed_mps},
+            {"clearance_m", w.clearance_m},
+            {"planning_margin_m", w.planning_margin_m},
+            {"grid_resolution_m", w.grid_resolution_m},
+            {"look_around_deg", w.look_around_deg},
+            {"pause_probability", w.pause_probability}}},
+          {"slam",
+           {{"wall_density_per_m2", s.wall_density_per_m2},
+            {"floor_density_per_m2", s.floor_density_per_m2},
+            {"ceiling_density_per_m2", s.ceiling_density_per_m2},
+            {"furniture_density_per_m2", s.furniture_density_per_m2},
+            {"clutter_density_per_m2", s.clutter_density_per_m2},
+            {"edge_spacing_m", s.edge_spacing_m},
+            {"max_range_m", s.max_range_m},
+            {"max_incidence_deg", s.max_incidence_deg},
+            {"detection_probability", s.detection_probability},
+            {"max_observations_per_image", s.max_observations_per_image},
+            {"mean_track_length", s.mean_track_length},
+            {"min_observations", s.min_observations},
+            {"min_baseline_m", s.min_baseline_m},
+            {"dist_std_base_m", s.dist_std_base_m},
+            {"dist_std_per_m2", s.dist_std_per_m2},
+            {"lateral_std_m", s.lateral_std_m},
+            {"pixel_noise_px", s.pixel_noise_px}}},
+          {"depth_images", o.depth_images}};
 }
 
 }  // namespace
@@ -96,7 +120,10 @@ std::vector<CameraCalibration> SyntheticRigCameras() {
   const CameraCalibration rgb = aria::AseRgbCalibration();
   // Gen1-like SLAM cameras: 640x480 fisheye with a 1.4 rad half field of view.
   const geometry::CameraModel slam_model = geometry::CameraModel::Fisheye624(
-      {241.0, 319.5, 239.5, 0.02, -0.01, 0.005, 0.0, 0.0, 0.0, 0.0005, -0.0003, 0.0, 0.0, 0.0, 0.0}, 640, 480, 330.0,
+      {241.0, 319.5, 239.5, 0.02, -0.01, 0.005, 0.0, 0.0, 0.0, 0.0005, -0.0003, 0.0, 0.0, 0.0, 0.0},
+      640,
+      480,
+      330.0,
       1.4);
   CameraCalibration left;
   left.label = "camera-slam-left";
@@ -111,11 +138,14 @@ std::vector<CameraCalibration> SyntheticRigCameras() {
   return {rgb, left, right};
 }
 
-GeneratedScene GenerateScene(const SceneGeneratorOptions& options, uint64_t seed, const std::string& directory) {
+GeneratedScene GenerateScene(const SceneGeneratorOptions& options,
+                             uint64_t seed,
+                             const std::string& directory) {
   std::string error;
   if (!options.Check(&error)) throw ConfigError(error);
   const fs::path target = fs::absolute(directory).lexically_normal();
-  if (fs::exists(target)) throw std::runtime_error(target.string() + " exists already; not overwriting it");
+  if (fs::exists(target))
+    throw std::runtime_error(target.string() + " exists already; not overwriting it");
   GeneratedScene summary;
   summary.scene_id = target.filename().string();
   summary.directory = target.string();
@@ -126,7 +156,8 @@ GeneratedScene GenerateScene(const SceneGeneratorOptions& options, uint64_t seed
   const geometry::MeshRaycaster raycaster(mesh);
   const std::vector<CameraCalibration> cameras = SyntheticRigCameras();
   // The walker's gaze is the RGB axis; the device (camera-slam-left) is turned from it.
-  const Rigid3d T_head_device(cameras[0].T_device_camera.rotation.conjugate(), Eigen::Vector3d::Zero());
+  const Rigid3d T_head_device(cameras[0].T_device_camera.rotation.conjugate(),
+                              Eigen::Vector3d::Zero());
 
   std::vector<DeviceFrame> frames;
   for (int attempt = 0; attempt < kMaxWalkAttempts && frames.empty(); ++attempt) {
@@ -135,16 +166,20 @@ GeneratedScene GenerateScene(const SceneGeneratorOptions& options, uint64_t seed
     for (const WalkFrame& walk : PlanWalk(scene, options.walk, &walk_rng)) {
       candidate.push_back({walk.timestamp_us, walk.T_world_head * T_head_device});
     }
-    if (WalkKeepsClearance(candidate, raycaster, scene.plan, options.walk.clearance_m)) frames = candidate;
+    if (WalkKeepsClearance(candidate, raycaster, scene.plan, options.walk.clearance_m))
+      frames = candidate;
   }
   if (frames.empty()) {
     throw std::runtime_error("seed " + std::to_string(seed) + ": no walk keeping " +
-                             std::to_string(options.walk.clearance_m) + " m clearance; try another seed");
+                             std::to_string(options.walk.clearance_m) +
+                             " m clearance; try another seed");
   }
   const std::vector<CameraCalibration> slam_cameras(cameras.begin() + 1, cameras.end());
-  const SlamResult slam = SimulateSlam(scene.builder, raycaster, frames, slam_cameras, options.slam, DeriveSeed(seed, 2));
+  const SlamResult slam = SimulateSlam(
+      scene.builder, raycaster, frames, slam_cameras, options.slam, DeriveSeed(seed, 2));
 
-  const fs::path temporary_path = target.parent_path() / (target.filename().string() + ".tmp." + std::to_string(::getpid()));
+  const fs::path temporary_path =
+      target.parent_path() / (target.filename().string() + ".tmp." + std::to_string(::getpid()));
   fs::remove_all(temporary_path);
   TemporaryDirectory temporary(temporary_path);
   const std::string out = temporary.path().string();
@@ -167,17 +202,21 @@ GeneratedScene GenerateScene(const SceneGeneratorOptions& options, uint64_t seed
   summary.candidate_features = static_cast<size_t>(slam.candidate_features);
   summary.points = slam.points.size();
   summary.observations = slam.observations.rows.size();
-  const nlohmann::json description = {
-      {"generator", "nbv_sim"},
-      {"version", kGeneratorVersion},
-      {"seed", seed},
-      {"scene_id", summary.scene_id},
-      {"parameters", OptionsJson(options)},
-      {"counts",
-       {{"rooms", scene.plan.rooms.size()}, {"doors", scene.plan.doors.size()}, {"mesh_vertices", summary.mesh_vertices},
-        {"mesh_faces", summary.mesh_faces}, {"objects", summary.objects}, {"frames", summary.frames},
-        {"candidate_features", summary.candidate_features}, {"points", summary.points},
-        {"observations", summary.observations}}}};
+  const nlohmann::json description = {{"generator", "nbv_sim"},
+                                      {"version", kGeneratorVersion},
+                                      {"seed", seed},
+                                      {"scene_id", summary.scene_id},
+                                      {"parameters", OptionsJson(options)},
+                                      {"counts",
+                                       {{"rooms", scene.plan.rooms.size()},
+                                        {"doors", scene.plan.doors.size()},
+                                        {"mesh_vertices", summary.mesh_vertices},
+                                        {"mesh_faces", summary.mesh_faces},
+                                        {"objects", summary.objects},
+                                        {"frames", summary.frames},
+                                        {"candidate_features", summary.candidate_features},
+                                        {"points", summary.points},
+                                        {"observations", summary.observations}}}};
   WriteFileAtomically(out + "/scene.json", description.dump(2) + "\n");
 
   fs::rename(temporary.path(), target);

@@ -41,6 +41,8 @@ std::vector<geometry::CameraCalibration> SyntheticRigCameras();
 // ase_scene_language.txt, scene.json and optionally depth/. The scene is built in a temporary
 // sibling directory and renamed into place when complete, so `directory` either holds a
 // complete scene or does not exist. Throws if `directory` exists.
-GeneratedScene GenerateScene(const SceneGeneratorOptions& options, uint64_t seed, const std::string& directory);
+GeneratedScene GenerateScene(const SceneGeneratorOptions& options,
+                             uint64_t seed,
+                             const std::string& directory);
 
 }  // namespace nbv::scene_gen

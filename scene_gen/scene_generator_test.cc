@@ -1,9 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "scene_gen/scene_generator.h"
 
-#include <catch2/catch.hpp>
-
 #include <algorithm>
+#include <catch2/catch.hpp>
 #include <filesystem>
 #include <map>
 #include <unordered_map>
@@ -107,12 +106,15 @@ TEST_CASE("nbv_sim scene: semi-dense points lie on the mesh within their noise",
   CHECK(distances[distances.size() / 2] < 0.02);
   CHECK(outside_noise <= static_cast<int>(scene.points.size() / 1000));
   // inv_dist_std mostly below 0.01, as in real MPS output.
-  const auto low = std::count_if(scene.points.begin(), scene.points.end(),
-                                 [](const aria::SemidensePoint& p) { return p.inv_dist_std < 0.01f; });
+  const auto low =
+      std::count_if(scene.points.begin(), scene.points.end(), [](const aria::SemidensePoint& p) {
+        return p.inv_dist_std < 0.01f;
+      });
   CHECK(low > 0.9 * scene.points.size());
 }
 
-TEST_CASE("nbv_sim scene: every observation projects back to its point within a pixel", "[scene_gen]") {
+TEST_CASE("nbv_sim scene: every observation projects back to its point within a pixel",
+          "[scene_gen]") {
   const aria::AriaScene scene = aria::LoadAriaScene(SharedScene());
   std::map<std::string, const geometry::CameraCalibration*> camera_of;
   for (const auto& camera : scene.cameras) camera_of[camera.serial_number] = &camera;
@@ -122,8 +124,10 @@ TEST_CASE("nbv_sim scene: every observation projects back to its point within a 
   for (const auto& point : scene.points) point_of[point.uid] = point.p_world;
   double worst = 0;
   for (const auto& row : scene.observations.rows) {
-    const geometry::CameraCalibration* camera = camera_of.at(scene.observations.camera_serials[row.camera]);
-    const geometry::Rigid3d T_camera_world = (pose_at.at(row.timestamp_us) * camera->T_device_camera).Inverse();
+    const geometry::CameraCalibration* camera =
+        camera_of.at(scene.observations.camera_serials[row.camera]);
+    const geometry::Rigid3d T_camera_world =
+        (pose_at.at(row.timestamp_us) * camera->T_device_camera).Inverse();
     const auto uv = camera->model.Project(T_camera_world * point_of.at(row.uid));
     REQUIRE(uv.has_value());
     worst = std::max(worst, (*uv - Eigen::Vector2d(row.u, row.v)).norm());
@@ -131,7 +135,8 @@ TEST_CASE("nbv_sim scene: every observation projects back to its point within a 
   CHECK(worst < 1.0);
 }
 
-TEST_CASE("nbv_sim scene: same seed gives the same bytes for any thread count; seeds differ", "[scene_gen]") {
+TEST_CASE("nbv_sim scene: same seed gives the same bytes for any thread count; seeds differ",
+          "[scene_gen]") {
   testing::TempDir dir;
   GenerateScene(SmallScene(1), 11, dir.File("11"));
   for (const auto& entry : fs::directory_iterator(SharedScene())) {
@@ -140,12 +145,15 @@ TEST_CASE("nbv_sim scene: same seed gives the same bytes for any thread count; s
     CHECK(ReadFile(entry.path().string()) == ReadFile(dir.File("11/" + name)));
   }
   GenerateScene(SmallScene(), 12, dir.File("12"));
-  CHECK(ReadFile(dir.File("12/ase_scene_language.txt")) != ReadFile(dir.File("11/ase_scene_language.txt")));
+  CHECK(ReadFile(dir.File("12/ase_scene_language.txt")) !=
+        ReadFile(dir.File("11/ase_scene_language.txt")));
   CHECK(ReadFile(dir.File("12/trajectory.csv")) != ReadFile(dir.File("11/trajectory.csv")));
-  CHECK_THROWS_WITH(GenerateScene(SmallScene(), 12, dir.File("12")), Catch::Contains("exists already"));
+  CHECK_THROWS_WITH(GenerateScene(SmallScene(), 12, dir.File("12")),
+                    Catch::Contains("exists already"));
   // Nothing half-written is left next to the scenes.
   int entries = 0;
-  for (const auto& entry : fs::directory_iterator(dir.path())) entries += entry.is_directory() ? 1 : 0;
+  for (const auto& entry : fs::directory_iterator(dir.path()))
+    entries += entry.is_directory() ? 1 : 0;
   CHECK(entries == 2);
 }
 

@@ -1,10 +1,9 @@
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
 
+#include <Eigen/Geometry>
 #include <string>
 #include <vector>
-
-#include <Eigen/Geometry>
 
 #include "scene_gen/floor_plan.h"
 #include "scene_gen/furniture.h"
@@ -16,8 +15,8 @@ namespace nbv::scene_gen {
 struct SceneLayoutOptions {
   FloorPlanOptions floor_plan;
   FurnitureDetail furniture;
-  double wall_max_edge_m = 1.0;  // walls, floor and ceiling: few large faces
-  double door_clearance_m = 1.0; // no furniture this deep on either side of a door
+  double wall_max_edge_m = 1.0;   // walls, floor and ceiling: few large faces
+  double door_clearance_m = 1.0;  // no furniture this deep on either side of a door
 
   bool Check(std::string* error) const;
 };
@@ -25,9 +24,10 @@ struct SceneLayoutOptions {
 // The static geometry of a generated scene.
 struct SceneGeometry {
   FloorPlan plan;
-  MeshBuilder builder;                           // mesh, per-face materials, feature edges
-  std::vector<SceneObject> objects;              // furniture and items
-  std::vector<Eigen::AlignedBox2d> footprints;   // floor footprints of the furniture (walking obstacles)
+  MeshBuilder builder;               // mesh, per-face materials, feature edges
+  std::vector<SceneObject> objects;  // furniture and items
+  std::vector<Eigen::AlignedBox2d>
+      footprints;  // floor footprints of the furniture (walking obstacles)
 };
 
 // Lays out walls (with door and window openings), floor, ceiling and furniture: pieces that go

@@ -6,8 +6,8 @@
 #include <tuple>
 
 #include "util/errors.h"
-#include "util/random.h"
 #include "util/parallel.h"
+#include "util/random.h"
 
 namespace nbv::scene_gen {
 namespace {
@@ -27,15 +27,17 @@ double ValueNoise(const Vector3d& p) {
   const Eigen::Vector3d f = p - floor;
   const Eigen::Vector3d w = f.array() * f.array() * (3.0 - 2.0 * f.array());
   auto lattice = [&](int dx, int dy, int dz) {
-    uint64_t key = static_cast<uint64_t>(static_cast<int64_t>(floor.x()) + dx) * 0x9E3779B97F4A7C15ull ^
-                   static_cast<uint64_t>(static_cast<int64_t>(floor.y()) + dy) * 0xC2B2AE3D27D4EB4Full ^
-                   static_cast<uint64_t>(static_cast<int64_t>(floor.z()) + dz) * 0x165667B19E3779F9ull;
+    uint64_t key =
+        static_cast<uint64_t>(static_cast<int64_t>(floor.x()) + dx) * 0x9E3779B97F4A7C15ull ^
+        static_cast<uint64_t>(static_cast<int64_t>(floor.y()) + dy) * 0xC2B2AE3D27D4EB4Full ^
+        static_cast<uint64_t>(static_cast<int64_t>(floor.z()) + dz) * 0x165667B19E3779F9ull;
     return static_cast<double>(Rng::SplitMix64(&key) >> 11) * 0x1.0p-53;
   };
   double value = 0;
   for (int corner = 0; corner < 8; ++corner) {
     const int dx = corner & 1, dy = (corner >> 1) & 1, dz = (corner >> 2) & 1;
-    value += lattice(dx, dy, dz) * (dx ? w.x() : 1 - w.x()) * (dy ? w.y() : 1 - w.y()) * (dz ? w.z() : 1 - w.z());
+    value += lattice(dx, dy, dz) * (dx ? w.x() : 1 - w.x()) * (dy ? w.y() : 1 - w.y()) *
+             (dz ? w.z() : 1 - w.z());
   }
   return value;
 }
@@ -45,22 +47,28 @@ double TextureStrength(const Vector3d& p, double frequency) {
   constexpr double kStep = 0.05;
   const Vector3d q = p * frequency;
   const double centre = ValueNoise(q);
-  const Vector3d gradient(ValueNoise(q + Vector3d(kStep, 0, 0)) - centre, ValueNoise(q + Vector3d(0, kStep, 0)) - centre,
+  const Vector3d gradient(ValueNoise(q + Vector3d(kStep, 0, 0)) - centre,
+                          ValueNoise(q + Vector3d(0, kStep, 0)) - centre,
                           ValueNoise(q + Vector3d(0, 0, kStep)) - centre);
   return std::min(1.0, 2.5 * gradient.norm() / kStep);
 }
 
-std::vector<Feature> SampleFeatures(const MeshBuilder& geometry, const SlamOptions& options, Rng* rng) {
+std::vector<Feature> SampleFeatures(const MeshBuilder& geometry,
+                                    const SlamOptions& options,
+                                    Rng* rng) {
   const geometry::TriangleMesh& mesh = geometry.mesh();
-  const double density[kNumMaterials] = {options.wall_density_per_m2, options.floor_density_per_m2,
-                                         options.ceiling_density_per_m2, options.furniture_density_per_m2,
+  const double density[kNumMaterials] = {options.wall_density_per_m2,
+                                         options.floor_density_per_m2,
+                                         options.ceiling_density_per_m2,
+                                         options.furniture_density_per_m2,
                                          options.clutter_density_per_m2};
   const double frequency[kNumMaterials] = {1.5, 3.0, 1.0, 6.0, 10.0};  // texture features per metre
   std::vector<Feature> features;
   for (size_t f = 0; f < mesh.num_faces(); ++f) {
     const int material = static_cast<int>(geometry.face_materials()[f]);
     const double expected = mesh.FaceArea(f) * density[material];
-    const int count = static_cast<int>(expected) + (rng->Bernoulli(expected - std::floor(expected)) ? 1 : 0);
+    const int count =
+        static_cast<int>(expected) + (rng->Bernoulli(expected - std::floor(expected)) ? 1 : 0);
     const Vector3d a = mesh.vertices[mesh.faces[f][0]].cast<double>();
     const Vector3d b = mesh.vertices[mesh.faces[f][1]].cast<double>();
     const Vector3d c = mesh.vertices[mesh.faces[f][2]].cast<double>();
@@ -94,10 +102,13 @@ struct RawObservation {
 
 // Every (feature, camera) that frame `frame` could track: in view, in range, not grazing,
 // unoccluded and detected.
-std::vector<RawObservation> ObserveFrame(const std::vector<Feature>& features, const geometry::MeshRaycaster& raycaster,
-                                         const DeviceFrame& frame, int frame_index,
+std::vector<RawObservation> ObserveFrame(const std::vector<Feature>& features,
+                                         const geometry::MeshRaycaster& raycaster,
+                                         const DeviceFrame& frame,
+                                         int frame_index,
                                          const std::vector<geometry::CameraCalibration>& cameras,
-                                         const SlamOptions& options, uint64_t seed) {
+                                         const SlamOptions& options,
+                                         uint64_t seed) {
   std::vector<RawObservation> observed;
   const double range2 = options.max_range_m * options.max_range_m;
   const double min_cos_incidence = std::cos(options.max_incidence_deg * M_PI / 180.0);
@@ -122,7 +133,9 @@ std::vector<RawObservation> ObserveFrame(const std::vector<Feature>& features, c
       if (!cameras[c].model.Project(T_camera_world * features[i].position)) continue;
       const Vector3f direction = (ray / distance).cast<float>();
       // Stop short so that the feature's own surface does not count as an occluder.
-      if (raycaster.Occluded(centre.cast<float>(), direction, 0.0f, static_cast<float>(distance * 0.99 - 0.005))) continue;
+      if (raycaster.Occluded(
+              centre.cast<float>(), direction, 0.0f, static_cast<float>(distance * 0.99 - 0.005)))
+        continue;
       observed.push_back({static_cast<uint32_t>(i), static_cast<uint16_t>(c)});
     }
   }
@@ -133,7 +146,8 @@ std::vector<RawObservation> ObserveFrame(const std::vector<Feature>& features, c
 // tail, so that most tracks are short and a few long, as in real semi-dense maps.
 int TrackLength(uint64_t seed, size_t feature, const SlamOptions& options) {
   Rng rng(DeriveSeed(seed ^ 0x7AC4ull, feature));
-  const double extra = -std::log(1.0 - rng.Uniform()) * (options.mean_track_length - options.min_observations);
+  const double extra =
+      -std::log(1.0 - rng.Uniform()) * (options.mean_track_length - options.min_observations);
   return std::min(options.min_observations + static_cast<int>(extra), 60);
 }
 
@@ -145,18 +159,24 @@ bool SlamOptions::Check(std::string* error) const {
     return false;
   };
   if (!(max_range_m > 0)) return fail("max_range_m; violated: max_range_m > 0");
-  if (!(detection_probability > 0 && detection_probability <= 1)) return fail("detection_probability; violated: 0 < p <= 1");
+  if (!(detection_probability > 0 && detection_probability <= 1))
+    return fail("detection_probability; violated: 0 < p <= 1");
   if (max_observations_per_image < 1) return fail("max_observations_per_image; violated: >= 1");
   if (min_observations < 2) return fail("min_observations; violated: min_observations >= 2");
-  if (!(mean_track_length >= min_observations)) return fail("mean_track_length; violated: mean_track_length >= min_observations");
+  if (!(mean_track_length >= min_observations))
+    return fail("mean_track_length; violated: mean_track_length >= min_observations");
   if (!(edge_spacing_m > 0)) return fail("edge_spacing_m; violated: edge_spacing_m > 0");
-  if (num_threads < 1) return fail("num_threads = " + std::to_string(num_threads) + "; violated: num_threads >= 1");
+  if (num_threads < 1)
+    return fail("num_threads = " + std::to_string(num_threads) + "; violated: num_threads >= 1");
   return true;
 }
 
-SlamResult SimulateSlam(const MeshBuilder& geometry, const geometry::MeshRaycaster& raycaster,
-                        const std::vector<DeviceFrame>& frames, const std::vector<geometry::CameraCalibration>& cameras,
-                        const SlamOptions& options, uint64_t seed) {
+SlamResult SimulateSlam(const MeshBuilder& geometry,
+                        const geometry::MeshRaycaster& raycaster,
+                        const std::vector<DeviceFrame>& frames,
+                        const std::vector<geometry::CameraCalibration>& cameras,
+                        const SlamOptions& options,
+                        uint64_t seed) {
   std::string error;
   if (!options.Check(&error)) throw ConfigError(error);
   Rng rng(seed);
@@ -165,22 +185,27 @@ SlamResult SimulateSlam(const MeshBuilder& geometry, const geometry::MeshRaycast
   // Per-frame visibility, in parallel; each frame's result depends only on its inputs.
   std::vector<std::vector<RawObservation>> per_frame(frames.size());
   ParallelFor(frames.size(), options.num_threads, [&](size_t f) {
-    per_frame[f] = ObserveFrame(features, raycaster, frames[f], static_cast<int>(f), cameras, options, seed);
+    per_frame[f] =
+        ObserveFrame(features, raycaster, frames[f], static_cast<int>(f), cameras, options, seed);
   });
 
   // Tracking, in frame order: each image keeps its max_observations_per_image preferred
   // candidates among the features whose track is not over yet.
   std::vector<int> remaining(features.size());
   for (size_t i = 0; i < features.size(); ++i) remaining[i] = TrackLength(seed, i, options);
-  std::vector<std::vector<std::pair<uint32_t, uint16_t>>> tracks(features.size());  // (frame, camera)
+  std::vector<std::vector<std::pair<uint32_t, uint16_t>>> tracks(
+      features.size());  // (frame, camera)
   for (size_t f = 0; f < frames.size(); ++f) {
     for (uint16_t camera = 0; camera < cameras.size(); ++camera) {
       std::vector<std::pair<uint64_t, uint32_t>> candidates;  // (priority, feature)
       for (const RawObservation& o : per_frame[f]) {
-        if (o.camera == camera && remaining[o.feature] > 0) candidates.push_back({features[o.feature].priority, o.feature});
+        if (o.camera == camera && remaining[o.feature] > 0)
+          candidates.push_back({features[o.feature].priority, o.feature});
       }
       if (static_cast<int>(candidates.size()) > options.max_observations_per_image) {
-        std::nth_element(candidates.begin(), candidates.begin() + options.max_observations_per_image, candidates.end());
+        std::nth_element(candidates.begin(),
+                         candidates.begin() + options.max_observations_per_image,
+                         candidates.end());
         candidates.resize(options.max_observations_per_image);
       }
       for (const auto& [priority, feature] : candidates) {
@@ -192,18 +217,21 @@ SlamResult SimulateSlam(const MeshBuilder& geometry, const geometry::MeshRaycast
 
   SlamResult result;
   result.candidate_features = static_cast<int64_t>(features.size());
-  for (const geometry::CameraCalibration& camera : cameras) result.observations.camera_serials.push_back(camera.serial_number);
+  for (const geometry::CameraCalibration& camera : cameras)
+    result.observations.camera_serials.push_back(camera.serial_number);
   for (size_t i = 0; i < features.size(); ++i) {
     const auto& track = tracks[i];
     if (static_cast<int>(track.size()) < options.min_observations) continue;
     std::vector<Vector3d> centres;
     std::vector<double> distances;
     for (const auto& [frame, camera] : track) {
-      centres.push_back((frames[frame].T_world_device * cameras[camera].T_device_camera).translation);
+      centres.push_back(
+          (frames[frame].T_world_device * cameras[camera].T_device_camera).translation);
       distances.push_back((features[i].position - centres.back()).norm());
     }
     double baseline = 0;
-    for (const Vector3d& centre : centres) baseline = std::max(baseline, (centre - centres.front()).norm());
+    for (const Vector3d& centre : centres)
+      baseline = std::max(baseline, (centre - centres.front()).norm());
     if (baseline < options.min_baseline_m) continue;
     std::nth_element(distances.begin(), distances.begin() + distances.size() / 2, distances.end());
     const double distance = distances[distances.size() / 2];
@@ -211,12 +239,15 @@ SlamResult SimulateSlam(const MeshBuilder& geometry, const geometry::MeshRaycast
 
     Rng noise(DeriveSeed(seed ^ 0x5EED5EEDull, i));
     const Vector3d first_ray = (features[i].position - centres.front()).normalized();
-    const Vector3d position = features[i].position + noise.Normal(0.0, dist_std) * first_ray +
-                              options.lateral_std_m * Vector3d(noise.Normal(), noise.Normal(), noise.Normal());
+    const Vector3d position =
+        features[i].position + noise.Normal(0.0, dist_std) * first_ray +
+        options.lateral_std_m * Vector3d(noise.Normal(), noise.Normal(), noise.Normal());
     std::vector<aria::Observations::Row> rows;
     for (const auto& [frame, camera] : track) {
-      const geometry::Rigid3d T_camera_world = (frames[frame].T_world_device * cameras[camera].T_device_camera).Inverse();
-      const std::optional<Eigen::Vector2d> uv = cameras[camera].model.Project(T_camera_world * position);
+      const geometry::Rigid3d T_camera_world =
+          (frames[frame].T_world_device * cameras[camera].T_device_camera).Inverse();
+      const std::optional<Eigen::Vector2d> uv =
+          cameras[camera].model.Project(T_camera_world * position);
       if (!uv) continue;
       aria::Observations::Row row;
       row.uid = i + 1;
@@ -235,9 +266,12 @@ SlamResult SimulateSlam(const MeshBuilder& geometry, const geometry::MeshRaycast
     result.points.push_back(point);
     result.observations.rows.insert(result.observations.rows.end(), rows.begin(), rows.end());
   }
-  std::sort(result.observations.rows.begin(), result.observations.rows.end(), [](const auto& a, const auto& b) {
-    return std::tie(a.timestamp_us, a.uid, a.camera) < std::tie(b.timestamp_us, b.uid, b.camera);
-  });
+  std::sort(result.observations.rows.begin(),
+            result.observations.rows.end(),
+            [](const auto& a, const auto& b) {
+              return std::tie(a.timestamp_us, a.uid, a.camera) <
+                     std::tie(b.timestamp_us, b.uid, b.camera);
+            });
   return result;
 }
 

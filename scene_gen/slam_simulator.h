@@ -64,8 +64,11 @@ struct DeviceFrame {
   geometry::Rigid3d T_world_device;
 };
 
-SlamResult SimulateSlam(const MeshBuilder& geometry, const geometry::MeshRaycaster& raycaster,
-                        const std::vector<DeviceFrame>& frames, const std::vector<geometry::CameraCalibration>& cameras,
-                        const SlamOptions& options, uint64_t seed);
+SlamResult SimulateSlam(const MeshBuilder& geometry,
+                        const geometry::MeshRaycaster& raycaster,
+                        const std::vector<DeviceFrame>& frames,
+                        const std::vector<geometry::CameraCalibration>& cameras,
+                        const SlamOptions& options,
+                        uint64_t seed);
 
 }  // namespace nbv::scene_gen

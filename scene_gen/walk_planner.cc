@@ -30,8 +30,10 @@ class ClearanceGrid {
     height_ = static_cast<int>(std::ceil(size.y() / resolution));
     std::vector<uint8_t> blocked(static_cast<size_t>(width_) * height_, 0);
     auto block_box = [&](const Eigen::AlignedBox2d& box) {
-      const int x0 = std::max(0, Cell(box.min().x(), 0)), x1 = std::min(width_ - 1, Cell(box.max().x(), 0));
-      const int y0 = std::max(0, Cell(box.min().y(), 1)), y1 = std::min(height_ - 1, Cell(box.max().y(), 1));
+      const int x0 = std::max(0, Cell(box.min().x(), 0)),
+                x1 = std::min(width_ - 1, Cell(box.max().x(), 0));
+      const int y0 = std::max(0, Cell(box.min().y(), 1)),
+                y1 = std::min(height_ - 1, Cell(box.max().y(), 1));
       for (int y = y0; y <= y1; ++y) {
         for (int x = x0; x <= x1; ++x) blocked[Index(x, y)] = 1;
       }
@@ -72,7 +74,8 @@ class ClearanceGrid {
   size_t Index(int x, int y) const { return static_cast<size_t>(y) * width_ + x; }
   Vector2d Centre(int x, int y) const { return origin_ + resolution_ * Vector2d(x + 0.5, y + 0.5); }
   double Distance(int x, int y) const { return distance_[Index(x, y)]; }
-  // Conservative clearance at a continuous point: the nearest cell's distance minus half a diagonal.
+  // Conservative clearance at a continuous point: the nearest cell's distance minus half a
+  // diagonal.
   double DistanceAt(const Vector2d& p) const {
     const int x = Cell(p.x(), 0), y = Cell(p.y(), 1);
     if (x < 0 || y < 0 || x >= width_ || y >= height_) return 0.0;
@@ -135,14 +138,19 @@ class ClearanceGrid {
 
 // A* over free cells (clearance >= min_clearance), 8-connected, preferring cells far from
 // obstacles. Returns cell centres from start to goal, or an empty path.
-std::vector<Vector2d> FindPath(const ClearanceGrid& grid, int start, int goal, double min_clearance) {
+std::vector<Vector2d> FindPath(const ClearanceGrid& grid,
+                               int start,
+                               int goal,
+                               double min_clearance) {
   const size_t cells = static_cast<size_t>(grid.width()) * grid.height();
   std::vector<double> cost(cells, std::numeric_limits<double>::infinity());
   std::vector<int> previous(cells, -1);
   using Entry = std::pair<double, int>;
   std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> open;
   const int gx = goal % grid.width(), gy = goal / grid.width();
-  auto heuristic = [&](int cell) { return std::hypot(cell % grid.width() - gx, cell / grid.width() - gy); };
+  auto heuristic = [&](int cell) {
+    return std::hypot(cell % grid.width() - gx, cell / grid.width() - gy);
+  };
   cost[start] = 0;
   open.push({heuristic(start), start});
   while (!open.empty()) {
@@ -154,7 +162,8 @@ std::vector<Vector2d> FindPath(const ClearanceGrid& grid, int start, int goal, d
     for (int dy = -1; dy <= 1; ++dy) {
       for (int dx = -1; dx <= 1; ++dx) {
         const int nx = x + dx, ny = y + dy;
-        if ((dx == 0 && dy == 0) || nx < 0 || ny < 0 || nx >= grid.width() || ny >= grid.height()) continue;
+        if ((dx == 0 && dy == 0) || nx < 0 || ny < 0 || nx >= grid.width() || ny >= grid.height())
+          continue;
         const double clearance = grid.Distance(nx, ny);
         if (clearance < min_clearance) continue;
         const int next = ny * grid.width() + nx;
@@ -169,14 +178,17 @@ std::vector<Vector2d> FindPath(const ClearanceGrid& grid, int start, int goal, d
   }
   std::vector<Vector2d> path;
   if (previous[goal] < 0 && goal != start) return path;
-  for (int cell = goal; cell >= 0; cell = previous[cell]) path.push_back(grid.Centre(cell % grid.width(), cell / grid.width()));
+  for (int cell = goal; cell >= 0; cell = previous[cell])
+    path.push_back(grid.Centre(cell % grid.width(), cell / grid.width()));
   std::reverse(path.begin(), path.end());
   return path;
 }
 
 // Smooths a polyline by repeated moving averages, keeping a point wherever smoothing would cut
 // closer to obstacles than min_clearance.
-std::vector<Vector2d> Smooth(const std::vector<Vector2d>& path, const ClearanceGrid& grid, double min_clearance) {
+std::vector<Vector2d> Smooth(const std::vector<Vector2d>& path,
+                             const ClearanceGrid& grid,
+                             double min_clearance) {
   std::vector<Vector2d> smooth = path;
   constexpr int kHalfWindow = 5;
   for (int pass = 0; pass < 3; ++pass) {
@@ -184,7 +196,9 @@ std::vector<Vector2d> Smooth(const std::vector<Vector2d>& path, const ClearanceG
     for (int i = 1; i + 1 < static_cast<int>(smooth.size()); ++i) {
       Vector2d sum = Vector2d::Zero();
       int count = 0;
-      for (int k = std::max(0, i - kHalfWindow); k <= std::min<int>(smooth.size() - 1, i + kHalfWindow); ++k) {
+      for (int k = std::max(0, i - kHalfWindow);
+           k <= std::min<int>(smooth.size() - 1, i + kHalfWindow);
+           ++k) {
         sum += smooth[k];
         ++count;
       }
@@ -197,16 +211,21 @@ std::vector<Vector2d> Smooth(const std::vector<Vector2d>& path, const ClearanceG
 }
 
 // Cell with the largest clearance among random samples inside a room.
-int PickLookPoint(const ClearanceGrid& grid, const Eigen::AlignedBox2d& room, double min_clearance, Rng* rng) {
+int PickLookPoint(const ClearanceGrid& grid,
+                  const Eigen::AlignedBox2d& room,
+                  double min_clearance,
+                  Rng* rng) {
   int best = -1;
   double best_score = -1;
   for (int sample = 0; sample < 60; ++sample) {
-    const Vector2d p(rng->Uniform(room.min().x(), room.max().x()), rng->Uniform(room.min().y(), room.max().y()));
+    const Vector2d p(rng->Uniform(room.min().x(), room.max().x()),
+                     rng->Uniform(room.min().y(), room.max().y()));
     const int x = grid.Cell(p.x(), 0), y = grid.Cell(p.y(), 1);
     if (x < 0 || y < 0 || x >= grid.width() || y >= grid.height()) continue;
     const double clearance = grid.Distance(x, y);
     if (clearance < min_clearance) continue;
-    const double score = std::min(clearance, 0.9) + 0.2 * rng->Uniform();  // clear enough, then random
+    const double score =
+        std::min(clearance, 0.9) + 0.2 * rng->Uniform();  // clear enough, then random
     if (score > best_score) {
       best_score = score;
       best = y * grid.width() + x;
@@ -222,14 +241,18 @@ bool WalkOptions::Check(std::string* error) const {
     *error = "WalkOptions::" + text;
     return false;
   };
-  if (!(duration_s > 0)) return fail("duration_s = " + std::to_string(duration_s) + "; violated: duration_s > 0");
+  if (!(duration_s > 0))
+    return fail("duration_s = " + std::to_string(duration_s) + "; violated: duration_s > 0");
   if (!(frame_rate_hz > 0)) return fail("frame_rate_hz; violated: frame_rate_hz > 0");
   if (!(min_eye_height_m > 0.5 && max_eye_height_m >= min_eye_height_m)) {
     return fail("min/max_eye_height_m; violated: 0.5 < min_eye_height_m <= max_eye_height_m");
   }
-  if (!(walking_speed_mps > 0.05 && walking_speed_mps < 3)) return fail("walking_speed_mps; violated: 0.05 < v < 3");
-  if (!(clearance_m >= 0 && planning_margin_m >= 0)) return fail("clearance_m, planning_margin_m; violated: >= 0");
-  if (!(grid_resolution_m > 0.005 && grid_resolution_m <= 0.2)) return fail("grid_resolution_m; violated: 0.005 < r <= 0.2");
+  if (!(walking_speed_mps > 0.05 && walking_speed_mps < 3))
+    return fail("walking_speed_mps; violated: 0.05 < v < 3");
+  if (!(clearance_m >= 0 && planning_margin_m >= 0))
+    return fail("clearance_m, planning_margin_m; violated: >= 0");
+  if (!(grid_resolution_m > 0.005 && grid_resolution_m <= 0.2))
+    return fail("grid_resolution_m; violated: 0.005 < r <= 0.2");
   return true;
 }
 
@@ -271,17 +294,20 @@ std::vector<WalkFrame> PlanWalk(const SceneGeometry& scene, const WalkOptions& o
   double length = 0;
   int current = -1;
   for (int round = 0; round < 20 && length < needed_length; ++round) {
-    const std::vector<int> order = round % 2 == 0 ? tour : std::vector<int>(tour.rbegin(), tour.rend());
+    const std::vector<int> order =
+        round % 2 == 0 ? tour : std::vector<int>(tour.rbegin(), tour.rend());
     for (const int room : order) {
       if (length >= needed_length) break;
-      const int goal = PickLookPoint(grid, plan.rooms[room].box, std::max(path_clearance, 0.55), rng);
+      const int goal =
+          PickLookPoint(grid, plan.rooms[room].box, std::max(path_clearance, 0.55), rng);
       if (goal < 0) continue;
       if (current < 0) {
         current = goal;
         continue;
       }
       if (goal == current) continue;
-      std::vector<Vector2d> path = FindPath(grid, current, goal, path_clearance + options.grid_resolution_m);
+      std::vector<Vector2d> path =
+          FindPath(grid, current, goal, path_clearance + options.grid_resolution_m);
       if (path.size() < 2) continue;
       path = Smooth(path, grid, path_clearance);
       for (size_t i = 1; i < path.size(); ++i) length += (path[i] - path[i - 1]).norm();
@@ -293,10 +319,15 @@ std::vector<WalkFrame> PlanWalk(const SceneGeometry& scene, const WalkOptions& o
 
   // Walk: sample at the frame rate with a speed that varies slowly, pausing at some points.
   const double period = 1.0 / options.frame_rate_hz;
-  const int num_frames = static_cast<int>(std::floor(options.duration_s * options.frame_rate_hz + 1e-9));
+  const int num_frames =
+      static_cast<int>(std::floor(options.duration_s * options.frame_rate_hz + 1e-9));
   const double eye_height = rng->Uniform(options.min_eye_height_m, options.max_eye_height_m);
-  const double phase[6] = {rng->Uniform(0, 2 * M_PI), rng->Uniform(0, 2 * M_PI), rng->Uniform(0, 2 * M_PI),
-                           rng->Uniform(0, 2 * M_PI), rng->Uniform(0, 2 * M_PI), rng->Uniform(0, 2 * M_PI)};
+  const double phase[6] = {rng->Uniform(0, 2 * M_PI),
+                           rng->Uniform(0, 2 * M_PI),
+                           rng->Uniform(0, 2 * M_PI),
+                           rng->Uniform(0, 2 * M_PI),
+                           rng->Uniform(0, 2 * M_PI),
+                           rng->Uniform(0, 2 * M_PI)};
   std::vector<Vector2d> positions;
   std::vector<double> pause_weight;  // 1 while standing, for a wider look-around
   size_t leg = 0, point = 0;
@@ -310,7 +341,8 @@ std::vector<WalkFrame> PlanWalk(const SceneGeometry& scene, const WalkOptions& o
       pause_left -= period;
       continue;
     }
-    double step = options.walking_speed_mps * (1.0 + 0.25 * std::sin(2 * M_PI * 0.05 * t + phase[0])) * period;
+    double step = options.walking_speed_mps *
+                  (1.0 + 0.25 * std::sin(2 * M_PI * 0.05 * t + phase[0])) * period;
     while (step > 0) {
       const std::vector<Vector2d>& path = legs[leg].path;
       if (point + 1 >= path.size()) {
@@ -334,9 +366,11 @@ std::vector<WalkFrame> PlanWalk(const SceneGeometry& scene, const WalkOptions& o
         along = 0;
         ++point;
       }
-      position = point + 1 < path.size()
-                     ? Vector2d(path[point] + (path[point + 1] - path[point]) * (segment > 0 ? along / std::max(segment, 1e-9) : 0))
-                     : path.back();
+      position =
+          point + 1 < path.size()
+              ? Vector2d(path[point] + (path[point + 1] - path[point]) *
+                                           (segment > 0 ? along / std::max(segment, 1e-9) : 0))
+              : path.back();
     }
   }
 
@@ -364,9 +398,11 @@ std::vector<WalkFrame> PlanWalk(const SceneGeometry& scene, const WalkOptions& o
     const double yaw = heading[i] + amplitude * std::sin(2 * M_PI * 0.11 * time + phase[1]) +
                        0.3 * amplitude * std::sin(2 * M_PI * 0.37 * time + phase[2]);
     const double pitch = (-10.0 + 12.0 * std::sin(2 * M_PI * 0.07 * time + phase[3]) +
-                          4.0 * std::sin(2 * M_PI * 0.31 * time + phase[4])) * kDegToRad;
+                          4.0 * std::sin(2 * M_PI * 0.31 * time + phase[4])) *
+                         kDegToRad;
     const double roll = 2.0 * kDegToRad * std::sin(2 * M_PI * 0.13 * time + phase[5]);
-    const Vector3d forward(std::cos(pitch) * std::cos(yaw), std::cos(pitch) * std::sin(yaw), std::sin(pitch));
+    const Vector3d forward(
+        std::cos(pitch) * std::cos(yaw), std::cos(pitch) * std::sin(yaw), std::sin(pitch));
     const Vector3d left = geometry::kWorldUp.cross(forward).normalized();
     const Vector3d up = forward.cross(left);
     Eigen::Matrix3d luf;
@@ -375,7 +411,8 @@ std::vector<WalkFrame> PlanWalk(const SceneGeometry& scene, const WalkOptions& o
     luf.col(2) = forward;
     luf = luf * Eigen::AngleAxisd(roll, Vector3d::UnitZ()).toRotationMatrix();
     const double bob = 0.015 * std::sin(2 * M_PI * 1.8 * time) * (1.0 - pause_smooth);
-    const geometry::Rigid3d T_world_luf(luf, Vector3d(positions[i].x(), positions[i].y(), eye_height + bob));
+    const geometry::Rigid3d T_world_luf(
+        luf, Vector3d(positions[i].x(), positions[i].y(), eye_height + bob));
     WalkFrame frame;
     frame.timestamp_us = static_cast<int64_t>(i) * static_cast<int64_t>(std::llround(1e6 * period));
     // Aria's raw axes are the LUF axes before the rig-basis correction.

@@ -12,9 +12,9 @@
 namespace nbv::scene_gen {
 
 struct WalkOptions {
-  double duration_s = 45.0;         // length of the recording
-  double frame_rate_hz = 10.0;      // ASE trajectories are 10 Hz
-  double min_eye_height_m = 1.5;    // eye height is drawn per scene in [min, max]
+  double duration_s = 45.0;       // length of the recording
+  double frame_rate_hz = 10.0;    // ASE trajectories are 10 Hz
+  double min_eye_height_m = 1.5;  // eye height is drawn per scene in [min, max]
   double max_eye_height_m = 1.75;
   double walking_speed_mps = 0.6;   // mean speed while walking
   double clearance_m = 0.3;         // the device never comes closer to the mesh

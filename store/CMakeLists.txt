@@ -4,12 +4,12 @@ find_package(LibArchive REQUIRED)
 nbv_add_library(store
   SOURCES sample.cc sample_schema.cc store_info.cc store_options.cc store_reader.cc store_verify.cc store_writer.cc
           tar_io.cc
-  DEPS nbv_oracle nbv_vin nlohmann_json::nlohmann_json)
+  DEPS nbv_geometry nlohmann_json::nlohmann_json)
 # libarchive is private: only tar_io.cc includes it.
 target_link_libraries(nbv_store PRIVATE LibArchive::LibArchive)
 
 # The library is nbv_store, so the tool's target has another name but the same file name.
-nbv_add_executable(nbv_store_tool SOURCES nbv_store_main.cc DEPS nbv_store CLI11::CLI11)
+nbv_add_executable(nbv_store_tool SOURCES nbv_store_main.cc DEPS nbv_dataset CLI11::CLI11)
 set_target_properties(nbv_store_tool PROPERTIES OUTPUT_NAME nbv_store)
 
 nbv_add_test(nbv_store_test SOURCES store_test.cc DEPS nbv_store nbv_fake_sample)

@@ -12,11 +12,23 @@ const std::vector<FieldSpec>& SampleFields() {
       {"points_dist_std", "<f4", {"N"}, "snippet", "per point, m"},
       {"points_num_obs", "<i4", {"N"}, "snippet", "observations of the point in the snippet"},
       {"frames_timestamp_us", "<i8", {"F"}, "snippet", "frame times"},
-      {"frames_T_world_rig", "<f8", {"F", "3", "4"}, "snippet", "rig (device) poses, [R|t] row-major"},
+      {"frames_T_world_rig",
+       "<f8",
+       {"F", "3", "4"},
+       "snippet",
+       "rig (device) poses, [R|t] row-major"},
       {"gravity_world", "<f8", {"3"}, "snippet", "m/s^2"},
       {"occupancy_bounds", "<f8", {"2", "3"}, "snippet", "AABB of P_t: min row, max row"},
-      {"T_world_reference", "<f8", {"3", "4"}, "candidates", "last rig pose after RotateYawCw90 (LUF)"},
-      {"candidates_T_world_cam", "<f8", {"C", "3", "4"}, "candidates", "kept candidates, RDF camera frame"},
+      {"T_world_reference",
+       "<f8",
+       {"3", "4"},
+       "candidates",
+       "last rig pose after RotateYawCw90 (LUF)"},
+      {"candidates_T_world_cam",
+       "<f8",
+       {"C", "3", "4"},
+       "candidates",
+       "kept candidates, RDF camera frame"},
       {"candidates_shell_index", "<i4", {"C"}, "candidates", "index in the oversampled shell"},
       {"candidates_valid", "|u1", {"C"}, "oracle", "label usable (reason in meta.json)"},
       {"rri", "<f8", {"C"}, "oracle", "oracle RRI, eq. 26"},
@@ -26,13 +38,32 @@ const std::vector<FieldSpec>& SampleFields() {
       {"candidates_num_points", "<i4", {"C"}, "oracle", "|P_q|"},
       {"candidates_hit_ratio", "<f4", {"C"}, "oracle", "valid pixels / camera pixels"},
       {"depths", "<f4", {"C", "H", "W"}, "depths", "candidate depth maps, z in m, 0 = invalid"},
-      {"vin_T_world_voxel", "<f8", {"3", "4"}, "vin_features", "voxel frame (x left, y forward, z down)"},
-      {"vin_scene_field", "<f4", {"6", "V", "V", "V"}, "vin_features",
+      {"vin_T_world_voxel",
+       "<f8",
+       {"3", "4"},
+       "vin_features",
+       "voxel frame (x left, y forward, z down)"},
+      {"vin_scene_field",
+       "<f4",
+       {"6", "V", "V", "V"},
+       "vin_features",
        "occ_pr, occ_input, counts_norm, unknown, free, new_surface_prior; [channel][z][y][x]"},
-      {"vin_semidense_stats", "<f4", {"C", "5"}, "vin_features", "coverage, empty, visibility, depth mean, depth std"},
-      {"vin_semidense_grid", "<f4", {"C", "3", "G", "G"}, "vin_features", "occupancy, depth mean, depth std per bin"},
+      {"vin_semidense_stats",
+       "<f4",
+       {"C", "5"},
+       "vin_features",
+       "coverage, empty, visibility, depth mean, depth std"},
+      {"vin_semidense_grid",
+       "<f4",
+       {"C", "3", "G", "G"},
+       "vin_features",
+       "occupancy, depth mean, depth std per bin"},
       {"vin_voxel_valid", "<f4", {"C"}, "vin_features", "counts_norm at the candidate centre"},
-      {"vin_voxel_stats", "<f4", {"C", "5"}, "vin_features", "projection statistics of the pooled voxel centres"},
+      {"vin_voxel_stats",
+       "<f4",
+       {"C", "5"},
+       "vin_features",
+       "projection statistics of the pooled voxel centres"},
   };
   return kFields;
 }
@@ -43,7 +74,8 @@ const std::vector<std::string>& OptionalBlocks() {
 }
 
 bool IsOptionalBlock(const std::string& block) {
-  return std::find(OptionalBlocks().begin(), OptionalBlocks().end(), block) != OptionalBlocks().end();
+  return std::find(OptionalBlocks().begin(), OptionalBlocks().end(), block) !=
+         OptionalBlocks().end();
 }
 
 }  // namespace nbv::store

@@ -16,7 +16,7 @@ struct FieldSpec {
   std::string name;
   std::string dtype;               // numpy descriptor, e.g. "<f4"
   std::vector<std::string> shape;  // e.g. {"N", "3"}
-  std::string block;               // "snippet", "candidates", "oracle" (minimal payload) or an optional block
+  std::string block;  // "snippet", "candidates", "oracle" (minimal payload) or an optional block
   std::string description;
 };
 

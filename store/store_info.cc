@@ -3,46 +3,31 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 #include <filesystem>
 #include <map>
-#include <set>
-#include <stdexcept>
-
 #include <nlohmann/json.hpp>
+#include <set>
 
 #include "geometry/ply_io.h"
 #include "util/atomic_file.h"
-#include "util/sha256.h"
+#include "util/errors.h"
+#include "util/statistics.h"
 
 namespace nbv::store {
-namespace {
 
-template <typename T>
-std::vector<T> Values(const NpyArray& array) {
-  std::vector<T> values(static_cast<size_t>(array.num_elements()));
-  std::memcpy(values.data(), array.data.data(), values.size() * sizeof(T));
-  return values;
-}
-
-// Valid candidates' RRIs of one sample.
 std::vector<double> ValidRris(const LoadedSample& sample) {
-  const std::vector<double> rri = Values<double>(sample.Array("rri"));
-  const std::vector<uint8_t> valid = Values<uint8_t>(sample.Array("candidates_valid"));
+  const std::vector<double> rri = sample.Values<double>("rri");
+  const std::vector<uint8_t> valid = sample.Values<uint8_t>("candidates_valid");
+  if (valid.size() != rri.size()) {
+    throw ParseError(
+        sample.record.shard, 0, sample.record.key, "rri and candidates_valid differ in length");
+  }
   std::vector<double> out;
   for (size_t i = 0; i < rri.size(); ++i) {
     if (valid[i] && std::isfinite(rri[i])) out.push_back(rri[i]);
   }
   return out;
 }
-
-double Quantile(std::vector<double> values, double q) {
-  if (values.empty()) return NAN;
-  std::sort(values.begin(), values.end());
-  return values[static_cast<size_t>(q * (values.size() - 1))];
-}
-
-}  // namespace
 
 std::string StoreInfoJson(const StoreReader& reader) {
   const nlohmann::json& manifest = reader.manifest();
@@ -64,15 +49,17 @@ std::string StoreInfoJson(const StoreReader& reader) {
   info["scenes"] = all_scenes.size();
   nlohmann::json fields = nlohmann::json::array();
   for (const nlohmann::json& field : manifest.at("schema")) {
-    fields.push_back(field.at("name").get<std::string>() + " " + field.at("dtype").get<std::string>() + " " +
-                     field.at("shape").dump());
+    fields.push_back(field.at("name").get<std::string>() + " " +
+                     field.at("dtype").get<std::string>() + " " + field.at("shape").dump());
   }
   info["fields"] = fields;
   info["blocks"] = reader.blocks();
   int64_t bytes = 0;
-  for (const nlohmann::json& shard : manifest.at("shards")) bytes += shard.at("bytes").get<int64_t>();
+  for (const nlohmann::json& shard : manifest.at("shards"))
+    bytes += shard.at("bytes").get<int64_t>();
   info["bytes"] = bytes;
-  info["bytes_per_sample"] = reader.records().empty() ? 0 : bytes / static_cast<int64_t>(reader.records().size());
+  info["bytes_per_sample"] =
+      reader.records().empty() ? 0 : bytes / static_cast<int64_t>(reader.records().size());
   std::vector<double> rris;
   size_t candidates = 0;
   for (size_t i = 0; i < reader.records().size(); ++i) {
@@ -80,50 +67,40 @@ std::string StoreInfoJson(const StoreReader& reader) {
     candidates += values.size();
     rris.insert(rris.end(), values.begin(), values.end());
   }
+  std::sort(rris.begin(), rris.end());
   double mean = 0;
   for (const double r : rris) mean += r / std::max<size_t>(1, rris.size());
-  info["rri"] = {{"valid_candidates", candidates}, {"mean", mean},        {"min", Quantile(rris, 0.0)},
-                 {"p10", Quantile(rris, 0.1)},     {"median", Quantile(rris, 0.5)}, {"p90", Quantile(rris, 0.9)},
-                 {"max", Quantile(rris, 1.0)}};
+  info["rri"] = {{"valid_candidates", candidates},
+                 {"mean", mean},
+                 {"min", QuantileOfSorted(rris, 0.0)},
+                 {"p10", QuantileOfSorted(rris, 0.1)},
+                 {"median", QuantileOfSorted(rris, 0.5)},
+                 {"p90", QuantileOfSorted(rris, 0.9)},
+                 {"max", QuantileOfSorted(rris, 1.0)}};
   return info.dump(2);
-}
-
-oracle::RriBinner FitBinsOnTrain(const StoreReader& reader, int num_classes) {
-  std::vector<double> rris;
-  for (const size_t position : reader.Split("train")) {
-    const std::vector<double> values = ValidRris(reader.Load(position));
-    rris.insert(rris.end(), values.begin(), values.end());
-  }
-  if (rris.empty()) throw std::runtime_error(reader.directory() + ": the train split has no valid candidates to fit bins on");
-  return oracle::RriBinner::Fit(rris, num_classes);
-}
-
-std::string BinsJsonWithProvenance(const oracle::RriBinner& binner, const StoreReader& reader) {
-  nlohmann::json json = nlohmann::json::parse(binner.ToJson());
-  json["fitted_on"] = {{"store_manifest_sha256", Sha256OfFile(reader.directory() + "/manifest.json")},
-                       {"split", "train"},
-                       {"samples", reader.Split("train").size()}};
-  return json.dump(2) + "\n";
 }
 
 void ExportSample(const StoreReader& reader, const std::string& key, const std::string& out_dir) {
   const LoadedSample sample = reader.Load(key);
   std::filesystem::create_directories(out_dir);
-  const std::vector<float> xyz = Values<float>(sample.Array("points_world"));
+  const std::vector<float> xyz = sample.Values<float>("points_world");
   std::vector<Eigen::Vector3f> points;
-  for (size_t i = 0; i + 2 < xyz.size(); i += 3) points.emplace_back(xyz[i], xyz[i + 1], xyz[i + 2]);
-  geometry::WritePointCloudPly(out_dir + "/" + key + "_points.ply", points,
-                               {{"inv_dist_std", Values<float>(sample.Array("points_inv_dist_std"))},
-                                {"dist_std", Values<float>(sample.Array("points_dist_std"))}});
-  const std::vector<double> poses = Values<double>(sample.Array("candidates_T_world_cam"));
-  const std::vector<double> rri = Values<double>(sample.Array("rri"));
+  for (size_t i = 0; i + 2 < xyz.size(); i += 3)
+    points.emplace_back(xyz[i], xyz[i + 1], xyz[i + 2]);
+  geometry::WritePointCloudPly(out_dir + "/" + key + "_points.ply",
+                               points,
+                               {{"inv_dist_std", sample.Values<float>("points_inv_dist_std")},
+                                {"dist_std", sample.Values<float>("points_dist_std")}});
+  const std::vector<double> poses = sample.Values<double>("candidates_T_world_cam");
+  const std::vector<double> rri = sample.Values<double>("rri");
   std::vector<Eigen::Vector3f> centres;
   std::vector<float> rri_values;
   for (size_t c = 0; c < rri.size(); ++c) {
     centres.emplace_back(poses[12 * c + 3], poses[12 * c + 7], poses[12 * c + 11]);
     rri_values.push_back(static_cast<float>(rri[c]));
   }
-  geometry::WritePointCloudPly(out_dir + "/" + key + "_candidates.ply", centres, {{"rri", rri_values}});
+  geometry::WritePointCloudPly(
+      out_dir + "/" + key + "_candidates.ply", centres, {{"rri", rri_values}});
   WriteFileAtomically(out_dir + "/" + key + "_meta.json", sample.Meta());
 }
 

@@ -2,8 +2,8 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
-#include "oracle/rri_binning.h"
 #include "store/store_reader.h"
 
 namespace nbv::store {
@@ -12,12 +12,8 @@ namespace nbv::store {
 // dtype and shape, bytes (total and per sample), and RRI statistics over valid candidates.
 std::string StoreInfoJson(const StoreReader& reader);
 
-// Fits the ordinal bins on the valid candidate RRIs of the train split only (paper VI-F; the
-// original also fits on validation data). Throws std::runtime_error for an empty train split.
-oracle::RriBinner FitBinsOnTrain(const StoreReader& reader, int num_classes);
-
-// The bins as JSON with the store they were fitted on (manifest SHA-256, split, sample count).
-std::string BinsJsonWithProvenance(const oracle::RriBinner& binner, const StoreReader& reader);
+// The RRIs of a sample's valid candidates (finite, candidates_valid = 1), in candidate order.
+std::vector<double> ValidRris(const LoadedSample& sample);
 
 // Writes one sample for inspection: <out>/<key>_points.ply (P_t), <key>_candidates.ply
 // (candidate centres with rri), <key>_meta.json.

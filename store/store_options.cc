@@ -1,6 +1,10 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "store/store_options.h"
 
+#include <sstream>
+#include <stdexcept>
+
+#include "store/sample_schema.h"
 #include "util/errors.h"
 #include "util/sha256.h"
 
@@ -16,11 +20,13 @@ SplitLevel SplitLevelFromString(const std::string& name) {
 
 bool StoreOptions::Check(std::string* error) const {
   if (samples_per_shard < 1) {
-    *error = "StoreOptions::samples_per_shard = " + std::to_string(samples_per_shard) + "; violated: >= 1";
+    *error = "StoreOptions::samples_per_shard = " + std::to_string(samples_per_shard) +
+             "; violated: >= 1";
     return false;
   }
   if (!(train_fraction >= 0 && val_fraction >= 0 && train_fraction + val_fraction <= 1)) {
-    *error = "StoreOptions::train_fraction / val_fraction; violated: both >= 0 and train + val <= 1";
+    *error =
+        "StoreOptions::train_fraction / val_fraction; violated: both >= 0 and train + val <= 1";
     return false;
   }
   return true;
@@ -29,16 +35,44 @@ bool StoreOptions::Check(std::string* error) const {
 void RegisterParameters(StoreOptions* o, ParameterSet* p) {
   p->Add("store.samples_per_shard", &o->samples_per_shard, "samples per tar shard");
   p->AddText(
-      "store.split_level", [o] { return ToString(o->split_level); },
-      [o](const std::string& v) { o->split_level = SplitLevelFromString(v); }, {"scene", "snippet"},
+      "store.split_level",
+      [o] { return ToString(o->split_level); },
+      [o](const std::string& v) { o->split_level = SplitLevelFromString(v); },
+      {"scene", "snippet"},
       "scene: scene-disjoint splits (default); snippet: per-sample, as the original (leaky)");
   p->Add("store.train_fraction", &o->train_fraction, "fraction of scenes (or samples) in train");
   p->Add("store.val_fraction", &o->val_fraction, "fraction in val; the rest is test");
+  p->AddText(
+      "store.blocks",
+      [o] {
+        std::string text;
+        for (const std::string& block : o->blocks) text += (text.empty() ? "" : ",") + block;
+        return text;
+      },
+      [o](const std::string& text) {
+        std::vector<std::string> blocks;
+        std::stringstream list(text);
+        for (std::string block; std::getline(list, block, ',');) {
+          if (block.empty()) continue;
+          if (!IsOptionalBlock(block)) {
+            throw std::invalid_argument("'" + block +
+                                        "' is not an optional block (depths, vin_features)");
+          }
+          blocks.push_back(block);
+        }
+        o->blocks = blocks;
+      },
+      {},
+      "optional blocks to materialise, comma-separated: depths, vin_features (none by default)");
 }
 
-std::string SplitOf(const StoreOptions& options, const std::string& scene_id, const std::string& key) {
-  const std::string hash = Sha256Hex("split|" + (options.split_level == SplitLevel::kScene ? scene_id : key));
-  const double u = static_cast<double>(std::stoull(hash.substr(0, 13), nullptr, 16)) / static_cast<double>(1ull << 52);
+std::string SplitOf(const StoreOptions& options,
+                    const std::string& scene_id,
+                    const std::string& key) {
+  const std::string hash =
+      Sha256Hex("split|" + (options.split_level == SplitLevel::kScene ? scene_id : key));
+  const double u = static_cast<double>(std::stoull(hash.substr(0, 13), nullptr, 16)) /
+                   static_cast<double>(1ull << 52);
   if (u < options.train_fraction) return "train";
   if (u < options.train_fraction + options.val_fraction) return "val";
   return "test";

@@ -32,6 +32,8 @@ struct StoreOptions {
 void RegisterParameters(StoreOptions* options, ParameterSet* parameters);
 
 // The split of a sample ("train", "val" or "test") under the options' policy.
-std::string SplitOf(const StoreOptions& options, const std::string& scene_id, const std::string& key);
+std::string SplitOf(const StoreOptions& options,
+                    const std::string& scene_id,
+                    const std::string& key);
 
 }  // namespace nbv::store

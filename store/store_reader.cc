@@ -8,9 +8,8 @@
 #include <cerrno>
 #include <cstring>
 #include <fstream>
-#include <stdexcept>
-
 #include <nlohmann/json.hpp>
+#include <stdexcept>
 
 #include "store/sample_schema.h"
 #include "util/atomic_file.h"
@@ -25,7 +24,9 @@ std::string ReadRange(const std::string& path, int64_t offset, int64_t size) {
   std::string bytes(static_cast<size_t>(size), '\0');
   const ssize_t n = ::pread(fd, bytes.data(), bytes.size(), offset);
   ::close(fd);
-  if (n != size) throw ParseError(path, "short read at offset " + std::to_string(offset) + " (truncated shard?)");
+  if (n != size)
+    throw ParseError(path,
+                     "short read at offset " + std::to_string(offset) + " (truncated shard?)");
   return bytes;
 }
 
@@ -33,7 +34,8 @@ std::string ReadRange(const std::string& path, int64_t offset, int64_t size) {
 
 NpyArray LoadedSample::Array(const std::string& field) const {
   const auto it = members.find(field + ".npy");
-  if (it == members.end()) throw ParseError(record.shard, 0, record.key, "no member '" + field + ".npy'");
+  if (it == members.end())
+    throw ParseError(record.shard, 0, record.key, "no member '" + field + ".npy'");
   return ParseNpy(it->second, record.shard + ":" + record.key + "." + field + ".npy");
 }
 
@@ -51,24 +53,30 @@ StoreReader::StoreReader(const std::string& directory) : directory_(directory) {
     throw ParseError(manifest_path, std::string("invalid JSON: ") + error.what());
   }
   const nlohmann::json& m = *manifest_;
-  if (m.value("format", "") != "nbv-store") throw ParseError(manifest_path, "not an nbv store manifest");
+  if (m.value("format", "") != "nbv-store")
+    throw ParseError(manifest_path, "not an nbv store manifest");
   const int version = m.value("version", -1);
   if (version != kStoreFormatVersion) {
-    throw ParseError(manifest_path, "store format version " + std::to_string(version) + ", this build reads version " +
-                                        std::to_string(kStoreFormatVersion) +
-                                        ": rebuild the store with this version of nbv_label --store");
+    throw ParseError(manifest_path,
+                     "store format version " + std::to_string(version) +
+                         ", this build reads version " + std::to_string(kStoreFormatVersion) +
+                         ": rebuild the store with this version of nbv_label --store");
   }
   for (const nlohmann::json& field : m.at("schema")) {
     const std::string name = field.at("name");
     if (name == "meta") continue;
-    const auto known = std::find_if(SampleFields().begin(), SampleFields().end(), [&](const FieldSpec& f) {
-      return f.name == name && f.dtype == field.at("dtype").get<std::string>() &&
-             f.shape == field.at("shape").get<std::vector<std::string>>();
-    });
+    const auto known =
+        std::find_if(SampleFields().begin(), SampleFields().end(), [&](const FieldSpec& f) {
+          return f.name == name && f.dtype == field.at("dtype").get<std::string>() &&
+                 f.shape == field.at("shape").get<std::vector<std::string>>();
+        });
     if (known == SampleFields().end()) {
-      throw ParseError(manifest_path, 0, "schema." + name,
-                       "field unknown to this build (or with another dtype/shape): rebuild the store with this "
-                       "version of nbv_label --store");
+      throw ParseError(
+          manifest_path,
+          0,
+          "schema." + name,
+          "field unknown to this build (or with another dtype/shape): rebuild the store with this "
+          "version of nbv_label --store");
     }
   }
   blocks_ = m.at("options").at("blocks").get<std::vector<std::string>>();
@@ -85,7 +93,8 @@ StoreReader::StoreReader(const std::string& directory) : directory_(directory) {
       record.snippet_id = j.at("snippet_id");
       record.split = j.at("split");
       record.shard = j.at("shard");
-      for (const auto& [field, range] : j.at("members").items()) record.members[field] = {range.at(0), range.at(1)};
+      for (const auto& [field, range] : j.at("members").items())
+        record.members[field] = {range.at(0), range.at(1)};
       if (!position_of_.emplace(record.key, records_.size()).second) {
         throw ParseError(index_path, number, "key", "duplicate key " + record.key);
       }
@@ -112,13 +121,15 @@ LoadedSample StoreReader::Load(size_t position) const {
   LoadedSample sample;
   sample.record = records_.at(position);
   const std::string shard = directory_ + "/shards/" + sample.record.shard;
-  for (const auto& [field, range] : sample.record.members) sample.members[field] = ReadRange(shard, range.first, range.second);
+  for (const auto& [field, range] : sample.record.members)
+    sample.members[field] = ReadRange(shard, range.first, range.second);
   return sample;
 }
 
 LoadedSample StoreReader::Load(const std::string& key) const {
   const auto it = position_of_.find(key);
-  if (it == position_of_.end()) throw std::out_of_range("no sample with key '" + key + "' in " + directory_);
+  if (it == position_of_.end())
+    throw std::out_of_range("no sample with key '" + key + "' in " + directory_);
   return Load(it->second);
 }
 

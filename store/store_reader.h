@@ -3,10 +3,9 @@
 
 #include <map>
 #include <memory>
+#include <nlohmann/json_fwd.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json_fwd.hpp>
 
 #include "util/npy.h"
 
@@ -16,7 +15,8 @@ namespace nbv::store {
 struct IndexRecord {
   std::string key, scene_id, split, shard;
   int snippet_id = 0;
-  std::map<std::string, std::pair<int64_t, int64_t>> members;  // field ("rri.npy") -> (offset, size) in shard
+  std::map<std::string, std::pair<int64_t, int64_t>>
+      members;  // field ("rri.npy") -> (offset, size) in shard
 };
 
 // A loaded sample: its members by field name ("rri.npy", "meta.json").
@@ -25,6 +25,11 @@ struct LoadedSample {
   std::map<std::string, std::string> members;
   // The .npy member `field` ("rri"), parsed; throws ParseError if absent.
   NpyArray Array(const std::string& field) const;
+  // The elements of the .npy member `field`; throws ParseError if absent or not of dtype T.
+  template <typename T>
+  std::vector<T> Values(const std::string& field) const {
+    return NpyValues<T>(Array(field), record.shard + ":" + record.key + "." + field + ".npy");
+  }
   const std::string& Meta() const;
 };
 

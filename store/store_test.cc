@@ -1,12 +1,10 @@
 // SPDX-License-Identifier: Apache-2.0
 #include <catch2/catch.hpp>
-
 #include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <set>
-
 #include <nlohmann/json.hpp>
+#include <set>
 
 #include "store/store_reader.h"
 #include "store/store_verify.h"
@@ -31,9 +29,14 @@ StoreOptions SmallShards() {
 }
 
 // Writes samples (scene i % scenes, snippet i) in the given order and finalises.
-void BuildStore(const std::string& dir, const std::vector<int>& order, int scenes = 4, StoreOptions options = SmallShards()) {
+void BuildStore(const std::string& dir,
+                const std::vector<int>& order,
+                int scenes = 4,
+                StoreOptions options = SmallShards()) {
   StoreWriter writer(dir, options);
-  for (const int i : order) CHECK(writer.Add(testing::FakeSample("scene" + std::to_string(i % scenes), i, !options.blocks.empty())));
+  for (const int i : order)
+    CHECK(writer.Add(
+        testing::FakeSample("scene" + std::to_string(i % scenes), i, !options.blocks.empty())));
   writer.Finalize();
 }
 
@@ -53,8 +56,10 @@ TEST_CASE("Store: every field round-trips through the shards", "[store]") {
   REQUIRE(reader.records().size() == 7);
   CHECK(reader.manifest()["shards"].size() == 3);
   for (int i = 0; i < 7; ++i) {
-    const testing::FakeLabeledSnippet fake = testing::MakeFakeLabeledSnippet("scene" + std::to_string(i % 4), i);
-    const Sample expected = MakeSample(fake.snippet, fake.labels, fake.camera, {"depths", "vin_features"});
+    const testing::FakeLabeledSnippet fake =
+        testing::MakeFakeLabeledSnippet("scene" + std::to_string(i % 4), i);
+    const Sample expected = nbv::dataset::MakeSample(
+        fake.snippet, fake.labels, fake.camera, {"depths", "vin_features"});
     const LoadedSample loaded = reader.Load(expected.key);
     REQUIRE(loaded.members.size() == expected.members.size());
     for (const auto& [name, bytes] : expected.members) {
@@ -83,11 +88,13 @@ TEST_CASE("Store: byte-identical shards and manifest whatever the arrival order"
   TempDir dir;
   BuildStore(dir.File("a"), {0, 1, 2, 3, 4, 5, 6, 7, 8, 9});
   BuildStore(dir.File("b"), {9, 3, 7, 1, 0, 8, 2, 6, 4, 5});
-  for (const std::string name : {"manifest.json", "index.jsonl", "splits/train.txt", "splits/val.txt", "splits/test.txt"}) {
+  for (const std::string name :
+       {"manifest.json", "index.jsonl", "splits/train.txt", "splits/val.txt", "splits/test.txt"}) {
     CHECK(ReadFile(dir.File("a/" + name)) == ReadFile(dir.File("b/" + name)));
   }
   for (const auto& entry : fs::directory_iterator(dir.File("a/shards"))) {
-    CHECK(ReadFile(entry.path().string()) == ReadFile(dir.File("b/shards/" + entry.path().filename().string())));
+    CHECK(ReadFile(entry.path().string()) ==
+          ReadFile(dir.File("b/shards/" + entry.path().filename().string())));
   }
   CHECK_FALSE(fs::exists(dir.File("a/pending")));
 }
@@ -118,7 +125,8 @@ TEST_CASE("Store: scene-disjoint splits by default, snippet-level on request", "
   BuildStore(dir.File("scene"), all, 20);
   const StoreReader reader(dir.File("scene"));
   std::map<std::string, std::set<std::string>> splits_of_scene;
-  for (const IndexRecord& record : reader.records()) splits_of_scene[record.scene_id].insert(record.split);
+  for (const IndexRecord& record : reader.records())
+    splits_of_scene[record.scene_id].insert(record.split);
   CHECK(splits_of_scene.size() == 20);
   std::set<std::string> used;
   for (const auto& [scene, splits] : splits_of_scene) {
@@ -132,7 +140,8 @@ TEST_CASE("Store: scene-disjoint splits by default, snippet-level on request", "
   BuildStore(dir.File("snippet"), all, 20, snippet_level);
   const StoreReader leaky(dir.File("snippet"));
   std::map<std::string, std::set<std::string>> leaky_splits;
-  for (const IndexRecord& record : leaky.records()) leaky_splits[record.scene_id].insert(record.split);
+  for (const IndexRecord& record : leaky.records())
+    leaky_splits[record.scene_id].insert(record.split);
   int mixed = 0;
   for (const auto& [scene, splits] : leaky_splits) mixed += splits.size() > 1 ? 1 : 0;
   CHECK(mixed > 0);  // what the scene-level policy prevents
@@ -146,21 +155,26 @@ TEST_CASE("Store: readers refuse an unknown version or schema", "[store]") {
   nlohmann::json newer = manifest;
   newer["version"] = 99;
   WriteFileAtomically(manifest_path, newer.dump());
-  CHECK_THROWS_WITH(StoreReader(dir.File("s")), Catch::Contains("version 99") && Catch::Contains("rebuild the store"));
+  CHECK_THROWS_WITH(StoreReader(dir.File("s")),
+                    Catch::Contains("version 99") && Catch::Contains("rebuild the store"));
   nlohmann::json changed = manifest;
   changed["schema"][0]["dtype"] = "<f8";
   WriteFileAtomically(manifest_path, changed.dump());
-  CHECK_THROWS_WITH(StoreReader(dir.File("s")), Catch::Contains("schema.points_world") && Catch::Contains("rebuild"));
+  CHECK_THROWS_WITH(StoreReader(dir.File("s")),
+                    Catch::Contains("schema.points_world") && Catch::Contains("rebuild"));
   CHECK_FALSE(VerifyStore(dir.File("s")).empty());
 }
 
 std::string Problems(const std::string& dir) {
   std::string text;
-  for (const StoreProblem& p : VerifyStore(dir)) text += p.shard + " | " + p.key + " | " + p.message + "\n";
+  for (const StoreProblem& p : VerifyStore(dir))
+    text += p.shard + " | " + p.key + " | " + p.message + "\n";
   return text;
 }
 
-TEST_CASE("Store: verify reports a flipped byte, a truncated shard, a missing member, a duplicate key", "[store]") {
+TEST_CASE(
+    "Store: verify reports a flipped byte, a truncated shard, a missing member, a duplicate key",
+    "[store]") {
   TempDir dir;
   const auto fresh = [&](const std::string& name) {
     BuildStore(dir.File(name), {0, 1, 2, 3, 4});

@@ -3,9 +3,8 @@
 
 #include <filesystem>
 #include <map>
-#include <set>
-
 #include <nlohmann/json.hpp>
+#include <set>
 
 #include "store/sample_schema.h"
 #include "store/store_reader.h"
@@ -20,35 +19,49 @@ namespace {
 namespace fs = std::filesystem;
 
 // Checks one sample's members against the schema; sizes N, C, F, H, W must agree across fields.
-void CheckSample(const std::string& shard, const std::string& key, const std::map<std::string, std::string>& members,
-                 const std::vector<std::string>& blocks, std::vector<StoreProblem>* problems) {
+void CheckSample(const std::string& shard,
+                 const std::string& key,
+                 const std::map<std::string, std::string>& members,
+                 const std::vector<std::string>& blocks,
+                 std::vector<StoreProblem>* problems) {
   std::map<std::string, int64_t> sizes;
   for (const FieldSpec& field : SampleFields()) {
     const bool optional = IsOptionalBlock(field.block);
-    const bool declared = !optional || std::find(blocks.begin(), blocks.end(), field.block) != blocks.end();
+    const bool declared =
+        !optional || std::find(blocks.begin(), blocks.end(), field.block) != blocks.end();
     const auto it = members.find(field.name + ".npy");
     if (it == members.end()) {
-      if (declared) problems->push_back({shard, key, "missing member " + key + "." + field.name + ".npy"});
+      if (declared)
+        problems->push_back({shard, key, "missing member " + key + "." + field.name + ".npy"});
       continue;
     }
     try {
       const NpyArray array = ParseNpy(it->second, key + "." + field.name + ".npy");
       if (array.descriptor != field.dtype) {
-        problems->push_back({shard, key, field.name + ": dtype " + array.descriptor + ", schema says " + field.dtype});
+        problems->push_back(
+            {shard,
+             key,
+             field.name + ": dtype " + array.descriptor + ", schema says " + field.dtype});
         continue;
       }
       if (array.shape.size() != field.shape.size()) {
-        problems->push_back({shard, key, field.name + ": rank " + std::to_string(array.shape.size()) + ", schema says " +
-                                             std::to_string(field.shape.size())});
+        problems->push_back({shard,
+                             key,
+                             field.name + ": rank " + std::to_string(array.shape.size()) +
+                                 ", schema says " + std::to_string(field.shape.size())});
         continue;
       }
       for (size_t d = 0; d < field.shape.size(); ++d) {
         const std::string& symbol = field.shape[d];
         const bool literal = std::isdigit(static_cast<unsigned char>(symbol[0])) != 0;
-        const int64_t expected = literal ? std::stoll(symbol) : sizes.emplace(symbol, array.shape[d]).first->second;
+        const int64_t expected =
+            literal ? std::stoll(symbol) : sizes.emplace(symbol, array.shape[d]).first->second;
         if (array.shape[d] != expected) {
-          problems->push_back({shard, key, field.name + ": dimension " + symbol + " is " + std::to_string(array.shape[d]) +
-                                               ", expected " + std::to_string(expected)});
+          problems->push_back({shard,
+                               key,
+                               field.name + ": dimension " + symbol + " is " +
+                                   std::to_string(array.shape[d]) + ", expected " +
+                                   std::to_string(expected)});
         }
       }
     } catch (const std::exception& error) {
@@ -82,14 +95,16 @@ std::vector<StoreProblem> VerifyStore(const std::string& directory) {
   std::set<std::string> seen_keys;
   size_t samples = 0;
   for (const nlohmann::json& shard_entry : manifest.at("shards")) {
-    const std::string name = fs::path(shard_entry.at("name").get<std::string>()).filename().string();
+    const std::string name =
+        fs::path(shard_entry.at("name").get<std::string>()).filename().string();
     const std::string path = directory + "/shards/" + name;
     if (!fs::is_regular_file(path)) {
       problems.push_back({name, "", "shard file is missing"});
       continue;
     }
     if (Sha256OfFile(path) != shard_entry.at("sha256").get<std::string>()) {
-      problems.push_back({name, "", "SHA-256 does not match the manifest (the shard was modified or truncated)"});
+      problems.push_back(
+          {name, "", "SHA-256 does not match the manifest (the shard was modified or truncated)"});
     }
     std::vector<std::pair<std::string, std::string>> members;
     std::vector<TarMember> listing;
@@ -104,36 +119,46 @@ std::vector<StoreProblem> VerifyStore(const std::string& directory) {
     for (size_t m = 0; m < members.size(); ++m) {
       const std::string& member = members[m].first;
       const size_t dot = member.find('.');
-      const std::string key = member.substr(0, dot), field = dot == std::string::npos ? "" : member.substr(dot + 1);
+      const std::string key = member.substr(0, dot),
+                        field = dot == std::string::npos ? "" : member.substr(dot + 1);
       const auto record = record_of.find(key);
       if (record == record_of.end()) {
         problems.push_back({name, key, "member " + member + " belongs to no indexed sample"});
         continue;
       }
-      if (record->second->shard != name) problems.push_back({name, key, "index places the sample in " + record->second->shard});
+      if (record->second->shard != name)
+        problems.push_back({name, key, "index places the sample in " + record->second->shard});
       const auto range = record->second->members.find(field);
       if (range == record->second->members.end() || range->second.first != listing[m].data_offset ||
           range->second.second != listing[m].size) {
         problems.push_back({name, key, "member " + member + " is not where the index says"});
       }
-      if (!by_key[key].emplace(field, members[m].second).second) problems.push_back({name, key, "duplicate member " + member});
+      if (!by_key[key].emplace(field, members[m].second).second)
+        problems.push_back({name, key, "duplicate member " + member});
     }
     for (const auto& [key, fields] : by_key) {
-      if (!seen_keys.insert(key).second) problems.push_back({name, key, "duplicate key: the sample is in two shards"});
+      if (!seen_keys.insert(key).second)
+        problems.push_back({name, key, "duplicate key: the sample is in two shards"});
       CheckSample(name, key, fields, reader->blocks(), &problems);
       ++samples;
     }
     if (by_key.size() != shard_entry.value("samples", size_t{0})) {
-      problems.push_back({name, "", "holds " + std::to_string(by_key.size()) + " samples, the manifest says " +
-                                        shard_entry.value("samples", nlohmann::json(0)).dump()});
+      problems.push_back({name,
+                          "",
+                          "holds " + std::to_string(by_key.size()) +
+                              " samples, the manifest says " +
+                              shard_entry.value("samples", nlohmann::json(0)).dump()});
     }
   }
   for (const IndexRecord& record : reader->records()) {
-    if (seen_keys.count(record.key) == 0) problems.push_back({record.shard, record.key, "indexed sample is in no shard"});
+    if (seen_keys.count(record.key) == 0)
+      problems.push_back({record.shard, record.key, "indexed sample is in no shard"});
   }
   if (samples != manifest.value("samples", size_t{0})) {
-    problems.push_back({"", "", "store holds " + std::to_string(samples) + " samples, the manifest says " +
-                                    manifest.value("samples", nlohmann::json(0)).dump()});
+    problems.push_back({"",
+                        "",
+                        "store holds " + std::to_string(samples) + " samples, the manifest says " +
+                            manifest.value("samples", nlohmann::json(0)).dump()});
   }
   return problems;
 }

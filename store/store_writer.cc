@@ -7,9 +7,8 @@
 #include <chrono>
 #include <ctime>
 #include <filesystem>
-#include <stdexcept>
-
 #include <nlohmann/json.hpp>
+#include <stdexcept>
 
 #include "store/sample_schema.h"
 #include "store/tar_io.h"
@@ -51,8 +50,13 @@ json SchemaJson(const std::vector<std::string>& blocks) {
                       {"block", field.block},
                       {"description", field.description}});
   }
-  fields.push_back({{"name", "meta"}, {"member", "<key>.meta.json"}, {"dtype", "json"}, {"shape", json::array()},
-                    {"block", "meta"}, {"description", "ids, camera, CD before, shell counts, per-candidate reasons"}});
+  fields.push_back(
+      {{"name", "meta"},
+       {"member", "<key>.meta.json"},
+       {"dtype", "json"},
+       {"shape", json::array()},
+       {"block", "meta"},
+       {"description", "ids, camera, CD before, shell counts, per-candidate reasons"}});
   return fields;
 }
 
@@ -62,21 +66,26 @@ std::string PendingPath(const std::string& directory, const std::string& key) {
 
 }  // namespace
 
-bool IsFinalizedStore(const std::string& directory) { return fs::is_regular_file(fs::path(directory) / kManifest); }
+bool IsFinalizedStore(const std::string& directory) {
+  return fs::is_regular_file(fs::path(directory) / kManifest);
+}
 
 StoreWriter::StoreWriter(const std::string& directory, const StoreOptions& options)
     : directory_(directory), options_(options) {
   std::string error;
   if (!options.Check(&error)) throw ConfigError(error);
   for (const std::string& block : options.blocks) {
-    if (std::find(OptionalBlocks().begin(), OptionalBlocks().end(), block) == OptionalBlocks().end()) {
+    if (std::find(OptionalBlocks().begin(), OptionalBlocks().end(), block) ==
+        OptionalBlocks().end()) {
       throw ConfigError("unknown optional store block '" + block + "'");
     }
   }
   if (IsFinalizedStore(directory)) {
-    throw std::runtime_error(directory + " is a finalised store; stores are immutable: write a new one");
+    throw std::runtime_error(directory +
+                             " is a finalised store; stores are immutable: write a new one");
   }
-  const json wanted = {{"format", "nbv-store"}, {"version", kStoreFormatVersion}, {"options", OptionsJson(options)}};
+  const json wanted = {
+      {"format", "nbv-store"}, {"version", kStoreFormatVersion}, {"options", OptionsJson(options)}};
   const fs::path writing = fs::path(directory) / kWriting;
   if (fs::exists(writing)) {
     const json existing = json::parse(ReadFile(writing.string()));
@@ -86,7 +95,8 @@ StoreWriter::StoreWriter(const std::string& directory, const StoreOptions& optio
         if (existing["options"][name] != value) differs = name;
       }
       throw std::runtime_error(directory + " was started with other '" + differs + "' (" +
-                               existing["options"][differs].dump() + "); resume it with the same configuration or "
+                               existing["options"][differs].dump() +
+                               "); resume it with the same configuration or "
                                "write a new store");
     }
   } else {
@@ -108,7 +118,8 @@ StoreWriter::StoreWriter(const std::string& directory, const StoreOptions& optio
 
 bool StoreWriter::Add(const Sample& sample) {
   if (Contains(sample.key)) return false;
-  std::vector<std::pair<std::string, std::string>> members(sample.members.begin(), sample.members.end());
+  std::vector<std::pair<std::string, std::string>> members(sample.members.begin(),
+                                                           sample.members.end());
   WriteTar(PendingPath(directory_, sample.key), members);  // durable once this returns
   stored_.insert(sample.key);
   return true;
@@ -117,7 +128,8 @@ bool StoreWriter::Add(const Sample& sample) {
 FinalizeSummary StoreWriter::Finalize() {
   const auto start = std::chrono::steady_clock::now();
   const fs::path root(directory_);
-  fs::remove_all(root / "shards");  // leftovers of an interrupted Finalize are rebuilt from pending/
+  fs::remove_all(root /
+                 "shards");  // leftovers of an interrupted Finalize are rebuilt from pending/
   fs::create_directories(root / "shards");
   fs::create_directories(root / "splits");
   FinalizeSummary summary;
@@ -133,9 +145,12 @@ FinalizeSummary StoreWriter::Finalize() {
     const size_t last = std::min(keys.size(), first + options_.samples_per_shard);
     for (size_t k = first; k < last; ++k) {
       const auto sample_members = ReadTar(PendingPath(directory_, keys[k]));
-      const auto meta_member = std::find_if(sample_members.begin(), sample_members.end(),
-                                            [&](const auto& m) { return m.first == keys[k] + ".meta.json"; });
-      if (meta_member == sample_members.end()) throw std::runtime_error("pending sample " + keys[k] + " has no meta.json");
+      const auto meta_member =
+          std::find_if(sample_members.begin(), sample_members.end(), [&](const auto& m) {
+            return m.first == keys[k] + ".meta.json";
+          });
+      if (meta_member == sample_members.end())
+        throw std::runtime_error("pending sample " + keys[k] + " has no meta.json");
       const json meta = json::parse(meta_member->second);
       const std::string scene_id = meta.at("scene_id");
       const std::string split = SplitOf(options_, scene_id, keys[k]);
@@ -154,7 +169,8 @@ FinalizeSummary StoreWriter::Finalize() {
     size_t record = 0;
     for (const TarMember& member : listing) {
       while (member.name.rfind(records[record]["key"].get<std::string>() + ".", 0) != 0) ++record;
-      const std::string field = member.name.substr(records[record]["key"].get<std::string>().size() + 1);
+      const std::string field =
+          member.name.substr(records[record]["key"].get<std::string>().size() + 1);
       records[record]["members"][field] = {member.data_offset, member.size};
     }
     for (const json& r : records) index += r.dump() + "\n";
@@ -165,19 +181,22 @@ FinalizeSummary StoreWriter::Finalize() {
   }
   WriteFileAtomically((root / "index.jsonl").string(), index);
   for (const char* split : {"train", "val", "test"}) {
-    WriteFileAtomically((root / "splits" / (std::string(split) + ".txt")).string(), split_lists[split]);
+    WriteFileAtomically((root / "splits" / (std::string(split) + ".txt")).string(),
+                        split_lists[split]);
   }
   char host[256] = "";
   gethostname(host, sizeof(host) - 1);
   const std::time_t now = std::time(nullptr);
   char created[32];
   std::strftime(created, sizeof(created), "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
-  WriteFileAtomically((root / "provenance.json").string(),
-                      json{{"created_utc", created},
-                           {"host", host},
-                           {"finalize_seconds", std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()}}
-                              .dump(2) +
-                          "\n");
+  WriteFileAtomically(
+      (root / "provenance.json").string(),
+      json{{"created_utc", created},
+           {"host", host},
+           {"finalize_seconds",
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()}}
+              .dump(2) +
+          "\n");
   json counts = json::object();
   for (const auto& [split, n] : summary.per_split) counts[split] = n;
   const json manifest = {{"format", "nbv-store"},

@@ -29,18 +29,21 @@ la_ssize_t WriteToString(archive*, void* client, const void* buffer, size_t leng
 
 }  // namespace
 
-std::vector<TarMember> WriteTar(const std::string& path, const std::vector<std::pair<std::string, std::string>>& members) {
+std::vector<TarMember> WriteTar(const std::string& path,
+                                const std::vector<std::pair<std::string, std::string>>& members) {
   std::string bytes;
   archive* writer = archive_write_new();
   archive_write_set_format_pax_restricted(writer);
-  archive_write_set_bytes_per_block(writer, 0);  // no padding to 10 KiB records: offsets stay simple
+  archive_write_set_bytes_per_block(writer,
+                                    0);  // no padding to 10 KiB records: offsets stay simple
   if (archive_write_open(writer, &bytes, nullptr, WriteToString, nullptr) != ARCHIVE_OK) {
     const std::string message = archive_error_string(writer);
     archive_write_free(writer);
     throw std::runtime_error(path + ": cannot start tar: " + message);
   }
   for (const auto& [name, data] : members) {
-    if (name.size() > 99) throw std::invalid_argument("tar member name longer than 99 bytes: " + name);
+    if (name.size() > 99)
+      throw std::invalid_argument("tar member name longer than 99 bytes: " + name);
     archive_entry* entry = archive_entry_new();
     archive_entry_set_pathname(entry, name.c_str());
     archive_entry_set_size(entry, static_cast<la_int64_t>(data.size()));
@@ -50,7 +53,8 @@ std::vector<TarMember> WriteTar(const std::string& path, const std::vector<std::
     archive_entry_set_uid(entry, 0);
     archive_entry_set_gid(entry, 0);
     if (archive_write_header(writer, entry) != ARCHIVE_OK ||
-        archive_write_data(writer, data.data(), data.size()) != static_cast<la_ssize_t>(data.size())) {
+        archive_write_data(writer, data.data(), data.size()) !=
+            static_cast<la_ssize_t>(data.size())) {
       const std::string message = archive_error_string(writer);
       archive_entry_free(entry);
       archive_write_free(writer);
@@ -76,8 +80,9 @@ std::vector<TarMember> ListTar(const std::string& path) {
     const int status = archive_read_next_header(reader.get(), &entry);
     if (status == ARCHIVE_EOF) break;
     if (status != ARCHIVE_OK) {
-      throw ParseError(path, "corrupt or truncated tar after " + std::to_string(members.size()) +
-                                 " members: " + archive_error_string(reader.get()));
+      throw ParseError(path,
+                       "corrupt or truncated tar after " + std::to_string(members.size()) +
+                           " members: " + archive_error_string(reader.get()));
     }
     TarMember member;
     member.name = archive_entry_pathname(entry);
@@ -89,8 +94,9 @@ std::vector<TarMember> ListTar(const std::string& path) {
     la_ssize_t n = 0;
     while ((n = archive_read_data(reader.get(), buffer, sizeof(buffer))) > 0) read += n;
     if (n < 0 || read != member.size) {
-      throw ParseError(path, "member " + member.name + " is truncated (" + std::to_string(read) + " of " +
-                                 std::to_string(member.size) + " bytes)");
+      throw ParseError(path,
+                       "member " + member.name + " is truncated (" + std::to_string(read) + " of " +
+                           std::to_string(member.size) + " bytes)");
     }
     members.push_back(member);
   }
@@ -101,7 +107,9 @@ std::vector<std::pair<std::string, std::string>> ReadTar(const std::string& path
   const std::string bytes = ReadFile(path);
   std::vector<std::pair<std::string, std::string>> members;
   for (const TarMember& member : ListTar(path)) {
-    members.push_back({member.name, bytes.substr(static_cast<size_t>(member.data_offset), static_cast<size_t>(member.size))});
+    members.push_back(
+        {member.name,
+         bytes.substr(static_cast<size_t>(member.data_offset), static_cast<size_t>(member.size))});
   }
   return members;
 }

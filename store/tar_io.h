@@ -17,7 +17,8 @@ struct TarMember {
 // Writes an uncompressed POSIX tar (libarchive, pax_restricted: plain ustar headers for names up
 // to 100 bytes) with fixed metadata (mtime 0, uid/gid 0, mode 0644, no user names), so that the
 // same members give the same bytes. Atomic and fsynced. Returns the members with their offsets.
-std::vector<TarMember> WriteTar(const std::string& path, const std::vector<std::pair<std::string, std::string>>& members);
+std::vector<TarMember> WriteTar(const std::string& path,
+                                const std::vector<std::pair<std::string, std::string>>& members);
 
 // Lists a tar file's regular members with the offsets of their data. Throws ParseError naming the
 // file for anything that is not a readable tar (truncated, corrupt header).

@@ -18,7 +18,7 @@ nbv_add_test(nbv_cli_test
 add_dependencies(nbv_cli_test nbv_scene nbv_label nbv_store_tool)
 
 add_library(nbv_fake_sample STATIC support/fake_sample.cc)
-target_link_libraries(nbv_fake_sample PUBLIC nbv_test_support nbv_store)
+target_link_libraries(nbv_fake_sample PUBLIC nbv_test_support nbv_dataset)
 
 add_executable(store_writer_child store_writer_child.cc)
 target_link_libraries(store_writer_child PRIVATE nbv_fake_sample)
@@ -32,7 +32,7 @@ add_test(NAME "python store reader example reads a store built by nbv_label --st
 
 nbv_add_test(nbv_dds_pipeline_test SOURCES dds_pipeline_test.cc DEPS nbv_synthetic_scene nbv_store nlohmann_json::nlohmann_json)
 target_compile_definitions(nbv_dds_pipeline_test PRIVATE NBV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-add_dependencies(nbv_dds_pipeline_test sensor_replay candidate_generator mesh_oracle store_writer nbv_label vin_scorer nbv_vin_tool nbv_topic)
+add_dependencies(nbv_dds_pipeline_test sensor_replay candidate_generator mesh_oracle store_writer nbv_container nbv_launch nbv_label vin_scorer nbv_vin_tool nbv_topic)
 
 nbv_add_test(nbv_launch_test SOURCES nbv_launch_test.cc DEPS nbv_test_support)
 add_dependencies(nbv_launch_test nbv_launch)

@@ -2,22 +2,20 @@
 // The labeling pipeline as real processes exchanging DDS samples on loopback: the store they
 // build must equal `nbv_label --store` on the same scenes, whatever the start order, crashes,
 // restarts and sharding. Each test case runs on its own DDS domain and discovery tag.
-#include <catch2/catch.hpp>
-
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <catch2/catch.hpp>
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
 #include <map>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
 #include <thread>
-
-#include <nlohmann/json.hpp>
 
 #include "scene_gen/scene_generator.h"
 #include "store/store_verify.h"
@@ -53,9 +51,10 @@ const Fixture& Scenes() {
     f.scenes.push_back(f.dir.File("6"));
     f.reference_store = f.dir.File("reference");
     std::string output;
-    const int code = testing::RunCommand(testing::BinDir() + "/nbv_label --scene " + f.scenes[0] + " --scene " + f.scenes[1] +
-                                             " --store " + f.reference_store,
-                                         &output);
+    const int code =
+        testing::RunCommand(testing::BinDir() + "/nbv_label --scene " + f.scenes[0] + " --scene " +
+                                f.scenes[1] + " --store " + f.reference_store,
+                            &output);
     if (code != 0) throw std::runtime_error("reference labeling failed: " + output);
     return true;
   }();
@@ -72,7 +71,8 @@ void IsolateDds(const std::string& test_name) {
   setenv("NBV_DDS_TAG", (test_name + "_" + std::to_string(getpid())).c_str(), 1);
 }
 
-std::unique_ptr<ChildProcess> Start(const std::string& component, const std::vector<std::string>& sets = {}) {
+std::unique_ptr<ChildProcess> Start(const std::string& component,
+                                    const std::vector<std::string>& sets = {}) {
   std::vector<std::string> argv = {testing::BinDir() + "/" + component};
   for (const std::string& set : sets) {
     argv.push_back("--set");
@@ -105,13 +105,15 @@ int WaitOrKill(ChildProcess* process, std::chrono::seconds deadline) {
 size_t Pending(const std::string& store) {
   size_t count = 0;
   std::error_code error;
-  for (const auto& entry : fs::directory_iterator(store + "/pending", error)) count += entry.path().extension() == ".tar" ? 1 : 0;
+  for (const auto& entry : fs::directory_iterator(store + "/pending", error))
+    count += entry.path().extension() == ".tar" ? 1 : 0;
   return count;
 }
 
 void WaitForPending(const std::string& store, size_t count) {
   const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-  while (Pending(store) < count && std::chrono::steady_clock::now() < end) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  while (Pending(store) < count && std::chrono::steady_clock::now() < end)
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
 }
 
 // The DDS store equals the offline one byte for byte (manifest, index, shards).
@@ -121,7 +123,8 @@ void CheckSameAsReference(const std::string& store) {
   CHECK(ReadFile(store + "/manifest.json") == ReadFile(reference + "/manifest.json"));
   CHECK(ReadFile(store + "/index.jsonl") == ReadFile(reference + "/index.jsonl"));
   for (const auto& entry : fs::directory_iterator(reference + "/shards")) {
-    CHECK(ReadFile(entry.path().string()) == ReadFile(store + "/shards/" + entry.path().filename().string()));
+    CHECK(ReadFile(entry.path().string()) ==
+          ReadFile(store + "/shards/" + entry.path().filename().string()));
   }
   CHECK(store::VerifyStore(store).empty());
 }
@@ -152,7 +155,10 @@ TEST_CASE("DDS pipeline: a store_writer started late still receives everything",
   CheckSameAsReference(out.File("store"));
 }
 
-TEST_CASE("DDS pipeline: SIGKILL mesh_oracle, then store_writer, restart each: nothing lost or duplicated", "[dds]") {
+TEST_CASE(
+    "DDS pipeline: SIGKILL mesh_oracle, then store_writer, restart each: nothing lost or "
+    "duplicated",
+    "[dds]") {
   const Fixture& fixture = Scenes();
   IsolateDds("kill_restart");
   TempDir out;
@@ -186,38 +192,44 @@ TEST_CASE("DDS pipeline: two mesh_oracle workers with shards give the same store
   CheckSameAsReference(out.File("store"));
 }
 
-TEST_CASE("DDS pipeline: a malformed scene is reported and skipped, the others are labeled", "[dds]") {
+TEST_CASE("DDS pipeline: a malformed scene is reported and skipped, the others are labeled",
+          "[dds]") {
   const Fixture& fixture = Scenes();
   IsolateDds("malformed");
   TempDir out;
   fs::create_directories(out.File("broken"));
-  testing::WriteText(out.File("broken/trajectory.csv"), "graph_uid,tracking_timestamp_us\nsimulated,zero\n");
+  testing::WriteText(out.File("broken/trajectory.csv"),
+                     "graph_uid,tracking_timestamp_us\nsimulated,zero\n");
   auto writer = Start("store_writer", {"store_dir=" + out.File("store")});
   auto oracle = Start("mesh_oracle");
   auto candidates = Start("candidate_generator");
-  auto replay = Start("sensor_replay", {SceneList({fixture.scenes[0], out.File("broken"), fixture.scenes[1]})});
+  auto replay = Start("sensor_replay",
+                      {SceneList({fixture.scenes[0], out.File("broken"), fixture.scenes[1]})});
   CHECK(WaitOrKill(writer.get(), std::chrono::seconds(240)) == 0);
   CHECK(WaitOrKill(replay.get(), std::chrono::seconds(60)) == 0);
   CheckSameAsReference(out.File("store"));
 }
 
-TEST_CASE("DDS pipeline: vin_scorer publishes one score set per snippet from a trained run", "[dds][vin]") {
+TEST_CASE("DDS pipeline: vin_scorer publishes one score set per snippet from a trained run",
+          "[dds][vin]") {
   const Fixture& fixture = Scenes();
   IsolateDds("vin_scorer");
   TempDir out;
   std::string output;
   const std::string& scene = fixture.scenes[0];
-  REQUIRE(testing::RunCommand(testing::BinDir() + "/nbv_label --scene " + scene + " --store " + out.File("store") +
-                                  " --store-blocks vin_features",
-                              &output, false) == 0);
+  REQUIRE(testing::RunCommand(testing::BinDir() + "/nbv_label --scene " + scene + " --store " +
+                                  out.File("store") + " --store-blocks vin_features",
+                              &output,
+                              false) == 0);
   int num_snippets = 0;  // from the per-scene summary line
   std::istringstream summary(output);
   for (std::string line; std::getline(summary, line);) {
     const nlohmann::json entry = nlohmann::json::parse(line);
-    if (entry.contains("snippets") && entry.contains("scene_id")) num_snippets = entry.at("snippets").get<int>();
+    if (entry.contains("snippets") && entry.contains("scene_id"))
+      num_snippets = entry.at("snippets").get<int>();
   }
-  REQUIRE(testing::RunCommand(testing::BinDir() + "/nbv_vin train --epochs 1 --store " + out.File("store") + " --out " +
-                                  out.File("run"),
+  REQUIRE(testing::RunCommand(testing::BinDir() + "/nbv_vin train --epochs 1 --store " +
+                                  out.File("store") + " --out " + out.File("run"),
                               &output) == 0);
   std::set<int> expected;  // every snippet of the scene gets scores, valid candidates or not
   for (int i = 0; i < num_snippets; ++i) expected.insert(i);
@@ -230,7 +242,8 @@ TEST_CASE("DDS pipeline: vin_scorer publishes one score set per snippet from a t
   std::string echoed;
   REQUIRE(testing::RunCommand(testing::BinDir() + "/nbv_topic echo --json --timeout 120 --count " +
                                   std::to_string(expected.size()) + " nbv/vin_scores",
-                              &echoed, false) == 0);
+                              &echoed,
+                              false) == 0);
   std::set<int> scored;
   std::istringstream lines(echoed);
   for (std::string line; std::getline(lines, line);) {
@@ -238,7 +251,8 @@ TEST_CASE("DDS pipeline: vin_scorer publishes one score set per snippet from a t
     CHECK(sample.at("scene_id") == fs::path(scene).filename().string());
     CHECK(sample.at("model_id").get<std::string>().rfind("run@", 0) == 0);
     const auto& scores = sample.at("expected_score");
-    for (const auto& score : scores) CHECK((score.get<double>() >= 0.0 && score.get<double>() <= 1.0));
+    for (const auto& score : scores)
+      CHECK((score.get<double>() >= 0.0 && score.get<double>() <= 1.0));
     CHECK(sample.at("best_index").get<int>() < static_cast<int>(scores.size()));
     scored.insert(sample.at("snippet_id").get<int>());
   }
@@ -246,9 +260,11 @@ TEST_CASE("DDS pipeline: vin_scorer publishes one score set per snippet from a t
 
   // The documented example subscriber prints one next view per snippet, joined with its candidates.
   std::string views;
-  REQUIRE(testing::RunCommand("timeout 60 " + testing::BinDir() + "/next_view_listener --set count=" +
-                                  std::to_string(expected.size()),
-                              &views, false) == 0);
+  REQUIRE(
+      testing::RunCommand("timeout 60 " + testing::BinDir() +
+                              "/next_view_listener --set count=" + std::to_string(expected.size()),
+                          &views,
+                          false) == 0);
   std::set<int> listed;
   std::istringstream view_lines(views);
   for (std::string line; std::getline(view_lines, line);) {
@@ -259,7 +275,8 @@ TEST_CASE("DDS pipeline: vin_scorer publishes one score set per snippet from a t
     listed.insert(std::stoi(line.substr(slash + 1, colon - slash - 1)));
     const bool picked = line.find("next view = candidate") != std::string::npos;
     CHECK((picked || line.find("no valid candidate") != std::string::npos));
-    if (picked) CHECK(line.find(" m") != std::string::npos);  // the pick's position from nbv/candidates
+    if (picked)
+      CHECK(line.find(" m") != std::string::npos);  // the pick's position from nbv/candidates
   }
   CHECK(listed == expected);
 }

@@ -1,7 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
 // End-to-end runs of nbv_label on scenes written to disk.
 #include <catch2/catch.hpp>
-
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -33,12 +32,13 @@ std::string Label(const std::string& arguments, int* code) {
 TEST_CASE("nbv_label: labels a synthetic scene, same bytes for 1 and 2 threads", "[cli]") {
   TempDir out;
   int code = 0;
-  const std::string common = "--scene " + testing::SmallSyntheticScene() + " --snippets 1:3 --set mesh.cache_dir=" + out.File("cache");
+  const std::string common = "--scene " + testing::SmallSyntheticScene() +
+                             " --snippets 1:3 --set mesh.cache_dir=" + out.File("cache");
   std::string log = Label(common + " --threads 1 --out " + out.File("a/labels.jsonl"), &code);
   INFO(log);
   REQUIRE(code == 0);
-  log = Label(common + " --threads 2 --out " + out.File("b/labels.jsonl") + " --figures " + out.File("fig") + " --dump " +
-                  out.File("dump") + " --dump-depths",
+  log = Label(common + " --threads 2 --out " + out.File("b/labels.jsonl") + " --figures " +
+                  out.File("fig") + " --dump " + out.File("dump") + " --dump-depths",
               &code);
   REQUIRE(code == 0);
   CHECK(ReadFile(out.File("a/labels.jsonl")) == ReadFile(out.File("b/labels.jsonl")));
@@ -52,42 +52,55 @@ TEST_CASE("nbv_label: labels a synthetic scene, same bytes for 1 and 2 threads",
   CHECK(lines[0]["shell"]["draws"] == 120);
   CHECK(ReadLines(out.File("a/labels.timings.jsonl")).size() == 2);
   CHECK(std::filesystem::exists(out.File("a/labels.config.yaml")));
-  for (const char* name : {"fig/topview_000001.png", "fig/depth_grid_000001.png", "fig/depth_hist_000001.png",
-                           "fig/rri_000001.png", "dump/points_000001.ply", "dump/mesh_000001.ply",
-                           "dump/candidates_000001.json", "dump/depth_000002.npy"}) {
+  for (const char* name : {"fig/topview_000001.png",
+                           "fig/depth_grid_000001.png",
+                           "fig/depth_hist_000001.png",
+                           "fig/rri_000001.png",
+                           "dump/points_000001.ply",
+                           "dump/mesh_000001.ply",
+                           "dump/candidates_000001.json",
+                           "dump/depth_000002.npy"}) {
     CHECK(std::filesystem::exists(out.File(name)));
   }
   // The effective configuration reads back and reproduces the labels.
-  log = Label(common + " --config " + out.File("a/labels.config.yaml") + " --out " + out.File("c/labels.jsonl"), &code);
+  log = Label(common + " --config " + out.File("a/labels.config.yaml") + " --out " +
+                  out.File("c/labels.jsonl"),
+              &code);
   REQUIRE(code == 0);
   CHECK(ReadFile(out.File("c/labels.jsonl")) == ReadFile(out.File("a/labels.jsonl")));
 }
 
-TEST_CASE("nbv_label --store: a verified store, byte-identical for 1 and 2 threads, resumable", "[cli]") {
+TEST_CASE("nbv_label --store: a verified store, byte-identical for 1 and 2 threads, resumable",
+          "[cli]") {
   TempDir out;
   int code = 0;
-  const std::string common = "--scene " + testing::SmallSyntheticScene() + " --set mesh.cache_dir=" + out.File("cache");
+  const std::string common =
+      "--scene " + testing::SmallSyntheticScene() + " --set mesh.cache_dir=" + out.File("cache");
   std::string log = Label(common + " --threads 1 --store " + out.File("a"), &code);
   INFO(log);
   REQUIRE(code == 0);
   // Resumable: a first run that does not finalise, then a run that stores only what is missing.
-  REQUIRE(Label(common + " --threads 2 --snippets 0:2 --no-finalize --store " + out.File("b"), &code).find("\"valid\": 2") !=
-          std::string::npos);
+  REQUIRE(
+      Label(common + " --threads 2 --snippets 0:2 --no-finalize --store " + out.File("b"), &code)
+          .find("\"valid\": 2") != std::string::npos);
   log = Label(common + " --threads 2 --store " + out.File("b"), &code);
   REQUIRE(code == 0);
   CHECK(log.find("\"already_stored\": 2") != std::string::npos);
   CHECK(ReadFile(out.File("a/manifest.json")) == ReadFile(out.File("b/manifest.json")));
-  CHECK(ReadFile(out.File("a/shards/shard-000000.tar")) == ReadFile(out.File("b/shards/shard-000000.tar")));
+  CHECK(ReadFile(out.File("a/shards/shard-000000.tar")) ==
+        ReadFile(out.File("b/shards/shard-000000.tar")));
   std::string output;
   CHECK(RunCommand(testing::BinDir() + "/nbv_store verify " + out.File("a"), &output) == 0);
   CHECK(RunCommand(testing::BinDir() + "/nbv_store info " + out.File("a"), &output, false) == 0);
   const nlohmann::json info = nlohmann::json::parse(output);
   CHECK(info["samples"] == 5);
   CHECK(info["bytes_per_sample"].get<int64_t>() < 1000000);  // the minimal payload stays under 1 MB
-  CHECK(RunCommand(testing::BinDir() + "/nbv_store fit-bins " + out.File("a") + " --k 15 --out " + out.File("bins.json"),
+  CHECK(RunCommand(testing::BinDir() + "/nbv_store fit-bins " + out.File("a") + " --k 15 --out " +
+                       out.File("bins.json"),
                    &output) == 0);
   CHECK(nlohmann::json::parse(ReadFile(out.File("bins.json")))["edges"].size() == 14);
-  CHECK(RunCommand(testing::BinDir() + "/nbv_store export " + out.File("a") + " --key 5_000001 --out " + out.File("x"),
+  CHECK(RunCommand(testing::BinDir() + "/nbv_store export " + out.File("a") +
+                       " --key 5_000001 --out " + out.File("x"),
                    &output) == 0);
   CHECK(std::filesystem::exists(out.File("x/5_000001_points.ply")));
   // Stores are immutable.
@@ -103,7 +116,8 @@ TEST_CASE("nbv_label: a scene given only as mesh + trajectory + points", "[cli]"
   testing::WriteAseFixture(dir.File("plain"), options);
   testing::WriteAseFixture(dir.File("meshsource"));
   int code = 0;
-  const std::string log = Label("--scene " + dir.File("plain") + " --mesh " + dir.File("meshsource/scene_ply_meshsource.ply") +
+  const std::string log = Label("--scene " + dir.File("plain") + " --mesh " +
+                                    dir.File("meshsource/scene_ply_meshsource.ply") +
                                     " --set mesh.decimate=false --out " + dir.File("labels.jsonl"),
                                 &code);
   INFO(log);
@@ -116,21 +130,29 @@ TEST_CASE("nbv_label: a scene given only as mesh + trajectory + points", "[cli]"
   }
 }
 
-TEST_CASE("nbv_label: bad input is reported with file, line or key, and leaves no output", "[cli]") {
+TEST_CASE("nbv_label: bad input is reported with file, line or key, and leaves no output",
+          "[cli]") {
   TempDir dir;
   int code = 0;
-  std::string log = Label("--scene " + dir.File("missing") + " --out " + dir.File("l.jsonl"), &code);
+  std::string log =
+      Label("--scene " + dir.File("missing") + " --out " + dir.File("l.jsonl"), &code);
   CHECK(code == 1);
   CHECK(log.find("not a directory") != std::string::npos);
   testing::WriteText(dir.File("bad.yaml"), "candidates:\n  num_candidate: 5\n");
-  log = Label("--scene " + testing::SmallSyntheticScene() + " --config " + dir.File("bad.yaml") + " --out " + dir.File("l.jsonl"), &code);
+  log = Label("--scene " + testing::SmallSyntheticScene() + " --config " + dir.File("bad.yaml") +
+                  " --out " + dir.File("l.jsonl"),
+              &code);
   CHECK(code == 1);
   CHECK(log.find("bad.yaml:2") != std::string::npos);
   CHECK(log.find("unknown parameter 'candidates.num_candidate'") != std::string::npos);
-  log = Label("--scene " + testing::SmallSyntheticScene() + " --set candidates.max_radius_m=0.1 --out " + dir.File("l.jsonl"), &code);
+  log = Label("--scene " + testing::SmallSyntheticScene() +
+                  " --set candidates.max_radius_m=0.1 --out " + dir.File("l.jsonl"),
+              &code);
   CHECK(code == 1);
   CHECK(log.find("CandidateOptions::max_radius_m") != std::string::npos);
-  log = Label("--scene " + testing::SmallSyntheticScene() + " --snippets 9:x --out " + dir.File("l.jsonl"), &code);
+  log = Label(
+      "--scene " + testing::SmallSyntheticScene() + " --snippets 9:x --out " + dir.File("l.jsonl"),
+      &code);
   CHECK(code == 1);
   CHECK(log.find("--snippets") != std::string::npos);
   CHECK_FALSE(std::filesystem::exists(dir.File("l.jsonl")));

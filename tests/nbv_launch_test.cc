@@ -1,7 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
 // nbv_launch with real child processes: prefixes, required processes, restarts, exit codes, errors.
 #include <catch2/catch.hpp>
-
 #include <chrono>
 
 #include "tests/support/temp_dir.h"
@@ -16,17 +15,20 @@ int Launch(const std::string& file, std::string* output) {
   return RunCommand(testing::BinDir() + "/nbv_launch " + file, output);
 }
 
-TEST_CASE("nbv_launch: output is prefixed; the launch ends with its required processes", "[launch]") {
+TEST_CASE("nbv_launch: output is prefixed; the launch ends with its required processes",
+          "[launch]") {
   TempDir dir;
-  testing::WriteText(dir.File("ok.yaml"),
-                     "environment: {GREETING: hello}\n"
-                     "processes:\n"
-                     "  - {name: talker, command: [bash, -c, 'echo $GREETING; exit 0'], required: true}\n"
-                     "  - {name: sleeper, command: [sleep, '30']}\n");
+  testing::WriteText(
+      dir.File("ok.yaml"),
+      "environment: {GREETING: hello}\n"
+      "processes:\n"
+      "  - {name: talker, command: [bash, -c, 'echo $GREETING; exit 0'], required: true}\n"
+      "  - {name: sleeper, command: [sleep, '30']}\n");
   std::string output;
   const auto start = std::chrono::steady_clock::now();
   CHECK(Launch(dir.File("ok.yaml"), &output) == 0);
-  CHECK(std::chrono::steady_clock::now() - start < std::chrono::seconds(20));  // sleeper was stopped
+  CHECK(std::chrono::steady_clock::now() - start <
+        std::chrono::seconds(20));  // sleeper was stopped
   CHECK(output.find("[talker] hello") != std::string::npos);
   CHECK(output.find("[launch] stopped sleeper") != std::string::npos);
 }
@@ -48,10 +50,11 @@ TEST_CASE("nbv_launch: restart on failure", "[launch]") {
   testing::WriteText(dir.File("restart.yaml"),
                      "processes:\n"
                      "  - name: flaky\n"
-                     "    command: [bash, -c, 'if [ -f " + marker + " ]; then echo second; exit 0; fi; touch " + marker +
+                     "    command: [bash, -c, 'if [ -f " +
+                         marker + " ]; then echo second; exit 0; fi; touch " + marker +
                          "; exit 1']\n"
-                     "    restart: on-failure\n"
-                     "    required: true\n");
+                         "    restart: on-failure\n"
+                         "    required: true\n");
   std::string output;
   CHECK(Launch(dir.File("restart.yaml"), &output) == 0);
   CHECK(output.find("restarting flaky (1/5)") != std::string::npos);
@@ -60,12 +63,14 @@ TEST_CASE("nbv_launch: restart on failure", "[launch]") {
 
 TEST_CASE("nbv_launch: bad descriptions name the file, line and field", "[launch]") {
   TempDir dir;
-  testing::WriteText(dir.File("bad.yaml"), "processes:\n  - {name: x, command: [true], restart: sometimes}\n");
+  testing::WriteText(dir.File("bad.yaml"),
+                     "processes:\n  - {name: x, command: [true], restart: sometimes}\n");
   std::string output;
   CHECK(Launch(dir.File("bad.yaml"), &output) == 1);
   CHECK(output.find("bad.yaml:2") != std::string::npos);
   CHECK(output.find("restart") != std::string::npos);
-  testing::WriteText(dir.File("env.yaml"), "processes:\n  - {name: x, command: ['${NBV_SURELY_UNSET_VARIABLE}']}\n");
+  testing::WriteText(dir.File("env.yaml"),
+                     "processes:\n  - {name: x, command: ['${NBV_SURELY_UNSET_VARIABLE}']}\n");
   CHECK(Launch(dir.File("env.yaml"), &output) == 1);
   CHECK(output.find("NBV_SURELY_UNSET_VARIABLE") != std::string::npos);
   CHECK(Launch(dir.File("missing.yaml"), &output) == 1);

@@ -1,7 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
 // End-to-end runs of the nbv_scene executable on scenes written to disk.
 #include <catch2/catch.hpp>
-
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
@@ -45,7 +44,8 @@ TEST_CASE("nbv_scene info: MPS layout, mesh given on the command line", "[cli]")
   TempDir dir;
   testing::WriteMpsFixture(dir.File("mps"));
   testing::WriteAseFixture(dir.File("ase"));
-  const nlohmann::json info = Info(dir.File("mps") + " --mesh " + dir.File("ase/scene_ply_ase.ply"));
+  const nlohmann::json info =
+      Info(dir.File("mps") + " --mesh " + dir.File("ase/scene_ply_ase.ply"));
   CHECK(info["layout"] == "mps");
   CHECK(info["trajectory_rows"] == 4401);
   CHECK(info["frames"] == 45);
@@ -77,8 +77,9 @@ TEST_CASE("nbv_scene snippet: writes P_t as a PLY point cloud", "[cli]") {
   testing::WriteAseFixture(dir.File("5"));
   std::string output;
   const std::string out = dir.File("p0.ply");
-  REQUIRE(RunCommand(testing::BinDir() + "/nbv_scene snippet " + dir.File("5") + " --index 0 --out " + out,
-                     &output) == 0);
+  REQUIRE(RunCommand(
+              testing::BinDir() + "/nbv_scene snippet " + dir.File("5") + " --index 0 --out " + out,
+              &output) == 0);
   CHECK(geometry::ReadPly(out).num_vertices() == 35);
   CHECK(RunCommand(testing::BinDir() + "/nbv_scene snippet " + dir.File("5") + " --index 9 --out " +
                        dir.File("p9.ply"),
@@ -90,10 +91,11 @@ TEST_CASE("nbv_scene snippet: writes P_t as a PLY point cloud", "[cli]") {
 TEST_CASE("nbv_scene: bad input exits non-zero naming the file and line", "[cli]") {
   TempDir dir;
   testing::WriteAseFixture(dir.File("bad"));
-  testing::WriteText(dir.File("bad/trajectory.csv"),
-                     "graph_uid,tracking_timestamp_us,utc_timestamp_ns,tx_world_device,ty_world_device,"
-                     "tz_world_device,qx_world_device,qy_world_device,qz_world_device,qw_world_device\n"
-                     "s,0,-1,1,2,3,0,0,0,1\ns,1,-1,x,2,3,0,0,0,1\n");
+  testing::WriteText(
+      dir.File("bad/trajectory.csv"),
+      "graph_uid,tracking_timestamp_us,utc_timestamp_ns,tx_world_device,ty_world_device,"
+      "tz_world_device,qx_world_device,qy_world_device,qz_world_device,qw_world_device\n"
+      "s,0,-1,1,2,3,0,0,0,1\ns,1,-1,x,2,3,0,0,0,1\n");
   std::string output;
   CHECK(RunCommand(testing::BinDir() + "/nbv_scene info " + dir.File("bad"), &output) == 1);
   CHECK(output.find("trajectory.csv:3: column 'tx_world_device'") != std::string::npos);

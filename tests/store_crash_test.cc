@@ -1,9 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 // A writer killed with SIGKILL at random moments loses no acknowledged sample and duplicates none.
-#include <catch2/catch.hpp>
-
 #include <signal.h>
 
+#include <catch2/catch.hpp>
 #include <chrono>
 #include <set>
 #include <thread>
@@ -19,7 +18,8 @@
 namespace nbv {
 namespace {
 
-TEST_CASE("Store writer: SIGKILL at random points, resume, nothing lost or duplicated", "[store][crash]") {
+TEST_CASE("Store writer: SIGKILL at random points, resume, nothing lost or duplicated",
+          "[store][crash]") {
   testing::TempDir dir;
   const std::string store_dir = dir.File("store");
   const std::string child = testing::BinDir() + "/../tests/store_writer_child";
@@ -55,7 +55,8 @@ TEST_CASE("Store writer: SIGKILL at random points, resume, nothing lost or dupli
   store::StoreOptions options;
   options.samples_per_shard = 4;
   store::StoreWriter writer(store_dir, options);  // resume: completes and finalises
-  for (int i = 0; i < kSamples; ++i) writer.Add(testing::FakeSample("scene" + std::to_string(i % 5), i));
+  for (int i = 0; i < kSamples; ++i)
+    writer.Add(testing::FakeSample("scene" + std::to_string(i % 5), i));
   writer.Finalize();
   const store::StoreReader reader(store_dir);
   std::set<std::string> stored;
@@ -65,7 +66,8 @@ TEST_CASE("Store writer: SIGKILL at random points, resume, nothing lost or dupli
   CHECK(store::VerifyStore(store_dir).empty());
   // Content of a sample acknowledged before a kill is intact.
   const store::Sample expected = testing::FakeSample("scene0", 0);
-  CHECK(reader.Load(expected.key).members.at("rri.npy") == expected.members.at(expected.key + ".rri.npy"));
+  CHECK(reader.Load(expected.key).members.at("rri.npy") ==
+        expected.members.at(expected.key + ".rri.npy"));
 }
 
 }  // namespace

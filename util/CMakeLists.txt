@@ -1,10 +1,10 @@
 # SPDX-License-Identifier: Apache-2.0
 nbv_add_library(util
-  SOURCES atomic_file.cc csv_reader.cc line_reader.cc npy.cc parameters.cc sha256.cc
+  SOURCES atomic_file.cc csv_reader.cc line_reader.cc npy.cc parameters.cc sha256.cc statistics.cc
   DEPS ZLIB::ZLIB)
 # yaml-cpp is private: only parameters.cc includes it.
 target_link_libraries(nbv_util PRIVATE yaml-cpp OpenSSL::Crypto)
 
 nbv_add_test(nbv_util_test
-  SOURCES atomic_file_test.cc csv_reader_test.cc npy_test.cc parameters_test.cc sha256_test.cc
+  SOURCES atomic_file_test.cc csv_reader_test.cc npy_test.cc parameters_test.cc sha256_test.cc statistics_test.cc
   DEPS nbv_util nbv_test_support)

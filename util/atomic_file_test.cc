@@ -2,7 +2,6 @@
 #include "util/atomic_file.h"
 
 #include <catch2/catch.hpp>
-
 #include <filesystem>
 #include <stdexcept>
 

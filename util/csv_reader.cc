@@ -91,16 +91,17 @@ bool CsvReader::Next() {
 }
 
 void CsvReader::Fail(int column, const std::string& what) const {
-  const std::string field =
-      column >= 0 && column < static_cast<int>(header_.size()) ? "column '" + header_[column] + "'"
-                                                               : "";
+  const std::string field = column >= 0 && column < static_cast<int>(header_.size())
+                                ? "column '" + header_[column] + "'"
+                                : "";
   throw ParseError(path(), line_number(), field, what);
 }
 
 std::string_view CsvReader::String(int column) const {
   if (column < 0 || column >= static_cast<int>(fields_.size())) {
-    Fail(column, "row has " + std::to_string(fields_.size()) + " fields, expected at least " +
-                     std::to_string(column + 1));
+    Fail(column,
+         "row has " + std::to_string(fields_.size()) + " fields, expected at least " +
+             std::to_string(column + 1));
   }
   return fields_[column];
 }

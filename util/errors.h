@@ -12,8 +12,14 @@ namespace nbv {
 class ParseError : public std::runtime_error {
  public:
   // line = 0 means "no particular line"; field may be empty.
-  ParseError(const std::string& file, int64_t line, const std::string& field, const std::string& what)
-      : std::runtime_error(Format(file, line, field, what)), file_(file), line_(line), field_(field) {}
+  ParseError(const std::string& file,
+             int64_t line,
+             const std::string& field,
+             const std::string& what)
+      : std::runtime_error(Format(file, line, field, what)),
+        file_(file),
+        line_(line),
+        field_(field) {}
   ParseError(const std::string& file, const std::string& what) : ParseError(file, 0, "", what) {}
 
   const std::string& file() const { return file_; }
@@ -21,7 +27,9 @@ class ParseError : public std::runtime_error {
   const std::string& field() const { return field_; }
 
  private:
-  static std::string Format(const std::string& file, int64_t line, const std::string& field,
+  static std::string Format(const std::string& file,
+                            int64_t line,
+                            const std::string& field,
                             const std::string& what) {
     std::string message = file;
     if (line > 0) message += ":" + std::to_string(line);

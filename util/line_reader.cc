@@ -42,7 +42,9 @@ bool LineReader::Next(std::string* line) {
     int error = Z_OK;
     const char* message = gzerror(file, &error);
     if (error != Z_OK && error != Z_STREAM_END) {
-      throw ParseError(path_, line_number_ + 1, "",
+      throw ParseError(path_,
+                       line_number_ + 1,
+                       "",
                        std::string("corrupt or truncated compressed stream: ") + message);
     }
     if (line->empty()) return false;

@@ -8,7 +8,9 @@
 
 namespace nbv {
 
-std::string NpyBytes(const std::string& descriptor, const std::vector<int64_t>& shape, const void* data,
+std::string NpyBytes(const std::string& descriptor,
+                     const std::vector<int64_t>& shape,
+                     const void* data,
                      size_t element_size) {
   std::string dims;
   int64_t count = 1;
@@ -17,7 +19,8 @@ std::string NpyBytes(const std::string& descriptor, const std::vector<int64_t>& 
     count *= d;
   }
   if (shape.size() > 1) dims.pop_back();  // "(3,)" for one dimension, "(2,3)" otherwise
-  std::string header = "{'descr': '" + descriptor + "', 'fortran_order': False, 'shape': (" + dims + "), }";
+  std::string header =
+      "{'descr': '" + descriptor + "', 'fortran_order': False, 'shape': (" + dims + "), }";
   // Pad with spaces so that the data starts at a multiple of 64 bytes (numpy's alignment).
   const size_t unpadded = 10 + header.size() + 1;
   header.append((64 - unpadded % 64) % 64, ' ');
@@ -31,6 +34,12 @@ std::string NpyBytes(const std::string& descriptor, const std::vector<int64_t>& 
   return out;
 }
 
+void CheckNpyDescriptor(const NpyArray& array, const char* descriptor, const std::string& where) {
+  if (array.descriptor != descriptor) {
+    throw ParseError(where, "dtype '" + array.descriptor + "', expected '" + descriptor + "'");
+  }
+}
+
 int64_t NpyArray::num_elements() const {
   int64_t count = 1;
   for (const int64_t d : shape) count *= d;
@@ -38,15 +47,19 @@ int64_t NpyArray::num_elements() const {
 }
 
 NpyArray ParseNpy(const std::string& bytes, const std::string& where) {
-  if (bytes.size() < 10 || bytes.compare(0, 6, "\x93NUMPY") != 0) throw ParseError(where, "not a .npy array");
-  if (bytes[6] != 1) throw ParseError(where, "unsupported .npy version " + std::to_string(int(bytes[6])));
-  const size_t header_length = static_cast<unsigned char>(bytes[8]) | (static_cast<unsigned char>(bytes[9]) << 8);
+  if (bytes.size() < 10 || bytes.compare(0, 6, "\x93NUMPY") != 0)
+    throw ParseError(where, "not a .npy array");
+  if (bytes[6] != 1)
+    throw ParseError(where, "unsupported .npy version " + std::to_string(int(bytes[6])));
+  const size_t header_length =
+      static_cast<unsigned char>(bytes[8]) | (static_cast<unsigned char>(bytes[9]) << 8);
   if (10 + header_length > bytes.size()) throw ParseError(where, "truncated .npy header");
   const std::string header = bytes.substr(10, header_length);
   NpyArray array;
   const size_t descr = header.find("'descr': '");
   const size_t shape = header.find("'shape': (");
-  if (descr == std::string::npos || shape == std::string::npos || header.find("'fortran_order': False") == std::string::npos) {
+  if (descr == std::string::npos || shape == std::string::npos ||
+      header.find("'fortran_order': False") == std::string::npos) {
     throw ParseError(where, "unsupported .npy header: " + header);
   }
   array.descriptor = header.substr(descr + 10, header.find('\'', descr + 10) - descr - 10);
@@ -55,7 +68,8 @@ NpyArray ParseNpy(const std::string& bytes, const std::string& where) {
   size_t start = 0;
   while (start < dims.size()) {
     const size_t comma = dims.find(',', start);
-    const std::string item = dims.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    const std::string item =
+        dims.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
     if (item.find_first_not_of(' ') != std::string::npos) array.shape.push_back(std::stoll(item));
     if (comma == std::string::npos) break;
     start = comma + 1;
@@ -67,8 +81,9 @@ NpyArray ParseNpy(const std::string& bytes, const std::string& where) {
   if (element_size == 0) throw ParseError(where, "unsupported dtype '" + array.descriptor + "'");
   const size_t expected = static_cast<size_t>(array.num_elements()) * element_size;
   if (bytes.size() - 10 - header_length != expected) {
-    throw ParseError(where, "data size " + std::to_string(bytes.size() - 10 - header_length) + " does not match shape (" +
-                                std::to_string(expected) + " bytes expected)");
+    throw ParseError(where,
+                     "data size " + std::to_string(bytes.size() - 10 - header_length) +
+                         " does not match shape (" + std::to_string(expected) + " bytes expected)");
   }
   array.data = bytes.substr(10 + header_length);
   return array;

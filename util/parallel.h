@@ -17,7 +17,8 @@ namespace nbv {
 template <typename Body>
 void ParallelFor(size_t n, int num_threads, const Body& body, size_t chunk = 1) {
   chunk = std::max<size_t>(chunk, 1);
-  const size_t threads = std::min<size_t>(static_cast<size_t>(std::max(num_threads, 1)), (n + chunk - 1) / chunk);
+  const size_t threads =
+      std::min<size_t>(static_cast<size_t>(std::max(num_threads, 1)), (n + chunk - 1) / chunk);
   if (threads <= 1) {
     for (size_t i = 0; i < n; ++i) body(i);
     return;

@@ -22,7 +22,9 @@ std::string FormatDouble(double value) {
   return std::string(buffer, result.ptr);
 }
 
-void Flatten(const YAML::Node& node, const std::string& prefix, std::vector<std::pair<std::string, YAML::Node>>* out) {
+void Flatten(const YAML::Node& node,
+             const std::string& prefix,
+             std::vector<std::pair<std::string, YAML::Node>>* out) {
   if (node.IsMap()) {
     for (const auto& item : node) {
       const std::string key = item.first.as<std::string>();
@@ -37,18 +39,21 @@ void Flatten(const YAML::Node& node, const std::string& prefix, std::vector<std:
 
 void ParameterSet::Add(const std::string& key, double* value, const std::string& help) {
   AddText(
-      key, [value] { return FormatDouble(*value); },
+      key,
+      [value] { return FormatDouble(*value); },
       [value](const std::string& text) {
         const auto parsed = ParseDouble(text);
         if (!parsed) throw std::invalid_argument("expected a number, got '" + text + "'");
         *value = *parsed;
       },
-      {}, help);
+      {},
+      help);
 }
 
 void ParameterSet::Add(const std::string& key, int* value, const std::string& help) {
   AddText(
-      key, [value] { return std::to_string(*value); },
+      key,
+      [value] { return std::to_string(*value); },
       [value](const std::string& text) {
         const auto parsed = ParseInt64(text);
         if (!parsed || *parsed < INT32_MIN || *parsed > INT32_MAX) {
@@ -56,23 +61,28 @@ void ParameterSet::Add(const std::string& key, int* value, const std::string& he
         }
         *value = static_cast<int>(*parsed);
       },
-      {}, help);
+      {},
+      help);
 }
 
 void ParameterSet::Add(const std::string& key, uint64_t* value, const std::string& help) {
   AddText(
-      key, [value] { return std::to_string(*value); },
+      key,
+      [value] { return std::to_string(*value); },
       [value](const std::string& text) {
         const auto parsed = ParseUInt64(text);
-        if (!parsed) throw std::invalid_argument("expected a non-negative integer, got '" + text + "'");
+        if (!parsed)
+          throw std::invalid_argument("expected a non-negative integer, got '" + text + "'");
         *value = *parsed;
       },
-      {}, help);
+      {},
+      help);
 }
 
 void ParameterSet::Add(const std::string& key, bool* value, const std::string& help) {
   AddText(
-      key, [value] { return *value ? "true" : "false"; },
+      key,
+      [value] { return *value ? "true" : "false"; },
       [value](const std::string& text) {
         if (text == "true" || text == "True") {
           *value = true;
@@ -82,16 +92,23 @@ void ParameterSet::Add(const std::string& key, bool* value, const std::string& h
           throw std::invalid_argument("expected true or false, got '" + text + "'");
         }
       },
-      {"true", "false"}, help);
+      {"true", "false"},
+      help);
 }
 
 void ParameterSet::Add(const std::string& key, std::string* value, const std::string& help) {
   AddText(
-      key, [value] { return *value; }, [value](const std::string& text) { *value = text; }, {}, help);
+      key,
+      [value] { return *value; },
+      [value](const std::string& text) { *value = text; },
+      {},
+      help);
 }
 
-void ParameterSet::AddText(const std::string& key, std::function<std::string()> get,
-                           std::function<void(const std::string&)> set, const std::vector<std::string>& choices,
+void ParameterSet::AddText(const std::string& key,
+                           std::function<std::string()> get,
+                           std::function<void(const std::string&)> set,
+                           const std::vector<std::string>& choices,
                            const std::string& help) {
   if (entries_.count(key) > 0) throw std::logic_error("parameter '" + key + "' registered twice");
   auto checked_set = [set, choices](const std::string& text) {
@@ -112,7 +129,9 @@ void ParameterSet::AddText(const std::string& key, std::function<std::string()> 
   order_.push_back(key);
 }
 
-void ParameterSet::Apply(const std::string& key, const std::string& value, const std::string& where) {
+void ParameterSet::Apply(const std::string& key,
+                         const std::string& value,
+                         const std::string& where) {
   const auto it = entries_.find(key);
   if (it == entries_.end()) throw ConfigError(where + ": unknown parameter '" + key + "'");
   try {
@@ -130,7 +149,8 @@ YAML::Node LoadFile(const std::string& path) {
   } catch (const YAML::BadFile&) {
     throw ConfigError(path + ": cannot open");
   } catch (const YAML::Exception& error) {
-    throw ConfigError(path + ":" + std::to_string(error.mark.line + 1) + ": invalid YAML: " + error.msg);
+    throw ConfigError(path + ":" + std::to_string(error.mark.line + 1) +
+                      ": invalid YAML: " + error.msg);
   }
 }
 
@@ -139,12 +159,15 @@ YAML::Node LoadFile(const std::string& path) {
 void ParameterSet::ApplyNode(const std::string& path, const void* opaque) {
   const YAML::Node& root = *static_cast<const YAML::Node*>(opaque);
   if (root.IsNull()) return;
-  if (!root.IsMap()) throw ConfigError(path + ":" + std::to_string(root.Mark().line + 1) + ": expected a mapping of parameters");
+  if (!root.IsMap())
+    throw ConfigError(path + ":" + std::to_string(root.Mark().line + 1) +
+                      ": expected a mapping of parameters");
   std::vector<std::pair<std::string, YAML::Node>> values;
   Flatten(root, "", &values);
   for (const auto& [key, node] : values) {
     const std::string where = path + ":" + std::to_string(node.Mark().line + 1);
-    if (!node.IsScalar()) throw ConfigError(where + ": parameter '" + key + "' must be a single value");
+    if (!node.IsScalar())
+      throw ConfigError(where + ": parameter '" + key + "' must be a single value");
     Apply(key, node.Scalar(), where);
   }
 }
@@ -157,13 +180,14 @@ void ParameterSet::LoadYaml(const std::string& path) {
 void ParameterSet::LoadRosYaml(const std::string& path, const std::string& node) {
   const YAML::Node root = LoadFile(path);
   if (root.IsNull()) return;
-  if (!root.IsMap()) throw ConfigError(path + ": expected '<node>: ros__parameters: {...}' sections");
+  if (!root.IsMap())
+    throw ConfigError(path + ": expected '<node>: ros__parameters: {...}' sections");
   for (const std::string& section : {std::string("/**"), node}) {
     if (!root[section]) continue;
     const YAML::Node parameters = root[section]["ros__parameters"];
     if (!parameters) {
-      throw ConfigError(path + ":" + std::to_string(root[section].Mark().line + 1) + ": section '" + section +
-                        "' has no ros__parameters");
+      throw ConfigError(path + ":" + std::to_string(root[section].Mark().line + 1) + ": section '" +
+                        section + "' has no ros__parameters");
     }
     ApplyNode(path, &parameters);
   }
@@ -174,7 +198,9 @@ void ParameterSet::Set(const std::string& assignment) {
   if (equals == std::string::npos || equals == 0) {
     throw ConfigError("--set '" + assignment + "': expected key=value");
   }
-  Apply(assignment.substr(0, equals), assignment.substr(equals + 1), "--set " + assignment.substr(0, equals));
+  Apply(assignment.substr(0, equals),
+        assignment.substr(equals + 1),
+        "--set " + assignment.substr(0, equals));
 }
 
 std::string ParameterSet::ToYaml() const {
@@ -186,7 +212,8 @@ std::string ParameterSet::ToYaml() const {
     std::stringstream stream(key);
     for (std::string part; std::getline(stream, part, '.');) parts.push_back(part);
     size_t common = 0;
-    while (common < open.size() && common + 1 < parts.size() && open[common] == parts[common]) ++common;
+    while (common < open.size() && common + 1 < parts.size() && open[common] == parts[common])
+      ++common;
     open.resize(common);
     for (size_t level = common; level + 1 < parts.size(); ++level) {
       out << std::string(2 * level, ' ') << parts[level] << ":\n";
@@ -195,7 +222,8 @@ std::string ParameterSet::ToYaml() const {
     const Entry& entry = entries_.at(key);
     std::string value = entry.get();
     if (value.empty()) value = "\"\"";
-    out << std::string(2 * (parts.size() - 1), ' ') << parts.back() << ": " << value << "  # " << entry.help << "\n";
+    out << std::string(2 * (parts.size() - 1), ' ') << parts.back() << ": " << value << "  # "
+        << entry.help << "\n";
   }
   return out.str();
 }

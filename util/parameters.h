@@ -22,8 +22,11 @@ class ParameterSet {
   void Add(const std::string& key, bool* value, const std::string& help);
   void Add(const std::string& key, std::string* value, const std::string& help);
   // An enum (or any value) through its text form; `choices` lists the accepted names.
-  void AddText(const std::string& key, std::function<std::string()> get, std::function<void(const std::string&)> set,
-               const std::vector<std::string>& choices, const std::string& help);
+  void AddText(const std::string& key,
+               std::function<std::string()> get,
+               std::function<void(const std::string&)> set,
+               const std::vector<std::string>& choices,
+               const std::string& help);
 
   // Applies a YAML file. Throws ConfigError("<file>:<line>: unknown parameter 'x'") etc.
   void LoadYaml(const std::string& path);

@@ -22,14 +22,18 @@ ParameterSet Register(Options* options) {
   parameters.Add("shell.count", &options->count, "samples");
   parameters.Add("enabled", &options->enabled, "switch");
   parameters.AddText(
-      "shell.mode", [options] { return options->mode; }, [options](const std::string& v) { options->mode = v; },
-      {"away", "towards", "forward"}, "view mode");
+      "shell.mode",
+      [options] { return options->mode; },
+      [options](const std::string& v) { options->mode = v; },
+      {"away", "towards", "forward"},
+      "view mode");
   return parameters;
 }
 
 TEST_CASE("ParameterSet: YAML nesting, overrides and printing", "[util]") {
   testing::TempDir dir;
-  testing::WriteText(dir.File("p.yaml"), "shell:\n  radius_m: 1.25\n  mode: towards\nenabled: false\n");
+  testing::WriteText(dir.File("p.yaml"),
+                     "shell:\n  radius_m: 1.25\n  mode: towards\nenabled: false\n");
   Options options;
   ParameterSet parameters = Register(&options);
   parameters.LoadYaml(dir.File("p.yaml"));
@@ -54,13 +58,16 @@ TEST_CASE("ParameterSet: unknown keys and bad values name file, line and key", "
   Options options;
   ParameterSet parameters = Register(&options);
   testing::WriteText(dir.File("unknown.yaml"), "shell:\n  radius_m: 1\n  colour: red\n");
-  CHECK_THROWS_WITH(parameters.LoadYaml(dir.File("unknown.yaml")),
-                    Catch::Contains("unknown.yaml:3") && Catch::Contains("unknown parameter 'shell.colour'"));
+  CHECK_THROWS_WITH(
+      parameters.LoadYaml(dir.File("unknown.yaml")),
+      Catch::Contains("unknown.yaml:3") && Catch::Contains("unknown parameter 'shell.colour'"));
   testing::WriteText(dir.File("bad.yaml"), "shell:\n  count: many\n");
   CHECK_THROWS_WITH(parameters.LoadYaml(dir.File("bad.yaml")),
-                    Catch::Contains("bad.yaml:2") && Catch::Contains("'shell.count'") && Catch::Contains("integer"));
+                    Catch::Contains("bad.yaml:2") && Catch::Contains("'shell.count'") &&
+                        Catch::Contains("integer"));
   testing::WriteText(dir.File("choice.yaml"), "shell: {mode: sideways}\n");
-  CHECK_THROWS_WITH(parameters.LoadYaml(dir.File("choice.yaml")), Catch::Contains("not one of: away, towards, forward"));
+  CHECK_THROWS_WITH(parameters.LoadYaml(dir.File("choice.yaml")),
+                    Catch::Contains("not one of: away, towards, forward"));
   testing::WriteText(dir.File("broken.yaml"), "shell: [1, 2\n");
   CHECK_THROWS_WITH(parameters.LoadYaml(dir.File("broken.yaml")), Catch::Contains("invalid YAML"));
   CHECK_THROWS_AS(parameters.LoadYaml(dir.File("missing.yaml")), ConfigError);

@@ -32,7 +32,9 @@ class Rng {
   double Uniform() { return static_cast<double>(NextU64() >> 11) * 0x1.0p-53; }
   double Uniform(double low, double high) { return low + (high - low) * Uniform(); }
   // Uniform integer in [0, n); n > 0.
-  uint64_t UniformInt(uint64_t n) { return static_cast<uint64_t>(Uniform() * static_cast<double>(n)) % n; }
+  uint64_t UniformInt(uint64_t n) {
+    return static_cast<uint64_t>(Uniform() * static_cast<double>(n)) % n;
+  }
   bool Bernoulli(double p) { return Uniform() < p; }
   // Standard normal by the Box-Muller transform (one value per call).
   double Normal() {

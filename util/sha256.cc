@@ -28,7 +28,8 @@ Sha256::~Sha256() { EVP_MD_CTX_free(impl_->context); }
 
 void Sha256::Update(const void* data, size_t size) {
   if (impl_->finished) throw std::logic_error("Sha256::Update after HexDigest");
-  if (size > 0 && EVP_DigestUpdate(impl_->context, data, size) != 1) throw std::runtime_error("SHA-256 update failed");
+  if (size > 0 && EVP_DigestUpdate(impl_->context, data, size) != 1)
+    throw std::runtime_error("SHA-256 update failed");
 }
 
 std::string Sha256::HexDigest() {

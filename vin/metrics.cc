@@ -10,7 +10,8 @@ namespace nbv::vin {
 std::vector<double> AverageRanks(const std::vector<double>& values) {
   std::vector<size_t> order(values.size());
   std::iota(order.begin(), order.end(), size_t{0});
-  std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return values[a] < values[b]; });
+  std::stable_sort(
+      order.begin(), order.end(), [&](size_t a, size_t b) { return values[a] < values[b]; });
   std::vector<double> ranks(values.size());
   for (size_t i = 0; i < order.size();) {
     size_t j = i;
@@ -38,25 +39,38 @@ double Spearman(const std::vector<double>& a, const std::vector<double>& b) {
   return covariance / std::sqrt(variance_a * variance_b);
 }
 
-double TopKAccuracy(const std::vector<float>& probabilities, const std::vector<int>& labels, int num_classes, int k) {
+double TopKAccuracy(const std::vector<float>& probabilities,
+                    const std::vector<int>& labels,
+                    int num_classes,
+                    int k) {
   if (labels.empty()) return 0.0;
   int hits = 0;
   for (size_t s = 0; s < labels.size(); ++s) {
     const float* p = probabilities.data() + s * num_classes;
     const float own = p[labels[s]];
     // The true class is in the top k when fewer than k classes are strictly more probable.
-    const int above = static_cast<int>(std::count_if(p, p + num_classes, [own](float q) { return q > own; }));
+    const int above =
+        static_cast<int>(std::count_if(p, p + num_classes, [own](float q) { return q > own; }));
     hits += above < k ? 1 : 0;
   }
   return static_cast<double>(hits) / labels.size();
 }
 
-double BestPickFraction(const std::vector<double>& scores, const std::vector<double>& rri) {
-  if (scores.empty() || scores.size() != rri.size()) return 0.0;
-  const double best = *std::max_element(rri.begin(), rri.end());
-  if (!(best > 0)) return 0.0;
-  const size_t pick = static_cast<size_t>(std::max_element(scores.begin(), scores.end()) - scores.begin());
+std::optional<double> PickFraction(const std::vector<double>& rri, int pick) {
+  double best = -INFINITY;
+  for (const double r : rri) {
+    if (std::isfinite(r)) best = std::max(best, r);
+  }
+  if (!(best > 0)) return std::nullopt;
+  if (pick < 0 || pick >= static_cast<int>(rri.size()) || !std::isfinite(rri[pick])) return 0.0;
   return rri[pick] / best;
+}
+
+std::optional<double> BestPickFraction(const std::vector<double>& scores,
+                                       const std::vector<double>& rri) {
+  if (scores.empty() || scores.size() != rri.size()) return std::nullopt;
+  const auto pick = std::max_element(scores.begin(), scores.end()) - scores.begin();
+  return PickFraction(rri, static_cast<int>(pick));
 }
 
 double MonotonicityViolationRate(const std::vector<float>& logits, int num_thresholds) {

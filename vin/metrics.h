@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
 
+#include <optional>
 #include <vector>
 
 namespace nbv::vin {
@@ -16,11 +17,20 @@ double Spearman(const std::vector<double>& a, const std::vector<double>& b);
 
 // Fraction of samples whose true class is among the k most probable classes. `probabilities`
 // holds num_classes values per sample, row-major.
-double TopKAccuracy(const std::vector<float>& probabilities, const std::vector<int>& labels, int num_classes, int k);
+double TopKAccuracy(const std::vector<float>& probabilities,
+                    const std::vector<int>& labels,
+                    int num_classes,
+                    int k);
 
-// For one snippet: the oracle RRI of the candidate the scores rank first, divided by the best
-// oracle RRI (1 for a perfect pick; 0 when the best RRI is not positive).
-double BestPickFraction(const std::vector<double>& scores, const std::vector<double>& rri);
+// For one snippet: the share of the best oracle RRI that picking candidate `pick` reaches,
+// rri[pick] / max finite rri (1 for a perfect pick; 0 for a pick whose RRI is not finite, i.e. an
+// invalid candidate, or out of range). Empty when no candidate improves (best RRI not positive):
+// such a snippet has nothing to reach and is left out of means. The one definition behind
+// `nbv_vin eval`'s best-pick fraction and next_view_listener's "% of the oracle's best".
+std::optional<double> PickFraction(const std::vector<double>& rri, int pick);
+// PickFraction of the candidate that `scores` rank first.
+std::optional<double> BestPickFraction(const std::vector<double>& scores,
+                                       const std::vector<double>& rri);
 
 // Fraction of samples whose CORAL cumulative probabilities sigmoid(logit_k) increase somewhere
 // along k (they should not). `logits` holds num_thresholds values per sample.

@@ -17,14 +17,21 @@ TEST_CASE("Metrics: Spearman with ties uses average ranks", "[vin]") {
 }
 
 TEST_CASE("Metrics: top-k accuracy, best-pick fraction, monotonicity", "[vin]") {
-  const std::vector<float> p = {0.1f, 0.6f, 0.3f,   // sample 0: ranking 1, 2, 0
-                                0.5f, 0.2f, 0.3f};  // sample 1: ranking 0, 2, 1
+  const std::vector<float> p = {0.1f,
+                                0.6f,
+                                0.3f,  // sample 0: ranking 1, 2, 0
+                                0.5f,
+                                0.2f,
+                                0.3f};  // sample 1: ranking 0, 2, 1
   CHECK(TopKAccuracy(p, {1, 1}, 3, 1) == Approx(0.5));
   CHECK(TopKAccuracy(p, {2, 1}, 3, 2) == Approx(0.5));
   CHECK(TopKAccuracy(p, {0, 1}, 3, 3) == Approx(1.0));
-  CHECK(BestPickFraction({0.1, 0.9, 0.5}, {0.2, 0.4, 0.8}) == Approx(0.5));
-  CHECK(BestPickFraction({0.1, 0.2, 0.9}, {0.2, 0.4, 0.8}) == Approx(1.0));
-  CHECK(BestPickFraction({1, 2}, {0.0, -0.1}) == 0.0);
+  CHECK(*BestPickFraction({0.1, 0.9, 0.5}, {0.2, 0.4, 0.8}) == Approx(0.5));
+  CHECK(*BestPickFraction({0.1, 0.2, 0.9}, {0.2, 0.4, 0.8}) == Approx(1.0));
+  CHECK_FALSE(BestPickFraction({1, 2}, {0.0, -0.1}).has_value());  // nothing to reach
+  CHECK(*PickFraction({0.2, NAN, 0.8}, 1) == 0.0);                 // an invalid pick reaches 0
+  CHECK(*PickFraction({0.2, NAN, 0.8}, 2) == 1.0);                 // NaN is not the best
+  CHECK(*PickFraction({0.2, 0.8}, -1) == 0.0);                     // no pick
   CHECK(MonotonicityViolationRate({3, 1, -1, 1, 2, -1}, 3) == Approx(0.5));
 }
 

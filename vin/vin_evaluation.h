@@ -12,9 +12,9 @@ namespace nbv::vin {
 // One row of the evaluation table (paper IX): how a method ranks the candidates of a split.
 struct MethodResult {
   std::string method;
-  double spearman = 0;               // over all valid candidates of the split
-  std::optional<double> top3;        // ordinal methods only (model, oracle)
-  double best_pick_fraction = 0;     // mean over snippets of RRI(top-1 pick) / best RRI
+  double spearman = 0;            // over all valid candidates of the split
+  std::optional<double> top3;     // ordinal methods only (model, oracle)
+  double best_pick_fraction = 0;  // mean of BestPickFraction over snippets that have one
   size_t candidates = 0;
 };
 
@@ -23,7 +23,9 @@ struct MethodResult {
 // voxels in the candidate's view cone), a semi-dense emptiness heuristic (the empty fraction of its
 // projection grid), and the oracle itself. Throws std::runtime_error for a missing vin_features
 // block or a run whose bins do not match its model.
-std::vector<MethodResult> Evaluate(const store::StoreReader& reader, const std::string& split, const std::string& run_dir,
+std::vector<MethodResult> Evaluate(const store::StoreReader& reader,
+                                   const std::string& split,
+                                   const std::string& run_dir,
                                    uint64_t seed = 0);
 
 std::string EvaluationJson(const std::vector<MethodResult>& results, const std::string& split);

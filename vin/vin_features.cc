@@ -5,7 +5,6 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
-
 #include <nlohmann/json.hpp>
 
 #include "geometry/rig_frames.h"
@@ -21,19 +20,24 @@ bool FeatureOptions::Check(std::string* error) const {
     *error = "FeatureOptions::" + text;
     return false;
   };
-  if (grid_size < 2) return fail("grid_size = " + std::to_string(grid_size) + "; violated: grid_size >= 2");
+  if (grid_size < 2)
+    return fail("grid_size = " + std::to_string(grid_size) + "; violated: grid_size >= 2");
   if (!(half_extent_m > 0)) return fail("half_extent_m; violated: half_extent_m > 0");
   if (semidense_grid < 1 || pool_grid < 1) return fail("semidense_grid, pool_grid; violated: >= 1");
   if (max_points < 1) return fail("max_points; violated: max_points >= 1");
-  if (num_threads < 1) return fail("num_threads = " + std::to_string(num_threads) + "; violated: num_threads >= 1");
+  if (num_threads < 1)
+    return fail("num_threads = " + std::to_string(num_threads) + "; violated: num_threads >= 1");
   if (carve_frame_stride < 1) return fail("carve_frame_stride; violated: >= 1");
-  if (!(view_half_angle_deg > 0 && view_half_angle_deg < 90)) return fail("view_half_angle_deg; violated: 0 < angle < 90");
-  if (!(max_observations > 0 && max_inv_dist_std > 0)) return fail("max_observations, max_inv_dist_std; violated: > 0");
+  if (!(view_half_angle_deg > 0 && view_half_angle_deg < 90))
+    return fail("view_half_angle_deg; violated: 0 < angle < 90");
+  if (!(max_observations > 0 && max_inv_dist_std > 0))
+    return fail("max_observations, max_inv_dist_std; violated: > 0");
   return true;
 }
 
 geometry::Rigid3d VoxelFrame(const geometry::Rigid3d& T_world_last_rig) {
-  const Eigen::Matrix3d luf = geometry::GravityAlign(geometry::RotateYawCw90(T_world_last_rig)).RotationMatrix();
+  const Eigen::Matrix3d luf =
+      geometry::GravityAlign(geometry::RotateYawCw90(T_world_last_rig)).RotationMatrix();
   Eigen::Matrix3d voxel;
   voxel.col(0) = luf.col(0);   // left
   voxel.col(1) = luf.col(2);   // forward
@@ -43,7 +47,8 @@ geometry::Rigid3d VoxelFrame(const geometry::Rigid3d& T_world_last_rig) {
 
 bool SceneField::VoxelOf(const Eigen::Vector3d& p, int* x, int* y, int* z) const {
   const double voxel = 2.0 * half_extent_m / size;
-  const double fx = (p.x() + half_extent_m) / voxel, fy = p.y() / voxel, fz = (p.z() + half_extent_m) / voxel;
+  const double fx = (p.x() + half_extent_m) / voxel, fy = p.y() / voxel,
+               fz = (p.z() + half_extent_m) / voxel;
   if (!(fx >= 0 && fy >= 0 && fz >= 0 && fx < size && fy < size && fz < size)) return false;
   *x = static_cast<int>(fx);
   *y = static_cast<int>(fy);
@@ -53,38 +58,47 @@ bool SceneField::VoxelOf(const Eigen::Vector3d& p, int* x, int* y, int* z) const
 
 Eigen::Vector3d SceneField::VoxelCentre(int x, int y, int z) const {
   const double voxel = 2.0 * half_extent_m / size;
-  return Eigen::Vector3d(-half_extent_m + (x + 0.5) * voxel, (y + 0.5) * voxel, -half_extent_m + (z + 0.5) * voxel);
+  return Eigen::Vector3d(
+      -half_extent_m + (x + 0.5) * voxel, (y + 0.5) * voxel, -half_extent_m + (z + 0.5) * voxel);
 }
 
 double SceneField::Sample(int channel, const Eigen::Vector3d& p_world) const {
   const Eigen::Vector3d p = T_world_voxel.Inverse() * p_world;
   const double voxel = 2.0 * half_extent_m / size;
   // Continuous voxel coordinates of the point, relative to voxel centres.
-  const Eigen::Vector3d f((p.x() + half_extent_m) / voxel - 0.5, p.y() / voxel - 0.5, (p.z() + half_extent_m) / voxel - 0.5);
+  const Eigen::Vector3d f((p.x() + half_extent_m) / voxel - 0.5,
+                          p.y() / voxel - 0.5,
+                          (p.z() + half_extent_m) / voxel - 0.5);
   if (!(f.minCoeff() >= -0.5 && f.maxCoeff() <= size - 0.5)) return 0.0;
   const Eigen::Vector3d clamped = f.cwiseMax(0.0).cwiseMin(size - 1.0);
-  const int x0 = std::min(size - 2, static_cast<int>(clamped.x())), y0 = std::min(size - 2, static_cast<int>(clamped.y())),
+  const int x0 = std::min(size - 2, static_cast<int>(clamped.x())),
+            y0 = std::min(size - 2, static_cast<int>(clamped.y())),
             z0 = std::min(size - 2, static_cast<int>(clamped.z()));
   const Eigen::Vector3d t = clamped - Eigen::Vector3d(x0, y0, z0);
   double value = 0;
   for (int corner = 0; corner < 8; ++corner) {
     const int dx = corner & 1, dy = (corner >> 1) & 1, dz = (corner >> 2) & 1;
-    value += at(channel, x0 + dx, y0 + dy, z0 + dz) * (dx ? t.x() : 1 - t.x()) * (dy ? t.y() : 1 - t.y()) *
-             (dz ? t.z() : 1 - t.z());
+    value += at(channel, x0 + dx, y0 + dy, z0 + dz) * (dx ? t.x() : 1 - t.x()) *
+             (dy ? t.y() : 1 - t.y()) * (dz ? t.z() : 1 - t.z());
   }
   return value;
 }
 
 void RegisterParameters(FeatureOptions* options, ParameterSet* parameters) {
-  parameters->Add("vin.external_field_dir", &options->external_field_dir,
-                  "read each snippet's scene field from DIR/<scene_id>/<index>_field.{npy,json} instead of computing it");
-  parameters->Add("vin.num_threads", &options->num_threads, "threads of the feature computation (same results for any count)");
+  parameters->Add("vin.external_field_dir",
+                  &options->external_field_dir,
+                  "read each snippet's scene field from DIR/<scene_id>/<index>_field.{npy,json} "
+                  "instead of computing it");
+  parameters->Add("vin.num_threads",
+                  &options->num_threads,
+                  "threads of the feature computation (same results for any count)");
 }
 
 SceneField ComputeSceneField(const aria::Snippet& snippet, const FeatureOptions& options) {
   std::string error;
   if (!options.Check(&error)) throw ConfigError(error);
-  if (snippet.T_world_rig.empty()) throw std::invalid_argument("ComputeSceneField: snippet has no frames");
+  if (snippet.T_world_rig.empty())
+    throw std::invalid_argument("ComputeSceneField: snippet has no frames");
   SceneField field;
   field.size = options.grid_size;
   field.half_extent_m = options.half_extent_m;
@@ -114,27 +128,29 @@ SceneField ComputeSceneField(const aria::Snippet& snippet, const FeatureOptions&
     origins.push_back(T_voxel_world * pose.translation);
     forwards.push_back(T_voxel_world.rotation * pose.RotationMatrix().col(2));
   }
-  ParallelFor(static_cast<size_t>(n), options.num_threads, [&](size_t z) {  // each voxel in one slice
-    for (int y = 0; y < n; ++y) {
-      for (int x = 0; x < n; ++x) {
-        const Eigen::Vector3d centre = field.VoxelCentre(x, y, static_cast<int>(z));
-        int count = 0;
-        for (size_t f = 0; f < origins.size(); ++f) {
-          // length <= range and ray . forward >= cos(angle) length, without the square root.
-          const Eigen::Vector3d ray = centre - origins[f];
-          const double squared = ray.squaredNorm(), along = ray.dot(forwards[f]);
-          if (squared <= range2 && along >= 0 && along * along >= min_cos2 * squared) ++count;
+  ParallelFor(
+      static_cast<size_t>(n), options.num_threads, [&](size_t z) {  // each voxel in one slice
+        for (int y = 0; y < n; ++y) {
+          for (int x = 0; x < n; ++x) {
+            const Eigen::Vector3d centre = field.VoxelCentre(x, y, static_cast<int>(z));
+            int count = 0;
+            for (size_t f = 0; f < origins.size(); ++f) {
+              // length <= range and ray . forward >= cos(angle) length, without the square root.
+              const Eigen::Vector3d ray = centre - origins[f];
+              const double squared = ray.squaredNorm(), along = ray.dot(forwards[f]);
+              if (squared <= range2 && along >= 0 && along * along >= min_cos2 * squared) ++count;
+            }
+            counts[index(x, y, static_cast<int>(z))] = count;
+          }
         }
-        counts[index(x, y, static_cast<int>(z))] = count;
-      }
-    }
-  });
+      });
   // Free space: march from the frames' positions towards the points they face, marking the voxels
   // passed before the point's own voxel. Each carving frame marks its own grid (in parallel); their
   // union is the same for any thread count.
   const double step = 0.5 * 2.0 * options.half_extent_m / n;
   std::vector<size_t> carve_frames;
-  for (size_t f = 0; f < snippet.T_world_rig.size(); f += options.carve_frame_stride) carve_frames.push_back(f);
+  for (size_t f = 0; f < snippet.T_world_rig.size(); f += options.carve_frame_stride)
+    carve_frames.push_back(f);
   std::vector<std::vector<uint8_t>> carved(carve_frames.size(), std::vector<uint8_t>(cells, 0));
   ParallelFor(carve_frames.size(), options.num_threads, [&](size_t c) {
     const Eigen::Vector3d& origin = origins[carve_frames[c]];
@@ -179,7 +195,8 @@ SceneField ComputeSceneField(const aria::Snippet& snippet, const FeatureOptions&
   // counts_norm = log1p(count) / log1p(max count); counts are frame counts, so a table serves.
   const int max_count = *std::max_element(counts.begin(), counts.end());
   std::vector<float> counts_norm_of(static_cast<size_t>(max_count) + 1, 0.0f);
-  for (int k = 1; k <= max_count; ++k) counts_norm_of[k] = static_cast<float>(std::log1p(k) / std::log1p(max_count));
+  for (int k = 1; k <= max_count; ++k)
+    counts_norm_of[k] = static_cast<float>(std::log1p(k) / std::log1p(max_count));
   for (size_t i = 0; i < cells; ++i) {
     const float counts_norm = counts_norm_of[counts[i]];
     const float unknown = 1.0f - counts_norm;
@@ -192,18 +209,25 @@ SceneField ComputeSceneField(const aria::Snippet& snippet, const FeatureOptions&
 }
 
 std::array<float, 5> ProjectionStats::ToArray() const {
-  return {static_cast<float>(coverage), static_cast<float>(empty_fraction), static_cast<float>(visibility),
-          static_cast<float>(depth_mean), static_cast<float>(depth_std)};
+  return {static_cast<float>(coverage),
+          static_cast<float>(empty_fraction),
+          static_cast<float>(visibility),
+          static_cast<float>(depth_mean),
+          static_cast<float>(depth_std)};
 }
 
 float ReliabilityWeight(int num_observations, float inv_dist_std, const FeatureOptions& options) {
-  const double count = std::clamp(std::log1p(std::max(0, num_observations)) / std::log1p(options.max_observations), 0.0, 1.0);
+  const double count = std::clamp(
+      std::log1p(std::max(0, num_observations)) / std::log1p(options.max_observations), 0.0, 1.0);
   const double certainty = std::clamp(1.0 - inv_dist_std / options.max_inv_dist_std, 0.0, 1.0);
   return static_cast<float>(count * certainty);
 }
 
-ProjectionStats ProjectPoints(const std::vector<Eigen::Vector3f>& points, const std::vector<float>& weights,
-                              const geometry::CameraModel& camera, const geometry::Rigid3d& T_world_cam, int grid_size,
+ProjectionStats ProjectPoints(const std::vector<Eigen::Vector3f>& points,
+                              const std::vector<float>& weights,
+                              const geometry::CameraModel& camera,
+                              const geometry::Rigid3d& T_world_cam,
+                              int grid_size,
                               std::vector<float>* grid) {
   const geometry::Rigid3d T_cam_world = T_world_cam.Inverse();
   const int bins = grid_size * grid_size;
@@ -221,7 +245,8 @@ ProjectionStats ProjectPoints(const std::vector<Eigen::Vector3f>& points, const 
       continue;
     }
     const Eigen::Vector2d uv = camera.ProjectUnchecked(p);
-    if (!(uv.x() >= 0 && uv.x() < camera.width() && uv.y() >= 0 && uv.y() < camera.height())) continue;
+    if (!(uv.x() >= 0 && uv.x() < camera.width() && uv.y() >= 0 && uv.y() < camera.height()))
+      continue;
     weight_valid += w;
     depth_sum += w * p.z();
     depth_sum2 += w * p.z() * p.z();
@@ -233,13 +258,15 @@ ProjectionStats ProjectPoints(const std::vector<Eigen::Vector3f>& points, const 
     sum2[bin] += p.z() * p.z();
   }
   ProjectionStats stats;
-  const int covered = static_cast<int>(std::count_if(count.begin(), count.end(), [](int c) { return c > 0; }));
+  const int covered =
+      static_cast<int>(std::count_if(count.begin(), count.end(), [](int c) { return c > 0; }));
   stats.coverage = static_cast<double>(covered) / bins;
   stats.empty_fraction = 1.0 - stats.coverage;
   stats.visibility = weight_finite > 0 ? weight_valid / weight_finite : 0.0;
   if (weight_valid > 0) {
     stats.depth_mean = depth_sum / weight_valid;
-    stats.depth_std = std::sqrt(std::max(0.0, depth_sum2 / weight_valid - stats.depth_mean * stats.depth_mean));
+    stats.depth_std =
+        std::sqrt(std::max(0.0, depth_sum2 / weight_valid - stats.depth_mean * stats.depth_mean));
   }
   if (grid != nullptr) {
     grid->assign(3 * static_cast<size_t>(bins), 0.0f);
@@ -248,21 +275,26 @@ ProjectionStats ProjectPoints(const std::vector<Eigen::Vector3f>& points, const 
       const double mean = sum[bin] / count[bin];
       (*grid)[bin] = 1.0f;
       (*grid)[bins + bin] = static_cast<float>(mean);
-      (*grid)[2 * bins + bin] = static_cast<float>(std::sqrt(std::max(0.0, sum2[bin] / count[bin] - mean * mean)));
+      (*grid)[2 * bins + bin] =
+          static_cast<float>(std::sqrt(std::max(0.0, sum2[bin] / count[bin] - mean * mean)));
     }
   }
   return stats;
 }
 
-SceneField LoadExternalSceneField(const std::string& dir, const std::string& scene_id, int snippet_index,
+SceneField LoadExternalSceneField(const std::string& dir,
+                                  const std::string& scene_id,
+                                  int snippet_index,
                                   double expected_half_extent_m) {
   char name[32];
   std::snprintf(name, sizeof(name), "%06d_field", snippet_index);
   const std::string base = dir + "/" + scene_id + "/" + name;
   const NpyArray array = ParseNpy(ReadFile(base + ".npy"), base + ".npy");
   const std::vector<int64_t>& shape = array.shape;
-  if (array.descriptor != "<f4") throw ParseError(base + ".npy", "dtype '" + array.descriptor + "', expected float32 ('<f4')");
-  if (shape.size() != 4 || shape[0] != kNumSceneChannels || shape[1] != shape[2] || shape[1] != shape[3] || shape[1] < 2) {
+  if (array.descriptor != "<f4")
+    throw ParseError(base + ".npy", "dtype '" + array.descriptor + "', expected float32 ('<f4')");
+  if (shape.size() != 4 || shape[0] != kNumSceneChannels || shape[1] != shape[2] ||
+      shape[1] != shape[3] || shape[1] < 2) {
     throw ParseError(base + ".npy", "shape: expected [6, V, V, V] with V >= 2");
   }
   SceneField field;
@@ -279,10 +311,13 @@ SceneField LoadExternalSceneField(const std::string& dir, const std::string& sce
     throw ParseError(base + ".json", error.what());
   }
   const nlohmann::json& pose = meta["T_world_voxel"];
-  if (!pose.is_array() || pose.size() != 12) throw ParseError(base + ".json", 0, "T_world_voxel", "expected 12 numbers (3 x 4 row-major)");
+  if (!pose.is_array() || pose.size() != 12)
+    throw ParseError(base + ".json", 0, "T_world_voxel", "expected 12 numbers (3 x 4 row-major)");
   Eigen::Matrix4d m = Eigen::Matrix4d::Identity();
   for (int i = 0; i < 12; ++i) {
-    if (!pose[i].is_number()) throw ParseError(base + ".json", 0, "T_world_voxel", "entry " + std::to_string(i) + " is not a number");
+    if (!pose[i].is_number())
+      throw ParseError(
+          base + ".json", 0, "T_world_voxel", "entry " + std::to_string(i) + " is not a number");
     m(i / 4, i % 4) = pose[i].get<double>();
   }
   const Eigen::Matrix3d R = m.topLeftCorner<3, 3>();
@@ -290,27 +325,39 @@ SceneField LoadExternalSceneField(const std::string& dir, const std::string& sce
     throw ParseError(base + ".json", 0, "T_world_voxel", "the 3 x 3 part is not a rotation");
   }
   field.T_world_voxel = geometry::Rigid3d::FromMatrix(m);
-  if (!meta["half_extent_m"].is_number() || std::abs(meta["half_extent_m"].get<double>() - expected_half_extent_m) > 1e-6) {
-    throw ParseError(base + ".json", 0, "half_extent_m",
-                     "expected " + std::to_string(expected_half_extent_m) + " (the cube the network was trained on)");
+  if (!meta["half_extent_m"].is_number() ||
+      std::abs(meta["half_extent_m"].get<double>() - expected_half_extent_m) > 1e-6) {
+    throw ParseError(base + ".json",
+                     0,
+                     "half_extent_m",
+                     "expected " + std::to_string(expected_half_extent_m) +
+                         " (the cube the network was trained on)");
   }
   field.half_extent_m = meta["half_extent_m"].get<double>();
   return field;
 }
 
-SnippetFeatures ComputeSnippetFeatures(const aria::Snippet& snippet, const std::vector<geometry::Rigid3d>& T_world_cams,
-                                       const geometry::CameraModel& camera, const FeatureOptions& options) {
+SnippetFeatures ComputeSnippetFeatures(const aria::Snippet& snippet,
+                                       const std::vector<geometry::Rigid3d>& T_world_cams,
+                                       const geometry::CameraModel& camera,
+                                       const FeatureOptions& options) {
   SnippetFeatures features;
-  features.field = options.external_field_dir.empty() ? ComputeSceneField(snippet, options)
-                                                      : LoadExternalSceneField(options.external_field_dir, snippet.scene_id, snippet.index, options.half_extent_m);
+  features.field =
+      options.external_field_dir.empty()
+          ? ComputeSceneField(snippet, options)
+          : LoadExternalSceneField(
+                options.external_field_dir, snippet.scene_id, snippet.index, options.half_extent_m);
   // A deterministic subset of at most max_points points, with their reliability weights.
-  const size_t stride = std::max<size_t>(1, (snippet.num_points() + options.max_points - 1) / options.max_points);
+  const size_t stride =
+      std::max<size_t>(1, (snippet.num_points() + options.max_points - 1) / options.max_points);
   std::vector<Eigen::Vector3f> points;
   std::vector<float> weights;
   for (size_t i = 0; i < snippet.num_points(); i += stride) {
     points.push_back(snippet.points_world[i]);
-    weights.push_back(ReliabilityWeight(snippet.num_observations.empty() ? 1 : snippet.num_observations[i],
-                                        snippet.inv_dist_std.empty() ? 0.0f : snippet.inv_dist_std[i], options));
+    weights.push_back(
+        ReliabilityWeight(snippet.num_observations.empty() ? 1 : snippet.num_observations[i],
+                          snippet.inv_dist_std.empty() ? 0.0f : snippet.inv_dist_std[i],
+                          options));
   }
   // Pooled voxel centres: the centres of the G_pool^3 coarse cells of the cube, in the world frame.
   std::vector<Eigen::Vector3f> pooled;
@@ -318,13 +365,16 @@ SnippetFeatures ComputeSnippetFeatures(const aria::Snippet& snippet, const std::
   for (int z = 0; z < options.pool_grid; ++z) {
     for (int y = 0; y < options.pool_grid; ++y) {
       for (int x = 0; x < options.pool_grid; ++x) {
-        const Eigen::Vector3d centre(-half + (x + 0.5) * coarse, (y + 0.5) * coarse, -half + (z + 0.5) * coarse);
+        const Eigen::Vector3d centre(
+            -half + (x + 0.5) * coarse, (y + 0.5) * coarse, -half + (z + 0.5) * coarse);
         pooled.push_back((features.field.T_world_voxel * centre).cast<float>());
       }
     }
   }
   // Candidates in parallel, each into its own slots.
-  const size_t count = T_world_cams.size(), grid_values = 3 * static_cast<size_t>(options.semidense_grid * options.semidense_grid);
+  const size_t count = T_world_cams.size(),
+               grid_values =
+                   3 * static_cast<size_t>(options.semidense_grid * options.semidense_grid);
   features.semidense_stats.resize(count);
   features.semidense_grids.resize(count * grid_values);
   features.voxel_valid.resize(count);
@@ -332,10 +382,16 @@ SnippetFeatures ComputeSnippetFeatures(const aria::Snippet& snippet, const std::
   ParallelFor(count, options.num_threads, [&](size_t c) {
     const geometry::Rigid3d& T_world_cam = T_world_cams[c];
     std::vector<float> grid;
-    features.semidense_stats[c] = ProjectPoints(points, weights, camera, T_world_cam, options.semidense_grid, &grid).ToArray();
-    std::copy(grid.begin(), grid.end(), features.semidense_grids.begin() + static_cast<std::ptrdiff_t>(c * grid_values));
-    features.voxel_valid[c] = static_cast<float>(features.field.Sample(kCountsNorm, T_world_cam.translation));
-    features.voxel_stats[c] = ProjectPoints(pooled, {}, camera, T_world_cam, options.semidense_grid, nullptr).ToArray();
+    features.semidense_stats[c] =
+        ProjectPoints(points, weights, camera, T_world_cam, options.semidense_grid, &grid)
+            .ToArray();
+    std::copy(grid.begin(),
+              grid.end(),
+              features.semidense_grids.begin() + static_cast<std::ptrdiff_t>(c * grid_values));
+    features.voxel_valid[c] =
+        static_cast<float>(features.field.Sample(kCountsNorm, T_world_cam.translation));
+    features.voxel_stats[c] =
+        ProjectPoints(pooled, {}, camera, T_world_cam, options.semidense_grid, nullptr).ToArray();
   });
   return features;
 }

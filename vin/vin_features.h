@@ -1,12 +1,11 @@
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
 
+#include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <array>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
-#include <Eigen/Geometry>
 
 #include "aria/snippets.h"
 #include "geometry/camera_model.h"
@@ -19,16 +18,16 @@ namespace nbv::vin {
 // from its semi-dense points and poses and the candidates' poses, with the oracle's camera model.
 // EVL cannot run here, so the scene field is a geometric voxel backbone with EVL's contract.
 struct FeatureOptions {
-  int grid_size = 48;              // V: voxels per side
-  double half_extent_m = 2.0;      // the cube spans [-2, 2] x [0, 4] x [-2, 2] m in the voxel frame
-  int semidense_grid = 12;         // G_sem: image grid of the projection statistics and grid CNN
-  int max_points = 16384;          // P_max: semi-dense points projected (a deterministic stride subset)
-  int pool_grid = 5;               // G_pool: coarse voxel grid of the voxel-projection statistics
-  double carve_range_m = 6.0;      // free-space carving and view counts reach this far from a frame, m
+  int grid_size = 48;          // V: voxels per side
+  double half_extent_m = 2.0;  // the cube spans [-2, 2] x [0, 4] x [-2, 2] m in the voxel frame
+  int semidense_grid = 12;     // G_sem: image grid of the projection statistics and grid CNN
+  int max_points = 16384;      // P_max: semi-dense points projected (a deterministic stride subset)
+  int pool_grid = 5;           // G_pool: coarse voxel grid of the voxel-projection statistics
+  double carve_range_m = 6.0;  // free-space carving and view counts reach this far from a frame, m
   double view_half_angle_deg = 70.0;  // a frame sees a voxel within this angle of its forward axis
-  int carve_frame_stride = 5;      // carve from every n-th frame of the snippet
-  double max_observations = 40.0;  // n_obs normalisation (original cache statistics)
-  double max_inv_dist_std = 0.011; // inv_dist_std normalisation (p95 of the original cache)
+  int carve_frame_stride = 5;         // carve from every n-th frame of the snippet
+  double max_observations = 40.0;     // n_obs normalisation (original cache statistics)
+  double max_inv_dist_std = 0.011;    // inv_dist_std normalisation (p95 of the original cache)
   // When set, the scene field of each snippet is read from here (LoadExternalSceneField) instead of
   // computed: the way to plug in EVL features exported elsewhere.
   std::string external_field_dir;
@@ -41,10 +40,10 @@ struct FeatureOptions {
 enum SceneChannel {
   kOccupancyPrior = 0,    // occ_pr: occupied voxels dilated by one voxel (our choice, docs/vin.md)
   kOccupiedByPoints = 1,  // occ_input / V_surf: a P_t point lies in the voxel
-  kCountsNorm = 2,        // eq. 30: log1p(counts) / log1p(max counts), counts = frames that see the voxel
-  kUnknown = 3,           // eq. 31: 1 - counts_norm (in place of EVL's centerness)
-  kFree = 4,              // eq. 32: observed (carved by a ray to a point) and not occupied
-  kNewSurfacePrior = 5,   // eq. 31: unknown * occ_pr
+  kCountsNorm = 2,  // eq. 30: log1p(counts) / log1p(max counts), counts = frames that see the voxel
+  kUnknown = 3,     // eq. 31: 1 - counts_norm (in place of EVL's centerness)
+  kFree = 4,        // eq. 32: observed (carved by a ray to a point) and not occupied
+  kNewSurfacePrior = 5,  // eq. 31: unknown * occ_pr
   kNumSceneChannels = 6,
 };
 
@@ -80,7 +79,9 @@ SceneField ComputeSceneField(const aria::Snippet& snippet, const FeatureOptions&
 // row-major, voxel frame as VoxelFrame's: cube [-h, h] x [0, 2h] x [-h, h]), "half_extent_m": h}.
 // h must equal `expected_half_extent_m` (2 m, EVL's 4 m cube, on which the network is trained).
 // Throws ParseError naming the file and field for anything that breaks the contract.
-SceneField LoadExternalSceneField(const std::string& dir, const std::string& scene_id, int snippet_index,
+SceneField LoadExternalSceneField(const std::string& dir,
+                                  const std::string& scene_id,
+                                  int snippet_index,
                                   double expected_half_extent_m);
 
 // Per-candidate projection statistics (eq. 37): coverage and empty fraction of the G_sem x G_sem
@@ -92,10 +93,13 @@ struct ProjectionStats {
 
 // Projects points (world) into a candidate (T_world_cam, RDF) with the camera model; a point is
 // valid when finite, in front (z > 0) and inside [0, W) x [0, H) (eq. 38). `weights` may be empty
-// (uniform). `grid` (optional) receives the 3 x G x G occupancy / depth mean / depth std grid of the
-// valid points (unweighted, as the original's grid CNN input).
-ProjectionStats ProjectPoints(const std::vector<Eigen::Vector3f>& points, const std::vector<float>& weights,
-                              const geometry::CameraModel& camera, const geometry::Rigid3d& T_world_cam, int grid_size,
+// (uniform). `grid` (optional) receives the 3 x G x G occupancy / depth mean / depth std grid of
+// the valid points (unweighted, as the original's grid CNN input).
+ProjectionStats ProjectPoints(const std::vector<Eigen::Vector3f>& points,
+                              const std::vector<float>& weights,
+                              const geometry::CameraModel& camera,
+                              const geometry::Rigid3d& T_world_cam,
+                              int grid_size,
                               std::vector<float>* grid);
 
 // Reliability weight of a semi-dense point: normalised observation count times (1 - normalised
@@ -114,7 +118,9 @@ struct SnippetFeatures {
   std::vector<std::array<float, 5>> voxel_stats;      // per candidate
 };
 
-SnippetFeatures ComputeSnippetFeatures(const aria::Snippet& snippet, const std::vector<geometry::Rigid3d>& T_world_cams,
-                                       const geometry::CameraModel& camera, const FeatureOptions& options);
+SnippetFeatures ComputeSnippetFeatures(const aria::Snippet& snippet,
+                                       const std::vector<geometry::Rigid3d>& T_world_cams,
+                                       const geometry::CameraModel& camera,
+                                       const FeatureOptions& options);
 
 }  // namespace nbv::vin

@@ -2,7 +2,6 @@
 #include "vin/vin_features.h"
 
 #include <catch2/catch.hpp>
-
 #include <filesystem>
 #include <fstream>
 
@@ -65,7 +64,8 @@ TEST_CASE("VIN features: scene-field channels on a known configuration", "[vin]"
   CHECK(field.at(kUnknown, xs, ys, zs) == 1.0f);
   CHECK(field.at(kOccupancyPrior, x0, y0, z0) == 1.0f);
   CHECK(field.at(kOccupancyPrior, x0 + 1, y0, z0) == 0.5f);  // dilated by one voxel
-  CHECK(field.at(kNewSurfacePrior, x0 + 1, y0, z0) == Approx(0.5f * field.at(kUnknown, x0 + 1, y0, z0)));
+  CHECK(field.at(kNewSurfacePrior, x0 + 1, y0, z0) ==
+        Approx(0.5f * field.at(kUnknown, x0 + 1, y0, z0)));
   // Free space: carved between the camera and the point, not at the point, not elsewhere.
   int xm, ym, zm;
   REQUIRE(field.VoxelOf(T_voxel_world * Vector3d(0, 1, 0), &xm, &ym, &zm));
@@ -75,7 +75,8 @@ TEST_CASE("VIN features: scene-field channels on a known configuration", "[vin]"
   CHECK(field.at(kFree, 0, 0, 0) == 0.0f);
   CHECK(field.at(kOccupiedByPoints, 0, 0, 0) == 0.0f);
   // Trilinear sampling: full evidence at a voxel all frames see, none outside the cube.
-  CHECK(field.Sample(kCountsNorm, field.T_world_voxel * field.VoxelCentre(x0, y0, z0)) == Approx(1.0));
+  CHECK(field.Sample(kCountsNorm, field.T_world_voxel * field.VoxelCentre(x0, y0, z0)) ==
+        Approx(1.0));
   CHECK(field.Sample(kCountsNorm, Vector3d(0, -3, 0)) == 0.0);
 }
 
@@ -104,13 +105,16 @@ TEST_CASE("VIN features: projection statistics and grid on hand-made points", "[
     mixed.emplace_back(p.x(), p.y(), -2.0f);
     weights.push_back(0.0f);
   }
-  CHECK(ProjectPoints(mixed, {}, camera, geometry::Rigid3d(), 12, nullptr).visibility == Approx(0.5));
-  CHECK(ProjectPoints(mixed, weights, camera, geometry::Rigid3d(), 12, nullptr).visibility == Approx(1.0));
+  CHECK(ProjectPoints(mixed, {}, camera, geometry::Rigid3d(), 12, nullptr).visibility ==
+        Approx(0.5));
+  CHECK(ProjectPoints(mixed, weights, camera, geometry::Rigid3d(), 12, nullptr).visibility ==
+        Approx(1.0));
   // Points in one corner: one bin of 144.
   const std::vector<Vector3f> corner = {Vector3f(-1.15f, -1.15f, 1.0f)};
   stats = ProjectPoints(corner, {}, camera, geometry::Rigid3d(), 12, nullptr);
   CHECK(stats.coverage == Approx(1.0 / 144));
-  CHECK(ProjectPoints({Vector3f(NAN, 0, 1)}, {}, camera, geometry::Rigid3d(), 12, nullptr).visibility == 0.0);
+  CHECK(ProjectPoints({Vector3f(NAN, 0, 1)}, {}, camera, geometry::Rigid3d(), 12, nullptr)
+            .visibility == 0.0);
 }
 
 TEST_CASE("VIN features: reliability weights and per-candidate features", "[vin]") {
@@ -137,7 +141,8 @@ TEST_CASE("VIN features: reliability weights and per-candidate features", "[vin]
   CHECK(features.voxel_stats[0][0] > 0.0f);              // pooled centres ahead are in view
 }
 
-TEST_CASE("VIN features: an external scene field in the .npy contract replaces the computed one", "[vin]") {
+TEST_CASE("VIN features: an external scene field in the .npy contract replaces the computed one",
+          "[vin]") {
   const aria::Snippet snippet = TwoPointSnippet();
   FeatureOptions options;
   const SceneField computed = ComputeSceneField(snippet, options);
@@ -146,27 +151,34 @@ TEST_CASE("VIN features: an external scene field in the .npy contract replaces t
   const int64_t v = computed.size;
   std::vector<float> shifted = computed.channels;
   for (float& value : shifted) value = 1.0f - value;  // a field the geometry would not give
-  WriteFileAtomically(dir.File("s/000000_field.npy"), NpyBytes<float>({kNumSceneChannels, v, v, v}, shifted));
+  WriteFileAtomically(dir.File("s/000000_field.npy"),
+                      NpyBytes<float>({kNumSceneChannels, v, v, v}, shifted));
   const Eigen::Matrix4d m = computed.T_world_voxel.ToMatrix();
-  std::ofstream(dir.File("s/000000_field.json")) << "{\"half_extent_m\": 2.0, \"T_world_voxel\": [" << m(0, 0) << "," << m(0, 1) << ","
-                                                 << m(0, 2) << "," << m(0, 3) << "," << m(1, 0) << "," << m(1, 1) << "," << m(1, 2)
-                                                 << "," << m(1, 3) << "," << m(2, 0) << "," << m(2, 1) << "," << m(2, 2) << ","
-                                                 << m(2, 3) << "]}";
+  std::ofstream(dir.File("s/000000_field.json"))
+      << "{\"half_extent_m\": 2.0, \"T_world_voxel\": [" << m(0, 0) << "," << m(0, 1) << ","
+      << m(0, 2) << "," << m(0, 3) << "," << m(1, 0) << "," << m(1, 1) << "," << m(1, 2) << ","
+      << m(1, 3) << "," << m(2, 0) << "," << m(2, 1) << "," << m(2, 2) << "," << m(2, 3) << "]}";
   options.external_field_dir = dir.path();
   const geometry::CameraModel camera = geometry::CameraModel::Pinhole(50, 50, 59.5, 59.5, 120, 120);
   const SnippetFeatures features = ComputeSnippetFeatures(snippet, {Device()}, camera, options);
   CHECK(features.field.channels == shifted);
-  CHECK((features.field.T_world_voxel.translation - computed.T_world_voxel.translation).norm() < 1e-9);
+  CHECK((features.field.T_world_voxel.translation - computed.T_world_voxel.translation).norm() <
+        1e-9);
   // v_q comes from the external counts channel: 1 - computed counts at the camera centre.
-  CHECK(features.voxel_valid[0] == Approx(1.0 - computed.Sample(kCountsNorm, Device().translation)).margin(1e-5));
+  CHECK(features.voxel_valid[0] ==
+        Approx(1.0 - computed.Sample(kCountsNorm, Device().translation)).margin(1e-5));
 
   // Contract violations name the file and the field.
-  std::ofstream(dir.File("s/000000_field.json")) << R"({"half_extent_m": 3.0, "T_world_voxel": [1,0,0,0, 0,1,0,0, 0,0,1,0]})";
+  std::ofstream(dir.File("s/000000_field.json"))
+      << R"({"half_extent_m": 3.0, "T_world_voxel": [1,0,0,0, 0,1,0,0, 0,0,1,0]})";
   CHECK_THROWS_WITH(ComputeSnippetFeatures(snippet, {Device()}, camera, options),
                     Catch::Contains("000000_field.json") && Catch::Contains("half_extent_m"));
-  std::ofstream(dir.File("s/000000_field.json")) << R"({"half_extent_m": 2.0, "T_world_voxel": [2,0,0,0, 0,1,0,0, 0,0,1,0]})";
-  CHECK_THROWS_WITH(ComputeSnippetFeatures(snippet, {Device()}, camera, options), Catch::Contains("not a rotation"));
-  WriteFileAtomically(dir.File("s/000000_field.npy"), NpyBytes<float>({5, v, v, v}, std::vector<float>(5 * v * v * v, 0.0f)));
+  std::ofstream(dir.File("s/000000_field.json"))
+      << R"({"half_extent_m": 2.0, "T_world_voxel": [2,0,0,0, 0,1,0,0, 0,0,1,0]})";
+  CHECK_THROWS_WITH(ComputeSnippetFeatures(snippet, {Device()}, camera, options),
+                    Catch::Contains("not a rotation"));
+  WriteFileAtomically(dir.File("s/000000_field.npy"),
+                      NpyBytes<float>({5, v, v, v}, std::vector<float>(5 * v * v * v, 0.0f)));
   CHECK_THROWS_WITH(ComputeSnippetFeatures(snippet, {Device()}, camera, options),
                     Catch::Contains("000000_field.npy") && Catch::Contains("shape"));
 }
@@ -174,13 +186,16 @@ TEST_CASE("VIN features: an external scene field in the .npy contract replaces t
 TEST_CASE("VIN features: identical for 1 and 2 threads", "[vin]") {
   aria::Snippet snippet = TwoPointSnippet();
   for (int i = 0; i < 500; ++i) {
-    snippet.points_world.push_back(Vector3f(0.01f * (i % 50) - 0.25f, 1.5f + 0.002f * i, 0.1f * (i % 7) - 0.3f));
+    snippet.points_world.push_back(
+        Vector3f(0.01f * (i % 50) - 0.25f, 1.5f + 0.002f * i, 0.1f * (i % 7) - 0.3f));
     snippet.num_observations.push_back(1 + i % 9);
     snippet.inv_dist_std.push_back(0.001f * (i % 11));
     snippet.dist_std.push_back(0.01f);
   }
   std::vector<geometry::Rigid3d> cams;
-  for (int c = 0; c < 9; ++c) cams.push_back(geometry::Rigid3d(Device().RotationMatrix(), Vector3d(0.1 * c - 0.4, 0.2, -0.1)));
+  for (int c = 0; c < 9; ++c)
+    cams.push_back(
+        geometry::Rigid3d(Device().RotationMatrix(), Vector3d(0.1 * c - 0.4, 0.2, -0.1)));
   const geometry::CameraModel camera = geometry::CameraModel::Pinhole(50, 50, 59.5, 59.5, 120, 120);
   FeatureOptions one, two;
   one.num_threads = 1;
@@ -192,7 +207,8 @@ TEST_CASE("VIN features: identical for 1 and 2 threads", "[vin]") {
   CHECK(a.semidense_grids == b.semidense_grids);
   CHECK(a.voxel_valid == b.voxel_valid);
   CHECK(a.voxel_stats == b.voxel_stats);
-  CHECK(a.semidense_stats[4][2] > 0.0f);  // some points are visible, so the comparison is not vacuous
+  CHECK(a.semidense_stats[4][2] >
+        0.0f);  // some points are visible, so the comparison is not vacuous
 }
 
 }  // namespace

@@ -15,7 +15,8 @@ namespace F = torch::nn::functional;
 // Learnable Fourier features: [cos(x W^T), sin(x W^T)] / sqrt(2 F) for W of F x D.
 torch::Tensor FourierFeatures(const torch::Tensor& x, const torch::Tensor& frequencies) {
   const torch::Tensor projected = torch::matmul(x, frequencies.t());
-  return torch::cat({torch::cos(projected), torch::sin(projected)}, -1) / std::sqrt(2.0 * frequencies.size(0));
+  return torch::cat({torch::cos(projected), torch::sin(projected)}, -1) /
+         std::sqrt(2.0 * frequencies.size(0));
 }
 
 }  // namespace
@@ -25,7 +26,8 @@ void SetCpuThreads(int num_threads) {
   // openblas_set_num_threads, looked up so that any libblas.so.3 alternative works (reference BLAS
   // has no threads of its own).
   using SetThreads = void (*)(int);
-  if (const auto set_blas_threads = reinterpret_cast<SetThreads>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads"))) {
+  if (const auto set_blas_threads =
+          reinterpret_cast<SetThreads>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads"))) {
     set_blas_threads(1);
   }
 }
@@ -36,7 +38,8 @@ bool VinModelOptions::Check(std::string* error) const {
     return false;
   };
   if (scene_channels < 1) return fail("scene_channels; violated: >= 1");
-  if (field_dim % field_groups != 0 || field_dim % 4 != 0) return fail("field_dim; violated: divisible by field_groups and 4");
+  if (field_dim % field_groups != 0 || field_dim % 4 != 0)
+    return fail("field_dim; violated: divisible by field_groups and 4");
   if (field_dim % attention_heads != 0) return fail("attention_heads; violated: divides field_dim");
   if (num_classes < 2) return fail("num_classes; violated: >= 2");
   if (semidense_grid < 3) return fail("semidense_grid; violated: >= 3");
@@ -45,7 +48,8 @@ bool VinModelOptions::Check(std::string* error) const {
 }
 
 torch::Tensor CoralLevels(const torch::Tensor& labels, int num_classes) {
-  const torch::Tensor thresholds = torch::arange(num_classes - 1, labels.options().dtype(torch::kLong));
+  const torch::Tensor thresholds =
+      torch::arange(num_classes - 1, labels.options().dtype(torch::kLong));
   return (labels.unsqueeze(-1).to(torch::kLong) > thresholds).to(torch::kFloat);
 }
 
@@ -67,25 +71,32 @@ ThresholdLoss ThresholdLossFromName(const std::string& name) {
   if (name == "coral") return ThresholdLoss::kCoral;
   if (name == "balanced_bce") return ThresholdLoss::kBalancedBce;
   if (name == "focal") return ThresholdLoss::kFocal;
-  throw std::invalid_argument("unknown threshold loss '" + name + "' (coral | balanced_bce | focal)");
+  throw std::invalid_argument("unknown threshold loss '" + name +
+                              "' (coral | balanced_bce | focal)");
 }
 
-torch::Tensor ThresholdLossPerSample(const torch::Tensor& logits, const torch::Tensor& labels, ThresholdLoss kind,
-                                     const torch::Tensor& priors, double focal_gamma) {
+torch::Tensor ThresholdLossPerSample(const torch::Tensor& logits,
+                                     const torch::Tensor& labels,
+                                     ThresholdLoss kind,
+                                     const torch::Tensor& priors,
+                                     double focal_gamma) {
   const torch::Tensor t = CoralLevels(labels, static_cast<int>(logits.size(-1)) + 1);
   // log s = logsigmoid(l) and log(1 - s) = logsigmoid(l) - l, stable for any logit.
   const torch::Tensor log_p = F::logsigmoid(logits), log_not_p = log_p - logits;
   if (kind == ThresholdLoss::kCoral) return -(t * log_p + (1 - t) * log_not_p).sum(-1);
-  if (!priors.defined()) throw std::invalid_argument("balanced and focal threshold losses need the priors P(y > k)");
+  if (!priors.defined())
+    throw std::invalid_argument("balanced and focal threshold losses need the priors P(y > k)");
   const torch::Tensor pi = priors.to(logits.dtype()).clamp(1e-4, 1 - 1e-4);
-  if (kind == ThresholdLoss::kBalancedBce) return -((1 - pi) / pi * t * log_p + (1 - t) * log_not_p).mean(-1);
+  if (kind == ThresholdLoss::kBalancedBce)
+    return -((1 - pi) / pi * t * log_p + (1 - t) * log_not_p).mean(-1);
   const torch::Tensor log_p_t = t * log_p + (1 - t) * log_not_p;
   const torch::Tensor alpha_t = (1 - pi) * t + pi * (1 - t);
   return -(alpha_t * (1 - torch::exp(log_p_t)).pow(focal_gamma) * log_p_t).mean(-1);
 }
 
 MonotoneBinValuesImpl::MonotoneBinValuesImpl(const std::vector<double>& bin_means) {
-  if (bin_means.size() < 2) throw std::invalid_argument("MonotoneBinValues: needs at least two bins");
+  if (bin_means.size() < 2)
+    throw std::invalid_argument("MonotoneBinValues: needs at least two bins");
   std::vector<double> means = bin_means;
   double first = 0;
   for (const double m : means) {
@@ -100,7 +111,8 @@ MonotoneBinValuesImpl::MonotoneBinValuesImpl(const std::vector<double>& bin_mean
   for (size_t k = 1; k < means.size(); ++k) {
     const double current = std::isfinite(means[k]) ? std::max(means[k], previous) : previous;
     const double step = std::max(current - previous, 1e-4);  // softplus^-1 needs a positive step
-    deltas.push_back(static_cast<float>(step + std::log(-std::expm1(-step))));  // log(exp(step) - 1)
+    deltas.push_back(
+        static_cast<float>(step + std::log(-std::expm1(-step))));  // log(exp(step) - 1)
     previous = current;
   }
   u0_ = register_parameter("u0", torch::tensor({static_cast<float>(u0)}));
@@ -120,34 +132,51 @@ VinModelImpl::VinModelImpl(const VinModelOptions& options) : options_(options) {
   if (!options.Check(&error)) throw std::invalid_argument(error);
   const int fd = options.field_dim;
   pose_log_scales_ = register_parameter("pose_log_scales", torch::zeros({2}));
-  pose_frequencies_ = register_parameter("pose_frequencies", torch::randn({options.pose_fourier, 9}));
-  pose_fc1_ = register_module("pose_fc1", torch::nn::Linear(2 * options.pose_fourier, options.pose_hidden));
+  pose_frequencies_ =
+      register_parameter("pose_frequencies", torch::randn({options.pose_fourier, 9}));
+  pose_fc1_ =
+      register_module("pose_fc1", torch::nn::Linear(2 * options.pose_fourier, options.pose_hidden));
   pose_fc2_ = register_module("pose_fc2", torch::nn::Linear(options.pose_hidden, options.pose_dim));
-  field_conv_ = register_module("field_conv",
-                                torch::nn::Conv3d(torch::nn::Conv3dOptions(options.scene_channels, fd, 1).bias(false)));
+  field_conv_ = register_module(
+      "field_conv",
+      torch::nn::Conv3d(torch::nn::Conv3dOptions(options.scene_channels, fd, 1).bias(false)));
   field_norm_ = register_module("field_norm", torch::nn::GroupNorm(options.field_groups, fd));
   kv_proj_ = register_module("kv_proj", torch::nn::Linear(fd, fd));
   q_proj_ = register_module("q_proj", torch::nn::Linear(options.pose_dim, fd));
-  position_frequencies_ = register_parameter("position_frequencies", torch::randn({options.position_fourier, 3}));
-  position_fc1_ = register_module("position_fc1", torch::nn::Linear(2 * options.position_fourier, 16));
+  position_frequencies_ =
+      register_parameter("position_frequencies", torch::randn({options.position_fourier, 3}));
+  position_fc1_ =
+      register_module("position_fc1", torch::nn::Linear(2 * options.position_fourier, 16));
   position_fc2_ = register_module("position_fc2", torch::nn::Linear(16, options.position_fourier));
-  position_proj_ = register_module("position_proj", torch::nn::Linear(options.position_fourier, fd));
-  attention_ = register_module("attention", torch::nn::MultiheadAttention(torch::nn::MultiheadAttentionOptions(fd, options.attention_heads)));
-  query_norm_ = register_module("query_norm", torch::nn::LayerNorm(torch::nn::LayerNormOptions({fd})));
-  key_value_norm_ = register_module("key_value_norm", torch::nn::LayerNorm(torch::nn::LayerNormOptions({fd})));
+  position_proj_ =
+      register_module("position_proj", torch::nn::Linear(options.position_fourier, fd));
+  attention_ = register_module("attention",
+                               torch::nn::MultiheadAttention(torch::nn::MultiheadAttentionOptions(
+                                   fd, options.attention_heads)));
+  query_norm_ =
+      register_module("query_norm", torch::nn::LayerNorm(torch::nn::LayerNormOptions({fd})));
+  key_value_norm_ =
+      register_module("key_value_norm", torch::nn::LayerNorm(torch::nn::LayerNormOptions({fd})));
   mlp_norm_ = register_module("mlp_norm", torch::nn::LayerNorm(torch::nn::LayerNormOptions({fd})));
   mlp_fc1_ = register_module("mlp_fc1", torch::nn::Linear(fd, 2 * fd));
   mlp_fc2_ = register_module("mlp_fc2", torch::nn::Linear(2 * fd, fd));
   film_ = register_module("film", torch::nn::Linear(5, 2 * fd));
   film_norm_ = register_module("film_norm", torch::nn::GroupNorm(4, fd));
-  grid_conv1_ = register_module("grid_conv1",
-                                torch::nn::Conv2d(torch::nn::Conv2dOptions(3, options.grid_channels, 3).padding(1)));
-  grid_conv2_ = register_module("grid_conv2", torch::nn::Conv2d(torch::nn::Conv2dOptions(options.grid_channels, options.grid_channels, 3)));
-  grid_fc_ = register_module("grid_fc", torch::nn::Linear(4 * options.grid_channels, options.grid_dim));
+  grid_conv1_ = register_module(
+      "grid_conv1",
+      torch::nn::Conv2d(torch::nn::Conv2dOptions(3, options.grid_channels, 3).padding(1)));
+  grid_conv2_ = register_module(
+      "grid_conv2",
+      torch::nn::Conv2d(torch::nn::Conv2dOptions(options.grid_channels, options.grid_channels, 3)));
+  grid_fc_ =
+      register_module("grid_fc", torch::nn::Linear(4 * options.grid_channels, options.grid_dim));
   const int head_input = options.pose_dim + fd + 5 + options.grid_dim;  // 77 with the defaults
   head_fc1_ = register_module("head_fc1", torch::nn::Linear(head_input, options.head_hidden));
-  head_fc2_ = register_module("head_fc2", torch::nn::Linear(options.head_hidden, options.head_hidden));
-  coral_weight_ = register_module("coral_weight", torch::nn::Linear(torch::nn::LinearOptions(options.head_hidden, 1).bias(false)));
+  head_fc2_ =
+      register_module("head_fc2", torch::nn::Linear(options.head_hidden, options.head_hidden));
+  coral_weight_ = register_module(
+      "coral_weight",
+      torch::nn::Linear(torch::nn::LinearOptions(options.head_hidden, 1).bias(false)));
   coral_bias_ = register_parameter("coral_bias", torch::zeros({options.num_classes - 1}));
   dropout_ = register_module("dropout", torch::nn::Dropout(options.head_dropout));
 }
@@ -164,7 +193,9 @@ torch::Tensor VinModelImpl::EncodePose(const torch::Tensor& T_rig_cam) {
   const torch::Tensor scales = torch::exp(pose_log_scales_) + 1e-6;
   const torch::Tensor translation = T_rig_cam.index({"...", torch::indexing::Slice(0, 3), 3});
   // 6D rotation: the first two rows of R (PyTorch3D matrix_to_rotation_6d).
-  const torch::Tensor r6d = T_rig_cam.index({"...", torch::indexing::Slice(0, 2), torch::indexing::Slice(0, 3)}).flatten(-2);
+  const torch::Tensor r6d =
+      T_rig_cam.index({"...", torch::indexing::Slice(0, 2), torch::indexing::Slice(0, 3)})
+          .flatten(-2);
   const torch::Tensor pose = torch::cat({translation * scales[0], r6d * scales[1]}, -1);
   return pose_fc2_(F::gelu(pose_fc1_(FourierFeatures(pose, pose_frequencies_))));
 }
@@ -176,17 +207,19 @@ VinOutputs VinModelImpl::forward(const VinInputs& in) {
 
   // Scene field -> 5^3 tokens with positional keys; candidate poses query them.
   const torch::Tensor field = F::gelu(field_norm_(field_conv_(in.scene_field)));
-  const torch::Tensor tokens = F::adaptive_avg_pool3d(field, F::AdaptiveAvgPool3dFuncOptions(options_.pool_grid))
-                                   .flatten(2)
-                                   .transpose(1, 2);  // [B, 125, fd]
-  const torch::Tensor positions =
-      position_proj_(position_fc2_(F::gelu(position_fc1_(FourierFeatures(in.token_positions, position_frequencies_)))));
+  const torch::Tensor tokens =
+      F::adaptive_avg_pool3d(field, F::AdaptiveAvgPool3dFuncOptions(options_.pool_grid))
+          .flatten(2)
+          .transpose(1, 2);  // [B, 125, fd]
+  const torch::Tensor positions = position_proj_(position_fc2_(
+      F::gelu(position_fc1_(FourierFeatures(in.token_positions, position_frequencies_)))));
   const torch::Tensor values = key_value_norm_(kv_proj_(tokens));
   const torch::Tensor keys = key_value_norm_(kv_proj_(tokens) + positions);
   const torch::Tensor queries = query_norm_(q_proj_(pose));  // [B, Nq, fd]
   // LibTorch's attention takes [sequence, batch, features].
   const torch::Tensor attended =
-      std::get<0>(attention_(queries.transpose(0, 1), keys.transpose(0, 1), values.transpose(0, 1))).transpose(0, 1);
+      std::get<0>(attention_(queries.transpose(0, 1), keys.transpose(0, 1), values.transpose(0, 1)))
+          .transpose(0, 1);
   torch::Tensor global = queries + attended;
   global = global + mlp_fc2_(F::gelu(mlp_fc1_(mlp_norm_(global))));
   // Voxel-projection FiLM (eq. 36).
@@ -198,7 +231,8 @@ VinOutputs VinModelImpl::forward(const VinInputs& in) {
   const int g = options_.semidense_grid;
   torch::Tensor grid = in.semidense_grid.reshape({batch * candidates, 3, g, g});
   grid = F::gelu(grid_conv2_(F::gelu(grid_conv1_(grid))));
-  grid = grid_fc_(F::adaptive_avg_pool2d(grid, F::AdaptiveAvgPool2dFuncOptions(2)).flatten(1)).reshape({batch, candidates, -1});
+  grid = grid_fc_(F::adaptive_avg_pool2d(grid, F::AdaptiveAvgPool2dFuncOptions(2)).flatten(1))
+             .reshape({batch, candidates, -1});
 
   torch::Tensor hidden = torch::cat({pose, global, in.semidense_stats, grid}, -1);
   hidden = dropout_(F::gelu(head_fc1_(hidden)));

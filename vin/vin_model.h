@@ -13,21 +13,21 @@ namespace nbv::vin {
 // VIN v3 configuration (paper VII and the original's R2026-01-27 run; defaults give the paper's
 // 74,104 trainable parameters with 6 scene channels).
 struct VinModelOptions {
-  int scene_channels = 6;      // F_in
-  int field_dim = 24;          // F_field
-  int field_groups = 6;        // GroupNorm groups of the field projection (largest divisor of 24 <= 7)
-  int pose_fourier = 32;       // LFF frequencies of the pose encoder (64 features)
+  int scene_channels = 6;  // F_in
+  int field_dim = 24;      // F_field
+  int field_groups = 6;    // GroupNorm groups of the field projection (largest divisor of 24 <= 7)
+  int pose_fourier = 32;   // LFF frequencies of the pose encoder (64 features)
   int pose_hidden = 128;
-  int pose_dim = 32;           // E_q
-  int pool_grid = 5;           // G_pool: 125 voxel tokens
+  int pose_dim = 32;  // E_q
+  int pool_grid = 5;  // G_pool: 125 voxel tokens
   int attention_heads = 4;
-  int position_fourier = 12;   // LFF of token positions (24 features) -> 16 -> 12 -> field_dim
-  int semidense_grid = 12;     // G_sem
+  int position_fourier = 12;  // LFF of token positions (24 features) -> 16 -> 12 -> field_dim
+  int semidense_grid = 12;    // G_sem
   int grid_channels = 8;
   int grid_dim = 16;
   int head_hidden = 192;
   double head_dropout = 0.0713;
-  int num_classes = 15;        // K; CORAL has K - 1 thresholds
+  int num_classes = 15;  // K; CORAL has K - 1 thresholds
 
   bool Check(std::string* error) const;
 };
@@ -69,17 +69,20 @@ torch::Tensor CoralLoss(const torch::Tensor& logits, const torch::Tensor& labels
 // priors ([K-1]); CORAL does not use them.
 enum class ThresholdLoss { kCoral, kBalancedBce, kFocal };
 ThresholdLoss ThresholdLossFromName(const std::string& name);  // coral | balanced_bce | focal
-torch::Tensor ThresholdLossPerSample(const torch::Tensor& logits, const torch::Tensor& labels, ThresholdLoss kind,
-                                     const torch::Tensor& priors = {}, double focal_gamma = 2.0);
+torch::Tensor ThresholdLossPerSample(const torch::Tensor& logits,
+                                     const torch::Tensor& labels,
+                                     ThresholdLoss kind,
+                                     const torch::Tensor& priors = {},
+                                     double focal_gamma = 2.0);
 
 // Monotone representative values of the K bins (eq. 45): u_k = u_0 + sum_{j<=k} softplus(delta_j),
-// initialised from the bin means (empty bins continue their neighbours). They decode the expected RRI
-// r = sum_k pi_k u_k (eq. 43); they learn only through the auxiliary regression loss. Kept outside
-// VinModel, as in the original, so that the model has the paper's 74,104 parameters.
+// initialised from the bin means (empty bins continue their neighbours). They decode the expected
+// RRI r = sum_k pi_k u_k (eq. 43); they learn only through the auxiliary regression loss. Kept
+// outside VinModel, as in the original, so that the model has the paper's 74,104 parameters.
 class MonotoneBinValuesImpl : public torch::nn::Module {
  public:
   explicit MonotoneBinValuesImpl(const std::vector<double>& bin_means);
-  torch::Tensor values() const;                                     // [K], non-decreasing
+  torch::Tensor values() const;                                         // [K], non-decreasing
   torch::Tensor ExpectedRri(const torch::Tensor& probabilities) const;  // [..., K] -> [...]
 
  private:

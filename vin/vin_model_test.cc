@@ -2,7 +2,6 @@
 #include "vin/vin_model.h"
 
 #include <catch2/catch.hpp>
-
 #include <cmath>
 
 namespace nbv::vin {
@@ -12,7 +11,8 @@ VinInputs RandomInputs(int64_t batch, int64_t candidates) {
   VinInputs in;
   in.scene_field = torch::rand({batch, 6, 48, 48, 48});
   in.T_rig_cam = torch::eye(4).repeat({batch, candidates, 1, 1});
-  in.T_rig_cam.index_put_({"...", torch::indexing::Slice(0, 3), 3}, torch::randn({batch, candidates, 3}));
+  in.T_rig_cam.index_put_({"...", torch::indexing::Slice(0, 3), 3},
+                          torch::randn({batch, candidates, 3}));
   in.token_positions = torch::rand({batch, 125, 3}) * 2 - 1;
   in.semidense_stats = torch::rand({batch, candidates, 5});
   in.semidense_grid = torch::rand({batch, candidates, 3, 12, 12});
@@ -56,18 +56,26 @@ TEST_CASE("CORAL: levels, marginals, and the loss of a uniform predictor is (K-1
   CHECK(p.sum().item<float>() == Approx(1.0f));
 }
 
-TEST_CASE("Threshold losses: balanced BCE and focal weight rare thresholds up, as eq. 58-61", "[vin]") {
-  const torch::Tensor labels = torch::tensor({0, 2}, torch::kLong);  // K = 4: levels [0,0,0] and [1,1,0]
+TEST_CASE("Threshold losses: balanced BCE and focal weight rare thresholds up, as eq. 58-61",
+          "[vin]") {
+  const torch::Tensor labels =
+      torch::tensor({0, 2}, torch::kLong);  // K = 4: levels [0,0,0] and [1,1,0]
   const torch::Tensor zero = torch::zeros({2, 3});
   const torch::Tensor priors = torch::tensor({0.8f, 0.5f, 0.2f});
   // CORAL: a sum over thresholds of ln 2 at zero logits.
-  CHECK(ThresholdLossPerSample(zero, labels, ThresholdLoss::kCoral)[0].item<double>() == Approx(3 * std::log(2.0)));
+  CHECK(ThresholdLossPerSample(zero, labels, ThresholdLoss::kCoral)[0].item<double>() ==
+        Approx(3 * std::log(2.0)));
   // Balanced BCE, sample 1 (t = 1,1,0): mean of ln2 * [(1-0.8)/0.8, (1-0.5)/0.5, 1].
   const double balanced = std::log(2.0) * (0.25 + 1.0 + 1.0) / 3;
-  CHECK(ThresholdLossPerSample(zero, labels, ThresholdLoss::kBalancedBce, priors)[1].item<double>() == Approx(balanced));
-  // Focal at p = 0.5, gamma 2: alpha_t * 0.25 * ln 2, alpha_t = 1 - pi for positives, pi for negatives.
+  CHECK(
+      ThresholdLossPerSample(zero, labels, ThresholdLoss::kBalancedBce, priors)[1].item<double>() ==
+      Approx(balanced));
+  // Focal at p = 0.5, gamma 2: alpha_t * 0.25 * ln 2, alpha_t = 1 - pi for positives, pi for
+  // negatives.
   const double focal = 0.25 * std::log(2.0) * (0.2 + 0.5 + 0.2) / 3;
-  CHECK(ThresholdLossPerSample(zero, labels, ThresholdLoss::kFocal, priors, 2.0)[1].item<double>() == Approx(focal));
+  CHECK(
+      ThresholdLossPerSample(zero, labels, ThresholdLoss::kFocal, priors, 2.0)[1].item<double>() ==
+      Approx(focal));
   // A confident correct prediction costs less under focal than under plain BCE per threshold.
   const torch::Tensor confident = torch::tensor({{-4.0f, -4.0f, -4.0f}});
   const torch::Tensor y0 = torch::tensor({0}, torch::kLong);
@@ -75,10 +83,12 @@ TEST_CASE("Threshold losses: balanced BCE and focal weight rare thresholds up, a
         ThresholdLossPerSample(confident, y0, ThresholdLoss::kCoral).item<double>() / 3);
   CHECK_THROWS(ThresholdLossPerSample(zero, labels, ThresholdLoss::kFocal));  // priors required
   CHECK(ThresholdLossFromName("balanced_bce") == ThresholdLoss::kBalancedBce);
-  CHECK_THROWS_WITH(ThresholdLossFromName("hinge"), Catch::Contains("coral | balanced_bce | focal"));
+  CHECK_THROWS_WITH(ThresholdLossFromName("hinge"),
+                    Catch::Contains("coral | balanced_bce | focal"));
 }
 
-TEST_CASE("Monotone bin values start at the bin means, stay ordered and decode the expected RRI", "[vin]") {
+TEST_CASE("Monotone bin values start at the bin means, stay ordered and decode the expected RRI",
+          "[vin]") {
   const double nan = std::nan("");
   MonotoneBinValues values(std::vector<double>{-0.1, 0.0, nan, 0.3});
   const torch::Tensor u = values->values();
@@ -108,7 +118,8 @@ TEST_CASE("VIN v3: gradients reach every parameter and a small fit lowers the lo
   VinModel model(options);
   const VinInputs in = RandomInputs(2, 6);
   // Labels that the inputs explain: the ordinal bin of the semi-dense coverage.
-  const torch::Tensor labels = (in.semidense_stats.select(-1, 0) * 15).floor().clamp(0, 14).to(torch::kLong);
+  const torch::Tensor labels =
+      (in.semidense_stats.select(-1, 0) * 15).floor().clamp(0, 14).to(torch::kLong);
   const torch::Tensor first = CoralLoss(model->forward(in).logits, labels);
   first.backward();
   for (const auto& named : model->named_parameters()) {

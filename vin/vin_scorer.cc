@@ -6,22 +6,29 @@
 #include <filesystem>
 
 #include "util/sha256.h"
-#include "vin/vin_training.h"
+#include "vin/vin_inputs.h"
+#include "vin/vin_run.h"
 
 namespace nbv::vin {
 
 std::string DefaultModelDir() { return NBV_DEFAULT_MODEL_DIR; }
 
-VinScorer::VinScorer(const std::string& run_dir, const FeatureOptions& features) : features_(features) {
+VinScorer::VinScorer(const std::string& run_dir, const FeatureOptions& features)
+    : features_(features) {
   TrainedRun run = LoadTrainedRun(run_dir);
+  run.shape.CheckFeatures(features, run_dir);
+  shape_ = run.shape;
   model_ = run.model;
   bin_values_ = run.bin_values;
   bins_ = std::move(run.bins);
-  model_id_ = std::filesystem::path(run_dir).filename().string() + "@" + Sha256OfFile(run_dir + "/model.pt").substr(0, 12);
+  model_id_ = std::filesystem::path(run_dir).filename().string() + "@" +
+              Sha256OfFile(run_dir + "/model.pt").substr(0, 12);
 }
 
-CandidateScores VinScorer::Score(const aria::Snippet& snippet, const geometry::Rigid3d& T_world_reference,
-                                 const std::vector<geometry::Rigid3d>& T_world_cams, const geometry::CameraModel& camera) {
+CandidateScores VinScorer::Score(const aria::Snippet& snippet,
+                                 const geometry::Rigid3d& T_world_reference,
+                                 const std::vector<geometry::Rigid3d>& T_world_cams,
+                                 const geometry::CameraModel& camera) {
   CandidateScores scores;
   if (T_world_cams.empty()) return scores;
   using Clock = std::chrono::steady_clock;
@@ -29,7 +36,8 @@ CandidateScores VinScorer::Score(const aria::Snippet& snippet, const geometry::R
   const SnippetFeatures features = ComputeSnippetFeatures(snippet, T_world_cams, camera, features_);
   const auto features_done = Clock::now();
   torch::NoGradGuard no_grad;
-  const VinOutputs out = model_->forward(MakeInputs(features, T_world_reference, T_world_cams));
+  const VinOutputs out =
+      model_->forward(MakeInputs(features, shape_.pool_grid, T_world_reference, T_world_cams));
   const torch::Tensor score = out.expected_normalized.reshape({-1}).contiguous();
   const torch::Tensor p = out.probabilities.reshape({-1, bins_.num_classes}).contiguous();
   scores.expected_score.assign(score.data_ptr<float>(), score.data_ptr<float>() + score.numel());
@@ -37,7 +45,8 @@ CandidateScores VinScorer::Score(const aria::Snippet& snippet, const geometry::R
   const torch::Tensor rri = bin_values_->ExpectedRri(out.probabilities).reshape({-1}).contiguous();
   scores.expected_rri.assign(rri.data_ptr<float>(), rri.data_ptr<float>() + rri.numel());
   scores.features_ms = std::chrono::duration<double, std::milli>(features_done - start).count();
-  scores.network_ms = std::chrono::duration<double, std::milli>(Clock::now() - features_done).count();
+  scores.network_ms =
+      std::chrono::duration<double, std::milli>(Clock::now() - features_done).count();
   float best = -1;
   for (size_t c = 0; c < T_world_cams.size(); ++c) {
     const bool valid = features.voxel_valid[c] > 0 && features.semidense_stats[c][2] > 0;

@@ -9,6 +9,7 @@
 #include "oracle/rri_binning.h"
 #include "vin/vin_features.h"
 #include "vin/vin_model.h"
+#include "vin/vin_run.h"
 
 namespace nbv::vin {
 
@@ -26,18 +27,22 @@ struct CandidateScores {
 std::string DefaultModelDir();
 
 // A trained scorer loaded from a run directory (model.pt, bin_values.pt, bins.json, config.json, as
-// nbv_vin train writes). Refuses a run whose config and bins disagree, or a model or bin-values file
-// that does not load, with a message naming the file. `features` are the feature options (an
-// external scene-field directory, threads). Not thread-safe.
+// nbv_vin train writes). Refuses a run whose config and bins disagree, or a model or bin-values
+// file that does not load, with a message naming the file, and feature options whose shapes differ
+// from the run's (RunShape). `features` also carry an external scene-field directory and the
+// threads. Not thread-safe.
 class VinScorer {
  public:
   explicit VinScorer(const std::string& run_dir, const FeatureOptions& features = {});
-  CandidateScores Score(const aria::Snippet& snippet, const geometry::Rigid3d& T_world_reference,
-                        const std::vector<geometry::Rigid3d>& T_world_cams, const geometry::CameraModel& camera);
+  CandidateScores Score(const aria::Snippet& snippet,
+                        const geometry::Rigid3d& T_world_reference,
+                        const std::vector<geometry::Rigid3d>& T_world_cams,
+                        const geometry::CameraModel& camera);
   const std::string& model_id() const { return model_id_; }
   const oracle::RriBinner& bins() const { return bins_; }
 
  private:
+  RunShape shape_;
   VinModel model_{nullptr};
   MonotoneBinValues bin_values_{nullptr};
   oracle::RriBinner bins_;

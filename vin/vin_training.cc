@@ -5,127 +5,48 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <numeric>
 #include <random>
 #include <sstream>
 #include <stdexcept>
 
-#include <nlohmann/json.hpp>
-
-#include "store/store_info.h"
+#include "dataset/labeled_sample.h"
+#include "dataset/train_bins.h"
 #include "util/atomic_file.h"
-#include "viz/charts.h"
+#include "util/errors.h"
 #include "vin/metrics.h"
+#include "viz/charts.h"
 
 namespace nbv::vin {
-namespace {
 
-constexpr int kPoolGrid = 5;
-
-torch::Tensor FromNpy(const NpyArray& array) {
-  std::vector<int64_t> shape(array.shape.begin(), array.shape.end());
-  const auto dtype = array.descriptor == "<f4" ? torch::kFloat : array.descriptor == "<f8" ? torch::kDouble
-                     : array.descriptor == "<i4" ? torch::kInt : array.descriptor == "|u1" ? torch::kUInt8 : torch::kLong;
-  torch::Tensor tensor = torch::empty(shape, torch::TensorOptions().dtype(dtype));
-  std::memcpy(tensor.data_ptr(), array.data.data(), array.data.size());
-  return tensor;
-}
-
-}  // namespace
-
-VinInputs MakeInputs(const SnippetFeatures& features, const geometry::Rigid3d& T_world_reference,
-                     const std::vector<geometry::Rigid3d>& T_world_cams) {
-  const geometry::Rigid3d T_reference_world = T_world_reference.Inverse();
-  const int64_t count = static_cast<int64_t>(T_world_cams.size());
-  std::vector<float> poses;
-  for (const geometry::Rigid3d& T_world_cam : T_world_cams) {
-    const Eigen::Matrix4d m = (T_reference_world * T_world_cam).ToMatrix();
-    for (int r = 0; r < 4; ++r) {
-      for (int c = 0; c < 4; ++c) poses.push_back(static_cast<float>(m(r, c)));
-    }
+VinExample LoadExample(const store::StoreReader& reader,
+                       const store::LoadedSample& sample,
+                       const oracle::RriBinner& binner,
+                       const RunShape& shape) {
+  if (std::find(reader.blocks().begin(), reader.blocks().end(), "vin_features") ==
+      reader.blocks().end()) {
+    throw ConfigError(
+        reader.directory() +
+        " has no vin_features block: rebuild it with nbv_label --store-blocks vin_features");
   }
-  // Pooled voxel centres in the reference frame, normalised by the half extent.
-  const SceneField& field = features.field;
-  const double cell = 2.0 * field.half_extent_m / kPoolGrid;
-  std::vector<float> positions;
-  for (int z = 0; z < kPoolGrid; ++z) {
-    for (int y = 0; y < kPoolGrid; ++y) {
-      for (int x = 0; x < kPoolGrid; ++x) {
-        const Eigen::Vector3d centre(-field.half_extent_m + (x + 0.5) * cell, (y + 0.5) * cell,
-                                     -field.half_extent_m + (z + 0.5) * cell);
-        const Eigen::Vector3d p = T_reference_world * (field.T_world_voxel * centre) / field.half_extent_m;
-        positions.insert(positions.end(), {static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z())});
-      }
-    }
+  const dataset::StoredVinFeatures stored = dataset::ReadVinFeatures(sample, shape.half_extent_m);
+  if (stored.features.field.size != shape.grid_size) {
+    throw ConfigError(reader.directory() + ": " + sample.record.key + " has a scene field of " +
+                      std::to_string(stored.features.field.size) + "^3 voxels, the run " +
+                      std::to_string(shape.grid_size) + "^3");
   }
-  std::vector<float> stats, voxel_stats;
-  for (int64_t c = 0; c < count; ++c) {
-    stats.insert(stats.end(), features.semidense_stats[c].begin(), features.semidense_stats[c].end());
-    voxel_stats.insert(voxel_stats.end(), features.voxel_stats[c].begin(), features.voxel_stats[c].end());
-  }
-  const int64_t v = field.size, g = static_cast<int64_t>(std::lround(std::sqrt(features.semidense_grids.size() / std::max<int64_t>(1, 3 * count))));
-  VinInputs in;
-  in.T_rig_cam = torch::tensor(poses).reshape({1, count, 4, 4});
-  in.token_positions = torch::tensor(positions).reshape({1, -1, 3});
-  in.scene_field = torch::tensor(field.channels).reshape({1, kNumSceneChannels, v, v, v});
-  in.semidense_stats = torch::tensor(stats).reshape({1, count, 5});
-  in.semidense_grid = torch::tensor(features.semidense_grids).reshape({1, count, 3, g, g});
-  in.voxel_stats = torch::tensor(voxel_stats).reshape({1, count, 5});
-  return in;
-}
-
-namespace {
-
-geometry::Rigid3d PoseFrom34(const double* m) {
-  Eigen::Matrix4d matrix = Eigen::Matrix4d::Identity();
-  for (int r = 0; r < 3; ++r) {
-    for (int c = 0; c < 4; ++c) matrix(r, c) = m[4 * r + c];
-  }
-  return geometry::Rigid3d::FromMatrix(matrix);
-}
-
-template <typename T>
-std::vector<T> Values(const NpyArray& array) {
-  std::vector<T> values(static_cast<size_t>(array.num_elements()));
-  std::memcpy(values.data(), array.data.data(), values.size() * sizeof(T));
-  return values;
-}
-
-}  // namespace
-
-VinExample LoadExample(const store::StoreReader& reader, const store::LoadedSample& sample, const oracle::RriBinner& binner) {
-  if (std::find(reader.blocks().begin(), reader.blocks().end(), "vin_features") == reader.blocks().end()) {
-    throw std::runtime_error(reader.directory() +
-                             " has no vin_features block: rebuild it with nbv_label --store-blocks vin_features");
-  }
-  // The stored block is a SnippetFeatures; rebuild it and share MakeInputs with vin_scorer.
-  SnippetFeatures features;
-  const NpyArray field = sample.Array("vin_scene_field");
-  features.field.size = static_cast<int>(field.shape.at(1));
-  features.field.half_extent_m = FeatureOptions{}.half_extent_m;  // external fields must match it
-  features.field.channels = Values<float>(field);
-  features.field.T_world_voxel = PoseFrom34(Values<double>(sample.Array("vin_T_world_voxel")).data());
-  const std::vector<float> stats = Values<float>(sample.Array("vin_semidense_stats"));
-  const std::vector<float> voxel_stats = Values<float>(sample.Array("vin_voxel_stats"));
-  for (size_t c = 0; c + 4 < stats.size(); c += 5) {
-    features.semidense_stats.push_back({stats[c], stats[c + 1], stats[c + 2], stats[c + 3], stats[c + 4]});
-    features.voxel_stats.push_back(
-        {voxel_stats[c], voxel_stats[c + 1], voxel_stats[c + 2], voxel_stats[c + 3], voxel_stats[c + 4]});
-  }
-  features.semidense_grids = Values<float>(sample.Array("vin_semidense_grid"));
-  features.voxel_valid = Values<float>(sample.Array("vin_voxel_valid"));
-  const std::vector<double> cams = Values<double>(sample.Array("candidates_T_world_cam"));
-  std::vector<geometry::Rigid3d> T_world_cams;
-  for (size_t c = 0; c + 11 < cams.size(); c += 12) T_world_cams.push_back(PoseFrom34(cams.data() + c));
   VinExample example;
-  example.inputs = MakeInputs(features, PoseFrom34(Values<double>(sample.Array("T_world_reference")).data()), T_world_cams);
-  const torch::Tensor rri = FromNpy(sample.Array("rri"));
+  example.inputs =
+      MakeInputs(stored.features, shape.pool_grid, stored.T_world_reference, stored.T_world_cams);
+  const torch::Tensor rri = TensorFromNpy(sample.Array("rri"));
   example.rri = rri.to(torch::kFloat).unsqueeze(0);
   std::vector<int64_t> labels;
   for (int64_t c = 0; c < rri.size(0); ++c) labels.push_back(binner.Label(rri[c].item<double>()));
   example.labels = torch::tensor(labels, torch::kLong).unsqueeze(0);
-  example.valid = FromNpy(sample.Array("candidates_valid")).to(torch::kBool).unsqueeze(0) & torch::isfinite(example.rri);
-  example.voxel_evidence = torch::tensor(features.voxel_valid).unsqueeze(0);
+  example.valid = TensorFromNpy(sample.Array("candidates_valid")).to(torch::kBool).unsqueeze(0) &
+                  torch::isfinite(example.rri);
+  example.voxel_evidence = torch::tensor(stored.features.voxel_valid).unsqueeze(0);
   return example;
 }
 
@@ -147,33 +68,49 @@ bool TrainOptions::Check(std::string* error) const {
     return fail("aux_weight, aux_min_weight, aux_decay; violated: weights >= 0, 0 < decay <= 1");
   }
   if (!(coverage_strength >= 0 && coverage_strength <= 1) || coverage_anneal_epochs < 1) {
-    return fail("coverage_strength, coverage_anneal_epochs; violated: strength in [0, 1], epochs >= 1");
+    return fail(
+        "coverage_strength, coverage_anneal_epochs; violated: strength in [0, 1], epochs >= 1");
   }
-  if (!(coverage_floor >= 0 && coverage_floor <= 1)) return fail("coverage_floor; violated: in [0, 1]");
+  if (!(coverage_floor >= 0 && coverage_floor <= 1))
+    return fail("coverage_floor; violated: in [0, 1]");
   if (!(lr_factor > 0 && lr_factor < 1) || lr_patience < 0 || lr_cooldown < 0) {
-    return fail("lr_factor, lr_patience, lr_cooldown; violated: 0 < factor < 1, patience and cooldown >= 0");
+    return fail(
+        "lr_factor, lr_patience, lr_cooldown; violated: 0 < factor < 1, patience and cooldown >= "
+        "0");
   }
   return model.Check(error);
 }
 
 void RegisterTrainOptions(TrainOptions* o, ParameterSet* p) {
   p->Add("epochs", &o->epochs, "maximum number of epochs");
-  p->Add("snippets_per_step", &o->snippets_per_step, "snippets per optimiser step (gradient accumulation)");
+  p->Add("snippets_per_step",
+         &o->snippets_per_step,
+         "snippets per optimiser step (gradient accumulation)");
   p->Add("learning_rate", &o->learning_rate, "AdamW learning rate");
   p->Add("weight_decay", &o->weight_decay, "AdamW weight decay");
   p->Add("grad_clip", &o->grad_clip, "gradient norm clip");
   p->Add("num_classes", &o->num_classes, "ordinal bins K (quantiles of the train RRI)");
   p->Add("seed", &o->seed, "seed of initialisation and shuffling");
   p->Add("shuffle_candidates", &o->shuffle_candidates, "permute candidates within each snippet");
-  p->Add("early_stopping_patience", &o->early_stopping_patience, "epochs without a better validation loss before stopping");
+  p->Add("early_stopping_patience",
+         &o->early_stopping_patience,
+         "epochs without a better validation loss before stopping");
   p->Add("loss", &o->loss, "threshold loss: coral | balanced_bce | focal");
   p->Add("focal_gamma", &o->focal_gamma, "focal loss exponent");
-  p->Add("aux_weight", &o->aux_weight, "initial weight of the auxiliary Huber loss on the expected RRI (0: off)");
+  p->Add("aux_weight",
+         &o->aux_weight,
+         "initial weight of the auxiliary Huber loss on the expected RRI (0: off)");
   p->Add("aux_decay", &o->aux_decay, "per-epoch decay of the auxiliary weight");
   p->Add("aux_min_weight", &o->aux_min_weight, "floor of the decayed auxiliary weight");
-  p->Add("coverage_strength", &o->coverage_strength, "initial coverage-weight strength lambda_0 (0: off)");
-  p->Add("coverage_anneal_epochs", &o->coverage_anneal_epochs, "epochs over which the strength falls to 0");
-  p->Add("coverage_floor", &o->coverage_floor, "weight of a candidate with no voxel evidence at full strength");
+  p->Add("coverage_strength",
+         &o->coverage_strength,
+         "initial coverage-weight strength lambda_0 (0: off)");
+  p->Add("coverage_anneal_epochs",
+         &o->coverage_anneal_epochs,
+         "epochs over which the strength falls to 0");
+  p->Add("coverage_floor",
+         &o->coverage_floor,
+         "weight of a candidate with no voxel evidence at full strength");
   p->Add("coverage_power", &o->coverage_power, "exponent of the voxel evidence in the weight");
   p->Add("lr_factor", &o->lr_factor, "ReduceLROnPlateau factor");
   p->Add("lr_patience", &o->lr_patience, "ReduceLROnPlateau patience, epochs");
@@ -188,7 +125,8 @@ namespace {
 // ReduceLROnPlateau (mode min, relative threshold), as PyTorch's.
 class PlateauSchedule {
  public:
-  explicit PlateauSchedule(const TrainOptions& options) : options_(options), lr_(options.learning_rate) {}
+  explicit PlateauSchedule(const TrainOptions& options)
+      : options_(options), lr_(options.learning_rate) {}
   // The learning rate for the next epoch after a validation loss.
   double Step(double loss) {
     if (loss < best_ * (1 - options_.lr_threshold)) {
@@ -238,15 +176,21 @@ struct Objective {
   struct Terms {
     torch::Tensor total, threshold, huber;
   };
-  Terms operator()(const VinOutputs& out, const VinExample& e, MonotoneBinValues& bin_values, double coverage_strength,
-                   double aux_weight, const TrainOptions& options) const {
+  Terms operator()(const VinOutputs& out,
+                   const VinExample& e,
+                   MonotoneBinValues& bin_values,
+                   double coverage_strength,
+                   double aux_weight,
+                   const TrainOptions& options) const {
     const torch::Tensor mask = e.valid.reshape({-1});
     const torch::Tensor logits = out.logits.reshape({-1, out.logits.size(-1)}).index({mask});
-    const torch::Tensor per_sample = ThresholdLossPerSample(logits, e.labels.reshape({-1}).index({mask}), kind, priors, focal_gamma);
+    const torch::Tensor per_sample = ThresholdLossPerSample(
+        logits, e.labels.reshape({-1}).index({mask}), kind, priors, focal_gamma);
     Terms terms;
     if (coverage_strength > 0) {
       const torch::Tensor coverage = e.voxel_evidence.reshape({-1}).index({mask}).clamp(0, 1);
-      const torch::Tensor base = options.coverage_floor + (1 - options.coverage_floor) * coverage.pow(options.coverage_power);
+      const torch::Tensor base = options.coverage_floor + (1 - options.coverage_floor) *
+                                                              coverage.pow(options.coverage_power);
       const torch::Tensor weights = 1 + coverage_strength * (base - 1);
       terms.threshold = (weights * per_sample).sum() / weights.sum().clamp_min(1e-12);
     } else {
@@ -254,7 +198,8 @@ struct Objective {
     }
     terms.total = terms.threshold;
     if (aux_weight > 0) {
-      const torch::Tensor predicted = bin_values->ExpectedRri(out.probabilities.reshape({-1, out.probabilities.size(-1)}).index({mask}));
+      const torch::Tensor predicted = bin_values->ExpectedRri(
+          out.probabilities.reshape({-1, out.probabilities.size(-1)}).index({mask}));
       terms.huber = torch::nn::functional::huber_loss(predicted, e.rri.reshape({-1}).index({mask}));
       terms.total = terms.total + aux_weight * terms.huber;
     }
@@ -267,8 +212,12 @@ std::vector<double> ToVector(const torch::Tensor& t) {
   return std::vector<double>(d.data_ptr<double>(), d.data_ptr<double>() + d.numel());
 }
 
-void WriteFigures(const std::string& dir, const std::vector<EpochMetrics>& history, const std::vector<std::vector<double>>& confusion,
-                  const std::vector<double>& label_counts, const std::vector<float>& train_rri, const oracle::RriBinner& bins) {
+void WriteFigures(const std::string& dir,
+                  const std::vector<EpochMetrics>& history,
+                  const std::vector<std::vector<double>>& confusion,
+                  const std::vector<double>& label_counts,
+                  const std::vector<float>& train_rri,
+                  const oracle::RriBinner& bins) {
   std::filesystem::create_directories(dir);
   std::vector<double> epochs;
   std::vector<double> train_loss, val_loss, spearman, top3, relative;
@@ -280,52 +229,77 @@ void WriteFigures(const std::string& dir, const std::vector<EpochMetrics>& histo
     spearman.push_back(m.val_spearman);
     top3.push_back(m.val_top3);
   }
-  viz::SaveLineChart(dir + "/learning_curves.png", epochs,
+  viz::SaveLineChart(dir + "/learning_curves.png",
+                     epochs,
                      {{"train loss", train_loss}, {"val loss", val_loss}},
-                     {{"val CORAL rel", relative}, {"val Spearman", spearman}, {"val top-3", top3}}, "VIN v3 training", "epoch");
-  viz::SaveMatrix(dir + "/confusion_matrix.png", confusion, "validation confusion (best epoch), rows: true bin, columns: predicted",
-                  "predicted bin", "true bin");
-  viz::SaveBarChart(dir + "/label_histogram.png", label_counts, "train labels per ordinal bin", "bin");
+                     {{"val CORAL rel", relative}, {"val Spearman", spearman}, {"val top-3", top3}},
+                     "VIN v3 training",
+                     "epoch");
+  viz::SaveMatrix(dir + "/confusion_matrix.png",
+                  confusion,
+                  "validation confusion (best epoch), rows: true bin, columns: predicted",
+                  "predicted bin",
+                  "true bin");
+  viz::SaveBarChart(
+      dir + "/label_histogram.png", label_counts, "train labels per ordinal bin", "bin");
   // RRI is heavy-tailed (most candidates add little), so the histogram is over log10 RRI.
   constexpr double kSmallest = 1e-6;
   std::vector<float> log_rri;
-  for (const float r : train_rri) log_rri.push_back(static_cast<float>(std::log10(std::max<double>(r, kSmallest))));
+  for (const float r : train_rri)
+    log_rri.push_back(static_cast<float>(std::log10(std::max<double>(r, kSmallest))));
   std::vector<double> log_edges;
   for (const double e : bins.edges) log_edges.push_back(std::log10(std::max(e, kSmallest)));
-  viz::SaveHistogramWithMarkers(dir + "/rri_distribution.png", log_rri, 60, log_edges,
-                                "train oracle RRI with the bin edges (log10, RRI below 1e-6 at -6)", "log10 RRI");
+  viz::SaveHistogramWithMarkers(dir + "/rri_distribution.png",
+                                log_rri,
+                                60,
+                                log_edges,
+                                "train oracle RRI with the bin edges (log10, RRI below 1e-6 at -6)",
+                                "log10 RRI");
 }
 
 }  // namespace
 
-std::vector<EpochMetrics> Train(const store::StoreReader& reader, const TrainOptions& options, const std::string& out_dir,
+std::vector<EpochMetrics> Train(const store::StoreReader& reader,
+                                const TrainOptions& options,
+                                const std::string& out_dir,
                                 const TrainCallbacks& callbacks) {
   std::string error;
-  if (!options.Check(&error)) throw std::invalid_argument(error);
+  if (!options.Check(&error)) throw ConfigError(error);
   torch::manual_seed(options.seed);
   std::mt19937_64 shuffle_rng(options.seed);
   std::vector<size_t> train = reader.Split("train"), val = reader.Split("val");
-  if (train.empty()) throw std::runtime_error(reader.directory() + ": the train split is empty");
+  if (train.empty()) throw ConfigError(reader.directory() + ": the train split is empty");
   if (val.empty()) val = train;  // tiny stores: validate on train, and say so in config.json
-  const oracle::RriBinner binner = store::FitBinsOnTrain(reader, options.num_classes);
+  const oracle::RriBinner binner = dataset::FitBinsOnTrain(reader, options.num_classes);
   const int K = options.num_classes;
   VinModelOptions model_options = options.model;
   model_options.num_classes = K;
   VinModel model(model_options);
-  MonotoneBinValues bin_values(std::vector<double>(binner.bin_means.begin(), binner.bin_means.end()));
+  // The stored features fix the field's grid; the cube's extent is the feature default, which
+  // nbv_label computes the vin_features block with.
+  RunShape shape = RunShape::Of(FeatureOptions{}, model_options);
+  shape.grid_size =
+      static_cast<int>(reader.Load(train.front()).Array("vin_scene_field").shape.at(1));
+  MonotoneBinValues bin_values(
+      std::vector<double>(binner.bin_means.begin(), binner.bin_means.end()));
   std::vector<VinExample> train_examples, val_examples;
-  for (const size_t p : train) train_examples.push_back(LoadExample(reader, reader.Load(p), binner));
-  for (const size_t p : val) val_examples.push_back(LoadExample(reader, reader.Load(p), binner));
+  for (const size_t p : train)
+    train_examples.push_back(LoadExample(reader, reader.Load(p), binner, shape));
+  for (const size_t p : val)
+    val_examples.push_back(LoadExample(reader, reader.Load(p), binner, shape));
 
   // Class priors P(y > k) of the train labels: the CORAL bias starts at their logits, and the
   // balanced and focal losses weight thresholds by them.
   std::vector<double> label_counts(K, 0.0);
   std::vector<float> train_rri;
   for (const VinExample& e : train_examples) {
-    for (const double y : ToVector(e.labels.masked_select(e.valid))) label_counts[static_cast<size_t>(y)] += 1;
-    for (const double r : ToVector(e.rri.masked_select(e.valid))) train_rri.push_back(static_cast<float>(r));
+    for (const double y : ToVector(e.labels.masked_select(e.valid)))
+      label_counts[static_cast<size_t>(y)] += 1;
+    for (const double r : ToVector(e.rri.masked_select(e.valid)))
+      train_rri.push_back(static_cast<float>(r));
   }
-  const double total = std::max(1.0, std::accumulate(label_counts.begin(), label_counts.end(), 0.0));
+  const double total =
+      std::max(1.0, std::accumulate(label_counts.begin(), label_counts.end(), 0.0));
   std::vector<float> priors;
   for (int k = 0; k + 1 < K; ++k) {
     const double above = std::accumulate(label_counts.begin() + k + 1, label_counts.end(), 0.0);
@@ -338,23 +312,29 @@ std::vector<EpochMetrics> Train(const store::StoreReader& reader, const TrainOpt
       for (int k = 0; k + 1 < K; ++k) named.value()[k] = std::log(priors[k] / (1 - priors[k]));
     }
   }
-  const Objective objective{ThresholdLossFromName(options.loss), torch::tensor(priors), options.focal_gamma};
+  const Objective objective{
+      ThresholdLossFromName(options.loss), torch::tensor(priors), options.focal_gamma};
 
   std::vector<torch::Tensor> parameters = model->parameters();
   for (const torch::Tensor& p : bin_values->parameters()) parameters.push_back(p);
-  torch::optim::AdamW optimizer(parameters, torch::optim::AdamWOptions(options.learning_rate).weight_decay(options.weight_decay));
+  torch::optim::AdamW optimizer(
+      parameters,
+      torch::optim::AdamWOptions(options.learning_rate).weight_decay(options.weight_decay));
   PlateauSchedule schedule(options);
   double learning_rate = options.learning_rate;
 
   // Bins and configuration first, so that the best model so far is a loadable run even if training
   // is interrupted.
   std::filesystem::create_directories(out_dir);
-  WriteFileAtomically(out_dir + "/bins.json", store::BinsJsonWithProvenance(binner, reader));
+  WriteFileAtomically(out_dir + "/bins.json", dataset::BinsJsonWithProvenance(binner, reader));
   ParameterSet parameters_set;
   TrainOptions recorded = options;
   RegisterTrainOptions(&recorded, &parameters_set);
-  nlohmann::json config{{"num_classes", K}, {"validated_on", reader.Split("val").empty() ? "train (no val split)" : "val"},
-                        {"parameters", model->NumParameters()}, {"store", reader.directory()}};
+  nlohmann::json config{
+      {"shape", nlohmann::json::parse(shape.ToJson())},
+      {"validated_on", reader.Split("val").empty() ? "train (no val split)" : "val"},
+      {"parameters", model->NumParameters()},
+      {"store", reader.directory()}};
   for (const auto& [key, value] : parameters_set.Values()) config["train"][key] = value;
   WriteFileAtomically(out_dir + "/config.json", config.dump(2) + "\n");
   std::vector<EpochMetrics> history;
@@ -370,10 +350,14 @@ std::vector<EpochMetrics> Train(const store::StoreReader& reader, const TrainOpt
     m.epoch = epoch;
     m.learning_rate = learning_rate;
     m.coverage_strength =
-        options.coverage_strength * std::max(0.0, 1.0 - static_cast<double>(epoch - 1) / options.coverage_anneal_epochs);
-    m.aux_weight = options.aux_weight > 0 ? std::max(options.aux_weight * std::pow(options.aux_decay, epoch - 1), options.aux_min_weight)
-                                          : 0.0;
-    for (auto& group : optimizer.param_groups()) static_cast<torch::optim::AdamWOptions&>(group.options()).lr(learning_rate);
+        options.coverage_strength *
+        std::max(0.0, 1.0 - static_cast<double>(epoch - 1) / options.coverage_anneal_epochs);
+    m.aux_weight = options.aux_weight > 0
+                       ? std::max(options.aux_weight * std::pow(options.aux_decay, epoch - 1),
+                                  options.aux_min_weight)
+                       : 0.0;
+    for (auto& group : optimizer.param_groups())
+      static_cast<torch::optim::AdamWOptions&>(group.options()).lr(learning_rate);
 
     model->train();
     std::vector<size_t> order(train_examples.size());
@@ -384,12 +368,15 @@ std::vector<EpochMetrics> Train(const store::StoreReader& reader, const TrainOpt
     int steps = 0;
     std::vector<double> train_scores, train_rris;
     for (size_t i = 0; i < order.size(); ++i) {
-      const VinExample e = options.shuffle_candidates ? ShuffledCandidates(train_examples[order[i]]) : train_examples[order[i]];
+      const VinExample e = options.shuffle_candidates ? ShuffledCandidates(train_examples[order[i]])
+                                                      : train_examples[order[i]];
       const VinOutputs out = model->forward(e.inputs);
-      const torch::Tensor loss = objective(out, e, bin_values, m.coverage_strength, m.aux_weight, options).total;
+      const torch::Tensor loss =
+          objective(out, e, bin_values, m.coverage_strength, m.aux_weight, options).total;
       (loss / options.snippets_per_step).backward();
       loss_sum += loss.item<double>();
-      for (const double s : ToVector(out.expected_normalized.detach().masked_select(e.valid))) train_scores.push_back(s);
+      for (const double s : ToVector(out.expected_normalized.detach().masked_select(e.valid)))
+        train_scores.push_back(s);
       for (const double r : ToVector(e.rri.masked_select(e.valid))) train_rris.push_back(r);
       if ((i + 1) % options.snippets_per_step == 0 || i + 1 == order.size()) {
         norm_sum += torch::nn::utils::clip_grad_norm_(parameters, options.grad_clip);
@@ -398,9 +385,14 @@ std::vector<EpochMetrics> Train(const store::StoreReader& reader, const TrainOpt
         ++steps;
       }
       if (callbacks.on_progress) {
-        const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        const double elapsed =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         const double done = (epoch - 1) * work_per_epoch + static_cast<double>(i + 1);
-        callbacks.on_progress({epoch, options.epochs, static_cast<int>(i + 1), static_cast<int>(order.size()), loss_sum / (i + 1),
+        callbacks.on_progress({epoch,
+                               options.epochs,
+                               static_cast<int>(i + 1),
+                               static_cast<int>(order.size()),
+                               loss_sum / (i + 1),
                                elapsed / done * (options.epochs * work_per_epoch - done)});
       }
     }
@@ -423,19 +415,28 @@ std::vector<EpochMetrics> Train(const store::StoreReader& reader, const TrainOpt
       const torch::Tensor l = out.logits.reshape({-1, K - 1}).index({mask}).contiguous();
       const torch::Tensor y = e.labels.reshape({-1}).index({mask});
       m.val_coral += ThresholdLossPerSample(l, y, ThresholdLoss::kCoral).mean().item<double>();
-      m.val_balanced_bce += ThresholdLossPerSample(l, y, ThresholdLoss::kBalancedBce, objective.priors).mean().item<double>();
-      m.val_focal += ThresholdLossPerSample(l, y, ThresholdLoss::kFocal, objective.priors, options.focal_gamma).mean().item<double>();
-      for (const double s : ToVector(out.expected_normalized.masked_select(e.valid))) scores.push_back(s);
+      m.val_balanced_bce +=
+          ThresholdLossPerSample(l, y, ThresholdLoss::kBalancedBce, objective.priors)
+              .mean()
+              .item<double>();
+      m.val_focal +=
+          ThresholdLossPerSample(l, y, ThresholdLoss::kFocal, objective.priors, options.focal_gamma)
+              .mean()
+              .item<double>();
+      for (const double s : ToVector(out.expected_normalized.masked_select(e.valid)))
+        scores.push_back(s);
       for (const double r : ToVector(e.rri.masked_select(e.valid))) rris.push_back(r);
       const torch::Tensor p = out.probabilities.reshape({-1, K}).index({mask}).contiguous();
-      probabilities.insert(probabilities.end(), p.data_ptr<float>(), p.data_ptr<float>() + p.numel());
+      probabilities.insert(
+          probabilities.end(), p.data_ptr<float>(), p.data_ptr<float>() + p.numel());
       logits.insert(logits.end(), l.data_ptr<float>(), l.data_ptr<float>() + l.numel());
       for (const double v : ToVector(y)) labels.push_back(static_cast<int>(v));
       for (const double v : ToVector(p.argmax(-1))) predicted.push_back(static_cast<int>(v));
       candidates += static_cast<double>(e.valid.numel());
       valid += e.valid.sum().item<double>();
       m.val_voxel_evidence_mean += e.voxel_evidence.masked_select(e.valid).sum().item<double>();
-      m.val_semidense_visibility_mean += e.inputs.semidense_stats.select(-1, 2).masked_select(e.valid).sum().item<double>();
+      m.val_semidense_visibility_mean +=
+          e.inputs.semidense_stats.select(-1, 2).masked_select(e.valid).sum().item<double>();
     }
     const double snippets = static_cast<double>(val_examples.size());
     m.val_loss /= snippets;
@@ -450,20 +451,32 @@ std::vector<EpochMetrics> Train(const store::StoreReader& reader, const TrainOpt
     m.val_candidate_valid_fraction = valid / std::max(candidates, 1.0);
     m.val_voxel_evidence_mean /= std::max(valid, 1.0);
     m.val_semidense_visibility_mean /= std::max(valid, 1.0);
-    m.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - epoch_start).count();
+    m.seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - epoch_start).count();
     history.push_back(m);
-    metrics_lines += nlohmann::json{{"epoch", m.epoch}, {"learning_rate", m.learning_rate}, {"coverage_strength", m.coverage_strength},
-                                    {"aux_weight", m.aux_weight}, {"seconds", m.seconds}, {"train_loss", m.train_loss},
-                                    {"train_spearman", m.train_spearman}, {"grad_norm", m.grad_norm}, {"val_loss", m.val_loss},
-                                    {"val_coral", m.val_coral}, {"val_coral_relative", m.val_coral_relative},
-                                    {"val_balanced_bce", m.val_balanced_bce}, {"val_focal", m.val_focal},
-                                    {"val_aux_huber", m.val_aux_huber}, {"val_spearman", m.val_spearman}, {"val_top3", m.val_top3},
-                                    {"val_monotonicity_violations", m.val_monotonicity_violations},
-                                    {"val_candidate_valid_fraction", m.val_candidate_valid_fraction},
-                                    {"val_voxel_evidence_mean", m.val_voxel_evidence_mean},
-                                    {"val_semidense_visibility_mean", m.val_semidense_visibility_mean}}
-                         .dump() +
-                     "\n";
+    metrics_lines +=
+        nlohmann::json{{"epoch", m.epoch},
+                       {"learning_rate", m.learning_rate},
+                       {"coverage_strength", m.coverage_strength},
+                       {"aux_weight", m.aux_weight},
+                       {"seconds", m.seconds},
+                       {"train_loss", m.train_loss},
+                       {"train_spearman", m.train_spearman},
+                       {"grad_norm", m.grad_norm},
+                       {"val_loss", m.val_loss},
+                       {"val_coral", m.val_coral},
+                       {"val_coral_relative", m.val_coral_relative},
+                       {"val_balanced_bce", m.val_balanced_bce},
+                       {"val_focal", m.val_focal},
+                       {"val_aux_huber", m.val_aux_huber},
+                       {"val_spearman", m.val_spearman},
+                       {"val_top3", m.val_top3},
+                       {"val_monotonicity_violations", m.val_monotonicity_violations},
+                       {"val_candidate_valid_fraction", m.val_candidate_valid_fraction},
+                       {"val_voxel_evidence_mean", m.val_voxel_evidence_mean},
+                       {"val_semidense_visibility_mean", m.val_semidense_visibility_mean}}
+            .dump() +
+        "\n";
     WriteFileAtomically(out_dir + "/metrics.jsonl", metrics_lines);
     if (callbacks.on_epoch) callbacks.on_epoch(m);
     learning_rate = schedule.Step(m.val_loss);
@@ -484,34 +497,6 @@ std::vector<EpochMetrics> Train(const store::StoreReader& reader, const TrainOpt
   }
   WriteFigures(out_dir + "/figures", history, best_confusion, label_counts, train_rri, binner);
   return history;
-}
-
-TrainedRun LoadTrainedRun(const std::string& run_dir) {
-  TrainedRun run;
-  run.bins = oracle::RriBinner::FromJson(ReadFile(run_dir + "/bins.json"), run_dir + "/bins.json");
-  const nlohmann::json config = nlohmann::json::parse(ReadFile(run_dir + "/config.json"));
-  if (config.value("num_classes", -1) != run.bins.num_classes) {
-    throw std::runtime_error(run_dir + "/config.json: num_classes " + config.value("num_classes", nlohmann::json(-1)).dump() +
-                             " does not match the " + std::to_string(run.bins.num_classes) + " classes of bins.json");
-  }
-  VinModelOptions options;
-  options.num_classes = run.bins.num_classes;
-  run.model = VinModel(options);
-  run.bin_values = MonotoneBinValues(std::vector<double>(run.bins.bin_means.begin(), run.bins.bin_means.end()));
-  try {
-    torch::load(run.model, run_dir + "/model.pt");
-  } catch (const std::exception& error) {
-    throw std::runtime_error(run_dir + "/model.pt: cannot load a VIN v3 model with " + std::to_string(run.bins.num_classes) +
-                             " classes: " + error.what());
-  }
-  try {
-    torch::load(run.bin_values, run_dir + "/bin_values.pt");
-  } catch (const std::exception& error) {
-    throw std::runtime_error(run_dir + "/bin_values.pt: cannot load " + std::to_string(run.bins.num_classes) +
-                             " monotone bin values: " + error.what());
-  }
-  run.model->eval();
-  return run;
 }
 
 }  // namespace nbv::vin

@@ -9,36 +9,36 @@
 #include "store/store_reader.h"
 #include "util/parameters.h"
 #include "vin/vin_features.h"
+#include "vin/vin_inputs.h"
 #include "vin/vin_model.h"
+#include "vin/vin_run.h"
 
 namespace nbv::vin {
-
-// Network inputs (B = 1) of one snippet from its parameter-free features and candidate poses; the
-// one place that turns features into tensors, for training, evaluation and vin_scorer.
-VinInputs MakeInputs(const SnippetFeatures& features, const geometry::Rigid3d& T_world_reference,
-                     const std::vector<geometry::Rigid3d>& T_world_cams);
 
 // One snippet of a store as network inputs (B = 1) with its labels. Needs the store's
 // vin_features block (nbv_label --store-blocks vin_features).
 struct VinExample {
   VinInputs inputs;
-  torch::Tensor rri;     // [1, C] float
-  torch::Tensor labels;  // [1, C] long, ordinal bins
-  torch::Tensor valid;   // [1, C] bool
+  torch::Tensor rri;             // [1, C] float
+  torch::Tensor labels;          // [1, C] long, ordinal bins
+  torch::Tensor valid;           // [1, C] bool
   torch::Tensor voxel_evidence;  // [1, C] float: v_q, the coverage of the curriculum
 };
 
-// The example of a sample loaded from `reader`. Throws std::runtime_error naming the store and what
-// to rebuild when the vin_features block is missing.
-VinExample LoadExample(const store::StoreReader& reader, const store::LoadedSample& sample, const oracle::RriBinner& binner);
+// The example of a sample loaded from `reader`, for a network of `shape`. Throws ConfigError naming
+// the store and what to rebuild when the vin_features block is missing or of another shape.
+VinExample LoadExample(const store::StoreReader& reader,
+                       const store::LoadedSample& sample,
+                       const oracle::RriBinner& binner,
+                       const RunShape& shape);
 
 // Training configuration: the defaults are the Jan 2026 VIN v3 run (paper table 9, original HEAD
 // config), except the gradient accumulation that suits our smaller stores. All keys can be set from
 // a YAML file (nbv_vin train --config FILE) or --set key=value; RegisterTrainOptions lists them.
 struct TrainOptions {
   int epochs = 55;
-  int snippets_per_step = 4;     // gradient accumulation over this many snippets
-  double learning_rate = 8e-4;   // AdamW
+  int snippets_per_step = 4;    // gradient accumulation over this many snippets
+  double learning_rate = 8e-4;  // AdamW
   double weight_decay = 0.013244782;
   double grad_clip = 4.0;
   int num_classes = 15;
@@ -48,7 +48,8 @@ struct TrainOptions {
   // Threshold loss (paper VIII-D): coral | balanced_bce | focal.
   std::string loss = "coral";
   double focal_gamma = 2.0;
-  // Auxiliary Huber loss on the expected RRI (eq. 47, 56, 71): weight max(w0 gamma^t, w_min); 0: off.
+  // Auxiliary Huber loss on the expected RRI (eq. 47, 56, 71): weight max(w0 gamma^t, w_min); 0:
+  // off.
   double aux_weight = 0.0;
   double aux_decay = 0.9;
   double aux_min_weight = 0.1;
@@ -76,11 +77,14 @@ struct EpochMetrics {
   int epoch = 0;
   double learning_rate = 0, coverage_strength = 0, aux_weight = 0, seconds = 0;
   double train_loss = 0, train_spearman = 0, grad_norm = 0;
-  // Validation (appendix XVIII-B): the training objective and plain CORAL loss (relative to a uniform
-  // predictor, (K-1) ln 2), the other threshold losses as diagnostics, ranking and ordinal metrics.
-  double val_loss = 0, val_coral = 0, val_coral_relative = 0, val_balanced_bce = 0, val_focal = 0, val_aux_huber = 0;
+  // Validation (appendix XVIII-B): the training objective and plain CORAL loss (relative to a
+  // uniform predictor, (K-1) ln 2), the other threshold losses as diagnostics, ranking and ordinal
+  // metrics.
+  double val_loss = 0, val_coral = 0, val_coral_relative = 0, val_balanced_bce = 0, val_focal = 0,
+         val_aux_huber = 0;
   double val_spearman = 0, val_top3 = 0, val_monotonicity_violations = 0;
-  double val_candidate_valid_fraction = 0, val_voxel_evidence_mean = 0, val_semidense_visibility_mean = 0;
+  double val_candidate_valid_fraction = 0, val_voxel_evidence_mean = 0,
+         val_semidense_visibility_mean = 0;
 };
 
 // Where training is, for a progress line.
@@ -96,18 +100,13 @@ struct TrainCallbacks {
 
 // Trains on the store's train split (bins fitted on train only, CORAL bias initialised to the
 // class priors), validates on val (train if val is empty), and writes into out_dir: model.pt and
-// bin_values.pt (best validation loss), bins.json, config.json, metrics.jsonl and figures/ (learning
-// curves, validation confusion matrix, label histogram, RRI distribution with bin edges). Seeded.
-std::vector<EpochMetrics> Train(const store::StoreReader& reader, const TrainOptions& options, const std::string& out_dir,
+// bin_values.pt (best validation loss), bins.json, config.json (with the RunShape), metrics.jsonl
+// and figures/
+// (learning curves, validation confusion matrix, label histogram, RRI distribution with bin edges).
+// Seeded.
+std::vector<EpochMetrics> Train(const store::StoreReader& reader,
+                                const TrainOptions& options,
+                                const std::string& out_dir,
                                 const TrainCallbacks& callbacks = {});
-
-// A run directory written by Train, loaded for inference (model in eval mode). Throws
-// std::runtime_error naming the file when config.json and bins.json disagree or model.pt does not load.
-struct TrainedRun {
-  VinModel model{nullptr};
-  MonotoneBinValues bin_values{nullptr};
-  oracle::RriBinner bins;
-};
-TrainedRun LoadTrainedRun(const std::string& run_dir);
 
 }  // namespace nbv::vin

@@ -1,23 +1,20 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "vin/vin_training.h"
 
-#include "vin/vin_evaluation.h"
-#include "vin/vin_scorer.h"
-
 #include <catch2/catch.hpp>
-
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <numeric>
 
-#include <nlohmann/json.hpp>
-
 #include "store/store_writer.h"
-#include "util/atomic_file.h"
 #include "tests/support/fake_sample.h"
 #include "tests/support/temp_dir.h"
+#include "util/atomic_file.h"
+#include "vin/vin_evaluation.h"
+#include "vin/vin_scorer.h"
 
 namespace nbv::vin {
 namespace {
@@ -30,7 +27,8 @@ TEST_CASE("VIN training: a short run on a tiny store lowers the loss and writes 
   store_options.val_fraction = 0.0;
   {
     store::StoreWriter writer(dir.File("store"), store_options);
-    for (int i = 0; i < 6; ++i) writer.Add(testing::FakeSample("scene" + std::to_string(i % 2), i, true));
+    for (int i = 0; i < 6; ++i)
+      writer.Add(testing::FakeSample("scene" + std::to_string(i % 2), i, true));
     writer.Finalize();
   }
   const store::StoreReader reader(dir.File("store"));
@@ -43,14 +41,23 @@ TEST_CASE("VIN training: a short run on a tiny store lowers the loss and writes 
   const std::vector<EpochMetrics> history = Train(reader, options, dir.File("run"));
   REQUIRE(history.size() == 12);
   CHECK(history.back().train_loss < 0.8 * history.front().train_loss);
-  for (const char* name : {"model.pt", "bin_values.pt", "bins.json", "metrics.jsonl", "config.json", "figures/learning_curves.png",
-                           "figures/confusion_matrix.png", "figures/label_histogram.png", "figures/rri_distribution.png"}) {
+  for (const char* name : {"model.pt",
+                           "bin_values.pt",
+                           "bins.json",
+                           "metrics.jsonl",
+                           "config.json",
+                           "figures/learning_curves.png",
+                           "figures/confusion_matrix.png",
+                           "figures/label_histogram.png",
+                           "figures/rri_distribution.png"}) {
     CHECK(std::filesystem::exists(dir.File(std::string("run/") + name)));
   }
-  // The coverage curriculum anneals to 0 over its epochs; the plateau schedule only ever lowers the rate.
+  // The coverage curriculum anneals to 0 over its epochs; the plateau schedule only ever lowers the
+  // rate.
   CHECK(history[0].coverage_strength == Approx(0.6));
   CHECK(history[6].coverage_strength == 0.0);
-  for (size_t e = 1; e < history.size(); ++e) CHECK(history[e].learning_rate <= history[e - 1].learning_rate);
+  for (size_t e = 1; e < history.size(); ++e)
+    CHECK(history[e].learning_rate <= history[e - 1].learning_rate);
   CHECK(history.back().val_candidate_valid_fraction > 0.0);
   // The evaluation table compares the saved model with the baselines and the oracle.
   const std::vector<MethodResult> results = Evaluate(reader, "train", dir.File("run"));
@@ -70,7 +77,8 @@ TEST_CASE("VIN training: a short run on a tiny store lowers the loss and writes 
     poses.push_back(fake.labels.candidate_set.shell.at(static_cast<size_t>(index)).T_world_cam);
   }
   REQUIRE_FALSE(poses.empty());
-  const CandidateScores scores = scorer.Score(fake.snippet, fake.labels.candidate_set.T_world_reference, poses, fake.camera);
+  const CandidateScores scores =
+      scorer.Score(fake.snippet, fake.labels.candidate_set.T_world_reference, poses, fake.camera);
   REQUIRE(scores.expected_score.size() == poses.size());
   REQUIRE(scores.probabilities.size() == poses.size() * 5);
   for (size_t c = 0; c < poses.size(); ++c) {
@@ -101,7 +109,8 @@ TEST_CASE("VIN training: a short run on a tiny store lowers the loss and writes 
   CHECK_THROWS_WITH(VinScorer(dir.File("run")), Catch::Contains("config.json"));
 }
 
-TEST_CASE("The committed default model loads and its recorded evaluation meets the issue's target", "[vin]") {
+TEST_CASE("The committed default model loads and its recorded evaluation meets the issue's target",
+          "[vin]") {
   const TrainedRun run = LoadTrainedRun(DefaultModelDir());
   CHECK(run.model->NumParameters() == 74104);
   CHECK(run.bins.num_classes == 15);
@@ -109,12 +118,15 @@ TEST_CASE("The committed default model loads and its recorded evaluation meets t
   CHECK((u.slice(0, 1) >= u.slice(0, 0, 14)).all().item<bool>());
   // The table the model was published with (bringup/train_vin.sh, docs/vin.md): test scenes unseen
   // in training, Spearman >= 0.5 and above every heuristic.
-  const nlohmann::json table = nlohmann::json::parse(ReadFile(DefaultModelDir() + "/eval_test.json"));
+  const nlohmann::json table =
+      nlohmann::json::parse(ReadFile(DefaultModelDir() + "/eval_test.json"));
   CHECK(table.at("split") == "test");
   std::map<std::string, double> spearman;
-  for (const nlohmann::json& row : table.at("methods")) spearman[row.at("method")] = row.at("spearman").get<double>();
+  for (const nlohmann::json& row : table.at("methods"))
+    spearman[row.at("method")] = row.at("spearman").get<double>();
   CHECK(spearman.at("model") >= 0.5);
-  for (const char* heuristic : {"random", "coverage", "semidense_emptiness"}) CHECK(spearman.at("model") > spearman.at(heuristic) + 0.1);
+  for (const char* heuristic : {"random", "coverage", "semidense_emptiness"})
+    CHECK(spearman.at("model") > spearman.at(heuristic) + 0.1);
 }
 
 }  // namespace

@@ -2,10 +2,9 @@
 #include "viz/top_view.h"
 
 #include <algorithm>
-#include <stdexcept>
-
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <stdexcept>
 
 #include "util/atomic_file.h"
 
@@ -26,12 +25,15 @@ namespace {
 cv::Scalar Bgr(Color c) { return cv::Scalar(c.b, c.g, c.r); }
 }  // namespace
 
-TopView::TopView(const Eigen::AlignedBox2d& bounds, double pixels_per_m) : impl_(std::make_unique<Impl>()) {
+TopView::TopView(const Eigen::AlignedBox2d& bounds, double pixels_per_m)
+    : impl_(std::make_unique<Impl>()) {
   constexpr double kMargin = 0.3;
   impl_->scale = pixels_per_m;
   impl_->origin = Eigen::Vector2d(bounds.min().x() - kMargin, bounds.max().y() + kMargin);
-  const int width = std::max(1, static_cast<int>((bounds.sizes().x() + 2 * kMargin) * pixels_per_m));
-  const int height = std::max(1, static_cast<int>((bounds.sizes().y() + 2 * kMargin) * pixels_per_m));
+  const int width =
+      std::max(1, static_cast<int>((bounds.sizes().x() + 2 * kMargin) * pixels_per_m));
+  const int height =
+      std::max(1, static_cast<int>((bounds.sizes().y() + 2 * kMargin) * pixels_per_m));
   impl_->image = cv::Mat(height, width, CV_8UC3, cv::Scalar(255, 255, 255));
 }
 
@@ -57,12 +59,16 @@ void TopView::DrawMesh(const geometry::TriangleMesh& mesh) {
       const Eigen::Vector3f& v = mesh.vertices[mesh.faces[f][k]];
       corners[k] = impl_->ToPixel(v.x(), v.y());
     }
-    const int shade = static_cast<int>(235 - 170 * std::clamp((z - bounds.min().z()) / z_range, 0.0, 1.0));
+    const int shade =
+        static_cast<int>(235 - 170 * std::clamp((z - bounds.min().z()) / z_range, 0.0, 1.0));
     cv::fillConvexPoly(impl_->image, corners, 3, cv::Scalar(shade, shade, shade), cv::LINE_AA);
   }
 }
 
-void TopView::DrawPoints(const std::vector<Eigen::Vector3f>& points, double z_min, double z_max, int radius_px) {
+void TopView::DrawPoints(const std::vector<Eigen::Vector3f>& points,
+                         double z_min,
+                         double z_max,
+                         int radius_px) {
   for (const Eigen::Vector3f& p : points) {
     const double t = std::clamp((p.z() - z_min) / std::max(1e-6, z_max - z_min), 0.0, 1.0);
     const cv::Scalar color(255 * (1 - t), 80, 255 * t);
@@ -70,34 +76,56 @@ void TopView::DrawPoints(const std::vector<Eigen::Vector3f>& points, double z_mi
   }
 }
 
-void TopView::DrawPath(const std::vector<Eigen::Vector3d>& positions, Color color, int thickness_px) {
+void TopView::DrawPath(const std::vector<Eigen::Vector3d>& positions,
+                       Color color,
+                       int thickness_px) {
   for (size_t i = 1; i < positions.size(); ++i) {
-    cv::line(impl_->image, impl_->ToPixel(positions[i - 1].x(), positions[i - 1].y()),
-             impl_->ToPixel(positions[i].x(), positions[i].y()), Bgr(color), thickness_px, cv::LINE_AA);
+    cv::line(impl_->image,
+             impl_->ToPixel(positions[i - 1].x(), positions[i - 1].y()),
+             impl_->ToPixel(positions[i].x(), positions[i].y()),
+             Bgr(color),
+             thickness_px,
+             cv::LINE_AA);
   }
 }
 
 void TopView::DrawCamera(const geometry::Rigid3d& T_world_camera, Color color, double arrow_m) {
   const Eigen::Vector3d& c = T_world_camera.translation;
   const Eigen::Vector3d tip = c + arrow_m * T_world_camera.RotationMatrix().col(2);
-  cv::arrowedLine(impl_->image, impl_->ToPixel(c.x(), c.y()), impl_->ToPixel(tip.x(), tip.y()), Bgr(color), 1,
-                  cv::LINE_AA, 0, 0.25);
+  cv::arrowedLine(impl_->image,
+                  impl_->ToPixel(c.x(), c.y()),
+                  impl_->ToPixel(tip.x(), tip.y()),
+                  Bgr(color),
+                  1,
+                  cv::LINE_AA,
+                  0,
+                  0.25);
   cv::circle(impl_->image, impl_->ToPixel(c.x(), c.y()), 3, Bgr(color), cv::FILLED);
 }
 
 void TopView::DrawBox(const Eigen::AlignedBox2d& box, Color color, int thickness_px) {
-  cv::rectangle(impl_->image, impl_->ToPixel(box.min().x(), box.max().y()), impl_->ToPixel(box.max().x(), box.min().y()),
-                Bgr(color), thickness_px);
+  cv::rectangle(impl_->image,
+                impl_->ToPixel(box.min().x(), box.max().y()),
+                impl_->ToPixel(box.max().x(), box.min().y()),
+                Bgr(color),
+                thickness_px);
 }
 
 void TopView::DrawText(const std::string& text, int row) {
-  cv::putText(impl_->image, text, cv::Point(8, 20 + 20 * row), cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(0, 0, 0), 1,
+  cv::putText(impl_->image,
+              text,
+              cv::Point(8, 20 + 20 * row),
+              cv::FONT_HERSHEY_SIMPLEX,
+              0.5,
+              cv::Scalar(0, 0, 0),
+              1,
               cv::LINE_AA);
 }
 
 void TopView::Save(const std::string& path) const {
   std::vector<unsigned char> png;
-  if (!cv::imencode(".png", impl_->image, png)) throw std::runtime_error("cannot encode PNG for " + path);
+  if (!cv::imencode(".png", impl_->image, png))
+    throw std::runtime_error("cannot encode PNG for " + path);
   WriteFileAtomically(path, std::string(png.begin(), png.end()));
 }
 

@@ -1,12 +1,11 @@
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
 
+#include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <memory>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
-#include <Eigen/Geometry>
 
 #include "geometry/rigid3d.h"
 #include "geometry/triangle_mesh.h"
@@ -31,7 +30,10 @@ class TopView {
   // Mesh faces shaded by height: floor light, tall structure dark (a plan view).
   void DrawMesh(const geometry::TriangleMesh& mesh);
   // Points coloured by height over [z_min, z_max] (blue low to red high).
-  void DrawPoints(const std::vector<Eigen::Vector3f>& points, double z_min, double z_max, int radius_px = 1);
+  void DrawPoints(const std::vector<Eigen::Vector3f>& points,
+                  double z_min,
+                  double z_max,
+                  int radius_px = 1);
   // A polyline of positions.
   void DrawPath(const std::vector<Eigen::Vector3d>& positions, Color color, int thickness_px = 2);
   // A camera as a dot plus an arrow along its optical axis projected to XY.

@@ -80,7 +80,10 @@ class Participant {
 // A typed topic: `T` is an idlc-generated struct and `descriptor` its T_desc.
 class Topic {
  public:
-  Topic(const Participant& participant, const dds_topic_descriptor_t* descriptor, const std::string& name, const Qos& qos);
+  Topic(const Participant& participant,
+        const dds_topic_descriptor_t* descriptor,
+        const std::string& name,
+        const Qos& qos);
   dds_entity_t get() const { return entity_.get(); }
   const std::string& name() const { return name_; }
 
@@ -93,29 +96,38 @@ template <typename T>
 class Writer {
  public:
   Writer(const Participant& participant, const Topic& topic, const Qos& qos)
-      : entity_(Check(dds_create_writer(participant.get(), topic.get(), qos.get(), nullptr), "create writer " + topic.name())),
+      : entity_(Check(dds_create_writer(participant.get(), topic.get(), qos.get(), nullptr),
+                      "create writer " + topic.name())),
         topic_name_(topic.name()) {
     Check(dds_set_status_mask(entity_.get(), DDS_PUBLICATION_MATCHED_STATUS), "set status mask");
   }
-  // Writes the sample, never dropping it: a timeout is back-pressure (the reliable history is full
-  // for max_blocking_time), so the write is retried, calling `on_blocked` before each retry.
-  void Write(const T& sample, const std::function<void()>& on_blocked = {}) {
+  // Writes the sample, never dropping it while `keep_trying` allows: a timeout is back-pressure
+  // (the reliable history is full for max_blocking_time), so the write is retried as long as
+  // `keep_trying()` (called before each retry; empty: always) returns true. Returns false when it
+  // gave up, true once written.
+  bool Write(const T& sample, const std::function<bool()>& keep_trying = {}) {
     dds_return_t rc;
     while ((rc = dds_write(entity_.get(), &sample)) == DDS_RETCODE_TIMEOUT) {
-      if (on_blocked) on_blocked();
+      if (keep_trying && !keep_trying()) return false;
     }
     Check(rc, "write " + topic_name_);
+    return true;
   }
   // Disposes the instance whose key fields are set in `key_sample`.
-  void Dispose(const T& key_sample) { Check(dds_dispose(entity_.get(), &key_sample), "dispose on " + topic_name_); }
+  void Dispose(const T& key_sample) {
+    Check(dds_dispose(entity_.get(), &key_sample), "dispose on " + topic_name_);
+  }
   int MatchedReaders() const {
     dds_publication_matched_status_t status;
     Check(dds_get_publication_matched_status(entity_.get(), &status), "matched status");
     return static_cast<int>(status.current_count);
   }
-  // Waits until all matched reliable readers acknowledged everything written.
-  void WaitForAcks(std::chrono::milliseconds timeout) {
-    dds_wait_for_acks(entity_.get(), DDS_MSECS(timeout.count()));
+  // Waits until all matched reliable readers acknowledged everything written; false on timeout.
+  bool WaitForAcks(std::chrono::milliseconds timeout) {
+    const dds_return_t rc = dds_wait_for_acks(entity_.get(), DDS_MSECS(timeout.count()));
+    if (rc == DDS_RETCODE_TIMEOUT) return false;
+    Check(rc, "wait for acknowledgements on " + topic_name_);
+    return true;
   }
   dds_entity_t get() const { return entity_.get(); }
 
@@ -128,12 +140,14 @@ template <typename T>
 class Reader {
  public:
   Reader(const Participant& participant, const Topic& topic, const Qos& qos)
-      : entity_(Check(dds_create_reader(participant.get(), topic.get(), qos.get(), nullptr), "create reader " + topic.name())),
+      : entity_(Check(dds_create_reader(participant.get(), topic.get(), qos.get(), nullptr),
+                      "create reader " + topic.name())),
         topic_name_(topic.name()) {}
 
   // Takes everything available. `on_data` gets each valid sample (loaned: copy what you keep),
   // `on_dispose` (optional) each disposed instance's key fields. Returns the number taken.
-  size_t Take(const std::function<void(const T&)>& on_data, const std::function<void(const T&)>& on_dispose = {}) {
+  size_t Take(const std::function<void(const T&)>& on_data,
+              const std::function<void(const T&)>& on_dispose = {}) {
     size_t total = 0;
     while (true) {
       void* samples[16] = {nullptr};
@@ -161,13 +175,26 @@ class Reader {
   std::string topic_name_;
 };
 
-// Waits for data on any attached reader, with a timeout, so that the caller's loop can also check
-// for shutdown. Owns its read conditions.
+// A condition the program triggers itself (dds_create_guardcondition), e.g. to wake every waitset
+// at shutdown. Triggering is thread-safe.
+class GuardCondition {
+ public:
+  explicit GuardCondition(const Participant& participant);
+  void Trigger() const;
+  dds_entity_t get() const { return entity_.get(); }
+
+ private:
+  Entity entity_;
+};
+
+// Waits for data on any attached reader or for an attached guard condition, with a timeout. Owns
+// its read conditions, not the guard conditions.
 class WaitSet {
  public:
   explicit WaitSet(const Participant& participant);
   void Attach(dds_entity_t reader);
-  // Returns after data arrived on an attached reader or after `timeout`.
+  void Attach(const GuardCondition& guard);
+  // Returns after data arrived on an attached reader, a guard was triggered, or after `timeout`.
   void Wait(std::chrono::milliseconds timeout);
 
  private:

@@ -33,7 +33,8 @@ std::string ExpandVariables(const std::string& text) {
       name = name.substr(0, dash);
     }
     const char* value = std::getenv(name.c_str());
-    if (value == nullptr && !has_default) throw ConfigError("environment variable " + name + " is not set (in '" + text + "')");
+    if (value == nullptr && !has_default)
+      throw ConfigError("environment variable " + name + " is not set (in '" + text + "')");
     out += value != nullptr ? value : fallback;
     i = close + 1;
   }
@@ -47,12 +48,14 @@ LaunchDescription LoadLaunchDescription(const std::string& path) {
   } catch (const YAML::BadFile&) {
     throw ConfigError(path + ": cannot open");
   } catch (const YAML::Exception& error) {
-    throw ConfigError(path + ":" + std::to_string(error.mark.line + 1) + ": invalid YAML: " + error.msg);
+    throw ConfigError(path + ":" + std::to_string(error.mark.line + 1) +
+                      ": invalid YAML: " + error.msg);
   }
   LaunchDescription description;
   if (root["environment"]) {
     for (const auto& item : root["environment"]) {
-      description.environment[item.first.as<std::string>()] = ExpandVariables(item.second.as<std::string>());
+      description.environment[item.first.as<std::string>()] =
+          ExpandVariables(item.second.as<std::string>());
     }
   }
   if (root["max_restarts"]) description.max_restarts = root["max_restarts"].as<int>();
@@ -62,14 +65,18 @@ LaunchDescription LoadLaunchDescription(const std::string& path) {
   }
   for (const YAML::Node& node : processes) {
     ProcessSpec spec;
-    if (!node["name"] || !node["command"] || !node["command"].IsSequence() || node["command"].size() == 0) {
-      throw ConfigError(Where(path, node) + ": every process needs 'name' and a non-empty 'command' list");
+    if (!node["name"] || !node["command"] || !node["command"].IsSequence() ||
+        node["command"].size() == 0) {
+      throw ConfigError(Where(path, node) +
+                        ": every process needs 'name' and a non-empty 'command' list");
     }
     spec.name = node["name"].as<std::string>();
-    for (const YAML::Node& arg : node["command"]) spec.command.push_back(ExpandVariables(arg.as<std::string>()));
+    for (const YAML::Node& arg : node["command"])
+      spec.command.push_back(ExpandVariables(arg.as<std::string>()));
     const std::string restart = node["restart"] ? node["restart"].as<std::string>() : "never";
     if (restart != "never" && restart != "on-failure") {
-      throw ConfigError(Where(path, node["restart"]) + ": field 'restart' must be never or on-failure, not '" + restart + "'");
+      throw ConfigError(Where(path, node["restart"]) +
+                        ": field 'restart' must be never or on-failure, not '" + restart + "'");
     }
     spec.restart_on_failure = restart == "on-failure";
     spec.required = node["required"] && node["required"].as<bool>();

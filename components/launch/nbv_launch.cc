@@ -3,14 +3,13 @@
 // restarts crashed ones when asked, stops everything in reverse order on Ctrl-C, when all required
 // processes are done, or when a process fails without restart, and exits 0 only if every required
 // process exited 0 (130 on Ctrl-C; a failed process's code otherwise).
-#include <CLI/CLI.hpp>
-
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <CLI/CLI.hpp>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
@@ -40,7 +39,10 @@ struct Running {
 void Emit(Running* process, const char* data, size_t size) {
   process->partial.append(data, size);
   for (size_t newline; (newline = process->partial.find('\n')) != std::string::npos;) {
-    std::fprintf(stdout, "[%s] %s\n", process->spec.name.c_str(), process->partial.substr(0, newline).c_str());
+    std::fprintf(stdout,
+                 "[%s] %s\n",
+                 process->spec.name.c_str(),
+                 process->partial.substr(0, newline).c_str());
     process->partial.erase(0, newline + 1);
   }
   std::fflush(stdout);
@@ -50,7 +52,8 @@ void Start(Running* process, const std::string& bin_dir) {
   int fds[2];
   if (pipe(fds) != 0) throw std::runtime_error("pipe failed");
   std::string executable = process->spec.command[0];
-  if (executable.find('/') == std::string::npos && std::filesystem::exists(bin_dir + "/" + executable)) {
+  if (executable.find('/') == std::string::npos &&
+      std::filesystem::exists(bin_dir + "/" + executable)) {
     executable = bin_dir + "/" + executable;
   }
   const pid_t pid = fork();
@@ -63,7 +66,8 @@ void Start(Running* process, const std::string& bin_dir) {
     close(fds[1]);
     std::vector<char*> argv;
     argv.push_back(executable.data());
-    for (size_t i = 1; i < process->spec.command.size(); ++i) argv.push_back(process->spec.command[i].data());
+    for (size_t i = 1; i < process->spec.command.size(); ++i)
+      argv.push_back(process->spec.command[i].data());
     argv.push_back(nullptr);
     execvp(argv[0], argv.data());
     std::fprintf(stderr, "cannot execute %s\n", executable.c_str());
@@ -81,7 +85,8 @@ void Drain(Running* process) {
   if (process->out_fd < 0) return;
   char buffer[8192];
   ssize_t n;
-  while ((n = read(process->out_fd, buffer, sizeof(buffer))) > 0) Emit(process, buffer, static_cast<size_t>(n));
+  while ((n = read(process->out_fd, buffer, sizeof(buffer))) > 0)
+    Emit(process, buffer, static_cast<size_t>(n));
   if (n == 0) {
     if (!process->partial.empty()) Emit(process, "\n", 1);
     close(process->out_fd);
@@ -118,12 +123,14 @@ void StopAll(std::vector<Running>* processes) {
 int main(int argc, char** argv) {
   CLI::App app{"Start the processes of a launch description (YAML) and supervise them."};
   std::string file;
-  app.add_option("FILE", file, "Launch description, e.g. bringup/label_pipeline.launch.yaml")->required();
+  app.add_option("FILE", file, "Launch description, e.g. bringup/label_pipeline.launch.yaml")
+      ->required();
   CLI11_PARSE(app, argc, argv);
   std::vector<Running> processes;
   try {
     const nbv::launch::LaunchDescription description = nbv::launch::LoadLaunchDescription(file);
-    for (const auto& [name, value] : description.environment) setenv(name.c_str(), value.c_str(), 1);
+    for (const auto& [name, value] : description.environment)
+      setenv(name.c_str(), value.c_str(), 1);
     const std::string bin_dir = std::filesystem::canonical("/proc/self/exe").parent_path().string();
     std::signal(SIGINT, OnSignal);
     std::signal(SIGTERM, OnSignal);
@@ -154,9 +161,14 @@ int main(int argc, char** argv) {
         p.exited = true;
         p.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
         std::fprintf(stdout, "[launch] %s exited with code %d\n", p.spec.name.c_str(), p.exit_code);
-        if (p.exit_code != 0 && p.spec.restart_on_failure && p.restarts < description.max_restarts) {
+        if (p.exit_code != 0 && p.spec.restart_on_failure &&
+            p.restarts < description.max_restarts) {
           ++p.restarts;
-          std::fprintf(stdout, "[launch] restarting %s (%d/%d)\n", p.spec.name.c_str(), p.restarts, description.max_restarts);
+          std::fprintf(stdout,
+                       "[launch] restarting %s (%d/%d)\n",
+                       p.spec.name.c_str(),
+                       p.restarts,
+                       description.max_restarts);
           Start(&p, bin_dir);
         } else if (p.exit_code != 0 && result == 0) {
           // A failed process that is not restarted ends the launch: the job cannot complete.
@@ -170,7 +182,10 @@ int main(int argc, char** argv) {
         required_running = required_running || (p.spec.required && !p.exited);
       }
       if ((any_required && !required_running) || (result != 0)) break;
-      if (!any_required && std::all_of(processes.begin(), processes.end(), [](const Running& p) { return p.exited; })) break;
+      if (!any_required && std::all_of(processes.begin(), processes.end(), [](const Running& p) {
+            return p.exited;
+          }))
+        break;
     }
     StopAll(&processes);
     std::fprintf(stdout, "[launch] done (exit code %d)\n", result);

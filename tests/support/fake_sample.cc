@@ -13,8 +13,9 @@ FakeLabeledSnippet MakeFakeLabeledSnippet(const std::string& scene_id, int snipp
   s.index = snippet_index;
   for (int f = 0; f < 20; ++f) {
     s.timestamps_us.push_back(100000LL * (10 * snippet_index + f));
-    s.T_world_rig.emplace_back(Eigen::Quaterniond(rng.Normal(), rng.Normal(), rng.Normal(), rng.Normal()),
-                               Eigen::Vector3d(rng.Uniform(), rng.Uniform(), 1.6));
+    s.T_world_rig.emplace_back(
+        Eigen::Quaterniond(rng.Normal(), rng.Normal(), rng.Normal(), rng.Normal()),
+        Eigen::Vector3d(rng.Uniform(), rng.Uniform(), 1.6));
   }
   const int points = 50 + static_cast<int>(rng.UniformInt(100));
   for (int i = 0; i < points; ++i) {
@@ -38,8 +39,9 @@ FakeLabeledSnippet MakeFakeLabeledSnippet(const std::string& scene_id, int snipp
   for (int c = 0; c < count; ++c) {
     oracle::Candidate candidate;
     candidate.shell_index = 2 * c;
-    candidate.T_world_cam = geometry::Rigid3d(Eigen::Quaterniond(rng.Normal(), rng.Normal(), rng.Normal(), rng.Normal()),
-                                              Eigen::Vector3d(rng.Uniform(), rng.Uniform(), rng.Uniform()));
+    candidate.T_world_cam = geometry::Rigid3d(
+        Eigen::Quaterniond(rng.Normal(), rng.Normal(), rng.Normal(), rng.Normal()),
+        Eigen::Vector3d(rng.Uniform(), rng.Uniform(), rng.Uniform()));
     l.candidate_set.shell.push_back(candidate);
     oracle::Candidate rejected = candidate;  // every other shell draw was pruned
     rejected.shell_index = 2 * c + 1;
@@ -66,8 +68,11 @@ FakeLabeledSnippet MakeFakeLabeledSnippet(const std::string& scene_id, int snipp
 
 store::Sample FakeSample(const std::string& scene_id, int snippet_index, bool with_blocks) {
   const FakeLabeledSnippet fake = MakeFakeLabeledSnippet(scene_id, snippet_index);
-  return store::MakeSample(fake.snippet, fake.labels, fake.camera,
-                           with_blocks ? std::vector<std::string>{"depths", "vin_features"} : std::vector<std::string>{});
+  return dataset::MakeSample(fake.snippet,
+                             fake.labels,
+                             fake.camera,
+                             with_blocks ? std::vector<std::string>{"depths", "vin_features"}
+                                         : std::vector<std::string>{});
 }
 
 }  // namespace nbv::testing

@@ -4,9 +4,9 @@
 #include <string>
 
 #include "aria/snippets.h"
+#include "dataset/labeled_sample.h"
 #include "geometry/camera_model.h"
 #include "oracle/oracle_labeler.h"
-#include "store/sample.h"
 
 namespace nbv::testing {
 

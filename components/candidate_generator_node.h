@@ -1,0 +1,51 @@
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+
+#include <map>
+#include <memory>
+#include <string>
+
+#include "aria/snippets.h"
+#include "components/pipeline_topics.h"
+#include "components/runtime.h"
+#include "components/snippet_join.h"
+#include "geometry/mesh_raycaster.h"
+#include "oracle/oracle_parameters.h"
+
+namespace nbv::components {
+
+// candidate_generator: samples and prunes candidate poses around each snippet's last rig pose
+// (oracle::GenerateCandidates) against the scene's prepared mesh; each candidate set carries the
+// labeler configuration's signature. Disposes a snippet's candidates when the snippet is disposed.
+class CandidateGeneratorNode {
+ public:
+  CandidateGeneratorNode(Runtime* runtime,
+                         const oracle::LabelerOptions& labeler,
+                         const std::string& config_sha256);
+  int Run();
+
+ private:
+  struct Scene {
+    std::unique_ptr<geometry::TriangleMesh> mesh;
+    std::unique_ptr<geometry::MeshRaycaster> raycaster;
+  };
+
+  void Publish(const aria::Snippet& snippet, const geometry::MeshRaycaster& raycaster);
+
+  Runtime* runtime_;
+  oracle::LabelerOptions labeler_;
+  std::string config_sha256_;
+  PipelineTopics topics_;
+  dds::Reader<nbv_msg_SceneMesh> mesh_reader_;
+  dds::Reader<nbv_msg_Snippet> snippet_reader_;
+  Publisher<nbv_msg_CandidateSet> candidates_writer_;
+  dds::WaitSet waitset_;
+  std::map<std::string, Scene> scenes_;
+  SnippetJoin<aria::Snippet> waiting_;  // snippets whose scene mesh has not arrived yet
+  uint64_t processed_ = 0, errors_ = 0;
+  std::string last_error_;
+};
+
+ComponentInfo CandidateGeneratorComponent();
+
+}  // namespace nbv::components

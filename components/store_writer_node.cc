@@ -1,0 +1,143 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "components/store_writer_node.h"
+
+#include <algorithm>
+
+#include "components/conversions.h"
+#include "dataset/labeled_sample.h"
+#include "oracle/oracle_parameters.h"
+#include "util/errors.h"
+
+namespace nbv::components {
+
+StoreWriterNode::StoreWriterNode(Runtime* runtime,
+                                 const std::string& store_dir,
+                                 const store::StoreOptions& options,
+                                 const vin::FeatureOptions& features)
+    : runtime_(runtime),
+      store_dir_(store_dir),
+      options_(options),
+      features_(features),
+      writer_(store_dir, options),
+      topics_(runtime->participant()),
+      dataset_reader_(runtime->participant(), topics_.dataset, dds::WorkItemQos()),
+      snippet_reader_(runtime->participant(), topics_.snippets, dds::WorkItemQos()),
+      candidates_reader_(runtime->participant(), topics_.candidates, dds::WorkItemQos()),
+      labels_reader_(runtime->participant(), topics_.oracle_labels, dds::WorkItemQos()),
+      ack_writer_(runtime, topics_.store_acks, dds::WorkItemQos()),
+      waitset_(runtime->MakeWaitSet()) {
+  for (const dds_entity_t reader : {dataset_reader_.get(),
+                                    snippet_reader_.get(),
+                                    candidates_reader_.get(),
+                                    labels_reader_.get()}) {
+    waitset_.Attach(reader);
+  }
+  runtime_->Log(
+      "info",
+      "store " + store_dir + ": " + std::to_string(writer_.size()) + " samples already stored");
+}
+
+int StoreWriterNode::Run() {
+  const std::string& signature = options_.signatures.at("labeler_config_sha256");
+  while (!runtime_->ShouldStop()) {
+    waitset_.Wait(std::chrono::milliseconds(200));
+    dataset_reader_.Take([&](const nbv_msg_Dataset& msg) { dataset_complete_ = msg.complete; });
+    snippet_reader_.Take(
+        [&](const nbv_msg_Snippet& msg) {
+          work_.Set({msg.scene_id, msg.snippet_id}, FromMessage(msg));
+        },
+        [&](const nbv_msg_Snippet& msg) {
+          work_.Erase({msg.scene_id, msg.snippet_id});
+        });
+    candidates_reader_.Take([&](const nbv_msg_CandidateSet& msg) {
+      const SnippetKey key{msg.scene_id, msg.snippet_id};
+      if (signature != msg.config_sha256) {
+        ++errors_;
+        last_error_ = key.first + "/" + std::to_string(key.second) +
+                      ": refused: candidates computed with labeler configuration " +
+                      msg.config_sha256 + ", the store's is " + signature;
+        runtime_->Log("error", last_error_);
+        return;
+      }
+      work_.Set(key, FromMessage(msg));
+    });
+    labels_reader_.Take([&](const nbv_msg_OracleLabels& msg) {
+      work_.Set({msg.scene_id, msg.snippet_id},
+                Labels{FromMessage(msg), CameraFromMessage(msg.camera)});
+    });
+    work_.TakeComplete([&](const SnippetKey& key,
+                           aria::Snippet& snippet,
+                           oracle::CandidateSet& candidates,
+                           Labels& labels) { Store(key, snippet, candidates, labels); });
+    runtime_->Heartbeat("running", writer_.size(), errors_, last_error_);
+    if (dataset_complete_) {
+      const store::FinalizeSummary summary = writer_.Finalize();
+      runtime_->Log("info",
+                    "store " + store_dir_ + " finalised: " + std::to_string(summary.samples) +
+                        " samples, " + std::to_string(summary.shards) + " shards");
+      runtime_->Heartbeat("finished", summary.samples, errors_, last_error_, true);
+      return 0;
+    }
+  }
+  return 0;
+}
+
+void StoreWriterNode::Store(const SnippetKey& key,
+                            const aria::Snippet& snippet,
+                            const oracle::CandidateSet& candidates,
+                            Labels& labels) {
+  AttachCandidates(candidates, &labels.labels);
+  const bool stored = labels.labels.valid;
+  if (stored) {  // durable on return
+    writer_.Add(
+        dataset::MakeSample(snippet, labels.labels, labels.camera, options_.blocks, features_));
+  }
+  Outgoing<nbv_msg_StoreAck> ack;
+  ack.msg.scene_id = ack.storage.String(key.first);
+  ack.msg.snippet_id = key.second;
+  ack.msg.stored = stored;
+  ack.msg.store = ack.storage.String(store_dir_);
+  ack_writer_.Publish(&ack);
+  if (!stored) {
+    runtime_->Log(
+        "warning",
+        key.first + "/" + std::to_string(key.second) + " not stored: " + labels.labels.reason);
+  }
+}
+
+ComponentInfo StoreWriterComponent() {
+  class Writer : public Component {
+   public:
+    void RegisterParameters(ParameterSet* p) override {
+      p->Add("store_dir", &store_dir_, "offline store directory (created or resumed)");
+      store::RegisterParameters(&store_options_, p);
+      oracle::RegisterParameters(&labeler_, p);  // registered for the signature the store records
+      vin::RegisterParameters(&features_, p);    // of the vin_features block
+      parameters_ = p;
+    }
+    int Run(Runtime* runtime) override {
+      if (store_dir_.empty()) throw ConfigError("store_dir is required (--set store_dir=DIR)");
+      if (std::find(store_options_.blocks.begin(), store_options_.blocks.end(), "depths") !=
+          store_options_.blocks.end()) {
+        throw ConfigError(
+            "store.blocks = depths: candidate depth maps do not travel over DDS; record them "
+            "with nbv_label --store-blocks depths");
+      }
+      store_options_.signatures["labeler_config_sha256"] =
+          oracle::LabelerConfigSignature(*parameters_);
+      return StoreWriterNode(runtime, store_dir_, store_options_, features_).Run();
+    }
+
+   private:
+    std::string store_dir_;
+    store::StoreOptions store_options_;
+    oracle::LabelerOptions labeler_;
+    vin::FeatureOptions features_;
+    const ParameterSet* parameters_ = nullptr;
+  };
+  return {"store_writer",
+          "Record labeled snippets into an offline store; acknowledge what is durable.",
+          [] { return std::make_unique<Writer>(); }};
+}
+
+}  // namespace nbv::components

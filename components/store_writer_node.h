@@ -1,0 +1,62 @@
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+
+#include <string>
+
+#include "aria/snippets.h"
+#include "components/pipeline_topics.h"
+#include "components/runtime.h"
+#include "components/snippet_join.h"
+#include "geometry/camera_model.h"
+#include "oracle/oracle_labeler.h"
+#include "store/store_writer.h"
+#include "vin/vin_features.h"
+
+namespace nbv::components {
+
+// store_writer: joins each snippet with its candidates and labels, writes the sample through
+// store::StoreWriter with dataset::MakeSample (the call nbv_label --store makes, optional blocks
+// included), and acknowledges it only once it is durable. Finalises the store when the replay
+// reports the dataset complete (every snippet acknowledged). Restarting resumes the store.
+// Candidate sets of another labeler configuration are refused (logged, counted as errors, neither
+// stored nor acknowledged, so a correctly configured pipeline redoes them).
+class StoreWriterNode {
+ public:
+  StoreWriterNode(Runtime* runtime,
+                  const std::string& store_dir,
+                  const store::StoreOptions& options,
+                  const vin::FeatureOptions& features);
+  int Run();
+
+ private:
+  struct Labels {
+    oracle::SnippetLabels labels;  // without candidates until both have arrived
+    geometry::CameraModel camera;
+  };
+
+  void Store(const SnippetKey& key,
+             const aria::Snippet& snippet,
+             const oracle::CandidateSet& candidates,
+             Labels& labels);
+
+  Runtime* runtime_;
+  std::string store_dir_;
+  store::StoreOptions options_;
+  vin::FeatureOptions features_;
+  store::StoreWriter writer_;
+  PipelineTopics topics_;
+  dds::Reader<nbv_msg_Dataset> dataset_reader_;
+  dds::Reader<nbv_msg_Snippet> snippet_reader_;
+  dds::Reader<nbv_msg_CandidateSet> candidates_reader_;
+  dds::Reader<nbv_msg_OracleLabels> labels_reader_;
+  Publisher<nbv_msg_StoreAck> ack_writer_;
+  dds::WaitSet waitset_;
+  SnippetJoin<aria::Snippet, oracle::CandidateSet, Labels> work_;
+  bool dataset_complete_ = false;
+  uint64_t errors_ = 0;
+  std::string last_error_;
+};
+
+ComponentInfo StoreWriterComponent();
+
+}  // namespace nbv::components

@@ -1,0 +1,49 @@
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+
+#include <map>
+#include <string>
+
+#include "aria/snippets.h"
+#include "components/pipeline_topics.h"
+#include "components/runtime.h"
+#include "components/snippet_join.h"
+#include "oracle/candidate_generator.h"
+#include "oracle/depth_renderer.h"
+#include "vin/vin_scorer.h"
+
+namespace nbv::components {
+
+// vin_scorer: scores every snippet's candidates with a trained VIN v3 model (vin::VinScorer) and
+// publishes the predictions on nbv/vin_scores, for any subscriber that picks the next view.
+class VinScorerNode {
+ public:
+  VinScorerNode(Runtime* runtime,
+                const std::string& model_dir,
+                const vin::FeatureOptions& features,
+                const oracle::RenderOptions& render);
+  int Run();
+
+ private:
+  void Publish(const SnippetKey& key,
+               const aria::Snippet& snippet,
+               const oracle::CandidateSet& set,
+               const geometry::CameraModel& camera);
+
+  Runtime* runtime_;
+  oracle::RenderOptions render_;
+  vin::VinScorer scorer_;
+  PipelineTopics topics_;
+  dds::Reader<nbv_msg_SceneMesh> mesh_reader_;
+  dds::Reader<nbv_msg_Snippet> snippet_reader_;
+  dds::Reader<nbv_msg_CandidateSet> candidates_reader_;
+  Publisher<nbv_msg_VinScores> scores_writer_;
+  dds::WaitSet waitset_;
+  std::map<std::string, geometry::CameraModel> cameras_;
+  SnippetJoin<aria::Snippet, oracle::CandidateSet> work_;
+  uint64_t processed_ = 0;
+};
+
+ComponentInfo VinScorerComponent();
+
+}  // namespace nbv::components

@@ -1,0 +1,37 @@
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "aria/snippets.h"
+#include "geometry/camera_model.h"
+#include "oracle/oracle_labeler.h"
+#include "store/sample.h"
+#include "store/store_reader.h"
+#include "vin/vin_features.h"
+
+namespace nbv::dataset {
+
+// Builds the store sample of a labeled snippet (fields in store/sample_schema.h). `blocks` names
+// the optional blocks to include ("depths" needs labels.renders); `features` configures the
+// vin_features block. The one encoder of labeled snippets: nbv_label --store and the DDS
+// store_writer both call it, so their stores are byte-identical.
+store::Sample MakeSample(const aria::Snippet& snippet,
+                         const oracle::SnippetLabels& labels,
+                         const geometry::CameraModel& camera,
+                         const std::vector<std::string>& blocks,
+                         const vin::FeatureOptions& features = {});
+
+// The vin_features block of a stored sample read back (the inverse of MakeSample's), with the
+// candidate and reference poses it was computed for. `half_extent_m` is the cube's half extent the
+// features were computed with (the run's). Throws ParseError naming shard, key and field for a
+// missing block or inconsistent shapes.
+struct StoredVinFeatures {
+  vin::SnippetFeatures features;
+  geometry::Rigid3d T_world_reference;
+  std::vector<geometry::Rigid3d> T_world_cams;
+};
+StoredVinFeatures ReadVinFeatures(const store::LoadedSample& sample, double half_extent_m);
+
+}  // namespace nbv::dataset
