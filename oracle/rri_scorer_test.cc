@@ -104,7 +104,7 @@ TEST_CASE("RriScorer: points on vertices, edges and faces, with source-face hint
   CHECK(hinted.completeness == plain.completeness);
 }
 
-TEST_CASE("RriScorer: an empty candidate cloud gives RRI 0; covering the mesh gives RRI > 0",
+TEST_CASE("RriScorer: an empty candidate cloud gives RRI 0, covering the mesh gives RRI > 0",
           "[oracle]") {
   Rng rng(8);
   const geometry::TriangleMesh mesh = RandomMesh(40, &rng, false);

@@ -135,7 +135,7 @@ TEST_CASE("nbv_sim scene: every observation projects back to its point within a 
   CHECK(worst < 1.0);
 }
 
-TEST_CASE("nbv_sim scene: same seed gives the same bytes for any thread count; seeds differ",
+TEST_CASE("nbv_sim scene: same seed gives the same bytes for any thread count, seeds differ",
           "[scene_gen]") {
   testing::TempDir dir;
   GenerateScene(SmallScene(1), 11, dir.File("11"));

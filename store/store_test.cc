@@ -99,7 +99,7 @@ TEST_CASE("Store: byte-identical shards and manifest whatever the arrival order"
   CHECK_FALSE(fs::exists(dir.File("a/pending")));
 }
 
-TEST_CASE("Store: immutable once finalised; resume only with the same options", "[store]") {
+TEST_CASE("Store: immutable once finalised, resume only with the same options", "[store]") {
   TempDir dir;
   BuildStore(dir.File("s"), {0, 1});
   CHECK_THROWS_WITH(StoreWriter(dir.File("s"), SmallShards()), Catch::Contains("finalised store"));

@@ -34,5 +34,5 @@ nbv_add_test(nbv_dds_pipeline_test SOURCES dds_pipeline_test.cc DEPS nbv_synthet
 target_compile_definitions(nbv_dds_pipeline_test PRIVATE NBV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(nbv_dds_pipeline_test sensor_replay candidate_generator mesh_oracle store_writer nbv_container nbv_launch nbv_label vin_scorer nbv_vin_tool nbv_topic)
 
-nbv_add_test(nbv_launch_test SOURCES nbv_launch_test.cc DEPS nbv_test_support)
+nbv_add_test(nbv_launch_test SOURCES nbv_launch_test.cc DEPS nbv_test_support nbv_launch_description)
 add_dependencies(nbv_launch_test nbv_launch)

@@ -110,15 +110,19 @@ size_t Pending(const std::string& store) {
   return count;
 }
 
-void WaitForPending(const std::string& store, size_t count) {
+// True once the store holds `count` pending samples; false after 60 s.
+bool WaitForPending(const std::string& store, size_t count) {
   const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-  while (Pending(store) < count && std::chrono::steady_clock::now() < end)
+  while (Pending(store) < count) {
+    if (std::chrono::steady_clock::now() > end) return false;
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return true;
 }
 
 // The DDS store equals the offline one byte for byte (manifest, index, shards).
-void CheckSameAsReference(const std::string& store) {
-  const std::string& reference = Scenes().reference_store;
+void CheckSameAsReference(const std::string& store,
+                          const std::string& reference = Scenes().reference_store) {
   REQUIRE(fs::exists(store + "/manifest.json"));
   CHECK(ReadFile(store + "/manifest.json") == ReadFile(reference + "/manifest.json"));
   CHECK(ReadFile(store + "/index.jsonl") == ReadFile(reference + "/index.jsonl"));
@@ -167,11 +171,11 @@ TEST_CASE(
   auto oracle = Start("mesh_oracle");
   auto candidates = Start("candidate_generator");
   auto replay = Start("sensor_replay", {SceneList(fixture.scenes), "max_in_flight=3"});
-  WaitForPending(store, 1);
+  REQUIRE(WaitForPending(store, 1));
   oracle->Kill(SIGKILL);
   oracle->Wait();
   oracle = Start("mesh_oracle");
-  WaitForPending(store, 4);
+  REQUIRE(WaitForPending(store, 4));
   writer->Kill(SIGKILL);
   writer->Wait();
   writer = Start("store_writer", {"store_dir=" + store});
@@ -200,6 +204,8 @@ TEST_CASE("DDS pipeline: a malformed scene is reported and skipped, the others a
   fs::create_directories(out.File("broken"));
   testing::WriteText(out.File("broken/trajectory.csv"),
                      "graph_uid,tracking_timestamp_us\nsimulated,zero\n");
+  // The report: nbv/dataset (transient-local) names the skipped scene and why.
+  ChildProcess datasets({testing::BinDir() + "/nbv_topic", "echo", "--json", "nbv/dataset"});
   auto writer = Start("store_writer", {"store_dir=" + out.File("store")});
   auto oracle = Start("mesh_oracle");
   auto candidates = Start("candidate_generator");
@@ -208,6 +214,98 @@ TEST_CASE("DDS pipeline: a malformed scene is reported and skipped, the others a
   CHECK(WaitOrKill(writer.get(), std::chrono::seconds(240)) == 0);
   CHECK(WaitOrKill(replay.get(), std::chrono::seconds(60)) == 0);
   CheckSameAsReference(out.File("store"));
+  datasets.Kill(SIGINT);
+  nlohmann::json last;
+  for (std::string line; datasets.ReadLine(&line);) {
+    if (line.find('{') != std::string::npos)
+      last = nlohmann::json::parse(line.substr(line.find('{')));
+  }
+  INFO(last.dump());
+  REQUIRE(last.contains("skipped"));
+  REQUIRE(last.at("skipped").size() == 1);
+  const std::string report = last.at("skipped")[0].get<std::string>();
+  CHECK(report.find(out.File("broken")) == 0);
+  CHECK(report.find("trajectory.csv") != std::string::npos);  // why: the file that is wrong
+  CHECK(last.at("complete") == true);
+  CHECK(last.at("scenes").size() == 2);
+}
+
+TEST_CASE("DDS pipeline: one nbv_container process builds the same store as separate processes",
+          "[dds]") {
+  const Fixture& fixture = Scenes();
+  IsolateDds("container");
+  TempDir out;
+  // Through a launch file's container entry, as bringup/ uses it.
+  testing::WriteText(out.File("container.launch.yaml"),
+                     "processes:\n"
+                     "  - name: pipeline\n"
+                     "    required: true\n"
+                     "    container:\n"
+                     "      - {node: store_writer, required: true, args: [--set, store_dir=" +
+                         out.File("store") +
+                         "]}\n"
+                         "      - {node: mesh_oracle}\n"
+                         "      - {node: candidate_generator}\n"
+                         "      - {node: sensor_replay, args: [--set, \"" +
+                         SceneList(fixture.scenes) + "\", --set, max_in_flight=4]}\n");
+  std::string output;
+  CHECK(testing::RunCommand(
+            "timeout 240 " + testing::BinDir() + "/nbv_launch " + out.File("container.launch.yaml"),
+            &output) == 0);
+  INFO(output);
+  CHECK(output.find("started pipeline") != std::string::npos);
+  CHECK(output.find("started mesh_oracle") == std::string::npos);  // one process, not four
+  CheckSameAsReference(out.File("store"));
+}
+
+TEST_CASE("DDS pipeline: store.blocks=vin_features gives the store nbv_label --store-blocks gives",
+          "[dds][vin]") {
+  const Fixture& fixture = Scenes();
+  IsolateDds("blocks");
+  TempDir out;
+  std::string output;
+  REQUIRE(testing::RunCommand(testing::BinDir() + "/nbv_label --scene " + fixture.scenes[0] +
+                                  " --store " + out.File("reference") +
+                                  " --store-blocks vin_features",
+                              &output) == 0);
+  auto writer =
+      Start("store_writer", {"store_dir=" + out.File("store"), "store.blocks=vin_features"});
+  auto oracle = Start("mesh_oracle");
+  auto candidates = Start("candidate_generator");
+  auto replay = Start("sensor_replay", {SceneList({fixture.scenes[0]}), "max_in_flight=4"});
+  CHECK(WaitOrKill(writer.get(), std::chrono::seconds(240)) == 0);
+  CheckSameAsReference(out.File("store"), out.File("reference"));
+  CHECK(ReadFile(out.File("store/manifest.json")).find("vin_scene_field") != std::string::npos);
+}
+
+TEST_CASE("DDS pipeline: workers refuse candidate sets of another labeler configuration", "[dds]") {
+  const Fixture& fixture = Scenes();
+  IsolateDds("config_mismatch");
+  TempDir out;
+  // The candidate generator samples with other settings than the oracle and the store.
+  auto writer = Start("store_writer", {"store_dir=" + out.File("store")});
+  auto oracle = Start("mesh_oracle");
+  auto candidates = Start("candidate_generator", {"candidates.num_candidates=31"});
+  auto replay = Start("sensor_replay", {SceneList({fixture.scenes[0]}), "max_in_flight=2"});
+  ChildProcess status(
+      {testing::BinDir() + "/nbv_topic", "echo", "--json", "--timeout", "20", "nbv/status"});
+  int oracle_errors = 0, writer_errors = 0;
+  std::string refusal, seen;
+  for (std::string line; status.ReadLine(&line);) {
+    seen += line + "\n";
+    if (line.find('{') == std::string::npos) continue;
+    const nlohmann::json sample = nlohmann::json::parse(line.substr(line.find('{')));
+    const std::string name = sample.at("name").get<std::string>();
+    if (name == "mesh_oracle") oracle_errors = sample.at("errors").get<int>();
+    if (name == "store_writer") writer_errors = sample.at("errors").get<int>();
+    if (name == "mesh_oracle" && oracle_errors > 0) refusal = sample.at("last_error");
+  }
+  INFO(seen);
+  CHECK(oracle_errors > 0);
+  CHECK(writer_errors > 0);
+  CHECK(refusal.find("refused") != std::string::npos);
+  CHECK(Pending(out.File("store")) == 0);  // nothing stored
+  CHECK_FALSE(fs::exists(out.File("store/manifest.json")));
 }
 
 TEST_CASE("DDS pipeline: vin_scorer publishes one score set per snippet from a trained run",

@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 #include <chrono>
 
+#include "components/launch/launch_description.h"
 #include "tests/support/temp_dir.h"
 
 namespace nbv {
@@ -15,7 +16,7 @@ int Launch(const std::string& file, std::string* output) {
   return RunCommand(testing::BinDir() + "/nbv_launch " + file, output);
 }
 
-TEST_CASE("nbv_launch: output is prefixed; the launch ends with its required processes",
+TEST_CASE("nbv_launch: output is prefixed, the launch ends with its required processes",
           "[launch]") {
   TempDir dir;
   testing::WriteText(
@@ -74,6 +75,35 @@ TEST_CASE("nbv_launch: bad descriptions name the file, line and field", "[launch
   CHECK(Launch(dir.File("env.yaml"), &output) == 1);
   CHECK(output.find("NBV_SURELY_UNSET_VARIABLE") != std::string::npos);
   CHECK(Launch(dir.File("missing.yaml"), &output) == 1);
+}
+
+TEST_CASE("Launch description: a container entry becomes one nbv_container command", "[launch]") {
+  TempDir dir;
+  setenv("NBV_TEST_STORE", "/tmp/s", 1);
+  testing::WriteText(dir.File("c.yaml"),
+                     "processes:\n"
+                     "  - name: pipeline\n"
+                     "    required: true\n"
+                     "    container:\n"
+                     "      - {node: store_writer, required: true, args: [--set, "
+                     "'store_dir=${NBV_TEST_STORE}']}\n"
+                     "      - {node: mesh_oracle}\n");
+  const launch::LaunchDescription description = launch::LoadLaunchDescription(dir.File("c.yaml"));
+  REQUIRE(description.processes.size() == 1);
+  CHECK(description.processes[0].required);
+  CHECK(description.processes[0].command == std::vector<std::string>{"nbv_container",
+                                                                     "--until",
+                                                                     "store_writer",
+                                                                     "--node",
+                                                                     "store_writer",
+                                                                     "--set",
+                                                                     "store_dir=/tmp/s",
+                                                                     "--node",
+                                                                     "mesh_oracle"});
+  testing::WriteText(dir.File("both.yaml"),
+                     "processes:\n  - name: x\n    command: [true]\n    container: [{node: a}]\n");
+  CHECK_THROWS_WITH(launch::LoadLaunchDescription(dir.File("both.yaml")),
+                    Catch::Contains("both.yaml:2") && Catch::Contains("exactly one of"));
 }
 
 }  // namespace

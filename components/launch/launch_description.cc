@@ -14,6 +14,35 @@ std::string Where(const std::string& path, const YAML::Node& node) {
   return path + ":" + std::to_string(node.Mark().line + 1);
 }
 
+// The nbv_container command of a `container:` list of {node, args, required} entries.
+std::vector<std::string> ContainerCommand(const std::string& path, const YAML::Node& container) {
+  if (!container.IsSequence() || container.size() == 0) {
+    throw ConfigError(Where(path, container) +
+                      ": field 'container' must list at least one {node: NAME, args: [...]}");
+  }
+  std::vector<std::string> until, nodes;
+  for (const YAML::Node& entry : container) {
+    if (!entry.IsMap() || !entry["node"]) {
+      throw ConfigError(Where(path, entry) + ": every container entry needs 'node'");
+    }
+    const std::string name = entry["node"].as<std::string>();
+    nodes.insert(nodes.end(), {"--node", name});
+    if (entry["args"]) {
+      if (!entry["args"].IsSequence()) {
+        throw ConfigError(Where(path, entry["args"]) + ": field 'args' must be a list");
+      }
+      for (const YAML::Node& arg : entry["args"])
+        nodes.push_back(ExpandVariables(arg.as<std::string>()));
+    }
+    if (entry["required"] && entry["required"].as<bool>())
+      until.insert(until.end(), {"--until", name});
+  }
+  std::vector<std::string> command = {"nbv_container"};
+  command.insert(command.end(), until.begin(), until.end());
+  command.insert(command.end(), nodes.begin(), nodes.end());
+  return command;
+}
+
 }  // namespace
 
 std::string ExpandVariables(const std::string& text) {
@@ -65,14 +94,24 @@ LaunchDescription LoadLaunchDescription(const std::string& path) {
   }
   for (const YAML::Node& node : processes) {
     ProcessSpec spec;
-    if (!node["name"] || !node["command"] || !node["command"].IsSequence() ||
-        node["command"].size() == 0) {
-      throw ConfigError(Where(path, node) +
-                        ": every process needs 'name' and a non-empty 'command' list");
-    }
+    if (!node["name"]) throw ConfigError(Where(path, node) + ": every process needs a 'name'");
     spec.name = node["name"].as<std::string>();
-    for (const YAML::Node& arg : node["command"])
-      spec.command.push_back(ExpandVariables(arg.as<std::string>()));
+    const bool has_command = static_cast<bool>(node["command"]);
+    const bool has_container = static_cast<bool>(node["container"]);
+    if (has_command == has_container) {
+      throw ConfigError(Where(path, node) + ": process '" + spec.name +
+                        "' needs exactly one of 'command' and 'container'");
+    }
+    if (has_command) {
+      if (!node["command"].IsSequence() || node["command"].size() == 0) {
+        throw ConfigError(Where(path, node["command"]) +
+                          ": field 'command' must be a non-empty list");
+      }
+      for (const YAML::Node& arg : node["command"])
+        spec.command.push_back(ExpandVariables(arg.as<std::string>()));
+    } else {
+      spec.command = ContainerCommand(path, node["container"]);
+    }
     const std::string restart = node["restart"] ? node["restart"].as<std::string>() : "never";
     if (restart != "never" && restart != "on-failure") {
       throw ConfigError(Where(path, node["restart"]) +

@@ -19,6 +19,12 @@ struct ProcessSpec {
 //   environment: {NAME: value, ...}          # ${VAR} expands from the environment
 //   processes:
 //     - {name: n, command: [exe, arg, ...], restart: on-failure|never, required: true|false}
+//     - name: n                              # several components in one nbv_container process
+//       container:
+//         - {node: store_writer, args: [--set, ...], required: true}  # ends when these return
+//         - {node: mesh_oracle, args: [...]}
+//       restart: on-failure
+//       required: true
 // Processes start in order and stop in reverse order. Throws ConfigError naming file, line, field.
 struct LaunchDescription {
   std::map<std::string, std::string> environment;
