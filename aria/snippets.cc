@@ -139,9 +139,8 @@ void Snippetizer::SelectByFrustum(const Snippet& snippet, std::vector<int32_t>* 
 
 Snippet Snippetizer::Make(int index) const {
   if (index < 0 || index >= num_snippets_) {
-    throw std::out_of_range("snippet index " + std::to_string(index) + " out of range: scene '" +
-                            scene_.scene_id + "' has " + std::to_string(num_snippets_) +
-                            " snippets");
+    throw ConfigError("snippet index " + std::to_string(index) + " out of range: scene '" +
+                      scene_.scene_id + "' has " + std::to_string(num_snippets_) + " snippets");
   }
   Snippet snippet;
   snippet.scene_id = scene_.scene_id;

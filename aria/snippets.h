@@ -82,7 +82,7 @@ class Snippetizer {
   // Observations whose uid is not in the points file (they are skipped).
   int64_t unmatched_observations() const { return unmatched_observations_; }
 
-  // Snippet `index` in [0, num_snippets()). Throws std::out_of_range otherwise.
+  // Snippet `index` in [0, num_snippets()). Throws ConfigError otherwise.
   Snippet Make(int index) const;
 
  private:

@@ -58,7 +58,7 @@ TEST_CASE("Snippetizer: 20 frames, stride 10, points from observations", "[aria]
   CHECK(last.timestamps_us.front() == 2000000);
   CHECK(last.scene_id == "7");
   CHECK(last.index == 2);
-  CHECK_THROWS_AS(snippetizer.Make(3), std::out_of_range);
+  CHECK_THROWS_AS(snippetizer.Make(3), ConfigError);
 }
 
 TEST_CASE("Snippetizer: a 1 kHz MPS trajectory is resampled to 10 Hz", "[aria]") {

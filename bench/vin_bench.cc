@@ -20,6 +20,7 @@
 #include "oracle/candidate_generator.h"
 #include "oracle/depth_renderer.h"
 #include "scene_gen/scene_generator.h"
+#include "util/errors.h"
 #include "vin/vin_scorer.h"
 
 int main(int argc, char** argv) {
@@ -95,7 +96,7 @@ int main(int argc, char** argv) {
       candidates += static_cast<double>(poses.size());
       ++scored;
     }
-    if (scored == 0) throw std::runtime_error(scene_dir + ": no snippet has kept candidates");
+    if (scored == 0) throw ConfigError(scene_dir + ": no snippet has kept candidates");
     std::printf(
         "mean over %d snippets (%.1f candidates): features %.1f ms + network %.1f ms = %.1f ms per "
         "snippet\n",

@@ -30,5 +30,6 @@ target_link_libraries(nbv_launch_description PRIVATE yaml-cpp)
 nbv_add_executable(nbv_launch SOURCES launch/nbv_launch.cc DEPS nbv_launch_description CLI11::CLI11)
 
 nbv_add_test(nbv_components_test
-  SOURCES conversions_test.cc snippet_join_test.cc
+  SOURCES conversions_test.cc runtime_test.cc snippet_join_test.cc
   DEPS nbv_messages nbv_fake_sample)
+target_compile_definitions(nbv_components_test PRIVATE NBV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

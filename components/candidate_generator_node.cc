@@ -3,6 +3,7 @@
 
 #include "components/conversions.h"
 #include "oracle/candidate_generator.h"
+#include "util/errors.h"
 
 namespace nbv::components {
 
@@ -52,7 +53,7 @@ void CandidateGeneratorNode::Publish(const aria::Snippet& snippet,
                                      const geometry::MeshRaycaster& raycaster) {
   oracle::CandidateSet set;
   try {
-    if (snippet.T_world_rig.empty()) throw std::runtime_error("snippet has no frames");
+    if (snippet.T_world_rig.empty()) throw ConfigError("snippet has no frames");
     set = oracle::GenerateCandidates(snippet.last_T_world_rig(),
                                      snippet.occupancy_bounds,
                                      snippet.scene_id,

@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <chrono>
 
+#include "util/errors.h"
+
 namespace nbv::components {
 namespace {
 
@@ -281,11 +283,21 @@ oracle::SnippetLabels FromMessage(const nbv_msg_OracleLabels& m) {
 }
 
 void AttachCandidates(const oracle::CandidateSet& set, oracle::SnippetLabels* labels) {
+  const std::string what = labels->scene_id + "/" + std::to_string(labels->snippet_index);
+  if (set.kept.size() < labels->candidates.size()) {
+    throw ConfigError(what + ": the candidate set keeps " + std::to_string(set.kept.size()) +
+                      " candidates, the labels have " + std::to_string(labels->candidates.size()));
+  }
   labels->candidate_set = set;
   for (size_t c = 0; c < labels->candidates.size(); ++c) {
     oracle::CandidateLabel& label = labels->candidates[c];
-    label.shell_index = set.kept.at(c);
-    label.T_world_cam = set.shell.at(static_cast<size_t>(label.shell_index)).T_world_cam;
+    label.shell_index = set.kept[c];
+    if (label.shell_index < 0 || static_cast<size_t>(label.shell_index) >= set.shell.size()) {
+      throw ConfigError(what + ": kept candidate " + std::to_string(c) + " names shell draw " +
+                        std::to_string(label.shell_index) + " of " +
+                        std::to_string(set.shell.size()));
+    }
+    label.T_world_cam = set.shell[static_cast<size_t>(label.shell_index)].T_world_cam;
   }
 }
 

@@ -44,7 +44,8 @@ std::unique_ptr<Outgoing<nbv_msg_OracleLabels>> ToMessage(const oracle::SnippetL
 // candidate set itself, come from the CandidateSet they were computed for (AttachCandidates), which
 // may arrive later.
 oracle::SnippetLabels FromMessage(const nbv_msg_OracleLabels& msg);
-// Throws std::out_of_range if the set does not match the labels (fewer kept candidates).
+// Throws ConfigError if the set does not match the labels (fewer kept candidates, a kept index
+// outside the shell).
 void AttachCandidates(const oracle::CandidateSet& set, oracle::SnippetLabels* labels);
 geometry::CameraModel CameraFromMessage(const nbv_msg_CameraModel& msg);
 

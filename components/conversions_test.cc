@@ -7,6 +7,7 @@
 #include "aria/calibration.h"
 #include "oracle/labels_json.h"
 #include "tests/support/fake_sample.h"
+#include "util/errors.h"
 
 namespace nbv::components {
 namespace {
@@ -40,7 +41,7 @@ TEST_CASE("Conversions: candidates and labels rebuild the same labels line", "[c
         oracle::SnippetLabelsJsonLine(fake.labels, fake.snippet, fake.camera));
   oracle::CandidateSet short_set = FromMessage(candidates->msg);
   short_set.kept.pop_back();
-  CHECK_THROWS_AS(AttachCandidates(short_set, &back), std::out_of_range);
+  CHECK_THROWS_AS(AttachCandidates(short_set, &back), ConfigError);
 }
 
 TEST_CASE("Conversions: meshes and calibrations", "[components]") {

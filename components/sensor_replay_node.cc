@@ -8,6 +8,7 @@
 #include "aria/scene.h"
 #include "components/conversions.h"
 #include "geometry/ply_io.h"
+#include "util/errors.h"
 
 namespace nbv::components {
 
@@ -50,7 +51,7 @@ void SensorReplayNode::ReplayScene(const std::string& dir) {
   geometry::TriangleMesh mesh;
   try {
     scene = std::make_unique<aria::AriaScene>(aria::LoadAriaScene(dir));
-    if (!scene->mesh_path) throw std::runtime_error("no GT mesh (scene_ply_<id>.ply)");
+    if (!scene->mesh_path) throw ParseError(dir, "no GT mesh (scene_ply_<id>.ply, or mesh_path)");
     mesh = geometry::ReadPly(*scene->mesh_path);
     snippetizer = std::make_unique<aria::Snippetizer>(*scene, options_.snippets);
   } catch (const std::exception& error) {

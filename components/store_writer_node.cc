@@ -86,7 +86,14 @@ void StoreWriterNode::Store(const SnippetKey& key,
                             const aria::Snippet& snippet,
                             const oracle::CandidateSet& candidates,
                             Labels& labels) {
-  AttachCandidates(candidates, &labels.labels);
+  try {
+    AttachCandidates(candidates, &labels.labels);
+  } catch (const ConfigError& error) {  // inconsistent messages: refuse loudly, store nothing
+    ++errors_;
+    last_error_ = error.what();
+    runtime_->Log("error", last_error_);
+    return;
+  }
   const bool stored = labels.labels.valid;
   if (stored) {  // durable on return
     writer_.Add(

@@ -10,6 +10,7 @@
 
 #include "geometry/point_triangle.h"
 #include "util/check.h"
+#include "util/errors.h"
 
 namespace nbv::geometry {
 namespace {
@@ -19,7 +20,7 @@ RTCDevice SharedDevice() {
   static RTCDevice device = [] {
     RTCDevice created =
         rtcNewDevice("threads=1");  // building is per mesh; queries use caller threads
-    if (created == nullptr) throw std::runtime_error("cannot create an Embree device");
+    if (created == nullptr) throw SystemError("cannot create an Embree device");
     return created;
   }();
   return device;

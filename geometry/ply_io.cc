@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "util/atomic_file.h"
+#include "util/check.h"
 #include "util/errors.h"
 
 namespace nbv::geometry {
@@ -387,10 +388,8 @@ void WritePointCloudPly(const std::string& path,
                         const std::vector<Eigen::Vector3f>& points,
                         const std::vector<PointAttribute>& attributes) {
   for (const PointAttribute& attribute : attributes) {
-    if (attribute.second.size() != points.size()) {
-      throw std::invalid_argument("WritePointCloudPly: attribute '" + attribute.first +
-                                  "' has a different length than the points");
-    }
+    NBV_CHECK_EQ(attribute.second.size(), points.size())
+        << "WritePointCloudPly: attribute '" << attribute.first << "'";
   }
   std::string out = "ply\nformat binary_little_endian 1.0\n";
   out += "element vertex " + std::to_string(points.size()) + "\n";

@@ -12,12 +12,14 @@
 
 namespace nbv::oracle {
 RriBinner RriBinner::Fit(const std::vector<double>& rris, int num_classes) {
-  if (num_classes < 2) throw std::invalid_argument("RriBinner: num_classes must be >= 2");
+  if (num_classes < 2)
+    throw ConfigError("RriBinner: num_classes = " + std::to_string(num_classes) +
+                      "; violated: >= 2");
   std::vector<double> values;
   for (const double r : rris) {
     if (std::isfinite(r)) values.push_back(r);
   }
-  if (values.empty()) throw std::invalid_argument("RriBinner: no finite RRI values to fit");
+  if (values.empty()) throw ConfigError("RriBinner: no finite RRI values to fit");
   std::sort(values.begin(), values.end());
   RriBinner binner;
   binner.num_classes = num_classes;

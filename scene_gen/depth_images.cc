@@ -6,6 +6,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <stdexcept>
 
+#include "util/errors.h"
 #include "util/parallel.h"
 
 namespace nbv::scene_gen {
@@ -47,7 +48,7 @@ void WriteDepthImages(const std::string& directory,
     char name[32];
     std::snprintf(name, sizeof(name), "/depth%07zu.png", f);
     if (!cv::imwrite(directory + name, depth))
-      throw std::runtime_error("cannot write " + directory + name);
+      throw SystemError("cannot write " + directory + name);
   };
   ParallelFor(frames.size(), num_threads, render);
 }

@@ -145,7 +145,7 @@ GeneratedScene GenerateScene(const SceneGeneratorOptions& options,
   if (!options.Check(&error)) throw ConfigError(error);
   const fs::path target = fs::absolute(directory).lexically_normal();
   if (fs::exists(target))
-    throw std::runtime_error(target.string() + " exists already; not overwriting it");
+    throw ConfigError(target.string() + " exists already; not overwriting it");
   GeneratedScene summary;
   summary.scene_id = target.filename().string();
   summary.directory = target.string();
@@ -170,9 +170,8 @@ GeneratedScene GenerateScene(const SceneGeneratorOptions& options,
       frames = candidate;
   }
   if (frames.empty()) {
-    throw std::runtime_error("seed " + std::to_string(seed) + ": no walk keeping " +
-                             std::to_string(options.walk.clearance_m) +
-                             " m clearance; try another seed");
+    throw ConfigError("seed " + std::to_string(seed) + ": no walk keeping " +
+                      std::to_string(options.walk.clearance_m) + " m clearance; try another seed");
   }
   const std::vector<CameraCalibration> slam_cameras(cameras.begin() + 1, cameras.end());
   const SlamResult slam = SimulateSlam(

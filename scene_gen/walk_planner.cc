@@ -315,7 +315,7 @@ std::vector<WalkFrame> PlanWalk(const SceneGeometry& scene, const WalkOptions& o
       current = goal;
     }
   }
-  if (legs.empty()) throw std::runtime_error("the scene has no walkable path between rooms");
+  if (legs.empty()) throw ConfigError("the scene has no walkable path between rooms");
 
   // Walk: sample at the frame rate with a speed that varies slowly, pausing at some points.
   const double period = 1.0 / options.frame_rate_hz;

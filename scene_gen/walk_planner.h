@@ -35,7 +35,7 @@ struct WalkFrame {
 // An egocentric walk-through: look-around points in every reachable room, joined through the
 // doors by A* paths on a 2D grid that keeps clearance_m + planning_margin_m from walls and
 // furniture, smoothed, walked at a varying speed with pauses, with natural head yaw / pitch /
-// roll. Throws std::runtime_error when the scene has no walkable space.
+// roll. Throws ConfigError when the scene has no walkable space.
 std::vector<WalkFrame> PlanWalk(const SceneGeometry& scene, const WalkOptions& options, Rng* rng);
 
 }  // namespace nbv::scene_gen

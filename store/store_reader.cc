@@ -129,7 +129,7 @@ LoadedSample StoreReader::Load(size_t position) const {
 LoadedSample StoreReader::Load(const std::string& key) const {
   const auto it = position_of_.find(key);
   if (it == position_of_.end())
-    throw std::out_of_range("no sample with key '" + key + "' in " + directory_);
+    throw ConfigError("no sample with key '" + key + "' in " + directory_);
   return Load(it->second);
 }
 

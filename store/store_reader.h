@@ -47,7 +47,7 @@ class StoreReader {
   // Positions in records() of a split ("train", "val", "test"), in key order.
   std::vector<size_t> Split(const std::string& split) const;
   LoadedSample Load(size_t position) const;
-  LoadedSample Load(const std::string& key) const;  // throws std::out_of_range for an unknown key
+  LoadedSample Load(const std::string& key) const;  // throws ConfigError for an unknown key
   const nlohmann::json& manifest() const;
   const std::vector<std::string>& blocks() const { return blocks_; }
 

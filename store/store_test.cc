@@ -81,7 +81,7 @@ TEST_CASE("Store: every field round-trips through the shards", "[store]") {
     CHECK(meta["candidates"].size() == fake.labels.candidates.size());
   }
   CHECK(VerifyStore(dir.File("s")).empty());
-  CHECK_THROWS_AS(reader.Load("nope_000000"), std::out_of_range);
+  CHECK_THROWS_AS(reader.Load("nope_000000"), ConfigError);
 }
 
 TEST_CASE("Store: byte-identical shards and manifest whatever the arrival order", "[store]") {

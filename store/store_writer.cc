@@ -81,8 +81,7 @@ StoreWriter::StoreWriter(const std::string& directory, const StoreOptions& optio
     }
   }
   if (IsFinalizedStore(directory)) {
-    throw std::runtime_error(directory +
-                             " is a finalised store; stores are immutable: write a new one");
+    throw ConfigError(directory + " is a finalised store; stores are immutable: write a new one");
   }
   const json wanted = {
       {"format", "nbv-store"}, {"version", kStoreFormatVersion}, {"options", OptionsJson(options)}};
@@ -94,14 +93,13 @@ StoreWriter::StoreWriter(const std::string& directory, const StoreOptions& optio
       for (const auto& [name, value] : wanted["options"].items()) {
         if (existing["options"][name] != value) differs = name;
       }
-      throw std::runtime_error(directory + " was started with other '" + differs + "' (" +
-                               existing["options"][differs].dump() +
-                               "); resume it with the same configuration or "
-                               "write a new store");
+      throw ConfigError(directory + " was started with other '" + differs + "' (" +
+                        existing["options"][differs].dump() +
+                        "); resume it with the same configuration or write a new store");
     }
   } else {
     if (fs::exists(directory) && !fs::is_empty(directory)) {
-      throw std::runtime_error(directory + " exists and is not a store; choose a new directory");
+      throw ConfigError(directory + " exists and is not a store; choose a new directory");
     }
     fs::create_directories(fs::path(directory) / kPending);
     WriteFileAtomically(writing.string(), wanted.dump(2) + "\n");
@@ -150,7 +148,7 @@ FinalizeSummary StoreWriter::Finalize() {
             return m.first == keys[k] + ".meta.json";
           });
       if (meta_member == sample_members.end())
-        throw std::runtime_error("pending sample " + keys[k] + " has no meta.json");
+        throw ParseError(PendingPath(directory_, keys[k]), "no member " + keys[k] + ".meta.json");
       const json meta = json::parse(meta_member->second);
       const std::string scene_id = meta.at("scene_id");
       const std::string split = SplitOf(options_, scene_id, keys[k]);

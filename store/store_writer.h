@@ -27,7 +27,7 @@ struct FinalizeSummary {
 // Not thread-safe: one writer per store.
 class StoreWriter {
  public:
-  // Creates `directory` or resumes it. Throws std::runtime_error if it holds a finalised store, or
+  // Creates `directory` or resumes it. Throws ConfigError if it holds a finalised store, or
   // if it was started with other options or signatures (naming the one that differs).
   StoreWriter(const std::string& directory, const StoreOptions& options);
 

@@ -39,11 +39,10 @@ std::vector<TarMember> WriteTar(const std::string& path,
   if (archive_write_open(writer, &bytes, nullptr, WriteToString, nullptr) != ARCHIVE_OK) {
     const std::string message = archive_error_string(writer);
     archive_write_free(writer);
-    throw std::runtime_error(path + ": cannot start tar: " + message);
+    throw SystemError(path + ": cannot start tar: " + message);
   }
   for (const auto& [name, data] : members) {
-    if (name.size() > 99)
-      throw std::invalid_argument("tar member name longer than 99 bytes: " + name);
+    if (name.size() > 99) throw ConfigError("tar member name longer than 99 bytes: " + name);
     archive_entry* entry = archive_entry_new();
     archive_entry_set_pathname(entry, name.c_str());
     archive_entry_set_size(entry, static_cast<la_int64_t>(data.size()));
@@ -58,7 +57,7 @@ std::vector<TarMember> WriteTar(const std::string& path,
       const std::string message = archive_error_string(writer);
       archive_entry_free(entry);
       archive_write_free(writer);
-      throw std::runtime_error(path + ": cannot write tar member " + name + ": " + message);
+      throw SystemError(path + ": cannot write tar member " + name + ": " + message);
     }
     archive_entry_free(entry);
   }

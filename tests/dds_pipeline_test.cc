@@ -288,7 +288,7 @@ TEST_CASE("DDS pipeline: workers refuse candidate sets of another labeler config
   auto candidates = Start("candidate_generator", {"candidates.num_candidates=31"});
   auto replay = Start("sensor_replay", {SceneList({fixture.scenes[0]}), "max_in_flight=2"});
   ChildProcess status(
-      {testing::BinDir() + "/nbv_topic", "echo", "--json", "--timeout", "20", "nbv/status"});
+      {testing::BinDir() + "/nbv_topic", "echo", "--json", "--timeout", "10", "nbv/status"});
   int oracle_errors = 0, writer_errors = 0;
   std::string refusal, seen;
   for (std::string line; status.ReadLine(&line);) {

@@ -19,7 +19,7 @@ namespace nbv {
 namespace {
 
 [[noreturn]] void ThrowIo(const std::string& what, const std::string& path) {
-  throw std::runtime_error(path + ": " + what + ": " + std::strerror(errno));
+  throw SystemError(path + ": " + what + ": " + std::strerror(errno));
 }
 
 void FsyncPath(const std::string& path, int flags) {

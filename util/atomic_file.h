@@ -11,7 +11,7 @@ namespace nbv {
 // run), the temporary is removed, so no half-written output is ever left behind.
 class AtomicFile {
  public:
-  // Opens the temporary for writing; throws std::runtime_error naming the path on failure.
+  // Opens the temporary for writing; throws SystemError naming the path on failure.
   // With gzip = true the content is gzip-compressed (zlib, no timestamp in the header, so the
   // bytes are deterministic).
   explicit AtomicFile(const std::string& path, bool gzip = false);

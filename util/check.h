@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
 
+#include <cstdio>
+#include <exception>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -17,16 +19,26 @@ class CheckError : public std::logic_error {
 
 namespace internal {
 
-// Collects the streamed message and throws CheckError when destroyed.
+// Collects the streamed message and throws CheckError when destroyed, unless another exception is
+// already unwinding through it (from the streamed expression): throwing then would terminate, so
+// the message goes to stderr and the other exception goes on.
 class CheckFailure {
  public:
-  CheckFailure(const char* file, int line, const char* condition) {
+  CheckFailure(const char* file, int line, const char* condition)
+      : uncaught_(std::uncaught_exceptions()) {
     stream_ << "[" << file << ":" << line << "] Check failed: " << condition << " ";
   }
-  [[noreturn]] ~CheckFailure() noexcept(false) { throw CheckError(stream_.str()); }
+  ~CheckFailure() noexcept(false) {
+    if (std::uncaught_exceptions() > uncaught_) {
+      std::fprintf(stderr, "%s\n", stream_.str().c_str());
+      return;
+    }
+    throw CheckError(stream_.str());
+  }
   std::ostringstream& stream() { return stream_; }
 
  private:
+  int uncaught_;
   std::ostringstream stream_;
 };
 

@@ -50,4 +50,12 @@ class ConfigError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// A failed operating-system or library call (write, rename, fork, an Embree device, a PNG
+// encoder): the message names the call and the path or object it was for, e.g.
+//   "out/store/shards/000001.tar: cannot write tar member x.npy: No space left on device".
+class SystemError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 }  // namespace nbv

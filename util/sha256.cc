@@ -20,7 +20,7 @@ struct Sha256::Impl {
 Sha256::Sha256() : impl_(std::make_unique<Impl>()) {
   impl_->context = EVP_MD_CTX_new();
   if (impl_->context == nullptr || EVP_DigestInit_ex(impl_->context, EVP_sha256(), nullptr) != 1) {
-    throw std::runtime_error("cannot initialise SHA-256");
+    throw SystemError("OpenSSL: cannot initialise SHA-256");
   }
 }
 
@@ -29,7 +29,7 @@ Sha256::~Sha256() { EVP_MD_CTX_free(impl_->context); }
 void Sha256::Update(const void* data, size_t size) {
   if (impl_->finished) throw std::logic_error("Sha256::Update after HexDigest");
   if (size > 0 && EVP_DigestUpdate(impl_->context, data, size) != 1)
-    throw std::runtime_error("SHA-256 update failed");
+    throw SystemError("OpenSSL: SHA-256 update failed");
 }
 
 std::string Sha256::HexDigest() {

@@ -21,7 +21,7 @@ struct MethodResult {
 // Compares on the same candidates: the trained model in run_dir (model.pt, bins.json, config.json;
 // empty: skipped), a seeded random ranking, a coverage heuristic (mean `unknown` evidence of the
 // voxels in the candidate's view cone), a semi-dense emptiness heuristic (the empty fraction of its
-// projection grid), and the oracle itself. Throws std::runtime_error for a missing vin_features
+// projection grid), and the oracle itself. Throws ConfigError for a missing vin_features
 // block or a run whose bins do not match its model.
 std::vector<MethodResult> Evaluate(const store::StoreReader& reader,
                                    const std::string& split,

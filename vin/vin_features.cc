@@ -98,7 +98,8 @@ SceneField ComputeSceneField(const aria::Snippet& snippet, const FeatureOptions&
   std::string error;
   if (!options.Check(&error)) throw ConfigError(error);
   if (snippet.T_world_rig.empty())
-    throw std::invalid_argument("ComputeSceneField: snippet has no frames");
+    throw ConfigError("ComputeSceneField: snippet " + snippet.scene_id + "/" +
+                      std::to_string(snippet.index) + " has no frames");
   SceneField field;
   field.size = options.grid_size;
   field.half_extent_m = options.half_extent_m;

@@ -7,6 +7,8 @@
 #include <cmath>
 #include <string>
 
+#include "util/errors.h"
+
 namespace nbv::vin {
 namespace {
 
@@ -71,8 +73,7 @@ ThresholdLoss ThresholdLossFromName(const std::string& name) {
   if (name == "coral") return ThresholdLoss::kCoral;
   if (name == "balanced_bce") return ThresholdLoss::kBalancedBce;
   if (name == "focal") return ThresholdLoss::kFocal;
-  throw std::invalid_argument("unknown threshold loss '" + name +
-                              "' (coral | balanced_bce | focal)");
+  throw ConfigError("unknown threshold loss '" + name + "' (coral | balanced_bce | focal)");
 }
 
 torch::Tensor ThresholdLossPerSample(const torch::Tensor& logits,
@@ -85,7 +86,7 @@ torch::Tensor ThresholdLossPerSample(const torch::Tensor& logits,
   const torch::Tensor log_p = F::logsigmoid(logits), log_not_p = log_p - logits;
   if (kind == ThresholdLoss::kCoral) return -(t * log_p + (1 - t) * log_not_p).sum(-1);
   if (!priors.defined())
-    throw std::invalid_argument("balanced and focal threshold losses need the priors P(y > k)");
+    throw ConfigError("balanced and focal threshold losses need the priors P(y > k)");
   const torch::Tensor pi = priors.to(logits.dtype()).clamp(1e-4, 1 - 1e-4);
   if (kind == ThresholdLoss::kBalancedBce)
     return -((1 - pi) / pi * t * log_p + (1 - t) * log_not_p).mean(-1);
@@ -95,8 +96,7 @@ torch::Tensor ThresholdLossPerSample(const torch::Tensor& logits,
 }
 
 MonotoneBinValuesImpl::MonotoneBinValuesImpl(const std::vector<double>& bin_means) {
-  if (bin_means.size() < 2)
-    throw std::invalid_argument("MonotoneBinValues: needs at least two bins");
+  if (bin_means.size() < 2) throw ConfigError("MonotoneBinValues: needs at least two bins");
   std::vector<double> means = bin_means;
   double first = 0;
   for (const double m : means) {
@@ -129,7 +129,7 @@ torch::Tensor MonotoneBinValuesImpl::ExpectedRri(const torch::Tensor& probabilit
 
 VinModelImpl::VinModelImpl(const VinModelOptions& options) : options_(options) {
   std::string error;
-  if (!options.Check(&error)) throw std::invalid_argument(error);
+  if (!options.Check(&error)) throw ConfigError(error);
   const int fd = options.field_dim;
   pose_log_scales_ = register_parameter("pose_log_scales", torch::zeros({2}));
   pose_frequencies_ =

@@ -61,7 +61,7 @@ bool TrainOptions::Check(std::string* error) const {
   if (num_classes < 3) return fail("num_classes; violated: >= 3");
   try {
     ThresholdLossFromName(loss);
-  } catch (const std::invalid_argument& bad) {
+  } catch (const ConfigError& bad) {
     return fail(std::string("loss; violated: ") + bad.what());
   }
   if (aux_weight < 0 || aux_min_weight < 0 || !(aux_decay > 0 && aux_decay <= 1)) {

@@ -9,13 +9,14 @@
 #include <stdexcept>
 
 #include "util/atomic_file.h"
+#include "util/errors.h"
 
 namespace nbv::viz {
 namespace {
 
 void Save(const std::string& path, const cv::Mat& image) {
   std::vector<unsigned char> png;
-  if (!cv::imencode(".png", image, png)) throw std::runtime_error("cannot encode PNG for " + path);
+  if (!cv::imencode(".png", image, png)) throw SystemError("cannot encode PNG for " + path);
   WriteFileAtomically(path, std::string(png.begin(), png.end()));
 }
 

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "util/atomic_file.h"
+#include "util/errors.h"
 
 namespace nbv::viz {
 
@@ -124,8 +125,7 @@ void TopView::DrawText(const std::string& text, int row) {
 
 void TopView::Save(const std::string& path) const {
   std::vector<unsigned char> png;
-  if (!cv::imencode(".png", impl_->image, png))
-    throw std::runtime_error("cannot encode PNG for " + path);
+  if (!cv::imencode(".png", impl_->image, png)) throw SystemError("cannot encode PNG for " + path);
   WriteFileAtomically(path, std::string(png.begin(), png.end()));
 }
 

@@ -41,7 +41,7 @@ class TopView {
   void DrawBox(const Eigen::AlignedBox2d& box, Color color, int thickness_px = 1);
   void DrawText(const std::string& text, int row);
 
-  // Writes a PNG atomically; throws std::runtime_error on failure.
+  // Writes a PNG atomically; throws SystemError on failure.
   void Save(const std::string& path) const;
 
  private:

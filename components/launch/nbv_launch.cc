@@ -13,10 +13,12 @@
 #include <chrono>
 #include <csignal>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <thread>
 
 #include "components/launch/launch_description.h"
+#include "util/errors.h"
 
 namespace {
 
@@ -50,14 +52,14 @@ void Emit(Running* process, const char* data, size_t size) {
 
 void Start(Running* process, const std::string& bin_dir) {
   int fds[2];
-  if (pipe(fds) != 0) throw std::runtime_error("pipe failed");
+  if (pipe(fds) != 0) throw nbv::SystemError(std::string("pipe: ") + std::strerror(errno));
   std::string executable = process->spec.command[0];
   if (executable.find('/') == std::string::npos &&
       std::filesystem::exists(bin_dir + "/" + executable)) {
     executable = bin_dir + "/" + executable;
   }
   const pid_t pid = fork();
-  if (pid < 0) throw std::runtime_error("fork failed");
+  if (pid < 0) throw nbv::SystemError(std::string("fork: ") + std::strerror(errno));
   if (pid == 0) {
     setpgid(0, 0);  // Ctrl-C reaches the launcher only; it stops children in order
     dup2(fds[1], STDOUT_FILENO);
