@@ -215,7 +215,7 @@ std::unique_ptr<Outgoing<nbv_msg_OracleLabels>> ToMessage(const oracle::SnippetL
   m.scene_id = out->storage.String(labels.scene_id);
   m.snippet_id = labels.snippet_index;
   m.valid = labels.valid;
-  m.reason = out->storage.String(labels.reason);
+  m.reason = out->storage.String(ToString(labels.reason));
   m.num_semidense_points = labels.num_semidense_points;
   m.crop_faces = labels.crop_faces;
   for (int k = 0; k < 3; ++k) {
@@ -232,7 +232,7 @@ std::unique_ptr<Outgoing<nbv_msg_OracleLabels>> ToMessage(const oracle::SnippetL
   std::vector<int32_t> points;
   for (const oracle::CandidateLabel& c : labels.candidates) {
     valid.push_back(c.valid);
-    reasons.push_back(c.reason);
+    reasons.push_back(ToString(c.reason));
     rri.push_back(c.rri);
     accuracy.push_back(c.after.accuracy);
     completeness.push_back(c.after.completeness);
@@ -258,7 +258,7 @@ oracle::SnippetLabels FromMessage(const nbv_msg_OracleLabels& m) {
   labels.scene_id = m.scene_id;
   labels.snippet_index = m.snippet_id;
   labels.valid = m.valid;
-  labels.reason = m.reason;
+  labels.reason = oracle::LabelStatusNames().Parse(m.reason);
   labels.num_semidense_points = m.num_semidense_points;
   labels.crop_faces = m.crop_faces;
   labels.scoring_box =
@@ -268,7 +268,7 @@ oracle::SnippetLabels FromMessage(const nbv_msg_OracleLabels& m) {
   for (uint32_t c = 0; c < m.rri._length; ++c) {
     oracle::CandidateLabel label;
     label.valid = m.candidate_valid._buffer[c];
-    label.reason = m.candidate_reason._buffer[c];
+    label.reason = oracle::LabelStatusNames().Parse(m.candidate_reason._buffer[c]);
     label.rri = m.rri._buffer[c];
     label.num_points = m.num_points._buffer[c];
     label.after = {m.accuracy_after._buffer[c],

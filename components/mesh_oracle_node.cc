@@ -84,13 +84,14 @@ void MeshOracleNode::Label(const aria::Snippet& snippet,
   if (candidates.shell.empty()) {  // the candidate generator failed on this snippet
     labels.scene_id = snippet.scene_id;
     labels.snippet_index = snippet.index;
-    labels.reason = "no_candidates_generated";
+    labels.reason = oracle::LabelStatus::kNoCandidatesGenerated;
   } else {
     labels = labeler.Label(snippet, candidates);
   }
   if (!labels.valid) {
     ++errors_;
-    last_error_ = snippet.scene_id + "/" + std::to_string(snippet.index) + ": " + labels.reason;
+    last_error_ =
+        snippet.scene_id + "/" + std::to_string(snippet.index) + ": " + ToString(labels.reason);
   }
   auto out = ToMessage(labels, labeler.camera());
   if (labels_writer_.Publish(out.get())) ++processed_;

@@ -62,8 +62,15 @@ int StoreWriterNode::Run() {
       work_.Set(key, FromMessage(msg));
     });
     labels_reader_.Take([&](const nbv_msg_OracleLabels& msg) {
-      work_.Set({msg.scene_id, msg.snippet_id},
-                Labels{FromMessage(msg), CameraFromMessage(msg.camera)});
+      try {
+        work_.Set({msg.scene_id, msg.snippet_id},
+                  Labels{FromMessage(msg), CameraFromMessage(msg.camera)});
+      } catch (const ConfigError& error) {  // a malformed message: refuse it, store nothing
+        ++errors_;
+        last_error_ =
+            std::string(msg.scene_id) + "/" + std::to_string(msg.snippet_id) + ": " + error.what();
+        runtime_->Log("error", last_error_);
+      }
     });
     work_.TakeComplete([&](const SnippetKey& key,
                            aria::Snippet& snippet,
@@ -106,9 +113,9 @@ void StoreWriterNode::Store(const SnippetKey& key,
   ack.msg.store = ack.storage.String(store_dir_);
   ack_writer_.Publish(&ack);
   if (!stored) {
-    runtime_->Log(
-        "warning",
-        key.first + "/" + std::to_string(key.second) + " not stored: " + labels.labels.reason);
+    runtime_->Log("warning",
+                  key.first + "/" + std::to_string(key.second) +
+                      " not stored: " + ToString(labels.labels.reason));
   }
 }
 

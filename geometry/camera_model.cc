@@ -39,14 +39,17 @@ double RadialDistort(const std::array<double, 15>& p, double theta) {
 
 }  // namespace
 
-std::string ToString(CameraModelType type) {
-  return type == CameraModelType::kPinhole ? "pinhole" : "fisheye624";
+const EnumNames<CameraModelType>& CameraModelTypeNames() {
+  static const EnumNames<CameraModelType> kNames(
+      "camera model",
+      {{CameraModelType::kPinhole, "pinhole"}, {CameraModelType::kFisheye624, "fisheye624"}});
+  return kNames;
 }
 
+std::string ToString(CameraModelType type) { return CameraModelTypeNames().Name(type); }
+
 CameraModelType CameraModelTypeFromString(const std::string& name) {
-  if (name == "pinhole") return CameraModelType::kPinhole;
-  if (name == "fisheye624") return CameraModelType::kFisheye624;
-  throw ConfigError("unknown camera model '" + name + "'; expected pinhole or fisheye624");
+  return CameraModelTypeNames().Parse(name);
 }
 
 CameraModel CameraModel::Pinhole(

@@ -7,10 +7,12 @@
 #include <string>
 
 #include "geometry/rigid3d.h"
+#include "util/enum_names.h"
 
 namespace nbv::geometry {
 
 enum class CameraModelType { kPinhole, kFisheye624 };
+const EnumNames<CameraModelType>& CameraModelTypeNames();  // "pinhole", "fisheye624"
 std::string ToString(CameraModelType type);
 // Throws ConfigError for an unknown name ("pinhole", "fisheye624").
 CameraModelType CameraModelTypeFromString(const std::string& name);

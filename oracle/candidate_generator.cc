@@ -16,16 +16,6 @@ using geometry::Rigid3d;
 
 constexpr double kDegToRad = M_PI / 180.0;
 
-template <typename Enum>
-Enum FromString(const std::string& name, std::initializer_list<Enum> values, const char* what) {
-  std::string known;
-  for (const Enum value : values) {
-    if (ToString(value) == name) return value;
-    known += (known.empty() ? "" : ", ") + ToString(value);
-  }
-  throw ConfigError(std::string("unknown ") + what + " '" + name + "'; expected one of: " + known);
-}
-
 // A unit direction: uniform on the sphere, or Power Spherical about +Z (the sampling frame's
 // forward axis) with concentration kappa (De Cao and Aziz 2020: t = 2 Beta(1 + kappa, 1) - 1).
 Vector3d DrawDirection(const CandidateOptions& options, Rng* rng) {
@@ -71,42 +61,39 @@ Eigen::Matrix3d LookAlong(const Vector3d& forward) {
 
 }  // namespace
 
-std::string ToString(SamplingStrategy value) {
-  return value == SamplingStrategy::kUniformSphere ? "uniform_sphere" : "forward_powerspherical";
+const EnumNames<SamplingStrategy>& SamplingStrategyNames() {
+  static const EnumNames<SamplingStrategy> kNames(
+      "sampling strategy",
+      {{SamplingStrategy::kUniformSphere, "uniform_sphere"},
+       {SamplingStrategy::kForwardPowerSpherical, "forward_powerspherical"}});
+  return kNames;
 }
-std::string ToString(ViewDirectionMode value) {
-  switch (value) {
-    case ViewDirectionMode::kRadialAway:
-      return "radial_away";
-    case ViewDirectionMode::kForward:
-      return "forward_rig";
-    case ViewDirectionMode::kRadialTowards:
-      return "radial_towards";
-    case ViewDirectionMode::kTargetPoint:
-      return "target_point";
-  }
-  return "";
+const EnumNames<ViewDirectionMode>& ViewDirectionModeNames() {
+  static const EnumNames<ViewDirectionMode> kNames(
+      "view direction mode",
+      {{ViewDirectionMode::kRadialAway, "radial_away"},
+       {ViewDirectionMode::kForward, "forward_rig"},
+       {ViewDirectionMode::kRadialTowards, "radial_towards"},
+       {ViewDirectionMode::kTargetPoint, "target_point"}});
+  return kNames;
 }
-std::string ToString(SeedMode value) {
-  return value == SeedMode::kPerSnippet ? "per_snippet" : "shared_shell";
+const EnumNames<SeedMode>& SeedModeNames() {
+  static const EnumNames<SeedMode> kNames(
+      "seed mode",
+      {{SeedMode::kPerSnippet, "per_snippet"}, {SeedMode::kSharedShell, "shared_shell"}});
+  return kNames;
 }
 
+std::string ToString(SamplingStrategy value) { return SamplingStrategyNames().Name(value); }
+std::string ToString(ViewDirectionMode value) { return ViewDirectionModeNames().Name(value); }
+std::string ToString(SeedMode value) { return SeedModeNames().Name(value); }
 SamplingStrategy SamplingStrategyFromString(const std::string& name) {
-  return FromString(name,
-                    {SamplingStrategy::kUniformSphere, SamplingStrategy::kForwardPowerSpherical},
-                    "sampling strategy");
+  return SamplingStrategyNames().Parse(name);
 }
 ViewDirectionMode ViewDirectionModeFromString(const std::string& name) {
-  return FromString(name,
-                    {ViewDirectionMode::kRadialAway,
-                     ViewDirectionMode::kForward,
-                     ViewDirectionMode::kRadialTowards,
-                     ViewDirectionMode::kTargetPoint},
-                    "view direction mode");
+  return ViewDirectionModeNames().Parse(name);
 }
-SeedMode SeedModeFromString(const std::string& name) {
-  return FromString(name, {SeedMode::kPerSnippet, SeedMode::kSharedShell}, "seed mode");
-}
+SeedMode SeedModeFromString(const std::string& name) { return SeedModeNames().Parse(name); }
 
 bool CandidateOptions::Check(std::string* error) const {
   auto fail = [error](const std::string& field, double value, const std::string& rule) {

@@ -10,6 +10,7 @@
 #include "geometry/mesh_raycaster.h"
 #include "geometry/rigid3d.h"
 #include "oracle/candidate_rules.h"
+#include "util/enum_names.h"
 
 namespace nbv::oracle {
 
@@ -18,6 +19,10 @@ enum class ViewDirectionMode { kRadialAway, kForward, kRadialTowards, kTargetPoi
 // kPerSnippet: seed derived from (seed, scene id, snippet id). kSharedShell: every snippet reuses
 // one shell drawn from `seed` (what the original does by re-seeding with 0 on every call).
 enum class SeedMode { kPerSnippet, kSharedShell };
+// The one name table of each (used by ToString, the FromString parsers and the parameters).
+const EnumNames<SamplingStrategy>& SamplingStrategyNames();
+const EnumNames<ViewDirectionMode>& ViewDirectionModeNames();
+const EnumNames<SeedMode>& SeedModeNames();
 std::string ToString(SamplingStrategy value);
 std::string ToString(ViewDirectionMode value);
 std::string ToString(SeedMode value);

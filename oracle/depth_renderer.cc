@@ -10,15 +10,18 @@
 
 namespace nbv::oracle {
 
-std::string ToString(CandidateCameraModel model) {
-  return model == CandidateCameraModel::kPinhole ? "pinhole" : "fisheye624";
+const EnumNames<CandidateCameraModel>& CandidateCameraModelNames() {
+  static const EnumNames<CandidateCameraModel> kNames(
+      "candidate camera model",
+      {{CandidateCameraModel::kPinhole, "pinhole"},
+       {CandidateCameraModel::kFisheye624, "fisheye624"}});
+  return kNames;
 }
 
+std::string ToString(CandidateCameraModel model) { return CandidateCameraModelNames().Name(model); }
+
 CandidateCameraModel CandidateCameraModelFromString(const std::string& name) {
-  if (name == "pinhole") return CandidateCameraModel::kPinhole;
-  if (name == "fisheye624") return CandidateCameraModel::kFisheye624;
-  throw ConfigError("unknown candidate camera model '" + name +
-                    "'; expected pinhole or fisheye624");
+  return CandidateCameraModelNames().Parse(name);
 }
 
 bool RenderOptions::Check(std::string* error) const {

@@ -9,6 +9,7 @@
 #include "geometry/camera_model.h"
 #include "geometry/mesh_raycaster.h"
 #include "geometry/rigid3d.h"
+#include "util/enum_names.h"
 
 namespace nbv::oracle {
 
@@ -16,6 +17,7 @@ enum class CandidateCameraModel {
   kPinhole,     // the original's: RGB focal length and principal point, distortion dropped
   kFisheye624,  // the exact RGB fisheye at the same resolution
 };
+const EnumNames<CandidateCameraModel>& CandidateCameraModelNames();
 std::string ToString(CandidateCameraModel model);
 CandidateCameraModel CandidateCameraModelFromString(const std::string& name);
 

@@ -44,7 +44,8 @@ void WriteLabelFigures(const std::string& directory,
   view.DrawCamera(labels.candidate_set.T_world_reference, {0, 0, 0}, 0.5);
   view.DrawText("scene " + snippet.scene_id + " snippet " + std::to_string(snippet.index) + ": " +
                     std::to_string(labels.candidates.size()) + " candidates kept of " +
-                    std::to_string(labels.candidate_set.shell.size()) + " (" + labels.reason + ")",
+                    std::to_string(labels.candidate_set.shell.size()) + " (" +
+                    ToString(labels.reason) + ")",
                 0);
   view.Save(prefix + "topview_" + id + ".png");
   if (labels.candidates.empty()) return;

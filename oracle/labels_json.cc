@@ -47,7 +47,7 @@ std::string SnippetLabelsJsonLine(const SnippetLabels& labels,
   line["scene_id"] = labels.scene_id;
   line["snippet_id"] = labels.snippet_index;
   line["valid"] = labels.valid;
-  line["reason"] = labels.reason;
+  line["reason"] = ToString(labels.reason);
   line["num_semidense_points"] = labels.num_semidense_points;
   if (!snippet.T_world_rig.empty()) {
     line["reference_pose"] = {
@@ -83,7 +83,7 @@ std::string SnippetLabelsJsonLine(const SnippetLabels& labels,
     candidates.push_back({{"shell_index", candidate.shell_index},
                           {"T_world_cam", MatrixJson(candidate.T_world_cam)},
                           {"valid", candidate.valid},
-                          {"reason", candidate.reason},
+                          {"reason", ToString(candidate.reason)},
                           {"rri", candidate.rri},
                           {"after", TermsJson(candidate.after)},
                           {"num_points", candidate.num_points},

@@ -55,6 +55,23 @@ OracleLabeler::OracleLabeler(const geometry::TriangleMesh& mesh,
 
 OracleLabeler::~OracleLabeler() = default;
 
+const EnumNames<LabelStatus>& LabelStatusNames() {
+  static const EnumNames<LabelStatus> kNames(
+      "label status",
+      {{LabelStatus::kOk, "ok"},
+       {LabelStatus::kNoFrames, "no_frames"},
+       {LabelStatus::kNonFiniteInput, "non_finite_input"},
+       {LabelStatus::kNoSemidensePoints, "no_semidense_points"},
+       {LabelStatus::kNoValidCandidates, "no_valid_candidates"},
+       {LabelStatus::kEmptyCrop, "empty_crop"},
+       {LabelStatus::kNoCandidatesGenerated, "no_candidates_generated"},
+       {LabelStatus::kNoHits, "no_hits"},
+       {LabelStatus::kNonFinite, "non_finite"}});
+  return kNames;
+}
+
+std::string ToString(LabelStatus status) { return LabelStatusNames().Name(status); }
+
 SnippetLabels OracleLabeler::Label(const aria::Snippet& snippet) const {
   return LabelImpl(snippet, nullptr);
 }
@@ -71,15 +88,15 @@ SnippetLabels OracleLabeler::LabelImpl(const aria::Snippet& snippet,
   labels.scene_id = snippet.scene_id;
   labels.snippet_index = snippet.index;
   labels.num_semidense_points = static_cast<int>(snippet.num_points());
-  auto invalid = [&](const std::string& reason) {
+  auto invalid = [&](LabelStatus reason) {
     labels.valid = false;
     labels.reason = reason;
     labels.times.total_ms = MillisecondsSince(start);
     return labels;
   };
-  if (snippet.T_world_rig.empty()) return invalid("no frames");
-  if (!AllFinite(snippet)) return invalid("non_finite_input");
-  if (snippet.points_world.empty()) return invalid("no_semidense_points");
+  if (snippet.T_world_rig.empty()) return invalid(LabelStatus::kNoFrames);
+  if (!AllFinite(snippet)) return invalid(LabelStatus::kNonFiniteInput);
+  if (snippet.points_world.empty()) return invalid(LabelStatus::kNoSemidensePoints);
 
   Clock::time_point stage = Clock::now();
   labels.candidate_set = candidates != nullptr ? *candidates
@@ -90,7 +107,7 @@ SnippetLabels OracleLabeler::LabelImpl(const aria::Snippet& snippet,
                                                                     *raycaster_,
                                                                     options_.candidates);
   labels.times.candidates_ms = MillisecondsSince(stage);
-  if (labels.candidate_set.kept.empty()) return invalid("no_valid_candidates");
+  if (labels.candidate_set.kept.empty()) return invalid(LabelStatus::kNoValidCandidates);
 
   stage = Clock::now();
   std::vector<geometry::Rigid3d> poses;
@@ -112,7 +129,7 @@ SnippetLabels OracleLabeler::LabelImpl(const aria::Snippet& snippet,
   labels.scoring_box = box;
   const CroppedMesh crop = CropMesh(mesh_, box);
   labels.crop_faces = static_cast<int>(crop.mesh.num_faces());
-  if (crop.mesh.num_faces() == 0) return invalid("empty_crop");
+  if (crop.mesh.num_faces() == 0) return invalid(LabelStatus::kEmptyCrop);
 
   const RriScorer scorer(crop, snippet.points_world, options_.num_threads);
   labels.before = scorer.before();
@@ -144,13 +161,13 @@ SnippetLabels OracleLabeler::LabelImpl(const aria::Snippet& snippet,
         scorer.Combine(render.points_world.size(), accuracy_sums[c], completeness_sums[c]);
     label.rri = RelativeReconstructionImprovement(labels.before.chamfer(), label.after.chamfer());
     label.valid = std::isfinite(label.rri) && label.num_points > 0;
-    label.reason = label.num_points == 0      ? "no_hits"
-                   : std::isfinite(label.rri) ? "ok"
-                                              : "non_finite";
+    label.reason = label.num_points == 0      ? LabelStatus::kNoHits
+                   : std::isfinite(label.rri) ? LabelStatus::kOk
+                                              : LabelStatus::kNonFinite;
   }
 
   labels.valid = true;
-  labels.reason = "ok";
+  labels.reason = LabelStatus::kOk;
   labels.times.total_ms = MillisecondsSince(start);
   return labels;
 }

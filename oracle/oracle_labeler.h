@@ -11,6 +11,7 @@
 #include "oracle/candidate_generator.h"
 #include "oracle/depth_renderer.h"
 #include "oracle/rri_scorer.h"
+#include "util/enum_names.h"
 
 namespace nbv::oracle {
 
@@ -25,13 +26,31 @@ struct OracleOptions {
   bool Check(std::string* error) const;
 };
 
+// Why a snippet or a candidate has no usable label (kOk when it has one). Label files, stores and
+// messages carry the names of LabelStatusNames(): ok, no_frames, non_finite_input,
+// no_semidense_points, no_valid_candidates, empty_crop, no_candidates_generated (snippet), no_hits,
+// non_finite (candidate).
+enum class LabelStatus {
+  kOk,
+  kNoFrames,
+  kNonFiniteInput,
+  kNoSemidensePoints,
+  kNoValidCandidates,
+  kEmptyCrop,
+  kNoCandidatesGenerated,
+  kNoHits,
+  kNonFinite,
+};
+const EnumNames<LabelStatus>& LabelStatusNames();
+std::string ToString(LabelStatus status);
+
 // Oracle outcome for one candidate.
 struct CandidateLabel {
   int shell_index = 0;
   geometry::Rigid3d T_world_cam;  // RDF camera frame (x right, y down, z forward)
   bool valid = false;
-  std::string reason;  // "ok", or why the label is not usable ("no_hits", "non_finite")
-  ChamferTerms after;  // CD terms of P_t u P_q
+  LabelStatus reason = LabelStatus::kOk;  // kOk, or why not usable (kNoHits, kNonFinite)
+  ChamferTerms after;                     // CD terms of P_t u P_q
   double rri = 0.0;
   int num_points = 0;      // |P_q|
   double hit_ratio = 0.0;  // valid pixels / camera pixels
@@ -47,9 +66,9 @@ struct SnippetLabels {
   std::string scene_id;
   int snippet_index = 0;
   bool valid = false;
-  std::string reason;          // "ok", or why the snippet has no labels
-  CandidateSet candidate_set;  // the whole shell with rejection reasons
-  ChamferTerms before;         // CD terms of P_t
+  LabelStatus reason = LabelStatus::kOk;  // kOk, or why the snippet has no labels
+  CandidateSet candidate_set;             // the whole shell with rejection reasons
+  ChamferTerms before;                    // CD terms of P_t
   int num_semidense_points = 0;
   int crop_faces = 0;
   Eigen::AlignedBox3d scoring_box;

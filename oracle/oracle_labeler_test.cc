@@ -27,7 +27,7 @@ TEST_CASE("OracleLabeler: labels a synthetic snippet, identically for 1 and 2 th
   const SnippetLabels a = single.Label(snippet);
   const SnippetLabels b = dual.Label(snippet);
   REQUIRE(a.valid);
-  CHECK(a.reason == "ok");
+  CHECK(a.reason == LabelStatus::kOk);
   CHECK(SnippetLabelsJsonLine(a, snippet, single.camera()) ==
         SnippetLabelsJsonLine(b, snippet, dual.camera()));
   CHECK(a.candidate_set.shell.size() == 120);
@@ -52,14 +52,14 @@ TEST_CASE("OracleLabeler: bad snippets are reported, not thrown", "[oracle]") {
   aria::Snippet snippet = aria::Snippetizer(scene, aria::SnippetOptions{}).Make(0);
   aria::Snippet empty = snippet;
   empty.points_world.clear();
-  CHECK(labeler.Label(empty).reason == "no_semidense_points");
+  CHECK(labeler.Label(empty).reason == LabelStatus::kNoSemidensePoints);
   aria::Snippet broken = snippet;
   broken.points_world[0].x() = NAN;
-  CHECK(labeler.Label(broken).reason == "non_finite_input");
+  CHECK(labeler.Label(broken).reason == LabelStatus::kNonFiniteInput);
   aria::Snippet outside = snippet;
   outside.occupancy_bounds =
       Eigen::AlignedBox3d(Eigen::Vector3d::Constant(500), Eigen::Vector3d::Constant(501));
-  CHECK(labeler.Label(outside).reason == "no_valid_candidates");
+  CHECK(labeler.Label(outside).reason == LabelStatus::kNoValidCandidates);
   CHECK_FALSE(labeler.Label(outside).valid);
 }
 

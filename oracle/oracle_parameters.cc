@@ -21,22 +21,14 @@ void RegisterParameters(OracleOptions* oracle, MeshOptions* mesh, ParameterSet* 
   p->Add("candidates.min_elevation_deg", &c->min_elevation_deg, "theta_min, deg");
   p->Add("candidates.max_elevation_deg", &c->max_elevation_deg, "theta_max, deg");
   p->Add("candidates.azimuth_span_deg", &c->azimuth_span_deg, "psi_span (total), deg");
-  p->AddText(
-      "candidates.sampling",
-      [c] { return ToString(c->sampling); },
-      [c](const std::string& v) { c->sampling = SamplingStrategyFromString(v); },
-      {"uniform_sphere", "forward_powerspherical"},
-      "direction distribution");
+  p->AddEnum(
+      "candidates.sampling", &c->sampling, SamplingStrategyNames(), "direction distribution");
   p->Add("candidates.kappa", &c->kappa, "Power Spherical concentration");
   p->Add("candidates.align_to_gravity",
          &c->align_to_gravity,
          "sample in the gravity-aligned reference frame");
-  p->AddText(
-      "candidates.view_mode",
-      [c] { return ToString(c->view_mode); },
-      [c](const std::string& v) { c->view_mode = ViewDirectionModeFromString(v); },
-      {"radial_away", "forward_rig", "radial_towards", "target_point"},
-      "base view direction");
+  p->AddEnum(
+      "candidates.view_mode", &c->view_mode, ViewDirectionModeNames(), "base view direction");
   p->Add("candidates.target_point_world.x",
          &c->target_point_world.x(),
          "target_point mode: world x, m");
@@ -63,20 +55,17 @@ void RegisterParameters(OracleOptions* oracle, MeshOptions* mesh, ParameterSet* 
   p->Add("candidates.path_samples", &c->path_samples, "samples on the path, both ends included");
   p->Add("candidates.path_clearance_m", &c->path_clearance_m, "clearance of every path sample, m");
   p->Add("candidates.seed", &c->seed, "base seed of the candidate shells");
-  p->AddText(
+  p->AddEnum(
       "candidates.seed_mode",
-      [c] { return ToString(c->seed_mode); },
-      [c](const std::string& v) { c->seed_mode = SeedModeFromString(v); },
-      {"per_snippet", "shared_shell"},
+      &c->seed_mode,
+      SeedModeNames(),
       "per_snippet: seed from (seed, scene, snippet); shared_shell: one shell for all (original)");
 
   RenderOptions* r = &oracle->render;
-  p->AddText(
-      "render.camera_model",
-      [r] { return ToString(r->camera_model); },
-      [r](const std::string& v) { r->camera_model = CandidateCameraModelFromString(v); },
-      {"pinhole", "fisheye624"},
-      "candidate camera: pinhole (original, distortion dropped) or fisheye624 (exact)");
+  p->AddEnum("render.camera_model",
+             &r->camera_model,
+             CandidateCameraModelNames(),
+             "candidate camera: pinhole (original, distortion dropped) or fisheye624 (exact)");
   p->Add("render.template_width_px",
          &r->template_width_px,
          "RGB calibration first rescaled to this width, px");

@@ -10,13 +10,15 @@
 
 namespace nbv::store {
 
-std::string ToString(SplitLevel level) { return level == SplitLevel::kScene ? "scene" : "snippet"; }
-
-SplitLevel SplitLevelFromString(const std::string& name) {
-  if (name == "scene") return SplitLevel::kScene;
-  if (name == "snippet") return SplitLevel::kSnippet;
-  throw ConfigError("unknown split level '" + name + "'; expected scene or snippet");
+const EnumNames<SplitLevel>& SplitLevelNames() {
+  static const EnumNames<SplitLevel> kNames(
+      "split level", {{SplitLevel::kScene, "scene"}, {SplitLevel::kSnippet, "snippet"}});
+  return kNames;
 }
+
+std::string ToString(SplitLevel level) { return SplitLevelNames().Name(level); }
+
+SplitLevel SplitLevelFromString(const std::string& name) { return SplitLevelNames().Parse(name); }
 
 bool StoreOptions::Check(std::string* error) const {
   if (samples_per_shard < 1) {
@@ -34,11 +36,10 @@ bool StoreOptions::Check(std::string* error) const {
 
 void RegisterParameters(StoreOptions* o, ParameterSet* p) {
   p->Add("store.samples_per_shard", &o->samples_per_shard, "samples per tar shard");
-  p->AddText(
+  p->AddEnum(
       "store.split_level",
-      [o] { return ToString(o->split_level); },
-      [o](const std::string& v) { o->split_level = SplitLevelFromString(v); },
-      {"scene", "snippet"},
+      &o->split_level,
+      SplitLevelNames(),
       "scene: scene-disjoint splits (default); snippet: per-sample, as the original (leaky)");
   p->Add("store.train_fraction", &o->train_fraction, "fraction of scenes (or samples) in train");
   p->Add("store.val_fraction", &o->val_fraction, "fraction in val; the rest is test");

@@ -10,6 +10,7 @@
 namespace nbv::store {
 
 enum class SplitLevel { kScene, kSnippet };
+const EnumNames<SplitLevel>& SplitLevelNames();
 std::string ToString(SplitLevel level);
 SplitLevel SplitLevelFromString(const std::string& name);  // throws ConfigError
 

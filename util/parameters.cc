@@ -138,6 +138,8 @@ void ParameterSet::Apply(const std::string& key,
     it->second.set(value);
   } catch (const std::invalid_argument& error) {
     throw ConfigError(where + ": parameter '" + key + "': " + error.what());
+  } catch (const ConfigError& error) {
+    throw ConfigError(where + ": parameter '" + key + "': " + error.what());
   }
 }
 

@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "util/enum_names.h"
+
 namespace nbv {
 
 // The one parameter loader of the project (COLMAP's OptionManager in spirit). A tool or component
@@ -27,6 +29,20 @@ class ParameterSet {
                std::function<void(const std::string&)> set,
                const std::vector<std::string>& choices,
                const std::string& help);
+
+  // An enum through its one name table (util/enum_names.h); `names` must outlive the set.
+  template <typename Enum>
+  void AddEnum(const std::string& key,
+               Enum* value,
+               const EnumNames<Enum>& names,
+               const std::string& help) {
+    AddText(
+        key,
+        [value, &names] { return names.Name(*value); },
+        [value, &names](const std::string& text) { *value = names.Parse(text); },
+        names.Names(),
+        help);
+  }
 
   // Applies a YAML file. Throws ConfigError("<file>:<line>: unknown parameter 'x'") etc.
   void LoadYaml(const std::string& path);

@@ -69,11 +69,16 @@ torch::Tensor CoralLoss(const torch::Tensor& logits, const torch::Tensor& labels
   return ThresholdLossPerSample(logits, labels, ThresholdLoss::kCoral).mean();
 }
 
+const EnumNames<ThresholdLoss>& ThresholdLossNames() {
+  static const EnumNames<ThresholdLoss> kNames("threshold loss",
+                                               {{ThresholdLoss::kCoral, "coral"},
+                                                {ThresholdLoss::kBalancedBce, "balanced_bce"},
+                                                {ThresholdLoss::kFocal, "focal"}});
+  return kNames;
+}
+
 ThresholdLoss ThresholdLossFromName(const std::string& name) {
-  if (name == "coral") return ThresholdLoss::kCoral;
-  if (name == "balanced_bce") return ThresholdLoss::kBalancedBce;
-  if (name == "focal") return ThresholdLoss::kFocal;
-  throw ConfigError("unknown threshold loss '" + name + "' (coral | balanced_bce | focal)");
+  return ThresholdLossNames().Parse(name);
 }
 
 torch::Tensor ThresholdLossPerSample(const torch::Tensor& logits,

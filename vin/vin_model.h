@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "util/enum_names.h"
+
 namespace nbv::vin {
 
 // VIN v3 configuration (paper VII and the original's R2026-01-27 run; defaults give the paper's
@@ -68,7 +70,8 @@ torch::Tensor CoralLoss(const torch::Tensor& logits, const torch::Tensor& labels
 // and focal (eq. 60, alpha_k = 1 - pi_k), both means over thresholds. pi_k = P(y > k) are the train
 // priors ([K-1]); CORAL does not use them.
 enum class ThresholdLoss { kCoral, kBalancedBce, kFocal };
-ThresholdLoss ThresholdLossFromName(const std::string& name);  // coral | balanced_bce | focal
+const EnumNames<ThresholdLoss>& ThresholdLossNames();  // coral | balanced_bce | focal
+ThresholdLoss ThresholdLossFromName(const std::string& name);
 torch::Tensor ThresholdLossPerSample(const torch::Tensor& logits,
                                      const torch::Tensor& labels,
                                      ThresholdLoss kind,

@@ -83,8 +83,7 @@ TEST_CASE("Threshold losses: balanced BCE and focal weight rare thresholds up, a
         ThresholdLossPerSample(confident, y0, ThresholdLoss::kCoral).item<double>() / 3);
   CHECK_THROWS(ThresholdLossPerSample(zero, labels, ThresholdLoss::kFocal));  // priors required
   CHECK(ThresholdLossFromName("balanced_bce") == ThresholdLoss::kBalancedBce);
-  CHECK_THROWS_WITH(ThresholdLossFromName("hinge"),
-                    Catch::Contains("coral | balanced_bce | focal"));
+  CHECK_THROWS_WITH(ThresholdLossFromName("hinge"), Catch::Contains("coral, balanced_bce, focal"));
 }
 
 TEST_CASE("Monotone bin values start at the bin means, stay ordered and decode the expected RRI",

@@ -59,11 +59,6 @@ bool TrainOptions::Check(std::string* error) const {
   if (snippets_per_step < 1) return fail("snippets_per_step; violated: >= 1");
   if (!(learning_rate > 0)) return fail("learning_rate; violated: > 0");
   if (num_classes < 3) return fail("num_classes; violated: >= 3");
-  try {
-    ThresholdLossFromName(loss);
-  } catch (const ConfigError& bad) {
-    return fail(std::string("loss; violated: ") + bad.what());
-  }
   if (aux_weight < 0 || aux_min_weight < 0 || !(aux_decay > 0 && aux_decay <= 1)) {
     return fail("aux_weight, aux_min_weight, aux_decay; violated: weights >= 0, 0 < decay <= 1");
   }
@@ -95,7 +90,7 @@ void RegisterTrainOptions(TrainOptions* o, ParameterSet* p) {
   p->Add("early_stopping_patience",
          &o->early_stopping_patience,
          "epochs without a better validation loss before stopping");
-  p->Add("loss", &o->loss, "threshold loss: coral | balanced_bce | focal");
+  p->AddEnum("loss", &o->loss, ThresholdLossNames(), "threshold loss");
   p->Add("focal_gamma", &o->focal_gamma, "focal loss exponent");
   p->Add("aux_weight",
          &o->aux_weight,
@@ -312,8 +307,7 @@ std::vector<EpochMetrics> Train(const store::StoreReader& reader,
       for (int k = 0; k + 1 < K; ++k) named.value()[k] = std::log(priors[k] / (1 - priors[k]));
     }
   }
-  const Objective objective{
-      ThresholdLossFromName(options.loss), torch::tensor(priors), options.focal_gamma};
+  const Objective objective{options.loss, torch::tensor(priors), options.focal_gamma};
 
   std::vector<torch::Tensor> parameters = model->parameters();
   for (const torch::Tensor& p : bin_values->parameters()) parameters.push_back(p);

@@ -46,7 +46,7 @@ struct TrainOptions {
   bool shuffle_candidates = true;
   int early_stopping_patience = 15;  // epochs without a better validation loss
   // Threshold loss (paper VIII-D): coral | balanced_bce | focal.
-  std::string loss = "coral";
+  ThresholdLoss loss = ThresholdLoss::kCoral;
   double focal_gamma = 2.0;
   // Auxiliary Huber loss on the expected RRI (eq. 47, 56, 71): weight max(w0 gamma^t, w_min); 0:
   // off.

@@ -93,7 +93,7 @@ TEST_CASE("VIN training: a short run on a tiny store lowers the loss and writes 
   // Focal loss with the auxiliary Huber term trains too and learns the bin values.
   TrainOptions focal = options;
   focal.epochs = 3;
-  focal.loss = "focal";
+  focal.loss = ThresholdLoss::kFocal;
   focal.aux_weight = 10;
   const std::vector<EpochMetrics> focal_history = Train(reader, focal, dir.File("focal_run"));
   REQUIRE(focal_history.size() == 3);
@@ -101,8 +101,11 @@ TEST_CASE("VIN training: a short run on a tiny store lowers the loss and writes 
   CHECK(focal_history[0].val_aux_huber > 0.0);
   CHECK(std::isfinite(focal_history.back().val_loss));
   TrainOptions bad = options;
-  bad.loss = "hinge";
-  CHECK_THROWS_WITH(Train(reader, bad, dir.File("bad_run")), Catch::Contains("loss"));
+  bad.epochs = 0;
+  CHECK_THROWS_WITH(Train(reader, bad, dir.File("bad_run")), Catch::Contains("epochs"));
+  ParameterSet parameters;  // a loss name outside the one table is refused by the loader
+  RegisterTrainOptions(&bad, &parameters);
+  CHECK_THROWS_WITH(parameters.Set("loss=hinge"), Catch::Contains("coral, balanced_bce, focal"));
 
   // A run whose config disagrees with its bins is refused with the file named.
   std::ofstream(dir.File("run/config.json")) << R"({"num_classes": 7})";

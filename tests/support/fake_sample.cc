@@ -30,7 +30,7 @@ FakeLabeledSnippet MakeFakeLabeledSnippet(const std::string& scene_id, int snipp
   l.scene_id = scene_id;
   l.snippet_index = snippet_index;
   l.valid = true;
-  l.reason = "ok";
+  l.reason = oracle::LabelStatus::kOk;
   l.num_semidense_points = points;
   l.before = {0.01, 1.5, points};
   l.candidate_set.T_world_reference = s.T_world_rig.back();
@@ -52,7 +52,7 @@ FakeLabeledSnippet MakeFakeLabeledSnippet(const std::string& scene_id, int snipp
     label.shell_index = 2 * c;
     label.T_world_cam = candidate.T_world_cam;
     label.valid = c % 4 != 3;
-    label.reason = label.valid ? "ok" : "no_hits";
+    label.reason = label.valid ? oracle::LabelStatus::kOk : oracle::LabelStatus::kNoHits;
     label.rri = rng.Uniform(0, 0.8);
     label.after = {0.009, 1.5 * (1 - label.rri), points + 40};
     label.num_points = 40;
