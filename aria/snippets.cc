@@ -9,6 +9,7 @@
 #include <unordered_map>
 
 #include "util/errors.h"
+#include "util/options_check.h"
 
 namespace nbv::aria {
 namespace {
@@ -30,21 +31,22 @@ struct ExactPointEqual {
 }  // namespace
 
 bool SnippetOptions::Check(std::string* error) const {
-  auto fail = [error](const std::string& field, double value, const std::string& rule) {
-    *error = "SnippetOptions::" + field + " = " + std::to_string(value) + "; violated: " + rule;
-    return false;
-  };
-  if (frames_per_snippet < 2)
-    return fail("frames_per_snippet", frames_per_snippet, "frames_per_snippet >= 2");
-  if (stride_frames < 1) return fail("stride_frames", stride_frames, "stride_frames >= 1");
-  if (!(frame_rate_hz > 0)) return fail("frame_rate_hz", frame_rate_hz, "frame_rate_hz > 0");
-  if (!(observation_tolerance_s >= 0)) {
-    return fail("observation_tolerance_s", observation_tolerance_s, "observation_tolerance_s >= 0");
-  }
-  if (!(frustum_max_distance_m > 0)) {
-    return fail("frustum_max_distance_m", frustum_max_distance_m, "frustum_max_distance_m > 0");
-  }
-  return true;
+  return OptionsCheck("SnippetOptions", error)
+      .Require(frames_per_snippet >= 2,
+               "frames_per_snippet",
+               "frames_per_snippet >= 2",
+               frames_per_snippet)
+      .Require(stride_frames >= 1, "stride_frames", "stride_frames >= 1", stride_frames)
+      .Require(frame_rate_hz > 0, "frame_rate_hz", "frame_rate_hz > 0", frame_rate_hz)
+      .Require(observation_tolerance_s >= 0,
+               "observation_tolerance_s",
+               "observation_tolerance_s >= 0",
+               observation_tolerance_s)
+      .Require(frustum_max_distance_m > 0,
+               "frustum_max_distance_m",
+               "frustum_max_distance_m > 0",
+               frustum_max_distance_m)
+      .ok();
 }
 
 void RegisterParameters(const std::string& prefix, SnippetOptions* o, ParameterSet* p) {

@@ -6,6 +6,7 @@
 
 #include "geometry/rig_frames.h"
 #include "util/errors.h"
+#include "util/options_check.h"
 #include "util/random.h"
 
 namespace nbv::oracle {
@@ -96,39 +97,50 @@ ViewDirectionMode ViewDirectionModeFromString(const std::string& name) {
 SeedMode SeedModeFromString(const std::string& name) { return SeedModeNames().Parse(name); }
 
 bool CandidateOptions::Check(std::string* error) const {
-  auto fail = [error](const std::string& field, double value, const std::string& rule) {
-    *error = "CandidateOptions::" + field + " = " + std::to_string(value) + "; violated: " + rule;
-    return false;
-  };
-  if (num_candidates < 1) return fail("num_candidates", num_candidates, "num_candidates >= 1");
-  if (!(oversample_factor >= 1.0))
-    return fail("oversample_factor", oversample_factor, "oversample_factor >= 1");
-  if (!(min_radius_m > 0)) return fail("min_radius_m", min_radius_m, "min_radius_m > 0");
-  if (!(max_radius_m >= min_radius_m))
-    return fail("max_radius_m", max_radius_m, "max_radius_m >= min_radius_m");
-  if (!(min_elevation_deg >= -90 && min_elevation_deg <= max_elevation_deg)) {
-    return fail(
-        "min_elevation_deg", min_elevation_deg, "-90 <= min_elevation_deg <= max_elevation_deg");
-  }
-  if (!(max_elevation_deg <= 90))
-    return fail("max_elevation_deg", max_elevation_deg, "max_elevation_deg <= 90");
-  if (!(azimuth_span_deg > 0 && azimuth_span_deg <= 360)) {
-    return fail("azimuth_span_deg", azimuth_span_deg, "0 < azimuth_span_deg <= 360");
-  }
-  if (!(kappa >= 0)) return fail("kappa", kappa, "kappa >= 0");
-  if (!(yaw_jitter_deg >= 0 && yaw_jitter_deg <= 180))
-    return fail("yaw_jitter_deg", yaw_jitter_deg, "0 <= yaw <= 180");
-  if (!(pitch_jitter_deg >= 0 && pitch_jitter_deg <= 90)) {
-    return fail("pitch_jitter_deg", pitch_jitter_deg, "0 <= pitch <= 90");
-  }
-  if (!(roll_jitter_deg >= 0 && roll_jitter_deg <= 180))
-    return fail("roll_jitter_deg", roll_jitter_deg, "0 <= roll <= 180");
-  if (!(min_distance_to_mesh_m >= 0))
-    return fail("min_distance_to_mesh_m", min_distance_to_mesh_m, ">= 0");
-  if (path_samples < 2) return fail("path_samples", path_samples, "path_samples >= 2");
-  if (!(path_clearance_m >= 0))
-    return fail("path_clearance_m", path_clearance_m, "path_clearance_m >= 0");
-  return true;
+  OptionsCheck check("CandidateOptions", error);
+  check.Require(num_candidates >= 1, "num_candidates", "num_candidates >= 1", num_candidates)
+      .Require(oversample_factor >= 1.0,
+               "oversample_factor",
+               "oversample_factor >= 1",
+               oversample_factor)
+      .Require(min_radius_m > 0, "min_radius_m", "min_radius_m > 0", min_radius_m)
+      .Require(max_radius_m >= min_radius_m,
+               "max_radius_m",
+               "max_radius_m >= min_radius_m",
+               max_radius_m)
+      .Require(min_elevation_deg >= -90 && min_elevation_deg <= max_elevation_deg,
+               "min_elevation_deg",
+               "-90 <= min_elevation_deg <= max_elevation_deg",
+               min_elevation_deg)
+      .Require(max_elevation_deg <= 90,
+               "max_elevation_deg",
+               "max_elevation_deg <= 90",
+               max_elevation_deg)
+      .Require(azimuth_span_deg > 0 && azimuth_span_deg <= 360,
+               "azimuth_span_deg",
+               "0 < azimuth_span_deg <= 360",
+               azimuth_span_deg)
+      .Require(kappa >= 0, "kappa", "kappa >= 0", kappa)
+      .Require(yaw_jitter_deg >= 0 && yaw_jitter_deg <= 180,
+               "yaw_jitter_deg",
+               "0 <= yaw <= 180",
+               yaw_jitter_deg)
+      .Require(pitch_jitter_deg >= 0 && pitch_jitter_deg <= 90,
+               "pitch_jitter_deg",
+               "0 <= pitch <= 90",
+               pitch_jitter_deg)
+      .Require(roll_jitter_deg >= 0 && roll_jitter_deg <= 180,
+               "roll_jitter_deg",
+               "0 <= roll <= 180",
+               roll_jitter_deg)
+      .Require(min_distance_to_mesh_m >= 0,
+               "min_distance_to_mesh_m",
+               "min_distance_to_mesh_m >= 0",
+               min_distance_to_mesh_m)
+      .Require(path_samples >= 2, "path_samples", "path_samples >= 2", path_samples)
+      .Require(
+          path_clearance_m >= 0, "path_clearance_m", "path_clearance_m >= 0", path_clearance_m);
+  return check.ok();
 }
 
 int CandidateSet::count(RejectionReason reason) const {

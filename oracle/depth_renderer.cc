@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "util/errors.h"
+#include "util/options_check.h"
 #include "util/parallel.h"
 
 namespace nbv::oracle {
@@ -25,17 +26,23 @@ CandidateCameraModel CandidateCameraModelFromString(const std::string& name) {
 }
 
 bool RenderOptions::Check(std::string* error) const {
-  auto fail = [error](const std::string& text) {
-    *error = "RenderOptions::" + text;
-    return false;
-  };
-  if (template_width_px < 1) return fail("template_width_px; violated: template_width_px >= 1");
-  if (!(resolution_scale > 0 && resolution_scale <= 4))
-    return fail("resolution_scale; violated: 0 < s <= 4");
-  if (!(z_near_m > 0 && z_far_m > z_near_m))
-    return fail("z_near_m, z_far_m; violated: 0 < z_near_m < z_far_m");
-  if (backprojection_stride < 1) return fail("backprojection_stride; violated: >= 1");
-  return true;
+  return OptionsCheck("RenderOptions", error)
+      .Require(
+          template_width_px >= 1, "template_width_px", "template_width_px >= 1", template_width_px)
+      .Require(resolution_scale > 0 && resolution_scale <= 4,
+               "resolution_scale",
+               "0 < s <= 4",
+               resolution_scale)
+      .Require(z_near_m > 0 && z_far_m > z_near_m,
+               "z_near_m, z_far_m",
+               "0 < z_near_m < z_far_m",
+               z_near_m,
+               z_far_m)
+      .Require(backprojection_stride >= 1,
+               "backprojection_stride",
+               "backprojection_stride >= 1",
+               backprojection_stride)
+      .ok();
 }
 
 geometry::CameraModel CandidateCamera(const geometry::CameraCalibration& rgb,

@@ -6,6 +6,7 @@
 #include <filesystem>
 
 #include "geometry/ply_io.h"
+#include "util/options_check.h"
 #include "util/sha256.h"
 
 namespace nbv::oracle {
@@ -25,12 +26,9 @@ std::string DefaultCacheDir() {
 }  // namespace
 
 bool MeshOptions::Check(std::string* error) const {
-  if (!(keep_ratio > 0 && keep_ratio <= 1)) {
-    *error = "MeshOptions::keep_ratio = " + std::to_string(keep_ratio) +
-             "; violated: 0 < keep_ratio <= 1";
-    return false;
-  }
-  return true;
+  return OptionsCheck("MeshOptions", error)
+      .Require(keep_ratio > 0 && keep_ratio <= 1, "keep_ratio", "0 < keep_ratio <= 1", keep_ratio)
+      .ok();
 }
 
 PreparedMesh PrepareMesh(const std::string& path, const MeshOptions& options) {

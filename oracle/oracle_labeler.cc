@@ -6,6 +6,7 @@
 
 #include "oracle/mesh_crop.h"
 #include "util/errors.h"
+#include "util/options_check.h"
 #include "util/parallel.h"
 
 namespace nbv::oracle {
@@ -31,17 +32,10 @@ bool AllFinite(const aria::Snippet& snippet) {
 
 bool OracleOptions::Check(std::string* error) const {
   if (!candidates.Check(error) || !render.Check(error)) return false;
-  if (!(crop_margin_m >= 0)) {
-    *error = "OracleOptions::crop_margin_m = " + std::to_string(crop_margin_m) +
-             "; violated: crop_margin_m >= 0";
-    return false;
-  }
-  if (num_threads < 1) {
-    *error = "OracleOptions::num_threads = " + std::to_string(num_threads) +
-             "; violated: num_threads >= 1";
-    return false;
-  }
-  return true;
+  return OptionsCheck("OracleOptions", error)
+      .Require(crop_margin_m >= 0, "crop_margin_m", "crop_margin_m >= 0", crop_margin_m)
+      .Require(num_threads >= 1, "num_threads", "num_threads >= 1", num_threads)
+      .ok();
 }
 
 OracleLabeler::OracleLabeler(const geometry::TriangleMesh& mesh,

@@ -6,6 +6,7 @@
 #include <numeric>
 
 #include "util/errors.h"
+#include "util/options_check.h"
 
 namespace nbv::scene_gen {
 namespace {
@@ -85,28 +86,29 @@ double WallCoordinate(const Wall& wall, const Eigen::Vector2d& p) {
 }  // namespace
 
 bool FloorPlanOptions::Check(std::string* error) const {
-  auto fail = [error](const std::string& text) {
-    *error = "FloorPlanOptions::" + text;
-    return false;
-  };
-  if (num_rooms < 1 || num_rooms > 8)
-    return fail("num_rooms = " + std::to_string(num_rooms) + "; violated: 1 <= num_rooms <= 8");
-  if (!(min_room_side_m >= 2.0)) return fail("min_room_side_m; violated: min_room_side_m >= 2");
-  if (!(min_room_area_m2 >= min_room_side_m * min_room_side_m) ||
-      !(max_room_area_m2 >= min_room_area_m2)) {
-    return fail(
-        "min/max_room_area_m2; violated: min_room_side_m^2 <= min_room_area_m2 <= "
-        "max_room_area_m2");
-  }
-  if (!(wall_thickness_m > 0 && wall_thickness_m < 0.5))
-    return fail("wall_thickness_m; violated: 0 < t < 0.5");
-  if (!(min_wall_height_m >= door_height_m + 0.2) || !(max_wall_height_m >= min_wall_height_m)) {
-    return fail("min/max_wall_height_m; violated: door_height_m + 0.2 <= min <= max");
-  }
-  if (!(door_width_m >= 0.8 && door_width_m + 2 * kDoorMargin <= min_room_side_m)) {
-    return fail("door_width_m; violated: 0.8 <= door_width_m <= min_room_side_m - 1.3");
-  }
-  return true;
+  return OptionsCheck("FloorPlanOptions", error)
+      .Require(num_rooms >= 1 && num_rooms <= 8, "num_rooms", "1 <= num_rooms <= 8", num_rooms)
+      .Require(min_room_side_m >= 2.0, "min_room_side_m", "min_room_side_m >= 2", min_room_side_m)
+      .Require(min_room_area_m2 >= min_room_side_m * min_room_side_m &&
+                   max_room_area_m2 >= min_room_area_m2,
+               "min_room_area_m2, max_room_area_m2",
+               "min_room_side_m^2 <= min_room_area_m2 <= max_room_area_m2",
+               min_room_area_m2,
+               max_room_area_m2)
+      .Require(wall_thickness_m > 0 && wall_thickness_m < 0.5,
+               "wall_thickness_m",
+               "0 < t < 0.5",
+               wall_thickness_m)
+      .Require(min_wall_height_m >= door_height_m + 0.2 && max_wall_height_m >= min_wall_height_m,
+               "min_wall_height_m, max_wall_height_m",
+               "door_height_m + 0.2 <= min <= max",
+               min_wall_height_m,
+               max_wall_height_m)
+      .Require(door_width_m >= 0.8 && door_width_m + 2 * kDoorMargin <= min_room_side_m,
+               "door_width_m",
+               "0.8 <= door_width_m <= min_room_side_m - 1.3",
+               door_width_m)
+      .ok();
 }
 
 FloorPlan GenerateFloorPlan(const FloorPlanOptions& options, Rng* rng) {

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "util/errors.h"
+#include "util/options_check.h"
 
 namespace nbv::scene_gen {
 namespace {
@@ -72,20 +73,17 @@ std::vector<FurnitureKind> WallProgram(const std::string& kind, double clutter, 
 
 bool SceneLayoutOptions::Check(std::string* error) const {
   if (!floor_plan.Check(error)) return false;
-  if (!(furniture.max_edge_m > 0.005)) {
-    *error = "SceneLayoutOptions::furniture.max_edge_m; violated: max_edge_m > 0.005";
-    return false;
-  }
-  if (!(furniture.clutter >= 0 && furniture.clutter <= 4)) {
-    *error = "SceneLayoutOptions::furniture.clutter = " + std::to_string(furniture.clutter) +
-             "; violated: 0 <= clutter <= 4";
-    return false;
-  }
-  if (!(wall_max_edge_m > 0.05)) {
-    *error = "SceneLayoutOptions::wall_max_edge_m; violated: wall_max_edge_m > 0.05";
-    return false;
-  }
-  return true;
+  return OptionsCheck("SceneLayoutOptions", error)
+      .Require(furniture.max_edge_m > 0.005,
+               "furniture.max_edge_m",
+               "max_edge_m > 0.005",
+               furniture.max_edge_m)
+      .Require(furniture.clutter >= 0 && furniture.clutter <= 4,
+               "furniture.clutter",
+               "0 <= clutter <= 4",
+               furniture.clutter)
+      .Require(wall_max_edge_m > 0.05, "wall_max_edge_m", "wall_max_edge_m > 0.05", wall_max_edge_m)
+      .ok();
 }
 
 SceneGeometry BuildSceneGeometry(const SceneLayoutOptions& options, Rng* rng) {

@@ -6,6 +6,7 @@
 #include <tuple>
 
 #include "util/errors.h"
+#include "util/options_check.h"
 #include "util/parallel.h"
 #include "util/random.h"
 
@@ -154,21 +155,24 @@ int TrackLength(uint64_t seed, size_t feature, const SlamOptions& options) {
 }  // namespace
 
 bool SlamOptions::Check(std::string* error) const {
-  auto fail = [error](const std::string& text) {
-    *error = "SlamOptions::" + text;
-    return false;
-  };
-  if (!(max_range_m > 0)) return fail("max_range_m; violated: max_range_m > 0");
-  if (!(detection_probability > 0 && detection_probability <= 1))
-    return fail("detection_probability; violated: 0 < p <= 1");
-  if (max_observations_per_image < 1) return fail("max_observations_per_image; violated: >= 1");
-  if (min_observations < 2) return fail("min_observations; violated: min_observations >= 2");
-  if (!(mean_track_length >= min_observations))
-    return fail("mean_track_length; violated: mean_track_length >= min_observations");
-  if (!(edge_spacing_m > 0)) return fail("edge_spacing_m; violated: edge_spacing_m > 0");
-  if (num_threads < 1)
-    return fail("num_threads = " + std::to_string(num_threads) + "; violated: num_threads >= 1");
-  return true;
+  return OptionsCheck("SlamOptions", error)
+      .Require(max_range_m > 0, "max_range_m", "max_range_m > 0", max_range_m)
+      .Require(detection_probability > 0 && detection_probability <= 1,
+               "detection_probability",
+               "0 < p <= 1",
+               detection_probability)
+      .Require(max_observations_per_image >= 1,
+               "max_observations_per_image",
+               ">= 1",
+               max_observations_per_image)
+      .Require(min_observations >= 2, "min_observations", "min_observations >= 2", min_observations)
+      .Require(mean_track_length >= min_observations,
+               "mean_track_length",
+               "mean_track_length >= min_observations",
+               mean_track_length)
+      .Require(edge_spacing_m > 0, "edge_spacing_m", "edge_spacing_m > 0", edge_spacing_m)
+      .Require(num_threads >= 1, "num_threads", "num_threads >= 1", num_threads)
+      .ok();
 }
 
 SlamResult SimulateSlam(const MeshBuilder& geometry,

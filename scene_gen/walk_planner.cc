@@ -10,6 +10,7 @@
 
 #include "geometry/rig_frames.h"
 #include "util/errors.h"
+#include "util/options_check.h"
 
 namespace nbv::scene_gen {
 namespace {
@@ -237,23 +238,28 @@ int PickLookPoint(const ClearanceGrid& grid,
 }  // namespace
 
 bool WalkOptions::Check(std::string* error) const {
-  auto fail = [error](const std::string& text) {
-    *error = "WalkOptions::" + text;
-    return false;
-  };
-  if (!(duration_s > 0))
-    return fail("duration_s = " + std::to_string(duration_s) + "; violated: duration_s > 0");
-  if (!(frame_rate_hz > 0)) return fail("frame_rate_hz; violated: frame_rate_hz > 0");
-  if (!(min_eye_height_m > 0.5 && max_eye_height_m >= min_eye_height_m)) {
-    return fail("min/max_eye_height_m; violated: 0.5 < min_eye_height_m <= max_eye_height_m");
-  }
-  if (!(walking_speed_mps > 0.05 && walking_speed_mps < 3))
-    return fail("walking_speed_mps; violated: 0.05 < v < 3");
-  if (!(clearance_m >= 0 && planning_margin_m >= 0))
-    return fail("clearance_m, planning_margin_m; violated: >= 0");
-  if (!(grid_resolution_m > 0.005 && grid_resolution_m <= 0.2))
-    return fail("grid_resolution_m; violated: 0.005 < r <= 0.2");
-  return true;
+  return OptionsCheck("WalkOptions", error)
+      .Require(duration_s > 0, "duration_s", "duration_s > 0", duration_s)
+      .Require(frame_rate_hz > 0, "frame_rate_hz", "frame_rate_hz > 0", frame_rate_hz)
+      .Require(min_eye_height_m > 0.5 && max_eye_height_m >= min_eye_height_m,
+               "min_eye_height_m, max_eye_height_m",
+               "0.5 < min_eye_height_m <= max_eye_height_m",
+               min_eye_height_m,
+               max_eye_height_m)
+      .Require(walking_speed_mps > 0.05 && walking_speed_mps < 3,
+               "walking_speed_mps",
+               "0.05 < v < 3",
+               walking_speed_mps)
+      .Require(clearance_m >= 0 && planning_margin_m >= 0,
+               "clearance_m, planning_margin_m",
+               "both >= 0",
+               clearance_m,
+               planning_margin_m)
+      .Require(grid_resolution_m > 0.005 && grid_resolution_m <= 0.2,
+               "grid_resolution_m",
+               "0.005 < r <= 0.2",
+               grid_resolution_m)
+      .ok();
 }
 
 std::vector<WalkFrame> PlanWalk(const SceneGeometry& scene, const WalkOptions& options, Rng* rng) {

@@ -6,6 +6,7 @@
 
 #include "store/sample_schema.h"
 #include "util/errors.h"
+#include "util/options_check.h"
 #include "util/sha256.h"
 
 namespace nbv::store {
@@ -21,17 +22,14 @@ std::string ToString(SplitLevel level) { return SplitLevelNames().Name(level); }
 SplitLevel SplitLevelFromString(const std::string& name) { return SplitLevelNames().Parse(name); }
 
 bool StoreOptions::Check(std::string* error) const {
-  if (samples_per_shard < 1) {
-    *error = "StoreOptions::samples_per_shard = " + std::to_string(samples_per_shard) +
-             "; violated: >= 1";
-    return false;
-  }
-  if (!(train_fraction >= 0 && val_fraction >= 0 && train_fraction + val_fraction <= 1)) {
-    *error =
-        "StoreOptions::train_fraction / val_fraction; violated: both >= 0 and train + val <= 1";
-    return false;
-  }
-  return true;
+  return OptionsCheck("StoreOptions", error)
+      .Require(samples_per_shard >= 1, "samples_per_shard", ">= 1", samples_per_shard)
+      .Require(train_fraction >= 0 && val_fraction >= 0 && train_fraction + val_fraction <= 1,
+               "train_fraction, val_fraction",
+               "both >= 0 and train + val <= 1",
+               train_fraction,
+               val_fraction)
+      .ok();
 }
 
 void RegisterParameters(StoreOptions* o, ParameterSet* p) {

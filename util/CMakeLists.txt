@@ -6,5 +6,5 @@ nbv_add_library(util
 target_link_libraries(nbv_util PRIVATE yaml-cpp OpenSSL::Crypto)
 
 nbv_add_test(nbv_util_test
-  SOURCES atomic_file_test.cc csv_reader_test.cc npy_test.cc parallel_test.cc parameters_test.cc sha256_test.cc statistics_test.cc
+  SOURCES atomic_file_test.cc csv_reader_test.cc npy_test.cc parallel_test.cc options_check_test.cc parameters_test.cc sha256_test.cc statistics_test.cc
   DEPS nbv_util nbv_test_support)

@@ -11,28 +11,33 @@
 #include "util/atomic_file.h"
 #include "util/errors.h"
 #include "util/npy.h"
+#include "util/options_check.h"
 #include "util/parallel.h"
 
 namespace nbv::vin {
 
 bool FeatureOptions::Check(std::string* error) const {
-  auto fail = [error](const std::string& text) {
-    *error = "FeatureOptions::" + text;
-    return false;
-  };
-  if (grid_size < 2)
-    return fail("grid_size = " + std::to_string(grid_size) + "; violated: grid_size >= 2");
-  if (!(half_extent_m > 0)) return fail("half_extent_m; violated: half_extent_m > 0");
-  if (semidense_grid < 1 || pool_grid < 1) return fail("semidense_grid, pool_grid; violated: >= 1");
-  if (max_points < 1) return fail("max_points; violated: max_points >= 1");
-  if (num_threads < 1)
-    return fail("num_threads = " + std::to_string(num_threads) + "; violated: num_threads >= 1");
-  if (carve_frame_stride < 1) return fail("carve_frame_stride; violated: >= 1");
-  if (!(view_half_angle_deg > 0 && view_half_angle_deg < 90))
-    return fail("view_half_angle_deg; violated: 0 < angle < 90");
-  if (!(max_observations > 0 && max_inv_dist_std > 0))
-    return fail("max_observations, max_inv_dist_std; violated: > 0");
-  return true;
+  OptionsCheck check("FeatureOptions", error);
+  check.Require(grid_size >= 2, "grid_size", "grid_size >= 2", grid_size)
+      .Require(half_extent_m > 0, "half_extent_m", "half_extent_m > 0", half_extent_m)
+      .Require(semidense_grid >= 1 && pool_grid >= 1,
+               "semidense_grid, pool_grid",
+               "both >= 1",
+               semidense_grid,
+               pool_grid)
+      .Require(max_points >= 1, "max_points", "max_points >= 1", max_points)
+      .Require(num_threads >= 1, "num_threads", "num_threads >= 1", num_threads)
+      .Require(carve_frame_stride >= 1, "carve_frame_stride", ">= 1", carve_frame_stride)
+      .Require(view_half_angle_deg > 0 && view_half_angle_deg < 90,
+               "view_half_angle_deg",
+               "0 < angle < 90",
+               view_half_angle_deg)
+      .Require(max_observations > 0 && max_inv_dist_std > 0,
+               "max_observations, max_inv_dist_std",
+               "both > 0",
+               max_observations,
+               max_inv_dist_std);
+  return check.ok();
 }
 
 geometry::Rigid3d VoxelFrame(const geometry::Rigid3d& T_world_last_rig) {

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "util/errors.h"
+#include "util/options_check.h"
 
 namespace nbv::vin {
 namespace {
@@ -35,18 +36,21 @@ void SetCpuThreads(int num_threads) {
 }
 
 bool VinModelOptions::Check(std::string* error) const {
-  auto fail = [error](const std::string& text) {
-    *error = "VinModelOptions::" + text;
-    return false;
-  };
-  if (scene_channels < 1) return fail("scene_channels; violated: >= 1");
-  if (field_dim % field_groups != 0 || field_dim % 4 != 0)
-    return fail("field_dim; violated: divisible by field_groups and 4");
-  if (field_dim % attention_heads != 0) return fail("attention_heads; violated: divides field_dim");
-  if (num_classes < 2) return fail("num_classes; violated: >= 2");
-  if (semidense_grid < 3) return fail("semidense_grid; violated: >= 3");
-  if (!(head_dropout >= 0 && head_dropout < 1)) return fail("head_dropout; violated: 0 <= p < 1");
-  return true;
+  OptionsCheck check("VinModelOptions", error);
+  check.Require(scene_channels >= 1, "scene_channels", "scene_channels >= 1", scene_channels)
+      .Require(field_groups > 0 && field_dim % field_groups == 0 && field_dim % 4 == 0,
+               "field_dim, field_groups",
+               "field_dim divisible by field_groups and by 4",
+               field_dim,
+               field_groups)
+      .Require(attention_heads > 0 && field_dim % attention_heads == 0,
+               "attention_heads",
+               "attention_heads divides field_dim",
+               attention_heads)
+      .Require(num_classes >= 2, "num_classes", "num_classes >= 2", num_classes)
+      .Require(semidense_grid >= 3, "semidense_grid", "semidense_grid >= 3", semidense_grid)
+      .Require(head_dropout >= 0 && head_dropout < 1, "head_dropout", "0 <= p < 1", head_dropout);
+  return check.ok();
 }
 
 torch::Tensor CoralLevels(const torch::Tensor& labels, int num_classes) {

@@ -15,6 +15,7 @@
 #include "dataset/train_bins.h"
 #include "util/atomic_file.h"
 #include "util/errors.h"
+#include "util/options_check.h"
 #include "vin/metrics.h"
 #include "viz/charts.h"
 
@@ -51,29 +52,34 @@ VinExample LoadExample(const store::StoreReader& reader,
 }
 
 bool TrainOptions::Check(std::string* error) const {
-  auto fail = [error](const std::string& text) {
-    *error = "TrainOptions::" + text;
-    return false;
-  };
-  if (epochs < 1) return fail("epochs; violated: >= 1");
-  if (snippets_per_step < 1) return fail("snippets_per_step; violated: >= 1");
-  if (!(learning_rate > 0)) return fail("learning_rate; violated: > 0");
-  if (num_classes < 3) return fail("num_classes; violated: >= 3");
-  if (aux_weight < 0 || aux_min_weight < 0 || !(aux_decay > 0 && aux_decay <= 1)) {
-    return fail("aux_weight, aux_min_weight, aux_decay; violated: weights >= 0, 0 < decay <= 1");
-  }
-  if (!(coverage_strength >= 0 && coverage_strength <= 1) || coverage_anneal_epochs < 1) {
-    return fail(
-        "coverage_strength, coverage_anneal_epochs; violated: strength in [0, 1], epochs >= 1");
-  }
-  if (!(coverage_floor >= 0 && coverage_floor <= 1))
-    return fail("coverage_floor; violated: in [0, 1]");
-  if (!(lr_factor > 0 && lr_factor < 1) || lr_patience < 0 || lr_cooldown < 0) {
-    return fail(
-        "lr_factor, lr_patience, lr_cooldown; violated: 0 < factor < 1, patience and cooldown >= "
-        "0");
-  }
-  return model.Check(error);
+  if (!model.Check(error)) return false;
+  OptionsCheck check("TrainOptions", error);
+  check.Require(epochs >= 1, "epochs", "epochs >= 1", epochs)
+      .Require(snippets_per_step >= 1, "snippets_per_step", ">= 1", snippets_per_step)
+      .Require(learning_rate > 0, "learning_rate", "learning_rate > 0", learning_rate)
+      .Require(num_classes >= 3, "num_classes", "num_classes >= 3", num_classes)
+      .Require(aux_weight >= 0 && aux_min_weight >= 0 && aux_decay > 0 && aux_decay <= 1,
+               "aux_weight, aux_min_weight, aux_decay",
+               "weights >= 0, 0 < decay <= 1",
+               aux_weight,
+               aux_min_weight,
+               aux_decay)
+      .Require(coverage_strength >= 0 && coverage_strength <= 1 && coverage_anneal_epochs >= 1,
+               "coverage_strength, coverage_anneal_epochs",
+               "strength in [0, 1], epochs >= 1",
+               coverage_strength,
+               coverage_anneal_epochs)
+      .Require(coverage_floor >= 0 && coverage_floor <= 1,
+               "coverage_floor",
+               "0 <= coverage_floor <= 1",
+               coverage_floor)
+      .Require(lr_factor > 0 && lr_factor < 1 && lr_patience >= 0 && lr_cooldown >= 0,
+               "lr_factor, lr_patience, lr_cooldown",
+               "0 < factor < 1, patience and cooldown >= 0",
+               lr_factor,
+               lr_patience,
+               lr_cooldown);
+  return check.ok();
 }
 
 void RegisterTrainOptions(TrainOptions* o, ParameterSet* p) {
