@@ -11,38 +11,59 @@ int main(int argc, char** argv) {
   using namespace nbv::scene_gen;
   CLI::App app{
       "Generate synthetic indoor scenes in ASE format: mesh, walk-through trajectory, semi-dense "
-      "SLAM "
-      "points and observations, calibration, object boxes."};
-  std::string out;
-  uint64_t seed = 0;
-  int rooms = 0, count = 1;
-  double duration = 0;
-  std::string clutter = "medium";
-  bool depth_images = false;
+      "SLAM points and observations, calibration, object boxes."};
   SceneGeneratorOptions options;
+  nbv::ParameterSet parameters;
+  RegisterParameters(&options, &parameters);
+  std::string out, config, clutter;
+  std::vector<std::string> overrides;
+  uint64_t seed = 0;
+  int rooms = 0, count = 1, threads = 0;
+  double duration = 0;
+  bool depth_images = false, print_config = false;
   app.add_option(
-         "--out", out, "Scene directory (with --count: parent directory of scenes named by seed)")
-      ->required();
-  app.add_option("--seed", seed, "Seed of the (first) scene")->required();
-  app.add_option("--rooms", rooms, "Rooms per scene, 1-8 (default: drawn in 2-5 per seed)")
+      "--out", out, "Scene directory (with --count: parent directory of scenes named by seed)");
+  app.add_option("--seed", seed, "Seed of the (first) scene");
+  app.add_option("--rooms",
+                 rooms,
+                 "Rooms per scene, 1-8 (default: layout.floor_plan.num_rooms when set, else drawn "
+                 "in 2-5 per seed)")
       ->check(CLI::Range(1, 8));
-  app.add_option("--duration", duration, "Walk duration in seconds")
+  app.add_option("--duration", duration, "Walk duration in seconds (same as --set walk.duration_s)")
       ->default_str(std::to_string(options.walk.duration_s));
-  app.add_option("--clutter", clutter, "Amount of small items and extra objects")
-      ->check(CLI::IsMember({"low", "medium", "high"}))
-      ->capture_default_str();
+  app.add_option("--clutter", clutter, "Small items and extra objects: low, medium (default), high")
+      ->check(CLI::IsMember(ClutterLevelNames().Names()));
   app.add_flag(
       "--depth-images", depth_images, "Also write RGB-camera depth PNGs (uint16 mm along the ray)");
   app.add_option("--count", count, "Number of scenes, seeds N..N+M-1, written under --out")
       ->check(CLI::PositiveNumber);
-  app.add_option("--threads", options.slam.num_threads, "Worker threads")
-      ->capture_default_str()
+  app.add_option("--threads", threads, "Worker threads (same as --set slam.num_threads=N)")
       ->check(CLI::PositiveNumber);
+  app.add_option("--config", config, "YAML file of generator parameters (see --print-config)");
+  app.add_option("--set", overrides, "Override a parameter: key=value (repeatable)");
+  app.add_flag("--print-config", print_config, "Print every parameter with its value and exit");
   CLI11_PARSE(app, argc, argv);
 
-  if (duration > 0) options.walk.duration_s = duration;
-  options.layout.furniture.clutter = clutter == "low" ? 0.5 : clutter == "high" ? 1.6 : 1.0;
-  options.depth_images = depth_images;
+  try {
+    if (!config.empty()) parameters.LoadYaml(config);
+    for (const std::string& assignment : overrides) parameters.Set(assignment);
+    if (duration > 0) options.walk.duration_s = duration;
+    if (!clutter.empty()) ApplyClutterPreset(ClutterLevelNames().Parse(clutter), &options);
+    if (depth_images) options.depth_images = true;
+    if (threads > 0) options.slam.num_threads = threads;
+    if (rooms > 0) options.layout.floor_plan.num_rooms = rooms;
+    if (print_config) {
+      std::cout << parameters.ToYaml();
+      return 0;
+    }
+    if (out.empty() || app.count("--seed") == 0) {
+      throw nbv::ConfigError("--out and --seed are required");
+    }
+  } catch (const std::exception& error) {
+    std::cerr << "nbv_sim: error: " << error.what() << "\n";
+    return 1;
+  }
+  const bool draw_rooms = rooms == 0 && !parameters.WasSet("layout.floor_plan.num_rooms");
   const auto start = std::chrono::steady_clock::now();
   int failures = 0;
   for (int i = 0; i < count; ++i) {
@@ -52,8 +73,7 @@ int main(int argc, char** argv) {
       std::cerr << "[nbv_sim] " << directory << " exists, skipped\n";
       continue;
     }
-    options.layout.floor_plan.num_rooms =
-        rooms > 0 ? rooms : 2 + static_cast<int>(nbv::DeriveSeed(scene_seed, 7) % 4);
+    if (draw_rooms) options.layout.floor_plan.num_rooms = DrawnRoomCount(scene_seed);
     try {
       const GeneratedScene scene = GenerateScene(options, scene_seed, directory);
       const double elapsed =

@@ -58,56 +58,17 @@ bool WalkKeepsClearance(const std::vector<DeviceFrame>& frames,
   return true;
 }
 
-nlohmann::json OptionsJson(const SceneGeneratorOptions& o) {
-  const FloorPlanOptions& f = o.layout.floor_plan;
-  const WalkOptions& w = o.walk;
-  const SlamOptions& s = o.slam;
-  return {{"floor_plan",
-           {{"num_rooms", f.num_rooms},
-            {"min_room_side_m", f.min_room_side_m},
-            {"min_room_area_m2", f.min_room_area_m2},
-            {"max_room_area_m2", f.max_room_area_m2},
-            {"wall_thickness_m", f.wall_thickness_m},
-            {"min_wall_height_m", f.min_wall_height_m},
-            {"max_wall_height_m", f.max_wall_height_m},
-            {"door_width_m", f.door_width_m},
-            {"door_height_m", f.door_height_m},
-            {"window_probability", f.window_probability}}},
-          {"layout",
-           {{"object_max_edge_m", o.layout.furniture.max_edge_m},
-            {"clutter", o.layout.furniture.clutter},
-            {"wall_max_edge_m", o.layout.wall_max_edge_m},
-            {"door_clearance_m", o.layout.door_clearance_m}}},
-          {"walk",
-           {{"duration_s", w.duration_s},
-            {"frame_rate_hz", w.frame_rate_hz},
-            {"min_eye_height_m", w.min_eye_height_m},
-            {"max_eye_height_m", w.max_eye_height_m},
-            {"walking_speed_mps", w.walking_speed_mps},
-            {"clearance_m", w.clearance_m},
-            {"planning_margin_m", w.planning_margin_m},
-            {"grid_resolution_m", w.grid_resolution_m},
-            {"look_around_deg", w.look_around_deg},
-            {"pause_probability", w.pause_probability}}},
-          {"slam",
-           {{"wall_density_per_m2", s.wall_density_per_m2},
-            {"floor_density_per_m2", s.floor_density_per_m2},
-            {"ceiling_density_per_m2", s.ceiling_density_per_m2},
-            {"furniture_density_per_m2", s.furniture_density_per_m2},
-            {"clutter_density_per_m2", s.clutter_density_per_m2},
-            {"edge_spacing_m", s.edge_spacing_m},
-            {"max_range_m", s.max_range_m},
-            {"max_incidence_deg", s.max_incidence_deg},
-            {"detection_probability", s.detection_probability},
-            {"max_observations_per_image", s.max_observations_per_image},
-            {"mean_track_length", s.mean_track_length},
-            {"min_observations", s.min_observations},
-            {"min_baseline_m", s.min_baseline_m},
-            {"dist_std_base_m", s.dist_std_base_m},
-            {"dist_std_per_m2", s.dist_std_per_m2},
-            {"lateral_std_m", s.lateral_std_m},
-            {"pixel_noise_px", s.pixel_noise_px}}},
-          {"depth_images", o.depth_images}};
+// scene.json's "parameters": every registered field and its value but the thread count, which
+// changes no byte of a scene.
+nlohmann::json OptionsJson(const SceneGeneratorOptions& options) {
+  SceneGeneratorOptions copy = options;
+  ParameterSet parameters;
+  RegisterParameters(&copy, &parameters);
+  nlohmann::json json = nlohmann::json::object();
+  for (const auto& [key, value] : parameters.Values()) {
+    if (key != "slam.num_threads") json[key] = value;
+  }
+  return json;
 }
 
 }  // namespace
@@ -115,6 +76,76 @@ nlohmann::json OptionsJson(const SceneGeneratorOptions& o) {
 bool SceneGeneratorOptions::Check(std::string* error) const {
   return layout.Check(error) && walk.Check(error) && slam.Check(error);
 }
+
+void RegisterParameters(SceneGeneratorOptions* o, ParameterSet* p) {
+  FloorPlanOptions& f = o->layout.floor_plan;
+  p->Add("layout.floor_plan.num_rooms", &f.num_rooms, "rooms on the plan, 1-8");
+  p->Add("layout.floor_plan.min_room_side_m", &f.min_room_side_m, "no room is narrower, m");
+  p->Add("layout.floor_plan.min_room_area_m2", &f.min_room_area_m2, "room areas drawn from, m^2");
+  p->Add("layout.floor_plan.max_room_area_m2", &f.max_room_area_m2, "room areas drawn to, m^2");
+  p->Add("layout.floor_plan.wall_thickness_m", &f.wall_thickness_m, "m");
+  p->Add("layout.floor_plan.min_wall_height_m", &f.min_wall_height_m, "ceiling heights from, m");
+  p->Add("layout.floor_plan.max_wall_height_m", &f.max_wall_height_m, "ceiling heights to, m");
+  p->Add("layout.floor_plan.door_width_m", &f.door_width_m, "m");
+  p->Add("layout.floor_plan.door_height_m", &f.door_height_m, "m");
+  p->Add(
+      "layout.floor_plan.window_probability", &f.window_probability, "per exterior wall of a room");
+  p->Add(
+      "layout.furniture.max_edge_m", &o->layout.furniture.max_edge_m, "object triangle sides, m");
+  p->Add("layout.furniture.clutter",
+         &o->layout.furniture.clutter,
+         "scales the number of small items, 0-4");
+  p->Add("layout.wall_max_edge_m", &o->layout.wall_max_edge_m, "wall, floor, ceiling triangles, m");
+  p->Add("layout.door_clearance_m", &o->layout.door_clearance_m, "no furniture this near doors, m");
+  WalkOptions& w = o->walk;
+  p->Add("walk.duration_s", &w.duration_s, "length of the recording, s");
+  p->Add("walk.frame_rate_hz", &w.frame_rate_hz, "trajectory rate, Hz (ASE: 10)");
+  p->Add("walk.min_eye_height_m", &w.min_eye_height_m, "eye heights drawn from, m");
+  p->Add("walk.max_eye_height_m", &w.max_eye_height_m, "eye heights drawn to, m");
+  p->Add("walk.walking_speed_mps", &w.walking_speed_mps, "mean speed while walking, m/s");
+  p->Add("walk.clearance_m", &w.clearance_m, "the device never comes closer to the mesh, m");
+  p->Add("walk.planning_margin_m", &w.planning_margin_m, "extra 2D planner clearance, m");
+  p->Add("walk.grid_resolution_m", &w.grid_resolution_m, "of the 2D planning grid, m");
+  p->Add("walk.look_around_deg", &w.look_around_deg, "amplitude of head yaw sweeps, deg");
+  p->Add("walk.pause_probability", &w.pause_probability, "at each look-around point");
+  SlamOptions& s = o->slam;
+  p->Add("slam.wall_density_per_m2", &s.wall_density_per_m2, "candidate features per m^2");
+  p->Add("slam.floor_density_per_m2", &s.floor_density_per_m2, "candidate features per m^2");
+  p->Add("slam.ceiling_density_per_m2", &s.ceiling_density_per_m2, "candidate features per m^2");
+  p->Add(
+      "slam.furniture_density_per_m2", &s.furniture_density_per_m2, "candidate features per m^2");
+  p->Add("slam.clutter_density_per_m2", &s.clutter_density_per_m2, "candidate features per m^2");
+  p->Add("slam.edge_spacing_m", &s.edge_spacing_m, "feature spacing along creases, m");
+  p->Add("slam.max_range_m", &s.max_range_m, "observation range, m");
+  p->Add("slam.max_incidence_deg", &s.max_incidence_deg, "from the surface normal, deg");
+  p->Add("slam.detection_probability", &s.detection_probability, "per visible point and frame");
+  p->Add("slam.max_observations_per_image", &s.max_observations_per_image, "per frame");
+  p->Add("slam.mean_track_length", &s.mean_track_length, "frames");
+  p->Add("slam.min_observations", &s.min_observations, "before a point is emitted");
+  p->Add("slam.min_baseline_m", &s.min_baseline_m, "between its observations, m");
+  p->Add("slam.dist_std_base_m", &s.dist_std_base_m, "dist_std = base + per_m2 * d^2, m");
+  p->Add("slam.dist_std_per_m2", &s.dist_std_per_m2, "dist_std = base + per_m2 * d^2, 1/m");
+  p->Add("slam.lateral_std_m", &s.lateral_std_m, "position noise across the ray, m");
+  p->Add("slam.pixel_noise_px", &s.pixel_noise_px, "observation noise, px");
+  p->Add("slam.num_threads", &s.num_threads, "worker threads; scenes are identical for any value");
+  p->Add("depth_images", &o->depth_images, "also write RGB depth PNGs (uint16 mm along the ray)");
+}
+
+const EnumNames<ClutterLevel>& ClutterLevelNames() {
+  static const EnumNames<ClutterLevel> kNames("clutter level",
+                                              {{ClutterLevel::kLow, "low"},
+                                               {ClutterLevel::kMedium, "medium"},
+                                               {ClutterLevel::kHigh, "high"}});
+  return kNames;
+}
+
+void ApplyClutterPreset(ClutterLevel level, SceneGeneratorOptions* options) {
+  options->layout.furniture.clutter = level == ClutterLevel::kLow    ? 0.5
+                                      : level == ClutterLevel::kHigh ? 1.6
+                                                                     : 1.0;
+}
+
+int DrawnRoomCount(uint64_t seed) { return 2 + static_cast<int>(DeriveSeed(seed, 7) % 4); }
 
 std::vector<CameraCalibration> SyntheticRigCameras() {
   const CameraCalibration rgb = aria::AseRgbCalibration();

@@ -7,6 +7,8 @@
 #include "scene_gen/scene_layout.h"
 #include "scene_gen/slam_simulator.h"
 #include "scene_gen/walk_planner.h"
+#include "util/enum_names.h"
+#include "util/parameters.h"
 
 namespace nbv::scene_gen {
 
@@ -21,6 +23,19 @@ struct SceneGeneratorOptions {
 
   bool Check(std::string* error) const;
 };
+
+// Registers every field under its dotted name (layout.floor_plan.num_rooms, walk.duration_s,
+// slam.*, depth_images, ...), the only list of them: nbv_sim's --config / --set and scene.json's
+// "parameters" both come from it.
+void RegisterParameters(SceneGeneratorOptions* options, ParameterSet* parameters);
+
+// The clutter presets of nbv_sim --clutter: furniture.clutter 0.5, 1.0 or 1.6.
+enum class ClutterLevel { kLow, kMedium, kHigh };
+const EnumNames<ClutterLevel>& ClutterLevelNames();  // low, medium, high
+void ApplyClutterPreset(ClutterLevel level, SceneGeneratorOptions* options);
+
+// The room count a seed gets when none is asked for: 2-5, drawn from the seed alone.
+int DrawnRoomCount(uint64_t seed);
 
 // Figures of a generated scene, also recorded in its scene.json.
 struct GeneratedScene {

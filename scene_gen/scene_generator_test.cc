@@ -177,3 +177,32 @@ TEST_CASE("SceneGeneratorOptions::Check rejects broken options", "[scene_gen]") 
 
 }  // namespace
 }  // namespace nbv::scene_gen
+
+namespace nbv::scene_gen {
+namespace {
+
+TEST_CASE("SceneGeneratorOptions through the parameter loader; presets as library functions",
+          "[scene_gen]") {
+  SceneGeneratorOptions options;
+  ParameterSet parameters;
+  RegisterParameters(&options, &parameters);
+  parameters.Set("walk.duration_s=12.5");
+  parameters.Set("layout.floor_plan.num_rooms=6");
+  parameters.Set("slam.dist_std_base_m=0.004");
+  CHECK(options.walk.duration_s == 12.5);
+  CHECK(options.layout.floor_plan.num_rooms == 6);
+  CHECK(options.slam.dist_std_base_m == 0.004);
+  CHECK(parameters.WasSet("walk.duration_s"));
+  CHECK_FALSE(parameters.WasSet("walk.frame_rate_hz"));
+  CHECK_THROWS_AS(parameters.Set("walk.nope=1"), ConfigError);
+  ApplyClutterPreset(ClutterLevelNames().Parse("high"), &options);
+  CHECK(options.layout.furniture.clutter == 1.6);
+  CHECK_THROWS_WITH(ClutterLevelNames().Parse("extreme"), Catch::Contains("low, medium, high"));
+  for (uint64_t seed = 0; seed < 50; ++seed) {
+    CHECK(DrawnRoomCount(seed) >= 2);
+    CHECK(DrawnRoomCount(seed) <= 5);
+  }
+}
+
+}  // namespace
+}  // namespace nbv::scene_gen

@@ -136,6 +136,7 @@ void ParameterSet::Apply(const std::string& key,
   if (it == entries_.end()) throw ConfigError(where + ": unknown parameter '" + key + "'");
   try {
     it->second.set(value);
+    assigned_.insert(key);
   } catch (const std::invalid_argument& error) {
     throw ConfigError(where + ": parameter '" + key + "': " + error.what());
   } catch (const ConfigError& error) {

@@ -3,6 +3,7 @@
 
 #include <functional>
 #include <map>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -54,6 +55,9 @@ class ParameterSet {
 
   // The current values as a YAML document with the help texts as comments (--print-config).
   std::string ToYaml() const;
+  // True once a file or an override assigned `key` (even to its default value).
+  bool WasSet(const std::string& key) const { return assigned_.count(key) > 0; }
+
   // The current values as flat "key: value" pairs, sorted by key (for signatures).
   std::map<std::string, std::string> Values() const;
 
@@ -68,6 +72,7 @@ class ParameterSet {
 
   std::map<std::string, Entry> entries_;
   std::vector<std::string> order_;  // registration order, for printing
+  std::set<std::string> assigned_;  // keys a file or an override set
 };
 
 }  // namespace nbv
