@@ -7,8 +7,8 @@
 
 namespace nbv::geometry {
 
-// World up for every world frame the project reads (ASE and MPS worlds are Z-up, gravity
-// (0, 0, -9.81)); ADT's Y-up world is converted on load.
+// World up for every world frame the project reads: ASE and MPS worlds are Z-up, gravity
+// (0, 0, -9.81). Worlds of another up axis (ADT's Y-up) are not read yet.
 inline const Eigen::Vector3d kWorldUp(0.0, 0.0, 1.0);
 
 // The fixed rig-basis correction of the paper (appendix XVI-A) and the original code
