@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "geometry/ply_io.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
@@ -112,6 +113,16 @@ class BodyCursor {
         return Load<double>(bytes);
     }
     return 0;
+  }
+
+  // True when only whitespace (ASCII) or nothing (binary) follows what was read.
+  bool AtEnd() {
+    if (format_ == Format::kAscii) {
+      while (offset_ < data_.size() && std::isspace(static_cast<unsigned char>(data_[offset_]))) {
+        ++offset_;
+      }
+    }
+    return offset_ >= data_.size();
   }
 
  private:
@@ -228,11 +239,36 @@ size_t ParseHeader(const std::string& path,
 
 }  // namespace
 
+// The fewest bytes one item of `element` takes in the body: the binary sizes of its scalars and
+// list counts, or in ASCII one digit and one separator each.
+size_t MinItemBytes(const Element& element, Format format) {
+  size_t bytes = 0;
+  for (const Property& property : element.properties) {
+    bytes += format == Format::kAscii
+                 ? 2
+                 : SizeOf(property.is_list ? property.count_type : property.type);
+  }
+  return bytes;
+}
+
 TriangleMesh ReadPly(const std::string& path, PlyReadSummary* summary) {
   const std::string data = ReadFile(path);
   Format format = Format::kAscii;
   std::vector<Element> elements;
   const size_t body = ParseHeader(path, data, &format, &elements);
+  // Counts bound what is allocated: a header may not claim more items than the body can hold.
+  for (const Element& element : elements) {
+    const size_t min_bytes = std::max<size_t>(1, MinItemBytes(element, format));
+    const int64_t capacity = static_cast<int64_t>((data.size() - body) / min_bytes);
+    if (element.count > capacity) {
+      throw ParseError(path,
+                       0,
+                       "element " + element.name,
+                       "the header declares " + std::to_string(element.count) + " items; the " +
+                           std::to_string(data.size() - body) + " bytes of data hold at most " +
+                           std::to_string(capacity));
+    }
+  }
   BodyCursor cursor(path, data, body, format);
 
   TriangleMesh mesh;
@@ -349,6 +385,10 @@ TriangleMesh ReadPly(const std::string& path, PlyReadSummary* summary) {
     }
   }
   if (!have_vertices) throw ParseError(path, "no element 'vertex'");
+  if (!cursor.AtEnd()) {
+    throw ParseError(path,
+                     "data after the last element: the header's counts are smaller than the data");
+  }
   if (summary != nullptr) *summary = local_summary;
   return mesh;
 }

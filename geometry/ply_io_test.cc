@@ -90,8 +90,19 @@ TEST_CASE("PLY: malformed files name the file and the problem", "[geometry]") {
   CHECK_THROWS_WITH(
       ReadPly(dir.File("range.ply")),
       Catch::Contains("range.ply") && Catch::Contains("face 0") && Catch::Contains("out of range"));
-  WriteText(dir.File("short.ply"), header + "0 0 0\n1 0 0\n");
+  WriteText(dir.File("short.ply"), header + "0 0 0\n1 0 0\n0 1 0\n3 0 1");
   CHECK_THROWS_WITH(ReadPly(dir.File("short.ply")), Catch::Contains("unexpected end of data"));
+  // Counts bound the allocation: a header may not claim more than the data can hold ...
+  WriteText(dir.File("huge.ply"),
+            "ply\nformat binary_little_endian 1.0\nelement vertex 2000000000\nproperty float "
+            "x\nproperty float y\nproperty float z\nend_header\n" +
+                std::string(24, '\0'));
+  CHECK_THROWS_WITH(ReadPly(dir.File("huge.ply")),
+                    Catch::Contains("huge.ply") && Catch::Contains("element vertex") &&
+                        Catch::Contains("hold at most 2"));
+  // ... nor fewer than there are.
+  WriteText(dir.File("more.ply"), header + "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n3 0 2 1\n");
+  CHECK_THROWS_WITH(ReadPly(dir.File("more.ply")), Catch::Contains("data after the last element"));
   WriteText(dir.File("magic.ply"), "plx\n");
   CHECK_THROWS_WITH(ReadPly(dir.File("magic.ply")), Catch::Contains("not a PLY file"));
   WriteText(dir.File("noend.ply"), "ply\nformat ascii 1.0\nelement vertex 0\n");

@@ -102,7 +102,22 @@ TEST_CASE("Store: byte-identical shards and manifest whatever the arrival order"
 TEST_CASE("Store: immutable once finalised, resume only with the same options", "[store]") {
   TempDir dir;
   BuildStore(dir.File("s"), {0, 1});
-  CHECK_THROWS_WITH(StoreWriter(dir.File("s"), SmallShards()), Catch::Contains("finalised store"));
+  {
+    // Reopening a finished store with the same options succeeds and writes nothing.
+    const std::string manifest = ReadFile(dir.File("s/manifest.json"));
+    StoreWriter reopened(dir.File("s"), SmallShards());
+    CHECK(reopened.finalized());
+    CHECK(reopened.Contains("scene0_000000"));
+    CHECK_FALSE(reopened.Add(testing::FakeSample("scene0", 0)));
+    CHECK_THROWS_WITH(reopened.Add(testing::FakeSample("scene2", 2)),
+                      Catch::Contains("finalised store without scene2_000002"));
+    CHECK(reopened.Finalize().samples == 2);
+    CHECK(ReadFile(dir.File("s/manifest.json")) == manifest);
+  }
+  StoreOptions other_options = SmallShards();
+  other_options.samples_per_shard = 7;
+  CHECK_THROWS_WITH(StoreWriter(dir.File("s"), other_options),
+                    Catch::Contains("finalised store written with other 'samples_per_shard'"));
   {
     StoreWriter writer(dir.File("open"), SmallShards());
     writer.Add(testing::FakeSample("scene0", 0));
@@ -116,6 +131,27 @@ TEST_CASE("Store: immutable once finalised, resume only with the same options", 
   fs::create_directories(dir.File("junk"));
   testing::WriteText(dir.File("junk/file.txt"), "x");
   CHECK_THROWS_WITH(StoreWriter(dir.File("junk"), SmallShards()), Catch::Contains("not a store"));
+}
+
+TEST_CASE("Store: a writer killed between the manifest and the clean-up restarts cleanly",
+          "[store]") {
+  TempDir dir;
+  {
+    StoreWriter writer(dir.File("s"), SmallShards());
+    for (int i = 0; i < 4; ++i) writer.Add(testing::FakeSample("scene0", i));
+  }
+  // What a kill right after the manifest leaves: a finalised store with pending/ still there.
+  fs::copy(dir.File("s"), dir.File("pending_copy"), fs::copy_options::recursive);
+  StoreWriter(dir.File("s"), SmallShards()).Finalize();
+  fs::copy(dir.File("pending_copy/pending"), dir.File("s/pending"), fs::copy_options::recursive);
+  fs::copy(dir.File("pending_copy/writing.json"), dir.File("s/writing.json"));
+  CHECK_FALSE(VerifyStore(dir.File("s")).empty());  // verify reports the leftovers
+  const std::string manifest = ReadFile(dir.File("s/manifest.json"));
+  StoreWriter restarted(dir.File("s"), SmallShards());
+  CHECK(restarted.Finalize().samples == 4);
+  CHECK(ReadFile(dir.File("s/manifest.json")) == manifest);
+  CHECK_FALSE(fs::exists(dir.File("s/pending")));
+  CHECK(VerifyStore(dir.File("s")).empty());
 }
 
 TEST_CASE("Store: scene-disjoint splits by default, snippet-level on request", "[store]") {

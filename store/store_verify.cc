@@ -87,6 +87,15 @@ std::vector<StoreProblem> VerifyStore(const std::string& directory) {
     return {{"", "", error.what()}};
   }
   const nlohmann::json& manifest = reader->manifest();
+  for (const char* leftover : {"pending", "writing.json"}) {
+    if (fs::exists(fs::path(directory) / leftover)) {
+      problems.push_back({"",
+                          "",
+                          std::string(leftover) +
+                              " left over from an interrupted finalise (opening the store with "
+                              "its writer removes it)"});
+    }
+  }
   if (Sha256OfFile(directory + "/index.jsonl") != manifest.value("index_sha256", "")) {
     problems.push_back({"", "", "index.jsonl does not match its SHA-256 in the manifest"});
   }

@@ -16,7 +16,8 @@ struct StoreProblem {
 // Checks a finalised store end to end: the manifest (format, version, schema), the index, every
 // shard's SHA-256 and tar structure (a truncated shard or corrupt header), every member against the
 // index and the schema (dtype, rank, consistent N / C / F per sample, parsable meta.json), missing
-// members of required and declared blocks, and duplicate keys. Returns all problems found.
+// members of required and declared blocks, duplicate keys, and pending files an interrupted
+// finalise left behind. Returns all problems found.
 std::vector<StoreProblem> VerifyStore(const std::string& directory);
 
 }  // namespace nbv::store

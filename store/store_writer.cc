@@ -80,11 +80,12 @@ StoreWriter::StoreWriter(const std::string& directory, const StoreOptions& optio
       throw ConfigError("unknown optional store block '" + block + "'");
     }
   }
-  if (IsFinalizedStore(directory)) {
-    throw ConfigError(directory + " is a finalised store; stores are immutable: write a new one");
-  }
   const json wanted = {
       {"format", "nbv-store"}, {"version", kStoreFormatVersion}, {"options", OptionsJson(options)}};
+  if (IsFinalizedStore(directory)) {
+    OpenFinalized(wanted);
+    return;
+  }
   const fs::path writing = fs::path(directory) / kWriting;
   if (fs::exists(writing)) {
     const json existing = json::parse(ReadFile(writing.string()));
@@ -114,8 +115,43 @@ StoreWriter::StoreWriter(const std::string& directory, const StoreOptions& optio
   }
 }
 
+void StoreWriter::OpenFinalized(const json& wanted) {
+  const fs::path root(directory_);
+  const json manifest = json::parse(ReadFile((root / kManifest).string()));
+  for (const char* field : {"format", "version"}) {
+    if (manifest.value(field, json()) != wanted[field]) {
+      throw ConfigError(directory_ + " is a finalised store of another " + field +
+                        "; stores are immutable: write a new one");
+    }
+  }
+  for (const auto& [name, value] : wanted["options"].items()) {
+    if (manifest["options"].value(name, json()) != value) {
+      throw ConfigError(directory_ + " is a finalised store written with other '" + name + "' (" +
+                        manifest["options"].value(name, json()).dump() +
+                        "); stores are immutable: write a new one");
+    }
+  }
+  // The manifest is the commit point: what a finalise killed after it left behind is cleaned up.
+  fs::remove_all(root / kPending);
+  fs::remove(root / kWriting);
+  const std::string index = ReadFile((root / "index.jsonl").string());
+  size_t begin = 0;
+  for (size_t end; (end = index.find('\n', begin)) != std::string::npos; begin = end + 1) {
+    stored_.insert(json::parse(index.substr(begin, end - begin)).at("key").get<std::string>());
+  }
+  finalized_.emplace();
+  finalized_->samples = manifest.at("samples").get<size_t>();
+  finalized_->shards = manifest.at("shards").size();
+  for (const auto& [split, count] : manifest.at("splits").items())
+    finalized_->per_split[split] = count.get<size_t>();
+}
+
 bool StoreWriter::Add(const Sample& sample) {
   if (Contains(sample.key)) return false;
+  if (finalized_) {
+    throw ConfigError(directory_ + " is a finalised store without " + sample.key +
+                      "; stores are immutable: write a new one");
+  }
   std::vector<std::pair<std::string, std::string>> members(sample.members.begin(),
                                                            sample.members.end());
   WriteTar(PendingPath(directory_, sample.key), members);  // durable once this returns
@@ -124,6 +160,7 @@ bool StoreWriter::Add(const Sample& sample) {
 }
 
 FinalizeSummary StoreWriter::Finalize() {
+  if (finalized_) return *finalized_;
   const auto start = std::chrono::steady_clock::now();
   const fs::path root(directory_);
   fs::remove_all(root /
@@ -211,6 +248,7 @@ FinalizeSummary StoreWriter::Finalize() {
   fs::remove(root / kWriting);
   summary.samples = keys.size();
   summary.shards = shards.size();
+  finalized_ = summary;
   return summary;
 }
 

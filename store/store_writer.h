@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
 
+#include <nlohmann/json_fwd.hpp>
+#include <optional>
 #include <set>
 #include <string>
 
@@ -24,11 +26,15 @@ struct FinalizeSummary {
 //    index, splits and provenance, and last the manifest: the store exists once the manifest does,
 //    and is never modified again. Shard and manifest bytes depend only on the samples and options,
 //    not on the order samples arrived in.
+//  - Open() on a finalised store of the same options succeeds and writes nothing: Contains() knows
+//    its keys, Add() of one of them is a no-op, Add() of another key throws ConfigError (stores are
+//    immutable), Finalize() returns the store's summary. What a finalise killed after the manifest
+//    left behind (pending/) is removed then, so a restarted writer finishes cleanly.
 // Not thread-safe: one writer per store.
 class StoreWriter {
  public:
-  // Creates `directory` or resumes it. Throws ConfigError if it holds a finalised store, or
-  // if it was started with other options or signatures (naming the one that differs).
+  // Creates `directory`, resumes it, or opens it finalised. Throws ConfigError if it was started
+  // or finalised with other options or signatures (naming the one that differs).
   StoreWriter(const std::string& directory, const StoreOptions& options);
 
   // Returns false (and writes nothing) if the key is already stored.
@@ -37,11 +43,15 @@ class StoreWriter {
   size_t size() const { return stored_.size(); }
 
   FinalizeSummary Finalize();
+  bool finalized() const { return finalized_.has_value(); }
 
  private:
+  void OpenFinalized(const nlohmann::json& wanted);
+
   std::string directory_;
   StoreOptions options_;
   std::set<std::string> stored_;
+  std::optional<FinalizeSummary> finalized_;
 };
 
 // True if `directory` holds a finalised store (its manifest exists).

@@ -103,8 +103,15 @@ TEST_CASE("nbv_label --store: a verified store, byte-identical for 1 and 2 threa
                        " --key 5_000001 --out " + out.File("x"),
                    &output) == 0);
   CHECK(std::filesystem::exists(out.File("x/5_000001_points.ply")));
-  // Stores are immutable.
-  CHECK(Label(common + " --store " + out.File("a"), &code).find("immutable") != std::string::npos);
+  // Stores are immutable: a rerun on the finished store finds everything stored and rewrites
+  // nothing; a rerun with other store options is refused.
+  const std::string manifest = ReadFile(out.File("a/manifest.json"));
+  CHECK(Label(common + " --store " + out.File("a"), &code).find("\"already_stored\": 5") !=
+        std::string::npos);
+  CHECK(code == 0);
+  CHECK(ReadFile(out.File("a/manifest.json")) == manifest);
+  CHECK(Label(common + " --store " + out.File("a") + " --set store.samples_per_shard=2", &code)
+            .find("immutable") != std::string::npos);
   CHECK(code == 1);
 }
 
