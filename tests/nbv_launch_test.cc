@@ -1,10 +1,17 @@
 // SPDX-License-Identifier: Apache-2.0
 // nbv_launch with real child processes: prefixes, required processes, restarts, exit codes, errors.
+#include <signal.h>
+
 #include <catch2/catch.hpp>
 #include <chrono>
+#include <filesystem>
+#include <memory>
+#include <thread>
 
 #include "components/launch/launch_description.h"
+#include "tests/support/child_process.h"
 #include "tests/support/temp_dir.h"
+#include "util/atomic_file.h"
 
 namespace nbv {
 namespace {
@@ -32,6 +39,51 @@ TEST_CASE("nbv_launch: output is prefixed, the launch ends with its required pro
         std::chrono::seconds(20));  // sleeper was stopped
   CHECK(output.find("[talker] hello") != std::string::npos);
   CHECK(output.find("[launch] stopped sleeper") != std::string::npos);
+}
+
+// Starts nbv_launch on a one-process file whose child writes its pid; returns the child's pid.
+pid_t StartSleeperLaunch(const TempDir& dir, std::unique_ptr<testing::ChildProcess>* launcher) {
+  testing::WriteText(dir.File("sleeper.yaml"),
+                     "processes:\n  - {name: sleeper, command: [bash, -c, 'echo $$ > " +
+                         dir.File("child.pid") + "; exec sleep 60'], required: true}\n");
+  *launcher = std::make_unique<testing::ChildProcess>(
+      std::vector<std::string>{testing::BinDir() + "/nbv_launch", dir.File("sleeper.yaml")});
+  const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+  std::string pid;
+  while (pid.empty() && std::chrono::steady_clock::now() < end) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    if (std::filesystem::exists(dir.File("child.pid"))) pid = ReadFile(dir.File("child.pid"));
+  }
+  REQUIRE_FALSE(pid.empty());
+  return static_cast<pid_t>(std::stol(pid));
+}
+
+bool ExitsWithin(pid_t pid, std::chrono::seconds limit) {
+  const auto end = std::chrono::steady_clock::now() + limit;
+  while (std::chrono::steady_clock::now() < end) {
+    if (kill(pid, 0) != 0) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return false;
+}
+
+TEST_CASE("nbv_launch: children die with a killed launcher, SIGHUP stops the launch", "[launch]") {
+  {
+    TempDir dir;
+    std::unique_ptr<testing::ChildProcess> launcher;
+    const pid_t child = StartSleeperLaunch(dir, &launcher);
+    launcher->Kill(SIGKILL);
+    launcher->Wait();
+    CHECK(ExitsWithin(child, std::chrono::seconds(10)));  // no orphan left behind
+  }
+  {
+    TempDir dir;
+    std::unique_ptr<testing::ChildProcess> launcher;
+    const pid_t child = StartSleeperLaunch(dir, &launcher);
+    launcher->Kill(SIGHUP);  // a closed terminal
+    CHECK(launcher->Wait() == 130);
+    CHECK(ExitsWithin(child, std::chrono::seconds(10)));
+  }
 }
 
 TEST_CASE("nbv_launch: a failing process ends the launch with its exit code", "[launch]") {

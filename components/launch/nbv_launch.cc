@@ -2,10 +2,12 @@
 // nbv_launch: starts the processes of a launch description, prefixes their output with their name,
 // restarts crashed ones when asked, stops everything in reverse order on Ctrl-C, when all required
 // processes are done, or when a process fails without restart, and exits 0 only if every required
-// process exited 0 (130 on Ctrl-C; a failed process's code otherwise).
+// process exited 0 (130 on Ctrl-C, SIGTERM or SIGHUP; a failed process's code otherwise). Children
+// get SIGTERM when the launcher dies in any way (PR_SET_PDEATHSIG).
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -58,10 +60,15 @@ void Start(Running* process, const std::string& bin_dir) {
       std::filesystem::exists(bin_dir + "/" + executable)) {
     executable = bin_dir + "/" + executable;
   }
+  const pid_t launcher = getpid();
   const pid_t pid = fork();
   if (pid < 0) throw nbv::SystemError(std::string("fork: ") + std::strerror(errno));
   if (pid == 0) {
     setpgid(0, 0);  // Ctrl-C reaches the launcher only; it stops children in order
+    // ... and a launcher that dies any other way (SIGKILL, a closed terminal) takes its children
+    // with it, so no orphan races a rerun.
+    prctl(PR_SET_PDEATHSIG, SIGTERM);
+    if (getppid() != launcher) _exit(1);  // the launcher died before prctl took effect
     dup2(fds[1], STDOUT_FILENO);
     dup2(fds[1], STDERR_FILENO);
     close(fds[0]);
@@ -136,6 +143,7 @@ int main(int argc, char** argv) {
     const std::string bin_dir = std::filesystem::canonical("/proc/self/exe").parent_path().string();
     std::signal(SIGINT, OnSignal);
     std::signal(SIGTERM, OnSignal);
+    std::signal(SIGHUP, OnSignal);  // a closed terminal stops the launch like Ctrl-C
     for (const ProcessSpec& spec : description.processes) {
       Running running;
       running.spec = spec;
