@@ -1,4 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
+#include <unistd.h>
+
 #include <catch2/catch.hpp>
 #include <cstring>
 #include <filesystem>
@@ -131,6 +133,15 @@ TEST_CASE("Store: immutable once finalised, resume only with the same options", 
   fs::create_directories(dir.File("junk"));
   testing::WriteText(dir.File("junk/file.txt"), "x");
   CHECK_THROWS_WITH(StoreWriter(dir.File("junk"), SmallShards()), Catch::Contains("not a store"));
+}
+
+TEST_CASE("Store: a second writer on the same store is refused with the holder's pid", "[store]") {
+  TempDir dir;
+  StoreWriter first(dir.File("s/"), SmallShards());
+  CHECK_THROWS_WITH(StoreWriter(dir.File("s"), SmallShards()),
+                    Catch::Contains("in use by another process (pid " + std::to_string(getpid())) &&
+                        Catch::Contains("s.lock"));
+  CHECK_FALSE(fs::exists(dir.File("s/s.lock")));  // the lock sits beside the store, not in it
 }
 
 TEST_CASE("Store: a writer killed between the manifest and the clean-up restarts cleanly",

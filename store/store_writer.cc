@@ -74,6 +74,10 @@ StoreWriter::StoreWriter(const std::string& directory, const StoreOptions& optio
     : directory_(directory), options_(options) {
   std::string error;
   if (!options.Check(&error)) throw ConfigError(error);
+  fs::path normal = fs::path(directory).lexically_normal();
+  if (!normal.has_filename()) normal = normal.parent_path();  // "out/store/" -> "out/store"
+  if (normal.has_parent_path()) fs::create_directories(normal.parent_path());
+  lock_ = std::make_unique<FileLock>(normal.string() + ".lock", "store " + directory);
   for (const std::string& block : options.blocks) {
     if (std::find(OptionalBlocks().begin(), OptionalBlocks().end(), block) ==
         OptionalBlocks().end()) {

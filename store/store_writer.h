@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
 
+#include <memory>
 #include <nlohmann/json_fwd.hpp>
 #include <optional>
 #include <set>
@@ -8,6 +9,7 @@
 
 #include "store/sample.h"
 #include "store/store_options.h"
+#include "util/file_lock.h"
 
 namespace nbv::store {
 
@@ -30,7 +32,9 @@ struct FinalizeSummary {
 //    its keys, Add() of one of them is a no-op, Add() of another key throws ConfigError (stores are
 //    immutable), Finalize() returns the store's summary. What a finalise killed after the manifest
 //    left behind (pending/) is removed then, so a restarted writer finishes cleanly.
-// Not thread-safe: one writer per store.
+// Not thread-safe. One writer per store: the writer holds an exclusive lock on `<directory>.lock`
+// (beside the store, so that the store's own files stay exactly its data) while it lives, and a
+// second writer, in this process or another, is refused with the holder's pid.
 class StoreWriter {
  public:
   // Creates `directory`, resumes it, or opens it finalised. Throws ConfigError if it was started
@@ -50,6 +54,7 @@ class StoreWriter {
 
   std::string directory_;
   StoreOptions options_;
+  std::unique_ptr<FileLock> lock_;  // one writer per store: <directory>.lock
   std::set<std::string> stored_;
   std::optional<FinalizeSummary> finalized_;
 };
