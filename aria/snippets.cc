@@ -46,6 +46,7 @@ bool SnippetOptions::Check(std::string* error) const {
                "frustum_max_distance_m",
                "frustum_max_distance_m > 0",
                frustum_max_distance_m)
+      .Require(max_pose_gap_s > 0, "max_pose_gap_s", "max_pose_gap_s > 0", max_pose_gap_s)
       .ok();
 }
 
@@ -63,6 +64,9 @@ void RegisterParameters(const std::string& prefix, SnippetOptions* o, ParameterS
   p->Add(prefix + ".frustum_max_distance_m",
          &o->frustum_max_distance_m,
          "without observations: points seen within this distance, m");
+  p->Add(prefix + ".max_pose_gap_s",
+         &o->max_pose_gap_s,
+         "trajectory rows further apart are refused as a corrupt timestamp, s");
 }
 
 std::string ToString(SnippetPointSource source) {
@@ -75,6 +79,19 @@ Snippetizer::Snippetizer(const AriaScene& scene, const SnippetOptions& options)
   if (!options.Check(&error)) throw ConfigError(error);
 
   const std::vector<TrajectoryPose>& poses = scene.trajectory.poses;
+  for (size_t i = 1; i < poses.size(); ++i) {
+    const double gap_s =
+        1e-6 * static_cast<double>(poses[i].timestamp_us - poses[i - 1].timestamp_us);
+    if (gap_s > options.max_pose_gap_s) {
+      // Pose i is line i + 2 of the file (after the header).
+      throw ParseError(scene.trajectory.path,
+                       static_cast<int64_t>(i) + 2,
+                       "timestamp",
+                       "jumps by " + std::to_string(gap_s) +
+                           " s after the previous row (more than snippets.max_pose_gap_s = " +
+                           std::to_string(options.max_pose_gap_s) + " s): a corrupt timestamp?");
+    }
+  }
   const double rate = scene.trajectory.median_rate_hz();
   if (poses.size() >= 2 && std::abs(rate - options.frame_rate_hz) > 0.05 * options.frame_rate_hz) {
     resampled_ = true;

@@ -27,6 +27,10 @@ struct SnippetOptions {
   // Without an observations file: a point belongs to a snippet if some snippet camera sees it
   // within this distance (m), ignoring occlusion.
   double frustum_max_distance_m = 5.0;
+  // Consecutive trajectory rows further apart than this (s) are refused as a corrupt timestamp:
+  // resampling would otherwise make a frame for every period of the gap (a 1e11 us jump: 1e6
+  // frames of one pose). Real ASE and MPS trajectories have no gaps of seconds.
+  double max_pose_gap_s = 10.0;
 
   // Returns false and describes the violated rule, e.g. "SnippetOptions::stride_frames = 0;
   // violated: stride_frames >= 1".

@@ -74,6 +74,22 @@ TEST_CASE("Snippetizer: a 1 kHz MPS trajectory is resampled to 10 Hz", "[aria]")
   CheckFirstSnippet(snippet);
 }
 
+TEST_CASE("Snippetizer: a corrupt timestamp jump is refused, not resampled into 1e6 frames",
+          "[aria]") {
+  TempDir dir;
+  testing::WriteMpsFixture(dir.File("mps"));
+  AriaScene scene = LoadAriaScene(dir.File("mps"));
+  for (size_t i = 100; i < scene.trajectory.poses.size(); ++i)
+    scene.trajectory.poses[i].timestamp_us += 100000000000;  // 1e11 us after row 100
+  CHECK_THROWS_WITH(Snippetizer(scene, SnippetOptions{}),
+                    Catch::Contains("closed_loop_trajectory.csv:102") &&
+                        Catch::Contains("timestamp") && Catch::Contains("max_pose_gap_s"));
+  SnippetOptions tolerant;
+  tolerant.max_pose_gap_s = 1e6;  // a user who knows the recording pauses can say so
+  scene.trajectory.poses.resize(150);
+  CHECK_NOTHROW(Snippetizer(scene, tolerant));
+}
+
 TEST_CASE("Snippetizer: without observations, points come from the camera frusta", "[aria]") {
   TempDir dir;
   FixtureOptions options;
