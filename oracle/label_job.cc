@@ -2,6 +2,7 @@
 #include "oracle/label_job.h"
 
 #include <chrono>
+#include <cstdio>
 #include <filesystem>
 #include <memory>
 
@@ -49,6 +50,12 @@ LabelJobSummary RunLabelJob(const LabelJobOptions& job,
                       " is outside the scene's 0:" + std::to_string(snippetizer.num_snippets()));
   }
   const PreparedMesh prepared = PrepareMesh(*scene.mesh_path, mesh_options);
+  if (prepared.rejected_cache_entry) {
+    std::fprintf(stderr,
+                 "[nbv_label] warning: the cached decimated mesh %s did not match its SHA-256; "
+                 "rebuilt it\n",
+                 prepared.cache_path.c_str());
+  }
   const OracleLabeler labeler(prepared.mesh, scene.RgbCamera(), oracle);
   const bool write_jsonl = !job.out_path.empty();
   const std::string out_dir = write_jsonl ? fs::path(job.out_path).parent_path().string() : "";

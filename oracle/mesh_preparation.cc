@@ -6,6 +6,7 @@
 #include <filesystem>
 
 #include "geometry/ply_io.h"
+#include "util/atomic_file.h"
 #include "util/options_check.h"
 #include "util/sha256.h"
 
@@ -50,14 +51,24 @@ PreparedMesh PrepareMesh(const geometry::TriangleMesh& source, const MeshOptions
   key.Update(std::string("|") + kDecimationVersion + "|keep_ratio=" + ratio);
   const std::string directory = options.cache_dir.empty() ? DefaultCacheDir() : options.cache_dir;
   prepared.cache_path = directory + "/" + key.HexDigest() + ".ply";
+  // An entry is used only if its bytes still have the SHA-256 recorded beside it when it was
+  // written: a changed byte in a cached mesh would otherwise change every RRI silently.
+  const std::string digest_path = prepared.cache_path + ".sha256";
   if (fs::is_regular_file(prepared.cache_path)) {
-    prepared.mesh = geometry::ReadPly(prepared.cache_path);
-    prepared.from_cache = true;
-    return prepared;
+    if (fs::is_regular_file(digest_path) &&
+        ReadFile(digest_path) == Sha256OfFile(prepared.cache_path) + "\n") {
+      prepared.mesh = geometry::ReadPly(prepared.cache_path);
+      prepared.from_cache = true;
+      return prepared;
+    }
+    prepared.rejected_cache_entry = true;  // rebuilt below (decimation is deterministic)
   }
   prepared.mesh = DecimateMesh(source, options.keep_ratio);
   fs::create_directories(directory);
-  geometry::WritePly(prepared.cache_path, prepared.mesh);  // atomic: concurrent writers are safe
+  // Both atomic, mesh first: concurrent writers write the same bytes, and a reader never trusts
+  // a mesh whose digest is not there yet.
+  geometry::WritePly(prepared.cache_path, prepared.mesh);
+  WriteFileAtomically(digest_path, Sha256OfFile(prepared.cache_path) + "\n");
   return prepared;
 }
 

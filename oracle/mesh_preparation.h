@@ -8,8 +8,9 @@
 namespace nbv::oracle {
 
 // Mesh preprocessing of the oracle (paper VI-A; original mesh_cache.load_or_process_mesh): optional
-// quadric decimation, cached on disk by content hash, before collision checks, rendering and
-// Chamfer all use the same mesh.
+// quadric decimation, cached on disk by content hash (each entry checked against the SHA-256
+// recorded beside it on every load), before collision checks, rendering and Chamfer all use the
+// same mesh.
 struct MeshOptions {
   bool decimate = true;     // Garland-Heckbert quadric decimation (CGAL)
   double keep_ratio = 0.1;  // of the edges (~ faces) to keep, (0, 1] (original: 10 % of faces)
@@ -24,7 +25,10 @@ struct PreparedMesh {
   geometry::TriangleMesh mesh;
   size_t source_faces = 0;
   bool from_cache = false;
-  std::string cache_path;  // empty when not decimated
+  // A cache entry was found but its bytes no longer match the SHA-256 recorded when it was
+  // written (or the digest is missing): it was ignored and rebuilt.
+  bool rejected_cache_entry = false;
+  std::string cache_path;  // empty when not decimated; its digest is cache_path + ".sha256"
 };
 
 // Reads the mesh at `path` and prepares it. Throws ParseError for an unreadable mesh.

@@ -7,6 +7,7 @@
 #include "geometry/ply_io.h"
 #include "oracle/mesh_crop.h"
 #include "tests/support/temp_dir.h"
+#include "util/atomic_file.h"
 
 namespace nbv::oracle {
 namespace {
@@ -64,6 +65,18 @@ TEST_CASE("PrepareMesh caches the decimated mesh by content and options", "[orac
   geometry::TriangleMesh moved = grid;
   moved.vertices[0].z() = 0.5f;
   CHECK(PrepareMesh(moved, options).cache_path != first.cache_path);
+  // A changed byte in a cache entry is caught on load: the entry is rebuilt, not used.
+  {
+    std::string bytes = ReadFile(first.cache_path);
+    bytes[bytes.size() - 3] ^= 0x01;
+    WriteFileAtomically(first.cache_path, bytes);
+  }
+  const PreparedMesh repaired = PrepareMesh(grid, options);
+  CHECK(repaired.rejected_cache_entry);
+  CHECK_FALSE(repaired.from_cache);
+  CHECK(repaired.mesh.faces == first.mesh.faces);
+  CHECK(repaired.mesh.vertices == first.mesh.vertices);
+  CHECK(PrepareMesh(grid, options).from_cache);  // and trusted again once rebuilt
   // Without decimation the mesh is used as it is, uncached.
   options.decimate = false;
   const PreparedMesh raw = PrepareMesh(grid, options);
