@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <map>
 
 #include "aria/calibration.h"
 #include "util/errors.h"
@@ -26,14 +27,35 @@ std::optional<std::string> FindFile(const std::vector<fs::path>& folders,
 
 }  // namespace
 
+std::string SceneIdOf(const std::string& directory) {
+  const fs::path normal = fs::absolute(directory).lexically_normal();
+  return normal.has_filename() ? normal.filename().string()
+                               : normal.parent_path().filename().string();
+}
+
+std::map<size_t, std::string> DuplicateSceneIds(const std::vector<std::string>& directories) {
+  std::map<std::string, std::string> first_of_id;
+  std::map<size_t, std::string> problems;
+  for (size_t i = 0; i < directories.size(); ++i) {
+    const std::string& directory = directories[i];
+    const std::string id = SceneIdOf(directory);
+    const auto [it, inserted] = first_of_id.emplace(id, directory);
+    if (!inserted) {
+      problems.emplace(i,
+                       directory + ": its scene id '" + id + "' (the directory name) is taken by " +
+                           it->second +
+                           "; ids key labels, messages and store samples, so rename one");
+    }
+  }
+  return problems;
+}
+
 AriaScene LoadAriaScene(const std::string& directory, const SceneLoadOptions& options) {
   const fs::path root(directory);
   if (!fs::is_directory(root)) throw ParseError(directory, "not a directory");
   AriaScene scene;
   scene.directory = directory;
-  scene.scene_id = fs::absolute(root).lexically_normal().filename().string();
-  if (scene.scene_id.empty())
-    scene.scene_id = fs::absolute(root).lexically_normal().parent_path().filename().string();
+  scene.scene_id = SceneIdOf(directory);
   const std::vector<fs::path> folders = {root, root / "slam", root / "trajectory"};
 
   if (const auto ase = FindFile({root}, {"trajectory.csv"})) {

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
 
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -37,6 +38,13 @@ struct SceneLoadOptions {
   // GT mesh to use instead of looking for scene_ply_<id>.ply in the directory.
   std::optional<std::string> mesh_path;
 };
+
+// The id of the scene in `directory`: the directory's name (`a/3/` and `a/3` both give "3").
+std::string SceneIdOf(const std::string& directory);
+// For each directory whose scene id an earlier directory of the list already has (two MPS output
+// folders named alike), its position and a message naming both: such scenes would share labels,
+// messages and store keys.
+std::map<size_t, std::string> DuplicateSceneIds(const std::vector<std::string>& directories);
 
 // Loads a scene directory. Throws ParseError naming the file (and line, field) on bad input and
 // when no trajectory or points file can be found.

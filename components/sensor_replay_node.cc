@@ -26,8 +26,21 @@ SensorReplayNode::SensorReplayNode(Runtime* runtime, const SensorReplayOptions& 
 
 int SensorReplayNode::Run() {
   std::stringstream list(options_.scene_dirs);
+  std::vector<std::string> dirs;
   for (std::string dir; std::getline(list, dir, ',');) {
-    if (!dir.empty()) ReplayScene(dir);
+    if (!dir.empty()) dirs.push_back(dir);
+  }
+  // A second scene of an id would share the first's mesh key and store keys: reported, skipped.
+  const std::map<size_t, std::string> duplicates = aria::DuplicateSceneIds(dirs);
+  for (size_t i = 0; i < dirs.size(); ++i) {
+    const std::string& dir = dirs[i];
+    if (const auto duplicate = duplicates.find(i); duplicate != duplicates.end()) {
+      runtime_->Log("error", "skipping scene " + duplicate->second);
+      skipped_.push_back(duplicate->second);
+      PublishDataset();
+      continue;
+    }
+    ReplayScene(dir);
     if (runtime_->ShouldStop()) return 0;
   }
   while (!pending_.empty() && !runtime_->ShouldStop()) ProcessAcks(std::chrono::milliseconds(200));

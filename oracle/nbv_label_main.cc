@@ -9,6 +9,7 @@
 #include <iostream>
 #include <memory>
 
+#include "aria/scene.h"
 #include "dataset/labeled_sample.h"
 #include "oracle/label_job.h"
 #include "oracle/oracle_parameters.h"
@@ -104,6 +105,9 @@ int main(int argc, char** argv) {
       throw ConfigError("--scene and at least one of --out and --store are required");
     }
     if (!snippets.empty()) ParseRange(snippets, &job.first_snippet, &job.end_snippet);
+    if (const auto duplicates = aria::DuplicateSceneIds(scenes); !duplicates.empty()) {
+      throw ConfigError(duplicates.begin()->second);
+    }
     const std::string config_yaml = parameters.ToYaml();
     std::unique_ptr<store::StoreWriter> writer;
     oracle::LabelSink sink;

@@ -196,8 +196,10 @@ TEST_CASE("DDS pipeline: two mesh_oracle workers with shards give the same store
   CheckSameAsReference(out.File("store"));
 }
 
-TEST_CASE("DDS pipeline: a malformed scene is reported and skipped, the others are labeled",
-          "[dds]") {
+TEST_CASE(
+    "DDS pipeline: a malformed scene and a duplicate scene id are reported and skipped, the others "
+    "are labeled",
+    "[dds]") {
   const Fixture& fixture = Scenes();
   IsolateDds("malformed");
   TempDir out;
@@ -209,8 +211,13 @@ TEST_CASE("DDS pipeline: a malformed scene is reported and skipped, the others a
   auto writer = Start("store_writer", {"store_dir=" + out.File("store")});
   auto oracle = Start("mesh_oracle");
   auto candidates = Start("candidate_generator");
-  auto replay = Start("sensor_replay",
-                      {SceneList({fixture.scenes[0], out.File("broken"), fixture.scenes[1]})});
+  // ... and a copy of the first scene under another parent: the same scene id, refused.
+  const std::string twin = out.File("twin/" + fs::path(fixture.scenes[0]).filename().string());
+  fs::create_directories(out.File("twin"));
+  fs::copy(fixture.scenes[0], twin, fs::copy_options::recursive);
+  auto replay =
+      Start("sensor_replay",
+            {SceneList({fixture.scenes[0], out.File("broken"), fixture.scenes[1], twin})});
   CHECK(WaitOrKill(writer.get(), std::chrono::seconds(240)) == 0);
   CHECK(WaitOrKill(replay.get(), std::chrono::seconds(60)) == 0);
   CheckSameAsReference(out.File("store"));
@@ -222,10 +229,13 @@ TEST_CASE("DDS pipeline: a malformed scene is reported and skipped, the others a
   }
   INFO(last.dump());
   REQUIRE(last.contains("skipped"));
-  REQUIRE(last.at("skipped").size() == 1);
+  REQUIRE(last.at("skipped").size() == 2);
   const std::string report = last.at("skipped")[0].get<std::string>();
   CHECK(report.find(out.File("broken")) == 0);
   CHECK(report.find("trajectory.csv") != std::string::npos);  // why: the file that is wrong
+  const std::string duplicate = last.at("skipped")[1].get<std::string>();
+  CHECK(duplicate.find(twin + ": its scene id") == 0);
+  CHECK(duplicate.find("taken by " + fixture.scenes[0]) != std::string::npos);
   CHECK(last.at("complete") == true);
   CHECK(last.at("scenes").size() == 2);
 }

@@ -115,6 +115,21 @@ TEST_CASE("nbv_label --store: a verified store, byte-identical for 1 and 2 threa
   CHECK(code == 1);
 }
 
+TEST_CASE("nbv_label: two scene directories of the same name are refused before any work",
+          "[cli]") {
+  TempDir dir;
+  testing::WriteAseFixture(dir.File("a/3"));
+  testing::WriteAseFixture(dir.File("b/3"));
+  int code = 0;
+  const std::string log = Label("--scene " + dir.File("a/3") + " --scene " + dir.File("b/3") +
+                                    " --store " + dir.File("store"),
+                                &code);
+  CHECK(code == 1);
+  CHECK(log.find(dir.File("b/3") + ": its scene id '3'") != std::string::npos);
+  CHECK(log.find("taken by " + dir.File("a/3")) != std::string::npos);
+  CHECK_FALSE(std::filesystem::exists(dir.File("store/manifest.json")));
+}
+
 TEST_CASE("nbv_label: a scene given only as mesh + trajectory + points", "[cli]") {
   TempDir dir;
   testing::FixtureOptions options;
