@@ -6,6 +6,7 @@
 #include <string>
 
 #include "aria/snippets.h"
+#include "components/dataset_progress.h"
 #include "components/pipeline_topics.h"
 #include "components/runtime.h"
 #include "components/snippet_join.h"
@@ -17,6 +18,7 @@ namespace nbv::components {
 // candidate_generator: samples and prunes candidate poses around each snippet's last rig pose
 // (oracle::GenerateCandidates) against the scene's prepared mesh; each candidate set carries the
 // labeler configuration's signature. Disposes a snippet's candidates when the snippet is disposed.
+// Exits (0) once every replayed dataset is complete (every snippet is stored or reported).
 class CandidateGeneratorNode {
  public:
   CandidateGeneratorNode(Runtime* runtime,
@@ -38,10 +40,12 @@ class CandidateGeneratorNode {
   PipelineTopics topics_;
   dds::Reader<nbv_msg_SceneMesh> mesh_reader_;
   dds::Reader<nbv_msg_Snippet> snippet_reader_;
+  dds::Reader<nbv_msg_Dataset> dataset_reader_;
   Publisher<nbv_msg_CandidateSet> candidates_writer_;
   dds::WaitSet waitset_;
   std::map<std::string, Scene> scenes_;
   SnippetJoin<aria::Snippet> waiting_;  // snippets whose scene mesh has not arrived yet
+  DatasetProgress datasets_;
   uint64_t processed_ = 0, errors_ = 0;
   std::string last_error_;
 };

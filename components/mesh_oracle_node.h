@@ -6,6 +6,7 @@
 #include <string>
 
 #include "aria/snippets.h"
+#include "components/dataset_progress.h"
 #include "components/pipeline_topics.h"
 #include "components/runtime.h"
 #include "components/snippet_join.h"
@@ -18,7 +19,8 @@ namespace nbv::components {
 // the scene's prepared GT mesh. With shard i/N several workers split the snippets by a stable hash
 // of their key, so that together they label each snippet exactly once. Candidate sets computed
 // with another labeler configuration (config_sha256) are refused: logged, counted as errors in the
-// heartbeat, never labeled.
+// heartbeat, never labeled. Exits (0) once every replayed dataset is complete (every snippet is
+// stored or reported).
 class MeshOracleNode {
  public:
   MeshOracleNode(Runtime* runtime,
@@ -48,10 +50,12 @@ class MeshOracleNode {
   dds::Reader<nbv_msg_SceneMesh> mesh_reader_;
   dds::Reader<nbv_msg_Snippet> snippet_reader_;
   dds::Reader<nbv_msg_CandidateSet> candidates_reader_;
+  dds::Reader<nbv_msg_Dataset> dataset_reader_;
   Publisher<nbv_msg_OracleLabels> labels_writer_;
   dds::WaitSet waitset_;
   std::map<std::string, Scene> scenes_;
   SnippetJoin<aria::Snippet, oracle::CandidateSet> work_;
+  DatasetProgress datasets_;
   uint64_t processed_ = 0, errors_ = 0;
   std::string last_error_;
 };

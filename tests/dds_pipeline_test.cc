@@ -143,6 +143,9 @@ TEST_CASE("DDS pipeline: four processes build the same store as nbv_label --stor
   auto replay = Start("sensor_replay", {SceneList(fixture.scenes), "max_in_flight=4"});
   CHECK(WaitOrKill(writer.get(), std::chrono::seconds(240)) == 0);
   CHECK(WaitOrKill(replay.get(), std::chrono::seconds(60)) == 0);
+  // The workers leave by themselves once the dataset is complete: no orphans.
+  CHECK(WaitOrKill(oracle.get(), std::chrono::seconds(30)) == 0);
+  CHECK(WaitOrKill(candidates.get(), std::chrono::seconds(30)) == 0);
   CheckSameAsReference(out.File("store"));
 }
 
