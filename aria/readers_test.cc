@@ -101,6 +101,26 @@ TEST_CASE("Semi-dense points and observations: columns by name, gzip, errors", "
             "uid,px_world,py_world,pz_world,inv_dist_std,dist_std\n1,0,inf,0,0,0\n");
   CHECK_THROWS_WITH(ReadSemidensePoints(dir.File("inf.csv")),
                     Catch::Contains("column 'py_world': non-finite"));
+  // Values no reader may accept silently, each named by file, line and column.
+  const std::string header =
+      "uid,px_world,py_world,pz_world,inv_dist_std,dist_std,num_observations\n";
+  const std::vector<std::pair<std::string, std::string>> bad_rows = {
+      {"1,0,0,0,nan,0.01,3", "column 'inv_dist_std'"},
+      {"1,0,0,0,0.01,-0.5,3", "column 'dist_std'"},
+      {"1,0,0,0,0.01,inf,3", "column 'dist_std'"},
+      {"1,0,0,1e30,0.01,0.01,3", "column 'pz_world'"},
+      {"1,0,0,0,0.01,0.01,1e12", "column 'num_observations'"},
+      {"1,0,0,0,0.01,0.01,2.5", "column 'num_observations'"}};
+  for (const auto& [row, column] : bad_rows) {
+    INFO(row);
+    WriteText(dir.File("bad.csv"), header + "0,0,0,0,0.01,0.01,1\n" + row + "\n");
+    CHECK_THROWS_WITH(ReadSemidensePoints(dir.File("bad.csv")),
+                      Catch::Contains("bad.csv:3") && Catch::Contains(column));
+  }
+  WriteText(dir.File("bad_obs.csv"),
+            "uid,frame_tracking_timestamp_us,camera_serial,u,v\n5,200,camB,nan,2.5\n");
+  CHECK_THROWS_WITH(ReadSemidenseObservations(dir.File("bad_obs.csv")),
+                    Catch::Contains("bad_obs.csv:2") && Catch::Contains("column 'u'"));
 
   WriteText(dir.File("o.csv"),
             "uid,frame_tracking_timestamp_us,camera_serial,u,v\n5,200,camB,1.5,2.5\n4,100,camA,3,"

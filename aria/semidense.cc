@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <tuple>
 #include <unordered_map>
 #include <unordered_set>
@@ -30,12 +31,30 @@ std::vector<SemidensePoint> ReadSemidensePoints(const std::string& path) {
     for (int i = 0; i < 3; ++i) {
       point.p_world[i] = csv.Double(position[i]);
       if (!std::isfinite(point.p_world[i])) csv.Fail(position[i], "non-finite coordinate");
+      if (std::abs(point.p_world[i]) > kMaxWorldCoordinateM) {
+        csv.Fail(position[i],
+                 "coordinate " + std::to_string(point.p_world[i]) +
+                     " m is outside the world (|x| <= " + std::to_string(kMaxWorldCoordinateM) +
+                     " m)");
+      }
+    }
+    for (const int column : {inv_dist_std, dist_std}) {
+      const double value = csv.Double(column);
+      if (!std::isfinite(value) || value < 0) {
+        csv.Fail(column, "expected a finite value >= 0, got " + std::to_string(value));
+      }
     }
     point.inv_dist_std = static_cast<float>(csv.Double(inv_dist_std));
     point.dist_std = static_cast<float>(csv.Double(dist_std));
     if (num_observations != CsvReader::kAbsent) {
-      const std::optional<double> count = csv.OptionalDouble(num_observations);
-      if (count) point.num_observations = static_cast<int32_t>(*count);
+      if (const std::optional<double> count = csv.OptionalDouble(num_observations)) {
+        if (!(*count >= 0 && *count <= std::numeric_limits<int32_t>::max()) ||
+            *count != std::floor(*count)) {
+          csv.Fail(num_observations,
+                   "expected a count in [0, 2^31), got " + std::to_string(*count));
+        }
+        point.num_observations = static_cast<int32_t>(*count);
+      }
     }
     points.push_back(point);
   }
@@ -66,6 +85,9 @@ Observations ReadSemidenseObservations(const std::string& path) {
       observations.camera_serials.push_back(camera);
     }
     row.camera = it->second;
+    for (const int column : {u, v}) {
+      if (!std::isfinite(csv.Double(column))) csv.Fail(column, "non-finite pixel coordinate");
+    }
     row.u = static_cast<float>(csv.Double(u));
     row.v = static_cast<float>(csv.Double(v));
     observations.rows.push_back(row);
