@@ -16,12 +16,12 @@ CandidateGeneratorNode::CandidateGeneratorNode(Runtime* runtime,
       topics_(runtime->participant()),
       mesh_reader_(runtime->participant(), topics_.scene_mesh, dds::WorkItemQos()),
       snippet_reader_(runtime->participant(), topics_.snippets, dds::WorkItemQos()),
-      dataset_reader_(runtime->participant(), topics_.dataset, dds::WorkItemQos()),
       candidates_writer_(runtime, topics_.candidates, dds::WorkItemQos()),
+      datasets_(runtime, topics_.dataset),
       waitset_(runtime->MakeWaitSet()) {
   waitset_.Attach(mesh_reader_.get());
   waitset_.Attach(snippet_reader_.get());
-  waitset_.Attach(dataset_reader_.get());
+  waitset_.Attach(datasets_.reader());
 }
 
 int CandidateGeneratorNode::Run() {
@@ -46,12 +46,7 @@ int CandidateGeneratorNode::Run() {
         },
         [&](const SnippetKey& key) { return scenes_.count(key.first) > 0; },
         [&] { return runtime_->ShouldStop(); });
-    dataset_reader_.Take([&](const nbv_msg_Dataset& msg) { datasets_.Update(msg); });
-    if (datasets_.AllComplete()) {  // every snippet is stored or reported: leftovers are moot
-      runtime_->Log("info", "every dataset is complete: exiting");
-      runtime_->Heartbeat("finished", processed_, errors_, last_error_, true);
-      return 0;
-    }
+    if (datasets_.Finished(processed_, errors_, last_error_)) return 0;  // leftovers are moot
     runtime_->Heartbeat("running", processed_, errors_, last_error_);
   }
   return 0;

@@ -22,13 +22,11 @@ MeshOracleNode::MeshOracleNode(Runtime* runtime,
       mesh_reader_(runtime->participant(), topics_.scene_mesh, dds::WorkItemQos()),
       snippet_reader_(runtime->participant(), topics_.snippets, dds::WorkItemQos()),
       candidates_reader_(runtime->participant(), topics_.candidates, dds::WorkItemQos()),
-      dataset_reader_(runtime->participant(), topics_.dataset, dds::WorkItemQos()),
       labels_writer_(runtime, topics_.oracle_labels, dds::WorkItemQos()),
+      datasets_(runtime, topics_.dataset),
       waitset_(runtime->MakeWaitSet()) {
-  for (const dds_entity_t reader : {mesh_reader_.get(),
-                                    snippet_reader_.get(),
-                                    candidates_reader_.get(),
-                                    dataset_reader_.get()}) {
+  for (const dds_entity_t reader :
+       {mesh_reader_.get(), snippet_reader_.get(), candidates_reader_.get(), datasets_.reader()}) {
     waitset_.Attach(reader);
   }
 }
@@ -69,12 +67,7 @@ int MeshOracleNode::Run() {
         },
         [&](const SnippetKey& key) { return scenes_.count(key.first) > 0; },
         [&] { return runtime_->ShouldStop(); });
-    dataset_reader_.Take([&](const nbv_msg_Dataset& msg) { datasets_.Update(msg); });
-    if (datasets_.AllComplete()) {  // every snippet is stored or reported: leftovers are moot
-      runtime_->Log("info", "every dataset is complete: exiting");
-      runtime_->Heartbeat("finished", processed_, errors_, last_error_, true);
-      return 0;
-    }
+    if (datasets_.Finished(processed_, errors_, last_error_)) return 0;  // leftovers are moot
     runtime_->Heartbeat("running", processed_, errors_, last_error_);
   }
   return 0;

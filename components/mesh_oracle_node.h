@@ -50,12 +50,11 @@ class MeshOracleNode {
   dds::Reader<nbv_msg_SceneMesh> mesh_reader_;
   dds::Reader<nbv_msg_Snippet> snippet_reader_;
   dds::Reader<nbv_msg_CandidateSet> candidates_reader_;
-  dds::Reader<nbv_msg_Dataset> dataset_reader_;
   Publisher<nbv_msg_OracleLabels> labels_writer_;
+  DatasetProgress datasets_;  // nbv/dataset: exit once every dataset is complete
   dds::WaitSet waitset_;
   std::map<std::string, Scene> scenes_;
   SnippetJoin<aria::Snippet, oracle::CandidateSet> work_;
-  DatasetProgress datasets_;
   uint64_t processed_ = 0, errors_ = 0;
   std::string last_error_;
 };
