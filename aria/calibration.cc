@@ -1,9 +1,11 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "aria/calibration.h"
 
+#include <cmath>
 #include <nlohmann/json.hpp>
 
 #include "util/atomic_file.h"
+#include "util/check.h"
 #include "util/errors.h"
 #include "util/line_reader.h"
 
@@ -56,8 +58,15 @@ geometry::Rigid3d ParsePose(const json& pose,
   }
   const Eigen::Quaterniond rotation = geometry::QuaternionFromWxyz(
       q[0].get<double>(), q[1][0].get<double>(), q[1][1].get<double>(), q[1][2].get<double>());
-  return geometry::Rigid3d(
-      rotation, Eigen::Vector3d(t[0].get<double>(), t[1].get<double>(), t[2].get<double>()));
+  const Eigen::Vector3d translation(t[0].get<double>(), t[1].get<double>(), t[2].get<double>());
+  if (!rotation.coeffs().allFinite() || !translation.allFinite()) {
+    throw ParseError(path, line, where + "UnitQuaternion", "non-finite pose value");
+  }
+  // Normalising a (near) zero quaternion would make up a rotation.
+  if (rotation.norm() < 1e-6) {
+    throw ParseError(path, line, where + "UnitQuaternion", "zero quaternion: not a rotation");
+  }
+  return geometry::Rigid3d(rotation, translation);
 }
 
 CameraCalibration ParseCamera(const json& entry,
@@ -83,26 +92,41 @@ CameraCalibration ParseCamera(const json& entry,
   if (size.width <= 0 || size.height <= 0) {
     throw ParseError(path, line, where + "ImageSize", "missing or non-positive image size");
   }
-  if (name == kFisheyeName) {
-    if (params.size() != CameraModel::kFisheye624NumParams) {
-      throw ParseError(path,
-                       line,
-                       where + "Projection.Params",
-                       "expected 15 Fisheye624 parameters, got " + std::to_string(params.size()));
+  for (const double value : params) {
+    if (!std::isfinite(value)) {
+      throw ParseError(path, line, where + "Projection.Params", "non-finite parameter");
     }
-    std::array<double, CameraModel::kFisheye624NumParams> values;
-    std::copy(params.begin(), params.end(), values.begin());
-    camera.model = CameraModel::Fisheye624(
-        values, size.width, size.height, size.valid_radius_px, size.max_solid_angle_rad);
-  } else if (name == kPinholeName) {
-    if (params.size() != 4) {
-      throw ParseError(path, line, where + "Projection.Params", "expected 4 pinhole parameters");
+  }
+  try {
+    if (name == kFisheyeName) {
+      if (params.size() != CameraModel::kFisheye624NumParams) {
+        throw ParseError(path,
+                         line,
+                         where + "Projection.Params",
+                         "expected 15 Fisheye624 parameters, got " + std::to_string(params.size()));
+      }
+      std::array<double, CameraModel::kFisheye624NumParams> values;
+      std::copy(params.begin(), params.end(), values.begin());
+      camera.model = CameraModel::Fisheye624(
+          values, size.width, size.height, size.valid_radius_px, size.max_solid_angle_rad);
+    } else if (name == kPinholeName) {
+      if (params.size() != 4) {
+        throw ParseError(path, line, where + "Projection.Params", "expected 4 pinhole parameters");
+      }
+      camera.model =
+          CameraModel::Pinhole(params[0], params[1], params[2], params[3], size.width, size.height);
+    } else {
+      throw ParseError(
+          path, line, where + "Projection.Name", "unsupported camera model '" + name + "'");
     }
-    camera.model =
-        CameraModel::Pinhole(params[0], params[1], params[2], params[3], size.width, size.height);
-  } else {
+  } catch (const CheckError& error) {  // the camera model's own rules, told as the file's fault
+    const std::string what = error.what();
+    const size_t rule = what.find("Check failed: ");
     throw ParseError(
-        path, line, where + "Projection.Name", "unsupported camera model '" + name + "'");
+        path,
+        line,
+        where + "Projection",
+        "invalid camera: " + (rule == std::string::npos ? what : what.substr(rule + 14)));
   }
   camera.T_device_camera = ParsePose(
       Field(entry, "T_Device_Camera", where, path, line), where + "T_Device_Camera.", path, line);

@@ -102,6 +102,23 @@ TEST_CASE("calibration readers: errors name the file and field", "[aria]") {
             "{\"CameraCalibrations\": [{\"Label\": \"x\", \"Projection\": {\"Name\": "
             "\"Pinhole\", \"Params\": [1, 1, 0, 0]}}]}");
   CHECK_THROWS_WITH(ReadCalibrationJson(dir.File("nosize.json")), Catch::Contains("ImageSize"));
+  // A zero quaternion and a camera the model refuses name the file and field, not our sources.
+  const std::string pose =
+      "\"T_Device_Camera\": {\"Translation\": [0, 0, 0], \"UnitQuaternion\": [0, [0, 0, 0]]}";
+  WriteText(dir.File("zero_q.json"),
+            "{\"CameraCalibrations\": [{\"Label\": \"x\", \"Projection\": {\"Name\": "
+            "\"Pinhole\", \"Params\": [1, 1, 0, 0]}, \"ImageSize\": [10, 10], " +
+                pose + "}]}");
+  CHECK_THROWS_WITH(ReadCalibrationJson(dir.File("zero_q.json")),
+                    Catch::Contains("zero_q.json") &&
+                        Catch::Contains("T_Device_Camera.UnitQuaternion") &&
+                        Catch::Contains("zero quaternion"));
+  WriteText(dir.File("focal.json"),
+            "{\"CameraCalibrations\": [{\"Label\": \"x\", \"Projection\": {\"Name\": "
+            "\"Pinhole\", \"Params\": [-1, 1, 0, 0]}, \"ImageSize\": [10, 10]}]}");
+  CHECK_THROWS_WITH(ReadCalibrationJson(dir.File("focal.json")),
+                    Catch::Contains("focal.json") && Catch::Contains("Projection") &&
+                        !Catch::Contains("camera_model.cc"));
 }
 
 }  // namespace
