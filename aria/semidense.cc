@@ -8,6 +8,7 @@
 #include <unordered_map>
 #include <unordered_set>
 
+#include "geometry/rig_frames.h"
 #include "util/csv_reader.h"
 #include "util/errors.h"
 
@@ -31,11 +32,11 @@ std::vector<SemidensePoint> ReadSemidensePoints(const std::string& path) {
     for (int i = 0; i < 3; ++i) {
       point.p_world[i] = csv.Double(position[i]);
       if (!std::isfinite(point.p_world[i])) csv.Fail(position[i], "non-finite coordinate");
-      if (std::abs(point.p_world[i]) > kMaxWorldCoordinateM) {
+      if (std::abs(point.p_world[i]) > geometry::kMaxWorldCoordinateM) {
         csv.Fail(position[i],
                  "coordinate " + std::to_string(point.p_world[i]) +
-                     " m is outside the world (|x| <= " + std::to_string(kMaxWorldCoordinateM) +
-                     " m)");
+                     " m is outside the world (|x| <= " +
+                     std::to_string(geometry::kMaxWorldCoordinateM) + " m)");
       }
     }
     for (const int column : {inv_dist_std, dist_std}) {

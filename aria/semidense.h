@@ -9,9 +9,6 @@
 namespace nbv::aria {
 
 // One semi-dense SLAM point (MPS semidense_points.csv.gz; ASE ships the same schema).
-// Coordinates beyond this (m) are refused as corrupt: no indoor capture spans 10 km.
-inline constexpr double kMaxWorldCoordinateM = 1e4;
-
 struct SemidensePoint {
   static constexpr int32_t kUnknownObservations = -1;
 

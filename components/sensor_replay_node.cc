@@ -66,6 +66,7 @@ void SensorReplayNode::ReplayScene(const std::string& dir) {
     scene = std::make_unique<aria::AriaScene>(aria::LoadAriaScene(dir));
     if (!scene->mesh_path) throw ParseError(dir, "no GT mesh (scene_ply_<id>.ply, or mesh_path)");
     mesh = geometry::ReadPly(*scene->mesh_path);
+    if (mesh.num_faces() == 0) throw ParseError(*scene->mesh_path, "the GT mesh has no faces");
     snippetizer = std::make_unique<aria::Snippetizer>(*scene, options_.snippets);
   } catch (const std::exception& error) {
     runtime_->Log("error", "skipping scene " + dir + ": " + error.what());

@@ -7,6 +7,7 @@
 #include <cstring>
 #include <sstream>
 
+#include "geometry/rig_frames.h"
 #include "util/atomic_file.h"
 #include "util/check.h"
 #include "util/errors.h"
@@ -311,6 +312,13 @@ TriangleMesh ReadPly(const std::string& path, PlyReadSummary* summary) {
         }
         if (!mesh.vertices[v].allFinite()) {
           throw ParseError(path, 0, "vertex " + std::to_string(v), "non-finite coordinate");
+        }
+        if (mesh.vertices[v].cwiseAbs().maxCoeff() > kMaxWorldCoordinateM) {
+          throw ParseError(path,
+                           0,
+                           "vertex " + std::to_string(v),
+                           "coordinate beyond the world bound of " +
+                               std::to_string(kMaxWorldCoordinateM) + " m");
         }
       }
     } else if (element.name == "face") {

@@ -116,6 +116,10 @@ TEST_CASE("PLY: malformed files name the file and the problem", "[geometry]") {
             "y\nend_header\n0 0\n");
   CHECK_THROWS_WITH(ReadPly(dir.File("noz.ply")), Catch::Contains("missing property 'z'"));
   CHECK_THROWS_AS(ReadPly(dir.File("absent.ply")), ParseError);
+  WriteText(dir.File("far.ply"), header + "0 0 0\n1e30 0 0\n0 1 0\n3 0 1 2\n");
+  CHECK_THROWS_WITH(
+      ReadPly(dir.File("far.ply")),
+      Catch::Contains("far.ply") && Catch::Contains("vertex 1") && Catch::Contains("world bound"));
 }
 
 TEST_CASE("PLY: point clouds with attributes read back as vertices", "[geometry]") {

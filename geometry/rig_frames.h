@@ -11,6 +11,10 @@ namespace nbv::geometry {
 // (0, 0, -9.81). Worlds of another up axis (ADT's Y-up) are not read yet.
 inline const Eigen::Vector3d kWorldUp(0.0, 0.0, 1.0);
 
+// Coordinates beyond this (m) are refused as corrupt by every reader (points, mesh vertices): no
+// indoor capture spans 10 km, and a stray 1e30 would silently dominate bounds and crops.
+inline constexpr double kMaxWorldCoordinateM = 1e4;
+
 // The fixed rig-basis correction of the paper (appendix XVI-A) and the original code
 // (`utils/frames.py::rotate_yaw_cw90`): a local twist of +90 deg about the pose's own +Z
 // (forward) axis, T' = (R * Rz(+90deg), t). On a raw Aria device frame (x down, y left,

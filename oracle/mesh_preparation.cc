@@ -7,6 +7,7 @@
 
 #include "geometry/ply_io.h"
 #include "util/atomic_file.h"
+#include "util/errors.h"
 #include "util/options_check.h"
 #include "util/sha256.h"
 
@@ -33,7 +34,17 @@ bool MeshOptions::Check(std::string* error) const {
 }
 
 PreparedMesh PrepareMesh(const std::string& path, const MeshOptions& options) {
-  return PrepareMesh(geometry::ReadPly(path), options);
+  geometry::PlyReadSummary summary;
+  const geometry::TriangleMesh mesh = geometry::ReadPly(path, &summary);
+  if (mesh.num_faces() == 0) {
+    // Every snippet would be labeled invalid: say why once, up front.
+    throw ParseError(path,
+                     0,
+                     "face",
+                     "the mesh has no usable face (" +
+                         std::to_string(summary.degenerate_faces_dropped) + " degenerate dropped)");
+  }
+  return PrepareMesh(mesh, options);
 }
 
 PreparedMesh PrepareMesh(const geometry::TriangleMesh& source, const MeshOptions& options) {

@@ -31,7 +31,8 @@ struct PreparedMesh {
   std::string cache_path;  // empty when not decimated; its digest is cache_path + ".sha256"
 };
 
-// Reads the mesh at `path` and prepares it. Throws ParseError for an unreadable mesh.
+// Reads the mesh at `path` and prepares it. Throws ParseError for an unreadable mesh or one without
+// a usable (non-degenerate) face.
 PreparedMesh PrepareMesh(const std::string& path, const MeshOptions& options);
 // Prepares a mesh already in memory. The cache key is the SHA-256 of its vertex and face arrays
 // and the options, so a mesh read from a file and the same mesh received over DDS share it.

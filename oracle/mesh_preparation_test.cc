@@ -77,6 +77,13 @@ TEST_CASE("PrepareMesh caches the decimated mesh by content and options", "[orac
   CHECK(repaired.mesh.faces == first.mesh.faces);
   CHECK(repaired.mesh.vertices == first.mesh.vertices);
   CHECK(PrepareMesh(grid, options).from_cache);  // and trusted again once rebuilt
+  // A mesh file without a usable face is refused up front, naming the file.
+  geometry::TriangleMesh degenerate;
+  degenerate.vertices = {{0, 0, 0}, {1, 0, 0}, {2, 0, 0}};
+  degenerate.faces = {{0, 1, 2}};  // collinear: dropped on read
+  geometry::WritePly(dir.File("flat.ply"), degenerate);
+  CHECK_THROWS_WITH(PrepareMesh(dir.File("flat.ply"), options),
+                    Catch::Contains("flat.ply") && Catch::Contains("no usable face"));
   // Without decimation the mesh is used as it is, uncached.
   options.decimate = false;
   const PreparedMesh raw = PrepareMesh(grid, options);
