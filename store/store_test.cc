@@ -42,13 +42,6 @@ void BuildStore(const std::string& dir,
   writer.Finalize();
 }
 
-template <typename T>
-std::vector<T> Values(const NpyArray& array) {
-  std::vector<T> values(static_cast<size_t>(array.num_elements()));
-  std::memcpy(values.data(), array.data.data(), values.size() * sizeof(T));
-  return values;
-}
-
 TEST_CASE("Store: every field round-trips through the shards", "[store]") {
   TempDir dir;
   StoreOptions options = SmallShards();
@@ -67,12 +60,12 @@ TEST_CASE("Store: every field round-trips through the shards", "[store]") {
     for (const auto& [name, bytes] : expected.members) {
       CHECK(loaded.members.at(name.substr(expected.key.size() + 1)) == bytes);
     }
-    const std::vector<float> xyz = Values<float>(loaded.Array("points_world"));
+    const std::vector<float> xyz = loaded.Values<float>("points_world");
     REQUIRE(xyz.size() == 3 * fake.snippet.num_points());
     CHECK(xyz[3] == fake.snippet.points_world[1].x());
-    const std::vector<double> rri = Values<double>(loaded.Array("rri"));
+    const std::vector<double> rri = loaded.Values<double>("rri");
     CHECK(rri.back() == fake.labels.candidates.back().rri);
-    const std::vector<double> poses = Values<double>(loaded.Array("candidates_T_world_cam"));
+    const std::vector<double> poses = loaded.Values<double>("candidates_T_world_cam");
     CHECK(poses[3] == fake.labels.candidates[0].T_world_cam.translation.x());
     const int64_t candidates = static_cast<int64_t>(fake.labels.candidates.size());
     CHECK(loaded.Array("depths").shape == std::vector<int64_t>{candidates, 6, 8});
