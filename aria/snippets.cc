@@ -93,6 +93,16 @@ Snippetizer::Snippetizer(const AriaScene& scene, const SnippetOptions& options)
     }
   }
   const double rate = scene.trajectory.median_rate_hz();
+  // Aria trajectories run at 10 Hz (ASE) to 1 kHz (MPS); read as microseconds, nanosecond stamps
+  // would look like a trajectory of 1 Hz or less and give silently different labels.
+  if (poses.size() >= 2 && rate < kMinTrajectoryRateHz) {
+    throw ParseError(scene.trajectory.path,
+                     0,
+                     "tracking_timestamp_us",
+                     "rows are a median " + std::to_string(1.0 / rate) + " s apart (under " +
+                         std::to_string(kMinTrajectoryRateHz) +
+                         " Hz): timestamps must be microseconds (nanoseconds?)");
+  }
   if (poses.size() >= 2 && std::abs(rate - options.frame_rate_hz) > 0.05 * options.frame_rate_hz) {
     resampled_ = true;
     const double period_us = 1e6 / options.frame_rate_hz;

@@ -37,6 +37,9 @@ struct SnippetOptions {
   bool Check(std::string* error) const;
 };
 
+// Trajectories sampled more sparsely than this are refused: their timestamps are not microseconds.
+inline constexpr double kMinTrajectoryRateHz = 2.0;
+
 // Registers every SnippetOptions field under `prefix` ("snippets.frames_per_snippet", ...).
 void RegisterParameters(const std::string& prefix,
                         SnippetOptions* options,

@@ -84,6 +84,16 @@ TEST_CASE("Snippetizer: a corrupt timestamp jump is refused, not resampled into 
   CHECK_THROWS_WITH(Snippetizer(scene, SnippetOptions{}),
                     Catch::Contains("closed_loop_trajectory.csv:102") &&
                         Catch::Contains("timestamp") && Catch::Contains("max_pose_gap_s"));
+  // Nanosecond stamps read as microseconds: a 1 kHz trajectory seems to run at 1 Hz.
+  {
+    AriaScene ns = LoadAriaScene(dir.File("mps"));
+    for (TrajectoryPose& pose : ns.trajectory.poses) pose.timestamp_us *= 1000;
+    SnippetOptions wide;
+    wide.max_pose_gap_s = 1e9;
+    CHECK_THROWS_WITH(Snippetizer(ns, wide),
+                      Catch::Contains("closed_loop_trajectory.csv") &&
+                          Catch::Contains("microseconds (nanoseconds?)"));
+  }
   SnippetOptions tolerant;
   tolerant.max_pose_gap_s = 1e6;  // a user who knows the recording pauses can say so
   scene.trajectory.poses.resize(150);
