@@ -39,14 +39,15 @@ std::vector<SemidensePoint> ReadSemidensePoints(const std::string& path) {
                      std::to_string(geometry::kMaxWorldCoordinateM) + " m)");
       }
     }
-    for (const int column : {inv_dist_std, dist_std}) {
+    const auto non_negative = [&](int column) {
       const double value = csv.Double(column);
       if (!std::isfinite(value) || value < 0) {
         csv.Fail(column, "expected a finite value >= 0, got " + std::to_string(value));
       }
-    }
-    point.inv_dist_std = static_cast<float>(csv.Double(inv_dist_std));
-    point.dist_std = static_cast<float>(csv.Double(dist_std));
+      return static_cast<float>(value);
+    };
+    point.inv_dist_std = non_negative(inv_dist_std);
+    point.dist_std = non_negative(dist_std);
     if (num_observations != CsvReader::kAbsent) {
       if (const std::optional<double> count = csv.OptionalDouble(num_observations)) {
         if (!(*count >= 0 && *count <= std::numeric_limits<int32_t>::max()) ||
@@ -86,11 +87,13 @@ Observations ReadSemidenseObservations(const std::string& path) {
       observations.camera_serials.push_back(camera);
     }
     row.camera = it->second;
-    for (const int column : {u, v}) {
-      if (!std::isfinite(csv.Double(column))) csv.Fail(column, "non-finite pixel coordinate");
-    }
-    row.u = static_cast<float>(csv.Double(u));
-    row.v = static_cast<float>(csv.Double(v));
+    const auto pixel = [&](int column) {
+      const double value = csv.Double(column);
+      if (!std::isfinite(value)) csv.Fail(column, "non-finite pixel coordinate");
+      return static_cast<float>(value);
+    };
+    row.u = pixel(u);
+    row.v = pixel(v);
     observations.rows.push_back(row);
   }
   std::sort(observations.rows.begin(), observations.rows.end(), [](const auto& a, const auto& b) {

@@ -11,6 +11,7 @@
 #include <stdexcept>
 
 #include "store/sample_schema.h"
+#include "store/store_reader.h"
 #include "store/tar_io.h"
 #include "util/atomic_file.h"
 #include "util/errors.h"
@@ -138,11 +139,8 @@ void StoreWriter::OpenFinalized(const json& wanted) {
   // The manifest is the commit point: what a finalise killed after it left behind is cleaned up.
   fs::remove_all(root / kPending);
   fs::remove(root / kWriting);
-  const std::string index = ReadFile((root / "index.jsonl").string());
-  size_t begin = 0;
-  for (size_t end; (end = index.find('\n', begin)) != std::string::npos; begin = end + 1) {
-    stored_.insert(json::parse(index.substr(begin, end - begin)).at("key").get<std::string>());
-  }
+  const StoreReader reader(directory_);
+  for (const IndexRecord& record : reader.records()) stored_.insert(record.key);
   finalized_.emplace();
   finalized_->samples = manifest.at("samples").get<size_t>();
   finalized_->shards = manifest.at("shards").size();
