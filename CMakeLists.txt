@@ -57,12 +57,13 @@ add_subdirectory(dataset)
 add_subdirectory(vin)
 add_subdirectory(idl)
 add_subdirectory(components)
+add_subdirectory(planner)
 add_subdirectory(bench)
 add_subdirectory(tests)
 
 include(cmake/nbv_layering.cmake)
 nbv_write_library_links(${CMAKE_BINARY_DIR}/library_links.txt
-  util geometry viz aria scene_gen oracle store dataset vin idl components)
+  util geometry viz aria scene_gen oracle store dataset vin idl components planner)
 add_test(NAME "library layering: links equal the graph in docs/architecture.md, none upward"
          COMMAND ${CMAKE_COMMAND} -DLINKS=${CMAKE_BINARY_DIR}/library_links.txt
                  -DDOC=${PROJECT_SOURCE_DIR}/docs/architecture.md -P ${PROJECT_SOURCE_DIR}/cmake/check_layering.cmake)

@@ -14,27 +14,9 @@
 #include "oracle/label_job.h"
 #include "oracle/oracle_parameters.h"
 #include "store/store_writer.h"
-#include "util/csv_reader.h"
 #include "util/errors.h"
+#include "util/index_range.h"
 #include "util/sha256.h"
-
-namespace {
-
-// "A:B", "A:" or ":B" -> [first, end); end = -1 means "to the last snippet".
-void ParseRange(const std::string& text, int* first, int* end) {
-  const size_t colon = text.find(':');
-  const auto a = nbv::ParseInt64(text.substr(0, colon));
-  const auto b = colon == std::string::npos ? std::optional<int64_t>()
-                                            : nbv::ParseInt64(text.substr(colon + 1));
-  const bool a_empty = colon == 0, b_empty = colon != std::string::npos && colon + 1 == text.size();
-  if (colon == std::string::npos || (!a && !a_empty) || (!b && !b_empty)) {
-    throw nbv::ConfigError("--snippets '" + text + "': expected A:B, A: or :B");
-  }
-  *first = a ? static_cast<int>(*a) : 0;
-  *end = b ? static_cast<int>(*b) : -1;
-}
-
-}  // namespace
 
 int main(int argc, char** argv) {
   using namespace nbv;
@@ -104,7 +86,11 @@ int main(int argc, char** argv) {
     if (scenes.empty() || (job.out_path.empty() && store_dir.empty())) {
       throw ConfigError("--scene and at least one of --out and --store are required");
     }
-    if (!snippets.empty()) ParseRange(snippets, &job.first_snippet, &job.end_snippet);
+    if (!snippets.empty()) {
+      const IndexRange range = ParseIndexRange(snippets, "--snippets");
+      job.first_snippet = range.first;
+      job.end_snippet = range.end;
+    }
     if (const auto duplicates = aria::DuplicateSceneIds(scenes); !duplicates.empty()) {
       throw ConfigError(duplicates.begin()->second);
     }

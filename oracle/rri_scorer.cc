@@ -33,15 +33,15 @@ RriScorer::RriScorer(const CroppedMesh& crop,
   crop_raycaster_ = std::make_unique<geometry::MeshRaycaster>(crop.mesh);
 
   auto start = std::chrono::steady_clock::now();
-  std::vector<double> point_distance(base_points.size());
+  point_distance_.resize(base_points.size());
   ParallelFor(
       base_points.size(),
       num_threads_,
       [&](size_t i) {
-        point_distance[i] = PointSquaredDistance(base_points[i], CroppedMesh::kNotInCrop);
+        point_distance_[i] = PointSquaredDistance(base_points[i], CroppedMesh::kNotInCrop);
       },
       kChunk);
-  for (const double d : point_distance) base_accuracy_sum_ += d;
+  for (const double d : point_distance_) base_accuracy_sum_ += d;
   base_point_to_mesh_ms_ =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   start = std::chrono::steady_clock::now();
@@ -101,18 +101,23 @@ ChamferTerms RriScorer::After(const std::vector<Eigen::Vector3f>& candidate_poin
                  CompletenessSum(candidate_points));
 }
 
+double RriScorer::PointHintedSquaredDistance(const Eigen::Vector3f& point,
+                                             const std::vector<uint32_t>* source_faces,
+                                             size_t index) const {
+  const int32_t hint =
+      source_faces != nullptr && (*source_faces)[index] < crop_.crop_face_of_face.size()
+          ? crop_.crop_face_of_face[(*source_faces)[index]]
+          : CroppedMesh::kNotInCrop;
+  return PointSquaredDistance(point, hint);
+}
+
 double RriScorer::AccuracySum(const std::vector<Eigen::Vector3f>& candidate_points,
                               const std::vector<uint32_t>* source_faces) const {
   NBV_CHECK(source_faces == nullptr || source_faces->size() == candidate_points.size())
       << "source_faces must match the points";
   double sum = 0.0;
-  for (size_t i = 0; i < candidate_points.size(); ++i) {
-    const int32_t hint =
-        source_faces != nullptr && (*source_faces)[i] < crop_.crop_face_of_face.size()
-            ? crop_.crop_face_of_face[(*source_faces)[i]]
-            : CroppedMesh::kNotInCrop;
-    sum += PointSquaredDistance(candidate_points[i], hint);
-  }
+  for (size_t i = 0; i < candidate_points.size(); ++i)
+    sum += PointHintedSquaredDistance(candidate_points[i], source_faces, i);
   return sum;
 }
 
@@ -126,6 +131,40 @@ double RriScorer::CompletenessSum(const std::vector<Eigen::Vector3f>& candidate_
         Vertex(mesh, f, 0), Vertex(mesh, f, 1), Vertex(mesh, f, 2), base_face_distance_[f]);
   }
   return sum;
+}
+
+void RriScorer::Add(const std::vector<Eigen::Vector3f>& points,
+                    const std::vector<uint32_t>* source_faces) {
+  NBV_CHECK(source_faces == nullptr || source_faces->size() == points.size())
+      << "source_faces must match the points";
+  if (points.empty()) return;
+  // The same values summed in the same order as AccuracySum / CompletenessSum + Combine.
+  std::vector<double> distance(points.size());
+  ParallelFor(
+      points.size(),
+      num_threads_,
+      [&](size_t i) { distance[i] = PointHintedSquaredDistance(points[i], source_faces, i); },
+      kChunk);
+  double accuracy_sum = 0.0;
+  for (const double d : distance) accuracy_sum += d;
+  point_distance_.insert(point_distance_.end(), distance.begin(), distance.end());
+
+  const PointCloudTree tree(points);
+  const geometry::TriangleMesh& mesh = crop_.mesh;
+  ParallelFor(
+      mesh.num_faces(),
+      num_threads_,
+      [&](size_t f) {
+        base_face_distance_[f] = tree.NearestSquaredDistance(
+            Vertex(mesh, f, 0), Vertex(mesh, f, 1), Vertex(mesh, f, 2), base_face_distance_[f]);
+      },
+      kChunk);
+  double completeness_sum = 0.0;
+  for (const double d : base_face_distance_) completeness_sum += d;
+
+  before_ = Combine(points.size(), accuracy_sum, completeness_sum);
+  base_accuracy_sum_ += accuracy_sum;
+  base_completeness_sum_ = completeness_sum;
 }
 
 ChamferTerms RriScorer::Combine(size_t num_candidate_points,

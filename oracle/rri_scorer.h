@@ -63,11 +63,24 @@ class RriScorer {
                        double accuracy_sum,
                        double completeness_sum) const;
 
+  // Makes P_t u P_q the base cloud, for a reconstruction that grows (the planner's R_k): afterwards
+  // before() is bit-identical to After(points, source_faces) called just before, and the work
+  // costs what one After() costs instead of rebuilding the scorer over the whole cloud.
+  void Add(const std::vector<Eigen::Vector3f>& points,
+           const std::vector<uint32_t>* source_faces = nullptr);
+  // d(p, crop)^2 of every base point, in order (precision at a threshold reads them).
+  const std::vector<double>& point_squared_distances() const { return point_distance_; }
+
  private:
   double PointSquaredDistance(const Eigen::Vector3f& point, int32_t crop_face_hint) const;
 
   const CroppedMesh& crop_;
   std::unique_ptr<geometry::MeshRaycaster> crop_raycaster_;
+  double PointHintedSquaredDistance(const Eigen::Vector3f& point,
+                                    const std::vector<uint32_t>* source_faces,
+                                    size_t index) const;
+
+  std::vector<double> point_distance_;      // d(p, crop)^2 per base point
   std::vector<double> base_face_distance_;  // d(f, P_t)^2 per crop face
   double base_accuracy_sum_ = 0.0;
   double base_completeness_sum_ = 0.0;

@@ -120,5 +120,30 @@ TEST_CASE("RriScorer: an empty candidate cloud gives RRI 0, covering the mesh gi
   CHECK(RelativeReconstructionImprovement(0.0, 0.0) == 0.0);
 }
 
+TEST_CASE("RriScorer: Add makes before() bit-identical to the After() it replaces", "[oracle]") {
+  Rng rng(7);
+  const geometry::TriangleMesh mesh = RandomMesh(120, &rng, true);
+  const CroppedMesh crop = WholeMesh(mesh);
+  const std::vector<Vector3f> base = RandomPoints(200, &rng);
+  for (const int threads : {1, 2}) {
+    RriScorer scorer(crop, base, threads);
+    std::vector<Vector3f> all = base;
+    for (int round = 0; round < 3; ++round) {
+      const std::vector<Vector3f> added = RandomPoints(50 + 40 * round, &rng);
+      const ChamferTerms expected = scorer.After(added);
+      scorer.Add(added);
+      CHECK(scorer.before().accuracy == expected.accuracy);
+      CHECK(scorer.before().completeness == expected.completeness);
+      CHECK(scorer.before().num_points == expected.num_points);
+      all.insert(all.end(), added.begin(), added.end());
+      const ChamferTerms brute = BruteForceChamfer(all, mesh);
+      CheckRelative(scorer.before().chamfer(), brute.chamfer());
+      REQUIRE(scorer.point_squared_distances().size() == all.size());
+    }
+    scorer.Add({});
+    CHECK(scorer.point_squared_distances().size() == all.size());
+  }
+}
+
 }  // namespace
 }  // namespace nbv::oracle

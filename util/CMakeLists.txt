@@ -1,6 +1,6 @@
 # SPDX-License-Identifier: Apache-2.0
 nbv_add_library(util
-  SOURCES atomic_file.cc csv_reader.cc file_lock.cc line_reader.cc npy.cc parameters.cc sha256.cc statistics.cc
+  SOURCES atomic_file.cc csv_reader.cc file_lock.cc index_range.cc line_reader.cc npy.cc parameters.cc sha256.cc statistics.cc
   DEPS ZLIB::ZLIB)
 # yaml-cpp is private: only parameters.cc includes it.
 target_link_libraries(nbv_util PRIVATE yaml-cpp OpenSSL::Crypto)

@@ -5,7 +5,7 @@
 #                    directory (vin_run) and the online scorer; what vin_scorer links;
 #  nbv_vin_training  training and evaluation on a store (above dataset/).
 # Only the last two compile against torch.
-nbv_add_library(vin SOURCES metrics.cc vin_features.cc DEPS nbv_aria nbv_geometry)
+nbv_add_library(vin SOURCES metrics.cc view_heuristics.cc vin_features.cc DEPS nbv_aria nbv_geometry)
 nbv_add_library(vin_net
   SOURCES vin_inputs.cc vin_model.cc vin_run.cc vin_scorer.cc
   DEPS nbv_vin nbv_oracle nlohmann_json::nlohmann_json ${TORCH_LIBRARIES})

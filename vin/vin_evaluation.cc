@@ -12,49 +12,10 @@
 #include "util/errors.h"
 #include "util/random.h"
 #include "vin/metrics.h"
+#include "vin/view_heuristics.h"
 #include "vin/vin_training.h"
 
 namespace nbv::vin {
-namespace {
-
-constexpr double kViewHalfAngleDeg = 50.0;  // about the 120 px pinhole's half field of view
-constexpr double kViewRangeM = 4.0;
-
-// Mean `unknown` evidence of the scene-field voxels in the candidate's view cone (every 2nd voxel).
-double CoverageHeuristic(const torch::Tensor& field,
-                         double half_extent_m,
-                         const torch::Tensor& T_world_voxel34,
-                         const torch::Tensor& T_world_cam34) {
-  const auto voxel = T_world_voxel34.accessor<double, 2>();
-  const auto cam = T_world_cam34.accessor<double, 2>();
-  const int n = static_cast<int>(field.size(1));
-  const torch::Tensor unknown_channel = field[3].contiguous();
-  const auto unknown = unknown_channel.accessor<float, 3>();
-  const double h = half_extent_m, cell = 2.0 * h / n,
-               min_cos = std::cos(kViewHalfAngleDeg * M_PI / 180.0);
-  const Eigen::Vector3d centre(cam[0][3], cam[1][3], cam[2][3]),
-      axis(cam[0][2], cam[1][2], cam[2][2]);
-  double sum = 0;
-  int count = 0;
-  for (int z = 0; z < n; z += 2) {
-    for (int y = 0; y < n; y += 2) {
-      for (int x = 0; x < n; x += 2) {
-        const Eigen::Vector3d v(-h + (x + 0.5) * cell, (y + 0.5) * cell, -h + (z + 0.5) * cell);
-        Eigen::Vector3d w;
-        for (int r = 0; r < 3; ++r)
-          w[r] = voxel[r][0] * v.x() + voxel[r][1] * v.y() + voxel[r][2] * v.z() + voxel[r][3];
-        const Eigen::Vector3d ray = w - centre;
-        const double length = ray.norm();
-        if (length > kViewRangeM || length < 1e-6 || ray.dot(axis) < min_cos * length) continue;
-        sum += unknown[z][y][x];
-        ++count;
-      }
-    }
-  }
-  return count > 0 ? sum / count : 0.0;
-}
-
-}  // namespace
 
 std::vector<MethodResult> Evaluate(const store::StoreReader& reader,
                                    const std::string& split,
@@ -95,22 +56,23 @@ std::vector<MethodResult> Evaluate(const store::StoreReader& reader,
     for (size_t c = 0; c < snippet_rri.size(); ++c)
       snippet_scores["random"].push_back(rng.Uniform());
     const torch::Tensor stats = example.inputs.semidense_stats.reshape({-1, 5}).index({mask});
-    const torch::Tensor field = example.inputs.scene_field[0];
-    const NpyArray voxel_array = sample.Array("vin_T_world_voxel"),
-                   cams_array = sample.Array("candidates_T_world_cam");
-    const torch::Tensor voxel =
-        torch::from_blob(const_cast<char*>(voxel_array.data.data()), {3, 4}, torch::kDouble)
-            .clone();
-    const torch::Tensor cams =
-        torch::from_blob(
-            const_cast<char*>(cams_array.data.data()), {cams_array.shape[0], 3, 4}, torch::kDouble)
-            .clone()
-            .index({mask});
-    for (int64_t c = 0; c < stats.size(0); ++c) {
-      snippet_scores["semidense_emptiness"].push_back(stats[c][1].item<double>());
-      snippet_scores["coverage"].push_back(
-          CoverageHeuristic(field, shape.half_extent_m, voxel, cams[c]));
+    const torch::Tensor unknown = example.inputs.scene_field[0][kUnknown].contiguous();
+    const geometry::Rigid3d T_world_voxel =
+        geometry::Rigid3d::FromRowMajor3x4(sample.Values<double>("vin_T_world_voxel").data());
+    const std::vector<double> cams = sample.Values<double>("candidates_T_world_cam");
+    const torch::Tensor valid_tensor = example.valid.reshape({-1}).contiguous();
+    const bool* valid = valid_tensor.data_ptr<bool>();
+    for (int64_t c = 0; c < valid_tensor.numel(); ++c) {
+      if (!valid[c]) continue;
+      const geometry::Rigid3d T_world_cam = geometry::Rigid3d::FromRowMajor3x4(&cams[12 * c]);
+      snippet_scores["coverage"].push_back(CoverageHeuristic(unknown.data_ptr<float>(),
+                                                             static_cast<int>(unknown.size(0)),
+                                                             shape.half_extent_m,
+                                                             T_world_voxel,
+                                                             T_world_cam));
     }
+    for (int64_t c = 0; c < stats.size(0); ++c)
+      snippet_scores["semidense_emptiness"].push_back(stats[c][1].item<double>());
     if (model) {
       const VinOutputs out = model->forward(example.inputs);
       const torch::Tensor expected =

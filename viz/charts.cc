@@ -163,10 +163,12 @@ void DrawLines(cv::Mat* image,
     x_high = std::max(x_high, v);
   }
   for (const Series& s : series) {
-    for (const double v : s.values) {
-      if (!std::isfinite(v)) continue;
-      y_low = std::min(y_low, v);
-      y_high = std::max(y_high, v);
+    for (const std::vector<double>* values : {&s.values, &s.band_low, &s.band_high}) {
+      for (const double v : *values) {
+        if (!std::isfinite(v)) continue;
+        y_low = std::min(y_low, v);
+        y_high = std::max(y_high, v);
+      }
     }
   }
   if (!(x_high > x_low)) x_high = x_low + 1;
@@ -185,6 +187,16 @@ void DrawLines(cv::Mat* image,
   Text(image, x_label, cv::Point((left + right) / 2 - 20, bottom + 32), 0.45);
   for (size_t s = 0; s < series.size(); ++s) {
     const cv::Scalar colour = kPalette[s % (sizeof(kPalette) / sizeof(kPalette[0]))];
+    const Series& band = series[s];
+    const size_t band_size = std::min({x.size(), band.band_low.size(), band.band_high.size()});
+    if (band_size >= 2) {
+      std::vector<cv::Point> polygon;
+      for (size_t i = 0; i < band_size; ++i) polygon.push_back(point(x[i], band.band_high[i]));
+      for (size_t i = band_size; i-- > 0;) polygon.push_back(point(x[i], band.band_low[i]));
+      cv::Mat overlay = image->clone();
+      cv::fillPoly(overlay, std::vector<std::vector<cv::Point>>{polygon}, colour, cv::LINE_AA);
+      cv::addWeighted(overlay, 0.18, *image, 0.82, 0.0, *image);
+    }
     for (size_t i = 0; i + 1 < std::min(x.size(), series[s].values.size()); ++i) {
       if (std::isfinite(series[s].values[i]) && std::isfinite(series[s].values[i + 1])) {
         cv::line(*image,

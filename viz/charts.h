@@ -36,10 +36,12 @@ void SaveImageGrid(const std::string& path,
                    double value_max,
                    const std::vector<std::string>& titles);
 
-// Named y values over common x values.
+// Named y values over common x values, optionally with a band (e.g. +- one standard deviation)
+// drawn shaded behind the line: band_low and band_high empty or as long as values.
 struct Series {
   std::string name;
   std::vector<double> values;
+  std::vector<double> band_low = {}, band_high = {};
 };
 
 // Two line-chart panels side by side over the same x (e.g. losses left, metrics right), each with

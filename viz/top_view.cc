@@ -112,13 +112,13 @@ void TopView::DrawBox(const Eigen::AlignedBox2d& box, Color color, int thickness
                 thickness_px);
 }
 
-void TopView::DrawText(const std::string& text, int row) {
+void TopView::DrawText(const std::string& text, int row, Color color) {
   cv::putText(impl_->image,
               text,
               cv::Point(8, 20 + 20 * row),
               cv::FONT_HERSHEY_SIMPLEX,
               0.5,
-              cv::Scalar(0, 0, 0),
+              cv::Scalar(color.b, color.g, color.r),
               1,
               cv::LINE_AA);
 }

@@ -39,7 +39,7 @@ class TopView {
   // A camera as a dot plus an arrow along its optical axis projected to XY.
   void DrawCamera(const geometry::Rigid3d& T_world_camera, Color color, double arrow_m = 0.4);
   void DrawBox(const Eigen::AlignedBox2d& box, Color color, int thickness_px = 1);
-  void DrawText(const std::string& text, int row);
+  void DrawText(const std::string& text, int row, Color color = {});
 
   // Writes a PNG atomically; throws SystemError on failure.
   void Save(const std::string& path) const;

@@ -1,0 +1,134 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "planner/episode.h"
+
+#include <catch2/catch.hpp>
+
+#include "aria/scene.h"
+#include "geometry/ply_io.h"
+#include "planner/policies.h"
+#include "planner/rollout_report.h"
+#include "tests/support/synthetic_scene.h"
+#include "util/errors.h"
+
+namespace nbv::planner {
+namespace {
+
+struct Fixture {
+  aria::AriaScene scene = aria::LoadAriaScene(testing::SmallSyntheticScene());
+  geometry::TriangleMesh mesh = geometry::ReadPly(*scene.mesh_path);
+  aria::Snippet start = aria::Snippetizer(scene, aria::SnippetOptions{}).Make(2);
+};
+
+const Fixture& Shared() {
+  static const Fixture fixture;
+  return fixture;
+}
+
+EpisodeResult Run(const std::string& policy_name,
+                  int threads,
+                  EpisodeOptions episode = {},
+                  oracle::OracleOptions oracle = {}) {
+  const Fixture& f = Shared();
+  if (episode.steps == EpisodeOptions{}.steps) episode.steps = 3;
+  oracle.num_threads = threads;
+  PolicyOptions policy_options;
+  policy_options.features.num_threads = threads;
+  const EpisodeWorld world(f.mesh, f.scene.RgbCamera(), oracle, episode);
+  const std::unique_ptr<Policy> policy = MakePolicy(policy_name, policy_options);
+  return RunEpisode(world, f.start, policy.get());
+}
+
+TEST_CASE("Episode: every policy gives identical bytes for 1 and 2 threads", "[planner]") {
+  for (const std::string& name : PolicyNames()) {
+    INFO(name);
+    const EpisodeResult one = Run(name, 1), two = Run(name, 2);
+    REQUIRE(one.steps.size() == 4);
+    CHECK(one.ended_early.empty());
+    CHECK(EpisodeJsonLines(one) == EpisodeJsonLines(two));
+  }
+}
+
+TEST_CASE("Episode: the reconstruction only grows, and the rig moves to the chosen view",
+          "[planner]") {
+  const EpisodeResult result = Run("random", 2);
+  for (size_t k = 1; k < result.steps.size(); ++k) {
+    const StepRecord &before = result.steps[k - 1], &after = result.steps[k];
+    CHECK(after.reconstruction_points == before.reconstruction_points + after.added_points);
+    CHECK(after.metrics.recall >= before.metrics.recall);
+    CHECK(after.metrics.completeness <= before.metrics.completeness);
+    CHECK(after.path_length_m > before.path_length_m);
+    CHECK(after.added_points > 0);
+    // The rig's RGB camera is where the view was taken.
+    const geometry::Rigid3d camera = after.T_world_rig * Shared().scene.RgbCamera().T_device_camera;
+    CHECK((camera.translation - after.T_world_cam.translation).norm() < 1e-9);
+  }
+}
+
+TEST_CASE(
+    "Episode: the oracle takes the best exact RRI of each step and beats the others at "
+    "step 1",
+    "[planner]") {
+  const EpisodeResult oracle = Run("oracle", 2);
+  for (const std::string name : {"vin", "coverage", "semidense_emptiness", "random"}) {
+    const EpisodeResult other = Run(name, 2);
+    // Same start, same shell at step 1: the greedy oracle's first view is at least as good.
+    CHECK(oracle.steps[1].rri >= other.steps[1].rri);
+    CHECK(oracle.steps[1].candidates == other.steps[1].candidates);
+  }
+  CHECK(oracle.steps[1].rri > 0);
+}
+
+TEST_CASE("Episode: semidense capture adds fewer points than dense, deterministically",
+          "[planner]") {
+  EpisodeOptions options;
+  options.capture.mode = CaptureMode::kSemidense;
+  const EpisodeResult semidense = Run("random", 2, options), dense = Run("random", 2);
+  CHECK(semidense.steps[1].added_points > 0);
+  CHECK(semidense.steps[1].added_points < dense.steps[1].added_points / 2);
+  CHECK(EpisodeJsonLines(semidense) == EpisodeJsonLines(Run("random", 1, options)));
+}
+
+TEST_CASE("Episode: a step without a valid candidate ends the episode early and says so",
+          "[planner]") {
+  oracle::OracleOptions oracle;
+  oracle.candidates.min_distance_to_mesh_m = 100.0;  // every candidate is too close to the mesh
+  const EpisodeResult result = Run("random", 1, EpisodeOptions{}, oracle);
+  CHECK(result.steps.size() == 1);
+  CHECK(result.ended_early == "no_valid_candidates");
+  CHECK_THAT(EpisodeJsonLines(result), Catch::Contains("\"ended_early\":\"no_valid_candidates\""));
+  const std::vector<PolicySummary> summary = Summarize({result}, 3);
+  CHECK(summary[0].final_chamfer == result.steps[0].metrics.chamfer);
+}
+
+TEST_CASE("Episode: the random policy follows its seed", "[planner]") {
+  EpisodeOptions other_seed;
+  other_seed.seed = 99;
+  const EpisodeResult a = Run("random", 1), b = Run("random", 1, other_seed);
+  std::vector<int> chosen_a, chosen_b;
+  for (size_t k = 1; k < a.steps.size(); ++k) chosen_a.push_back(a.steps[k].chosen_index);
+  for (size_t k = 1; k < b.steps.size(); ++k) chosen_b.push_back(b.steps[k].chosen_index);
+  CHECK(chosen_a != chosen_b);
+}
+
+TEST_CASE("Policies: unknown names and unusable VIN runs are refused", "[planner]") {
+  CHECK_THROWS_WITH(MakePolicy("greedy", PolicyOptions{}), Catch::Contains("unknown policy"));
+  PolicyOptions missing;
+  missing.vin_run_dir = "/nonexistent/run";
+  CHECK_THROWS_WITH(MakePolicy("vin", missing), Catch::Contains("/nonexistent/run"));
+  CHECK(ArgMax({}) == -1);
+  CHECK(ArgMax({1.0, 3.0, 3.0}) == 1);
+}
+
+TEST_CASE("Summary: gap closed is 0 for random and 1 for the oracle", "[planner]") {
+  const std::vector<EpisodeResult> episodes = {Run("oracle", 2), Run("random", 2)};
+  const std::vector<PolicySummary> summary = Summarize(episodes, 3);
+  REQUIRE(summary.size() == 2);
+  REQUIRE(summary[0].gap_closed.has_value());
+  CHECK(*summary[0].gap_closed == Approx(1.0));
+  CHECK(*summary[1].gap_closed == Approx(0.0));
+  CHECK(summary[0].fscore_auc > 0);
+  CHECK_THAT(SummaryJson(summary, 3, 0.05), Catch::Contains("\"gap_closed\""));
+}
+
+}  // namespace
+}  // namespace nbv::planner

@@ -1,0 +1,209 @@
+// SPDX-License-Identifier: Apache-2.0
+// nbv_rollout: closed-loop next-best-view episodes of several policies (docs/closed_loop.md).
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <sstream>
+
+#include "aria/scene.h"
+#include "oracle/oracle_parameters.h"
+#include "planner/episode.h"
+#include "planner/policies.h"
+#include "planner/rollout_report.h"
+#include "util/atomic_file.h"
+#include "util/errors.h"
+#include "util/index_range.h"
+
+namespace {
+
+using namespace nbv;
+
+// A scene with its prepared mesh and the start snippets, all checked before any episode runs.
+struct SceneTask {
+  aria::AriaScene scene;
+  oracle::PreparedMesh mesh;
+  std::vector<aria::Snippet> starts;
+};
+
+std::vector<std::string> SplitCommas(const std::string& text) {
+  std::vector<std::string> items;
+  std::stringstream stream(text);
+  std::string item;
+  while (std::getline(stream, item, ',')) {
+    if (!item.empty()) items.push_back(item);
+  }
+  return items;
+}
+
+// Without --starts: four snippets spread evenly over the scene (all of them when it has fewer).
+std::vector<int> StartIndices(const std::string& starts, int num_snippets, const std::string& dir) {
+  std::vector<int> indices;
+  if (starts.empty()) {
+    const int count = std::min(4, num_snippets);
+    for (int i = 0; i < count; ++i) {
+      const int index = count == 1 ? 0 : i * (num_snippets - 1) / (count - 1);
+      if (indices.empty() || indices.back() != index) indices.push_back(index);
+    }
+    return indices;
+  }
+  const IndexRange range = ParseIndexRange(starts, "--starts");
+  const int end = range.end < 0 ? num_snippets : range.end;
+  if (range.first >= end || end > num_snippets) {
+    throw ConfigError("--starts " + starts +
+                      " is outside the snippets 0:" + std::to_string(num_snippets) + " of " + dir);
+  }
+  for (int i = range.first; i < end; ++i) indices.push_back(i);
+  return indices;
+}
+
+std::string SafeName(std::string name) {
+  for (char& c : name) {
+    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-' && c != '_') c = '_';
+  }
+  return name;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  oracle::LabelerOptions labeler;
+  planner::EpisodeOptions episode_options;
+  planner::PolicyOptions policy_options;
+  ParameterSet parameters;
+  oracle::RegisterParameters(&labeler, &parameters);
+  planner::RegisterParameters(&episode_options, &parameters);
+  vin::RegisterParameters(&policy_options.features, &parameters);
+
+  CLI::App app{
+      "Closed-loop next-best-view episodes: from each start snippet, every policy picks a view, "
+      "the simulated sensor captures it from the GT mesh, the reconstruction grows, and the "
+      "policy picks again; reports accuracy, completeness, Chamfer and F-score per step."};
+  std::vector<std::string> scenes, overrides;
+  std::string starts, policies_text = "oracle,vin,coverage,semidense_emptiness,random", out_dir,
+                      config;
+  int steps = 0, threads = 0;
+  bool print_config = false;
+  app.add_option("--scene", scenes, "Scene directory (ASE or MPS layout); repeat for several");
+  app.add_option("--starts",
+                 starts,
+                 "Start snippets A:B (half-open), A: or :B (default: four spread over each scene)");
+  app.add_option("--steps", steps, "Steps K per episode (same as --set planner.steps=K)");
+  app.add_option("--policies", policies_text, "Comma-separated policies")->capture_default_str();
+  app.add_option("--model", policy_options.vin_run_dir, "VIN run directory (default: committed)");
+  app.add_option("--out", out_dir, "Output directory");
+  app.add_option("--config", config, "YAML parameter file (see --print-config)");
+  app.add_option("--set", overrides, "Override a parameter: key=value (repeatable)");
+  app.add_option("--threads", threads, "Worker threads (num_threads and vin.num_threads)");
+  app.add_flag(
+      "--print-config", print_config, "Print every parameter with its default (YAML) and exit");
+  CLI11_PARSE(app, argc, argv);
+
+  try {
+    if (!config.empty()) parameters.LoadYaml(config);
+    for (const std::string& assignment : overrides) parameters.Set(assignment);
+    if (threads > 0) {
+      parameters.Set("num_threads=" + std::to_string(threads));
+      parameters.Set("vin.num_threads=" + std::to_string(threads));
+    }
+    if (app.count("--steps") > 0) parameters.Set("planner.steps=" + std::to_string(steps));
+    if (print_config) {
+      std::cout << parameters.ToYaml();
+      return 0;
+    }
+    if (scenes.empty() || out_dir.empty()) throw ConfigError("--scene and --out are required");
+    std::string error;
+    if (!episode_options.Check(&error) || !labeler.oracle.Check(&error) ||
+        !labeler.mesh.Check(&error) || !policy_options.features.Check(&error)) {
+      throw ConfigError(error);
+    }
+    if (const auto duplicates = aria::DuplicateSceneIds(scenes); !duplicates.empty())
+      throw ConfigError(duplicates.begin()->second);
+
+    // Everything that can be refused is refused before the first episode.
+    std::vector<std::unique_ptr<planner::Policy>> policies;
+    for (const std::string& name : SplitCommas(policies_text)) {
+      for (const auto& policy : policies) {
+        if (policy->name() == name) throw ConfigError("--policies names '" + name + "' twice");
+      }
+      policies.push_back(planner::MakePolicy(name, policy_options));
+    }
+    if (policies.empty()) throw ConfigError("--policies is empty");
+    std::vector<SceneTask> tasks;
+    for (const std::string& dir : scenes) {
+      SceneTask task;
+      task.scene = aria::LoadAriaScene(dir);
+      if (!task.scene.mesh_path) throw ParseError(dir, "no GT mesh scene_ply_<id>.ply");
+      const aria::Snippetizer snippetizer(task.scene, labeler.snippets);
+      if (snippetizer.num_snippets() == 0) throw ParseError(dir, "the scene has no whole snippet");
+      for (const int index : StartIndices(starts, snippetizer.num_snippets(), dir)) {
+        aria::Snippet snippet = snippetizer.Make(index);
+        if (snippet.points_world.empty()) {
+          throw ParseError(dir,
+                           "start snippet " + std::to_string(index) +
+                               " has no semi-dense point to start a reconstruction from");
+        }
+        task.starts.push_back(std::move(snippet));
+      }
+      task.mesh = oracle::PrepareMesh(*task.scene.mesh_path, labeler.mesh);
+      tasks.push_back(std::move(task));
+    }
+
+    std::filesystem::create_directories(out_dir);
+    size_t total = 0, done = 0;
+    for (const SceneTask& task : tasks) total += task.starts.size() * policies.size();
+    const bool terminal = isatty(STDERR_FILENO) != 0;
+    const auto begin = std::chrono::steady_clock::now();
+    std::vector<planner::EpisodeResult> episodes;
+    std::string lines, timing_lines;
+    for (const SceneTask& task : tasks) {
+      const planner::EpisodeWorld world(
+          task.mesh.mesh, task.scene.RgbCamera(), labeler.oracle, episode_options);
+      for (const aria::Snippet& start : task.starts) {
+        std::vector<planner::EpisodeResult> of_start;
+        for (const auto& policy : policies) {
+          of_start.push_back(planner::RunEpisode(world, start, policy.get()));
+          lines += planner::EpisodeJsonLines(of_start.back());
+          timing_lines += planner::EpisodeTimingLines(of_start.back());
+          ++done;
+          const double seconds =
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
+          std::fprintf(stderr,
+                       "%s[nbv_rollout] %zu/%zu episodes (%s, start %d, %s), ETA %.0f s%s",
+                       terminal ? "\r" : "",
+                       done,
+                       total,
+                       start.scene_id.c_str(),
+                       start.index,
+                       policy->name().c_str(),
+                       seconds / done * (total - done),
+                       terminal && done != total ? "   " : "\n");
+        }
+        planner::SavePaths(out_dir + "/paths_" + SafeName(start.scene_id) + "_" +
+                               std::to_string(start.index) + ".png",
+                           task.mesh.mesh,
+                           start.points_world,
+                           of_start);
+        episodes.insert(episodes.end(), of_start.begin(), of_start.end());
+      }
+    }
+    const double tau = episode_options.metrics.fscore_threshold_m;
+    const std::vector<planner::PolicySummary> summaries =
+        planner::Summarize(episodes, episode_options.steps);
+    WriteFileAtomically(out_dir + "/episodes.jsonl", lines);
+    WriteFileAtomically(out_dir + "/episodes.timings.jsonl", timing_lines);
+    WriteFileAtomically(out_dir + "/summary.json",
+                        planner::SummaryJson(summaries, episode_options.steps, tau));
+    WriteFileAtomically(out_dir + "/config.yaml", parameters.ToYaml());
+    planner::SaveCurves(out_dir + "/curves.png", episodes, episode_options.steps, tau);
+    std::cout << planner::SummaryMarkdown(summaries, tau);
+  } catch (const std::exception& error) {
+    std::cerr << "\nnbv_rollout: error: " << error.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,266 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "planner/rollout_report.h"
+
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <nlohmann/json.hpp>
+
+#include "viz/charts.h"
+#include "viz/top_view.h"
+
+namespace nbv::planner {
+namespace {
+
+// The state after step k, carried forward past an early end.
+const StepRecord& StepAt(const EpisodeResult& episode, int k) {
+  return episode.steps[std::min<size_t>(static_cast<size_t>(k), episode.steps.size() - 1)];
+}
+
+std::vector<std::string> PolicyOrder(const std::vector<EpisodeResult>& episodes) {
+  std::vector<std::string> order;
+  for (const EpisodeResult& e : episodes) {
+    if (std::find(order.begin(), order.end(), e.policy) == order.end()) order.push_back(e.policy);
+  }
+  return order;
+}
+
+nlohmann::json PoseJson(const geometry::Rigid3d& pose) {
+  const std::array<double, 12> values = pose.ToRowMajor3x4();
+  return nlohmann::json(std::vector<double>(values.begin(), values.end()));
+}
+
+// Per policy and step: mean and standard deviation over episodes of a metric.
+struct Curve {
+  std::vector<double> mean, low, high;
+};
+template <typename Metric>
+std::map<std::string, Curve> Curves(const std::vector<EpisodeResult>& episodes,
+                                    int steps,
+                                    const Metric& metric) {
+  std::map<std::string, Curve> curves;
+  for (const std::string& policy : PolicyOrder(episodes)) {
+    Curve& curve = curves[policy];
+    for (int k = 0; k <= steps; ++k) {
+      double sum = 0, squares = 0;
+      int n = 0;
+      for (const EpisodeResult& e : episodes) {
+        if (e.policy != policy) continue;
+        const double v = metric(StepAt(e, k));
+        sum += v;
+        squares += v * v;
+        ++n;
+      }
+      const double mean = sum / n, std = std::sqrt(std::max(0.0, squares / n - mean * mean));
+      curve.mean.push_back(mean);
+      curve.low.push_back(mean - std);
+      curve.high.push_back(mean + std);
+    }
+  }
+  return curves;
+}
+
+}  // namespace
+
+std::vector<PolicySummary> Summarize(const std::vector<EpisodeResult>& episodes, int steps) {
+  std::vector<PolicySummary> summaries;
+  for (const std::string& policy : PolicyOrder(episodes)) {
+    PolicySummary s;
+    s.policy = policy;
+    int decisions = 0;
+    for (const EpisodeResult& e : episodes) {
+      if (e.policy != policy) continue;
+      ++s.episodes;
+      const StepRecord& last = StepAt(e, steps);
+      s.final_chamfer += last.metrics.chamfer;
+      s.final_fscore += last.metrics.fscore;
+      s.final_path_length_m += last.path_length_m;
+      double area = 0;
+      for (int k = 0; k < steps; ++k)
+        area += 0.5 * (StepAt(e, k).metrics.fscore + StepAt(e, k + 1).metrics.fscore);
+      s.fscore_auc += area / steps;
+      for (size_t k = 1; k < e.steps.size(); ++k, ++decisions)
+        s.mean_decision_ms += e.steps[k].decision_ms;
+    }
+    s.final_chamfer /= s.episodes;
+    s.final_fscore /= s.episodes;
+    s.final_path_length_m /= s.episodes;
+    s.fscore_auc /= s.episodes;
+    s.mean_decision_ms = decisions > 0 ? s.mean_decision_ms / decisions : 0.0;
+    summaries.push_back(s);
+  }
+  const auto find = [&](const std::string& name) -> const PolicySummary* {
+    for (const PolicySummary& s : summaries) {
+      if (s.policy == name) return &s;
+    }
+    return nullptr;
+  };
+  const PolicySummary *random = find("random"), *oracle = find("oracle");
+  if (random != nullptr && oracle != nullptr) {
+    const double gap = random->final_chamfer - oracle->final_chamfer;
+    if (std::abs(gap) > 1e-12 * std::max(1e-12, random->final_chamfer)) {
+      for (PolicySummary& s : summaries)
+        s.gap_closed = (random->final_chamfer - s.final_chamfer) / gap;
+    }
+  }
+  return summaries;
+}
+
+std::string EpisodeJsonLines(const EpisodeResult& episode) {
+  std::string lines;
+  for (size_t i = 0; i < episode.steps.size(); ++i) {
+    const StepRecord& s = episode.steps[i];
+    nlohmann::json line = {{"scene_id", episode.scene_id},
+                           {"start_snippet", episode.start_snippet},
+                           {"policy", episode.policy},
+                           {"step", s.step}};
+    if (s.step > 0) {
+      line["candidates"] = s.candidates;
+      line["chosen_index"] = s.chosen_index;
+      line["chosen_shell_index"] = s.shell_index;
+      line["T_world_cam"] = PoseJson(s.T_world_cam);
+      line["rri"] = s.rri;
+    }
+    line["T_world_rig"] = PoseJson(s.T_world_rig);
+    line["added_points"] = s.added_points;
+    line["reconstruction_points"] = s.reconstruction_points;
+    line["points_in_region"] = s.metrics.num_points;
+    line["accuracy"] = s.metrics.accuracy;
+    line["completeness"] = s.metrics.completeness;
+    line["chamfer"] = s.metrics.chamfer;
+    line["precision"] = s.metrics.precision;
+    line["recall"] = s.metrics.recall;
+    line["fscore"] = s.metrics.fscore;
+    line["path_length_m"] = s.path_length_m;
+    if (i + 1 == episode.steps.size() && !episode.ended_early.empty())
+      line["ended_early"] = episode.ended_early;
+    lines += line.dump() + "\n";
+  }
+  return lines;
+}
+
+std::string EpisodeTimingLines(const EpisodeResult& episode) {
+  std::string lines;
+  for (size_t i = 1; i < episode.steps.size(); ++i) {
+    lines += nlohmann::json{{"scene_id", episode.scene_id},
+                            {"start_snippet", episode.start_snippet},
+                            {"policy", episode.policy},
+                            {"step", episode.steps[i].step},
+                            {"decision_ms", episode.steps[i].decision_ms}}
+                 .dump() +
+             "\n";
+  }
+  return lines;
+}
+
+std::string SummaryJson(const std::vector<PolicySummary>& summaries, int steps, double tau_m) {
+  nlohmann::json policies = nlohmann::json::array();
+  for (const PolicySummary& s : summaries) {
+    policies.push_back({{"policy", s.policy},
+                        {"episodes", s.episodes},
+                        {"final_chamfer", s.final_chamfer},
+                        {"final_fscore", s.final_fscore},
+                        {"fscore_auc", s.fscore_auc},
+                        {"gap_closed", s.gap_closed ? nlohmann::json(*s.gap_closed) : nullptr},
+                        {"final_path_length_m", s.final_path_length_m}});
+  }
+  return nlohmann::json{{"steps", steps}, {"fscore_threshold_m", tau_m}, {"policies", policies}}
+             .dump(2) +
+         "\n";
+}
+
+std::string SummaryMarkdown(const std::vector<PolicySummary>& summaries, double tau_m) {
+  char buffer[512];
+  std::snprintf(buffer,
+                sizeof(buffer),
+                "| policy | episodes | final Chamfer (m^2) | final F-score@%.0fcm | F-score AUC | "
+                "gap closed | path (m) | ms/decision |\n|---|---|---|---|---|---|---|---|\n",
+                tau_m * 100);
+  std::string table = buffer;
+  for (const PolicySummary& s : summaries) {
+    char gap[32] = "n/a";
+    if (s.gap_closed) std::snprintf(gap, sizeof(gap), "%.1f %%", 100 * *s.gap_closed);
+    std::snprintf(buffer,
+                  sizeof(buffer),
+                  "| %s | %d | %.5f | %.3f | %.3f | %s | %.2f | %.1f |\n",
+                  s.policy.c_str(),
+                  s.episodes,
+                  s.final_chamfer,
+                  s.final_fscore,
+                  s.fscore_auc,
+                  gap,
+                  s.final_path_length_m,
+                  s.mean_decision_ms);
+    table += buffer;
+  }
+  return table;
+}
+
+void SaveCurves(const std::string& path,
+                const std::vector<EpisodeResult>& episodes,
+                int steps,
+                double tau_m) {
+  std::vector<double> x;
+  for (int k = 0; k <= steps; ++k) x.push_back(k);
+  const auto fscore = Curves(episodes, steps, [](const StepRecord& s) { return s.metrics.fscore; });
+  const auto chamfer =
+      Curves(episodes, steps, [](const StepRecord& s) { return s.metrics.chamfer; });
+  std::vector<viz::Series> left, right;
+  for (const std::string& policy : PolicyOrder(episodes)) {
+    const Curve &f = fscore.at(policy), &c = chamfer.at(policy);
+    left.push_back({policy, f.mean, f.low, f.high});
+    right.push_back({policy, c.mean, c.low, c.high});
+  }
+  char title[160];
+  std::snprintf(title,
+                sizeof(title),
+                "F-score@%.0fcm (left) and Chamfer m^2 (right) vs step: mean +- std over %zu "
+                "episodes per policy",
+                tau_m * 100,
+                episodes.size() / std::max<size_t>(1, left.size()));
+  viz::SaveLineChart(path, x, left, right, title, "step");
+}
+
+void SavePaths(const std::string& path,
+               const geometry::TriangleMesh& mesh,
+               const std::vector<Eigen::Vector3f>& start_points,
+               const std::vector<EpisodeResult>& episodes) {
+  Eigen::AlignedBox2d bounds;
+  double z_min = INFINITY, z_max = -INFINITY;
+  for (const Eigen::Vector3f& v : mesh.vertices) bounds.extend(v.head<2>().cast<double>());
+  for (const Eigen::Vector3f& p : start_points) {
+    z_min = std::min<double>(z_min, p.z());
+    z_max = std::max<double>(z_max, p.z());
+  }
+  const double extent = std::max(1.0, bounds.sizes().maxCoeff());
+  viz::TopView view(bounds, std::clamp(900.0 / extent, 20.0, 200.0));
+  view.DrawMesh(mesh);
+  view.DrawPoints(start_points, z_min, z_max);
+  const viz::Color palette[] = {
+      {220, 40, 40}, {40, 90, 220}, {30, 160, 60}, {230, 140, 20}, {140, 60, 180}, {20, 170, 190}};
+  int row = 0;
+  for (size_t e = 0; e < episodes.size(); ++e) {
+    const viz::Color colour = palette[e % (sizeof(palette) / sizeof(palette[0]))];
+    std::vector<Eigen::Vector3d> positions;
+    for (const StepRecord& s : episodes[e].steps) positions.push_back(s.T_world_rig.translation);
+    view.DrawPath(positions, colour);
+    for (size_t k = 1; k < episodes[e].steps.size(); ++k)
+      view.DrawCamera(episodes[e].steps[k].T_world_cam, colour, 0.3);
+    char legend[160];
+    std::snprintf(legend,
+                  sizeof(legend),
+                  "%s: F-score %.3f after %zu steps",
+                  episodes[e].policy.c_str(),
+                  episodes[e].steps.back().metrics.fscore,
+                  episodes[e].steps.size() - 1);
+    view.DrawText(legend, row++, colour);
+  }
+  if (!episodes.empty()) {
+    view.DrawText("scene " + episodes[0].scene_id + ", start snippet " +
+                      std::to_string(episodes[0].start_snippet),
+                  row);
+  }
+  view.Save(path);
+}
+
+}  // namespace nbv::planner

@@ -1,0 +1,55 @@
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "geometry/triangle_mesh.h"
+#include "planner/episode.h"
+
+namespace nbv::planner {
+
+// What nbv_rollout reports per policy, over its episodes. An episode that ended early keeps its
+// last state for the remaining steps (it stopped improving).
+struct PolicySummary {
+  std::string policy;
+  int episodes = 0;
+  double final_chamfer = 0;  // mean over episodes of CD at step K
+  double final_fscore = 0;   // mean F-score@tau at step K
+  // Mean over episodes of the area under F-score vs step over [0, K] (trapezoids), divided by K:
+  // the F-score averaged over the episode, in [0, 1].
+  double fscore_auc = 0;
+  // (CD_random - CD_policy) / (CD_random - CD_oracle) of the final mean Chamfer distances; nullopt
+  // without both baselines in the run or when oracle and random end equal.
+  std::optional<double> gap_closed;
+  double final_path_length_m = 0;
+  double mean_decision_ms = 0;  // wall time: printed, never in summary.json
+};
+
+// Per policy, in the order policies first appear.
+std::vector<PolicySummary> Summarize(const std::vector<EpisodeResult>& episodes, int steps);
+
+// episodes.jsonl lines of one episode (one per step, step 0 first), without wall times.
+std::string EpisodeJsonLines(const EpisodeResult& episode);
+// episodes.timings.jsonl lines: the policy's decision time per step.
+std::string EpisodeTimingLines(const EpisodeResult& episode);
+// summary.json (deterministic: no wall times).
+std::string SummaryJson(const std::vector<PolicySummary>& summaries, int steps, double tau_m);
+// The printed table (with decision times).
+std::string SummaryMarkdown(const std::vector<PolicySummary>& summaries, double tau_m);
+
+// curves.png: F-score and Chamfer vs step, one line per policy, mean +- one standard deviation
+// over episodes as a band.
+void SaveCurves(const std::string& path,
+                const std::vector<EpisodeResult>& episodes,
+                int steps,
+                double tau_m);
+// paths_<scene>_<start>.png: plan view of the mesh, the start's points, and every policy's rig
+// path with its chosen views. `episodes` are the policies' episodes of that one start.
+void SavePaths(const std::string& path,
+               const geometry::TriangleMesh& mesh,
+               const std::vector<Eigen::Vector3f>& start_points,
+               const std::vector<EpisodeResult>& episodes);
+
+}  // namespace nbv::planner
