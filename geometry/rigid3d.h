@@ -45,6 +45,15 @@ struct Rigid3d {
     }
     return values;
   }
+  // Row-major 4 x 4, the layout of the poses in JSON outputs (labels.jsonl, episodes.jsonl).
+  std::array<double, 16> ToRowMajor4x4() const {
+    const Eigen::Matrix4d matrix = ToMatrix();
+    std::array<double, 16> values;
+    for (int r = 0; r < 4; ++r) {
+      for (int c = 0; c < 4; ++c) values[4 * r + c] = matrix(r, c);
+    }
+    return values;
+  }
   static Rigid3d FromRowMajor3x4(const double* values) {
     Eigen::Matrix4d matrix = Eigen::Matrix4d::Identity();
     for (int r = 0; r < 3; ++r) {

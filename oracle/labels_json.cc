@@ -8,14 +8,7 @@ namespace {
 
 using nlohmann::json;
 
-json MatrixJson(const geometry::Rigid3d& pose) {
-  const Eigen::Matrix4d m = pose.ToMatrix();
-  json values = json::array();
-  for (int r = 0; r < 4; ++r) {
-    for (int c = 0; c < 4; ++c) values.push_back(m(r, c));
-  }
-  return values;
-}
+json MatrixJson(const geometry::Rigid3d& pose) { return json(pose.ToRowMajor4x4()); }
 
 json TermsJson(const ChamferTerms& terms) {
   return {{"chamfer", terms.chamfer()},

@@ -26,6 +26,11 @@ T Median(std::vector<T> values) {
 constexpr uint64_t kCapturedUidBase = uint64_t{1} << 63;
 constexpr int64_t kStepPeriodUs = 100000;  // one step is one 10 Hz frame later
 
+double MillisecondsSince(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+      .count();
+}
+
 }  // namespace
 
 bool EpisodeOptions::Check(std::string* error) const {
@@ -108,6 +113,7 @@ EpisodeResult RunEpisode(const EpisodeWorld& world, const aria::Snippet& start, 
   const size_t history = start.T_world_rig.size();
   uint64_t next_uid = kCapturedUidBase;
   for (int k = 1; k <= options.steps; ++k) {
+    const auto step_start = std::chrono::steady_clock::now();
     oracle::CandidateOptions candidate_options = world.oracle().candidates;
     // Step 1 draws the start snippet's own shell (the one its labels have); later steps new ones.
     if (k > 1) candidate_options.seed = DeriveSeed(candidate_options.seed, k);
@@ -180,6 +186,7 @@ EpisodeResult RunEpisode(const EpisodeWorld& world, const aria::Snippet& start, 
         result.steps.back().path_length_m +
         (T_world_rig.translation - result.steps.back().T_world_rig.translation).norm();
     step.decision_ms = decision_ms;
+    step.step_ms = MillisecondsSince(step_start);
     result.steps.push_back(step);
   }
   return result;

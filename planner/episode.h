@@ -82,7 +82,10 @@ struct StepRecord {
   int64_t reconstruction_points = 0;  // |R_k|, inside the region or not
   ReconstructionMetrics metrics;
   double path_length_m = 0;  // rig travel since the start
-  double decision_ms = 0;    // wall time of the policy's choice (not part of the labels' bytes)
+  // Wall times (reported beside the episode's bytes, never in them): the policy's choice, and the
+  // whole step (candidates, choice, capture, metrics).
+  double decision_ms = 0;
+  double step_ms = 0;
 };
 
 struct EpisodeResult {

@@ -57,6 +57,12 @@ std::vector<Eigen::Vector3f> SampleSurface(const geometry::TriangleMesh& mesh,
 }  // namespace
 
 bool MetricsOptions::Check(std::string* error) const {
+  try {
+    Box();
+  } catch (const ConfigError& bad_box) {
+    *error = bad_box.what();
+    return false;
+  }
   return OptionsCheck("MetricsOptions", error)
       .Require(fscore_threshold_m > 0,
                "fscore_threshold_m",

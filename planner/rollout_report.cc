@@ -25,9 +25,9 @@ std::vector<std::string> PolicyOrder(const std::vector<EpisodeResult>& episodes)
   return order;
 }
 
+// 4 x 4 row-major, as labels.jsonl writes poses.
 nlohmann::json PoseJson(const geometry::Rigid3d& pose) {
-  const std::array<double, 12> values = pose.ToRowMajor3x4();
-  return nlohmann::json(std::vector<double>(values.begin(), values.end()));
+  return nlohmann::json(pose.ToRowMajor4x4());
 }
 
 // Per policy and step: mean and standard deviation over episodes of a metric.
@@ -79,13 +79,16 @@ std::vector<PolicySummary> Summarize(const std::vector<EpisodeResult>& episodes,
       for (int k = 0; k < steps; ++k)
         area += 0.5 * (StepAt(e, k).metrics.fscore + StepAt(e, k + 1).metrics.fscore);
       s.fscore_auc += area / steps;
-      for (size_t k = 1; k < e.steps.size(); ++k, ++decisions)
+      for (size_t k = 1; k < e.steps.size(); ++k, ++decisions) {
         s.mean_decision_ms += e.steps[k].decision_ms;
+        s.mean_episode_s += e.steps[k].step_ms / 1000.0;
+      }
     }
     s.final_chamfer /= s.episodes;
     s.final_fscore /= s.episodes;
     s.final_path_length_m /= s.episodes;
     s.fscore_auc /= s.episodes;
+    s.mean_episode_s /= s.episodes;
     s.mean_decision_ms = decisions > 0 ? s.mean_decision_ms / decisions : 0.0;
     summaries.push_back(s);
   }
@@ -146,7 +149,8 @@ std::string EpisodeTimingLines(const EpisodeResult& episode) {
                             {"start_snippet", episode.start_snippet},
                             {"policy", episode.policy},
                             {"step", episode.steps[i].step},
-                            {"decision_ms", episode.steps[i].decision_ms}}
+                            {"decision_ms", episode.steps[i].decision_ms},
+                            {"step_ms", episode.steps[i].step_ms}}
                  .dump() +
              "\n";
   }
@@ -171,18 +175,19 @@ std::string SummaryJson(const std::vector<PolicySummary>& summaries, int steps, 
 
 std::string SummaryMarkdown(const std::vector<PolicySummary>& summaries, double tau_m) {
   char buffer[512];
-  std::snprintf(buffer,
-                sizeof(buffer),
-                "| policy | episodes | final Chamfer (m^2) | final F-score@%.0fcm | F-score AUC | "
-                "gap closed | path (m) | ms/decision |\n|---|---|---|---|---|---|---|---|\n",
-                tau_m * 100);
+  std::snprintf(
+      buffer,
+      sizeof(buffer),
+      "| policy | episodes | final Chamfer (m^2) | final F-score@%.0fcm | F-score AUC | "
+      "gap closed | path (m) | ms/decision | s/episode |\n|---|---|---|---|---|---|---|---|---|\n",
+      tau_m * 100);
   std::string table = buffer;
   for (const PolicySummary& s : summaries) {
     char gap[32] = "n/a";
     if (s.gap_closed) std::snprintf(gap, sizeof(gap), "%.1f %%", 100 * *s.gap_closed);
     std::snprintf(buffer,
                   sizeof(buffer),
-                  "| %s | %d | %.5f | %.3f | %.3f | %s | %.2f | %.1f |\n",
+                  "| %s | %d | %.5f | %.3f | %.3f | %s | %.2f | %.1f | %.2f |\n",
                   s.policy.c_str(),
                   s.episodes,
                   s.final_chamfer,
@@ -190,7 +195,8 @@ std::string SummaryMarkdown(const std::vector<PolicySummary>& summaries, double 
                   s.fscore_auc,
                   gap,
                   s.final_path_length_m,
-                  s.mean_decision_ms);
+                  s.mean_decision_ms,
+                  s.mean_episode_s);
     table += buffer;
   }
   return table;

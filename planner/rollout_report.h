@@ -24,7 +24,9 @@ struct PolicySummary {
   // without both baselines in the run or when oracle and random end equal.
   std::optional<double> gap_closed;
   double final_path_length_m = 0;
-  double mean_decision_ms = 0;  // wall time: printed, never in summary.json
+  // Wall times, printed, never in summary.json: per decision, and per episode (all its steps).
+  double mean_decision_ms = 0;
+  double mean_episode_s = 0;
 };
 
 // Per policy, in the order policies first appear.
@@ -32,7 +34,7 @@ std::vector<PolicySummary> Summarize(const std::vector<EpisodeResult>& episodes,
 
 // episodes.jsonl lines of one episode (one per step, step 0 first), without wall times.
 std::string EpisodeJsonLines(const EpisodeResult& episode);
-// episodes.timings.jsonl lines: the policy's decision time per step.
+// episodes.timings.jsonl lines: per step, the policy's decision time and the whole step's.
 std::string EpisodeTimingLines(const EpisodeResult& episode);
 // summary.json (deterministic: no wall times).
 std::string SummaryJson(const std::vector<PolicySummary>& summaries, int steps, double tau_m);

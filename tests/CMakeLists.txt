@@ -13,9 +13,9 @@ add_library(nbv_synthetic_scene STATIC support/synthetic_scene.cc)
 target_link_libraries(nbv_synthetic_scene PUBLIC nbv_test_support nbv_scene_gen)
 
 nbv_add_test(nbv_cli_test
-  SOURCES nbv_label_cli_test.cc nbv_scene_cli_test.cc
+  SOURCES nbv_label_cli_test.cc nbv_rollout_cli_test.cc nbv_scene_cli_test.cc
   DEPS nbv_aria_fixtures nbv_synthetic_scene nlohmann_json::nlohmann_json)
-add_dependencies(nbv_cli_test nbv_scene nbv_label nbv_store_tool)
+add_dependencies(nbv_cli_test nbv_scene nbv_label nbv_rollout nbv_store_tool)
 
 add_library(nbv_fake_sample STATIC support/fake_sample.cc)
 target_link_libraries(nbv_fake_sample PUBLIC nbv_test_support nbv_dataset)

@@ -1,0 +1,89 @@
+// SPDX-License-Identifier: Apache-2.0
+// End-to-end runs of nbv_rollout on a scene written to disk.
+#include <catch2/catch.hpp>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "tests/support/synthetic_scene.h"
+#include "tests/support/temp_dir.h"
+#include "util/atomic_file.h"
+
+namespace nbv {
+namespace {
+
+using testing::RunCommand;
+using testing::TempDir;
+
+std::string Rollout(const std::string& arguments, int* code) {
+  std::string output;
+  *code = RunCommand(testing::BinDir() + "/nbv_rollout " + arguments, &output);
+  return output;
+}
+
+TEST_CASE("nbv_rollout: episodes, summary and figures, same bytes for 1 and 2 threads", "[cli]") {
+  TempDir out;
+  int code = 0;
+  const std::string common = "--scene " + testing::SmallSyntheticScene() +
+                             " --starts 1:2 --steps 2 --policies oracle,semidense_emptiness,random "
+                             "--set mesh.cache_dir=" +
+                             out.File("cache");
+  const std::string log = Rollout(common + " --threads 1 --out " + out.File("a"), &code);
+  INFO(log);
+  REQUIRE(code == 0);
+  CHECK_THAT(log, Catch::Contains("| oracle | 1 |"));
+  CHECK_THAT(log, Catch::Contains("3/3 episodes"));
+  REQUIRE(Rollout(common + " --threads 2 --out " + out.File("b"), &code).size() > 0);
+  REQUIRE(code == 0);
+  CHECK(ReadFile(out.File("a/episodes.jsonl")) == ReadFile(out.File("b/episodes.jsonl")));
+  CHECK(ReadFile(out.File("a/summary.json")) == ReadFile(out.File("b/summary.json")));
+
+  std::ifstream stream(out.File("a/episodes.jsonl"));
+  std::vector<nlohmann::json> lines;
+  for (std::string line; std::getline(stream, line);) lines.push_back(nlohmann::json::parse(line));
+  REQUIRE(lines.size() == 3 * 3);  // three policies, steps 0..2
+  CHECK(lines[0]["policy"] == "oracle");
+  CHECK(lines[0]["step"] == 0);
+  CHECK(lines[0].count("rri") == 0);
+  CHECK(lines[1]["step"] == 1);
+  CHECK(lines[1]["T_world_cam"].size() == 16);
+  CHECK(lines[1]["rri"].get<double>() > 0);
+  CHECK(lines[1]["fscore"].get<double>() >= lines[0]["fscore"].get<double>());
+  const nlohmann::json summary = nlohmann::json::parse(ReadFile(out.File("a/summary.json")));
+  REQUIRE(summary["policies"].size() == 3);
+  CHECK(summary["policies"][0]["gap_closed"].get<double>() == Approx(1.0));
+  CHECK(summary["policies"][2]["gap_closed"].get<double>() == Approx(0.0));
+  const std::string scene_id = std::filesystem::path(testing::SmallSyntheticScene()).filename();
+  for (const std::string name : {"curves.png", "episodes.timings.jsonl", "config.yaml"})
+    CHECK(std::filesystem::exists(out.File("a/" + name)));
+  CHECK(std::filesystem::exists(out.File("a/paths_" + scene_id + "_1.png")));
+}
+
+TEST_CASE("nbv_rollout: bad input fails before any work, naming what is wrong", "[cli]") {
+  TempDir out;
+  const std::string scene = " --scene " + testing::SmallSyntheticScene() + " --out " +
+                            out.File("o") + " --set mesh.cache_dir=" + out.File("cache");
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"--policies oracle,greedy", "unknown policy 'greedy'"},
+      {"--policies random,random", "twice"},
+      {"--steps 0", "steps >= 1"},
+      {"--starts 40:41", "outside the snippets"},
+      {"--starts 2-3", "--starts '2-3'"},
+      {"--policies vin --model /nonexistent/run", "/nonexistent/run"},
+      {"--set planner.metrics.box=1,2", "planner.metrics.box"},
+  };
+  for (const auto& [arguments, message] : cases) {
+    INFO(arguments);
+    int code = 0;
+    const std::string log = Rollout(scene + " " + arguments, &code);
+    CHECK(code != 0);
+    CHECK_THAT(log, Catch::Contains(message));
+    CHECK_FALSE(std::filesystem::exists(out.File("o")));
+  }
+  int code = 0;
+  CHECK_THAT(Rollout("--help", &code), Catch::Contains("--policies"));
+  CHECK(code == 0);
+}
+
+}  // namespace
+}  // namespace nbv
