@@ -69,9 +69,21 @@ struct Snippet {
   // behaviour: the snippet's own point bounds, no margin). Empty when P_t is empty.
   Eigen::AlignedBox3d occupancy_bounds;
 
+  // A closed-loop episode's state (docs/closed_loop.md): the reconstruction after step
+  // episode_step >= 1 of the episode that started at snippet episode_start, with index
+  // EpisodeSnippetIndex(episode_start, episode_step). 0 for a snippet of the recording.
+  int episode_step = 0;
+  int episode_start = 0;
+
   const geometry::Rigid3d& last_T_world_rig() const { return T_world_rig.back(); }
   size_t num_points() const { return points_world.size(); }
 };
+
+// Index of an episode state snippet: step * kEpisodeIndexStride + start, apart from every snippet
+// of a recording (fewer than kEpisodeIndexStride: 27 hours at 10 Hz) and from each other.
+inline constexpr int kEpisodeIndexStride = 1000000;
+inline constexpr int kMaxEpisodeSteps = 2000;  // keeps the indices inside an int
+inline int EpisodeSnippetIndex(int start, int step) { return step * kEpisodeIndexStride + start; }
 
 // Cuts a scene into snippets. Holds references: the scene must outlive it. Construction does the
 // per-scene work once (resampling, observation and uid indices); Make() is const and may be

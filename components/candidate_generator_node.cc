@@ -56,13 +56,7 @@ void CandidateGeneratorNode::Publish(const aria::Snippet& snippet,
                                      const geometry::MeshRaycaster& raycaster) {
   oracle::CandidateSet set;
   try {
-    if (snippet.T_world_rig.empty()) throw ConfigError("snippet has no frames");
-    set = oracle::GenerateCandidates(snippet.last_T_world_rig(),
-                                     snippet.occupancy_bounds,
-                                     snippet.scene_id,
-                                     snippet.index,
-                                     raycaster,
-                                     labeler_.oracle.candidates);
+    set = oracle::GenerateSnippetCandidates(snippet, raycaster, labeler_.oracle.candidates);
   } catch (const std::exception& error) {
     ++errors_;
     last_error_ = snippet.scene_id + "/" + std::to_string(snippet.index) + ": " + error.what();

@@ -138,6 +138,8 @@ std::unique_ptr<Outgoing<nbv_msg_Snippet>> ToMessage(const aria::Snippet& snippe
     m.occupancy_bounds[k] = m.has_bounds ? snippet.occupancy_bounds.min()[k] : 0.0;
     m.occupancy_bounds[3 + k] = m.has_bounds ? snippet.occupancy_bounds.max()[k] : 0.0;
   }
+  m.episode_step = snippet.episode_step;
+  m.episode_start = snippet.episode_start;
   return out;
 }
 
@@ -166,6 +168,8 @@ aria::Snippet FromMessage(const nbv_msg_Snippet& m) {
         Eigen::Vector3d(m.occupancy_bounds[0], m.occupancy_bounds[1], m.occupancy_bounds[2]),
         Eigen::Vector3d(m.occupancy_bounds[3], m.occupancy_bounds[4], m.occupancy_bounds[5]));
   }
+  snippet.episode_step = m.episode_step;
+  snippet.episode_start = m.episode_start;
   return snippet;
 }
 

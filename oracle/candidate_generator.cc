@@ -237,4 +237,34 @@ CandidateSet GenerateCandidates(const Rigid3d& T_world_last_rig,
   return result;
 }
 
+CandidateSet GenerateSnippetCandidates(const aria::Snippet& snippet,
+                                       const geometry::MeshRaycaster& raycaster,
+                                       const CandidateOptions& options) {
+  if (snippet.T_world_rig.empty()) throw ConfigError("snippet has no frames");
+  if (snippet.episode_step == 0) {
+    return GenerateCandidates(snippet.last_T_world_rig(),
+                              snippet.occupancy_bounds,
+                              snippet.scene_id,
+                              snippet.index,
+                              raycaster,
+                              options);
+  }
+  if (snippet.episode_step < 0 || snippet.episode_step > aria::kMaxEpisodeSteps ||
+      snippet.episode_start < 0 ||
+      snippet.index != aria::EpisodeSnippetIndex(snippet.episode_start, snippet.episode_step)) {
+    throw ConfigError("snippet " + snippet.scene_id + "/" + std::to_string(snippet.index) +
+                      ": episode_step " + std::to_string(snippet.episode_step) +
+                      " and episode_start " + std::to_string(snippet.episode_start) +
+                      " do not match its index");
+  }
+  CandidateOptions step_options = options;
+  step_options.seed = DeriveSeed(options.seed, static_cast<uint64_t>(snippet.episode_step + 1));
+  return GenerateCandidates(snippet.last_T_world_rig(),
+                            snippet.occupancy_bounds,
+                            snippet.scene_id,
+                            snippet.episode_start,
+                            raycaster,
+                            step_options);
+}
+
 }  // namespace nbv::oracle

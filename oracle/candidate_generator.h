@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "aria/snippets.h"
 #include "geometry/mesh_raycaster.h"
 #include "geometry/rigid3d.h"
 #include "oracle/candidate_rules.h"
@@ -88,6 +89,16 @@ CandidateSet GenerateCandidates(const geometry::Rigid3d& T_world_last_rig,
                                 int snippet_index,
                                 const geometry::MeshRaycaster& raycaster,
                                 const CandidateOptions& options);
+
+// The candidates of a snippet: GenerateCandidates around its last rig pose within its occupancy
+// bounds. For a closed-loop episode state (episode_step = k >= 1) they are the candidates of step
+// k + 1 of the episode from snippet episode_start: drawn as for that snippet, with the seed
+// DeriveSeed(seed, k + 1), so that step 1 offers the start snippet's own (labeled) shell and every
+// later step a shell of its own. Throws ConfigError for a snippet without frames or with episode
+// fields that do not match its index.
+CandidateSet GenerateSnippetCandidates(const aria::Snippet& snippet,
+                                       const geometry::MeshRaycaster& raycaster,
+                                       const CandidateOptions& options);
 
 // LUF <-> RDF camera frames (a 180 deg turn about z).
 geometry::Rigid3d LufToRdf(const geometry::Rigid3d& T_world_luf);

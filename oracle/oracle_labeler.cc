@@ -93,13 +93,9 @@ SnippetLabels OracleLabeler::LabelImpl(const aria::Snippet& snippet,
   if (snippet.points_world.empty()) return invalid(LabelStatus::kNoSemidensePoints);
 
   Clock::time_point stage = Clock::now();
-  labels.candidate_set = candidates != nullptr ? *candidates
-                                               : GenerateCandidates(snippet.last_T_world_rig(),
-                                                                    snippet.occupancy_bounds,
-                                                                    snippet.scene_id,
-                                                                    snippet.index,
-                                                                    *raycaster_,
-                                                                    options_.candidates);
+  labels.candidate_set = candidates != nullptr
+                             ? *candidates
+                             : GenerateSnippetCandidates(snippet, *raycaster_, options_.candidates);
   labels.times.candidates_ms = MillisecondsSince(stage);
   if (labels.candidate_set.kept.empty()) return invalid(LabelStatus::kNoValidCandidates);
 

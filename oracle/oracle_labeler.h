@@ -89,7 +89,8 @@ class OracleLabeler {
   ~OracleLabeler();
 
   // Never throws for bad snippet data: returns valid = false with a reason (no semi-dense
-  // points, non-finite input, no valid candidates, empty crop).
+  // points, non-finite input, no valid candidates, empty crop); only episode fields that
+  // contradict the index (GenerateSnippetCandidates) are a ConfigError.
   SnippetLabels Label(const aria::Snippet& snippet) const;
   // The same with candidates generated elsewhere (the candidate_generator component) from the same
   // options; `candidates` must be GenerateCandidates' result for this snippet.

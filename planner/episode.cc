@@ -86,110 +86,130 @@ geometry::Rigid3d EpisodeWorld::RigPoseOf(const geometry::Rigid3d& T_world_cam) 
   return T_world_cam * T_camera_device_;
 }
 
-EpisodeResult RunEpisode(const EpisodeWorld& world, const aria::Snippet& start, Policy* policy) {
-  const EpisodeOptions& options = world.options();
-  EpisodeResult result;
-  result.scene_id = start.scene_id;
-  result.start_snippet = start.index;
-  result.policy = policy->name();
-  if (start.T_world_rig.empty())
+Episode::Episode(const EpisodeWorld& world, const aria::Snippet& start, const std::string& policy)
+    : world_(world), reconstruction_(start), history_(start.T_world_rig.size()) {
+  result_.scene_id = start.scene_id;
+  result_.start_snippet = start.index;
+  result_.policy = policy;
+  if (start.T_world_rig.empty() || start.episode_step != 0) {
     throw ConfigError("snippet " + std::to_string(start.index) + " of scene " + start.scene_id +
-                      " has no frames to start from");
-
-  aria::Snippet reconstruction = start;
-  const float inv_dist_std = Median(start.inv_dist_std), dist_std = Median(start.dist_std);
-  const int32_t observations = Median(start.num_observations);
-  ReconstructionEvaluator evaluator(
-      world.region(), start.points_world, options.metrics, world.oracle().num_threads);
-
+                      (start.T_world_rig.empty() ? " has no frames to start from"
+                                                 : " is an episode state, not a start"));
+  }
+  inv_dist_std_ = Median(start.inv_dist_std);
+  dist_std_ = Median(start.dist_std);
+  observations_ = Median(start.num_observations);
+  evaluator_ = std::make_unique<ReconstructionEvaluator>(
+      world.region(), start.points_world, world.options().metrics, world.oracle().num_threads);
+  episode_seed_ = DeriveSeed(DeriveSeed(world.options().seed, HashString(start.scene_id)),
+                             static_cast<uint64_t>(start.index));
+  next_uid_ = kCapturedUidBase;
   StepRecord record;
   record.T_world_rig = start.last_T_world_rig();
-  record.reconstruction_points = static_cast<int64_t>(reconstruction.num_points());
-  record.metrics = evaluator.metrics();
-  result.steps.push_back(record);
+  record.reconstruction_points = static_cast<int64_t>(reconstruction_.num_points());
+  record.metrics = evaluator_->metrics();
+  result_.steps.push_back(record);
+}
 
-  const uint64_t episode_seed =
-      DeriveSeed(DeriveSeed(options.seed, HashString(start.scene_id)), start.index);
-  const size_t history = start.T_world_rig.size();
-  uint64_t next_uid = kCapturedUidBase;
-  for (int k = 1; k <= options.steps; ++k) {
+Episode::~Episode() = default;
+
+oracle::CandidateSet Episode::NextCandidates() const {
+  return oracle::GenerateSnippetCandidates(
+      reconstruction_, world_.raycaster(), world_.oracle().candidates);
+}
+
+uint64_t Episode::NextStepSeed() const {
+  return DeriveSeed(episode_seed_, static_cast<uint64_t>(step() + 1));
+}
+
+uint64_t Episode::NextCaptureSeed() const { return DeriveSeed(NextStepSeed(), 1); }
+
+const StepRecord& Episode::Take(const geometry::Rigid3d& T_world_cam,
+                                int candidates,
+                                int chosen_index,
+                                int shell_index,
+                                double decision_ms,
+                                double candidates_ms) {
+  const auto step_start = std::chrono::steady_clock::now();
+  NBV_CHECK(!done()) << "episode " << result_.scene_id << "/" << result_.start_snippet
+                     << " is done";
+  const CapturedPoints captured =
+      world_.Capture(world_.Render({T_world_cam}).front(), NextCaptureSeed());
+  const StepRecord& previous = result_.steps.back();
+  const double chamfer_before = previous.metrics.chamfer;
+  evaluator_->Add(captured);
+  for (const Eigen::Vector3f& p : captured.points_world) {
+    reconstruction_.point_uids.push_back(next_uid_++);
+    reconstruction_.points_world.push_back(p);
+    reconstruction_.inv_dist_std.push_back(inv_dist_std_);
+    reconstruction_.dist_std.push_back(dist_std_);
+    reconstruction_.num_observations.push_back(observations_);
+    reconstruction_.occupancy_bounds.extend(p.cast<double>());
+  }
+  const geometry::Rigid3d T_world_rig = world_.RigPoseOf(T_world_cam);
+  reconstruction_.T_world_rig.push_back(T_world_rig);
+  reconstruction_.timestamps_us.push_back(reconstruction_.timestamps_us.back() + kStepPeriodUs);
+  if (reconstruction_.T_world_rig.size() > history_) {
+    reconstruction_.T_world_rig.erase(reconstruction_.T_world_rig.begin());
+    reconstruction_.timestamps_us.erase(reconstruction_.timestamps_us.begin());
+  }
+
+  StepRecord record;
+  record.step = step() + 1;
+  record.candidates = candidates;
+  record.chosen_index = chosen_index;
+  record.shell_index = shell_index;
+  record.T_world_cam = T_world_cam;
+  record.T_world_rig = T_world_rig;
+  record.added_points = static_cast<int64_t>(captured.size());
+  record.reconstruction_points = static_cast<int64_t>(reconstruction_.num_points());
+  record.metrics = evaluator_->metrics();
+  record.rri = oracle::RelativeReconstructionImprovement(chamfer_before, record.metrics.chamfer);
+  record.path_length_m =
+      previous.path_length_m + (T_world_rig.translation - previous.T_world_rig.translation).norm();
+  record.decision_ms = decision_ms;
+  record.step_ms = candidates_ms + decision_ms + MillisecondsSince(step_start);
+  result_.steps.push_back(record);
+  reconstruction_.episode_step = record.step;
+  reconstruction_.episode_start = result_.start_snippet;
+  reconstruction_.index = aria::EpisodeSnippetIndex(result_.start_snippet, record.step);
+  return result_.steps.back();
+}
+
+EpisodeResult RunEpisode(const EpisodeWorld& world, const aria::Snippet& start, Policy* policy) {
+  Episode episode(world, start, policy->name());
+  while (!episode.done()) {
     const auto step_start = std::chrono::steady_clock::now();
-    oracle::CandidateOptions candidate_options = world.oracle().candidates;
-    // Step 1 draws the start snippet's own shell (the one its labels have); later steps new ones.
-    if (k > 1) candidate_options.seed = DeriveSeed(candidate_options.seed, k);
-    const oracle::CandidateSet candidates =
-        oracle::GenerateCandidates(reconstruction.last_T_world_rig(),
-                                   reconstruction.occupancy_bounds,
-                                   start.scene_id,
-                                   start.index,
-                                   world.raycaster(),
-                                   candidate_options);
+    const oracle::CandidateSet candidates = episode.NextCandidates();
     if (candidates.kept.empty()) {
-      result.ended_early = "no_valid_candidates";
+      episode.EndEarly("no_valid_candidates");
       break;
     }
     std::vector<geometry::Rigid3d> T_world_cams;
     for (const int index : candidates.kept)
       T_world_cams.push_back(candidates.shell[index].T_world_cam);
-
-    const uint64_t step_seed = DeriveSeed(episode_seed, static_cast<uint64_t>(k));
-    const PlannerState state{reconstruction,
+    const PlannerState state{episode.reconstruction(),
                              candidates,
                              T_world_cams,
                              world,
-                             evaluator,
-                             k,
-                             step_seed,
-                             DeriveSeed(step_seed, 1)};
+                             episode.evaluator(),
+                             episode.step() + 1,
+                             episode.NextStepSeed(),
+                             episode.NextCaptureSeed()};
     const auto decision_start = std::chrono::steady_clock::now();
     const PolicyChoice choice = policy->Choose(state);
-    const double decision_ms =
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - decision_start)
-            .count();
+    const double decision_ms = MillisecondsSince(decision_start);
     NBV_CHECK(choice.index >= 0 && choice.index < static_cast<int>(T_world_cams.size()))
         << "policy " << policy->name() << " chose candidate " << choice.index << " of "
         << T_world_cams.size();
-
-    const geometry::Rigid3d& T_world_cam = T_world_cams[choice.index];
-    const CapturedPoints captured =
-        world.Capture(world.Render({T_world_cam}).front(), state.capture_seed);
-    const double chamfer_before = result.steps.back().metrics.chamfer;
-    evaluator.Add(captured);
-    for (const Eigen::Vector3f& p : captured.points_world) {
-      reconstruction.point_uids.push_back(next_uid++);
-      reconstruction.points_world.push_back(p);
-      reconstruction.inv_dist_std.push_back(inv_dist_std);
-      reconstruction.dist_std.push_back(dist_std);
-      reconstruction.num_observations.push_back(observations);
-      reconstruction.occupancy_bounds.extend(p.cast<double>());
-    }
-    const geometry::Rigid3d T_world_rig = world.RigPoseOf(T_world_cam);
-    reconstruction.T_world_rig.push_back(T_world_rig);
-    reconstruction.timestamps_us.push_back(reconstruction.timestamps_us.back() + kStepPeriodUs);
-    if (reconstruction.T_world_rig.size() > history) {
-      reconstruction.T_world_rig.erase(reconstruction.T_world_rig.begin());
-      reconstruction.timestamps_us.erase(reconstruction.timestamps_us.begin());
-    }
-
-    StepRecord step;
-    step.step = k;
-    step.candidates = static_cast<int>(T_world_cams.size());
-    step.chosen_index = choice.index;
-    step.shell_index = candidates.kept[choice.index];
-    step.T_world_cam = T_world_cam;
-    step.T_world_rig = T_world_rig;
-    step.added_points = static_cast<int64_t>(captured.size());
-    step.reconstruction_points = static_cast<int64_t>(reconstruction.num_points());
-    step.metrics = evaluator.metrics();
-    step.rri = oracle::RelativeReconstructionImprovement(chamfer_before, step.metrics.chamfer);
-    step.path_length_m =
-        result.steps.back().path_length_m +
-        (T_world_rig.translation - result.steps.back().T_world_rig.translation).norm();
-    step.decision_ms = decision_ms;
-    step.step_ms = MillisecondsSince(step_start);
-    result.steps.push_back(step);
+    episode.Take(T_world_cams[choice.index],
+                 static_cast<int>(T_world_cams.size()),
+                 choice.index,
+                 candidates.kept[choice.index],
+                 decision_ms,
+                 MillisecondsSince(step_start) - decision_ms);
   }
-  return result;
+  return episode.result();
 }
 
 }  // namespace nbv::planner

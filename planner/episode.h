@@ -97,6 +97,51 @@ struct EpisodeResult {
   std::string ended_early;
 };
 
+// One episode as a state machine, for callers that choose views themselves (view_executor takes
+// the VIN's pick from nbv/vin_scores): the candidates of the next step, then Take() the chosen one.
+// RunEpisode drives it with a Policy. The world must outlive it.
+class Episode {
+ public:
+  // Throws ConfigError when the start has no frame or no point inside the evaluation region.
+  Episode(const EpisodeWorld& world, const aria::Snippet& start, const std::string& policy);
+  ~Episode();
+
+  // R_k as the snippet the next choice reads: every point so far with its fields, the last poses,
+  // index EpisodeSnippetIndex(start, k) and episode_step k (the start snippet itself at k = 0).
+  const aria::Snippet& reconstruction() const { return reconstruction_; }
+  const ReconstructionEvaluator& evaluator() const { return *evaluator_; }
+  int step() const { return static_cast<int>(result_.steps.size()) - 1; }
+  bool done() const { return step() >= world_.options().steps || !result_.ended_early.empty(); }
+  const EpisodeResult& result() const { return result_; }
+
+  // The candidates of step k + 1 (oracle::GenerateSnippetCandidates of reconstruction()).
+  oracle::CandidateSet NextCandidates() const;
+  // The seeds of step k + 1: the policy's, and the capture's.
+  uint64_t NextStepSeed() const;
+  uint64_t NextCaptureSeed() const;
+  // Takes view T_world_cam (kept candidate chosen_index of `candidates` offered; shell_index in
+  // the shell) as step k + 1: captures it, grows R and records the step. The wall times of the
+  // choice and of making the candidates go into the record's timings.
+  const StepRecord& Take(const geometry::Rigid3d& T_world_cam,
+                         int candidates,
+                         int chosen_index,
+                         int shell_index,
+                         double decision_ms = 0,
+                         double candidates_ms = 0);
+  // Ends the episode before K steps, e.g. "no_valid_candidates".
+  void EndEarly(const std::string& reason) { result_.ended_early = reason; }
+
+ private:
+  const EpisodeWorld& world_;
+  aria::Snippet reconstruction_;
+  std::unique_ptr<ReconstructionEvaluator> evaluator_;
+  EpisodeResult result_;
+  size_t history_ = 0;
+  float inv_dist_std_ = 0, dist_std_ = 0;
+  int32_t observations_ = 0;
+  uint64_t episode_seed_ = 0, next_uid_ = 0;
+};
+
 // Runs one episode of `policy` from `start` (a snippet of world's scene). Throws ConfigError when
 // the start has no frame or no point inside the evaluation region. Deterministic: same inputs,
 // options and seed give the same result (wall times aside) for any thread count.

@@ -107,6 +107,10 @@ int ArgMax(const std::vector<double>& scores) {
   return best;
 }
 
+int VinPick(int best_valid_index, const std::vector<double>& expected_score) {
+  return best_valid_index >= 0 ? best_valid_index : ArgMax(expected_score);
+}
+
 const std::vector<std::string>& PolicyNames() {
   static const std::vector<std::string> kNames = {
       "oracle", "vin", "coverage", "semidense_emptiness", "random"};

@@ -49,6 +49,11 @@ class Policy {
 // The first candidate of highest score (draw order breaks ties), or -1 for no candidate.
 int ArgMax(const std::vector<double>& scores);
 
+// The VIN policy's pick from the scorer's output: its best valid candidate, else (none valid) the
+// highest expected score. One rule for the vin policy and view_executor (which reads
+// nbv/vin_scores).
+int VinPick(int best_valid_index, const std::vector<double>& expected_score);
+
 // What the policies need beyond the state.
 struct PolicyOptions {
   std::string vin_run_dir;       // empty: the committed default model (vin::DefaultModelDir())

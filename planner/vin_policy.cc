@@ -20,7 +20,7 @@ class VinPolicy : public Policy {
                                                       state.world.camera());
     PolicyChoice choice;
     choice.scores.assign(scores.expected_score.begin(), scores.expected_score.end());
-    choice.index = scores.best_index >= 0 ? scores.best_index : ArgMax(choice.scores);
+    choice.index = VinPick(scores.best_index, choice.scores);
     return choice;
   }
 
