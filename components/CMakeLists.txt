@@ -5,6 +5,7 @@
 #                          topic table and registry, RunComponentMain / RunContainerMain
 #   nbv_messages           IDL <-> library conversions (the one place they meet)
 #   nbv_components         the labeling nodes; nbv_components_vin the VIN scorer node (LibTorch)
+#   nbv_components_planner view_executor, the closed loop's capture (above planner/)
 nbv_add_library(dds SOURCES dds/dds.cc dds/qos_profiles.cc DEPS CycloneDDS::ddsc)
 nbv_add_library(component_runtime
   SOURCES message_storage.cc pipeline_topics.cc runtime.cc topic_registry.cc
@@ -19,7 +20,9 @@ nbv_add_library(components_vin SOURCES vin_scorer_node.cc DEPS nbv_messages nbv_
 foreach(component sensor_replay candidate_generator mesh_oracle store_writer)
   nbv_add_executable(${component} SOURCES ${component}_main.cc DEPS nbv_components)
 endforeach()
+nbv_add_library(components_planner SOURCES view_executor_node.cc DEPS nbv_messages nbv_planner)
 nbv_add_executable(vin_scorer SOURCES vin_scorer_main.cc DEPS nbv_components_vin)
+nbv_add_executable(view_executor SOURCES view_executor_main.cc DEPS nbv_components_planner)
 nbv_add_executable(nbv_container SOURCES nbv_container_main.cc DEPS nbv_components nbv_components_vin)
 nbv_add_executable(nbv_topic SOURCES nbv_topic.cc DEPS nbv_component_runtime CLI11::CLI11)
 # The documented example of a score subscriber (docs/pipeline.md, "Subscribing to the scores").

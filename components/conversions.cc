@@ -7,10 +7,6 @@
 #include "util/errors.h"
 
 namespace nbv::components {
-namespace {
-
-constexpr int kPoseSize = 7;
-
 void PoseTo7(const geometry::Rigid3d& pose, double* out) {
   const Eigen::Quaterniond& q = pose.rotation;
   const double values[kPoseSize] = {
@@ -25,6 +21,8 @@ geometry::Rigid3d PoseFrom7(const double* in) {
   pose.translation = Eigen::Vector3d(in[4], in[5], in[6]);
   return pose;
 }
+
+namespace {
 
 template <typename Sequence>
 auto Values(const Sequence& sequence) {

@@ -19,6 +19,11 @@ namespace nbv::components {
 
 // The one place where IDL messages and library types meet (outgoing messages in Outgoing, from
 // components/message_storage.h).
+
+// Poses on the wire: 7 doubles, quaternion w, x, y, z then translation, bit for bit.
+inline constexpr int kPoseSize = 7;
+void PoseTo7(const geometry::Rigid3d& pose, double* out);
+geometry::Rigid3d PoseFrom7(const double* in);
 std::unique_ptr<Outgoing<nbv_msg_SceneMesh>> ToMessage(const std::string& scene_id,
                                                        const geometry::TriangleMesh& mesh,
                                                        const geometry::CameraCalibration& rgb);

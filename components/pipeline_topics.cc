@@ -13,6 +13,7 @@ PipelineTopics::PipelineTopics(const dds::Participant& p)
       candidates(p, &nbv_msg_CandidateSet_desc, dds::kCandidatesTopic, dds::WorkItemQos()),
       oracle_labels(p, &nbv_msg_OracleLabels_desc, dds::kOracleLabelsTopic, dds::WorkItemQos()),
       vin_scores(p, &nbv_msg_VinScores_desc, dds::kVinScoresTopic, dds::WorkItemQos()),
-      store_acks(p, &nbv_msg_StoreAck_desc, dds::kStoreAckTopic, dds::WorkItemQos()) {}
+      store_acks(p, &nbv_msg_StoreAck_desc, dds::kStoreAckTopic, dds::WorkItemQos()),
+      episode_steps(p, &nbv_msg_EpisodeStep_desc, dds::kEpisodeStepsTopic, dds::WorkItemQos()) {}
 
 }  // namespace nbv::components

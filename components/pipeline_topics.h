@@ -11,7 +11,8 @@ namespace nbv::components {
 struct PipelineTopics {
   explicit PipelineTopics(const dds::Participant& participant);
 
-  dds::Topic scene_mesh, dataset, snippets, candidates, oracle_labels, vin_scores, store_acks;
+  dds::Topic scene_mesh, dataset, snippets, candidates, oracle_labels, vin_scores, store_acks,
+      episode_steps;
 };
 
 }  // namespace nbv::components

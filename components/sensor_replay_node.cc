@@ -9,6 +9,7 @@
 #include "components/conversions.h"
 #include "geometry/ply_io.h"
 #include "util/errors.h"
+#include "util/index_range.h"
 
 namespace nbv::components {
 
@@ -43,6 +44,8 @@ int SensorReplayNode::Run() {
     ReplayScene(dir);
     if (runtime_->ShouldStop()) return 0;
   }
+  all_published_ = true;
+  PublishDataset();
   while (!pending_.empty() && !runtime_->ShouldStop()) ProcessAcks(std::chrono::milliseconds(200));
   if (runtime_->ShouldStop()) return 0;
   complete_ = true;
@@ -74,18 +77,24 @@ void SensorReplayNode::ReplayScene(const std::string& dir) {
     PublishDataset();
     return;
   }
+  const IndexRange range = options_.snippet_range.empty()
+                               ? IndexRange{}
+                               : ParseIndexRange(options_.snippet_range, "snippet_range");
+  const int end = range.end < 0 ? snippetizer->num_snippets()
+                                : std::min(range.end, snippetizer->num_snippets());
+  const int first = std::min(range.first, end);
   auto mesh_message = ToMessage(scene->scene_id, mesh, scene->RgbCamera());
   if (!mesh_writer_.Publish(mesh_message.get())) return;
   current_scene_ = scene->scene_id;
   scenes_.push_back(scene->scene_id);
-  counts_.push_back(snippetizer->num_snippets());
+  counts_.push_back(end - first);
   PublishDataset();
   runtime_->Log("info",
-                "scene " + scene->scene_id + ": " + std::to_string(snippetizer->num_snippets()) +
-                    " snippets");
+                "scene " + scene->scene_id + ": " + std::to_string(end - first) + " of " +
+                    std::to_string(snippetizer->num_snippets()) + " snippets");
   const auto period = options_.rate_hz > 0 ? std::chrono::duration<double>(1.0 / options_.rate_hz)
                                            : std::chrono::duration<double>(0);
-  for (int i = 0; i < snippetizer->num_snippets(); ++i) {
+  for (int i = first; i < end; ++i) {
     while (static_cast<int>(pending_.size()) >= options_.max_in_flight) {
       ProcessAcks(std::chrono::milliseconds(200));
       if (runtime_->ShouldStop()) return;
@@ -128,6 +137,7 @@ void SensorReplayNode::PublishDataset() {
   out.storage.Set(&out.msg.snippets_per_scene, counts_);
   out.storage.Strings(&out.msg.skipped_scenes, skipped_);
   out.msg.complete = complete_;
+  out.msg.all_published = all_published_;
   dataset_writer_.Publish(&out);
 }
 
@@ -142,6 +152,9 @@ ComponentInfo SensorReplayComponent() {
       p->Add("rate_hz",
              &options_.rate_hz,
              "at most this many snippets per second (0: as fast as downstream)");
+      p->Add("snippet_range",
+             &options_.snippet_range,
+             "snippets of each scene to publish, A:B (half-open), A: or :B (empty: all)");
       aria::RegisterParameters("snippets", &options_.snippets, p);
     }
     int Run(Runtime* runtime) override { return SensorReplayNode(runtime, options_).Run(); }

@@ -17,6 +17,9 @@ struct SensorReplayOptions {
   std::string scene_dirs;  // comma-separated scene directories
   int max_in_flight = 8;   // snippets published but not yet acknowledged by the store
   double rate_hz = 0.0;  // at most this many snippets per second; 0: as fast as downstream keeps up
+  // Which snippets of each scene to publish, "A:B" (half-open), "A:" or ":B"; empty: all. The
+  // closed loop publishes only its episodes' start snippets.
+  std::string snippet_range;
   aria::SnippetOptions snippets;
 };
 
@@ -49,7 +52,7 @@ class SensorReplayNode {
   std::vector<std::string> scenes_, skipped_;
   std::vector<int32_t> counts_;
   uint64_t acknowledged_ = 0;
-  bool complete_ = false;
+  bool complete_ = false, all_published_ = false;
 };
 
 ComponentInfo SensorReplayComponent();

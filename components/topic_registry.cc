@@ -97,6 +97,20 @@ json ToJson(const nbv_msg_StoreAck& m) {
           {"stored", m.stored},
           {"store", m.store}};
 }
+json ToJson(const nbv_msg_EpisodeStep& m) {
+  return {{"scene_id", m.scene_id},
+          {"start_snippet", m.start_snippet},
+          {"step", m.step},
+          {"header", Header(m.header)},
+          {"policy", m.policy},
+          {"chosen_index", m.chosen_index},
+          {"rri", m.rri},
+          {"chamfer", m.chamfer},
+          {"fscore", m.fscore},
+          {"reconstruction_points", m.reconstruction_points},
+          {"last", m.last},
+          {"ended_early", m.ended_early}};
+}
 json ToJson(const nbv_msg_ComponentStatus& m) {
   return {{"name", m.name},
           {"header", Header(m.header)},
@@ -177,6 +191,12 @@ const std::vector<TopicInfo>& Topics() {
                              "scene_id, snippet_id",
                              kWorkItem,
                              dds::WorkItemQos),
+      Make<nbv_msg_EpisodeStep>(dds::kEpisodeStepsTopic,
+                                &nbv_msg_EpisodeStep_desc,
+                                "nbv::msg::EpisodeStep",
+                                "scene_id, start_snippet, step",
+                                kWorkItem,
+                                dds::WorkItemQos),
       Make<nbv_msg_ComponentStatus>(dds::kStatusTopic,
                                     &nbv_msg_ComponentStatus_desc,
                                     "nbv::msg::ComponentStatus",

@@ -3,7 +3,7 @@
 # reconstruction and pick again, with the policies that choose and the metrics that judge them.
 # vin_policy.cc is the only file here that compiles against LibTorch.
 nbv_add_library(planner
-  SOURCES capture.cc episode.cc metrics.cc policies.cc rollout_report.cc vin_policy.cc
+  SOURCES capture.cc episode.cc episode_journal.cc metrics.cc policies.cc rollout_report.cc vin_policy.cc
   DEPS nbv_oracle nbv_vin nbv_vin_net nbv_viz nlohmann_json::nlohmann_json)
 
 nbv_add_executable(nbv_rollout SOURCES nbv_rollout_main.cc DEPS nbv_planner CLI11::CLI11)

@@ -5,9 +5,12 @@
 
 #include "aria/scene.h"
 #include "geometry/ply_io.h"
+#include "planner/episode_journal.h"
 #include "planner/policies.h"
 #include "planner/rollout_report.h"
 #include "tests/support/synthetic_scene.h"
+#include "tests/support/temp_dir.h"
+#include "util/atomic_file.h"
 #include "util/errors.h"
 
 namespace nbv::planner {
@@ -128,6 +131,60 @@ TEST_CASE("Summary: gap closed is 0 for random and 1 for the oracle", "[planner]
   CHECK(*summary[1].gap_closed == Approx(0.0));
   CHECK(summary[0].fscore_auc > 0);
   CHECK_THAT(SummaryJson(summary, 3, 0.05), Catch::Contains("\"gap_closed\""));
+}
+
+TEST_CASE("Journal: replaying the logged steps rebuilds the identical episode", "[planner]") {
+  const Fixture& f = Shared();
+  EpisodeOptions options;
+  options.steps = 3;
+  const EpisodeWorld world(f.mesh, f.scene.RgbCamera(), oracle::OracleOptions{}, options);
+  const std::unique_ptr<Policy> policy = MakePolicy("random", PolicyOptions{});
+  const EpisodeResult original = RunEpisode(world, f.start, policy.get());
+  testing::TempDir dir;
+  const std::string path = dir.File("journal.jsonl");
+  {
+    EpisodeJournal journal(path);
+    for (size_t k = 1; k < original.steps.size(); ++k) {
+      const StepRecord& s = original.steps[k];
+      journal.Append({f.start.scene_id,
+                      f.start.index,
+                      s.step,
+                      s.candidates,
+                      s.chosen_index,
+                      s.shell_index,
+                      s.T_world_cam,
+                      s.decision_ms,
+                      ""});
+    }
+  }
+  // A crash in the middle of the next append leaves a torn line: it is dropped.
+  WriteFileAtomically(path, ReadFile(path) + "{\"scene_id\": \"x\", \"sta");
+  const EpisodeJournal journal(path);
+  const std::vector<JournalEntry> entries = journal.EntriesOf(f.start.scene_id, f.start.index);
+  REQUIRE(entries.size() == 3);
+  CHECK(ReadFile(path).back() == '\n');
+  Episode replayed(world, f.start, "random");
+  Replay(entries, &replayed);
+  CHECK(replayed.done());
+  CHECK(EpisodeJsonLines(replayed.result()) == EpisodeJsonLines(original));
+  // Half replayed, then continued by hand: the same as never having stopped.
+  Episode resumed(world, f.start, "random");
+  Replay({entries[0]}, &resumed);
+  CHECK(resumed.step() == 1);
+  CHECK(resumed.reconstruction().index == aria::EpisodeSnippetIndex(f.start.index, 1));
+  CHECK(resumed.reconstruction().episode_step == 1);
+  CHECK(EpisodeJsonLines(resumed.result()) ==
+        EpisodeJsonLines(original).substr(0, EpisodeJsonLines(resumed.result()).size()));
+  CHECK_THROWS_AS(Replay({entries[2]}, &resumed), ConfigError);
+}
+
+TEST_CASE("Journal: a corrupt line is refused, naming the file and line", "[planner]") {
+  testing::TempDir dir;
+  const std::string path = dir.File("journal.jsonl");
+  WriteFileAtomically(path,
+                      "{\"scene_id\": \"a\", \"start_snippet\": 1, \"step\": 1, "
+                      "\"ended_early\": \"no_valid_candidates\"}\n{\"scene_id\": 3}\n");
+  CHECK_THROWS_WITH(EpisodeJournal(path), Catch::Contains(path + ":2:"));
 }
 
 }  // namespace

@@ -11,7 +11,9 @@ class VinPolicy : public Policy {
  public:
   explicit VinPolicy(const PolicyOptions& options)
       : scorer_(options.vin_run_dir.empty() ? vin::DefaultModelDir() : options.vin_run_dir,
-                options.features) {}
+                options.features) {
+    vin::SetCpuThreads(options.features.num_threads);  // as vin_scorer does
+  }
   const std::string& name() const override { return name_; }
   PolicyChoice Choose(const PlannerState& state) override {
     const vin::CandidateScores scores = scorer_.Score(state.reconstruction,

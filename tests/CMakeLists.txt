@@ -30,9 +30,17 @@ add_dependencies(nbv_store_crash_test store_writer_child)
 add_test(NAME "python store reader example reads a store built by nbv_label --store"
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/python_store_reader_test.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
 
-nbv_add_test(nbv_dds_pipeline_test SOURCES dds_pipeline_test.cc DEPS nbv_synthetic_scene nbv_store nlohmann_json::nlohmann_json)
+# DDS test processes: isolation (domain, tag, loopback config) and process helpers.
+add_library(nbv_dds_test_support STATIC support/dds_processes.cc)
+target_link_libraries(nbv_dds_test_support PUBLIC nbv_test_support)
+target_compile_definitions(nbv_dds_test_support PRIVATE NBV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+nbv_add_test(nbv_dds_pipeline_test SOURCES dds_pipeline_test.cc DEPS nbv_synthetic_scene nbv_dds_test_support nbv_store nlohmann_json::nlohmann_json)
 target_compile_definitions(nbv_dds_pipeline_test PRIVATE NBV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(nbv_dds_pipeline_test sensor_replay candidate_generator mesh_oracle store_writer nbv_container nbv_launch nbv_label vin_scorer nbv_vin_tool nbv_topic)
+
+nbv_add_test(nbv_closed_loop_test SOURCES closed_loop_test.cc DEPS nbv_synthetic_scene nbv_dds_test_support nlohmann_json::nlohmann_json)
+add_dependencies(nbv_closed_loop_test sensor_replay candidate_generator vin_scorer view_executor nbv_rollout nbv_topic)
 
 nbv_add_test(nbv_launch_test SOURCES nbv_launch_test.cc DEPS nbv_test_support nbv_launch_description)
 add_dependencies(nbv_launch_test nbv_launch)

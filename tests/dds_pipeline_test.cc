@@ -20,6 +20,7 @@
 #include "scene_gen/scene_generator.h"
 #include "store/store_verify.h"
 #include "tests/support/child_process.h"
+#include "tests/support/dds_processes.h"
 #include "tests/support/synthetic_scene.h"
 #include "tests/support/temp_dir.h"
 #include "util/atomic_file.h"
@@ -30,7 +31,9 @@ namespace {
 
 namespace fs = std::filesystem;
 using testing::ChildProcess;
+using testing::IsolateDds;
 using testing::TempDir;
+using testing::WaitOrKill;
 
 struct Fixture {
   TempDir dir;
@@ -62,44 +65,10 @@ const Fixture& Scenes() {
   return f;
 }
 
-// Environment for one test case: loopback config, its own domain and tag.
-void IsolateDds(const std::string& test_name) {
-  const std::string config = std::string(NBV_SOURCE_DIR) + "/bringup/cyclonedds_loopback.xml";
-  setenv("CYCLONEDDS_URI", ("file://" + config).c_str(), 1);
-  const int domain = 1 + static_cast<int>(HashString(test_name) % 100);
-  setenv("NBV_DDS_DOMAIN", std::to_string(domain).c_str(), 1);
-  setenv("NBV_DDS_TAG", (test_name + "_" + std::to_string(getpid())).c_str(), 1);
-}
-
-std::unique_ptr<ChildProcess> Start(const std::string& component,
-                                    const std::vector<std::string>& sets = {}) {
-  std::vector<std::string> argv = {testing::BinDir() + "/" + component};
-  for (const std::string& set : sets) {
-    argv.push_back("--set");
-    argv.push_back(set);
-  }
-  return std::make_unique<ChildProcess>(argv);
-}
-
 std::string SceneList(const std::vector<std::string>& scenes) {
   std::string list;
   for (const std::string& scene : scenes) list += (list.empty() ? "" : ",") + scene;
   return "scene_dirs=" + list;
-}
-
-// Waits for a process to exit by polling, killing it after the deadline; returns its exit code.
-int WaitOrKill(ChildProcess* process, std::chrono::seconds deadline) {
-  const auto end = std::chrono::steady_clock::now() + deadline;
-  while (std::chrono::steady_clock::now() < end) {
-    if (kill(process->pid(), 0) != 0) break;
-    int status = 0;
-    if (waitpid(process->pid(), &status, WNOHANG) == process->pid()) {
-      return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  }
-  process->Kill(SIGKILL);
-  return process->Wait() == -SIGKILL ? -999 : process->Wait();
 }
 
 size_t Pending(const std::string& store) {
@@ -137,10 +106,11 @@ TEST_CASE("DDS pipeline: four processes build the same store as nbv_label --stor
   const Fixture& fixture = Scenes();
   IsolateDds("pipeline");
   TempDir out;
-  auto writer = Start("store_writer", {"store_dir=" + out.File("store")});
-  auto oracle = Start("mesh_oracle");
-  auto candidates = Start("candidate_generator");
-  auto replay = Start("sensor_replay", {SceneList(fixture.scenes), "max_in_flight=4"});
+  auto writer = testing::StartComponent("store_writer", {"store_dir=" + out.File("store")});
+  auto oracle = testing::StartComponent("mesh_oracle");
+  auto candidates = testing::StartComponent("candidate_generator");
+  auto replay =
+      testing::StartComponent("sensor_replay", {SceneList(fixture.scenes), "max_in_flight=4"});
   CHECK(WaitOrKill(writer.get(), std::chrono::seconds(240)) == 0);
   CHECK(WaitOrKill(replay.get(), std::chrono::seconds(60)) == 0);
   // The workers leave by themselves once the dataset is complete: no orphans.
@@ -153,11 +123,12 @@ TEST_CASE("DDS pipeline: a store_writer started late still receives everything",
   const Fixture& fixture = Scenes();
   IsolateDds("late_writer");
   TempDir out;
-  auto oracle = Start("mesh_oracle");
-  auto candidates = Start("candidate_generator");
-  auto replay = Start("sensor_replay", {SceneList(fixture.scenes), "max_in_flight=3"});
+  auto oracle = testing::StartComponent("mesh_oracle");
+  auto candidates = testing::StartComponent("candidate_generator");
+  auto replay =
+      testing::StartComponent("sensor_replay", {SceneList(fixture.scenes), "max_in_flight=3"});
   std::this_thread::sleep_for(std::chrono::seconds(4));  // snippets, candidates and labels are out
-  auto writer = Start("store_writer", {"store_dir=" + out.File("store")});
+  auto writer = testing::StartComponent("store_writer", {"store_dir=" + out.File("store")});
   CHECK(WaitOrKill(writer.get(), std::chrono::seconds(240)) == 0);
   CheckSameAsReference(out.File("store"));
 }
@@ -170,18 +141,19 @@ TEST_CASE(
   IsolateDds("kill_restart");
   TempDir out;
   const std::string store = out.File("store");
-  auto writer = Start("store_writer", {"store_dir=" + store});
-  auto oracle = Start("mesh_oracle");
-  auto candidates = Start("candidate_generator");
-  auto replay = Start("sensor_replay", {SceneList(fixture.scenes), "max_in_flight=3"});
+  auto writer = testing::StartComponent("store_writer", {"store_dir=" + store});
+  auto oracle = testing::StartComponent("mesh_oracle");
+  auto candidates = testing::StartComponent("candidate_generator");
+  auto replay =
+      testing::StartComponent("sensor_replay", {SceneList(fixture.scenes), "max_in_flight=3"});
   REQUIRE(WaitForPending(store, 1));
   oracle->Kill(SIGKILL);
   oracle->Wait();
-  oracle = Start("mesh_oracle");
+  oracle = testing::StartComponent("mesh_oracle");
   REQUIRE(WaitForPending(store, 4));
   writer->Kill(SIGKILL);
   writer->Wait();
-  writer = Start("store_writer", {"store_dir=" + store});
+  writer = testing::StartComponent("store_writer", {"store_dir=" + store});
   CHECK(WaitOrKill(writer.get(), std::chrono::seconds(240)) == 0);
   CheckSameAsReference(store);
 }
@@ -190,11 +162,12 @@ TEST_CASE("DDS pipeline: two mesh_oracle workers with shards give the same store
   const Fixture& fixture = Scenes();
   IsolateDds("shards");
   TempDir out;
-  auto writer = Start("store_writer", {"store_dir=" + out.File("store")});
-  auto first = Start("mesh_oracle", {"shard=0/2"});
-  auto second = Start("mesh_oracle", {"shard=1/2"});
-  auto candidates = Start("candidate_generator");
-  auto replay = Start("sensor_replay", {SceneList(fixture.scenes), "max_in_flight=4"});
+  auto writer = testing::StartComponent("store_writer", {"store_dir=" + out.File("store")});
+  auto first = testing::StartComponent("mesh_oracle", {"shard=0/2"});
+  auto second = testing::StartComponent("mesh_oracle", {"shard=1/2"});
+  auto candidates = testing::StartComponent("candidate_generator");
+  auto replay =
+      testing::StartComponent("sensor_replay", {SceneList(fixture.scenes), "max_in_flight=4"});
   CHECK(WaitOrKill(writer.get(), std::chrono::seconds(240)) == 0);
   CheckSameAsReference(out.File("store"));
 }
@@ -211,16 +184,16 @@ TEST_CASE(
                      "graph_uid,tracking_timestamp_us\nsimulated,zero\n");
   // The report: nbv/dataset (transient-local) names the skipped scene and why.
   ChildProcess datasets({testing::BinDir() + "/nbv_topic", "echo", "--json", "nbv/dataset"});
-  auto writer = Start("store_writer", {"store_dir=" + out.File("store")});
-  auto oracle = Start("mesh_oracle");
-  auto candidates = Start("candidate_generator");
+  auto writer = testing::StartComponent("store_writer", {"store_dir=" + out.File("store")});
+  auto oracle = testing::StartComponent("mesh_oracle");
+  auto candidates = testing::StartComponent("candidate_generator");
   // ... and a copy of the first scene under another parent: the same scene id, refused.
   const std::string twin = out.File("twin/" + fs::path(fixture.scenes[0]).filename().string());
   fs::create_directories(out.File("twin"));
   fs::copy(fixture.scenes[0], twin, fs::copy_options::recursive);
-  auto replay =
-      Start("sensor_replay",
-            {SceneList({fixture.scenes[0], out.File("broken"), fixture.scenes[1], twin})});
+  auto replay = testing::StartComponent(
+      "sensor_replay",
+      {SceneList({fixture.scenes[0], out.File("broken"), fixture.scenes[1], twin})});
   CHECK(WaitOrKill(writer.get(), std::chrono::seconds(240)) == 0);
   CHECK(WaitOrKill(replay.get(), std::chrono::seconds(60)) == 0);
   CheckSameAsReference(out.File("store"));
@@ -281,11 +254,12 @@ TEST_CASE("DDS pipeline: store.blocks=vin_features gives the store nbv_label --s
                                   " --store " + out.File("reference") +
                                   " --store-blocks vin_features",
                               &output) == 0);
-  auto writer =
-      Start("store_writer", {"store_dir=" + out.File("store"), "store.blocks=vin_features"});
-  auto oracle = Start("mesh_oracle");
-  auto candidates = Start("candidate_generator");
-  auto replay = Start("sensor_replay", {SceneList({fixture.scenes[0]}), "max_in_flight=4"});
+  auto writer = testing::StartComponent(
+      "store_writer", {"store_dir=" + out.File("store"), "store.blocks=vin_features"});
+  auto oracle = testing::StartComponent("mesh_oracle");
+  auto candidates = testing::StartComponent("candidate_generator");
+  auto replay =
+      testing::StartComponent("sensor_replay", {SceneList({fixture.scenes[0]}), "max_in_flight=4"});
   CHECK(WaitOrKill(writer.get(), std::chrono::seconds(240)) == 0);
   CheckSameAsReference(out.File("store"), out.File("reference"));
   CHECK(ReadFile(out.File("store/manifest.json")).find("vin_scene_field") != std::string::npos);
@@ -296,10 +270,12 @@ TEST_CASE("DDS pipeline: workers refuse candidate sets of another labeler config
   IsolateDds("config_mismatch");
   TempDir out;
   // The candidate generator samples with other settings than the oracle and the store.
-  auto writer = Start("store_writer", {"store_dir=" + out.File("store")});
-  auto oracle = Start("mesh_oracle");
-  auto candidates = Start("candidate_generator", {"candidates.num_candidates=31"});
-  auto replay = Start("sensor_replay", {SceneList({fixture.scenes[0]}), "max_in_flight=2"});
+  auto writer = testing::StartComponent("store_writer", {"store_dir=" + out.File("store")});
+  auto oracle = testing::StartComponent("mesh_oracle");
+  auto candidates =
+      testing::StartComponent("candidate_generator", {"candidates.num_candidates=31"});
+  auto replay =
+      testing::StartComponent("sensor_replay", {SceneList({fixture.scenes[0]}), "max_in_flight=2"});
   ChildProcess status(
       {testing::BinDir() + "/nbv_topic", "echo", "--json", "--timeout", "10", "nbv/status"});
   int oracle_errors = 0, writer_errors = 0;
@@ -346,9 +322,9 @@ TEST_CASE("DDS pipeline: vin_scorer publishes one score set per snippet from a t
   for (int i = 0; i < num_snippets; ++i) expected.insert(i);
   REQUIRE_FALSE(expected.empty());
 
-  auto scorer = Start("vin_scorer", {"model_dir=" + out.File("run")});
-  auto candidates = Start("candidate_generator");
-  auto replay = Start("sensor_replay", {SceneList({scene})});
+  auto scorer = testing::StartComponent("vin_scorer", {"model_dir=" + out.File("run")});
+  auto candidates = testing::StartComponent("candidate_generator");
+  auto replay = testing::StartComponent("sensor_replay", {SceneList({scene})});
   // Scores are transient-local: a subscriber that starts now still gets every snippet's scores.
   std::string echoed;
   REQUIRE(testing::RunCommand(testing::BinDir() + "/nbv_topic echo --json --timeout 120 --count " +

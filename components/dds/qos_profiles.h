@@ -18,6 +18,7 @@ inline constexpr char kCandidatesTopic[] = "rt/nbv/candidates";
 inline constexpr char kOracleLabelsTopic[] = "rt/nbv/oracle_labels";
 inline constexpr char kVinScoresTopic[] = "rt/nbv/vin_scores";
 inline constexpr char kStoreAckTopic[] = "rt/nbv/store_acks";
+inline constexpr char kEpisodeStepsTopic[] = "rt/nbv/episode_steps";
 inline constexpr char kStatusTopic[] = "rt/nbv/status";
 
 // Work items and their results (meshes, dataset, snippets, candidates, labels, scores, acks):

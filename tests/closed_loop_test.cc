@@ -1,0 +1,141 @@
+// SPDX-License-Identifier: Apache-2.0
+// The closed loop as real processes on loopback DDS (sensor_replay -> candidate_generator ->
+// vin_scorer -> view_executor -> ...): its steps must be the bytes nbv_rollout --policies vin
+// writes for the same episodes, also when view_executor is killed mid-episode and restarted.
+#include <signal.h>
+
+#include <catch2/catch.hpp>
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <thread>
+
+#include "tests/support/dds_processes.h"
+#include "tests/support/synthetic_scene.h"
+#include "tests/support/temp_dir.h"
+#include "util/atomic_file.h"
+
+namespace nbv {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::ChildProcess;
+using testing::StartComponent;
+using testing::TempDir;
+using testing::WaitOrKill;
+
+constexpr int kSteps = 4;
+const char kStarts[] = "1:3";
+
+struct Reference {
+  TempDir dir;
+  std::string episodes;  // nbv_rollout's episodes.jsonl
+};
+
+const Reference& Rollout() {
+  static Reference r;
+  static const bool ready = [] {
+    setenv("NBV_CACHE_DIR", r.dir.File("cache").c_str(), 1);
+    std::string output;
+    const int code = testing::RunCommand(
+        testing::BinDir() + "/nbv_rollout --scene " + testing::SmallSyntheticScene() +
+            " --policies vin --starts " + kStarts + " --steps " + std::to_string(kSteps) +
+            " --out " + r.dir.File("rollout"),
+        &output);
+    if (code != 0) throw std::runtime_error("nbv_rollout failed: " + output);
+    r.episodes = ReadFile(r.dir.File("rollout/episodes.jsonl"));
+    return true;
+  }();
+  (void)ready;
+  return r;
+}
+
+size_t Lines(const std::string& path) {
+  std::error_code error;
+  if (!fs::exists(path, error)) return 0;
+  const std::string text = ReadFile(path);
+  return static_cast<size_t>(std::count(text.begin(), text.end(), '\n'));
+}
+
+std::string JournalIn(const std::string& dir) {
+  std::error_code error;
+  for (const auto& entry : fs::directory_iterator(dir, error)) return entry.path().string();
+  return "";
+}
+
+// The loop's other processes; view_executor is started by the test case.
+struct Loop {
+  std::unique_ptr<ChildProcess> candidates = StartComponent("candidate_generator");
+  std::unique_ptr<ChildProcess> scorer = StartComponent("vin_scorer");
+  std::unique_ptr<ChildProcess> replay =
+      StartComponent("sensor_replay",
+                     {"scene_dirs=" + testing::SmallSyntheticScene(),
+                      std::string("snippet_range=") + kStarts,
+                      "max_in_flight=1000"});
+};
+
+std::vector<std::string> ExecutorSets(const TempDir& out) {
+  return {"planner.steps=" + std::to_string(kSteps),
+          "state_dir=" + out.File("state"),
+          "out_dir=" + out.File("loop")};
+}
+
+TEST_CASE("Closed loop: the DDS loop takes the steps nbv_rollout --policies vin takes",
+          "[dds][closed_loop]") {
+  const Reference& reference = Rollout();
+  testing::IsolateDds("closed_loop_equal");
+  TempDir out;
+  auto echo =
+      std::make_unique<ChildProcess>(std::vector<std::string>{testing::BinDir() + "/nbv_topic",
+                                                              "echo",
+                                                              "nbv/episode_steps",
+                                                              "--json",
+                                                              "--count",
+                                                              std::to_string(2 * (kSteps + 1)),
+                                                              "--timeout",
+                                                              "120"});
+  auto executor = StartComponent("view_executor", ExecutorSets(out));
+  Loop loop;
+  REQUIRE(WaitOrKill(executor.get(), std::chrono::seconds(180)) == 0);
+  CHECK(ReadFile(out.File("loop/episodes.jsonl")) == reference.episodes);
+  CHECK(Lines(JournalIn(out.File("state"))) == 2 * kSteps);
+  // Every step, the start included, went out on nbv/episode_steps.
+  std::vector<nlohmann::json> steps;
+  for (std::string line; echo->ReadLine(&line);) steps.push_back(nlohmann::json::parse(line));
+  REQUIRE(steps.size() == 2 * (kSteps + 1));
+  int last = 0;
+  for (const nlohmann::json& step : steps) {
+    CHECK(step["policy"] == "vin");
+    last += step["last"].get<bool>() ? 1 : 0;
+  }
+  CHECK(last == 2);
+}
+
+TEST_CASE("Closed loop: view_executor killed mid-episode and restarted finishes the same episodes",
+          "[dds][closed_loop]") {
+  const Reference& reference = Rollout();
+  testing::IsolateDds("closed_loop_restart");
+  TempDir out;
+  auto executor = StartComponent("view_executor", ExecutorSets(out));
+  Loop loop;
+  // Kill it once a step is journaled and the episodes are still running.
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  while (Lines(JournalIn(out.File("state"))) < 2 && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  executor->Kill(SIGKILL);
+  executor->Wait();
+  const size_t journaled = Lines(JournalIn(out.File("state")));
+  INFO("journaled steps when killed: " << journaled);
+  REQUIRE(journaled >= 2);
+  CHECK(journaled < 2 * kSteps);
+  CHECK_FALSE(fs::exists(out.File("loop/episodes.jsonl")));
+
+  auto restarted = StartComponent("view_executor", ExecutorSets(out));
+  REQUIRE(WaitOrKill(restarted.get(), std::chrono::seconds(180)) == 0);
+  CHECK(ReadFile(out.File("loop/episodes.jsonl")) == reference.episodes);
+  CHECK(Lines(JournalIn(out.File("state"))) == 2 * kSteps);  // no step taken twice
+}
+
+}  // namespace
+}  // namespace nbv
