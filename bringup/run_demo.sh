@@ -72,4 +72,9 @@ PY
 first=$(ls -d "$out"/scenes/*/ | head -n 1)
 "$bin/nbv_label" --scene "${first%/}" --snippets 0:2 --out "$out/labels_first_scene.jsonl" --figures "$out/figures/labels" \
   > /dev/null 2>&1
+# A short closed-loop demo (docs/closed_loop.md): every policy, 5 steps, from four snippets spread
+# over the first scene.
+echo "[demo] closed loop on scene $(basename "$first"): every policy, 5 steps from 4 starts (figures in ${out}/closed_loop/)"
+"$bin/nbv_rollout" --scene "${first%/}" --steps 5 --out "$out/closed_loop" 2> "$out/closed_loop.log" \
+  | sed 's/^/[demo]   /'
 echo "[demo] done: scenes in ${out}/scenes, store in ${out}/store, figures in ${out}/figures/"
