@@ -101,6 +101,7 @@ TEST_CASE("The topic registry lists every pipeline topic by its wire name", "[co
                            dds::kOracleLabelsTopic,
                            dds::kVinScoresTopic,
                            dds::kStoreAckTopic,
+                           dds::kEpisodeStepsTopic,
                            dds::kStatusTopic}) {
     const TopicInfo* topic = FindTopic(name);
     REQUIRE(topic != nullptr);
@@ -110,7 +111,7 @@ TEST_CASE("The topic registry lists every pipeline topic by its wire name", "[co
   CHECK(FindTopic("/nbv/snippets") == FindTopic("rt/nbv/snippets"));
   CHECK(FindTopic("nbv/snippets") == FindTopic("rt/nbv/snippets"));
   CHECK(FindTopic("nbv/nothing") == nullptr);
-  CHECK(Topics().size() == 8);
+  CHECK(Topics().size() == 9);
 }
 
 TEST_CASE("RunContainerMain refuses unknown nodes and bad arguments before starting any",

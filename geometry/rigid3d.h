@@ -3,6 +3,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <array>
 
 namespace nbv::geometry {
@@ -38,11 +39,9 @@ struct Rigid3d {
 
   // Row-major [R | t], the layout of every pose array in the store and the dumps.
   std::array<double, 12> ToRowMajor3x4() const {
-    const Eigen::Matrix4d matrix = ToMatrix();
+    const std::array<double, 16> matrix = ToRowMajor4x4();
     std::array<double, 12> values;
-    for (int r = 0; r < 3; ++r) {
-      for (int c = 0; c < 4; ++c) values[4 * r + c] = matrix(r, c);
-    }
+    std::copy(matrix.begin(), matrix.begin() + 12, values.begin());
     return values;
   }
   // Row-major 4 x 4, the layout of the poses in JSON outputs (labels.jsonl, episodes.jsonl).

@@ -16,6 +16,7 @@
 #include "store/store_writer.h"
 #include "util/errors.h"
 #include "util/index_range.h"
+#include "util/parameter_cli.h"
 #include "util/sha256.h"
 
 int main(int argc, char** argv) {
@@ -37,17 +38,14 @@ int main(int argc, char** argv) {
       "mesh and score each by its Relative Reconstruction Improvement."};
   oracle::LabelJobOptions job;
   std::vector<std::string> scenes;
-  std::string config, snippets, store_dir;
+  std::string snippets, store_dir;
   bool no_finalize = false;
-  std::vector<std::string> overrides;
-  bool print_config = false;
+  ParameterCli parameter_cli;
   int threads = 0;
   app.add_option(
       "--scene", scenes, "Scene directory (ASE or MPS layout); repeat for several scenes");
   app.add_option("--mesh", job.mesh_path, "GT mesh PLY (default: scene_ply_<id>.ply in the scene)");
   app.add_option("--snippets", snippets, "Snippet range A:B (half-open), A: or :B (default: all)");
-  app.add_option("--config", config, "YAML parameter file (see --print-config)");
-  app.add_option("--set", overrides, "Override a parameter: key=value (repeatable)");
   app.add_option("--threads", threads, "Worker threads (same as --set num_threads=N)");
   app.add_option(
       "--out",
@@ -71,15 +69,13 @@ int main(int argc, char** argv) {
                "With --dump: also the candidate depth maps (depth_<s>.npy)");
   app.add_option(
       "--figures", job.figures_dir, "Write diagnostic PNGs per snippet into this directory");
-  app.add_flag(
-      "--print-config", print_config, "Print every parameter with its default (YAML) and exit");
+  parameter_cli.AddTo(&app);
   CLI11_PARSE(app, argc, argv);
 
   try {
-    if (!config.empty()) parameters.LoadYaml(config);
-    for (const std::string& assignment : overrides) parameters.Set(assignment);
+    parameter_cli.Apply(&parameters);
     if (threads > 0) parameters.Set("num_threads=" + std::to_string(threads));
-    if (print_config) {
+    if (parameter_cli.print_config) {
       std::cout << parameters.ToYaml();
       return 0;
     }

@@ -18,6 +18,7 @@
 #include "util/atomic_file.h"
 #include "util/errors.h"
 #include "util/index_range.h"
+#include "util/parameter_cli.h"
 
 namespace {
 
@@ -83,11 +84,10 @@ int main(int argc, char** argv) {
       "Closed-loop next-best-view episodes: from each start snippet, every policy picks a view, "
       "the simulated sensor captures it from the GT mesh, the reconstruction grows, and the "
       "policy picks again; reports accuracy, completeness, Chamfer and F-score per step."};
-  std::vector<std::string> scenes, overrides;
-  std::string starts, policies_text = "oracle,vin,coverage,semidense_emptiness,random", out_dir,
-                      config;
+  std::vector<std::string> scenes;
+  std::string starts, policies_text = "oracle,vin,coverage,semidense_emptiness,random", out_dir;
   int steps = 0, threads = 0;
-  bool print_config = false;
+  ParameterCli parameter_cli;
   app.add_option("--scene", scenes, "Scene directory (ASE or MPS layout); repeat for several");
   app.add_option("--starts",
                  starts,
@@ -96,22 +96,18 @@ int main(int argc, char** argv) {
   app.add_option("--policies", policies_text, "Comma-separated policies")->capture_default_str();
   app.add_option("--model", policy_options.vin_run_dir, "VIN run directory (default: committed)");
   app.add_option("--out", out_dir, "Output directory");
-  app.add_option("--config", config, "YAML parameter file (see --print-config)");
-  app.add_option("--set", overrides, "Override a parameter: key=value (repeatable)");
   app.add_option("--threads", threads, "Worker threads (num_threads and vin.num_threads)");
-  app.add_flag(
-      "--print-config", print_config, "Print every parameter with its default (YAML) and exit");
+  parameter_cli.AddTo(&app);
   CLI11_PARSE(app, argc, argv);
 
   try {
-    if (!config.empty()) parameters.LoadYaml(config);
-    for (const std::string& assignment : overrides) parameters.Set(assignment);
+    parameter_cli.Apply(&parameters);
     if (threads > 0) {
       parameters.Set("num_threads=" + std::to_string(threads));
       parameters.Set("vin.num_threads=" + std::to_string(threads));
     }
     if (app.count("--steps") > 0) parameters.Set("planner.steps=" + std::to_string(steps));
-    if (print_config) {
+    if (parameter_cli.print_config) {
       std::cout << parameters.ToYaml();
       return 0;
     }

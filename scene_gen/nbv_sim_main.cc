@@ -6,6 +6,7 @@
 #include <iostream>
 
 #include "scene_gen/scene_generator.h"
+#include "util/parameter_cli.h"
 
 int main(int argc, char** argv) {
   using namespace nbv::scene_gen;
@@ -15,12 +16,11 @@ int main(int argc, char** argv) {
   SceneGeneratorOptions options;
   nbv::ParameterSet parameters;
   RegisterParameters(&options, &parameters);
-  std::string out, config, clutter;
-  std::vector<std::string> overrides;
+  std::string out, clutter;
   uint64_t seed = 0;
   int rooms = 0, count = 1, threads = 0;
   double duration = 0;
-  bool depth_images = false, print_config = false;
+  bool depth_images = false;
   app.add_option(
       "--out", out, "Scene directory (with --count: parent directory of scenes named by seed)");
   app.add_option("--seed", seed, "Seed of the (first) scene");
@@ -39,20 +39,18 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   app.add_option("--threads", threads, "Worker threads (same as --set slam.num_threads=N)")
       ->check(CLI::PositiveNumber);
-  app.add_option("--config", config, "YAML file of generator parameters (see --print-config)");
-  app.add_option("--set", overrides, "Override a parameter: key=value (repeatable)");
-  app.add_flag("--print-config", print_config, "Print every parameter with its value and exit");
+  nbv::ParameterCli parameter_cli;
+  parameter_cli.AddTo(&app, "generator parameters");
   CLI11_PARSE(app, argc, argv);
 
   try {
-    if (!config.empty()) parameters.LoadYaml(config);
-    for (const std::string& assignment : overrides) parameters.Set(assignment);
+    parameter_cli.Apply(&parameters);
     if (duration > 0) options.walk.duration_s = duration;
     if (!clutter.empty()) ApplyClutterPreset(ClutterLevelNames().Parse(clutter), &options);
     if (depth_images) options.depth_images = true;
     if (threads > 0) options.slam.num_threads = threads;
     if (rooms > 0) options.layout.floor_plan.num_rooms = rooms;
-    if (print_config) {
+    if (parameter_cli.print_config) {
       std::cout << parameters.ToYaml();
       return 0;
     }

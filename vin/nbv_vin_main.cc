@@ -7,6 +7,7 @@
 #include <iostream>
 
 #include "util/errors.h"
+#include "util/parameter_cli.h"
 #include "vin/vin_evaluation.h"
 #include "vin/vin_training.h"
 
@@ -16,9 +17,7 @@ int main(int argc, char** argv) {
       "VIN v3 candidate scorer: train on an offline store with the vin_features block, evaluate on "
       "a split."};
   app.require_subcommand(1);
-  std::string store_dir, out, config;
-  std::vector<std::string> overrides;
-  bool print_config = false;
+  std::string store_dir, out;
   TrainOptions options;
   nbv::ParameterSet parameters;
   RegisterTrainOptions(&options, &parameters);
@@ -30,16 +29,13 @@ int main(int argc, char** argv) {
       "--out",
       out,
       "Run directory: model.pt, bin_values.pt, bins.json, config.json, metrics.jsonl, figures/");
-  train->add_option("--config", config, "YAML file of training parameters (see --print-config)");
-  train->add_option("--set", overrides, "Override a parameter: key=value (repeatable)");
   int epochs = 0;
   train->add_option(
       "--epochs",
       epochs,
       "Maximum epochs (same as --set epochs=N; default " + std::to_string(options.epochs) + ")");
-  train->add_flag("--print-config",
-                  print_config,
-                  "Print every training parameter with its value (YAML) and exit");
+  nbv::ParameterCli parameter_cli;
+  parameter_cli.AddTo(train, "training parameters");
   std::string run, split = "test";
   CLI::App* eval = app.add_subcommand(
       "eval", "Compare the model with baselines and the oracle on a split (JSON table)");
@@ -59,10 +55,9 @@ int main(int argc, char** argv) {
       std::cout << EvaluationJson(Evaluate(reader, split, run), split) << "\n";
       return 0;
     }
-    if (!config.empty()) parameters.LoadYaml(config);
-    for (const std::string& assignment : overrides) parameters.Set(assignment);
+    parameter_cli.Apply(&parameters);
     if (epochs > 0) parameters.Set("epochs=" + std::to_string(epochs));
-    if (print_config) {
+    if (parameter_cli.print_config) {
       std::cout << parameters.ToYaml();
       return 0;
     }
