@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
 
+#include <algorithm>
 #include <map>
 #include <string>
 
@@ -8,9 +9,10 @@
 
 namespace nbv::components {
 
-// What a worker knows of the datasets being replayed (nbv/dataset, keyed by source). Once every
-// replay that announced itself reports its dataset complete, every snippet has been stored or
-// reported, so a worker has nothing left to do and exits instead of lingering as an orphan.
+// What a worker knows of the datasets on nbv/dataset (keyed by source: each sensor_replay, and a
+// view_executor that records its episodes). Once every source that announced itself reports its
+// dataset complete, every snippet has been stored or reported, so a worker has nothing left to do
+// and exits instead of lingering as an orphan, and store_writer finalises.
 class DatasetProgress {
  public:
   DatasetProgress(Runtime* runtime, const dds::Topic& dataset_topic)
@@ -18,14 +20,21 @@ class DatasetProgress {
 
   dds_entity_t reader() const { return reader_.get(); }
 
-  // Takes what arrived; true once every known dataset is complete, after logging it and sending
-  // the worker's final heartbeat with its counters.
-  bool Finished(uint64_t processed, uint64_t errors, const std::string& last_error) {
+  // Takes what arrived; true once every known dataset is complete. A source that went away keeps
+  // its last state, so a restarting view_executor still holds the others back.
+  bool AllComplete() {
     reader_.Take([&](const nbv_msg_Dataset& msg) { complete_[msg.source] = msg.complete; });
-    if (complete_.empty()) return false;
+    if (static_cast<int>(complete_.size()) < std::max(1, runtime_->expected_datasets()))
+      return false;
     for (const auto& [source, complete] : complete_) {
       if (!complete) return false;
     }
+    return true;
+  }
+
+  // AllComplete(), and then logs it and sends the worker's final heartbeat with its counters.
+  bool Finished(uint64_t processed, uint64_t errors, const std::string& last_error) {
+    if (!AllComplete()) return false;
     runtime_->Log("info", "every dataset is complete: exiting");
     runtime_->Heartbeat("finished", processed, errors, last_error, true);
     return true;

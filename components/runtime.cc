@@ -72,6 +72,10 @@ void RegisterParameters(RuntimeOptions* options, ParameterSet* parameters) {
   parameters->Add("node_name",
                   &options->node_name,
                   "name of this instance in logs, heartbeats and headers (default: the component)");
+  parameters->Add("expected_datasets",
+                  &options->expected_datasets,
+                  "dataset sources on nbv/dataset to wait for before exiting or finalising (2: a "
+                  "recording closed loop)");
 }
 
 Runtime::Runtime(const std::string& name, const RuntimeOptions& options)

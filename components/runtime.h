@@ -24,6 +24,10 @@ struct RuntimeOptions {
   int domain_id = 0;             // DDS domain; default from $NBV_DDS_DOMAIN when set
   double status_period_s = 1.0;  // heartbeat period on rt/nbv/status
   std::string node_name;         // names this instance (headers, heartbeat); default: component
+  // Sources on nbv/dataset a worker waits for before it exits or a store finalises: 1 (the
+  // replay), 2 for a closed loop that records its episodes (the replay and view_executor), so
+  // that an announcement late in discovery cannot be missed.
+  int expected_datasets = 1;
 };
 
 class Runtime {
@@ -37,6 +41,7 @@ class Runtime {
   void SetName(const std::string& name) { name_ = name; }
   // True when node_name was set by a parameter (then SetName should not override it).
   bool HasConfiguredName() const { return !options_.node_name.empty(); }
+  int expected_datasets() const { return options_.expected_datasets; }
   const dds::Participant& participant() const { return participant_; }
   // True once SIGINT, SIGTERM or SIGHUP arrived (or RequestStop was called).
   bool ShouldStop() const;

@@ -58,6 +58,8 @@ int SensorReplayNode::Run() {
   if (!dataset_writer_.writer().WaitForAcks(std::chrono::seconds(30))) {
     runtime_->Log("warning", "the completed dataset was not acknowledged within 30 s");
   }
+  while (options_.keep_stored && !runtime_->ShouldStop())
+    ProcessAcks(std::chrono::milliseconds(200));
   return 0;
 }
 
@@ -107,7 +109,8 @@ void SensorReplayNode::ReplayScene(const std::string& dir) {
     if (period.count() > 0) std::this_thread::sleep_for(period);
   }
   current_scene_.clear();
-  if (unacknowledged_in_scene_[scene->scene_id] == 0) DisposeMesh(scene->scene_id);
+  if (unacknowledged_in_scene_[scene->scene_id] == 0 && !options_.keep_stored)
+    DisposeMesh(scene->scene_id);
 }
 
 void SensorReplayNode::DisposeMesh(const std::string& scene_id) {
@@ -122,6 +125,7 @@ void SensorReplayNode::ProcessAcks(std::chrono::milliseconds wait) {
     const SnippetKey key{ack.scene_id, ack.snippet_id};
     if (pending_.erase(key) == 0) return;
     ++acknowledged_;
+    if (options_.keep_stored) return;
     DisposeSnippet(&snippet_writer_.writer(), key);  // stored: late joiners no longer need it
     // A scene's mesh goes once all its snippets are published and acknowledged.
     if (--unacknowledged_in_scene_[key.first] == 0 && key.first != current_scene_)
@@ -152,6 +156,9 @@ ComponentInfo SensorReplayComponent() {
       p->Add("rate_hz",
              &options_.rate_hz,
              "at most this many snippets per second (0: as fast as downstream)");
+      p->Add("keep_stored",
+             &options_.keep_stored,
+             "keep stored snippets and meshes alive and stay until stopped (closed loop)");
       p->Add("snippet_range",
              &options_.snippet_range,
              "snippets of each scene to publish, A:B (half-open), A: or :B (empty: all)");

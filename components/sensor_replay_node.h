@@ -20,6 +20,9 @@ struct SensorReplayOptions {
   // Which snippets of each scene to publish, "A:B" (half-open), "A:" or ":B"; empty: all. The
   // closed loop publishes only its episodes' start snippets.
   std::string snippet_range;
+  // Keep stored snippets and meshes alive and stay after the dataset is complete, until stopped:
+  // the closed loop with a store still needs the start snippets (docs/closed_loop.md).
+  bool keep_stored = false;
   aria::SnippetOptions snippets;
 };
 

@@ -20,13 +20,13 @@ StoreWriterNode::StoreWriterNode(Runtime* runtime,
       features_(features),
       writer_(store_dir, options),
       topics_(runtime->participant()),
-      dataset_reader_(runtime->participant(), topics_.dataset, dds::WorkItemQos()),
+      datasets_(runtime, topics_.dataset),
       snippet_reader_(runtime->participant(), topics_.snippets, dds::WorkItemQos()),
       candidates_reader_(runtime->participant(), topics_.candidates, dds::WorkItemQos()),
       labels_reader_(runtime->participant(), topics_.oracle_labels, dds::WorkItemQos()),
       ack_writer_(runtime, topics_.store_acks, dds::WorkItemQos()),
       waitset_(runtime->MakeWaitSet()) {
-  for (const dds_entity_t reader : {dataset_reader_.get(),
+  for (const dds_entity_t reader : {datasets_.reader(),
                                     snippet_reader_.get(),
                                     candidates_reader_.get(),
                                     labels_reader_.get()}) {
@@ -41,7 +41,6 @@ int StoreWriterNode::Run() {
   const std::string& signature = options_.signatures.at("labeler_config_sha256");
   while (!runtime_->ShouldStop()) {
     waitset_.Wait(std::chrono::milliseconds(200));
-    dataset_reader_.Take([&](const nbv_msg_Dataset& msg) { dataset_complete_ = msg.complete; });
     snippet_reader_.Take(
         [&](const nbv_msg_Snippet& msg) {
           work_.Set({msg.scene_id, msg.snippet_id}, FromMessage(msg));
@@ -77,7 +76,7 @@ int StoreWriterNode::Run() {
                            oracle::CandidateSet& candidates,
                            Labels& labels) { Store(key, snippet, candidates, labels); });
     runtime_->Heartbeat("running", writer_.size(), errors_, last_error_);
-    if (dataset_complete_) {
+    if (datasets_.AllComplete()) {
       const store::FinalizeSummary summary = writer_.Finalize();
       runtime_->Log("info",
                     "store " + store_dir_ + " finalised: " + std::to_string(summary.samples) +

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "aria/snippets.h"
+#include "components/dataset_progress.h"
 #include "components/pipeline_topics.h"
 #include "components/runtime.h"
 #include "components/snippet_join.h"
@@ -45,14 +46,13 @@ class StoreWriterNode {
   vin::FeatureOptions features_;
   store::StoreWriter writer_;
   PipelineTopics topics_;
-  dds::Reader<nbv_msg_Dataset> dataset_reader_;
+  DatasetProgress datasets_;  // finalise once every dataset on nbv/dataset is complete
   dds::Reader<nbv_msg_Snippet> snippet_reader_;
   dds::Reader<nbv_msg_CandidateSet> candidates_reader_;
   dds::Reader<nbv_msg_OracleLabels> labels_reader_;
   Publisher<nbv_msg_StoreAck> ack_writer_;
   dds::WaitSet waitset_;
   SnippetJoin<aria::Snippet, oracle::CandidateSet, Labels> work_;
-  bool dataset_complete_ = false;
   uint64_t errors_ = 0;
   std::string last_error_;
 };

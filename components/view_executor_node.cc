@@ -69,6 +69,8 @@ ViewExecutorNode::ViewExecutorNode(Runtime* runtime,
       scores_reader_(runtime->participant(), topics_.vin_scores, dds::WorkItemQos()),
       snippet_writer_(runtime, topics_.snippets, dds::WorkItemQos()),
       step_writer_(runtime, topics_.episode_steps, dds::WorkItemQos()),
+      dataset_writer_(runtime, topics_.dataset, dds::WorkItemQos()),
+      ack_reader_(runtime->participant(), topics_.store_acks, dds::WorkItemQos()),
       waitset_(runtime->MakeWaitSet()) {
   std::string error;
   if (!options.episode.Check(&error) || !options.labeler.oracle.Check(&error))
@@ -77,10 +79,13 @@ ViewExecutorNode::ViewExecutorNode(Runtime* runtime,
                                     dataset_reader_.get(),
                                     snippet_reader_.get(),
                                     candidates_reader_.get(),
-                                    scores_reader_.get()}) {
+                                    scores_reader_.get(),
+                                    ack_reader_.get()}) {
     waitset_.Attach(reader);
   }
   runtime_->Log("info", "journal " + journal_.path());
+  // Announced before the replay can complete, so store_writer waits for the episodes too.
+  if (options_.record_to_store) PublishDataset(false);
 }
 
 int ViewExecutorNode::Run() {
@@ -94,6 +99,7 @@ int ViewExecutorNode::Run() {
           *scene.mesh, CalibrationFromMessage(msg.rgb), options_.labeler.oracle, options_.episode);
     });
     dataset_reader_.Take([&](const nbv_msg_Dataset& msg) {
+      if (std::string(msg.source) == runtime_->name()) return;  // its own announcement
       all_published_[msg.source] = msg.all_published;
       for (uint32_t i = 0; i < msg.scene_ids._length; ++i) {
         const std::string scene_id = msg.scene_ids._buffer[i];
@@ -136,8 +142,17 @@ int ViewExecutorNode::Run() {
                  episodes_.count(key) > 0;
         },
         [&] { return runtime_->ShouldStop(); });
+    ack_reader_.Take([&](const nbv_msg_StoreAck& ack) {
+      unacknowledged_.erase({ack.scene_id, ack.snippet_id});
+    });
     runtime_->Heartbeat("running", steps_, errors_, last_error_);
     if (Done()) {
+      if (options_.record_to_store) {
+        if (!unacknowledged_.empty()) continue;  // the store has not recorded every state yet
+        PublishDataset(true);
+        if (!dataset_writer_.writer().WaitForAcks(std::chrono::seconds(10)))
+          runtime_->Log("warning", "the completed dataset was not acknowledged within 10 s");
+      }
       WriteResults();
       runtime_->Log("info", "every episode is done: exiting");
       runtime_->Heartbeat("finished", steps_, errors_, last_error_, true);
@@ -216,7 +231,17 @@ void ViewExecutorNode::Step(const SnippetKey& state_key,
 
 void ViewExecutorNode::PublishState(const planner::Episode& episode) {
   auto out = ToMessage(episode.reconstruction());
+  if (options_.record_to_store)
+    unacknowledged_.insert({episode.reconstruction().scene_id, episode.reconstruction().index});
   snippet_writer_.Publish(out.get());
+}
+
+void ViewExecutorNode::PublishDataset(bool complete) {
+  Outgoing<nbv_msg_Dataset> out;
+  out.msg.source = out.storage.String(runtime_->name());
+  out.msg.complete = complete;
+  out.msg.all_published = complete;
+  dataset_writer_.Publish(&out);
 }
 
 bool ViewExecutorNode::Done() const {
@@ -253,6 +278,10 @@ ComponentInfo ViewExecutorComponent() {
       planner::RegisterParameters(&options_.episode, p);
       p->Add("state_dir", &options_.state_dir, "where the step journal lives (required)");
       p->Add("out_dir", &options_.out_dir, "write episodes.jsonl here when every episode is done");
+      p->Add("record_to_store",
+             &options_.record_to_store,
+             "hold store_writer's finalisation until the store acknowledged every episode state "
+             "(run with mesh_oracle and store_writer)");
       parameters_ = p;
     }
     int Run(Runtime* runtime) override {

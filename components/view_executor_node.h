@@ -3,6 +3,7 @@
 
 #include <map>
 #include <memory>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -20,6 +21,10 @@ struct ViewExecutorOptions {
   planner::EpisodeOptions episode;  // steps K, capture mode, metrics
   std::string state_dir;            // the step journal lives here (required)
   std::string out_dir;              // episodes.jsonl when every episode is done (optional)
+  // With store_writer (and mesh_oracle) running: announce the episode states as a dataset of this
+  // node's own on nbv/dataset, complete once every state it published is acknowledged by the
+  // store, so that store_writer records every step before it finalises.
+  bool record_to_store = false;
 };
 
 // view_executor: the simulated capture of the closed loop (docs/closed_loop.md). Every snippet of a
@@ -56,6 +61,7 @@ class ViewExecutorNode {
   void PublishState(const planner::Episode& episode);
   bool Done() const;
   void WriteResults() const;
+  void PublishDataset(bool complete);
 
   Runtime* runtime_;
   ViewExecutorOptions options_;
@@ -69,6 +75,9 @@ class ViewExecutorNode {
   dds::Reader<nbv_msg_VinScores> scores_reader_;
   Publisher<nbv_msg_Snippet> snippet_writer_;
   Publisher<nbv_msg_EpisodeStep> step_writer_;
+  Publisher<nbv_msg_Dataset> dataset_writer_;
+  dds::Reader<nbv_msg_StoreAck> ack_reader_;
+  std::set<SnippetKey> unacknowledged_;  // published states the store has not acknowledged
   dds::WaitSet waitset_;
   std::map<std::string, Scene> scenes_;
   std::vector<std::string> scene_order_;       // as the dataset announces them

@@ -137,5 +137,37 @@ TEST_CASE("Closed loop: view_executor killed mid-episode and restarted finishes 
   CHECK(Lines(JournalIn(out.File("state"))) == 2 * kSteps);  // no step taken twice
 }
 
+TEST_CASE(
+    "Closed loop: with mesh_oracle and store_writer every episode state is labeled and stored",
+    "[dds][closed_loop]") {
+  const Reference& reference = Rollout();
+  testing::IsolateDds("closed_loop_record");
+  TempDir out;
+  std::vector<std::string> sets = ExecutorSets(out);
+  sets.push_back("record_to_store=true");
+  auto executor = StartComponent("view_executor", sets);
+  // The workers wait for both datasets: the replay's and view_executor's.
+  auto writer =
+      StartComponent("store_writer", {"store_dir=" + out.File("store"), "expected_datasets=2"});
+  auto oracle = StartComponent("mesh_oracle", {"expected_datasets=2"});
+  auto candidates = StartComponent("candidate_generator", {"expected_datasets=2"});
+  auto scorer = StartComponent("vin_scorer");
+  auto replay = StartComponent("sensor_replay",
+                               {"scene_dirs=" + testing::SmallSyntheticScene(),
+                                std::string("snippet_range=") + kStarts,
+                                "keep_stored=true"});
+  REQUIRE(WaitOrKill(executor.get(), std::chrono::seconds(240)) == 0);
+  REQUIRE(WaitOrKill(writer.get(), std::chrono::seconds(60)) == 0);
+  CHECK(ReadFile(out.File("loop/episodes.jsonl")) == reference.episodes);
+  std::string log;
+  REQUIRE(testing::RunCommand(testing::BinDir() + "/nbv_store verify " + out.File("store"), &log) ==
+          0);
+  REQUIRE(testing::RunCommand(testing::BinDir() + "/nbv_store info " + out.File("store"), &log) ==
+          0);
+  // The two starts and the states after steps 1 .. K-1 of both episodes (the last state is not
+  // published: no step follows it).
+  CHECK(nlohmann::json::parse(log)["samples"] == 2 + 2 * (kSteps - 1));
+}
+
 }  // namespace
 }  // namespace nbv
