@@ -10,6 +10,7 @@
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
+#include <deque>
 #include <iostream>
 #include <mutex>
 #include <optional>
@@ -225,7 +226,8 @@ int RunContainerMain(int argc, char** argv, const std::vector<ComponentInfo>& av
     return args.empty() ? 1 : 0;
   }
   std::vector<std::string> until;
-  std::vector<ConfiguredComponent> nodes;
+  // A deque: the parameters point into each node's options, which must never move.
+  std::deque<ConfiguredComponent> nodes;
   try {
     size_t i = 0;
     for (; i < args.size() && args[i] != "--node"; ++i) {
