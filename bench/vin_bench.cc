@@ -38,7 +38,7 @@ int main(int argc, char** argv) {
   app.add_option("--threads", threads, "Torch and feature threads")->capture_default_str();
   CLI11_PARSE(app, argc, argv);
   try {
-    vin::SetCpuThreads(threads);
+    vin::ConfigureCpuRuntime(threads);
     if (scene_dir.empty() || !std::filesystem::exists(scene_dir)) {
       if (scene_dir.empty())
         scene_dir = std::filesystem::temp_directory_path() /

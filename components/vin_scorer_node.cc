@@ -89,7 +89,7 @@ ComponentInfo VinScorerComponent() {
       vin::RegisterParameters(&features_, p);
     }
     int Run(Runtime* runtime) override {
-      vin::SetCpuThreads(features_.num_threads);
+      vin::ConfigureCpuRuntime(features_.num_threads);
       return VinScorerNode(runtime, model_dir_, features_, labeler_.oracle.render).Run();
     }
 

@@ -12,7 +12,7 @@ class VinPolicy : public Policy {
   explicit VinPolicy(const PolicyOptions& options)
       : scorer_(options.vin_run_dir.empty() ? vin::DefaultModelDir() : options.vin_run_dir,
                 options.features) {
-    vin::SetCpuThreads(options.features.num_threads);  // as vin_scorer does
+    vin::ConfigureCpuRuntime(options.features.num_threads);  // as vin_scorer does
   }
   const std::string& name() const override { return name_; }
   PolicyChoice Choose(const PlannerState& state) override {

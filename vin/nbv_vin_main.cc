@@ -49,7 +49,7 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   CLI11_PARSE(app, argc, argv);
   try {
-    SetCpuThreads(threads);
+    ConfigureCpuRuntime(threads);
     if (*eval) {
       const nbv::store::StoreReader reader(store_dir);
       std::cout << EvaluationJson(Evaluate(reader, split, run), split) << "\n";

@@ -2,6 +2,7 @@
 #include "vin/vin_model.h"
 
 #include <dlfcn.h>
+#include <malloc.h>
 
 #include <algorithm>
 #include <cmath>
@@ -24,7 +25,9 @@ torch::Tensor FourierFeatures(const torch::Tensor& x, const torch::Tensor& frequ
 
 }  // namespace
 
-void SetCpuThreads(int num_threads) {
+void ConfigureCpuRuntime(int num_threads) {
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);  // the largest glibc accepts; fixes the threshold
+  mallopt(M_TRIM_THRESHOLD, 512 << 20);
   torch::set_num_threads(std::max(1, num_threads));
   // openblas_set_num_threads, looked up so that any libblas.so.3 alternative works (reference BLAS
   // has no threads of its own).
