@@ -1,11 +1,16 @@
 // SPDX-License-Identifier: Apache-2.0
 // nbv_bench_vin: vin_scorer latency per snippet (features and network), as the component runs it:
-// oracle candidates of a synthetic scene's snippets, scored by a trained run.
+// oracle candidates of synthetic scenes' snippets, scored by a trained run, one scorer for all
+// scenes (as a long-running vin_scorer sees them).
 //
-//   build/bin/nbv_bench_vin [--model RUN] [--scene DIR] [--snippets N] [--threads T]
+//   build/bin/nbv_bench_vin [--model RUN] [--scene DIR ...] [--snippets N] [--threads T]
 //
-// Without an existing --scene it generates the default synthetic scene (seed 3) into --scene or a
-// temporary directory. Target (issue #7): at most 50 ms per snippet of 60 candidates on 2 cores.
+// Without --scene it generates three kinds of scene into a temporary directory, because a slow
+// path that only some scenes trigger is the one users hit: the default synthetic scene (seed 3),
+// the four-room scene with a short walk (seed 4, 4 rooms, 20 s) that once made the network 7x
+// slower, and a scene with four times the semi-dense point density (seed 3), nearer real MPS
+// density. A --scene that does not exist is generated there (default options, seed 3).
+// Target (issue #7): at most 50 ms per snippet of 60 candidates on 2 cores.
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
@@ -23,88 +28,136 @@
 #include "util/errors.h"
 #include "vin/vin_scorer.h"
 
+namespace {
+
+using namespace nbv;
+
+struct SceneFigures {
+  std::string scene;
+  int snippets = 0;
+  double points = 0, candidates = 0, features_ms = 0, network_ms = 0;
+};
+
+// Scores `count` snippets spread over the scene (after one warm-up) and prints each.
+SceneFigures BenchScene(vin::VinScorer* scorer, const std::string& scene_dir, int count) {
+  const aria::AriaScene scene = aria::LoadAriaScene(scene_dir);
+  const aria::Snippetizer snippetizer(scene, aria::SnippetOptions{});
+  const geometry::TriangleMesh mesh = geometry::ReadPly(*scene.mesh_path);
+  const geometry::MeshRaycaster raycaster(mesh);
+  const geometry::CameraModel camera =
+      oracle::CandidateCamera(scene.RgbCamera(), oracle::RenderOptions{});
+  count = std::min(count, snippetizer.num_snippets());
+  const int stride = std::max(1, snippetizer.num_snippets() / std::max(count, 1));
+  std::printf("scene %s (%s), %d snippets\n", scene.scene_id.c_str(), scene_dir.c_str(), count);
+  std::printf("%8s %8s %8s %12s %12s %10s\n",
+              "snippet",
+              "points",
+              "cands",
+              "features_ms",
+              "network_ms",
+              "total_ms");
+  SceneFigures figures;
+  figures.scene = scene_dir;
+  for (int i = 0; i < count; ++i) {
+    const aria::Snippet snippet = snippetizer.Make(i * stride);
+    const oracle::CandidateSet set =
+        oracle::GenerateSnippetCandidates(snippet, raycaster, oracle::CandidateOptions{});
+    std::vector<geometry::Rigid3d> poses;
+    for (const int index : set.kept) poses.push_back(set.shell[index].T_world_cam);
+    if (poses.empty()) continue;
+    if (figures.snippets == 0)
+      scorer->Score(snippet, set.T_world_reference, poses, camera);  // warm-up (allocations)
+    const vin::CandidateScores scores =
+        scorer->Score(snippet, set.T_world_reference, poses, camera);
+    std::printf("%8d %8zu %8zu %12.1f %12.1f %10.1f\n",
+                snippet.index,
+                snippet.points_world.size(),
+                poses.size(),
+                scores.features_ms,
+                scores.network_ms,
+                scores.features_ms + scores.network_ms);
+    figures.points += static_cast<double>(snippet.points_world.size());
+    figures.candidates += static_cast<double>(poses.size());
+    figures.features_ms += scores.features_ms;
+    figures.network_ms += scores.network_ms;
+    ++figures.snippets;
+  }
+  if (figures.snippets == 0) throw ConfigError(scene_dir + ": no snippet has kept candidates");
+  return figures;
+}
+
+// The default scenes of the bench, generated into `dir`.
+std::vector<std::string> GenerateDefaultScenes(const std::string& dir) {
+  std::cerr << "[bench] generating three synthetic scenes into " << dir << "\n";
+  scene_gen::SceneGeneratorOptions four_rooms;
+  four_rooms.layout.floor_plan.num_rooms = 4;
+  four_rooms.walk.duration_s = 20;
+  scene_gen::SceneGeneratorOptions dense;
+  for (double* density : {&dense.slam.wall_density_per_m2,
+                          &dense.slam.floor_density_per_m2,
+                          &dense.slam.ceiling_density_per_m2,
+                          &dense.slam.furniture_density_per_m2,
+                          &dense.slam.clutter_density_per_m2}) {
+    *density *= 4;
+  }
+  const std::vector<std::string> scenes = {dir + "/bench", dir + "/four_rooms", dir + "/dense"};
+  scene_gen::GenerateScene(scene_gen::SceneGeneratorOptions{}, 3, scenes[0]);
+  scene_gen::GenerateScene(four_rooms, 4, scenes[1]);
+  scene_gen::GenerateScene(dense, 3, scenes[2]);
+  return scenes;
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   using namespace nbv;
   CLI::App app{
       "Benchmark of the VIN scorer: per-snippet feature and network times over oracle candidates."};
-  std::string model = vin::DefaultModelDir(), scene_dir;
+  std::string model = vin::DefaultModelDir();
+  std::vector<std::string> scenes;
   int snippets = 10, threads = 2;
   app.add_option(
          "--model", model, "Run directory (model.pt, bin_values.pt, bins.json, config.json)")
       ->capture_default_str();
-  app.add_option(
-      "--scene", scene_dir, "Scene directory; generated there (and kept) if it does not exist");
-  app.add_option("--snippets", snippets, "Snippets to score")->capture_default_str();
+  app.add_option("--scene",
+                 scenes,
+                 "Scene directory, repeatable (default: three generated kinds); generated there "
+                 "(and kept) if it does not exist");
+  app.add_option("--snippets", snippets, "Snippets to score per scene")->capture_default_str();
   app.add_option("--threads", threads, "Torch and feature threads")->capture_default_str();
   CLI11_PARSE(app, argc, argv);
   try {
     vin::ConfigureCpuRuntime(threads);
-    if (scene_dir.empty() || !std::filesystem::exists(scene_dir)) {
-      if (scene_dir.empty())
-        scene_dir = std::filesystem::temp_directory_path() /
-                    ("nbv_bench_vin_" + std::to_string(::getpid()));
-      std::cerr << "[bench] generating a synthetic scene into " << scene_dir << "\n";
-      scene_gen::GenerateScene(scene_gen::SceneGeneratorOptions{}, 3, scene_dir);
+    if (scenes.empty()) {
+      scenes = GenerateDefaultScenes(std::filesystem::temp_directory_path() /
+                                     ("nbv_bench_vin_" + std::to_string(::getpid())));
     }
-    const aria::AriaScene scene = aria::LoadAriaScene(scene_dir);
-    const aria::Snippetizer snippetizer(scene, aria::SnippetOptions{});
-    const geometry::TriangleMesh mesh = geometry::ReadPly(*scene.mesh_path);
-    const geometry::MeshRaycaster raycaster(mesh);
-    const geometry::CameraModel camera =
-        oracle::CandidateCamera(scene.cameras.at(0), oracle::RenderOptions{});
+    for (const std::string& dir : scenes) {
+      if (!std::filesystem::exists(dir)) {
+        std::cerr << "[bench] generating a synthetic scene into " << dir << "\n";
+        scene_gen::GenerateScene(scene_gen::SceneGeneratorOptions{}, 3, dir);
+      }
+    }
     vin::VinScorer scorer(model);
-    const int count = std::min(snippets, snippetizer.num_snippets());
-    const int stride = std::max(1, snippetizer.num_snippets() / std::max(count, 1));
-    std::printf("model %s, scene %s, %d snippets, %d threads\n",
-                scorer.model_id().c_str(),
-                scene.scene_id.c_str(),
-                count,
-                threads);
-    std::printf("%8s %8s %8s %12s %12s %10s\n",
-                "snippet",
+    std::printf("model %s, %d threads\n", scorer.model_id().c_str(), threads);
+    std::vector<SceneFigures> all;
+    for (const std::string& dir : scenes) all.push_back(BenchScene(&scorer, dir, snippets));
+    std::printf("\n%-40s %8s %8s %12s %12s %10s\n",
+                "scene (means per snippet)",
                 "points",
                 "cands",
                 "features_ms",
                 "network_ms",
                 "total_ms");
-    double features = 0, network = 0, candidates = 0;
-    int scored = 0;
-    for (int i = 0; i < count; ++i) {
-      const aria::Snippet snippet = snippetizer.Make(i * stride);
-      const oracle::CandidateSet set = oracle::GenerateCandidates(snippet.last_T_world_rig(),
-                                                                  snippet.occupancy_bounds,
-                                                                  snippet.scene_id,
-                                                                  snippet.index,
-                                                                  raycaster,
-                                                                  oracle::CandidateOptions{});
-      std::vector<geometry::Rigid3d> poses;
-      for (const int index : set.kept) poses.push_back(set.shell[index].T_world_cam);
-      if (poses.empty()) continue;
-      if (scored == 0)
-        scorer.Score(snippet, set.T_world_reference, poses, camera);  // warm-up (allocations)
-      const vin::CandidateScores scores =
-          scorer.Score(snippet, set.T_world_reference, poses, camera);
-      std::printf("%8d %8zu %8zu %12.1f %12.1f %10.1f\n",
-                  snippet.index,
-                  snippet.points_world.size(),
-                  poses.size(),
-                  scores.features_ms,
-                  scores.network_ms,
-                  scores.features_ms + scores.network_ms);
-      features += scores.features_ms;
-      network += scores.network_ms;
-      candidates += static_cast<double>(poses.size());
-      ++scored;
+    for (const SceneFigures& f : all) {
+      std::printf("%-40s %8.0f %8.1f %12.1f %12.1f %10.1f\n",
+                  f.scene.c_str(),
+                  f.points / f.snippets,
+                  f.candidates / f.snippets,
+                  f.features_ms / f.snippets,
+                  f.network_ms / f.snippets,
+                  (f.features_ms + f.network_ms) / f.snippets);
     }
-    if (scored == 0) throw ConfigError(scene_dir + ": no snippet has kept candidates");
-    std::printf(
-        "mean over %d snippets (%.1f candidates): features %.1f ms + network %.1f ms = %.1f ms per "
-        "snippet\n",
-        scored,
-        candidates / scored,
-        features / scored,
-        network / scored,
-        (features + network) / scored);
   } catch (const std::exception& error) {
     std::cerr << "nbv_bench_vin: error: " << error.what() << "\n";
     return 1;
