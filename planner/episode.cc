@@ -36,7 +36,10 @@ double MillisecondsSince(std::chrono::steady_clock::time_point start) {
 bool EpisodeOptions::Check(std::string* error) const {
   if (!capture.Check(error) || !metrics.Check(error)) return false;
   return OptionsCheck("EpisodeOptions", error)
-      .Require(steps >= 1, "steps", "steps >= 1", steps)
+      .Require(steps >= 1 && steps <= aria::kMaxEpisodeSteps,
+               "steps",
+               "1 <= steps <= " + std::to_string(aria::kMaxEpisodeSteps),
+               steps)
       .ok();
 }
 
