@@ -2,12 +2,12 @@
 #include "components/sensor_replay_node.h"
 
 #include <chrono>
-#include <sstream>
 #include <thread>
 
 #include "aria/scene.h"
 #include "components/conversions.h"
 #include "geometry/ply_io.h"
+#include "util/csv_reader.h"
 #include "util/errors.h"
 #include "util/index_range.h"
 
@@ -26,11 +26,10 @@ SensorReplayNode::SensorReplayNode(Runtime* runtime, const SensorReplayOptions& 
 }
 
 int SensorReplayNode::Run() {
-  std::stringstream list(options_.scene_dirs);
-  std::vector<std::string> dirs;
-  for (std::string dir; std::getline(list, dir, ',');) {
-    if (!dir.empty()) dirs.push_back(dir);
-  }
+  const std::vector<std::string> dirs = SplitList(options_.scene_dirs);
+  const IndexRange range = options_.snippet_range.empty()
+                               ? IndexRange{}
+                               : ParseIndexRange(options_.snippet_range, "snippet_range");
   // A second scene of an id would share the first's mesh key and store keys: reported, skipped.
   const std::map<size_t, std::string> duplicates = aria::DuplicateSceneIds(dirs);
   for (size_t i = 0; i < dirs.size(); ++i) {
@@ -41,7 +40,7 @@ int SensorReplayNode::Run() {
       PublishDataset();
       continue;
     }
-    ReplayScene(dir);
+    ReplayScene(dir, range);
     if (runtime_->ShouldStop()) return 0;
   }
   all_published_ = true;
@@ -63,7 +62,7 @@ int SensorReplayNode::Run() {
   return 0;
 }
 
-void SensorReplayNode::ReplayScene(const std::string& dir) {
+void SensorReplayNode::ReplayScene(const std::string& dir, const IndexRange& range) {
   std::unique_ptr<aria::AriaScene> scene;
   std::unique_ptr<aria::Snippetizer> snippetizer;
   geometry::TriangleMesh mesh;
@@ -79,9 +78,6 @@ void SensorReplayNode::ReplayScene(const std::string& dir) {
     PublishDataset();
     return;
   }
-  const IndexRange range = options_.snippet_range.empty()
-                               ? IndexRange{}
-                               : ParseIndexRange(options_.snippet_range, "snippet_range");
   const int end = range.end < 0 ? snippetizer->num_snippets()
                                 : std::min(range.end, snippetizer->num_snippets());
   const int first = std::min(range.first, end);

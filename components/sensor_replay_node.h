@@ -10,6 +10,7 @@
 #include "components/pipeline_topics.h"
 #include "components/runtime.h"
 #include "components/snippet_key.h"
+#include "util/index_range.h"
 
 namespace nbv::components {
 
@@ -36,7 +37,8 @@ class SensorReplayNode {
   int Run();
 
  private:
-  void ReplayScene(const std::string& dir);
+  // Publishes the scene's mesh and its snippets in `range`.
+  void ReplayScene(const std::string& dir, const IndexRange& range);
   void DisposeMesh(const std::string& scene_id);
   void ProcessAcks(std::chrono::milliseconds wait);
   void PublishDataset();

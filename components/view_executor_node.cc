@@ -133,13 +133,14 @@ int ViewExecutorNode::Run() {
         [&](const SnippetKey&, aria::Snippet& start) { StartEpisode(start); },
         [&](const SnippetKey& key) { return scenes_.count(key.first) > 0; });
     // A state that is no episode's current one is stale (a replayed or repeated sample): dropped.
+    // Only a start's candidates wait, until its episode has begun.
     choices_.TakeComplete(
         [&](const SnippetKey& key, oracle::CandidateSet& candidates, Scores& scores) {
-          if (episode_of_state_.count(key) > 0) Step(key, candidates, scores);
+          if (planner::Episode* episode = CurrentEpisode(key))
+            Step(*episode, key, candidates, scores);
         },
         [&](const SnippetKey& key) {
-          return episode_of_state_.count(key) > 0 || key.second >= aria::kEpisodeIndexStride ||
-                 episodes_.count(key) > 0;
+          return key.second >= aria::kEpisodeIndexStride || episodes_.count(key) > 0;
         },
         [&] { return runtime_->ShouldStop(); });
     ack_reader_.Take([&](const nbv_msg_StoreAck& ack) {
@@ -182,22 +183,28 @@ void ViewExecutorNode::StartEpisode(const aria::Snippet& start) {
                          episode->done() && k + 1 == episode->result().steps.size());
     step_writer_.Publish(out.get());
   }
-  if (!episode->done()) {
-    episode_of_state_[{start.scene_id, episode->reconstruction().index}] = key;
-    if (episode->step() > 0) PublishState(*episode);  // step 0's state is the start snippet
-  }
+  // Step 0's state is the start snippet itself.
+  if (!episode->done() && episode->step() > 0) PublishState(*episode);
   episodes_[key] = std::move(episode);
 }
 
-void ViewExecutorNode::Step(const SnippetKey& state_key,
+planner::Episode* ViewExecutorNode::CurrentEpisode(const SnippetKey& state) {
+  // A state's index is step * kEpisodeIndexStride + start (a start's own index at step 0).
+  const auto it = episodes_.find({state.first, state.second % aria::kEpisodeIndexStride});
+  if (it == episodes_.end() || it->second->done() ||
+      it->second->reconstruction().index != state.second) {
+    return nullptr;
+  }
+  return it->second.get();
+}
+
+void ViewExecutorNode::Step(planner::Episode& episode,
+                            const SnippetKey& state_key,
                             const oracle::CandidateSet& candidates,
                             const Scores& scores) {
-  const SnippetKey start_key = episode_of_state_.at(state_key);
-  planner::Episode& episode = *episodes_.at(start_key);
-  episode_of_state_.erase(state_key);
   planner::JournalEntry entry;
-  entry.scene_id = start_key.first;
-  entry.start_snippet = start_key.second;
+  entry.scene_id = episode.result().scene_id;
+  entry.start_snippet = episode.result().start_snippet;
   entry.step = episode.step() + 1;
   if (candidates.kept.empty()) {
     entry.ended_early = "no_valid_candidates";
@@ -210,8 +217,7 @@ void ViewExecutorNode::Step(const SnippetKey& state_key,
                     std::to_string(scores.expected_score.size()) + " VIN scores for " +
                     std::to_string(candidates.kept.size()) + " candidates";
       runtime_->Log("error", last_error_);
-      episode_of_state_[state_key] = start_key;  // wait for matching samples
-      return;
+      return;  // the state stays current: matching samples may follow
     }
     entry.candidates = static_cast<int>(candidates.kept.size());
     entry.chosen_index = planner::VinPick(scores.best_index, scores.expected_score);
@@ -223,10 +229,7 @@ void ViewExecutorNode::Step(const SnippetKey& state_key,
   ++steps_;
   auto out = ToMessage(episode.result(), episode.result().steps.back(), episode.done());
   step_writer_.Publish(out.get());
-  if (!episode.done()) {
-    episode_of_state_[{start_key.first, episode.reconstruction().index}] = start_key;
-    PublishState(episode);
-  }
+  if (!episode.done()) PublishState(episode);
 }
 
 void ViewExecutorNode::PublishState(const planner::Episode& episode) {

@@ -56,7 +56,12 @@ class ViewExecutorNode {
   };
 
   void StartEpisode(const aria::Snippet& start);
-  void Step(const SnippetKey& key, const oracle::CandidateSet& candidates, const Scores& scores);
+  // The episode whose current state has this key, or nullptr (a stale or repeated state).
+  planner::Episode* CurrentEpisode(const SnippetKey& state);
+  void Step(planner::Episode& episode,
+            const SnippetKey& state,
+            const oracle::CandidateSet& candidates,
+            const Scores& scores);
   void PublishStep(const planner::Episode& episode);
   void PublishState(const planner::Episode& episode);
   bool Done() const;
@@ -85,7 +90,6 @@ class ViewExecutorNode {
   std::map<std::string, bool> all_published_;  // per dataset source
   SnippetJoin<aria::Snippet> waiting_starts_;  // starts whose mesh has not arrived
   std::map<SnippetKey, std::unique_ptr<planner::Episode>> episodes_;  // by start snippet
-  std::map<SnippetKey, SnippetKey> episode_of_state_;  // current state's key -> start's key
   SnippetJoin<oracle::CandidateSet, Scores> choices_;
   uint64_t steps_ = 0, errors_ = 0;
   std::string last_error_;

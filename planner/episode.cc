@@ -136,11 +136,10 @@ const StepRecord& Episode::Take(const geometry::Rigid3d& T_world_cam,
   const auto step_start = std::chrono::steady_clock::now();
   NBV_CHECK(!done()) << "episode " << result_.scene_id << "/" << result_.start_snippet
                      << " is done";
-  const CapturedPoints captured =
-      world_.Capture(world_.Render({T_world_cam}).front(), NextCaptureSeed());
+  CapturedPoints captured = world_.Capture(world_.Render({T_world_cam}).front(), NextCaptureSeed());
   const StepRecord& previous = result_.steps.back();
   const double chamfer_before = previous.metrics.chamfer;
-  evaluator_->Add(captured);
+  const int64_t added_points = static_cast<int64_t>(captured.size());
   for (const Eigen::Vector3f& p : captured.points_world) {
     reconstruction_.point_uids.push_back(next_uid_++);
     reconstruction_.points_world.push_back(p);
@@ -149,6 +148,7 @@ const StepRecord& Episode::Take(const geometry::Rigid3d& T_world_cam,
     reconstruction_.num_observations.push_back(observations_);
     reconstruction_.occupancy_bounds.extend(p.cast<double>());
   }
+  evaluator_->Add(std::move(captured));
   const geometry::Rigid3d T_world_rig = world_.RigPoseOf(T_world_cam);
   reconstruction_.T_world_rig.push_back(T_world_rig);
   reconstruction_.timestamps_us.push_back(reconstruction_.timestamps_us.back() + kStepPeriodUs);
@@ -164,7 +164,7 @@ const StepRecord& Episode::Take(const geometry::Rigid3d& T_world_cam,
   record.shell_index = shell_index;
   record.T_world_cam = T_world_cam;
   record.T_world_rig = T_world_rig;
-  record.added_points = static_cast<int64_t>(captured.size());
+  record.added_points = added_points;
   record.reconstruction_points = static_cast<int64_t>(reconstruction_.num_points());
   record.metrics = evaluator_->metrics();
   record.rri = oracle::RelativeReconstructionImprovement(chamfer_before, record.metrics.chamfer);

@@ -6,6 +6,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 #include <nlohmann/json.hpp>
 
 #include "util/atomic_file.h"
@@ -60,11 +61,7 @@ JournalEntry FromJson(const nlohmann::json& line) {
 }  // namespace
 
 EpisodeJournal::EpisodeJournal(const std::string& path) : path_(path) {
-  std::string content;
-  if (std::FILE* existing = std::fopen(path.c_str(), "rb")) {
-    std::fclose(existing);
-    content = ReadFile(path);
-  }
+  const std::string content = std::filesystem::exists(path) ? ReadFile(path) : std::string();
   // A torn last line (no newline) never reached its fsync: drop it.
   const size_t complete = content.rfind('\n') == std::string::npos ? 0 : content.rfind('\n') + 1;
   if (complete < content.size() && truncate(path.c_str(), static_cast<off_t>(complete)) != 0)

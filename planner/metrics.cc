@@ -137,14 +137,15 @@ EvaluationRegion::EvaluationRegion(const geometry::TriangleMesh& mesh,
       SampleSurface(crop_.mesh, options.recall_samples_per_m2, options.max_recall_samples, seed);
 }
 
-CapturedPoints EvaluationRegion::Select(const std::vector<Eigen::Vector3f>& points,
-                                        const std::vector<uint32_t>* faces) const {
-  NBV_CHECK(faces == nullptr || faces->size() == points.size()) << "faces must match the points";
+CapturedPoints EvaluationRegion::Select(CapturedPoints points) const {
+  const bool with_faces = !points.faces.empty();
+  NBV_CHECK(!with_faces || points.faces.size() == points.size()) << "faces must match the points";
+  if (!box_) return points;
   CapturedPoints selected;
   for (size_t i = 0; i < points.size(); ++i) {
-    if (box_ && !box_->contains(points[i].cast<double>())) continue;
-    selected.points_world.push_back(points[i]);
-    if (faces != nullptr) selected.faces.push_back((*faces)[i]);
+    if (!box_->contains(points.points_world[i].cast<double>())) continue;
+    selected.points_world.push_back(points.points_world[i]);
+    if (with_faces) selected.faces.push_back(points.faces[i]);
   }
   return selected;
 }
@@ -156,7 +157,7 @@ ReconstructionEvaluator::ReconstructionEvaluator(const EvaluationRegion& region,
     : region_(region),
       tau_squared_(options.fscore_threshold_m * options.fscore_threshold_m),
       num_threads_(num_threads) {
-  const CapturedPoints inside = region.Select(initial_points, nullptr);
+  const CapturedPoints inside = region.Select({initial_points, {}});
   if (inside.size() == 0)
     throw ConfigError("no point of the start reconstruction lies inside the evaluation region");
   scorer_ = std::make_unique<oracle::RriScorer>(region.crop(), inside.points_world, num_threads);
@@ -166,8 +167,8 @@ ReconstructionEvaluator::ReconstructionEvaluator(const EvaluationRegion& region,
 
 ReconstructionEvaluator::~ReconstructionEvaluator() = default;
 
-void ReconstructionEvaluator::Add(const CapturedPoints& captured) {
-  const CapturedPoints inside = region_.Select(captured.points_world, &captured.faces);
+void ReconstructionEvaluator::Add(CapturedPoints captured) {
+  const CapturedPoints inside = region_.Select(std::move(captured));
   if (inside.size() == 0) return;
   scorer_->Add(inside.points_world, &inside.faces);
   UpdateRecall(inside.points_world);

@@ -43,9 +43,9 @@ class EvaluationRegion {
   const oracle::CroppedMesh& crop() const { return crop_; }
   // Area-weighted uniform samples of the region's surface (the recall reference).
   const std::vector<Eigen::Vector3f>& surface_samples() const { return samples_; }
-  // The points inside the region (all of them without a box), with their faces when given.
-  CapturedPoints Select(const std::vector<Eigen::Vector3f>& points,
-                        const std::vector<uint32_t>* faces) const;
+  // The points inside the region with their faces (faces may be empty: unknown). Without a box
+  // that is all of them, handed through without a copy.
+  CapturedPoints Select(CapturedPoints points) const;
 
  private:
   std::optional<Eigen::AlignedBox3d> box_;
@@ -74,7 +74,7 @@ class ReconstructionEvaluator {
                           int num_threads);
   ~ReconstructionEvaluator();
 
-  void Add(const CapturedPoints& captured);
+  void Add(CapturedPoints captured);
   ReconstructionMetrics metrics() const;
   // Scores a candidate capture against the current reconstruction (the oracle policy's RRI).
   const oracle::RriScorer& scorer() const { return *scorer_; }

@@ -130,7 +130,7 @@ TEST_CASE("Metrics: a box region keeps its faces and only the points inside it",
   const EvaluationRegion region(mesh, options, 1);
   CHECK(region.crop().mesh.num_faces() < mesh.num_faces());
   const CapturedPoints inside =
-      region.Select({Vector3f(0.2f, 0.2f, 0.0f), Vector3f(0.9f, 0.9f, 0.0f)}, nullptr);
+      region.Select({{Vector3f(0.2f, 0.2f, 0.0f), Vector3f(0.9f, 0.9f, 0.0f)}, {}});
   REQUIRE(inside.size() == 1);
   CHECK(inside.points_world[0].x() == 0.2f);
   for (const Vector3f& s : region.surface_samples()) CHECK(s.x() <= 0.5f + 1.0f / 8);

@@ -16,6 +16,7 @@
 #include "planner/policies.h"
 #include "planner/rollout_report.h"
 #include "util/atomic_file.h"
+#include "util/csv_reader.h"
 #include "util/errors.h"
 #include "util/index_range.h"
 #include "util/parameter_cli.h"
@@ -30,16 +31,6 @@ struct SceneTask {
   oracle::PreparedMesh mesh;
   std::vector<aria::Snippet> starts;
 };
-
-std::vector<std::string> SplitCommas(const std::string& text) {
-  std::vector<std::string> items;
-  std::stringstream stream(text);
-  std::string item;
-  while (std::getline(stream, item, ',')) {
-    if (!item.empty()) items.push_back(item);
-  }
-  return items;
-}
 
 // Without --starts: four snippets spread evenly over the scene (all of them when it has fewer).
 std::vector<int> StartIndices(const std::string& starts, int num_snippets, const std::string& dir) {
@@ -122,7 +113,7 @@ int main(int argc, char** argv) {
 
     // Everything that can be refused is refused before the first episode.
     std::vector<std::unique_ptr<planner::Policy>> policies;
-    for (const std::string& name : SplitCommas(policies_text)) {
+    for (const std::string& name : SplitList(policies_text)) {
       for (const auto& policy : policies) {
         if (policy->name() == name) throw ConfigError("--policies names '" + name + "' twice");
       }

@@ -24,9 +24,8 @@ class OraclePolicy : public Policy {
     PolicyChoice choice;
     choice.scores.resize(renders.size());
     ParallelFor(renders.size(), state.world.oracle().num_threads, [&](size_t c) {
-      const CapturedPoints captured = state.world.Capture(renders[c], state.capture_seed);
       const CapturedPoints inside =
-          state.evaluator.region().Select(captured.points_world, &captured.faces);
+          state.evaluator.region().Select(state.world.Capture(renders[c], state.capture_seed));
       choice.scores[c] = oracle::RelativeReconstructionImprovement(
           before, scorer.After(inside.points_world, &inside.faces).chamfer());
     });

@@ -1,10 +1,10 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "store/store_options.h"
 
-#include <sstream>
 #include <stdexcept>
 
 #include "store/sample_schema.h"
+#include "util/csv_reader.h"
 #include "util/errors.h"
 #include "util/options_check.h"
 #include "util/sha256.h"
@@ -50,9 +50,7 @@ void RegisterParameters(StoreOptions* o, ParameterSet* p) {
       },
       [o](const std::string& text) {
         std::vector<std::string> blocks;
-        std::stringstream list(text);
-        for (std::string block; std::getline(list, block, ',');) {
-          if (block.empty()) continue;
+        for (const std::string& block : SplitList(text)) {
           if (!IsOptionalBlock(block)) {
             throw std::invalid_argument("'" + block +
                                         "' is not an optional block (depths, vin_features)");

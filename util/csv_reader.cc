@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "util/csv_reader.h"
 
+#include <algorithm>
 #include <charconv>
 
 #include "util/errors.h"
@@ -131,6 +132,17 @@ uint64_t CsvReader::UInt64(int column) const {
   const std::optional<uint64_t> value = ParseUInt64(text);
   if (!value) Fail(column, "not a non-negative integer: '" + std::string(text) + "'");
   return *value;
+}
+
+std::vector<std::string> SplitList(std::string_view text, char separator) {
+  std::vector<std::string> items;
+  size_t begin = 0;
+  while (begin <= text.size()) {
+    const size_t end = std::min(text.find(separator, begin), text.size());
+    if (end > begin) items.emplace_back(text.substr(begin, end - begin));
+    begin = end + 1;
+  }
+  return items;
 }
 
 }  // namespace nbv

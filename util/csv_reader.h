@@ -62,4 +62,7 @@ std::optional<double> ParseDouble(std::string_view text);
 std::optional<int64_t> ParseInt64(std::string_view text);
 std::optional<uint64_t> ParseUInt64(std::string_view text);
 
+// The non-empty items of a separated list ("a,b,,c" -> a, b, c), as parameters write lists.
+std::vector<std::string> SplitList(std::string_view text, char separator = ',');
+
 }  // namespace nbv

@@ -90,5 +90,12 @@ TEST_CASE("ParseDouble and ParseInt64 reject partial numbers", "[util]") {
   CHECK_FALSE(ParseUInt64("-1").has_value());
 }
 
+TEST_CASE("SplitList keeps the non-empty items in order", "[util]") {
+  CHECK(SplitList("a,b,,c,") == std::vector<std::string>{"a", "b", "c"});
+  CHECK(SplitList("") == std::vector<std::string>{});
+  CHECK(SplitList("x") == std::vector<std::string>{"x"});
+  CHECK(SplitList("a:b", ':') == std::vector<std::string>{"a", "b"});
+}
+
 }  // namespace
 }  // namespace nbv

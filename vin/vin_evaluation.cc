@@ -46,7 +46,7 @@ std::vector<MethodResult> Evaluate(const store::StoreReader& reader,
   for (const size_t position : positions) {
     const store::LoadedSample sample = reader.Load(position);
     const VinExample example = LoadExample(reader, sample, labels_binner, shape);
-    const torch::Tensor mask = example.valid.reshape({-1});
+    const torch::Tensor mask = example.valid.reshape({-1}).contiguous();
     const torch::Tensor rri = example.rri.reshape({-1}).index({mask}).to(torch::kDouble);
     if (rri.numel() == 0) continue;
     std::vector<double> snippet_rri(rri.data_ptr<double>(), rri.data_ptr<double>() + rri.numel());
@@ -60,9 +60,8 @@ std::vector<MethodResult> Evaluate(const store::StoreReader& reader,
     const geometry::Rigid3d T_world_voxel =
         geometry::Rigid3d::FromRowMajor3x4(sample.Values<double>("vin_T_world_voxel").data());
     const std::vector<double> cams = sample.Values<double>("candidates_T_world_cam");
-    const torch::Tensor valid_tensor = example.valid.reshape({-1}).contiguous();
-    const bool* valid = valid_tensor.data_ptr<bool>();
-    for (int64_t c = 0; c < valid_tensor.numel(); ++c) {
+    const bool* valid = mask.data_ptr<bool>();
+    for (int64_t c = 0; c < mask.numel(); ++c) {
       if (!valid[c]) continue;
       const geometry::Rigid3d T_world_cam = geometry::Rigid3d::FromRowMajor3x4(&cams[12 * c]);
       snippet_scores["coverage"].push_back(CoverageHeuristic(unknown.data_ptr<float>(),
