@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: Apache-2.0
 # Installs the Debian 12 packages this project uses (only those missing; idempotent), then
-# configures and builds into build/ (binaries in build/bin/). Used by both README commands.
+# configures and builds into build/ (binaries in build/bin/). Used by both README commands; with
+# --tests also what only the tests need (Chromium, for the viewer's browser test).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -10,8 +11,11 @@ PACKAGES=(
   build-essential cmake ccache pkg-config clang-format
   zlib1g-dev libeigen3-dev nlohmann-json3-dev libcli11-dev catch2
   libembree-dev libopencv-dev libyaml-cpp-dev libssl-dev libcgal-dev libarchive-dev
-  cyclonedds-dev cyclonedds-tools libtorch-dev libopenblas0-pthread python3 python3-numpy
+  cyclonedds-dev cyclonedds-tools libtorch-dev libopenblas0-pthread python3 python3-numpy libjs-three
 )
+if [ "${1:-}" = "--tests" ]; then
+  PACKAGES+=(chromium)
+fi
 
 missing=()
 for package in "${PACKAGES[@]}"; do

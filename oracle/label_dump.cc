@@ -6,6 +6,7 @@
 
 #include "aria/scene_info.h"
 #include "geometry/ply_io.h"
+#include "oracle/label_figures.h"
 #include "oracle/labels_json.h"
 #include "oracle/mesh_crop.h"
 #include "util/atomic_file.h"
@@ -19,8 +20,7 @@ void WriteSnippetDump(const std::string& directory,
                       const geometry::TriangleMesh& mesh,
                       const geometry::CameraModel& camera,
                       bool with_depths) {
-  char id[16];
-  std::snprintf(id, sizeof(id), "%06d", snippet.index);
+  const std::string id = SnippetFileId(snippet.index);
   aria::WriteSnippetPly(snippet, directory + "/points_" + id + ".ply");
   if (labels.valid)
     geometry::WritePly(directory + "/mesh_" + id + ".ply", CropMesh(mesh, labels.scoring_box).mesh);

@@ -9,13 +9,18 @@
 
 namespace nbv::oracle {
 
+std::string SnippetFileId(int snippet_index) {
+  char id[16];
+  std::snprintf(id, sizeof(id), "%06d", snippet_index);
+  return id;
+}
+
 void WriteLabelFigures(const std::string& directory,
                        const aria::Snippet& snippet,
                        const SnippetLabels& labels,
                        const geometry::TriangleMesh& mesh,
                        const geometry::CameraModel& camera) {
-  char id[16];
-  std::snprintf(id, sizeof(id), "%06d", snippet.index);
+  const std::string id = SnippetFileId(snippet.index);
   const std::string prefix = directory + "/";
 
   Eigen::AlignedBox2d area;

@@ -5,10 +5,12 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <optional>
 
 #include "aria/scene.h"
 #include "oracle/label_dump.h"
 #include "oracle/label_figures.h"
+#include "oracle/label_viewer.h"
 #include "oracle/labels_json.h"
 #include "util/atomic_file.h"
 #include "util/errors.h"
@@ -67,6 +69,7 @@ LabelJobSummary RunLabelJob(const LabelJobOptions& job,
     labels_file = std::make_unique<AtomicFile>(job.out_path);
     times_file = std::make_unique<AtomicFile>(Stem(job.out_path) + ".timings.jsonl");
   }
+  std::optional<geometry::TriangleMesh> display_mesh;  // drawn on every page of --figures
   LabelJobSummary summary;
   summary.scene_id = scene.scene_id;
   const int total = end - job.first_snippet;
@@ -86,8 +89,13 @@ LabelJobSummary RunLabelJob(const LabelJobOptions& job,
     if (!job.dump_dir.empty())
       WriteSnippetDump(
           job.dump_dir, snippet, labels, prepared.mesh, labeler.camera(), job.dump_depths);
-    if (!job.figures_dir.empty())
+    if (!job.figures_dir.empty()) {
       WriteLabelFigures(job.figures_dir, snippet, labels, prepared.mesh, labeler.camera());
+      if (!display_mesh) display_mesh = DisplayMesh(prepared.mesh);
+      viz::WriteViewerPage(job.figures_dir + "/view_" + SnippetFileId(snippet.index) + ".html",
+                           SnippetViewerData(snippet, &labels, *display_mesh, labeler.camera()),
+                           viz::ViewerPageOptions{viz::DefaultThreeDir()});
+    }
     ++summary.snippets;
     (labels.valid ? summary.valid : summary.invalid)++;
     if (progress) {

@@ -179,7 +179,10 @@ const StepRecord& Episode::Take(const geometry::Rigid3d& T_world_cam,
   return result_.steps.back();
 }
 
-EpisodeResult RunEpisode(const EpisodeWorld& world, const aria::Snippet& start, Policy* policy) {
+EpisodeResult RunEpisode(const EpisodeWorld& world,
+                         const aria::Snippet& start,
+                         Policy* policy,
+                         aria::Snippet* reconstruction) {
   Episode episode(world, start, policy->name());
   while (!episode.done()) {
     const auto step_start = std::chrono::steady_clock::now();
@@ -212,6 +215,7 @@ EpisodeResult RunEpisode(const EpisodeWorld& world, const aria::Snippet& start, 
                  decision_ms,
                  MillisecondsSince(step_start) - decision_ms);
   }
+  if (reconstruction != nullptr) *reconstruction = episode.reconstruction();
   return episode.result();
 }
 

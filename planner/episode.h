@@ -142,9 +142,13 @@ class Episode {
   uint64_t episode_seed_ = 0, next_uid_ = 0;
 };
 
-// Runs one episode of `policy` from `start` (a snippet of world's scene). Throws ConfigError when
-// the start has no frame or no point inside the evaluation region. Deterministic: same inputs,
-// options and seed give the same result (wall times aside) for any thread count.
-EpisodeResult RunEpisode(const EpisodeWorld& world, const aria::Snippet& start, Policy* policy);
+// Runs one episode of `policy` from `start` (a snippet of world's scene); with `reconstruction`,
+// also returns R_K there. Throws ConfigError when the start has no frame or no point inside the
+// evaluation region. Deterministic: same inputs, options and seed give the same result (wall
+// times aside) for any thread count.
+EpisodeResult RunEpisode(const EpisodeWorld& world,
+                         const aria::Snippet& start,
+                         Policy* policy,
+                         aria::Snippet* reconstruction = nullptr);
 
 }  // namespace nbv::planner

@@ -11,10 +11,12 @@
 #include <sstream>
 
 #include "aria/scene.h"
+#include "oracle/label_viewer.h"
 #include "oracle/oracle_parameters.h"
 #include "planner/episode.h"
 #include "planner/policies.h"
 #include "planner/rollout_report.h"
+#include "planner/rollout_viewer.h"
 #include "util/atomic_file.h"
 #include "util/csv_reader.h"
 #include "util/errors.h"
@@ -150,10 +152,15 @@ int main(int argc, char** argv) {
     for (const SceneTask& task : tasks) {
       const planner::EpisodeWorld world(
           task.mesh.mesh, task.scene.RgbCamera(), labeler.oracle, episode_options);
+      const geometry::TriangleMesh display_mesh = oracle::DisplayMesh(task.mesh.mesh);
       for (const aria::Snippet& start : task.starts) {
         std::vector<planner::EpisodeResult> of_start;
+        viz::ViewerData page =
+            oracle::SnippetViewerData(start, nullptr, display_mesh, world.camera());
         for (const auto& policy : policies) {
-          of_start.push_back(planner::RunEpisode(world, start, policy.get()));
+          aria::Snippet reconstruction;
+          of_start.push_back(planner::RunEpisode(world, start, policy.get(), &reconstruction));
+          page.episodes.push_back(planner::ViewerEpisodeOf(of_start.back(), reconstruction));
           lines += planner::EpisodeJsonLines(of_start.back());
           timing_lines += planner::EpisodeTimingLines(of_start.back());
           ++done;
@@ -170,11 +177,12 @@ int main(int argc, char** argv) {
                        seconds / done * (total - done),
                        terminal && done != total ? "   " : "\n");
         }
-        planner::SavePaths(out_dir + "/paths_" + SafeName(start.scene_id) + "_" +
-                               std::to_string(start.index) + ".png",
-                           task.mesh.mesh,
-                           start.points_world,
-                           of_start);
+        const std::string name = SafeName(start.scene_id) + "_" + std::to_string(start.index);
+        planner::SavePaths(
+            out_dir + "/paths_" + name + ".png", task.mesh.mesh, start.points_world, of_start);
+        page.title =
+            "rollouts from snippet " + std::to_string(start.index) + " of scene " + start.scene_id;
+        viz::WriteViewerPage(out_dir + "/view_" + name + ".html", page, {viz::DefaultThreeDir()});
         episodes.insert(episodes.end(), of_start.begin(), of_start.end());
       }
     }

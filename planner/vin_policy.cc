@@ -2,6 +2,7 @@
 #include "planner/vin_policy.h"
 
 #include "planner/episode.h"
+#include "util/check.h"
 #include "vin/vin_scorer.h"
 
 namespace nbv::planner {
@@ -35,6 +36,35 @@ class VinPolicy : public Policy {
 
 std::unique_ptr<Policy> MakeVinPolicy(const PolicyOptions& options) {
   return std::make_unique<VinPolicy>(options);
+}
+
+void AddVinScores(const PolicyOptions& options,
+                  const aria::Snippet& snippet,
+                  const oracle::CandidateSet& candidates,
+                  const geometry::CameraModel& camera,
+                  viz::ViewerData* data) {
+  vin::VinScorer scorer(options.vin_run_dir.empty() ? vin::DefaultModelDir() : options.vin_run_dir,
+                        options.features);
+  std::vector<geometry::Rigid3d> T_world_cams;
+  for (const int index : candidates.kept)
+    T_world_cams.push_back(candidates.shell[index].T_world_cam);
+  const vin::CandidateScores scores =
+      scorer.Score(snippet, candidates.T_world_reference, T_world_cams, camera);
+  data->vin_model = scorer.model_id();
+  const size_t classes = scores.expected_score.empty()
+                             ? 0
+                             : scores.probabilities.size() / scores.expected_score.size();
+  for (viz::ViewerCandidate& c : data->candidates) {
+    if (!c.kept) continue;
+    const auto k = static_cast<size_t>(c.kept_index);
+    NBV_CHECK(k < scores.expected_score.size())
+        << "VIN scores for " << scores.expected_score.size() << " candidates, kept index " << k;
+    c.vin_expected_score = scores.expected_score[k];
+    c.vin_rri = scores.expected_rri[k];
+    c.vin_probabilities.assign(scores.probabilities.begin() + k * classes,
+                               scores.probabilities.begin() + (k + 1) * classes);
+    if (static_cast<int>(k) == scores.best_index) data->vin_pick = c.shell_index;
+  }
 }
 
 }  // namespace nbv::planner

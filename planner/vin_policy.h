@@ -4,6 +4,7 @@
 #include <memory>
 
 #include "planner/policies.h"
+#include "viz/viewer_page.h"
 
 namespace nbv::planner {
 
@@ -11,5 +12,14 @@ namespace nbv::planner {
 // (all candidates when none is valid), with inputs built from R_{k-1} and the episode's last poses
 // by the feature code vin_scorer runs. Its own file keeps LibTorch out of the other policies.
 std::unique_ptr<Policy> MakeVinPolicy(const PolicyOptions& options);
+
+// Scores a snippet's kept candidates (candidates.kept) with the VIN run of `options` and adds the
+// scores, the model id and the VIN's pick to the viewer's data (docs/viewer.md). Here for the same
+// reason: LibTorch stays in this file.
+void AddVinScores(const PolicyOptions& options,
+                  const aria::Snippet& snippet,
+                  const oracle::CandidateSet& candidates,
+                  const geometry::CameraModel& camera,
+                  viz::ViewerData* data);
 
 }  // namespace nbv::planner

@@ -17,6 +17,11 @@ nbv_add_test(nbv_cli_test
   DEPS nbv_aria_fixtures nbv_synthetic_scene nlohmann_json::nlohmann_json)
 add_dependencies(nbv_cli_test nbv_scene nbv_label nbv_rollout nbv_store_tool)
 
+# Pages of nbv_view opened in headless Chromium; OpenCV reads the screenshots.
+nbv_add_test(nbv_view_test SOURCES nbv_view_test.cc
+  DEPS nbv_synthetic_scene nlohmann_json::nlohmann_json opencv_core opencv_imgcodecs)
+add_dependencies(nbv_view_test nbv_view nbv_label nbv_rollout)
+
 add_library(nbv_fake_sample STATIC support/fake_sample.cc)
 target_link_libraries(nbv_fake_sample PUBLIC nbv_test_support nbv_dataset)
 

@@ -57,6 +57,9 @@ TEST_CASE("nbv_rollout: episodes, summary and figures, same bytes for 1 and 2 th
   for (const std::string name : {"curves.png", "episodes.timings.jsonl", "config.yaml"})
     CHECK(std::filesystem::exists(out.File("a/" + name)));
   CHECK(std::filesystem::exists(out.File("a/paths_" + scene_id + "_1.png")));
+  CHECK(std::filesystem::exists(out.File("a/view_" + scene_id + "_1.html")));
+  CHECK(ReadFile(out.File("a/view_" + scene_id + "_1.data.js")) ==
+        ReadFile(out.File("b/view_" + scene_id + "_1.data.js")));
 }
 
 TEST_CASE("nbv_rollout: bad input fails before any work, naming what is wrong", "[cli]") {
