@@ -77,4 +77,8 @@ first=$(ls -d "$out"/scenes/*/ | head -n 1)
 echo "[demo] closed loop on scene $(basename "$first"): every policy, 5 steps from 4 starts (figures in ${out}/closed_loop/)"
 "$bin/nbv_rollout" --scene "${first%/}" --steps 5 --out "$out/closed_loop" 2> "$out/closed_loop.log" \
   | sed 's/^/[demo]   /'
+# The 3D page (docs/viewer.md) of the first start: its candidates, labels, VIN scores and rollouts.
+"$bin/nbv_view" --scene "${first%/}" --snippet 0 --rollout "$out/closed_loop" --out "$out/viewer/snippet_0.html" \
+  2> "$out/viewer.log" > /dev/null || { cat "$out/viewer.log"; exit 1; }
 echo "[demo] done: scenes in ${out}/scenes, store in ${out}/store, figures in ${out}/figures/"
+echo "[demo] open in a browser (3D view of snippet 0, its candidates and the rollouts): ${out}/viewer/snippet_0.html"

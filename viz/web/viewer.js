@@ -380,8 +380,15 @@
   window.addEventListener('resize', resize);
   resize();
 
-  // Deep links: #select=<shell index>&step=<k>.
+  // Deep links: #select=<shell index>&step=<k>&hide=<layer>,<layer> (mesh, points, rig,
+  // candidates, rejected).
   const hash = new URLSearchParams(location.hash.slice(1));
+  for (const layer of (hash.get('hide') || '').split(',').filter((name) => name)) {
+    const box = document.getElementById('show-' + layer);
+    if (!box) { console.warn('unknown layer to hide: ' + layer); continue; }
+    box.checked = false;
+    box.dispatchEvent(new Event('change'));
+  }
   showStep(Math.min(Number(hash.get('step') || status.steps), status.steps));
   stepSlider.value = status.step;
   if (hash.has('select')) selectCandidate(Number(hash.get('select')));
