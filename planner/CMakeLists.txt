@@ -4,7 +4,7 @@
 # vin_policy.cc is the only file here that compiles against LibTorch.
 nbv_add_library(planner
   SOURCES capture.cc episode.cc episode_journal.cc metrics.cc policies.cc rollout_report.cc
-          rollout_viewer.cc vin_policy.cc
+          rollout_viewer.cc tool_parameters.cc vin_policy.cc
   DEPS nbv_oracle nbv_oracle_job nbv_vin nbv_vin_net nbv_viz nlohmann_json::nlohmann_json)
 
 nbv_add_executable(nbv_rollout SOURCES nbv_rollout_main.cc DEPS nbv_planner CLI11::CLI11)

@@ -17,6 +17,7 @@
 #include "planner/policies.h"
 #include "planner/rollout_report.h"
 #include "planner/rollout_viewer.h"
+#include "planner/tool_parameters.h"
 #include "util/atomic_file.h"
 #include "util/csv_reader.h"
 #include "util/errors.h"
@@ -65,13 +66,11 @@ std::string SafeName(std::string name) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  oracle::LabelerOptions labeler;
-  planner::EpisodeOptions episode_options;
-  planner::PolicyOptions policy_options;
-  ParameterSet parameters;
-  oracle::RegisterParameters(&labeler, &parameters);
-  planner::RegisterParameters(&episode_options, &parameters);
-  vin::RegisterParameters(&policy_options.features, &parameters);
+  planner::ToolParameters tool;
+  const oracle::LabelerOptions& labeler = tool.labeler;
+  const planner::EpisodeOptions& episode_options = tool.episode;
+  const planner::PolicyOptions& policy_options = tool.policy;
+  ParameterSet& parameters = tool.parameters;
 
   CLI::App app{
       "Closed-loop next-best-view episodes: from each start snippet, every policy picks a view, "
@@ -87,7 +86,7 @@ int main(int argc, char** argv) {
                  "Start snippets A:B (half-open), A: or :B (default: four spread over each scene)");
   app.add_option("--steps", steps, "Steps K per episode (same as --set planner.steps=K)");
   app.add_option("--policies", policies_text, "Comma-separated policies")->capture_default_str();
-  app.add_option("--model", policy_options.vin_run_dir, "VIN run directory (default: committed)");
+  app.add_option("--model", tool.policy.vin_run_dir, "VIN run directory (default: committed)");
   app.add_option("--out", out_dir, "Output directory");
   app.add_option("--threads", threads, "Worker threads (num_threads and vin.num_threads)");
   parameter_cli.AddTo(&app);
@@ -95,21 +94,14 @@ int main(int argc, char** argv) {
 
   try {
     parameter_cli.Apply(&parameters);
-    if (threads > 0) {
-      parameters.Set("num_threads=" + std::to_string(threads));
-      parameters.Set("vin.num_threads=" + std::to_string(threads));
-    }
+    tool.SetThreads(threads);
     if (app.count("--steps") > 0) parameters.Set("planner.steps=" + std::to_string(steps));
     if (parameter_cli.print_config) {
       std::cout << parameters.ToYaml();
       return 0;
     }
     if (scenes.empty() || out_dir.empty()) throw ConfigError("--scene and --out are required");
-    std::string error;
-    if (!episode_options.Check(&error) || !labeler.oracle.Check(&error) ||
-        !labeler.mesh.Check(&error) || !policy_options.features.Check(&error)) {
-      throw ConfigError(error);
-    }
+    tool.Check();
     if (const auto duplicates = aria::DuplicateSceneIds(scenes); !duplicates.empty())
       throw ConfigError(duplicates.begin()->second);
 

@@ -7,22 +7,17 @@
 
 #include "aria/scene.h"
 #include "oracle/label_viewer.h"
-#include "oracle/oracle_parameters.h"
-#include "planner/episode.h"
 #include "planner/rollout_viewer.h"
+#include "planner/tool_parameters.h"
 #include "planner/vin_policy.h"
 #include "util/errors.h"
 #include "util/parameter_cli.h"
 
 int main(int argc, char** argv) {
   using namespace nbv;
-  oracle::LabelerOptions labeler_options;
-  planner::EpisodeOptions episode_options;
-  planner::PolicyOptions policy_options;
-  ParameterSet parameters;
-  oracle::RegisterParameters(&labeler_options, &parameters);
-  planner::RegisterParameters(&episode_options, &parameters);
-  vin::RegisterParameters(&policy_options.features, &parameters);
+  planner::ToolParameters tool;
+  const oracle::LabelerOptions& labeler_options = tool.labeler;
+  ParameterSet& parameters = tool.parameters;
 
   CLI::App app{
       "Write a 3D page of one snippet: the scene mesh, P_t, the rig path, every candidate of the "
@@ -41,7 +36,7 @@ int main(int argc, char** argv) {
                  rollout_dir,
                  "nbv_rollout output directory: show its episodes from this snippet (its "
                  "config.yaml is read first, so that the replay is the run's)");
-  app.add_option("--model", policy_options.vin_run_dir, "VIN run directory (default: committed)");
+  app.add_option("--model", tool.policy.vin_run_dir, "VIN run directory (default: committed)");
   app.add_flag("--no-vin", no_vin, "Leave the VIN scores out");
   app.add_flag("--single-file",
                page_options.single_file,
@@ -56,21 +51,14 @@ int main(int argc, char** argv) {
     if (!rollout_dir.empty() && std::filesystem::exists(rollout_dir + "/config.yaml"))
       parameters.LoadYaml(rollout_dir + "/config.yaml");
     parameter_cli.Apply(&parameters);
-    if (threads > 0) {
-      parameters.Set("num_threads=" + std::to_string(threads));
-      parameters.Set("vin.num_threads=" + std::to_string(threads));
-    }
+    tool.SetThreads(threads);
     if (parameter_cli.print_config) {
       std::cout << parameters.ToYaml();
       return 0;
     }
     if (scene_dir.empty() || out_path.empty()) throw ConfigError("--scene and --out are required");
-    std::string error;
-    if (!labeler_options.oracle.Check(&error) || !labeler_options.mesh.Check(&error) ||
-        !episode_options.Check(&error) || !policy_options.features.Check(&error) ||
-        !page_options.Check(&error)) {
-      throw ConfigError(error);
-    }
+    tool.Check();
+    if (std::string error; !page_options.Check(&error)) throw ConfigError(error);
     // Everything that can be refused is read before any work: the scene, the snippet, the
     // episodes.
     const aria::AriaScene scene = aria::LoadAriaScene(scene_dir);
@@ -107,11 +95,11 @@ int main(int argc, char** argv) {
     if (!no_vin && !labels.candidate_set.kept.empty()) {
       std::cerr << "[nbv_view] scoring " << labels.candidate_set.kept.size()
                 << " candidates with the VIN\n";
-      planner::AddVinScores(policy_options, snippet, labels.candidate_set, labeler.camera(), &data);
+      planner::AddVinScores(tool.policy, snippet, labels.candidate_set, labeler.camera(), &data);
     }
     if (!episodes.empty()) {
       const planner::EpisodeWorld world(
-          prepared.mesh, scene.RgbCamera(), labeler_options.oracle, episode_options);
+          prepared.mesh, scene.RgbCamera(), labeler_options.oracle, tool.episode);
       for (const planner::EpisodeResult& episode : episodes) {
         std::cerr << "[nbv_view] replaying the " << episode.policy << " episode ("
                   << episode.steps.size() - 1 << " steps)\n";
