@@ -8,7 +8,7 @@ namespace nbv::store {
 
 // The store's format version. Any change to the layout or to a field bumps it; readers refuse
 // other versions ("rebuild the store with this version of nbv_label").
-constexpr int kStoreFormatVersion = 1;
+constexpr int kStoreFormatVersion = 2;  // 2: per-member SHA-256 in the index, split file hashes
 
 // One .npy member of a sample: `<key>.<name>.npy`. Shapes use symbolic sizes: N = semi-dense
 // points, F = frames (20), C = kept candidates, H x W = candidate image size.

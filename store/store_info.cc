@@ -11,6 +11,7 @@
 #include "geometry/ply_io.h"
 #include "util/atomic_file.h"
 #include "util/errors.h"
+#include "util/sha256.h"
 #include "util/statistics.h"
 
 namespace nbv::store {
@@ -34,6 +35,9 @@ std::string StoreInfoJson(const StoreReader& reader) {
   nlohmann::json info;
   info["directory"] = reader.directory();
   info["format_version"] = manifest.at("version");
+  // The root of the hash chain (manifest -> index and split files -> shards and members): record
+  // it where the store is published, and a copy can be checked against it.
+  info["manifest_sha256"] = Sha256OfFile(reader.directory() + "/manifest.json");
   info["samples"] = reader.records().size();
   std::map<std::string, std::set<std::string>> scenes;
   std::map<std::string, size_t> samples;

@@ -2,6 +2,7 @@
 #include "store/store_reader.h"
 
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -14,20 +15,45 @@
 #include "store/sample_schema.h"
 #include "util/atomic_file.h"
 #include "util/errors.h"
+#include "util/sha256.h"
 
 namespace nbv::store {
 namespace {
 
-std::string ReadRange(const std::string& path, int64_t offset, int64_t size) {
+// The member's bytes, read only once they are known to lie inside the shard (an index edited to
+// a huge size must not allocate it), and checked against their SHA-256.
+std::string ReadMember(const std::string& path,
+                       const IndexRecord& record,
+                       const std::string& field) {
+  const MemberRange& range = record.members.at(field);
+  const std::string what = record.key + "." + field;
   const int fd = ::open(path.c_str(), O_RDONLY);
   if (fd < 0) throw ParseError(path, std::string("cannot open: ") + std::strerror(errno));
-  std::string bytes(static_cast<size_t>(size), '\0');
-  const ssize_t n = ::pread(fd, bytes.data(), bytes.size(), offset);
-  ::close(fd);
-  if (n != size)
+  struct stat status {};
+  if (::fstat(fd, &status) != 0 || range.offset < 0 || range.size < 0 ||
+      range.offset > status.st_size || range.size > status.st_size - range.offset) {
+    ::close(fd);
     throw ParseError(path,
-                     "short read at offset " + std::to_string(offset) + " (truncated shard?)");
+                     0,
+                     what,
+                     "bytes " + std::to_string(range.offset) + "+" + std::to_string(range.size) +
+                         " lie outside the shard (truncated shard or edited index)");
+  }
+  std::string bytes(static_cast<size_t>(range.size), '\0');
+  const ssize_t n = ::pread(fd, bytes.data(), bytes.size(), range.offset);
+  ::close(fd);
+  if (n != range.size)
+    throw ParseError(path, 0, what, "short read at offset " + std::to_string(range.offset));
+  if (Sha256Hex(bytes) != range.sha256) {
+    throw ParseError(path, 0, what, "SHA-256 does not match the index (the shard was modified)");
+  }
   return bytes;
+}
+
+bool IsSha256Hex(const std::string& text) {
+  return text.size() == 64 && std::all_of(text.begin(), text.end(), [](char c) {
+           return (c >= '0' && c <= '9') || (c >= 'a' && c <= 'f');
+         });
 }
 
 }  // namespace
@@ -81,6 +107,10 @@ StoreReader::StoreReader(const std::string& directory) : directory_(directory) {
   }
   blocks_ = m.at("options").at("blocks").get<std::vector<std::string>>();
   const std::string index_path = directory + "/index.jsonl";
+  if (Sha256OfFile(index_path) != m.value("index_sha256", "")) {
+    throw ParseError(index_path,
+                     "does not match its SHA-256 in the manifest (the index was modified)");
+  }
   std::ifstream index(index_path);
   if (!index) throw ParseError(index_path, "cannot open");
   std::string line;
@@ -93,8 +123,11 @@ StoreReader::StoreReader(const std::string& directory) : directory_(directory) {
       record.snippet_id = j.at("snippet_id");
       record.split = j.at("split");
       record.shard = j.at("shard");
-      for (const auto& [field, range] : j.at("members").items())
-        record.members[field] = {range.at(0), range.at(1)};
+      for (const auto& [field, range] : j.at("members").items()) {
+        if (!range.is_array() || range.size() != 3 || !IsSha256Hex(range.at(2)))
+          throw ParseError(index_path, number, "members." + field, "not [offset, size, sha256]");
+        record.members[field] = {range.at(0), range.at(1), range.at(2)};
+      }
       if (!position_of_.emplace(record.key, records_.size()).second) {
         throw ParseError(index_path, number, "key", "duplicate key " + record.key);
       }
@@ -121,8 +154,8 @@ LoadedSample StoreReader::Load(size_t position) const {
   LoadedSample sample;
   sample.record = records_.at(position);
   const std::string shard = directory_ + "/shards/" + sample.record.shard;
-  for (const auto& [field, range] : sample.record.members)
-    sample.members[field] = ReadRange(shard, range.first, range.second);
+  for (const auto& entry : sample.record.members)
+    sample.members[entry.first] = ReadMember(shard, sample.record, entry.first);
   return sample;
 }
 

@@ -11,12 +11,18 @@
 
 namespace nbv::store {
 
+// Where a member's bytes are in its shard, and their SHA-256 (lowercase hex).
+struct MemberRange {
+  int64_t offset = 0;
+  int64_t size = 0;
+  std::string sha256;
+};
+
 // One line of index.jsonl.
 struct IndexRecord {
   std::string key, scene_id, split, shard;
   int snippet_id = 0;
-  std::map<std::string, std::pair<int64_t, int64_t>>
-      members;  // field ("rri.npy") -> (offset, size) in shard
+  std::map<std::string, MemberRange> members;  // field ("rri.npy") -> its bytes in the shard
 };
 
 // A loaded sample: its members by field name ("rri.npy", "meta.json").
@@ -34,9 +40,10 @@ struct LoadedSample {
 };
 
 // Read access to a finalised store: index, splits, samples by key or position. Refuses another
-// format version, or a schema it does not know, with a message saying what to rebuild. Members
-// are read with one positioned read each (shards are uncompressed). Const methods are
-// thread-safe.
+// format version, or a schema it does not know, with a message saying what to rebuild, and an
+// index that does not match the manifest's SHA-256. Members are read with one positioned read
+// each (shards are uncompressed) and checked against their SHA-256 in the index, so a reader
+// never returns bytes that changed after the store was finalised. Const methods are thread-safe.
 class StoreReader {
  public:
   explicit StoreReader(const std::string& directory);
@@ -46,6 +53,8 @@ class StoreReader {
   const std::vector<IndexRecord>& records() const { return records_; }
   // Positions in records() of a split ("train", "val", "test"), in key order.
   std::vector<size_t> Split(const std::string& split) const;
+  // Throws ParseError naming shard, key and member for bytes that do not match their SHA-256 or
+  // lie outside the shard.
   LoadedSample Load(size_t position) const;
   LoadedSample Load(const std::string& key) const;  // throws ConfigError for an unknown key
   const nlohmann::json& manifest() const;

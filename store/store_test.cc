@@ -266,5 +266,91 @@ TEST_CASE(
   CHECK(Problems(fresh("clean")).empty());
 }
 
+TEST_CASE("Store: a reader returns the stored bytes or refuses, whatever byte of a shard flipped",
+          "[store]") {
+  TempDir dir;
+  const std::string s = dir.File("s");
+  BuildStore(s, {0, 1, 2, 3, 4});
+  std::vector<LoadedSample> originals;
+  {
+    const StoreReader reader(s);
+    for (size_t i = 0; i < reader.records().size(); ++i) originals.push_back(reader.Load(i));
+  }
+  const std::string shard_path = s + "/shards/shard-000000.tar";
+  const std::string shard = ReadFile(shard_path);
+  // Every 97th byte (headers, member data and padding alike) plus the first byte of each member.
+  std::vector<size_t> positions;
+  for (size_t at = 0; at < shard.size(); at += 97) positions.push_back(at);
+  for (const auto& [field, range] : originals[0].record.members)
+    positions.push_back(static_cast<size_t>(range.offset));
+  int refused = 0;
+  for (const size_t at : positions) {
+    std::string bytes = shard;
+    bytes[at] ^= 0x20;
+    WriteFileAtomically(shard_path, bytes);
+    INFO("byte " << at);
+    CHECK_FALSE(VerifyStore(s).empty());
+    const StoreReader reader(s);
+    for (size_t i = 0; i < reader.records().size(); ++i) {
+      std::map<std::string, std::string> loaded;
+      try {
+        loaded = reader.Load(i).members;
+      } catch (const ParseError& error) {
+        ++refused;
+        CHECK_THAT(error.what(),
+                   Catch::Contains("shard-000000.tar") && Catch::Contains(reader.records()[i].key));
+        continue;
+      }
+      CHECK(loaded == originals[i].members);
+    }
+  }
+  CHECK(refused > 0);
+}
+
+TEST_CASE("Store: edits of the index, the split lists or the manifest's counts are refused",
+          "[store]") {
+  TempDir dir;
+  const auto fresh = [&](const std::string& name) {
+    BuildStore(dir.File(name), {0, 1, 2, 3, 4, 5, 6, 7});
+    return dir.File(name);
+  };
+  {
+    // A member's size made huge: refused before anything is allocated.
+    const std::string s = fresh("index");
+    std::string index = ReadFile(s + "/index.jsonl");
+    index.replace(
+        index.find("\"rri.npy\":["), std::string("\"rri.npy\":[").size(), "\"rri.npy\":[9");
+    WriteFileAtomically(s + "/index.jsonl", index);
+    CHECK_THROWS_WITH(StoreReader(s), Catch::Contains("index.jsonl") && Catch::Contains("SHA-256"));
+    nlohmann::json manifest = nlohmann::json::parse(ReadFile(s + "/manifest.json"));
+    manifest["index_sha256"] = Sha256OfFile(s + "/index.jsonl");  // the chain re-rooted by hand
+    WriteFileAtomically(s + "/manifest.json", manifest.dump());
+    CHECK_FALSE(VerifyStore(s).empty());
+    CHECK_THROWS_WITH(StoreReader(s).Load(0), Catch::Contains("lie outside the shard"));
+  }
+  {
+    const std::string s = fresh("split");
+    const nlohmann::json manifest = nlohmann::json::parse(ReadFile(s + "/manifest.json"));
+    std::string train = ReadFile(s + "/splits/train.txt");
+    REQUIRE(!train.empty());
+    WriteFileAtomically(s + "/splits/train.txt", train + "scene9_000009\n");
+    CHECK_THAT(Problems(s), Catch::Contains("splits/train.txt does not match its SHA-256"));
+    CHECK_THAT(Problems(s), Catch::Contains("does not list the index's train keys"));
+    WriteFileAtomically(s + "/splits/train.txt", train.substr(train.find('\n') + 1));
+    CHECK_THAT(Problems(s), Catch::Contains("splits/train.txt"));
+  }
+  {
+    const std::string s = fresh("counts");
+    nlohmann::json manifest = nlohmann::json::parse(ReadFile(s + "/manifest.json"));
+    manifest["splits"]["train"] = manifest["splits"]["train"].get<int>() + 1;
+    manifest["samples"] = 9;
+    WriteFileAtomically(s + "/manifest.json", manifest.dump());
+    const std::string problems = Problems(s);
+    CHECK_THAT(problems, Catch::Contains("train samples, the index"));
+    CHECK_THAT(problems, Catch::Contains("the manifest counts 9 samples, the index 8"));
+  }
+  CHECK(Problems(fresh("clean")).empty());
+}
+
 }  // namespace
 }  // namespace nbv::store

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "store/store_verify.h"
 
+#include <algorithm>
 #include <filesystem>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -76,6 +77,47 @@ void CheckSample(const std::string& shard,
   }
 }
 
+// The hash chain's split branch and every count the manifest states: each split file matches its
+// SHA-256 in the manifest and lists exactly the index's keys of that split, and the manifest's
+// sample and split counts are the index's.
+void CheckSplitFiles(const std::string& directory,
+                     const StoreReader& reader,
+                     std::vector<StoreProblem>* problems) {
+  const nlohmann::json& manifest = reader.manifest();
+  std::map<std::string, std::string> listed;
+  for (const IndexRecord& record : reader.records()) listed[record.split] += record.key + "\n";
+  for (const char* split : {"train", "val", "test"}) {
+    const std::string file = std::string("splits/") + split + ".txt";
+    std::string content;
+    try {
+      content = ReadFile(directory + "/" + file);
+    } catch (const std::exception&) {
+      problems->push_back({"", "", file + " is missing"});
+      continue;
+    }
+    const nlohmann::json& entry = manifest.at("split_files").at(split);
+    if (Sha256Hex(content) != entry.at("sha256").get<std::string>())
+      problems->push_back({"", "", file + " does not match its SHA-256 in the manifest"});
+    if (content != listed[split])
+      problems->push_back({"", "", file + " does not list the index's " + split + " keys"});
+    const size_t in_index = std::count(listed[split].begin(), listed[split].end(), '\n');
+    const nlohmann::json stated = manifest.at("splits").value(split, nlohmann::json(0));
+    if (stated != in_index) {
+      problems->push_back({"",
+                           "",
+                           std::string("the manifest counts ") + stated.dump() + " " + split +
+                               " samples, the index " + std::to_string(in_index)});
+    }
+  }
+  if (manifest.value("samples", nlohmann::json()) != reader.records().size()) {
+    problems->push_back({"",
+                         "",
+                         "the manifest counts " +
+                             manifest.value("samples", nlohmann::json()).dump() +
+                             " samples, the index " + std::to_string(reader.records().size())});
+  }
+}
+
 }  // namespace
 
 std::vector<StoreProblem> VerifyStore(const std::string& directory) {
@@ -96,9 +138,7 @@ std::vector<StoreProblem> VerifyStore(const std::string& directory) {
                               "its writer removes it)"});
     }
   }
-  if (Sha256OfFile(directory + "/index.jsonl") != manifest.value("index_sha256", "")) {
-    problems.push_back({"", "", "index.jsonl does not match its SHA-256 in the manifest"});
-  }
+  CheckSplitFiles(directory, *reader, &problems);
   std::map<std::string, const IndexRecord*> record_of;
   for (const IndexRecord& record : reader->records()) record_of[record.key] = &record;
   std::set<std::string> seen_keys;
@@ -138,9 +178,11 @@ std::vector<StoreProblem> VerifyStore(const std::string& directory) {
       if (record->second->shard != name)
         problems.push_back({name, key, "index places the sample in " + record->second->shard});
       const auto range = record->second->members.find(field);
-      if (range == record->second->members.end() || range->second.first != listing[m].data_offset ||
-          range->second.second != listing[m].size) {
+      if (range == record->second->members.end() ||
+          range->second.offset != listing[m].data_offset || range->second.size != listing[m].size) {
         problems.push_back({name, key, "member " + member + " is not where the index says"});
+      } else if (Sha256Hex(members[m].second) != range->second.sha256) {
+        problems.push_back({name, key, "member " + member + " does not match its SHA-256"});
       }
       if (!by_key[key].emplace(field, members[m].second).second)
         problems.push_back({name, key, "duplicate member " + member});

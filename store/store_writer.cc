@@ -14,6 +14,7 @@
 #include "store/store_reader.h"
 #include "store/tar_io.h"
 #include "util/atomic_file.h"
+#include "util/check.h"
 #include "util/errors.h"
 #include "util/sha256.h"
 
@@ -204,11 +205,14 @@ FinalizeSummary StoreWriter::Finalize() {
     const std::string shard_path = (root / "shards" / name).string();
     const std::vector<TarMember> listing = WriteTar(shard_path, members);
     size_t record = 0;
-    for (const TarMember& member : listing) {
+    for (size_t m = 0; m < listing.size(); ++m) {
+      const TarMember& member = listing[m];
+      NBV_CHECK(member.name == members[m].first) << "tar listing out of order at " << member.name;
       while (member.name.rfind(records[record]["key"].get<std::string>() + ".", 0) != 0) ++record;
       const std::string field =
           member.name.substr(records[record]["key"].get<std::string>().size() + 1);
-      records[record]["members"][field] = {member.data_offset, member.size};
+      records[record]["members"][field] = {
+          member.data_offset, member.size, Sha256Hex(members[m].second)};
     }
     for (const json& r : records) index += r.dump() + "\n";
     shards.push_back({{"name", std::string("shards/") + name},
@@ -217,9 +221,12 @@ FinalizeSummary StoreWriter::Finalize() {
                       {"bytes", fs::file_size(shard_path)}});
   }
   WriteFileAtomically((root / "index.jsonl").string(), index);
+  json split_files = json::object();
   for (const char* split : {"train", "val", "test"}) {
     WriteFileAtomically((root / "splits" / (std::string(split) + ".txt")).string(),
                         split_lists[split]);
+    split_files[split] = {{"path", "splits/" + std::string(split) + ".txt"},
+                          {"sha256", Sha256Hex(split_lists[split])}};
   }
   char host[256] = "";
   gethostname(host, sizeof(host) - 1);
@@ -243,7 +250,8 @@ FinalizeSummary StoreWriter::Finalize() {
                          {"samples", keys.size()},
                          {"splits", counts},
                          {"index", "index.jsonl"},
-                         {"index_sha256", Sha256OfFile((root / "index.jsonl").string())},
+                         {"index_sha256", Sha256Hex(index)},
+                         {"split_files", split_files},
                          {"shards", shards}};
   WriteFileAtomically((root / kManifest).string(), manifest.dump(2) + "\n");  // the commit point
   fs::remove_all(root / kPending);

@@ -13,3 +13,26 @@ trap 'rm -rf "$work"' EXIT
 output=$(/usr/bin/python3 "$source/docs/examples/read_store.py" "$work/store")
 echo "$output"
 grep -q "summary: 4 samples read by offset, 4 by tar iteration" <<< "$output"
+
+# A flipped byte inside a member is refused, not returned.
+python3 - "$work/store" <<'PY'
+import json, os, sys
+store = sys.argv[1]
+record = json.loads(open(os.path.join(store, "index.jsonl")).readline())
+offset, size, _ = record["members"]["rri.npy"]
+path = os.path.join(store, "shards", record["shard"])
+data = bytearray(open(path, "rb").read())
+data[offset + size - 1] ^= 0x01
+open(path, "wb").write(bytes(data))
+PY
+if /usr/bin/python3 "$source/docs/examples/read_store.py" "$work/store" > "$work/out.txt" 2>&1; then
+  echo "the reader returned a changed member"; exit 1
+fi
+grep -q "rri.npy: SHA-256 does not match the index" "$work/out.txt"
+# So is it by nbv_store export (the C++ reader: export, VIN training and evaluation read through it).
+key=$(python3 -c 'import json, sys; print(json.loads(open(sys.argv[1]).readline())["key"])' "$work/store/index.jsonl")
+if "$bin/nbv_store" export "$work/store" --key "$key" --out "$work/export" \
+    > "$work/export.txt" 2>&1; then
+  echo "nbv_store export returned a changed member"; exit 1
+fi
+grep -q "SHA-256 does not match the index" "$work/export.txt"

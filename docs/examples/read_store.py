@@ -6,9 +6,12 @@
 
 Shows both access paths: random access through index.jsonl offsets (a member is a contiguous byte
 range of an uncompressed tar, so it can be memory-mapped), and plain sequential iteration of the
-WebDataset-style tar shards. Prints one line per sample and a summary.
+WebDataset-style tar shards. Every read is checked against the store's hash chain (manifest ->
+index.jsonl -> each member's SHA-256), so changed bytes raise instead of being returned. Prints one
+line per sample and a summary.
 """
 import argparse
+import hashlib
 import io
 import json
 import mmap
@@ -23,11 +26,14 @@ class Store:
         self.directory = directory
         with open(os.path.join(directory, "manifest.json")) as f:
             self.manifest = json.load(f)
-        if self.manifest.get("format") != "nbv-store" or self.manifest.get("version") != 1:
+        if self.manifest.get("format") != "nbv-store" or self.manifest.get("version") != 2:
             raise ValueError(f"{directory}: unsupported store (format {self.manifest.get('format')}, "
                              f"version {self.manifest.get('version')}); rebuild it with this version of nbv_label")
-        with open(os.path.join(directory, "index.jsonl")) as f:
-            self.records = [json.loads(line) for line in f]
+        with open(os.path.join(directory, "index.jsonl"), "rb") as f:
+            index = f.read()
+        if hashlib.sha256(index).hexdigest() != self.manifest["index_sha256"]:
+            raise ValueError(f"{directory}/index.jsonl does not match its SHA-256 in the manifest")
+        self.records = [json.loads(line) for line in index.decode().splitlines()]
         self._maps = {}
 
     def split(self, name):
@@ -38,8 +44,12 @@ class Store:
         if shard not in self._maps:
             f = open(os.path.join(self.directory, "shards", shard), "rb")
             self._maps[shard] = mmap.mmap(f.fileno(), 0, access=mmap.ACCESS_READ)
-        offset, size = record["members"][field]
-        return self._maps[shard][offset:offset + size]
+        offset, size, sha256 = record["members"][field]
+        data = self._maps[shard][offset:offset + size]
+        if len(data) != size or hashlib.sha256(data).hexdigest() != sha256:
+            raise ValueError(f"{shard}: {record['key']}.{field}: SHA-256 does not match the index "
+                             "(the shard was modified)")
+        return data
 
     def load(self, record):
         """A sample as a dict: every .npy member as an array, plus 'meta'."""
