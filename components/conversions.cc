@@ -216,6 +216,7 @@ std::unique_ptr<Outgoing<nbv_msg_OracleLabels>> ToMessage(const oracle::SnippetL
   nbv_msg_OracleLabels& m = out->msg;
   m.scene_id = out->storage.String(labels.scene_id);
   m.snippet_id = labels.snippet_index;
+  m.mesh_sha256 = out->storage.String(labels.mesh_sha256);
   m.valid = labels.valid;
   m.reason = out->storage.String(ToString(labels.reason));
   m.num_semidense_points = labels.num_semidense_points;
@@ -259,6 +260,7 @@ oracle::SnippetLabels FromMessage(const nbv_msg_OracleLabels& m) {
   oracle::SnippetLabels labels;
   labels.scene_id = m.scene_id;
   labels.snippet_index = m.snippet_id;
+  labels.mesh_sha256 = m.mesh_sha256;
   labels.valid = m.valid;
   labels.reason = oracle::LabelStatusNames().Parse(m.reason);
   labels.num_semidense_points = m.num_semidense_points;

@@ -2,6 +2,7 @@
 #include "geometry/triangle_mesh.h"
 
 #include "util/check.h"
+#include "util/sha256.h"
 
 namespace nbv::geometry {
 
@@ -32,6 +33,13 @@ bool IsDegenerate(const TriangleMesh& mesh, const TriangleMesh::Face& face) {
   const Eigen::Vector3f& b = mesh.vertices[face[1]];
   const Eigen::Vector3f& c = mesh.vertices[face[2]];
   return (b - a).cross(c - a).squaredNorm() == 0.0f;
+}
+
+std::string ContentSha256(const TriangleMesh& mesh) {
+  Sha256 hash;
+  hash.Update(mesh.vertices.data(), mesh.vertices.size() * sizeof(Eigen::Vector3f));
+  hash.Update(mesh.faces.data(), mesh.faces.size() * sizeof(TriangleMesh::Face));
+  return hash.HexDigest();
 }
 
 }  // namespace nbv::geometry

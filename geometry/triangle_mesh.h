@@ -5,6 +5,7 @@
 #include <Eigen/Geometry>
 #include <array>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 namespace nbv::geometry {
@@ -30,5 +31,10 @@ struct TriangleMesh {
 
 // A face is degenerate when two of its indices coincide or its area is exactly zero.
 bool IsDegenerate(const TriangleMesh& mesh, const TriangleMesh::Face& face);
+
+// SHA-256 (hex) of the mesh's content: its vertex array (float32 x, y, z) and face array (uint32),
+// as little-endian bytes. The identity of a mesh, the same whether it was read from a file or
+// received over DDS; labels record the one they were computed on.
+std::string ContentSha256(const TriangleMesh& mesh);
 
 }  // namespace nbv::geometry

@@ -39,6 +39,7 @@ std::string SnippetLabelsJsonLine(const SnippetLabels& labels,
   json line;
   line["scene_id"] = labels.scene_id;
   line["snippet_id"] = labels.snippet_index;
+  line["mesh_sha256"] = labels.mesh_sha256;
   line["valid"] = labels.valid;
   line["reason"] = ToString(labels.reason);
   line["num_semidense_points"] = labels.num_semidense_points;

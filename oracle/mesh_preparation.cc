@@ -57,9 +57,7 @@ PreparedMesh PrepareMesh(const geometry::TriangleMesh& source, const MeshOptions
   char ratio[32];
   std::snprintf(ratio, sizeof(ratio), "%.9g", options.keep_ratio);
   Sha256 key;
-  key.Update(source.vertices.data(), source.vertices.size() * sizeof(Eigen::Vector3f));
-  key.Update(source.faces.data(), source.faces.size() * sizeof(geometry::TriangleMesh::Face));
-  key.Update(std::string("|") + kDecimationVersion + "|keep_ratio=" + ratio);
+  key.Update(geometry::ContentSha256(source) + "|" + kDecimationVersion + "|keep_ratio=" + ratio);
   const std::string directory = options.cache_dir.empty() ? DefaultCacheDir() : options.cache_dir;
   prepared.cache_path = directory + "/" + key.HexDigest() + ".ply";
   // An entry is used only if its bytes still have the SHA-256 recorded beside it when it was

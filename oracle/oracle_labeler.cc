@@ -41,7 +41,10 @@ bool OracleOptions::Check(std::string* error) const {
 OracleLabeler::OracleLabeler(const geometry::TriangleMesh& mesh,
                              const geometry::CameraCalibration& rgb,
                              const OracleOptions& options)
-    : mesh_(mesh), options_(options), camera_(CandidateCamera(rgb, options.render)) {
+    : mesh_(mesh),
+      options_(options),
+      camera_(CandidateCamera(rgb, options.render)),
+      mesh_sha256_(geometry::ContentSha256(mesh)) {
   std::string error;
   if (!options.Check(&error)) throw ConfigError(error);
   raycaster_ = std::make_unique<geometry::MeshRaycaster>(mesh_);
@@ -81,6 +84,7 @@ SnippetLabels OracleLabeler::LabelImpl(const aria::Snippet& snippet,
   SnippetLabels labels;
   labels.scene_id = snippet.scene_id;
   labels.snippet_index = snippet.index;
+  labels.mesh_sha256 = mesh_sha256_;
   labels.num_semidense_points = static_cast<int>(snippet.num_points());
   auto invalid = [&](LabelStatus reason) {
     labels.valid = false;

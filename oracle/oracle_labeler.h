@@ -65,6 +65,7 @@ struct StageTimes {
 struct SnippetLabels {
   std::string scene_id;
   int snippet_index = 0;
+  std::string mesh_sha256;  // geometry::ContentSha256 of the mesh the labels were computed on
   bool valid = false;
   LabelStatus reason = LabelStatus::kOk;  // kOk, or why the snippet has no labels
   CandidateSet candidate_set;             // the whole shell with rejection reasons
@@ -98,6 +99,7 @@ class OracleLabeler {
 
   const geometry::CameraModel& camera() const { return camera_; }
   const OracleOptions& options() const { return options_; }
+  const std::string& mesh_sha256() const { return mesh_sha256_; }
 
  private:
   SnippetLabels LabelImpl(const aria::Snippet& snippet, const CandidateSet* candidates) const;
@@ -105,6 +107,7 @@ class OracleLabeler {
   const geometry::TriangleMesh& mesh_;
   OracleOptions options_;
   geometry::CameraModel camera_;
+  std::string mesh_sha256_;
   std::unique_ptr<geometry::MeshRaycaster> raycaster_;
 };
 

@@ -352,5 +352,31 @@ TEST_CASE("Store: edits of the index, the split lists or the manifest's counts a
   CHECK(Problems(fresh("clean")).empty());
 }
 
+TEST_CASE(
+    "Store: samples of one scene id labeled on two meshes are refused, and verify checks "
+    "each sample's mesh",
+    "[store]") {
+  TempDir dir;
+  {
+    StoreWriter writer(dir.File("two"), SmallShards());
+    writer.Add(testing::FakeSample("scene0", 0));
+    testing::FakeLabeledSnippet other = testing::MakeFakeLabeledSnippet("scene0", 1);
+    other.labels.mesh_sha256 = Sha256Hex("another mesh");
+    writer.Add(dataset::MakeSample(other.snippet, other.labels, other.camera, {}));
+    CHECK_THROWS_WITH(
+        writer.Finalize(),
+        Catch::Contains("scene 'scene0' has samples labeled on two different meshes") &&
+            Catch::Contains("scene0_000001"));
+  }
+  CHECK_FALSE(fs::exists(dir.File("two/manifest.json")));
+  BuildStore(dir.File("one"), {0, 1, 2, 3});
+  nlohmann::json manifest = nlohmann::json::parse(ReadFile(dir.File("one/manifest.json")));
+  REQUIRE(manifest["scene_mesh_sha256"]["scene1"] == Sha256Hex("mesh of scene scene1"));
+  manifest["scene_mesh_sha256"]["scene1"] = Sha256Hex("another mesh");
+  WriteFileAtomically(dir.File("one/manifest.json"), manifest.dump());
+  CHECK_THAT(Problems(dir.File("one")),
+             Catch::Contains("scene1_000001 | labeled on a mesh other than the manifest's"));
+}
+
 }  // namespace
 }  // namespace nbv::store

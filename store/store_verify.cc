@@ -24,6 +24,7 @@ void CheckSample(const std::string& shard,
                  const std::string& key,
                  const std::map<std::string, std::string>& members,
                  const std::vector<std::string>& blocks,
+                 const nlohmann::json& scene_meshes,
                  std::vector<StoreProblem>* problems) {
   std::map<std::string, int64_t> sizes;
   for (const FieldSpec& field : SampleFields()) {
@@ -74,6 +75,16 @@ void CheckSample(const std::string& shard,
     problems->push_back({shard, key, "missing member " + key + ".meta.json"});
   } else if (!nlohmann::json::accept(meta->second)) {
     problems->push_back({shard, key, "meta.json is not valid JSON"});
+  } else {
+    const nlohmann::json parsed = nlohmann::json::parse(meta->second);
+    const std::string scene_id = parsed.value("scene_id", "");
+    if (!scene_meshes.contains(scene_id) ||
+        scene_meshes.at(scene_id) != parsed.value("mesh_sha256", "")) {
+      problems->push_back({shard,
+                           key,
+                           "labeled on a mesh other than the manifest's for scene '" + scene_id +
+                               "' (scene_mesh_sha256)"});
+    }
   }
 }
 
@@ -190,7 +201,12 @@ std::vector<StoreProblem> VerifyStore(const std::string& directory) {
     for (const auto& [key, fields] : by_key) {
       if (!seen_keys.insert(key).second)
         problems.push_back({name, key, "duplicate key: the sample is in two shards"});
-      CheckSample(name, key, fields, reader->blocks(), &problems);
+      CheckSample(name,
+                  key,
+                  fields,
+                  reader->blocks(),
+                  manifest.value("scene_mesh_sha256", nlohmann::json::object()),
+                  &problems);
       ++samples;
     }
     if (by_key.size() != shard_entry.value("samples", size_t{0})) {

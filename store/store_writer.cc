@@ -174,7 +174,8 @@ FinalizeSummary StoreWriter::Finalize() {
   json shards = json::array();
   std::string index;
   std::map<std::string, std::string> split_lists;
-  std::vector<std::string> keys(stored_.begin(), stored_.end());  // sorted
+  std::map<std::string, std::pair<std::string, std::string>> scene_meshes;  // -> (sha256, key)
+  std::vector<std::string> keys(stored_.begin(), stored_.end());            // sorted
   for (size_t first = 0; first < keys.size(); first += options_.samples_per_shard) {
     char name[32];
     std::snprintf(name, sizeof(name), "shard-%06zu.tar", shards.size());
@@ -191,6 +192,17 @@ FinalizeSummary StoreWriter::Finalize() {
         throw ParseError(PendingPath(directory_, keys[k]), "no member " + keys[k] + ".meta.json");
       const json meta = json::parse(meta_member->second);
       const std::string scene_id = meta.at("scene_id");
+      // One scene id, one mesh: samples of one id labeled on two meshes mean two scenes share the
+      // id, and half of them would carry RRIs of the other's geometry.
+      const std::string mesh = meta.value("mesh_sha256", "");
+      const auto [known, added] = scene_meshes.emplace(scene_id, std::make_pair(mesh, keys[k]));
+      if (!added && known->second.first != mesh) {
+        throw ConfigError(
+            "scene '" + scene_id + "' has samples labeled on two different meshes (" +
+            known->second.first.substr(0, 12) + "... in " + known->second.second + ", " +
+            mesh.substr(0, 12) + "... in " + keys[k] +
+            "): two scenes share this id; give them distinct ids and write a new store");
+      }
       const std::string split = SplitOf(options_, scene_id, keys[k]);
       records.push_back({{"key", keys[k]},
                          {"scene_id", scene_id},
@@ -241,6 +253,8 @@ FinalizeSummary StoreWriter::Finalize() {
             std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()}}
               .dump(2) +
           "\n");
+  json meshes = json::object();
+  for (const auto& [scene_id, mesh] : scene_meshes) meshes[scene_id] = mesh.first;
   json counts = json::object();
   for (const auto& [split, n] : summary.per_split) counts[split] = n;
   const json manifest = {{"format", "nbv-store"},
@@ -252,6 +266,7 @@ FinalizeSummary StoreWriter::Finalize() {
                          {"index", "index.jsonl"},
                          {"index_sha256", Sha256Hex(index)},
                          {"split_files", split_files},
+                         {"scene_mesh_sha256", meshes},
                          {"shards", shards}};
   WriteFileAtomically((root / kManifest).string(), manifest.dump(2) + "\n");  // the commit point
   fs::remove_all(root / kPending);

@@ -50,6 +50,9 @@ TEST_CASE("nbv_label: labels a synthetic scene, same bytes for 1 and 2 threads",
   CHECK(lines[0]["candidates"].size() > 0);
   CHECK(lines[0]["candidates"][0]["T_world_cam"].size() == 16);
   CHECK(lines[0]["shell"]["draws"] == 120);
+  // The mesh the labels were computed on, the same for every snippet of the scene.
+  CHECK(lines[0]["mesh_sha256"].get<std::string>().size() == 64);
+  CHECK(lines[1]["mesh_sha256"] == lines[0]["mesh_sha256"]);
   CHECK(ReadLines(out.File("a/labels.timings.jsonl")).size() == 2);
   CHECK(std::filesystem::exists(out.File("a/labels.config.yaml")));
   for (const char* name : {"fig/topview_000001.png",

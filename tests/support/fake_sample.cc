@@ -2,6 +2,7 @@
 #include "tests/support/fake_sample.h"
 
 #include "util/random.h"
+#include "util/sha256.h"
 
 namespace nbv::testing {
 
@@ -28,6 +29,7 @@ FakeLabeledSnippet MakeFakeLabeledSnippet(const std::string& scene_id, int snipp
   }
   oracle::SnippetLabels& l = fake.labels;
   l.scene_id = scene_id;
+  l.mesh_sha256 = Sha256Hex("mesh of scene " + scene_id);
   l.snippet_index = snippet_index;
   l.valid = true;
   l.reason = oracle::LabelStatus::kOk;
