@@ -46,6 +46,16 @@ include(Catch)
 
 include(cmake/nbv_helpers.cmake)
 
+# The fuzzing build (fuzz/run_fuzzers.sh, docs/fuzzing.md): clang, every target instrumented.
+option(NBV_FUZZ "Build the libFuzzer harnesses of fuzz/ (clang only)" OFF)
+if(NBV_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "NBV_FUZZ needs clang (CC=clang CXX=clang++), not ${CMAKE_CXX_COMPILER_ID}")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 add_subdirectory(util)
 add_subdirectory(geometry)
 add_subdirectory(viz)
@@ -60,6 +70,9 @@ add_subdirectory(components)
 add_subdirectory(planner)
 add_subdirectory(bench)
 add_subdirectory(tests)
+if(NBV_FUZZ)
+  add_subdirectory(fuzz)
+endif()
 
 include(cmake/nbv_layering.cmake)
 nbv_write_library_links(${CMAKE_BINARY_DIR}/library_links.txt

@@ -70,9 +70,24 @@ NpyArray ParseNpy(const std::string& bytes, const std::string& where) {
     const size_t comma = dims.find(',', start);
     const std::string item =
         dims.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
-    if (item.find_first_not_of(' ') != std::string::npos) array.shape.push_back(std::stoll(item));
+    const size_t first = item.find_first_not_of(' ');
+    if (first != std::string::npos) {
+      const std::string digits = item.substr(first, item.find_last_not_of(' ') - first + 1);
+      // A dimension is a plain non-negative integer that, with the others, fits in the data.
+      if (digits.empty() || digits.size() > 18 ||
+          digits.find_first_not_of("0123456789") != std::string::npos) {
+        throw ParseError(where, "bad .npy shape: (" + dims + ")");
+      }
+      array.shape.push_back(std::stoll(digits));
+    }
     if (comma == std::string::npos) break;
     start = comma + 1;
+  }
+  int64_t elements = 1;
+  for (const int64_t d : array.shape) {
+    if (d != 0 && elements > static_cast<int64_t>(bytes.size()) / d)
+      throw ParseError(where, "shape (" + dims + ") is larger than the data");
+    elements *= d;
   }
   size_t element_size = 0;
   if (array.descriptor == "<f4" || array.descriptor == "<i4") element_size = 4;

@@ -32,5 +32,26 @@ TEST_CASE("Npy: header layout, alignment and round trip", "[util]") {
   CHECK_THROWS_WITH(ParseNpy("garbage", "g.npy"), Catch::Contains("not a .npy"));
 }
 
+TEST_CASE("Npy: a shape that is not plain integers, or larger than the data, is refused",
+          "[util]") {
+  // Found by fuzz/ (nbv_fuzz_npy): "(abc,)" escaped as std::invalid_argument, and dimensions whose
+  // product overflows int64 were undefined behaviour.
+  const auto npy = [](const std::string& shape, size_t data_bytes) {
+    std::string header = "{'descr': '<f4', 'fortran_order': False, 'shape': " + shape + ", }";
+    header.resize(118, ' ');
+    header += '\n';
+    std::string bytes = std::string("\x93NUMPY\x01\x00", 8);
+    bytes += static_cast<char>(header.size() & 0xFF);
+    bytes += static_cast<char>(header.size() >> 8);
+    return bytes + header + std::string(data_bytes, '\0');
+  };
+  CHECK(ParseNpy(npy("(2,3)", 24), "ok.npy").shape == std::vector<int64_t>{2, 3});
+  CHECK_THROWS_WITH(ParseNpy(npy("(abc,)", 4), "letters.npy"),
+                    Catch::Contains("letters.npy") && Catch::Contains("bad .npy shape"));
+  CHECK_THROWS_WITH(ParseNpy(npy("(-1,)", 4), "negative.npy"), Catch::Contains("bad .npy shape"));
+  CHECK_THROWS_WITH(ParseNpy(npy("(4294967296,4294967296,4)", 4), "huge.npy"),
+                    Catch::Contains("larger than the data"));
+}
+
 }  // namespace
 }  // namespace nbv

@@ -24,11 +24,16 @@ std::string FormatDouble(double value) {
 
 void Flatten(const YAML::Node& node,
              const std::string& prefix,
+             const std::string& path,
              std::vector<std::pair<std::string, YAML::Node>>* out) {
   if (node.IsMap()) {
     for (const auto& item : node) {
-      const std::string key = item.first.as<std::string>();
-      Flatten(item.second, prefix.empty() ? key : prefix + "." + key, out);
+      if (!item.first.IsScalar()) {
+        throw ConfigError(path + ":" + std::to_string(item.first.Mark().line + 1) +
+                          ": a parameter name must be a plain word, not a list or mapping");
+      }
+      const std::string key = item.first.Scalar();
+      Flatten(item.second, prefix.empty() ? key : prefix + "." + key, path, out);
     }
   } else {
     out->push_back({prefix, node});
@@ -166,7 +171,7 @@ void ParameterSet::ApplyNode(const std::string& path, const void* opaque) {
     throw ConfigError(path + ":" + std::to_string(root.Mark().line + 1) +
                       ": expected a mapping of parameters");
   std::vector<std::pair<std::string, YAML::Node>> values;
-  Flatten(root, "", &values);
+  Flatten(root, "", path, &values);
   for (const auto& [key, node] : values) {
     const std::string where = path + ":" + std::to_string(node.Mark().line + 1);
     if (!node.IsScalar())

@@ -71,6 +71,11 @@ TEST_CASE("ParameterSet: unknown keys and bad values name file, line and key", "
   testing::WriteText(dir.File("broken.yaml"), "shell: [1, 2\n");
   CHECK_THROWS_WITH(parameters.LoadYaml(dir.File("broken.yaml")), Catch::Contains("invalid YAML"));
   CHECK_THROWS_AS(parameters.LoadYaml(dir.File("missing.yaml")), ConfigError);
+  // Found by fuzz/ (nbv_fuzz_yaml): a key that is itself a list used to escape as yaml-cpp's
+  // "bad conversion".
+  testing::WriteText(dir.File("list_key.yaml"), "shell:\n  ? [a, b]\n  : 1\n");
+  CHECK_THROWS_WITH(parameters.LoadYaml(dir.File("list_key.yaml")),
+                    Catch::Contains("list_key.yaml:2") && Catch::Contains("parameter name"));
   CHECK_THROWS_WITH(parameters.Set("count"), Catch::Contains("expected key=value"));
 }
 
