@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: Apache-2.0
 // libFuzzer harnesses of the readers of outside data (docs/fuzzing.md). One source, one target per
-// reader: NBV_FUZZ_READER names it. Each input is written to a file with the extension the reader
-// expects and read the way the tools read it. A reader may refuse an input (ParseError,
-// ConfigError, SystemError); anything else escaping it, a crash, a leak, a hang or undefined
-// behaviour (the build adds ASan and UBSan) is a finding.
+// reader: NBV_FUZZ_READER names it. Each input is read the way the tools read it: as a file with
+// the extension the reader expects, or as bytes for a parser of members. A reader may refuse an
+// input (ParseError, ConfigError, SystemError); anything else escaping it, a crash, a leak, a hang
+// or undefined behaviour (the build adds ASan and UBSan) is a finding.
 #include <unistd.h>
 
 #include <cstdint>
@@ -15,7 +15,6 @@
 #include "aria/trajectory.h"
 #include "geometry/ply_io.h"
 #include "store/tar_io.h"
-#include "util/atomic_file.h"
 #include "util/errors.h"
 #include "util/npy.h"
 #include "util/parameters.h"
@@ -50,39 +49,52 @@ void ReadYaml(const std::string& path) {
   parameters.LoadYaml(path);
 }
 
-void Read(const uint8_t* data, size_t size) {
-  const std::string reader = NBV_FUZZ_READER;
-  if (reader == "ply") {
-    nbv::geometry::ReadPly(WriteInput(data, size, ".ply"));
-  } else if (reader == "trajectory_csv") {
-    nbv::aria::ReadTrajectoryCsv(WriteInput(data, size, ".csv"));
-  } else if (reader == "points_csv") {
-    nbv::aria::ReadSemidensePoints(WriteInput(data, size, ".csv"));
-  } else if (reader == "points_csv_gz") {
-    nbv::aria::ReadSemidensePoints(WriteInput(data, size, ".csv.gz"));
-  } else if (reader == "observations_csv") {
-    nbv::aria::ReadSemidenseObservations(WriteInput(data, size, ".csv"));
-  } else if (reader == "calibration_json") {
-    nbv::aria::ReadCalibrationJson(WriteInput(data, size, ".json"));
-  } else if (reader == "calibration_jsonl") {
-    nbv::aria::ReadOnlineCalibrationJsonl(WriteInput(data, size, ".jsonl"));
-  } else if (reader == "npy") {
-    nbv::ParseNpy(std::string(reinterpret_cast<const char*>(data), size), "input.npy");
-  } else if (reader == "tar") {
-    nbv::store::ReadTar(WriteInput(data, size, ".tar"));
-  } else if (reader == "yaml") {
-    ReadYaml(WriteInput(data, size, ".yaml"));
-  } else {
-    std::fprintf(stderr, "unknown NBV_FUZZ_READER %s\n", reader.c_str());
+// Each reader as the tools call it: on the input written as a file with the reader's extension,
+// or, for a parser of bytes already in memory (store members), on the bytes.
+struct Harness {
+  const char* name;
+  const char* suffix;
+  void (*read)(const std::string& path);
+  void (*parse)(const std::string& bytes) = nullptr;
+};
+const Harness kHarnesses[] = {
+    {"ply", ".ply", [](const std::string& p) { nbv::geometry::ReadPly(p); }},
+    {"trajectory_csv", ".csv", [](const std::string& p) { nbv::aria::ReadTrajectoryCsv(p); }},
+    {"points_csv", ".csv", [](const std::string& p) { nbv::aria::ReadSemidensePoints(p); }},
+    {"points_csv_gz", ".csv.gz", [](const std::string& p) { nbv::aria::ReadSemidensePoints(p); }},
+    {"observations_csv",
+     ".csv",
+     [](const std::string& p) { nbv::aria::ReadSemidenseObservations(p); }},
+    {"calibration_json", ".json", [](const std::string& p) { nbv::aria::ReadCalibrationJson(p); }},
+    {"calibration_jsonl",
+     ".jsonl",
+     [](const std::string& p) { nbv::aria::ReadOnlineCalibrationJsonl(p); }},
+    {"npy", ".npy", nullptr, [](const std::string& b) { nbv::ParseNpy(b, "input.npy"); }},
+    {"tar", ".tar", [](const std::string& p) { nbv::store::ReadTar(p); }},
+    {"yaml", ".yaml", ReadYaml},
+};
+
+const Harness& Selected() {
+  static const Harness* selected = [] {
+    for (const Harness& harness : kHarnesses) {
+      if (std::string(harness.name) == NBV_FUZZ_READER) return &harness;
+    }
+    std::fprintf(stderr, "unknown NBV_FUZZ_READER %s\n", NBV_FUZZ_READER);
     std::abort();
-  }
+  }();
+  return *selected;
 }
 
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   try {
-    Read(data, size);
+    const Harness& harness = Selected();
+    if (harness.parse != nullptr) {
+      harness.parse(std::string(reinterpret_cast<const char*>(data), size));
+    } else {
+      harness.read(WriteInput(data, size, harness.suffix));
+    }
   } catch (const nbv::ParseError&) {
   } catch (const nbv::ConfigError&) {
   } catch (const nbv::SystemError&) {
