@@ -4,6 +4,7 @@
 // the extension the reader expects, or as bytes for a parser of members. A reader may refuse an
 // input (ParseError, ConfigError, SystemError); anything else escaping it, a crash, a leak, a hang
 // or undefined behaviour (the build adds ASan and UBSan) is a finding.
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cstdint>
@@ -14,6 +15,7 @@
 #include "aria/semidense.h"
 #include "aria/trajectory.h"
 #include "geometry/ply_io.h"
+#include "store/store_reader.h"
 #include "store/tar_io.h"
 #include "util/errors.h"
 #include "util/npy.h"
@@ -34,6 +36,17 @@ std::string WriteInput(const uint8_t* data, size_t size, const std::string& suff
   if (file == nullptr || std::fwrite(data, 1, size, file) != size || std::fclose(file) != 0)
     std::abort();
   return path;
+}
+
+// A store directory whose manifest is the input, with an empty index (the seed's index_sha256 is
+// the empty file's, so mutations reach the schema and options checks).
+void OpenStore(const std::string& manifest_path) {
+  const std::string store = manifest_path + ".store";
+  mkdir(store.c_str(), 0755);
+  if (std::rename(manifest_path.c_str(), (store + "/manifest.json").c_str()) != 0) std::abort();
+  std::FILE* index = std::fopen((store + "/index.jsonl").c_str(), "wb");
+  if (index == nullptr || std::fclose(index) != 0) std::abort();
+  nbv::store::StoreReader reader(store);
 }
 
 void ReadYaml(const std::string& path) {
@@ -71,6 +84,7 @@ const Harness kHarnesses[] = {
      [](const std::string& p) { nbv::aria::ReadOnlineCalibrationJsonl(p); }},
     {"npy", ".npy", nullptr, [](const std::string& b) { nbv::ParseNpy(b, "input.npy"); }},
     {"tar", ".tar", [](const std::string& p) { nbv::store::ReadTar(p); }},
+    {"store_manifest", ".json", OpenStore},
     {"yaml", ".yaml", ReadYaml},
 };
 

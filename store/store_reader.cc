@@ -79,35 +79,41 @@ StoreReader::StoreReader(const std::string& directory) : directory_(directory) {
     throw ParseError(manifest_path, std::string("invalid JSON: ") + error.what());
   }
   const nlohmann::json& m = *manifest_;
-  if (m.value("format", "") != "nbv-store")
-    throw ParseError(manifest_path, "not an nbv store manifest");
-  const int version = m.value("version", -1);
-  if (version != kStoreFormatVersion) {
-    throw ParseError(manifest_path,
-                     "store format version " + std::to_string(version) +
-                         ", this build reads version " + std::to_string(kStoreFormatVersion) +
-                         ": rebuild the store with this version of nbv_label --store");
-  }
-  for (const nlohmann::json& field : m.at("schema")) {
-    const std::string name = field.at("name");
-    if (name == "meta") continue;
-    const auto known =
-        std::find_if(SampleFields().begin(), SampleFields().end(), [&](const FieldSpec& f) {
-          return f.name == name && f.dtype == field.at("dtype").get<std::string>() &&
-                 f.shape == field.at("shape").get<std::vector<std::string>>();
-        });
-    if (known == SampleFields().end()) {
-      throw ParseError(
-          manifest_path,
-          0,
-          "schema." + name,
-          "field unknown to this build (or with another dtype/shape): rebuild the store with this "
-          "version of nbv_label --store");
+  // A manifest edited into another shape is refused naming the file, not with JSON's own error.
+  std::string index_sha256;
+  try {
+    if (m.value("format", "") != "nbv-store")
+      throw ParseError(manifest_path, "not an nbv store manifest");
+    const int version = m.value("version", -1);
+    if (version != kStoreFormatVersion) {
+      throw ParseError(manifest_path,
+                       "store format version " + std::to_string(version) +
+                           ", this build reads version " + std::to_string(kStoreFormatVersion) +
+                           ": rebuild the store with this version of nbv_label --store");
     }
+    for (const nlohmann::json& field : m.at("schema")) {
+      const std::string name = field.at("name");
+      if (name == "meta") continue;
+      const auto known =
+          std::find_if(SampleFields().begin(), SampleFields().end(), [&](const FieldSpec& f) {
+            return f.name == name && f.dtype == field.at("dtype").get<std::string>() &&
+                   f.shape == field.at("shape").get<std::vector<std::string>>();
+          });
+      if (known == SampleFields().end()) {
+        throw ParseError(manifest_path,
+                         0,
+                         "schema." + name,
+                         "field unknown to this build (or with another dtype/shape): rebuild the "
+                         "store with this version of nbv_label --store");
+      }
+    }
+    blocks_ = m.at("options").at("blocks").get<std::vector<std::string>>();
+    index_sha256 = m.at("index_sha256").get<std::string>();
+  } catch (const nlohmann::json::exception& error) {
+    throw ParseError(manifest_path, std::string("not a valid store manifest: ") + error.what());
   }
-  blocks_ = m.at("options").at("blocks").get<std::vector<std::string>>();
   const std::string index_path = directory + "/index.jsonl";
-  if (Sha256OfFile(index_path) != m.value("index_sha256", "")) {
+  if (Sha256OfFile(index_path) != index_sha256) {
     throw ParseError(index_path,
                      "does not match its SHA-256 in the manifest (the index was modified)");
   }

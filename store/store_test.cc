@@ -5,6 +5,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <set>
 
@@ -197,6 +198,18 @@ TEST_CASE("Store: readers refuse an unknown version or schema", "[store]") {
   WriteFileAtomically(manifest_path, newer.dump());
   CHECK_THROWS_WITH(StoreReader(dir.File("s")),
                     Catch::Contains("version 99") && Catch::Contains("rebuild the store"));
+  // Found by fuzz/ (nbv_fuzz_store_manifest): a schema entry without its name escaped as JSON's
+  // out_of_range; a manifest of another shape is a ParseError naming it.
+  for (const auto& edit : std::vector<std::function<void(nlohmann::json*)>>{
+           [](nlohmann::json* m) { (*m)["schema"][0].erase("name"); },
+           [](nlohmann::json* m) { (*m)["index_sha256"] = 7; },
+           [](nlohmann::json* m) { (*m)["format"] = 1; }}) {
+    nlohmann::json broken = manifest;
+    edit(&broken);
+    WriteFileAtomically(manifest_path, broken.dump());
+    CHECK_THROWS_AS(StoreReader(dir.File("s")), ParseError);
+    CHECK_THROWS_WITH(StoreReader(dir.File("s")), Catch::Contains("manifest.json"));
+  }
   nlohmann::json changed = manifest;
   changed["schema"][0]["dtype"] = "<f8";
   WriteFileAtomically(manifest_path, changed.dump());
