@@ -94,7 +94,7 @@ LabelJobSummary RunLabelJob(const LabelJobOptions& job,
       if (!display_mesh) display_mesh = DisplayMesh(prepared.mesh);
       viz::WriteViewerPage(job.figures_dir + "/view_" + SnippetFileId(snippet.index) + ".html",
                            SnippetViewerData(snippet, &labels, *display_mesh, labeler.camera()),
-                           viz::ViewerPageOptions{viz::DefaultThreeDir()});
+                           viz::ViewerPageOptions());
     }
     ++summary.snippets;
     (labels.valid ? summary.valid : summary.invalid)++;

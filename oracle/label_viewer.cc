@@ -54,7 +54,6 @@ viz::ViewerData SnippetViewerData(const aria::Snippet& snippet,
     c.kept = k >= 0;
     if (c.kept) {
       const CandidateLabel& label = labels.candidates[k];
-      c.T_world_cam = label.T_world_cam;
       c.kept_index = k;
       c.valid = label.valid;
       c.status = ToString(label.reason);

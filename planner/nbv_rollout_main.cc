@@ -174,7 +174,7 @@ int main(int argc, char** argv) {
             out_dir + "/paths_" + name + ".png", task.mesh.mesh, start.points_world, of_start);
         page.title =
             "rollouts from snippet " + std::to_string(start.index) + " of scene " + start.scene_id;
-        viz::WriteViewerPage(out_dir + "/view_" + name + ".html", page, {viz::DefaultThreeDir()});
+        viz::WriteViewerPage(out_dir + "/view_" + name + ".html", page, viz::ViewerPageOptions());
         episodes.insert(episodes.end(), of_start.begin(), of_start.end());
       }
     }

@@ -27,7 +27,7 @@ int main(int argc, char** argv) {
   std::string scene_dir, out_path, rollout_dir;
   int snippet_index = 0, threads = 0;
   bool no_vin = false;
-  viz::ViewerPageOptions page_options{viz::DefaultThreeDir()};
+  viz::ViewerPageOptions page_options;
   ParameterCli parameter_cli;
   app.add_option("--scene", scene_dir, "Scene directory (ASE or MPS layout)");
   app.add_option("--snippet", snippet_index, "Snippet index")->capture_default_str();

@@ -20,35 +20,48 @@
 namespace nbv::store {
 namespace {
 
-// The member's bytes, read only once they are known to lie inside the shard (an index edited to
-// a huge size must not allocate it), and checked against their SHA-256.
-std::string ReadMember(const std::string& path,
-                       const IndexRecord& record,
-                       const std::string& field) {
-  const MemberRange& range = record.members.at(field);
-  const std::string what = record.key + "." + field;
-  const int fd = ::open(path.c_str(), O_RDONLY);
-  if (fd < 0) throw ParseError(path, std::string("cannot open: ") + std::strerror(errno));
-  struct stat status {};
-  if (::fstat(fd, &status) != 0 || range.offset < 0 || range.size < 0 ||
-      range.offset > status.st_size || range.size > status.st_size - range.offset) {
-    ::close(fd);
-    throw ParseError(path,
-                     0,
-                     what,
-                     "bytes " + std::to_string(range.offset) + "+" + std::to_string(range.size) +
-                         " lie outside the shard (truncated shard or edited index)");
+// A shard opened once per sample: its members are read with one pread each.
+class ShardFile {
+ public:
+  explicit ShardFile(const std::string& path) : path_(path), fd_(::open(path.c_str(), O_RDONLY)) {
+    if (fd_ < 0) throw ParseError(path, std::string("cannot open: ") + std::strerror(errno));
+    struct stat status {};
+    if (::fstat(fd_, &status) != 0) {
+      ::close(fd_);
+      throw ParseError(path, std::string("cannot stat: ") + std::strerror(errno));
+    }
+    size_ = status.st_size;
   }
-  std::string bytes(static_cast<size_t>(range.size), '\0');
-  const ssize_t n = ::pread(fd, bytes.data(), bytes.size(), range.offset);
-  ::close(fd);
-  if (n != range.size)
-    throw ParseError(path, 0, what, "short read at offset " + std::to_string(range.offset));
-  if (Sha256Hex(bytes) != range.sha256) {
-    throw ParseError(path, 0, what, "SHA-256 does not match the index (the shard was modified)");
+  ~ShardFile() { ::close(fd_); }
+  ShardFile(const ShardFile&) = delete;
+  ShardFile& operator=(const ShardFile&) = delete;
+
+  // The member's bytes, read only once they are known to lie inside the shard (an index edited to
+  // a huge size must not allocate it), and checked against their SHA-256.
+  std::string ReadMember(const IndexRecord& record, const std::string& field) const {
+    const MemberRange& range = record.members.at(field);
+    const std::string what = record.key + "." + field;
+    if (range.offset < 0 || range.size < 0 || range.offset > size_ ||
+        range.size > size_ - range.offset) {
+      throw ParseError(path_,
+                       0,
+                       what,
+                       "bytes " + std::to_string(range.offset) + "+" + std::to_string(range.size) +
+                           " lie outside the shard (truncated shard or edited index)");
+    }
+    std::string bytes(static_cast<size_t>(range.size), '\0');
+    if (::pread(fd_, bytes.data(), bytes.size(), range.offset) != range.size)
+      throw ParseError(path_, 0, what, "short read at offset " + std::to_string(range.offset));
+    if (Sha256Hex(bytes) != range.sha256)
+      throw ParseError(path_, 0, what, "SHA-256 does not match the index (the shard was modified)");
+    return bytes;
   }
-  return bytes;
-}
+
+ private:
+  std::string path_;
+  int fd_;
+  int64_t size_ = 0;
+};
 
 bool IsSha256Hex(const std::string& text) {
   return text.size() == 64 && std::all_of(text.begin(), text.end(), [](char c) {
@@ -159,9 +172,9 @@ std::vector<size_t> StoreReader::Split(const std::string& split) const {
 LoadedSample StoreReader::Load(size_t position) const {
   LoadedSample sample;
   sample.record = records_.at(position);
-  const std::string shard = directory_ + "/shards/" + sample.record.shard;
+  const ShardFile shard(directory_ + "/shards/" + sample.record.shard);
   for (const auto& entry : sample.record.members)
-    sample.members[entry.first] = ReadMember(shard, sample.record, entry.first);
+    sample.members[entry.first] = shard.ReadMember(sample.record, entry.first);
   return sample;
 }
 

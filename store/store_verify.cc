@@ -73,10 +73,12 @@ void CheckSample(const std::string& shard,
   const auto meta = members.find("meta.json");
   if (meta == members.end()) {
     problems->push_back({shard, key, "missing member " + key + ".meta.json"});
-  } else if (!nlohmann::json::accept(meta->second)) {
+    return;
+  }
+  const nlohmann::json parsed = nlohmann::json::parse(meta->second, nullptr, false);
+  if (parsed.is_discarded() || !parsed.is_object()) {
     problems->push_back({shard, key, "meta.json is not valid JSON"});
   } else {
-    const nlohmann::json parsed = nlohmann::json::parse(meta->second);
     const std::string scene_id = parsed.value("scene_id", "");
     if (!scene_meshes.contains(scene_id) ||
         scene_meshes.at(scene_id) != parsed.value("mesh_sha256", "")) {
@@ -106,8 +108,9 @@ void CheckSplitFiles(const std::string& directory,
       problems->push_back({"", "", file + " is missing"});
       continue;
     }
-    const nlohmann::json& entry = manifest.at("split_files").at(split);
-    if (Sha256Hex(content) != entry.at("sha256").get<std::string>())
+    const nlohmann::json entry = manifest.value("split_files", nlohmann::json::object())
+                                     .value(split, nlohmann::json::object());
+    if (Sha256Hex(content) != entry.value("sha256", ""))
       problems->push_back({"", "", file + " does not match its SHA-256 in the manifest"});
     if (content != listed[split])
       problems->push_back({"", "", file + " does not list the index's " + split + " keys"});
@@ -154,6 +157,7 @@ std::vector<StoreProblem> VerifyStore(const std::string& directory) {
   for (const IndexRecord& record : reader->records()) record_of[record.key] = &record;
   std::set<std::string> seen_keys;
   size_t samples = 0;
+  const nlohmann::json scene_meshes = manifest.value("scene_mesh_sha256", nlohmann::json::object());
   for (const nlohmann::json& shard_entry : manifest.at("shards")) {
     const std::string name =
         fs::path(shard_entry.at("name").get<std::string>()).filename().string();
@@ -201,12 +205,7 @@ std::vector<StoreProblem> VerifyStore(const std::string& directory) {
     for (const auto& [key, fields] : by_key) {
       if (!seen_keys.insert(key).second)
         problems.push_back({name, key, "duplicate key: the sample is in two shards"});
-      CheckSample(name,
-                  key,
-                  fields,
-                  reader->blocks(),
-                  manifest.value("scene_mesh_sha256", nlohmann::json::object()),
-                  &problems);
+      CheckSample(name, key, fields, reader->blocks(), scene_meshes, &problems);
       ++samples;
     }
     if (by_key.size() != shard_entry.value("samples", size_t{0})) {

@@ -84,22 +84,19 @@ json DepthImage(const std::vector<float>& depth, int width, int height, const st
     if (d > 0) lo = std::min(lo, d), hi = std::max(hi, d);
   }
   if (hi <= 0) return json{{"min_m", 0}, {"max_m", 0}, {"png", ""}};
+  // Valid depths map to levels 1..255, so level 0 marks the pixels that are blacked out.
   cv::Mat gray(height, width, CV_8UC1);
   const float span = std::max(hi - lo, 1e-6f);
   for (int v = 0; v < height; ++v) {
     for (int u = 0; u < width; ++u) {
       const float d = depth[static_cast<size_t>(v) * width + u];
       gray.at<uint8_t>(v, u) =
-          d > 0 ? static_cast<uint8_t>(std::lround(255.0f * (d - lo) / span)) : 0;
+          d > 0 ? static_cast<uint8_t>(1 + std::lround(254.0f * (d - lo) / span)) : 0;
     }
   }
   cv::Mat colour;
   cv::applyColorMap(gray, colour, cv::COLORMAP_TURBO);
-  for (int v = 0; v < height; ++v) {
-    for (int u = 0; u < width; ++u) {
-      if (depth[static_cast<size_t>(v) * width + u] <= 0) colour.at<cv::Vec3b>(v, u) = {0, 0, 0};
-    }
-  }
+  colour.setTo(cv::Scalar::all(0), gray == 0);
   std::vector<uint8_t> png;
   if (!cv::imencode(".png", colour, png)) throw ConfigError("viewer data: cannot encode " + what);
   return json{{"min_m", lo},
@@ -213,6 +210,16 @@ std::string UrlPath(const std::string& name) {
   return out;
 }
 
+// Every page of a folder writes the shared scripts: only a change (another build) rewrites them.
+void WriteIfChanged(const std::filesystem::path& path, const std::string& content) {
+  std::error_code error;
+  if (std::filesystem::file_size(path, error) == content.size() && !error &&
+      ReadFile(path.string()) == content) {
+    return;
+  }
+  WriteFileAtomically(path.string(), content);
+}
+
 std::string Replace(std::string text, const std::string& placeholder, const std::string& value) {
   const size_t at = text.find(placeholder);
   NBV_CHECK(at != std::string::npos) << "viewer template lacks " << placeholder;
@@ -318,13 +325,13 @@ void WriteViewerPage(const std::string& html_path,
                    InlineScript(three) + InlineScript(controls) + InlineScript(data_script) +
                        InlineScript(ViewerJs()));
   } else {
-    // Shared by every page in the folder; the same bytes whichever page writes them.
+    // Shared by every page in the folder.
     const std::filesystem::path shared = folder / "nbv_viewer";
     std::filesystem::create_directories(shared);
-    WriteFileAtomically((shared / "three.min.js").string(), three);
-    WriteFileAtomically((shared / "OrbitControls.js").string(), controls);
-    WriteFileAtomically((shared / "viewer.js").string(), ViewerJs());
-    WriteFileAtomically((shared / "viewer.css").string(), ViewerCss());
+    WriteIfChanged(shared / "three.min.js", three);
+    WriteIfChanged(shared / "OrbitControls.js", controls);
+    WriteIfChanged(shared / "viewer.js", ViewerJs());
+    WriteIfChanged(shared / "viewer.css", ViewerCss());
     const std::string data_file = page.stem().string() + ".data.js";
     WriteFileAtomically((folder / data_file).string(), data_script);
     html = Replace(

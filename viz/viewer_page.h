@@ -75,17 +75,18 @@ struct ViewerData {
   std::vector<ViewerEpisode> episodes;  // one per policy, from the same start
 };
 
+// The three.js folder this build found (CMake's NBV_THREE_JS_DIR).
+std::string DefaultThreeDir();
+
 struct ViewerPageOptions {
   // Where libjs-three's build/three.min.js and examples/js/controls/OrbitControls.js are
   // (Debian: /usr/share/javascript/three); copied beside the page, never linked from a network.
-  std::string three_dir;
+  std::string three_dir = DefaultThreeDir();
   // One .html with scripts and data inlined, instead of the page plus nbv_viewer/ and its data.
   bool single_file = false;
 
   bool Check(std::string* error) const;
 };
-// The three.js folder this build found (CMake's NBV_THREE_JS_DIR).
-std::string DefaultThreeDir();
 
 // Writes the page `html_path` (docs/viewer.md): without single_file, the page, its data as
 // <stem>.data.js and the shared scripts in nbv_viewer/ beside it, so that pages in one folder
