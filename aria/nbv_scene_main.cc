@@ -78,6 +78,7 @@ int main(int argc, char** argv) {
   try {
     SceneLoadOptions options;
     if (!mesh.empty()) options.mesh_path = mesh;
+    options.require_points = !*info;
     const AriaScene scene = LoadAriaScene(directory, options);
     const Snippetizer snippetizer(scene, SnippetOptions{});
     if (*info) {

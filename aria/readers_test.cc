@@ -56,6 +56,24 @@ TEST_CASE("Trajectory: MPS columns, extras ignored, empty optional fields absent
   CHECK((pose.T_world_device.RotationMatrix().col(0) + Eigen::Vector3d::UnitZ()).norm() < 1e-12);
 }
 
+TEST_CASE("Trajectory: a gravity that is not about 1 g is refused, naming line and column",
+          "[aria]") {
+  TempDir dir;
+  const std::string header =
+      "tracking_timestamp_us,tx_world_device,ty_world_device,tz_world_device,qx_world_device,"
+      "qy_world_device,qz_world_device,qw_world_device,gravity_x_world,gravity_y_world,"
+      "gravity_z_world\n";
+  WriteText(dir.File("y_up.csv"), header + "0,0,0,0,0,0,0,1,0,-9.81,0\n");
+  CHECK(ReadTrajectoryCsv(dir.File("y_up.csv")).poses[0].gravity_world->y() == -9.81);
+  for (const std::string gravity : {"0,0,0", "0,0,-9810", "0,nan,-9.81"}) {
+    WriteText(dir.File("bad.csv"),
+              header + "0,0,0,0,0,0,0,1,0,0,-9.81\n1000,0,0,0,0,0,0,1," + gravity + "\n");
+    CHECK_THROWS_WITH(
+        ReadTrajectoryCsv(dir.File("bad.csv")),
+        Catch::Contains("bad.csv:3: column 'gravity_x_world'") && Catch::Contains("about 1 g"));
+  }
+}
+
 TEST_CASE("Trajectory: malformed files give file, line and column", "[aria]") {
   TempDir dir;
   WriteText(dir.File("nocol.csv"), "graph_uid,tracking_timestamp_us,tx_world_device\n");

@@ -74,10 +74,14 @@ AriaScene LoadAriaScene(const std::string& directory, const SceneLoadOptions& op
                                      "global_points.csv.gz",
                                      "semidense_points.csv",
                                      "global_points.csv"});
-  if (!points_path)
-    throw ParseError(directory, "no semidense_points.csv.gz or global_points.csv.gz found");
-  scene.points = ReadSemidensePoints(*points_path);
-  if (scene.points.empty()) scene.warnings.push_back(*points_path + " has no points");
+  if (points_path) {
+    scene.points = ReadSemidensePoints(*points_path);
+    if (scene.points.empty()) scene.warnings.push_back(*points_path + " has no points");
+  } else {
+    const std::string missing = "no semidense_points.csv.gz or global_points.csv.gz found";
+    if (options.require_points) throw ParseError(directory, missing);
+    scene.warnings.push_back(missing + ": the scene has no semi-dense points to label");
+  }
 
   const auto observations_path =
       FindFile(folders, {"semidense_observations.csv.gz", "semidense_observations.csv"});

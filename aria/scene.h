@@ -37,6 +37,9 @@ struct AriaScene {
 struct SceneLoadOptions {
   // GT mesh to use instead of looking for scene_ply_<id>.ply in the directory.
   std::optional<std::string> mesh_path;
+  // Without a points file: throw (labeling needs P_t), or load the rest with a warning (what
+  // `nbv_scene info` does: it is for finding out what a directory holds).
+  bool require_points = true;
 };
 
 // The id of the scene in `directory`: the directory's name (`a/3/` and `a/3` both give "3").
@@ -47,7 +50,7 @@ std::string SceneIdOf(const std::string& directory);
 std::map<size_t, std::string> DuplicateSceneIds(const std::vector<std::string>& directories);
 
 // Loads a scene directory. Throws ParseError naming the file (and line, field) on bad input and
-// when no trajectory or points file can be found.
+// when no trajectory or (with options.require_points) no points file can be found.
 AriaScene LoadAriaScene(const std::string& directory, const SceneLoadOptions& options = {});
 
 }  // namespace nbv::aria

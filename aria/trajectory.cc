@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "geometry/rig_frames.h"
 #include "util/csv_reader.h"
 #include "util/errors.h"
 
@@ -81,6 +82,9 @@ Trajectory ReadTrajectoryCsv(const std::string& path) {
     if (rotation.norm() < 1e-6) csv.Fail(quaternion[3], "zero quaternion");
     pose.T_world_device = geometry::Rigid3d(rotation, t);
     pose.gravity_world = OptionalVector(csv, gravity);
+    if (pose.gravity_world && !geometry::IsPlausibleGravity(*pose.gravity_world)) {
+      csv.Fail(gravity[0], "gravity norm outside [4.9, 19.6] m/s^2 (not about 1 g)");
+    }
     pose.linear_velocity_device = OptionalVector(csv, linear_velocity);
     pose.angular_velocity_device = OptionalVector(csv, angular_velocity);
     pose.quality_score = csv.OptionalDouble(quality);

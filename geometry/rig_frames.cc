@@ -2,6 +2,9 @@
 #include "geometry/rig_frames.h"
 
 #include <cmath>
+#include <sstream>
+
+#include "util/errors.h"
 
 namespace nbv::geometry {
 
@@ -12,6 +15,21 @@ Rigid3d RotateYawCw90(const Rigid3d& T_world_frame) {
 Rigid3d UndoRotateYawCw90(const Rigid3d& T_world_frame) {
   return Rigid3d(T_world_frame.RotationMatrix() * RotationZ(-M_PI / 2.0),
                  T_world_frame.translation);
+}
+
+bool IsPlausibleGravity(const Eigen::Vector3d& gravity_world) {
+  const double norm = gravity_world.norm();
+  return norm >= kMinGravityNorm && norm <= kMaxGravityNorm;  // false for NaN too
+}
+
+Eigen::Vector3d UpFromGravity(const Eigen::Vector3d& gravity_world) {
+  if (!IsPlausibleGravity(gravity_world)) {
+    std::ostringstream what;
+    what << "gravity (" << gravity_world.transpose() << ") m/s^2 has a norm outside ["
+         << kMinGravityNorm << ", " << kMaxGravityNorm << "]";
+    throw ConfigError(what.str());
+  }
+  return -gravity_world.normalized();
 }
 
 Rigid3d GravityAlign(const Rigid3d& T_world_frame, const Eigen::Vector3d& up) {

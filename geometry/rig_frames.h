@@ -7,9 +7,18 @@
 
 namespace nbv::geometry {
 
-// World up for every world frame the project reads: ASE and MPS worlds are Z-up, gravity
-// (0, 0, -9.81). Worlds of another up axis (ADT's Y-up) are not read yet.
+// The up axis of ASE and MPS worlds (gravity (0, 0, -9.81)), and of a trajectory without gravity
+// columns. Everything that levels a frame takes the snippet's own up (UpFromGravity), so that a
+// world of another up axis (ADT's Y-up) labels as the same world rotated to Z-up.
 inline const Eigen::Vector3d kWorldUp(0.0, 0.0, 1.0);
+
+// Gravity vectors outside [0.5 g, 2 g] are refused as corrupt (a zero, NaN or mis-scaled gravity
+// column): a device at rest or walking measures 1 g in the world frame.
+inline constexpr double kMinGravityNorm = 4.9;
+inline constexpr double kMaxGravityNorm = 19.6;
+bool IsPlausibleGravity(const Eigen::Vector3d& gravity_world);
+// World up, -gravity normalised. Throws ConfigError for an implausible gravity.
+Eigen::Vector3d UpFromGravity(const Eigen::Vector3d& gravity_world);
 
 // Coordinates beyond this (m) are refused as corrupt by every reader (points, mesh vertices): no
 // indoor capture spans 10 km, and a stray 1e30 would silently dominate bounds and crops.
@@ -27,8 +36,8 @@ Rigid3d UndoRotateYawCw90(const Rigid3d& T_world_frame);
 
 // Gravity alignment of a LUF pose (original `_gravity_align_pose`): keep the translation and the
 // heading, remove pitch and roll. The forward axis (+Z column) is projected onto the horizontal
-// plane, then x = up x z and y = z x x, so the result's +Y is world up. If the forward axis is
-// vertical, the heading comes from left x up, and as a last resort from world +X.
-Rigid3d GravityAlign(const Rigid3d& T_world_frame, const Eigen::Vector3d& up = kWorldUp);
+// plane, then x = up x z and y = z x x, so the result's +Y is `up` (a unit vector). If the forward
+// axis is vertical, the heading comes from left x up, and as a last resort from world +X.
+Rigid3d GravityAlign(const Rigid3d& T_world_frame, const Eigen::Vector3d& up);
 
 }  // namespace nbv::geometry

@@ -46,10 +46,10 @@ Vector3d ScaleIntoCaps(const Vector3d& direction, const CandidateOptions& option
   return Vector3d(horizontal * std::sin(azimuth), y, horizontal * std::cos(azimuth));
 }
 
-// Roll-free LUF orientation with +Z along `forward` and +Y towards world up (eqs. 14-15).
-Eigen::Matrix3d LookAlong(const Vector3d& forward) {
+// Roll-free LUF orientation with +Z along `forward` and +Y towards `up` (eqs. 14-15).
+Eigen::Matrix3d LookAlong(const Vector3d& forward, const Vector3d& up) {
   const Vector3d z = forward.normalized();
-  Vector3d y = geometry::kWorldUp - geometry::kWorldUp.dot(z) * z;
+  Vector3d y = up - up.dot(z) * z;
   if (y.norm() < 1e-9)
     y = Vector3d::UnitX() - Vector3d::UnitX().dot(z) * z;  // looking straight up or down
   y.normalize();
@@ -154,6 +154,7 @@ Rigid3d LufToRdf(const Rigid3d& T_world_luf) {
 }
 
 CandidateSet GenerateCandidates(const Rigid3d& T_world_last_rig,
+                                const Vector3d& world_up,
                                 const Eigen::AlignedBox3d& occupancy_bounds,
                                 const std::string& scene_id,
                                 int snippet_index,
@@ -165,7 +166,7 @@ CandidateSet GenerateCandidates(const Rigid3d& T_world_last_rig,
   // The rig-basis correction is applied here, once (appendix XVI-A).
   result.T_world_reference = geometry::RotateYawCw90(T_world_last_rig);
   result.T_world_sampling = options.align_to_gravity
-                                ? geometry::GravityAlign(result.T_world_reference)
+                                ? geometry::GravityAlign(result.T_world_reference, world_up)
                                 : result.T_world_reference;
   const Vector3d reference = result.T_world_reference.translation;
 
@@ -218,7 +219,7 @@ CandidateSet GenerateCandidates(const Rigid3d& T_world_last_rig,
             .toRotationMatrix();
     Candidate candidate;
     candidate.shell_index = i;
-    candidate.T_world_cam = LufToRdf(Rigid3d(LookAlong(forward) * delta, centre));
+    candidate.T_world_cam = LufToRdf(Rigid3d(LookAlong(forward, world_up) * delta, centre));
     for (const auto& rule : rules) {
       if (!rule->Accept(centre, reference)) {
         candidate.rejection = rule->reason();
@@ -241,8 +242,10 @@ CandidateSet GenerateSnippetCandidates(const aria::Snippet& snippet,
                                        const geometry::MeshRaycaster& raycaster,
                                        const CandidateOptions& options) {
   if (snippet.T_world_rig.empty()) throw ConfigError("snippet has no frames");
+  const Vector3d world_up = geometry::UpFromGravity(snippet.gravity_world);
   if (snippet.episode_step == 0) {
     return GenerateCandidates(snippet.last_T_world_rig(),
+                              world_up,
                               snippet.occupancy_bounds,
                               snippet.scene_id,
                               snippet.index,
@@ -260,6 +263,7 @@ CandidateSet GenerateSnippetCandidates(const aria::Snippet& snippet,
   CandidateOptions step_options = options;
   step_options.seed = DeriveSeed(options.seed, static_cast<uint64_t>(snippet.episode_step + 1));
   return GenerateCandidates(snippet.last_T_world_rig(),
+                            world_up,
                             snippet.occupancy_bounds,
                             snippet.scene_id,
                             snippet.episode_start,

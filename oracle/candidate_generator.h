@@ -81,9 +81,11 @@ struct CandidateSet {
   int count(RejectionReason reason) const;
 };
 
-// Draws the shell around the snippet's last rig pose and prunes it. `raycaster` serves the mesh
+// Draws the shell around the snippet's last rig pose and prunes it. `world_up` (a unit vector,
+// UpFromGravity) levels the sampling frame and the candidates' roll; `raycaster` serves the mesh
 // rules; `occupancy_bounds` the free-space rule. Deterministic for given inputs and options.
 CandidateSet GenerateCandidates(const geometry::Rigid3d& T_world_last_rig,
+                                const Eigen::Vector3d& world_up,
                                 const Eigen::AlignedBox3d& occupancy_bounds,
                                 const std::string& scene_id,
                                 int snippet_index,
@@ -91,11 +93,11 @@ CandidateSet GenerateCandidates(const geometry::Rigid3d& T_world_last_rig,
                                 const CandidateOptions& options);
 
 // The candidates of a snippet: GenerateCandidates around its last rig pose within its occupancy
-// bounds. For a closed-loop episode state (episode_step = k >= 1) they are the candidates of step
-// k + 1 of the episode from snippet episode_start: drawn as for that snippet, with the seed
-// DeriveSeed(seed, k + 1), so that step 1 offers the start snippet's own (labeled) shell and every
-// later step a shell of its own. Throws ConfigError for a snippet without frames or with episode
-// fields that do not match its index.
+// bounds, levelled against its gravity. For a closed-loop episode state (episode_step = k >= 1)
+// they are the candidates of step k + 1 of the episode from snippet episode_start: drawn as for
+// that snippet, with the seed DeriveSeed(seed, k + 1), so that step 1 offers the start snippet's
+// own (labeled) shell and every later step a shell of its own. Throws ConfigError for a snippet
+// without frames or with episode fields that do not match its index.
 CandidateSet GenerateSnippetCandidates(const aria::Snippet& snippet,
                                        const geometry::MeshRaycaster& raycaster,
                                        const CandidateOptions& options);

@@ -63,5 +63,47 @@ TEST_CASE("OracleLabeler: bad snippets are reported, not thrown", "[oracle]") {
   CHECK_FALSE(labeler.Label(outside).valid);
 }
 
+TEST_CASE("OracleLabeler: a Y-up world labels as the same world Z-up", "[oracle]") {
+  // The scene turned so that its up is +Y (z -> y, y -> -z: exact in floating point), gravity
+  // included. Candidates are levelled against the snippet's gravity, so they turn with the world
+  // and every label stays the same.
+  Eigen::Matrix3d z_to_y;
+  z_to_y << 1, 0, 0, 0, 0, 1, 0, -1, 0;
+  const aria::AriaScene scene = aria::LoadAriaScene(testing::SmallSyntheticScene());
+  const geometry::TriangleMesh mesh = geometry::ReadPly(*scene.mesh_path);
+  aria::AriaScene turned = scene;
+  for (aria::TrajectoryPose& pose : turned.trajectory.poses) {
+    pose.T_world_device = geometry::Rigid3d(z_to_y * pose.T_world_device.RotationMatrix(),
+                                            z_to_y * pose.T_world_device.translation);
+    pose.gravity_world = z_to_y * pose.gravity_world.value_or(Eigen::Vector3d(0, 0, -9.81));
+  }
+  for (aria::SemidensePoint& point : turned.points) point.p_world = z_to_y * point.p_world;
+  geometry::TriangleMesh turned_mesh = mesh;
+  for (Eigen::Vector3f& v : turned_mesh.vertices) v = z_to_y.cast<float>() * v;
+
+  const OracleLabeler labeler(mesh, scene.cameras[0], OracleOptions{});
+  const OracleLabeler turned_labeler(turned_mesh, scene.cameras[0], OracleOptions{});
+  const aria::Snippet snippet = aria::Snippetizer(scene, aria::SnippetOptions{}).Make(1);
+  const aria::Snippet turned_snippet = aria::Snippetizer(turned, aria::SnippetOptions{}).Make(1);
+  REQUIRE((turned_snippet.gravity_world - Eigen::Vector3d(0, -9.81, 0)).norm() < 1e-12);
+  const SnippetLabels a = labeler.Label(snippet);
+  const SnippetLabels b = turned_labeler.Label(turned_snippet);
+  REQUIRE(a.valid);
+  REQUIRE(b.valid);
+  CHECK(a.candidate_set.kept == b.candidate_set.kept);
+  REQUIRE(a.candidates.size() == b.candidates.size());
+  for (size_t i = 0; i < a.candidate_set.shell.size(); ++i) {
+    const geometry::Rigid3d& pose = a.candidate_set.shell[i].T_world_cam;
+    const geometry::Rigid3d& turned_pose = b.candidate_set.shell[i].T_world_cam;
+    CHECK((z_to_y * pose.RotationMatrix() - turned_pose.RotationMatrix()).norm() < 1e-9);
+    CHECK((z_to_y * pose.translation - turned_pose.translation).norm() < 1e-9);
+    CHECK(a.candidate_set.shell[i].rejection == b.candidate_set.shell[i].rejection);
+  }
+  CHECK(b.before.chamfer() == Approx(a.before.chamfer()).epsilon(1e-6));
+  for (size_t i = 0; i < a.candidates.size(); ++i) {
+    CHECK(b.candidates[i].rri == Approx(a.candidates[i].rri).epsilon(1e-5).margin(1e-7));
+  }
+}
+
 }  // namespace
 }  // namespace nbv::oracle

@@ -72,6 +72,26 @@ TEST_CASE("nbv_scene info: short scene and missing observations are reported", "
   CHECK(warnings.find("semidense_observations") != std::string::npos);
 }
 
+TEST_CASE("nbv_scene info: a scene without a points file is summarised with a warning", "[cli]") {
+  TempDir dir;
+  testing::FixtureOptions options;
+  options.with_observations = false;
+  testing::WriteAseFixture(dir.File("nopoints"), options);
+  std::filesystem::remove(dir.File("nopoints/semidense_points.csv.gz"));
+  const nlohmann::json info = Info(dir.File("nopoints"));
+  CHECK(info["trajectory_rows"] == 45);
+  CHECK(info["points"] == 0);
+  CHECK(info["mesh"]["faces"] == 12);
+  CHECK(info["warnings"].dump().find("no semidense_points.csv.gz") != std::string::npos);
+  // Commands that need P_t still refuse, naming the directory.
+  std::string output;
+  CHECK(RunCommand(testing::BinDir() + "/nbv_scene snippet " + dir.File("nopoints") +
+                       " --index 0 --out " + dir.File("p.ply"),
+                   &output) == 1);
+  CHECK(output.find("nopoints: no semidense_points.csv.gz") != std::string::npos);
+  CHECK_FALSE(std::filesystem::exists(dir.File("p.ply")));
+}
+
 TEST_CASE("nbv_scene snippet: writes P_t as a PLY point cloud", "[cli]") {
   TempDir dir;
   testing::WriteAseFixture(dir.File("5"));

@@ -40,9 +40,10 @@ bool FeatureOptions::Check(std::string* error) const {
   return check.ok();
 }
 
-geometry::Rigid3d VoxelFrame(const geometry::Rigid3d& T_world_last_rig) {
+geometry::Rigid3d VoxelFrame(const geometry::Rigid3d& T_world_last_rig,
+                             const Eigen::Vector3d& world_up) {
   const Eigen::Matrix3d luf =
-      geometry::GravityAlign(geometry::RotateYawCw90(T_world_last_rig)).RotationMatrix();
+      geometry::GravityAlign(geometry::RotateYawCw90(T_world_last_rig), world_up).RotationMatrix();
   Eigen::Matrix3d voxel;
   voxel.col(0) = luf.col(0);   // left
   voxel.col(1) = luf.col(2);   // forward
@@ -108,7 +109,8 @@ SceneField ComputeSceneField(const aria::Snippet& snippet, const FeatureOptions&
   SceneField field;
   field.size = options.grid_size;
   field.half_extent_m = options.half_extent_m;
-  field.T_world_voxel = VoxelFrame(snippet.last_T_world_rig());
+  field.T_world_voxel =
+      VoxelFrame(snippet.last_T_world_rig(), geometry::UpFromGravity(snippet.gravity_world));
   const int n = field.size;
   const size_t cells = static_cast<size_t>(n) * n * n;
   field.channels.assign(kNumSceneChannels * cells, 0.0f);

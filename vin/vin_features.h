@@ -47,9 +47,11 @@ enum SceneChannel {
   kNumSceneChannels = 6,
 };
 
-// Voxel frame: the last rig pose after RotateYawCw90, gravity-aligned, with axes relabelled so that
-// x is left, y forward and z down; the cube [-2,2] x [0,4] x [-2,2] lies ahead of the wearer.
-geometry::Rigid3d VoxelFrame(const geometry::Rigid3d& T_world_last_rig);
+// Voxel frame: the last rig pose after RotateYawCw90, levelled against `world_up` (UpFromGravity),
+// with axes relabelled so that x is left, y forward and z down; the cube [-2,2] x [0,4] x [-2,2]
+// lies ahead of the wearer.
+geometry::Rigid3d VoxelFrame(const geometry::Rigid3d& T_world_last_rig,
+                             const Eigen::Vector3d& world_up);
 
 struct SceneField {
   geometry::Rigid3d T_world_voxel;

@@ -4,6 +4,7 @@
 #include <catch2/catch.hpp>
 #include <filesystem>
 #include <fstream>
+#include <random>
 
 #include "geometry/rig_frames.h"
 #include "tests/support/temp_dir.h"
@@ -40,7 +41,7 @@ aria::Snippet TwoPointSnippet() {
 }
 
 TEST_CASE("VIN features: the voxel frame is left / forward / down at the last rig pose", "[vin]") {
-  const Eigen::Matrix3d R = VoxelFrame(Device()).RotationMatrix();
+  const Eigen::Matrix3d R = VoxelFrame(Device(), geometry::kWorldUp).RotationMatrix();
   CHECK((R.col(0) - (-Vector3d::UnitX())).norm() < 1e-9);  // left
   CHECK((R.col(1) - Vector3d::UnitY()).norm() < 1e-9);     // forward
   CHECK((R.col(2) - (-Vector3d::UnitZ())).norm() < 1e-9);  // down
@@ -183,7 +184,8 @@ TEST_CASE("VIN features: an external scene field in the .npy contract replaces t
                     Catch::Contains("000000_field.npy") && Catch::Contains("shape"));
 }
 
-TEST_CASE("VIN features: identical for 1 and 2 threads", "[vin]") {
+// 500 points ahead of the device and 9 candidates beside it.
+aria::Snippet DenseSnippet() {
   aria::Snippet snippet = TwoPointSnippet();
   for (int i = 0; i < 500; ++i) {
     snippet.points_world.push_back(
@@ -192,10 +194,20 @@ TEST_CASE("VIN features: identical for 1 and 2 threads", "[vin]") {
     snippet.inv_dist_std.push_back(0.001f * (i % 11));
     snippet.dist_std.push_back(0.01f);
   }
+  return snippet;
+}
+
+std::vector<geometry::Rigid3d> NineCandidates() {
   std::vector<geometry::Rigid3d> cams;
   for (int c = 0; c < 9; ++c)
     cams.push_back(
         geometry::Rigid3d(Device().RotationMatrix(), Vector3d(0.1 * c - 0.4, 0.2, -0.1)));
+  return cams;
+}
+
+TEST_CASE("VIN features: identical for 1 and 2 threads", "[vin]") {
+  const aria::Snippet snippet = DenseSnippet();
+  const std::vector<geometry::Rigid3d> cams = NineCandidates();
   const geometry::CameraModel camera = geometry::CameraModel::Pinhole(50, 50, 59.5, 59.5, 120, 120);
   FeatureOptions one, two;
   one.num_threads = 1;
@@ -209,6 +221,48 @@ TEST_CASE("VIN features: identical for 1 and 2 threads", "[vin]") {
   CHECK(a.voxel_stats == b.voxel_stats);
   CHECK(a.semidense_stats[4][2] >
         0.0f);  // some points are visible, so the comparison is not vacuous
+}
+
+TEST_CASE("VIN features: a Y-up world gives the features of the same world Z-up", "[vin]") {
+  Eigen::Matrix3d z_to_y;  // z -> y, y -> -z: exact in floating point
+  z_to_y << 1, 0, 0, 0, 0, 1, 0, -1, 0;
+  auto turn = [&](const geometry::Rigid3d& T) {
+    return geometry::Rigid3d(z_to_y * T.RotationMatrix(), z_to_y * T.translation);
+  };
+  // Points off the voxel grid (DenseSnippet's lie on voxel faces, where the last bit of the
+  // levelled frame decides the voxel).
+  aria::Snippet snippet = TwoPointSnippet();
+  snippet.points_world.clear();  // its two points lie on voxel faces too
+  snippet.num_observations.clear();
+  snippet.inv_dist_std.clear();
+  snippet.dist_std.clear();
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> unit(0.0f, 1.0f);
+  for (int i = 0; i < 500; ++i) {
+    snippet.points_world.emplace_back(
+        3 * unit(rng) - 1.5f, 0.5f + 3 * unit(rng), 2 * unit(rng) - 1);
+    snippet.num_observations.push_back(1 + i % 9);
+    snippet.inv_dist_std.push_back(0.001f * (i % 11));
+    snippet.dist_std.push_back(0.01f);
+  }
+  aria::Snippet turned = snippet;
+  turned.gravity_world = Vector3d(0, -9.81, 0);
+  for (geometry::Rigid3d& T : turned.T_world_rig) T = turn(T);
+  for (Vector3f& p : turned.points_world) p = z_to_y.cast<float>() * p;
+  std::vector<geometry::Rigid3d> cams = NineCandidates(), turned_cams;
+  for (const geometry::Rigid3d& T : cams) turned_cams.push_back(turn(T));
+  const geometry::CameraModel camera = geometry::CameraModel::Pinhole(50, 50, 59.5, 59.5, 120, 120);
+  const SnippetFeatures a = ComputeSnippetFeatures(snippet, cams, camera, FeatureOptions{});
+  const SnippetFeatures b = ComputeSnippetFeatures(turned, turned_cams, camera, FeatureOptions{});
+  CHECK((z_to_y * a.field.T_world_voxel.RotationMatrix() - b.field.T_world_voxel.RotationMatrix())
+            .norm() < 1e-12);
+  CHECK(a.field.channels == b.field.channels);
+  CHECK(a.semidense_stats == b.semidense_stats);
+  CHECK(a.voxel_stats == b.voxel_stats);
+  // Levelled against +Z instead, the turned world's features differ: the check above is not
+  // vacuous.
+  turned.gravity_world = Vector3d(0, 0, -9.81);
+  CHECK(ComputeSceneField(turned, FeatureOptions{}).channels != a.field.channels);
 }
 
 }  // namespace
