@@ -13,11 +13,12 @@ nbv_add_library(component_runtime
 target_link_libraries(nbv_component_runtime PRIVATE CLI11::CLI11)
 nbv_add_library(messages SOURCES conversions.cc DEPS nbv_component_runtime nbv_oracle)
 nbv_add_library(components
-  SOURCES candidate_generator_node.cc mesh_oracle_node.cc sensor_replay_node.cc store_writer_node.cc
+  SOURCES candidate_generator_node.cc dataset_source.cc mesh_oracle_node.cc sensor_replay_node.cc
+          store_replay_node.cc store_writer_node.cc
   DEPS nbv_messages nbv_dataset)
 nbv_add_library(components_vin SOURCES vin_scorer_node.cc DEPS nbv_messages nbv_vin_net)
 
-foreach(component sensor_replay candidate_generator mesh_oracle store_writer)
+foreach(component sensor_replay candidate_generator mesh_oracle store_writer store_replay)
   nbv_add_executable(${component} SOURCES ${component}_main.cc DEPS nbv_components)
 endforeach()
 nbv_add_library(components_planner SOURCES view_executor_node.cc DEPS nbv_messages nbv_planner)

@@ -8,19 +8,11 @@
 
 namespace nbv::components {
 void PoseTo7(const geometry::Rigid3d& pose, double* out) {
-  const Eigen::Quaterniond& q = pose.rotation;
-  const double values[kPoseSize] = {
-      q.w(), q.x(), q.y(), q.z(), pose.translation.x(), pose.translation.y(), pose.translation.z()};
-  std::copy(values, values + kPoseSize, out);
+  const std::array<double, kPoseSize> values = pose.ToQt();
+  std::copy(values.begin(), values.end(), out);
 }
 
-// Assigns the members directly: the constructor would renormalise and change the last bits.
-geometry::Rigid3d PoseFrom7(const double* in) {
-  geometry::Rigid3d pose;
-  pose.rotation = Eigen::Quaterniond(in[0], in[1], in[2], in[3]);
-  pose.translation = Eigen::Vector3d(in[4], in[5], in[6]);
-  return pose;
-}
+geometry::Rigid3d PoseFrom7(const double* in) { return geometry::Rigid3d::FromQt(in); }
 
 namespace {
 
@@ -198,11 +190,17 @@ oracle::CandidateSet FromMessage(const nbv_msg_CandidateSet& m) {
   oracle::CandidateSet set;
   set.T_world_reference = PoseFrom7(m.T_world_reference);
   set.T_world_sampling = PoseFrom7(m.T_world_sampling);
+  if (m.shell_T_world_cam._length != kPoseSize * static_cast<uint64_t>(m.shell_rejection._length)) {
+    throw ConfigError(std::string(m.scene_id) + "/" + std::to_string(m.snippet_id) +
+                      ": candidate set with " + std::to_string(m.shell_rejection._length) +
+                      " rejections and " + std::to_string(m.shell_T_world_cam._length) +
+                      " pose values (7 per draw)");
+  }
   for (uint32_t i = 0; i < m.shell_rejection._length; ++i) {
     oracle::Candidate candidate;
     candidate.shell_index = static_cast<int>(i);
     candidate.T_world_cam = PoseFrom7(m.shell_T_world_cam._buffer + kPoseSize * i);
-    candidate.rejection = static_cast<oracle::RejectionReason>(m.shell_rejection._buffer[i]);
+    candidate.rejection = oracle::RejectionReasonFromCode(m.shell_rejection._buffer[i]);
     set.shell.push_back(candidate);
   }
   const std::vector<int32_t> kept = Values(m.kept);

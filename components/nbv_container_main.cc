@@ -5,6 +5,7 @@
 #include "components/candidate_generator_node.h"
 #include "components/mesh_oracle_node.h"
 #include "components/sensor_replay_node.h"
+#include "components/store_replay_node.h"
 #include "components/store_writer_node.h"
 #include "components/vin_scorer_node.h"
 
@@ -16,5 +17,6 @@ int main(int argc, char** argv) {
                            CandidateGeneratorComponent(),
                            MeshOracleComponent(),
                            StoreWriterComponent(),
+                           StoreReplayComponent(),
                            VinScorerComponent()});
 }

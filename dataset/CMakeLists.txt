@@ -4,3 +4,7 @@
 nbv_add_library(dataset
   SOURCES labeled_sample.cc train_bins.cc
   DEPS nbv_oracle nbv_vin nbv_store nlohmann_json::nlohmann_json)
+
+nbv_add_test(nbv_dataset_test
+  SOURCES labeled_sample_test.cc
+  DEPS nbv_dataset nbv_synthetic_scene)

@@ -1,9 +1,11 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "dataset/labeled_sample.h"
 
+#include <cmath>
 #include <cstdio>
 #include <nlohmann/json.hpp>
 
+#include "geometry/rig_frames.h"
 #include "oracle/labels_json.h"
 #include "util/errors.h"
 #include "util/npy.h"
@@ -26,13 +28,27 @@ store::Sample MakeSample(const aria::Snippet& snippet,
     const std::array<double, 12> m = pose.ToRowMajor3x4();
     put(field, NpyBytes<double>({3, 4}, std::vector<double>(m.begin(), m.end())));
   };
+  auto put_qt = [&](const std::string& field, const std::vector<geometry::Rigid3d>& poses) {
+    std::vector<double> values;
+    for (const geometry::Rigid3d& pose : poses) {
+      const std::array<double, 7> qt = pose.ToQt();
+      values.insert(values.end(), qt.begin(), qt.end());
+    }
+    put(field, NpyBytes<double>({static_cast<int64_t>(poses.size()), 7}, values));
+  };
 
   const int64_t n = static_cast<int64_t>(snippet.num_points());
+  if (snippet.point_uids.size() != snippet.num_points()) {
+    throw ConfigError("snippet " + snippet.scene_id + "/" + std::to_string(snippet.index) + ": " +
+                      std::to_string(snippet.point_uids.size()) + " point uids for " +
+                      std::to_string(n) + " points");
+  }
   std::vector<float> xyz;
   xyz.reserve(3 * n);
   for (const Eigen::Vector3f& p : snippet.points_world)
     xyz.insert(xyz.end(), {p.x(), p.y(), p.z()});
   put("points_world", NpyBytes<float>({n, 3}, xyz));
+  put("points_uid", NpyBytes<uint64_t>({n}, snippet.point_uids));
   put("points_inv_dist_std", NpyBytes<float>({n}, snippet.inv_dist_std));
   put("points_dist_std", NpyBytes<float>({n}, snippet.dist_std));
   put("points_num_obs", NpyBytes<int32_t>({n}, snippet.num_observations));
@@ -45,6 +61,7 @@ store::Sample MakeSample(const aria::Snippet& snippet,
     rig.insert(rig.end(), m.begin(), m.end());
   }
   put("frames_T_world_rig", NpyBytes<double>({frames, 3, 4}, rig));
+  put_qt("frames_T_world_rig_qt", snippet.T_world_rig);
   put("gravity_world",
       NpyBytes<double>(
           {3},
@@ -58,7 +75,17 @@ store::Sample MakeSample(const aria::Snippet& snippet,
               ? std::vector<double>(6, 0.0)
               : std::vector<double>{
                     b.min().x(), b.min().y(), b.min().z(), b.max().x(), b.max().y(), b.max().z()}));
-  put_pose("T_world_reference", labels.candidate_set.T_world_reference);
+  const oracle::CandidateSet& set = labels.candidate_set;
+  put_pose("T_world_reference", set.T_world_reference);
+  put_qt("reference_qt", {set.T_world_reference, set.T_world_sampling});
+  std::vector<geometry::Rigid3d> shell_poses;
+  std::vector<uint8_t> rejections;
+  for (const oracle::Candidate& draw : set.shell) {
+    shell_poses.push_back(draw.T_world_cam);
+    rejections.push_back(static_cast<uint8_t>(draw.rejection));
+  }
+  put_qt("shell_T_world_cam_qt", shell_poses);
+  put("shell_rejection", NpyBytes<uint8_t>({static_cast<int64_t>(rejections.size())}, rejections));
 
   const int64_t count = static_cast<int64_t>(labels.candidates.size());
   std::vector<double> poses, rri, chamfer, accuracy, completeness;
@@ -128,6 +155,189 @@ store::Sample MakeSample(const aria::Snippet& snippet,
   }
   sample.members[sample.key + ".meta.json"] = meta.dump() + "\n";
   return sample;
+}
+
+namespace {
+
+// The poses of a `[K, 7]` qt member, K checked against `expected` (-1: any).
+std::vector<geometry::Rigid3d> ReadQt(const store::LoadedSample& sample,
+                                      const std::string& field,
+                                      int64_t expected) {
+  const NpyArray array = sample.Array(field);
+  const std::string where = sample.record.shard + ":" + sample.record.key;
+  if (array.shape.size() != 2 || array.shape[1] != 7 ||
+      (expected >= 0 && array.shape[0] != expected)) {
+    throw ParseError(where,
+                     0,
+                     field,
+                     "expected shape [" + (expected >= 0 ? std::to_string(expected) : "K") +
+                         ", 7] (qw qx qy qz tx ty tz)");
+  }
+  const std::vector<double> values = NpyValues<double>(array, where + "." + field + ".npy");
+  std::vector<geometry::Rigid3d> poses;
+  for (size_t i = 0; i < values.size(); i += 7) {
+    for (size_t k = i; k < i + 7; ++k) {
+      if (!std::isfinite(values[k])) throw ParseError(where, 0, field, "non-finite pose");
+    }
+    const double norm = std::sqrt(values[i] * values[i] + values[i + 1] * values[i + 1] +
+                                  values[i + 2] * values[i + 2] + values[i + 3] * values[i + 3]);
+    if (std::abs(norm - 1.0) > 1e-6) throw ParseError(where, 0, field, "not a unit quaternion");
+    poses.push_back(geometry::Rigid3d::FromQt(values.data() + i));
+  }
+  return poses;
+}
+
+oracle::ChamferTerms TermsFrom(const nlohmann::json& terms) {
+  return {terms.at("accuracy").get<double>(),
+          terms.at("completeness").get<double>(),
+          terms.at("num_points").get<int64_t>()};
+}
+
+geometry::CameraModel CameraFrom(const nlohmann::json& camera) {
+  const std::vector<double> p = camera.at("params").get<std::vector<double>>();
+  const int width = camera.at("width").get<int>(), height = camera.at("height").get<int>();
+  const geometry::CameraModelType type =
+      geometry::CameraModelTypeFromString(camera.at("model").get<std::string>());
+  if (type == geometry::CameraModelType::kPinhole) {
+    if (p.size() != 4) throw ConfigError("a pinhole camera has 4 params");
+    return geometry::CameraModel::Pinhole(p[0], p[1], p[2], p[3], width, height);
+  }
+  std::array<double, geometry::CameraModel::kFisheye624NumParams> params{};
+  if (p.size() != params.size()) throw ConfigError("a Fisheye624 camera has 15 params");
+  std::copy(p.begin(), p.end(), params.begin());
+  return geometry::CameraModel::Fisheye624(params,
+                                           width,
+                                           height,
+                                           camera.at("valid_radius_px").get<double>(),
+                                           camera.at("max_solid_angle_rad").get<double>());
+}
+
+}  // namespace
+
+LabeledSnippet ReadLabeledSample(const store::LoadedSample& sample) {
+  const std::string where = sample.record.shard + ":" + sample.record.key;
+  LabeledSnippet out;
+  aria::Snippet& snippet = out.snippet;
+  oracle::SnippetLabels& labels = out.labels;
+
+  const std::vector<float> xyz = sample.Values<float>("points_world");
+  snippet.point_uids = sample.Values<uint64_t>("points_uid");
+  snippet.inv_dist_std = sample.Values<float>("points_inv_dist_std");
+  snippet.dist_std = sample.Values<float>("points_dist_std");
+  snippet.num_observations = sample.Values<int32_t>("points_num_obs");
+  const size_t n = snippet.point_uids.size();
+  if (xyz.size() != 3 * n || snippet.inv_dist_std.size() != n || snippet.dist_std.size() != n ||
+      snippet.num_observations.size() != n) {
+    throw ParseError(where, 0, "points_*", "point arrays of different lengths");
+  }
+  for (size_t i = 0; i < xyz.size(); i += 3) {
+    if (!std::isfinite(xyz[i]) || !std::isfinite(xyz[i + 1]) || !std::isfinite(xyz[i + 2]))
+      throw ParseError(where, 0, "points_world", "non-finite point");
+    snippet.points_world.emplace_back(xyz[i], xyz[i + 1], xyz[i + 2]);
+  }
+  snippet.timestamps_us = sample.Values<int64_t>("frames_timestamp_us");
+  snippet.T_world_rig =
+      ReadQt(sample, "frames_T_world_rig_qt", static_cast<int64_t>(snippet.timestamps_us.size()));
+  if (snippet.T_world_rig.empty()) throw ParseError(where, 0, "frames_T_world_rig_qt", "no frames");
+  const std::vector<double> gravity = sample.Values<double>("gravity_world");
+  const std::vector<double> bounds = sample.Values<double>("occupancy_bounds");
+  if (gravity.size() != 3 || bounds.size() != 6)
+    throw ParseError(where, 0, "gravity_world, occupancy_bounds", "expected 3 and 6 values");
+  snippet.gravity_world = Eigen::Vector3d(gravity[0], gravity[1], gravity[2]);
+  if (!geometry::IsPlausibleGravity(snippet.gravity_world))
+    throw ParseError(where, 0, "gravity_world", "norm outside [4.9, 19.6] m/s^2");
+  if (n > 0) {  // MakeSample writes zeros for the empty box of an empty P_t
+    snippet.occupancy_bounds =
+        Eigen::AlignedBox3d(Eigen::Vector3d(bounds[0], bounds[1], bounds[2]),
+                            Eigen::Vector3d(bounds[3], bounds[4], bounds[5]));
+  }
+
+  nlohmann::json meta;
+  try {
+    meta = nlohmann::json::parse(sample.Meta());
+    snippet.scene_id = meta.at("scene_id").get<std::string>();
+    snippet.index = meta.at("snippet_id").get<int>();
+    if (snippet.scene_id != sample.record.scene_id || snippet.index != sample.record.snippet_id)
+      throw ConfigError("ids differ from the index's");
+    if (snippet.index >= aria::kEpisodeIndexStride) {
+      snippet.episode_step = snippet.index / aria::kEpisodeIndexStride;
+      snippet.episode_start = snippet.index % aria::kEpisodeIndexStride;
+    }
+    labels.scene_id = snippet.scene_id;
+    labels.snippet_index = snippet.index;
+    labels.mesh_sha256 = meta.at("mesh_sha256").get<std::string>();
+    labels.valid = meta.at("valid").get<bool>();
+    labels.reason = oracle::LabelStatusNames().Parse(meta.at("reason").get<std::string>());
+    labels.num_semidense_points = meta.at("num_semidense_points").get<int>();
+    out.camera = CameraFrom(meta.at("camera"));
+    if (labels.valid) {
+      labels.crop_faces = meta.at("crop_faces").get<int>();
+      const auto low = meta.at("scoring_box").at("min").get<std::array<double, 3>>();
+      const auto high = meta.at("scoring_box").at("max").get<std::array<double, 3>>();
+      labels.scoring_box = Eigen::AlignedBox3d(Eigen::Vector3d(low[0], low[1], low[2]),
+                                               Eigen::Vector3d(high[0], high[1], high[2]));
+      labels.before = TermsFrom(meta.at("before"));
+    }
+  } catch (const nlohmann::json::exception& error) {
+    throw ParseError(where, 0, "meta.json", error.what());
+  } catch (const ConfigError& error) {
+    throw ParseError(where, 0, "meta.json", error.what());
+  }
+
+  oracle::CandidateSet& set = labels.candidate_set;
+  const std::vector<geometry::Rigid3d> reference = ReadQt(sample, "reference_qt", 2);
+  set.T_world_reference = reference[0];
+  set.T_world_sampling = reference[1];
+  const std::vector<uint8_t> rejections = sample.Values<uint8_t>("shell_rejection");
+  const std::vector<geometry::Rigid3d> shell =
+      ReadQt(sample, "shell_T_world_cam_qt", static_cast<int64_t>(rejections.size()));
+  for (size_t i = 0; i < shell.size(); ++i) {
+    oracle::Candidate draw;
+    draw.shell_index = static_cast<int>(i);
+    draw.T_world_cam = shell[i];
+    try {
+      draw.rejection = oracle::RejectionReasonFromCode(rejections[i]);
+    } catch (const ConfigError& error) {
+      throw ParseError(where, 0, "shell_rejection", error.what());
+    }
+    if (draw.rejection == oracle::RejectionReason::kNone) set.kept.push_back(draw.shell_index);
+    set.shell.push_back(draw);
+  }
+
+  const std::vector<int32_t> shell_index = sample.Values<int32_t>("candidates_shell_index");
+  const nlohmann::json& candidates = meta.at("candidates");
+  if (shell_index.size() != set.kept.size() || candidates.size() != set.kept.size()) {
+    throw ParseError(where,
+                     0,
+                     "candidates_shell_index",
+                     std::to_string(shell_index.size()) + " candidates, " +
+                         std::to_string(set.kept.size()) + " kept shell draws, " +
+                         std::to_string(candidates.size()) + " in meta.json");
+  }
+  try {
+    for (size_t c = 0; c < set.kept.size(); ++c) {
+      const nlohmann::json& entry = candidates[c];
+      oracle::CandidateLabel label;
+      label.shell_index = set.kept[c];
+      if (shell_index[c] != label.shell_index ||
+          entry.at("shell_index").get<int>() != label.shell_index)
+        throw ConfigError("candidate " + std::to_string(c) + " is not kept draw " +
+                          std::to_string(label.shell_index));
+      label.T_world_cam = set.shell[static_cast<size_t>(label.shell_index)].T_world_cam;
+      label.valid = entry.at("valid").get<bool>();
+      label.reason = oracle::LabelStatusNames().Parse(entry.at("reason").get<std::string>());
+      label.rri = entry.at("rri").get<double>();
+      label.after = TermsFrom(entry.at("after"));
+      label.num_points = entry.at("num_points").get<int>();
+      label.hit_ratio = entry.at("hit_ratio").get<double>();
+      labels.candidates.push_back(label);
+    }
+  } catch (const nlohmann::json::exception& error) {
+    throw ParseError(where, 0, "meta.json", error.what());
+  } catch (const ConfigError& error) {
+    throw ParseError(where, 0, "meta.json candidates", error.what());
+  }
+  return out;
 }
 
 StoredVinFeatures ReadVinFeatures(const store::LoadedSample& sample, double half_extent_m) {

@@ -23,6 +23,19 @@ store::Sample MakeSample(const aria::Snippet& snippet,
                          const std::vector<std::string>& blocks,
                          const vin::FeatureOptions& features = {});
 
+// A stored sample read back into what its pipeline messages carried: the snippet (point uids,
+// exact poses, episode fields from its index), the labels with the whole candidate shell, and the
+// candidate camera. The inverse of MakeSample: MakeSample(ReadLabeledSample(s)) with s's blocks
+// gives s's bytes (tested), which store_replay relies on. Stage times are not stored (zero).
+// Throws ParseError naming shard, key and field for a missing member, a shape that disagrees with
+// another, a non-finite value or an unknown name.
+struct LabeledSnippet {
+  aria::Snippet snippet;
+  oracle::SnippetLabels labels;
+  geometry::CameraModel camera = geometry::CameraModel::Pinhole(1, 1, 0, 0, 1, 1);
+};
+LabeledSnippet ReadLabeledSample(const store::LoadedSample& sample);
+
 // The vin_features block of a stored sample read back (the inverse of MakeSample's), with the
 // candidate and reference poses it was computed for. `half_extent_m` is the cube's half extent the
 // features were computed with (the run's). Throws ParseError naming shard, key and field for a

@@ -37,6 +37,25 @@ struct Rigid3d {
     return matrix;
   }
 
+  // [qw, qx, qy, qz, tx, ty, tz]: the pose exactly as held, the layout of poses on the wire, in
+  // episodes.jsonl ("_qt") and of the store's exact pose members ("_qt"). FromQt assigns the
+  // values as given (no renormalisation), so ToQt(FromQt(v)) == v bit for bit.
+  std::array<double, 7> ToQt() const {
+    return {rotation.w(),
+            rotation.x(),
+            rotation.y(),
+            rotation.z(),
+            translation.x(),
+            translation.y(),
+            translation.z()};
+  }
+  static Rigid3d FromQt(const double* values) {
+    Rigid3d pose;
+    pose.rotation = Eigen::Quaterniond(values[0], values[1], values[2], values[3]);
+    pose.translation = Eigen::Vector3d(values[4], values[5], values[6]);
+    return pose;
+  }
+
   // Row-major [R | t], the layout of every pose array in the store and the dumps.
   std::array<double, 12> ToRowMajor3x4() const {
     const std::array<double, 16> matrix = ToRowMajor4x4();

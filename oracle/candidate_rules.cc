@@ -3,6 +3,8 @@
 
 #include <algorithm>
 
+#include "util/errors.h"
+
 namespace nbv::oracle {
 
 std::string ToString(RejectionReason reason) {
@@ -19,6 +21,14 @@ std::string ToString(RejectionReason reason) {
       return "over_cap";
   }
   return "unknown";
+}
+
+RejectionReason RejectionReasonFromCode(unsigned code) {
+  if (code > static_cast<unsigned>(RejectionReason::kOverCap)) {
+    throw ConfigError("candidate rejection code " + std::to_string(code) +
+                      " names no reason (0 kept ... 4 over_cap)");
+  }
+  return static_cast<RejectionReason>(code);
 }
 
 bool FreeSpaceRule::Accept(const Eigen::Vector3d& centre,

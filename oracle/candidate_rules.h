@@ -20,6 +20,9 @@ enum class RejectionReason : uint8_t {
   kOverCap
 };
 std::string ToString(RejectionReason reason);
+// The reason a code on the wire or in a store stands for (its underlying value). Throws
+// ConfigError for a code that names none.
+RejectionReason RejectionReasonFromCode(unsigned code);
 
 // A pruning rule (paper VI-B d). Rules are independent objects, applied in order; the first that
 // rejects a candidate names the reason. Implementations must be thread-safe for const use.

@@ -25,6 +25,7 @@ json CameraObject(const geometry::CameraModel& camera) {
       {"params",
        std::vector<double>(camera.params().begin(), camera.params().begin() + camera.num_params())},
       {"valid_radius_px", camera.valid_radius_px()},
+      {"max_solid_angle_rad", camera.max_solid_angle_rad()},
       {"frame", "RDF: x right, y down, z forward; pixel (0,0) is the centre of the top-left pixel"},
       {"depth", "metres along the optical axis (z), 0 = invalid"}};
 }

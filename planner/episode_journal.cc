@@ -16,8 +16,6 @@ namespace nbv::planner {
 namespace {
 
 nlohmann::json ToJson(const JournalEntry& e) {
-  const Eigen::Quaterniond& q = e.T_world_cam.rotation;
-  const Eigen::Vector3d& t = e.T_world_cam.translation;
   nlohmann::json line = {
       {"scene_id", e.scene_id}, {"start_snippet", e.start_snippet}, {"step", e.step}};
   if (!e.ended_early.empty()) {
@@ -27,7 +25,7 @@ nlohmann::json ToJson(const JournalEntry& e) {
   line["candidates"] = e.candidates;
   line["chosen_index"] = e.chosen_index;
   line["shell_index"] = e.shell_index;
-  line["T_world_cam_qt"] = {q.w(), q.x(), q.y(), q.z(), t.x(), t.y(), t.z()};
+  line["T_world_cam_qt"] = e.T_world_cam.ToQt();
   line["decision_ms"] = e.decision_ms;
   return line;
 }
@@ -49,9 +47,7 @@ JournalEntry FromJson(const nlohmann::json& line) {
   for (const double v : qt) {
     if (!std::isfinite(v)) throw ConfigError("T_world_cam_qt is not finite");
   }
-  // The members directly, as the wire does: the constructor would renormalise the quaternion.
-  e.T_world_cam.rotation = Eigen::Quaterniond(qt[0], qt[1], qt[2], qt[3]);
-  e.T_world_cam.translation = Eigen::Vector3d(qt[4], qt[5], qt[6]);
+  e.T_world_cam = geometry::Rigid3d::FromQt(qt.data());
   e.decision_ms = line.at("decision_ms").get<double>();
   if (e.step < 1 || e.candidates < 1 || e.chosen_index < 0 || e.chosen_index >= e.candidates)
     throw ConfigError("step, candidates or chosen_index out of range");

@@ -8,10 +8,13 @@ namespace nbv::store {
 
 // The store's format version. Any change to the layout or to a field bumps it; readers refuse
 // other versions ("rebuild the store with this version of nbv_label").
-constexpr int kStoreFormatVersion = 2;  // 2: per-member SHA-256 in the index, split file hashes
+// 2: per-member SHA-256 in the index, split file hashes. 3: point uids and the whole candidate
+// shell, so that a sample holds everything its pipeline messages carried (store_replay republishes
+// them).
+constexpr int kStoreFormatVersion = 3;
 
 // One .npy member of a sample: `<key>.<name>.npy`. Shapes use symbolic sizes: N = semi-dense
-// points, F = frames (20), C = kept candidates, H x W = candidate image size.
+// points, F = frames (20), S = shell draws, C = kept candidates, H x W = candidate image size.
 struct FieldSpec {
   std::string name;
   std::string dtype;               // numpy descriptor, e.g. "<f4"
@@ -20,7 +23,7 @@ struct FieldSpec {
   std::string description;
 };
 
-// Every field of format version 1. Optional blocks: "depths", "vin_features".
+// Every field of the current format version. Optional blocks: "depths", "vin_features".
 const std::vector<FieldSpec>& SampleFields();
 // The optional blocks a store may declare in its manifest.
 const std::vector<std::string>& OptionalBlocks();

@@ -119,6 +119,31 @@ TEST_CASE("DDS pipeline: four processes build the same store as nbv_label --stor
   CheckSameAsReference(out.File("store"));
 }
 
+TEST_CASE("store_replay: a store replayed and recorded again is the same store", "[dds]") {
+  const Fixture& fixture = Scenes();
+  IsolateDds("store_replay");
+  TempDir out;
+  // The replay starts first: its samples wait for the late recorder (transient-local).
+  auto replay = testing::StartComponent(
+      "store_replay", {"store_dir=" + fixture.reference_store, "max_in_flight=3"});
+  std::this_thread::sleep_for(std::chrono::seconds(1));
+  auto writer = testing::StartComponent("store_writer", {"store_dir=" + out.File("again")});
+  CHECK(WaitOrKill(writer.get(), std::chrono::seconds(120)) == 0);
+  CHECK(WaitOrKill(replay.get(), std::chrono::seconds(60)) == 0);
+  CheckSameAsReference(out.File("again"));
+
+  // A store that is not there, or a split that is not one, stops it with the reason named.
+  std::string output;
+  CHECK(testing::RunCommand(
+            testing::BinDir() + "/store_replay --set store_dir=" + out.File("missing"), &output) !=
+        0);
+  CHECK(output.find(out.File("missing")) != std::string::npos);
+  CHECK(testing::RunCommand(testing::BinDir() + "/store_replay --set store_dir=" +
+                                fixture.reference_store + " --set split=dev",
+                            &output) != 0);
+  CHECK(output.find("split = 'dev'") != std::string::npos);
+}
+
 TEST_CASE("DDS pipeline: a store_writer started late still receives everything", "[dds]") {
   const Fixture& fixture = Scenes();
   IsolateDds("late_writer");

@@ -91,7 +91,8 @@ NpyArray ParseNpy(const std::string& bytes, const std::string& where) {
   }
   size_t element_size = 0;
   if (array.descriptor == "<f4" || array.descriptor == "<i4") element_size = 4;
-  if (array.descriptor == "<f8" || array.descriptor == "<i8") element_size = 8;
+  if (array.descriptor == "<f8" || array.descriptor == "<i8" || array.descriptor == "<u8")
+    element_size = 8;
   if (array.descriptor == "|u1" || array.descriptor == "|b1") element_size = 1;
   if (element_size == 0) throw ParseError(where, "unsupported dtype '" + array.descriptor + "'");
   const size_t expected = static_cast<size_t>(array.num_elements()) * element_size;

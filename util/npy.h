@@ -35,6 +35,10 @@ struct NpyDescriptor<int64_t> {
   static constexpr const char* kValue = "<i8";
 };
 template <>
+struct NpyDescriptor<uint64_t> {
+  static constexpr const char* kValue = "<u8";
+};
+template <>
 struct NpyDescriptor<uint8_t> {
   static constexpr const char* kValue = "|u1";
 };

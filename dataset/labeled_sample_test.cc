@@ -1,0 +1,69 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "dataset/labeled_sample.h"
+
+#include <catch2/catch.hpp>
+
+#include "aria/scene.h"
+#include "geometry/ply_io.h"
+#include "store/store_reader.h"
+#include "store/store_writer.h"
+#include "tests/support/synthetic_scene.h"
+#include "tests/support/temp_dir.h"
+#include "util/errors.h"
+
+namespace nbv::dataset {
+namespace {
+
+TEST_CASE("ReadLabeledSample: a stored sample reads back into the same sample, byte for byte",
+          "[dataset]") {
+  const aria::AriaScene scene = aria::LoadAriaScene(testing::SmallSyntheticScene());
+  const geometry::TriangleMesh mesh = geometry::ReadPly(*scene.mesh_path);
+  const oracle::OracleLabeler labeler(mesh, scene.RgbCamera(), oracle::OracleOptions{});
+  const aria::Snippetizer snippetizer(scene, aria::SnippetOptions{});
+  const std::vector<std::string> blocks = {"vin_features"};
+  testing::TempDir dir;
+  store::StoreOptions options;
+  options.blocks = blocks;
+  store::StoreWriter writer(dir.File("store"), options);
+  std::vector<store::Sample> written;
+  std::vector<oracle::SnippetLabels> labeled;
+  for (const int index : {1, 3}) {
+    const aria::Snippet snippet = snippetizer.Make(index);
+    labeled.push_back(labeler.Label(snippet));
+    REQUIRE(labeled.back().valid);
+    written.push_back(MakeSample(snippet, labeled.back(), labeler.camera(), blocks));
+    REQUIRE(writer.Add(written.back()));
+  }
+  writer.Finalize();
+
+  const store::StoreReader reader(dir.File("store"));
+  for (size_t i = 0; i < written.size(); ++i) {
+    const store::LoadedSample loaded = reader.Load(written[i].key);
+    const LabeledSnippet back = ReadLabeledSample(loaded);
+    CHECK(MakeSample(back.snippet, back.labels, back.camera, blocks).members == written[i].members);
+    // What MakeSample does not read back is restored too: the whole shell, the uids.
+    const oracle::CandidateSet& set = labeled[i].candidate_set;
+    REQUIRE(back.labels.candidate_set.shell.size() == set.shell.size());
+    for (size_t d = 0; d < set.shell.size(); ++d) {
+      CHECK(back.labels.candidate_set.shell[d].rejection == set.shell[d].rejection);
+      CHECK(back.labels.candidate_set.shell[d].T_world_cam.ToQt() ==
+            set.shell[d].T_world_cam.ToQt());
+    }
+    CHECK(back.labels.candidate_set.kept == set.kept);
+    CHECK(back.snippet.point_uids == snippetizer.Make(written[i].snippet_id).point_uids);
+  }
+
+  store::LoadedSample corrupt = reader.Load(written[0].key);
+  const size_t draws = labeled[0].candidate_set.shell.size();
+  corrupt.members["shell_rejection.npy"] =
+      NpyBytes<uint8_t>({static_cast<int64_t>(draws)}, std::vector<uint8_t>(draws, 9));
+  CHECK_THROWS_WITH(ReadLabeledSample(corrupt),
+                    Catch::Contains(written[0].key) && Catch::Contains("shell_rejection") &&
+                        Catch::Contains("names no reason"));
+  corrupt = reader.Load(written[0].key);
+  corrupt.members["frames_T_world_rig_qt.npy"] = NpyBytes<double>({1, 7}, std::vector<double>(7));
+  CHECK_THROWS_WITH(ReadLabeledSample(corrupt), Catch::Contains("frames_T_world_rig_qt"));
+}
+
+}  // namespace
+}  // namespace nbv::dataset
