@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 
 #include "util/errors.h"
 
@@ -15,6 +16,28 @@ void PoseTo7(const geometry::Rigid3d& pose, double* out) {
 geometry::Rigid3d PoseFrom7(const double* in) { return geometry::Rigid3d::FromQt(in); }
 
 namespace {
+
+// Received samples are outside data: a message whose parts disagree is refused, not indexed.
+void Require(bool condition, const std::string& message, const std::string& what) {
+  if (!condition) throw ConfigError(message + ": " + what);
+}
+
+std::string SnippetName(const char* scene_id, int snippet_id) {
+  return std::string(scene_id) + "/" + std::to_string(snippet_id);
+}
+
+void RequireUnitPoses(const double* values, uint32_t count, const std::string& message) {
+  for (uint32_t i = 0; i < count; ++i) {
+    const double* pose = values + kPoseSize * i;
+    for (int k = 0; k < kPoseSize; ++k)
+      Require(std::isfinite(pose[k]), message, "non-finite pose " + std::to_string(i));
+    const double norm =
+        std::sqrt(pose[0] * pose[0] + pose[1] * pose[1] + pose[2] * pose[2] + pose[3] * pose[3]);
+    Require(std::abs(norm - 1.0) < 1e-6,
+            message,
+            "pose " + std::to_string(i) + " has no unit quaternion");
+  }
+}
 
 template <typename Sequence>
 auto Values(const Sequence& sequence) {
@@ -39,7 +62,13 @@ void CameraToMessage(const geometry::CameraModel& camera,
 
 geometry::CameraModel CameraFromMessage(const nbv_msg_CameraModel& msg) {
   const std::vector<double> p = Values(msg.params);
-  if (geometry::CameraModelTypeFromString(msg.model) == geometry::CameraModelType::kPinhole) {
+  const bool pinhole =
+      geometry::CameraModelTypeFromString(msg.model) == geometry::CameraModelType::kPinhole;
+  Require(
+      p.size() == (pinhole ? 4u : static_cast<size_t>(geometry::CameraModel::kFisheye624NumParams)),
+      std::string("camera model ") + msg.model,
+      std::to_string(p.size()) + " params");
+  if (pinhole) {
     return geometry::CameraModel::Pinhole(
         p.at(0), p.at(1), p.at(2), p.at(3), msg.width, msg.height);
   }
@@ -134,6 +163,17 @@ std::unique_ptr<Outgoing<nbv_msg_Snippet>> ToMessage(const aria::Snippet& snippe
 }
 
 aria::Snippet FromMessage(const nbv_msg_Snippet& m) {
+  const std::string message = "snippet " + SnippetName(m.scene_id, m.snippet_id);
+  const uint32_t points = m.point_uids._length;
+  Require(m.T_world_rig._length == kPoseSize * static_cast<uint64_t>(m.timestamps_us._length),
+          message,
+          "poses and timestamps of different counts");
+  Require(m.points_world._length == 3 * static_cast<uint64_t>(points) &&
+              m.inv_dist_std._length == points && m.dist_std._length == points &&
+              m.num_observations._length == points,
+          message,
+          "per-point fields of different lengths");
+  RequireUnitPoses(m.T_world_rig._buffer, m.timestamps_us._length, message);
   aria::Snippet snippet;
   snippet.scene_id = m.scene_id;
   snippet.index = m.snippet_id;
@@ -190,11 +230,18 @@ oracle::CandidateSet FromMessage(const nbv_msg_CandidateSet& m) {
   oracle::CandidateSet set;
   set.T_world_reference = PoseFrom7(m.T_world_reference);
   set.T_world_sampling = PoseFrom7(m.T_world_sampling);
-  if (m.shell_T_world_cam._length != kPoseSize * static_cast<uint64_t>(m.shell_rejection._length)) {
-    throw ConfigError(std::string(m.scene_id) + "/" + std::to_string(m.snippet_id) +
-                      ": candidate set with " + std::to_string(m.shell_rejection._length) +
-                      " rejections and " + std::to_string(m.shell_T_world_cam._length) +
-                      " pose values (7 per draw)");
+  const std::string message = "candidate set " + SnippetName(m.scene_id, m.snippet_id);
+  Require(
+      m.shell_T_world_cam._length == kPoseSize * static_cast<uint64_t>(m.shell_rejection._length),
+      message,
+      std::to_string(m.shell_rejection._length) + " rejections and " +
+          std::to_string(m.shell_T_world_cam._length) + " pose values (7 per draw)");
+  RequireUnitPoses(m.shell_T_world_cam._buffer, m.shell_rejection._length, message);
+  for (uint32_t i = 0; i < m.kept._length; ++i) {
+    Require(m.kept._buffer[i] >= 0 &&
+                static_cast<uint32_t>(m.kept._buffer[i]) < m.shell_rejection._length,
+            message,
+            "kept index outside the shell");
   }
   for (uint32_t i = 0; i < m.shell_rejection._length; ++i) {
     oracle::Candidate candidate;
@@ -255,6 +302,12 @@ std::unique_ptr<Outgoing<nbv_msg_OracleLabels>> ToMessage(const oracle::SnippetL
 }
 
 oracle::SnippetLabels FromMessage(const nbv_msg_OracleLabels& m) {
+  const uint32_t count = m.rri._length;
+  Require(m.candidate_valid._length == count && m.candidate_reason._length == count &&
+              m.accuracy_after._length == count && m.completeness_after._length == count &&
+              m.num_points._length == count && m.hit_ratio._length == count,
+          "labels " + SnippetName(m.scene_id, m.snippet_id),
+          "per-candidate fields of different lengths");
   oracle::SnippetLabels labels;
   labels.scene_id = m.scene_id;
   labels.snippet_index = m.snippet_id;

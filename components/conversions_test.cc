@@ -44,6 +44,39 @@ TEST_CASE("Conversions: candidates and labels rebuild the same labels line", "[c
   CHECK_THROWS_AS(AttachCandidates(short_set, &back), ConfigError);
 }
 
+TEST_CASE("Conversions: received messages whose parts disagree are refused, not indexed",
+          "[components]") {
+  const testing::FakeLabeledSnippet fake = testing::MakeFakeLabeledSnippet("scene", 5);
+  auto snippet = ToMessage(fake.snippet);
+  --snippet->msg.inv_dist_std._length;
+  CHECK_THROWS_WITH(FromMessage(snippet->msg),
+                    Catch::Contains("snippet scene/5") && Catch::Contains("per-point fields"));
+  snippet = ToMessage(fake.snippet);
+  snippet->msg.T_world_rig._length -= kPoseSize;
+  CHECK_THROWS_WITH(FromMessage(snippet->msg), Catch::Contains("poses and timestamps"));
+  snippet = ToMessage(fake.snippet);
+  std::fill(snippet->msg.T_world_rig._buffer, snippet->msg.T_world_rig._buffer + 4, 0.0);
+  CHECK_THROWS_WITH(FromMessage(snippet->msg), Catch::Contains("unit quaternion"));
+
+  auto candidates = ToMessage("scene", 5, fake.labels.candidate_set, "sig");
+  candidates->msg.shell_T_world_cam._length -= kPoseSize;
+  CHECK_THROWS_WITH(FromMessage(candidates->msg), Catch::Contains("7 per draw"));
+  candidates = ToMessage("scene", 5, fake.labels.candidate_set, "sig");
+  REQUIRE(candidates->msg.kept._length > 0);
+  candidates->msg.kept._buffer[0] = 1 << 20;
+  CHECK_THROWS_WITH(FromMessage(candidates->msg), Catch::Contains("kept index outside"));
+  candidates = ToMessage("scene", 5, fake.labels.candidate_set, "sig");
+  candidates->msg.shell_rejection._buffer[0] = 7;
+  CHECK_THROWS_WITH(FromMessage(candidates->msg), Catch::Contains("names no reason"));
+
+  auto labels = ToMessage(fake.labels, fake.camera);
+  --labels->msg.hit_ratio._length;
+  CHECK_THROWS_WITH(FromMessage(labels->msg), Catch::Contains("per-candidate fields"));
+  labels = ToMessage(fake.labels, fake.camera);
+  --labels->msg.camera.params._length;
+  CHECK_THROWS_WITH(CameraFromMessage(labels->msg.camera), Catch::Contains("params"));
+}
+
 TEST_CASE("Conversions: meshes and calibrations", "[components]") {
   geometry::TriangleMesh mesh;
   mesh.vertices = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0.5f}};

@@ -155,6 +155,13 @@ class Reader {
       const int n = dds_take(entity_.get(), samples, infos, 16, 16);
       Check(n, "take from " + topic_name_);
       if (n == 0) break;
+      // The loan goes back even when a callback throws (a refused sample).
+      struct Loan {
+        dds_entity_t reader;
+        void** samples;
+        int count;
+        ~Loan() { dds_return_loan(reader, samples, count); }
+      } loan{entity_.get(), samples, n};
       for (int i = 0; i < n; ++i) {
         const T& sample = *static_cast<const T*>(samples[i]);
         if (infos[i].valid_data) {
@@ -163,7 +170,6 @@ class Reader {
           on_dispose(sample);
         }
       }
-      dds_return_loan(entity_.get(), samples, n);
       total += static_cast<size_t>(n);
     }
     return total;
