@@ -28,14 +28,9 @@ std::string SnippetName(const char* scene_id, int snippet_id) {
 
 void RequireUnitPoses(const double* values, uint32_t count, const std::string& message) {
   for (uint32_t i = 0; i < count; ++i) {
-    const double* pose = values + kPoseSize * i;
-    for (int k = 0; k < kPoseSize; ++k)
-      Require(std::isfinite(pose[k]), message, "non-finite pose " + std::to_string(i));
-    const double norm =
-        std::sqrt(pose[0] * pose[0] + pose[1] * pose[1] + pose[2] * pose[2] + pose[3] * pose[3]);
-    Require(std::abs(norm - 1.0) < 1e-6,
+    Require(geometry::Rigid3d::IsValidQt(values + kPoseSize * i),
             message,
-            "pose " + std::to_string(i) + " has no unit quaternion");
+            "pose " + std::to_string(i) + " is not finite with a unit quaternion");
   }
 }
 
@@ -61,21 +56,12 @@ void CameraToMessage(const geometry::CameraModel& camera,
 }  // namespace
 
 geometry::CameraModel CameraFromMessage(const nbv_msg_CameraModel& msg) {
-  const std::vector<double> p = Values(msg.params);
-  const bool pinhole =
-      geometry::CameraModelTypeFromString(msg.model) == geometry::CameraModelType::kPinhole;
-  Require(
-      p.size() == (pinhole ? 4u : static_cast<size_t>(geometry::CameraModel::kFisheye624NumParams)),
-      std::string("camera model ") + msg.model,
-      std::to_string(p.size()) + " params");
-  if (pinhole) {
-    return geometry::CameraModel::Pinhole(
-        p.at(0), p.at(1), p.at(2), p.at(3), msg.width, msg.height);
-  }
-  std::array<double, geometry::CameraModel::kFisheye624NumParams> params{};
-  std::copy(p.begin(), p.end(), params.begin());
-  return geometry::CameraModel::Fisheye624(
-      params, msg.width, msg.height, msg.valid_radius_px, msg.max_solid_angle_rad);
+  return geometry::CameraModel::FromParams(geometry::CameraModelTypeFromString(msg.model),
+                                           Values(msg.params),
+                                           msg.width,
+                                           msg.height,
+                                           msg.valid_radius_px,
+                                           msg.max_solid_angle_rad);
 }
 
 std::unique_ptr<Outgoing<nbv_msg_SceneMesh>> ToMessage(const std::string& scene_id,

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "components/store_replay_node.h"
 
+#include <algorithm>
 #include <nlohmann/json.hpp>
 
 #include "components/conversions.h"
@@ -42,14 +43,10 @@ int StoreReplayNode::Run() {
   std::vector<std::pair<std::string, std::vector<size_t>>> scenes;
   for (const size_t position : positions) {
     const std::string& scene_id = reader.records()[position].scene_id;
-    if (scenes.empty() || scenes.back().first != scene_id) {
-      auto it = std::find_if(
-          scenes.begin(), scenes.end(), [&](const auto& scene) { return scene.first == scene_id; });
-      if (it == scenes.end()) it = scenes.insert(scenes.end(), {scene_id, {}});
-      it->second.push_back(position);
-    } else {
-      scenes.back().second.push_back(position);
-    }
+    auto it = std::find_if(
+        scenes.begin(), scenes.end(), [&](const auto& scene) { return scene.first == scene_id; });
+    if (it == scenes.end()) it = scenes.insert(scenes.end(), {scene_id, {}});
+    it->second.push_back(position);
   }
   runtime_->Log("info",
                 "store " + options_.store_dir + ": replaying " + std::to_string(positions.size()) +

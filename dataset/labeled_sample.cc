@@ -176,12 +176,8 @@ std::vector<geometry::Rigid3d> ReadQt(const store::LoadedSample& sample,
   const std::vector<double> values = NpyValues<double>(array, where + "." + field + ".npy");
   std::vector<geometry::Rigid3d> poses;
   for (size_t i = 0; i < values.size(); i += 7) {
-    for (size_t k = i; k < i + 7; ++k) {
-      if (!std::isfinite(values[k])) throw ParseError(where, 0, field, "non-finite pose");
-    }
-    const double norm = std::sqrt(values[i] * values[i] + values[i + 1] * values[i + 1] +
-                                  values[i + 2] * values[i + 2] + values[i + 3] * values[i + 3]);
-    if (std::abs(norm - 1.0) > 1e-6) throw ParseError(where, 0, field, "not a unit quaternion");
+    if (!geometry::Rigid3d::IsValidQt(values.data() + i))
+      throw ParseError(where, 0, field, "pose not finite with a unit quaternion");
     poses.push_back(geometry::Rigid3d::FromQt(values.data() + i));
   }
   return poses;
@@ -194,22 +190,13 @@ oracle::ChamferTerms TermsFrom(const nlohmann::json& terms) {
 }
 
 geometry::CameraModel CameraFrom(const nlohmann::json& camera) {
-  const std::vector<double> p = camera.at("params").get<std::vector<double>>();
-  const int width = camera.at("width").get<int>(), height = camera.at("height").get<int>();
-  const geometry::CameraModelType type =
-      geometry::CameraModelTypeFromString(camera.at("model").get<std::string>());
-  if (type == geometry::CameraModelType::kPinhole) {
-    if (p.size() != 4) throw ConfigError("a pinhole camera has 4 params");
-    return geometry::CameraModel::Pinhole(p[0], p[1], p[2], p[3], width, height);
-  }
-  std::array<double, geometry::CameraModel::kFisheye624NumParams> params{};
-  if (p.size() != params.size()) throw ConfigError("a Fisheye624 camera has 15 params");
-  std::copy(p.begin(), p.end(), params.begin());
-  return geometry::CameraModel::Fisheye624(params,
-                                           width,
-                                           height,
-                                           camera.at("valid_radius_px").get<double>(),
-                                           camera.at("max_solid_angle_rad").get<double>());
+  return geometry::CameraModel::FromParams(
+      geometry::CameraModelTypeFromString(camera.at("model").get<std::string>()),
+      camera.at("params").get<std::vector<double>>(),
+      camera.at("width").get<int>(),
+      camera.at("height").get<int>(),
+      camera.at("valid_radius_px").get<double>(),
+      camera.at("max_solid_angle_rad").get<double>());
 }
 
 }  // namespace

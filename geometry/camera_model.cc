@@ -64,6 +64,24 @@ CameraModel CameraModel::Pinhole(
   return model;
 }
 
+CameraModel CameraModel::FromParams(CameraModelType type,
+                                    const std::vector<double>& params,
+                                    int width,
+                                    int height,
+                                    double valid_radius_px,
+                                    double max_solid_angle_rad) {
+  const size_t expected = type == CameraModelType::kPinhole ? 4 : kFisheye624NumParams;
+  if (params.size() != expected) {
+    throw ConfigError(ToString(type) + " camera with " + std::to_string(params.size()) +
+                      " params, expected " + std::to_string(expected));
+  }
+  if (type == CameraModelType::kPinhole)
+    return Pinhole(params[0], params[1], params[2], params[3], width, height);
+  std::array<double, kFisheye624NumParams> values;
+  std::copy(params.begin(), params.end(), values.begin());
+  return Fisheye624(values, width, height, valid_radius_px, max_solid_angle_rad);
+}
+
 CameraModel CameraModel::Fisheye624(const std::array<double, kFisheye624NumParams>& params,
                                     int width,
                                     int height,

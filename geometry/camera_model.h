@@ -5,6 +5,7 @@
 #include <array>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "geometry/rigid3d.h"
 #include "util/enum_names.h"
@@ -38,6 +39,15 @@ class CameraModel {
   static CameraModel Pinhole(double fx, double fy, double cx, double cy, int width, int height);
   // valid_radius_px <= 0 disables the radius check.
   static CameraModel Fisheye624(const std::array<double, kFisheye624NumParams>& params,
+                                int width,
+                                int height,
+                                double valid_radius_px,
+                                double max_solid_angle_rad);
+
+  // Either model from its parameter list (4 or 15 values; valid_radius_px and max_solid_angle_rad
+  // are the fisheye's). Throws ConfigError for a list of the wrong length.
+  static CameraModel FromParams(CameraModelType type,
+                                const std::vector<double>& params,
                                 int width,
                                 int height,
                                 double valid_radius_px,

@@ -5,6 +5,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <array>
+#include <cmath>
 
 namespace nbv::geometry {
 
@@ -48,6 +49,15 @@ struct Rigid3d {
             translation.x(),
             translation.y(),
             translation.z()};
+  }
+  // Whether 7 values are what FromQt expects: finite, with a unit quaternion (to 1e-6).
+  static bool IsValidQt(const double* values) {
+    for (int i = 0; i < 7; ++i) {
+      if (!std::isfinite(values[i])) return false;
+    }
+    const double norm = std::sqrt(values[0] * values[0] + values[1] * values[1] +
+                                  values[2] * values[2] + values[3] * values[3]);
+    return std::abs(norm - 1.0) < 1e-6;
   }
   static Rigid3d FromQt(const double* values) {
     Rigid3d pose;

@@ -26,13 +26,19 @@ geometry::Rigid3d Device() {
   return geometry::Rigid3d(R, Vector3d::Zero());
 }
 
-aria::Snippet TwoPointSnippet() {
+// 20 frames of Device(), no points.
+aria::Snippet StillSnippet() {
   aria::Snippet snippet;
   snippet.scene_id = "s";
   for (int f = 0; f < 20; ++f) {
     snippet.T_world_rig.push_back(Device());
     snippet.timestamps_us.push_back(f * 100000);
   }
+  return snippet;
+}
+
+aria::Snippet TwoPointSnippet() {
+  aria::Snippet snippet = StillSnippet();
   snippet.points_world = {Vector3f(0, 2.04f, 0), Vector3f(0.5f, 3, -0.2f)};
   snippet.num_observations = {3, 1};
   snippet.inv_dist_std = {0.001f, 0.002f};
@@ -231,11 +237,7 @@ TEST_CASE("VIN features: a Y-up world gives the features of the same world Z-up"
   };
   // Points off the voxel grid (DenseSnippet's lie on voxel faces, where the last bit of the
   // levelled frame decides the voxel).
-  aria::Snippet snippet = TwoPointSnippet();
-  snippet.points_world.clear();  // its two points lie on voxel faces too
-  snippet.num_observations.clear();
-  snippet.inv_dist_std.clear();
-  snippet.dist_std.clear();
+  aria::Snippet snippet = StillSnippet();
   std::mt19937 rng(7);
   std::uniform_real_distribution<float> unit(0.0f, 1.0f);
   for (int i = 0; i < 500; ++i) {
