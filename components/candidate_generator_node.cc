@@ -27,16 +27,16 @@ CandidateGeneratorNode::CandidateGeneratorNode(Runtime* runtime,
 int CandidateGeneratorNode::Run() {
   while (!runtime_->ShouldStop()) {
     waitset_.Wait(std::chrono::milliseconds(200));
-    mesh_reader_.Take([&](const nbv_msg_SceneMesh& msg) {
+    mesh_reader_.Take([&](const nbv_msgs_msg_dds__SceneMesh_& msg) {
       Scene& scene = scenes_[msg.scene_id];
       scene.mesh = PreparedMeshFromMessage(msg, labeler_.mesh);
       scene.raycaster = std::make_unique<geometry::MeshRaycaster>(*scene.mesh);
     });
     snippet_reader_.Take(
-        [&](const nbv_msg_Snippet& msg) {
+        [&](const nbv_msgs_msg_dds__Snippet_& msg) {
           waiting_.Set({msg.scene_id, msg.snippet_id}, FromMessage(msg));
         },
-        [&](const nbv_msg_Snippet& key) {
+        [&](const nbv_msgs_msg_dds__Snippet_& key) {
           waiting_.Erase({key.scene_id, key.snippet_id});
           DisposeSnippet(&candidates_writer_.writer(), {key.scene_id, key.snippet_id});
         });

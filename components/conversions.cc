@@ -41,7 +41,7 @@ auto Values(const Sequence& sequence) {
 }
 
 void CameraToMessage(const geometry::CameraModel& camera,
-                     nbv_msg_CameraModel* msg,
+                     nbv_msgs_msg_dds__CameraModel_* msg,
                      MessageStorage* storage) {
   msg->model = storage->String(geometry::ToString(camera.type()));
   msg->width = camera.width();
@@ -55,7 +55,7 @@ void CameraToMessage(const geometry::CameraModel& camera,
 
 }  // namespace
 
-geometry::CameraModel CameraFromMessage(const nbv_msg_CameraModel& msg) {
+geometry::CameraModel CameraFromMessage(const nbv_msgs_msg_dds__CameraModel_& msg) {
   return geometry::CameraModel::FromParams(geometry::CameraModelTypeFromString(msg.model),
                                            Values(msg.params),
                                            msg.width,
@@ -64,10 +64,11 @@ geometry::CameraModel CameraFromMessage(const nbv_msg_CameraModel& msg) {
                                            msg.max_solid_angle_rad);
 }
 
-std::unique_ptr<Outgoing<nbv_msg_SceneMesh>> ToMessage(const std::string& scene_id,
-                                                       const geometry::TriangleMesh& mesh,
-                                                       const geometry::CameraCalibration& rgb) {
-  auto out = std::make_unique<Outgoing<nbv_msg_SceneMesh>>();
+std::unique_ptr<Outgoing<nbv_msgs_msg_dds__SceneMesh_>> ToMessage(
+    const std::string& scene_id,
+    const geometry::TriangleMesh& mesh,
+    const geometry::CameraCalibration& rgb) {
+  auto out = std::make_unique<Outgoing<nbv_msgs_msg_dds__SceneMesh_>>();
   out->msg.scene_id = out->storage.String(scene_id);
   std::vector<float> vertices;
   vertices.reserve(3 * mesh.num_vertices());
@@ -81,11 +82,11 @@ std::unique_ptr<Outgoing<nbv_msg_SceneMesh>> ToMessage(const std::string& scene_
   out->msg.rgb.label = out->storage.String(rgb.label);
   out->msg.rgb.serial_number = out->storage.String(rgb.serial_number);
   CameraToMessage(rgb.model, &out->msg.rgb.model, &out->storage);
-  PoseTo7(rgb.T_device_camera, out->msg.rgb.T_device_camera);
+  PoseTo7(rgb.T_device_camera, out->msg.rgb.t_device_camera);
   return out;
 }
 
-geometry::TriangleMesh MeshFromMessage(const nbv_msg_SceneMesh& msg) {
+geometry::TriangleMesh MeshFromMessage(const nbv_msgs_msg_dds__SceneMesh_& msg) {
   geometry::TriangleMesh mesh;
   for (uint32_t i = 0; i + 2 < msg.vertices._length; i += 3) {
     mesh.vertices.emplace_back(
@@ -100,23 +101,23 @@ geometry::TriangleMesh MeshFromMessage(const nbv_msg_SceneMesh& msg) {
 }
 
 std::unique_ptr<geometry::TriangleMesh> PreparedMeshFromMessage(
-    const nbv_msg_SceneMesh& msg, const oracle::MeshOptions& options) {
+    const nbv_msgs_msg_dds__SceneMesh_& msg, const oracle::MeshOptions& options) {
   return std::make_unique<geometry::TriangleMesh>(
       oracle::PrepareMesh(MeshFromMessage(msg), options).mesh);
 }
 
-geometry::CameraCalibration CalibrationFromMessage(const nbv_msg_Calibration& msg) {
+geometry::CameraCalibration CalibrationFromMessage(const nbv_msgs_msg_dds__Calibration_& msg) {
   geometry::CameraCalibration calibration;
   calibration.label = msg.label;
   calibration.serial_number = msg.serial_number;
   calibration.model = CameraFromMessage(msg.model);
-  calibration.T_device_camera = PoseFrom7(msg.T_device_camera);
+  calibration.T_device_camera = PoseFrom7(msg.t_device_camera);
   return calibration;
 }
 
-std::unique_ptr<Outgoing<nbv_msg_Snippet>> ToMessage(const aria::Snippet& snippet) {
-  auto out = std::make_unique<Outgoing<nbv_msg_Snippet>>();
-  nbv_msg_Snippet& m = out->msg;
+std::unique_ptr<Outgoing<nbv_msgs_msg_dds__Snippet_>> ToMessage(const aria::Snippet& snippet) {
+  auto out = std::make_unique<Outgoing<nbv_msgs_msg_dds__Snippet_>>();
+  nbv_msgs_msg_dds__Snippet_& m = out->msg;
   m.scene_id = out->storage.String(snippet.scene_id);
   m.snippet_id = snippet.index;
   out->storage.Set(
@@ -125,7 +126,7 @@ std::unique_ptr<Outgoing<nbv_msg_Snippet>> ToMessage(const aria::Snippet& snippe
   std::vector<double> poses(kPoseSize * snippet.T_world_rig.size());
   for (size_t f = 0; f < snippet.T_world_rig.size(); ++f)
     PoseTo7(snippet.T_world_rig[f], poses.data() + kPoseSize * f);
-  out->storage.Set(&m.T_world_rig, poses);
+  out->storage.Set(&m.t_world_rig, poses);
   for (int k = 0; k < 3; ++k) m.gravity_world[k] = snippet.gravity_world[k];
   out->storage.Set(&m.point_uids,
                    std::vector<uint64_t>(snippet.point_uids.begin(), snippet.point_uids.end()));
@@ -148,10 +149,10 @@ std::unique_ptr<Outgoing<nbv_msg_Snippet>> ToMessage(const aria::Snippet& snippe
   return out;
 }
 
-aria::Snippet FromMessage(const nbv_msg_Snippet& m) {
+aria::Snippet FromMessage(const nbv_msgs_msg_dds__Snippet_& m) {
   const std::string message = "snippet " + SnippetName(m.scene_id, m.snippet_id);
   const uint32_t points = m.point_uids._length;
-  Require(m.T_world_rig._length == kPoseSize * static_cast<uint64_t>(m.timestamps_us._length),
+  Require(m.t_world_rig._length == kPoseSize * static_cast<uint64_t>(m.timestamps_us._length),
           message,
           "poses and timestamps of different counts");
   Require(m.points_world._length == 3 * static_cast<uint64_t>(points) &&
@@ -159,13 +160,13 @@ aria::Snippet FromMessage(const nbv_msg_Snippet& m) {
               m.num_observations._length == points,
           message,
           "per-point fields of different lengths");
-  RequireUnitPoses(m.T_world_rig._buffer, m.timestamps_us._length, message);
+  RequireUnitPoses(m.t_world_rig._buffer, m.timestamps_us._length, message);
   aria::Snippet snippet;
   snippet.scene_id = m.scene_id;
   snippet.index = m.snippet_id;
   snippet.timestamps_us = Values(m.timestamps_us);
-  for (uint32_t i = 0; i + kPoseSize <= m.T_world_rig._length; i += kPoseSize) {
-    snippet.T_world_rig.push_back(PoseFrom7(m.T_world_rig._buffer + i));
+  for (uint32_t i = 0; i + kPoseSize <= m.t_world_rig._length; i += kPoseSize) {
+    snippet.T_world_rig.push_back(PoseFrom7(m.t_world_rig._buffer + i));
   }
   snippet.gravity_world =
       Eigen::Vector3d(m.gravity_world[0], m.gravity_world[1], m.gravity_world[2]);
@@ -189,40 +190,41 @@ aria::Snippet FromMessage(const nbv_msg_Snippet& m) {
   return snippet;
 }
 
-std::unique_ptr<Outgoing<nbv_msg_CandidateSet>> ToMessage(const std::string& scene_id,
-                                                          int snippet_id,
-                                                          const oracle::CandidateSet& set,
-                                                          const std::string& config_sha256) {
-  auto out = std::make_unique<Outgoing<nbv_msg_CandidateSet>>();
-  nbv_msg_CandidateSet& m = out->msg;
+std::unique_ptr<Outgoing<nbv_msgs_msg_dds__CandidateSet_>> ToMessage(
+    const std::string& scene_id,
+    int snippet_id,
+    const oracle::CandidateSet& set,
+    const std::string& config_sha256) {
+  auto out = std::make_unique<Outgoing<nbv_msgs_msg_dds__CandidateSet_>>();
+  nbv_msgs_msg_dds__CandidateSet_& m = out->msg;
   m.scene_id = out->storage.String(scene_id);
   m.snippet_id = snippet_id;
-  PoseTo7(set.T_world_reference, m.T_world_reference);
-  PoseTo7(set.T_world_sampling, m.T_world_sampling);
+  PoseTo7(set.T_world_reference, m.t_world_reference);
+  PoseTo7(set.T_world_sampling, m.t_world_sampling);
   std::vector<double> poses(kPoseSize * set.shell.size());
   std::vector<uint8_t> rejections;
   for (size_t i = 0; i < set.shell.size(); ++i) {
     PoseTo7(set.shell[i].T_world_cam, poses.data() + kPoseSize * i);
     rejections.push_back(static_cast<uint8_t>(set.shell[i].rejection));
   }
-  out->storage.Set(&m.shell_T_world_cam, poses);
+  out->storage.Set(&m.shell_t_world_cam, poses);
   out->storage.Set(&m.shell_rejection, rejections);
   out->storage.Set(&m.kept, std::vector<int32_t>(set.kept.begin(), set.kept.end()));
   m.config_sha256 = out->storage.String(config_sha256);
   return out;
 }
 
-oracle::CandidateSet FromMessage(const nbv_msg_CandidateSet& m) {
+oracle::CandidateSet FromMessage(const nbv_msgs_msg_dds__CandidateSet_& m) {
   oracle::CandidateSet set;
-  set.T_world_reference = PoseFrom7(m.T_world_reference);
-  set.T_world_sampling = PoseFrom7(m.T_world_sampling);
+  set.T_world_reference = PoseFrom7(m.t_world_reference);
+  set.T_world_sampling = PoseFrom7(m.t_world_sampling);
   const std::string message = "candidate set " + SnippetName(m.scene_id, m.snippet_id);
   Require(
-      m.shell_T_world_cam._length == kPoseSize * static_cast<uint64_t>(m.shell_rejection._length),
+      m.shell_t_world_cam._length == kPoseSize * static_cast<uint64_t>(m.shell_rejection._length),
       message,
       std::to_string(m.shell_rejection._length) + " rejections and " +
-          std::to_string(m.shell_T_world_cam._length) + " pose values (7 per draw)");
-  RequireUnitPoses(m.shell_T_world_cam._buffer, m.shell_rejection._length, message);
+          std::to_string(m.shell_t_world_cam._length) + " pose values (7 per draw)");
+  RequireUnitPoses(m.shell_t_world_cam._buffer, m.shell_rejection._length, message);
   for (uint32_t i = 0; i < m.kept._length; ++i) {
     Require(m.kept._buffer[i] >= 0 &&
                 static_cast<uint32_t>(m.kept._buffer[i]) < m.shell_rejection._length,
@@ -232,7 +234,7 @@ oracle::CandidateSet FromMessage(const nbv_msg_CandidateSet& m) {
   for (uint32_t i = 0; i < m.shell_rejection._length; ++i) {
     oracle::Candidate candidate;
     candidate.shell_index = static_cast<int>(i);
-    candidate.T_world_cam = PoseFrom7(m.shell_T_world_cam._buffer + kPoseSize * i);
+    candidate.T_world_cam = PoseFrom7(m.shell_t_world_cam._buffer + kPoseSize * i);
     candidate.rejection = oracle::RejectionReasonFromCode(m.shell_rejection._buffer[i]);
     set.shell.push_back(candidate);
   }
@@ -241,10 +243,10 @@ oracle::CandidateSet FromMessage(const nbv_msg_CandidateSet& m) {
   return set;
 }
 
-std::unique_ptr<Outgoing<nbv_msg_OracleLabels>> ToMessage(const oracle::SnippetLabels& labels,
-                                                          const geometry::CameraModel& camera) {
-  auto out = std::make_unique<Outgoing<nbv_msg_OracleLabels>>();
-  nbv_msg_OracleLabels& m = out->msg;
+std::unique_ptr<Outgoing<nbv_msgs_msg_dds__OracleLabels_>> ToMessage(
+    const oracle::SnippetLabels& labels, const geometry::CameraModel& camera) {
+  auto out = std::make_unique<Outgoing<nbv_msgs_msg_dds__OracleLabels_>>();
+  nbv_msgs_msg_dds__OracleLabels_& m = out->msg;
   m.scene_id = out->storage.String(labels.scene_id);
   m.snippet_id = labels.snippet_index;
   m.mesh_sha256 = out->storage.String(labels.mesh_sha256);
@@ -287,7 +289,7 @@ std::unique_ptr<Outgoing<nbv_msg_OracleLabels>> ToMessage(const oracle::SnippetL
   return out;
 }
 
-oracle::SnippetLabels FromMessage(const nbv_msg_OracleLabels& m) {
+oracle::SnippetLabels FromMessage(const nbv_msgs_msg_dds__OracleLabels_& m) {
   const uint32_t count = m.rri._length;
   Require(m.candidate_valid._length == count && m.candidate_reason._length == count &&
               m.accuracy_after._length == count && m.completeness_after._length == count &&

@@ -52,14 +52,14 @@ TEST_CASE("Conversions: received messages whose parts disagree are refused, not 
   CHECK_THROWS_WITH(FromMessage(snippet->msg),
                     Catch::Contains("snippet scene/5") && Catch::Contains("per-point fields"));
   snippet = ToMessage(fake.snippet);
-  snippet->msg.T_world_rig._length -= kPoseSize;
+  snippet->msg.t_world_rig._length -= kPoseSize;
   CHECK_THROWS_WITH(FromMessage(snippet->msg), Catch::Contains("poses and timestamps"));
   snippet = ToMessage(fake.snippet);
-  std::fill(snippet->msg.T_world_rig._buffer, snippet->msg.T_world_rig._buffer + 4, 0.0);
+  std::fill(snippet->msg.t_world_rig._buffer, snippet->msg.t_world_rig._buffer + 4, 0.0);
   CHECK_THROWS_WITH(FromMessage(snippet->msg), Catch::Contains("unit quaternion"));
 
   auto candidates = ToMessage("scene", 5, fake.labels.candidate_set, "sig");
-  candidates->msg.shell_T_world_cam._length -= kPoseSize;
+  candidates->msg.shell_t_world_cam._length -= kPoseSize;
   CHECK_THROWS_WITH(FromMessage(candidates->msg), Catch::Contains("7 per draw"));
   candidates = ToMessage("scene", 5, fake.labels.candidate_set, "sig");
   REQUIRE(candidates->msg.kept._length > 0);

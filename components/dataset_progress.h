@@ -23,7 +23,8 @@ class DatasetProgress {
   // Takes what arrived; true once every known dataset is complete. A source that went away keeps
   // its last state, so a restarting view_executor still holds the others back.
   bool AllComplete() {
-    reader_.Take([&](const nbv_msg_Dataset& msg) { complete_[msg.source] = msg.complete; });
+    reader_.Take(
+        [&](const nbv_msgs_msg_dds__Dataset_& msg) { complete_[msg.source] = msg.complete; });
     if (static_cast<int>(complete_.size()) < std::max(1, runtime_->expected_datasets()))
       return false;
     for (const auto& [source, complete] : complete_) {
@@ -42,7 +43,7 @@ class DatasetProgress {
 
  private:
   Runtime* runtime_;
-  dds::Reader<nbv_msg_Dataset> reader_;
+  dds::Reader<nbv_msgs_msg_dds__Dataset_> reader_;
   std::map<std::string, bool> complete_;
 };
 

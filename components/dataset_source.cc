@@ -89,7 +89,7 @@ int DatasetSource::Finish() {
 
 void DatasetSource::ProcessAcks(std::chrono::milliseconds wait) {
   if (wait.count() > 0) waitset_.Wait(wait);
-  ack_reader_.Take([&](const nbv_msg_StoreAck& ack) {
+  ack_reader_.Take([&](const nbv_msgs_msg_dds__StoreAck_& ack) {
     const SnippetKey key{ack.scene_id, ack.snippet_id};
     if (pending_.erase(key) == 0) return;
     ++acknowledged_;
@@ -103,7 +103,7 @@ void DatasetSource::ProcessAcks(std::chrono::milliseconds wait) {
 }
 
 void DatasetSource::PublishDataset() {
-  Outgoing<nbv_msg_Dataset> out;
+  Outgoing<nbv_msgs_msg_dds__Dataset_> out;
   out.msg.source = out.storage.String(runtime_->name());
   out.storage.Strings(&out.msg.scene_ids, scenes_);
   out.storage.Set(&out.msg.snippets_per_scene, counts_);

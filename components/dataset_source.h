@@ -60,8 +60,8 @@ class DatasetSource {
   DatasetSourceOptions options_;
   std::function<void(const SnippetKey&)> on_stored_;
   std::function<void(const std::string&)> on_scene_stored_;
-  Publisher<nbv_msg_Dataset> dataset_writer_;
-  dds::Reader<nbv_msg_StoreAck> ack_reader_;
+  Publisher<nbv_msgs_msg_dds__Dataset_> dataset_writer_;
+  dds::Reader<nbv_msgs_msg_dds__StoreAck_> ack_reader_;
   dds::WaitSet waitset_;
   std::set<SnippetKey> pending_;
   std::map<std::string, int> unacknowledged_in_scene_;

@@ -34,23 +34,23 @@ MeshOracleNode::MeshOracleNode(Runtime* runtime,
 int MeshOracleNode::Run() {
   while (!runtime_->ShouldStop()) {
     waitset_.Wait(std::chrono::milliseconds(200));
-    mesh_reader_.Take([&](const nbv_msg_SceneMesh& msg) {
+    mesh_reader_.Take([&](const nbv_msgs_msg_dds__SceneMesh_& msg) {
       Scene& scene = scenes_[msg.scene_id];
       scene.mesh = PreparedMeshFromMessage(msg, labeler_options_.mesh);
       scene.labeler = std::make_unique<oracle::OracleLabeler>(
           *scene.mesh, CalibrationFromMessage(msg.rgb), labeler_options_.oracle);
     });
     snippet_reader_.Take(
-        [&](const nbv_msg_Snippet& msg) {
+        [&](const nbv_msgs_msg_dds__Snippet_& msg) {
           const SnippetKey key{msg.scene_id, msg.snippet_id};
           if (Owns(key)) work_.Set(key, FromMessage(msg));
         },
-        [&](const nbv_msg_Snippet& msg) {
+        [&](const nbv_msgs_msg_dds__Snippet_& msg) {
           const SnippetKey key{msg.scene_id, msg.snippet_id};
           work_.Erase(key);
           if (Owns(key)) DisposeSnippet(&labels_writer_.writer(), key);
         });
-    candidates_reader_.Take([&](const nbv_msg_CandidateSet& msg) {
+    candidates_reader_.Take([&](const nbv_msgs_msg_dds__CandidateSet_& msg) {
       const SnippetKey key{msg.scene_id, msg.snippet_id};
       if (!Owns(key)) return;
       if (config_sha256_ != msg.config_sha256) {

@@ -47,10 +47,10 @@ class MeshOracleNode {
   std::string config_sha256_;
   int shard_, shards_;
   PipelineTopics topics_;
-  dds::Reader<nbv_msg_SceneMesh> mesh_reader_;
-  dds::Reader<nbv_msg_Snippet> snippet_reader_;
-  dds::Reader<nbv_msg_CandidateSet> candidates_reader_;
-  Publisher<nbv_msg_OracleLabels> labels_writer_;
+  dds::Reader<nbv_msgs_msg_dds__SceneMesh_> mesh_reader_;
+  dds::Reader<nbv_msgs_msg_dds__Snippet_> snippet_reader_;
+  dds::Reader<nbv_msgs_msg_dds__CandidateSet_> candidates_reader_;
+  Publisher<nbv_msgs_msg_dds__OracleLabels_> labels_writer_;
   DatasetProgress datasets_;  // nbv/dataset: exit once every dataset is complete
   dds::WaitSet waitset_;
   std::map<std::string, Scene> scenes_;

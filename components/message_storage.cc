@@ -27,7 +27,7 @@ void MessageStorage::Strings(dds_sequence_string* sequence, const std::vector<st
   Set(sequence, pointers);
 }
 
-void FillHeader(nbv_msg_Header* header,
+void FillHeader(nbv_msgs_msg_dds__Header_* header,
                 MessageStorage* storage,
                 const std::string& source,
                 uint64_t seq) {

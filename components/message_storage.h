@@ -40,7 +40,7 @@ struct Outgoing {
 
 // Sets header fields: `source` names the writer's node, `seq` counts that writer's samples from 1
 // (components::Publisher does both).
-void FillHeader(nbv_msg_Header* header,
+void FillHeader(nbv_msgs_msg_dds__Header_* header,
                 MessageStorage* storage,
                 const std::string& source,
                 uint64_t seq);

@@ -1,11 +1,13 @@
 // SPDX-License-Identifier: Apache-2.0
-// nbv_topic: list the project's topics, print their samples, or measure their rate.
+// nbv_topic: list the project's topics, show what is on the wire, print samples, or measure rates.
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <deque>
 #include <iostream>
+#include <map>
+#include <utility>
 
 #include "components/runtime.h"
 #include "components/topic_registry.h"
@@ -28,6 +30,11 @@ int main(int argc, char** argv) {
   bool json = false;
   app.add_option("--domain", domain, "DDS domain id")->capture_default_str();
   app.add_subcommand("list", "Topics with their types, keys and QoS");
+  CLI::App* discover = app.add_subcommand(
+      "discover", "Topics and types that other participants on the domain write or read");
+  double discover_seconds = 3;
+  discover->add_option("--timeout", discover_seconds, "Listen this many seconds")
+      ->capture_default_str();
   CLI::App* echo = app.add_subcommand("echo", "Print samples as they arrive");
   echo->add_option("TOPIC", name, "e.g. nbv/oracle_labels")->required();
   echo->add_flag("--json", json, "One JSON object per line (default: a short line per sample)");
@@ -40,11 +47,29 @@ int main(int argc, char** argv) {
   try {
     if (app.got_subcommand("list")) {
       for (const TopicInfo& topic : Topics()) {
-        std::printf("%-22s %-26s key: %-22s %s\n",
+        std::printf("%-22s %-38s key: %-22s %s\n",
                     topic.name.substr(2).c_str(),
                     topic.type.c_str(),
                     topic.key.c_str(),
                     topic.qos.c_str());
+      }
+      return 0;
+    }
+    if (app.got_subcommand("discover")) {
+      const nbv::dds::Participant participant(domain);
+      std::map<std::pair<std::string, std::string>, std::pair<int, int>> counts;
+      for (const nbv::dds::DiscoveredEndpoint& endpoint : nbv::dds::DiscoverEndpoints(
+               participant,
+               std::chrono::milliseconds(static_cast<int64_t>(discover_seconds * 1000)))) {
+        auto& [writers, readers] = counts[{endpoint.topic_name, endpoint.type_name}];
+        ++(endpoint.is_writer ? writers : readers);
+      }
+      for (const auto& [topic_type, count] : counts) {
+        std::printf("%-24s %-40s writers %d readers %d\n",
+                    topic_type.first.c_str(),
+                    topic_type.second.c_str(),
+                    count.first,
+                    count.second);
       }
       return 0;
     }

@@ -83,8 +83,10 @@ Runtime::Runtime(const std::string& name, const RuntimeOptions& options)
     : name_(options.node_name.empty() ? name : options.node_name),
       options_(options),
       participant_(options.domain_id),
-      status_topic_(
-          participant_, &nbv_msg_ComponentStatus_desc, dds::kStatusTopic, dds::StatusQos()),
+      status_topic_(participant_,
+                    &nbv_msgs_msg_dds__ComponentStatus__desc,
+                    dds::kStatusTopic,
+                    dds::StatusQos()),
       status_writer_(participant_, status_topic_, dds::StatusQos()),
       stop_guard_(participant_) {
   const std::lock_guard<std::mutex> lock(g_guards_mutex);
@@ -123,7 +125,7 @@ void Runtime::Heartbeat(const std::string& state,
   if (!force && now - last_heartbeat_ns_ < static_cast<int64_t>(options_.status_period_s * 1e9))
     return;
   last_heartbeat_ns_ = now;
-  Outgoing<nbv_msg_ComponentStatus> out;
+  Outgoing<nbv_msgs_msg_dds__ComponentStatus_> out;
   out.msg.name = out.storage.String(name_);
   FillHeader(&out.msg.header, &out.storage, name_, ++status_seq_);
   out.msg.state = out.storage.String(state);

@@ -61,7 +61,7 @@ class Runtime {
   RuntimeOptions options_;
   dds::Participant participant_;
   dds::Topic status_topic_;
-  dds::Writer<nbv_msg_ComponentStatus> status_writer_;
+  dds::Writer<nbv_msgs_msg_dds__ComponentStatus_> status_writer_;
   dds::GuardCondition stop_guard_;
   int64_t last_heartbeat_ns_ = 0;
   uint64_t status_seq_ = 0;

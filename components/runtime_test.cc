@@ -45,28 +45,33 @@ TEST_CASE("Publisher: seq counts per writer, source names the node", "[component
   Runtime runtime("mesh_oracle", options);
   CHECK(runtime.name() == "oracle_a");
   const PipelineTopics topics(runtime.participant());
-  dds::Reader<nbv_msg_StoreAck> acks(runtime.participant(), topics.store_acks, dds::WorkItemQos());
-  dds::Reader<nbv_msg_Dataset> datasets(runtime.participant(), topics.dataset, dds::WorkItemQos());
-  Publisher<nbv_msg_StoreAck> ack_writer(&runtime, topics.store_acks, dds::WorkItemQos());
-  Publisher<nbv_msg_Dataset> dataset_writer(&runtime, topics.dataset, dds::WorkItemQos());
+  dds::Reader<nbv_msgs_msg_dds__StoreAck_> acks(
+      runtime.participant(), topics.store_acks, dds::WorkItemQos());
+  dds::Reader<nbv_msgs_msg_dds__Dataset_> datasets(
+      runtime.participant(), topics.dataset, dds::WorkItemQos());
+  Publisher<nbv_msgs_msg_dds__StoreAck_> ack_writer(
+      &runtime, topics.store_acks, dds::WorkItemQos());
+  Publisher<nbv_msgs_msg_dds__Dataset_> dataset_writer(
+      &runtime, topics.dataset, dds::WorkItemQos());
   for (int i = 0; i < 3; ++i) {
-    Outgoing<nbv_msg_StoreAck> ack;
+    Outgoing<nbv_msgs_msg_dds__StoreAck_> ack;
     ack.msg.scene_id = ack.storage.String("scene");
     ack.msg.snippet_id = i;
     ack.msg.store = ack.storage.String("s");
     REQUIRE(ack_writer.Publish(&ack));
   }
-  Outgoing<nbv_msg_Dataset> dataset;
+  Outgoing<nbv_msgs_msg_dds__Dataset_> dataset;
   dataset.msg.source = dataset.storage.String("replay");
   REQUIRE(dataset_writer.Publish(&dataset));
   std::vector<uint64_t> ack_seqs, dataset_seqs;
   const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(10);
   while ((ack_seqs.size() < 3 || dataset_seqs.empty()) && std::chrono::steady_clock::now() < end) {
-    acks.Take([&](const nbv_msg_StoreAck& m) {
+    acks.Take([&](const nbv_msgs_msg_dds__StoreAck_& m) {
       ack_seqs.push_back(m.header.seq);
       CHECK(std::string(m.header.source) == "oracle_a");
     });
-    datasets.Take([&](const nbv_msg_Dataset& m) { dataset_seqs.push_back(m.header.seq); });
+    datasets.Take(
+        [&](const nbv_msgs_msg_dds__Dataset_& m) { dataset_seqs.push_back(m.header.seq); });
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
   CHECK(ack_seqs == std::vector<uint64_t>{1, 2, 3});
@@ -106,7 +111,8 @@ TEST_CASE("The topic registry lists every pipeline topic by its wire name", "[co
     const TopicInfo* topic = FindTopic(name);
     REQUIRE(topic != nullptr);
     CHECK(topic->name.rfind("rt/nbv/", 0) == 0);
-    CHECK(topic->type.rfind("nbv::msg::", 0) == 0);
+    CHECK(topic->type.rfind("nbv_msgs::msg::dds_::", 0) == 0);
+    CHECK(topic->type.back() == '_');
   }
   CHECK(FindTopic("/nbv/snippets") == FindTopic("rt/nbv/snippets"));
   CHECK(FindTopic("nbv/snippets") == FindTopic("rt/nbv/snippets"));

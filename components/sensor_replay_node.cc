@@ -76,7 +76,7 @@ void SensorReplayNode::ReplayScene(const std::string& dir, const IndexRange& ran
 }
 
 void SensorReplayNode::DisposeMesh(const std::string& scene_id) {
-  nbv_msg_SceneMesh key_sample{};
+  nbv_msgs_msg_dds__SceneMesh_ key_sample{};
   key_sample.scene_id = const_cast<char*>(scene_id.c_str());
   mesh_writer_.writer().Dispose(key_sample);
 }

@@ -37,8 +37,8 @@ class SensorReplayNode {
   Runtime* runtime_;
   SensorReplayOptions options_;
   PipelineTopics topics_;
-  Publisher<nbv_msg_SceneMesh> mesh_writer_;
-  Publisher<nbv_msg_Snippet> snippet_writer_;
+  Publisher<nbv_msgs_msg_dds__SceneMesh_> mesh_writer_;
+  Publisher<nbv_msgs_msg_dds__Snippet_> snippet_writer_;
   DatasetSource source_;
 };
 

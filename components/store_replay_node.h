@@ -31,9 +31,9 @@ class StoreReplayNode {
   Runtime* runtime_;
   StoreReplayOptions options_;
   PipelineTopics topics_;
-  Publisher<nbv_msg_Snippet> snippet_writer_;
-  Publisher<nbv_msg_CandidateSet> candidates_writer_;
-  Publisher<nbv_msg_OracleLabels> labels_writer_;
+  Publisher<nbv_msgs_msg_dds__Snippet_> snippet_writer_;
+  Publisher<nbv_msgs_msg_dds__CandidateSet_> candidates_writer_;
+  Publisher<nbv_msgs_msg_dds__OracleLabels_> labels_writer_;
   DatasetSource source_;
 };
 

@@ -42,13 +42,13 @@ int StoreWriterNode::Run() {
   while (!runtime_->ShouldStop()) {
     waitset_.Wait(std::chrono::milliseconds(200));
     snippet_reader_.Take(
-        [&](const nbv_msg_Snippet& msg) {
+        [&](const nbv_msgs_msg_dds__Snippet_& msg) {
           work_.Set({msg.scene_id, msg.snippet_id}, FromMessage(msg));
         },
-        [&](const nbv_msg_Snippet& msg) {
+        [&](const nbv_msgs_msg_dds__Snippet_& msg) {
           work_.Erase({msg.scene_id, msg.snippet_id});
         });
-    candidates_reader_.Take([&](const nbv_msg_CandidateSet& msg) {
+    candidates_reader_.Take([&](const nbv_msgs_msg_dds__CandidateSet_& msg) {
       const SnippetKey key{msg.scene_id, msg.snippet_id};
       if (signature != msg.config_sha256) {
         ++errors_;
@@ -60,7 +60,7 @@ int StoreWriterNode::Run() {
       }
       work_.Set(key, FromMessage(msg));
     });
-    labels_reader_.Take([&](const nbv_msg_OracleLabels& msg) {
+    labels_reader_.Take([&](const nbv_msgs_msg_dds__OracleLabels_& msg) {
       try {
         work_.Set({msg.scene_id, msg.snippet_id},
                   Labels{FromMessage(msg), CameraFromMessage(msg.camera)});
@@ -105,7 +105,7 @@ void StoreWriterNode::Store(const SnippetKey& key,
     writer_.Add(
         dataset::MakeSample(snippet, labels.labels, labels.camera, options_.blocks, features_));
   }
-  Outgoing<nbv_msg_StoreAck> ack;
+  Outgoing<nbv_msgs_msg_dds__StoreAck_> ack;
   ack.msg.scene_id = ack.storage.String(key.first);
   ack.msg.snippet_id = key.second;
   ack.msg.stored = stored;

@@ -47,10 +47,10 @@ class StoreWriterNode {
   store::StoreWriter writer_;
   PipelineTopics topics_;
   DatasetProgress datasets_;  // finalise once every dataset on nbv/dataset is complete
-  dds::Reader<nbv_msg_Snippet> snippet_reader_;
-  dds::Reader<nbv_msg_CandidateSet> candidates_reader_;
-  dds::Reader<nbv_msg_OracleLabels> labels_reader_;
-  Publisher<nbv_msg_StoreAck> ack_writer_;
+  dds::Reader<nbv_msgs_msg_dds__Snippet_> snippet_reader_;
+  dds::Reader<nbv_msgs_msg_dds__CandidateSet_> candidates_reader_;
+  dds::Reader<nbv_msgs_msg_dds__OracleLabels_> labels_reader_;
+  Publisher<nbv_msgs_msg_dds__StoreAck_> ack_writer_;
   dds::WaitSet waitset_;
   SnippetJoin<aria::Snippet, oracle::CandidateSet, Labels> work_;
   uint64_t errors_ = 0;

@@ -9,7 +9,7 @@ namespace {
 
 using nlohmann::json;
 
-json Header(const nbv_msg_Header& h) {
+json Header(const nbv_msgs_msg_dds__Header_& h) {
   return {{"source", h.source}, {"seq", h.seq}, {"stamp_ns", h.stamp_ns}};
 }
 
@@ -20,7 +20,7 @@ json Values(const Sequence& s) {
   return values;
 }
 
-json ToJson(const nbv_msg_SceneMesh& m) {
+json ToJson(const nbv_msgs_msg_dds__SceneMesh_& m) {
   return {{"scene_id", m.scene_id},
           {"header", Header(m.header)},
           {"vertices", m.vertices._length / 3},
@@ -31,7 +31,7 @@ json ToJson(const nbv_msg_SceneMesh& m) {
             {"width", m.rgb.model.width},
             {"height", m.rgb.model.height}}}};
 }
-json ToJson(const nbv_msg_Dataset& m) {
+json ToJson(const nbv_msgs_msg_dds__Dataset_& m) {
   json scenes = json::array();
   for (uint32_t i = 0; i < m.scene_ids._length; ++i)
     scenes.push_back({{m.scene_ids._buffer[i], m.snippets_per_scene._buffer[i]}});
@@ -44,7 +44,7 @@ json ToJson(const nbv_msg_Dataset& m) {
           {"skipped", skipped},
           {"complete", m.complete}};
 }
-json ToJson(const nbv_msg_Snippet& m) {
+json ToJson(const nbv_msgs_msg_dds__Snippet_& m) {
   return {{"scene_id", m.scene_id},
           {"snippet_id", m.snippet_id},
           {"header", Header(m.header)},
@@ -52,7 +52,7 @@ json ToJson(const nbv_msg_Snippet& m) {
           {"points", m.points_world._length / 3},
           {"first_timestamp_us", m.timestamps_us._length ? m.timestamps_us._buffer[0] : 0}};
 }
-json ToJson(const nbv_msg_CandidateSet& m) {
+json ToJson(const nbv_msgs_msg_dds__CandidateSet_& m) {
   int rejected = 0;
   for (uint32_t i = 0; i < m.shell_rejection._length; ++i)
     rejected += m.shell_rejection._buffer[i] != 0 ? 1 : 0;
@@ -64,7 +64,7 @@ json ToJson(const nbv_msg_CandidateSet& m) {
           {"rejected", rejected},
           {"config_sha256", m.config_sha256}};
 }
-json ToJson(const nbv_msg_OracleLabels& m) {
+json ToJson(const nbv_msgs_msg_dds__OracleLabels_& m) {
   int best = -1;
   for (uint32_t i = 0; i < m.rri._length; ++i) {
     if (best < 0 || m.rri._buffer[i] > m.rri._buffer[best]) best = static_cast<int>(i);
@@ -81,7 +81,7 @@ json ToJson(const nbv_msg_OracleLabels& m) {
           {"rri", Values(m.rri)},
           {"total_ms", m.timings_ms[4]}};
 }
-json ToJson(const nbv_msg_VinScores& m) {
+json ToJson(const nbv_msgs_msg_dds__VinScores_& m) {
   return {{"scene_id", m.scene_id},
           {"snippet_id", m.snippet_id},
           {"header", Header(m.header)},
@@ -90,14 +90,14 @@ json ToJson(const nbv_msg_VinScores& m) {
           {"expected_score", Values(m.expected_score)},
           {"expected_rri", Values(m.expected_rri)}};
 }
-json ToJson(const nbv_msg_StoreAck& m) {
+json ToJson(const nbv_msgs_msg_dds__StoreAck_& m) {
   return {{"scene_id", m.scene_id},
           {"snippet_id", m.snippet_id},
           {"header", Header(m.header)},
           {"stored", m.stored},
           {"store", m.store}};
 }
-json ToJson(const nbv_msg_EpisodeStep& m) {
+json ToJson(const nbv_msgs_msg_dds__EpisodeStep_& m) {
   return {{"scene_id", m.scene_id},
           {"start_snippet", m.start_snippet},
           {"step", m.step},
@@ -111,7 +111,7 @@ json ToJson(const nbv_msg_EpisodeStep& m) {
           {"last", m.last},
           {"ended_early", m.ended_early}};
 }
-json ToJson(const nbv_msg_ComponentStatus& m) {
+json ToJson(const nbv_msgs_msg_dds__ComponentStatus_& m) {
   return {{"name", m.name},
           {"header", Header(m.header)},
           {"state", m.state},
@@ -123,11 +123,10 @@ json ToJson(const nbv_msg_ComponentStatus& m) {
 template <typename T>
 TopicInfo Make(const char* name,
                const dds_topic_descriptor_t* descriptor,
-               const char* type,
                const char* key,
                const char* qos,
                dds::Qos (*profile)()) {
-  TopicInfo info{name, type, key, qos, {}};
+  TopicInfo info{name, descriptor->m_typename, key, qos, {}};
   info.subscribe = [name, descriptor, profile](const dds::Participant& participant,
                                                const std::function<void(const json&)>& on_sample,
                                                const std::function<bool()>& keep_going) {
@@ -149,60 +148,51 @@ const std::vector<TopicInfo>& Topics() {
   static const char* kWorkItem =
       "reliable, transient-local, keep-last 1 per key (+ durability service 1)";
   static const std::vector<TopicInfo> kTopics = {
-      Make<nbv_msg_SceneMesh>(dds::kSceneMeshTopic,
-                              &nbv_msg_SceneMesh_desc,
-                              "nbv::msg::SceneMesh",
-                              "scene_id",
-                              kWorkItem,
-                              dds::WorkItemQos),
-      Make<nbv_msg_Dataset>(dds::kDatasetTopic,
-                            &nbv_msg_Dataset_desc,
-                            "nbv::msg::Dataset",
-                            "source",
-                            kWorkItem,
-                            dds::WorkItemQos),
-      Make<nbv_msg_Snippet>(dds::kSnippetTopic,
-                            &nbv_msg_Snippet_desc,
-                            "nbv::msg::Snippet",
-                            "scene_id, snippet_id",
-                            kWorkItem,
-                            dds::WorkItemQos),
-      Make<nbv_msg_CandidateSet>(dds::kCandidatesTopic,
-                                 &nbv_msg_CandidateSet_desc,
-                                 "nbv::msg::CandidateSet",
-                                 "scene_id, snippet_id",
-                                 kWorkItem,
-                                 dds::WorkItemQos),
-      Make<nbv_msg_OracleLabels>(dds::kOracleLabelsTopic,
-                                 &nbv_msg_OracleLabels_desc,
-                                 "nbv::msg::OracleLabels",
-                                 "scene_id, snippet_id",
-                                 kWorkItem,
-                                 dds::WorkItemQos),
-      Make<nbv_msg_VinScores>(dds::kVinScoresTopic,
-                              &nbv_msg_VinScores_desc,
-                              "nbv::msg::VinScores",
-                              "scene_id, snippet_id",
-                              kWorkItem,
-                              dds::WorkItemQos),
-      Make<nbv_msg_StoreAck>(dds::kStoreAckTopic,
-                             &nbv_msg_StoreAck_desc,
-                             "nbv::msg::StoreAck",
-                             "scene_id, snippet_id",
-                             kWorkItem,
-                             dds::WorkItemQos),
-      Make<nbv_msg_EpisodeStep>(dds::kEpisodeStepsTopic,
-                                &nbv_msg_EpisodeStep_desc,
-                                "nbv::msg::EpisodeStep",
-                                "scene_id, start_snippet, step",
-                                kWorkItem,
-                                dds::WorkItemQos),
-      Make<nbv_msg_ComponentStatus>(dds::kStatusTopic,
-                                    &nbv_msg_ComponentStatus_desc,
-                                    "nbv::msg::ComponentStatus",
-                                    "name",
-                                    "best effort, volatile, keep-last 1",
-                                    dds::StatusQos),
+      Make<nbv_msgs_msg_dds__SceneMesh_>(dds::kSceneMeshTopic,
+                                         &nbv_msgs_msg_dds__SceneMesh__desc,
+                                         "scene_id",
+                                         kWorkItem,
+                                         dds::WorkItemQos),
+      Make<nbv_msgs_msg_dds__Dataset_>(dds::kDatasetTopic,
+                                       &nbv_msgs_msg_dds__Dataset__desc,
+                                       "source",
+                                       kWorkItem,
+                                       dds::WorkItemQos),
+      Make<nbv_msgs_msg_dds__Snippet_>(dds::kSnippetTopic,
+                                       &nbv_msgs_msg_dds__Snippet__desc,
+                                       "scene_id, snippet_id",
+                                       kWorkItem,
+                                       dds::WorkItemQos),
+      Make<nbv_msgs_msg_dds__CandidateSet_>(dds::kCandidatesTopic,
+                                            &nbv_msgs_msg_dds__CandidateSet__desc,
+                                            "scene_id, snippet_id",
+                                            kWorkItem,
+                                            dds::WorkItemQos),
+      Make<nbv_msgs_msg_dds__OracleLabels_>(dds::kOracleLabelsTopic,
+                                            &nbv_msgs_msg_dds__OracleLabels__desc,
+                                            "scene_id, snippet_id",
+                                            kWorkItem,
+                                            dds::WorkItemQos),
+      Make<nbv_msgs_msg_dds__VinScores_>(dds::kVinScoresTopic,
+                                         &nbv_msgs_msg_dds__VinScores__desc,
+                                         "scene_id, snippet_id",
+                                         kWorkItem,
+                                         dds::WorkItemQos),
+      Make<nbv_msgs_msg_dds__StoreAck_>(dds::kStoreAckTopic,
+                                        &nbv_msgs_msg_dds__StoreAck__desc,
+                                        "scene_id, snippet_id",
+                                        kWorkItem,
+                                        dds::WorkItemQos),
+      Make<nbv_msgs_msg_dds__EpisodeStep_>(dds::kEpisodeStepsTopic,
+                                           &nbv_msgs_msg_dds__EpisodeStep__desc,
+                                           "scene_id, start_snippet, step",
+                                           kWorkItem,
+                                           dds::WorkItemQos),
+      Make<nbv_msgs_msg_dds__ComponentStatus_>(dds::kStatusTopic,
+                                               &nbv_msgs_msg_dds__ComponentStatus__desc,
+                                               "name",
+                                               "best effort, volatile, keep-last 1",
+                                               dds::StatusQos),
   };
   return kTopics;
 }

@@ -15,7 +15,7 @@ namespace nbv::components {
 // docs/pipeline.md.
 struct TopicInfo {
   std::string name;  // DDS name, e.g. rt/nbv/snippets
-  std::string type;  // IDL type
+  std::string type;  // as on the wire, e.g. nbv_msgs::msg::dds_::Snippet_
   std::string key;
   std::string qos;  // human-readable summary
   // Subscribes and calls on_sample with each sample as JSON until `keep_going` returns false.

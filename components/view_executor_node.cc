@@ -21,11 +21,10 @@ std::string JournalPath(const std::string& state_dir, const std::string& signatu
 }
 
 // Planner types meet the IDL here, in the one component that sees them.
-std::unique_ptr<Outgoing<nbv_msg_EpisodeStep>> ToMessage(const planner::EpisodeResult& episode,
-                                                         const planner::StepRecord& s,
-                                                         bool last) {
-  auto out = std::make_unique<Outgoing<nbv_msg_EpisodeStep>>();
-  nbv_msg_EpisodeStep& m = out->msg;
+std::unique_ptr<Outgoing<nbv_msgs_msg_dds__EpisodeStep_>> ToMessage(
+    const planner::EpisodeResult& episode, const planner::StepRecord& s, bool last) {
+  auto out = std::make_unique<Outgoing<nbv_msgs_msg_dds__EpisodeStep_>>();
+  nbv_msgs_msg_dds__EpisodeStep_& m = out->msg;
   m.scene_id = out->storage.String(episode.scene_id);
   m.start_snippet = episode.start_snippet;
   m.step = s.step;
@@ -33,8 +32,8 @@ std::unique_ptr<Outgoing<nbv_msg_EpisodeStep>> ToMessage(const planner::EpisodeR
   m.candidates = s.candidates;
   m.chosen_index = s.chosen_index;
   m.chosen_shell_index = s.shell_index;
-  PoseTo7(s.T_world_cam, m.T_world_cam);
-  PoseTo7(s.T_world_rig, m.T_world_rig);
+  PoseTo7(s.T_world_cam, m.t_world_cam);
+  PoseTo7(s.T_world_rig, m.t_world_rig);
   m.rri = s.rri;
   m.added_points = s.added_points;
   m.reconstruction_points = s.reconstruction_points;
@@ -91,14 +90,14 @@ ViewExecutorNode::ViewExecutorNode(Runtime* runtime,
 int ViewExecutorNode::Run() {
   while (!runtime_->ShouldStop()) {
     waitset_.Wait(std::chrono::milliseconds(200));
-    mesh_reader_.Take([&](const nbv_msg_SceneMesh& msg) {
+    mesh_reader_.Take([&](const nbv_msgs_msg_dds__SceneMesh_& msg) {
       if (scenes_.count(msg.scene_id) > 0) return;  // a scene is prepared once
       Scene& scene = scenes_[msg.scene_id];
       scene.mesh = PreparedMeshFromMessage(msg, options_.labeler.mesh);
       scene.world = std::make_unique<planner::EpisodeWorld>(
           *scene.mesh, CalibrationFromMessage(msg.rgb), options_.labeler.oracle, options_.episode);
     });
-    dataset_reader_.Take([&](const nbv_msg_Dataset& msg) {
+    dataset_reader_.Take([&](const nbv_msgs_msg_dds__Dataset_& msg) {
       if (std::string(msg.source) == runtime_->name()) return;  // its own announcement
       all_published_[msg.source] = msg.all_published;
       for (uint32_t i = 0; i < msg.scene_ids._length; ++i) {
@@ -107,12 +106,12 @@ int ViewExecutorNode::Run() {
         announced_[scene_id] = msg.snippets_per_scene._buffer[i];
       }
     });
-    snippet_reader_.Take([&](const nbv_msg_Snippet& msg) {
+    snippet_reader_.Take([&](const nbv_msgs_msg_dds__Snippet_& msg) {
       // Episode states are this component's own output; recorded snippets start episodes.
       if (msg.episode_step == 0 && episodes_.count({msg.scene_id, msg.snippet_id}) == 0)
         waiting_starts_.Set({msg.scene_id, msg.snippet_id}, FromMessage(msg));
     });
-    candidates_reader_.Take([&](const nbv_msg_CandidateSet& msg) {
+    candidates_reader_.Take([&](const nbv_msgs_msg_dds__CandidateSet_& msg) {
       if (std::string(msg.config_sha256) != config_sha256_) {
         ++errors_;
         last_error_ = std::string(msg.scene_id) + "/" + std::to_string(msg.snippet_id) +
@@ -122,7 +121,7 @@ int ViewExecutorNode::Run() {
       }
       choices_.Set({msg.scene_id, msg.snippet_id}, FromMessage(msg));
     });
-    scores_reader_.Take([&](const nbv_msg_VinScores& msg) {
+    scores_reader_.Take([&](const nbv_msgs_msg_dds__VinScores_& msg) {
       Scores scores;
       scores.best_index = msg.best_index;
       scores.expected_score.assign(msg.expected_score._buffer,
@@ -143,7 +142,7 @@ int ViewExecutorNode::Run() {
           return key.second >= aria::kEpisodeIndexStride || episodes_.count(key) > 0;
         },
         [&] { return runtime_->ShouldStop(); });
-    ack_reader_.Take([&](const nbv_msg_StoreAck& ack) {
+    ack_reader_.Take([&](const nbv_msgs_msg_dds__StoreAck_& ack) {
       unacknowledged_.erase({ack.scene_id, ack.snippet_id});
     });
     runtime_->Heartbeat("running", steps_, errors_, last_error_);
@@ -240,7 +239,7 @@ void ViewExecutorNode::PublishState(const planner::Episode& episode) {
 }
 
 void ViewExecutorNode::PublishDataset(bool complete) {
-  Outgoing<nbv_msg_Dataset> out;
+  Outgoing<nbv_msgs_msg_dds__Dataset_> out;
   out.msg.source = out.storage.String(runtime_->name());
   out.msg.complete = complete;
   out.msg.all_published = complete;

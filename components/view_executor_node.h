@@ -73,15 +73,15 @@ class ViewExecutorNode {
   std::string config_sha256_;
   planner::EpisodeJournal journal_;
   PipelineTopics topics_;
-  dds::Reader<nbv_msg_SceneMesh> mesh_reader_;
-  dds::Reader<nbv_msg_Dataset> dataset_reader_;
-  dds::Reader<nbv_msg_Snippet> snippet_reader_;
-  dds::Reader<nbv_msg_CandidateSet> candidates_reader_;
-  dds::Reader<nbv_msg_VinScores> scores_reader_;
-  Publisher<nbv_msg_Snippet> snippet_writer_;
-  Publisher<nbv_msg_EpisodeStep> step_writer_;
-  Publisher<nbv_msg_Dataset> dataset_writer_;
-  dds::Reader<nbv_msg_StoreAck> ack_reader_;
+  dds::Reader<nbv_msgs_msg_dds__SceneMesh_> mesh_reader_;
+  dds::Reader<nbv_msgs_msg_dds__Dataset_> dataset_reader_;
+  dds::Reader<nbv_msgs_msg_dds__Snippet_> snippet_reader_;
+  dds::Reader<nbv_msgs_msg_dds__CandidateSet_> candidates_reader_;
+  dds::Reader<nbv_msgs_msg_dds__VinScores_> scores_reader_;
+  Publisher<nbv_msgs_msg_dds__Snippet_> snippet_writer_;
+  Publisher<nbv_msgs_msg_dds__EpisodeStep_> step_writer_;
+  Publisher<nbv_msgs_msg_dds__Dataset_> dataset_writer_;
+  dds::Reader<nbv_msgs_msg_dds__StoreAck_> ack_reader_;
   std::set<SnippetKey> unacknowledged_;  // published states the store has not acknowledged
   dds::WaitSet waitset_;
   std::map<std::string, Scene> scenes_;

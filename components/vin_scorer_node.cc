@@ -29,20 +29,20 @@ VinScorerNode::VinScorerNode(Runtime* runtime,
 int VinScorerNode::Run() {
   while (!runtime_->ShouldStop()) {
     waitset_.Wait(std::chrono::milliseconds(200));
-    mesh_reader_.Take([&](const nbv_msg_SceneMesh& msg) {
+    mesh_reader_.Take([&](const nbv_msgs_msg_dds__SceneMesh_& msg) {
       cameras_.insert_or_assign(msg.scene_id,
                                 oracle::CandidateCamera(CalibrationFromMessage(msg.rgb), render_));
     });
     snippet_reader_.Take(
-        [&](const nbv_msg_Snippet& msg) {
+        [&](const nbv_msgs_msg_dds__Snippet_& msg) {
           work_.Set({msg.scene_id, msg.snippet_id}, FromMessage(msg));
         },
-        [&](const nbv_msg_Snippet& msg) {
+        [&](const nbv_msgs_msg_dds__Snippet_& msg) {
           const SnippetKey key{msg.scene_id, msg.snippet_id};
           work_.Erase(key);
           DisposeSnippet(&scores_writer_.writer(), key);
         });
-    candidates_reader_.Take([&](const nbv_msg_CandidateSet& msg) {
+    candidates_reader_.Take([&](const nbv_msgs_msg_dds__CandidateSet_& msg) {
       work_.Set({msg.scene_id, msg.snippet_id}, FromMessage(msg));
     });
     work_.TakeComplete(
@@ -64,7 +64,7 @@ void VinScorerNode::Publish(const SnippetKey& key,
   for (const int index : set.kept)
     poses.push_back(set.shell.at(static_cast<size_t>(index)).T_world_cam);
   const vin::CandidateScores scores = scorer_.Score(snippet, set.T_world_reference, poses, camera);
-  Outgoing<nbv_msg_VinScores> out;
+  Outgoing<nbv_msgs_msg_dds__VinScores_> out;
   out.msg.scene_id = out.storage.String(key.first);
   out.msg.snippet_id = key.second;
   out.msg.model_id = out.storage.String(scorer_.model_id());

@@ -34,10 +34,10 @@ class VinScorerNode {
   oracle::RenderOptions render_;
   vin::VinScorer scorer_;
   PipelineTopics topics_;
-  dds::Reader<nbv_msg_SceneMesh> mesh_reader_;
-  dds::Reader<nbv_msg_Snippet> snippet_reader_;
-  dds::Reader<nbv_msg_CandidateSet> candidates_reader_;
-  Publisher<nbv_msg_VinScores> scores_writer_;
+  dds::Reader<nbv_msgs_msg_dds__SceneMesh_> mesh_reader_;
+  dds::Reader<nbv_msgs_msg_dds__Snippet_> snippet_reader_;
+  dds::Reader<nbv_msgs_msg_dds__CandidateSet_> candidates_reader_;
+  Publisher<nbv_msgs_msg_dds__VinScores_> scores_writer_;
   dds::WaitSet waitset_;
   std::map<std::string, geometry::CameraModel> cameras_;
   SnippetJoin<aria::Snippet, oracle::CandidateSet> work_;

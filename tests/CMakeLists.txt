@@ -35,6 +35,10 @@ add_dependencies(nbv_store_crash_test store_writer_child)
 add_test(NAME "python store reader example reads a store built by nbv_label --store"
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/python_store_reader_test.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
 
+# Debian's python3-rosidl translates ros2/nbv_msgs/msg/*.msg to IDL; the types must equal idl/nbv.idl.
+add_test(NAME "ROS 2 nbv_msgs .msg files translate to the types and keys of idl/nbv.idl"
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/ros2_msgs_test.py ${PROJECT_SOURCE_DIR})
+
 # DDS test processes: isolation (domain, tag, loopback config) and process helpers.
 add_library(nbv_dds_test_support STATIC support/dds_processes.cc)
 target_link_libraries(nbv_dds_test_support PUBLIC nbv_test_support)

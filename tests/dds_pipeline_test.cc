@@ -119,6 +119,42 @@ TEST_CASE("DDS pipeline: four processes build the same store as nbv_label --stor
   CheckSameAsReference(out.File("store"));
 }
 
+TEST_CASE(
+    "ROS 2 on the wire: another participant sees every topic typed as rmw_cyclonedds names it",
+    "[dds]") {
+  const Fixture& fixture = Scenes();
+  IsolateDds("ros2_names");
+  TempDir out;
+  auto writer = testing::StartComponent("store_writer", {"store_dir=" + out.File("store")});
+  auto oracle = testing::StartComponent("mesh_oracle");
+  auto candidates = testing::StartComponent("candidate_generator");
+  auto replay = testing::StartComponent("sensor_replay", {SceneList(fixture.scenes)});
+  // nbv_topic discover is a participant of its own that only reads DDS's discovery data, as
+  // `ros2 topic list -t` does: it knows the names only from the wire.
+  std::string listing;
+  REQUIRE(testing::RunCommand(
+              testing::BinDir() + "/nbv_topic discover --timeout 4", &listing, false) == 0);
+  const std::map<std::string, std::string> expected = {{"rt/nbv/scene_mesh", "SceneMesh"},
+                                                       {"rt/nbv/dataset", "Dataset"},
+                                                       {"rt/nbv/snippets", "Snippet"},
+                                                       {"rt/nbv/candidates", "CandidateSet"},
+                                                       {"rt/nbv/oracle_labels", "OracleLabels"},
+                                                       {"rt/nbv/store_acks", "StoreAck"},
+                                                       {"rt/nbv/status", "ComponentStatus"}};
+  std::map<std::string, std::string> seen;
+  std::istringstream lines(listing);
+  for (std::string line; std::getline(lines, line);) {
+    std::istringstream fields(line);
+    std::string topic, type;
+    fields >> topic >> type;
+    seen[topic] = type;
+  }
+  INFO(listing);
+  for (const auto& [topic, type] : expected)
+    CHECK(seen[topic] == "nbv_msgs::msg::dds_::" + type + "_");
+  CHECK(WaitOrKill(writer.get(), std::chrono::seconds(240)) == 0);
+}
+
 TEST_CASE("store_replay: a store replayed and recorded again is the same store", "[dds]") {
   const Fixture& fixture = Scenes();
   IsolateDds("store_replay");

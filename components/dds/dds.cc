@@ -1,6 +1,9 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "components/dds/dds.h"
 
+#include <cstring>
+#include <map>
+
 namespace nbv::dds {
 
 dds_entity_t Check(dds_entity_t result, const std::string& what) {
@@ -48,6 +51,54 @@ void WaitSet::Attach(const GuardCondition& guard) {
 void WaitSet::Wait(std::chrono::milliseconds timeout) {
   dds_attach_t triggered[16];
   Check(dds_waitset_wait(waitset_.get(), triggered, 16, DDS_MSECS(timeout.count())), "wait");
+}
+
+std::vector<DiscoveredEndpoint> DiscoverEndpoints(const Participant& participant,
+                                                  std::chrono::milliseconds duration) {
+  dds_guid_t own;
+  Check(dds_get_guid(participant.get(), &own), "get participant guid");
+  struct Builtin {
+    Entity reader;
+    bool is_writer;
+  };
+  Builtin builtins[] = {
+      {Entity(Check(dds_create_reader(
+                        participant.get(), DDS_BUILTIN_TOPIC_DCPSPUBLICATION, nullptr, nullptr),
+                    "create DCPSPublication reader")),
+       true},
+      {Entity(Check(dds_create_reader(
+                        participant.get(), DDS_BUILTIN_TOPIC_DCPSSUBSCRIPTION, nullptr, nullptr),
+                    "create DCPSSubscription reader")),
+       false}};
+  WaitSet waitset(participant);
+  for (const Builtin& builtin : builtins) waitset.Attach(builtin.reader.get());
+
+  // Keyed by endpoint GUID: an endpoint is reported once however often its QoS changes.
+  std::map<std::string, DiscoveredEndpoint> endpoints;
+  const auto deadline = std::chrono::steady_clock::now() + duration;
+  while (true) {
+    for (const Builtin& builtin : builtins) {
+      void* samples[16] = {nullptr};
+      dds_sample_info_t infos[16];
+      const int n = Check(dds_take(builtin.reader.get(), samples, infos, 16, 16), "take endpoints");
+      for (int i = 0; i < n; ++i) {
+        const auto* endpoint = static_cast<const dds_builtintopic_endpoint_t*>(samples[i]);
+        if (!infos[i].valid_data ||
+            std::memcmp(endpoint->participant_key.v, own.v, sizeof(own.v)) == 0)
+          continue;
+        endpoints[std::string(reinterpret_cast<const char*>(endpoint->key.v),
+                              sizeof(endpoint->key.v))] = {
+            endpoint->topic_name, endpoint->type_name, builtin.is_writer};
+      }
+      if (n > 0) dds_return_loan(builtin.reader.get(), samples, n);
+    }
+    const auto now = std::chrono::steady_clock::now();
+    if (now >= deadline) break;
+    waitset.Wait(std::chrono::duration_cast<std::chrono::milliseconds>(deadline - now));
+  }
+  std::vector<DiscoveredEndpoint> result;
+  for (auto& [guid, endpoint] : endpoints) result.push_back(std::move(endpoint));
+  return result;
 }
 
 }  // namespace nbv::dds

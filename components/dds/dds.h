@@ -208,4 +208,16 @@ class WaitSet {
   std::vector<Entity> conditions_;
 };
 
+// A writer or reader that some participant on the domain announced (DDS's built-in
+// DCPSPublication / DCPSSubscription topics): what `ros2 topic list -t` shows.
+struct DiscoveredEndpoint {
+  std::string topic_name;  // as on the wire, e.g. rt/nbv/snippets
+  std::string type_name;   // e.g. nbv_msgs::msg::dds_::Snippet_
+  bool is_writer = false;
+};
+
+// The endpoints of other participants that `participant` discovers within `duration`, each once.
+std::vector<DiscoveredEndpoint> DiscoverEndpoints(const Participant& participant,
+                                                  std::chrono::milliseconds duration);
+
 }  // namespace nbv::dds

@@ -4,7 +4,8 @@
 // position; with compare_with_oracle it also waits for nbv/oracle_labels and shows how good the
 // pick is next to the oracle's best (the README's main command runs it that way). Copy it to start
 // a planner. What it needs from nbv:
-//   - the IDL types (idl/nbv.idl, generated as nbv_msg_VinScores / nbv_msg_CandidateSet) and
+//   - the IDL types (idl/nbv.idl, generated as nbv_msgs_msg_dds__VinScores_ /
+//   nbv_msgs_msg_dds__CandidateSet_) and
 //     their conversions (components/conversions.h),
 //   - the topic names and the one work-item QoS profile (components/dds/qos_profiles.h): reliable,
 //     transient-local, keep-last 1 per instance, so a late subscriber still gets every snippet,
@@ -56,11 +57,11 @@ class NextViewListener : public Component {
   int Run(Runtime* runtime) override {
     const auto& participant = runtime->participant();
     const PipelineTopics topics(participant);
-    nbv::dds::Reader<nbv_msg_VinScores> scores(
+    nbv::dds::Reader<nbv_msgs_msg_dds__VinScores_> scores(
         participant, topics.vin_scores, nbv::dds::WorkItemQos());
-    nbv::dds::Reader<nbv_msg_CandidateSet> candidates(
+    nbv::dds::Reader<nbv_msgs_msg_dds__CandidateSet_> candidates(
         participant, topics.candidates, nbv::dds::WorkItemQos());
-    nbv::dds::Reader<nbv_msg_OracleLabels> labels(
+    nbv::dds::Reader<nbv_msgs_msg_dds__OracleLabels_> labels(
         participant, topics.oracle_labels, nbv::dds::WorkItemQos());
     nbv::dds::WaitSet waitset = runtime->MakeWaitSet();
     for (const dds_entity_t reader : {scores.get(), candidates.get(), labels.get()})
@@ -71,14 +72,14 @@ class NextViewListener : public Component {
     int compared = 0;  // snippets with a best RRI > 0 (nbv::vin::PickFraction)
     while (!runtime->ShouldStop() && (count == 0 || printed < count)) {
       waitset.Wait(std::chrono::milliseconds(200));
-      candidates.Take([&](const nbv_msg_CandidateSet& msg) {
+      candidates.Take([&](const nbv_msgs_msg_dds__CandidateSet_& msg) {
         const nbv::oracle::CandidateSet set = FromMessage(msg);
         KeptPositions kept;
         for (const int index : set.kept)
           kept.positions.push_back(set.shell[index].T_world_cam.translation);
         snippets.Set({msg.scene_id, msg.snippet_id}, kept);
       });
-      labels.Take([&](const nbv_msg_OracleLabels& msg) {
+      labels.Take([&](const nbv_msgs_msg_dds__OracleLabels_& msg) {
         OracleRris rris;
         for (uint32_t c = 0; c < msg.rri._length; ++c) {
           rris.rri.push_back(msg.valid && msg.candidate_valid._buffer[c] ? msg.rri._buffer[c]
@@ -86,7 +87,7 @@ class NextViewListener : public Component {
         }
         snippets.Set({msg.scene_id, msg.snippet_id}, rris);
       });
-      scores.Take([&](const nbv_msg_VinScores& s) {
+      scores.Take([&](const nbv_msgs_msg_dds__VinScores_& s) {
         VinPick pick;
         pick.best_index = s.best_index;
         char line[256] = "no valid candidate";

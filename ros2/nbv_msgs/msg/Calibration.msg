@@ -1,0 +1,4 @@
+string label
+string serial_number
+CameraModel model
+float64[7] t_device_camera
