@@ -42,6 +42,8 @@ find_package(embree 3 REQUIRED)
 find_package(Threads REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 find_package(Catch2 2 REQUIRED)
+# PCL: only the component libraries are linked (PCL_LIBRARIES would add all of VTK, Qt and OpenNI).
+find_package(PCL 1.13 REQUIRED COMPONENTS common io kdtree search filters)
 include(Catch)
 
 include(cmake/nbv_helpers.cmake)

@@ -4,7 +4,7 @@
 #include <iostream>
 
 #include "aria/scene_info.h"
-#include "geometry/ply_io.h"
+#include "geometry/point_cloud_io.h"
 #include "viz/top_view.h"
 
 namespace {
@@ -63,10 +63,11 @@ int main(int argc, char** argv) {
   info->add_option("DIR", directory, "Scene directory")->required();
   info->add_option("--mesh", mesh, "GT mesh PLY (default: scene_ply_<id>.ply in DIR)");
   CLI::App* snippet =
-      app.add_subcommand("snippet", "Write one snippet's points P_t as a PLY point cloud");
+      app.add_subcommand("snippet", "Write one snippet's points P_t as a PLY or PCD point cloud");
   snippet->add_option("DIR", directory, "Scene directory")->required();
   snippet->add_option("--index", index, "Snippet index")->required();
-  snippet->add_option("--out", out, "Output PLY path")->required();
+  snippet->add_option("--out", out, "Output path, .ply or .pcd (binary, for PCL tools)")
+      ->required();
   CLI::App* topview =
       app.add_subcommand("topview", "Draw a plan view PNG: mesh, points, walk (or one snippet)");
   topview->add_option("DIR", directory, "Scene directory")->required();
@@ -88,7 +89,7 @@ int main(int argc, char** argv) {
       std::cout << "{\"out\": \"" << out << "\"}\n";
     } else {
       const Snippet selected = snippetizer.Make(index);
-      WriteSnippetPly(selected, out);
+      nbv::geometry::WritePointCloud(out, selected.points_world, SnippetPointAttributes(selected));
       std::cout << "{\"snippet\": " << index << ", \"points\": " << selected.num_points()
                 << ", \"point_source\": \"" << ToString(selected.point_source) << "\", \"out\": \""
                 << out << "\"}\n";

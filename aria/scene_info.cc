@@ -53,13 +53,11 @@ std::string SceneInfoJson(const AriaScene& scene, const Snippetizer& snippetizer
   return info.dump(2);
 }
 
-void WriteSnippetPly(const Snippet& snippet, const std::string& path) {
-  std::vector<float> observations(snippet.num_observations.begin(), snippet.num_observations.end());
-  geometry::WritePointCloudPly(path,
-                               snippet.points_world,
-                               {{"inv_dist_std", snippet.inv_dist_std},
-                                {"dist_std", snippet.dist_std},
-                                {"num_observations", observations}});
+std::vector<geometry::PointAttribute> SnippetPointAttributes(const Snippet& snippet) {
+  return {{"inv_dist_std", snippet.inv_dist_std},
+          {"dist_std", snippet.dist_std},
+          {"num_observations",
+           std::vector<float>(snippet.num_observations.begin(), snippet.num_observations.end())}};
 }
 
 }  // namespace nbv::aria

@@ -5,6 +5,7 @@
 
 #include "aria/scene.h"
 #include "aria/snippets.h"
+#include "geometry/ply_io.h"
 
 namespace nbv::aria {
 
@@ -13,8 +14,8 @@ namespace nbv::aria {
 // vertices/faces (read from scene.mesh_path when set) and all warnings.
 std::string SceneInfoJson(const AriaScene& scene, const Snippetizer& snippetizer);
 
-// Writes a snippet's P_t as a binary PLY point cloud with per-point inv_dist_std, dist_std and
-// num_observations, atomically.
-void WriteSnippetPly(const Snippet& snippet, const std::string& path);
+// P_t's per-point fields as point cloud attributes: inv_dist_std, dist_std, num_observations (for
+// geometry::WritePointCloud, PLY or PCD).
+std::vector<geometry::PointAttribute> SnippetPointAttributes(const Snippet& snippet);
 
 }  // namespace nbv::aria

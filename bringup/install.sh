@@ -11,7 +11,7 @@ cd "$(dirname "$0")/.."
 PACKAGES=(
   build-essential cmake ccache pkg-config clang-format
   zlib1g-dev libeigen3-dev nlohmann-json3-dev libcli11-dev catch2
-  libembree-dev libopencv-dev libyaml-cpp-dev libssl-dev libcgal-dev libarchive-dev
+  libembree-dev libopencv-dev libpcl-dev libyaml-cpp-dev libssl-dev libcgal-dev libarchive-dev
   cyclonedds-dev cyclonedds-tools libtorch-dev libopenblas0-pthread python3 python3-numpy libjs-three
 )
 if [ "${1:-}" = "--tests" ]; then

@@ -14,7 +14,7 @@ set_source_files_properties(mesh_decimation.cc PROPERTIES COMPILE_OPTIONS -Wno-m
 # The labeling job of nbv_label: a scene's snippets labeled in order, with its optional outputs
 # (--dump for outside tools, --figures drawn with viz/: PNGs and the 3D page).
 nbv_add_library(oracle_job SOURCES label_dump.cc label_figures.cc label_job.cc label_viewer.cc
-  DEPS nbv_oracle nbv_viz)
+  DEPS nbv_oracle nbv_point_cloud_io nbv_viz)
 
 nbv_add_test(nbv_oracle_test
   SOURCES candidate_generator_test.cc depth_renderer_test.cc mesh_preparation_test.cc

@@ -19,9 +19,13 @@ void WriteSnippetDump(const std::string& directory,
                       const SnippetLabels& labels,
                       const geometry::TriangleMesh& mesh,
                       const geometry::CameraModel& camera,
-                      bool with_depths) {
+                      bool with_depths,
+                      geometry::PointCloudFormat cloud_format) {
   const std::string id = SnippetFileId(snippet.index);
-  aria::WriteSnippetPly(snippet, directory + "/points_" + id + ".ply");
+  geometry::WritePointCloud(
+      directory + "/points_" + id + geometry::PointCloudExtension(cloud_format),
+      snippet.points_world,
+      aria::SnippetPointAttributes(snippet));
   if (labels.valid)
     geometry::WritePly(directory + "/mesh_" + id + ".ply", CropMesh(mesh, labels.scoring_box).mesh);
   nlohmann::json dump = nlohmann::json::parse(SnippetLabelsJsonLine(labels, snippet, camera));

@@ -87,8 +87,13 @@ LabelJobSummary RunLabelJob(const LabelJobOptions& job,
     if (sink != nullptr && sink->consume && labels.valid)
       sink->consume(snippet, labels, labeler.camera());
     if (!job.dump_dir.empty())
-      WriteSnippetDump(
-          job.dump_dir, snippet, labels, prepared.mesh, labeler.camera(), job.dump_depths);
+      WriteSnippetDump(job.dump_dir,
+                       snippet,
+                       labels,
+                       prepared.mesh,
+                       labeler.camera(),
+                       job.dump_depths,
+                       job.dump_cloud_format);
     if (!job.figures_dir.empty()) {
       WriteLabelFigures(job.figures_dir, snippet, labels, prepared.mesh, labeler.camera());
       if (!display_mesh) display_mesh = DisplayMesh(prepared.mesh);

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "aria/snippets.h"
+#include "geometry/point_cloud_io.h"
 #include "oracle/mesh_preparation.h"
 #include "oracle/oracle_labeler.h"
 
@@ -20,6 +21,7 @@ struct LabelJobOptions {
                          // may be empty
   std::string dump_dir;  // empty: no dump
   bool dump_depths = false;
+  geometry::PointCloudFormat dump_cloud_format = geometry::PointCloudFormat::kPly;
   std::string figures_dir;  // empty: no figures
 };
 

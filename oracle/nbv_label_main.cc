@@ -64,6 +64,12 @@ int main(int argc, char** argv) {
                  job.dump_dir,
                  "Write per-snippet points, cropped mesh and candidates for outside tools (per "
                  "scene with several)");
+  std::string dump_cloud_format = "ply";
+  app.add_option("--dump-cloud-format",
+                 dump_cloud_format,
+                 "With --dump: points_<s> as ply or pcd (binary PCD for PCL tools)")
+      ->check(CLI::IsMember(geometry::PointCloudFormatNames().Names()))
+      ->capture_default_str();
   app.add_flag("--dump-depths",
                job.dump_depths,
                "With --dump: also the candidate depth maps (depth_<s>.npy)");
@@ -73,6 +79,7 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
 
   try {
+    job.dump_cloud_format = geometry::PointCloudFormatNames().Parse(dump_cloud_format);
     parameter_cli.Apply(&parameters);
     if (threads > 0) parameters.Set("num_threads=" + std::to_string(threads));
     if (parameter_cli.print_config) {

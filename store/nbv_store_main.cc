@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 #include <iostream>
 
+#include "dataset/sample_export.h"
 #include "dataset/train_bins.h"
 #include "store/store_info.h"
 #include "store/store_verify.h"
@@ -22,10 +23,18 @@ int main(int argc, char** argv) {
       "verify", "Recompute every hash and check every member; non-zero exit on problems");
   verify->add_option("DIR", directory, "Store directory")->required();
   CLI::App* exporter =
-      app.add_subcommand("export", "Write one sample as PLY point clouds and JSON");
+      app.add_subcommand("export", "Write one sample as PLY or PCD point clouds and JSON");
   exporter->add_option("DIR", directory, "Store directory")->required();
   exporter->add_option("--key", key, "Sample key (see index.jsonl)")->required();
   exporter->add_option("--out", out, "Output directory")->required();
+  std::string cloud_format = "ply";
+  exporter->add_option("--cloud-format", cloud_format, "ply or pcd (binary PCD for PCL tools)")
+      ->check(CLI::IsMember(nbv::geometry::PointCloudFormatNames().Names()))
+      ->capture_default_str();
+  nbv::dataset::ExportOptions export_options;
+  exporter->add_flag("--candidate-clouds",
+                     export_options.candidate_clouds,
+                     "Also each candidate's points, from the depths block (--store-blocks depths)");
   CLI::App* fit = app.add_subcommand("fit-bins", "Fit K quantile bins on the train split's RRIs");
   fit->add_option("DIR", directory, "Store directory")->required();
   fit->add_option("--k", classes, "Number of ordinal classes")
@@ -49,7 +58,8 @@ int main(int argc, char** argv) {
     if (*info) {
       std::cout << StoreInfoJson(reader) << "\n";
     } else if (*exporter) {
-      ExportSample(reader, key, out);
+      export_options.cloud_format = nbv::geometry::PointCloudFormatNames().Parse(cloud_format);
+      nbv::dataset::ExportSample(reader, key, out, export_options);
       std::cout << "{\"key\": \"" << key << "\", \"out\": \"" << out << "\"}\n";
     } else {
       const nbv::oracle::RriBinner binner = nbv::dataset::FitBinsOnTrain(reader, classes);

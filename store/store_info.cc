@@ -8,7 +8,6 @@
 #include <nlohmann/json.hpp>
 #include <set>
 
-#include "geometry/ply_io.h"
 #include "util/atomic_file.h"
 #include "util/errors.h"
 #include "util/sha256.h"
@@ -82,30 +81,6 @@ std::string StoreInfoJson(const StoreReader& reader) {
                  {"p90", QuantileOfSorted(rris, 0.9)},
                  {"max", QuantileOfSorted(rris, 1.0)}};
   return info.dump(2);
-}
-
-void ExportSample(const StoreReader& reader, const std::string& key, const std::string& out_dir) {
-  const LoadedSample sample = reader.Load(key);
-  std::filesystem::create_directories(out_dir);
-  const std::vector<float> xyz = sample.Values<float>("points_world");
-  std::vector<Eigen::Vector3f> points;
-  for (size_t i = 0; i + 2 < xyz.size(); i += 3)
-    points.emplace_back(xyz[i], xyz[i + 1], xyz[i + 2]);
-  geometry::WritePointCloudPly(out_dir + "/" + key + "_points.ply",
-                               points,
-                               {{"inv_dist_std", sample.Values<float>("points_inv_dist_std")},
-                                {"dist_std", sample.Values<float>("points_dist_std")}});
-  const std::vector<double> poses = sample.Values<double>("candidates_T_world_cam");
-  const std::vector<double> rri = sample.Values<double>("rri");
-  std::vector<Eigen::Vector3f> centres;
-  std::vector<float> rri_values;
-  for (size_t c = 0; c < rri.size(); ++c) {
-    centres.emplace_back(poses[12 * c + 3], poses[12 * c + 7], poses[12 * c + 11]);
-    rri_values.push_back(static_cast<float>(rri[c]));
-  }
-  geometry::WritePointCloudPly(
-      out_dir + "/" + key + "_candidates.ply", centres, {{"rri", rri_values}});
-  WriteFileAtomically(out_dir + "/" + key + "_meta.json", sample.Meta());
 }
 
 }  // namespace nbv::store

@@ -15,8 +15,4 @@ std::string StoreInfoJson(const StoreReader& reader);
 // The RRIs of a sample's valid candidates (finite, candidates_valid = 1), in candidate order.
 std::vector<double> ValidRris(const LoadedSample& sample);
 
-// Writes one sample for inspection: <out>/<key>_points.ply (P_t), <key>_candidates.ply
-// (candidate centres with rri), <key>_meta.json.
-void ExportSample(const StoreReader& reader, const std::string& key, const std::string& out_dir);
-
 }  // namespace nbv::store
