@@ -5,6 +5,7 @@
 
 #include "aria/scene_info.h"
 #include "geometry/point_cloud_io.h"
+#include "util/parameter_cli.h"
 #include "viz/top_view.h"
 
 namespace {
@@ -74,14 +75,26 @@ int main(int argc, char** argv) {
   topview->add_option("--out", out, "Output PNG path")->required();
   topview->add_option("--snippet", index, "Draw only this snippet's points and cameras");
   topview->add_option("--mesh", mesh, "GT mesh PLY (default: scene_ply_<id>.ply in DIR)");
+  // The snippet options, filters included (docs/file_formats.md), for every subcommand.
+  SnippetOptions snippet_options;
+  nbv::ParameterSet parameters;
+  RegisterParameters("snippets", &snippet_options, &parameters);
+  nbv::ParameterCli parameter_cli;
+  for (CLI::App* command : {info, snippet, topview})
+    parameter_cli.AddTo(command, "snippet parameters (snippets.*)");
   CLI11_PARSE(app, argc, argv);
 
   try {
+    parameter_cli.Apply(&parameters);
+    if (parameter_cli.print_config) {
+      std::cout << parameters.ToYaml();
+      return 0;
+    }
     SceneLoadOptions options;
     if (!mesh.empty()) options.mesh_path = mesh;
     options.require_points = !*info;
     const AriaScene scene = LoadAriaScene(directory, options);
-    const Snippetizer snippetizer(scene, SnippetOptions{});
+    const Snippetizer snippetizer(scene, snippet_options);
     if (*info) {
       std::cout << SceneInfoJson(scene, snippetizer) << "\n";
     } else if (*topview) {

@@ -20,6 +20,16 @@ std::string SceneInfoJson(const AriaScene& scene, const Snippetizer& snippetizer
   info["points"] = scene.points.size();
   info["observations"] = scene.observations.rows.size();
   info["snippets"] = snippetizer.num_snippets();
+  const PointFilterReport& filtered = snippetizer.point_filter_report();
+  info["point_filter"] = nullptr;  // off
+  if (filtered.input > 0) {
+    info["point_filter"] = PointFilterReportJson(filtered);
+    if (filtered.kept() < filtered.input) {
+      warnings.push_back("point filters removed " +
+                         std::to_string(filtered.input - filtered.kept()) + " of " +
+                         std::to_string(filtered.input) + " semi-dense points");
+    }
+  }
   info["point_source"] = scene.observations.empty() ? "frustum" : "observations";
   info["calibration_source"] = scene.calibration_source;
   nlohmann::json cameras = nlohmann::json::array();

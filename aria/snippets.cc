@@ -32,22 +32,23 @@ struct ExactPointEqual {
 
 bool SnippetOptions::Check(std::string* error) const {
   return OptionsCheck("SnippetOptions", error)
-      .Require(frames_per_snippet >= 2,
-               "frames_per_snippet",
-               "frames_per_snippet >= 2",
-               frames_per_snippet)
-      .Require(stride_frames >= 1, "stride_frames", "stride_frames >= 1", stride_frames)
-      .Require(frame_rate_hz > 0, "frame_rate_hz", "frame_rate_hz > 0", frame_rate_hz)
-      .Require(observation_tolerance_s >= 0,
-               "observation_tolerance_s",
-               "observation_tolerance_s >= 0",
-               observation_tolerance_s)
-      .Require(frustum_max_distance_m > 0,
-               "frustum_max_distance_m",
-               "frustum_max_distance_m > 0",
-               frustum_max_distance_m)
-      .Require(max_pose_gap_s > 0, "max_pose_gap_s", "max_pose_gap_s > 0", max_pose_gap_s)
-      .ok();
+             .Require(frames_per_snippet >= 2,
+                      "frames_per_snippet",
+                      "frames_per_snippet >= 2",
+                      frames_per_snippet)
+             .Require(stride_frames >= 1, "stride_frames", "stride_frames >= 1", stride_frames)
+             .Require(frame_rate_hz > 0, "frame_rate_hz", "frame_rate_hz > 0", frame_rate_hz)
+             .Require(observation_tolerance_s >= 0,
+                      "observation_tolerance_s",
+                      "observation_tolerance_s >= 0",
+                      observation_tolerance_s)
+             .Require(frustum_max_distance_m > 0,
+                      "frustum_max_distance_m",
+                      "frustum_max_distance_m > 0",
+                      frustum_max_distance_m)
+             .Require(max_pose_gap_s > 0, "max_pose_gap_s", "max_pose_gap_s > 0", max_pose_gap_s)
+             .ok() &&
+         filter.Check(error);
 }
 
 void RegisterParameters(const std::string& prefix, SnippetOptions* o, ParameterSet* p) {
@@ -67,6 +68,7 @@ void RegisterParameters(const std::string& prefix, SnippetOptions* o, ParameterS
   p->Add(prefix + ".max_pose_gap_s",
          &o->max_pose_gap_s,
          "trajectory rows further apart are refused as a corrupt timestamp, s");
+  RegisterParameters(prefix + ".filter", &o->filter, p);
 }
 
 std::string ToString(SnippetPointSource source) {
@@ -136,6 +138,7 @@ Snippetizer::Snippetizer(const AriaScene& scene, const SnippetOptions& options)
     point_of_row_.push_back(it == point_of_uid.end() ? -1 : it->second);
     if (it == point_of_uid.end()) ++unmatched_observations_;
   }
+  point_stage_ = FilterSemidensePoints(scene.points, options.filter, &point_filter_report_);
 }
 
 void Snippetizer::SelectByObservations(int64_t begin_us,
@@ -195,8 +198,10 @@ Snippet Snippetizer::Make(int index) const {
 
   std::vector<int32_t> selected;
   for (size_t i = 0; i < counts.size(); ++i) {
-    if (counts[i] > 0) selected.push_back(static_cast<int32_t>(i));
+    if (counts[i] > 0 && point_stage_[i] == PointFilterStage::kKept)
+      selected.push_back(static_cast<int32_t>(i));
   }
+  snippet.point_filter = point_filter_report_;
   std::sort(selected.begin(), selected.end(), [&](int32_t a, int32_t b) {
     return scene_.points[a].uid < scene_.points[b].uid;
   });

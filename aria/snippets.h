@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "aria/point_filter.h"
 #include "aria/scene.h"
 #include "geometry/rigid3d.h"
 #include "util/parameters.h"
@@ -31,6 +32,9 @@ struct SnippetOptions {
   // resampling would otherwise make a frame for every period of the gap (a 1e11 us jump: 1e6
   // frames of one pose). Real ASE and MPS trajectories have no gaps of seconds.
   double max_pose_gap_s = 10.0;
+  // Filters of the scene's semi-dense points before any snippet is cut (off by default, as the
+  // paper; for real MPS points).
+  PointFilterOptions filter;
 
   // Returns false and describes the violated rule, e.g. "SnippetOptions::stride_frames = 0;
   // violated: stride_frames >= 1".
@@ -69,6 +73,10 @@ struct Snippet {
   // behaviour: the snippet's own point bounds, no margin). Empty when P_t is empty.
   Eigen::AlignedBox3d occupancy_bounds;
 
+  // What the point filters removed from the whole scene before P_t was selected (the same for
+  // every snippet of a scene; all zero with the filters off).
+  PointFilterReport point_filter;
+
   // A closed-loop episode's state (docs/closed_loop.md): the reconstruction after step
   // episode_step >= 1 of the episode that started at snippet episode_start, with index
   // EpisodeSnippetIndex(episode_start, episode_step). 0 for a snippet of the recording.
@@ -100,6 +108,8 @@ class Snippetizer {
   bool resampled() const { return resampled_; }
   // Observations whose uid is not in the points file (they are skipped).
   int64_t unmatched_observations() const { return unmatched_observations_; }
+  // What options.filter removed from the scene's points (all zero with the filters off).
+  const PointFilterReport& point_filter_report() const { return point_filter_report_; }
 
   // Snippet `index` in [0, num_snippets()). Throws ConfigError otherwise.
   Snippet Make(int index) const;
@@ -115,6 +125,9 @@ class Snippetizer {
   int num_snippets_ = 0;
   bool resampled_ = false;
   int64_t unmatched_observations_ = 0;
+  std::vector<PointFilterStage>
+      point_stage_;  // per scene point: kKept or the filter that removed it
+  PointFilterReport point_filter_report_;
 };
 
 }  // namespace nbv::aria

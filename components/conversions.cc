@@ -146,6 +146,13 @@ std::unique_ptr<Outgoing<nbv_msgs_msg_dds__Snippet_>> ToMessage(const aria::Snip
   }
   m.episode_step = snippet.episode_step;
   m.episode_start = snippet.episode_start;
+  const aria::PointFilterReport& filter = snippet.point_filter;
+  m.point_filter = {filter.input,
+                    filter.removed_inv_dist_std,
+                    filter.removed_dist_std,
+                    filter.removed_statistical,
+                    filter.removed_radius,
+                    filter.removed_voxel};
   return out;
 }
 
@@ -187,6 +194,18 @@ aria::Snippet FromMessage(const nbv_msgs_msg_dds__Snippet_& m) {
   }
   snippet.episode_step = m.episode_step;
   snippet.episode_start = m.episode_start;
+  const nbv_msgs_msg_dds__PointFilterReport_& filter = m.point_filter;
+  snippet.point_filter = {filter.input,
+                          filter.removed_inv_dist_std,
+                          filter.removed_dist_std,
+                          filter.removed_statistical,
+                          filter.removed_radius,
+                          filter.removed_voxel};
+  Require(filter.removed_inv_dist_std >= 0 && filter.removed_dist_std >= 0 &&
+              filter.removed_statistical >= 0 && filter.removed_radius >= 0 &&
+              filter.removed_voxel >= 0 && snippet.point_filter.kept() >= 0,
+          message,
+          "point filter counts that are negative or remove more points than the input");
   return snippet;
 }
 

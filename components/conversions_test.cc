@@ -13,7 +13,8 @@ namespace nbv::components {
 namespace {
 
 TEST_CASE("Conversions: snippets round-trip exactly", "[components]") {
-  const testing::FakeLabeledSnippet fake = testing::MakeFakeLabeledSnippet("scene", 3);
+  testing::FakeLabeledSnippet fake = testing::MakeFakeLabeledSnippet("scene", 3);
+  fake.snippet.point_filter = {100, 1, 2, 3, 4, 5};
   const auto message = ToMessage(fake.snippet);
   const aria::Snippet back = FromMessage(message->msg);
   CHECK(back.scene_id == "scene");
@@ -28,6 +29,7 @@ TEST_CASE("Conversions: snippets round-trip exactly", "[components]") {
   CHECK(back.inv_dist_std == fake.snippet.inv_dist_std);
   CHECK(back.num_observations == fake.snippet.num_observations);
   CHECK(back.occupancy_bounds.min() == fake.snippet.occupancy_bounds.min());
+  CHECK(back.point_filter == fake.snippet.point_filter);
 }
 
 TEST_CASE("Conversions: candidates and labels rebuild the same labels line", "[components]") {
@@ -57,6 +59,10 @@ TEST_CASE("Conversions: received messages whose parts disagree are refused, not 
   snippet = ToMessage(fake.snippet);
   std::fill(snippet->msg.t_world_rig._buffer, snippet->msg.t_world_rig._buffer + 4, 0.0);
   CHECK_THROWS_WITH(FromMessage(snippet->msg), Catch::Contains("unit quaternion"));
+  snippet = ToMessage(fake.snippet);
+  snippet->msg.point_filter.input = 10;
+  snippet->msg.point_filter.removed_radius = 11;
+  CHECK_THROWS_WITH(FromMessage(snippet->msg), Catch::Contains("point filter counts"));
 
   auto candidates = ToMessage("scene", 5, fake.labels.candidate_set, "sig");
   candidates->msg.shell_t_world_cam._length -= kPoseSize;

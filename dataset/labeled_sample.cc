@@ -256,6 +256,8 @@ LabeledSnippet ReadLabeledSample(const store::LoadedSample& sample) {
     labels.valid = meta.at("valid").get<bool>();
     labels.reason = oracle::LabelStatusNames().Parse(meta.at("reason").get<std::string>());
     labels.num_semidense_points = meta.at("num_semidense_points").get<int>();
+    if (meta.contains("point_filter"))
+      snippet.point_filter = aria::PointFilterReportFromJson(meta.at("point_filter"));
     out.camera = CameraFrom(meta.at("camera"));
     if (labels.valid) {
       labels.crop_faces = meta.at("crop_faces").get<int>();

@@ -2,10 +2,12 @@
 #include "dataset/labeled_sample.h"
 
 #include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
 
 #include "aria/scene.h"
 #include "geometry/ply_io.h"
 #include "store/store_reader.h"
+#include "store/store_verify.h"
 #include "store/store_writer.h"
 #include "tests/support/synthetic_scene.h"
 #include "tests/support/temp_dir.h"
@@ -19,7 +21,11 @@ TEST_CASE("ReadLabeledSample: a stored sample reads back into the same sample, b
   const aria::AriaScene scene = aria::LoadAriaScene(testing::SmallSyntheticScene());
   const geometry::TriangleMesh mesh = geometry::ReadPly(*scene.mesh_path);
   const oracle::OracleLabeler labeler(mesh, scene.RgbCamera(), oracle::OracleOptions{});
-  const aria::Snippetizer snippetizer(scene, aria::SnippetOptions{});
+  // With a point filter on, so the scene's filter report travels through the store too.
+  aria::SnippetOptions snippet_options;
+  snippet_options.filter.max_dist_std = 0.05;
+  const aria::Snippetizer snippetizer(scene, snippet_options);
+  REQUIRE(snippetizer.point_filter_report().removed_dist_std > 0);
   const std::vector<std::string> blocks = {"vin_features"};
   testing::TempDir dir;
   store::StoreOptions options;
@@ -37,6 +43,9 @@ TEST_CASE("ReadLabeledSample: a stored sample reads back into the same sample, b
   writer.Finalize();
 
   const store::StoreReader reader(dir.File("store"));
+  CHECK(reader.manifest().at("scene_point_filter").at(scene.scene_id) ==
+        aria::PointFilterReportJson(snippetizer.point_filter_report()));
+  CHECK(store::VerifyStore(dir.File("store")).empty());
   for (size_t i = 0; i < written.size(); ++i) {
     const store::LoadedSample loaded = reader.Load(written[i].key);
     const LabeledSnippet back = ReadLabeledSample(loaded);
@@ -51,6 +60,7 @@ TEST_CASE("ReadLabeledSample: a stored sample reads back into the same sample, b
     }
     CHECK(back.labels.candidate_set.kept == set.kept);
     CHECK(back.snippet.point_uids == snippetizer.Make(written[i].snippet_id).point_uids);
+    CHECK(back.snippet.point_filter == snippetizer.point_filter_report());
   }
 
   store::LoadedSample corrupt = reader.Load(written[0].key);

@@ -44,6 +44,9 @@ std::string SnippetLabelsJsonLine(const SnippetLabels& labels,
   line["valid"] = labels.valid;
   line["reason"] = ToString(labels.reason);
   line["num_semidense_points"] = labels.num_semidense_points;
+  // Only with the point filters on, so default labels stay those of the paper's pipeline.
+  if (snippet.point_filter.input > 0)
+    line["point_filter"] = aria::PointFilterReportJson(snippet.point_filter);
   if (!snippet.T_world_rig.empty()) {
     line["reference_pose"] = {
         {"timestamp_us", snippet.timestamps_us.back()},

@@ -25,6 +25,7 @@ void CheckSample(const std::string& shard,
                  const std::map<std::string, std::string>& members,
                  const std::vector<std::string>& blocks,
                  const nlohmann::json& scene_meshes,
+                 const nlohmann::json& scene_point_filters,
                  std::vector<StoreProblem>* problems) {
   std::map<std::string, int64_t> sizes;
   for (const FieldSpec& field : SampleFields()) {
@@ -86,6 +87,15 @@ void CheckSample(const std::string& shard,
                            key,
                            "labeled on a mesh other than the manifest's for scene '" + scene_id +
                                "' (scene_mesh_sha256)"});
+    }
+    const nlohmann::json no_filter;  // null: the filters were off
+    const nlohmann::json& recorded =
+        scene_point_filters.contains(scene_id) ? scene_point_filters.at(scene_id) : no_filter;
+    if (parsed.value("point_filter", no_filter) != recorded) {
+      problems->push_back({shard,
+                           key,
+                           "point_filter differs from the manifest's for scene '" + scene_id +
+                               "' (scene_point_filter)"});
     }
   }
 }
@@ -158,6 +168,8 @@ std::vector<StoreProblem> VerifyStore(const std::string& directory) {
   std::set<std::string> seen_keys;
   size_t samples = 0;
   const nlohmann::json scene_meshes = manifest.value("scene_mesh_sha256", nlohmann::json::object());
+  const nlohmann::json scene_point_filters =
+      manifest.value("scene_point_filter", nlohmann::json::object());
   for (const nlohmann::json& shard_entry : manifest.at("shards")) {
     const std::string name =
         fs::path(shard_entry.at("name").get<std::string>()).filename().string();
@@ -205,7 +217,8 @@ std::vector<StoreProblem> VerifyStore(const std::string& directory) {
     for (const auto& [key, fields] : by_key) {
       if (!seen_keys.insert(key).second)
         problems.push_back({name, key, "duplicate key: the sample is in two shards"});
-      CheckSample(name, key, fields, reader->blocks(), scene_meshes, &problems);
+      CheckSample(
+          name, key, fields, reader->blocks(), scene_meshes, scene_point_filters, &problems);
       ++samples;
     }
     if (by_key.size() != shard_entry.value("samples", size_t{0})) {

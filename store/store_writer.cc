@@ -175,7 +175,8 @@ FinalizeSummary StoreWriter::Finalize() {
   std::string index;
   std::map<std::string, std::string> split_lists;
   std::map<std::string, std::pair<std::string, std::string>> scene_meshes;  // -> (sha256, key)
-  std::vector<std::string> keys(stored_.begin(), stored_.end());            // sorted
+  std::map<std::string, json> scene_point_filters;
+  std::vector<std::string> keys(stored_.begin(), stored_.end());  // sorted
   for (size_t first = 0; first < keys.size(); first += options_.samples_per_shard) {
     char name[32];
     std::snprintf(name, sizeof(name), "shard-%06zu.tar", shards.size());
@@ -202,6 +203,16 @@ FinalizeSummary StoreWriter::Finalize() {
             known->second.first.substr(0, 12) + "... in " + known->second.second + ", " +
             mesh.substr(0, 12) + "... in " + keys[k] +
             "): two scenes share this id; give them distinct ids and write a new store");
+      }
+      // What the point filters removed is a fact of the scene: every sample carries the same.
+      if (meta.contains("point_filter")) {
+        const auto [filter, first_of_scene] =
+            scene_point_filters.emplace(scene_id, meta.at("point_filter"));
+        if (!first_of_scene && filter->second != meta.at("point_filter"))
+          throw ConfigError("scene '" + scene_id +
+                            "' has samples with different point_filter "
+                            "reports (" +
+                            keys[k] + "): labeled with different filters?");
       }
       const std::string split = SplitOf(options_, scene_id, keys[k]);
       records.push_back({{"key", keys[k]},
@@ -255,19 +266,22 @@ FinalizeSummary StoreWriter::Finalize() {
           "\n");
   json meshes = json::object();
   for (const auto& [scene_id, mesh] : scene_meshes) meshes[scene_id] = mesh.first;
+  json point_filters = json::object();
+  for (const auto& [scene_id, filter] : scene_point_filters) point_filters[scene_id] = filter;
   json counts = json::object();
   for (const auto& [split, n] : summary.per_split) counts[split] = n;
-  const json manifest = {{"format", "nbv-store"},
-                         {"version", kStoreFormatVersion},
-                         {"options", OptionsJson(options_)},
-                         {"schema", SchemaJson(options_.blocks)},
-                         {"samples", keys.size()},
-                         {"splits", counts},
-                         {"index", "index.jsonl"},
-                         {"index_sha256", Sha256Hex(index)},
-                         {"split_files", split_files},
-                         {"scene_mesh_sha256", meshes},
-                         {"shards", shards}};
+  json manifest = {{"format", "nbv-store"},
+                   {"version", kStoreFormatVersion},
+                   {"options", OptionsJson(options_)},
+                   {"schema", SchemaJson(options_.blocks)},
+                   {"samples", keys.size()},
+                   {"splits", counts},
+                   {"index", "index.jsonl"},
+                   {"index_sha256", Sha256Hex(index)},
+                   {"split_files", split_files},
+                   {"scene_mesh_sha256", meshes},
+                   {"shards", shards}};
+  if (!point_filters.empty()) manifest["scene_point_filter"] = point_filters;
   WriteFileAtomically((root / kManifest).string(), manifest.dump(2) + "\n");  // the commit point
   fs::remove_all(root / kPending);
   fs::remove(root / kWriting);

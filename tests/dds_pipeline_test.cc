@@ -155,6 +155,35 @@ TEST_CASE(
   CHECK(WaitOrKill(writer.get(), std::chrono::seconds(240)) == 0);
 }
 
+TEST_CASE("DDS pipeline: with point filters on, the store equals nbv_label's with the same filters",
+          "[dds]") {
+  const Fixture& fixture = Scenes();
+  IsolateDds("point_filters");
+  TempDir out;
+  const std::vector<std::string> filters = {"snippets.filter.max_dist_std=0.05",
+                                            "snippets.filter.statistical_k=10",
+                                            "snippets.filter.voxel_m=0.05"};
+  std::string command = testing::BinDir() + "/nbv_label --store " + out.File("reference");
+  for (const std::string& scene : fixture.scenes) command += " --scene " + scene;
+  for (const std::string& set : filters) command += " --set " + set;
+  std::string output;
+  REQUIRE(testing::RunCommand(command, &output) == 0);
+  // Every component gets the filters: they are part of the labeler configuration's signature.
+  std::vector<std::string> writer_sets = filters, replay_sets = filters;
+  writer_sets.push_back("store_dir=" + out.File("store"));
+  replay_sets.push_back(SceneList(fixture.scenes));
+  auto writer = testing::StartComponent("store_writer", writer_sets);
+  auto oracle = testing::StartComponent("mesh_oracle", filters);
+  auto candidates = testing::StartComponent("candidate_generator", filters);
+  auto replay = testing::StartComponent("sensor_replay", replay_sets);
+  CHECK(WaitOrKill(writer.get(), std::chrono::seconds(240)) == 0);
+  CHECK(WaitOrKill(replay.get(), std::chrono::seconds(60)) == 0);
+  CheckSameAsReference(out.File("store"), out.File("reference"));
+  CHECK(nlohmann::json::parse(ReadFile(out.File("store/manifest.json")))
+            .at("scene_point_filter")
+            .size() == 2);
+}
+
 TEST_CASE("store_replay: a store replayed and recorded again is the same store", "[dds]") {
   const Fixture& fixture = Scenes();
   IsolateDds("store_replay");

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
-// Point clouds the tools write as binary PCD, read back by PCL's own reader.
+// Point clouds the tools write as binary PCD, read back by PCL's own reader, and the semi-dense
+// point filters as the tools report and record them.
 #include <pcl/PCLPointCloud2.h>
 #include <pcl/io/pcd_io.h>
 
@@ -12,6 +13,7 @@
 #include "geometry/ply_io.h"
 #include "tests/support/synthetic_scene.h"
 #include "tests/support/temp_dir.h"
+#include "util/atomic_file.h"
 
 namespace nbv {
 namespace {
@@ -106,6 +108,60 @@ TEST_CASE("PCD output: nbv_scene, nbv_label --dump and nbv_store export write cl
   CHECK(output.find(key) != std::string::npos);
   CHECK(output.find("depths") != std::string::npos);
   CHECK_FALSE(std::filesystem::exists(out.File("y")));
+}
+
+TEST_CASE("Point filters: nbv_scene info and the store's manifest record what was removed",
+          "[cli]") {
+  TempDir out;
+  const std::string scene = testing::SmallSyntheticScene();
+  const std::string bin = testing::BinDir();
+  const std::string filters =
+      " --set snippets.filter.max_dist_std=0.05 --set snippets.filter.statistical_k=10 "
+      "--set snippets.filter.radius_m=0.1 --set snippets.filter.voxel_m=0.05";
+  std::string output;
+  REQUIRE(RunCommand(bin + "/nbv_scene info " + scene + filters, &output, false) == 0);
+  const nlohmann::json info = nlohmann::json::parse(output);
+  const nlohmann::json& report = info.at("point_filter");
+  CHECK(report.at("input") == info.at("points"));
+  for (const char* stage : {"removed_dist_std", "removed_statistical", "removed_voxel"})
+    CHECK(report.at(stage).get<int>() > 0);
+  CHECK(info.at("warnings").dump().find("point filters removed") != std::string::npos);
+  REQUIRE(RunCommand(bin + "/nbv_scene info " + scene, &output, false) == 0);
+  CHECK(nlohmann::json::parse(output).at("point_filter").is_null());
+
+  REQUIRE(RunCommand(bin + "/nbv_label --scene " + scene + " --snippets 0:3 --set mesh.cache_dir=" +
+                         out.File("cache") + filters + " --out " + out.File("f/labels.jsonl") +
+                         " --store " + out.File("filtered"),
+                     &output) == 0);
+  REQUIRE(RunCommand(bin + "/nbv_label --scene " + scene +
+                         " --snippets 0:3 --set mesh.cache_dir=" + out.File("cache") + " --out " +
+                         out.File("raw/labels.jsonl") + " --store " + out.File("raw"),
+                     &output) == 0);
+  const nlohmann::json manifest =
+      nlohmann::json::parse(nbv::ReadFile(out.File("filtered/manifest.json")));
+  const std::string scene_id = std::filesystem::path(scene).filename().string();
+  CHECK(manifest.at("scene_point_filter").at(scene_id) == report);
+  CHECK_FALSE(nlohmann::json::parse(nbv::ReadFile(out.File("raw/manifest.json")))
+                  .contains("scene_point_filter"));
+  CHECK(RunCommand(bin + "/nbv_store verify " + out.File("filtered"), &output) == 0);
+  // Every labels line carries the report; filtered snippets have fewer points than raw ones.
+  std::ifstream filtered_lines(out.File("f/labels.jsonl")), raw_lines(out.File("raw/labels.jsonl"));
+  std::string filtered_line, raw_line;
+  int lines = 0;
+  while (std::getline(filtered_lines, filtered_line) && std::getline(raw_lines, raw_line)) {
+    const nlohmann::json filtered = nlohmann::json::parse(filtered_line);
+    const nlohmann::json raw = nlohmann::json::parse(raw_line);
+    CHECK(filtered.at("point_filter") == report);
+    CHECK_FALSE(raw.contains("point_filter"));
+    CHECK(filtered.at("num_semidense_points").get<int>() <
+          raw.at("num_semidense_points").get<int>());
+    ++lines;
+  }
+  CHECK(lines == 3);
+  // A bad filter value is refused naming the parameter.
+  CHECK(RunCommand(bin + "/nbv_scene info " + scene + " --set snippets.filter.voxel_m=-1",
+                   &output) != 0);
+  CHECK(output.find("voxel_m") != std::string::npos);
 }
 
 }  // namespace

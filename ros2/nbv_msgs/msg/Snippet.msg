@@ -18,3 +18,4 @@ float64[6] occupancy_bounds  # min xyz, max xyz
 # 0 and 0 for a snippet of a recording.
 int32 episode_step
 int32 episode_start
+PointFilterReport point_filter  # of the snippet's scene
