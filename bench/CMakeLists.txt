@@ -3,3 +3,8 @@
 nbv_add_executable(nbv_bench_oracle SOURCES oracle_bench.cc DEPS nbv_oracle nbv_scene_gen CLI11::CLI11)
 nbv_add_executable(nbv_bench_vin SOURCES vin_bench.cc DEPS nbv_vin_net nbv_oracle nbv_scene_gen CLI11::CLI11)
 nbv_add_executable(nbv_bench_store SOURCES store_bench.cc DEPS nbv_store CLI11::CLI11)
+# PCL (KdTreeFLANN) against the project's k-d tree, the point filters, PCD against PLY.
+nbv_add_executable(nbv_bench_points SOURCES point_cloud_bench.cc
+  DEPS nbv_aria nbv_oracle nbv_point_cloud_io nbv_scene_gen CLI11::CLI11)
+target_include_directories(nbv_bench_points SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+target_link_libraries(nbv_bench_points PRIVATE ${PCL_KDTREE_LIBRARY} ${PCL_COMMON_LIBRARY})
