@@ -1,6 +1,6 @@
 # SPDX-License-Identifier: Apache-2.0
 nbv_add_library(aria
-  SOURCES calibration.cc point_filter.cc scene.cc scene_info.cc semidense.cc snippets.cc
+  SOURCES atek.cc calibration.cc point_filter.cc scene.cc scene_info.cc semidense.cc snippets.cc
           trajectory.cc
   DEPS nbv_geometry nlohmann_json::nlohmann_json)
 # PCL's filters are private: only point_filter.cc includes them (no VTK: libpcl_io is not linked).

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <map>
 
+#include "aria/atek.h"
 #include "aria/calibration.h"
 #include "util/errors.h"
 
@@ -23,6 +24,29 @@ std::optional<std::string> FindFile(const std::vector<fs::path>& folders,
     }
   }
   return std::nullopt;
+}
+
+// The GT mesh: --mesh, else scene_ply_<id>.ply, else the first scene_ply_*.ply by name.
+std::optional<std::string> FindMesh(const fs::path& root,
+                                    const std::string& scene_id,
+                                    const SceneLoadOptions& options) {
+  if (options.mesh_path) {
+    if (!fs::is_regular_file(*options.mesh_path))
+      throw ParseError(*options.mesh_path, "mesh file not found");
+    return options.mesh_path;
+  }
+  if (const auto mesh = FindFile({root}, {"scene_ply_" + scene_id + ".ply"})) return mesh;
+  std::vector<std::string> meshes;  // sorted, so the choice does not depend on the file system
+  for (const fs::directory_entry& entry : fs::directory_iterator(root)) {
+    const std::string name = entry.path().filename().string();
+    if (entry.is_regular_file() && name.rfind("scene_ply_", 0) == 0 &&
+        entry.path().extension() == ".ply") {
+      meshes.push_back(entry.path().string());
+    }
+  }
+  std::sort(meshes.begin(), meshes.end());
+  if (meshes.empty()) return std::nullopt;
+  return meshes.front();
 }
 
 }  // namespace
@@ -56,6 +80,18 @@ AriaScene LoadAriaScene(const std::string& directory, const SceneLoadOptions& op
   AriaScene scene;
   scene.directory = directory;
   scene.scene_id = SceneIdOf(directory);
+  if (IsAtekDirectory(directory)) {
+    scene.layout = "atek";
+    AtekShards shards = ReadAtekShards(directory);
+    scene.cameras = {shards.rgb};
+    scene.calibration_source = "atek mfcd#camera-rgb";
+    scene.trajectory.path = directory;
+    scene.trajectory.poses = std::move(shards.poses);
+    scene.points = std::move(shards.points);
+    scene.recorded_snippets = std::move(shards.snippets);
+    scene.mesh_path = FindMesh(root, scene.scene_id, options);
+    return scene;
+  }
   const std::vector<fs::path> folders = {root, root / "slam", root / "trajectory"};
 
   if (const auto ase = FindFile({root}, {"trajectory.csv"})) {
@@ -107,24 +143,7 @@ AriaScene LoadAriaScene(const std::string& directory, const SceneLoadOptions& op
     }
   }
 
-  if (options.mesh_path) {
-    if (!fs::is_regular_file(*options.mesh_path))
-      throw ParseError(*options.mesh_path, "mesh file not found");
-    scene.mesh_path = options.mesh_path;
-  } else if (const auto mesh = FindFile({root}, {"scene_ply_" + scene.scene_id + ".ply"})) {
-    scene.mesh_path = mesh;
-  } else {
-    std::vector<std::string> meshes;  // sorted, so the choice does not depend on the file system
-    for (const fs::directory_entry& entry : fs::directory_iterator(root)) {
-      const std::string name = entry.path().filename().string();
-      if (entry.is_regular_file() && name.rfind("scene_ply_", 0) == 0 &&
-          entry.path().extension() == ".ply") {
-        meshes.push_back(entry.path().string());
-      }
-    }
-    std::sort(meshes.begin(), meshes.end());
-    if (!meshes.empty()) scene.mesh_path = meshes.front();
-  }
+  scene.mesh_path = FindMesh(root, scene.scene_id, options);
   return scene;
 }
 

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "aria/semidense.h"
+#include "aria/snippet.h"
 #include "aria/trajectory.h"
 #include "geometry/camera_model.h"
 
@@ -19,7 +20,7 @@ namespace nbv::aria {
 struct AriaScene {
   std::string scene_id;  // the directory name
   std::string directory;
-  std::string layout;  // "ase" or "mps"
+  std::string layout;  // "ase", "mps" or "atek"
   Trajectory trajectory;
   std::vector<SemidensePoint> points;
   Observations observations;  // empty when the scene has no observations file
@@ -28,6 +29,10 @@ struct AriaScene {
   std::string calibration_source;
   std::optional<std::string> mesh_path;  // GT mesh, when given or found
   std::vector<std::string> warnings;     // what was missing or assumed, for the user
+  // ATEK-EFM shards hold snippets, not a recording: they are read whole (aria/atek.h), the
+  // Snippetizer serves them as they are, and `trajectory` and `points` are their union (for
+  // summaries and plan views).
+  std::vector<Snippet> recorded_snippets;
 
   // The camera candidates are rendered with: the first camera labelled "camera-rgb", else the first
   // camera. Throws ParseError naming the directory when the scene has no camera.

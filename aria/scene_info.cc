@@ -30,7 +30,8 @@ std::string SceneInfoJson(const AriaScene& scene, const Snippetizer& snippetizer
                          std::to_string(filtered.input) + " semi-dense points");
     }
   }
-  info["point_source"] = scene.observations.empty() ? "frustum" : "observations";
+  info["point_source"] =
+      scene.observations.empty() && scene.layout != "atek" ? "frustum" : "observations";
   info["calibration_source"] = scene.calibration_source;
   nlohmann::json cameras = nlohmann::json::array();
   for (const geometry::CameraCalibration& camera : scene.cameras) {

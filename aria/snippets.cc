@@ -79,6 +79,17 @@ Snippetizer::Snippetizer(const AriaScene& scene, const SnippetOptions& options)
     : scene_(scene), options_(options) {
   std::string error;
   if (!options.Check(&error)) throw ConfigError(error);
+  if (!scene.recorded_snippets.empty() || scene.layout == "atek") {
+    // ATEK shards hold their snippets (20 frames each, 1 s apart): nothing to cut or resample.
+    if (options.filter.enabled())
+      throw ConfigError(scene.directory +
+                        ": snippets.filter.* apply to ASE and MPS points, not to recorded ATEK "
+                        "snippets");
+    num_snippets_ = static_cast<int>(scene.recorded_snippets.size());
+    frame_rows_.resize(scene.trajectory.poses.size());
+    std::iota(frame_rows_.begin(), frame_rows_.end(), size_t{0});
+    return;
+  }
 
   const std::vector<TrajectoryPose>& poses = scene.trajectory.poses;
   for (size_t i = 1; i < poses.size(); ++i) {
@@ -174,6 +185,8 @@ Snippet Snippetizer::Make(int index) const {
     throw ConfigError("snippet index " + std::to_string(index) + " out of range: scene '" +
                       scene_.scene_id + "' has " + std::to_string(num_snippets_) + " snippets");
   }
+  if (!scene_.recorded_snippets.empty())
+    return scene_.recorded_snippets[static_cast<size_t>(index)];
   Snippet snippet;
   snippet.scene_id = scene_.scene_id;
   snippet.index = index;

@@ -9,6 +9,7 @@
 
 #include "aria/point_filter.h"
 #include "aria/scene.h"
+#include "aria/snippet.h"
 #include "geometry/rigid3d.h"
 #include "util/parameters.h"
 
@@ -48,50 +49,6 @@ inline constexpr double kMinTrajectoryRateHz = 2.0;
 void RegisterParameters(const std::string& prefix,
                         SnippetOptions* options,
                         ParameterSet* parameters);
-
-// How a snippet's points were selected.
-enum class SnippetPointSource { kObservations, kFrustum };
-std::string ToString(SnippetPointSource source);
-
-// A 2 s window of a scene (paper IV-B) with its semi-dense point set P_t.
-struct Snippet {
-  std::string scene_id;
-  int index = 0;
-  std::vector<int64_t> timestamps_us;          // one per frame
-  std::vector<geometry::Rigid3d> T_world_rig;  // one per frame; rig = Aria device frame
-  Eigen::Vector3d gravity_world{0.0, 0.0, -9.81};
-
-  // P_t: the points observed in the snippet's frames, exact duplicates merged, ordered by uid.
-  std::vector<uint64_t> point_uids;
-  std::vector<Eigen::Vector3f> points_world;
-  std::vector<float> inv_dist_std;
-  std::vector<float> dist_std;
-  std::vector<int32_t> num_observations;  // observations (or camera-frame sightings) in the snippet
-  SnippetPointSource point_source = SnippetPointSource::kObservations;
-
-  // AABB of P_t, the occupancy bounds used for pruning and cropping (as the original's effective
-  // behaviour: the snippet's own point bounds, no margin). Empty when P_t is empty.
-  Eigen::AlignedBox3d occupancy_bounds;
-
-  // What the point filters removed from the whole scene before P_t was selected (the same for
-  // every snippet of a scene; all zero with the filters off).
-  PointFilterReport point_filter;
-
-  // A closed-loop episode's state (docs/closed_loop.md): the reconstruction after step
-  // episode_step >= 1 of the episode that started at snippet episode_start, with index
-  // EpisodeSnippetIndex(episode_start, episode_step). 0 for a snippet of the recording.
-  int episode_step = 0;
-  int episode_start = 0;
-
-  const geometry::Rigid3d& last_T_world_rig() const { return T_world_rig.back(); }
-  size_t num_points() const { return points_world.size(); }
-};
-
-// Index of an episode state snippet: step * kEpisodeIndexStride + start, apart from every snippet
-// of a recording (fewer than kEpisodeIndexStride: 27 hours at 10 Hz) and from each other.
-inline constexpr int kEpisodeIndexStride = 1000000;
-inline constexpr int kMaxEpisodeSteps = 2000;  // keeps the indices inside an int
-inline int EpisodeSnippetIndex(int start, int step) { return step * kEpisodeIndexStride + start; }
 
 // Cuts a scene into snippets. Holds references: the scene must outlive it. Construction does the
 // per-scene work once (resampling, observation and uid indices); Make() is const and may be

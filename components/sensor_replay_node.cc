@@ -27,6 +27,10 @@ SensorReplayNode::SensorReplayNode(Runtime* runtime, const SensorReplayOptions& 
 
 int SensorReplayNode::Run() {
   const std::vector<std::string> dirs = SplitList(options_.scene_dirs);
+  const std::vector<std::string> meshes = SplitList(options_.mesh_paths);
+  if (!meshes.empty() && meshes.size() != dirs.size())
+    throw ConfigError("mesh_paths lists " + std::to_string(meshes.size()) + " meshes for " +
+                      std::to_string(dirs.size()) + " scene_dirs: one per scene, or none");
   const IndexRange range = options_.snippet_range.empty()
                                ? IndexRange{}
                                : ParseIndexRange(options_.snippet_range, "snippet_range");
@@ -37,19 +41,23 @@ int SensorReplayNode::Run() {
       source_.Skip(duplicate->second);
       continue;
     }
-    ReplayScene(dirs[i], range);
+    ReplayScene(dirs[i], meshes.empty() ? "" : meshes[i], range);
     if (runtime_->ShouldStop()) return 0;
   }
   return source_.Finish();
 }
 
-void SensorReplayNode::ReplayScene(const std::string& dir, const IndexRange& range) {
+void SensorReplayNode::ReplayScene(const std::string& dir,
+                                   const std::string& mesh_path,
+                                   const IndexRange& range) {
   std::unique_ptr<aria::AriaScene> scene;
   std::unique_ptr<aria::Snippetizer> snippetizer;
   geometry::TriangleMesh mesh;
   try {
-    scene = std::make_unique<aria::AriaScene>(aria::LoadAriaScene(dir));
-    if (!scene->mesh_path) throw ParseError(dir, "no GT mesh (scene_ply_<id>.ply, or mesh_path)");
+    aria::SceneLoadOptions load;
+    if (!mesh_path.empty()) load.mesh_path = mesh_path;
+    scene = std::make_unique<aria::AriaScene>(aria::LoadAriaScene(dir, load));
+    if (!scene->mesh_path) throw ParseError(dir, "no GT mesh (scene_ply_<id>.ply, or mesh_paths)");
     mesh = geometry::ReadPly(*scene->mesh_path);
     if (mesh.num_faces() == 0) throw ParseError(*scene->mesh_path, "the GT mesh has no faces");
     snippetizer = std::make_unique<aria::Snippetizer>(*scene, options_.snippets);
@@ -85,7 +93,12 @@ ComponentInfo SensorReplayComponent() {
   class Replay : public Component {
    public:
     void RegisterParameters(ParameterSet* p) override {
-      p->Add("scene_dirs", &options_.scene_dirs, "comma-separated scene directories");
+      p->Add("scene_dirs",
+             &options_.scene_dirs,
+             "comma-separated scene directories: ASE, MPS or ATEK shards (shards-0000.tar)");
+      p->Add("mesh_paths",
+             &options_.mesh_paths,
+             "comma-separated GT meshes, one per scene (empty: each scene's scene_ply_<id>.ply)");
       components::RegisterParameters(&options_.source, p);
       p->Add("snippet_range",
              &options_.snippet_range,

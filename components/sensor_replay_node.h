@@ -12,7 +12,10 @@
 namespace nbv::components {
 
 struct SensorReplayOptions {
-  std::string scene_dirs;  // comma-separated scene directories
+  std::string scene_dirs;  // comma-separated scene directories (ASE, MPS or ATEK shards)
+  // Comma-separated GT meshes, one per scene directory in the same order; empty: every scene's
+  // own scene_ply_<id>.ply. ATEK shards hold no mesh.
+  std::string mesh_paths;
   // Which snippets of each scene to publish, "A:B" (half-open), "A:" or ":B"; empty: all. The
   // closed loop publishes only its episodes' start snippets.
   std::string snippet_range;
@@ -31,7 +34,7 @@ class SensorReplayNode {
 
  private:
   // Publishes the scene's mesh and its snippets in `range`.
-  void ReplayScene(const std::string& dir, const IndexRange& range);
+  void ReplayScene(const std::string& dir, const std::string& mesh_path, const IndexRange& range);
   void DisposeMesh(const std::string& scene_id);
 
   Runtime* runtime_;

@@ -16,10 +16,11 @@
 #include "aria/trajectory.h"
 #include "geometry/ply_io.h"
 #include "store/store_reader.h"
-#include "store/tar_io.h"
 #include "util/errors.h"
 #include "util/npy.h"
 #include "util/parameters.h"
+#include "util/pth.h"
+#include "util/tar_io.h"
 
 namespace {
 
@@ -83,7 +84,8 @@ const Harness kHarnesses[] = {
      ".jsonl",
      [](const std::string& p) { nbv::aria::ReadOnlineCalibrationJsonl(p); }},
     {"npy", ".npy", nullptr, [](const std::string& b) { nbv::ParseNpy(b, "input.npy"); }},
-    {"tar", ".tar", [](const std::string& p) { nbv::store::ReadTar(p); }},
+    {"pth", ".pth", nullptr, [](const std::string& b) { nbv::ParsePth(b, "input.pth"); }},
+    {"tar", ".tar", [](const std::string& p) { nbv::ReadTar(p); }},
     {"store_manifest", ".json", OpenStore},
     {"yaml", ".yaml", ReadYaml},
 };

@@ -1,12 +1,7 @@
 # SPDX-License-Identifier: Apache-2.0
-find_package(LibArchive REQUIRED)
-
 nbv_add_library(store
   SOURCES sample.cc sample_schema.cc store_info.cc store_options.cc store_reader.cc store_verify.cc store_writer.cc
-          tar_io.cc
   DEPS nbv_geometry nlohmann_json::nlohmann_json)
-# libarchive is private: only tar_io.cc includes it.
-target_link_libraries(nbv_store PRIVATE LibArchive::LibArchive)
 
 # The library is nbv_store, so the tool's target has another name but the same file name.
 nbv_add_executable(nbv_store_tool SOURCES nbv_store_main.cc DEPS nbv_dataset nbv_sample_export CLI11::CLI11)

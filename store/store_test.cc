@@ -12,12 +12,12 @@
 #include "store/store_reader.h"
 #include "store/store_verify.h"
 #include "store/store_writer.h"
-#include "store/tar_io.h"
 #include "tests/support/fake_sample.h"
 #include "tests/support/temp_dir.h"
 #include "util/atomic_file.h"
 #include "util/errors.h"
 #include "util/sha256.h"
+#include "util/tar_io.h"
 
 namespace nbv::store {
 namespace {

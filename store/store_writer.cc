@@ -12,11 +12,11 @@
 
 #include "store/sample_schema.h"
 #include "store/store_reader.h"
-#include "store/tar_io.h"
 #include "util/atomic_file.h"
 #include "util/check.h"
 #include "util/errors.h"
 #include "util/sha256.h"
+#include "util/tar_io.h"
 
 namespace nbv::store {
 namespace {

@@ -13,11 +13,14 @@ add_library(nbv_synthetic_scene STATIC support/synthetic_scene.cc)
 target_link_libraries(nbv_synthetic_scene PUBLIC nbv_test_support nbv_scene_gen)
 
 nbv_add_test(nbv_cli_test
-  SOURCES nbv_label_cli_test.cc nbv_rollout_cli_test.cc nbv_scene_cli_test.cc point_cloud_cli_test.cc
+  SOURCES atek_cli_test.cc nbv_label_cli_test.cc nbv_rollout_cli_test.cc nbv_scene_cli_test.cc
+          point_cloud_cli_test.cc
   DEPS nbv_aria_fixtures nbv_synthetic_scene nlohmann_json::nlohmann_json)
 # PCL's reader checks the PCD files the tools write.
 target_include_directories(nbv_cli_test SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_link_libraries(nbv_cli_test PRIVATE ${PCL_IO_LIBRARY} ${PCL_COMMON_LIBRARY})
+# The ATEK test runs tests/support/write_atek_shards.py (Debian's python3-torch and python3-pil).
+target_compile_definitions(nbv_cli_test PRIVATE NBV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(nbv_cli_test nbv_scene nbv_label nbv_rollout nbv_store_tool)
 
 # Pages of nbv_view opened in headless Chromium; OpenCV reads the screenshots.

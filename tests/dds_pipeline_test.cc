@@ -184,6 +184,31 @@ TEST_CASE("DDS pipeline: with point filters on, the store equals nbv_label's wit
             .size() == 2);
 }
 
+TEST_CASE("DDS pipeline: sensor_replay replays ATEK shards into the store nbv_label builds",
+          "[dds]") {
+  const Fixture& fixture = Scenes();
+  IsolateDds("atek");
+  TempDir out;
+  const std::string scene = fixture.scenes[0];
+  const std::string atek = out.File("atek/" + fs::path(scene).filename().string());
+  std::string output;
+  REQUIRE(testing::RunCommand("/usr/bin/python3 " + std::string(NBV_SOURCE_DIR) +
+                                  "/tests/support/write_atek_shards.py " + scene + " " + atek,
+                              &output) == 0);
+  const std::string mesh = scene + "/scene_ply_" + fs::path(scene).filename().string() + ".ply";
+  REQUIRE(testing::RunCommand(testing::BinDir() + "/nbv_label --scene " + atek + " --mesh " + mesh +
+                                  " --store " + out.File("reference"),
+                              &output) == 0);
+  auto writer = testing::StartComponent("store_writer", {"store_dir=" + out.File("store")});
+  auto oracle = testing::StartComponent("mesh_oracle");
+  auto candidates = testing::StartComponent("candidate_generator");
+  auto replay =
+      testing::StartComponent("sensor_replay", {"scene_dirs=" + atek, "mesh_paths=" + mesh});
+  CHECK(WaitOrKill(writer.get(), std::chrono::seconds(240)) == 0);
+  CHECK(WaitOrKill(replay.get(), std::chrono::seconds(60)) == 0);
+  CheckSameAsReference(out.File("store"), out.File("reference"));
+}
+
 TEST_CASE("store_replay: a store replayed and recorded again is the same store", "[dds]") {
   const Fixture& fixture = Scenes();
   IsolateDds("store_replay");

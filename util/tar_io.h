@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-namespace nbv::store {
+namespace nbv {
 
 // One member of an uncompressed tar file.
 struct TarMember {
@@ -27,4 +27,4 @@ std::vector<TarMember> ListTar(const std::string& path);
 // Reads every member's content (name, bytes), in file order.
 std::vector<std::pair<std::string, std::string>> ReadTar(const std::string& path);
 
-}  // namespace nbv::store
+}  // namespace nbv

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: Apache-2.0
-#include "store/tar_io.h"
+#include "util/tar_io.h"
 
 #include <archive.h>
 #include <archive_entry.h>
@@ -10,7 +10,7 @@
 #include "util/atomic_file.h"
 #include "util/errors.h"
 
-namespace nbv::store {
+namespace nbv {
 namespace {
 
 constexpr int64_t kBlock = 512;
@@ -113,4 +113,4 @@ std::vector<std::pair<std::string, std::string>> ReadTar(const std::string& path
   return members;
 }
 
-}  // namespace nbv::store
+}  // namespace nbv
