@@ -16,5 +16,5 @@ nbv_add_executable(nbv_vin_tool SOURCES nbv_vin_main.cc DEPS nbv_vin_training CL
 set_target_properties(nbv_vin_tool PROPERTIES OUTPUT_NAME nbv_vin)
 
 nbv_add_test(nbv_vin_test SOURCES metrics_test.cc vin_features_test.cc vin_model_test.cc vin_training_test.cc
-  DEPS nbv_vin nbv_vin_training nbv_fake_sample)
+  DEPS nbv_vin nbv_vin_training nbv_fake_sample nbv_synthetic_scene)
 target_compile_definitions(nbv_vin_net PRIVATE NBV_DEFAULT_MODEL_DIR="${CMAKE_CURRENT_SOURCE_DIR}/models/default")

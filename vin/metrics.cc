@@ -74,19 +74,25 @@ std::optional<double> BestPickFraction(const std::vector<double>& scores,
 }
 
 double MonotonicityViolationRate(const std::vector<float>& logits, int num_thresholds) {
-  const size_t samples = num_thresholds > 0 ? logits.size() / num_thresholds : 0;
+  const size_t samples = num_thresholds > 1 ? logits.size() / num_thresholds : 0;
   if (samples == 0) return 0.0;
-  size_t violations = 0;
+  double rate = 0;
   for (size_t s = 0; s < samples; ++s) {
     const float* l = logits.data() + s * num_thresholds;
-    for (int k = 0; k + 1 < num_thresholds; ++k) {
-      if (l[k + 1] > l[k]) {  // sigmoid is monotone: compare logits
-        ++violations;
-        break;
-      }
-    }
+    int violated = 0;
+    for (int k = 0; k + 1 < num_thresholds; ++k)
+      violated += l[k + 1] > l[k] ? 1 : 0;  // sigmoid is monotone: compare logits
+    rate += static_cast<double>(violated) / (num_thresholds - 1);
   }
-  return static_cast<double>(violations) / samples;
+  return rate / static_cast<double>(samples);
+}
+
+std::vector<int> CoralDecodedClasses(const std::vector<float>& logits, int num_thresholds) {
+  std::vector<int> classes;
+  for (size_t s = 0; num_thresholds > 0 && s + num_thresholds <= logits.size(); s += num_thresholds)
+    classes.push_back(static_cast<int>(std::count_if(
+        logits.begin() + s, logits.begin() + s + num_thresholds, [](float l) { return l > 0; })));
+  return classes;
 }
 
 }  // namespace nbv::vin

@@ -32,8 +32,14 @@ std::optional<double> PickFraction(const std::vector<double>& rri, int pick);
 std::optional<double> BestPickFraction(const std::vector<double>& scores,
                                        const std::vector<double>& rri);
 
-// Fraction of samples whose CORAL cumulative probabilities sigmoid(logit_k) increase somewhere
-// along k (they should not). `logits` holds num_thresholds values per sample.
+// The paper's monotonicity violation rate (eq. 44): per sample, the fraction of the
+// num_thresholds - 1 neighbouring threshold pairs whose CORAL cumulative probabilities
+// p_k = sigmoid(logit_k) increase (p_{k+1} > p_k; they should not), averaged over samples.
+// `logits` holds num_thresholds values per sample.
 double MonotonicityViolationRate(const std::vector<float>& logits, int num_thresholds);
+
+// The ordinal class CORAL decodes from its logits (paper eq. 50): the number of thresholds passed,
+// p_k > 0.5, i.e. logit_k > 0. One class per sample of num_thresholds logits.
+std::vector<int> CoralDecodedClasses(const std::vector<float>& logits, int num_thresholds);
 
 }  // namespace nbv::vin

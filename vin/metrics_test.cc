@@ -32,7 +32,12 @@ TEST_CASE("Metrics: top-k accuracy, best-pick fraction, monotonicity", "[vin]") 
   CHECK(*PickFraction({0.2, NAN, 0.8}, 1) == 0.0);                 // an invalid pick reaches 0
   CHECK(*PickFraction({0.2, NAN, 0.8}, 2) == 1.0);                 // NaN is not the best
   CHECK(*PickFraction({0.2, 0.8}, -1) == 0.0);                     // no pick
-  CHECK(MonotonicityViolationRate({3, 1, -1, 1, 2, -1}, 3) == Approx(0.5));
+  // Eq. 44: the share of violated neighbouring pairs, averaged over samples (sample 0: none of
+  // 2; sample 1: one of 2), not the share of samples with any violation (0.5).
+  CHECK(MonotonicityViolationRate({3, 1, -1, 1, 2, -1}, 3) == Approx(0.25));
+  CHECK(MonotonicityViolationRate({-1, 0, 1, 2}, 4) == Approx(1.0));
+  // CORAL decoding counts the thresholds passed (logit > 0), even when they are not monotone.
+  CHECK(CoralDecodedClasses({3, 1, -1, 1, 2, -1, -2, 0.5f, -3}, 3) == std::vector<int>{2, 2, 1});
 }
 
 }  // namespace

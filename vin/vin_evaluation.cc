@@ -82,10 +82,10 @@ std::vector<MethodResult> Evaluate(const store::StoreReader& reader,
           out.probabilities.reshape({-1, binner->num_classes}).index({mask}).contiguous();
       probabilities.insert(
           probabilities.end(), p.data_ptr<float>(), p.data_ptr<float>() + p.numel());
-      const torch::Tensor y = example.labels.reshape({-1}).index({mask});
-      for (int64_t c = 0; c < y.numel(); ++c)
-        labels.push_back(static_cast<int>(y[c].item<int64_t>()));
     }
+    const torch::Tensor y = example.labels.reshape({-1}).index({mask});
+    for (int64_t c = 0; c < y.numel(); ++c)
+      labels.push_back(static_cast<int>(y[c].item<int64_t>()));
     for (const auto& [method, values] : snippet_scores) {
       scores[method].insert(scores[method].end(), values.begin(), values.end());
       if (const auto fraction = BestPickFraction(values, snippet_rri))
@@ -103,9 +103,16 @@ std::vector<MethodResult> Evaluate(const store::StoreReader& reader,
     for (const double p : picks[method]) total += p;
     result.best_pick_fraction = picks[method].empty() ? NAN : total / picks[method].size();
     result.candidates = rris.size();
+    // Top-3 bin accuracy (eq. 49) for the methods that predict bins: the model's class
+    // probabilities, and the oracle's own bin (its exact RRI binned, as one-hot probabilities).
     if (method == "model")
       result.top3 = TopKAccuracy(probabilities, labels, binner->num_classes, 3);
-    if (method == "oracle" && binner) result.top3 = 1.0;
+    if (method == "oracle" && binner) {
+      std::vector<float> own(labels.size() * binner->num_classes, 0.0f);
+      for (size_t i = 0; i < rris.size(); ++i)
+        own[i * binner->num_classes + static_cast<size_t>(binner->Label(rris[i]))] = 1.0f;
+      result.top3 = TopKAccuracy(own, labels, binner->num_classes, 3);
+    }
     results.push_back(result);
   }
   return results;

@@ -28,8 +28,8 @@ struct VinModelOptions {
   int grid_channels = 8;
   int grid_dim = 16;
   int head_hidden = 192;
-  double head_dropout = 0.0713;
-  int num_classes = 15;  // K; CORAL has K - 1 thresholds
+  double head_dropout = 0.031317082333434144;  // paper Table 9 (the original code: 0.0713)
+  int num_classes = 15;                        // K; CORAL has K - 1 thresholds
 
   bool Check(std::string* error) const;
 };

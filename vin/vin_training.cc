@@ -238,7 +238,7 @@ void WriteFigures(const std::string& dir,
                      "epoch");
   viz::SaveMatrix(dir + "/confusion_matrix.png",
                   confusion,
-                  "validation confusion (best epoch), rows: true bin, columns: predicted",
+                  "validation confusion (best epoch), rows: true bin, columns: CORAL-decoded bin",
                   "predicted bin",
                   "true bin");
   viz::SaveBarChart(
@@ -404,7 +404,7 @@ std::vector<EpochMetrics> Train(const store::StoreReader& reader,
     torch::NoGradGuard no_grad;
     std::vector<double> scores, rris;
     std::vector<float> probabilities, logits;
-    std::vector<int> labels, predicted;
+    std::vector<int> labels;
     double candidates = 0, valid = 0;
     for (const VinExample& e : val_examples) {
       const VinOutputs out = model->forward(e.inputs);
@@ -431,7 +431,6 @@ std::vector<EpochMetrics> Train(const store::StoreReader& reader,
           probabilities.end(), p.data_ptr<float>(), p.data_ptr<float>() + p.numel());
       logits.insert(logits.end(), l.data_ptr<float>(), l.data_ptr<float>() + l.numel());
       for (const double v : ToVector(y)) labels.push_back(static_cast<int>(v));
-      for (const double v : ToVector(p.argmax(-1))) predicted.push_back(static_cast<int>(v));
       candidates += static_cast<double>(e.valid.numel());
       valid += e.valid.sum().item<double>();
       m.val_voxel_evidence_mean += e.voxel_evidence.masked_select(e.valid).sum().item<double>();
@@ -484,6 +483,8 @@ std::vector<EpochMetrics> Train(const store::StoreReader& reader,
       best_val = m.val_loss;
       since_best = 0;
       for (auto& row : best_confusion) std::fill(row.begin(), row.end(), 0.0);
+      // Predicted: the class CORAL decodes (thresholds passed), as the paper's eq. 50.
+      const std::vector<int> predicted = CoralDecodedClasses(logits, K - 1);
       for (size_t i = 0; i < labels.size(); ++i) best_confusion[labels[i]][predicted[i]] += 1;
       // Atomic writes, so that an interrupted run never leaves a half-written model.
       std::ostringstream model_bytes, bin_value_bytes;

@@ -9,10 +9,17 @@
 #include <nlohmann/json.hpp>
 #include <numeric>
 
+#include "aria/scene.h"
+#include "aria/snippets.h"
+#include "dataset/labeled_sample.h"
+#include "geometry/ply_io.h"
+#include "oracle/oracle_labeler.h"
 #include "store/store_writer.h"
 #include "tests/support/fake_sample.h"
+#include "tests/support/synthetic_scene.h"
 #include "tests/support/temp_dir.h"
 #include "util/atomic_file.h"
+#include "util/sha256.h"
 #include "vin/vin_evaluation.h"
 #include "vin/vin_scorer.h"
 
@@ -112,24 +119,67 @@ TEST_CASE("VIN training: a short run on a tiny store lowers the loss and writes 
   CHECK_THROWS_WITH(VinScorer(dir.File("run")), Catch::Contains("config.json"));
 }
 
-TEST_CASE("The committed default model loads and its recorded evaluation meets the issue's target",
+TEST_CASE("The committed default model loads with its parameter count and monotone bin values",
           "[vin]") {
   const TrainedRun run = LoadTrainedRun(DefaultModelDir());
   CHECK(run.model->NumParameters() == 74104);
   CHECK(run.bins.num_classes == 15);
   const torch::Tensor u = run.bin_values->values();
   CHECK((u.slice(0, 1) >= u.slice(0, 0, 14)).all().item<bool>());
-  // The table the model was published with (bringup/train_vin.sh, docs/vin.md): test scenes unseen
-  // in training, Spearman >= 0.5 and above every heuristic.
-  const nlohmann::json table =
-      nlohmann::json::parse(ReadFile(DefaultModelDir() + "/eval_test.json"));
-  CHECK(table.at("split") == "test");
-  std::map<std::string, double> spearman;
-  for (const nlohmann::json& row : table.at("methods"))
-    spearman[row.at("method")] = row.at("spearman").get<double>();
-  CHECK(spearman.at("model") >= 0.5);
-  for (const char* heuristic : {"random", "coverage", "semidense_emptiness"})
-    CHECK(spearman.at("model") > spearman.at(heuristic) + 0.1);
+}
+
+// The evaluation of the committed model on a fixed store built here (the small synthetic scene's
+// snippets, labeled and featured by the product's own code), against the numbers recorded beside
+// the model (vin/models/default/fixture_eval.json) for its model.pt's SHA-256: any change to
+// features, labels, inference or evaluation that moves them fails, and so does a new model whose
+// numbers were not recorded.
+TEST_CASE("The committed default model evaluates on a fixed fixture store to its recorded numbers",
+          "[vin]") {
+  const aria::AriaScene scene = aria::LoadAriaScene(testing::SmallSyntheticScene());
+  const geometry::TriangleMesh mesh = geometry::ReadPly(*scene.mesh_path);
+  const oracle::OracleLabeler labeler(mesh, scene.RgbCamera(), oracle::OracleOptions{});
+  const aria::Snippetizer snippetizer(scene, aria::SnippetOptions{});
+  testing::TempDir dir;
+  store::StoreOptions options;
+  options.blocks = {"vin_features"};
+  options.train_fraction = 0.0;  // every sample in the test split
+  options.val_fraction = 0.0;
+  {
+    store::StoreWriter writer(dir.File("store"), options);
+    for (int i = 0; i < snippetizer.num_snippets(); ++i) {
+      const aria::Snippet snippet = snippetizer.Make(i);
+      const oracle::SnippetLabels labels = labeler.Label(snippet);
+      if (labels.valid)
+        writer.Add(dataset::MakeSample(snippet, labels, labeler.camera(), options.blocks));
+    }
+    writer.Finalize();
+  }
+  const store::StoreReader reader(dir.File("store"));
+  nlohmann::json measured = {{"model_sha256", Sha256OfFile(DefaultModelDir() + "/model.pt")},
+                             {"snippets", reader.records().size()},
+                             {"methods", nlohmann::json::object()}};
+  for (const MethodResult& r : Evaluate(reader, "test", DefaultModelDir())) {
+    measured["methods"][r.method] = {{"spearman", r.spearman},
+                                     {"best_pick_fraction", r.best_pick_fraction}};
+  }
+  INFO("measured (record it in vin/models/default/fixture_eval.json with a new model):\n"
+       << measured.dump(2));
+  const nlohmann::json recorded =
+      nlohmann::json::parse(ReadFile(DefaultModelDir() + "/fixture_eval.json"));
+  REQUIRE(recorded.at("model_sha256") == measured.at("model_sha256"));
+  CHECK(recorded.at("snippets") == measured.at("snippets"));
+  for (const auto& [method, values] : recorded.at("methods").items()) {
+    INFO(method);
+    for (const char* metric : {"spearman", "best_pick_fraction"}) {
+      CHECK(measured.at("methods").at(method).at(metric).get<double>() ==
+            Approx(values.at(metric).get<double>()).margin(1e-4));
+    }
+  }
+  // And the model ranks better than every heuristic on it.
+  for (const char* heuristic : {"random", "coverage", "semidense_emptiness"}) {
+    CHECK(measured.at("methods").at("model").at("spearman").get<double>() >
+          measured.at("methods").at(heuristic).at("spearman").get<double>());
+  }
 }
 
 }  // namespace
