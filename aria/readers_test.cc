@@ -150,6 +150,27 @@ TEST_CASE("Semi-dense points and observations: columns by name, gzip, errors", "
   CHECK(observations.rows[0].uid == 4);
   CHECK(observations.rows[2].u == 1.5f);
 
+  // With a calibration that names serials: unknown cameras and pixels outside the image are
+  // refused naming line and column; the image edge (-0.5, W - 0.5) is inside.
+  geometry::CameraCalibration camA;
+  camA.serial_number = "camA";
+  camA.model = geometry::CameraModel::Pinhole(100, 100, 4.5, 3.5, 10, 8);
+  const std::vector<geometry::CameraCalibration> cameras = {camA};
+  const std::string obs_header = "uid,frame_tracking_timestamp_us,camera_serial,u,v\n";
+  WriteText(dir.File("edge.csv"), obs_header + "1,0,camA,-0.5,7.5\n2,0,camA,9.5,-0.5\n");
+  CHECK(ReadSemidenseObservations(dir.File("edge.csv"), cameras).rows.size() == 2);
+  const std::vector<std::pair<std::string, std::string>> bad_observations = {
+      {"1,0,camB,1,1", "column 'camera_serial'"},
+      {"1,0,camA,9.6,1", "column 'u'"},
+      {"1,0,camA,1,-0.7", "column 'v'"}};
+  for (const auto& [row, column] : bad_observations) {
+    INFO(row);
+    WriteText(dir.File("obs.csv"), obs_header + "1,0,camA,1,1\n" + row + "\n");
+    CHECK_THROWS_WITH(ReadSemidenseObservations(dir.File("obs.csv"), cameras),
+                      Catch::Contains("obs.csv:3") && Catch::Contains(column));
+    CHECK_NOTHROW(ReadSemidenseObservations(dir.File("obs.csv")));  // no serials: unchecked
+  }
+
   // A truncated gzip stream.
   std::string many = "uid,frame_tracking_timestamp_us,camera_serial,u,v\n";
   for (int i = 0; i < 50000; ++i)

@@ -119,16 +119,6 @@ AriaScene LoadAriaScene(const std::string& directory, const SceneLoadOptions& op
     scene.warnings.push_back(missing + ": the scene has no semi-dense points to label");
   }
 
-  const auto observations_path =
-      FindFile(folders, {"semidense_observations.csv.gz", "semidense_observations.csv"});
-  if (observations_path) {
-    scene.observations = ReadSemidenseObservations(*observations_path);
-  } else {
-    scene.warnings.push_back(
-        "no semidense_observations file: snippet points are those inside the snippet cameras' "
-        "frusta");
-  }
-
   if (const auto own = FindFile({root}, {"calibration.json"})) {
     scene.cameras = ReadCalibrationJson(*own);
     scene.calibration_source = "calibration.json";
@@ -141,6 +131,25 @@ AriaScene LoadAriaScene(const std::string& directory, const SceneLoadOptions& op
     if (scene.layout == "mps") {
       scene.warnings.push_back("no online_calibration.jsonl: using the fixed ASE RGB calibration");
     }
+  }
+
+  const auto observations_path =
+      FindFile(folders, {"semidense_observations.csv.gz", "semidense_observations.csv"});
+  if (observations_path) {
+    scene.observations = ReadSemidenseObservations(*observations_path, scene.cameras);
+  } else {
+    scene.warnings.push_back(
+        "no semidense_observations file: snippet points are those inside the snippet cameras' "
+        "frusta");
+  }
+
+  const bool serials = std::any_of(scene.cameras.begin(), scene.cameras.end(), [](const auto& c) {
+    return !c.serial_number.empty();
+  });
+  if (observations_path && !serials) {
+    scene.warnings.push_back(
+        "the calibration names no camera serial: the observations' cameras "
+        "and pixels are not checked against it");
   }
 
   scene.mesh_path = FindMesh(root, scene.scene_id, options);

@@ -63,7 +63,15 @@ std::vector<SemidensePoint> ReadSemidensePoints(const std::string& path) {
   return points;
 }
 
-Observations ReadSemidenseObservations(const std::string& path) {
+Observations ReadSemidenseObservations(const std::string& path,
+                                       const std::vector<geometry::CameraCalibration>& cameras) {
+  std::unordered_map<std::string, const geometry::CameraModel*> model_of_serial;
+  std::string known;
+  for (const geometry::CameraCalibration& camera : cameras) {
+    if (camera.serial_number.empty()) continue;
+    model_of_serial.emplace(camera.serial_number, &camera.model);
+    known += (known.empty() ? "" : ", ") + camera.serial_number;
+  }
   CsvReader csv(path);
   const int uid = csv.RequireColumn("uid");
   const int timestamp = csv.RequireColumn("frame_tracking_timestamp_us");
@@ -87,13 +95,24 @@ Observations ReadSemidenseObservations(const std::string& path) {
       observations.camera_serials.push_back(camera);
     }
     row.camera = it->second;
-    const auto pixel = [&](int column) {
+    const geometry::CameraModel* model = nullptr;
+    if (!model_of_serial.empty()) {
+      const auto found = model_of_serial.find(camera);
+      if (found == model_of_serial.end())
+        csv.Fail(serial, "camera '" + camera + "' is not in the calibration (" + known + ")");
+      model = found->second;
+    }
+    const auto pixel = [&](int column, int size) {
       const double value = csv.Double(column);
       if (!std::isfinite(value)) csv.Fail(column, "non-finite pixel coordinate");
+      if (model != nullptr && (value < -0.5 || value > size - 0.5))
+        csv.Fail(column,
+                 std::to_string(value) + " is outside the " + std::to_string(model->width()) +
+                     " x " + std::to_string(model->height()) + " image of camera '" + camera + "'");
       return static_cast<float>(value);
     };
-    row.u = pixel(u);
-    row.v = pixel(v);
+    row.u = pixel(u, model != nullptr ? model->width() : 0);
+    row.v = pixel(v, model != nullptr ? model->height() : 0);
     observations.rows.push_back(row);
   }
   std::sort(observations.rows.begin(), observations.rows.end(), [](const auto& a, const auto& b) {

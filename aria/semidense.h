@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "geometry/camera_model.h"
+
 namespace nbv::aria {
 
 // One semi-dense SLAM point (MPS semidense_points.csv.gz; ASE ships the same schema).
@@ -40,6 +42,11 @@ struct Observations {
 };
 
 // Reads semidense_observations.csv(.gz): uid, frame_tracking_timestamp_us, camera_serial, u, v.
-Observations ReadSemidenseObservations(const std::string& path);
+// When `cameras` name serials (MPS online calibration, the generator's calibration.json), every
+// row's camera_serial must be one of them and (u, v) must lie inside that camera's image,
+// [-0.5, W - 0.5] x [-0.5, H - 0.5]; otherwise a ParseError names the file, line and column.
+// Without serials (ASE's fixed RGB calibration) the rows are not checked against the cameras.
+Observations ReadSemidenseObservations(
+    const std::string& path, const std::vector<geometry::CameraCalibration>& cameras = {});
 
 }  // namespace nbv::aria

@@ -257,8 +257,13 @@ SlamResult SimulateSlam(const MeshBuilder& geometry,
       row.uid = i + 1;
       row.timestamp_us = frames[frame].timestamp_us;
       row.camera = camera;
-      row.u = static_cast<float>(uv->x() + noise.Normal(0.0, options.pixel_noise_px));
-      row.v = static_cast<float>(uv->y() + noise.Normal(0.0, options.pixel_noise_px));
+      // Pixel noise stays inside the image: a tracker reports only detections in it (and the
+      // observation reader refuses pixels outside the camera's image).
+      const geometry::CameraModel& model = cameras[camera].model;
+      row.u = static_cast<float>(std::clamp(
+          uv->x() + noise.Normal(0.0, options.pixel_noise_px), -0.5, model.width() - 0.5));
+      row.v = static_cast<float>(std::clamp(
+          uv->y() + noise.Normal(0.0, options.pixel_noise_px), -0.5, model.height() - 0.5));
       rows.push_back(row);
     }
     if (static_cast<int>(rows.size()) < options.min_observations) continue;
