@@ -151,6 +151,20 @@ int64_t PointFilterReport::kept() const {
          removed_voxel;
 }
 
+bool PointFilterReport::Consistent() const {
+  if (input < 0) return false;
+  int64_t left = input;
+  for (const int64_t removed : {removed_inv_dist_std,
+                                removed_dist_std,
+                                removed_statistical,
+                                removed_radius,
+                                removed_voxel}) {
+    if (removed < 0 || removed > left) return false;
+    left -= removed;
+  }
+  return true;
+}
+
 bool PointFilterReport::operator==(const PointFilterReport& o) const {
   return input == o.input && removed_inv_dist_std == o.removed_inv_dist_std &&
          removed_dist_std == o.removed_dist_std && removed_statistical == o.removed_statistical &&
@@ -176,7 +190,7 @@ PointFilterReport PointFilterReportFromJson(const nlohmann::json& json) {
   r.removed_radius = json.at("removed_radius").get<int64_t>();
   r.removed_voxel = json.at("removed_voxel").get<int64_t>();
   const int64_t kept = json.at("kept").get<int64_t>();
-  if (r.input < 0 || kept < 0 || kept != r.kept())
+  if (!r.Consistent() || kept != r.kept())
     throw ConfigError("point_filter: input " + std::to_string(r.input) + " minus the removed is " +
                       std::to_string(r.kept()) + ", not kept = " + std::to_string(kept));
   return r;

@@ -63,7 +63,10 @@ struct PointFilterReport {
   int64_t removed_statistical = 0;
   int64_t removed_radius = 0;
   int64_t removed_voxel = 0;
-  int64_t kept() const;
+  int64_t kept() const;  // only for a Consistent() report
+  // Every count non-negative and together at most `input` (checked without overflow: reports come
+  // from files and messages).
+  bool Consistent() const;
   bool operator==(const PointFilterReport& other) const;
 };
 

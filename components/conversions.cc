@@ -201,9 +201,7 @@ aria::Snippet FromMessage(const nbv_msgs_msg_dds__Snippet_& m) {
                           filter.removed_statistical,
                           filter.removed_radius,
                           filter.removed_voxel};
-  Require(filter.removed_inv_dist_std >= 0 && filter.removed_dist_std >= 0 &&
-              filter.removed_statistical >= 0 && filter.removed_radius >= 0 &&
-              filter.removed_voxel >= 0 && snippet.point_filter.kept() >= 0,
+  Require(snippet.point_filter.Consistent(),
           message,
           "point filter counts that are negative or remove more points than the input");
   return snippet;

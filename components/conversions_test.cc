@@ -63,6 +63,11 @@ TEST_CASE("Conversions: received messages whose parts disagree are refused, not 
   snippet->msg.point_filter.input = 10;
   snippet->msg.point_filter.removed_radius = 11;
   CHECK_THROWS_WITH(FromMessage(snippet->msg), Catch::Contains("point filter counts"));
+  // Found by fuzz/message_fuzzer.cc: counts at the int64 limits overflowed the check itself.
+  snippet->msg.point_filter.input = INT64_MAX;
+  snippet->msg.point_filter.removed_radius = INT64_MAX;
+  snippet->msg.point_filter.removed_voxel = INT64_MAX;
+  CHECK_THROWS_WITH(FromMessage(snippet->msg), Catch::Contains("point filter counts"));
 
   auto candidates = ToMessage("scene", 5, fake.labels.candidate_set, "sig");
   candidates->msg.shell_t_world_cam._length -= kPoseSize;

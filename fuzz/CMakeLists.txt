@@ -13,3 +13,9 @@ foreach(reader ${NBV_FUZZ_READERS})
   target_link_options(nbv_fuzz_${reader} PRIVATE -fsanitize=fuzzer)
   add_dependencies(nbv_fuzzers nbv_fuzz_${reader})
 endforeach()
+
+# The conversions of received IDL samples: a structured harness of its own (not a file reader).
+add_executable(nbv_fuzz_messages message_fuzzer.cc)
+target_link_libraries(nbv_fuzz_messages PRIVATE nbv_messages)
+target_link_options(nbv_fuzz_messages PRIVATE -fsanitize=fuzzer)
+add_dependencies(nbv_fuzzers nbv_fuzz_messages)
