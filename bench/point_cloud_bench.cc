@@ -151,25 +151,11 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   try {
     std::filesystem::create_directories(dir);
-    scene_gen::SceneGeneratorOptions four_rooms;
-    four_rooms.layout.floor_plan.num_rooms = 4;
-    four_rooms.walk.duration_s = 20;
-    scene_gen::SceneGeneratorOptions dense;
-    for (double* density : {&dense.slam.wall_density_per_m2,
-                            &dense.slam.floor_density_per_m2,
-                            &dense.slam.ceiling_density_per_m2,
-                            &dense.slam.furniture_density_per_m2,
-                            &dense.slam.clutter_density_per_m2}) {
-      *density *= 4;
-    }
-    const std::vector<std::pair<std::string, std::pair<scene_gen::SceneGeneratorOptions, int>>>
-        scenes = {{"bench (seed 3)", {scene_gen::SceneGeneratorOptions{}, 3}},
-                  {"four rooms (seed 4)", {four_rooms, 4}},
-                  {"4x points (seed 3)", {dense, 3}}};
-    for (const auto& [name, generator] : scenes) {
-      const std::string scene_dir = dir + "/" + std::to_string(&generator - &scenes[0].second);
+    for (const scene_gen::BenchmarkScene& kind : scene_gen::BenchmarkScenes()) {
+      const std::string& name = kind.name;
+      const std::string scene_dir = dir + "/" + name;
       if (!std::filesystem::exists(scene_dir + "/trajectory.csv"))
-        scene_gen::GenerateScene(generator.first, generator.second, scene_dir);
+        scene_gen::GenerateScene(kind.options, kind.seed, scene_dir);
       const aria::AriaScene scene = aria::LoadAriaScene(scene_dir);
       std::vector<Eigen::Vector3f> points;
       for (const aria::SemidensePoint& p : scene.points) points.push_back(p.p_world.cast<float>());

@@ -89,21 +89,11 @@ SceneFigures BenchScene(vin::VinScorer* scorer, const std::string& scene_dir, in
 // The default scenes of the bench, generated into `dir`.
 std::vector<std::string> GenerateDefaultScenes(const std::string& dir) {
   std::cerr << "[bench] generating three synthetic scenes into " << dir << "\n";
-  scene_gen::SceneGeneratorOptions four_rooms;
-  four_rooms.layout.floor_plan.num_rooms = 4;
-  four_rooms.walk.duration_s = 20;
-  scene_gen::SceneGeneratorOptions dense;
-  for (double* density : {&dense.slam.wall_density_per_m2,
-                          &dense.slam.floor_density_per_m2,
-                          &dense.slam.ceiling_density_per_m2,
-                          &dense.slam.furniture_density_per_m2,
-                          &dense.slam.clutter_density_per_m2}) {
-    *density *= 4;
+  std::vector<std::string> scenes;
+  for (const scene_gen::BenchmarkScene& scene : scene_gen::BenchmarkScenes()) {
+    scenes.push_back(dir + "/" + scene.name);
+    scene_gen::GenerateScene(scene.options, scene.seed, scenes.back());
   }
-  const std::vector<std::string> scenes = {dir + "/bench", dir + "/four_rooms", dir + "/dense"};
-  scene_gen::GenerateScene(scene_gen::SceneGeneratorOptions{}, 3, scenes[0]);
-  scene_gen::GenerateScene(four_rooms, 4, scenes[1]);
-  scene_gen::GenerateScene(dense, 3, scenes[2]);
   return scenes;
 }
 

@@ -145,6 +145,22 @@ void ApplyClutterPreset(ClutterLevel level, SceneGeneratorOptions* options) {
                                                                      : 1.0;
 }
 
+std::vector<BenchmarkScene> BenchmarkScenes() {
+  SceneGeneratorOptions four_rooms;
+  four_rooms.layout.floor_plan.num_rooms = 4;
+  four_rooms.walk.duration_s = 20;
+  SceneGeneratorOptions dense;
+  for (double* density : {&dense.slam.wall_density_per_m2,
+                          &dense.slam.floor_density_per_m2,
+                          &dense.slam.ceiling_density_per_m2,
+                          &dense.slam.furniture_density_per_m2,
+                          &dense.slam.clutter_density_per_m2}) {
+    *density *= 4;
+  }
+  return {
+      {"bench", SceneGeneratorOptions{}, 3}, {"four_rooms", four_rooms, 4}, {"dense", dense, 3}};
+}
+
 int DrawnRoomCount(uint64_t seed) { return 2 + static_cast<int>(DeriveSeed(seed, 7) % 4); }
 
 std::vector<CameraCalibration> SyntheticRigCameras() {

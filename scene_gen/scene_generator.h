@@ -34,6 +34,16 @@ enum class ClutterLevel { kLow, kMedium, kHigh };
 const EnumNames<ClutterLevel>& ClutterLevelNames();  // low, medium, high
 void ApplyClutterPreset(ClutterLevel level, SceneGeneratorOptions* options);
 
+// The kinds of scene the benches run on, so that a slow path only some scenes trigger is seen:
+// "bench" (defaults, seed 3), "four_rooms" (4 rooms, a 20 s walk, seed 4) and "dense" (4x the
+// semi-dense point densities, seed 3).
+struct BenchmarkScene {
+  std::string name;
+  SceneGeneratorOptions options;
+  uint64_t seed = 0;
+};
+std::vector<BenchmarkScene> BenchmarkScenes();
+
 // The room count a seed gets when none is asked for: 2-5, drawn from the seed alone.
 int DrawnRoomCount(uint64_t seed);
 
