@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <cstring>
 #include <map>
+#include <memory>
 #include <vector>
 
 #include "util/errors.h"
@@ -63,8 +64,9 @@ struct Value {
   int64_t integer = 0;
   std::string text;  // string, "module.name" of a global, storage key
   std::vector<Value> items;
+  int64_t weight = 1;      // values inside, itself included: bounds what copying a memo costs
   std::string descriptor;  // storage dtype
-  NpyArray tensor;
+  std::shared_ptr<const NpyArray> tensor;  // shared: the memo and the stack copy values
 };
 
 Value Of(Value::Kind kind) {
@@ -201,7 +203,7 @@ class Unpickler {
           Need(1);
           if (stack_.back().kind != Value::Kind::kTensor)
             Fail("the pickled object is not a tensor");
-          return stack_.back().tensor;
+          return *stack_.back().tensor;
         }
         default: {
           char hex[8];
@@ -252,6 +254,10 @@ class Unpickler {
   void PushTuple(std::vector<Value> items) {
     Value v;
     v.kind = Value::Kind::kTuple;
+    for (const Value& item : items) v.weight += item.weight;
+    // A tensor's arguments are a handful of values; a memo recalled into ever larger tuples
+    // would make each copy cost more (a "billion laughs" of pickles).
+    if (v.weight > 256) Fail("tuples larger than a tensor's arguments");
     v.items = std::move(items);
     Push(std::move(v));
   }
@@ -319,7 +325,8 @@ class Unpickler {
       Fail("_rebuild_tensor_v2 arguments that are not (storage, offset, size, stride, ...)");
     Value v;
     v.kind = Value::Kind::kTensor;
-    v.tensor = Rebuild(a[0], a[1].integer, a[2].items, a[3].items);
+    v.tensor =
+        std::make_shared<const NpyArray>(Rebuild(a[0], a[1].integer, a[2].items, a[3].items));
     Push(std::move(v));
   }
 
@@ -339,8 +346,10 @@ class Unpickler {
            " elements");
     NpyArray out;
     out.descriptor = storage.descriptor;
-    // At most 2^31 elements (8 GiB of doubles): a bound on what a corrupt shape can allocate.
-    constexpr int64_t kMaxElements = int64_t{1} << 31;
+    // No more elements than the storage holds: what a tensor allocates is bounded by the bytes
+    // in the file (an expanded view, stride 0, is refused; torch.save of ATEK's tensors never
+    // writes one).
+    const int64_t kMaxElements = std::max<int64_t>(numel, 1);
     int64_t count = 1, last = offset;  // elements, and the furthest element index
     if (offset < 0) Fail("a negative storage offset");
     for (size_t d = 0; d < size.size(); ++d) {
@@ -348,7 +357,7 @@ class Unpickler {
         Fail("a size or stride that is not a non-negative integer");
       const int64_t n = size[d].integer;
       out.shape.push_back(n);
-      if (n > 0 && count > kMaxElements / n) Fail("more than 2^31 elements");
+      if (n > 0 && count > kMaxElements / n) Fail("more elements than its storage holds");
       count *= n;
     }
     // An empty tensor reads nothing, whatever its strides; otherwise every element it reads lies

@@ -67,6 +67,7 @@ TEST_CASE("ParsePth: what is not one tensor saved by torch.save is refused, nami
   RunTorch(dir.path(), R"(
 torch.save({'a': torch.zeros(2)}, out + '/dict.pth')
 torch.save([1, 2], out + '/list.pth')
+torch.save(torch.zeros(1).expand(1000000), out + '/expanded.pth')  # 4 bytes stored, 4 MB as a view
 buffer = io.BytesIO()
 torch.save(torch.zeros(100), buffer)
 data = buffer.getvalue()
@@ -76,7 +77,8 @@ with zipfile.ZipFile(out + '/deflated.pth', 'w', zipfile.ZIP_DEFLATED) as z:
     for name in source.namelist():
         z.writestr(name, source.read(name))
 )");
-  for (const char* name : {"dict.pth", "list.pth", "truncated.pth", "deflated.pth"}) {
+  for (const char* name :
+       {"dict.pth", "list.pth", "truncated.pth", "deflated.pth", "expanded.pth"}) {
     INFO(name);
     CHECK_THROWS_AS(ParsePth(ReadFile(dir.File(name)), std::string("shard.tar:key.") + name),
                     ParseError);
@@ -86,6 +88,9 @@ with zipfile.ZipFile(out + '/deflated.pth', 'w', zipfile.ZIP_DEFLATED) as z:
   CHECK_THROWS_WITH(ParsePth(ReadFile(dir.File("deflated.pth")), "x"),
                     Catch::Contains("compressed"));
   CHECK_THROWS_AS(ParsePth("not a zip at all", "junk"), ParseError);
+  // What a tensor allocates is bounded by the bytes stored: an expanded view is refused.
+  CHECK_THROWS_WITH(ParsePth(ReadFile(dir.File("expanded.pth")), "x"),
+                    Catch::Contains("more elements than its storage"));
   // A float tensor is not read as int64: the dtype is checked by NpyValues.
   std::string bytes;
   RunTorch(dir.path(), "torch.save(torch.zeros(3), out + '/f.pth')\n");
