@@ -143,15 +143,6 @@ AriaScene LoadAriaScene(const std::string& directory, const SceneLoadOptions& op
         "frusta");
   }
 
-  const bool serials = std::any_of(scene.cameras.begin(), scene.cameras.end(), [](const auto& c) {
-    return !c.serial_number.empty();
-  });
-  if (observations_path && !serials) {
-    scene.warnings.push_back(
-        "the calibration names no camera serial: the observations' cameras "
-        "and pixels are not checked against it");
-  }
-
   scene.mesh_path = FindMesh(root, scene.scene_id, options);
   return scene;
 }
