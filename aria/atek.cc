@@ -109,7 +109,7 @@ geometry::Rigid3d Pose(const RawSample& sample,
     sample.Fail(field, "a pose whose rotation is not a rotation");
   if (t.cwiseAbs().maxCoeff() > geometry::kMaxWorldCoordinateM)
     sample.Fail(field, "a position beyond 10 km");
-  return geometry::Rigid3d(Eigen::Quaterniond(R).normalized(), t);
+  return geometry::Rigid3d::FromRowMajor3x4(m.data() + first);
 }
 
 geometry::CameraCalibration RgbCalibration(const RawSample& sample) {
@@ -213,8 +213,8 @@ Frames ReadFrames(const RawSample& sample) {
 
 // The mean over distinct values, accumulated as the Snippetizer merges duplicates.
 struct Merged {
-  int32_t appearances = 0;
   std::set<std::pair<float, float>> values;  // distinct (inv_dist_std, dist_std)
+  uint64_t uid = 0;                          // rank in (x, y, z) order, once all are seen
   void Mean(float* inv, float* dist) const {
     float n = 0;
     for (const auto& [i, d] : values) {
@@ -240,54 +240,56 @@ AtekShards ReadAtekShards(const std::string& directory) {
       shards.push_back(entry.path().string());
   }
   std::sort(shards.begin(), shards.end());
-  std::vector<RawSample> samples;
+  // Shard by shard, each sample reduced to its frames and camera as soon as it is complete, so
+  // only one shard's bytes (8 samples of JPEGs and depth maps) are held at a time.
+  AtekShards out;
+  std::vector<Frames> frames;
+  std::map<std::array<float, 3>, Merged> table;  // every point of every sample, by coordinates
   std::set<std::string> keys;
+  std::string first_key;
+  auto reduce = [&](const RawSample& sample) {
+    const geometry::CameraCalibration rgb = RgbCalibration(sample);
+    if (frames.empty()) {
+      out.rgb = rgb;
+      first_key = sample.key;
+      const auto name = sample.fields.find("sequence_name.txt");
+      if (name != sample.fields.end()) out.sequence_name = name->second;
+    } else if (!SameCamera(rgb, out.rgb)) {
+      sample.Fail(std::string(kRgb) + "projection_params.pth",
+                  "a camera other than the first sample's (" + first_key + ")");
+    }
+    frames.push_back(ReadFrames(sample));
+    for (const Frames::Seen& s : frames.back().seen)
+      table[s.p].values.insert({s.inv_dist_std, s.dist_std});
+  };
   for (const std::string& shard : shards) {
+    std::vector<RawSample> samples;
     for (auto& [name, bytes] : ReadTar(shard)) {
       // webdataset: the key is everything before the first '.'.
       const size_t dot = name.find('.');
       if (dot == std::string::npos || dot == 0)
         throw ParseError(shard, 0, name, "member without a key");
       const std::string key = name.substr(0, dot);
-      if (samples.empty() || samples.back().key != key || samples.back().shard != shard) {
+      if (samples.empty() || samples.back().key != key) {
         if (!keys.insert(key).second) throw ParseError(shard, 0, key, "sample key seen before");
         samples.push_back({shard, key, {}});
       }
       samples.back().fields[name.substr(dot + 1)] = std::move(bytes);
     }
+    for (const RawSample& sample : samples) reduce(sample);
   }
-  if (samples.empty()) throw ParseError(directory, "the ATEK shards hold no sample");
-
-  AtekShards out;
-  const auto name = samples.front().fields.find("sequence_name.txt");
-  if (name != samples.front().fields.end()) out.sequence_name = name->second;
-  std::vector<Frames> frames;
-  std::map<std::array<float, 3>, Merged> table;  // every point of every sample, by coordinates
-  for (const RawSample& sample : samples) {
-    const geometry::CameraCalibration rgb = RgbCalibration(sample);
-    if (&sample == &samples.front()) {
-      out.rgb = rgb;
-    } else if (!SameCamera(rgb, out.rgb)) {
-      sample.Fail(std::string(kRgb) + "projection_params.pth",
-                  "a camera other than the first sample's (" + samples.front().key + ")");
-    }
-    frames.push_back(ReadFrames(sample));
-    for (const Frames::Seen& s : frames.back().seen)
-      table[s.p].values.insert({s.inv_dist_std, s.dist_std});
-  }
-  std::map<std::array<float, 3>, uint64_t> uid_of;
-  for (const auto& [p, merged] : table) {
+  if (frames.empty()) throw ParseError(directory, "the ATEK shards hold no sample");
+  for (auto& [p, merged] : table) {
     SemidensePoint point;
-    point.uid = uid_of.size();
+    point.uid = merged.uid = out.points.size();
     point.p_world = Eigen::Vector3d(p[0], p[1], p[2]);
     merged.Mean(&point.inv_dist_std, &point.dist_std);
-    uid_of[p] = point.uid;
     out.points.push_back(point);
   }
 
   const std::string scene_id = SceneIdOf(directory);
   std::map<int64_t, TrajectoryPose> poses;
-  for (size_t s = 0; s < samples.size(); ++s) {
+  for (size_t s = 0; s < frames.size(); ++s) {
     Snippet snippet;
     snippet.scene_id = scene_id;
     snippet.index = static_cast<int>(s);
@@ -298,7 +300,7 @@ AtekShards ReadAtekShards(const std::string& directory) {
     }
     snippet.gravity_world = *frames[s].poses.front().gravity_world;
     std::map<uint64_t, int32_t> appearances;  // by uid, so P_t is ordered by uid
-    for (const Frames::Seen& seen : frames[s].seen) ++appearances[uid_of.at(seen.p)];
+    for (const Frames::Seen& seen : frames[s].seen) ++appearances[table.at(seen.p).uid];
     for (const auto& [uid, count] : appearances) {
       const SemidensePoint& point = out.points[uid];
       snippet.point_uids.push_back(uid);

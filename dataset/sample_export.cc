@@ -11,17 +11,24 @@
 namespace nbv::dataset {
 namespace {
 
-std::vector<Eigen::Vector3f> BackprojectDepth(const geometry::CameraModel& camera,
+// The camera-frame rays of every pixel centre, row-major, the same for every candidate.
+std::vector<Eigen::Vector3d> PixelRays(const geometry::CameraModel& camera) {
+  std::vector<Eigen::Vector3d> rays;
+  rays.reserve(static_cast<size_t>(camera.width()) * camera.height());
+  for (int v = 0; v < camera.height(); ++v)
+    for (int u = 0; u < camera.width(); ++u)
+      rays.push_back(camera.Unproject(Eigen::Vector2d(u, v)));
+  return rays;
+}
+
+std::vector<Eigen::Vector3f> BackprojectDepth(const std::vector<Eigen::Vector3d>& rays,
                                               const geometry::Rigid3d& T_world_cam,
                                               const float* depth) {
   std::vector<Eigen::Vector3f> points;
-  for (int v = 0; v < camera.height(); ++v) {
-    for (int u = 0; u < camera.width(); ++u) {
-      const float z = depth[static_cast<size_t>(v) * camera.width() + u];
-      if (!(z > 0.0f)) continue;
-      const Eigen::Vector3d ray = camera.Unproject(Eigen::Vector2d(u, v));
-      points.push_back((T_world_cam * (ray * (z / ray.z()))).cast<float>());
-    }
+  for (size_t pixel = 0; pixel < rays.size(); ++pixel) {
+    const float z = depth[pixel];
+    if (!(z > 0.0f)) continue;
+    points.push_back((T_world_cam * (rays[pixel] * (z / rays[pixel].z()))).cast<float>());
   }
   return points;
 }
@@ -62,10 +69,11 @@ void ExportSample(const store::StoreReader& reader,
     const size_t pixels = static_cast<size_t>(camera.width()) * camera.height();
     if (depths.size() != pixels * candidates.size())
       throw ParseError(key, 0, "depths", "not one camera image per kept candidate");
+    const std::vector<Eigen::Vector3d> rays = PixelRays(camera);
     for (size_t c = 0; c < candidates.size(); ++c) {
       geometry::WritePointCloud(
           prefix + "_candidate_" + std::to_string(c) + ext,
-          BackprojectDepth(camera, candidates[c].T_world_cam, depths.data() + c * pixels));
+          BackprojectDepth(rays, candidates[c].T_world_cam, depths.data() + c * pixels));
     }
   }
   WriteFileAtomically(prefix + "_meta.json", sample.Meta());

@@ -17,6 +17,10 @@ namespace {
 void WritePointCloudPcd(const std::string& path,
                         const std::vector<Eigen::Vector3f>& points,
                         const std::vector<PointAttribute>& attributes) {
+  for (const PointAttribute& attribute : attributes) {
+    NBV_CHECK_EQ(attribute.second.size(), points.size())
+        << "WritePointCloud: attribute '" << attribute.first << "'";
+  }
   pcl::PCLPointCloud2 cloud;
   cloud.width = static_cast<uint32_t>(points.size());
   cloud.height = 1;
@@ -67,10 +71,6 @@ std::string PointCloudExtension(PointCloudFormat format) {
 void WritePointCloud(const std::string& path,
                      const std::vector<Eigen::Vector3f>& points,
                      const std::vector<PointAttribute>& attributes) {
-  for (const PointAttribute& attribute : attributes) {
-    NBV_CHECK_EQ(attribute.second.size(), points.size())
-        << "WritePointCloud: attribute '" << attribute.first << "'";
-  }
   const std::string extension = std::filesystem::path(path).extension().string();
   if (extension == PointCloudExtension(PointCloudFormat::kPly)) {
     WritePointCloudPly(path, points, attributes);
