@@ -1,22 +1,22 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<!-- Template for running components on several machines (e.g. mesh_oracle workers with
-     shard=i/N on other hosts). Replace the interface name and list every host as a peer, or
-     remove AllowMulticast / ParticipantIndex / Peers to use multicast discovery on a LAN.
-     Keep FragmentSize at the default on real NICs (MTU-sized). -->
+<!-- Components on several machines (docs/pipeline.md, "On several machines"): participants
+     discover each other by multicast on the interface $NBV_DDS_INTERFACE (default eth0), as on
+     one LAN or VLAN; tested across network namespaces joined by a bridge (tests/multi_host_test.cc).
+     Where multicast does not pass, set AllowMulticast to false, add <ParticipantIndex>auto</...>,
+     <MaxAutoParticipantIndex>60</...> and one <Peer Address="..."/> per host under <Peers>.
+     Lease and announcement: a host cut off for longer than LeaseDuration is forgotten and
+     found again within SPDPInterval of its return; the workers' own leases (mesh_oracle
+     lease_s) decide who labels what in the meantime. -->
 <CycloneDDS xmlns="https://cdds.io/config">
   <Domain Id="any">
     <General>
-      <Interfaces><NetworkInterface name="eth0"/></Interfaces>
-      <AllowMulticast>false</AllowMulticast>
+      <Interfaces><NetworkInterface name="${NBV_DDS_INTERFACE:-eth0}"/></Interfaces>
+      <AllowMulticast>true</AllowMulticast>
       <MaxMessageSize>65500B</MaxMessageSize>
     </General>
     <Discovery>
-      <ParticipantIndex>auto</ParticipantIndex>
-      <MaxAutoParticipantIndex>60</MaxAutoParticipantIndex>
-      <Peers>
-        <Peer Address="HOST_A"/>
-        <Peer Address="HOST_B"/>
-      </Peers>
+      <LeaseDuration>10 s</LeaseDuration>
+      <SPDPInterval>1 s</SPDPInterval>
       <Tag>${NBV_DDS_TAG:-}</Tag>
     </Discovery>
     <Internal>

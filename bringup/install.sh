@@ -3,7 +3,8 @@
 # Installs the Debian 12 packages this project uses (only those missing; idempotent), then
 # configures and builds into build/ (binaries in build/bin/). Used by both README commands; with
 # --tests also what only the tests need (Chromium for the viewer's browser test, clang for the
-# fuzz harnesses, rosidl for the ROS 2 message package's test, torch and PIL to write ATEK shards).
+# fuzz harnesses, rosidl for the ROS 2 message package's test, torch and PIL to write ATEK shards,
+# iproute2 for the network namespaces of the multi-host test).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -15,7 +16,7 @@ PACKAGES=(
   cyclonedds-dev cyclonedds-tools libtorch-dev libopenblas0-pthread python3 python3-numpy libjs-three
 )
 if [ "${1:-}" = "--tests" ]; then
-  PACKAGES+=(chromium clang python3-rosidl python3-empy python3-torch python3-pil)
+  PACKAGES+=(chromium clang python3-rosidl python3-empy python3-torch python3-pil iproute2)
 fi
 
 missing=()

@@ -29,5 +29,5 @@ function(nbv_add_test name)
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
   catch_discover_tests(${name}
     WORKING_DIRECTORY ${CMAKE_BINARY_DIR}
-    PROPERTIES ENVIRONMENT "NBV_BIN_DIR=${CMAKE_BINARY_DIR}/bin")
+    PROPERTIES ENVIRONMENT "NBV_BIN_DIR=${CMAKE_BINARY_DIR}/bin" SKIP_RETURN_CODE 77)
 endfunction()

@@ -14,7 +14,7 @@ target_link_libraries(nbv_component_runtime PRIVATE CLI11::CLI11)
 nbv_add_library(messages SOURCES conversions.cc DEPS nbv_component_runtime nbv_oracle)
 nbv_add_library(components
   SOURCES candidate_generator_node.cc dataset_source.cc mesh_oracle_node.cc sensor_replay_node.cc
-          store_replay_node.cc store_writer_node.cc
+          store_replay_node.cc store_writer_node.cc worker_pool.cc
   DEPS nbv_messages nbv_dataset)
 nbv_add_library(components_vin SOURCES vin_scorer_node.cc DEPS nbv_messages nbv_vin_net)
 
@@ -34,6 +34,6 @@ target_link_libraries(nbv_launch_description PRIVATE yaml-cpp)
 nbv_add_executable(nbv_launch SOURCES launch/nbv_launch.cc DEPS nbv_launch_description CLI11::CLI11)
 
 nbv_add_test(nbv_components_test
-  SOURCES conversions_test.cc runtime_test.cc snippet_join_test.cc
-  DEPS nbv_messages nbv_fake_sample)
+  SOURCES conversions_test.cc runtime_test.cc snippet_join_test.cc worker_pool_test.cc
+  DEPS nbv_components nbv_fake_sample)
 target_compile_definitions(nbv_components_test PRIVATE NBV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -107,6 +107,7 @@ TEST_CASE("The topic registry lists every pipeline topic by its wire name", "[co
                            dds::kVinScoresTopic,
                            dds::kStoreAckTopic,
                            dds::kEpisodeStepsTopic,
+                           dds::kWorkersTopic,
                            dds::kStatusTopic}) {
     const TopicInfo* topic = FindTopic(name);
     REQUIRE(topic != nullptr);
@@ -117,7 +118,7 @@ TEST_CASE("The topic registry lists every pipeline topic by its wire name", "[co
   CHECK(FindTopic("/nbv/snippets") == FindTopic("rt/nbv/snippets"));
   CHECK(FindTopic("nbv/snippets") == FindTopic("rt/nbv/snippets"));
   CHECK(FindTopic("nbv/nothing") == nullptr);
-  CHECK(Topics().size() == 9);
+  CHECK(Topics().size() == 10);
 }
 
 TEST_CASE("RunContainerMain refuses unknown nodes and bad arguments before starting any",

@@ -111,6 +111,13 @@ json ToJson(const nbv_msgs_msg_dds__EpisodeStep_& m) {
           {"last", m.last},
           {"ended_early", m.ended_early}};
 }
+json ToJson(const nbv_msgs_msg_dds__WorkerLease_& m) {
+  return {{"worker", m.worker},
+          {"header", Header(m.header)},
+          {"pool", m.pool},
+          {"lease_ms", m.lease_ms},
+          {"labeled", m.labeled}};
+}
 json ToJson(const nbv_msgs_msg_dds__ComponentStatus_& m) {
   return {{"name", m.name},
           {"header", Header(m.header)},
@@ -188,6 +195,11 @@ const std::vector<TopicInfo>& Topics() {
                                            "scene_id, start_snippet, step",
                                            kWorkItem,
                                            dds::WorkItemQos),
+      Make<nbv_msgs_msg_dds__WorkerLease_>(dds::kWorkersTopic,
+                                           &nbv_msgs_msg_dds__WorkerLease__desc,
+                                           "worker",
+                                           "reliable, volatile, keep-last 1",
+                                           dds::LeaseQos),
       Make<nbv_msgs_msg_dds__ComponentStatus_>(dds::kStatusTopic,
                                                &nbv_msgs_msg_dds__ComponentStatus__desc,
                                                "name",

@@ -10,8 +10,8 @@ std::string Signature(const std::vector<std::string>& assignments, bool with_oth
   LabelerOptions labeler;
   ParameterSet parameters;
   RegisterParameters(&labeler, &parameters);
-  std::string shard = "0/1";  // what a component registers beside the labeler's parameters
-  if (with_other_parameters) parameters.Add("shard", &shard, "not a labeler parameter");
+  double lease_s = 3;  // what a component registers beside the labeler's parameters
+  if (with_other_parameters) parameters.Add("lease_s", &lease_s, "not a labeler parameter");
   for (const std::string& assignment : assignments) parameters.Set(assignment);
   return LabelerConfigSignature(parameters);
 }
@@ -22,7 +22,7 @@ TEST_CASE("LabelerConfigSignature covers what changes a label and nothing else",
   CHECK(Signature({}, true) == base);  // a component's own parameters do not count
   CHECK(Signature({"num_threads=7"}, false) == base);
   CHECK(Signature({"mesh.cache_dir=/elsewhere"}, false) == base);
-  CHECK(Signature({"shard=1/2"}, true) == base);
+  CHECK(Signature({"lease_s=1"}, true) == base);
   CHECK(Signature({"candidates.num_candidates=31"}, false) != base);
   CHECK(Signature({"mesh.keep_ratio=0.2"}, false) != base);
   CHECK(Signature({"snippets.stride_frames=5"}, false) != base);

@@ -50,9 +50,18 @@ add_library(nbv_dds_test_support STATIC support/dds_processes.cc)
 target_link_libraries(nbv_dds_test_support PUBLIC nbv_test_support)
 target_compile_definitions(nbv_dds_test_support PRIVATE NBV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
-nbv_add_test(nbv_dds_pipeline_test SOURCES dds_pipeline_test.cc DEPS nbv_synthetic_scene nbv_dds_test_support nbv_store nlohmann_json::nlohmann_json)
+# The DDS pipeline tests' scenes and reference store (built once per test process).
+add_library(nbv_pipeline_fixture STATIC support/pipeline_fixture.cc)
+target_link_libraries(nbv_pipeline_fixture PUBLIC nbv_synthetic_scene nbv_store Catch2::Catch2)
+
+nbv_add_test(nbv_dds_pipeline_test SOURCES dds_pipeline_test.cc DEPS nbv_pipeline_fixture nbv_dds_test_support nlohmann_json::nlohmann_json)
 target_compile_definitions(nbv_dds_pipeline_test PRIVATE NBV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(nbv_dds_pipeline_test sensor_replay candidate_generator mesh_oracle store_writer nbv_container nbv_launch nbv_label vin_scorer nbv_vin_tool nbv_topic)
+
+# Across simulated hosts (network namespaces; skipped, exit 77, without CAP_NET_ADMIN).
+nbv_add_test(nbv_multi_host_test SOURCES multi_host_test.cc DEPS nbv_pipeline_fixture nbv_dds_test_support nlohmann_json::nlohmann_json)
+target_compile_definitions(nbv_multi_host_test PRIVATE NBV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(nbv_multi_host_test sensor_replay candidate_generator mesh_oracle store_writer nbv_label nbv_topic)
 
 nbv_add_test(nbv_closed_loop_test SOURCES closed_loop_test.cc DEPS nbv_synthetic_scene nbv_dds_test_support nlohmann_json::nlohmann_json)
 add_dependencies(nbv_closed_loop_test sensor_replay candidate_generator vin_scorer view_executor nbv_rollout nbv_topic)

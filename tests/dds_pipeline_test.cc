@@ -21,6 +21,7 @@
 #include "store/store_verify.h"
 #include "tests/support/child_process.h"
 #include "tests/support/dds_processes.h"
+#include "tests/support/pipeline_fixture.h"
 #include "tests/support/synthetic_scene.h"
 #include "tests/support/temp_dir.h"
 #include "util/atomic_file.h"
@@ -30,80 +31,19 @@ namespace nbv {
 namespace {
 
 namespace fs = std::filesystem;
+using testing::CheckSameAsReference;
 using testing::ChildProcess;
 using testing::IsolateDds;
+using testing::Pending;
+using testing::PipelineFixture;
+using testing::PipelineScenes;
+using testing::SceneList;
 using testing::TempDir;
+using testing::WaitForPending;
 using testing::WaitOrKill;
 
-struct Fixture {
-  TempDir dir;
-  std::vector<std::string> scenes;
-  std::string reference_store;
-};
-
-// Two small synthetic scenes and their store built offline by nbv_label, once per process.
-const Fixture& Scenes() {
-  static Fixture f;
-  static const bool ready = [] {
-    setenv("NBV_CACHE_DIR", f.dir.File("cache").c_str(), 1);
-    f.scenes.push_back(testing::SmallSyntheticScene());
-    scene_gen::SceneGeneratorOptions options;
-    options.layout.floor_plan.num_rooms = 2;
-    options.walk.duration_s = 5.0;
-    scene_gen::GenerateScene(options, 6, f.dir.File("6"));
-    f.scenes.push_back(f.dir.File("6"));
-    f.reference_store = f.dir.File("reference");
-    std::string output;
-    const int code =
-        testing::RunCommand(testing::BinDir() + "/nbv_label --scene " + f.scenes[0] + " --scene " +
-                                f.scenes[1] + " --store " + f.reference_store,
-                            &output);
-    if (code != 0) throw std::runtime_error("reference labeling failed: " + output);
-    return true;
-  }();
-  (void)ready;
-  return f;
-}
-
-std::string SceneList(const std::vector<std::string>& scenes) {
-  std::string list;
-  for (const std::string& scene : scenes) list += (list.empty() ? "" : ",") + scene;
-  return "scene_dirs=" + list;
-}
-
-size_t Pending(const std::string& store) {
-  size_t count = 0;
-  std::error_code error;
-  for (const auto& entry : fs::directory_iterator(store + "/pending", error))
-    count += entry.path().extension() == ".tar" ? 1 : 0;
-  return count;
-}
-
-// True once the store holds `count` pending samples; false after 60 s.
-bool WaitForPending(const std::string& store, size_t count) {
-  const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-  while (Pending(store) < count) {
-    if (std::chrono::steady_clock::now() > end) return false;
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
-  return true;
-}
-
-// The DDS store equals the offline one byte for byte (manifest, index, shards).
-void CheckSameAsReference(const std::string& store,
-                          const std::string& reference = Scenes().reference_store) {
-  REQUIRE(fs::exists(store + "/manifest.json"));
-  CHECK(ReadFile(store + "/manifest.json") == ReadFile(reference + "/manifest.json"));
-  CHECK(ReadFile(store + "/index.jsonl") == ReadFile(reference + "/index.jsonl"));
-  for (const auto& entry : fs::directory_iterator(reference + "/shards")) {
-    CHECK(ReadFile(entry.path().string()) ==
-          ReadFile(store + "/shards/" + entry.path().filename().string()));
-  }
-  CHECK(store::VerifyStore(store).empty());
-}
-
 TEST_CASE("DDS pipeline: four processes build the same store as nbv_label --store", "[dds]") {
-  const Fixture& fixture = Scenes();
+  const PipelineFixture& fixture = PipelineScenes();
   IsolateDds("pipeline");
   TempDir out;
   auto writer = testing::StartComponent("store_writer", {"store_dir=" + out.File("store")});
@@ -122,7 +62,7 @@ TEST_CASE("DDS pipeline: four processes build the same store as nbv_label --stor
 TEST_CASE(
     "ROS 2 on the wire: another participant sees every topic typed as rmw_cyclonedds names it",
     "[dds]") {
-  const Fixture& fixture = Scenes();
+  const PipelineFixture& fixture = PipelineScenes();
   IsolateDds("ros2_names");
   TempDir out;
   auto writer = testing::StartComponent("store_writer", {"store_dir=" + out.File("store")});
@@ -157,7 +97,7 @@ TEST_CASE(
 
 TEST_CASE("DDS pipeline: with point filters on, the store equals nbv_label's with the same filters",
           "[dds]") {
-  const Fixture& fixture = Scenes();
+  const PipelineFixture& fixture = PipelineScenes();
   IsolateDds("point_filters");
   TempDir out;
   const std::vector<std::string> filters = {"snippets.filter.max_dist_std=0.05",
@@ -186,7 +126,7 @@ TEST_CASE("DDS pipeline: with point filters on, the store equals nbv_label's wit
 
 TEST_CASE("DDS pipeline: sensor_replay replays ATEK shards into the store nbv_label builds",
           "[dds]") {
-  const Fixture& fixture = Scenes();
+  const PipelineFixture& fixture = PipelineScenes();
   IsolateDds("atek");
   TempDir out;
   const std::string scene = fixture.scenes[0];
@@ -210,7 +150,7 @@ TEST_CASE("DDS pipeline: sensor_replay replays ATEK shards into the store nbv_la
 }
 
 TEST_CASE("store_replay: a store replayed and recorded again is the same store", "[dds]") {
-  const Fixture& fixture = Scenes();
+  const PipelineFixture& fixture = PipelineScenes();
   IsolateDds("store_replay");
   TempDir out;
   // The replay starts first: its samples wait for the late recorder (transient-local).
@@ -235,7 +175,7 @@ TEST_CASE("store_replay: a store replayed and recorded again is the same store",
 }
 
 TEST_CASE("DDS pipeline: a store_writer started late still receives everything", "[dds]") {
-  const Fixture& fixture = Scenes();
+  const PipelineFixture& fixture = PipelineScenes();
   IsolateDds("late_writer");
   TempDir out;
   auto oracle = testing::StartComponent("mesh_oracle");
@@ -252,7 +192,7 @@ TEST_CASE(
     "DDS pipeline: SIGKILL mesh_oracle, then store_writer, restart each: nothing lost or "
     "duplicated",
     "[dds]") {
-  const Fixture& fixture = Scenes();
+  const PipelineFixture& fixture = PipelineScenes();
   IsolateDds("kill_restart");
   TempDir out;
   const std::string store = out.File("store");
@@ -273,25 +213,35 @@ TEST_CASE(
   CheckSameAsReference(store);
 }
 
-TEST_CASE("DDS pipeline: two mesh_oracle workers with shards give the same store", "[dds]") {
-  const Fixture& fixture = Scenes();
-  IsolateDds("shards");
+TEST_CASE(
+    "DDS pipeline: two mesh_oracle workers share the snippets, and when one is killed for good "
+    "the other takes over its share",
+    "[dds]") {
+  const PipelineFixture& fixture = PipelineScenes();
+  IsolateDds("workers");
   TempDir out;
-  auto writer = testing::StartComponent("store_writer", {"store_dir=" + out.File("store")});
-  auto first = testing::StartComponent("mesh_oracle", {"shard=0/2"});
-  auto second = testing::StartComponent("mesh_oracle", {"shard=1/2"});
+  const std::string store = out.File("store");
+  auto writer = testing::StartComponent("store_writer", {"store_dir=" + store});
+  auto first = testing::StartComponent("mesh_oracle", {"lease_s=1"});
+  auto second = testing::StartComponent("mesh_oracle", {"lease_s=1"});
   auto candidates = testing::StartComponent("candidate_generator");
   auto replay =
       testing::StartComponent("sensor_replay", {SceneList(fixture.scenes), "max_in_flight=4"});
+  REQUIRE(WaitForPending(store, 6));
+  // With a static split the dead worker's snippets would stay unlabeled, and the replay, waiting
+  // for their acknowledgements, would stall: its lease lapses instead and the other labels them.
+  second->Kill(SIGKILL);
+  second->Wait();
   CHECK(WaitOrKill(writer.get(), std::chrono::seconds(240)) == 0);
-  CheckSameAsReference(out.File("store"));
+  CHECK(WaitOrKill(first.get(), std::chrono::seconds(30)) == 0);
+  CheckSameAsReference(store);
 }
 
 TEST_CASE(
     "DDS pipeline: a malformed scene and a duplicate scene id are reported and skipped, the others "
     "are labeled",
     "[dds]") {
-  const Fixture& fixture = Scenes();
+  const PipelineFixture& fixture = PipelineScenes();
   IsolateDds("malformed");
   TempDir out;
   fs::create_directories(out.File("broken"));
@@ -333,7 +283,7 @@ TEST_CASE(
 
 TEST_CASE("DDS pipeline: one nbv_container process builds the same store as separate processes",
           "[dds]") {
-  const Fixture& fixture = Scenes();
+  const PipelineFixture& fixture = PipelineScenes();
   IsolateDds("container");
   TempDir out;
   // Through a launch file's container entry, as bringup/ uses it.
@@ -361,7 +311,7 @@ TEST_CASE("DDS pipeline: one nbv_container process builds the same store as sepa
 
 TEST_CASE("DDS pipeline: store.blocks=vin_features gives the store nbv_label --store-blocks gives",
           "[dds][vin]") {
-  const Fixture& fixture = Scenes();
+  const PipelineFixture& fixture = PipelineScenes();
   IsolateDds("blocks");
   TempDir out;
   std::string output;
@@ -381,7 +331,7 @@ TEST_CASE("DDS pipeline: store.blocks=vin_features gives the store nbv_label --s
 }
 
 TEST_CASE("DDS pipeline: workers refuse candidate sets of another labeler configuration", "[dds]") {
-  const Fixture& fixture = Scenes();
+  const PipelineFixture& fixture = PipelineScenes();
   IsolateDds("config_mismatch");
   TempDir out;
   // The candidate generator samples with other settings than the oracle and the store.
@@ -400,9 +350,10 @@ TEST_CASE("DDS pipeline: workers refuse candidate sets of another labeler config
     if (line.find('{') == std::string::npos) continue;
     const nlohmann::json sample = nlohmann::json::parse(line.substr(line.find('{')));
     const std::string name = sample.at("name").get<std::string>();
-    if (name == "mesh_oracle") oracle_errors = sample.at("errors").get<int>();
+    const bool oracle = name.rfind("mesh_oracle@", 0) == 0;  // mesh_oracle@<host>:<pid>
+    if (oracle) oracle_errors = sample.at("errors").get<int>();
     if (name == "store_writer") writer_errors = sample.at("errors").get<int>();
-    if (name == "mesh_oracle" && oracle_errors > 0) refusal = sample.at("last_error");
+    if (oracle && oracle_errors > 0) refusal = sample.at("last_error");
   }
   INFO(seen);
   CHECK(oracle_errors > 0);
@@ -414,7 +365,7 @@ TEST_CASE("DDS pipeline: workers refuse candidate sets of another labeler config
 
 TEST_CASE("DDS pipeline: vin_scorer publishes one score set per snippet from a trained run",
           "[dds][vin]") {
-  const Fixture& fixture = Scenes();
+  const PipelineFixture& fixture = PipelineScenes();
   IsolateDds("vin_scorer");
   TempDir out;
   std::string output;

@@ -21,6 +21,14 @@ Qos WorkItemQos() {
   return qos;
 }
 
+Qos LeaseQos() {
+  Qos qos;
+  dds_qset_reliability(qos.get(), DDS_RELIABILITY_RELIABLE, DDS_MSECS(100));
+  dds_qset_durability(qos.get(), DDS_DURABILITY_VOLATILE);
+  dds_qset_history(qos.get(), DDS_HISTORY_KEEP_LAST, 1);
+  return qos;
+}
+
 Qos StatusQos() {
   Qos qos;
   dds_qset_reliability(qos.get(), DDS_RELIABILITY_BEST_EFFORT, 0);

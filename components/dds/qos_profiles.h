@@ -19,6 +19,7 @@ inline constexpr char kOracleLabelsTopic[] = "rt/nbv/oracle_labels";
 inline constexpr char kVinScoresTopic[] = "rt/nbv/vin_scores";
 inline constexpr char kStoreAckTopic[] = "rt/nbv/store_acks";
 inline constexpr char kEpisodeStepsTopic[] = "rt/nbv/episode_steps";
+inline constexpr char kWorkersTopic[] = "rt/nbv/workers";
 inline constexpr char kStatusTopic[] = "rt/nbv/status";
 
 // Work items and their results (meshes, dataset, snippets, candidates, labels, scores, acks):
@@ -32,6 +33,10 @@ inline constexpr char kStatusTopic[] = "rt/nbv/status";
 //    store acknowledged;
 //  - no resource limits on instances, so the in-flight bound is the only one.
 Qos WorkItemQos();
+
+// Worker leases: only the latest renewal of each worker matters, and it must arrive (a lost
+// renewal would make a live worker look dead); RELIABLE, VOLATILE, KEEP_LAST 1.
+Qos LeaseQos();
 
 // Heartbeats: the latest status of each component is enough; BEST_EFFORT, VOLATILE, KEEP_LAST 1.
 Qos StatusQos();
