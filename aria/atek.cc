@@ -96,7 +96,8 @@ std::pair<int, int> JpegSize(const RawSample& sample, const std::string& field) 
 geometry::Rigid3d Pose(const RawSample& sample,
                        const std::string& field,
                        const std::vector<double>& m,
-                       size_t first) {
+                       size_t first,
+                       double world_bound_m) {
   Eigen::Matrix3d R;
   Eigen::Vector3d t;
   for (int r = 0; r < 3; ++r) {
@@ -107,8 +108,10 @@ geometry::Rigid3d Pose(const RawSample& sample,
   // float32 rotations are orthonormal to about 1e-7.
   if ((R.transpose() * R - Eigen::Matrix3d::Identity()).norm() > 1e-4 || R.determinant() < 0)
     sample.Fail(field, "a pose whose rotation is not a rotation");
-  if (t.cwiseAbs().maxCoeff() > geometry::kMaxWorldCoordinateM)
-    sample.Fail(field, "a position beyond 10 km");
+  if (geometry::OutsideWorld(t, world_bound_m))
+    sample.Fail(
+        field,
+        "a position: " + geometry::OutsideWorldMessage(t.cwiseAbs().maxCoeff(), world_bound_m));
   return geometry::Rigid3d::FromRowMajor3x4(m.data() + first);
 }
 
@@ -138,7 +141,8 @@ geometry::CameraCalibration RgbCalibration(const RawSample& sample) {
   } catch (const std::exception& error) {
     sample.Fail(std::string(kRgb) + "projection_params.pth", error.what());
   }
-  rgb.T_device_camera = Pose(sample, std::string(kRgb) + "t_device_camera.pth", T, 0);
+  rgb.T_device_camera =
+      Pose(sample, std::string(kRgb) + "t_device_camera.pth", T, 0, geometry::kMaxWorldCoordinateM);
   return rgb;
 }
 
@@ -159,7 +163,7 @@ struct Frames {
   std::vector<Seen> seen;  // every appearance in every frame
 };
 
-Frames ReadFrames(const RawSample& sample) {
+Frames ReadFrames(const RawSample& sample, double world_bound_m) {
   Frames out;
   const std::vector<int64_t> stamps = sample.Ints("mtd#capture_timestamps_ns.pth", {-1});
   const int64_t frames = static_cast<int64_t>(stamps.size());
@@ -175,7 +179,8 @@ Frames ReadFrames(const RawSample& sample) {
     pose.timestamp_us = ns >= 0 ? (ns + 500) / 1000 : -((500 - ns) / 1000);
     if (f > 0 && pose.timestamp_us <= out.poses.back().timestamp_us)
       sample.Fail("mtd#capture_timestamps_ns.pth", "timestamps do not increase");
-    pose.T_world_device = Pose(sample, "mtd#ts_world_device.pth", T, static_cast<size_t>(12 * f));
+    pose.T_world_device =
+        Pose(sample, "mtd#ts_world_device.pth", T, static_cast<size_t>(12 * f), world_bound_m);
     pose.gravity_world = gravity;
     out.poses.push_back(pose);
   }
@@ -193,9 +198,10 @@ Frames ReadFrames(const RawSample& sample) {
                              std::isnan(xyz[3 * row + 1]) && std::isnan(xyz[3 * row + 2]);
     for (int64_t i = row; !empty_frame && i < row + lengths[f]; ++i) {
       const Eigen::Vector3d p(xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]);
-      if (!p.allFinite() || p.cwiseAbs().maxCoeff() > geometry::kMaxWorldCoordinateM)
+      if (!p.allFinite() || geometry::OutsideWorld(p, world_bound_m))
         sample.Fail("msdpd#points_world+stacked.pth",
-                    "row " + std::to_string(i) + " is not finite or beyond 10 km");
+                    "row " + std::to_string(i) + " is not finite or beyond the world bound of " +
+                        std::to_string(world_bound_m) + " m (scene.world_bound_m)");
       if (!(inv[i] >= 0) || !(dist[i] >= 0) || !std::isfinite(inv[i]) || !std::isfinite(dist[i]))
         sample.Fail("msdpd#points_inv_dist_std+stacked.pth",
                     "row " + std::to_string(i) + ": inv_dist_std or dist_std not finite and >= 0");
@@ -231,7 +237,7 @@ bool IsAtekDirectory(const std::string& directory) {
   return fs::is_regular_file(fs::path(directory) / "shards-0000.tar");
 }
 
-AtekShards ReadAtekShards(const std::string& directory) {
+AtekShards ReadAtekShards(const std::string& directory, double world_bound_m) {
   std::vector<std::string> shards;
   for (const fs::directory_entry& entry : fs::directory_iterator(directory)) {
     const std::string name = entry.path().filename().string();
@@ -258,7 +264,7 @@ AtekShards ReadAtekShards(const std::string& directory) {
       sample.Fail(std::string(kRgb) + "projection_params.pth",
                   "a camera other than the first sample's (" + first_key + ")");
     }
-    frames.push_back(ReadFrames(sample));
+    frames.push_back(ReadFrames(sample, world_bound_m));
     for (const Frames::Seen& s : frames.back().seen)
       table[s.p].values.insert({s.inv_dist_std, s.dist_std});
   };

@@ -41,7 +41,9 @@ struct AtekShards {
 
 // Reads every sample of every shard. Throws ParseError naming the shard, the sample key and the
 // field for a missing member, a tensor of another dtype or shape, non-finite or non-rigid poses,
-// lengths that do not add up, a truncated tar, or a sample whose camera differs from the first's.
-AtekShards ReadAtekShards(const std::string& directory);
+// lengths that do not add up, a truncated tar, a sample whose camera differs from the first's, or
+// poses and points beyond the world bound.
+AtekShards ReadAtekShards(const std::string& directory,
+                          double world_bound_m = geometry::kMaxWorldCoordinateM);
 
 }  // namespace nbv::aria

@@ -24,7 +24,7 @@ void WriteTopView(const nbv::aria::AriaScene& scene,
   }
   nbv::geometry::TriangleMesh mesh;
   if (scene.mesh_path) {
-    mesh = nbv::geometry::ReadPly(*scene.mesh_path);
+    mesh = nbv::geometry::ReadPly(*scene.mesh_path, nullptr, scene.world_bound_m);
     const Eigen::AlignedBox3f box = mesh.Bounds();
     bounds.extend(Eigen::Vector2d(box.min().x(), box.min().y()));
     bounds.extend(Eigen::Vector2d(box.max().x(), box.max().y()));
@@ -79,9 +79,11 @@ int main(int argc, char** argv) {
   SnippetOptions snippet_options;
   nbv::ParameterSet parameters;
   RegisterParameters("snippets", &snippet_options, &parameters);
+  SceneLoadOptions options;
+  RegisterParameters(&options, &parameters);
   nbv::ParameterCli parameter_cli;
   for (CLI::App* command : {info, snippet, topview})
-    parameter_cli.AddTo(command, "snippet parameters (snippets.*)");
+    parameter_cli.AddTo(command, "snippet parameters (snippets.*) and scene.world_bound_m");
   CLI11_PARSE(app, argc, argv);
 
   try {
@@ -90,7 +92,6 @@ int main(int argc, char** argv) {
       std::cout << parameters.ToYaml();
       return 0;
     }
-    SceneLoadOptions options;
     if (!mesh.empty()) options.mesh_path = mesh;
     options.require_points = !*info;
     const AriaScene scene = LoadAriaScene(directory, options);

@@ -74,6 +74,30 @@ TEST_CASE("Trajectory: a gravity that is not about 1 g is refused, naming line a
   }
 }
 
+TEST_CASE(
+    "The world bound (scene.world_bound_m) refuses positions and points beyond it, naming "
+    "line and column",
+    "[aria]") {
+  TempDir dir;
+  WriteText(dir.File("t.csv"),
+            std::string(kAseHeader) + "s,0,-1,1,2,3,0,0,0,1\ns,100000,-1,1,-250,3,0,0,0,1\n");
+  CHECK(ReadTrajectoryCsv(dir.File("t.csv")).poses.size() == 2);  // default bound: 10 km
+  CHECK_THROWS_WITH(ReadTrajectoryCsv(dir.File("t.csv"), 100.0),
+                    Catch::Contains("t.csv:3: column 'ty_world_device'") &&
+                        Catch::Contains("-250 m is beyond the world bound of 100 m") &&
+                        Catch::Contains("scene.world_bound_m"));
+  WriteText(dir.File("p.csv"),
+            "uid,px_world,py_world,pz_world,inv_dist_std,dist_std\n1,0,0,0,0,0\n2,0,0,150,0,0\n");
+  CHECK(ReadSemidensePoints(dir.File("p.csv")).size() == 2);
+  CHECK_THROWS_WITH(ReadSemidensePoints(dir.File("p.csv"), 100.0),
+                    Catch::Contains("p.csv:3: column 'pz_world'") &&
+                        Catch::Contains("beyond the world bound of 100 m"));
+  // A bound that is not one is refused before anything is read.
+  SceneLoadOptions options;
+  options.world_bound_m = 0;
+  CHECK_THROWS_WITH(LoadAriaScene(dir.path(), options), Catch::Contains("scene.world_bound_m = 0"));
+}
+
 TEST_CASE("Trajectory: malformed files give file, line and column", "[aria]") {
   TempDir dir;
   WriteText(dir.File("nocol.csv"), "graph_uid,tracking_timestamp_us,tx_world_device\n");

@@ -2,6 +2,7 @@
 #include "aria/scene.h"
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <map>
 
@@ -74,15 +75,27 @@ std::map<size_t, std::string> DuplicateSceneIds(const std::vector<std::string>& 
   return problems;
 }
 
+void RegisterParameters(SceneLoadOptions* options, ParameterSet* parameters) {
+  parameters->Add("scene.world_bound_m",
+                  &options->world_bound_m,
+                  "trajectory positions, points and mesh vertices beyond this |x|, |y| or |z| "
+                  "(m) are refused as corrupt");
+}
+
 AriaScene LoadAriaScene(const std::string& directory, const SceneLoadOptions& options) {
+  if (!(options.world_bound_m > 0 && std::isfinite(options.world_bound_m))) {
+    throw ConfigError("scene.world_bound_m = " + std::to_string(options.world_bound_m) +
+                      "; violated: a finite bound > 0 m");
+  }
   const fs::path root(directory);
   if (!fs::is_directory(root)) throw ParseError(directory, "not a directory");
   AriaScene scene;
   scene.directory = directory;
+  scene.world_bound_m = options.world_bound_m;
   scene.scene_id = SceneIdOf(directory);
   if (IsAtekDirectory(directory)) {
     scene.layout = "atek";
-    AtekShards shards = ReadAtekShards(directory);
+    AtekShards shards = ReadAtekShards(directory, options.world_bound_m);
     scene.cameras = {shards.rgb};
     scene.calibration_source = "atek mfcd#camera-rgb";
     scene.trajectory.path = directory;
@@ -96,10 +109,10 @@ AriaScene LoadAriaScene(const std::string& directory, const SceneLoadOptions& op
 
   if (const auto ase = FindFile({root}, {"trajectory.csv"})) {
     scene.layout = "ase";
-    scene.trajectory = ReadTrajectoryCsv(*ase);
+    scene.trajectory = ReadTrajectoryCsv(*ase, options.world_bound_m);
   } else if (const auto mps = FindFile(folders, {"closed_loop_trajectory.csv"})) {
     scene.layout = "mps";
-    scene.trajectory = ReadTrajectoryCsv(*mps);
+    scene.trajectory = ReadTrajectoryCsv(*mps, options.world_bound_m);
   } else {
     throw ParseError(directory,
                      "no trajectory.csv (ASE) or closed_loop_trajectory.csv (MPS) found");
@@ -111,7 +124,7 @@ AriaScene LoadAriaScene(const std::string& directory, const SceneLoadOptions& op
                                      "semidense_points.csv",
                                      "global_points.csv"});
   if (points_path) {
-    scene.points = ReadSemidensePoints(*points_path);
+    scene.points = ReadSemidensePoints(*points_path, options.world_bound_m);
     if (scene.points.empty()) scene.warnings.push_back(*points_path + " has no points");
   } else {
     const std::string missing = "no semidense_points.csv.gz or global_points.csv.gz found";

@@ -10,6 +10,7 @@
 #include "aria/snippet.h"
 #include "aria/trajectory.h"
 #include "geometry/camera_model.h"
+#include "util/parameters.h"
 
 namespace nbv::aria {
 
@@ -27,8 +28,9 @@ struct AriaScene {
   std::vector<geometry::CameraCalibration> cameras;
   // Where the cameras came from: "calibration.json", "online_calibration.jsonl" or "ase-fixed-rgb".
   std::string calibration_source;
-  std::optional<std::string> mesh_path;  // GT mesh, when given or found
-  std::vector<std::string> warnings;     // what was missing or assumed, for the user
+  std::optional<std::string> mesh_path;                   // GT mesh, when given or found
+  double world_bound_m = geometry::kMaxWorldCoordinateM;  // read with; for the mesh too
+  std::vector<std::string> warnings;  // what was missing or assumed, for the user
   // ATEK-EFM shards hold snippets, not a recording: they are read whole (aria/atek.h), the
   // Snippetizer serves them as they are, and `trajectory` and `points` are their union (for
   // summaries and plan views).
@@ -45,7 +47,14 @@ struct SceneLoadOptions {
   // Without a points file: throw (labeling needs P_t), or load the rest with a warning (what
   // `nbv_scene info` does: it is for finding out what a directory holds).
   bool require_points = true;
+  // |x|, |y|, |z| of every trajectory position and point at most this (m); beyond it the file is
+  // refused as corrupt, naming the line and column. The parameter scene.world_bound_m.
+  double world_bound_m = geometry::kMaxWorldCoordinateM;
 };
+
+// Registers scene.world_bound_m (the one load option a user sets; mesh_path and require_points
+// are the tools' own).
+void RegisterParameters(SceneLoadOptions* options, ParameterSet* parameters);
 
 // The id of the scene in `directory`: the directory's name (`a/3/` and `a/3` both give "3").
 std::string SceneIdOf(const std::string& directory);

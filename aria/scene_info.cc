@@ -51,7 +51,8 @@ std::string SceneInfoJson(const AriaScene& scene, const Snippetizer& snippetizer
   }
   if (scene.mesh_path) {
     geometry::PlyReadSummary summary;
-    const geometry::TriangleMesh mesh = geometry::ReadPly(*scene.mesh_path, &summary);
+    const geometry::TriangleMesh mesh =
+        geometry::ReadPly(*scene.mesh_path, &summary, scene.world_bound_m);
     info["mesh"] = {{"path", *scene.mesh_path},
                     {"vertices", mesh.num_vertices()},
                     {"faces", mesh.num_faces()},

@@ -14,7 +14,7 @@
 
 namespace nbv::aria {
 
-std::vector<SemidensePoint> ReadSemidensePoints(const std::string& path) {
+std::vector<SemidensePoint> ReadSemidensePoints(const std::string& path, double world_bound_m) {
   CsvReader csv(path);
   const int uid = csv.RequireColumn("uid");
   const int position[3] = {
@@ -32,12 +32,8 @@ std::vector<SemidensePoint> ReadSemidensePoints(const std::string& path) {
     for (int i = 0; i < 3; ++i) {
       point.p_world[i] = csv.Double(position[i]);
       if (!std::isfinite(point.p_world[i])) csv.Fail(position[i], "non-finite coordinate");
-      if (std::abs(point.p_world[i]) > geometry::kMaxWorldCoordinateM) {
-        csv.Fail(position[i],
-                 "coordinate " + std::to_string(point.p_world[i]) +
-                     " m is outside the world (|x| <= " +
-                     std::to_string(geometry::kMaxWorldCoordinateM) + " m)");
-      }
+      if (std::abs(point.p_world[i]) > world_bound_m)
+        csv.Fail(position[i], geometry::OutsideWorldMessage(point.p_world[i], world_bound_m));
     }
     const auto non_negative = [&](int column) {
       const double value = csv.Double(column);

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "geometry/camera_model.h"
+#include "geometry/rig_frames.h"
 
 namespace nbv::aria {
 
@@ -25,7 +26,8 @@ struct SemidensePoint {
 // uid, px_world, py_world, pz_world, inv_dist_std, dist_std; optional num_observations; others
 // (graph_uid) are ignored. Throws ParseError with file, line and column on bad input, for
 // non-finite coordinates, and for a duplicate uid.
-std::vector<SemidensePoint> ReadSemidensePoints(const std::string& path);
+std::vector<SemidensePoint> ReadSemidensePoints(
+    const std::string& path, double world_bound_m = geometry::kMaxWorldCoordinateM);
 
 // Observations of semi-dense points: which camera saw which point when, and where.
 struct Observations {

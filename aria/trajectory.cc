@@ -39,7 +39,7 @@ double Trajectory::median_rate_hz() const {
   return 1e6 / static_cast<double>(steps[steps.size() / 2]);
 }
 
-Trajectory ReadTrajectoryCsv(const std::string& path) {
+Trajectory ReadTrajectoryCsv(const std::string& path, double world_bound_m) {
   CsvReader csv(path);
   const int timestamp = csv.RequireColumn("tracking_timestamp_us");
   const int graph_uid = csv.Column("graph_uid");
@@ -72,6 +72,8 @@ Trajectory ReadTrajectoryCsv(const std::string& path) {
     for (int i = 0; i < 3; ++i) {
       t[i] = csv.Double(position[i]);
       if (!std::isfinite(t[i])) csv.Fail(position[i], "non-finite pose");
+      if (std::abs(t[i]) > world_bound_m)
+        csv.Fail(position[i], geometry::OutsideWorldMessage(t[i], world_bound_m));
     }
     double q[4];
     for (int i = 0; i < 4; ++i) {

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "geometry/rig_frames.h"
 #include "geometry/rigid3d.h"
 
 namespace nbv::aria {
@@ -36,6 +37,7 @@ struct Trajectory {
 // columns plus any extras); columns are found by header name. Throws ParseError with file and line
 // for a missing required column, a non-numeric value, a non-finite or zero quaternion, a
 // non-increasing timestamp, or a file without rows.
-Trajectory ReadTrajectoryCsv(const std::string& path);
+Trajectory ReadTrajectoryCsv(const std::string& path,
+                             double world_bound_m = geometry::kMaxWorldCoordinateM);
 
 }  // namespace nbv::aria

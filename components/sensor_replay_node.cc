@@ -54,11 +54,11 @@ void SensorReplayNode::ReplayScene(const std::string& dir,
   std::unique_ptr<aria::Snippetizer> snippetizer;
   geometry::TriangleMesh mesh;
   try {
-    aria::SceneLoadOptions load;
+    aria::SceneLoadOptions load = options_.scene;
     if (!mesh_path.empty()) load.mesh_path = mesh_path;
     scene = std::make_unique<aria::AriaScene>(aria::LoadAriaScene(dir, load));
     if (!scene->mesh_path) throw ParseError(dir, "no GT mesh (scene_ply_<id>.ply, or mesh_paths)");
-    mesh = geometry::ReadPly(*scene->mesh_path);
+    mesh = geometry::ReadPly(*scene->mesh_path, nullptr, load.world_bound_m);
     if (mesh.num_faces() == 0) throw ParseError(*scene->mesh_path, "the GT mesh has no faces");
     snippetizer = std::make_unique<aria::Snippetizer>(*scene, options_.snippets);
   } catch (const std::exception& error) {
@@ -104,6 +104,7 @@ ComponentInfo SensorReplayComponent() {
              &options_.snippet_range,
              "snippets of each scene to publish, A:B (half-open), A: or :B (empty: all)");
       aria::RegisterParameters("snippets", &options_.snippets, p);
+      aria::RegisterParameters(&options_.scene, p);
     }
     int Run(Runtime* runtime) override { return SensorReplayNode(runtime, options_).Run(); }
 

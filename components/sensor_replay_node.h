@@ -21,6 +21,7 @@ struct SensorReplayOptions {
   std::string snippet_range;
   DatasetSourceOptions source;  // in-flight bound, rate, keep_stored (meshes are kept with them)
   aria::SnippetOptions snippets;
+  aria::SceneLoadOptions scene;  // scene.world_bound_m
 };
 
 // sensor_replay: reads Aria scenes and publishes each scene's mesh and its snippets through a

@@ -252,7 +252,7 @@ size_t MinItemBytes(const Element& element, Format format) {
   return bytes;
 }
 
-TriangleMesh ReadPly(const std::string& path, PlyReadSummary* summary) {
+TriangleMesh ReadPly(const std::string& path, PlyReadSummary* summary, double world_bound_m) {
   const std::string data = ReadFile(path);
   Format format = Format::kAscii;
   std::vector<Element> elements;
@@ -313,12 +313,12 @@ TriangleMesh ReadPly(const std::string& path, PlyReadSummary* summary) {
         if (!mesh.vertices[v].allFinite()) {
           throw ParseError(path, 0, "vertex " + std::to_string(v), "non-finite coordinate");
         }
-        if (mesh.vertices[v].cwiseAbs().maxCoeff() > kMaxWorldCoordinateM) {
-          throw ParseError(path,
-                           0,
-                           "vertex " + std::to_string(v),
-                           "coordinate beyond the world bound of " +
-                               std::to_string(kMaxWorldCoordinateM) + " m");
+        if (OutsideWorld(mesh.vertices[v].cast<double>(), world_bound_m)) {
+          throw ParseError(
+              path,
+              0,
+              "vertex " + std::to_string(v),
+              OutsideWorldMessage(mesh.vertices[v].cwiseAbs().maxCoeff(), world_bound_m));
         }
       }
     } else if (element.name == "face") {

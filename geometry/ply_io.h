@@ -6,6 +6,7 @@
 #include <utility>
 #include <vector>
 
+#include "geometry/rig_frames.h"
 #include "geometry/triangle_mesh.h"
 
 namespace nbv::geometry {
@@ -22,7 +23,9 @@ struct PlyReadSummary {
 // count and index types; other elements and properties are skipped. Polygons are fanned into
 // triangles, degenerate faces dropped and counted. A malformed file throws ParseError naming
 // the file and what is wrong (header line, element, or the face that indexes a missing vertex).
-TriangleMesh ReadPly(const std::string& path, PlyReadSummary* summary = nullptr);
+TriangleMesh ReadPly(const std::string& path,
+                     PlyReadSummary* summary = nullptr,
+                     double world_bound_m = kMaxWorldCoordinateM);
 
 // Writes a mesh as binary_little_endian PLY (float x y z; uchar count, uint32 vertex_indices),
 // atomically. Deterministic bytes for the same mesh.

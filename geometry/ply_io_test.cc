@@ -120,6 +120,11 @@ TEST_CASE("PLY: malformed files name the file and the problem", "[geometry]") {
   CHECK_THROWS_WITH(
       ReadPly(dir.File("far.ply")),
       Catch::Contains("far.ply") && Catch::Contains("vertex 1") && Catch::Contains("world bound"));
+  WriteText(dir.File("room.ply"), header + "0 0 0\n0 0 12\n0 1 0\n3 0 1 2\n");
+  CHECK(ReadPly(dir.File("room.ply")).num_faces() == 1);
+  CHECK_THROWS_WITH(
+      ReadPly(dir.File("room.ply"), nullptr, 10.0),
+      Catch::Contains("vertex 1") && Catch::Contains("12 m is beyond the world bound of 10 m"));
 }
 
 TEST_CASE("PLY: point clouds with attributes read back as vertices", "[geometry]") {

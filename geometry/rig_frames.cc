@@ -8,6 +8,13 @@
 
 namespace nbv::geometry {
 
+std::string OutsideWorldMessage(double value, double bound_m) {
+  std::ostringstream text;
+  text << "coordinate " << value << " m is beyond the world bound of " << bound_m
+       << " m (scene.world_bound_m)";
+  return text.str();
+}
+
 Rigid3d RotateYawCw90(const Rigid3d& T_world_frame) {
   return Rigid3d(T_world_frame.RotationMatrix() * RotationZ(M_PI / 2.0), T_world_frame.translation);
 }

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <string>
 
 #include "geometry/rigid3d.h"
 
@@ -20,9 +21,17 @@ bool IsPlausibleGravity(const Eigen::Vector3d& gravity_world);
 // World up, -gravity normalised. Throws ConfigError for an implausible gravity.
 Eigen::Vector3d UpFromGravity(const Eigen::Vector3d& gravity_world);
 
-// Coordinates beyond this (m) are refused as corrupt by every reader (points, mesh vertices): no
-// indoor capture spans 10 km, and a stray 1e30 would silently dominate bounds and crops.
+// The world bound: coordinates beyond it (m, any axis) are refused as corrupt by every reader
+// (trajectory positions, semi-dense points, mesh vertices, ATEK poses and points). The default
+// of `scene.world_bound_m`: no indoor capture spans 10 km, and a stray 1e30 would silently
+// dominate bounds and crops.
 inline constexpr double kMaxWorldCoordinateM = 1e4;
+// True when |x|, |y| or |z| exceeds `bound_m` (NaN is not outside: callers check finiteness).
+inline bool OutsideWorld(const Eigen::Vector3d& p, double bound_m) {
+  return p.cwiseAbs().maxCoeff() > bound_m;
+}
+// "coordinate <v> m is beyond the world bound of <bound> m (scene.world_bound_m)".
+std::string OutsideWorldMessage(double value, double bound_m);
 
 // The fixed rig-basis correction of the paper (appendix XVI-A) and the original code
 // (`utils/frames.py::rotate_yaw_cw90`): a local twist of +90 deg about the pose's own +Z

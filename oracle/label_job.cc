@@ -40,6 +40,7 @@ LabelJobSummary RunLabelJob(const LabelJobOptions& job,
   if (!mesh_options.Check(&error) || !oracle.Check(&error)) throw ConfigError(error);
   aria::SceneLoadOptions load;
   if (!job.mesh_path.empty()) load.mesh_path = job.mesh_path;
+  load.world_bound_m = job.world_bound_m;
   const aria::AriaScene scene = aria::LoadAriaScene(job.scene_dir, load);
   if (!scene.mesh_path)
     throw ParseError(job.scene_dir, "no GT mesh: give --mesh or add scene_ply_<id>.ply");
@@ -51,7 +52,7 @@ LabelJobSummary RunLabelJob(const LabelJobOptions& job,
                       std::to_string(job.end_snippet) +
                       " is outside the scene's 0:" + std::to_string(snippetizer.num_snippets()));
   }
-  const PreparedMesh prepared = PrepareMesh(*scene.mesh_path, mesh_options);
+  const PreparedMesh prepared = PrepareMesh(*scene.mesh_path, mesh_options, job.world_bound_m);
   if (prepared.rejected_cache_entry) {
     std::fprintf(stderr,
                  "[nbv_label] warning: the cached decimated mesh %s did not match its SHA-256; "

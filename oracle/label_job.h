@@ -22,7 +22,8 @@ struct LabelJobOptions {
   std::string dump_dir;  // empty: no dump
   bool dump_depths = false;
   geometry::PointCloudFormat dump_cloud_format = geometry::PointCloudFormat::kPly;
-  std::string figures_dir;  // empty: no figures
+  std::string figures_dir;                                // empty: no figures
+  double world_bound_m = geometry::kMaxWorldCoordinateM;  // scene.world_bound_m
 };
 
 struct LabelJobSummary {

@@ -33,9 +33,11 @@ bool MeshOptions::Check(std::string* error) const {
       .ok();
 }
 
-PreparedMesh PrepareMesh(const std::string& path, const MeshOptions& options) {
+PreparedMesh PrepareMesh(const std::string& path,
+                         const MeshOptions& options,
+                         double world_bound_m) {
   geometry::PlyReadSummary summary;
-  const geometry::TriangleMesh mesh = geometry::ReadPly(path, &summary);
+  const geometry::TriangleMesh mesh = geometry::ReadPly(path, &summary, world_bound_m);
   if (mesh.num_faces() == 0) {
     // Every snippet would be labeled invalid: say why once, up front.
     throw ParseError(path,

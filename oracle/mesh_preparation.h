@@ -3,6 +3,7 @@
 
 #include <string>
 
+#include "geometry/rig_frames.h"
 #include "geometry/triangle_mesh.h"
 
 namespace nbv::oracle {
@@ -33,7 +34,9 @@ struct PreparedMesh {
 
 // Reads the mesh at `path` and prepares it. Throws ParseError for an unreadable mesh or one without
 // a usable (non-degenerate) face.
-PreparedMesh PrepareMesh(const std::string& path, const MeshOptions& options);
+PreparedMesh PrepareMesh(const std::string& path,
+                         const MeshOptions& options,
+                         double world_bound_m = geometry::kMaxWorldCoordinateM);
 // Prepares a mesh already in memory. The cache key is the SHA-256 of its vertex and face arrays
 // and the options, so a mesh read from a file and the same mesh received over DDS share it.
 PreparedMesh PrepareMesh(const geometry::TriangleMesh& source, const MeshOptions& options);

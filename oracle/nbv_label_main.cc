@@ -117,6 +117,7 @@ int main(int argc, char** argv) {
     const bool terminal = isatty(STDERR_FILENO) != 0;
     const std::string out_base = job.out_path, figures_base = job.figures_dir,
                       dump_base = job.dump_dir;
+    job.world_bound_m = labeler.scene.world_bound_m;
     for (const std::string& scene : scenes) {
       job.scene_dir = scene;
       if (scenes.size() >

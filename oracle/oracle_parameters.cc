@@ -91,6 +91,7 @@ namespace nbv::oracle {
 void RegisterParameters(LabelerOptions* options, ParameterSet* parameters) {
   RegisterParameters(&options->oracle, &options->mesh, parameters);
   aria::RegisterParameters("snippets", &options->snippets, parameters);
+  aria::RegisterParameters(&options->scene, parameters);
 }
 
 std::string LabelerConfigSignature(const ParameterSet& parameters) {

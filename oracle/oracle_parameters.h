@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
 
+#include "aria/scene.h"
 #include "oracle/mesh_preparation.h"
 #include "oracle/oracle_labeler.h"
 #include "util/parameters.h"
@@ -18,6 +19,7 @@ struct LabelerOptions {
   OracleOptions oracle;
   MeshOptions mesh;
   aria::SnippetOptions snippets;
+  aria::SceneLoadOptions scene;  // scene.world_bound_m
 };
 void RegisterParameters(LabelerOptions* options, ParameterSet* parameters);
 

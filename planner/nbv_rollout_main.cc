@@ -117,7 +117,7 @@ int main(int argc, char** argv) {
     std::vector<SceneTask> tasks;
     for (const std::string& dir : scenes) {
       SceneTask task;
-      task.scene = aria::LoadAriaScene(dir);
+      task.scene = aria::LoadAriaScene(dir, labeler.scene);
       if (!task.scene.mesh_path) throw ParseError(dir, "no GT mesh scene_ply_<id>.ply");
       const aria::Snippetizer snippetizer(task.scene, labeler.snippets);
       if (snippetizer.num_snippets() == 0) throw ParseError(dir, "the scene has no whole snippet");
@@ -130,7 +130,8 @@ int main(int argc, char** argv) {
         }
         task.starts.push_back(std::move(snippet));
       }
-      task.mesh = oracle::PrepareMesh(*task.scene.mesh_path, labeler.mesh);
+      task.mesh =
+          oracle::PrepareMesh(*task.scene.mesh_path, labeler.mesh, labeler.scene.world_bound_m);
       tasks.push_back(std::move(task));
     }
 

@@ -61,7 +61,7 @@ int main(int argc, char** argv) {
     if (std::string error; !page_options.Check(&error)) throw ConfigError(error);
     // Everything that can be refused is read before any work: the scene, the snippet, the
     // episodes.
-    const aria::AriaScene scene = aria::LoadAriaScene(scene_dir);
+    const aria::AriaScene scene = aria::LoadAriaScene(scene_dir, labeler_options.scene);
     if (!scene.mesh_path) throw ParseError(scene_dir, "no GT mesh scene_ply_<id>.ply");
     const aria::Snippetizer snippetizer(scene, labeler_options.snippets);
     if (snippet_index < 0 || snippet_index >= snippetizer.num_snippets()) {
@@ -84,8 +84,8 @@ int main(int argc, char** argv) {
     }
 
     const aria::Snippet snippet = snippetizer.Make(snippet_index);
-    const oracle::PreparedMesh prepared =
-        oracle::PrepareMesh(*scene.mesh_path, labeler_options.mesh);
+    const oracle::PreparedMesh prepared = oracle::PrepareMesh(
+        *scene.mesh_path, labeler_options.mesh, labeler_options.scene.world_bound_m);
     std::cerr << "[nbv_view] labeling snippet " << snippet_index << " of scene " << scene.scene_id
               << "\n";
     const oracle::OracleLabeler labeler(prepared.mesh, scene.RgbCamera(), labeler_options.oracle);

@@ -183,6 +183,13 @@ TEST_CASE("nbv_label: bad input is reported with file, line or key, and leaves n
       &code);
   CHECK(code == 1);
   CHECK(log.find("--snippets") != std::string::npos);
+  // A scene larger than the world bound the user set: refused naming the file and the parameter.
+  log = Label("--scene " + testing::SmallSyntheticScene() + " --set scene.world_bound_m=1 --out " +
+                  dir.File("l.jsonl"),
+              &code);
+  CHECK(code == 1);
+  CHECK(log.find("trajectory.csv:") != std::string::npos);
+  CHECK(log.find("beyond the world bound of 1 m (scene.world_bound_m)") != std::string::npos);
   CHECK_FALSE(std::filesystem::exists(dir.File("l.jsonl")));
   log = Label("--print-config", &code);
   CHECK(code == 0);
