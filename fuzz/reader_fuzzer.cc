@@ -9,6 +9,8 @@
 
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
+#include <filesystem>
 #include <string>
 
 #include "aria/calibration.h"
@@ -24,14 +26,30 @@
 
 namespace {
 
+// Where inputs are written: in memory (/dev/shm) where there is one, as a disk's write-back would
+// cost more than the reader; removed when the harness exits. A plain array, so that the exit
+// handler never sees a destroyed string.
+char g_input_directory[64];
+
+const char* InputDirectory() {
+  if (g_input_directory[0] == '\0') {
+    struct stat shm {};
+    std::snprintf(g_input_directory,
+                  sizeof(g_input_directory),
+                  "%s/nbv_fuzz_XXXXXX",
+                  stat("/dev/shm", &shm) == 0 && S_ISDIR(shm.st_mode) ? "/dev/shm" : "/tmp");
+    if (mkdtemp(g_input_directory) == nullptr) std::abort();
+    std::atexit([] {
+      std::error_code ignored;
+      std::filesystem::remove_all(g_input_directory, ignored);
+    });
+  }
+  return g_input_directory;
+}
+
 // The input as a file "<dir>/input<suffix>" (the readers take paths, as on disk).
 std::string WriteInput(const uint8_t* data, size_t size, const std::string& suffix) {
-  static const std::string directory = [] {
-    char pattern[] = "/tmp/nbv_fuzz_XXXXXX";
-    const char* made = mkdtemp(pattern);
-    if (made == nullptr) std::abort();
-    return std::string(made);
-  }();
+  const std::string directory = InputDirectory();
   const std::string path = directory + "/input" + suffix;
   std::FILE* file = std::fopen(path.c_str(), "wb");
   if (file == nullptr || std::fwrite(data, 1, size, file) != size || std::fclose(file) != 0)

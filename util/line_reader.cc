@@ -1,8 +1,10 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "util/line_reader.h"
 
+#include <sys/stat.h>
 #include <zlib.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 
@@ -15,7 +17,11 @@ LineReader::LineReader(const std::string& path) : path_(path) {
   if (file == nullptr) {
     throw ParseError(path, std::string("cannot open: ") + std::strerror(errno));
   }
-  gzbuffer(file, 1 << 18);
+  // A 256 KiB buffer reads large files in few system calls; a small file gets one of its own size,
+  // as allocating and clearing 256 KiB would cost more than reading it.
+  struct stat info {};
+  const off_t size = stat(path.c_str(), &info) == 0 ? info.st_size : 0;
+  gzbuffer(file, static_cast<unsigned>(std::clamp<off_t>(size, 8 << 10, 1 << 18)));
   file_ = file;
 }
 
