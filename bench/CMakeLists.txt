@@ -8,3 +8,6 @@ nbv_add_executable(nbv_bench_points SOURCES point_cloud_bench.cc
   DEPS nbv_aria nbv_oracle nbv_point_cloud_io nbv_scene_gen CLI11::CLI11)
 target_include_directories(nbv_bench_points SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_link_libraries(nbv_bench_points PRIVATE ${PCL_KDTREE_LIBRARY} ${PCL_COMMON_LIBRARY})
+# RSS of every pipeline component while it labels many snippets (memory at scale).
+nbv_add_executable(nbv_bench_memory SOURCES memory_bench.cc DEPS nbv_viz CLI11::CLI11)
+target_compile_definitions(nbv_bench_memory PRIVATE NBV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

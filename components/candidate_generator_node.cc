@@ -27,11 +27,14 @@ CandidateGeneratorNode::CandidateGeneratorNode(Runtime* runtime,
 int CandidateGeneratorNode::Run() {
   while (!runtime_->ShouldStop()) {
     waitset_.Wait(std::chrono::milliseconds(200));
-    mesh_reader_.Take([&](const nbv_msgs_msg_dds__SceneMesh_& msg) {
-      Scene& scene = scenes_[msg.scene_id];
-      scene.mesh = PreparedMeshFromMessage(msg, labeler_.mesh);
-      scene.raycaster = std::make_unique<geometry::MeshRaycaster>(*scene.mesh);
-    });
+    // Scenes are forgotten when their mesh is disposed (all snippets stored), as in mesh_oracle.
+    mesh_reader_.Take(
+        [&](const nbv_msgs_msg_dds__SceneMesh_& msg) {
+          Scene& scene = scenes_[msg.scene_id];
+          scene.mesh = PreparedMeshFromMessage(msg, labeler_.mesh);
+          scene.raycaster = std::make_unique<geometry::MeshRaycaster>(*scene.mesh);
+        },
+        [&](const nbv_msgs_msg_dds__SceneMesh_& msg) { scenes_.erase(msg.scene_id); });
     snippet_reader_.Take(
         [&](const nbv_msgs_msg_dds__Snippet_& msg) {
           waiting_.Set({msg.scene_id, msg.snippet_id}, FromMessage(msg));

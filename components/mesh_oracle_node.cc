@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "components/mesh_oracle_node.h"
 
+#include <malloc.h>
+
 #include <cmath>
 
 #include "components/conversions.h"
@@ -95,12 +97,16 @@ int MeshOracleNode::Run() {
       members = pool_.Members().size();
       runtime_->Log("info", "workers sharing the snippets: " + std::to_string(members));
     }
-    mesh_reader_.Take([&](const nbv_msgs_msg_dds__SceneMesh_& msg) {
-      Scene& scene = scenes_[msg.scene_id];
-      scene.mesh = PreparedMeshFromMessage(msg, labeler_options_.mesh);
-      scene.labeler = std::make_unique<oracle::OracleLabeler>(
-          *scene.mesh, CalibrationFromMessage(msg.rgb), labeler_options_.oracle);
-    });
+    // A scene's mesh is disposed once all its snippets are stored (or its replay went away: a
+    // replay that returns publishes it again), so memory follows the live scenes, not all seen.
+    mesh_reader_.Take(
+        [&](const nbv_msgs_msg_dds__SceneMesh_& msg) {
+          Scene& scene = scenes_[msg.scene_id];
+          scene.mesh = PreparedMeshFromMessage(msg, labeler_options_.mesh);
+          scene.labeler = std::make_unique<oracle::OracleLabeler>(
+              *scene.mesh, CalibrationFromMessage(msg.rgb), labeler_options_.oracle);
+        },
+        [&](const nbv_msgs_msg_dds__SceneMesh_& msg) { scenes_.erase(msg.scene_id); });
     // Every worker keeps every live snippet: it may own it later, when another worker's lease
     // lapses.
     snippet_reader_.Take(
@@ -129,6 +135,10 @@ int MeshOracleNode::Run() {
           [&](const SnippetKey& key, aria::Snippet& snippet, oracle::CandidateSet& candidates) {
             Label(snippet, candidates, *scenes_.at(key.first).labeler);
             labeled_.insert(key);
+            // A labeling frees tens of MB of 0.1-4 MB buffers on several threads' arenas; glibc
+            // keeps them, fragmented, and without this RSS doubled over 1000 snippets
+            // (nbv_bench_memory). Returning free pages costs well under a millisecond.
+            malloc_trim(0);
           },
           [&](const SnippetKey& key) { return scenes_.count(key.first) > 0 && pool_.Owns(key); },
           [&] {

@@ -4,11 +4,12 @@
 # library is compiled with ASan, UBSan and libFuzzer's coverage.
 set(NBV_FUZZ_READERS
     ply trajectory_csv points_csv points_csv_gz observations_csv calibration_json calibration_jsonl
-    npy pth tar store_manifest yaml)
+    npy pth tar store_manifest store_index yaml)
 add_custom_target(nbv_fuzzers)
 foreach(reader ${NBV_FUZZ_READERS})
   add_executable(nbv_fuzz_${reader} reader_fuzzer.cc)
-  target_compile_definitions(nbv_fuzz_${reader} PRIVATE NBV_FUZZ_READER="${reader}")
+  target_compile_definitions(nbv_fuzz_${reader}
+    PRIVATE NBV_FUZZ_READER="${reader}" NBV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_link_libraries(nbv_fuzz_${reader} PRIVATE nbv_aria nbv_store)
   target_link_options(nbv_fuzz_${reader} PRIVATE -fsanitize=fuzzer)
   add_dependencies(nbv_fuzzers nbv_fuzz_${reader})

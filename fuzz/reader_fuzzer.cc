@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <string>
 
 #include "aria/calibration.h"
@@ -18,10 +19,12 @@
 #include "aria/trajectory.h"
 #include "geometry/ply_io.h"
 #include "store/store_reader.h"
+#include "util/atomic_file.h"
 #include "util/errors.h"
 #include "util/npy.h"
 #include "util/parameters.h"
 #include "util/pth.h"
+#include "util/sha256.h"
 #include "util/tar_io.h"
 
 namespace {
@@ -68,6 +71,25 @@ void OpenStore(const std::string& manifest_path) {
   nbv::store::StoreReader reader(store);
 }
 
+// A store whose index.jsonl is the input, under the seed manifest of the store_manifest corpus
+// with index_sha256 set to the input's (the hash is checked before the index is parsed, so a
+// mutated index would otherwise never get past it).
+void OpenStoreIndex(const std::string& index_path) {
+  static const nlohmann::json manifest = nlohmann::json::parse(
+      nbv::ReadFile(std::string(NBV_SOURCE_DIR) + "/fuzz/corpus/store_manifest/minimal.json"));
+  const std::string store = index_path + ".store";
+  mkdir(store.c_str(), 0755);
+  nlohmann::json copy = manifest;
+  copy["index_sha256"] = nbv::Sha256OfFile(index_path);
+  std::FILE* file = std::fopen((store + "/manifest.json").c_str(), "wb");
+  const std::string text = copy.dump();
+  if (file == nullptr || std::fwrite(text.data(), 1, text.size(), file) != text.size() ||
+      std::fclose(file) != 0)
+    std::abort();
+  if (std::rename(index_path.c_str(), (store + "/index.jsonl").c_str()) != 0) std::abort();
+  nbv::store::StoreReader reader(store);
+}
+
 void ReadYaml(const std::string& path) {
   double ratio = 0.5;
   int count = 3;
@@ -105,6 +127,7 @@ const Harness kHarnesses[] = {
     {"pth", ".pth", nullptr, [](const std::string& b) { nbv::ParsePth(b, "input.pth"); }},
     {"tar", ".tar", [](const std::string& p) { nbv::ReadTar(p); }},
     {"store_manifest", ".json", OpenStore},
+    {"store_index", ".jsonl", OpenStoreIndex},
     {"yaml", ".yaml", ReadYaml},
 };
 

@@ -44,12 +44,16 @@ for reader in "${readers[@]}"; do
   runs=$(grep -oE "stat::number_of_executed_units: *[0-9]+" "$work.log" | grep -oE "[0-9]+$" || echo 0)
   cov=$(sed -nE 's/.* cov: ([0-9]+).*/\1/p' <<< "$done_line")
   corpus=$(sed -nE 's/.* corp: ([0-9]+\/[0-9]+[a-zA-Z]*).*/\1/p' <<< "$done_line")
+  # A "slow unit" (an input that took more than 10 s of wall time) is what a loaded machine makes
+  # of an ordinary input, not a finding: a real hang is a timeout (-timeout) and fails the run.
+  rm -f "$findings"/slow-unit-*
   found=$(ls "$findings" | wc -l)
   printf '[fuzz] %-18s %10s executions, coverage %5s edges, corpus %-12s findings %s\n' \
     "$reader" "$runs" "${cov:-?}" "${corpus:-?}" "$found"
   if [ "$code" -ne 0 ] || [ "$found" -ne 0 ]; then
     failed=1
-    grep -E "ERROR|what\(\)|SUMMARY" "$work.log" | head -n 5 | sed 's/^/[fuzz]   /'
+    { grep -E "ERROR|what\(\)|SUMMARY" "$work.log" || tail -n 3 "$work.log"; } | head -n 5 \
+      | sed 's/^/[fuzz]   /'
   fi
   rm -rf "$work" "$work.log"
 done

@@ -90,7 +90,7 @@ int main(int argc, char** argv) {
       std::fprintf(stderr,
                    "%s[nbv_vin] epoch %d/%d: lr %.2g, train loss %.4f, val loss %.4f (CORAL rel "
                    "%.3f), Spearman %.3f, "
-                   "top-3 %.3f, %.0f s\n",
+                   "top-3 %.3f, %.0f s (%.1f s per 1000 snippets)\n",
                    terminal ? "\r" : "",
                    m.epoch,
                    options.epochs,
@@ -100,7 +100,8 @@ int main(int argc, char** argv) {
                    m.val_coral_relative,
                    m.val_spearman,
                    m.val_top3,
-                   m.seconds);
+                   m.seconds,
+                   m.seconds_per_1000_snippets);
     };
     const std::vector<EpochMetrics> history = Train(reader, options, out, callbacks);
     std::cout << "{\"run\": \"" << out << "\", \"epochs\": " << history.size() << "}\n";

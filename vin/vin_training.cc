@@ -452,6 +452,7 @@ std::vector<EpochMetrics> Train(const store::StoreReader& reader,
     m.val_semidense_visibility_mean /= std::max(valid, 1.0);
     m.seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - epoch_start).count();
+    m.seconds_per_1000_snippets = m.seconds * 1000.0 / std::max(work_per_epoch, 1.0);
     history.push_back(m);
     metrics_lines +=
         nlohmann::json{{"epoch", m.epoch},
@@ -459,6 +460,7 @@ std::vector<EpochMetrics> Train(const store::StoreReader& reader,
                        {"coverage_strength", m.coverage_strength},
                        {"aux_weight", m.aux_weight},
                        {"seconds", m.seconds},
+                       {"seconds_per_1000_snippets", m.seconds_per_1000_snippets},
                        {"train_loss", m.train_loss},
                        {"train_spearman", m.train_spearman},
                        {"grad_norm", m.grad_norm},

@@ -76,6 +76,7 @@ void RegisterTrainOptions(TrainOptions* options, ParameterSet* parameters);
 struct EpochMetrics {
   int epoch = 0;
   double learning_rate = 0, coverage_strength = 0, aux_weight = 0, seconds = 0;
+  double seconds_per_1000_snippets = 0;  // the epoch's time (train + validation) per 1000 snippets
   double train_loss = 0, train_spearman = 0, grad_norm = 0;
   // Validation (appendix XVIII-B): the training objective and plain CORAL loss (relative to a
   // uniform predictor, (K-1) ln 2), the other threshold losses as diagnostics, ranking and ordinal
