@@ -116,6 +116,21 @@ class BodyCursor {
     return 0;
   }
 
+  // A list's item count: an integer >= 0 that the rest of the body can hold (every item takes at
+  // least a byte), so a corrupt count is an error before it is cast or looped over.
+  int64_t ReadCount(Scalar type, const std::string& element) {
+    const double count = Read(type, element);
+    if (!(count >= 0) || count != std::floor(count) ||
+        count > static_cast<double>(data_.size() - std::min(offset_, data_.size()))) {
+      throw ParseError(path_,
+                       0,
+                       element,
+                       "list count " + std::to_string(count) +
+                           " is not a count of items the rest of the file can hold");
+    }
+    return static_cast<int64_t>(count);
+  }
+
   // True when only whitespace (ASCII) or nothing (binary) follows what was read.
   bool AtEnd() {
     if (format_ == Format::kAscii) {
@@ -299,9 +314,8 @@ TriangleMesh ReadPly(const std::string& path, PlyReadSummary* summary, double wo
         for (size_t i = 0; i < element.properties.size(); ++i) {
           const Property& property = element.properties[i];
           if (property.is_list) {
-            const double count = cursor.Read(property.count_type, element.name);
-            for (int64_t k = 0; k < static_cast<int64_t>(count); ++k)
-              cursor.Read(property.type, element.name);
+            const int64_t count = cursor.ReadCount(property.count_type, element.name);
+            for (int64_t k = 0; k < count; ++k) cursor.Read(property.type, element.name);
             continue;
           }
           const double value = cursor.Read(property.type, element.name);
@@ -346,8 +360,7 @@ TriangleMesh ReadPly(const std::string& path, PlyReadSummary* summary, double wo
             cursor.Read(property.type, element.name);
             continue;
           }
-          const int64_t count =
-              static_cast<int64_t>(cursor.Read(property.count_type, element.name));
+          const int64_t count = cursor.ReadCount(property.count_type, element.name);
           if (static_cast<int>(i) != indices_property) {
             for (int64_t k = 0; k < count; ++k) cursor.Read(property.type, element.name);
             continue;
@@ -384,9 +397,7 @@ TriangleMesh ReadPly(const std::string& path, PlyReadSummary* summary, double wo
       for (int64_t item = 0; item < element.count; ++item) {
         for (const Property& property : element.properties) {
           const int64_t count =
-              property.is_list
-                  ? static_cast<int64_t>(cursor.Read(property.count_type, element.name))
-                  : 1;
+              property.is_list ? cursor.ReadCount(property.count_type, element.name) : 1;
           for (int64_t k = 0; k < count; ++k) cursor.Read(property.type, element.name);
         }
       }

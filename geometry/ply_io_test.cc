@@ -120,6 +120,13 @@ TEST_CASE("PLY: malformed files name the file and the problem", "[geometry]") {
   CHECK_THROWS_WITH(
       ReadPly(dir.File("far.ply")),
       Catch::Contains("far.ply") && Catch::Contains("vertex 1") && Catch::Contains("world bound"));
+  // Found by the ply fuzzer: a list count too large for an integer was cast (undefined).
+  WriteText(dir.File("count.ply"), header + "0 0 0\n1 0 0\n0 1 0\n5.5e115 0 1 2\n");
+  CHECK_THROWS_WITH(
+      ReadPly(dir.File("count.ply")),
+      Catch::Contains("count.ply") && Catch::Contains("face") && Catch::Contains("list count"));
+  WriteText(dir.File("fraction.ply"), header + "0 0 0\n1 0 0\n0 1 0\n2.5 0 1 2\n");
+  CHECK_THROWS_WITH(ReadPly(dir.File("fraction.ply")), Catch::Contains("list count"));
   WriteText(dir.File("room.ply"), header + "0 0 0\n0 0 12\n0 1 0\n3 0 1 2\n");
   CHECK(ReadPly(dir.File("room.ply")).num_faces() == 1);
   CHECK_THROWS_WITH(
