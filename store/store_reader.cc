@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <cstdint>
 #include <cstring>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -19,6 +20,29 @@
 
 namespace nbv::store {
 namespace {
+
+// An integer of a JSON record, refused (ParseError naming file, line and field) unless it is an
+// integer JSON number in [min, max]: nlohmann converts a float such as 6.7e98 by a cast, which is
+// undefined beyond the target's range (found by the store_manifest fuzzer).
+int64_t IntegerField(const nlohmann::json& value,
+                     const std::string& field,
+                     const std::string& path,
+                     int64_t line,
+                     int64_t min,
+                     int64_t max) {
+  const bool in_range =
+      value.is_number_integer() &&
+      (value.is_number_unsigned() ? value.get<uint64_t>() <= static_cast<uint64_t>(max)
+                                  : value.get<int64_t>() >= min && value.get<int64_t>() <= max);
+  if (!in_range) {
+    throw ParseError(path,
+                     line,
+                     field,
+                     "expected an integer in [" + std::to_string(min) + ", " + std::to_string(max) +
+                         "], got " + value.dump());
+  }
+  return value.get<int64_t>();
+}
 
 // A shard opened once per sample: its members are read with one pread each.
 class ShardFile {
@@ -97,7 +121,10 @@ StoreReader::StoreReader(const std::string& directory) : directory_(directory) {
   try {
     if (m.value("format", "") != "nbv-store")
       throw ParseError(manifest_path, "not an nbv store manifest");
-    const int version = m.value("version", -1);
+    const int version = m.contains("version")
+                            ? static_cast<int>(IntegerField(
+                                  m.at("version"), "version", manifest_path, 0, 0, INT32_MAX))
+                            : -1;
     if (version != kStoreFormatVersion) {
       throw ParseError(manifest_path,
                        "store format version " + std::to_string(version) +
@@ -139,13 +166,17 @@ StoreReader::StoreReader(const std::string& directory) : directory_(directory) {
       IndexRecord record;
       record.key = j.at("key");
       record.scene_id = j.at("scene_id");
-      record.snippet_id = j.at("snippet_id");
+      record.snippet_id = static_cast<int>(
+          IntegerField(j.at("snippet_id"), "snippet_id", index_path, number, INT32_MIN, INT32_MAX));
       record.split = j.at("split");
       record.shard = j.at("shard");
       for (const auto& [field, range] : j.at("members").items()) {
         if (!range.is_array() || range.size() != 3 || !IsSha256Hex(range.at(2)))
           throw ParseError(index_path, number, "members." + field, "not [offset, size, sha256]");
-        record.members[field] = {range.at(0), range.at(1), range.at(2)};
+        record.members[field] = {
+            IntegerField(range.at(0), "members." + field, index_path, number, 0, INT64_MAX),
+            IntegerField(range.at(1), "members." + field, index_path, number, 0, INT64_MAX),
+            range.at(2)};
       }
       if (!position_of_.emplace(record.key, records_.size()).second) {
         throw ParseError(index_path, number, "key", "duplicate key " + record.key);

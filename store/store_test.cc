@@ -342,6 +342,28 @@ TEST_CASE("Store: edits of the index, the split lists or the manifest's counts a
     CHECK_THROWS_WITH(StoreReader(s).Load(0), Catch::Contains("lie outside the shard"));
   }
   {
+    // Found by the store_manifest fuzzer: a version of 6.7e98 was cast to int (undefined); the
+    // index's integers are read the same way.
+    const std::string s = fresh("floats");
+    nlohmann::json manifest = nlohmann::json::parse(ReadFile(s + "/manifest.json"));
+    const nlohmann::json good = manifest;
+    manifest["version"] = 6.7e98;
+    WriteFileAtomically(s + "/manifest.json", manifest.dump());
+    CHECK_THROWS_WITH(StoreReader(s),
+                      Catch::Contains("manifest.json") && Catch::Contains("version") &&
+                          Catch::Contains("expected an integer"));
+    std::string index = ReadFile(s + "/index.jsonl");
+    const size_t at = index.find("\"snippet_id\":");
+    index.insert(at + std::string("\"snippet_id\":").size(), "1e300,\"x\":");
+    WriteFileAtomically(s + "/index.jsonl", index);
+    manifest = good;
+    manifest["index_sha256"] = Sha256OfFile(s + "/index.jsonl");
+    WriteFileAtomically(s + "/manifest.json", manifest.dump());
+    CHECK_THROWS_WITH(StoreReader(s),
+                      Catch::Contains("index.jsonl:1") && Catch::Contains("snippet_id") &&
+                          Catch::Contains("expected an integer"));
+  }
+  {
     const std::string s = fresh("split");
     const nlohmann::json manifest = nlohmann::json::parse(ReadFile(s + "/manifest.json"));
     std::string train = ReadFile(s + "/splits/train.txt");
