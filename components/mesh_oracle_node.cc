@@ -93,8 +93,8 @@ int MeshOracleNode::Run() {
   while (!runtime_->ShouldStop()) {
     waitset_.Wait(std::chrono::milliseconds(200));
     TakeLeases();
-    if (pool_.Members().size() != members) {
-      members = pool_.Members().size();
+    if (pool_.size() != members) {
+      members = pool_.size();
       runtime_->Log("info", "workers sharing the snippets: " + std::to_string(members));
     }
     // A scene's mesh is disposed once all its snippets are stored (or its replay went away: a

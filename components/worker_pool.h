@@ -42,6 +42,7 @@ class WorkerPool {
   bool Owns(const SnippetKey& key) const { return Owner(key) == self_; }
   // Every member, self included, in id order.
   std::vector<std::string> Members() const;
+  size_t size() const { return others_.size() + 1; }
 
  private:
   struct Lease {

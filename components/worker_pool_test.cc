@@ -60,6 +60,7 @@ TEST_CASE("WorkerPool: a lapsed lease hands its snippets to the others, and only
   CHECK(pool.Expire(t0 + milliseconds(2500)).empty());
   CHECK(pool.Expire(t0 + milliseconds(3500)) == std::vector<std::string>{"c"});  // b renewed
   CHECK(pool.Members() == std::vector<std::string>{"a", "b"});
+  CHECK(pool.size() == 2);
   int moved = 0;
   for (const SnippetKey& key : Keys()) {
     if (before[key] == "c") {
