@@ -23,6 +23,9 @@ struct Snippet {
   std::vector<int64_t> timestamps_us;          // one per frame
   std::vector<geometry::Rigid3d> T_world_rig;  // one per frame; rig = Aria device frame
   Eigen::Vector3d gravity_world{0.0, 0.0, -9.81};
+  // The RGB camera in the rig frame (the scene's RgbCamera().T_device_camera): the VIN's voxel
+  // grid is anchored at the last RGB pose, as EVL's (paper section III).
+  geometry::Rigid3d T_rig_rgb;
 
   // P_t: the points observed in the snippet's frames, exact duplicates merged, ordered by uid.
   std::vector<uint64_t> point_uids;
@@ -47,6 +50,7 @@ struct Snippet {
   int episode_start = 0;
 
   const geometry::Rigid3d& last_T_world_rig() const { return T_world_rig.back(); }
+  geometry::Rigid3d last_T_world_rgb() const { return T_world_rig.back() * T_rig_rgb; }
   size_t num_points() const { return points_world.size(); }
 };
 

@@ -185,11 +185,15 @@ Snippet Snippetizer::Make(int index) const {
     throw ConfigError("snippet index " + std::to_string(index) + " out of range: scene '" +
                       scene_.scene_id + "' has " + std::to_string(num_snippets_) + " snippets");
   }
-  if (!scene_.recorded_snippets.empty())
-    return scene_.recorded_snippets[static_cast<size_t>(index)];
+  if (!scene_.recorded_snippets.empty()) {
+    Snippet recorded = scene_.recorded_snippets[static_cast<size_t>(index)];
+    recorded.T_rig_rgb = scene_.RgbCamera().T_device_camera;
+    return recorded;
+  }
   Snippet snippet;
   snippet.scene_id = scene_.scene_id;
   snippet.index = index;
+  snippet.T_rig_rgb = scene_.RgbCamera().T_device_camera;
   const int first_frame = index * options_.stride_frames;
   for (int f = 0; f < options_.frames_per_snippet; ++f) {
     const TrajectoryPose& pose = scene_.trajectory.poses[frame_rows_[first_frame + f]];

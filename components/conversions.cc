@@ -128,6 +128,7 @@ std::unique_ptr<Outgoing<nbv_msgs_msg_dds__Snippet_>> ToMessage(const aria::Snip
     PoseTo7(snippet.T_world_rig[f], poses.data() + kPoseSize * f);
   out->storage.Set(&m.t_world_rig, poses);
   for (int k = 0; k < 3; ++k) m.gravity_world[k] = snippet.gravity_world[k];
+  PoseTo7(snippet.T_rig_rgb, m.t_rig_rgb);
   out->storage.Set(&m.point_uids,
                    std::vector<uint64_t>(snippet.point_uids.begin(), snippet.point_uids.end()));
   std::vector<float> xyz;
@@ -168,6 +169,7 @@ aria::Snippet FromMessage(const nbv_msgs_msg_dds__Snippet_& m) {
           message,
           "per-point fields of different lengths");
   RequireUnitPoses(m.t_world_rig._buffer, m.timestamps_us._length, message);
+  RequireUnitPoses(m.t_rig_rgb, 1, message + " t_rig_rgb");
   aria::Snippet snippet;
   snippet.scene_id = m.scene_id;
   snippet.index = m.snippet_id;
@@ -177,6 +179,7 @@ aria::Snippet FromMessage(const nbv_msgs_msg_dds__Snippet_& m) {
   }
   snippet.gravity_world =
       Eigen::Vector3d(m.gravity_world[0], m.gravity_world[1], m.gravity_world[2]);
+  snippet.T_rig_rgb = PoseFrom7(m.t_rig_rgb);
   snippet.point_uids = Values(m.point_uids);
   for (uint32_t i = 0; i + 2 < m.points_world._length; i += 3) {
     snippet.points_world.emplace_back(

@@ -62,6 +62,7 @@ store::Sample MakeSample(const aria::Snippet& snippet,
   }
   put("frames_T_world_rig", NpyBytes<double>({frames, 3, 4}, rig));
   put_qt("frames_T_world_rig_qt", snippet.T_world_rig);
+  put_qt("T_rig_rgb_qt", {snippet.T_rig_rgb});
   put("gravity_world",
       NpyBytes<double>(
           {3},
@@ -226,6 +227,7 @@ LabeledSnippet ReadLabeledSample(const store::LoadedSample& sample) {
   snippet.T_world_rig =
       ReadQt(sample, "frames_T_world_rig_qt", static_cast<int64_t>(snippet.timestamps_us.size()));
   if (snippet.T_world_rig.empty()) throw ParseError(where, 0, "frames_T_world_rig_qt", "no frames");
+  snippet.T_rig_rgb = ReadQt(sample, "T_rig_rgb_qt", 1).front();
   const std::vector<double> gravity = sample.Values<double>("gravity_world");
   const std::vector<double> bounds = sample.Values<double>("occupancy_bounds");
   if (gravity.size() != 3 || bounds.size() != 6)

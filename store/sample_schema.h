@@ -10,8 +10,9 @@ namespace nbv::store {
 // other versions ("rebuild the store with this version of nbv_label").
 // 2: per-member SHA-256 in the index, split file hashes. 3: point uids and the whole candidate
 // shell, so that a sample holds everything its pipeline messages carried (store_replay republishes
-// them).
-constexpr int kStoreFormatVersion = 3;
+// them). 4: the RGB extrinsic of the snippet (T_rig_rgb_qt), and vin_features on a voxel grid
+// anchored at the last RGB pose.
+constexpr int kStoreFormatVersion = 4;
 
 // One .npy member of a sample: `<key>.<name>.npy`. Shapes use symbolic sizes: N = semi-dense
 // points, F = frames (20), S = shell draws, C = kept candidates, H x W = candidate image size.

@@ -40,15 +40,15 @@ bool FeatureOptions::Check(std::string* error) const {
   return check.ok();
 }
 
-geometry::Rigid3d VoxelFrame(const geometry::Rigid3d& T_world_last_rig,
+geometry::Rigid3d VoxelFrame(const geometry::Rigid3d& T_world_last_rgb,
                              const Eigen::Vector3d& world_up) {
   const Eigen::Matrix3d luf =
-      geometry::GravityAlign(geometry::RotateYawCw90(T_world_last_rig), world_up).RotationMatrix();
+      geometry::GravityAlign(geometry::RotateYawCw90(T_world_last_rgb), world_up).RotationMatrix();
   Eigen::Matrix3d voxel;
   voxel.col(0) = luf.col(0);   // left
   voxel.col(1) = luf.col(2);   // forward
   voxel.col(2) = -luf.col(1);  // down
-  return geometry::Rigid3d(voxel, T_world_last_rig.translation);
+  return geometry::Rigid3d(voxel, T_world_last_rgb.translation);
 }
 
 bool SceneField::VoxelOf(const Eigen::Vector3d& p, int* x, int* y, int* z) const {
@@ -110,7 +110,7 @@ SceneField ComputeSceneField(const aria::Snippet& snippet, const FeatureOptions&
   field.size = options.grid_size;
   field.half_extent_m = options.half_extent_m;
   field.T_world_voxel =
-      VoxelFrame(snippet.last_T_world_rig(), geometry::UpFromGravity(snippet.gravity_world));
+      VoxelFrame(snippet.last_T_world_rgb(), geometry::UpFromGravity(snippet.gravity_world));
   const int n = field.size;
   const size_t cells = static_cast<size_t>(n) * n * n;
   field.channels.assign(kNumSceneChannels * cells, 0.0f);

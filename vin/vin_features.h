@@ -47,10 +47,11 @@ enum SceneChannel {
   kNumSceneChannels = 6,
 };
 
-// Voxel frame: the last rig pose after RotateYawCw90, levelled against `world_up` (UpFromGravity),
-// with axes relabelled so that x is left, y forward and z down; the cube [-2,2] x [0,4] x [-2,2]
-// lies ahead of the wearer.
-geometry::Rigid3d VoxelFrame(const geometry::Rigid3d& T_world_last_rig,
+// Voxel frame: the last RGB camera pose (Snippet::last_T_world_rgb, EVL's anchor) after
+// RotateYawCw90, levelled against `world_up` (UpFromGravity), with axes relabelled so that x is
+// left, y forward and z down; the cube [-2,2] x [0,4] x [-2,2] lies ahead of where the wearer
+// looks. (Anchored at the rig, SLAM-left, pose it would be turned about 38 deg to the side.)
+geometry::Rigid3d VoxelFrame(const geometry::Rigid3d& T_world_last_rgb,
                              const Eigen::Vector3d& world_up);
 
 struct SceneField {

@@ -53,6 +53,23 @@ TEST_CASE("VIN features: the voxel frame is left / forward / down at the last ri
   CHECK((R.col(2) - (-Vector3d::UnitZ())).norm() < 1e-9);  // down
 }
 
+TEST_CASE("VIN features: the scene field is anchored at the last RGB pose, not the rig's",
+          "[vin]") {
+  // An RGB camera turned 38 deg to the left of the rig about the device's down axis (raw x) and
+  // 5 cm to its right.
+  aria::Snippet snippet = StillSnippet();
+  const double yaw = 38.0 * M_PI / 180.0;
+  snippet.T_rig_rgb = geometry::Rigid3d(Eigen::Matrix3d(Eigen::AngleAxisd(-yaw, Vector3d::UnitX())),
+                                        Vector3d(0, -0.05, 0));
+  const SceneField field = ComputeSceneField(snippet, FeatureOptions{});
+  const Eigen::Matrix3d R = field.T_world_voxel.RotationMatrix();
+  // Forward (voxel +y) is the RGB axis, levelled: world +Y turned 38 deg towards world -X (left).
+  CHECK((R.col(1) - Vector3d(-std::sin(yaw), std::cos(yaw), 0)).norm() < 1e-9);
+  CHECK((R.col(2) - (-Vector3d::UnitZ())).norm() < 1e-9);
+  CHECK((field.T_world_voxel.translation - snippet.last_T_world_rgb().translation).norm() < 1e-12);
+  CHECK((field.T_world_voxel.translation - Vector3d(0.05, 0, 0)).norm() < 1e-12);
+}
+
 TEST_CASE("VIN features: scene-field channels on a known configuration", "[vin]") {
   FeatureOptions options;
   const SceneField field = ComputeSceneField(TwoPointSnippet(), options);

@@ -22,9 +22,13 @@ VinInputs MakeInputs(const SnippetFeatures& features,
       for (int c = 0; c < 4; ++c) poses.push_back(static_cast<float>(m(r, c)));
     }
   }
-  // Pooled voxel centres in the reference frame, normalised by the half extent.
+  // Pooled voxel centres relative to the grid's centre, rotated into the reference frame and
+  // normalised by the half extent (the original's pos_grid_from_pts_world): each in [-1, 1]^3.
   const SceneField& field = features.field;
   const double cell = 2.0 * field.half_extent_m / pool_grid;
+  const Eigen::Matrix3d R_reference_world = T_reference_world.RotationMatrix();
+  const Eigen::Vector3d grid_centre_world =
+      field.T_world_voxel * Eigen::Vector3d(0.0, field.half_extent_m, 0.0);
   std::vector<float> positions;
   for (int z = 0; z < pool_grid; ++z) {
     for (int y = 0; y < pool_grid; ++y) {
@@ -32,8 +36,9 @@ VinInputs MakeInputs(const SnippetFeatures& features,
         const Eigen::Vector3d centre(-field.half_extent_m + (x + 0.5) * cell,
                                      (y + 0.5) * cell,
                                      -field.half_extent_m + (z + 0.5) * cell);
-        const Eigen::Vector3d p =
-            T_reference_world * (field.T_world_voxel * centre) / field.half_extent_m;
+        const Eigen::Vector3d p = R_reference_world *
+                                  (field.T_world_voxel * centre - grid_centre_world) /
+                                  field.half_extent_m;
         positions.insert(
             positions.end(),
             {static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z())});

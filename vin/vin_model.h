@@ -49,7 +49,7 @@ void ConfigureCpuRuntime(int num_threads);
 struct VinInputs {
   torch::Tensor scene_field;      // [B, F_in, V, V, V]
   torch::Tensor T_rig_cam;        // [B, Nq, 4, 4] candidate poses in the reference rig frame
-  torch::Tensor token_positions;  // [B, G^3, 3] pooled voxel centres in the rig frame / half extent
+  torch::Tensor token_positions;  // [B, G^3, 3] pooled voxel centres - grid centre, rig axes, / h
   torch::Tensor semidense_stats;  // [B, Nq, 5]
   torch::Tensor semidense_grid;   // [B, Nq, 3, G_sem, G_sem]
   torch::Tensor voxel_stats;      // [B, Nq, 5]

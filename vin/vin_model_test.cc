@@ -4,6 +4,9 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 
+#include "geometry/rig_frames.h"
+#include "vin/vin_inputs.h"
+
 namespace nbv::vin {
 namespace {
 
@@ -18,6 +21,29 @@ VinInputs RandomInputs(int64_t batch, int64_t candidates) {
   in.semidense_grid = torch::rand({batch, candidates, 3, 12, 12});
   in.voxel_stats = torch::rand({batch, candidates, 5});
   return in;
+}
+
+TEST_CASE("VIN inputs: token positions are centred on the voxel grid, in [-1, 1]^3", "[vin]") {
+  // A levelled rig 1 m above a world origin, looking along +Y, the grid 3 m away on the left.
+  Eigen::Matrix3d R;
+  R.col(0) = -Eigen::Vector3d::UnitZ();
+  R.col(1) = -Eigen::Vector3d::UnitX();
+  R.col(2) = Eigen::Vector3d::UnitY();
+  const geometry::Rigid3d T_world_rig(R, Eigen::Vector3d(0, 0, 1));
+  SnippetFeatures features;
+  features.field.size = 4;
+  features.field.T_world_voxel =
+      VoxelFrame(geometry::Rigid3d(R, Eigen::Vector3d(-3, 0, 1)), geometry::kWorldUp);
+  features.field.channels.assign(kNumSceneChannels * 64, 0.0f);
+  features.semidense_stats.resize(1);
+  features.voxel_stats.resize(1);
+  features.semidense_grids.assign(3 * 12 * 12, 0.0f);
+  const VinInputs in = MakeInputs(features, 5, geometry::RotateYawCw90(T_world_rig), {T_world_rig});
+  REQUIRE(in.token_positions.sizes() == torch::IntArrayRef({1, 125, 3}));
+  // The 5^3 pooled centres are symmetric about the grid centre: mean 0, at most 0.8 per axis, and
+  // the grid's offset from the rig is the candidates' to know (T_rig_cam), not the tokens'.
+  CHECK(in.token_positions.mean({1}).abs().max().item<float>() < 1e-6);
+  CHECK(in.token_positions.abs().max().item<float>() < 0.8f + 1e-6f);
 }
 
 TEST_CASE("VIN v3: the paper's configuration has 74,104 trainable parameters", "[vin]") {

@@ -26,7 +26,7 @@ class Store:
         self.directory = directory
         with open(os.path.join(directory, "manifest.json")) as f:
             self.manifest = json.load(f)
-        if self.manifest.get("format") != "nbv-store" or self.manifest.get("version") != 3:
+        if self.manifest.get("format") != "nbv-store" or self.manifest.get("version") != 4:
             raise ValueError(f"{directory}: unsupported store (format {self.manifest.get('format')}, "
                              f"version {self.manifest.get('version')}); rebuild it with this version of nbv_label")
         with open(os.path.join(directory, "index.jsonl"), "rb") as f:

@@ -5,6 +5,7 @@ Header header
 int64[] timestamps_us
 float64[] t_world_rig  # 7 per frame
 float64[3] gravity_world
+float64[7] t_rig_rgb  # the RGB camera in the rig frame (VIN voxel anchor)
 uint64[] point_uids
 float32[] points_world  # x, y, z per point
 float32[] inv_dist_std
