@@ -1,24 +1,28 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: Apache-2.0
-# The VIN experiment, reproducible end to end (docs/vin.md): generate synthetic scenes, label them
-# with the oracle into a store with the vin_features block (split by scene: train 70 %, val 15 %,
-# test 15 %), train VIN v3 with vin/configs/default.yaml, and evaluate on the test scenes, which
-# training never sees.
+# The VIN experiment, reproducible end to end (docs/vin.md): generate synthetic scenes whose
+# settings each scene draws from scene_gen/configs/training_ranges.yaml, label them with the oracle
+# into a store with the vin_features block (split by scene: train 70 %, val 15 %, test 15 %), train
+# VIN v3 with vin/configs/default.yaml, and evaluate on the test scenes, which training never sees.
+# bringup/shifted_benchmark.sh then evaluates the run on settings outside the ranges.
 #   bringup/train_vin.sh [OUT=out/vin_experiment]      (build first: bringup/install.sh)
-#   NBV_VIN_SCENES  number of scenes (default 48)      NBV_VIN_SEED  first scene seed (default 1000)
+#   NBV_VIN_SCENES  number of scenes (default 300)     NBV_VIN_SEED  first scene seed (default 1000)
+#   NBV_VIN_RANGES  generator ranges (default scene_gen/configs/training_ranges.yaml)
 # Existing scenes are kept; an interrupted labeling resumes; a finished store is reused.
-# Output: OUT/run (model.pt, bin_values.pt, bins.json, config.json, metrics.jsonl, figures/) and
-# OUT/eval_test.json. To make it the default model: cp OUT/run/* vin/models/default/.
+# Output: OUT/scenes.jsonl (each scene's drawn settings), OUT/run (model.pt, bin_values.pt,
+# bins.json, config.json, metrics.jsonl, figures/) and OUT/eval_test.json. To make it the default
+# model: cp -r OUT/run/* vin/models/default/.
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 out="${1:-out/vin_experiment}"
-count="${NBV_VIN_SCENES:-48}"
+count="${NBV_VIN_SCENES:-300}"
 seed="${NBV_VIN_SEED:-1000}"
+ranges="${NBV_VIN_RANGES:-$root/scene_gen/configs/training_ranges.yaml}"
 bin="$root/build/bin"
 mkdir -p "$out/scenes"
 
 echo "[train_vin] ${count} synthetic scenes (seeds ${seed}..$((seed + count - 1))) in ${out}/scenes"
-"$bin/nbv_sim" --out "$out/scenes" --seed "$seed" --count "$count" --duration 14 > "$out/scenes.jsonl" 2> "$out/sim.log"
+"$bin/nbv_sim" --out "$out/scenes" --seed "$seed" --count "$count" --ranges "$ranges" >> "$out/scenes.jsonl" 2> "$out/sim.log"
 if [ ! -f "$out/store/manifest.json" ]; then
   args=()
   for ((i = 0; i < count; ++i)); do args+=(--scene "$out/scenes/$((seed + i))"); done

@@ -6,6 +6,7 @@
 #include <iostream>
 
 #include "scene_gen/scene_generator.h"
+#include "scene_gen/setting_ranges.h"
 #include "util/parameter_cli.h"
 
 int main(int argc, char** argv) {
@@ -16,7 +17,7 @@ int main(int argc, char** argv) {
   SceneGeneratorOptions options;
   nbv::ParameterSet parameters;
   RegisterParameters(&options, &parameters);
-  std::string out, clutter;
+  std::string out, clutter, ranges_path;
   uint64_t seed = 0;
   int rooms = 0, count = 1, threads = 0;
   double duration = 0;
@@ -37,8 +38,13 @@ int main(int argc, char** argv) {
       "--depth-images", depth_images, "Also write RGB-camera depth PNGs (uint16 mm along the ray)");
   app.add_option("--count", count, "Number of scenes, seeds N..N+M-1, written under --out")
       ->check(CLI::PositiveNumber);
+  app.add_option("--ranges",
+                 ranges_path,
+                 "YAML file of parameter ranges; each scene draws its settings from them by its "
+                 "seed, after every other option (e.g. scene_gen/configs/training_ranges.yaml)");
   app.add_option("--threads", threads, "Worker threads (same as --set slam.num_threads=N)")
       ->check(CLI::PositiveNumber);
+  SettingRanges ranges;
   nbv::ParameterCli parameter_cli;
   parameter_cli.AddTo(&app, "generator parameters");
   CLI11_PARSE(app, argc, argv);
@@ -57,11 +63,13 @@ int main(int argc, char** argv) {
     if (out.empty() || app.count("--seed") == 0) {
       throw nbv::ConfigError("--out and --seed are required");
     }
+    if (!ranges_path.empty()) ranges = SettingRanges::Load(ranges_path, parameters);
   } catch (const std::exception& error) {
     std::cerr << "nbv_sim: error: " << error.what() << "\n";
     return 1;
   }
   const bool draw_rooms = rooms == 0 && !parameters.WasSet("layout.floor_plan.num_rooms");
+  const SceneGeneratorOptions base = options;  // `parameters` points into `options`
   const auto start = std::chrono::steady_clock::now();
   int failures = 0;
   for (int i = 0; i < count; ++i) {
@@ -71,8 +79,16 @@ int main(int argc, char** argv) {
       std::cerr << "[nbv_sim] " << directory << " exists, skipped\n";
       continue;
     }
+    options = base;
     if (draw_rooms) options.layout.floor_plan.num_rooms = DrawnRoomCount(scene_seed);
+    std::string drawn;
     try {
+      for (const std::string& assignment : ranges.Draw(scene_seed)) {
+        parameters.Set(assignment);
+        const size_t equals = assignment.find('=');
+        drawn += std::string(drawn.empty() ? "" : ", ") + "\"" + assignment.substr(0, equals) +
+                 "\": \"" + assignment.substr(equals + 1) + "\"";
+      }
       const GeneratedScene scene = GenerateScene(options, scene_seed, directory);
       const double elapsed =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -84,7 +100,7 @@ int main(int argc, char** argv) {
                 << scene.directory << "\", \"faces\": " << scene.mesh_faces
                 << ", \"objects\": " << scene.objects << ", \"frames\": " << scene.frames
                 << ", \"points\": " << scene.points << ", \"observations\": " << scene.observations
-                << "}" << std::endl;
+                << ", \"drawn_settings\": {" << drawn << "}}" << std::endl;
     } catch (const std::exception& error) {
       std::cerr << "nbv_sim: error: seed " << scene_seed << ": " << error.what() << "\n";
       ++failures;

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <future>
 #include <nlohmann/json.hpp>
 #include <numeric>
 #include <random>
@@ -258,6 +259,39 @@ void WriteFigures(const std::string& dir,
                                 "log10 RRI");
 }
 
+// Examples are read from the store when they are used, not held: the scene fields of a
+// 300-scene store take several GB. The read of the next example overlaps the use of the current
+// one (one at a time, so the reader is never used concurrently); the examples and their order are
+// those of a pass over memory, so results do not change.
+class ExampleStream {
+ public:
+  ExampleStream(const store::StoreReader& reader,
+                const oracle::RriBinner& binner,
+                const RunShape& shape)
+      : reader_(reader), binner_(binner), shape_(shape) {}
+
+  void ForEach(const std::vector<size_t>& positions,
+               const std::function<void(size_t, const VinExample&)>& use) const {
+    if (positions.empty()) return;
+    std::future<VinExample> next =
+        std::async(std::launch::deferred, [this, p = positions[0]] { return Load(p); });
+    for (size_t i = 0; i < positions.size(); ++i) {
+      const VinExample current = next.get();
+      if (i + 1 < positions.size())
+        next = std::async(std::launch::async, [this, p = positions[i + 1]] { return Load(p); });
+      use(i, current);
+    }
+  }
+
+ private:
+  VinExample Load(size_t position) const {
+    return LoadExample(reader_, reader_.Load(position), binner_, shape_);
+  }
+  const store::StoreReader& reader_;
+  const oracle::RriBinner& binner_;
+  const RunShape& shape_;
+};
+
 }  // namespace
 
 std::vector<EpochMetrics> Train(const store::StoreReader& reader,
@@ -283,22 +317,18 @@ std::vector<EpochMetrics> Train(const store::StoreReader& reader,
       static_cast<int>(reader.Load(train.front()).Array("vin_scene_field").shape.at(1));
   MonotoneBinValues bin_values(
       std::vector<double>(binner.bin_means.begin(), binner.bin_means.end()));
-  std::vector<VinExample> train_examples, val_examples;
-  for (const size_t p : train)
-    train_examples.push_back(LoadExample(reader, reader.Load(p), binner, shape));
-  for (const size_t p : val)
-    val_examples.push_back(LoadExample(reader, reader.Load(p), binner, shape));
+  const ExampleStream examples(reader, binner, shape);
 
   // Class priors P(y > k) of the train labels: the CORAL bias starts at their logits, and the
   // balanced and focal losses weight thresholds by them.
   std::vector<double> label_counts(K, 0.0);
   std::vector<float> train_rri;
-  for (const VinExample& e : train_examples) {
+  examples.ForEach(train, [&](size_t, const VinExample& e) {
     for (const double y : ToVector(e.labels.masked_select(e.valid)))
       label_counts[static_cast<size_t>(y)] += 1;
     for (const double r : ToVector(e.rri.masked_select(e.valid)))
       train_rri.push_back(static_cast<float>(r));
-  }
+  });
   const double total =
       std::max(1.0, std::accumulate(label_counts.begin(), label_counts.end(), 0.0));
   std::vector<float> priors;
@@ -343,7 +373,7 @@ std::vector<EpochMetrics> Train(const store::StoreReader& reader,
   int since_best = 0;
   std::string metrics_lines;
   const auto start = std::chrono::steady_clock::now();
-  const double work_per_epoch = static_cast<double>(train_examples.size() + val_examples.size());
+  const double work_per_epoch = static_cast<double>(train.size() + val.size());
   for (int epoch = 1; epoch <= options.epochs; ++epoch) {
     const auto epoch_start = std::chrono::steady_clock::now();
     EpochMetrics m;
@@ -360,16 +390,14 @@ std::vector<EpochMetrics> Train(const store::StoreReader& reader,
       static_cast<torch::optim::AdamWOptions&>(group.options()).lr(learning_rate);
 
     model->train();
-    std::vector<size_t> order(train_examples.size());
-    std::iota(order.begin(), order.end(), size_t{0});
+    std::vector<size_t> order = train;
     std::shuffle(order.begin(), order.end(), shuffle_rng);
     optimizer.zero_grad();
     double loss_sum = 0, norm_sum = 0;
     int steps = 0;
     std::vector<double> train_scores, train_rris;
-    for (size_t i = 0; i < order.size(); ++i) {
-      const VinExample e = options.shuffle_candidates ? ShuffledCandidates(train_examples[order[i]])
-                                                      : train_examples[order[i]];
+    examples.ForEach(order, [&](size_t i, const VinExample& loaded) {
+      const VinExample e = options.shuffle_candidates ? ShuffledCandidates(loaded) : loaded;
       const VinOutputs out = model->forward(e.inputs);
       const torch::Tensor loss =
           objective(out, e, bin_values, m.coverage_strength, m.aux_weight, options).total;
@@ -395,7 +423,7 @@ std::vector<EpochMetrics> Train(const store::StoreReader& reader,
                                loss_sum / (i + 1),
                                elapsed / done * (options.epochs * work_per_epoch - done)});
       }
-    }
+    });
     m.train_loss = loss_sum / order.size();
     m.train_spearman = Spearman(train_scores, train_rris);
     m.grad_norm = norm_sum / std::max(steps, 1);
@@ -406,7 +434,7 @@ std::vector<EpochMetrics> Train(const store::StoreReader& reader,
     std::vector<float> probabilities, logits;
     std::vector<int> labels;
     double candidates = 0, valid = 0;
-    for (const VinExample& e : val_examples) {
+    examples.ForEach(val, [&](size_t, const VinExample& e) {
       const VinOutputs out = model->forward(e.inputs);
       const Objective::Terms terms = objective(out, e, bin_values, 0.0, m.aux_weight, options);
       m.val_loss += terms.total.item<double>();
@@ -436,8 +464,8 @@ std::vector<EpochMetrics> Train(const store::StoreReader& reader,
       m.val_voxel_evidence_mean += e.voxel_evidence.masked_select(e.valid).sum().item<double>();
       m.val_semidense_visibility_mean +=
           e.inputs.semidense_stats.select(-1, 2).masked_select(e.valid).sum().item<double>();
-    }
-    const double snippets = static_cast<double>(val_examples.size());
+    });
+    const double snippets = static_cast<double>(val.size());
     m.val_loss /= snippets;
     m.val_aux_huber /= snippets;
     m.val_coral /= snippets;
