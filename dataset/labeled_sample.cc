@@ -345,6 +345,7 @@ StoredVinFeatures ReadVinFeatures(const store::LoadedSample& sample, double half
   features.field.channels = NpyValues<float>(field, where + ".vin_scene_field.npy");
   features.field.T_world_voxel =
       geometry::Rigid3d::FromRowMajor3x4(sample.Values<double>("vin_T_world_voxel").data());
+  stored.T_world_frames = ReadQt(sample, "frames_T_world_rig_qt", -1);
   const std::vector<double> cams = sample.Values<double>("candidates_T_world_cam");
   for (size_t c = 0; c + 11 < cams.size(); c += 12) {
     stored.T_world_cams.push_back(geometry::Rigid3d::FromRowMajor3x4(cams.data() + c));

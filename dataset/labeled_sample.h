@@ -43,6 +43,7 @@ LabeledSnippet ReadLabeledSample(const store::LoadedSample& sample);
 struct StoredVinFeatures {
   vin::SnippetFeatures features;
   geometry::Rigid3d T_world_reference;
+  std::vector<geometry::Rigid3d> T_world_frames;  // the snippet's rig poses
   std::vector<geometry::Rigid3d> T_world_cams;
 };
 StoredVinFeatures ReadVinFeatures(const store::LoadedSample& sample, double half_extent_m);

@@ -12,16 +12,20 @@ namespace nbv::vin {
 VinInputs MakeInputs(const SnippetFeatures& features,
                      int pool_grid,
                      const geometry::Rigid3d& T_world_reference,
+                     const std::vector<geometry::Rigid3d>& T_world_frames,
                      const std::vector<geometry::Rigid3d>& T_world_cams) {
   const geometry::Rigid3d T_reference_world = T_world_reference.Inverse();
   const int64_t count = static_cast<int64_t>(T_world_cams.size());
-  std::vector<float> poses;
-  for (const geometry::Rigid3d& T_world_cam : T_world_cams) {
-    const Eigen::Matrix4d m = (T_reference_world * T_world_cam).ToMatrix();
-    for (int r = 0; r < 4; ++r) {
-      for (int c = 0; c < 4; ++c) poses.push_back(static_cast<float>(m(r, c)));
+  const auto relative_poses = [&](const std::vector<geometry::Rigid3d>& T_world_x) {
+    std::vector<float> poses;
+    for (const geometry::Rigid3d& pose : T_world_x) {
+      const Eigen::Matrix4d m = (T_reference_world * pose).ToMatrix();
+      for (int r = 0; r < 4; ++r) {
+        for (int c = 0; c < 4; ++c) poses.push_back(static_cast<float>(m(r, c)));
+      }
     }
-  }
+    return poses;
+  };
   // Pooled voxel centres relative to the grid's centre, rotated into the reference frame and
   // normalised by the half extent (the original's pos_grid_from_pts_world): each in [-1, 1]^3.
   const SceneField& field = features.field;
@@ -56,7 +60,8 @@ VinInputs MakeInputs(const SnippetFeatures& features,
                 g = static_cast<int64_t>(std::lround(
                     std::sqrt(features.semidense_grids.size() / std::max<int64_t>(1, 3 * count))));
   VinInputs in;
-  in.T_rig_cam = torch::tensor(poses).reshape({1, count, 4, 4});
+  in.T_rig_cam = torch::tensor(relative_poses(T_world_cams)).reshape({1, count, 4, 4});
+  in.T_rig_frames = torch::tensor(relative_poses(T_world_frames)).reshape({1, -1, 4, 4});
   in.token_positions = torch::tensor(positions).reshape({1, -1, 3});
   in.scene_field = torch::tensor(field.channels).reshape({1, kNumSceneChannels, v, v, v});
   in.semidense_stats = torch::tensor(stats).reshape({1, count, 5});

@@ -52,7 +52,11 @@ bool VinModelOptions::Check(std::string* error) const {
                attention_heads)
       .Require(num_classes >= 2, "num_classes", "num_classes >= 2", num_classes)
       .Require(semidense_grid >= 3, "semidense_grid", "semidense_grid >= 3", semidense_grid)
-      .Require(head_dropout >= 0 && head_dropout < 1, "head_dropout", "0 <= p < 1", head_dropout);
+      .Require(head_dropout >= 0 && head_dropout < 1, "head_dropout", "0 <= p < 1", head_dropout)
+      .Require(!trajectory_encoder || (pose_dim % 4 == 0 && pose_dim % attention_heads == 0),
+               "pose_dim",
+               "with the trajectory encoder, divisible by 4 and by attention_heads",
+               pose_dim);
   return check.ok();
 }
 
@@ -182,7 +186,24 @@ VinModelImpl::VinModelImpl(const VinModelOptions& options) : options_(options) {
       torch::nn::Conv2d(torch::nn::Conv2dOptions(options.grid_channels, options.grid_channels, 3)));
   grid_fc_ =
       register_module("grid_fc", torch::nn::Linear(4 * options.grid_channels, options.grid_dim));
-  const int head_input = options.pose_dim + fd + 5 + options.grid_dim;  // 77 with the defaults
+  if (options.trajectory_encoder) {
+    trajectory_log_scales_ = register_parameter("trajectory_log_scales", torch::zeros({2}));
+    trajectory_frequencies_ =
+        register_parameter("trajectory_frequencies", torch::randn({options.pose_fourier, 9}));
+    trajectory_fc1_ = register_module(
+        "trajectory_fc1", torch::nn::Linear(2 * options.pose_fourier, options.pose_hidden));
+    trajectory_fc2_ =
+        register_module("trajectory_fc2", torch::nn::Linear(options.pose_hidden, options.pose_dim));
+    trajectory_attention_ =
+        register_module("trajectory_attention",
+                        torch::nn::MultiheadAttention(torch::nn::MultiheadAttentionOptions(
+                            options.pose_dim, options.attention_heads)));
+    trajectory_norm_ =
+        register_module("trajectory_norm", torch::nn::GroupNorm(4, options.pose_dim));
+  }
+  // 77 with the defaults, 109 with the trajectory context.
+  const int head_input = options.pose_dim + fd + 5 + options.grid_dim +
+                         (options.trajectory_encoder ? options.pose_dim : 0);
   head_fc1_ = register_module("head_fc1", torch::nn::Linear(head_input, options.head_hidden));
   head_fc2_ =
       register_module("head_fc2", torch::nn::Linear(options.head_hidden, options.head_hidden));
@@ -201,15 +222,35 @@ int64_t VinModelImpl::NumParameters() const {
   return count;
 }
 
-torch::Tensor VinModelImpl::EncodePose(const torch::Tensor& T_rig_cam) {
-  const torch::Tensor scales = torch::exp(pose_log_scales_) + 1e-6;
-  const torch::Tensor translation = T_rig_cam.index({"...", torch::indexing::Slice(0, 3), 3});
+namespace {
+
+// The R6D + learnable-Fourier pose encoder: [t s_t, r6d(R) s_r] -> LFF -> MLP.
+torch::Tensor EncodeR6dLff(const torch::Tensor& T,
+                           const torch::Tensor& log_scales,
+                           const torch::Tensor& frequencies,
+                           torch::nn::Linear& fc1,
+                           torch::nn::Linear& fc2) {
+  const torch::Tensor scales = torch::exp(log_scales) + 1e-6;
+  const torch::Tensor translation = T.index({"...", torch::indexing::Slice(0, 3), 3});
   // 6D rotation: the first two rows of R (PyTorch3D matrix_to_rotation_6d).
   const torch::Tensor r6d =
-      T_rig_cam.index({"...", torch::indexing::Slice(0, 2), torch::indexing::Slice(0, 3)})
-          .flatten(-2);
+      T.index({"...", torch::indexing::Slice(0, 2), torch::indexing::Slice(0, 3)}).flatten(-2);
   const torch::Tensor pose = torch::cat({translation * scales[0], r6d * scales[1]}, -1);
-  return pose_fc2_(F::gelu(pose_fc1_(FourierFeatures(pose, pose_frequencies_))));
+  return fc2(F::gelu(fc1(FourierFeatures(pose, frequencies))));
+}
+
+}  // namespace
+
+torch::Tensor VinModelImpl::EncodePose(const torch::Tensor& T_rig_cam) {
+  return EncodeR6dLff(T_rig_cam, pose_log_scales_, pose_frequencies_, pose_fc1_, pose_fc2_);
+}
+
+torch::Tensor VinModelImpl::EncodeTrajectory(const torch::Tensor& T_rig_frames) {
+  return EncodeR6dLff(T_rig_frames,
+                      trajectory_log_scales_,
+                      trajectory_frequencies_,
+                      trajectory_fc1_,
+                      trajectory_fc2_);
 }
 
 VinOutputs VinModelImpl::forward(const VinInputs& in) {
@@ -246,7 +287,19 @@ VinOutputs VinModelImpl::forward(const VinInputs& in) {
   grid = grid_fc_(F::adaptive_avg_pool2d(grid, F::AdaptiveAvgPool2dFuncOptions(2)).flatten(1))
              .reshape({batch, candidates, -1});
 
-  torch::Tensor hidden = torch::cat({pose, global, in.semidense_stats, grid}, -1);
+  std::vector<torch::Tensor> head_inputs = {pose, global, in.semidense_stats, grid};
+  if (options_.trajectory_encoder) {
+    if (!in.T_rig_frames.defined() || in.T_rig_frames.size(0) != batch)
+      throw ConfigError("VIN with the trajectory encoder: the inputs carry no rig poses");
+    const torch::Tensor frames = EncodeTrajectory(in.T_rig_frames);  // [B, F, 32]
+    const torch::Tensor context =
+        std::get<0>(trajectory_attention_(
+                        pose.transpose(0, 1), frames.transpose(0, 1), frames.transpose(0, 1)))
+            .transpose(0, 1);
+    head_inputs.push_back(trajectory_norm_(context.reshape({batch * candidates, -1}))
+                              .reshape({batch, candidates, -1}));
+  }
+  torch::Tensor hidden = torch::cat(head_inputs, -1);
   hidden = dropout_(F::gelu(head_fc1_(hidden)));
   hidden = dropout_(F::gelu(head_fc2_(hidden)));
   VinOutputs out;

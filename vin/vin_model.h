@@ -30,6 +30,10 @@ struct VinModelOptions {
   int head_hidden = 192;
   double head_dropout = 0.031317082333434144;  // paper Table 9 (the original code: 0.0713)
   int num_classes = 15;                        // K; CORAL has K - 1 thresholds
+  // The original's optional trajectory context (use_traj_encoder; its best W&B run had it on): a
+  // second pose encoder over the snippet's rig poses, attended by each candidate's pose encoding
+  // (4 heads), GroupNorm(4), appended to the head input; 97,274 parameters with it.
+  bool trajectory_encoder = false;
 
   bool Check(std::string* error) const;
 };
@@ -53,6 +57,7 @@ struct VinInputs {
   torch::Tensor semidense_stats;  // [B, Nq, 5]
   torch::Tensor semidense_grid;   // [B, Nq, 3, G_sem, G_sem]
   torch::Tensor voxel_stats;      // [B, Nq, 5]
+  torch::Tensor T_rig_frames;     // [B, F, 4, 4] the snippet's rig poses in the reference frame
 };
 
 struct VinOutputs {
@@ -110,6 +115,7 @@ class VinModelImpl : public torch::nn::Module {
 
  private:
   torch::Tensor EncodePose(const torch::Tensor& T_rig_cam);
+  torch::Tensor EncodeTrajectory(const torch::Tensor& T_rig_frames);
 
   VinModelOptions options_;
   // Pose encoder: [t s_t, r6d(R) s_r] -> learnable Fourier features -> MLP.
@@ -135,6 +141,11 @@ class VinModelImpl : public torch::nn::Module {
   torch::nn::Linear head_fc1_{nullptr}, head_fc2_{nullptr}, coral_weight_{nullptr};
   torch::Tensor coral_bias_;
   torch::nn::Dropout dropout_{nullptr};
+  // Trajectory context (options.trajectory_encoder): its own pose encoder, attention and norm.
+  torch::Tensor trajectory_log_scales_, trajectory_frequencies_;
+  torch::nn::Linear trajectory_fc1_{nullptr}, trajectory_fc2_{nullptr};
+  torch::nn::MultiheadAttention trajectory_attention_{nullptr};
+  torch::nn::GroupNorm trajectory_norm_{nullptr};
 };
 TORCH_MODULE(VinModel);
 

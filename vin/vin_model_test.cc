@@ -20,6 +20,9 @@ VinInputs RandomInputs(int64_t batch, int64_t candidates) {
   in.semidense_stats = torch::rand({batch, candidates, 5});
   in.semidense_grid = torch::rand({batch, candidates, 3, 12, 12});
   in.voxel_stats = torch::rand({batch, candidates, 5});
+  in.T_rig_frames = torch::eye(4).repeat({batch, 20, 1, 1});
+  in.T_rig_frames.index_put_({"...", torch::indexing::Slice(0, 3), 3},
+                             torch::randn({batch, 20, 3}));
   return in;
 }
 
@@ -38,7 +41,9 @@ TEST_CASE("VIN inputs: token positions are centred on the voxel grid, in [-1, 1]
   features.semidense_stats.resize(1);
   features.voxel_stats.resize(1);
   features.semidense_grids.assign(3 * 12 * 12, 0.0f);
-  const VinInputs in = MakeInputs(features, 5, geometry::RotateYawCw90(T_world_rig), {T_world_rig});
+  const VinInputs in = MakeInputs(
+      features, 5, geometry::RotateYawCw90(T_world_rig), {T_world_rig, T_world_rig}, {T_world_rig});
+  CHECK(in.T_rig_frames.sizes() == torch::IntArrayRef({1, 2, 4, 4}));
   REQUIRE(in.token_positions.sizes() == torch::IntArrayRef({1, 125, 3}));
   // The 5^3 pooled centres are symmetric about the grid centre: mean 0, at most 0.8 per axis, and
   // the grid's offset from the rig is the candidates' to know (T_rig_cam), not the tokens'.
@@ -52,6 +57,28 @@ TEST_CASE("VIN v3: the paper's configuration has 74,104 trainable parameters", "
   VinModelOptions seven;
   seven.scene_channels = 7;  // with the 'unknown' channel added, as the original's code default
   CHECK(VinModel(seven)->NumParameters() == 74128);
+  VinModelOptions trajectory;
+  trajectory.trajectory_encoder = true;  // the original's derived count with use_traj_encoder
+  CHECK(VinModel(trajectory)->NumParameters() == 97274);
+}
+
+TEST_CASE("VIN v3: the trajectory encoder makes scores depend on the snippet's rig poses",
+          "[vin]") {
+  torch::manual_seed(3);
+  VinModelOptions options;
+  options.trajectory_encoder = true;
+  VinModel model(options);
+  model->eval();
+  VinInputs in = RandomInputs(1, 5);
+  const torch::Tensor a = model->forward(in).logits;
+  CHECK(a.sizes() == torch::IntArrayRef({1, 5, 14}));
+  in.T_rig_frames.index_put_({"...", torch::indexing::Slice(0, 3), 3}, torch::randn({1, 20, 3}));
+  CHECK(!torch::allclose(a, model->forward(in).logits));
+  in.T_rig_frames = torch::Tensor();
+  CHECK_THROWS_WITH(model->forward(in), Catch::Contains("no rig poses"));
+  VinModel plain;  // without it the poses are not read
+  plain->eval();
+  CHECK_NOTHROW(plain->forward(in));
 }
 
 TEST_CASE("VIN v3: output shapes, marginals and expected scores", "[vin]") {

@@ -22,6 +22,7 @@ RunShape RunShape::Of(const FeatureOptions& features, const VinModelOptions& mod
   shape.pool_grid = model.pool_grid;
   shape.semidense_grid = model.semidense_grid;
   shape.num_classes = model.num_classes;
+  shape.trajectory_encoder = model.trajectory_encoder;
   return shape;
 }
 
@@ -56,6 +57,11 @@ RunShape RunShape::FromConfig(const std::string& config_text, const std::string&
     throw ParseError(config_path, 0, "shape.half_extent_m", "expected a finite number > 0");
   }
   shape.half_extent_m = json["half_extent_m"].get<double>();
+  if (json.contains("trajectory_encoder")) {
+    if (!json["trajectory_encoder"].is_boolean())
+      throw ParseError(config_path, 0, "shape.trajectory_encoder", "expected true or false");
+    shape.trajectory_encoder = json["trajectory_encoder"].get<bool>();
+  }
   return shape;
 }
 
@@ -64,7 +70,8 @@ std::string RunShape::ToJson() const {
                         {"half_extent_m", half_extent_m},
                         {"pool_grid", pool_grid},
                         {"semidense_grid", semidense_grid},
-                        {"num_classes", num_classes}}
+                        {"num_classes", num_classes},
+                        {"trajectory_encoder", trajectory_encoder}}
       .dump();
 }
 
@@ -98,6 +105,7 @@ TrainedRun LoadTrainedRun(const std::string& run_dir) {
   options.num_classes = run.shape.num_classes;
   options.pool_grid = run.shape.pool_grid;
   options.semidense_grid = run.shape.semidense_grid;
+  options.trajectory_encoder = run.shape.trajectory_encoder;
   run.model = VinModel(options);
   run.bin_values =
       MonotoneBinValues(std::vector<double>(run.bins.bin_means.begin(), run.bins.bin_means.end()));

@@ -13,11 +13,12 @@ namespace nbv::vin {
 // LoadTrainedRun reads them back, so that the scorer and evaluation take them from the run instead
 // of repeating constants; feature options that would feed other shapes are refused.
 struct RunShape {
-  int grid_size = 48;          // V of the scene field
-  double half_extent_m = 2.0;  // of the voxel cube
-  int pool_grid = 5;           // G_pool: voxel tokens and voxel-projection statistics
-  int semidense_grid = 12;     // G_sem
-  int num_classes = 15;        // K
+  int grid_size = 48;               // V of the scene field
+  double half_extent_m = 2.0;       // of the voxel cube
+  int pool_grid = 5;                // G_pool: voxel tokens and voxel-projection statistics
+  int semidense_grid = 12;          // G_sem
+  int num_classes = 15;             // K
+  bool trajectory_encoder = false;  // the model's (runs written before it have none: false)
 
   // The shape that `features` and `model` produce and expect.
   static RunShape Of(const FeatureOptions& features, const VinModelOptions& model);

@@ -36,8 +36,8 @@ CandidateScores VinScorer::Score(const aria::Snippet& snippet,
   const SnippetFeatures features = ComputeSnippetFeatures(snippet, T_world_cams, camera, features_);
   const auto features_done = Clock::now();
   torch::NoGradGuard no_grad;
-  const VinOutputs out =
-      model_->forward(MakeInputs(features, shape_.pool_grid, T_world_reference, T_world_cams));
+  const VinOutputs out = model_->forward(
+      MakeInputs(features, shape_.pool_grid, T_world_reference, snippet.T_world_rig, T_world_cams));
   const torch::Tensor score = out.expected_normalized.reshape({-1}).contiguous();
   const torch::Tensor p = out.probabilities.reshape({-1, bins_.num_classes}).contiguous();
   scores.expected_score.assign(score.data_ptr<float>(), score.data_ptr<float>() + score.numel());

@@ -39,8 +39,11 @@ VinExample LoadExample(const store::StoreReader& reader,
                       std::to_string(shape.grid_size) + "^3");
   }
   VinExample example;
-  example.inputs =
-      MakeInputs(stored.features, shape.pool_grid, stored.T_world_reference, stored.T_world_cams);
+  example.inputs = MakeInputs(stored.features,
+                              shape.pool_grid,
+                              stored.T_world_reference,
+                              stored.T_world_frames,
+                              stored.T_world_cams);
   const torch::Tensor rri = TensorFromNpy(sample.Array("rri"));
   example.rri = rri.to(torch::kFloat).unsqueeze(0);
   std::vector<int64_t> labels;
@@ -120,6 +123,10 @@ void RegisterTrainOptions(TrainOptions* o, ParameterSet* p) {
   p->Add("lr_cooldown", &o->lr_cooldown, "ReduceLROnPlateau cooldown, epochs");
   p->Add("min_lr", &o->min_lr, "smallest learning rate");
   p->Add("model.head_dropout", &o->model.head_dropout, "dropout of the scoring head");
+  p->Add(
+      "model.trajectory_encoder",
+      &o->model.trajectory_encoder,
+      "trajectory context: the candidates attend to the snippet's rig poses (97,274 parameters)");
 }
 
 namespace {
