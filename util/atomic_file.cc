@@ -34,6 +34,14 @@ void FsyncPath(const std::string& path, int flags) {
 
 AtomicFile::AtomicFile(const std::string& path, bool gzip)
     : path_(path), temp_path_(path + ".tmp." + std::to_string(::getpid())), gzip_(gzip) {
+  // The rename would replace whatever is there: run as root with `--out /dev/null`, that was the
+  // device itself.
+  std::error_code error;
+  const std::filesystem::file_status status = std::filesystem::status(path, error);
+  if (std::filesystem::exists(status) && !std::filesystem::is_regular_file(status))
+    throw ConfigError(path +
+                      ": exists and is not a regular file (a device, directory or pipe); "
+                      "not replacing it");
   if (gzip_) {
     handle_ = gzopen(temp_path_.c_str(), "wb6");
   } else {

@@ -11,7 +11,8 @@ namespace nbv {
 // run), the temporary is removed, so no half-written output is ever left behind.
 class AtomicFile {
  public:
-  // Opens the temporary for writing; throws SystemError naming the path on failure.
+  // Opens the temporary for writing; throws SystemError naming the path on failure, and
+  // ConfigError when <path> exists and is not a regular file (/dev/null, a directory, a pipe).
   // With gzip = true the content is gzip-compressed (zlib, no timestamp in the header, so the
   // bytes are deterministic).
   explicit AtomicFile(const std::string& path, bool gzip = false);

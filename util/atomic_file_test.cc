@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "util/atomic_file.h"
 
+#include <sys/stat.h>
+
 #include <catch2/catch.hpp>
 #include <filesystem>
 #include <stdexcept>
@@ -28,6 +30,21 @@ TEST_CASE("AtomicFile: nothing visible until Commit, nothing left on failure", "
   CHECK_FALSE(std::filesystem::exists(path));
   file.Commit();
   CHECK(ReadFile(path) == "complete\n");
+}
+
+TEST_CASE("AtomicFile: a device, directory or pipe in the way is refused, not replaced", "[util]") {
+  // `--out /dev/null` as root used to rename the output over the device. A directory and a pipe
+  // stand in for it here, so that a regression cannot break the machine's /dev/null.
+  testing::TempDir dir;
+  std::filesystem::create_directory(dir.File("a_directory"));
+  REQUIRE(::mkfifo(dir.File("a_pipe").c_str(), 0600) == 0);
+  for (const std::string name : {"a_directory", "a_pipe"}) {
+    CHECK_THROWS_WITH(WriteFileAtomically(dir.File(name), "x"),
+                      Catch::Contains(name + ": exists and is not a regular file"));
+  }
+  CHECK(std::filesystem::is_directory(dir.File("a_directory")));
+  CHECK(std::filesystem::is_fifo(dir.File("a_pipe")));
+  CHECK(std::distance(std::filesystem::directory_iterator(dir.path()), {}) == 2);  // no temporary
 }
 
 TEST_CASE("AtomicFile: gzip output is deterministic and readable", "[util]") {
