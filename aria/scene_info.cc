@@ -1,11 +1,72 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "aria/scene_info.h"
 
+#include <algorithm>
+#include <map>
 #include <nlohmann/json.hpp>
+#include <unordered_map>
 
 #include "geometry/ply_io.h"
 
 namespace nbv::aria {
+namespace {
+
+// {"p10", "p50", "p90", "mean"} of `values` (nearest rank); null when empty.
+nlohmann::json Percentiles(std::vector<double> values) {
+  if (values.empty()) return nullptr;
+  std::sort(values.begin(), values.end());
+  const auto at = [&](double q) {
+    return values[std::min(values.size() - 1, static_cast<size_t>(q * values.size()))];
+  };
+  double sum = 0;
+  for (const double v : values) sum += v;
+  return {{"p10", at(0.1)}, {"p50", at(0.5)}, {"p90", at(0.9)}, {"mean", sum / values.size()}};
+}
+
+// The figures to compare synthetic SLAM output with real MPS output (docs/synthetic_scenes.md):
+// observations per point, points per image, uncertainty, and the distance of each observation
+// from the device.
+nlohmann::json SemidenseStatistics(const AriaScene& scene) {
+  std::vector<double> inv_dist_std, dist_std;
+  std::unordered_map<uint64_t, size_t> index_of;
+  size_t nominal = 0;
+  for (size_t i = 0; i < scene.points.size(); ++i) {
+    const SemidensePoint& p = scene.points[i];
+    index_of.emplace(p.uid, i);
+    inv_dist_std.push_back(p.inv_dist_std);
+    dist_std.push_back(p.dist_std);
+    if (p.inv_dist_std <= 0.005f && p.dist_std <= 0.01f) ++nominal;
+  }
+  std::vector<double> observations_per_point(scene.points.size(), 0.0), per_image, distances;
+  std::map<std::pair<int64_t, uint16_t>, double> images;
+  const std::vector<TrajectoryPose>& poses = scene.trajectory.poses;
+  for (const Observations::Row& row : scene.observations.rows) {
+    const auto point = index_of.find(row.uid);
+    if (point == index_of.end()) continue;
+    observations_per_point[point->second] += 1;
+    images[{row.timestamp_us, row.camera}] += 1;
+    const auto pose = std::lower_bound(
+        poses.begin(), poses.end(), row.timestamp_us, [](const TrajectoryPose& p, int64_t t) {
+          return p.timestamp_us < t;
+        });
+    if (pose != poses.end())
+      distances.push_back(
+          (scene.points[point->second].p_world - pose->T_world_device.translation).norm());
+  }
+  for (const auto& [image, count] : images) per_image.push_back(count);
+  nlohmann::json stats = {{"inv_dist_std_per_m", Percentiles(inv_dist_std)},
+                          {"dist_std_m", Percentiles(dist_std)},
+                          {"nominal_quality_fraction",
+                           scene.points.empty() ? 0.0 : double(nominal) / scene.points.size()}};
+  if (!scene.observations.empty()) {
+    stats["observations_per_point"] = Percentiles(observations_per_point);
+    stats["points_per_image"] = Percentiles(per_image);
+    stats["observation_distance_m"] = Percentiles(distances);
+  }
+  return stats;
+}
+
+}  // namespace
 
 std::string SceneInfoJson(const AriaScene& scene, const Snippetizer& snippetizer) {
   nlohmann::json info;
@@ -20,6 +81,7 @@ std::string SceneInfoJson(const AriaScene& scene, const Snippetizer& snippetizer
   info["points"] = scene.points.size();
   info["observations"] = scene.observations.rows.size();
   info["snippets"] = snippetizer.num_snippets();
+  info["semidense_statistics"] = SemidenseStatistics(scene);
   const PointFilterReport& filtered = snippetizer.point_filter_report();
   info["point_filter"] = nullptr;  // off
   if (filtered.input > 0) {

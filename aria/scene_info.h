@@ -11,7 +11,7 @@ namespace nbv::aria {
 
 // The JSON object `nbv_scene info` prints: scene id, layout, trajectory rows, duration, rate,
 // points, observations, snippets, point source, calibration source and cameras, the mesh's
-// vertices/faces (read from scene.mesh_path when set) and all warnings.
+// vertices/faces (read from scene.mesh_path when set), the semi-dense statistics and all warnings.
 std::string SceneInfoJson(const AriaScene& scene, const Snippetizer& snippetizer);
 
 // P_t's per-point fields as point cloud attributes: inv_dist_std, dist_std, num_observations (for

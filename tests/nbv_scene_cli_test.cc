@@ -38,6 +38,15 @@ TEST_CASE("nbv_scene info: ASE layout figures", "[cli]") {
   CHECK(info["mesh"]["vertices"] == 8);
   CHECK(info["mesh"]["faces"] == 12);
   CHECK(info["warnings"].empty());
+  // Every fixture point is seen twice (left and right, consecutive frames); a third of the points
+  // have dist_std 1 cm, the only ones inside MPS's nominal quality filter.
+  const nlohmann::json& stats = info["semidense_statistics"];
+  CHECK(stats["observations_per_point"]["mean"].get<double>() == Approx(2.0));
+  CHECK(stats["observations_per_point"]["p90"].get<double>() == Approx(2.0));
+  CHECK(stats["points_per_image"]["mean"].get<double>() == Approx(120.0 / 90.0));
+  CHECK(stats["nominal_quality_fraction"].get<double>() == Approx(1.0 / 3.0));
+  CHECK(stats["inv_dist_std_per_m"]["p50"].get<double>() == Approx(0.003));
+  CHECK(stats["observation_distance_m"]["p50"].get<double>() > 0.0);
 }
 
 TEST_CASE("nbv_scene info: MPS layout, mesh given on the command line", "[cli]") {
