@@ -284,5 +284,48 @@ TEST_CASE("VIN features: a Y-up world gives the features of the same world Z-up"
   CHECK(ComputeSceneField(turned, FeatureOptions{}).channels != a.field.channels);
 }
 
+TEST_CASE("VIN features: a yawed and shifted copy of the whole snippet gives the same features",
+          "[vin]") {
+  // The augmentation the paper's training could use (a global yaw and translation of snippet,
+  // candidates and field) changes no input of this model: every feature is relative to the
+  // snippet's own gravity-aligned frames. A quarter turn about world up is exact in floating
+  // point; the shift moves points by whole metres.
+  Eigen::Matrix3d yaw;
+  yaw << 0, -1, 0, 1, 0, 0, 0, 0, 1;
+  const Vector3d shift(2, -1, 0);
+  auto move = [&](const geometry::Rigid3d& T) {
+    return geometry::Rigid3d(yaw * T.RotationMatrix(), yaw * T.translation + shift);
+  };
+  aria::Snippet snippet = StillSnippet();
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<float> unit(0.0f, 1.0f);
+  for (int i = 0; i < 500; ++i) {
+    snippet.points_world.emplace_back(
+        3 * unit(rng) - 1.5f, 0.5f + 3 * unit(rng), 2 * unit(rng) - 1);
+    snippet.num_observations.push_back(1 + i % 9);
+    snippet.inv_dist_std.push_back(0.001f * (i % 11));
+    snippet.dist_std.push_back(0.01f);
+  }
+  aria::Snippet moved = snippet;
+  for (geometry::Rigid3d& T : moved.T_world_rig) T = move(T);
+  for (Vector3f& p : moved.points_world) p = (yaw * p.cast<double>() + shift).cast<float>();
+  std::vector<geometry::Rigid3d> cams = NineCandidates(), moved_cams;
+  for (const geometry::Rigid3d& T : cams) moved_cams.push_back(move(T));
+  const geometry::CameraModel camera = geometry::CameraModel::Pinhole(50, 50, 59.5, 59.5, 120, 120);
+  const SnippetFeatures a = ComputeSnippetFeatures(snippet, cams, camera, FeatureOptions{});
+  const SnippetFeatures b = ComputeSnippetFeatures(moved, moved_cams, camera, FeatureOptions{});
+  CHECK((b.field.T_world_voxel.translation - a.field.T_world_voxel.translation - shift).norm() <
+        1e-12);  // the grid moved with the snippet
+  CHECK(a.field.channels == b.field.channels);
+  REQUIRE(a.semidense_stats.size() == b.semidense_stats.size());
+  for (size_t c = 0; c < a.semidense_stats.size(); ++c) {
+    for (int k = 0; k < 5; ++k) {
+      CHECK(a.semidense_stats[c][k] == Approx(b.semidense_stats[c][k]).margin(1e-5));
+      CHECK(a.voxel_stats[c][k] == Approx(b.voxel_stats[c][k]).margin(1e-5));
+    }
+  }
+  CHECK(a.semidense_grids.size() == b.semidense_grids.size());
+}
+
 }  // namespace
 }  // namespace nbv::vin
