@@ -4,6 +4,7 @@
 #include <chrono>
 #include <filesystem>
 #include <iostream>
+#include <nlohmann/json.hpp>
 
 #include "scene_gen/scene_generator.h"
 #include "scene_gen/setting_ranges.h"
@@ -81,13 +82,12 @@ int main(int argc, char** argv) {
     }
     options = base;
     if (draw_rooms) options.layout.floor_plan.num_rooms = DrawnRoomCount(scene_seed);
-    std::string drawn;
+    nlohmann::json drawn = nlohmann::json::object();
     try {
       for (const std::string& assignment : ranges.Draw(scene_seed)) {
         parameters.Set(assignment);
         const size_t equals = assignment.find('=');
-        drawn += std::string(drawn.empty() ? "" : ", ") + "\"" + assignment.substr(0, equals) +
-                 "\": \"" + assignment.substr(equals + 1) + "\"";
+        drawn[assignment.substr(0, equals)] = assignment.substr(equals + 1);
       }
       const GeneratedScene scene = GenerateScene(options, scene_seed, directory);
       const double elapsed =
@@ -100,7 +100,7 @@ int main(int argc, char** argv) {
                 << scene.directory << "\", \"faces\": " << scene.mesh_faces
                 << ", \"objects\": " << scene.objects << ", \"frames\": " << scene.frames
                 << ", \"points\": " << scene.points << ", \"observations\": " << scene.observations
-                << ", \"drawn_settings\": {" << drawn << "}}" << std::endl;
+                << ", \"drawn_settings\": " << drawn.dump() << "}" << std::endl;
     } catch (const std::exception& error) {
       std::cerr << "nbv_sim: error: seed " << scene_seed << ": " << error.what() << "\n";
       ++failures;

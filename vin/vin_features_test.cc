@@ -246,16 +246,11 @@ TEST_CASE("VIN features: identical for 1 and 2 threads", "[vin]") {
         0.0f);  // some points are visible, so the comparison is not vacuous
 }
 
-TEST_CASE("VIN features: a Y-up world gives the features of the same world Z-up", "[vin]") {
-  Eigen::Matrix3d z_to_y;  // z -> y, y -> -z: exact in floating point
-  z_to_y << 1, 0, 0, 0, 0, 1, 0, -1, 0;
-  auto turn = [&](const geometry::Rigid3d& T) {
-    return geometry::Rigid3d(z_to_y * T.RotationMatrix(), z_to_y * T.translation);
-  };
-  // Points off the voxel grid (DenseSnippet's lie on voxel faces, where the last bit of the
-  // levelled frame decides the voxel).
+// StillSnippet with 500 random points ahead of it, off the voxel grid (DenseSnippet's lie on voxel
+// faces, where the last bit of a levelled frame decides the voxel).
+aria::Snippet RandomPointSnippet(uint32_t seed) {
   aria::Snippet snippet = StillSnippet();
-  std::mt19937 rng(7);
+  std::mt19937 rng(seed);
   std::uniform_real_distribution<float> unit(0.0f, 1.0f);
   for (int i = 0; i < 500; ++i) {
     snippet.points_world.emplace_back(
@@ -264,6 +259,16 @@ TEST_CASE("VIN features: a Y-up world gives the features of the same world Z-up"
     snippet.inv_dist_std.push_back(0.001f * (i % 11));
     snippet.dist_std.push_back(0.01f);
   }
+  return snippet;
+}
+
+TEST_CASE("VIN features: a Y-up world gives the features of the same world Z-up", "[vin]") {
+  Eigen::Matrix3d z_to_y;  // z -> y, y -> -z: exact in floating point
+  z_to_y << 1, 0, 0, 0, 0, 1, 0, -1, 0;
+  auto turn = [&](const geometry::Rigid3d& T) {
+    return geometry::Rigid3d(z_to_y * T.RotationMatrix(), z_to_y * T.translation);
+  };
+  const aria::Snippet snippet = RandomPointSnippet(7);
   aria::Snippet turned = snippet;
   turned.gravity_world = Vector3d(0, -9.81, 0);
   for (geometry::Rigid3d& T : turned.T_world_rig) T = turn(T);
@@ -296,16 +301,7 @@ TEST_CASE("VIN features: a yawed and shifted copy of the whole snippet gives the
   auto move = [&](const geometry::Rigid3d& T) {
     return geometry::Rigid3d(yaw * T.RotationMatrix(), yaw * T.translation + shift);
   };
-  aria::Snippet snippet = StillSnippet();
-  std::mt19937 rng(11);
-  std::uniform_real_distribution<float> unit(0.0f, 1.0f);
-  for (int i = 0; i < 500; ++i) {
-    snippet.points_world.emplace_back(
-        3 * unit(rng) - 1.5f, 0.5f + 3 * unit(rng), 2 * unit(rng) - 1);
-    snippet.num_observations.push_back(1 + i % 9);
-    snippet.inv_dist_std.push_back(0.001f * (i % 11));
-    snippet.dist_std.push_back(0.01f);
-  }
+  const aria::Snippet snippet = RandomPointSnippet(11);
   aria::Snippet moved = snippet;
   for (geometry::Rigid3d& T : moved.T_world_rig) T = move(T);
   for (Vector3f& p : moved.points_world) p = (yaw * p.cast<double>() + shift).cast<float>();

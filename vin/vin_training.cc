@@ -280,13 +280,13 @@ class ExampleStream {
   void ForEach(const std::vector<size_t>& positions,
                const std::function<void(size_t, const VinExample&)>& use) const {
     if (positions.empty()) return;
-    std::future<VinExample> next =
-        std::async(std::launch::deferred, [this, p = positions[0]] { return Load(p); });
+    VinExample current = Load(positions[0]);
     for (size_t i = 0; i < positions.size(); ++i) {
-      const VinExample current = next.get();
+      std::future<VinExample> next;
       if (i + 1 < positions.size())
         next = std::async(std::launch::async, [this, p = positions[i + 1]] { return Load(p); });
       use(i, current);
+      if (next.valid()) current = next.get();
     }
   }
 
