@@ -136,22 +136,54 @@ SceneField ComputeSceneField(const aria::Snippet& snippet, const FeatureOptions&
     origins.push_back(T_voxel_world * pose.translation);
     forwards.push_back(T_voxel_world.rotation * pose.RotationMatrix().col(2));
   }
-  ParallelFor(
-      static_cast<size_t>(n), options.num_threads, [&](size_t z) {  // each voxel in one slice
-        for (int y = 0; y < n; ++y) {
-          for (int x = 0; x < n; ++x) {
-            const Eigen::Vector3d centre = field.VoxelCentre(x, y, static_cast<int>(z));
-            int count = 0;
-            for (size_t f = 0; f < origins.size(); ++f) {
-              // length <= range and ray . forward >= cos(angle) length, without the square root.
-              const Eigen::Vector3d ray = centre - origins[f];
-              const double squared = ray.squaredNorm(), along = ray.dot(forwards[f]);
-              if (squared <= range2 && along >= 0 && along * along >= min_cos2 * squared) ++count;
+  // Voxels go in blocks of kBlock^3: a block whose bounding sphere lies inside (or outside) a
+  // frame's cone and range by a margin far above rounding gets that frame's count (or not) without
+  // per-voxel tests, which then run only near the cone's surface: the same counts, 3-4x fewer
+  // tests.
+  constexpr int kBlock = 4;
+  constexpr double kMargin = 1e-6;  // rad and m; the per-voxel test rounds at ~1e-15
+  const int blocks = (n + kBlock - 1) / kBlock;
+  const double half_angle = options.view_half_angle_deg * M_PI / 180.0;
+  auto sees = [&](const Eigen::Vector3d& centre, size_t f) {
+    // length <= range and ray . forward >= cos(angle) length, without the square root.
+    const Eigen::Vector3d ray = centre - origins[f];
+    const double squared = ray.squaredNorm(), along = ray.dot(forwards[f]);
+    return squared <= range2 && along >= 0 && along * along >= min_cos2 * squared;
+  };
+  ParallelFor(static_cast<size_t>(blocks), options.num_threads, [&](size_t block_z) {
+    for (int block_y = 0; block_y < blocks; ++block_y) {
+      for (int block_x = 0; block_x < blocks; ++block_x) {
+        const Eigen::Vector3i first(block_x * kBlock, block_y * kBlock, block_z * kBlock);
+        const Eigen::Vector3i last = (first.array() + kBlock - 1).min(n - 1).matrix();
+        const Eigen::Vector3d low = field.VoxelCentre(first.x(), first.y(), first.z()),
+                              high = field.VoxelCentre(last.x(), last.y(), last.z());
+        const Eigen::Vector3d block_centre = 0.5 * (low + high);
+        const double radius = 0.5 * (high - low).norm();
+        for (size_t f = 0; f < origins.size(); ++f) {
+          const Eigen::Vector3d to_block = block_centre - origins[f];
+          const double distance = to_block.norm();
+          bool all = false, none = false;
+          if (distance > radius + kMargin) {
+            const double angle =
+                std::acos(std::clamp(to_block.dot(forwards[f]) / distance, -1.0, 1.0));
+            const double angular_radius = std::asin(std::min(1.0, radius / distance));
+            none = distance - radius > options.carve_range_m + kMargin ||
+                   angle - angular_radius > half_angle + kMargin;
+            all = angle + angular_radius < half_angle - kMargin &&
+                  distance + radius < options.carve_range_m - kMargin;
+          }
+          if (none) continue;
+          for (int z = first.z(); z <= last.z(); ++z) {
+            for (int y = first.y(); y <= last.y(); ++y) {
+              for (int x = first.x(); x <= last.x(); ++x) {
+                if (all || sees(field.VoxelCentre(x, y, z), f)) ++counts[index(x, y, z)];
+              }
             }
-            counts[index(x, y, static_cast<int>(z))] = count;
           }
         }
-      });
+      }
+    }
+  });
   // Free space: march from the frames' positions towards the points they face, marking the voxels
   // passed before the point's own voxel. Each carving frame marks its own grid (in parallel); their
   // union is the same for any thread count.
@@ -171,7 +203,27 @@ SceneField ComputeSceneField(const aria::Snippet& snippet, const FeatureOptions&
       int px, py, pz;
       const bool point_inside = field.VoxelOf(p, &px, &py, &pz);
       const int steps = static_cast<int>(length / step);
-      for (int k = 0; k < steps; ++k) {
+      // Only the steps within one step of the cube can land in it: clip the march to the cube
+      // grown by a step (slabs), far beyond rounding, and test those steps as before.
+      double t_in = 0, t_out = length;
+      const Eigen::Vector3d direction = ray / length;
+      for (int axis = 0; axis < 3; ++axis) {
+        const double low = (axis == 1 ? 0.0 : -options.half_extent_m) - step,
+                     high =
+                         (axis == 1 ? 2.0 * options.half_extent_m : options.half_extent_m) + step;
+        if (std::abs(direction[axis]) < 1e-12) {
+          if (origin[axis] < low || origin[axis] > high) t_in = t_out + 1;
+          continue;
+        }
+        const double a = (low - origin[axis]) / direction[axis],
+                     b = (high - origin[axis]) / direction[axis];
+        t_in = std::max(t_in, std::min(a, b));
+        t_out = std::min(t_out, std::max(a, b));
+      }
+      if (t_in > t_out) continue;
+      const int first_step = std::max(0, static_cast<int>(std::floor(t_in / step)));
+      const int last_step = std::min(steps - 1, static_cast<int>(std::ceil(t_out / step)));
+      for (int k = first_step; k <= last_step; ++k) {
         int x, y, z;
         if (!field.VoxelOf(origin + ray * (k * step / length), &x, &y, &z)) continue;
         if (point_inside && x == px && y == py && z == pz) break;
@@ -237,7 +289,10 @@ ProjectionStats ProjectPoints(const std::vector<Eigen::Vector3f>& points,
                               const geometry::Rigid3d& T_world_cam,
                               int grid_size,
                               std::vector<float>* grid) {
+  // A matrix rotates thousands of points faster than the quaternion (rounding differs by ulps).
   const geometry::Rigid3d T_cam_world = T_world_cam.Inverse();
+  const Eigen::Matrix3d R_cam_world = T_cam_world.RotationMatrix();
+  const Eigen::Vector3d t_cam_world = T_cam_world.translation;
   const int bins = grid_size * grid_size;
   std::vector<int> count(bins, 0);
   std::vector<double> sum(bins, 0.0), sum2(bins, 0.0);
@@ -246,7 +301,7 @@ ProjectionStats ProjectPoints(const std::vector<Eigen::Vector3f>& points,
     if (!points[i].allFinite()) continue;
     const double w = weights.empty() ? 1.0 : weights[i];
     weight_finite += w;
-    const Eigen::Vector3d p = T_cam_world * points[i].cast<double>();
+    const Eigen::Vector3d p = R_cam_world * points[i].cast<double>() + t_cam_world;
     if (!(p.z() > 0)) continue;
     if (camera.type() == geometry::CameraModelType::kFisheye624 &&
         std::atan2(std::hypot(p.x(), p.y()), p.z()) > camera.max_solid_angle_rad()) {

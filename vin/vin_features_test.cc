@@ -262,6 +262,88 @@ aria::Snippet RandomPointSnippet(uint32_t seed) {
   return snippet;
 }
 
+// A walk that turns and leaves the cube, with points inside it and far outside: the field's
+// shortcuts (view counts decided per block of voxels, carving clipped to the cube) must give what
+// testing every voxel and every step gives.
+TEST_CASE("VIN features: view counts and carving equal the voxel-by-voxel reference", "[vin]") {
+  aria::Snippet snippet = RandomPointSnippet(7);
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  for (int i = 0; i < 300; ++i)  // beyond the cube on every side
+    snippet.points_world.emplace_back(12 * unit(rng) - 6, 10 * unit(rng) - 3, 8 * unit(rng) - 4);
+  snippet.num_observations.resize(snippet.points_world.size(), 2);
+  snippet.inv_dist_std.resize(snippet.points_world.size(), 0.001f);
+  snippet.dist_std.resize(snippet.points_world.size(), 0.01f);
+  for (size_t f = 0; f < snippet.T_world_rig.size(); ++f) {
+    const double yaw = 0.4 * static_cast<double>(f), pitch = 0.3 * std::sin(f);
+    const Eigen::Matrix3d turn =
+        (Eigen::AngleAxisd(yaw, Vector3d::UnitZ()) * Eigen::AngleAxisd(pitch, Vector3d::UnitX()))
+            .toRotationMatrix();
+    snippet.T_world_rig[f] = geometry::Rigid3d(turn * Device().RotationMatrix(),
+                                               Vector3d(0.3 * f - 4.0, 0.2 * f - 1.0, 0.05 * f));
+  }
+  FeatureOptions options;
+  options.carve_frame_stride = 3;
+  const SceneField field = ComputeSceneField(snippet, options);
+
+  const int n = field.size;
+  const geometry::Rigid3d T_voxel_world = field.T_world_voxel.Inverse();
+  const double min_cos = std::cos(options.view_half_angle_deg * M_PI / 180.0);
+  std::vector<int> counts(static_cast<size_t>(n) * n * n, 0);
+  std::vector<uint8_t> carved(counts.size(), 0);
+  auto index = [n](int x, int y, int z) { return (static_cast<size_t>(z) * n + y) * n + x; };
+  for (size_t f = 0; f < snippet.T_world_rig.size(); ++f) {
+    const Vector3d origin = T_voxel_world * snippet.T_world_rig[f].translation;
+    const Vector3d forward =
+        T_voxel_world.rotation * snippet.T_world_rig[f].RotationMatrix().col(2);
+    for (int z = 0; z < n; ++z) {
+      for (int y = 0; y < n; ++y) {
+        for (int x = 0; x < n; ++x) {
+          const Vector3d ray = field.VoxelCentre(x, y, z) - origin;
+          const double squared = ray.squaredNorm(), along = ray.dot(forward);
+          if (squared <= options.carve_range_m * options.carve_range_m && along >= 0 &&
+              along * along >= min_cos * min_cos * squared)
+            ++counts[index(x, y, z)];
+        }
+      }
+    }
+    if (f % options.carve_frame_stride != 0) continue;
+    const double step = 0.5 * 2.0 * options.half_extent_m / n;
+    for (const Vector3f& point : snippet.points_world) {
+      const Vector3d p = T_voxel_world * point.cast<double>(), ray = p - origin;
+      const double length = ray.norm();
+      if (length > options.carve_range_m || length < 1e-6 || ray.dot(forward) <= 0) continue;
+      int px, py, pz, x, y, z;
+      const bool point_inside = field.VoxelOf(p, &px, &py, &pz);
+      for (int k = 0; k < static_cast<int>(length / step); ++k) {
+        if (!field.VoxelOf(origin + ray * (k * step / length), &x, &y, &z)) continue;
+        if (point_inside && x == px && y == py && z == pz) break;
+        carved[index(x, y, z)] = 1;
+      }
+    }
+  }
+  const int max_count = *std::max_element(counts.begin(), counts.end());
+  size_t seen = 0, free = 0, counts_differ = 0, free_differ = 0;
+  for (int z = 0; z < n; ++z) {
+    for (int y = 0; y < n; ++y) {
+      for (int x = 0; x < n; ++x) {
+        const size_t i = index(x, y, z);
+        const float counts_norm = static_cast<float>(std::log1p(counts[i]) / std::log1p(max_count));
+        counts_differ += field.at(kCountsNorm, x, y, z) != counts_norm;
+        const bool is_free = carved[i] && field.at(kOccupiedByPoints, x, y, z) == 0;
+        free_differ += field.at(kFree, x, y, z) != (is_free ? 1.0f : 0.0f);
+        seen += counts[i] > 0 && counts[i] < max_count;
+        free += is_free;
+      }
+    }
+  }
+  CHECK(counts_differ == 0);
+  CHECK(free_differ == 0);
+  // Not vacuous: partly seen voxels (cone boundaries inside the cube) and carved ones exist.
+  CHECK(seen > counts.size() / 10);
+  CHECK(free > 1000);
+}
+
 TEST_CASE("VIN features: a Y-up world gives the features of the same world Z-up", "[vin]") {
   Eigen::Matrix3d z_to_y;  // z -> y, y -> -z: exact in floating point
   z_to_y << 1, 0, 0, 0, 0, 1, 0, -1, 0;
