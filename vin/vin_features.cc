@@ -2,9 +2,13 @@
 #include "vin/vin_features.h"
 
 #include <algorithm>
+#include <array>
+#include <climits>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
+#include <map>
 #include <nlohmann/json.hpp>
 
 #include "geometry/rig_frames.h"
@@ -15,6 +19,80 @@
 #include "util/parallel.h"
 
 namespace nbv::vin {
+namespace {
+
+// Half angle of a cone around the optical axis that holds every ray ProjectPoints can accept: a
+// pinhole's widest is at a corner of its [0, W] x [0, H] image; a fisheye accepts nothing beyond
+// its solid angle.
+double ViewConeHalfAngle(const geometry::CameraModel& camera) {
+  if (camera.type() == geometry::CameraModelType::kFisheye624) return camera.max_solid_angle_rad();
+  double widest = 0;
+  for (const double u : {0.0, static_cast<double>(camera.width())}) {
+    for (const double v : {0.0, static_cast<double>(camera.height())}) {
+      const Eigen::Vector3d ray = camera.Unproject(Eigen::Vector2d(u, v));
+      widest = std::max(widest, std::atan2(ray.head<2>().norm(), ray.z()));
+    }
+  }
+  return widest;
+}
+
+// Points grouped by cubic cell, each group with a bounding sphere: one cone test per group tells a
+// candidate which points cannot project into its image (ProjectPoints' may_be_valid).
+class PointCells {
+ public:
+  PointCells(const std::vector<Eigen::Vector3f>& points, double cell_m) {
+    std::map<std::array<int64_t, 3>, uint32_t> cell_ids;  // ordered: ids do not depend on hashing
+    std::vector<Eigen::AlignedBox3d> boxes;
+    cell_of_point_.reserve(points.size());
+    for (const Eigen::Vector3f& point : points) {
+      const Eigen::Vector3d p = point.cast<double>();
+      // Non-finite points get a cell of their own; ProjectPoints skips them before the flag.
+      const std::array<int64_t, 3> key =
+          p.allFinite() ? std::array<int64_t, 3>{static_cast<int64_t>(std::floor(p.x() / cell_m)),
+                                                 static_cast<int64_t>(std::floor(p.y() / cell_m)),
+                                                 static_cast<int64_t>(std::floor(p.z() / cell_m))}
+                        : std::array<int64_t, 3>{INT64_MAX, INT64_MAX, INT64_MAX};
+      const auto [it, added] = cell_ids.emplace(key, static_cast<uint32_t>(boxes.size()));
+      if (added) boxes.emplace_back();
+      if (p.allFinite()) boxes[it->second].extend(p);
+      cell_of_point_.push_back(it->second);
+    }
+    for (const Eigen::AlignedBox3d& box : boxes) {
+      centres_.push_back(box.isEmpty() ? Eigen::Vector3d(Eigen::Vector3d::Zero())
+                                       : Eigen::Vector3d(box.center()));
+      radii_.push_back(box.isEmpty() ? 0.0 : 0.5 * box.diagonal().norm());
+    }
+  }
+
+  // 0 for the points of every cell whose sphere lies outside the cone (apex, unit axis, half
+  // angle) by more than a margin far above rounding; 1 for the others.
+  std::vector<uint8_t> MayBeInCone(const Eigen::Vector3d& apex,
+                                   const Eigen::Vector3d& axis,
+                                   double half_angle) const {
+    constexpr double kMargin = 1e-6;  // rad and m
+    std::vector<uint8_t> cell_inside(centres_.size(), 1);
+    if (half_angle < M_PI / 2 - kMargin) {
+      for (size_t c = 0; c < centres_.size(); ++c) {
+        const Eigen::Vector3d to_cell = centres_[c] - apex;
+        const double distance = to_cell.norm();
+        if (distance <= radii_[c] + kMargin) continue;
+        const double angle = std::acos(std::clamp(to_cell.dot(axis) / distance, -1.0, 1.0));
+        cell_inside[c] =
+            angle - std::asin(std::min(1.0, radii_[c] / distance)) <= half_angle + kMargin;
+      }
+    }
+    std::vector<uint8_t> flags(cell_of_point_.size());
+    for (size_t i = 0; i < flags.size(); ++i) flags[i] = cell_inside[cell_of_point_[i]];
+    return flags;
+  }
+
+ private:
+  std::vector<uint32_t> cell_of_point_;
+  std::vector<Eigen::Vector3d> centres_;
+  std::vector<double> radii_;
+};
+
+}  // namespace
 
 bool FeatureOptions::Check(std::string* error) const {
   OptionsCheck check("FeatureOptions", error);
@@ -288,7 +366,8 @@ ProjectionStats ProjectPoints(const std::vector<Eigen::Vector3f>& points,
                               const geometry::CameraModel& camera,
                               const geometry::Rigid3d& T_world_cam,
                               int grid_size,
-                              std::vector<float>* grid) {
+                              std::vector<float>* grid,
+                              const std::vector<uint8_t>* may_be_valid) {
   // A matrix rotates thousands of points faster than the quaternion (rounding differs by ulps).
   const geometry::Rigid3d T_cam_world = T_world_cam.Inverse();
   const Eigen::Matrix3d R_cam_world = T_cam_world.RotationMatrix();
@@ -301,6 +380,7 @@ ProjectionStats ProjectPoints(const std::vector<Eigen::Vector3f>& points,
     if (!points[i].allFinite()) continue;
     const double w = weights.empty() ? 1.0 : weights[i];
     weight_finite += w;
+    if (may_be_valid != nullptr && !(*may_be_valid)[i]) continue;
     const Eigen::Vector3d p = R_cam_world * points[i].cast<double>() + t_cam_world;
     if (!(p.z() > 0)) continue;
     if (camera.type() == geometry::CameraModelType::kFisheye624 &&
@@ -442,11 +522,17 @@ SnippetFeatures ComputeSnippetFeatures(const aria::Snippet& snippet,
   features.semidense_grids.resize(count * grid_values);
   features.voxel_valid.resize(count);
   features.voxel_stats.resize(count);
+  // Most points lie outside a candidate's view: cells of them are dismissed by one cone test.
+  const PointCells cells(points, 0.25);
+  const double view_cone = ViewConeHalfAngle(camera);
   ParallelFor(count, options.num_threads, [&](size_t c) {
     const geometry::Rigid3d& T_world_cam = T_world_cams[c];
     std::vector<float> grid;
+    const std::vector<uint8_t> may_be_valid =
+        cells.MayBeInCone(T_world_cam.translation, T_world_cam.RotationMatrix().col(2), view_cone);
     features.semidense_stats[c] =
-        ProjectPoints(points, weights, camera, T_world_cam, options.semidense_grid, &grid)
+        ProjectPoints(
+            points, weights, camera, T_world_cam, options.semidense_grid, &grid, &may_be_valid)
             .ToArray();
     std::copy(grid.begin(),
               grid.end(),

@@ -97,13 +97,16 @@ struct ProjectionStats {
 // Projects points (world) into a candidate (T_world_cam, RDF) with the camera model; a point is
 // valid when finite, in front (z > 0) and inside [0, W) x [0, H) (eq. 38). `weights` may be empty
 // (uniform). `grid` (optional) receives the 3 x G x G occupancy / depth mean / depth std grid of
-// the valid points (unweighted, as the original's grid CNN input).
+// the valid points (unweighted, as the original's grid CNN input). `may_be_valid` (optional, one
+// flag per point) lets a caller that knows points cannot be valid skip their projection (they
+// still count in the visibility's denominator): the result is the same as without it.
 ProjectionStats ProjectPoints(const std::vector<Eigen::Vector3f>& points,
                               const std::vector<float>& weights,
                               const geometry::CameraModel& camera,
                               const geometry::Rigid3d& T_world_cam,
                               int grid_size,
-                              std::vector<float>* grid);
+                              std::vector<float>* grid,
+                              const std::vector<uint8_t>* may_be_valid = nullptr);
 
 // Reliability weight of a semi-dense point: normalised observation count times (1 - normalised
 // inverse-distance uncertainty), both clamped to [0, 1]. (The original multiplies by the normalised

@@ -344,6 +344,51 @@ TEST_CASE("VIN features: view counts and carving equal the voxel-by-voxel refere
   CHECK(free > 1000);
 }
 
+// Candidates look every way from inside a cloud of points: the cells of points dismissed by the
+// cone test must not change any statistic or grid (each compared with a plain projection).
+TEST_CASE("VIN features: skipping points outside the view changes no projection", "[vin]") {
+  aria::Snippet snippet = StillSnippet();
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  for (int i = 0; i < 3000; ++i) {
+    snippet.points_world.emplace_back(8 * unit(rng) - 4, 8 * unit(rng) - 4, 3 * unit(rng) - 1);
+    snippet.num_observations.push_back(1 + i % 7);
+    snippet.inv_dist_std.push_back(0.0005f * (i % 13));
+    snippet.dist_std.push_back(0.01f);
+  }
+  std::vector<geometry::Rigid3d> cams;
+  for (int c = 0; c < 24; ++c) {
+    const Eigen::Matrix3d R = (Eigen::AngleAxisd(0.7 * c, Vector3d::UnitZ()) *
+                               Eigen::AngleAxisd(0.4 * std::sin(c), Vector3d::UnitX()))
+                                  .toRotationMatrix();
+    cams.emplace_back(R * Device().RotationMatrix(), Vector3d(0.1 * (c % 5), -0.2, 0.3));
+  }
+  const FeatureOptions options;
+  for (const geometry::CameraModel& camera :
+       {geometry::CameraModel::Pinhole(50, 50, 59.5, 59.5, 120, 120),
+        geometry::CameraModel::Pinhole(150, 150, 59.5, 59.5, 120, 120)}) {
+    const SnippetFeatures features = ComputeSnippetFeatures(snippet, cams, camera, options);
+    std::vector<float> weights;
+    for (size_t i = 0; i < snippet.num_points(); ++i)
+      weights.push_back(
+          ReliabilityWeight(snippet.num_observations[i], snippet.inv_dist_std[i], options));
+    const size_t grid_values = 3 * options.semidense_grid * options.semidense_grid;
+    int seen_by_some = 0;
+    for (size_t c = 0; c < cams.size(); ++c) {
+      std::vector<float> grid;
+      const ProjectionStats plain = ProjectPoints(
+          snippet.points_world, weights, camera, cams[c], options.semidense_grid, &grid);
+      CHECK(features.semidense_stats[c] == plain.ToArray());
+      CHECK(std::equal(
+          grid.begin(),
+          grid.end(),
+          features.semidense_grids.begin() + static_cast<std::ptrdiff_t>(c * grid_values)));
+      seen_by_some += plain.visibility > 0.01;
+    }
+    CHECK(seen_by_some >= 20);  // not vacuous: most candidates see some points
+  }
+}
+
 TEST_CASE("VIN features: a Y-up world gives the features of the same world Z-up", "[vin]") {
   Eigen::Matrix3d z_to_y;  // z -> y, y -> -z: exact in floating point
   z_to_y << 1, 0, 0, 0, 0, 1, 0, -1, 0;
