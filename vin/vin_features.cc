@@ -214,51 +214,65 @@ SceneField ComputeSceneField(const aria::Snippet& snippet, const FeatureOptions&
     origins.push_back(T_voxel_world * pose.translation);
     forwards.push_back(T_voxel_world.rotation * pose.RotationMatrix().col(2));
   }
-  // Voxels go in blocks of kBlock^3: a block whose bounding sphere lies inside (or outside) a
-  // frame's cone and range by a margin far above rounding gets that frame's count (or not) without
-  // per-voxel tests, which then run only near the cone's surface: the same counts, 3-4x fewer
-  // tests.
-  constexpr int kBlock = 4;
-  constexpr double kMargin = 1e-6;  // rad and m; the per-voxel test rounds at ~1e-15
-  const int blocks = (n + kBlock - 1) / kBlock;
-  const double half_angle = options.view_half_angle_deg * M_PI / 180.0;
+  // Voxels go in blocks, split in eight while a block straddles a frame's view: a block whose
+  // bounding sphere lies inside (or outside) the frame's cone and range by a margin far above
+  // rounding gets that frame's count (or not) at once, so per-voxel tests run only next to the
+  // cone's surface. The same counts as testing every voxel (tested).
   auto sees = [&](const Eigen::Vector3d& centre, size_t f) {
     // length <= range and ray . forward >= cos(angle) length, without the square root.
     const Eigen::Vector3d ray = centre - origins[f];
     const double squared = ray.squaredNorm(), along = ray.dot(forwards[f]);
     return squared <= range2 && along >= 0 && along * along >= min_cos2 * squared;
   };
+  const double sin_half = std::sqrt(std::max(0.0, 1.0 - min_cos2));
+  enum class InView { kNone, kAll, kSome };
+  auto sphere_in_view = [&](const Eigen::Vector3d& centre, double radius, size_t f) {
+    constexpr double kMargin = 1e-6;  // m and cosine; the per-voxel test rounds at ~1e-15
+    const Eigen::Vector3d to_centre = centre - origins[f];
+    const double distance = to_centre.norm();
+    if (distance <= radius + kMargin) return InView::kSome;
+    if (distance - radius > options.carve_range_m + kMargin) return InView::kNone;
+    // The sphere spans the angles [angle - a, angle + a] from the axis, sin a = radius / distance.
+    const double sin_a = radius / distance, cos_a = std::sqrt(1.0 - sin_a * sin_a);
+    const double cos_angle = to_centre.dot(forwards[f]) / distance;
+    if (cos_angle < min_cos * cos_a - sin_half * sin_a - kMargin) return InView::kNone;
+    const bool in_cone =
+        sin_a < sin_half && cos_angle > min_cos * cos_a + sin_half * sin_a + kMargin;
+    return in_cone && distance + radius < options.carve_range_m - kMargin ? InView::kAll
+                                                                          : InView::kSome;
+  };
+  constexpr int kBlock = 8, kFinestBlock = 2;
+  auto count_block = [&](auto&& self, const Eigen::Vector3i& first, int extent, size_t f) -> void {
+    const Eigen::Vector3i last = (first.array() + extent - 1).min(n - 1).matrix();
+    const Eigen::Vector3d low = field.VoxelCentre(first.x(), first.y(), first.z()),
+                          high = field.VoxelCentre(last.x(), last.y(), last.z());
+    const InView in_view = sphere_in_view(0.5 * (low + high), 0.5 * (high - low).norm(), f);
+    if (in_view == InView::kNone) return;
+    if (in_view == InView::kSome && extent > kFinestBlock) {
+      const int half = extent / 2;
+      for (int child = 0; child < 8; ++child) {
+        const Eigen::Vector3i offset(
+            (child & 1) * half, ((child >> 1) & 1) * half, (child >> 2) * half);
+        if (((first + offset).array() < n).all()) self(self, first + offset, half, f);
+      }
+      return;
+    }
+    for (int z = first.z(); z <= last.z(); ++z) {
+      for (int y = first.y(); y <= last.y(); ++y) {
+        for (int x = first.x(); x <= last.x(); ++x) {
+          if (in_view == InView::kAll || sees(field.VoxelCentre(x, y, z), f))
+            ++counts[index(x, y, z)];
+        }
+      }
+    }
+  };
+  const int blocks = (n + kBlock - 1) / kBlock;
   ParallelFor(static_cast<size_t>(blocks), options.num_threads, [&](size_t block_z) {
     for (int block_y = 0; block_y < blocks; ++block_y) {
       for (int block_x = 0; block_x < blocks; ++block_x) {
-        const Eigen::Vector3i first(block_x * kBlock, block_y * kBlock, block_z * kBlock);
-        const Eigen::Vector3i last = (first.array() + kBlock - 1).min(n - 1).matrix();
-        const Eigen::Vector3d low = field.VoxelCentre(first.x(), first.y(), first.z()),
-                              high = field.VoxelCentre(last.x(), last.y(), last.z());
-        const Eigen::Vector3d block_centre = 0.5 * (low + high);
-        const double radius = 0.5 * (high - low).norm();
-        for (size_t f = 0; f < origins.size(); ++f) {
-          const Eigen::Vector3d to_block = block_centre - origins[f];
-          const double distance = to_block.norm();
-          bool all = false, none = false;
-          if (distance > radius + kMargin) {
-            const double angle =
-                std::acos(std::clamp(to_block.dot(forwards[f]) / distance, -1.0, 1.0));
-            const double angular_radius = std::asin(std::min(1.0, radius / distance));
-            none = distance - radius > options.carve_range_m + kMargin ||
-                   angle - angular_radius > half_angle + kMargin;
-            all = angle + angular_radius < half_angle - kMargin &&
-                  distance + radius < options.carve_range_m - kMargin;
-          }
-          if (none) continue;
-          for (int z = first.z(); z <= last.z(); ++z) {
-            for (int y = first.y(); y <= last.y(); ++y) {
-              for (int x = first.x(); x <= last.x(); ++x) {
-                if (all || sees(field.VoxelCentre(x, y, z), f)) ++counts[index(x, y, z)];
-              }
-            }
-          }
-        }
+        const Eigen::Vector3i first(
+            block_x * kBlock, block_y * kBlock, static_cast<int>(block_z) * kBlock);
+        for (size_t f = 0; f < origins.size(); ++f) count_block(count_block, first, kBlock, f);
       }
     }
   });
