@@ -4,13 +4,16 @@
 // scenes (as a long-running vin_scorer sees them).
 //
 //   build/bin/nbv_bench_vin [--model RUN] [--scene DIR ...] [--snippets N] [--threads T]
+//                           [--repeats R]
 //
 // Without --scene it generates three kinds of scene into a temporary directory, because a slow
 // path that only some scenes trigger is the one users hit: the default synthetic scene (seed 3),
 // the four-room scene with a short walk (seed 4, 4 rooms, 20 s) that once made the network 7x
 // slower, and a scene with four times the semi-dense point density (seed 3), nearer real MPS
 // density. A --scene that does not exist is generated there (default options, seed 3).
-// Target (issue #7): at most 50 ms per snippet of 60 candidates on 2 cores.
+// Each snippet is scored R times: the first scoring and the fastest are printed, because on a
+// shared machine other processes' time lands in single measurements. Targets: at most 50 ms per
+// snippet of 60 candidates on 2 cores (issue 7), 20 ms on every scene (issue 15).
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
@@ -32,14 +35,22 @@ namespace {
 
 using namespace nbv;
 
+// Sums over a scene's snippets: of the first scoring of each (what a user sees once), and of the
+// fastest of its repeats (the code's own cost, without what other processes on a shared machine
+// take from it).
 struct SceneFigures {
   std::string scene;
   int snippets = 0;
-  double points = 0, candidates = 0, features_ms = 0, network_ms = 0;
+  double points = 0, candidates = 0;
+  double features_ms = 0, network_ms = 0, fastest_features_ms = 0, fastest_network_ms = 0;
 };
 
-// Scores `count` snippets spread over the scene (after one warm-up) and prints each.
-SceneFigures BenchScene(vin::VinScorer* scorer, const std::string& scene_dir, int count) {
+// Scores `count` snippets spread over the scene (after one warm-up), each `repeats` times, and
+// prints each.
+SceneFigures BenchScene(vin::VinScorer* scorer,
+                        const std::string& scene_dir,
+                        int count,
+                        int repeats) {
   const aria::AriaScene scene = aria::LoadAriaScene(scene_dir);
   const aria::Snippetizer snippetizer(scene, aria::SnippetOptions{});
   const geometry::TriangleMesh mesh = geometry::ReadPly(*scene.mesh_path);
@@ -49,13 +60,15 @@ SceneFigures BenchScene(vin::VinScorer* scorer, const std::string& scene_dir, in
   count = std::min(count, snippetizer.num_snippets());
   const int stride = std::max(1, snippetizer.num_snippets() / std::max(count, 1));
   std::printf("scene %s (%s), %d snippets\n", scene.scene_id.c_str(), scene_dir.c_str(), count);
-  std::printf("%8s %8s %8s %12s %12s %10s\n",
+  std::printf("%8s %8s %8s %12s %12s %10s %14s %14s\n",
               "snippet",
               "points",
               "cands",
               "features_ms",
               "network_ms",
-              "total_ms");
+              "total_ms",
+              "fastest_feat",
+              "fastest_net");
   SceneFigures figures;
   figures.scene = scene_dir;
   for (int i = 0; i < count; ++i) {
@@ -69,13 +82,24 @@ SceneFigures BenchScene(vin::VinScorer* scorer, const std::string& scene_dir, in
       scorer->Score(snippet, set.T_world_reference, poses, camera);  // warm-up (allocations)
     const vin::CandidateScores scores =
         scorer->Score(snippet, set.T_world_reference, poses, camera);
-    std::printf("%8d %8zu %8zu %12.1f %12.1f %10.1f\n",
+    double fastest_features = scores.features_ms, fastest_network = scores.network_ms;
+    for (int r = 1; r < repeats; ++r) {
+      const vin::CandidateScores again =
+          scorer->Score(snippet, set.T_world_reference, poses, camera);
+      fastest_features = std::min(fastest_features, again.features_ms);
+      fastest_network = std::min(fastest_network, again.network_ms);
+    }
+    std::printf("%8d %8zu %8zu %12.1f %12.1f %10.1f %14.1f %14.1f\n",
                 snippet.index,
                 snippet.points_world.size(),
                 poses.size(),
                 scores.features_ms,
                 scores.network_ms,
-                scores.features_ms + scores.network_ms);
+                scores.features_ms + scores.network_ms,
+                fastest_features,
+                fastest_network);
+    figures.fastest_features_ms += fastest_features;
+    figures.fastest_network_ms += fastest_network;
     figures.points += static_cast<double>(snippet.points_world.size());
     figures.candidates += static_cast<double>(poses.size());
     figures.features_ms += scores.features_ms;
@@ -105,7 +129,7 @@ int main(int argc, char** argv) {
       "Benchmark of the VIN scorer: per-snippet feature and network times over oracle candidates."};
   std::string model = vin::DefaultModelDir();
   std::vector<std::string> scenes;
-  int snippets = 10, threads = 2;
+  int snippets = 10, threads = 2, repeats = 3;
   app.add_option(
          "--model", model, "Run directory (model.pt, bin_values.pt, bins.json, config.json)")
       ->capture_default_str();
@@ -115,6 +139,9 @@ int main(int argc, char** argv) {
                  "(and kept) if it does not exist");
   app.add_option("--snippets", snippets, "Snippets to score per scene")->capture_default_str();
   app.add_option("--threads", threads, "Torch and feature threads")->capture_default_str();
+  app.add_option("--repeats", repeats, "Scorings per snippet (the fastest is reported too)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
   try {
     vin::ConfigureCpuRuntime(threads);
@@ -131,22 +158,29 @@ int main(int argc, char** argv) {
     vin::VinScorer scorer(model);
     std::printf("model %s, %d threads\n", scorer.model_id().c_str(), threads);
     std::vector<SceneFigures> all;
-    for (const std::string& dir : scenes) all.push_back(BenchScene(&scorer, dir, snippets));
-    std::printf("\n%-40s %8s %8s %12s %12s %10s\n",
+    for (const std::string& dir : scenes)
+      all.push_back(BenchScene(&scorer, dir, snippets, repeats));
+    std::printf("\n%-40s %8s %8s %12s %12s %10s %14s %14s %14s\n",
                 "scene (means per snippet)",
                 "points",
                 "cands",
                 "features_ms",
                 "network_ms",
-                "total_ms");
+                "total_ms",
+                "fastest_feat",
+                "fastest_net",
+                "fastest_total");
     for (const SceneFigures& f : all) {
-      std::printf("%-40s %8.0f %8.1f %12.1f %12.1f %10.1f\n",
+      std::printf("%-40s %8.0f %8.1f %12.1f %12.1f %10.1f %14.1f %14.1f %14.1f\n",
                   f.scene.c_str(),
                   f.points / f.snippets,
                   f.candidates / f.snippets,
                   f.features_ms / f.snippets,
                   f.network_ms / f.snippets,
-                  (f.features_ms + f.network_ms) / f.snippets);
+                  (f.features_ms + f.network_ms) / f.snippets,
+                  f.fastest_features_ms / f.snippets,
+                  f.fastest_network_ms / f.snippets,
+                  (f.fastest_features_ms + f.fastest_network_ms) / f.snippets);
     }
   } catch (const std::exception& error) {
     std::cerr << "nbv_bench_vin: error: " << error.what() << "\n";

@@ -35,7 +35,8 @@ CandidateScores VinScorer::Score(const aria::Snippet& snippet,
   const auto start = Clock::now();
   const SnippetFeatures features = ComputeSnippetFeatures(snippet, T_world_cams, camera, features_);
   const auto features_done = Clock::now();
-  torch::NoGradGuard no_grad;
+  // Inference mode, not only no-grad: no version counters or views tracked (~5 % of the forward).
+  const c10::InferenceMode inference;
   const VinOutputs out = model_->forward(
       MakeInputs(features, shape_.pool_grid, T_world_reference, snippet.T_world_rig, T_world_cams));
   const torch::Tensor score = out.expected_normalized.reshape({-1}).contiguous();
