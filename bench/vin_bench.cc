@@ -19,6 +19,7 @@
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 
@@ -143,6 +144,13 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
+  // Measure the scorer as bringup runs it: libgomp reads GOMP_SPINCOUNT only when it is loaded,
+  // so the bench sets it and starts itself again (docs/vin.md, "Latency").
+  if (std::getenv("GOMP_SPINCOUNT") == nullptr) {
+    setenv("GOMP_SPINCOUNT", "20000", 1);
+    execv("/proc/self/exe", argv);
+    std::cerr << "nbv_bench_vin: could not restart with GOMP_SPINCOUNT set; measuring without\n";
+  }
   try {
     vin::ConfigureCpuRuntime(threads);
     if (scenes.empty()) {

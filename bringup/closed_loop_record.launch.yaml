@@ -5,6 +5,9 @@
 # every state is stored; the launch ends then.
 environment:
   CYCLONEDDS_URI: file://${NBV_ROOT}/bringup/cyclonedds_loopback.xml
+  # LibTorch's OpenMP threads (vin_scorer) spin ~300k rounds after each forward pass by default
+  # and slow the next snippet's features; libgomp reads this only at start (docs/vin.md).
+  GOMP_SPINCOUNT: "20000"
 processes:
   - name: view_executor
     command: [view_executor, --params, "${NBV_ROOT}/bringup/params/pipeline.yaml",

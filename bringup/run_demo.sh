@@ -40,7 +40,8 @@ total=$($py -c "import json,sys; print(sum(json.load(open(f))['snippets'] for f 
 timeout 30 "$bin/nbv_topic" echo nbv/oracle_labels --count 3 > "$out/oracle_labels_echo.txt" 2>/dev/null &
 echo_pid=$!
 # vin_scorer (the committed default model) and a subscriber that puts its pick next to the oracle's.
-"$bin/vin_scorer" --params bringup/params/pipeline.yaml > "$out/vin_scorer.log" 2>&1 &
+# GOMP_SPINCOUNT: see docs/vin.md, "Latency".
+GOMP_SPINCOUNT=20000 "$bin/vin_scorer" --params bringup/params/pipeline.yaml > "$out/vin_scorer.log" 2>&1 &
 scorer_pid=$!
 timeout 300 "$bin/next_view_listener" --set count="$total" --set compare_with_oracle=true \
   > "$out/next_views.txt" 2> "$out/next_view_listener.log" &

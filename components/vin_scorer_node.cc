@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "components/vin_scorer_node.h"
 
+#include <cstdlib>
+
 #include "components/conversions.h"
 #include "oracle/oracle_parameters.h"
 
@@ -24,6 +26,12 @@ VinScorerNode::VinScorerNode(Runtime* runtime,
     waitset_.Attach(reader);
   }
   runtime_->Log("info", "model " + scorer_.model_id());
+  if (std::getenv("GOMP_SPINCOUNT") == nullptr) {
+    runtime_->Log("info",
+                  "GOMP_SPINCOUNT is not set: LibTorch's OpenMP threads spin after every forward "
+                  "pass and slow the next snippet's features by ~3 ms; start with "
+                  "GOMP_SPINCOUNT=20000 (bringup's launch files do)");
+  }
 }
 
 int VinScorerNode::Run() {
