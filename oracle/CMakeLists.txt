@@ -18,7 +18,8 @@ nbv_add_library(oracle_job SOURCES label_dump.cc label_figures.cc label_job.cc l
 
 nbv_add_test(nbv_oracle_test
   SOURCES candidate_generator_test.cc depth_renderer_test.cc mesh_preparation_test.cc
-          oracle_labeler_test.cc oracle_parameters_test.cc rri_binning_test.cc rri_scorer_test.cc
+          oracle_labeler_test.cc oracle_parameters_test.cc point_cloud_tree_test.cc rri_binning_test.cc
+          rri_scorer_test.cc
   DEPS nbv_oracle nbv_synthetic_scene)
 
 nbv_add_executable(nbv_label SOURCES nbv_label_main.cc DEPS nbv_oracle_job nbv_dataset CLI11::CLI11)

@@ -34,7 +34,7 @@ class PointCloudTree {
     int32_t left = -1, right = -1;  // children, or -1 for a leaf
     uint32_t begin = 0, end = 0;    // leaf range in points_
   };
-  int32_t Build(uint32_t begin, uint32_t end);
+  int32_t Build(uint32_t begin, uint32_t end, const std::vector<uint32_t>& codes);
   void Search(int32_t node,
               const Eigen::Vector3d& a,
               const Eigen::Vector3d& b,
@@ -46,8 +46,5 @@ class PointCloudTree {
   std::vector<Node> nodes_;
   Eigen::AlignedBox3d empty_box_;
 };
-
-// Squared distance between two boxes (0 when they overlap).
-double BoxSquaredDistance(const Eigen::AlignedBox3d& a, const Eigen::AlignedBox3d& b);
 
 }  // namespace nbv::oracle
