@@ -1,15 +1,21 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "components/mesh_oracle_node.h"
 
-#include <malloc.h>
-
 #include <cmath>
 
 #include "components/conversions.h"
 #include "components/dds/qos_profiles.h"
+#include "util/allocator.h"
 #include "util/errors.h"
 
 namespace nbv::components {
+namespace {
+
+// Free memory mesh_oracle holds before it hands it back (ReturnFreeMemoryAbove): a labeling frees
+// tens of MB of 0.1-4 MB buffers on several threads' arenas.
+constexpr size_t kMaxFreeHeldBytes = size_t{48} << 20;
+
+}  // namespace
 
 MeshOracleNode::MeshOracleNode(Runtime* runtime,
                                const oracle::LabelerOptions& labeler,
@@ -135,10 +141,7 @@ int MeshOracleNode::Run() {
           [&](const SnippetKey& key, aria::Snippet& snippet, oracle::CandidateSet& candidates) {
             Label(snippet, candidates, *scenes_.at(key.first).labeler);
             labeled_.insert(key);
-            // A labeling frees tens of MB of 0.1-4 MB buffers on several threads' arenas; glibc
-            // keeps them, fragmented, and without this RSS doubled over 1000 snippets
-            // (nbv_bench_memory). Returning free pages costs well under a millisecond.
-            malloc_trim(0);
+            ReturnFreeMemoryAbove(kMaxFreeHeldBytes);
           },
           [&](const SnippetKey& key) { return scenes_.count(key.first) > 0 && pool_.Owns(key); },
           [&] {
@@ -196,6 +199,7 @@ ComponentInfo MeshOracleComponent() {
       }
       // Workers on several hosts are told apart in logs, headers and heartbeats.
       if (!runtime->HasConfiguredName()) runtime->SetName(HostQualifiedName(runtime->name()));
+      KeepFreedBuffers();
       return MeshOracleNode(
                  runtime, labeler_, oracle::LabelerConfigSignature(*parameters_), lease_s_)
           .Run();

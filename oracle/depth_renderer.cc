@@ -99,6 +99,10 @@ std::vector<CandidateRender> RenderCandidates(const geometry::MeshRaycaster& ray
     CandidateRender& out = renders[c];
     out.camera_pixels = static_cast<int>(rays.size());
     out.depth_m.assign(static_cast<size_t>(width) * height, 0.0f);
+    // At most one point per ray: growing the vectors instead cost ~5 % of labeling (copies and
+    // fresh pages of each doubling).
+    out.points_world.reserve(rays.size());
+    out.point_faces.reserve(rays.size());
     for (size_t i = 0; i < rays.size(); ++i) {
       geometry::MeshRaycaster::Hit hit = hits[i];
       if (options.cull_backfaces) {

@@ -1,6 +1,6 @@
 # SPDX-License-Identifier: Apache-2.0
 nbv_add_library(util
-  SOURCES atomic_file.cc csv_reader.cc file_lock.cc index_range.cc line_reader.cc npy.cc parameters.cc sha256.cc statistics.cc
+  SOURCES allocator.cc atomic_file.cc csv_reader.cc file_lock.cc index_range.cc line_reader.cc npy.cc parameters.cc sha256.cc statistics.cc
           pth.cc tar_io.cc
   DEPS ZLIB::ZLIB)
 # yaml-cpp and libarchive are private: only parameters.cc and tar_io.cc include them.

@@ -2,12 +2,12 @@
 #include "vin/vin_model.h"
 
 #include <dlfcn.h>
-#include <malloc.h>
 
 #include <algorithm>
 #include <cmath>
 #include <string>
 
+#include "util/allocator.h"
 #include "util/errors.h"
 #include "util/options_check.h"
 
@@ -26,8 +26,7 @@ torch::Tensor FourierFeatures(const torch::Tensor& x, const torch::Tensor& frequ
 }  // namespace
 
 void ConfigureCpuRuntime(int num_threads) {
-  mallopt(M_MMAP_THRESHOLD, 32 << 20);  // the largest glibc accepts; fixes the threshold
-  mallopt(M_TRIM_THRESHOLD, 512 << 20);
+  KeepFreedBuffers();
   torch::set_num_threads(std::max(1, num_threads));
   // openblas_set_num_threads, looked up so that any libblas.so.3 alternative works (reference BLAS
   // has no threads of its own).

@@ -42,11 +42,11 @@ struct VinModelOptions {
 //  - LibTorch's intra-op threads, with the BLAS underneath single-threaded: LibTorch already
 //    splits work over its threads, and OpenBLAS (docs/dependencies.md) starting its own threads
 //    inside each of them oversubscribes the cores (on 2 cores the network then takes 2.5x longer);
-//  - glibc's allocator keeps freed tensor buffers (up to 32 MiB from the heap, no trimming below
-//    512 MiB) instead of returning them to the kernel after every forward pass. With the default
-//    dynamic thresholds, a process whose heap has grown (a larger scene loaded) unmapped and
-//    re-faulted the buffers on every call: the network took 73 ms instead of 13 ms per snippet on
-//    the four-room bench scene (issue 15).
+//  - glibc's allocator keeps freed tensor buffers (KeepFreedBuffers, util/allocator.h) instead of
+//    returning them to the kernel after every forward pass. With the default dynamic thresholds, a
+//    process whose heap has grown (a larger scene loaded) unmapped and re-faulted the buffers on
+//    every call: the network took 73 ms instead of 13 ms per snippet on the four-room bench scene
+//    (issue 15).
 void ConfigureCpuRuntime(int num_threads);
 
 // Inputs for B snippets with Nq candidates each (parameter-free features from vin_features.h).
