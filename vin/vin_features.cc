@@ -47,10 +47,12 @@ class PointCells {
     for (const Eigen::Vector3f& point : points) {
       const Eigen::Vector3d p = point.cast<double>();
       // Non-finite points get a cell of their own; ProjectPoints skips them before the flag.
+      // Cell indices are clamped so that absurd coordinates stay within int64.
+      auto cell = [cell_m](double x) {
+        return static_cast<int64_t>(std::clamp(std::floor(x / cell_m), -1e15, 1e15));
+      };
       const std::array<int64_t, 3> key =
-          p.allFinite() ? std::array<int64_t, 3>{static_cast<int64_t>(std::floor(p.x() / cell_m)),
-                                                 static_cast<int64_t>(std::floor(p.y() / cell_m)),
-                                                 static_cast<int64_t>(std::floor(p.z() / cell_m))}
+          p.allFinite() ? std::array<int64_t, 3>{cell(p.x()), cell(p.y()), cell(p.z())}
                         : std::array<int64_t, 3>{INT64_MAX, INT64_MAX, INT64_MAX};
       const auto [it, added] = cell_ids.emplace(key, static_cast<uint32_t>(boxes.size()));
       if (added) boxes.emplace_back();
