@@ -7,6 +7,7 @@
 // Without an existing --scene it generates a default synthetic scene with 3x denser SLAM points (so
 // that snippets carry >= 20k semi-dense points, like real ASE snippets), into --scene or a
 // temporary directory.
+#include <embree3/rtcore.h>
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
@@ -14,6 +15,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <limits>
 
 #include "aria/scene.h"
 #include "oracle/mesh_crop.h"
@@ -28,6 +30,98 @@ using Clock = std::chrono::steady_clock;
 
 double Seconds(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+// The render stage's floor: Embree itself (the bench talks to it directly, unlike the product,
+// which keeps it behind geometry::MeshRaycaster) casting the same pixel-centre rays of every
+// candidate in coherent packets of 16 on one thread, with the scene built as the raycaster builds
+// it and nothing done with the hits. Returns milliseconds per snippet of `poses`.
+double RawEmbreeMs(const geometry::TriangleMesh& mesh,
+                   const geometry::CameraModel& camera,
+                   const std::vector<std::vector<geometry::Rigid3d>>& poses_per_snippet) {
+  RTCDevice device = rtcNewDevice("threads=1");
+  RTCScene scene = rtcNewScene(device);
+  rtcSetSceneFlags(scene, RTC_SCENE_FLAG_ROBUST);
+  rtcSetSceneBuildQuality(scene, RTC_BUILD_QUALITY_HIGH);
+  RTCGeometry geometry = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
+  float* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(geometry,
+                                                                RTC_BUFFER_TYPE_VERTEX,
+                                                                0,
+                                                                RTC_FORMAT_FLOAT3,
+                                                                4 * sizeof(float),
+                                                                mesh.num_vertices()));
+  for (size_t i = 0; i < mesh.num_vertices(); ++i) {
+    for (int k = 0; k < 3; ++k) vertices[4 * i + k] = mesh.vertices[i][k];
+    vertices[4 * i + 3] = 0;
+  }
+  uint32_t* indices = static_cast<uint32_t*>(rtcSetNewGeometryBuffer(geometry,
+                                                                     RTC_BUFFER_TYPE_INDEX,
+                                                                     0,
+                                                                     RTC_FORMAT_UINT3,
+                                                                     3 * sizeof(uint32_t),
+                                                                     mesh.num_faces()));
+  for (size_t f = 0; f < mesh.num_faces(); ++f) {
+    for (int k = 0; k < 3; ++k) indices[3 * f + k] = mesh.faces[f][k];
+  }
+  rtcCommitGeometry(geometry);
+  rtcAttachGeometry(scene, geometry);
+  rtcReleaseGeometry(geometry);
+  rtcCommitScene(scene);
+  // The renderer's rays: pixel centres inside the valid area whose ray projects back.
+  std::vector<Eigen::Vector3d> rays;
+  for (int v = 0; v < camera.height(); ++v) {
+    for (int u = 0; u < camera.width(); ++u) {
+      const Eigen::Vector2d uv(u, v);
+      if (!camera.IsPixelValid(uv)) continue;
+      const Eigen::Vector3d ray = camera.Unproject(uv);
+      if (camera.Project(ray)) rays.push_back(ray.normalized());
+    }
+  }
+  double total_ms = 0;
+  size_t hits = 0;
+  for (const std::vector<geometry::Rigid3d>& poses : poses_per_snippet) {
+    std::vector<Eigen::Vector3f> directions;
+    for (const geometry::Rigid3d& pose : poses) {
+      for (const Eigen::Vector3d& ray : rays)
+        directions.push_back((pose.rotation * ray).cast<float>());
+    }
+    const auto start = Clock::now();
+    RTCIntersectContext context;
+    rtcInitIntersectContext(&context);
+    context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+    for (size_t c = 0; c < poses.size(); ++c) {
+      const Eigen::Vector3f origin = poses[c].translation.cast<float>();
+      for (size_t first = 0; first < rays.size(); first += 16) {
+        alignas(64) RTCRayHit16 packet;
+        alignas(64) int valid[16];
+        for (size_t k = 0; k < 16; ++k) {
+          const size_t i = std::min(first + k, rays.size() - 1);
+          const Eigen::Vector3f& d = directions[c * rays.size() + i];
+          valid[k] = first + k < rays.size() ? -1 : 0;
+          packet.ray.org_x[k] = origin.x();
+          packet.ray.org_y[k] = origin.y();
+          packet.ray.org_z[k] = origin.z();
+          packet.ray.dir_x[k] = d.x();
+          packet.ray.dir_y[k] = d.y();
+          packet.ray.dir_z[k] = d.z();
+          packet.ray.tnear[k] = 0;
+          packet.ray.tfar[k] = std::numeric_limits<float>::infinity();
+          packet.ray.mask[k] = 0xFFFFFFFFu;
+          packet.ray.flags[k] = 0;
+          packet.ray.time[k] = 0;
+          packet.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
+        }
+        rtcIntersect16(valid, scene, &context, &packet);
+        for (size_t k = 0; k < 16; ++k)
+          hits += valid[k] && packet.hit.geomID[k] != RTC_INVALID_GEOMETRY_ID;
+      }
+    }
+    total_ms += std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+  }
+  rtcReleaseScene(scene);
+  rtcReleaseDevice(device);
+  std::printf("raw Embree: %zu hits\n", hits);
+  return total_ms / std::max<size_t>(1, poses_per_snippet.size());
 }
 
 }  // namespace
@@ -93,6 +187,8 @@ int main(int argc, char** argv) {
                 "total_ms",
                 "rate/s");
     oracle::SnippetLabels probe;
+    std::vector<std::vector<geometry::Rigid3d>> poses_per_snippet;
+    double render_ms_one_thread = 0;
     for (const int threads : {1, 2}) {
       oracle::OracleOptions options;
       options.num_threads = threads;
@@ -110,7 +206,13 @@ int main(int argc, char** argv) {
         points += labels.num_semidense_points;
         faces += labels.crop_faces;
         candidates += labels.candidates.size();
-        if (threads == 1 && labels.crop_faces > probe.crop_faces) probe = labels;
+        if (threads == 1) {
+          if (labels.crop_faces > probe.crop_faces) probe = labels;
+          poses_per_snippet.emplace_back();
+          for (const oracle::CandidateLabel& candidate : labels.candidates)
+            poses_per_snippet.back().push_back(candidate.T_world_cam);
+          render_ms_one_thread += labels.times.render_ms;
+        }
       }
       const double n = static_cast<double>(selected.size());
       std::printf("%-8d %8.0f %8.0f %8.1f %10.1f %10.1f %10.1f %10.1f %10.1f %8.2f\n",
@@ -125,6 +227,19 @@ int main(int argc, char** argv) {
                   sum.total_ms / n,
                   n / Seconds(start));
     }
+
+    const double raw_ms =
+        RawEmbreeMs(prepared.mesh,
+                    oracle::CandidateCamera(scene.cameras[0], oracle::RenderOptions{}),
+                    poses_per_snippet);
+    render_ms_one_thread /= std::max<size_t>(1, poses_per_snippet.size());
+    std::printf(
+        "render stage on 1 thread %.1f ms per snippet; raw Embree packet traversal of the same "
+        "rays "
+        "%.1f ms: %.2fx\n",
+        render_ms_one_thread,
+        raw_ms,
+        render_ms_one_thread / raw_ms);
 
     // Brute force on the largest snippet: CD before plus one candidate, scaled to all candidates.
     for (const aria::Snippet& s : selected) {

@@ -76,11 +76,6 @@ void FillRay(const Eigen::Vector3f& origin,
 }
 
 // Unit normal by the right-hand rule on the face's winding (Embree's Ng uses the opposite one).
-Eigen::Vector3f FaceNormal(const TriangleMesh& mesh, uint32_t face) {
-  const TriangleMesh::Face& f = mesh.faces[face];
-  const Eigen::Vector3f& a = mesh.vertices[f[0]];
-  return (mesh.vertices[f[1]] - a).cross(mesh.vertices[f[2]] - a).normalized();
-}
 
 }  // namespace
 
@@ -134,6 +129,12 @@ MeshRaycaster::MeshRaycaster(const TriangleMesh& mesh)
 
 MeshRaycaster::~MeshRaycaster() = default;
 
+Eigen::Vector3f MeshRaycaster::FaceNormal(uint32_t face) const {
+  const TriangleMesh::Face& f = mesh_.faces[face];
+  const Eigen::Vector3f& a = mesh_.vertices[f[0]];
+  return (mesh_.vertices[f[1]] - a).cross(mesh_.vertices[f[2]] - a).normalized();
+}
+
 std::optional<MeshRaycaster::Hit> MeshRaycaster::Intersect(const Eigen::Vector3f& origin,
                                                            const Eigen::Vector3f& direction,
                                                            float t_near,
@@ -148,7 +149,6 @@ std::optional<MeshRaycaster::Hit> MeshRaycaster::Intersect(const Eigen::Vector3f
   Hit hit;
   hit.distance = rayhit.ray.tfar;
   hit.face = rayhit.hit.primID;
-  hit.normal = FaceNormal(mesh_, hit.face);
   return hit;
 }
 
@@ -186,12 +186,11 @@ void MeshRaycaster::IntersectFromOrigin(const Eigen::Vector3f& origin,
     for (size_t k = 0; k < n; ++k) {
       Hit& hit = hits[start + k];
       if (packet.hit.geomID[k] == RTC_INVALID_GEOMETRY_ID) {
-        hit = Hit{std::numeric_limits<float>::infinity(), 0, Eigen::Vector3f::Zero()};
+        hit = Hit{std::numeric_limits<float>::infinity(), 0};
         continue;
       }
       hit.distance = packet.ray.tfar[k];
       hit.face = packet.hit.primID[k];
-      hit.normal = FaceNormal(mesh_, hit.face);
     }
   }
 }

@@ -23,8 +23,6 @@ class MeshRaycaster {
   struct Hit {
     float distance = 0.0f;  // along the (unit) ray direction, m
     uint32_t face = 0;
-    Eigen::Vector3f normal =
-        Eigen::Vector3f::Zero();  // unit normal, right-hand rule on the face winding
   };
   struct ClosestPoint {
     Eigen::Vector3d point = Eigen::Vector3d::Zero();
@@ -65,6 +63,9 @@ class MeshRaycaster {
       double max_distance = std::numeric_limits<double>::infinity()) const;
   // Distance from p to the mesh (+inf for an empty mesh).
   double Distance(const Eigen::Vector3d& p) const;
+  // Unit normal of a face, right-hand rule on its winding (asked for only where it matters:
+  // computing it for every hit cost the renderer ~5 %).
+  Eigen::Vector3f FaceNormal(uint32_t face) const;
 
   const TriangleMesh& mesh() const { return mesh_; }
 

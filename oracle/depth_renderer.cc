@@ -107,13 +107,13 @@ std::vector<CandidateRender> RenderCandidates(const geometry::MeshRaycaster& ray
       geometry::MeshRaycaster::Hit hit = hits[i];
       if (options.cull_backfaces) {
         // Embree culls only at compile time: step past back faces along the ray instead.
-        for (int step = 0;
-             step < 16 && std::isfinite(hit.distance) && hit.normal.dot(directions[i]) > 0;
+        for (int step = 0; step < 16 && std::isfinite(hit.distance) &&
+                           raycaster.FaceNormal(hit.face).dot(directions[i]) > 0;
              ++step) {
           const auto next =
               raycaster.Intersect(origin, directions[i], std::nextafter(hit.distance, 1e30f));
           hit = next ? *next
-                     : geometry::MeshRaycaster::Hit{std::numeric_limits<float>::infinity(), 0, {}};
+                     : geometry::MeshRaycaster::Hit{std::numeric_limits<float>::infinity(), 0};
         }
       }
       if (!std::isfinite(hit.distance)) continue;
