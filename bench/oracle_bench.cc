@@ -18,6 +18,7 @@
 #include <limits>
 
 #include "aria/scene.h"
+#include "oracle/depth_renderer.h"
 #include "oracle/mesh_crop.h"
 #include "oracle/mesh_preparation.h"
 #include "oracle/oracle_labeler.h"
@@ -54,29 +55,19 @@ double RawEmbreeMs(const geometry::TriangleMesh& mesh,
     for (int k = 0; k < 3; ++k) vertices[4 * i + k] = mesh.vertices[i][k];
     vertices[4 * i + 3] = 0;
   }
-  uint32_t* indices = static_cast<uint32_t*>(rtcSetNewGeometryBuffer(geometry,
-                                                                     RTC_BUFFER_TYPE_INDEX,
-                                                                     0,
-                                                                     RTC_FORMAT_UINT3,
-                                                                     3 * sizeof(uint32_t),
-                                                                     mesh.num_faces()));
-  for (size_t f = 0; f < mesh.num_faces(); ++f) {
-    for (int k = 0; k < 3; ++k) indices[3 * f + k] = mesh.faces[f][k];
-  }
+  rtcSetSharedGeometryBuffer(geometry,
+                             RTC_BUFFER_TYPE_INDEX,
+                             0,
+                             RTC_FORMAT_UINT3,
+                             mesh.faces.data(),
+                             0,
+                             3 * sizeof(uint32_t),
+                             mesh.num_faces());
   rtcCommitGeometry(geometry);
   rtcAttachGeometry(scene, geometry);
   rtcReleaseGeometry(geometry);
   rtcCommitScene(scene);
-  // The renderer's rays: pixel centres inside the valid area whose ray projects back.
-  std::vector<Eigen::Vector3d> rays;
-  for (int v = 0; v < camera.height(); ++v) {
-    for (int u = 0; u < camera.width(); ++u) {
-      const Eigen::Vector2d uv(u, v);
-      if (!camera.IsPixelValid(uv)) continue;
-      const Eigen::Vector3d ray = camera.Unproject(uv);
-      if (camera.Project(ray)) rays.push_back(ray.normalized());
-    }
-  }
+  const std::vector<Eigen::Vector3d> rays = oracle::RenderedRays(camera).directions;
   double total_ms = 0;
   size_t hits = 0;
   for (const std::vector<geometry::Rigid3d>& poses : poses_per_snippet) {
@@ -234,9 +225,8 @@ int main(int argc, char** argv) {
                     poses_per_snippet);
     render_ms_one_thread /= std::max<size_t>(1, poses_per_snippet.size());
     std::printf(
-        "render stage on 1 thread %.1f ms per snippet; raw Embree packet traversal of the same "
-        "rays "
-        "%.1f ms: %.2fx\n",
+        "render stage on 1 thread %.1f ms per snippet; raw Embree packet traversal of the "
+        "same rays %.1f ms: %.2fx\n",
         render_ms_one_thread,
         raw_ms,
         render_ms_one_thread / raw_ms);

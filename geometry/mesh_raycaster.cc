@@ -75,8 +75,6 @@ void FillRay(const Eigen::Vector3f& origin,
   ray->time = 0.0f;
 }
 
-// Unit normal by the right-hand rule on the face's winding (Embree's Ng uses the opposite one).
-
 }  // namespace
 
 struct MeshRaycaster::Impl {
@@ -129,6 +127,7 @@ MeshRaycaster::MeshRaycaster(const TriangleMesh& mesh)
 
 MeshRaycaster::~MeshRaycaster() = default;
 
+// By the right-hand rule on the face's winding (Embree's Ng uses the opposite one).
 Eigen::Vector3f MeshRaycaster::FaceNormal(uint32_t face) const {
   const TriangleMesh::Face& f = mesh_.faces[face];
   const Eigen::Vector3f& a = mesh_.vertices[f[0]];

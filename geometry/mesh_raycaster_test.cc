@@ -37,8 +37,8 @@ TEST_CASE("MeshRaycaster: ray hits, misses and ranges", "[geometry]") {
   const auto hit = raycaster.Intersect({0.2f, 0.3f, 2.0f}, {0, 0, -1});
   REQUIRE(hit.has_value());
   CHECK(hit->distance == Approx(2.0f));
-  CHECK(raycaster.FaceNormal(hit->face).z() ==
-        Approx(1.0f));  // faces wound counter-clockwise seen from +z
+  // Faces wound counter-clockwise seen from +z.
+  CHECK(raycaster.FaceNormal(hit->face).z() == Approx(1.0f));
   CHECK_FALSE(raycaster.Intersect({2.0f, 0, 2.0f}, {0, 0, -1}).has_value());
   CHECK_FALSE(raycaster.Intersect({0, 0, 2.0f}, {0, 0, -1}, 0.0f, 1.5f).has_value());
   CHECK(raycaster.Occluded({0, 0, 2.0f}, {0, 0, -1}, 0.0f, 2.5f));

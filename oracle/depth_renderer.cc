@@ -59,6 +59,21 @@ double CandidateRender::hit_ratio() const {
   return camera_pixels > 0 ? static_cast<double>(valid_pixels) / camera_pixels : 0.0;
 }
 
+CameraRays RenderedRays(const geometry::CameraModel& camera) {
+  CameraRays rays;
+  for (int v = 0; v < camera.height(); ++v) {
+    for (int u = 0; u < camera.width(); ++u) {
+      const Eigen::Vector2d uv(u, v);
+      if (!camera.IsPixelValid(uv)) continue;
+      const Eigen::Vector3d ray = camera.Unproject(uv);
+      if (!camera.Project(ray)) continue;
+      rays.pixels.push_back(v * camera.width() + u);
+      rays.directions.push_back(ray.normalized());
+    }
+  }
+  return rays;
+}
+
 std::vector<CandidateRender> RenderCandidates(const geometry::MeshRaycaster& raycaster,
                                               const geometry::CameraModel& camera,
                                               const std::vector<geometry::Rigid3d>& T_world_cams,
@@ -67,21 +82,9 @@ std::vector<CandidateRender> RenderCandidates(const geometry::MeshRaycaster& ray
   std::string error;
   if (!options.Check(&error)) throw ConfigError(error);
   const int width = camera.width(), height = camera.height();
-  // Pixel-centre rays of the camera's valid area, unit length, in the camera frame: computed once.
-  std::vector<int> pixel_of_ray;
-  std::vector<Eigen::Vector3d> rays;
-  for (int v = 0; v < height; ++v) {
-    for (int u = 0; u < width; ++u) {
-      // A pixel renders if it is valid and its ray is within the camera's field of view, so that
-      // every backprojected point projects back to its pixel.
-      const Eigen::Vector2d uv(u, v);
-      if (!camera.IsPixelValid(uv)) continue;
-      const Eigen::Vector3d ray = camera.Unproject(uv);
-      if (!camera.Project(ray)) continue;
-      pixel_of_ray.push_back(v * width + u);
-      rays.push_back(ray.normalized());
-    }
-  }
+  const CameraRays camera_rays = RenderedRays(camera);  // computed once for all candidates
+  const std::vector<Eigen::Vector3d>& rays = camera_rays.directions;
+  const std::vector<int>& pixel_of_ray = camera_rays.pixels;
   std::vector<CandidateRender> renders(T_world_cams.size());
   auto render = [&](size_t c) {
     const geometry::Rigid3d& T_world_cam = T_world_cams[c];

@@ -52,6 +52,15 @@ struct CandidateRender {
   double hit_ratio() const;  // valid_pixels / camera_pixels
 };
 
+// The rays a candidate renders: one per pixel centre of the camera's valid area whose ray is
+// within the field of view (so that every backprojected point projects back to its pixel), unit
+// length in the camera frame, in row-major pixel order.
+struct CameraRays {
+  std::vector<Eigen::Vector3d> directions;
+  std::vector<int> pixels;  // v * width + u of each ray
+};
+CameraRays RenderedRays(const geometry::CameraModel& camera);
+
 // Renders every candidate by casting the camera's pixel-centre rays (packets of 16, candidates
 // split over num_threads) and backprojects valid pixels with the same rays, so the points lie on
 // the mesh. Identical output for any num_threads.

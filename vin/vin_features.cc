@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
+#include <limits>
 #include <map>
 #include <nlohmann/json.hpp>
 
@@ -20,6 +21,35 @@
 
 namespace nbv::vin {
 namespace {
+
+// A view: the cone of half angle below 90 deg around a unit axis from an apex, out to a range.
+struct ViewCone {
+  Eigen::Vector3d apex, axis;
+  double cos_half = 0, sin_half = 0;
+  double range = std::numeric_limits<double>::infinity();
+};
+
+// Where a sphere lies relative to a view, decided with a margin far above rounding, so that
+// kInside and kOutside hold for every point of the sphere whatever the per-point test rounds to.
+enum class SphereInView { kOutside, kInside, kStraddles };
+
+SphereInView ClassifySphere(const ViewCone& view, const Eigen::Vector3d& centre, double radius) {
+  constexpr double kMargin = 1e-6;  // m and cosine; per-point tests round at ~1e-15
+  const Eigen::Vector3d to_centre = centre - view.apex;
+  const double distance = to_centre.norm();
+  if (distance <= radius + kMargin) return SphereInView::kStraddles;
+  if (distance - radius > view.range + kMargin) return SphereInView::kOutside;
+  // The sphere spans the angles [angle - a, angle + a] from the axis, sin a = radius / distance;
+  // with the half angle below 90 deg, angle + a stays below 180 deg, where cos is monotone.
+  const double sin_a = radius / distance, cos_a = std::sqrt(1.0 - sin_a * sin_a);
+  const double cos_angle = to_centre.dot(view.axis) / distance;
+  if (cos_angle < view.cos_half * cos_a - view.sin_half * sin_a - kMargin)
+    return SphereInView::kOutside;
+  const bool in_cone =
+      sin_a < view.sin_half && cos_angle > view.cos_half * cos_a + view.sin_half * sin_a + kMargin;
+  return in_cone && distance + radius < view.range - kMargin ? SphereInView::kInside
+                                                             : SphereInView::kStraddles;
+}
 
 // Half angle of a cone around the optical axis that holds every ray ProjectPoints can accept: a
 // pinhole's widest is at a corner of its [0, W] x [0, H] image; a fisheye accepts nothing beyond
@@ -36,7 +66,7 @@ double ViewConeHalfAngle(const geometry::CameraModel& camera) {
   return widest;
 }
 
-// Points grouped by cubic cell, each group with a bounding sphere: one cone test per group tells a
+// Points grouped by cubic cell, each group with a bounding sphere: one view test per group tells a
 // candidate which points cannot project into its image (ProjectPoints' may_be_valid).
 class PointCells {
  public:
@@ -66,25 +96,13 @@ class PointCells {
     }
   }
 
-  // 0 for the points of every cell whose sphere lies outside the cone (apex, unit axis, half
-  // angle) by more than a margin far above rounding; 1 for the others.
-  std::vector<uint8_t> MayBeInCone(const Eigen::Vector3d& apex,
-                                   const Eigen::Vector3d& axis,
-                                   double half_angle) const {
-    constexpr double kMargin = 1e-6;  // rad and m
-    std::vector<uint8_t> cell_inside(centres_.size(), 1);
-    if (half_angle < M_PI / 2 - kMargin) {
-      for (size_t c = 0; c < centres_.size(); ++c) {
-        const Eigen::Vector3d to_cell = centres_[c] - apex;
-        const double distance = to_cell.norm();
-        if (distance <= radii_[c] + kMargin) continue;
-        const double angle = std::acos(std::clamp(to_cell.dot(axis) / distance, -1.0, 1.0));
-        cell_inside[c] =
-            angle - std::asin(std::min(1.0, radii_[c] / distance)) <= half_angle + kMargin;
-      }
-    }
+  // 0 for the points of every cell whose sphere lies outside the view, 1 for the others.
+  std::vector<uint8_t> MayBeInView(const ViewCone& view) const {
+    std::vector<uint8_t> cell_may_be_in(centres_.size());
+    for (size_t c = 0; c < centres_.size(); ++c)
+      cell_may_be_in[c] = ClassifySphere(view, centres_[c], radii_[c]) != SphereInView::kOutside;
     std::vector<uint8_t> flags(cell_of_point_.size());
-    for (size_t i = 0; i < flags.size(); ++i) flags[i] = cell_inside[cell_of_point_[i]];
+    for (size_t i = 0; i < flags.size(); ++i) flags[i] = cell_may_be_in[cell_of_point_[i]];
     return flags;
   }
 
@@ -226,31 +244,19 @@ SceneField ComputeSceneField(const aria::Snippet& snippet, const FeatureOptions&
     const double squared = ray.squaredNorm(), along = ray.dot(forwards[f]);
     return squared <= range2 && along >= 0 && along * along >= min_cos2 * squared;
   };
-  const double sin_half = std::sqrt(std::max(0.0, 1.0 - min_cos2));
-  enum class InView { kNone, kAll, kSome };
-  auto sphere_in_view = [&](const Eigen::Vector3d& centre, double radius, size_t f) {
-    constexpr double kMargin = 1e-6;  // m and cosine; the per-voxel test rounds at ~1e-15
-    const Eigen::Vector3d to_centre = centre - origins[f];
-    const double distance = to_centre.norm();
-    if (distance <= radius + kMargin) return InView::kSome;
-    if (distance - radius > options.carve_range_m + kMargin) return InView::kNone;
-    // The sphere spans the angles [angle - a, angle + a] from the axis, sin a = radius / distance.
-    const double sin_a = radius / distance, cos_a = std::sqrt(1.0 - sin_a * sin_a);
-    const double cos_angle = to_centre.dot(forwards[f]) / distance;
-    if (cos_angle < min_cos * cos_a - sin_half * sin_a - kMargin) return InView::kNone;
-    const bool in_cone =
-        sin_a < sin_half && cos_angle > min_cos * cos_a + sin_half * sin_a + kMargin;
-    return in_cone && distance + radius < options.carve_range_m - kMargin ? InView::kAll
-                                                                          : InView::kSome;
-  };
+  std::vector<ViewCone> views(origins.size());
+  for (size_t f = 0; f < origins.size(); ++f) {
+    views[f] = {origins[f], forwards[f], min_cos, std::sqrt(1.0 - min_cos2), options.carve_range_m};
+  }
   constexpr int kBlock = 8, kFinestBlock = 2;
   auto count_block = [&](auto&& self, const Eigen::Vector3i& first, int extent, size_t f) -> void {
     const Eigen::Vector3i last = (first.array() + extent - 1).min(n - 1).matrix();
     const Eigen::Vector3d low = field.VoxelCentre(first.x(), first.y(), first.z()),
                           high = field.VoxelCentre(last.x(), last.y(), last.z());
-    const InView in_view = sphere_in_view(0.5 * (low + high), 0.5 * (high - low).norm(), f);
-    if (in_view == InView::kNone) return;
-    if (in_view == InView::kSome && extent > kFinestBlock) {
+    const SphereInView in_view =
+        ClassifySphere(views[f], 0.5 * (low + high), 0.5 * (high - low).norm());
+    if (in_view == SphereInView::kOutside) return;
+    if (in_view == SphereInView::kStraddles && extent > kFinestBlock) {
       const int half = extent / 2;
       for (int child = 0; child < 8; ++child) {
         const Eigen::Vector3i offset(
@@ -262,7 +268,7 @@ SceneField ComputeSceneField(const aria::Snippet& snippet, const FeatureOptions&
     for (int z = first.z(); z <= last.z(); ++z) {
       for (int y = first.y(); y <= last.y(); ++y) {
         for (int x = first.x(); x <= last.x(); ++x) {
-          if (in_view == InView::kAll || sees(field.VoxelCentre(x, y, z), f))
+          if (in_view == SphereInView::kInside || sees(field.VoxelCentre(x, y, z), f))
             ++counts[index(x, y, z)];
         }
       }
@@ -541,15 +547,26 @@ SnippetFeatures ComputeSnippetFeatures(const aria::Snippet& snippet,
   // Most points lie outside a candidate's view: cells of them are dismissed by one cone test.
   const PointCells cells(points, 0.25);
   const double view_cone = ViewConeHalfAngle(camera);
+  // A fisheye may see 90 deg and more off its axis: then no cell is dismissed.
+  const bool cull = view_cone < M_PI / 2 - 1e-6;
   ParallelFor(count, options.num_threads, [&](size_t c) {
     const geometry::Rigid3d& T_world_cam = T_world_cams[c];
     std::vector<float> grid;
-    const std::vector<uint8_t> may_be_valid =
-        cells.MayBeInCone(T_world_cam.translation, T_world_cam.RotationMatrix().col(2), view_cone);
-    features.semidense_stats[c] =
-        ProjectPoints(
-            points, weights, camera, T_world_cam, options.semidense_grid, &grid, &may_be_valid)
-            .ToArray();
+    std::vector<uint8_t> may_be_valid;
+    if (cull) {
+      may_be_valid = cells.MayBeInView({T_world_cam.translation,
+                                        T_world_cam.RotationMatrix().col(2),
+                                        std::cos(view_cone),
+                                        std::sin(view_cone)});
+    }
+    features.semidense_stats[c] = ProjectPoints(points,
+                                                weights,
+                                                camera,
+                                                T_world_cam,
+                                                options.semidense_grid,
+                                                &grid,
+                                                cull ? &may_be_valid : nullptr)
+                                      .ToArray();
     std::copy(grid.begin(),
               grid.end(),
               features.semidense_grids.begin() + static_cast<std::ptrdiff_t>(c * grid_values));
