@@ -11,7 +11,8 @@
 namespace nbv::aria {
 namespace {
 
-// {"p10", "p50", "p90", "mean"} of `values` (nearest rank); null when empty.
+// {"p10", "p50", "p90", "p95", "max", "mean"} of `values` (nearest rank); null when empty. The
+// references quote real ASE figures as mean, p95 and max.
 nlohmann::json Percentiles(std::vector<double> values) {
   if (values.empty()) return nullptr;
   std::sort(values.begin(), values.end());
@@ -20,7 +21,12 @@ nlohmann::json Percentiles(std::vector<double> values) {
   };
   double sum = 0;
   for (const double v : values) sum += v;
-  return {{"p10", at(0.1)}, {"p50", at(0.5)}, {"p90", at(0.9)}, {"mean", sum / values.size()}};
+  return {{"p10", at(0.1)},
+          {"p50", at(0.5)},
+          {"p90", at(0.9)},
+          {"p95", at(0.95)},
+          {"max", values.back()},
+          {"mean", sum / values.size()}};
 }
 
 // The figures to compare synthetic SLAM output with real MPS output (docs/synthetic_scenes.md):

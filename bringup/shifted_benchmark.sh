@@ -25,7 +25,7 @@ settings=(
   "dense_clutter|5000000|layout.furniture.clutter: {uniform: [2.5, 3.5]}"
   "short_fast_walks|5001000|walk.duration_s: {uniform: [3.5, 5]};walk.walking_speed_mps: {uniform: [1.0, 1.3]}"
   "large_high_rooms|5002000|layout.floor_plan.min_room_area_m2: {uniform: [22, 28]};layout.floor_plan.max_room_area_m2: {uniform: [30, 40]};layout.floor_plan.min_wall_height_m: {uniform: [3.0, 3.2]};layout.floor_plan.max_wall_height_m: {uniform: [3.3, 3.6]}"
-  "sparse_noisy_points|5003000|slam.wall_density_per_m2: {uniform: [5, 12]};slam.floor_density_per_m2: {uniform: [15, 40]};slam.furniture_density_per_m2: {uniform: [80, 200]};slam.clutter_density_per_m2: {uniform: [200, 500]};slam.dist_std_base_m: {uniform: [0.006, 0.01]};slam.dist_std_per_m2: {uniform: [0.006, 0.01]};slam.pixel_noise_px: {uniform: [0.4, 0.6]}"
+  "sparse_noisy_points|5003000|slam.wall_density_per_m2: {uniform: [5, 12]};slam.floor_density_per_m2: {uniform: [15, 40]};slam.furniture_density_per_m2: {uniform: [80, 200]};slam.clutter_density_per_m2: {uniform: [200, 500]};slam.bearing_std_rad: {uniform: [0.0008, 0.0012]};slam.pixel_noise_px: {uniform: [0.4, 0.6]}"
   "restless_head|5004000|walk.look_around_deg: {uniform: [70, 90]};walk.pause_probability: {uniform: [0.0, 0.2]}"
 )
 

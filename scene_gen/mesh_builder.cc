@@ -16,11 +16,24 @@ uint32_t MeshBuilder::AddVertex(const Eigen::Vector3d& p) {
   return static_cast<uint32_t>(mesh_.vertices.size() - 1);
 }
 
-void MeshBuilder::AddTriangle(uint32_t a, uint32_t b, uint32_t c, Material material) {
+bool MeshBuilder::AddTriangle(uint32_t a, uint32_t b, uint32_t c, Material material) {
   const geometry::TriangleMesh::Face face = {a, b, c};
-  if (geometry::IsDegenerate(mesh_, face)) return;
+  if (geometry::IsDegenerate(mesh_, face)) return false;
   mesh_.faces.push_back(face);
   face_materials_.push_back(material);
+  return true;
+}
+
+void MeshBuilder::AddSmoothTriangle(uint32_t a,
+                                    uint32_t b,
+                                    uint32_t c,
+                                    const std::vector<Eigen::Vector3f>& normals,
+                                    uint32_t first_vertex,
+                                    Material material) {
+  if (!AddTriangle(a, b, c, material)) return;
+  smooth_faces_.push_back(
+      {static_cast<uint32_t>(mesh_.faces.size() - 1),
+       {normals[a - first_vertex], normals[b - first_vertex], normals[c - first_vertex]}});
 }
 
 void MeshBuilder::AddGrid(const Eigen::Vector3d& origin,
@@ -102,16 +115,27 @@ void MeshBuilder::AddFrustum(const geometry::Rigid3d& T_world_local,
     return Eigen::Vector3d(
         radius * std::cos(angle), radius * std::sin(angle), z_min + t * (z_max - z_min));
   };
+  // The side's outward normal leans up by the slope of the radius.
+  const double slope = (radius_bottom - radius_top) / (z_max - z_min);
+  const Eigen::Matrix3d R = T_world_local.RotationMatrix();
+  std::vector<Eigen::Vector3f> normals;
   for (int ring = 0; ring <= rings; ++ring) {
-    for (int s = 0; s < segments; ++s) AddVertex(T_world_local * rim(ring, s));
+    for (int s = 0; s < segments; ++s) {
+      AddVertex(T_world_local * rim(ring, s));
+      const double angle = 2.0 * M_PI * s / segments;
+      normals.push_back((R * Eigen::Vector3d(std::cos(angle), std::sin(angle), slope).normalized())
+                            .cast<float>());
+    }
   }
   auto index = [&](int ring, int s) {
     return first + static_cast<uint32_t>(ring * segments + (s % segments));
   };
   for (int ring = 0; ring < rings; ++ring) {
     for (int s = 0; s < segments; ++s) {
-      AddTriangle(index(ring, s), index(ring, s + 1), index(ring + 1, s + 1), material);
-      AddTriangle(index(ring, s), index(ring + 1, s + 1), index(ring + 1, s), material);
+      AddSmoothTriangle(
+          index(ring, s), index(ring, s + 1), index(ring + 1, s + 1), normals, first, material);
+      AddSmoothTriangle(
+          index(ring, s), index(ring + 1, s + 1), index(ring + 1, s), normals, first, material);
     }
   }
   const uint32_t bottom = AddVertex(T_world_local * Eigen::Vector3d(0, 0, z_min));
@@ -130,6 +154,7 @@ void MeshBuilder::AddSphere(const Eigen::Vector3d& centre,
                             int segments,
                             Material material) {
   const int rings = std::max(3, segments / 2);
+  const uint32_t base = static_cast<uint32_t>(mesh_.vertices.size());
   const uint32_t north = AddVertex(centre + Eigen::Vector3d(0, 0, radius));
   const uint32_t first = static_cast<uint32_t>(mesh_.vertices.size());
   for (int ring = 1; ring < rings; ++ring) {
@@ -145,12 +170,17 @@ void MeshBuilder::AddSphere(const Eigen::Vector3d& centre,
   auto index = [&](int ring, int s) {
     return first + static_cast<uint32_t>((ring - 1) * segments + (s % segments));
   };
+  std::vector<Eigen::Vector3f> normals;
+  for (size_t v = base; v < mesh_.vertices.size(); ++v)
+    normals.push_back(((mesh_.vertices[v].cast<double>() - centre) / radius).cast<float>());
   for (int s = 0; s < segments; ++s) {
-    AddTriangle(north, index(1, s), index(1, s + 1), material);
-    AddTriangle(south, index(rings - 1, s + 1), index(rings - 1, s), material);
+    AddSmoothTriangle(north, index(1, s), index(1, s + 1), normals, base, material);
+    AddSmoothTriangle(south, index(rings - 1, s + 1), index(rings - 1, s), normals, base, material);
     for (int ring = 1; ring + 1 < rings; ++ring) {
-      AddTriangle(index(ring, s), index(ring + 1, s), index(ring + 1, s + 1), material);
-      AddTriangle(index(ring, s), index(ring + 1, s + 1), index(ring, s + 1), material);
+      AddSmoothTriangle(
+          index(ring, s), index(ring + 1, s), index(ring + 1, s + 1), normals, base, material);
+      AddSmoothTriangle(
+          index(ring, s), index(ring + 1, s + 1), index(ring, s + 1), normals, base, material);
     }
   }
 }

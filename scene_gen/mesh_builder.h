@@ -20,6 +20,14 @@ struct FeatureEdge {
   Eigen::Vector3d a, b;
 };
 
+// A face of a curved primitive (a cylinder's or cone's side, a sphere) with the true surface
+// normal at its corners: where the surface turns away from a camera, its outline against the
+// background is a depth discontinuity that a tracker finds points on.
+struct SmoothFace {
+  uint32_t face;
+  Eigen::Vector3f corner_normals[3];
+};
+
 // Appends tessellated primitives to a triangle mesh. Faces are subdivided so that no triangle
 // side exceeds max_edge_m: a real scene mesh has many small faces on objects and few large ones
 // on walls, and the oracle's completeness term averages over faces.
@@ -55,6 +63,7 @@ class MeshBuilder {
   const geometry::TriangleMesh& mesh() const { return mesh_; }
   const std::vector<Material>& face_materials() const { return face_materials_; }
   const std::vector<FeatureEdge>& feature_edges() const { return feature_edges_; }
+  const std::vector<SmoothFace>& smooth_faces() const { return smooth_faces_; }
 
  private:
   // A grid quad origin + [0,1]^2 (u, v) subdivided into nu x nv cells.
@@ -65,11 +74,20 @@ class MeshBuilder {
                int nv,
                Material material);
   uint32_t AddVertex(const Eigen::Vector3d& p);
-  void AddTriangle(uint32_t a, uint32_t b, uint32_t c, Material material);
+  // Returns false when the triangle is degenerate and was left out.
+  bool AddTriangle(uint32_t a, uint32_t b, uint32_t c, Material material);
+  // A triangle of a curved surface whose normal at vertex v is normals[v - first_vertex].
+  void AddSmoothTriangle(uint32_t a,
+                         uint32_t b,
+                         uint32_t c,
+                         const std::vector<Eigen::Vector3f>& normals,
+                         uint32_t first_vertex,
+                         Material material);
 
   geometry::TriangleMesh mesh_;
   std::vector<Material> face_materials_;
   std::vector<FeatureEdge> feature_edges_;
+  std::vector<SmoothFace> smooth_faces_;
 };
 
 // Number of cells so that a side of length_m is cut into pieces of at most max_edge_m.

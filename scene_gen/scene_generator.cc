@@ -116,6 +116,12 @@ void RegisterParameters(SceneGeneratorOptions* o, ParameterSet* p) {
       "slam.furniture_density_per_m2", &s.furniture_density_per_m2, "candidate features per m^2");
   p->Add("slam.clutter_density_per_m2", &s.clutter_density_per_m2, "candidate features per m^2");
   p->Add("slam.edge_spacing_m", &s.edge_spacing_m, "feature spacing along creases, m");
+  p->Add("slam.contour_density_per_m2",
+         &s.contour_density_per_m2,
+         "candidate outline features per m^2 of curved surface");
+  p->Add("slam.contour_band_deg",
+         &s.contour_band_deg,
+         "outline features track within this of grazing, deg");
   p->Add("slam.max_range_m", &s.max_range_m, "observation range, m");
   p->Add("slam.max_incidence_deg", &s.max_incidence_deg, "from the surface normal, deg");
   p->Add("slam.detection_probability", &s.detection_probability, "per visible point and frame");
@@ -123,9 +129,10 @@ void RegisterParameters(SceneGeneratorOptions* o, ParameterSet* p) {
   p->Add("slam.mean_track_length", &s.mean_track_length, "frames");
   p->Add("slam.min_observations", &s.min_observations, "before a point is emitted");
   p->Add("slam.min_baseline_m", &s.min_baseline_m, "between its observations, m");
-  p->Add("slam.dist_std_base_m", &s.dist_std_base_m, "dist_std = base + per_m2 * d^2, m");
-  p->Add("slam.dist_std_per_m2", &s.dist_std_per_m2, "dist_std = base + per_m2 * d^2, 1/m");
-  p->Add("slam.lateral_std_m", &s.lateral_std_m, "position noise across the ray, m");
+  p->Add("slam.max_inv_dist_std", &s.max_inv_dist_std, "less certain points are not reported, 1/m");
+  p->Add("slam.bearing_std_rad",
+         &s.bearing_std_rad,
+         "tracked bearing noise; sets the triangulation uncertainty, rad");
   p->Add("slam.pixel_noise_px", &s.pixel_noise_px, "observation noise, px");
   p->Add("slam.num_threads", &s.num_threads, "worker threads; scenes are identical for any value");
   p->Add("depth_images", &o->depth_images, "also write RGB depth PNGs (uint16 mm along the ray)");

@@ -188,10 +188,10 @@ TEST_CASE("SceneGeneratorOptions through the parameter loader; presets as librar
   RegisterParameters(&options, &parameters);
   parameters.Set("walk.duration_s=12.5");
   parameters.Set("layout.floor_plan.num_rooms=6");
-  parameters.Set("slam.dist_std_base_m=0.004");
+  parameters.Set("slam.bearing_std_rad=0.004");
   CHECK(options.walk.duration_s == 12.5);
   CHECK(options.layout.floor_plan.num_rooms == 6);
-  CHECK(options.slam.dist_std_base_m == 0.004);
+  CHECK(options.slam.bearing_std_rad == 0.004);
   CHECK(parameters.WasSet("walk.duration_s"));
   CHECK_FALSE(parameters.WasSet("walk.frame_rate_hz"));
   CHECK_THROWS_AS(parameters.Set("walk.nope=1"), ConfigError);

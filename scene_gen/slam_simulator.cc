@@ -16,9 +16,15 @@ namespace {
 using Eigen::Vector3d;
 using Eigen::Vector3f;
 
+// Where a tracker locks on: texture on a surface (seen from the front, not grazing), a crease
+// (seen from any side), or the outline of a curved surface (seen only while the surface turns
+// away from the camera there).
+enum class FeatureKind : uint8_t { kTexture, kCrease, kContour };
+
 struct Feature {
   Vector3d position;
-  Vector3f normal;  // zero for crease points (seen from any side)
+  Vector3f normal;  // the surface's (zero for creases)
+  FeatureKind kind;
   uint64_t priority;
 };
 
@@ -82,7 +88,7 @@ std::vector<Feature> SampleFeatures(const MeshBuilder& geometry,
       }
       const Vector3d p = a + u * (b - a) + v * (c - a);
       if (!rng->Bernoulli(TextureStrength(p, frequency[material]))) continue;
-      features.push_back({p, normal, rng->NextU64()});
+      features.push_back({p, normal, FeatureKind::kTexture, rng->NextU64()});
     }
   }
   for (const FeatureEdge& edge : geometry.feature_edges()) {
@@ -90,7 +96,28 @@ std::vector<Feature> SampleFeatures(const MeshBuilder& geometry,
     const int count = static_cast<int>(length / options.edge_spacing_m);
     for (int k = 0; k < count; ++k) {
       const double s = (k + rng->Uniform()) / std::max(count, 1);
-      features.push_back({edge.a + s * (edge.b - edge.a), Vector3f::Zero(), rng->NextU64()});
+      features.push_back(
+          {edge.a + s * (edge.b - edge.a), Vector3f::Zero(), FeatureKind::kCrease, rng->NextU64()});
+    }
+  }
+  for (const SmoothFace& smooth : geometry.smooth_faces()) {
+    const double expected = mesh.FaceArea(smooth.face) * options.contour_density_per_m2;
+    const int count =
+        static_cast<int>(expected) + (rng->Bernoulli(expected - std::floor(expected)) ? 1 : 0);
+    const auto& face = mesh.faces[smooth.face];
+    for (int k = 0; k < count; ++k) {
+      double u = rng->Uniform(), v = rng->Uniform();
+      if (u + v > 1) {
+        u = 1 - u;
+        v = 1 - v;
+      }
+      const Vector3d p = (1 - u - v) * mesh.vertices[face[0]].cast<double>() +
+                         u * mesh.vertices[face[1]].cast<double>() +
+                         v * mesh.vertices[face[2]].cast<double>();
+      const Vector3f normal = ((1 - u - v) * smooth.corner_normals[0] +
+                               u * smooth.corner_normals[1] + v * smooth.corner_normals[2])
+                                  .normalized();
+      features.push_back({p, normal, FeatureKind::kContour, rng->NextU64()});
     }
   }
   return features;
@@ -113,20 +140,28 @@ std::vector<RawObservation> ObserveFrame(const std::vector<Feature>& features,
   std::vector<RawObservation> observed;
   const double range2 = options.max_range_m * options.max_range_m;
   const double min_cos_incidence = std::cos(options.max_incidence_deg * M_PI / 180.0);
+  const double max_cos_contour = std::sin(options.contour_band_deg * M_PI / 180.0);
   for (size_t c = 0; c < cameras.size(); ++c) {
     const geometry::Rigid3d T_world_camera = frame.T_world_device * cameras[c].T_device_camera;
     const geometry::Rigid3d T_camera_world = T_world_camera.Inverse();
     const Vector3d centre = T_world_camera.translation;
     const Vector3d axis = T_world_camera.RotationMatrix().col(2);
-    const double min_cos_axis = std::cos(cameras[c].model.max_solid_angle_rad());
+    // A quick cone test before projecting; pinhole models have no solid angle (0): in front.
+    const double max_angle = cameras[c].model.max_solid_angle_rad();
+    const double min_cos_axis = max_angle > 0 ? std::cos(max_angle) : 0.0;
     for (size_t i = 0; i < features.size(); ++i) {
       const Vector3d ray = features[i].position - centre;
       const double distance2 = ray.squaredNorm();
       if (distance2 > range2 || distance2 < 1e-4) continue;
       const double distance = std::sqrt(distance2);
       if (ray.dot(axis) < min_cos_axis * distance) continue;
-      if (features[i].normal.squaredNorm() > 0 &&
-          std::abs(features[i].normal.cast<double>().dot(ray)) < min_cos_incidence * distance) {
+      const double facing = -features[i].normal.cast<double>().dot(ray);  // cos * distance
+      if (features[i].kind == FeatureKind::kTexture &&
+          std::abs(facing) < min_cos_incidence * distance) {
+        continue;
+      }
+      if (features[i].kind == FeatureKind::kContour &&
+          (facing < 0 || facing > max_cos_contour * distance)) {
         continue;
       }
       uint64_t key = DeriveSeed(DeriveSeed(seed, i), static_cast<uint64_t>(frame_index) * 8 + c);
@@ -171,6 +206,16 @@ bool SlamOptions::Check(std::string* error) const {
                "mean_track_length >= min_observations",
                mean_track_length)
       .Require(edge_spacing_m > 0, "edge_spacing_m", "edge_spacing_m > 0", edge_spacing_m)
+      .Require(contour_density_per_m2 >= 0,
+               "contour_density_per_m2",
+               "contour_density_per_m2 >= 0",
+               contour_density_per_m2)
+      .Require(contour_band_deg > 0 && contour_band_deg < 90,
+               "contour_band_deg",
+               "0 < contour_band_deg < 90",
+               contour_band_deg)
+      .Require(bearing_std_rad > 0, "bearing_std_rad", "bearing_std_rad > 0", bearing_std_rad)
+      .Require(max_inv_dist_std > 0, "max_inv_dist_std", "max_inv_dist_std > 0", max_inv_dist_std)
       .Require(num_threads >= 1, "num_threads", "num_threads >= 1", num_threads)
       .ok();
 }
@@ -227,25 +272,40 @@ SlamResult SimulateSlam(const MeshBuilder& geometry,
     const auto& track = tracks[i];
     if (static_cast<int>(track.size()) < options.min_observations) continue;
     std::vector<Vector3d> centres;
-    std::vector<double> distances;
     for (const auto& [frame, camera] : track) {
       centres.push_back(
           (frames[frame].T_world_device * cameras[camera].T_device_camera).translation);
-      distances.push_back((features[i].position - centres.back()).norm());
     }
     double baseline = 0;
     for (const Vector3d& centre : centres)
       baseline = std::max(baseline, (centre - centres.front()).norm());
     if (baseline < options.min_baseline_m) continue;
-    std::nth_element(distances.begin(), distances.begin() + distances.size() / 2, distances.end());
-    const double distance = distances[distances.size() / 2];
-    const double dist_std = options.dist_std_base_m + options.dist_std_per_m2 * distance * distance;
+    // Least-squares triangulation: the bearings to the point change by (offset across the ray) x
+    // (inverse depth), so the inverse depth's standard error is the bearing noise over the root
+    // sum of squared camera offsets across the mean ray. Long tracks with wide parallax are
+    // certain, short or head-on ones are not, and depth error grows with distance squared.
+    Vector3d mean_centre = Vector3d::Zero();
+    for (const Vector3d& centre : centres) mean_centre += centre;
+    mean_centre /= static_cast<double>(centres.size());
+    const Vector3d mean_ray = features[i].position - mean_centre;
+    const double distance = mean_ray.norm();
+    const Vector3d along = mean_ray / distance;
+    double spread2 = 0;
+    for (const Vector3d& centre : centres) {
+      const Vector3d offset = centre - mean_centre;
+      spread2 += (offset - offset.dot(along) * along).squaredNorm();
+    }
+    const double inv_dist_std = options.bearing_std_rad / std::sqrt(spread2);
+    if (!(inv_dist_std <= options.max_inv_dist_std)) continue;
+    const double dist_std = inv_dist_std * distance * distance;
+    const double lateral_std =
+        options.bearing_std_rad * distance / std::sqrt(static_cast<double>(centres.size()));
 
     Rng noise(DeriveSeed(seed ^ 0x5EED5EEDull, i));
-    const Vector3d first_ray = (features[i].position - centres.front()).normalized();
-    const Vector3d position =
-        features[i].position + noise.Normal(0.0, dist_std) * first_ray +
-        options.lateral_std_m * Vector3d(noise.Normal(), noise.Normal(), noise.Normal());
+    const Vector3d across = along.unitOrthogonal();
+    const Vector3d position = features[i].position + noise.Normal(0.0, dist_std) * along +
+                              noise.Normal(0.0, lateral_std) * across +
+                              noise.Normal(0.0, lateral_std) * along.cross(across);
     std::vector<aria::Observations::Row> rows;
     for (const auto& [frame, camera] : track) {
       const geometry::Rigid3d T_camera_world =
@@ -271,7 +331,7 @@ SlamResult SimulateSlam(const MeshBuilder& geometry,
     point.uid = i + 1;
     point.p_world = position;
     point.dist_std = static_cast<float>(dist_std);
-    point.inv_dist_std = static_cast<float>(dist_std / (distance * distance));
+    point.inv_dist_std = static_cast<float>(inv_dist_std);
     result.points.push_back(point);
     result.observations.rows.insert(result.observations.rows.end(), rows.begin(), rows.end());
   }

@@ -23,6 +23,10 @@ struct SlamOptions {
   double clutter_density_per_m2 = 1200.0;
   // Spacing of candidate points along geometric creases (box edges, rims), m.
   double edge_spacing_m = 0.02;
+  // Candidate points per m^2 on curved surfaces (cylinders, cones, spheres), tracked only from
+  // where they lie on the surface's outline: within this angle of grazing (deg).
+  double contour_density_per_m2 = 800.0;
+  double contour_band_deg = 10.0;
   // A camera observes a point within this range (m) ...
   double max_range_m = 6.0;
   // ... seen at most this far from the surface normal (grazing views do not track), deg ...
@@ -32,15 +36,17 @@ struct SlamOptions {
   // ... keeping at most this many per image (a stable preference, so tracks persist) ...
   int max_observations_per_image = 1000;
   // ... for a track length drawn per point with this mean (frames).
-  double mean_track_length = 8.0;
+  double mean_track_length = 5.5;
   // A point is emitted once it has this many observations from positions this far apart.
   int min_observations = 3;
   double min_baseline_m = 0.05;
-  // Depth noise: dist_std = base + per_m2 * d^2 (m) at the median observation distance d;
-  // inv_dist_std = dist_std / d^2. Positions are perturbed along the first viewing ray.
-  double dist_std_base_m = 0.002;
-  double dist_std_per_m2 = 0.002;
-  double lateral_std_m = 0.001;
+  // Noise of a tracked bearing (rad). A point's inverse-depth uncertainty is that of least-squares
+  // triangulation from its track, inv_dist_std = bearing_std / sqrt(sum of squared camera offsets
+  // across the mean ray), dist_std = inv_dist_std * d^2; its position is perturbed by them.
+  double bearing_std_rad = 0.00025;
+  // Points less certain than this are not reported (m^-1): the largest inv_dist_std of ASE's
+  // semi-dense points (shared/reference/original_implementation.md).
+  double max_inv_dist_std = 0.03;
   // Observation pixel noise (px) on top of the exact projection of the stored point.
   double pixel_noise_px = 0.15;
   int num_threads = 2;

@@ -43,6 +43,7 @@ TEST_CASE("nbv_scene info: ASE layout figures", "[cli]") {
   const nlohmann::json& stats = info["semidense_statistics"];
   CHECK(stats["observations_per_point"]["mean"].get<double>() == Approx(2.0));
   CHECK(stats["observations_per_point"]["p90"].get<double>() == Approx(2.0));
+  CHECK(stats["observations_per_point"]["max"].get<double>() == Approx(2.0));
   CHECK(stats["points_per_image"]["mean"].get<double>() == Approx(120.0 / 90.0));
   CHECK(stats["nominal_quality_fraction"].get<double>() == Approx(1.0 / 3.0));
   CHECK(stats["inv_dist_std_per_m"]["p50"].get<double>() == Approx(0.003));

@@ -8,6 +8,7 @@
 #include <future>
 #include <nlohmann/json.hpp>
 #include <numeric>
+#include <optional>
 #include <random>
 #include <sstream>
 #include <stdexcept>
@@ -17,22 +18,29 @@
 #include "util/atomic_file.h"
 #include "util/errors.h"
 #include "util/options_check.h"
+#include "util/random.h"
 #include "vin/metrics.h"
 #include "viz/charts.h"
 
 namespace nbv::vin {
 
-VinExample LoadExample(const store::StoreReader& reader,
-                       const store::LoadedSample& sample,
-                       const oracle::RriBinner& binner,
-                       const RunShape& shape) {
+namespace {
+
+void RequireVinFeatures(const store::StoreReader& reader) {
   if (std::find(reader.blocks().begin(), reader.blocks().end(), "vin_features") ==
       reader.blocks().end()) {
     throw ConfigError(
         reader.directory() +
         " has no vin_features block: rebuild it with nbv_label --store-blocks vin_features");
   }
-  const dataset::StoredVinFeatures stored = dataset::ReadVinFeatures(sample, shape.half_extent_m);
+}
+
+// The example of `sample` with the features in `stored` (the stored ones or recomputed).
+VinExample ExampleOf(const store::StoreReader& reader,
+                     const store::LoadedSample& sample,
+                     const dataset::StoredVinFeatures& stored,
+                     const oracle::RriBinner& binner,
+                     const RunShape& shape) {
   if (stored.features.field.size != shape.grid_size) {
     throw ConfigError(reader.directory() + ": " + sample.record.key + " has a scene field of " +
                       std::to_string(stored.features.field.size) + "^3 voxels, the run " +
@@ -55,6 +63,60 @@ VinExample LoadExample(const store::StoreReader& reader,
   return example;
 }
 
+}  // namespace
+
+VinExample LoadExample(const store::StoreReader& reader,
+                       const store::LoadedSample& sample,
+                       const oracle::RriBinner& binner,
+                       const RunShape& shape,
+                       const PointAugmentation* augmentation) {
+  RequireVinFeatures(reader);
+  dataset::StoredVinFeatures stored = dataset::ReadVinFeatures(sample, shape.half_extent_m);
+  if (augmentation) {
+    FeatureOptions features;
+    features.grid_size = shape.grid_size;
+    features.half_extent_m = shape.half_extent_m;
+    features.pool_grid = shape.pool_grid;
+    features.semidense_grid = shape.semidense_grid;
+    const dataset::LabeledSnippet labeled = dataset::ReadLabeledSample(sample);
+    stored.features = ComputeSnippetFeatures(
+        PerturbedPoints(
+            labeled.snippet, augmentation->dropout, augmentation->noise_m, augmentation->seed),
+        stored.T_world_cams,
+        labeled.camera,
+        features);
+  }
+  return ExampleOf(reader, sample, stored, binner, shape);
+}
+
+aria::Snippet PerturbedPoints(const aria::Snippet& snippet,
+                              double dropout,
+                              double noise_m,
+                              uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::bernoulli_distribution keep(1.0 - dropout);
+  std::normal_distribution<float> normal;
+  aria::Snippet perturbed = snippet;
+  perturbed.point_uids.clear();
+  perturbed.points_world.clear();
+  perturbed.inv_dist_std.clear();
+  perturbed.dist_std.clear();
+  perturbed.num_observations.clear();
+  for (size_t i = 0; i < snippet.num_points(); ++i) {
+    // Always draw both, so that a point's fate does not depend on the other option.
+    const bool kept = keep(rng);
+    const Eigen::Vector3f offset =
+        static_cast<float>(noise_m) * Eigen::Vector3f(normal(rng), normal(rng), normal(rng));
+    if (!kept && !(i + 1 == snippet.num_points() && perturbed.points_world.empty())) continue;
+    perturbed.point_uids.push_back(snippet.point_uids[i]);
+    perturbed.points_world.push_back(snippet.points_world[i] + offset);
+    perturbed.inv_dist_std.push_back(snippet.inv_dist_std[i]);
+    perturbed.dist_std.push_back(snippet.dist_std[i]);
+    perturbed.num_observations.push_back(snippet.num_observations[i]);
+  }
+  return perturbed;
+}
+
 bool TrainOptions::Check(std::string* error) const {
   if (!model.Check(error)) return false;
   OptionsCheck check("TrainOptions", error);
@@ -73,6 +135,14 @@ bool TrainOptions::Check(std::string* error) const {
                "strength in [0, 1], epochs >= 1",
                coverage_strength,
                coverage_anneal_epochs)
+      .Require(point_dropout >= 0 && point_dropout < 1,
+               "point_dropout",
+               "0 <= point_dropout < 1",
+               point_dropout)
+      .Require(point_noise_m >= 0 && point_noise_m < 1,
+               "point_noise_m",
+               "0 <= point_noise_m < 1 m",
+               point_noise_m)
       .Require(coverage_floor >= 0 && coverage_floor <= 1,
                "coverage_floor",
                "0 <= coverage_floor <= 1",
@@ -117,6 +187,12 @@ void RegisterTrainOptions(TrainOptions* o, ParameterSet* p) {
          &o->coverage_floor,
          "weight of a candidate with no voxel evidence at full strength");
   p->Add("coverage_power", &o->coverage_power, "exponent of the voxel evidence in the weight");
+  p->Add("point_dropout",
+         &o->point_dropout,
+         "augmentation: fraction of semi-dense points dropped per example and epoch (0: off)");
+  p->Add("point_noise_m",
+         &o->point_noise_m,
+         "augmentation: Gaussian noise on the kept points, m (0: off)");
   p->Add("lr_factor", &o->lr_factor, "ReduceLROnPlateau factor");
   p->Add("lr_patience", &o->lr_patience, "ReduceLROnPlateau patience, epochs");
   p->Add("lr_threshold", &o->lr_threshold, "ReduceLROnPlateau relative improvement threshold");
@@ -269,34 +345,44 @@ void WriteFigures(const std::string& dir,
 // Examples are read from the store when they are used, not held: the scene fields of a
 // 300-scene store take several GB. The read of the next example overlaps the use of the current
 // one (one at a time, so the reader is never used concurrently); the examples and their order are
-// those of a pass over memory, so results do not change.
+// those of a pass over memory, so results do not change. With an augmentation seed, each example's
+// points are perturbed (TrainOptions::point_dropout, point_noise_m) and its features recomputed.
 class ExampleStream {
  public:
   ExampleStream(const store::StoreReader& reader,
                 const oracle::RriBinner& binner,
-                const RunShape& shape)
-      : reader_(reader), binner_(binner), shape_(shape) {}
+                const RunShape& shape,
+                const TrainOptions& options)
+      : reader_(reader), binner_(binner), shape_(shape), options_(options) {}
 
   void ForEach(const std::vector<size_t>& positions,
-               const std::function<void(size_t, const VinExample&)>& use) const {
+               const std::function<void(size_t, const VinExample&)>& use,
+               std::optional<uint64_t> augmentation_seed = std::nullopt) const {
     if (positions.empty()) return;
-    VinExample current = Load(positions[0]);
+    VinExample current = Load(positions[0], augmentation_seed);
     for (size_t i = 0; i < positions.size(); ++i) {
       std::future<VinExample> next;
-      if (i + 1 < positions.size())
-        next = std::async(std::launch::async, [this, p = positions[i + 1]] { return Load(p); });
+      if (i + 1 < positions.size()) {
+        next = std::async(std::launch::async, [this, p = positions[i + 1], augmentation_seed] {
+          return Load(p, augmentation_seed);
+        });
+      }
       use(i, current);
       if (next.valid()) current = next.get();
     }
   }
 
  private:
-  VinExample Load(size_t position) const {
-    return LoadExample(reader_, reader_.Load(position), binner_, shape_);
+  VinExample Load(size_t position, std::optional<uint64_t> augmentation_seed) const {
+    if (!augmentation_seed) return LoadExample(reader_, reader_.Load(position), binner_, shape_);
+    const PointAugmentation augmentation{
+        options_.point_dropout, options_.point_noise_m, DeriveSeed(*augmentation_seed, position)};
+    return LoadExample(reader_, reader_.Load(position), binner_, shape_, &augmentation);
   }
   const store::StoreReader& reader_;
   const oracle::RriBinner& binner_;
   const RunShape& shape_;
+  const TrainOptions& options_;
 };
 
 }  // namespace
@@ -324,7 +410,8 @@ std::vector<EpochMetrics> Train(const store::StoreReader& reader,
       static_cast<int>(reader.Load(train.front()).Array("vin_scene_field").shape.at(1));
   MonotoneBinValues bin_values(
       std::vector<double>(binner.bin_means.begin(), binner.bin_means.end()));
-  const ExampleStream examples(reader, binner, shape);
+  const ExampleStream examples(reader, binner, shape, options);
+  const bool augment = options.point_dropout > 0 || options.point_noise_m > 0;
 
   // Class priors P(y > k) of the train labels: the CORAL bias starts at their logits, and the
   // balanced and focal losses weight thresholds by them.
@@ -403,34 +490,40 @@ std::vector<EpochMetrics> Train(const store::StoreReader& reader,
     double loss_sum = 0, norm_sum = 0;
     int steps = 0;
     std::vector<double> train_scores, train_rris;
-    examples.ForEach(order, [&](size_t i, const VinExample& loaded) {
-      const VinExample e = options.shuffle_candidates ? ShuffledCandidates(loaded) : loaded;
-      const VinOutputs out = model->forward(e.inputs);
-      const torch::Tensor loss =
-          objective(out, e, bin_values, m.coverage_strength, m.aux_weight, options).total;
-      (loss / options.snippets_per_step).backward();
-      loss_sum += loss.item<double>();
-      for (const double s : ToVector(out.expected_normalized.detach().masked_select(e.valid)))
-        train_scores.push_back(s);
-      for (const double r : ToVector(e.rri.masked_select(e.valid))) train_rris.push_back(r);
-      if ((i + 1) % options.snippets_per_step == 0 || i + 1 == order.size()) {
-        norm_sum += torch::nn::utils::clip_grad_norm_(parameters, options.grad_clip);
-        optimizer.step();
-        optimizer.zero_grad();
-        ++steps;
-      }
-      if (callbacks.on_progress) {
-        const double elapsed =
-            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-        const double done = (epoch - 1) * work_per_epoch + static_cast<double>(i + 1);
-        callbacks.on_progress({epoch,
-                               options.epochs,
-                               static_cast<int>(i + 1),
-                               static_cast<int>(order.size()),
-                               loss_sum / (i + 1),
-                               elapsed / done * (options.epochs * work_per_epoch - done)});
-      }
-    });
+    const std::optional<uint64_t> augmentation =
+        augment ? std::optional<uint64_t>(DeriveSeed(options.seed ^ 0xA0637ull, epoch))
+                : std::nullopt;
+    examples.ForEach(
+        order,
+        [&](size_t i, const VinExample& loaded) {
+          const VinExample e = options.shuffle_candidates ? ShuffledCandidates(loaded) : loaded;
+          const VinOutputs out = model->forward(e.inputs);
+          const torch::Tensor loss =
+              objective(out, e, bin_values, m.coverage_strength, m.aux_weight, options).total;
+          (loss / options.snippets_per_step).backward();
+          loss_sum += loss.item<double>();
+          for (const double s : ToVector(out.expected_normalized.detach().masked_select(e.valid)))
+            train_scores.push_back(s);
+          for (const double r : ToVector(e.rri.masked_select(e.valid))) train_rris.push_back(r);
+          if ((i + 1) % options.snippets_per_step == 0 || i + 1 == order.size()) {
+            norm_sum += torch::nn::utils::clip_grad_norm_(parameters, options.grad_clip);
+            optimizer.step();
+            optimizer.zero_grad();
+            ++steps;
+          }
+          if (callbacks.on_progress) {
+            const double elapsed =
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+            const double done = (epoch - 1) * work_per_epoch + static_cast<double>(i + 1);
+            callbacks.on_progress({epoch,
+                                   options.epochs,
+                                   static_cast<int>(i + 1),
+                                   static_cast<int>(order.size()),
+                                   loss_sum / (i + 1),
+                                   elapsed / done * (options.epochs * work_per_epoch - done)});
+          }
+        },
+        augmentation);
     m.train_loss = loss_sum / order.size();
     m.train_spearman = Spearman(train_scores, train_rris);
     m.grad_norm = norm_sum / std::max(steps, 1);

@@ -25,12 +25,30 @@ struct VinExample {
   torch::Tensor voxel_evidence;  // [1, C] float: v_q, the coverage of the curriculum
 };
 
-// The example of a sample loaded from `reader`, for a network of `shape`. Throws ConfigError naming
-// the store and what to rebuild when the vin_features block is missing or of another shape.
+// `snippet` with a seeded `dropout` fraction of its semi-dense points removed and Gaussian noise of
+// `noise_m` (m) added to the others' positions; at least one point is kept. The same seed gives
+// the same points.
+aria::Snippet PerturbedPoints(const aria::Snippet& snippet,
+                              double dropout,
+                              double noise_m,
+                              uint64_t seed);
+
+// Perturbs an example's points (PerturbedPoints) and recomputes its features from them.
+struct PointAugmentation {
+  double dropout = 0.0;
+  double noise_m = 0.0;
+  uint64_t seed = 0;
+};
+
+// The example of a sample loaded from `reader`, for a network of `shape`: the stored features, or
+// with `augmentation` features recomputed from the perturbed points (the labels stay the stored
+// ones). Throws ConfigError naming the store and what to rebuild when the vin_features block is
+// missing or of another shape.
 VinExample LoadExample(const store::StoreReader& reader,
                        const store::LoadedSample& sample,
                        const oracle::RriBinner& binner,
-                       const RunShape& shape);
+                       const RunShape& shape,
+                       const PointAugmentation* augmentation = nullptr);
 
 // Training configuration: the defaults are the Jan 2026 VIN v3 run (paper table 9, original HEAD
 // config), except the gradient accumulation that suits our smaller stores. All keys can be set from
@@ -59,6 +77,12 @@ struct TrainOptions {
   int coverage_anneal_epochs = 6;
   double coverage_floor = 0.2;
   double coverage_power = 1.0;
+  // Point augmentation of training examples (docs/vin.md, "Augmentations"): each epoch drops this
+  // fraction of a snippet's semi-dense points, moves the others by isotropic Gaussian noise of
+  // this standard deviation (m) and recomputes its features from them. Approximate: the labels stay
+  // the oracle's for the stored points. 0 and 0: the stored features (exact, and no feature work).
+  double point_dropout = 0.0;
+  double point_noise_m = 0.0;
   // ReduceLROnPlateau on the validation loss, once per epoch.
   double lr_factor = 0.4;
   int lr_patience = 2;

@@ -12,6 +12,7 @@
 #include "aria/scene.h"
 #include "aria/snippets.h"
 #include "dataset/labeled_sample.h"
+#include "dataset/train_bins.h"
 #include "geometry/ply_io.h"
 #include "oracle/oracle_labeler.h"
 #include "store/store_writer.h"
@@ -117,6 +118,95 @@ TEST_CASE("VIN training: a short run on a tiny store lowers the loss and writes 
   // A run whose config disagrees with its bins is refused with the file named.
   std::ofstream(dir.File("run/config.json")) << R"({"num_classes": 7})";
   CHECK_THROWS_WITH(VinScorer(dir.File("run")), Catch::Contains("config.json"));
+}
+
+TEST_CASE("PerturbedPoints drops and moves points by seed, keeping at least one", "[vin]") {
+  aria::Snippet snippet;
+  for (int i = 0; i < 4000; ++i) {
+    snippet.point_uids.push_back(static_cast<uint64_t>(i + 1));
+    snippet.points_world.push_back(Eigen::Vector3f(0.001f * i, 1.0f, 2.0f));
+    snippet.inv_dist_std.push_back(0.001f * (i % 7));
+    snippet.dist_std.push_back(0.01f);
+    snippet.num_observations.push_back(3 + i % 5);
+  }
+  const aria::Snippet dropped = PerturbedPoints(snippet, 0.25, 0.0, 7);
+  CHECK(dropped.num_points() == Approx(3000).margin(150));
+  // Kept points keep their attributes and positions; uids stay ordered.
+  for (size_t i = 0; i < dropped.num_points(); ++i) {
+    const size_t source = dropped.point_uids[i] - 1;
+    CHECK(dropped.points_world[i] == snippet.points_world[source]);
+    CHECK(dropped.num_observations[i] == snippet.num_observations[source]);
+    CHECK(dropped.inv_dist_std[i] == snippet.inv_dist_std[source]);
+    if (i > 0) CHECK(dropped.point_uids[i] > dropped.point_uids[i - 1]);
+  }
+  CHECK(PerturbedPoints(snippet, 0.25, 0.0, 7).point_uids == dropped.point_uids);
+  CHECK(PerturbedPoints(snippet, 0.25, 0.0, 8).point_uids != dropped.point_uids);
+  // Noise of 2 cm: every point moves, with that standard deviation per axis.
+  const aria::Snippet moved = PerturbedPoints(snippet, 0.0, 0.02, 7);
+  REQUIRE(moved.num_points() == snippet.num_points());
+  double sum2 = 0;
+  for (size_t i = 0; i < moved.num_points(); ++i)
+    sum2 += (moved.points_world[i] - snippet.points_world[i]).squaredNorm();
+  CHECK(std::sqrt(sum2 / (3.0 * moved.num_points())) == Approx(0.02).epsilon(0.05));
+  aria::Snippet one = snippet;
+  one.point_uids.resize(1);
+  one.points_world.resize(1);
+  one.inv_dist_std.resize(1);
+  one.dist_std.resize(1);
+  one.num_observations.resize(1);
+  CHECK(PerturbedPoints(one, 0.99, 0.0, 3).num_points() == 1);
+}
+
+TEST_CASE("Point augmentation recomputes the stored features from the points and perturbs them",
+          "[vin]") {
+  testing::TempDir dir;
+  store::StoreOptions store_options;
+  store_options.blocks = {"vin_features"};
+  store_options.train_fraction = 1.0;
+  store_options.val_fraction = 0.0;
+  {
+    store::StoreWriter writer(dir.File("store"), store_options);
+    for (int i = 0; i < 4; ++i) writer.Add(testing::FakeSample("scene", i, true));
+    writer.Finalize();
+  }
+  const store::StoreReader reader(dir.File("store"));
+  const oracle::RriBinner binner = dataset::FitBinsOnTrain(reader, 5);
+  RunShape shape;
+  shape.grid_size = static_cast<int>(reader.Load(0).Array("vin_scene_field").shape.at(1));
+  const store::LoadedSample sample = reader.Load(1);
+  const VinExample stored = LoadExample(reader, sample, binner, shape);
+  // Nothing perturbed: the features the store holds, recomputed from its points and poses.
+  const PointAugmentation none{0.0, 0.0, 5};
+  const VinExample recomputed = LoadExample(reader, sample, binner, shape, &none);
+  CHECK(torch::equal(recomputed.inputs.scene_field, stored.inputs.scene_field));
+  CHECK(torch::equal(recomputed.inputs.semidense_stats, stored.inputs.semidense_stats));
+  CHECK(torch::equal(recomputed.inputs.semidense_grid, stored.inputs.semidense_grid));
+  // Half the points dropped: other features, the same labels; the same seed, the same features.
+  const PointAugmentation half{0.5, 0.01, 5};
+  const VinExample augmented = LoadExample(reader, sample, binner, shape, &half);
+  CHECK_FALSE(torch::equal(augmented.inputs.scene_field, stored.inputs.scene_field));
+  const auto occupied = [](const VinExample& e) {
+    return e.inputs.scene_field.select(1, kOccupiedByPoints).sum().item<double>();
+  };
+  CHECK(occupied(augmented) < occupied(stored));
+  CHECK(torch::equal(augmented.labels, stored.labels));
+  CHECK(torch::equal(augmented.rri, stored.rri));
+  CHECK(torch::equal(LoadExample(reader, sample, binner, shape, &half).inputs.scene_field,
+                     augmented.inputs.scene_field));
+
+  // Training with it runs, records it, and is refused out of range.
+  TrainOptions options;
+  options.epochs = 2;
+  options.num_classes = 5;
+  options.point_dropout = 0.3;
+  options.point_noise_m = 0.005;
+  const std::vector<EpochMetrics> history = Train(reader, options, dir.File("run"));
+  REQUIRE(history.size() == 2);
+  CHECK(std::isfinite(history.back().train_loss));
+  const nlohmann::json config = nlohmann::json::parse(ReadFile(dir.File("run/config.json")));
+  CHECK(config["train"]["point_dropout"] == "0.3");
+  options.point_dropout = 1.0;
+  CHECK_THROWS_WITH(Train(reader, options, dir.File("bad")), Catch::Contains("point_dropout"));
 }
 
 TEST_CASE("The committed default model loads with its parameter count and monotone bin values",

@@ -21,7 +21,8 @@ slam.ceiling_density_per_m2: {uniform: [5, 30]}
 slam.furniture_density_per_m2: {uniform: [250, 1000]}
 slam.clutter_density_per_m2: {uniform: [600, 2400]}
 slam.detection_probability: {uniform: [0.6, 0.9]}
-slam.mean_track_length: {uniform: [5, 12]}
-slam.dist_std_base_m: {uniform: [0.001, 0.004]}
-slam.dist_std_per_m2: {uniform: [0.001, 0.004]}
+slam.mean_track_length: {uniform: [4, 9]}
+slam.contour_density_per_m2: {uniform: [300, 1500]}
+slam.contour_band_deg: {uniform: [5, 15]}
+slam.bearing_std_rad: {uniform: [0.00015, 0.0004]}
 slam.pixel_noise_px: {uniform: [0.1, 0.3]}
