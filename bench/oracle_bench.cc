@@ -2,7 +2,7 @@
 // nbv_bench_oracle: per-stage oracle labeling times on a synthetic scene, for 1 and 2 threads, and
 // the speed-up over the brute-force Chamfer reference on the same snippet.
 //
-//   build/bin/nbv_bench_oracle [--scene DIR] [--snippets N] [--keep-ratio R]
+//   build/bin/nbv_bench_oracle [--scene DIR] [--snippets N] [--keep-ratio R] [--scale-check]
 //
 // Without an existing --scene it generates a default synthetic scene with 3x denser SLAM points (so
 // that snippets carry >= 20k semi-dense points, like real ASE snippets), into --scene or a
@@ -14,8 +14,11 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <limits>
+#include <random>
+#include <unordered_map>
 
 #include "aria/scene.h"
 #include "oracle/depth_renderer.h"
@@ -115,6 +118,113 @@ double RawEmbreeMs(const geometry::TriangleMesh& mesh,
   return total_ms / std::max<size_t>(1, poses_per_snippet.size());
 }
 
+// Peak resident set size (VmHWM) of this process in MB, and a reset of it to the current size
+// (Linux: writing 5 to clear_refs), so that each stage of the scale check reports its own peak.
+double PeakRssMb() {
+  std::ifstream status("/proc/self/status");
+  for (std::string line; std::getline(status, line);) {
+    if (line.rfind("VmHWM:", 0) == 0) return std::stod(line.substr(6)) / 1024.0;
+  }
+  return 0;
+}
+void ResetPeakRss() { std::ofstream("/proc/self/clear_refs") << "5"; }
+
+// Each face split in four at its edge midpoints (shared midpoints stay shared), until the mesh has
+// at least `min_faces`: an undecimated mesh of a real scan's size from a synthetic scene.
+geometry::TriangleMesh Subdivided(geometry::TriangleMesh mesh, size_t min_faces) {
+  while (mesh.num_faces() < min_faces) {
+    geometry::TriangleMesh finer;
+    finer.vertices = mesh.vertices;
+    std::unordered_map<uint64_t, uint32_t> midpoints;
+    auto midpoint = [&](uint32_t a, uint32_t b) {
+      const uint64_t key = (static_cast<uint64_t>(std::min(a, b)) << 32) | std::max(a, b);
+      const auto [it, added] = midpoints.emplace(key, finer.vertices.size());
+      if (added) finer.vertices.push_back(0.5f * (mesh.vertices[a] + mesh.vertices[b]));
+      return it->second;
+    };
+    for (const auto& f : mesh.faces) {
+      const uint32_t ab = midpoint(f[0], f[1]), bc = midpoint(f[1], f[2]),
+                     ca = midpoint(f[2], f[0]);
+      finer.faces.push_back({f[0], ab, ca});
+      finer.faces.push_back({ab, f[1], bc});
+      finer.faces.push_back({ca, bc, f[2]});
+      finer.faces.push_back({ab, bc, ca});
+    }
+    mesh = std::move(finer);
+  }
+  return mesh;
+}
+
+// `snippet` with its points repeated, each copy moved by 1 cm Gaussian noise and given a new uid,
+// until it has at least `min_points`: real-scan density (ASE snippets reach 100k points).
+aria::Snippet Densified(const aria::Snippet& snippet, size_t min_points) {
+  aria::Snippet dense = snippet;
+  std::mt19937_64 rng(7);
+  std::normal_distribution<float> noise(0.0f, 0.01f);
+  uint64_t next_uid = snippet.point_uids.empty() ? 1 : snippet.point_uids.back() + 1;
+  while (dense.num_points() < min_points && snippet.num_points() > 0) {
+    for (size_t i = 0; i < snippet.num_points() && dense.num_points() < min_points; ++i) {
+      dense.point_uids.push_back(next_uid++);
+      dense.points_world.push_back(snippet.points_world[i] +
+                                   Eigen::Vector3f(noise(rng), noise(rng), noise(rng)));
+      dense.inv_dist_std.push_back(snippet.inv_dist_std[i]);
+      dense.dist_std.push_back(snippet.dist_std[i]);
+      dense.num_observations.push_back(snippet.num_observations[i]);
+    }
+  }
+  for (const Eigen::Vector3f& p : dense.points_world)
+    dense.occupancy_bounds.extend(p.cast<double>());
+  return dense;
+}
+
+// The scale check: the scene's undecimated mesh subdivided to 1M+ faces and its densest snippet's
+// points repeated to 100k, labeled on two threads; time and peak RSS per stage.
+void ScaleCheck(const aria::AriaScene& scene,
+                const std::string& cache_dir,
+                const std::vector<aria::Snippet>& snippets) {
+  ResetPeakRss();
+  auto start = Clock::now();
+  oracle::MeshOptions mesh_options;
+  mesh_options.decimate = false;
+  mesh_options.cache_dir = cache_dir;
+  geometry::TriangleMesh mesh = oracle::PrepareMesh(*scene.mesh_path, mesh_options).mesh;
+  const size_t undecimated_faces = mesh.num_faces();
+  mesh = Subdivided(std::move(mesh), 1000000);
+  const double mesh_s = Seconds(start), mesh_mb = PeakRssMb();
+  const aria::Snippet* densest = &snippets.front();
+  for (const aria::Snippet& s : snippets)
+    if (s.num_points() > densest->num_points()) densest = &s;
+  const aria::Snippet snippet = Densified(*densest, 100000);
+
+  ResetPeakRss();
+  start = Clock::now();
+  oracle::OracleOptions options;
+  options.num_threads = 2;
+  const oracle::OracleLabeler labeler(mesh, scene.cameras[0], options);
+  const double setup_s = Seconds(start), setup_mb = PeakRssMb();
+  ResetPeakRss();
+  const oracle::SnippetLabels labels = labeler.Label(snippet);
+  const double label_mb = PeakRssMb();
+  std::printf(
+      "scale check (2 threads): %zu mesh faces (the undecimated %zu subdivided), snippet %d with "
+      "%zu points (%zu repeated with 1 cm noise), %zu candidates, %d cropped faces\n",
+      mesh.num_faces(),
+      undecimated_faces,
+      densest->index,
+      snippet.num_points(),
+      densest->num_points(),
+      labels.candidates.size(),
+      labels.crop_faces);
+  std::printf("%-34s %10s %12s\n", "stage", "ms", "peak RSS MB");
+  std::printf("%-34s %10.0f %12.0f\n", "read + subdivide mesh", 1000 * mesh_s, mesh_mb);
+  std::printf("%-34s %10.0f %12.0f\n", "labeler set-up (Embree BVH)", 1000 * setup_s, setup_mb);
+  std::printf("%-34s %10.0f %12s\n", "label: candidates", labels.times.candidates_ms, "");
+  std::printf("%-34s %10.0f %12s\n", "label: render + backproject", labels.times.render_ms, "");
+  std::printf("%-34s %10.0f %12s\n", "label: points -> mesh", labels.times.point_to_mesh_ms, "");
+  std::printf("%-34s %10.0f %12s\n", "label: mesh -> points", labels.times.mesh_to_points_ms, "");
+  std::printf("%-34s %10.0f %12.0f\n", "label: total", labels.times.total_ms, label_mb);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -131,6 +241,11 @@ int main(int argc, char** argv) {
   bool skip_brute_force = false;
   app.add_flag(
       "--no-brute-force", skip_brute_force, "Skip the (minutes long) brute-force comparison");
+  bool scale_check = false;
+  app.add_flag("--scale-check",
+               scale_check,
+               "Also label a 100k-point snippet on the undecimated mesh subdivided to 1M+ faces "
+               "(time and peak RSS per stage)");
   CLI11_PARSE(app, argc, argv);
   try {
     const std::string temporary =
@@ -264,6 +379,7 @@ int main(int argc, char** argv) {
                     before.chamfer());
       }
     }
+    if (scale_check) ScaleCheck(scene, temporary + "/cache", selected);
     std::filesystem::remove_all(temporary);
   } catch (const std::exception& error) {
     std::cerr << "nbv_bench_oracle: error: " << error.what() << "\n";
