@@ -37,19 +37,20 @@ class OraclePolicy : public Policy {
   std::string name_ = "oracle";
 };
 
-// nbv_vin eval's coverage baseline: the mean `unknown` evidence in the view cone.
+// nbv_vin eval's coverage baseline: the unobserved space in the view cone (vin::CoverageHeuristic).
 class CoveragePolicy : public Policy {
  public:
   explicit CoveragePolicy(const vin::FeatureOptions& features) : features_(features) {}
   const std::string& name() const override { return name_; }
   PolicyChoice Choose(const PlannerState& state) override {
     const vin::SceneField field = vin::ComputeSceneField(state.reconstruction, features_);
-    const float* unknown = field.channels.data() + static_cast<size_t>(vin::kUnknown) * field.size *
-                                                       field.size * field.size;
     PolicyChoice choice;
     for (const geometry::Rigid3d& T_world_cam : state.T_world_cams) {
-      choice.scores.push_back(vin::CoverageHeuristic(
-          unknown, field.size, field.half_extent_m, field.T_world_voxel, T_world_cam));
+      choice.scores.push_back(vin::CoverageHeuristic(field.channels.data(),
+                                                     field.size,
+                                                     field.half_extent_m,
+                                                     field.T_world_voxel,
+                                                     T_world_cam));
     }
     choice.index = ArgMax(choice.scores);
     return choice;

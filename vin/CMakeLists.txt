@@ -15,6 +15,6 @@ nbv_add_library(vin_training SOURCES vin_evaluation.cc vin_training.cc DEPS nbv_
 nbv_add_executable(nbv_vin_tool SOURCES nbv_vin_main.cc DEPS nbv_vin_training CLI11::CLI11)
 set_target_properties(nbv_vin_tool PROPERTIES OUTPUT_NAME nbv_vin)
 
-nbv_add_test(nbv_vin_test SOURCES metrics_test.cc vin_features_test.cc vin_model_test.cc vin_training_test.cc
+nbv_add_test(nbv_vin_test SOURCES metrics_test.cc view_heuristics_test.cc vin_features_test.cc vin_model_test.cc vin_training_test.cc
   DEPS nbv_vin nbv_vin_training nbv_fake_sample nbv_synthetic_scene)
 target_compile_definitions(nbv_vin_net PRIVATE NBV_DEFAULT_MODEL_DIR="${CMAKE_CURRENT_SOURCE_DIR}/models/default")

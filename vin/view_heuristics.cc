@@ -3,6 +3,8 @@
 
 #include <cmath>
 
+#include "vin/vin_features.h"
+
 namespace nbv::vin {
 namespace {
 
@@ -11,30 +13,41 @@ constexpr double kViewRangeM = 4.0;
 
 }  // namespace
 
-double CoverageHeuristic(const float* unknown,
+double CoverageHeuristic(const float* channels,
                          int size,
                          double half_extent_m,
                          const geometry::Rigid3d& T_world_voxel,
                          const geometry::Rigid3d& T_world_cam) {
-  const double h = half_extent_m, cell = 2.0 * h / size,
-               min_cos = std::cos(kViewHalfAngleDeg * M_PI / 180.0);
-  const Eigen::Vector3d centre = T_world_cam.translation,
-                        axis = T_world_cam.RotationMatrix().col(2);
+  const double h = half_extent_m, cell = 2.0 * h / size;
+  const double spread = std::tan(kViewHalfAngleDeg * M_PI / 180.0);
+  const geometry::Rigid3d T_voxel_cam = T_world_voxel.Inverse() * T_world_cam;
+  const Eigen::Matrix3d R = T_voxel_cam.RotationMatrix();
+  constexpr int kRays = 9, kSteps = 20;
+  const size_t voxels = static_cast<size_t>(size) * size * size;
+  const float* unknown = channels + kUnknown * voxels;
+  const float* occupied = channels + kOccupiedByPoints * voxels;
   double sum = 0;
-  int count = 0;
-  for (int z = 0; z < size; z += 2) {
-    for (int y = 0; y < size; y += 2) {
-      for (int x = 0; x < size; x += 2) {
-        const Eigen::Vector3d v(-h + (x + 0.5) * cell, (y + 0.5) * cell, -h + (z + 0.5) * cell);
-        const Eigen::Vector3d ray = T_world_voxel * v - centre;
-        const double length = ray.norm();
-        if (length > kViewRangeM || length < 1e-6 || ray.dot(axis) < min_cos * length) continue;
-        sum += unknown[(static_cast<size_t>(z) * size + y) * size + x];
-        ++count;
+  for (int j = 0; j < kRays; ++j) {
+    for (int i = 0; i < kRays; ++i) {
+      const Eigen::Vector3d ray =
+          R * Eigen::Vector3d(
+                  spread * (2.0 * i / (kRays - 1) - 1), spread * (2.0 * j / (kRays - 1) - 1), 1.0)
+                  .normalized();
+      for (int k = 1; k <= kSteps; ++k) {
+        const Eigen::Vector3d p = T_voxel_cam.translation + ray * (kViewRangeM * k / kSteps);
+        const double fx = (p.x() + h) / cell, fy = p.y() / cell, fz = (p.z() + h) / cell;
+        if (!(fx >= 0 && fy >= 0 && fz >= 0 && fx < size && fy < size && fz < size)) {
+          sum += 1.0;
+          continue;
+        }
+        const size_t v = (static_cast<size_t>(fz) * size + static_cast<size_t>(fy)) * size +
+                         static_cast<size_t>(fx);
+        sum += unknown[v];
+        if (occupied[v] > 0.5f) break;
       }
     }
   }
-  return count > 0 ? sum / count : 0.0;
+  return sum / (kRays * kRays * kSteps);
 }
 
 }  // namespace nbv::vin

@@ -6,11 +6,14 @@
 namespace nbv::vin {
 
 // The coverage heuristic of the baselines (nbv_vin eval and the planner's `coverage` policy): the
-// mean `unknown` evidence (SceneChannel kUnknown) of the scene-field voxels inside the candidate's
-// view cone (50 deg half angle, about the 120 px pinhole's field of view; 4 m range), visiting
-// every second voxel per axis. `unknown` is the channel's size^3 values in [z][y][x] order, the
-// cube spanning [-h, h] x [0, 2h] x [-h, h] in the voxel frame. 0 when no voxel is in view.
-double CoverageHeuristic(const float* unknown,
+// mean `unknown` evidence (SceneChannel kUnknown) along 9 x 9 rays spread over the candidate's
+// view cone (50 deg half angle, about the 120 px pinhole's field of view), sampled every 0.2 m to
+// 4 m; a ray stops after the first voxel with points in it (kOccupiedByPoints), and samples outside
+// the field's cube count as unknown (the snippet has no evidence there: candidates looking away
+// from where the wearer looked see mostly such space). `channels` is the field's kNumSceneChannels
+// x size^3 values in [channel][z][y][x] order, the cube spanning [-h, h] x [0, 2h] x [-h, h] in the
+// voxel frame. In [0, 1].
+double CoverageHeuristic(const float* channels,
                          int size,
                          double half_extent_m,
                          const geometry::Rigid3d& T_world_voxel,

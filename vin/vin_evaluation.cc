@@ -56,7 +56,7 @@ std::vector<MethodResult> Evaluate(const store::StoreReader& reader,
     for (size_t c = 0; c < snippet_rri.size(); ++c)
       snippet_scores["random"].push_back(rng.Uniform());
     const torch::Tensor stats = example.inputs.semidense_stats.reshape({-1, 5}).index({mask});
-    const torch::Tensor unknown = example.inputs.scene_field[0][kUnknown].contiguous();
+    const torch::Tensor field = example.inputs.scene_field[0].contiguous();
     const geometry::Rigid3d T_world_voxel =
         geometry::Rigid3d::FromRowMajor3x4(sample.Values<double>("vin_T_world_voxel").data());
     const std::vector<double> cams = sample.Values<double>("candidates_T_world_cam");
@@ -64,8 +64,8 @@ std::vector<MethodResult> Evaluate(const store::StoreReader& reader,
     for (int64_t c = 0; c < mask.numel(); ++c) {
       if (!valid[c]) continue;
       const geometry::Rigid3d T_world_cam = geometry::Rigid3d::FromRowMajor3x4(&cams[12 * c]);
-      snippet_scores["coverage"].push_back(CoverageHeuristic(unknown.data_ptr<float>(),
-                                                             static_cast<int>(unknown.size(0)),
+      snippet_scores["coverage"].push_back(CoverageHeuristic(field.data_ptr<float>(),
+                                                             static_cast<int>(field.size(1)),
                                                              shape.half_extent_m,
                                                              T_world_voxel,
                                                              T_world_cam));
