@@ -61,8 +61,9 @@ struct SlamResult {
 };
 
 // Simulates the semi-dense SLAM points and their observations that MPS would produce for this
-// walk: candidate features where a tracker would lock on (textured surfaces and creases), seen
-// by the SLAM cameras when in view, in range, unoccluded (Embree) and not grazing. Output is
+// walk: candidate features where a tracker would lock on (texture, creases, the outlines of curved
+// surfaces), seen by the SLAM cameras when in view, in range, unoccluded (Embree) and not grazing
+// (outlines: only near grazing), with the uncertainty of triangulating each track. Output is
 // identical for any num_threads.
 // A device pose of the walk (Aria device frame = camera-slam-left) at a frame time.
 struct DeviceFrame {
