@@ -89,9 +89,10 @@ std::vector<CandidateRender> RenderCandidates(const geometry::MeshRaycaster& ray
   auto render = [&](size_t c) {
     const geometry::Rigid3d& T_world_cam = T_world_cams[c];
     const Eigen::Vector3f origin = T_world_cam.translation.cast<float>();
+    // A matrix rotates each ray with half the arithmetic of the quaternion.
+    const Eigen::Matrix3d R_world_cam = T_world_cam.RotationMatrix();
     std::vector<Eigen::Vector3f> directions(rays.size());
-    for (size_t i = 0; i < rays.size(); ++i)
-      directions[i] = (T_world_cam.rotation * rays[i]).cast<float>();
+    for (size_t i = 0; i < rays.size(); ++i) directions[i] = (R_world_cam * rays[i]).cast<float>();
     std::vector<geometry::MeshRaycaster::Hit> hits(rays.size());
     raycaster.IntersectFromOrigin(origin,
                                   directions.data(),
