@@ -46,6 +46,13 @@ scorer_pid=$!
 timeout 300 "$bin/next_view_listener" --set count="$total" --set compare_with_oracle=true \
   > "$out/next_views.txt" 2> "$out/next_view_listener.log" &
 listener_pid=$!
+# Snippets leave the bus once stored, so the scorer must be subscribed before the first one is
+# published: wait for its model line (logged once its readers exist).
+for _ in $(seq 1 600); do
+  grep -q "msg=model " "$out/vin_scorer.log" 2>/dev/null && break
+  kill -0 "$scorer_pid" 2>/dev/null || { cat "$out/vin_scorer.log"; kill "$listener_pid" 2>/dev/null; exit 1; }
+  sleep 0.1
+done
 start=$(date +%s)
 bash bringup/label_scenes.sh "$out/scenes" "$out/store" > "$out/pipeline.log" 2>&1 \
   || { tail -n 30 "$out/pipeline.log"; kill "$scorer_pid" "$listener_pid" 2>/dev/null; exit 1; }
