@@ -24,6 +24,7 @@
 #include <thread>
 #include <vector>
 
+#include "bench/proc_status.h"
 #include "viz/charts.h"
 
 extern char** environ;
@@ -58,11 +59,7 @@ pid_t Spawn(const std::vector<std::string>& argv) {
 
 // VmRSS of a running process in MB; 0 once it is gone.
 double RssMb(pid_t pid) {
-  std::ifstream status("/proc/" + std::to_string(pid) + "/status");
-  for (std::string line; std::getline(status, line);) {
-    if (line.rfind("VmRSS:", 0) == 0) return std::stod(line.substr(6)) / 1024.0;
-  }
-  return 0;
+  return nbv::bench::ProcStatusMb("/proc/" + std::to_string(pid) + "/status", "VmRSS");
 }
 
 size_t StoredSamples(const std::string& store) {

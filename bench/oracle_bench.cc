@@ -21,11 +21,13 @@
 #include <unordered_map>
 
 #include "aria/scene.h"
+#include "bench/proc_status.h"
 #include "oracle/depth_renderer.h"
 #include "oracle/mesh_crop.h"
 #include "oracle/mesh_preparation.h"
 #include "oracle/oracle_labeler.h"
 #include "scene_gen/scene_generator.h"
+#include "util/errors.h"
 
 namespace {
 
@@ -120,13 +122,7 @@ double RawEmbreeMs(const geometry::TriangleMesh& mesh,
 
 // Peak resident set size (VmHWM) of this process in MB, and a reset of it to the current size
 // (Linux: writing 5 to clear_refs), so that each stage of the scale check reports its own peak.
-double PeakRssMb() {
-  std::ifstream status("/proc/self/status");
-  for (std::string line; std::getline(status, line);) {
-    if (line.rfind("VmHWM:", 0) == 0) return std::stod(line.substr(6)) / 1024.0;
-  }
-  return 0;
-}
+double PeakRssMb() { return bench::ProcStatusMb("/proc/self/status", "VmHWM"); }
 void ResetPeakRss() { std::ofstream("/proc/self/clear_refs") << "5"; }
 
 // Each face split in four at its edge midpoints (shared midpoints stay shared), until the mesh has
@@ -191,6 +187,7 @@ void ScaleCheck(const aria::AriaScene& scene,
   const size_t undecimated_faces = mesh.num_faces();
   mesh = Subdivided(std::move(mesh), 1000000);
   const double mesh_s = Seconds(start), mesh_mb = PeakRssMb();
+  if (snippets.empty()) throw ConfigError(scene.scene_id + ": no snippet for the scale check");
   const aria::Snippet* densest = &snippets.front();
   for (const aria::Snippet& s : snippets)
     if (s.num_points() > densest->num_points()) densest = &s;

@@ -18,7 +18,6 @@ double CoverageHeuristic(const float* channels,
                          double half_extent_m,
                          const geometry::Rigid3d& T_world_voxel,
                          const geometry::Rigid3d& T_world_cam) {
-  const double h = half_extent_m, cell = 2.0 * h / size;
   const double spread = std::tan(kViewHalfAngleDeg * M_PI / 180.0);
   const geometry::Rigid3d T_voxel_cam = T_world_voxel.Inverse() * T_world_cam;
   const Eigen::Matrix3d R = T_voxel_cam.RotationMatrix();
@@ -35,13 +34,12 @@ double CoverageHeuristic(const float* channels,
                   .normalized();
       for (int k = 1; k <= kSteps; ++k) {
         const Eigen::Vector3d p = T_voxel_cam.translation + ray * (kViewRangeM * k / kSteps);
-        const double fx = (p.x() + h) / cell, fy = p.y() / cell, fz = (p.z() + h) / cell;
-        if (!(fx >= 0 && fy >= 0 && fz >= 0 && fx < size && fy < size && fz < size)) {
+        int x, y, z;
+        if (!VoxelIndices(p, size, half_extent_m, &x, &y, &z)) {
           sum += 1.0;
           continue;
         }
-        const size_t v = (static_cast<size_t>(fz) * size + static_cast<size_t>(fy)) * size +
-                         static_cast<size_t>(fx);
+        const size_t v = (static_cast<size_t>(z) * size + y) * size + x;
         sum += unknown[v];
         if (occupied[v] > 0.5f) break;
       }

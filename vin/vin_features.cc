@@ -150,14 +150,7 @@ geometry::Rigid3d VoxelFrame(const geometry::Rigid3d& T_world_last_rgb,
 }
 
 bool SceneField::VoxelOf(const Eigen::Vector3d& p, int* x, int* y, int* z) const {
-  const double voxel = 2.0 * half_extent_m / size;
-  const double fx = (p.x() + half_extent_m) / voxel, fy = p.y() / voxel,
-               fz = (p.z() + half_extent_m) / voxel;
-  if (!(fx >= 0 && fy >= 0 && fz >= 0 && fx < size && fy < size && fz < size)) return false;
-  *x = static_cast<int>(fx);
-  *y = static_cast<int>(fy);
-  *z = static_cast<int>(fz);
-  return true;
+  return VoxelIndices(p, size, half_extent_m, x, y, z);
 }
 
 Eigen::Vector3d SceneField::VoxelCentre(int x, int y, int z) const {
@@ -300,7 +293,7 @@ SceneField ComputeSceneField(const aria::Snippet& snippet, const FeatureOptions&
       const Eigen::Vector3d ray = p - origin;
       const double length = ray.norm();
       if (length > options.carve_range_m || length < 1e-6 || ray.dot(forward) <= 0) continue;
-      int px, py, pz;
+      int px = -1, py = -1, pz = -1;  // read only when point_inside
       const bool point_inside = field.VoxelOf(p, &px, &py, &pz);
       const int steps = static_cast<int>(length / step);
       // Only the steps within one step of the cube can land in it: clip the march to the cube

@@ -54,6 +54,20 @@ enum SceneChannel {
 geometry::Rigid3d VoxelFrame(const geometry::Rigid3d& T_world_last_rgb,
                              const Eigen::Vector3d& world_up);
 
+// Voxel indices of a voxel-frame point in a cube of size^3 voxels spanning [-h, h] x [0, 2h] x
+// [-h, h] (h = half_extent_m); false when outside it. SceneField::VoxelOf for raw channel arrays.
+inline bool VoxelIndices(
+    const Eigen::Vector3d& p_voxel, int size, double half_extent_m, int* x, int* y, int* z) {
+  const double voxel = 2.0 * half_extent_m / size;
+  const double fx = (p_voxel.x() + half_extent_m) / voxel, fy = p_voxel.y() / voxel,
+               fz = (p_voxel.z() + half_extent_m) / voxel;
+  if (!(fx >= 0 && fy >= 0 && fz >= 0 && fx < size && fy < size && fz < size)) return false;
+  *x = static_cast<int>(fx);
+  *y = static_cast<int>(fy);
+  *z = static_cast<int>(fz);
+  return true;
+}
+
 struct SceneField {
   geometry::Rigid3d T_world_voxel;
   int size = 48;

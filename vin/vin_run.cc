@@ -75,6 +75,15 @@ std::string RunShape::ToJson() const {
       .dump();
 }
 
+FeatureOptions RunShape::Features() const {
+  FeatureOptions features;
+  features.grid_size = grid_size;
+  features.half_extent_m = half_extent_m;
+  features.pool_grid = pool_grid;
+  features.semidense_grid = semidense_grid;
+  return features;
+}
+
 void RunShape::CheckFeatures(const FeatureOptions& features, const std::string& run_dir) const {
   auto check = [&](const char* field, double run_value, double feature_value) {
     if (run_value != feature_value) {

@@ -28,6 +28,9 @@ struct RunShape {
   std::string ToJson() const;
   // Throws ConfigError naming `run_dir`, the field and both values when `features` differ.
   void CheckFeatures(const FeatureOptions& features, const std::string& run_dir) const;
+  // The default feature options with this shape's grid, extent, pool grid and image grid: what
+  // nbv_label computes the stored vin_features block with for a run of this shape.
+  FeatureOptions Features() const;
 };
 
 // A run directory written by Train (model.pt, bin_values.pt, bins.json, config.json), loaded for

@@ -73,18 +73,13 @@ VinExample LoadExample(const store::StoreReader& reader,
   RequireVinFeatures(reader);
   dataset::StoredVinFeatures stored = dataset::ReadVinFeatures(sample, shape.half_extent_m);
   if (augmentation) {
-    FeatureOptions features;
-    features.grid_size = shape.grid_size;
-    features.half_extent_m = shape.half_extent_m;
-    features.pool_grid = shape.pool_grid;
-    features.semidense_grid = shape.semidense_grid;
     const dataset::LabeledSnippet labeled = dataset::ReadLabeledSample(sample);
     stored.features = ComputeSnippetFeatures(
         PerturbedPoints(
             labeled.snippet, augmentation->dropout, augmentation->noise_m, augmentation->seed),
         stored.T_world_cams,
         labeled.camera,
-        features);
+        shape.Features());
   }
   return ExampleOf(reader, sample, stored, binner, shape);
 }
@@ -102,6 +97,7 @@ aria::Snippet PerturbedPoints(const aria::Snippet& snippet,
   perturbed.inv_dist_std.clear();
   perturbed.dist_std.clear();
   perturbed.num_observations.clear();
+  perturbed.occupancy_bounds.setEmpty();
   for (size_t i = 0; i < snippet.num_points(); ++i) {
     // Always draw both, so that a point's fate does not depend on the other option.
     const bool kept = keep(rng);
@@ -113,6 +109,7 @@ aria::Snippet PerturbedPoints(const aria::Snippet& snippet,
     perturbed.inv_dist_std.push_back(snippet.inv_dist_std[i]);
     perturbed.dist_std.push_back(snippet.dist_std[i]);
     perturbed.num_observations.push_back(snippet.num_observations[i]);
+    perturbed.occupancy_bounds.extend(perturbed.points_world.back().cast<double>());
   }
   return perturbed;
 }

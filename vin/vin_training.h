@@ -26,8 +26,8 @@ struct VinExample {
 };
 
 // `snippet` with a seeded `dropout` fraction of its semi-dense points removed and Gaussian noise of
-// `noise_m` (m) added to the others' positions; at least one point is kept. The same seed gives
-// the same points.
+// `noise_m` (m) added to the others' positions, and the occupancy bounds of what is left; at least
+// one point is kept. The same seed gives the same points.
 aria::Snippet PerturbedPoints(const aria::Snippet& snippet,
                               double dropout,
                               double noise_m,
