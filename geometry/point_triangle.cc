@@ -17,14 +17,15 @@ Eigen::Vector3d ClosestPointOnSegment(const Eigen::Vector3d& p,
   return a + t * ab;
 }
 
-}  // namespace
-
-Eigen::Vector3d ClosestPointOnTriangle(const Eigen::Vector3d& p,
-                                       const Eigen::Vector3d& a,
-                                       const Eigen::Vector3d& b,
-                                       const Eigen::Vector3d& c) {
-  const Eigen::Vector3d ab = b - a, ac = c - a, ap = p - a;
-  if (ab.cross(ac).squaredNorm() == 0.0) {
+// Ericson's closest point, given the triangle's edges ab, ac and whether it is degenerate.
+inline Eigen::Vector3d ClosestPoint(const Eigen::Vector3d& p,
+                                    const Eigen::Vector3d& a,
+                                    const Eigen::Vector3d& b,
+                                    const Eigen::Vector3d& c,
+                                    const Eigen::Vector3d& ab,
+                                    const Eigen::Vector3d& ac,
+                                    bool degenerate) {
+  if (degenerate) {
     // Degenerate: the closest point of the three edges.
     const Eigen::Vector3d candidates[3] = {ClosestPointOnSegment(p, a, b),
                                            ClosestPointOnSegment(p, b, c),
@@ -35,6 +36,7 @@ Eigen::Vector3d ClosestPointOnTriangle(const Eigen::Vector3d& p,
                                return (x - p).squaredNorm() < (y - p).squaredNorm();
                              });
   }
+  const Eigen::Vector3d ap = p - a;
   const double d1 = ab.dot(ap), d2 = ac.dot(ap);
   if (d1 <= 0.0 && d2 <= 0.0) return a;
   const Eigen::Vector3d bp = p - b;
@@ -53,6 +55,28 @@ Eigen::Vector3d ClosestPointOnTriangle(const Eigen::Vector3d& p,
   }
   const double denominator = 1.0 / (va + vb + vc);
   return a + ab * (vb * denominator) + ac * (vc * denominator);
+}
+
+}  // namespace
+
+Triangle::Triangle(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c)
+    : a_(a),
+      b_(b),
+      c_(c),
+      ab_(b - a),
+      ac_(c - a),
+      degenerate_(ab_.cross(ac_).squaredNorm() == 0.0) {}
+
+Eigen::Vector3d Triangle::ClosestPoint(const Eigen::Vector3d& p) const {
+  return geometry::ClosestPoint(p, a_, b_, c_, ab_, ac_, degenerate_);
+}
+
+Eigen::Vector3d ClosestPointOnTriangle(const Eigen::Vector3d& p,
+                                       const Eigen::Vector3d& a,
+                                       const Eigen::Vector3d& b,
+                                       const Eigen::Vector3d& c) {
+  const Eigen::Vector3d ab = b - a, ac = c - a;
+  return ClosestPoint(p, a, b, c, ab, ac, ab.cross(ac).squaredNorm() == 0.0);
 }
 
 }  // namespace nbv::geometry

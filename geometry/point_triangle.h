@@ -22,4 +22,25 @@ inline double PointTriangleSquaredDistance(const Eigen::Vector3d& p,
   return (ClosestPointOnTriangle(p, a, b, c) - p).squaredNorm();
 }
 
+// One triangle asked against many points (the oracle's completeness term asks each face against
+// thousands): its edges and its degeneracy are computed once. Results are bit-identical to the
+// functions above, which are built on it.
+class Triangle {
+ public:
+  Triangle(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c);
+
+  Eigen::Vector3d ClosestPoint(const Eigen::Vector3d& p) const;
+  double SquaredDistance(const Eigen::Vector3d& p) const {
+    return (ClosestPoint(p) - p).squaredNorm();
+  }
+
+  const Eigen::Vector3d& a() const { return a_; }
+  const Eigen::Vector3d& b() const { return b_; }
+  const Eigen::Vector3d& c() const { return c_; }
+
+ private:
+  Eigen::Vector3d a_, b_, c_, ab_, ac_;
+  bool degenerate_;
+};
+
 }  // namespace nbv::geometry

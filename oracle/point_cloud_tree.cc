@@ -2,6 +2,8 @@
 #include "oracle/point_cloud_tree.h"
 
 #include <algorithm>
+#include <cmath>
+#include <cstring>
 
 #include "geometry/point_triangle.h"
 
@@ -9,16 +11,6 @@ namespace nbv::oracle {
 namespace {
 
 constexpr uint32_t kLeafSize = 12;
-
-// Squared distance between two boxes (0 when they overlap).
-double BoxSquaredDistance(const Eigen::AlignedBox3d& a, const Eigen::AlignedBox3d& b) {
-  double squared = 0;
-  for (int k = 0; k < 3; ++k) {
-    const double gap = std::max({0.0, a.min()[k] - b.max()[k], b.min()[k] - a.max()[k]});
-    squared += gap * gap;
-  }
-  return squared;
-}
 
 // Spreads the low 10 bits of v to every third bit (bit k to bit 3k).
 uint32_t SpreadBits(uint32_t v) {
@@ -67,7 +59,16 @@ PointCloudTree::PointCloudTree(const std::vector<Eigen::Vector3f>& points) {
     order.swap(sorted_order);
   }
   points_.reserve(n);
-  for (const uint32_t i : order) points_.push_back(points[i].cast<double>());
+  x_.assign(n + kLeafSize, 0.0f);
+  y_.assign(n + kLeafSize, 0.0f);
+  z_.assign(n + kLeafSize, 0.0f);
+  for (size_t i = 0; i < n; ++i) {
+    const Eigen::Vector3f& p = points[order[i]];
+    points_.push_back(p.cast<double>());
+    x_[i] = p.x();
+    y_[i] = p.y();
+    z_[i] = p.z();
+  }
   nodes_.reserve(2 * n / kLeafSize + 64);
   Build(0, static_cast<uint32_t>(n), codes);
 }
@@ -76,11 +77,20 @@ int32_t PointCloudTree::Build(uint32_t begin, uint32_t end, const std::vector<ui
   const int32_t index = static_cast<int32_t>(nodes_.size());
   nodes_.emplace_back();
   if (end - begin <= kLeafSize) {
-    Eigen::AlignedBox3d box;
-    for (uint32_t i = begin; i < end; ++i) box.extend(points_[i]);
-    nodes_[index].box = box;
-    nodes_[index].begin = begin;
-    nodes_[index].end = end;
+    Node& leaf = nodes_[index];
+    for (int k = 0; k < 3; ++k) {
+      leaf.lo[k] = std::numeric_limits<float>::infinity();
+      leaf.hi[k] = -std::numeric_limits<float>::infinity();
+    }
+    for (uint32_t i = begin; i < end; ++i) {
+      const float p[3] = {x_[i], y_[i], z_[i]};
+      for (int k = 0; k < 3; ++k) {
+        leaf.lo[k] = std::min(leaf.lo[k], p[k]);
+        leaf.hi[k] = std::max(leaf.hi[k], p[k]);
+      }
+    }
+    leaf.begin = begin;
+    leaf.end = end;
     return index;
   }
   const uint32_t first = codes[begin], last = codes[end - 1];
@@ -96,55 +106,183 @@ int32_t PointCloudTree::Build(uint32_t begin, uint32_t end, const std::vector<ui
   }
   const int32_t left = Build(begin, middle, codes);
   const int32_t right = Build(middle, end, codes);
-  nodes_[index].box = nodes_[left].box.merged(nodes_[right].box);
-  nodes_[index].left = left;
-  nodes_[index].right = right;
+  Node& node = nodes_[index];
+  for (int k = 0; k < 3; ++k) {
+    node.lo[k] = std::min(nodes_[left].lo[k], nodes_[right].lo[k]);
+    node.hi[k] = std::max(nodes_[left].hi[k], nodes_[right].hi[k]);
+  }
+  node.left = left;
+  node.right = right;
   return index;
 }
 
-void PointCloudTree::Search(int32_t node_index,
-                            const Eigen::Vector3d& a,
-                            const Eigen::Vector3d& b,
-                            const Eigen::Vector3d& c,
-                            const Eigen::AlignedBox3d& triangle_box,
-                            double* best) const {
+namespace {
+
+// Four floats in one register (GCC and Clang vector extensions: the same code on any target).
+using Float4 = float __attribute__((vector_size(16)));
+
+Float4 Load4(const float* p) {
+  Float4 v;
+  std::memcpy(&v, p, sizeof(v));
+  return v;
+}
+
+Float4 Broadcast(float x) { return Float4{x, x, x, x}; }
+
+// Per lane, how far x lies outside [lo, hi] (0 inside).
+Float4 Gap(Float4 x, Float4 lo, Float4 hi) {
+  const Float4 below = lo - x, above = x - hi;
+  const Float4 outside = below > above ? below : above;
+  return outside > 0.0f ? outside : Broadcast(0.0f);
+}
+
+// The pruning tests run in float. Their inputs are exact (float points, outward-rounded boxes) and
+// a few roundings of relative size 2^-24 separate a float squared gap from the true one, so a gap
+// is compared with the best distance grown by far more than that: pruning stays exact.
+constexpr double kFloatSlack = 1.0 + 1e-5;
+
+// Squared gaps at or above this cannot improve `best` (never below the smallest normal float, so
+// that a gap rounded to 0 is never pruned).
+float PruneThreshold(double best) {
+  return std::max(static_cast<float>(best * kFloatSlack), std::numeric_limits<float>::min());
+}
+
+float SquaredGap(const Float4& lo, const Float4& hi, const float* other_lo, const float* other_hi) {
+  const Float4 below = lo - Load4(other_hi), above = Load4(other_lo) - hi;
+  Float4 gap = below > above ? below : above;
+  gap = gap > 0.0f ? gap : Broadcast(0.0f);
+  gap *= gap;
+  return gap[0] + gap[1] + gap[2];
+}
+
+Float4 Abs(Float4 x) { return x < 0.0f ? -x : x; }
+Float4 Max(Float4 x, Float4 y) { return x > y ? x : y; }
+
+// Relative size of the float errors the plane bounds allow for (their inputs are rounded to float,
+// about 6e-8 relative, and a few float operations follow).
+constexpr float kPlaneSlack = 1e-5f;
+
+}  // namespace
+
+PreparedTriangle::PreparedTriangle(const Eigen::Vector3d& a,
+                                   const Eigen::Vector3d& b,
+                                   const Eigen::Vector3d& c)
+    : a_(a), b_(b), c_(c) {
+  for (int k = 0; k < 3; ++k) {
+    const double low = std::min({a[k], b[k], c[k]}), high = std::max({a[k], b[k], c[k]});
+    lo_[k] = static_cast<float>(low);
+    hi_[k] = static_cast<float>(high);
+    if (lo_[k] > low) lo_[k] = std::nextafter(lo_[k], -std::numeric_limits<float>::infinity());
+    if (hi_[k] < high) hi_[k] = std::nextafter(hi_[k], std::numeric_limits<float>::infinity());
+  }
+  lo_[3] = hi_[3] = 0.0f;
+  const Eigen::Vector3d ab = b - a, ac = c - a, cross = ab.cross(ac);
+  // Far from degenerate, the normals computed here are good to ~1e-10 before the float rounding.
+  has_planes_ = cross.norm() > 1e-6 * ab.norm() * ac.norm();
+  if (!has_planes_) return;
+  const Eigen::Vector3d normal = cross.normalized();
+  const Eigen::Vector3d vertices[3] = {a, b, c};
+  double longest_edge = 0;
+  for (int e = 0; e < 3; ++e) {
+    const Eigen::Vector3d& from = vertices[e];
+    const Eigen::Vector3d& to = vertices[(e + 1) % 3];
+    const Eigen::Vector3d& opposite = vertices[(e + 2) % 3];
+    Eigen::Vector3d outward = (to - from).cross(normal).normalized();
+    if (outward.dot(opposite - from) > 0) outward = -outward;
+    for (int k = 0; k < 3; ++k) edge_normal_[e][k] = static_cast<float>(outward[k]);
+    edge_offset_[e] = static_cast<float>(outward.dot(from - a));
+    longest_edge = std::max(longest_edge, (to - from).norm());
+  }
+  for (int k = 0; k < 3; ++k) {
+    origin_[k] = static_cast<float>(a[k]);
+    normal_[k] = static_cast<float>(normal[k]);
+  }
+  slack_ = kPlaneSlack * static_cast<float>(a.cwiseAbs().maxCoeff() + longest_edge);
+}
+
+// A search's view of a PreparedTriangle: the exact triangle for the distances and the float bounds
+// broadcast, for four points at a time.
+struct PointCloudTree::Query {
+  geometry::Triangle triangle;
+  Float4 lo, hi;
+  Float4 lo_x, lo_y, lo_z, hi_x, hi_y, hi_z;
+  bool has_planes;
+  Float4 origin[3], normal[3], edge_normal[3][3], edge_offset[3], slack;
+
+  explicit Query(const PreparedTriangle& t)
+      : triangle(t.a_, t.b_, t.c_), lo(Load4(t.lo_)), hi(Load4(t.hi_)), has_planes(t.has_planes_) {
+    lo_x = Broadcast(t.lo_[0]), lo_y = Broadcast(t.lo_[1]), lo_z = Broadcast(t.lo_[2]);
+    hi_x = Broadcast(t.hi_[0]), hi_y = Broadcast(t.hi_[1]), hi_z = Broadcast(t.hi_[2]);
+    if (!has_planes) return;
+    for (int k = 0; k < 3; ++k) {
+      origin[k] = Broadcast(t.origin_[k]);
+      normal[k] = Broadcast(t.normal_[k]);
+      edge_offset[k] = Broadcast(t.edge_offset_[k]);
+      for (int e = 0; e < 3; ++e) edge_normal[e][k] = Broadcast(t.edge_normal_[e][k]);
+    }
+    slack = Broadcast(t.slack_);
+  }
+
+  // Lower bounds of the squared distances of four points (x, y, z) to the triangle.
+  Float4 SquaredLowerBound(Float4 x, Float4 y, Float4 z) const {
+    const Float4 gx = Gap(x, lo_x, hi_x), gy = Gap(y, lo_y, hi_y), gz = Gap(z, lo_z, hi_z);
+    const Float4 box = gx * gx + gy * gy + gz * gz;
+    if (!has_planes) return box;
+    // A point's squared distance is its squared height over the plane plus its squared distance,
+    // in the plane, to the triangle, which is at least its distance outside any edge.
+    const Float4 qx = x - origin[0], qy = y - origin[1], qz = z - origin[2];
+    const Float4 height = Abs(normal[0] * qx + normal[1] * qy + normal[2] * qz);
+    Float4 outside = Broadcast(0.0f);
+    for (int e = 0; e < 3; ++e) {
+      outside = Max(outside,
+                    edge_normal[e][0] * qx + edge_normal[e][1] * qy + edge_normal[e][2] * qz -
+                        edge_offset[e]);
+    }
+    const Float4 allowance = slack + kPlaneSlack * Max(Abs(qx), Max(Abs(qy), Abs(qz)));
+    const Float4 h = Max(height - allowance, Broadcast(0.0f));
+    const Float4 o = Max(outside - allowance, Broadcast(0.0f));
+    return Max(box, h * h + o * o);
+  }
+};
+
+void PointCloudTree::Search(int32_t node_index, const Query& query, double* best) const {
+  if (*best <= kTouchingSquaredDistance) return;
   const Node& node = nodes_[node_index];
   if (node.left < 0) {
-    for (uint32_t i = node.begin; i < node.end; ++i) {
-      const Eigen::Vector3d& p = points_[i];
-      // Cheap reject: a point farther from the triangle's box than the best cannot improve it.
-      double box_gap = 0;
-      for (int k = 0; k < 3; ++k) {
-        const double gap =
-            std::max({0.0, triangle_box.min()[k] - p[k], p[k] - triangle_box.max()[k]});
-        box_gap += gap * gap;
+    const uint32_t count = node.end - node.begin;
+    const float threshold = PruneThreshold(*best);
+    // Four points at a time (the rows are padded past the last leaf).
+    for (uint32_t j = 0; j < count; j += 4) {
+      const uint32_t i = node.begin + j;
+      const Float4 lower = query.SquaredLowerBound(Load4(&x_[i]), Load4(&y_[i]), Load4(&z_[i]));
+      const auto may_improve = lower < threshold;
+      for (uint32_t lane = 0; lane < 4 && j + lane < count; ++lane) {
+        if (!may_improve[lane] || lower[lane] >= PruneThreshold(*best)) continue;
+        *best = std::min(*best, query.triangle.SquaredDistance(points_[i + lane]));
+        if (*best <= kTouchingSquaredDistance) return;
       }
-      if (box_gap >= *best) continue;
-      *best = std::min(*best, geometry::PointTriangleSquaredDistance(p, a, b, c));
     }
     return;
   }
-  const double left_gap = BoxSquaredDistance(nodes_[node.left].box, triangle_box);
-  const double right_gap = BoxSquaredDistance(nodes_[node.right].box, triangle_box);
-  const int32_t first = left_gap <= right_gap ? node.left : node.right;
-  const int32_t second = first == node.left ? node.right : node.left;
-  const double first_gap = std::min(left_gap, right_gap),
-               second_gap = std::max(left_gap, right_gap);
-  if (first_gap < *best) Search(first, a, b, c, triangle_box, best);
-  if (second_gap < *best) Search(second, a, b, c, triangle_box, best);
+  const Node& left = nodes_[node.left];
+  const Node& right = nodes_[node.right];
+  const float left_gap = SquaredGap(query.lo, query.hi, left.lo, left.hi);
+  const float right_gap = SquaredGap(query.lo, query.hi, right.lo, right.hi);
+  const bool left_first = left_gap <= right_gap;
+  const int32_t first = left_first ? node.left : node.right;
+  const int32_t second = left_first ? node.right : node.left;
+  if (std::min(left_gap, right_gap) < PruneThreshold(*best)) Search(first, query, best);
+  if (std::max(left_gap, right_gap) < PruneThreshold(*best)) Search(second, query, best);
 }
 
-double PointCloudTree::NearestSquaredDistance(const Eigen::Vector3d& a,
-                                              const Eigen::Vector3d& b,
-                                              const Eigen::Vector3d& c,
+double PointCloudTree::NearestSquaredDistance(const PreparedTriangle& triangle,
                                               double upper_bound) const {
   if (nodes_.empty()) return upper_bound;
-  Eigen::AlignedBox3d triangle_box(a);
-  triangle_box.extend(b);
-  triangle_box.extend(c);
   double best = upper_bound;
-  if (BoxSquaredDistance(nodes_[0].box, triangle_box) < best)
-    Search(0, a, b, c, triangle_box, &best);
+  // Most triangles are settled here, so the query's set-up waits until it is needed.
+  if (SquaredGap(Load4(triangle.lo_), Load4(triangle.hi_), nodes_[0].lo, nodes_[0].hi) <
+      PruneThreshold(best))
+    Search(0, Query(triangle), &best);
   return best;
 }
 

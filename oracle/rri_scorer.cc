@@ -48,14 +48,14 @@ RriScorer::RriScorer(const CroppedMesh& crop,
 
   const PointCloudTree tree(base_points);
   const geometry::TriangleMesh& mesh = crop.mesh;
+  faces_.reserve(mesh.num_faces());
+  for (size_t f = 0; f < mesh.num_faces(); ++f)
+    faces_.emplace_back(Vertex(mesh, f, 0), Vertex(mesh, f, 1), Vertex(mesh, f, 2));
   base_face_distance_.resize(mesh.num_faces());
   ParallelFor(
       mesh.num_faces(),
       num_threads_,
-      [&](size_t f) {
-        base_face_distance_[f] =
-            tree.NearestSquaredDistance(Vertex(mesh, f, 0), Vertex(mesh, f, 1), Vertex(mesh, f, 2));
-      },
+      [&](size_t f) { base_face_distance_[f] = tree.NearestSquaredDistance(faces_[f]); },
       kChunk);
   for (const double d : base_face_distance_) base_completeness_sum_ += d;
   base_mesh_to_points_ms_ =
@@ -124,12 +124,9 @@ double RriScorer::AccuracySum(const std::vector<Eigen::Vector3f>& candidate_poin
 double RriScorer::CompletenessSum(const std::vector<Eigen::Vector3f>& candidate_points) const {
   if (candidate_points.empty()) return base_completeness_sum_;
   const PointCloudTree tree(candidate_points);
-  const geometry::TriangleMesh& mesh = crop_.mesh;
   double sum = 0.0;
-  for (size_t f = 0; f < mesh.num_faces(); ++f) {
-    sum += tree.NearestSquaredDistance(
-        Vertex(mesh, f, 0), Vertex(mesh, f, 1), Vertex(mesh, f, 2), base_face_distance_[f]);
-  }
+  for (size_t f = 0; f < faces_.size(); ++f)
+    sum += tree.NearestSquaredDistance(faces_[f], base_face_distance_[f]);
   return sum;
 }
 
@@ -150,13 +147,11 @@ void RriScorer::Add(const std::vector<Eigen::Vector3f>& points,
   point_distance_.insert(point_distance_.end(), distance.begin(), distance.end());
 
   const PointCloudTree tree(points);
-  const geometry::TriangleMesh& mesh = crop_.mesh;
   ParallelFor(
-      mesh.num_faces(),
+      faces_.size(),
       num_threads_,
       [&](size_t f) {
-        base_face_distance_[f] = tree.NearestSquaredDistance(
-            Vertex(mesh, f, 0), Vertex(mesh, f, 1), Vertex(mesh, f, 2), base_face_distance_[f]);
+        base_face_distance_[f] = tree.NearestSquaredDistance(faces_[f], base_face_distance_[f]);
       },
       kChunk);
   double completeness_sum = 0.0;

@@ -31,6 +31,8 @@ double RelativeReconstructionImprovement(double chamfer_before, double chamfer_a
 //  - the per-point accuracy terms of P_t and their sum are computed once;
 //  - completeness of the union per face is min(d(f, P_t), d(f, P_q)); d(f, P_t) is computed once
 //    and bounds the search in P_q's k-d tree, so faces that P_q cannot improve cost one box test;
+//    the faces are prepared for the searches once (PreparedTriangle), and a point within 10 um of
+//    a face settles its search (PointCloudTree::kTouchingSquaredDistance);
 //  - a rendered point lies on the face it was cast against, which gives its accuracy term to
 //    floating-point noise (< 1e-10 m^2 per point) or bounds its closest-face search.
 // Sums are in double and in index order, so results do not depend on num_threads.
@@ -80,6 +82,7 @@ class RriScorer {
                                     const std::vector<uint32_t>* source_faces,
                                     size_t index) const;
 
+  std::vector<PreparedTriangle> faces_;     // the crop's faces, prepared once for every tree
   std::vector<double> point_distance_;      // d(p, crop)^2 per base point
   std::vector<double> base_face_distance_;  // d(f, P_t)^2 per crop face
   double base_accuracy_sum_ = 0.0;
