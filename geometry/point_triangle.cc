@@ -18,13 +18,13 @@ Eigen::Vector3d ClosestPointOnSegment(const Eigen::Vector3d& p,
 }
 
 // Ericson's closest point, given the triangle's edges ab, ac and whether it is degenerate.
-inline Eigen::Vector3d ClosestPoint(const Eigen::Vector3d& p,
-                                    const Eigen::Vector3d& a,
-                                    const Eigen::Vector3d& b,
-                                    const Eigen::Vector3d& c,
-                                    const Eigen::Vector3d& ab,
-                                    const Eigen::Vector3d& ac,
-                                    bool degenerate) {
+[[gnu::always_inline]] inline Eigen::Vector3d ClosestPoint(const Eigen::Vector3d& p,
+                                                           const Eigen::Vector3d& a,
+                                                           const Eigen::Vector3d& b,
+                                                           const Eigen::Vector3d& c,
+                                                           const Eigen::Vector3d& ab,
+                                                           const Eigen::Vector3d& ac,
+                                                           bool degenerate) {
   if (degenerate) {
     // Degenerate: the closest point of the three edges.
     const Eigen::Vector3d candidates[3] = {ClosestPointOnSegment(p, a, b),

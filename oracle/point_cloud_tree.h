@@ -33,8 +33,9 @@ class PreparedTriangle {
 
 // A static k-d tree over a point cloud that answers "squared distance from this triangle to the
 // nearest point", exactly (ClosestPointOnTriangle at the leaves), pruning nodes by the distance
-// between the node's box and the triangle's box. This is the mesh -> points direction of the
-// Chamfer distance (completeness, paper eq. 24). Const queries are thread-safe.
+// between the node's box and the triangle's box and a leaf's points, four at a time, by the
+// triangle's planes as well. This is the mesh -> points direction of the Chamfer distance
+// (completeness, paper eq. 24). Const queries are thread-safe.
 class PointCloudTree {
  public:
   explicit PointCloudTree(const std::vector<Eigen::Vector3f>& points);
