@@ -22,6 +22,9 @@
 namespace nbv::vin {
 namespace {
 
+// Two doubles in one register (GCC and Clang vector extensions: the same code on any target).
+using Double2 = double __attribute__((vector_size(16)));
+
 // A view: the cone of half angle below 90 deg around a unit axis from an apex, out to a range.
 struct ViewCone {
   Eigen::Vector3d apex, axis;
@@ -281,6 +284,7 @@ SceneField ComputeSceneField(const aria::Snippet& snippet, const FeatureOptions&
   // passed before the point's own voxel. Each carving frame marks its own grid (in parallel); their
   // union is the same for any thread count.
   const double step = 0.5 * 2.0 * options.half_extent_m / n;
+  const double voxel = 2.0 * field.half_extent_m / n;  // as VoxelIndices
   std::vector<size_t> carve_frames;
   for (size_t f = 0; f < snippet.T_world_rig.size(); f += options.carve_frame_stride)
     carve_frames.push_back(f);
@@ -316,11 +320,27 @@ SceneField ComputeSceneField(const aria::Snippet& snippet, const FeatureOptions&
       if (t_in > t_out) continue;
       const int first_step = std::max(0, static_cast<int>(std::floor(t_in / step)));
       const int last_step = std::min(steps - 1, static_cast<int>(std::ceil(t_out / step)));
-      for (int k = first_step; k <= last_step; ++k) {
-        int x, y, z;
-        if (!field.VoxelOf(origin + ray * (k * step / length), &x, &y, &z)) continue;
-        if (point_inside && x == px && y == py && z == pz) break;
-        observed[index(x, y, z)] = 1;
+      // Two steps at a time (two divisions per instruction), each with exactly the arithmetic of
+      // VoxelOf(origin + ray * (k * step / length)).
+      bool reached_point = false;
+      for (int k = first_step; k <= last_step && !reached_point; k += 2) {
+        const Double2 t =
+            Double2{static_cast<double>(k), static_cast<double>(k + 1)} * step / length;
+        const Double2 fx = (origin.x() + ray.x() * t + field.half_extent_m) / voxel;
+        const Double2 fy = (origin.y() + ray.y() * t) / voxel;
+        const Double2 fz = (origin.z() + ray.z() * t + field.half_extent_m) / voxel;
+        for (int lane = 0; lane < 2 && k + lane <= last_step; ++lane) {
+          if (!(fx[lane] >= 0 && fy[lane] >= 0 && fz[lane] >= 0 && fx[lane] < n && fy[lane] < n &&
+                fz[lane] < n))
+            continue;
+          const int x = static_cast<int>(fx[lane]), y = static_cast<int>(fy[lane]),
+                    z = static_cast<int>(fz[lane]);
+          if (point_inside && x == px && y == py && z == pz) {
+            reached_point = true;
+            break;
+          }
+          observed[index(x, y, z)] = 1;
+        }
       }
     }
   });
