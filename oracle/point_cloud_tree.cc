@@ -167,7 +167,7 @@ constexpr float kPlaneSlack = 1e-5f;
 PreparedTriangle::PreparedTriangle(const Eigen::Vector3d& a,
                                    const Eigen::Vector3d& b,
                                    const Eigen::Vector3d& c)
-    : a_(a), b_(b), c_(c) {
+    : exact_(a, b, c) {
   for (int k = 0; k < 3; ++k) {
     const double low = std::min({a[k], b[k], c[k]}), high = std::max({a[k], b[k], c[k]});
     lo_[k] = static_cast<float>(low);
@@ -203,14 +203,14 @@ PreparedTriangle::PreparedTriangle(const Eigen::Vector3d& a,
 // A search's view of a PreparedTriangle: the exact triangle for the distances and the float bounds
 // broadcast, for four points at a time.
 struct PointCloudTree::Query {
-  geometry::Triangle triangle;
+  const geometry::Triangle& triangle;
   Float4 lo, hi;
   Float4 lo_x, lo_y, lo_z, hi_x, hi_y, hi_z;
   bool has_planes;
   Float4 origin[3], normal[3], edge_normal[3][3], edge_offset[3], slack;
 
   explicit Query(const PreparedTriangle& t)
-      : triangle(t.a_, t.b_, t.c_), lo(Load4(t.lo_)), hi(Load4(t.hi_)), has_planes(t.has_planes_) {
+      : triangle(t.exact_), lo(Load4(t.lo_)), hi(Load4(t.hi_)), has_planes(t.has_planes_) {
     lo_x = Broadcast(t.lo_[0]), lo_y = Broadcast(t.lo_[1]), lo_z = Broadcast(t.lo_[2]);
     hi_x = Broadcast(t.hi_[0]), hi_y = Broadcast(t.hi_[1]), hi_z = Broadcast(t.hi_[2]);
     if (!has_planes) return;

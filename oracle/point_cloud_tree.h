@@ -18,10 +18,15 @@ namespace nbv::oracle {
 class PreparedTriangle {
  public:
   PreparedTriangle(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c);
+  PreparedTriangle()  // a triangle of one point, at the origin
+      : PreparedTriangle(
+            Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()) {}
+
+  const geometry::Triangle& exact() const { return exact_; }
 
  private:
   friend class PointCloudTree;
-  Eigen::Vector3d a_, b_, c_;
+  geometry::Triangle exact_;
   float lo_[4], hi_[4];  // lane 3 is 0
   bool has_planes_ = false;
   float origin_[3];          // a, in float

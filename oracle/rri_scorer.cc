@@ -46,11 +46,16 @@ RriScorer::RriScorer(const CroppedMesh& crop,
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   start = std::chrono::steady_clock::now();
 
-  const PointCloudTree tree(base_points);
   const geometry::TriangleMesh& mesh = crop.mesh;
-  faces_.reserve(mesh.num_faces());
-  for (size_t f = 0; f < mesh.num_faces(); ++f)
-    faces_.emplace_back(Vertex(mesh, f, 0), Vertex(mesh, f, 1), Vertex(mesh, f, 2));
+  faces_.resize(mesh.num_faces());
+  ParallelFor(
+      mesh.num_faces(),
+      num_threads_,
+      [&](size_t f) {
+        faces_[f] = PreparedTriangle(Vertex(mesh, f, 0), Vertex(mesh, f, 1), Vertex(mesh, f, 2));
+      },
+      kChunk);
+  const PointCloudTree tree(base_points);
   base_face_distance_.resize(mesh.num_faces());
   ParallelFor(
       mesh.num_faces(),
@@ -77,11 +82,7 @@ double RriScorer::PointSquaredDistance(const Eigen::Vector3f& point, int32_t cro
     // against full queries). Farther points (a face shared with the crop only partly) get the
     // exact search bounded by the hint.
     constexpr double kOnSurfaceSquared = 1e-10;  // (10 um)^2
-    const double bound =
-        geometry::PointTriangleSquaredDistance(p,
-                                               Vertex(crop_.mesh, crop_face_hint, 0),
-                                               Vertex(crop_.mesh, crop_face_hint, 1),
-                                               Vertex(crop_.mesh, crop_face_hint, 2));
+    const double bound = faces_[crop_face_hint].exact().SquaredDistance(p);
     if (bound <= kOnSurfaceSquared) return bound;
     const auto closest = crop_raycaster_->Closest(p, std::sqrt(bound) + 1e-9);
     return closest ? std::min(bound, closest->squared_distance) : bound;

@@ -82,7 +82,7 @@ class RriScorer {
                                     const std::vector<uint32_t>* source_faces,
                                     size_t index) const;
 
-  std::vector<PreparedTriangle> faces_;     // the crop's faces, prepared once for every tree
+  std::vector<PreparedTriangle> faces_;     // the crop's faces, prepared once for all searches
   std::vector<double> point_distance_;      // d(p, crop)^2 per base point
   std::vector<double> base_face_distance_;  // d(f, P_t)^2 per crop face
   double base_accuracy_sum_ = 0.0;
