@@ -28,6 +28,7 @@ RTCDevice SharedDevice() {
 
 struct PointQueryState {
   const TriangleMesh* mesh;
+  const std::vector<int32_t>* face_subset;
   Eigen::Vector3d query;
   MeshRaycaster::ClosestPoint best;
   bool found = false;
@@ -35,6 +36,7 @@ struct PointQueryState {
 
 bool ClosestPointCallback(RTCPointQueryFunctionArguments* args) {
   auto* state = static_cast<PointQueryState*>(args->userPtr);
+  if (state->face_subset != nullptr && (*state->face_subset)[args->primID] < 0) return false;
   const TriangleMesh::Face& face = state->mesh->faces[args->primID];
   const Eigen::Vector3d point =
       ClosestPointOnTriangle(state->query,
@@ -206,9 +208,11 @@ bool MeshRaycaster::Occluded(const Eigen::Vector3f& origin,
   return ray.tfar < 0.0f;  // Embree sets tfar to -inf on a hit
 }
 
-std::optional<MeshRaycaster::ClosestPoint> MeshRaycaster::Closest(const Eigen::Vector3d& p,
-                                                                  double max_distance) const {
+std::optional<MeshRaycaster::ClosestPoint> MeshRaycaster::Closest(
+    const Eigen::Vector3d& p, double max_distance, const std::vector<int32_t>* face_subset) const {
   if (mesh_.num_faces() == 0) return std::nullopt;
+  NBV_CHECK(face_subset == nullptr || face_subset->size() == mesh_.num_faces())
+      << "face_subset must have one entry per face";
   RTCPointQuery query;
   query.x = static_cast<float>(p.x());
   query.y = static_cast<float>(p.y());
@@ -220,7 +224,7 @@ std::optional<MeshRaycaster::ClosestPoint> MeshRaycaster::Closest(const Eigen::V
                      : std::numeric_limits<float>::infinity();
   RTCPointQueryContext context;
   rtcInitPointQueryContext(&context);
-  PointQueryState state{&mesh_, p, {}, false};
+  PointQueryState state{&mesh_, face_subset, p, {}, false};
   rtcPointQuery(impl_->scene, &query, &context, ClosestPointCallback, &state);
   if (!state.found || state.best.squared_distance > max_distance * max_distance)
     return std::nullopt;

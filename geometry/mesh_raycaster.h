@@ -58,9 +58,10 @@ class MeshRaycaster {
                 float t_far) const;
   // The closest point of the mesh to p within max_distance (exact point-triangle distances in
   // double), or nullopt when no triangle is that close.
-  std::optional<ClosestPoint> Closest(
-      const Eigen::Vector3d& p,
-      double max_distance = std::numeric_limits<double>::infinity()) const;
+  // With `face_subset`, only faces f with (*face_subset)[f] >= 0 count (one entry per face).
+  std::optional<ClosestPoint> Closest(const Eigen::Vector3d& p,
+                                      double max_distance = std::numeric_limits<double>::infinity(),
+                                      const std::vector<int32_t>* face_subset = nullptr) const;
   // Distance from p to the mesh (+inf for an empty mesh).
   double Distance(const Eigen::Vector3d& p) const;
   // Unit normal of a face, right-hand rule on its winding (asked for only where it matters:

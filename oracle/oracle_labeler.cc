@@ -125,7 +125,7 @@ SnippetLabels OracleLabeler::LabelImpl(const aria::Snippet& snippet,
   labels.crop_faces = static_cast<int>(crop.mesh.num_faces());
   if (crop.mesh.num_faces() == 0) return invalid(LabelStatus::kEmptyCrop);
 
-  const RriScorer scorer(crop, snippet.points_world, options_.num_threads);
+  const RriScorer scorer(crop, snippet.points_world, options_.num_threads, raycaster_.get());
   labels.before = scorer.before();
 
   // Each direction in its own parallel pass over the candidates, so that both can be timed.

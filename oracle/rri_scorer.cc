@@ -26,11 +26,20 @@ double RelativeReconstructionImprovement(double chamfer_before, double chamfer_a
 
 RriScorer::RriScorer(const CroppedMesh& crop,
                      const std::vector<Eigen::Vector3f>& base_points,
-                     int num_threads)
+                     int num_threads,
+                     const geometry::MeshRaycaster* source_raycaster)
     : crop_(crop), num_threads_(std::max(1, num_threads)) {
   NBV_CHECK(crop.mesh.num_faces() > 0) << "empty crop";
   NBV_CHECK(!base_points.empty()) << "empty base point cloud";
-  crop_raycaster_ = std::make_unique<geometry::MeshRaycaster>(crop.mesh);
+  if (source_raycaster != nullptr) {
+    NBV_CHECK(source_raycaster->mesh().num_faces() == crop.crop_face_of_face.size())
+        << "the source raycaster is not of the mesh the crop was cut from";
+    raycaster_ = source_raycaster;
+    raycaster_faces_ = &crop.crop_face_of_face;
+  } else {
+    own_raycaster_ = std::make_unique<geometry::MeshRaycaster>(crop.mesh);
+    raycaster_ = own_raycaster_.get();
+  }
 
   auto start = std::chrono::steady_clock::now();
   point_distance_.resize(base_points.size());
@@ -84,14 +93,16 @@ double RriScorer::PointSquaredDistance(const Eigen::Vector3f& point, int32_t cro
     constexpr double kOnSurfaceSquared = 1e-10;  // (10 um)^2
     const double bound = faces_[crop_face_hint].exact().SquaredDistance(p);
     if (bound <= kOnSurfaceSquared) return bound;
-    const auto closest = crop_raycaster_->Closest(p, std::sqrt(bound) + 1e-9);
+    const auto closest = raycaster_->Closest(p, std::sqrt(bound) + 1e-9, raycaster_faces_);
     return closest ? std::min(bound, closest->squared_distance) : bound;
   }
   // Most points lie close to the surface: a small search radius first is much cheaper, and exact
   // whenever it finds a face; otherwise search without a bound.
   constexpr double kFirstRadius = 0.05;
-  if (const auto near = crop_raycaster_->Closest(p, kFirstRadius)) return near->squared_distance;
-  const auto closest = crop_raycaster_->Closest(p);
+  if (const auto near = raycaster_->Closest(p, kFirstRadius, raycaster_faces_))
+    return near->squared_distance;
+  const auto closest =
+      raycaster_->Closest(p, std::numeric_limits<double>::infinity(), raycaster_faces_);
   return closest ? closest->squared_distance : 0.0;
 }
 

@@ -41,9 +41,13 @@ class RriScorer {
  public:
   // Throws CheckError for an empty crop or an empty base cloud (callers report those as invalid
   // snippets before constructing a scorer).
+  // `source_raycaster` (optional): a raycaster of the mesh the crop was cut from; its
+  // closest-point queries, restricted to the crop's faces, give the same distances as a BVH built
+  // over the crop, without building one per snippet (~15 ms).
   RriScorer(const CroppedMesh& crop,
             const std::vector<Eigen::Vector3f>& base_points,
-            int num_threads);
+            int num_threads,
+            const geometry::MeshRaycaster* source_raycaster = nullptr);
   ~RriScorer();
 
   const ChamferTerms& before() const { return before_; }
@@ -77,7 +81,9 @@ class RriScorer {
   double PointSquaredDistance(const Eigen::Vector3f& point, int32_t crop_face_hint) const;
 
   const CroppedMesh& crop_;
-  std::unique_ptr<geometry::MeshRaycaster> crop_raycaster_;
+  std::unique_ptr<geometry::MeshRaycaster> own_raycaster_;  // over the crop, without a source
+  const geometry::MeshRaycaster* raycaster_ = nullptr;
+  const std::vector<int32_t>* raycaster_faces_ = nullptr;  // the crop's faces of the source's
   double PointHintedSquaredDistance(const Eigen::Vector3f& point,
                                     const std::vector<uint32_t>* source_faces,
                                     size_t index) const;

@@ -3,6 +3,7 @@
 
 #include <catch2/catch.hpp>
 
+#include "oracle/mesh_crop.h"
 #include "util/random.h"
 
 namespace nbv::oracle {
@@ -102,6 +103,35 @@ TEST_CASE("RriScorer: points on vertices, edges and faces, with source-face hint
   // The hint shortcut agrees with full closest-face queries to floating-point noise.
   CHECK(std::abs(hinted.accuracy - plain.accuracy) <= 1e-10);
   CHECK(hinted.completeness == plain.completeness);
+}
+
+// The labeler's raycaster over the whole mesh, restricted to the crop, stands in for a BVH built
+// over the crop: the same distances, bit for bit, for base points, candidates and hints.
+TEST_CASE("RriScorer: the source mesh's raycaster gives the crop's own distances", "[oracle]") {
+  Rng rng(9);
+  const geometry::TriangleMesh mesh = RandomMesh(200, &rng, true);
+  const CroppedMesh crop = CropMesh(
+      mesh, Eigen::AlignedBox3d(Eigen::Vector3d::Constant(-1), Eigen::Vector3d(0.5, 2, 2)));
+  REQUIRE(crop.mesh.num_faces() > 20);
+  REQUIRE(crop.mesh.num_faces() < mesh.num_faces());
+  const geometry::MeshRaycaster source(mesh);
+  const std::vector<Vector3f> base = RandomPoints(200, &rng);
+  const RriScorer own(crop, base, 2), shared(crop, base, 2, &source);
+  CHECK(own.before().accuracy == shared.before().accuracy);
+  CHECK(own.before().completeness == shared.before().completeness);
+  std::vector<Vector3f> candidate = RandomPoints(100, &rng);
+  std::vector<uint32_t> faces(candidate.size(), static_cast<uint32_t>(mesh.num_faces()));
+  for (uint32_t f = 0; f < mesh.num_faces(); f += 3) {  // points on faces in and out of the crop
+    const auto& face = mesh.faces[f];
+    candidate.push_back((mesh.vertices[face[0]] + mesh.vertices[face[1]] + mesh.vertices[face[2]]) /
+                        3.0f);
+    faces.push_back(f);
+  }
+  const ChamferTerms a = own.After(candidate, &faces), b = shared.After(candidate, &faces);
+  CHECK(a.accuracy == b.accuracy);
+  CHECK(a.completeness == b.completeness);
+  const geometry::MeshRaycaster other(crop.mesh);  // not the crop's source: refused
+  CHECK_THROWS(RriScorer(crop, base, 1, &other));
 }
 
 TEST_CASE("RriScorer: an empty candidate cloud gives RRI 0, covering the mesh gives RRI > 0",
