@@ -12,7 +12,7 @@
 namespace nbv::oracle {
 
 // A triangle prepared once for queries against many trees (the oracle asks every crop face against
-// each candidate's tree): its vertices and, in float, the bounds that prune a search: its box
+// each candidate's tree): the exact triangle and, in float, the bounds that prune a search: its box
 // rounded outwards and, unless it is (nearly) degenerate, its plane and the planes through its
 // edges, which bound the distance of a point from below far more tightly than the box.
 class PreparedTriangle {
@@ -78,7 +78,8 @@ class PointCloudTree {
   void Search(int32_t node, const Query& query, double* best) const;
 
   // The points reordered into leaves: in double for the exact distances, and as float rows of
-  // x, y, z (padded by three, so a leaf's points load four at a time) for the pruning tests.
+  // x, y, z (padded past the last leaf, so a leaf's points load four at a time) for the pruning
+  // tests.
   std::vector<Eigen::Vector3d> points_;
   std::vector<float> x_, y_, z_;
   std::vector<Node> nodes_;
