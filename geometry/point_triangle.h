@@ -23,8 +23,8 @@ inline double PointTriangleSquaredDistance(const Eigen::Vector3d& p,
 }
 
 // One triangle asked against many points (the oracle's completeness term asks each face against
-// thousands): its edges and its degeneracy are computed once. Results are bit-identical to the
-// functions above, which are built on it.
+// thousands): its edges and its degeneracy are computed once. The same arithmetic as the functions
+// above (one implementation serves both), so the results are bit-identical.
 class Triangle {
  public:
   Triangle(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c);
@@ -33,10 +33,6 @@ class Triangle {
   double SquaredDistance(const Eigen::Vector3d& p) const {
     return (ClosestPoint(p) - p).squaredNorm();
   }
-
-  const Eigen::Vector3d& a() const { return a_; }
-  const Eigen::Vector3d& b() const { return b_; }
-  const Eigen::Vector3d& c() const { return c_; }
 
  private:
   Eigen::Vector3d a_, b_, c_, ab_, ac_;

@@ -129,9 +129,10 @@ Float4 Load4(const float* p) {
 
 Float4 Broadcast(float x) { return Float4{x, x, x, x}; }
 
-// Per lane, how far x lies outside [lo, hi] (0 inside).
-Float4 Gap(Float4 x, Float4 lo, Float4 hi) {
-  const Float4 below = lo - x, above = x - hi;
+// Per lane, the gap between the intervals [lo_a, hi_a] and [lo_b, hi_b] (0 where they overlap);
+// a point is an interval of its own.
+Float4 Gap(Float4 lo_a, Float4 hi_a, Float4 lo_b, Float4 hi_b) {
+  const Float4 below = lo_a - hi_b, above = lo_b - hi_a;
   const Float4 outside = below > above ? below : above;
   return outside > 0.0f ? outside : Broadcast(0.0f);
 }
@@ -147,12 +148,11 @@ float PruneThreshold(double best) {
   return std::max(static_cast<float>(best * kFloatSlack), std::numeric_limits<float>::min());
 }
 
+// Squared distance between two boxes held as (x, y, z, 0) lanes.
 float SquaredGap(const Float4& lo, const Float4& hi, const float* other_lo, const float* other_hi) {
-  const Float4 below = lo - Load4(other_hi), above = Load4(other_lo) - hi;
-  Float4 gap = below > above ? below : above;
-  gap = gap > 0.0f ? gap : Broadcast(0.0f);
-  gap *= gap;
-  return gap[0] + gap[1] + gap[2];
+  const Float4 gap = Gap(lo, hi, Load4(other_lo), Load4(other_hi));
+  const Float4 squared = gap * gap;
+  return squared[0] + squared[1] + squared[2];
 }
 
 Float4 Abs(Float4 x) { return x < 0.0f ? -x : x; }
@@ -225,7 +225,7 @@ struct PointCloudTree::Query {
 
   // Lower bounds of the squared distances of four points (x, y, z) to the triangle.
   Float4 SquaredLowerBound(Float4 x, Float4 y, Float4 z) const {
-    const Float4 gx = Gap(x, lo_x, hi_x), gy = Gap(y, lo_y, hi_y), gz = Gap(z, lo_z, hi_z);
+    const Float4 gx = Gap(lo_x, hi_x, x, x), gy = Gap(lo_y, hi_y, y, y), gz = Gap(lo_z, hi_z, z, z);
     const Float4 box = gx * gx + gy * gy + gz * gz;
     if (!has_planes) return box;
     // A point's squared distance is its squared height over the plane plus its squared distance,

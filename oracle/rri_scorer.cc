@@ -86,13 +86,12 @@ double RriScorer::PointSquaredDistance(const Eigen::Vector3f& point, int32_t cro
   const Eigen::Vector3d p = point.cast<double>();
   if (crop_face_hint != CroppedMesh::kNotInCrop) {
     // A rendered point lies on the face it was cast against, up to float rounding: its distance to
-    // that face bounds the true minimum from above, and the true minimum is >= 0, so within
-    // kOnSurface^2 the bound is the answer to floating-point noise (the scorer tests check it
-    // against full queries). Farther points (a face shared with the crop only partly) get the
-    // exact search bounded by the hint.
-    constexpr double kOnSurfaceSquared = 1e-10;  // (10 um)^2
+    // that face bounds the true minimum from above, and the true minimum is >= 0, so within 10 um
+    // (the rule the completeness searches use too) the bound is the answer to floating-point noise
+    // (the scorer tests check it against full queries). Farther points (a face shared with the
+    // crop only partly) get the exact search bounded by the hint.
     const double bound = faces_[crop_face_hint].exact().SquaredDistance(p);
-    if (bound <= kOnSurfaceSquared) return bound;
+    if (bound <= PointCloudTree::kTouchingSquaredDistance) return bound;
     const auto closest = raycaster_->Closest(p, std::sqrt(bound) + 1e-9, raycaster_faces_);
     return closest ? std::min(bound, closest->squared_distance) : bound;
   }

@@ -330,11 +330,8 @@ SceneField ComputeSceneField(const aria::Snippet& snippet, const FeatureOptions&
         const Double2 fy = (origin.y() + ray.y() * t) / voxel;
         const Double2 fz = (origin.z() + ray.z() * t + field.half_extent_m) / voxel;
         for (int lane = 0; lane < 2 && k + lane <= last_step; ++lane) {
-          if (!(fx[lane] >= 0 && fy[lane] >= 0 && fz[lane] >= 0 && fx[lane] < n && fy[lane] < n &&
-                fz[lane] < n))
-            continue;
-          const int x = static_cast<int>(fx[lane]), y = static_cast<int>(fy[lane]),
-                    z = static_cast<int>(fz[lane]);
+          int x, y, z;
+          if (!VoxelIndicesOfCoordinates(fx[lane], fy[lane], fz[lane], n, &x, &y, &z)) continue;
           if (point_inside && x == px && y == py && z == pz) {
             reached_point = true;
             break;

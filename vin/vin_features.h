@@ -56,16 +56,26 @@ geometry::Rigid3d VoxelFrame(const geometry::Rigid3d& T_world_last_rgb,
 
 // Voxel indices of a voxel-frame point in a cube of size^3 voxels spanning [-h, h] x [0, 2h] x
 // [-h, h] (h = half_extent_m); false when outside it. SceneField::VoxelOf for raw channel arrays.
-inline bool VoxelIndices(
-    const Eigen::Vector3d& p_voxel, int size, double half_extent_m, int* x, int* y, int* z) {
-  const double voxel = 2.0 * half_extent_m / size;
-  const double fx = (p_voxel.x() + half_extent_m) / voxel, fy = p_voxel.y() / voxel,
-               fz = (p_voxel.z() + half_extent_m) / voxel;
+// Split in two so that code computing the continuous coordinates (p + h) / voxel several at a
+// time (the free-space march) shares the rest.
+inline bool VoxelIndicesOfCoordinates(
+    double fx, double fy, double fz, int size, int* x, int* y, int* z) {
   if (!(fx >= 0 && fy >= 0 && fz >= 0 && fx < size && fy < size && fz < size)) return false;
   *x = static_cast<int>(fx);
   *y = static_cast<int>(fy);
   *z = static_cast<int>(fz);
   return true;
+}
+inline bool VoxelIndices(
+    const Eigen::Vector3d& p_voxel, int size, double half_extent_m, int* x, int* y, int* z) {
+  const double voxel = 2.0 * half_extent_m / size;
+  return VoxelIndicesOfCoordinates((p_voxel.x() + half_extent_m) / voxel,
+                                   p_voxel.y() / voxel,
+                                   (p_voxel.z() + half_extent_m) / voxel,
+                                   size,
+                                   x,
+                                   y,
+                                   z);
 }
 
 struct SceneField {
