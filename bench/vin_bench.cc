@@ -163,7 +163,9 @@ int main(int argc, char** argv) {
         scene_gen::GenerateScene(scene_gen::SceneGeneratorOptions{}, 3, dir);
       }
     }
-    vin::VinScorer scorer(model);
+    vin::FeatureOptions features;
+    features.num_threads = threads;
+    vin::VinScorer scorer(model, features);
     std::printf("model %s, %d threads\n", scorer.model_id().c_str(), threads);
     std::vector<SceneFigures> all;
     for (const std::string& dir : scenes)

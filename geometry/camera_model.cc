@@ -132,19 +132,23 @@ bool CameraModel::IsPixelValid(const Eigen::Vector2d& uv) const {
   return true;
 }
 
-std::optional<Eigen::Vector2d> CameraModel::Project(const Eigen::Vector3d& p_cam) const {
-  if (!p_cam.allFinite()) return std::nullopt;
-  Eigen::Vector2d uv;
+bool CameraModel::ProjectWithinAngle(const Eigen::Vector3d& p_cam, Eigen::Vector2d* uv) const {
   if (type_ == CameraModelType::kPinhole) {
-    if (!(p_cam.z() > 0)) return std::nullopt;
-    uv = ProjectUnchecked(p_cam);
-  } else {
-    const double radius_xy = std::sqrt(p_cam.x() * p_cam.x() + p_cam.y() * p_cam.y());
-    const double theta = std::atan2(radius_xy, p_cam.z());
-    if (!(theta <= max_solid_angle_rad_)) return std::nullopt;
-    uv = ProjectFisheye(p_cam, radius_xy, theta);
+    if (!(p_cam.z() > 0)) return false;
+    *uv = ProjectUnchecked(p_cam);
+    return true;
   }
-  if (!IsPixelValid(uv)) return std::nullopt;
+  const double radius_xy = std::sqrt(p_cam.x() * p_cam.x() + p_cam.y() * p_cam.y());
+  const double theta = std::atan2(radius_xy, p_cam.z());
+  if (!(theta <= max_solid_angle_rad_)) return false;
+  *uv = ProjectFisheye(p_cam, radius_xy, theta);
+  return true;
+}
+
+std::optional<Eigen::Vector2d> CameraModel::Project(const Eigen::Vector3d& p_cam) const {
+  Eigen::Vector2d uv;
+  if (!p_cam.allFinite() || !ProjectWithinAngle(p_cam, &uv) || !IsPixelValid(uv))
+    return std::nullopt;
   return uv;
 }
 

@@ -72,6 +72,10 @@ class CameraModel {
   std::optional<Eigen::Vector2d> Project(const Eigen::Vector3d& p_cam) const;
   // The model's formula without any validity test (undefined for z = 0 with a pinhole).
   Eigen::Vector2d ProjectUnchecked(const Eigen::Vector3d& p_cam) const;
+  // ProjectUnchecked for a point within the model's angle (pinhole: z > 0; fisheye: at most
+  // max_solid_angle_rad off the optical axis), false otherwise; the pixel is not tested (Project is
+  // this and IsPixelValid).
+  bool ProjectWithinAngle(const Eigen::Vector3d& p_cam, Eigen::Vector2d* uv) const;
   // Whether a pixel lies in the image (and within the valid radius for fisheye).
   bool IsPixelValid(const Eigen::Vector2d& uv) const;
   // The ray through a pixel, scaled to z = 1 (not unit length). For a fisheye, the inverse of

@@ -9,8 +9,8 @@
 #include <cstdio>
 #include <cstring>
 #include <limits>
-#include <map>
 #include <nlohmann/json.hpp>
+#include <unordered_map>
 
 #include "geometry/rig_frames.h"
 #include "util/atomic_file.h"
@@ -22,8 +22,9 @@
 namespace nbv::vin {
 namespace {
 
-// Two doubles in one register (GCC and Clang vector extensions: the same code on any target).
-using Double2 = double __attribute__((vector_size(16)));
+// Four lanes of float or int (GCC and Clang vector extensions: SSE2 on x86-64, NEON on ARM).
+using Float4 = float __attribute__((vector_size(16)));
+using Int4 = int __attribute__((vector_size(16)));
 
 // A view: the cone of half angle below 90 deg around a unit axis from an apex, out to a range.
 struct ViewCone {
@@ -74,7 +75,15 @@ double ViewConeHalfAngle(const geometry::CameraModel& camera) {
 class PointCells {
  public:
   PointCells(const std::vector<Eigen::Vector3f>& points, double cell_m) {
-    std::map<std::array<int64_t, 3>, uint32_t> cell_ids;  // ordered: ids do not depend on hashing
+    // Ids in order of first appearance: they do not depend on hashing.
+    struct CellHash {
+      size_t operator()(const std::array<int64_t, 3>& key) const {
+        uint64_t hash = 0;
+        for (const int64_t k : key) hash = hash * 0x9E3779B97F4A7C15ull + static_cast<uint64_t>(k);
+        return static_cast<size_t>(hash ^ (hash >> 29));
+      }
+    };
+    std::unordered_map<std::array<int64_t, 3>, uint32_t, CellHash> cell_ids;
     std::vector<Eigen::AlignedBox3d> boxes;
     cell_of_point_.reserve(points.size());
     for (const Eigen::Vector3f& point : points) {
@@ -114,6 +123,116 @@ class PointCells {
   std::vector<Eigen::Vector3d> centres_;
   std::vector<double> radii_;
 };
+
+// Marks the voxels that the march from origin towards each point it faces passes before the
+// point's own voxel, in steps of half a voxel (ComputeSceneField's free space). Arguments by
+// value: the byte stores may alias anything reached through a reference, which the compiler would
+// then reload at every step.
+void CarveFrom(const Eigen::Vector3d origin,
+               const Eigen::Vector3d forward,
+               const std::vector<Eigen::Vector3d>& points_voxel,
+               const int n,
+               const double half_extent_m,
+               const double range_m,
+               uint8_t* const observed) {
+  const double voxel = 2.0 * half_extent_m / n;  // as VoxelIndices
+  const double step = 0.5 * voxel;
+  for (const Eigen::Vector3d& point : points_voxel) {
+    const Eigen::Vector3d p = point;
+    const Eigen::Vector3d ray = p - origin;
+    const double length = ray.norm();
+    if (length > range_m || length < 1e-6 || ray.dot(forward) <= 0) continue;
+    int px = -1, py = -1, pz = -1;  // read only when point_inside
+    const bool point_inside = VoxelIndices(p, n, half_extent_m, &px, &py, &pz);
+    const int steps = static_cast<int>(length / step);
+    // Only the steps within one step of the cube can land in it: clip the march to the cube
+    // grown by a step (slabs), far beyond rounding, and test those steps as before.
+    double t_in = 0, t_out = length;
+    const Eigen::Vector3d direction = ray / length;
+    for (int axis = 0; axis < 3; ++axis) {
+      const double low = (axis == 1 ? 0.0 : -half_extent_m) - step,
+                   high = (axis == 1 ? 2.0 * half_extent_m : half_extent_m) + step;
+      if (std::abs(direction[axis]) < 1e-12) {
+        if (origin[axis] < low || origin[axis] > high) t_in = t_out + 1;
+        continue;
+      }
+      const double a = (low - origin[axis]) / direction[axis],
+                   b = (high - origin[axis]) / direction[axis];
+      t_in = std::max(t_in, std::min(a, b));
+      t_out = std::min(t_out, std::max(a, b));
+    }
+    if (t_in > t_out) continue;
+    const int first_step = std::max(0, static_cast<int>(std::floor(t_in / step)));
+    const int last_step = std::min(steps - 1, static_cast<int>(std::ceil(t_out / step)));
+    // Step k's voxel coordinates are affine in k, a + k b (offset by kFloorOffset, so that
+    // truncation is floor: the tested steps lie within a voxel of the cube). Evaluated so in
+    // float, four steps at a time, they lie within 3e-4 voxels of VoxelOf(origin + ray * (k * step
+    // / length))'s while |a| + |k b| < 1000 voxels (five roundings at 2^-24 relative). Where no
+    // integer lies within kUndecided of a step's three coordinates, their floors are VoxelOf's
+    // indices; the other steps (~0.6 %) take VoxelOf's own arithmetic, and so do all steps of a
+    // ray that reaches beyond 1000 voxels (a grid of over ~300 voxels per side).
+    constexpr int kFloorOffset = 8;
+    constexpr float kUndecided = 1e-3f;
+    const float ax = static_cast<float>((origin.x() + half_extent_m) / voxel + kFloorOffset),
+                ay = static_cast<float>(origin.y() / voxel + kFloorOffset),
+                az = static_cast<float>((origin.z() + half_extent_m) / voxel + kFloorOffset);
+    const Eigen::Vector3d b_double = ray * (step / length / voxel);
+    const float bx = static_cast<float>(b_double.x()), by = static_cast<float>(b_double.y()),
+                bz = static_cast<float>(b_double.z());
+    auto voxel_of_step = [&](int k, int* x, int* y, int* z) {
+      const double t = static_cast<double>(k) * step / length;
+      return VoxelIndicesOfCoordinates((origin.x() + ray.x() * t + half_extent_m) / voxel,
+                                       (origin.y() + ray.y() * t) / voxel,
+                                       (origin.z() + ray.z() * t + half_extent_m) / voxel,
+                                       n,
+                                       x,
+                                       y,
+                                       z);
+    };
+    const double reach = std::max({std::abs(ax), std::abs(ay), std::abs(az)}) +
+                         (last_step + 1.0) * b_double.cwiseAbs().maxCoeff();
+    if (!(reach < 1000)) {
+      for (int k = first_step; k <= last_step; ++k) {
+        int x, y, z;
+        if (!voxel_of_step(k, &x, &y, &z)) continue;
+        if (point_inside && x == px && y == py && z == pz) break;
+        observed[(static_cast<size_t>(z) * n + y) * n + x] = 1;
+      }
+      continue;
+    }
+    for (int first = first_step; first <= last_step; first += 4) {
+      const float k = static_cast<float>(first);
+      const Float4 ks = Float4{k, k + 1, k + 2, k + 3};
+      const Float4 vx = ax + ks * bx, vy = ay + ks * by, vz = az + ks * bz;
+      const Int4 x = __builtin_convertvector(vx - kUndecided, Int4),
+                 y = __builtin_convertvector(vy - kUndecided, Int4),
+                 z = __builtin_convertvector(vz - kUndecided, Int4);
+      const Int4 undecided = (x != __builtin_convertvector(vx + kUndecided, Int4)) |
+                             (y != __builtin_convertvector(vy + kUndecided, Int4)) |
+                             (z != __builtin_convertvector(vz + kUndecided, Int4)) |
+                             (vx - kUndecided <= 0) | (vy - kUndecided <= 0) |
+                             (vz - kUndecided <= 0);
+      const Int4 ix = x - kFloorOffset, iy = y - kFloorOffset, iz = z - kFloorOffset;
+      const Int4 inside = (ix >= 0) & (iy >= 0) & (iz >= 0) & (ix < n) & (iy < n) & (iz < n);
+      const Int4 cell = (iz * n + iy) * n + ix;
+      const Int4 at_point = (ix == px) & (iy == py) & (iz == pz);
+      const int lanes = std::min(4, last_step - first + 1);
+      bool reached_point = false;
+      for (int lane = 0; lane < lanes && !reached_point; ++lane) {
+        if (undecided[lane]) {
+          int sx, sy, sz;
+          if (!voxel_of_step(first + lane, &sx, &sy, &sz)) continue;
+          reached_point = point_inside && sx == px && sy == py && sz == pz;
+          if (!reached_point) observed[(static_cast<size_t>(sz) * n + sy) * n + sx] = 1;
+        } else if (inside[lane]) {
+          reached_point = point_inside && at_point[lane];
+          if (!reached_point) observed[cell[lane]] = 1;
+        }
+      }
+      if (reached_point) break;
+    }
+  }
+}
 
 }  // namespace
 
@@ -283,63 +402,18 @@ SceneField ComputeSceneField(const aria::Snippet& snippet, const FeatureOptions&
   // Free space: march from the frames' positions towards the points they face, marking the voxels
   // passed before the point's own voxel. Each carving frame marks its own grid (in parallel); their
   // union is the same for any thread count.
-  const double step = 0.5 * 2.0 * options.half_extent_m / n;
-  const double voxel = 2.0 * field.half_extent_m / n;  // as VoxelIndices
   std::vector<size_t> carve_frames;
   for (size_t f = 0; f < snippet.T_world_rig.size(); f += options.carve_frame_stride)
     carve_frames.push_back(f);
   std::vector<std::vector<uint8_t>> carved(carve_frames.size(), std::vector<uint8_t>(cells, 0));
   ParallelFor(carve_frames.size(), options.num_threads, [&](size_t c) {
-    const Eigen::Vector3d& origin = origins[carve_frames[c]];
-    const Eigen::Vector3d& forward = forwards[carve_frames[c]];
-    std::vector<uint8_t>& observed = carved[c];
-    for (const Eigen::Vector3d& p : points_voxel) {
-      const Eigen::Vector3d ray = p - origin;
-      const double length = ray.norm();
-      if (length > options.carve_range_m || length < 1e-6 || ray.dot(forward) <= 0) continue;
-      int px = -1, py = -1, pz = -1;  // read only when point_inside
-      const bool point_inside = field.VoxelOf(p, &px, &py, &pz);
-      const int steps = static_cast<int>(length / step);
-      // Only the steps within one step of the cube can land in it: clip the march to the cube
-      // grown by a step (slabs), far beyond rounding, and test those steps as before.
-      double t_in = 0, t_out = length;
-      const Eigen::Vector3d direction = ray / length;
-      for (int axis = 0; axis < 3; ++axis) {
-        const double low = (axis == 1 ? 0.0 : -options.half_extent_m) - step,
-                     high =
-                         (axis == 1 ? 2.0 * options.half_extent_m : options.half_extent_m) + step;
-        if (std::abs(direction[axis]) < 1e-12) {
-          if (origin[axis] < low || origin[axis] > high) t_in = t_out + 1;
-          continue;
-        }
-        const double a = (low - origin[axis]) / direction[axis],
-                     b = (high - origin[axis]) / direction[axis];
-        t_in = std::max(t_in, std::min(a, b));
-        t_out = std::min(t_out, std::max(a, b));
-      }
-      if (t_in > t_out) continue;
-      const int first_step = std::max(0, static_cast<int>(std::floor(t_in / step)));
-      const int last_step = std::min(steps - 1, static_cast<int>(std::ceil(t_out / step)));
-      // Two steps at a time (two divisions per instruction), each with exactly the arithmetic of
-      // VoxelOf(origin + ray * (k * step / length)).
-      bool reached_point = false;
-      for (int k = first_step; k <= last_step && !reached_point; k += 2) {
-        const Double2 t =
-            Double2{static_cast<double>(k), static_cast<double>(k + 1)} * step / length;
-        const Double2 fx = (origin.x() + ray.x() * t + field.half_extent_m) / voxel;
-        const Double2 fy = (origin.y() + ray.y() * t) / voxel;
-        const Double2 fz = (origin.z() + ray.z() * t + field.half_extent_m) / voxel;
-        for (int lane = 0; lane < 2 && k + lane <= last_step; ++lane) {
-          int x, y, z;
-          if (!VoxelIndicesOfCoordinates(fx[lane], fy[lane], fz[lane], n, &x, &y, &z)) continue;
-          if (point_inside && x == px && y == py && z == pz) {
-            reached_point = true;
-            break;
-          }
-          observed[index(x, y, z)] = 1;
-        }
-      }
-    }
+    CarveFrom(origins[carve_frames[c]],
+              forwards[carve_frames[c]],
+              points_voxel,
+              n,
+              field.half_extent_m,
+              options.carve_range_m,
+              carved[c].data());
   });
   for (const std::vector<uint8_t>& grid : carved) {
     for (size_t i = 0; i < cells; ++i) observed[i] |= grid[i];
@@ -414,12 +488,8 @@ ProjectionStats ProjectPoints(const std::vector<Eigen::Vector3f>& points,
     weight_finite += w;
     if (may_be_valid != nullptr && !(*may_be_valid)[i]) continue;
     const Eigen::Vector3d p = R_cam_world * points[i].cast<double>() + t_cam_world;
-    if (!(p.z() > 0)) continue;
-    if (camera.type() == geometry::CameraModelType::kFisheye624 &&
-        std::atan2(std::hypot(p.x(), p.y()), p.z()) > camera.max_solid_angle_rad()) {
-      continue;
-    }
-    const Eigen::Vector2d uv = camera.ProjectUnchecked(p);
+    Eigen::Vector2d uv;
+    if (!(p.z() > 0) || !camera.ProjectWithinAngle(p, &uv)) continue;
     if (!(uv.x() >= 0 && uv.x() < camera.width() && uv.y() >= 0 && uv.y() < camera.height()))
       continue;
     weight_valid += w;

@@ -262,30 +262,16 @@ aria::Snippet RandomPointSnippet(uint32_t seed) {
   return snippet;
 }
 
-// A walk that turns and leaves the cube, with points inside it and far outside: the field's
-// shortcuts (view counts decided per block of voxels, carving clipped to the cube) must give what
-// testing every voxel and every step gives.
-TEST_CASE("VIN features: view counts and carving equal the voxel-by-voxel reference", "[vin]") {
-  aria::Snippet snippet = RandomPointSnippet(7);
-  std::mt19937 rng(11);
-  std::uniform_real_distribution<double> unit(0.0, 1.0);
-  for (int i = 0; i < 300; ++i)  // beyond the cube on every side
-    snippet.points_world.emplace_back(12 * unit(rng) - 6, 10 * unit(rng) - 3, 8 * unit(rng) - 4);
-  snippet.num_observations.resize(snippet.points_world.size(), 2);
-  snippet.inv_dist_std.resize(snippet.points_world.size(), 0.001f);
-  snippet.dist_std.resize(snippet.points_world.size(), 0.01f);
-  for (size_t f = 0; f < snippet.T_world_rig.size(); ++f) {
-    const double yaw = 0.4 * static_cast<double>(f), pitch = 0.3 * std::sin(f);
-    const Eigen::Matrix3d turn =
-        (Eigen::AngleAxisd(yaw, Vector3d::UnitZ()) * Eigen::AngleAxisd(pitch, Vector3d::UnitX()))
-            .toRotationMatrix();
-    snippet.T_world_rig[f] = geometry::Rigid3d(turn * Device().RotationMatrix(),
-                                               Vector3d(0.3 * f - 4.0, 0.2 * f - 1.0, 0.05 * f));
-  }
-  FeatureOptions options;
-  options.carve_frame_stride = 3;
-  const SceneField field = ComputeSceneField(snippet, options);
+// How far the field's view counts and free space differ from their definitions, computed by
+// testing every voxel against every frame and every step of every ray.
+struct ReferenceDifferences {
+  size_t counts_differ = 0, free_differ = 0;
+  size_t partly_seen = 0, free = 0;  // so that a comparison is not vacuous
+};
 
+ReferenceDifferences CompareWithReference(const aria::Snippet& snippet,
+                                          const FeatureOptions& options) {
+  const SceneField field = ComputeSceneField(snippet, options);
   const int n = field.size;
   const geometry::Rigid3d T_voxel_world = field.T_world_voxel.Inverse();
   const double min_cos = std::cos(options.view_half_angle_deg * M_PI / 180.0);
@@ -323,25 +309,110 @@ TEST_CASE("VIN features: view counts and carving equal the voxel-by-voxel refere
     }
   }
   const int max_count = *std::max_element(counts.begin(), counts.end());
-  size_t seen = 0, free = 0, counts_differ = 0, free_differ = 0;
+  ReferenceDifferences differences;
   for (int z = 0; z < n; ++z) {
     for (int y = 0; y < n; ++y) {
       for (int x = 0; x < n; ++x) {
         const size_t i = index(x, y, z);
         const float counts_norm = static_cast<float>(std::log1p(counts[i]) / std::log1p(max_count));
-        counts_differ += field.at(kCountsNorm, x, y, z) != counts_norm;
+        differences.counts_differ += field.at(kCountsNorm, x, y, z) != counts_norm;
         const bool is_free = carved[i] && field.at(kOccupiedByPoints, x, y, z) == 0;
-        free_differ += field.at(kFree, x, y, z) != (is_free ? 1.0f : 0.0f);
-        seen += counts[i] > 0 && counts[i] < max_count;
-        free += is_free;
+        differences.free_differ += field.at(kFree, x, y, z) != (is_free ? 1.0f : 0.0f);
+        differences.partly_seen += counts[i] > 0 && counts[i] < max_count;
+        differences.free += is_free;
       }
     }
   }
-  CHECK(counts_differ == 0);
-  CHECK(free_differ == 0);
+  return differences;
+}
+
+// A walk that turns and leaves the cube, with points inside it and far outside: the field's
+// shortcuts (view counts decided per block of voxels, carving clipped to the cube, its steps
+// taken four at a time in float) must give what testing every voxel and every step gives.
+TEST_CASE("VIN features: view counts and carving equal the voxel-by-voxel reference", "[vin]") {
+  aria::Snippet snippet = RandomPointSnippet(7);
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  for (int i = 0; i < 300; ++i)  // beyond the cube on every side
+    snippet.points_world.emplace_back(12 * unit(rng) - 6, 10 * unit(rng) - 3, 8 * unit(rng) - 4);
+  snippet.num_observations.resize(snippet.points_world.size(), 2);
+  snippet.inv_dist_std.resize(snippet.points_world.size(), 0.001f);
+  snippet.dist_std.resize(snippet.points_world.size(), 0.01f);
+  for (size_t f = 0; f < snippet.T_world_rig.size(); ++f) {
+    const double yaw = 0.4 * static_cast<double>(f), pitch = 0.3 * std::sin(f);
+    const Eigen::Matrix3d turn =
+        (Eigen::AngleAxisd(yaw, Vector3d::UnitZ()) * Eigen::AngleAxisd(pitch, Vector3d::UnitX()))
+            .toRotationMatrix();
+    snippet.T_world_rig[f] = geometry::Rigid3d(turn * Device().RotationMatrix(),
+                                               Vector3d(0.3 * f - 4.0, 0.2 * f - 1.0, 0.05 * f));
+  }
+  FeatureOptions options;
+  options.carve_frame_stride = 3;
+  const ReferenceDifferences differences = CompareWithReference(snippet, options);
+  CHECK(differences.counts_differ == 0);
+  CHECK(differences.free_differ == 0);
   // Not vacuous: partly seen voxels (cone boundaries inside the cube) and carved ones exist.
-  CHECK(seen > counts.size() / 10);
-  CHECK(free > 1000);
+  CHECK(differences.partly_seen > 48 * 48 * 48 / 10);
+  CHECK(differences.free > 1000);
+}
+
+// Frames and points on voxel corners: rays along the grid's axes and diagonals put steps on voxel
+// faces (to rounding), where the float steps cannot tell the voxel and VoxelOf's arithmetic must.
+TEST_CASE("VIN features: carving along voxel faces equals the step-by-step reference", "[vin]") {
+  aria::Snippet snippet = StillSnippet();
+  FeatureOptions options;
+  options.carve_frame_stride = 1;
+  const geometry::Rigid3d T_world_voxel = ComputeSceneField(snippet, options).T_world_voxel;
+  const double voxel = 2.0 * options.half_extent_m / options.grid_size;
+  auto corner = [&](int i, int j, int l) {
+    return T_world_voxel * Vector3d(-options.half_extent_m + i * voxel,
+                                    j * voxel,
+                                    -options.half_extent_m + l * voxel);
+  };
+  for (int f = 0; f + 1 < 20; ++f)  // the last frame anchors the voxel frame: left as it is
+    snippet.T_world_rig[f].translation = corner(24 + f % 3 - 1, -6 + f % 4, 24 + f % 5 - 2);
+  for (const int i : {4, 12, 23, 24, 25, 36, 44}) {
+    for (const int j : {6, 18, 30, 42}) {
+      for (const int l : {4, 12, 24, 36, 44})
+        snippet.points_world.push_back(corner(i, j, l).cast<float>());
+    }
+  }
+  snippet.num_observations.assign(snippet.points_world.size(), 2);
+  snippet.inv_dist_std.assign(snippet.points_world.size(), 0.001f);
+  snippet.dist_std.assign(snippet.points_world.size(), 0.01f);
+  const ReferenceDifferences differences = CompareWithReference(snippet, options);
+  CHECK(differences.free_differ == 0);
+  CHECK(differences.counts_differ == 0);
+  CHECK(differences.free > 1000);
+}
+
+// A fine grid (0.125 mm voxels) seen from 5 m: the rays reach 40000 voxels, beyond the 1000 within
+// which the float steps' error is bounded, so every step takes VoxelOf's arithmetic.
+TEST_CASE("VIN features: carving from beyond float's reach equals the step-by-step reference",
+          "[vin]") {
+  aria::Snippet snippet = StillSnippet();
+  FeatureOptions options;
+  options.grid_size = 64;
+  options.half_extent_m = 0.004;
+  options.carve_frame_stride = 6;
+  const geometry::Rigid3d T_world_voxel = ComputeSceneField(snippet, options).T_world_voxel;
+  for (int f = 0; f + 1 < 20; ++f)
+    snippet.T_world_rig[f].translation =
+        T_world_voxel * Vector3d(0.7 + 1.3e-3 * f, -4.7 - 2.1e-3 * f, -0.4);
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  for (int i = 0; i < 30; ++i) {  // few rays, so that a wrong step is not hidden by another ray
+    snippet.points_world.push_back(
+        (T_world_voxel *
+         Vector3d(0.008 * unit(rng) - 0.004, 0.008 * unit(rng), 0.008 * unit(rng) - 0.004))
+            .cast<float>());
+  }
+  snippet.num_observations.assign(snippet.points_world.size(), 2);
+  snippet.inv_dist_std.assign(snippet.points_world.size(), 0.001f);
+  snippet.dist_std.assign(snippet.points_world.size(), 0.01f);
+  const ReferenceDifferences differences = CompareWithReference(snippet, options);
+  CHECK(differences.free_differ == 0);
+  CHECK(differences.free > 300);
 }
 
 // Candidates look every way from inside a cloud of points: the cells of points dismissed by the
