@@ -238,7 +238,10 @@ void CarveFrom(const Eigen::Vector3d origin,
 
 bool FeatureOptions::Check(std::string* error) const {
   OptionsCheck check("FeatureOptions", error);
-  check.Require(grid_size >= 2, "grid_size", "grid_size >= 2", grid_size)
+  // At most 1024 voxels per side: the march's four-lane voxel indices are 32-bit ints.
+  check
+      .Require(
+          grid_size >= 2 && grid_size <= 1024, "grid_size", "2 <= grid_size <= 1024", grid_size)
       .Require(half_extent_m > 0, "half_extent_m", "half_extent_m > 0", half_extent_m)
       .Require(semidense_grid >= 1 && pool_grid >= 1,
                "semidense_grid, pool_grid",
