@@ -92,9 +92,14 @@ void MeshOracleNode::TakeLeases() {
 }
 
 int MeshOracleNode::Run() {
-  // Before claiming anything, give the other workers' leases time to arrive (a third of a lease:
-  // two renewals), so that a worker joining a running pool does not label the others' snippets.
-  const auto settled = WorkerPool::Clock::now() + lease_ / 3;
+  // Before claiming anything, hear the other workers, so that a worker joining a running pool
+  // does not label their snippets: settled once a renewal has come from every lease writer
+  // discovered (not before kDiscovery, time to discover them on a quiet network), at the latest
+  // after a third of a lease (two renewals). Waiting the third of a lease always cost a pipeline
+  // 1 s before its first label (docs/pipeline.md).
+  constexpr std::chrono::milliseconds kDiscovery(200);
+  const auto started = WorkerPool::Clock::now();
+  bool settled = false;
   size_t members = 1;
   while (!runtime_->ShouldStop()) {
     waitset_.Wait(std::chrono::milliseconds(200));
@@ -136,7 +141,13 @@ int MeshOracleNode::Run() {
       }
       work_.Set(key, FromMessage(msg));
     });
-    if (WorkerPool::Clock::now() >= settled) {
+    if (!settled) {
+      const auto waited = WorkerPool::Clock::now() - started;
+      settled = waited >= lease_ / 3 ||
+                (waited >= kDiscovery &&
+                 pool_.size() >= static_cast<size_t>(lease_reader_.MatchedWriters()));
+    }
+    if (settled) {
       work_.TakeComplete(
           [&](const SnippetKey& key, aria::Snippet& snippet, oracle::CandidateSet& candidates) {
             Label(snippet, candidates, *scenes_.at(key.first).labeler);

@@ -144,6 +144,13 @@ class Reader {
                       "create reader " + topic.name())),
         topic_name_(topic.name()) {}
 
+  // Writers of the topic this reader has discovered and matched (its own participant's included).
+  int MatchedWriters() const {
+    dds_subscription_matched_status_t status;
+    Check(dds_get_subscription_matched_status(entity_.get(), &status), "matched status");
+    return static_cast<int>(status.current_count);
+  }
+
   // Takes everything available. `on_data` gets each valid sample (loaned: copy what you keep),
   // `on_dispose` (optional) each disposed instance's key fields. Returns the number taken.
   size_t Take(const std::function<void(const T&)>& on_data,
