@@ -272,5 +272,37 @@ TEST_CASE("The committed default model evaluates on a fixed fixture store to its
   }
 }
 
+// The committed model's scores of the small synthetic scene's first snippet's kept candidates,
+// against those recorded beside the model (vin/models/default/fixture_scores.json, written with
+// the features and network as of issue 15's speed work): a faster feature or network path must
+// give the same scores to 1e-5.
+TEST_CASE(
+    "The committed default model scores the fixture snippet's candidates as recorded, to 1e-5",
+    "[vin]") {
+  const aria::AriaScene scene = aria::LoadAriaScene(testing::SmallSyntheticScene());
+  const geometry::TriangleMesh mesh = geometry::ReadPly(*scene.mesh_path);
+  const oracle::OracleLabeler labeler(mesh, scene.RgbCamera(), oracle::OracleOptions{});
+  const aria::Snippet snippet = aria::Snippetizer(scene, aria::SnippetOptions{}).Make(0);
+  const oracle::SnippetLabels labels = labeler.Label(snippet);
+  REQUIRE(labels.valid);
+  std::vector<geometry::Rigid3d> poses;
+  for (const int index : labels.candidate_set.kept)
+    poses.push_back(labels.candidate_set.shell.at(static_cast<size_t>(index)).T_world_cam);
+  VinScorer scorer(DefaultModelDir());
+  const CandidateScores scores =
+      scorer.Score(snippet, labels.candidate_set.T_world_reference, poses, labeler.camera());
+  const nlohmann::json measured = {{"model_sha256", Sha256OfFile(DefaultModelDir() + "/model.pt")},
+                                   {"expected_score", scores.expected_score}};
+  INFO("measured (record it in vin/models/default/fixture_scores.json with a new model):\n"
+       << measured.dump());
+  const nlohmann::json recorded =
+      nlohmann::json::parse(ReadFile(DefaultModelDir() + "/fixture_scores.json"));
+  REQUIRE(recorded.at("model_sha256") == measured.at("model_sha256"));
+  const std::vector<float> expected = recorded.at("expected_score").get<std::vector<float>>();
+  REQUIRE(scores.expected_score.size() == expected.size());
+  for (size_t c = 0; c < expected.size(); ++c)
+    CHECK(scores.expected_score[c] == Approx(expected[c]).margin(1e-5));
+}
+
 }  // namespace
 }  // namespace nbv::vin
