@@ -5,7 +5,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <optional>
 #include <string>
+#include <vector>
 
 #include "util/allocator.h"
 #include "util/errors.h"
@@ -21,6 +25,72 @@ torch::Tensor FourierFeatures(const torch::Tensor& x, const torch::Tensor& frequ
   const torch::Tensor projected = torch::matmul(x, frequencies.t());
   return torch::cat({torch::cos(projected), torch::sin(projected)}, -1) /
          std::sqrt(2.0 * frequencies.size(0));
+}
+
+// A scene field's voxels as indices into its distinct channel vectors: a computed field has at
+// most a few hundred (each channel takes a handful of values), whatever its size.
+struct DistinctVoxels {
+  std::vector<uint16_t> id;    // [N] row of each voxel
+  std::vector<float> rows;     // [K, C] the distinct vectors
+  std::vector<int64_t> count;  // [K] voxels holding each
+};
+
+// Nothing when the field has more than max_distinct vectors (an external field, say): then
+// grouping them does not pay. Vectors are told apart by their bits.
+std::optional<DistinctVoxels> FindDistinctVoxels(const float* field,
+                                                 int64_t channels,
+                                                 int64_t voxels,
+                                                 size_t max_distinct) {
+  constexpr int kMaxChannels = 16;
+  if (channels > kMaxChannels || max_distinct > 65535) return std::nullopt;
+  const int bits = static_cast<int>(std::ceil(std::log2(2.0 * max_distinct)));
+  std::vector<int32_t> table(size_t{1} << bits, -1);  // open addressing, linear probing
+  DistinctVoxels distinct;
+  distinct.id.resize(static_cast<size_t>(voxels));
+  uint32_t key[kMaxChannels];
+  for (int64_t v = 0; v < voxels; ++v) {
+    uint32_t hash = 0;
+    for (int64_t c = 0; c < channels; ++c) {
+      std::memcpy(&key[c], &field[c * voxels + v], sizeof(float));
+      hash = (hash ^ key[c]) * 0x9E3779B1u;
+    }
+    size_t slot = hash >> (32 - bits);
+    while (true) {
+      const int32_t id = table[slot];
+      if (id < 0) {
+        if (distinct.count.size() == max_distinct) return std::nullopt;
+        table[slot] = static_cast<int32_t>(distinct.count.size());
+        for (int64_t c = 0; c < channels; ++c) {
+          float value;
+          std::memcpy(&value, &key[c], sizeof(float));
+          distinct.rows.push_back(value);
+        }
+        distinct.count.push_back(0);
+        break;
+      }
+      if (std::memcmp(&distinct.rows[static_cast<size_t>(id) * channels],
+                      key,
+                      static_cast<size_t>(channels) * sizeof(float)) == 0) {
+        break;
+      }
+      slot = (slot + 1) & (table.size() - 1);
+    }
+    const int32_t id = table[slot];
+    distinct.id[static_cast<size_t>(v)] = static_cast<uint16_t>(id);
+    ++distinct.count[static_cast<size_t>(id)];
+  }
+  return distinct;
+}
+
+// LibTorch's adaptive average pooling windows of n samples into m: [floor(i n / m),
+// ceil((i + 1) n / m)); the windows (one or two) that hold each sample.
+std::vector<std::vector<int64_t>> WindowsOfSamples(int64_t n, int64_t m) {
+  std::vector<std::vector<int64_t>> windows(static_cast<size_t>(n));
+  for (int64_t i = 0; i < m; ++i) {
+    for (int64_t j = i * n / m; j < ((i + 1) * n + m - 1) / m; ++j)
+      windows[static_cast<size_t>(j)].push_back(i);
+  }
+  return windows;
 }
 
 }  // namespace
@@ -252,17 +322,87 @@ torch::Tensor VinModelImpl::EncodeTrajectory(const torch::Tensor& T_rig_frames) 
                       trajectory_fc2_);
 }
 
+torch::Tensor VinModelImpl::FieldTokensOfModules(const torch::Tensor& scene_field) {
+  const torch::Tensor field = F::gelu(field_norm_(field_conv_(scene_field)));
+  return F::adaptive_avg_pool3d(field, F::AdaptiveAvgPool3dFuncOptions(options_.pool_grid))
+      .flatten(2)
+      .transpose(1, 2);
+}
+
+torch::Tensor VinModelImpl::FieldTokens(const torch::Tensor& scene_field) {
+  if (is_training() || torch::GradMode::is_enabled()) return FieldTokensOfModules(scene_field);
+  // Inference: the convolution, normalisation and GELU act on each voxel's channel vector alone,
+  // and a computed field holds a few hundred distinct ones among its 110k voxels: evaluate them
+  // once per distinct vector, GroupNorm's statistics and the pooling weighted by how many voxels
+  // hold each (the modules' passes over every voxel took half of the network's time). The same
+  // function to float rounding (tests); fields with many distinct vectors take the modules.
+  constexpr size_t kMaxDistinct = 4096;
+  const torch::Tensor x = scene_field.to(torch::kFloat).contiguous();
+  const int64_t channels = x.size(1), depth = x.size(2), height = x.size(3), width = x.size(4);
+  const int64_t voxels = depth * height * width, pool = options_.pool_grid;
+  const int64_t fd = options_.field_dim, groups = options_.field_groups, per_group = fd / groups;
+  const auto z_windows = WindowsOfSamples(depth, pool), y_windows = WindowsOfSamples(height, pool),
+             x_windows = WindowsOfSamples(width, pool);
+  std::vector<torch::Tensor> tokens;
+  for (int64_t b = 0; b < x.size(0); ++b) {
+    const std::optional<DistinctVoxels> distinct =
+        FindDistinctVoxels(x[b].data_ptr<float>(), channels, voxels, kMaxDistinct);
+    if (!distinct) {
+      tokens.push_back(FieldTokensOfModules(x.slice(0, b, b + 1)));
+      continue;
+    }
+    const int64_t k = static_cast<int64_t>(distinct->count.size());
+    const torch::Tensor rows =
+        torch::from_blob(const_cast<float*>(distinct->rows.data()), {k, channels});
+    const torch::Tensor y =
+        torch::mm(rows, field_conv_->weight.reshape({fd, channels}).t()).to(torch::kDouble);
+    const torch::Tensor weight =
+        torch::from_blob(const_cast<int64_t*>(distinct->count.data()), {k, 1, 1}, torch::kLong)
+            .to(torch::kDouble) /
+        static_cast<double>(voxels * per_group);
+    const torch::Tensor grouped = y.reshape({k, groups, per_group});
+    const torch::Tensor mean = (weight * grouped).sum(torch::IntArrayRef{0, 2}, /*keepdim=*/true);
+    const torch::Tensor variance =
+        (weight * (grouped - mean).square()).sum(torch::IntArrayRef{0, 2}, true);
+    const torch::Tensor normalized =
+        ((grouped - mean) / torch::sqrt(variance + field_norm_->options.eps())).reshape({k, fd}) *
+            field_norm_->weight.to(torch::kDouble) +
+        field_norm_->bias.to(torch::kDouble);
+    const torch::Tensor activated = F::gelu(normalized.to(torch::kFloat));  // [K, fd]
+    // Pooling: the voxels of each distinct vector in each window.
+    std::vector<float> holds(static_cast<size_t>(pool * pool * pool * k), 0.0f);
+    std::vector<float> window_voxels(static_cast<size_t>(pool * pool * pool), 0.0f);
+    size_t v = 0;
+    for (int64_t zz = 0; zz < depth; ++zz) {
+      for (int64_t yy = 0; yy < height; ++yy) {
+        for (int64_t xx = 0; xx < width; ++xx, ++v) {
+          for (const int64_t wz : z_windows[static_cast<size_t>(zz)]) {
+            for (const int64_t wy : y_windows[static_cast<size_t>(yy)]) {
+              for (const int64_t wx : x_windows[static_cast<size_t>(xx)]) {
+                const int64_t window = (wz * pool + wy) * pool + wx;
+                holds[static_cast<size_t>(window * k + distinct->id[v])] += 1.0f;
+                window_voxels[static_cast<size_t>(window)] += 1.0f;
+              }
+            }
+          }
+        }
+      }
+    }
+    const torch::Tensor sums =
+        torch::mm(torch::from_blob(holds.data(), {pool * pool * pool, k}), activated);
+    tokens.push_back(
+        (sums / torch::from_blob(window_voxels.data(), {pool * pool * pool, 1})).unsqueeze(0));
+  }
+  return torch::cat(tokens, 0);
+}
+
 VinOutputs VinModelImpl::forward(const VinInputs& in) {
   const int64_t batch = in.T_rig_cam.size(0), candidates = in.T_rig_cam.size(1);
   const int fd = options_.field_dim;
   const torch::Tensor pose = EncodePose(in.T_rig_cam);  // [B, Nq, 32]
 
   // Scene field -> 5^3 tokens with positional keys; candidate poses query them.
-  const torch::Tensor field = F::gelu(field_norm_(field_conv_(in.scene_field)));
-  const torch::Tensor tokens =
-      F::adaptive_avg_pool3d(field, F::AdaptiveAvgPool3dFuncOptions(options_.pool_grid))
-          .flatten(2)
-          .transpose(1, 2);  // [B, 125, fd]
+  const torch::Tensor tokens = FieldTokens(in.scene_field);  // [B, 125, fd]
   const torch::Tensor positions = position_proj_(position_fc2_(
       F::gelu(position_fc1_(FourierFeatures(in.token_positions, position_frequencies_)))));
   const torch::Tensor values = key_value_norm_(kv_proj_(tokens));

@@ -116,6 +116,9 @@ class VinModelImpl : public torch::nn::Module {
  private:
   torch::Tensor EncodePose(const torch::Tensor& T_rig_cam);
   torch::Tensor EncodeTrajectory(const torch::Tensor& T_rig_frames);
+  // [B, F_in, V, V, V] -> [B, G_pool^3, F_field]: 1x1x1 convolution, GroupNorm, GELU, average pool.
+  torch::Tensor FieldTokens(const torch::Tensor& scene_field);
+  torch::Tensor FieldTokensOfModules(const torch::Tensor& scene_field);
 
   VinModelOptions options_;
   // Pose encoder: [t s_t, r6d(R) s_r] -> learnable Fourier features -> MLP.

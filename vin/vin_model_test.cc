@@ -6,6 +6,8 @@
 
 #include "geometry/rig_frames.h"
 #include "vin/vin_inputs.h"
+#include "vin/vin_run.h"
+#include "vin/vin_scorer.h"
 
 namespace nbv::vin {
 namespace {
@@ -91,6 +93,35 @@ TEST_CASE("VIN v3: output shapes, marginals and expected scores", "[vin]") {
   CHECK(torch::allclose(out.probabilities.sum(-1), torch::ones({2, 7}), 1e-5, 1e-5));
   CHECK(out.expected_normalized.min().item<float>() >= 0.0f);
   CHECK(out.expected_normalized.max().item<float>() <= 1.0f);
+}
+
+// Inference evaluates the scene field's branch once per distinct voxel vector
+// (VinModelImpl::FieldTokens); the modules run whenever gradients are recorded, and for fields
+// with too many distinct vectors.
+TEST_CASE("VIN v3: inference's per-distinct-vector field branch scores as the modules do, to 1e-5",
+          "[vin]") {
+  torch::manual_seed(5);
+  VinModel model = LoadTrainedRun(DefaultModelDir()).model;  // trained norms, not 1 and 0
+  model->eval();
+  // Like a computed field: mostly empty, a few values repeated (in both batch elements, each with
+  // its own statistics); a constant one, whose group variance is 0; a dense random one (the
+  // modules' path); and a batch mixing the two paths.
+  VinInputs sparse = RandomInputs(2, 9);
+  sparse.scene_field = (torch::rand({2, 6, 48, 48, 48}) > 0.9).to(torch::kFloat) *
+                       torch::randint(1, 4, {2, 6, 48, 48, 48}).to(torch::kFloat) * 0.25;
+  VinInputs constant = RandomInputs(1, 3);
+  constant.scene_field = torch::full({1, 6, 48, 48, 48}, 0.25f);
+  VinInputs dense = RandomInputs(1, 7);
+  VinInputs mixed = RandomInputs(2, 5);
+  mixed.scene_field = torch::cat({sparse.scene_field.slice(0, 0, 1), dense.scene_field}, 0);
+  for (const VinInputs* in : {&sparse, &constant, &dense, &mixed}) {
+    const VinOutputs modules = model->forward(*in);
+    const c10::InferenceMode inference;
+    const VinOutputs grouped = model->forward(*in);
+    CHECK((grouped.expected_normalized - modules.expected_normalized).abs().max().item<float>() <
+          1e-5f);
+    CHECK((grouped.probabilities - modules.probabilities).abs().max().item<float>() < 1e-5f);
+  }
 }
 
 TEST_CASE("CORAL: levels, marginals, and the loss of a uniform predictor is (K-1) ln 2", "[vin]") {
