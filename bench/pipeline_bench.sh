@@ -5,7 +5,8 @@
 #                                                   temp dir; 3 rounds)
 # The two paths alternate for ROUNDS rounds, so that a change of the machine's speed during the
 # bench (a shared VM's moves by a third over minutes) shows in the per-round ratios instead of
-# deciding the one ratio; the summary compares the medians.
+# deciding the one ratio; the summary is the median of the rounds' ratios (each pairs two runs a
+# few seconds apart).
 # Both paths use the same decimated-mesh cache (warmed first), 2 threads, and build a store.
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
@@ -46,5 +47,5 @@ for k, triple in enumerate(sys.argv[2:], 1):
           f"DDS pipeline (4 processes) {dds[-1]:.2f} snippets/s, ratio {dds[-1] / offline[-1]:.2f}")
 print(f"{n} snippets, identical manifests in every round; medians: offline "
       f"{statistics.median(offline):.2f}, DDS {statistics.median(dds):.2f} snippets/s, "
-      f"ratio {statistics.median(dds) / statistics.median(offline):.2f}")
+      f"ratio DDS / offline {statistics.median(d / o for d, o in zip(dds, offline)):.2f}")
 PY
