@@ -125,9 +125,7 @@ class PointCells {
 };
 
 // Marks the voxels that the march from origin towards each point it faces passes before the
-// point's own voxel, in steps of half a voxel (ComputeSceneField's free space). Arguments by
-// value: the byte stores may alias anything reached through a reference, which the compiler would
-// then reload at every step.
+// point's own voxel, in steps of half a voxel (ComputeSceneField's free space).
 void CarveFrom(const Eigen::Vector3d origin,
                const Eigen::Vector3d forward,
                const std::vector<Eigen::Vector3d>& points_voxel,
@@ -137,8 +135,7 @@ void CarveFrom(const Eigen::Vector3d origin,
                uint8_t* const observed) {
   const double voxel = 2.0 * half_extent_m / n;  // as VoxelIndices
   const double step = 0.5 * voxel;
-  for (const Eigen::Vector3d& point : points_voxel) {
-    const Eigen::Vector3d p = point;
+  for (const Eigen::Vector3d& p : points_voxel) {
     const Eigen::Vector3d ray = p - origin;
     const double length = ray.norm();
     if (length > range_m || length < 1e-6 || ray.dot(forward) <= 0) continue;
@@ -179,24 +176,28 @@ void CarveFrom(const Eigen::Vector3d origin,
     const Eigen::Vector3d b_double = ray * (step / length / voxel);
     const float bx = static_cast<float>(b_double.x()), by = static_cast<float>(b_double.y()),
                 bz = static_cast<float>(b_double.z());
-    auto voxel_of_step = [&](int k, int* x, int* y, int* z) {
+    // Step k with VoxelOf's arithmetic: marks its voxel; true at the point's own (the march ends).
+    auto exact_step = [&](int k) {
       const double t = static_cast<double>(k) * step / length;
-      return VoxelIndicesOfCoordinates((origin.x() + ray.x() * t + half_extent_m) / voxel,
-                                       (origin.y() + ray.y() * t) / voxel,
-                                       (origin.z() + ray.z() * t + half_extent_m) / voxel,
-                                       n,
-                                       x,
-                                       y,
-                                       z);
+      int x, y, z;
+      if (!VoxelIndicesOfCoordinates((origin.x() + ray.x() * t + half_extent_m) / voxel,
+                                     (origin.y() + ray.y() * t) / voxel,
+                                     (origin.z() + ray.z() * t + half_extent_m) / voxel,
+                                     n,
+                                     &x,
+                                     &y,
+                                     &z)) {
+        return false;
+      }
+      if (point_inside && x == px && y == py && z == pz) return true;
+      observed[(static_cast<size_t>(z) * n + y) * n + x] = 1;
+      return false;
     };
     const double reach = std::max({std::abs(ax), std::abs(ay), std::abs(az)}) +
                          (last_step + 1.0) * b_double.cwiseAbs().maxCoeff();
     if (!(reach < 1000)) {
       for (int k = first_step; k <= last_step; ++k) {
-        int x, y, z;
-        if (!voxel_of_step(k, &x, &y, &z)) continue;
-        if (point_inside && x == px && y == py && z == pz) break;
-        observed[(static_cast<size_t>(z) * n + y) * n + x] = 1;
+        if (exact_step(k)) break;
       }
       continue;
     }
@@ -220,10 +221,7 @@ void CarveFrom(const Eigen::Vector3d origin,
       bool reached_point = false;
       for (int lane = 0; lane < lanes && !reached_point; ++lane) {
         if (undecided[lane]) {
-          int sx, sy, sz;
-          if (!voxel_of_step(first + lane, &sx, &sy, &sz)) continue;
-          reached_point = point_inside && sx == px && sy == py && sz == pz;
-          if (!reached_point) observed[(static_cast<size_t>(sz) * n + sy) * n + sx] = 1;
+          reached_point = exact_step(first + lane);
         } else if (inside[lane]) {
           reached_point = point_inside && at_point[lane];
           if (!reached_point) observed[cell[lane]] = 1;

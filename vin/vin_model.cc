@@ -45,50 +45,51 @@ std::optional<DistinctVoxels> FindDistinctVoxels(const float* field,
   if (channels > kMaxChannels || max_distinct > 65535) return std::nullopt;
   const int bits = static_cast<int>(std::ceil(std::log2(2.0 * max_distinct)));
   std::vector<int32_t> table(size_t{1} << bits, -1);  // open addressing, linear probing
+  const size_t key_bytes = static_cast<size_t>(channels) * sizeof(float);
   DistinctVoxels distinct;
   distinct.id.resize(static_cast<size_t>(voxels));
-  uint32_t key[kMaxChannels];
+  float key[kMaxChannels];
   for (int64_t v = 0; v < voxels; ++v) {
     uint32_t hash = 0;
     for (int64_t c = 0; c < channels; ++c) {
-      std::memcpy(&key[c], &field[c * voxels + v], sizeof(float));
-      hash = (hash ^ key[c]) * 0x9E3779B1u;
+      key[c] = field[c * voxels + v];
+      uint32_t key_bits;
+      std::memcpy(&key_bits, &key[c], sizeof(float));
+      hash = (hash ^ key_bits) * 0x9E3779B1u;
     }
     size_t slot = hash >> (32 - bits);
-    while (true) {
-      const int32_t id = table[slot];
-      if (id < 0) {
-        if (distinct.count.size() == max_distinct) return std::nullopt;
-        table[slot] = static_cast<int32_t>(distinct.count.size());
-        for (int64_t c = 0; c < channels; ++c) {
-          float value;
-          std::memcpy(&value, &key[c], sizeof(float));
-          distinct.rows.push_back(value);
-        }
-        distinct.count.push_back(0);
-        break;
-      }
-      if (std::memcmp(&distinct.rows[static_cast<size_t>(id) * channels],
-                      key,
-                      static_cast<size_t>(channels) * sizeof(float)) == 0) {
-        break;
-      }
+    int32_t id = table[slot];
+    while (id >= 0 &&
+           std::memcmp(&distinct.rows[static_cast<size_t>(id) * channels], key, key_bytes) != 0) {
       slot = (slot + 1) & (table.size() - 1);
+      id = table[slot];
     }
-    const int32_t id = table[slot];
+    if (id < 0) {
+      if (distinct.count.size() == max_distinct) return std::nullopt;
+      id = table[slot] = static_cast<int32_t>(distinct.count.size());
+      distinct.rows.insert(distinct.rows.end(), key, key + channels);
+      distinct.count.push_back(0);
+    }
     distinct.id[static_cast<size_t>(v)] = static_cast<uint16_t>(id);
     ++distinct.count[static_cast<size_t>(id)];
   }
   return distinct;
 }
 
-// LibTorch's adaptive average pooling windows of n samples into m: [floor(i n / m),
-// ceil((i + 1) n / m)); the windows (one or two) that hold each sample.
-std::vector<std::vector<int64_t>> WindowsOfSamples(int64_t n, int64_t m) {
-  std::vector<std::vector<int64_t>> windows(static_cast<size_t>(n));
+// LibTorch's adaptive average pooling of n samples into m windows, [floor(i n / m),
+// ceil((i + 1) n / m)): the windows (one or two) that hold each sample, and each window's length.
+struct PoolWindows {
+  std::vector<std::vector<int64_t>> of_sample;
+  std::vector<int64_t> length;
+};
+
+PoolWindows AdaptivePoolWindows(int64_t n, int64_t m) {
+  PoolWindows windows;
+  windows.of_sample.resize(static_cast<size_t>(n));
   for (int64_t i = 0; i < m; ++i) {
-    for (int64_t j = i * n / m; j < ((i + 1) * n + m - 1) / m; ++j)
-      windows[static_cast<size_t>(j)].push_back(i);
+    const int64_t start = i * n / m, end = ((i + 1) * n + m - 1) / m;
+    for (int64_t j = start; j < end; ++j) windows.of_sample[static_cast<size_t>(j)].push_back(i);
+    windows.length.push_back(end - start);
   }
   return windows;
 }
@@ -341,8 +342,16 @@ torch::Tensor VinModelImpl::FieldTokens(const torch::Tensor& scene_field) {
   const int64_t channels = x.size(1), depth = x.size(2), height = x.size(3), width = x.size(4);
   const int64_t voxels = depth * height * width, pool = options_.pool_grid;
   const int64_t fd = options_.field_dim, groups = options_.field_groups, per_group = fd / groups;
-  const auto z_windows = WindowsOfSamples(depth, pool), y_windows = WindowsOfSamples(height, pool),
-             x_windows = WindowsOfSamples(width, pool);
+  const PoolWindows z_windows = AdaptivePoolWindows(depth, pool),
+                    y_windows = AdaptivePoolWindows(height, pool),
+                    x_windows = AdaptivePoolWindows(width, pool);
+  std::vector<float> window_voxels;  // per window, [z][y][x]
+  for (const int64_t lz : z_windows.length) {
+    for (const int64_t ly : y_windows.length) {
+      for (const int64_t lx : x_windows.length)
+        window_voxels.push_back(static_cast<float>(lz * ly * lx));
+    }
+  }
   std::vector<torch::Tensor> tokens;
   for (int64_t b = 0; b < x.size(0); ++b) {
     const std::optional<DistinctVoxels> distinct =
@@ -371,18 +380,15 @@ torch::Tensor VinModelImpl::FieldTokens(const torch::Tensor& scene_field) {
     const torch::Tensor activated = F::gelu(normalized.to(torch::kFloat));  // [K, fd]
     // Pooling: the voxels of each distinct vector in each window.
     std::vector<float> holds(static_cast<size_t>(pool * pool * pool * k), 0.0f);
-    std::vector<float> window_voxels(static_cast<size_t>(pool * pool * pool), 0.0f);
     size_t v = 0;
     for (int64_t zz = 0; zz < depth; ++zz) {
       for (int64_t yy = 0; yy < height; ++yy) {
         for (int64_t xx = 0; xx < width; ++xx, ++v) {
-          for (const int64_t wz : z_windows[static_cast<size_t>(zz)]) {
-            for (const int64_t wy : y_windows[static_cast<size_t>(yy)]) {
-              for (const int64_t wx : x_windows[static_cast<size_t>(xx)]) {
-                const int64_t window = (wz * pool + wy) * pool + wx;
-                holds[static_cast<size_t>(window * k + distinct->id[v])] += 1.0f;
-                window_voxels[static_cast<size_t>(window)] += 1.0f;
-              }
+          for (const int64_t wz : z_windows.of_sample[static_cast<size_t>(zz)]) {
+            for (const int64_t wy : y_windows.of_sample[static_cast<size_t>(yy)]) {
+              for (const int64_t wx : x_windows.of_sample[static_cast<size_t>(xx)])
+                holds[static_cast<size_t>(((wz * pool + wy) * pool + wx) * k + distinct->id[v])] +=
+                    1.0f;
             }
           }
         }
