@@ -4,7 +4,7 @@
 #include <iostream>
 
 #include "aria/scene_info.h"
-#include "geometry/point_cloud_io.h"
+#include "geometry/point_cloud_io/point_cloud_io.h"
 #include "util/parameter_cli.h"
 #include "viz/top_view.h"
 

@@ -5,7 +5,7 @@
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
 
-#include "aria/snippets.h"
+#include "aria/snippetizer.h"
 #include "tests/support/aria_fixtures.h"
 #include "tests/support/temp_dir.h"
 #include "util/errors.h"

@@ -150,6 +150,8 @@ TEST_CASE("Semi-dense points and observations: columns by name, gzip, errors", "
       {"1,0,0,0,nan,0.01,3", "column 'inv_dist_std'"},
       {"1,0,0,0,0.01,-0.5,3", "column 'dist_std'"},
       {"1,0,0,0,0.01,inf,3", "column 'dist_std'"},
+      {"1,0,0,0,0.01,1e300,3", "column 'dist_std'"},  // finite, but infinite as float
+      {"1,0,0,0,1e39,0.01,3", "column 'inv_dist_std'"},
       {"1,0,0,1e30,0.01,0.01,3", "column 'pz_world'"},
       {"1,0,0,0,0.01,0.01,1e12", "column 'num_observations'"},
       {"1,0,0,0,0.01,0.01,2.5", "column 'num_observations'"}};
@@ -224,10 +226,19 @@ TEST_CASE("LoadAriaScene: ASE and MPS layouts", "[aria]") {
   const AriaScene mps = LoadAriaScene(dir.File("mps_run"));
   CHECK(mps.layout == "mps");
   CHECK(mps.calibration_source == "online_calibration.jsonl");
-  CHECK(mps.cameras.size() == 2);
+  CHECK(mps.cameras.size() == 3);
   CHECK(mps.points.size() == 60);
   CHECK(mps.points[0].num_observations == 2);
   CHECK_FALSE(mps.mesh_path.has_value());
+  CHECK(mps.RgbCamera().label == "camera-rgb");
+  // A calibration without an RGB camera is refused where the RGB camera is needed, not replaced by
+  // another camera of the rig.
+  AriaScene no_rgb = mps;
+  for (geometry::CameraCalibration& camera : no_rgb.cameras) camera.label = "camera-slam-left";
+  CHECK_THROWS_WITH(no_rgb.RgbCamera(),
+                    Catch::Contains("online_calibration.jsonl") &&
+                        Catch::Contains("no camera labelled camera-rgb") &&
+                        Catch::Contains("camera-slam-left"));
 
   CHECK_THROWS_WITH(LoadAriaScene(dir.File("missing")), Catch::Contains("not a directory"));
   testing::TempDir empty;

@@ -161,11 +161,16 @@ AriaScene LoadAriaScene(const std::string& directory, const SceneLoadOptions& op
 }
 
 const geometry::CameraCalibration& AriaScene::RgbCamera() const {
+  std::string labels;
   for (const geometry::CameraCalibration& camera : cameras) {
     if (camera.label == "camera-rgb") return camera;
+    labels += (labels.empty() ? "" : ", ") + camera.label;
   }
   if (cameras.empty()) throw ParseError(directory, "the scene has no camera calibration");
-  return cameras.front();
+  // Another camera would label and score views the RGB camera never takes.
+  throw ParseError(directory,
+                   "calibration " + calibration_source +
+                       " has no camera labelled camera-rgb (labels: " + labels + ")");
 }
 
 }  // namespace nbv::aria

@@ -4,7 +4,7 @@
 #include <string>
 
 #include "aria/scene.h"
-#include "aria/snippets.h"
+#include "aria/snippetizer.h"
 #include "geometry/ply_io.h"
 
 namespace nbv::aria {

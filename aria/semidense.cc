@@ -36,9 +36,11 @@ std::vector<SemidensePoint> ReadSemidensePoints(const std::string& path, double 
         csv.Fail(position[i], geometry::OutsideWorldMessage(point.p_world[i], world_bound_m));
     }
     const auto non_negative = [&](int column) {
+      // Stored as float: a value beyond float's range would become infinite there.
       const double value = csv.Double(column);
-      if (!std::isfinite(value) || value < 0) {
-        csv.Fail(column, "expected a finite value >= 0, got " + std::to_string(value));
+      if (!std::isfinite(value) || value < 0 || value > std::numeric_limits<float>::max()) {
+        csv.Fail(column,
+                 "expected a finite value >= 0 within float range, got " + std::to_string(value));
       }
       return static_cast<float>(value);
     };

@@ -20,7 +20,7 @@
 #include "aria/point_filter.h"
 #include "aria/scene.h"
 #include "geometry/ply_io.h"
-#include "geometry/point_cloud_io.h"
+#include "geometry/point_cloud_io/point_cloud_io.h"
 #include "oracle/point_cloud_tree.h"
 #include "scene_gen/scene_generator.h"
 #include "util/errors.h"

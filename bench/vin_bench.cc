@@ -13,7 +13,7 @@
 // density. A --scene that does not exist is generated there (default options, seed 3).
 // Each snippet is scored R times: the first scoring and the fastest are printed, because on a
 // shared machine other processes' time lands in single measurements. Targets: at most 50 ms per
-// snippet of 60 candidates on 2 cores (issue 7), 20 ms on every scene (issue 15).
+// snippet of 60 candidates on 2 cores, 20 ms on every scene.
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
@@ -30,7 +30,7 @@
 #include "oracle/depth_renderer.h"
 #include "scene_gen/scene_generator.h"
 #include "util/errors.h"
-#include "vin/vin_scorer.h"
+#include "vin/net/vin_scorer.h"
 
 namespace {
 

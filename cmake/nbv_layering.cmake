@@ -2,15 +2,20 @@
 # The library graph, written at configure time and checked by the "library layering" test against
 # the graph that docs/architecture.md documents (cmake/check_layering.cmake).
 
-# nbv_write_library_links(OUT DIR...): one line per project library of the folders DIR...,
-# "nbv_x: nbv_a nbv_b", with its direct links (PUBLIC and PRIVATE) to other project libraries.
+# nbv_write_library_links(OUT DIR...): for the targets of the folders DIR...
+#   "lib nbv_x: nbv_a nbv_b"   a project library's direct links (PUBLIC and PRIVATE) to project libraries
+#   "src nbv_x: geometry/a.cc" each of its sources in the source tree, relative to the top
+#   "exe tool: nbv_a | aria"   a tool's (not a test's) project libraries and the folder of its sources
 function(nbv_write_library_links out)
   set(lines "")
   foreach(dir ${ARGN})
     get_property(targets DIRECTORY ${dir} PROPERTY BUILDSYSTEM_TARGETS)
     foreach(target ${targets})
       get_target_property(type ${target} TYPE)
-      if(NOT type STREQUAL "STATIC_LIBRARY" OR NOT target MATCHES "^nbv_")
+      set(is_library FALSE)
+      if(type STREQUAL "STATIC_LIBRARY" AND target MATCHES "^nbv_")
+        set(is_library TRUE)
+      elseif(NOT type STREQUAL "EXECUTABLE" OR target MATCHES "_test$")
         continue()
       endif()
       get_target_property(links ${target} LINK_LIBRARIES)
@@ -22,7 +27,29 @@ function(nbv_write_library_links out)
       endforeach()
       list(SORT deps)
       list(JOIN deps " " deps)
-      string(APPEND lines "${target}: ${deps}\n")
+      get_target_property(target_dir ${target} SOURCE_DIR)
+      get_target_property(sources ${target} SOURCES)
+      set(relative_sources "")
+      foreach(source ${sources})
+        if(NOT IS_ABSOLUTE ${source})
+          set(source ${target_dir}/${source})
+        endif()
+        string(FIND ${source} "${CMAKE_BINARY_DIR}/" in_build_tree)
+        if(NOT in_build_tree EQUAL 0)  # generated sources are not the folder's
+          file(RELATIVE_PATH relative ${PROJECT_SOURCE_DIR} ${source})
+          list(APPEND relative_sources ${relative})
+        endif()
+      endforeach()
+      if(is_library)
+        string(APPEND lines "lib ${target}: ${deps}\n")
+        foreach(source ${relative_sources})
+          string(APPEND lines "src ${target}: ${source}\n")
+        endforeach()
+      else()
+        list(GET relative_sources 0 first_source)
+        get_filename_component(folder ${first_source} DIRECTORY)
+        string(APPEND lines "exe ${target}: ${deps} | ${folder}\n")
+      endif()
     endforeach()
   endforeach()
   file(WRITE ${out} "${lines}")

@@ -9,7 +9,7 @@
 #include "oracle/labels_json.h"
 #include "util/errors.h"
 #include "util/npy.h"
-#include "vin/vin_features.h"
+#include "vin/features/vin_features.h"
 
 namespace nbv::dataset {
 store::Sample MakeSample(const aria::Snippet& snippet,

@@ -4,12 +4,12 @@
 #include <string>
 #include <vector>
 
-#include "aria/snippets.h"
+#include "aria/snippetizer.h"
 #include "geometry/camera_model.h"
 #include "oracle/oracle_labeler.h"
 #include "store/sample.h"
 #include "store/store_reader.h"
-#include "vin/vin_features.h"
+#include "vin/features/vin_features.h"
 
 namespace nbv::dataset {
 

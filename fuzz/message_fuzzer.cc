@@ -1,11 +1,11 @@
 // SPDX-License-Identifier: Apache-2.0
-// libFuzzer harness of the conversions of received IDL samples (components/conversions.h): the
-// input drives the fields of a Snippet, CandidateSet, OracleLabels (with its camera) or SceneMesh,
-// every sequence a buffer of exactly its _length (what Cyclone hands a reader), values raw bits
-// (NaN, infinities, huge counts) or, at the input's choice, well-formed ones (unit quaternions,
-// matching lengths) so that the checks past the first one are reached too. A conversion may
-// refuse a message (ConfigError, ParseError, CheckError); it must never read outside a buffer,
-// crash or hang.
+// libFuzzer harness of the conversions of received IDL samples (components/messages/conversions.h):
+// the input drives the fields of a Snippet, CandidateSet, OracleLabels (with its camera) or
+// SceneMesh, every sequence a buffer of exactly its _length (what Cyclone hands a reader), values
+// raw bits (NaN, infinities, huge counts) or, at the input's choice, well-formed ones (unit
+// quaternions, matching lengths) so that the checks past the first one are reached too. A
+// conversion may refuse a message (ConfigError, ParseError, CheckError); it must never read outside
+// a buffer, crash or hang.
 #include <fuzzer/FuzzedDataProvider.h>
 
 #include <cstring>
@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "components/conversions.h"
+#include "components/messages/conversions.h"
 
 namespace {
 

@@ -11,9 +11,9 @@ target_link_libraries(nbv_oracle PRIVATE CGAL::CGAL)
 # Eigen inside CGAL's Garland-Heckbert quadrics trips GCC 12's -Wmaybe-uninitialized.
 set_source_files_properties(mesh_decimation.cc PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
 
-# The labeling job of nbv_label: a scene's snippets labeled in order, with its optional outputs
+# job/: the labeling job of nbv_label: a scene's snippets labeled in order, with its optional outputs
 # (--dump for outside tools, --figures drawn with viz/: PNGs and the 3D page).
-nbv_add_library(oracle_job SOURCES label_dump.cc label_figures.cc label_job.cc label_viewer.cc
+nbv_add_library(oracle_job SOURCES job/label_dump.cc job/label_figures.cc job/label_job.cc job/label_viewer.cc
   DEPS nbv_oracle nbv_point_cloud_io nbv_viz)
 
 nbv_add_test(nbv_oracle_test
@@ -22,4 +22,5 @@ nbv_add_test(nbv_oracle_test
           rri_scorer_test.cc
   DEPS nbv_oracle nbv_synthetic_scene)
 
-nbv_add_executable(nbv_label SOURCES nbv_label_main.cc DEPS nbv_oracle_job nbv_dataset CLI11::CLI11)
+# nbv_label lives with the job it runs; it also links dataset/ (same layer) for --store.
+nbv_add_executable(nbv_label SOURCES job/nbv_label_main.cc DEPS nbv_oracle_job nbv_dataset CLI11::CLI11)

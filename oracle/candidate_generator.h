@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "aria/snippets.h"
+#include "aria/snippetizer.h"
 #include "geometry/mesh_raycaster.h"
 #include "geometry/rigid3d.h"
 #include "oracle/candidate_rules.h"

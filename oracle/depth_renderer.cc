@@ -21,10 +21,6 @@ const EnumNames<CandidateCameraModel>& CandidateCameraModelNames() {
 
 std::string ToString(CandidateCameraModel model) { return CandidateCameraModelNames().Name(model); }
 
-CandidateCameraModel CandidateCameraModelFromString(const std::string& name) {
-  return CandidateCameraModelNames().Parse(name);
-}
-
 bool RenderOptions::Check(std::string* error) const {
   return OptionsCheck("RenderOptions", error)
       .Require(

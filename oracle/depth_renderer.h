@@ -19,7 +19,6 @@ enum class CandidateCameraModel {
 };
 const EnumNames<CandidateCameraModel>& CandidateCameraModelNames();
 std::string ToString(CandidateCameraModel model);
-CandidateCameraModel CandidateCameraModelFromString(const std::string& name);
 
 // Candidate depth rendering (paper VI-C, Table 3; original CandidateDepthRenderer).
 struct RenderOptions {

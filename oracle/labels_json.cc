@@ -32,8 +32,6 @@ json CameraObject(const geometry::CameraModel& camera) {
 
 }  // namespace
 
-std::string CameraJson(const geometry::CameraModel& camera) { return CameraObject(camera).dump(); }
-
 std::string SnippetLabelsJsonLine(const SnippetLabels& labels,
                                   const aria::Snippet& snippet,
                                   const geometry::CameraModel& camera) {

@@ -19,7 +19,4 @@ std::string SnippetLabelsJsonLine(const SnippetLabels& labels,
 // The wall-clock stage times of a snippet, as one JSON line (written beside the labels).
 std::string SnippetTimesJsonLine(const SnippetLabels& labels);
 
-// The candidate camera as JSON: model, size, parameters and frame / depth conventions.
-std::string CameraJson(const geometry::CameraModel& camera);
-
 }  // namespace nbv::oracle

@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "aria/snippets.h"
+#include "aria/snippetizer.h"
 #include "geometry/camera_model.h"
 #include "geometry/mesh_raycaster.h"
 #include "oracle/candidate_generator.h"

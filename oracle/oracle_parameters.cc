@@ -1,9 +1,22 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "oracle/oracle_parameters.h"
 
+#include <cmath>
+
+#include "util/options_check.h"
 #include "util/sha256.h"
 
 namespace nbv::oracle {
+
+bool LabelerOptions::Check(std::string* error) const {
+  if (!oracle.Check(error) || !mesh.Check(error) || !snippets.Check(error)) return false;
+  return OptionsCheck("LabelerOptions", error)
+      .Require(std::isfinite(scene.world_bound_m) && scene.world_bound_m > 0,
+               "scene.world_bound_m",
+               "finite, > 0",
+               scene.world_bound_m)
+      .ok();
+}
 
 void RegisterParameters(OracleOptions* oracle, MeshOptions* mesh, ParameterSet* p) {
   p->Add(

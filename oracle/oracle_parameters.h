@@ -20,6 +20,10 @@ struct LabelerOptions {
   MeshOptions mesh;
   aria::SnippetOptions snippets;
   aria::SceneLoadOptions scene;  // scene.world_bound_m
+
+  // Every part's own Check, and scene.world_bound_m finite and > 0: the one check of a labeler
+  // configuration, whichever tool or component loaded it.
+  bool Check(std::string* error) const;
 };
 void RegisterParameters(LabelerOptions* options, ParameterSet* parameters);
 

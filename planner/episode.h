@@ -6,12 +6,12 @@
 #include <string>
 #include <vector>
 
-#include "aria/snippets.h"
+#include "aria/snippetizer.h"
 #include "geometry/camera_model.h"
 #include "geometry/mesh_raycaster.h"
 #include "oracle/oracle_labeler.h"
 #include "planner/capture.h"
-#include "planner/metrics.h"
+#include "planner/reconstruction_metrics.h"
 #include "util/parameters.h"
 
 namespace nbv::planner {

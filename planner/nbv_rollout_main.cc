@@ -11,7 +11,7 @@
 #include <sstream>
 
 #include "aria/scene.h"
-#include "oracle/label_viewer.h"
+#include "oracle/job/label_viewer.h"
 #include "oracle/oracle_parameters.h"
 #include "planner/episode.h"
 #include "planner/policies.h"

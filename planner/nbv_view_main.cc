@@ -6,7 +6,7 @@
 #include <iostream>
 
 #include "aria/scene.h"
-#include "oracle/label_viewer.h"
+#include "oracle/job/label_viewer.h"
 #include "planner/rollout_viewer.h"
 #include "planner/tool_parameters.h"
 #include "planner/vin_policy.h"

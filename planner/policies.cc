@@ -2,12 +2,14 @@
 #include "planner/policies.h"
 
 #include "planner/episode.h"
-#include "planner/metrics.h"
+#include "planner/reconstruction_metrics.h"
 #include "planner/vin_policy.h"
+#include "util/check.h"
+#include "util/enum_names.h"
 #include "util/errors.h"
 #include "util/parallel.h"
 #include "util/random.h"
-#include "vin/view_heuristics.h"
+#include "vin/features/view_heuristics.h"
 
 namespace nbv::planner {
 namespace {
@@ -45,19 +47,17 @@ class CoveragePolicy : public Policy {
   PolicyChoice Choose(const PlannerState& state) override {
     const vin::SceneField field = vin::ComputeSceneField(state.reconstruction, features_);
     PolicyChoice choice;
-    for (const geometry::Rigid3d& T_world_cam : state.T_world_cams) {
-      choice.scores.push_back(vin::CoverageHeuristic(field.channels.data(),
-                                                     field.size,
-                                                     field.half_extent_m,
-                                                     field.T_world_voxel,
-                                                     T_world_cam));
-    }
+    choice.scores = vin::CoverageScores(field.channels.data(),
+                                        field.size,
+                                        field.half_extent_m,
+                                        field.T_world_voxel,
+                                        state.T_world_cams);
     choice.index = ArgMax(choice.scores);
     return choice;
   }
 
  private:
-  std::string name_ = "coverage";
+  std::string name_ = vin::kCoverageBaseline;
   vin::FeatureOptions features_;
 };
 
@@ -71,14 +71,13 @@ class SemidenseEmptinessPolicy : public Policy {
     const vin::SnippetFeatures features = vin::ComputeSnippetFeatures(
         state.reconstruction, state.T_world_cams, state.world.camera(), features_);
     PolicyChoice choice;
-    for (const std::array<float, 5>& stats : features.semidense_stats)
-      choice.scores.push_back(stats[1]);
+    choice.scores = vin::SemidenseEmptinessScores(features.semidense_stats);
     choice.index = ArgMax(choice.scores);
     return choice;
   }
 
  private:
-  std::string name_ = "semidense_emptiness";
+  std::string name_ = vin::kSemidenseEmptinessBaseline;
   vin::FeatureOptions features_;
 };
 
@@ -88,13 +87,13 @@ class RandomPolicy : public Policy {
   PolicyChoice Choose(const PlannerState& state) override {
     Rng rng(state.seed);
     PolicyChoice choice;
-    for (size_t c = 0; c < state.T_world_cams.size(); ++c) choice.scores.push_back(rng.Uniform());
+    choice.scores = vin::RandomScores(state.T_world_cams.size(), &rng);
     choice.index = ArgMax(choice.scores);
     return choice;
   }
 
  private:
-  std::string name_ = "random";
+  std::string name_ = vin::kRandomBaseline;
 };
 
 }  // namespace
@@ -111,22 +110,43 @@ int VinPick(int best_valid_index, const std::vector<double>& expected_score) {
   return best_valid_index >= 0 ? best_valid_index : ArgMax(expected_score);
 }
 
+namespace {
+
+enum class PolicyKind { kOracle, kVin, kCoverage, kSemidenseEmptiness, kRandom };
+
+const EnumNames<PolicyKind>& PolicyKindNames() {
+  static const EnumNames<PolicyKind> kNames(
+      "policy",
+      {{PolicyKind::kOracle, "oracle"},
+       {PolicyKind::kVin, "vin"},
+       {PolicyKind::kCoverage, vin::kCoverageBaseline},
+       {PolicyKind::kSemidenseEmptiness, vin::kSemidenseEmptinessBaseline},
+       {PolicyKind::kRandom, vin::kRandomBaseline}});
+  return kNames;
+}
+
+}  // namespace
+
 const std::vector<std::string>& PolicyNames() {
-  static const std::vector<std::string> kNames = {
-      "oracle", "vin", "coverage", "semidense_emptiness", "random"};
+  static const std::vector<std::string> kNames = PolicyKindNames().Names();
   return kNames;
 }
 
 std::unique_ptr<Policy> MakePolicy(const std::string& name, const PolicyOptions& options) {
-  if (name == "oracle") return std::make_unique<OraclePolicy>();
-  if (name == "vin") return MakeVinPolicy(options);
-  if (name == "coverage") return std::make_unique<CoveragePolicy>(options.features);
-  if (name == "semidense_emptiness")
-    return std::make_unique<SemidenseEmptinessPolicy>(options.features);
-  if (name == "random") return std::make_unique<RandomPolicy>();
-  std::string known;
-  for (const std::string& n : PolicyNames()) known += (known.empty() ? "" : ", ") + n;
-  throw ConfigError("unknown policy '" + name + "' (known: " + known + ")");
+  switch (PolicyKindNames().Parse(name)) {
+    case PolicyKind::kOracle:
+      return std::make_unique<OraclePolicy>();
+    case PolicyKind::kVin:
+      return MakeVinPolicy(options);
+    case PolicyKind::kCoverage:
+      return std::make_unique<CoveragePolicy>(options.features);
+    case PolicyKind::kSemidenseEmptiness:
+      return std::make_unique<SemidenseEmptinessPolicy>(options.features);
+    case PolicyKind::kRandom:
+      return std::make_unique<RandomPolicy>();
+  }
+  NBV_CHECK(false) << "a policy kind without a constructor";
+  return nullptr;
 }
 
 }  // namespace nbv::planner

@@ -6,11 +6,11 @@
 #include <string>
 #include <vector>
 
-#include "aria/snippets.h"
+#include "aria/snippetizer.h"
 #include "geometry/camera_model.h"
 #include "geometry/rigid3d.h"
 #include "oracle/candidate_generator.h"
-#include "vin/vin_features.h"
+#include "vin/features/vin_features.h"
 
 namespace nbv::planner {
 
@@ -37,8 +37,8 @@ struct PolicyChoice {
 };
 
 // One way of choosing the next view. Choose() must be deterministic for a state (its seed
-// included) and give the same choice for any thread count. Adding a policy is one class and one
-// line in MakePolicy.
+// included) and give the same choice for any thread count. Adding a policy is one class, one
+// entry in the policy name table and one case in MakePolicy (policies.cc).
 class Policy {
  public:
   virtual ~Policy() = default;

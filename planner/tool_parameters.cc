@@ -21,8 +21,7 @@ void ToolParameters::SetThreads(int threads) {
 
 void ToolParameters::Check() const {
   std::string error;
-  if (!episode.Check(&error) || !labeler.oracle.Check(&error) || !labeler.mesh.Check(&error) ||
-      !policy.features.Check(&error)) {
+  if (!episode.Check(&error) || !labeler.Check(&error) || !policy.features.Check(&error)) {
     throw ConfigError(error);
   }
 }

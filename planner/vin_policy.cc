@@ -3,7 +3,7 @@
 
 #include "planner/episode.h"
 #include "util/check.h"
-#include "vin/vin_scorer.h"
+#include "vin/net/vin_scorer.h"
 
 namespace nbv::planner {
 namespace {

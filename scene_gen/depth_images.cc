@@ -6,6 +6,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <stdexcept>
 
+#include "util/atomic_file.h"
 #include "util/errors.h"
 #include "util/parallel.h"
 
@@ -47,8 +48,10 @@ void WriteDepthImages(const std::string& directory,
     }
     char name[32];
     std::snprintf(name, sizeof(name), "/depth%07zu.png", f);
-    if (!cv::imwrite(directory + name, depth))
-      throw SystemError("cannot write " + directory + name);
+    std::vector<unsigned char> png;
+    if (!cv::imencode(".png", depth, png))
+      throw SystemError("cannot encode PNG for " + directory + name);
+    WriteFileAtomically(directory + name, std::string(png.begin(), png.end()));
   };
   ParallelFor(frames.size(), num_threads, render);
 }

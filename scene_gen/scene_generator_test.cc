@@ -9,7 +9,7 @@
 
 #include "aria/calibration.h"
 #include "aria/scene.h"
-#include "aria/snippets.h"
+#include "aria/snippetizer.h"
 #include "geometry/mesh_raycaster.h"
 #include "geometry/ply_io.h"
 #include "tests/support/temp_dir.h"

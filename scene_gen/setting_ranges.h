@@ -11,7 +11,7 @@
 namespace nbv::scene_gen {
 
 // Generator settings drawn per scene from documented ranges, so that a training set varies in
-// rooms, clutter, walks, point densities and SLAM noise instead of repeating one preset (issue 11).
+// rooms, clutter, walks, point densities and SLAM noise instead of repeating one preset.
 // A ranges file is YAML, one generator parameter (nbv_sim --print-config) per entry:
 //
 //   layout.floor_plan.num_rooms: {integer: [1, 8]}      # lo..hi inclusive

@@ -62,7 +62,7 @@ TEST_CASE("nbv_scene info: MPS layout, mesh given on the command line", "[cli]")
   CHECK(info["resampled"] == true);
   CHECK(info["snippets"] == 3);
   CHECK(info["calibration_source"] == "online_calibration.jsonl");
-  CHECK(info["cameras"].size() == 2);
+  CHECK(info["cameras"].size() == 3);
   CHECK(info["mesh"]["faces"] == 12);
 }
 

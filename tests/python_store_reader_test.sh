@@ -29,6 +29,23 @@ if /usr/bin/python3 "$source/docs/examples/read_store.py" "$work/store" > "$work
   echo "the reader returned a changed member"; exit 1
 fi
 grep -q "rri.npy: SHA-256 does not match the index" "$work/out.txt"
+# The plain-tar path refuses it too.
+if /usr/bin/python3 - "$source/docs/examples" "$work/store" > "$work/tar.txt" 2>&1 <<'PY'
+import json, os, sys
+sys.path.insert(0, sys.argv[1])
+import read_store
+store = read_store.Store(sys.argv[2])
+for shard in store.manifest["shards"]:
+    for _ in read_store.iterate_tar(store, os.path.join(sys.argv[2], shard["name"])):
+        pass
+PY
+then
+  echo "iterate_tar returned a changed member"; exit 1
+fi
+grep -q "rri.npy: not in the index or SHA-256 does not match" "$work/tar.txt"
+# The docs' snippet asserts the store's own format version.
+grep -q "manifest\[\"version\"\] == $(python3 -c 'import json, sys; print(json.load(open(sys.argv[1]))["version"])' "$work/store/manifest.json")" \
+  "$source/docs/offline_store.md"
 # So is it by nbv_store export (the C++ reader: export, VIN training and evaluation read through it).
 key=$(python3 -c 'import json, sys; print(json.loads(open(sys.argv[1]).readline())["key"])' "$work/store/index.jsonl")
 if "$bin/nbv_store" export "$work/store" --key "$key" --out "$work/export" \

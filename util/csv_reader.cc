@@ -75,13 +75,6 @@ int CsvReader::RequireColumn(const std::string& name) const {
   return column;
 }
 
-int CsvReader::FirstColumn(const std::vector<std::string>& names) const {
-  for (const std::string& name : names) {
-    if (Column(name) != kAbsent) return Column(name);
-  }
-  return kAbsent;
-}
-
 bool CsvReader::Next() {
   while (reader_.Next(&line_)) {
     if (Trim(line_).empty()) continue;

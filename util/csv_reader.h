@@ -27,8 +27,6 @@ class CsvReader {
   int Column(const std::string& name) const;
   // Index of a column; throws ParseError("missing required column ...") if absent.
   int RequireColumn(const std::string& name) const;
-  // Index of the first of several accepted names, or kAbsent.
-  int FirstColumn(const std::vector<std::string>& names) const;
 
   // Advances to the next non-blank row. Returns false at the end of the file.
   bool Next();

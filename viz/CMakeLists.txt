@@ -16,7 +16,7 @@ if(NOT NBV_THREE_JS_DIR OR NOT EXISTS ${NBV_THREE_JS_DIR}/examples/js/controls/O
 endif()
 
 nbv_add_library(viz
-  SOURCES charts.cc top_view.cc viewer_page.cc ${CMAKE_CURRENT_BINARY_DIR}/viewer_assets.cc
+  SOURCES charts.cc png.cc top_view.cc viewer_page.cc ${CMAKE_CURRENT_BINARY_DIR}/viewer_assets.cc
   DEPS nbv_geometry nlohmann_json::nlohmann_json)
 target_compile_definitions(nbv_viz PRIVATE NBV_THREE_JS_DIR="${NBV_THREE_JS_DIR}")
 # OpenCV is private: only viz/*.cc and scene_gen/depth_images.cc include it.

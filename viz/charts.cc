@@ -10,15 +10,12 @@
 
 #include "util/atomic_file.h"
 #include "util/errors.h"
+#include "viz/png.h"
 
 namespace nbv::viz {
 namespace {
 
-void Save(const std::string& path, const cv::Mat& image) {
-  std::vector<unsigned char> png;
-  if (!cv::imencode(".png", image, png)) throw SystemError("cannot encode PNG for " + path);
-  WriteFileAtomically(path, std::string(png.begin(), png.end()));
-}
+void Save(const std::string& path, const cv::Mat& image) { WritePng(path, image); }
 
 void Text(cv::Mat* image, const std::string& text, cv::Point at, double scale = 0.45) {
   cv::putText(

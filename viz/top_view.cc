@@ -8,6 +8,7 @@
 
 #include "util/atomic_file.h"
 #include "util/errors.h"
+#include "viz/png.h"
 
 namespace nbv::viz {
 
@@ -123,10 +124,6 @@ void TopView::DrawText(const std::string& text, int row, Color color) {
               cv::LINE_AA);
 }
 
-void TopView::Save(const std::string& path) const {
-  std::vector<unsigned char> png;
-  if (!cv::imencode(".png", impl_->image, png)) throw SystemError("cannot encode PNG for " + path);
-  WriteFileAtomically(path, std::string(png.begin(), png.end()));
-}
+void TopView::Save(const std::string& path) const { WritePng(path, impl_->image); }
 
 }  // namespace nbv::viz

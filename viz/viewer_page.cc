@@ -15,6 +15,7 @@
 #include "util/check.h"
 #include "util/errors.h"
 #include "util/random.h"
+#include "viz/png.h"
 #include "viz/viewer_assets.h"
 
 namespace nbv::viz {
@@ -97,8 +98,7 @@ json DepthImage(const std::vector<float>& depth, int width, int height, const st
   cv::Mat colour;
   cv::applyColorMap(gray, colour, cv::COLORMAP_TURBO);
   colour.setTo(cv::Scalar::all(0), gray == 0);
-  std::vector<uint8_t> png;
-  if (!cv::imencode(".png", colour, png)) throw ConfigError("viewer data: cannot encode " + what);
+  const std::string png = EncodePng(colour, "viewer data: " + what);
   return json{{"min_m", lo},
               {"max_m", hi},
               {"png", "data:image/png;base64," + Base64(png.data(), png.size())}};

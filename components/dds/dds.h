@@ -117,11 +117,6 @@ class Writer {
   void Dispose(const T& key_sample) {
     Check(dds_dispose(entity_.get(), &key_sample), "dispose on " + topic_name_);
   }
-  int MatchedReaders() const {
-    dds_publication_matched_status_t status;
-    Check(dds_get_publication_matched_status(entity_.get(), &status), "matched status");
-    return static_cast<int>(status.current_count);
-  }
   // Waits until all matched reliable readers acknowledged everything written; false on timeout.
   bool WaitForAcks(std::chrono::milliseconds timeout) {
     const dds_return_t rc = dds_wait_for_acks(entity_.get(), DDS_MSECS(timeout.count()));

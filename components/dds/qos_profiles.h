@@ -7,8 +7,8 @@ namespace nbv::dds {
 
 // The one set of topic names and QoS profiles of the pipeline. Writers and readers use the same
 // profile (Cyclone's reader and writer defaults differ, so implicit QoS would be a bug). The
-// topic table in docs/pipeline.md and `nbv_topic list` (components/topic_registry.cc) list the
-// same.
+// topic table in docs/pipeline.md and `nbv_topic list` (components/runtime/topic_registry.cc) list
+// the same.
 
 // ROS 2 naming: topic /nbv/x is DDS topic rt/nbv/x.
 inline constexpr char kSceneMeshTopic[] = "rt/nbv/scene_mesh";

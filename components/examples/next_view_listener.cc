@@ -6,11 +6,11 @@
 // a planner. What it needs from nbv:
 //   - the IDL types (idl/nbv.idl, generated as nbv_msgs_msg_dds__VinScores_ /
 //   nbv_msgs_msg_dds__CandidateSet_) and
-//     their conversions (components/conversions.h),
+//     their conversions (components/messages/conversions.h),
 //   - the topic names and the one work-item QoS profile (components/dds/qos_profiles.h): reliable,
 //     transient-local, keep-last 1 per instance, so a late subscriber still gets every snippet,
 //   - the key (scene_id, snippet_id) that ties a score set to its candidate set; scores are in the
-//     order of the candidate set's kept candidates (components/snippet_join.h joins them).
+//     order of the candidate set's kept candidates (components/runtime/snippet_join.h joins them).
 //
 //   build/bin/next_view_listener [--set count=N] [--set compare_with_oracle=true] [--set
 //   dds.domain_id=D]
@@ -20,13 +20,13 @@
 #include <string>
 #include <utility>
 
-#include "components/conversions.h"
 #include "components/dds/dds.h"
 #include "components/dds/qos_profiles.h"
-#include "components/pipeline_topics.h"
-#include "components/runtime.h"
-#include "components/snippet_join.h"
-#include "vin/metrics.h"
+#include "components/messages/conversions.h"
+#include "components/runtime/pipeline_topics.h"
+#include "components/runtime/runtime.h"
+#include "components/runtime/snippet_join.h"
+#include "vin/features/ranking_metrics.h"
 
 namespace {
 

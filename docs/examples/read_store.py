@@ -63,17 +63,24 @@ class Store:
         return sample
 
 
-def iterate_tar(path):
-    """WebDataset-style iteration: group members by key (text before the first '.')."""
+def iterate_tar(store, path):
+    """WebDataset-style iteration: group members by key (text before the first '.'). Each member is
+    checked against its SHA-256 in the store's (verified) index, as the random-access path does."""
+    expected = {(r["key"], field): sha256 for r in store.records
+                for field, (_, _, sha256) in r["members"].items()}
     current, sample = None, {}
     with tarfile.open(path) as tar:
         for member in tar:
             key, field = member.name.split(".", 1)
+            data = tar.extractfile(member).read()
+            if expected.get((key, field)) != hashlib.sha256(data).hexdigest():
+                raise ValueError(f"{path}: {member.name}: not in the index or SHA-256 does not "
+                                 "match (the shard was modified)")
             if key != current and sample:
                 yield current, sample
                 sample = {}
             current = key
-            sample[field] = tar.extractfile(member).read()
+            sample[field] = data
     if sample:
         yield current, sample
 
@@ -97,7 +104,7 @@ def main():
               f"best shell #{sample['candidates_shell_index'][best]} rri {rri[best]:.4f}, "
               f"CD before {sample['meta']['before']['chamfer']:.4f}")
     tar_samples = sum(1 for shard in store.manifest["shards"]
-                      for _ in iterate_tar(os.path.join(args.store, shard["name"])))
+                      for _ in iterate_tar(store, os.path.join(args.store, shard["name"])))
     assert tar_samples == len(store.records), (tar_samples, len(store.records))
     print(f"summary: {len(records)} samples read by offset, {tar_samples} by tar iteration, "
           f"mean valid rri {np.mean(rris):.4f}")

@@ -127,7 +127,8 @@ void WriteMpsFixture(const std::string& dir, const FixtureOptions& options) {
             "{'tracking_timestamp_us': 0, 'utc_timestamp_ns': -1, 'ImuCalibrations': [], "
             "'CameraCalibrations': [" +
                 camera("camera-slam-left", "slam-left-0001", "0.0") + ", " +
-                camera("camera-slam-right", "slam-right-0002", "-0.1") + "]}\n");
+                camera("camera-slam-right", "slam-right-0002", "-0.1") + ", " +
+                camera("camera-rgb", "rgb-0003", "0.0") + "]}\n");
 }
 
 }  // namespace nbv::testing

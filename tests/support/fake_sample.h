@@ -3,7 +3,7 @@
 
 #include <string>
 
-#include "aria/snippets.h"
+#include "aria/snippetizer.h"
 #include "dataset/labeled_sample.h"
 #include "geometry/camera_model.h"
 #include "oracle/oracle_labeler.h"

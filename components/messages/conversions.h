@@ -1,0 +1,59 @@
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "aria/snippetizer.h"
+#include "components/runtime/message_storage.h"
+#include "geometry/camera_model.h"
+#include "geometry/triangle_mesh.h"
+#include "nbv.h"  // idlc-generated C types
+#include "oracle/candidate_generator.h"
+#include "oracle/mesh_preparation.h"
+#include "oracle/oracle_labeler.h"
+
+namespace nbv::components {
+
+// The one place where IDL messages and library types meet (outgoing messages in Outgoing, from
+// components/runtime/message_storage.h).
+
+// Poses on the wire: 7 doubles, quaternion w, x, y, z then translation, bit for bit.
+inline constexpr int kPoseSize = 7;
+void PoseTo7(const geometry::Rigid3d& pose, double* out);
+geometry::Rigid3d PoseFrom7(const double* in);
+std::unique_ptr<Outgoing<nbv_msgs_msg_dds__SceneMesh_>> ToMessage(
+    const std::string& scene_id,
+    const geometry::TriangleMesh& mesh,
+    const geometry::CameraCalibration& rgb);
+geometry::TriangleMesh MeshFromMessage(const nbv_msgs_msg_dds__SceneMesh_& msg);
+// The scene's mesh prepared (decimated, cached) as the offline labeler prepares it.
+std::unique_ptr<geometry::TriangleMesh> PreparedMeshFromMessage(
+    const nbv_msgs_msg_dds__SceneMesh_& msg, const oracle::MeshOptions& options);
+geometry::CameraCalibration CalibrationFromMessage(const nbv_msgs_msg_dds__Calibration_& msg);
+
+std::unique_ptr<Outgoing<nbv_msgs_msg_dds__Snippet_>> ToMessage(const aria::Snippet& snippet);
+aria::Snippet FromMessage(const nbv_msgs_msg_dds__Snippet_& msg);
+
+std::unique_ptr<Outgoing<nbv_msgs_msg_dds__CandidateSet_>> ToMessage(
+    const std::string& scene_id,
+    int snippet_id,
+    const oracle::CandidateSet& set,
+    const std::string& config_sha256);
+oracle::CandidateSet FromMessage(const nbv_msgs_msg_dds__CandidateSet_& msg);
+
+// Labels travel without the renders and the candidate set (on its own topic).
+std::unique_ptr<Outgoing<nbv_msgs_msg_dds__OracleLabels_>> ToMessage(
+    const oracle::SnippetLabels& labels, const geometry::CameraModel& camera);
+// Rebuilds SnippetLabels from a labels message; the candidates' shell indices and poses, and the
+// candidate set itself, come from the CandidateSet they were computed for (AttachCandidates), which
+// may arrive later.
+oracle::SnippetLabels FromMessage(const nbv_msgs_msg_dds__OracleLabels_& msg);
+// Throws ConfigError if the set does not match the labels (fewer kept candidates, a kept index
+// outside the shell).
+void AttachCandidates(const oracle::CandidateSet& set, oracle::SnippetLabels* labels);
+geometry::CameraModel CameraFromMessage(const nbv_msgs_msg_dds__CameraModel_& msg);
+
+}  // namespace nbv::components

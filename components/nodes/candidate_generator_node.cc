@@ -1,0 +1,93 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "components/nodes/candidate_generator_node.h"
+
+#include "components/messages/conversions.h"
+#include "oracle/candidate_generator.h"
+#include "util/errors.h"
+
+namespace nbv::components {
+
+CandidateGeneratorNode::CandidateGeneratorNode(Runtime* runtime,
+                                               const oracle::LabelerOptions& labeler,
+                                               const std::string& config_sha256)
+    : runtime_(runtime),
+      labeler_(labeler),
+      config_sha256_(config_sha256),
+      topics_(runtime->participant()),
+      mesh_reader_(runtime->participant(), topics_.scene_mesh, dds::WorkItemQos()),
+      snippet_reader_(runtime->participant(), topics_.snippets, dds::WorkItemQos()),
+      candidates_writer_(runtime, topics_.candidates, dds::WorkItemQos()),
+      datasets_(runtime, topics_.dataset),
+      waitset_(runtime->MakeWaitSet()) {
+  waitset_.Attach(mesh_reader_.get());
+  waitset_.Attach(snippet_reader_.get());
+  waitset_.Attach(datasets_.reader());
+}
+
+int CandidateGeneratorNode::Run() {
+  while (!runtime_->ShouldStop()) {
+    waitset_.Wait(std::chrono::milliseconds(200));
+    // Scenes are forgotten when their mesh is disposed (all snippets stored), as in mesh_oracle.
+    mesh_reader_.Take(
+        [&](const nbv_msgs_msg_dds__SceneMesh_& msg) {
+          Scene& scene = scenes_[msg.scene_id];
+          scene.mesh = PreparedMeshFromMessage(msg, labeler_.mesh);
+          scene.raycaster = std::make_unique<geometry::MeshRaycaster>(*scene.mesh);
+        },
+        [&](const nbv_msgs_msg_dds__SceneMesh_& msg) { scenes_.erase(msg.scene_id); });
+    snippet_reader_.Take(
+        [&](const nbv_msgs_msg_dds__Snippet_& msg) {
+          waiting_.Set({msg.scene_id, msg.snippet_id}, FromMessage(msg));
+        },
+        [&](const nbv_msgs_msg_dds__Snippet_& key) {
+          waiting_.Erase({key.scene_id, key.snippet_id});
+          DisposeSnippet(&candidates_writer_.writer(), {key.scene_id, key.snippet_id});
+        });
+    waiting_.TakeComplete(
+        [&](const SnippetKey& key, aria::Snippet& snippet) {
+          Publish(snippet, *scenes_.at(key.first).raycaster);
+        },
+        [&](const SnippetKey& key) { return scenes_.count(key.first) > 0; },
+        [&] { return runtime_->ShouldStop(); });
+    if (datasets_.Finished(processed_, errors_, last_error_)) return 0;  // leftovers are moot
+    runtime_->Heartbeat("running", processed_, errors_, last_error_);
+  }
+  return 0;
+}
+
+void CandidateGeneratorNode::Publish(const aria::Snippet& snippet,
+                                     const geometry::MeshRaycaster& raycaster) {
+  oracle::CandidateSet set;
+  try {
+    set = oracle::GenerateSnippetCandidates(snippet, raycaster, labeler_.oracle.candidates);
+  } catch (const std::exception& error) {
+    ++errors_;
+    last_error_ = snippet.scene_id + "/" + std::to_string(snippet.index) + ": " + error.what();
+    runtime_->Log("error", last_error_);
+  }
+  auto out = ToMessage(snippet.scene_id, snippet.index, set, config_sha256_);
+  if (candidates_writer_.Publish(out.get())) ++processed_;
+}
+
+ComponentInfo CandidateGeneratorComponent() {
+  class Generator : public Component {
+   public:
+    void RegisterParameters(ParameterSet* p) override {
+      oracle::RegisterParameters(&labeler_, p);
+      parameters_ = p;
+    }
+    int Run(Runtime* runtime) override {
+      return CandidateGeneratorNode(runtime, labeler_, oracle::LabelerConfigSignature(*parameters_))
+          .Run();
+    }
+
+   private:
+    oracle::LabelerOptions labeler_;
+    const ParameterSet* parameters_ = nullptr;
+  };
+  return {"candidate_generator", "Sample and prune candidate views for every snippet.", [] {
+            return std::make_unique<Generator>();
+          }};
+}
+
+}  // namespace nbv::components

@@ -1,0 +1,54 @@
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+
+#include <map>
+#include <memory>
+#include <string>
+
+#include "aria/snippetizer.h"
+#include "components/runtime/dataset_progress.h"
+#include "components/runtime/pipeline_topics.h"
+#include "components/runtime/runtime.h"
+#include "components/runtime/snippet_join.h"
+#include "geometry/mesh_raycaster.h"
+#include "oracle/oracle_parameters.h"
+
+namespace nbv::components {
+
+// candidate_generator: samples and prunes candidate poses around each snippet's last rig pose
+// (oracle::GenerateCandidates) against the scene's prepared mesh; each candidate set carries the
+// labeler configuration's signature. Disposes a snippet's candidates when the snippet is disposed.
+// Exits (0) once every replayed dataset is complete (every snippet is stored or reported).
+class CandidateGeneratorNode {
+ public:
+  CandidateGeneratorNode(Runtime* runtime,
+                         const oracle::LabelerOptions& labeler,
+                         const std::string& config_sha256);
+  int Run();
+
+ private:
+  struct Scene {
+    std::unique_ptr<geometry::TriangleMesh> mesh;
+    std::unique_ptr<geometry::MeshRaycaster> raycaster;
+  };
+
+  void Publish(const aria::Snippet& snippet, const geometry::MeshRaycaster& raycaster);
+
+  Runtime* runtime_;
+  oracle::LabelerOptions labeler_;
+  std::string config_sha256_;
+  PipelineTopics topics_;
+  dds::Reader<nbv_msgs_msg_dds__SceneMesh_> mesh_reader_;
+  dds::Reader<nbv_msgs_msg_dds__Snippet_> snippet_reader_;
+  Publisher<nbv_msgs_msg_dds__CandidateSet_> candidates_writer_;
+  DatasetProgress datasets_;  // nbv/dataset: exit once every dataset is complete
+  dds::WaitSet waitset_;
+  std::map<std::string, Scene> scenes_;
+  SnippetJoin<aria::Snippet> waiting_;  // snippets whose scene mesh has not arrived yet
+  uint64_t processed_ = 0, errors_ = 0;
+  std::string last_error_;
+};
+
+ComponentInfo CandidateGeneratorComponent();
+
+}  // namespace nbv::components

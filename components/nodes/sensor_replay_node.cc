@@ -1,0 +1,119 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "components/nodes/sensor_replay_node.h"
+
+#include <map>
+
+#include "aria/scene.h"
+#include "components/messages/conversions.h"
+#include "geometry/ply_io.h"
+#include "util/csv_reader.h"
+#include "util/errors.h"
+#include "util/index_range.h"
+
+namespace nbv::components {
+
+SensorReplayNode::SensorReplayNode(Runtime* runtime, const SensorReplayOptions& options)
+    : runtime_(runtime),
+      options_(options),
+      topics_(runtime->participant()),
+      mesh_writer_(runtime, topics_.scene_mesh, dds::WorkItemQos()),
+      snippet_writer_(runtime, topics_.snippets, dds::WorkItemQos()),
+      source_(
+          runtime,
+          topics_,
+          options.source,
+          [this](const SnippetKey& key) { DisposeSnippet(&snippet_writer_.writer(), key); },
+          [this](const std::string& scene_id) { DisposeMesh(scene_id); }) {}
+
+int SensorReplayNode::Run() {
+  const std::vector<std::string> dirs = SplitList(options_.scene_dirs);
+  const std::vector<std::string> meshes = SplitList(options_.mesh_paths);
+  if (!meshes.empty() && meshes.size() != dirs.size())
+    throw ConfigError("mesh_paths lists " + std::to_string(meshes.size()) + " meshes for " +
+                      std::to_string(dirs.size()) + " scene_dirs: one per scene, or none");
+  const IndexRange range = options_.snippet_range.empty()
+                               ? IndexRange{}
+                               : ParseIndexRange(options_.snippet_range, "snippet_range");
+  // A second scene of an id would share the first's mesh key and store keys: reported, skipped.
+  const std::map<size_t, std::string> duplicates = aria::DuplicateSceneIds(dirs);
+  for (size_t i = 0; i < dirs.size(); ++i) {
+    if (const auto duplicate = duplicates.find(i); duplicate != duplicates.end()) {
+      source_.Skip(duplicate->second);
+      continue;
+    }
+    ReplayScene(dirs[i], meshes.empty() ? "" : meshes[i], range);
+    if (runtime_->ShouldStop()) return 0;
+  }
+  return source_.Finish();
+}
+
+void SensorReplayNode::ReplayScene(const std::string& dir,
+                                   const std::string& mesh_path,
+                                   const IndexRange& range) {
+  std::unique_ptr<aria::AriaScene> scene;
+  std::unique_ptr<aria::Snippetizer> snippetizer;
+  geometry::TriangleMesh mesh;
+  try {
+    aria::SceneLoadOptions load = options_.scene;
+    if (!mesh_path.empty()) load.mesh_path = mesh_path;
+    scene = std::make_unique<aria::AriaScene>(aria::LoadAriaScene(dir, load));
+    if (!scene->mesh_path) throw ParseError(dir, "no GT mesh (scene_ply_<id>.ply, or mesh_paths)");
+    mesh = geometry::ReadPly(*scene->mesh_path, nullptr, load.world_bound_m);
+    if (mesh.num_faces() == 0) throw ParseError(*scene->mesh_path, "the GT mesh has no faces");
+    snippetizer = std::make_unique<aria::Snippetizer>(*scene, options_.snippets);
+  } catch (const std::exception& error) {
+    source_.Skip(dir + ": " + error.what());
+    return;
+  }
+  const int end = range.end < 0 ? snippetizer->num_snippets()
+                                : std::min(range.end, snippetizer->num_snippets());
+  const int first = std::min(range.first, end);
+  auto mesh_message = ToMessage(scene->scene_id, mesh, scene->RgbCamera());
+  if (!mesh_writer_.Publish(mesh_message.get())) return;
+  source_.BeginScene(scene->scene_id, end - first);
+  runtime_->Log("info",
+                "scene " + scene->scene_id + ": " + std::to_string(end - first) + " of " +
+                    std::to_string(snippetizer->num_snippets()) + " snippets");
+  for (int i = first; i < end; ++i) {
+    if (!source_.WaitForRoom()) return;
+    auto message = ToMessage(snippetizer->Make(i));
+    if (!snippet_writer_.Publish(message.get())) return;
+    source_.Published({scene->scene_id, i});
+  }
+  source_.EndScene();
+}
+
+void SensorReplayNode::DisposeMesh(const std::string& scene_id) {
+  nbv_msgs_msg_dds__SceneMesh_ key_sample{};
+  key_sample.scene_id = const_cast<char*>(scene_id.c_str());
+  mesh_writer_.writer().Dispose(key_sample);
+}
+
+ComponentInfo SensorReplayComponent() {
+  class Replay : public Component {
+   public:
+    void RegisterParameters(ParameterSet* p) override {
+      p->Add("scene_dirs",
+             &options_.scene_dirs,
+             "comma-separated scene directories: ASE, MPS or ATEK shards (shards-0000.tar)");
+      p->Add("mesh_paths",
+             &options_.mesh_paths,
+             "comma-separated GT meshes, one per scene (empty: each scene's scene_ply_<id>.ply)");
+      components::RegisterParameters(&options_.source, p);
+      p->Add("snippet_range",
+             &options_.snippet_range,
+             "snippets of each scene to publish, A:B (half-open), A: or :B (empty: all)");
+      aria::RegisterParameters("snippets", &options_.snippets, p);
+      aria::RegisterParameters(&options_.scene, p);
+    }
+    int Run(Runtime* runtime) override { return SensorReplayNode(runtime, options_).Run(); }
+
+   private:
+    SensorReplayOptions options_;
+  };
+  return {"sensor_replay", "Publish Aria scenes' meshes and 2 s snippets for labeling.", [] {
+            return std::make_unique<Replay>();
+          }};
+}
+
+}  // namespace nbv::components

@@ -1,0 +1,8 @@
+// SPDX-License-Identifier: Apache-2.0
+// The store_replay executable: the component (components/nodes/store_replay_node.h) in a process of
+// its own.
+#include "components/nodes/store_replay_node.h"
+
+int main(int argc, char** argv) {
+  return nbv::components::RunComponentMain(argc, argv, nbv::components::StoreReplayComponent());
+}

@@ -1,8 +1,0 @@
-// SPDX-License-Identifier: Apache-2.0
-// The sensor_replay executable: the component (components/sensor_replay_node.h) in a process of its
-// own.
-#include "components/sensor_replay_node.h"
-
-int main(int argc, char** argv) {
-  return nbv::components::RunComponentMain(argc, argv, nbv::components::SensorReplayComponent());
-}

@@ -1,0 +1,49 @@
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+
+#include <map>
+#include <string>
+
+#include "aria/snippetizer.h"
+#include "components/runtime/pipeline_topics.h"
+#include "components/runtime/runtime.h"
+#include "components/runtime/snippet_join.h"
+#include "oracle/candidate_generator.h"
+#include "oracle/depth_renderer.h"
+#include "vin/net/vin_scorer.h"
+
+namespace nbv::components {
+
+// vin_scorer: scores every snippet's candidates with a trained VIN v3 model (vin::VinScorer) and
+// publishes the predictions on nbv/vin_scores, for any subscriber that picks the next view.
+class VinScorerNode {
+ public:
+  VinScorerNode(Runtime* runtime,
+                const std::string& model_dir,
+                const vin::FeatureOptions& features,
+                const oracle::RenderOptions& render);
+  int Run();
+
+ private:
+  void Publish(const SnippetKey& key,
+               const aria::Snippet& snippet,
+               const oracle::CandidateSet& set,
+               const geometry::CameraModel& camera);
+
+  Runtime* runtime_;
+  oracle::RenderOptions render_;
+  vin::VinScorer scorer_;
+  PipelineTopics topics_;
+  dds::Reader<nbv_msgs_msg_dds__SceneMesh_> mesh_reader_;
+  dds::Reader<nbv_msgs_msg_dds__Snippet_> snippet_reader_;
+  dds::Reader<nbv_msgs_msg_dds__CandidateSet_> candidates_reader_;
+  Publisher<nbv_msgs_msg_dds__VinScores_> scores_writer_;
+  dds::WaitSet waitset_;
+  std::map<std::string, geometry::CameraModel> cameras_;
+  SnippetJoin<aria::Snippet, oracle::CandidateSet> work_;
+  uint64_t processed_ = 0;
+};
+
+ComponentInfo VinScorerComponent();
+
+}  // namespace nbv::components

@@ -1,0 +1,89 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "vin/net/vin_inputs.h"
+
+#include <cmath>
+#include <cstring>
+#include <map>
+
+#include "util/errors.h"
+
+namespace nbv::vin {
+
+VinInputs MakeInputs(const SnippetFeatures& features,
+                     int pool_grid,
+                     const geometry::Rigid3d& T_world_reference,
+                     const std::vector<geometry::Rigid3d>& T_world_frames,
+                     const std::vector<geometry::Rigid3d>& T_world_cams) {
+  const geometry::Rigid3d T_reference_world = T_world_reference.Inverse();
+  const int64_t count = static_cast<int64_t>(T_world_cams.size());
+  const auto relative_poses = [&](const std::vector<geometry::Rigid3d>& T_world_x) {
+    std::vector<float> poses;
+    for (const geometry::Rigid3d& pose : T_world_x) {
+      const Eigen::Matrix4d m = (T_reference_world * pose).ToMatrix();
+      for (int r = 0; r < 4; ++r) {
+        for (int c = 0; c < 4; ++c) poses.push_back(static_cast<float>(m(r, c)));
+      }
+    }
+    return poses;
+  };
+  // Pooled voxel centres relative to the grid's centre, rotated into the reference frame and
+  // normalised by the half extent (the original's pos_grid_from_pts_world): each in [-1, 1]^3.
+  const SceneField& field = features.field;
+  const double cell = 2.0 * field.half_extent_m / pool_grid;
+  const Eigen::Matrix3d R_reference_world = T_reference_world.RotationMatrix();
+  const Eigen::Vector3d grid_centre_world =
+      field.T_world_voxel * Eigen::Vector3d(0.0, field.half_extent_m, 0.0);
+  std::vector<float> positions;
+  for (int z = 0; z < pool_grid; ++z) {
+    for (int y = 0; y < pool_grid; ++y) {
+      for (int x = 0; x < pool_grid; ++x) {
+        const Eigen::Vector3d centre(-field.half_extent_m + (x + 0.5) * cell,
+                                     (y + 0.5) * cell,
+                                     -field.half_extent_m + (z + 0.5) * cell);
+        const Eigen::Vector3d p = R_reference_world *
+                                  (field.T_world_voxel * centre - grid_centre_world) /
+                                  field.half_extent_m;
+        positions.insert(
+            positions.end(),
+            {static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z())});
+      }
+    }
+  }
+  std::vector<float> stats, voxel_stats;
+  for (int64_t c = 0; c < count; ++c) {
+    stats.insert(
+        stats.end(), features.semidense_stats[c].begin(), features.semidense_stats[c].end());
+    voxel_stats.insert(
+        voxel_stats.end(), features.voxel_stats[c].begin(), features.voxel_stats[c].end());
+  }
+  const int64_t v = field.size,
+                g = static_cast<int64_t>(std::lround(
+                    std::sqrt(features.semidense_grids.size() / std::max<int64_t>(1, 3 * count))));
+  VinInputs in;
+  in.T_rig_cam = torch::tensor(relative_poses(T_world_cams)).reshape({1, count, 4, 4});
+  in.T_rig_frames = torch::tensor(relative_poses(T_world_frames)).reshape({1, -1, 4, 4});
+  in.token_positions = torch::tensor(positions).reshape({1, -1, 3});
+  in.scene_field = torch::tensor(field.channels).reshape({1, kNumSceneChannels, v, v, v});
+  in.semidense_stats = torch::tensor(stats).reshape({1, count, 5});
+  in.semidense_grid = torch::tensor(features.semidense_grids).reshape({1, count, 3, g, g});
+  in.voxel_stats = torch::tensor(voxel_stats).reshape({1, count, 5});
+  return in;
+}
+
+torch::Tensor TensorFromNpy(const NpyArray& array) {
+  std::vector<int64_t> shape(array.shape.begin(), array.shape.end());
+  static const std::map<std::string, torch::Dtype> kDtypes = {{"<f4", torch::kFloat},
+                                                              {"<f8", torch::kDouble},
+                                                              {"<i4", torch::kInt},
+                                                              {"<i8", torch::kLong},
+                                                              {"|u1", torch::kUInt8}};
+  const auto dtype = kDtypes.find(array.descriptor);
+  if (dtype == kDtypes.end()) {
+    throw ConfigError("TensorFromNpy: unsupported dtype '" + array.descriptor + "'");
+  }
+  torch::Tensor tensor = torch::empty(shape, torch::TensorOptions().dtype(dtype->second));
+  std::memcpy(tensor.data_ptr(), array.data.data(), array.data.size());
+  return tensor;
+}
+
+}  // namespace nbv::vin

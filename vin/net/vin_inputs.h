@@ -1,0 +1,26 @@
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+
+#include <vector>
+
+#include "geometry/rigid3d.h"
+#include "util/npy.h"
+#include "vin/features/vin_features.h"
+#include "vin/net/vin_model.h"
+
+namespace nbv::vin {
+
+// Network inputs (B = 1) of one snippet from its parameter-free features and candidate poses; the
+// one place that turns features into tensors, for training, evaluation and vin_scorer.
+// `pool_grid` is the run's G_pool (RunShape), whose voxel-token centres the inputs carry.
+// `T_world_frames` are the snippet's rig poses (the trajectory encoder's input).
+VinInputs MakeInputs(const SnippetFeatures& features,
+                     int pool_grid,
+                     const geometry::Rigid3d& T_world_reference,
+                     const std::vector<geometry::Rigid3d>& T_world_frames,
+                     const std::vector<geometry::Rigid3d>& T_world_cams);
+
+// A parsed .npy array as a tensor of the same dtype and shape.
+torch::Tensor TensorFromNpy(const NpyArray& array);
+
+}  // namespace nbv::vin

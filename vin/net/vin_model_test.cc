@@ -1,0 +1,226 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "vin/net/vin_model.h"
+
+#include <catch2/catch.hpp>
+#include <cmath>
+
+#include "geometry/rig_frames.h"
+#include "vin/net/vin_inputs.h"
+#include "vin/net/vin_run.h"
+#include "vin/net/vin_scorer.h"
+
+namespace nbv::vin {
+namespace {
+
+VinInputs RandomInputs(int64_t batch, int64_t candidates) {
+  VinInputs in;
+  in.scene_field = torch::rand({batch, 6, 48, 48, 48});
+  in.T_rig_cam = torch::eye(4).repeat({batch, candidates, 1, 1});
+  in.T_rig_cam.index_put_({"...", torch::indexing::Slice(0, 3), 3},
+                          torch::randn({batch, candidates, 3}));
+  in.token_positions = torch::rand({batch, 125, 3}) * 2 - 1;
+  in.semidense_stats = torch::rand({batch, candidates, 5});
+  in.semidense_grid = torch::rand({batch, candidates, 3, 12, 12});
+  in.voxel_stats = torch::rand({batch, candidates, 5});
+  in.T_rig_frames = torch::eye(4).repeat({batch, 20, 1, 1});
+  in.T_rig_frames.index_put_({"...", torch::indexing::Slice(0, 3), 3},
+                             torch::randn({batch, 20, 3}));
+  return in;
+}
+
+TEST_CASE("VIN inputs: token positions are centred on the voxel grid, in [-1, 1]^3", "[vin]") {
+  // A levelled rig 1 m above a world origin, looking along +Y, the grid 3 m away on the left.
+  Eigen::Matrix3d R;
+  R.col(0) = -Eigen::Vector3d::UnitZ();
+  R.col(1) = -Eigen::Vector3d::UnitX();
+  R.col(2) = Eigen::Vector3d::UnitY();
+  const geometry::Rigid3d T_world_rig(R, Eigen::Vector3d(0, 0, 1));
+  SnippetFeatures features;
+  features.field.size = 4;
+  features.field.T_world_voxel =
+      VoxelFrame(geometry::Rigid3d(R, Eigen::Vector3d(-3, 0, 1)), geometry::kWorldUp);
+  features.field.channels.assign(kNumSceneChannels * 64, 0.0f);
+  features.semidense_stats.resize(1);
+  features.voxel_stats.resize(1);
+  features.semidense_grids.assign(3 * 12 * 12, 0.0f);
+  const VinInputs in = MakeInputs(
+      features, 5, geometry::RotateYawCw90(T_world_rig), {T_world_rig, T_world_rig}, {T_world_rig});
+  CHECK(in.T_rig_frames.sizes() == torch::IntArrayRef({1, 2, 4, 4}));
+  REQUIRE(in.token_positions.sizes() == torch::IntArrayRef({1, 125, 3}));
+  // The 5^3 pooled centres are symmetric about the grid centre: mean 0, at most 0.8 per axis, and
+  // the grid's offset from the rig is the candidates' to know (T_rig_cam), not the tokens'.
+  CHECK(in.token_positions.mean({1}).abs().max().item<float>() < 1e-6);
+  CHECK(in.token_positions.abs().max().item<float>() < 0.8f + 1e-6f);
+}
+
+TEST_CASE("VIN v3: the paper's configuration has 74,104 trainable parameters", "[vin]") {
+  VinModel model;
+  CHECK(model->NumParameters() == 74104);
+  VinModelOptions seven;
+  seven.scene_channels = 7;  // with the 'unknown' channel added, as the original's code default
+  CHECK(VinModel(seven)->NumParameters() == 74128);
+  VinModelOptions trajectory;
+  trajectory.trajectory_encoder = true;  // the original's derived count with use_traj_encoder
+  CHECK(VinModel(trajectory)->NumParameters() == 97274);
+}
+
+TEST_CASE("VIN v3: the trajectory encoder makes scores depend on the snippet's rig poses",
+          "[vin]") {
+  torch::manual_seed(3);
+  VinModelOptions options;
+  options.trajectory_encoder = true;
+  VinModel model(options);
+  model->eval();
+  VinInputs in = RandomInputs(1, 5);
+  const torch::Tensor a = model->forward(in).logits;
+  CHECK(a.sizes() == torch::IntArrayRef({1, 5, 14}));
+  in.T_rig_frames.index_put_({"...", torch::indexing::Slice(0, 3), 3}, torch::randn({1, 20, 3}));
+  CHECK(!torch::allclose(a, model->forward(in).logits));
+  in.T_rig_frames = torch::Tensor();
+  CHECK_THROWS_WITH(model->forward(in), Catch::Contains("no rig poses"));
+  VinModel plain;  // without it the poses are not read
+  plain->eval();
+  CHECK_NOTHROW(plain->forward(in));
+}
+
+TEST_CASE("VIN v3: output shapes, marginals and expected scores", "[vin]") {
+  torch::manual_seed(1);
+  VinModel model;
+  model->eval();
+  const VinOutputs out = model->forward(RandomInputs(2, 7));
+  CHECK(out.logits.sizes() == torch::IntArrayRef({2, 7, 14}));
+  CHECK(out.probabilities.sizes() == torch::IntArrayRef({2, 7, 15}));
+  CHECK(torch::allclose(out.probabilities.sum(-1), torch::ones({2, 7}), 1e-5, 1e-5));
+  CHECK(out.expected_normalized.min().item<float>() >= 0.0f);
+  CHECK(out.expected_normalized.max().item<float>() <= 1.0f);
+}
+
+// Inference evaluates the scene field's branch once per distinct voxel vector
+// (VinModelImpl::FieldTokens); the modules run whenever gradients are recorded, and for fields
+// with too many distinct vectors.
+TEST_CASE("VIN v3: inference's per-distinct-vector field branch scores as the modules do, to 1e-5",
+          "[vin]") {
+  torch::manual_seed(5);
+  VinModel model = LoadTrainedRun(DefaultModelDir()).model;  // trained norms, not 1 and 0
+  model->eval();
+  // Like a computed field: mostly empty, a few values repeated (in both batch elements, each with
+  // its own statistics); a constant one, whose group variance is 0; a dense random one (the
+  // modules' path); and a batch mixing the two paths.
+  VinInputs sparse = RandomInputs(2, 9);
+  sparse.scene_field = (torch::rand({2, 6, 48, 48, 48}) > 0.9).to(torch::kFloat) *
+                       torch::randint(1, 4, {2, 6, 48, 48, 48}).to(torch::kFloat) * 0.25;
+  VinInputs constant = RandomInputs(1, 3);
+  constant.scene_field = torch::full({1, 6, 48, 48, 48}, 0.25f);
+  VinInputs dense = RandomInputs(1, 7);
+  VinInputs mixed = RandomInputs(2, 5);
+  mixed.scene_field = torch::cat({sparse.scene_field.slice(0, 0, 1), dense.scene_field}, 0);
+  for (const VinInputs* in : {&sparse, &constant, &dense, &mixed}) {
+    const VinOutputs modules = model->forward(*in);
+    const c10::InferenceMode inference;
+    const VinOutputs grouped = model->forward(*in);
+    CHECK((grouped.expected_normalized - modules.expected_normalized).abs().max().item<float>() <
+          1e-5f);
+    CHECK((grouped.probabilities - modules.probabilities).abs().max().item<float>() < 1e-5f);
+  }
+}
+
+TEST_CASE("CORAL: levels, marginals, and the loss of a uniform predictor is (K-1) ln 2", "[vin]") {
+  const torch::Tensor labels = torch::tensor({0, 3, 14}, torch::kLong);
+  const torch::Tensor levels = CoralLevels(labels, 15);
+  CHECK(levels.sizes() == torch::IntArrayRef({3, 14}));
+  CHECK(levels[0].sum().item<float>() == 0.0f);
+  CHECK(levels[1].sum().item<float>() == 3.0f);
+  CHECK(levels[2].sum().item<float>() == 14.0f);
+  const torch::Tensor zero = torch::zeros({3, 14});
+  CHECK(CoralLoss(zero, labels).item<double>() == Approx(14 * std::log(2.0)).epsilon(1e-6));
+  // Monotone decreasing logits give non-negative marginals that sum to one.
+  const torch::Tensor logits = torch::linspace(3, -3, 14).unsqueeze(0);
+  const torch::Tensor p = CoralProbabilities(logits);
+  CHECK(p.min().item<float>() >= 0.0f);
+  CHECK(p.sum().item<float>() == Approx(1.0f));
+}
+
+TEST_CASE("Threshold losses: balanced BCE and focal weight rare thresholds up, as eq. 58-61",
+          "[vin]") {
+  const torch::Tensor labels =
+      torch::tensor({0, 2}, torch::kLong);  // K = 4: levels [0,0,0] and [1,1,0]
+  const torch::Tensor zero = torch::zeros({2, 3});
+  const torch::Tensor priors = torch::tensor({0.8f, 0.5f, 0.2f});
+  // CORAL: a sum over thresholds of ln 2 at zero logits.
+  CHECK(ThresholdLossPerSample(zero, labels, ThresholdLoss::kCoral)[0].item<double>() ==
+        Approx(3 * std::log(2.0)));
+  // Balanced BCE, sample 1 (t = 1,1,0): mean of ln2 * [(1-0.8)/0.8, (1-0.5)/0.5, 1].
+  const double balanced = std::log(2.0) * (0.25 + 1.0 + 1.0) / 3;
+  CHECK(
+      ThresholdLossPerSample(zero, labels, ThresholdLoss::kBalancedBce, priors)[1].item<double>() ==
+      Approx(balanced));
+  // Focal at p = 0.5, gamma 2: alpha_t * 0.25 * ln 2, alpha_t = 1 - pi for positives, pi for
+  // negatives.
+  const double focal = 0.25 * std::log(2.0) * (0.2 + 0.5 + 0.2) / 3;
+  CHECK(
+      ThresholdLossPerSample(zero, labels, ThresholdLoss::kFocal, priors, 2.0)[1].item<double>() ==
+      Approx(focal));
+  // A confident correct prediction costs less under focal than under plain BCE per threshold.
+  const torch::Tensor confident = torch::tensor({{-4.0f, -4.0f, -4.0f}});
+  const torch::Tensor y0 = torch::tensor({0}, torch::kLong);
+  CHECK(ThresholdLossPerSample(confident, y0, ThresholdLoss::kFocal, priors).item<double>() <
+        ThresholdLossPerSample(confident, y0, ThresholdLoss::kCoral).item<double>() / 3);
+  CHECK_THROWS(ThresholdLossPerSample(zero, labels, ThresholdLoss::kFocal));  // priors required
+  CHECK(ThresholdLossFromName("balanced_bce") == ThresholdLoss::kBalancedBce);
+  CHECK_THROWS_WITH(ThresholdLossFromName("hinge"), Catch::Contains("coral, balanced_bce, focal"));
+}
+
+TEST_CASE("Monotone bin values start at the bin means, stay ordered and decode the expected RRI",
+          "[vin]") {
+  const double nan = std::nan("");
+  MonotoneBinValues values(std::vector<double>{-0.1, 0.0, nan, 0.3});
+  const torch::Tensor u = values->values();
+  REQUIRE(u.size(0) == 4);
+  CHECK(u[0].item<double>() == Approx(-0.1).margin(1e-6));
+  CHECK(u[1].item<double>() == Approx(0.0).margin(1e-4));
+  CHECK(u[3].item<double>() == Approx(0.3).margin(1e-3));
+  CHECK(values->parameters().size() == 2);
+  int64_t count = 0;
+  for (const torch::Tensor& p : values->parameters()) count += p.numel();
+  CHECK(count == 4);  // u_0 and K-1 deltas: kept out of the model's 74,104
+  // Any parameter values keep the order (softplus deltas).
+  {
+    torch::NoGradGuard no_grad;
+    for (torch::Tensor p : values->parameters()) p.uniform_(-5, 5);
+  }
+  const torch::Tensor shuffled = values->values();
+  CHECK((shuffled.slice(0, 1) >= shuffled.slice(0, 0, 3)).all().item<bool>());
+  const torch::Tensor one_hot = torch::tensor({{0.0f, 0.0f, 1.0f, 0.0f}});
+  CHECK(values->ExpectedRri(one_hot).item<double>() == Approx(shuffled[2].item<double>()));
+}
+
+TEST_CASE("VIN v3: gradients reach every parameter and a small fit lowers the loss", "[vin]") {
+  torch::manual_seed(2);
+  VinModelOptions options;
+  options.head_dropout = 0.0;
+  VinModel model(options);
+  const VinInputs in = RandomInputs(2, 6);
+  // Labels that the inputs explain: the ordinal bin of the semi-dense coverage.
+  const torch::Tensor labels =
+      (in.semidense_stats.select(-1, 0) * 15).floor().clamp(0, 14).to(torch::kLong);
+  const torch::Tensor first = CoralLoss(model->forward(in).logits, labels);
+  first.backward();
+  for (const auto& named : model->named_parameters()) {
+    INFO(named.key());
+    REQUIRE(named.value().grad().defined());
+    CHECK(named.value().grad().abs().sum().item<double>() > 0.0);
+  }
+  torch::optim::AdamW optimizer(model->parameters(), torch::optim::AdamWOptions(1e-2));
+  double loss = first.item<double>();
+  for (int step = 0; step < 80; ++step) {
+    optimizer.zero_grad();
+    const torch::Tensor current = CoralLoss(model->forward(in).logits, labels);
+    current.backward();
+    optimizer.step();
+    loss = current.item<double>();
+  }
+  CHECK(loss < 0.5 * first.item<double>());
+}
+
+}  // namespace
+}  // namespace nbv::vin

@@ -1,0 +1,139 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "vin/net/vin_run.h"
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "util/atomic_file.h"
+#include "util/errors.h"
+
+namespace nbv::vin {
+
+RunShape RunShape::Of(const FeatureOptions& features, const VinModelOptions& model) {
+  if (features.pool_grid != model.pool_grid || features.semidense_grid != model.semidense_grid) {
+    throw ConfigError("feature pool_grid/semidense_grid (" + std::to_string(features.pool_grid) +
+                      "/" + std::to_string(features.semidense_grid) +
+                      ") differ from the model's (" + std::to_string(model.pool_grid) + "/" +
+                      std::to_string(model.semidense_grid) + ")");
+  }
+  RunShape shape;
+  shape.grid_size = features.grid_size;
+  shape.half_extent_m = features.half_extent_m;
+  shape.pool_grid = model.pool_grid;
+  shape.semidense_grid = model.semidense_grid;
+  shape.num_classes = model.num_classes;
+  shape.trajectory_encoder = model.trajectory_encoder;
+  return shape;
+}
+
+RunShape RunShape::FromConfig(const std::string& config_text, const std::string& config_path) {
+  nlohmann::json config;
+  try {
+    config = nlohmann::json::parse(config_text);
+  } catch (const nlohmann::json::exception& error) {
+    throw ParseError(config_path, error.what());
+  }
+  if (!config.contains("shape") || !config["shape"].is_object()) {
+    throw ParseError(config_path, 0, "shape", "missing (a run written by nbv_vin train has it)");
+  }
+  const nlohmann::json& json = config["shape"];
+  auto integer = [&](const char* field, int low) {
+    if (!json.contains(field) || !json[field].is_number_integer() || json[field].get<int>() < low) {
+      throw ParseError(config_path,
+                       0,
+                       std::string("shape.") + field,
+                       "expected an integer >= " + std::to_string(low));
+    }
+    return json[field].get<int>();
+  };
+  RunShape shape;
+  shape.grid_size = integer("grid_size", 2);
+  shape.pool_grid = integer("pool_grid", 1);
+  shape.semidense_grid = integer("semidense_grid", 1);
+  shape.num_classes = integer("num_classes", 2);
+  if (!json.contains("half_extent_m") || !json["half_extent_m"].is_number() ||
+      !(json["half_extent_m"].get<double>() > 0) ||
+      !std::isfinite(json["half_extent_m"].get<double>())) {
+    throw ParseError(config_path, 0, "shape.half_extent_m", "expected a finite number > 0");
+  }
+  shape.half_extent_m = json["half_extent_m"].get<double>();
+  if (json.contains("trajectory_encoder")) {
+    if (!json["trajectory_encoder"].is_boolean())
+      throw ParseError(config_path, 0, "shape.trajectory_encoder", "expected true or false");
+    shape.trajectory_encoder = json["trajectory_encoder"].get<bool>();
+  }
+  return shape;
+}
+
+std::string RunShape::ToJson() const {
+  return nlohmann::json{{"grid_size", grid_size},
+                        {"half_extent_m", half_extent_m},
+                        {"pool_grid", pool_grid},
+                        {"semidense_grid", semidense_grid},
+                        {"num_classes", num_classes},
+                        {"trajectory_encoder", trajectory_encoder}}
+      .dump();
+}
+
+FeatureOptions RunShape::Features() const {
+  FeatureOptions features;
+  features.grid_size = grid_size;
+  features.half_extent_m = half_extent_m;
+  features.pool_grid = pool_grid;
+  features.semidense_grid = semidense_grid;
+  return features;
+}
+
+void RunShape::CheckFeatures(const FeatureOptions& features, const std::string& run_dir) const {
+  auto check = [&](const char* field, double run_value, double feature_value) {
+    if (run_value != feature_value) {
+      throw ConfigError("vin." + std::string(field) + " = " + std::to_string(feature_value) +
+                        ", but the run " + run_dir + " was trained with " +
+                        std::to_string(run_value) + " (its config.json shape)");
+    }
+  };
+  check("grid_size", grid_size, features.grid_size);
+  check("half_extent_m", half_extent_m, features.half_extent_m);
+  check("pool_grid", pool_grid, features.pool_grid);
+  check("semidense_grid", semidense_grid, features.semidense_grid);
+}
+
+TrainedRun LoadTrainedRun(const std::string& run_dir) {
+  TrainedRun run;
+  const std::string bins_path = run_dir + "/bins.json", config_path = run_dir + "/config.json";
+  run.bins = oracle::RriBinner::FromJson(ReadFile(bins_path), bins_path);
+  run.shape = RunShape::FromConfig(ReadFile(config_path), config_path);
+  if (run.shape.num_classes != run.bins.num_classes) {
+    throw ParseError(config_path,
+                     0,
+                     "shape.num_classes",
+                     std::to_string(run.shape.num_classes) + " does not match the " +
+                         std::to_string(run.bins.num_classes) + " classes of " + bins_path);
+  }
+  VinModelOptions options;
+  options.num_classes = run.shape.num_classes;
+  options.pool_grid = run.shape.pool_grid;
+  options.semidense_grid = run.shape.semidense_grid;
+  options.trajectory_encoder = run.shape.trajectory_encoder;
+  run.model = VinModel(options);
+  run.bin_values =
+      MonotoneBinValues(std::vector<double>(run.bins.bin_means.begin(), run.bins.bin_means.end()));
+  try {
+    torch::load(run.model, run_dir + "/model.pt");
+  } catch (const std::exception& error) {
+    throw ParseError(run_dir + "/model.pt",
+                     "cannot load a VIN v3 model with " + std::to_string(run.bins.num_classes) +
+                         " classes: " + error.what());
+  }
+  try {
+    torch::load(run.bin_values, run_dir + "/bin_values.pt");
+  } catch (const std::exception& error) {
+    throw ParseError(run_dir + "/bin_values.pt",
+                     "cannot load " + std::to_string(run.bins.num_classes) +
+                         " monotone bin values: " + error.what());
+  }
+  run.model->eval();
+  return run;
+}
+
+}  // namespace nbv::vin

@@ -1,0 +1,53 @@
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "aria/snippetizer.h"
+#include "geometry/camera_model.h"
+#include "oracle/rri_binning.h"
+#include "vin/features/vin_features.h"
+#include "vin/net/vin_model.h"
+#include "vin/net/vin_run.h"
+
+namespace nbv::vin {
+
+// VIN predictions for one snippet's candidates.
+struct CandidateScores {
+  std::vector<float> expected_score;  // in [0, 1], the ranking score
+  std::vector<float> expected_rri;    // sum_k p_k u_k with the run's monotone bin values (eq. 43)
+  std::vector<float> probabilities;   // K per candidate
+  std::vector<bool> valid;            // eq. 35: voxel evidence > 0 and semi-dense visibility > 0
+  int best_index = -1;                // highest expected score among valid candidates
+  double features_ms = 0, network_ms = 0;  // where the time went
+};
+
+// The committed default run, vin/models/default (trained by bringup/train_vin.sh; docs/vin.md).
+std::string DefaultModelDir();
+
+// A trained scorer loaded from a run directory (model.pt, bin_values.pt, bins.json, config.json, as
+// nbv_vin train writes). Refuses a run whose config and bins disagree, or a model or bin-values
+// file that does not load, with a message naming the file, and feature options whose shapes differ
+// from the run's (RunShape). `features` also carry an external scene-field directory and the
+// threads. Not thread-safe.
+class VinScorer {
+ public:
+  explicit VinScorer(const std::string& run_dir, const FeatureOptions& features = {});
+  CandidateScores Score(const aria::Snippet& snippet,
+                        const geometry::Rigid3d& T_world_reference,
+                        const std::vector<geometry::Rigid3d>& T_world_cams,
+                        const geometry::CameraModel& camera);
+  const std::string& model_id() const { return model_id_; }
+  const oracle::RriBinner& bins() const { return bins_; }
+
+ private:
+  RunShape shape_;
+  VinModel model_{nullptr};
+  MonotoneBinValues bin_values_{nullptr};
+  oracle::RriBinner bins_;
+  FeatureOptions features_;
+  std::string model_id_;
+};
+
+}  // namespace nbv::vin

@@ -1,0 +1,113 @@
+// SPDX-License-Identifier: Apache-2.0
+// nbv_vin: train the VIN v3 candidate scorer on an offline store and evaluate it against baselines.
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <iostream>
+
+#include "util/errors.h"
+#include "util/parameter_cli.h"
+#include "vin/training/vin_evaluation.h"
+#include "vin/training/vin_training.h"
+
+int main(int argc, char** argv) {
+  using namespace nbv::vin;
+  CLI::App app{
+      "VIN v3 candidate scorer: train on an offline store with the vin_features block, evaluate on "
+      "a split."};
+  app.require_subcommand(1);
+  std::string store_dir, out;
+  TrainOptions options;
+  nbv::ParameterSet parameters;
+  RegisterTrainOptions(&options, &parameters);
+  CLI::App* train =
+      app.add_subcommand("train", "Train on the train split, validate on val, write RUN/");
+  train->add_option(
+      "--store", store_dir, "Offline store (nbv_label --store DIR --store-blocks vin_features)");
+  train->add_option(
+      "--out",
+      out,
+      "Run directory: model.pt, bin_values.pt, bins.json, config.json, metrics.jsonl, figures/");
+  int epochs = 0;
+  train->add_option(
+      "--epochs",
+      epochs,
+      "Maximum epochs (same as --set epochs=N; default " + std::to_string(options.epochs) + ")");
+  nbv::ParameterCli parameter_cli;
+  parameter_cli.AddTo(train, "training parameters");
+  std::string run, split = "test";
+  CLI::App* eval = app.add_subcommand(
+      "eval", "Compare the model with baselines and the oracle on a split (JSON table)");
+  eval->add_option("--store", store_dir, "Offline store with the vin_features block")->required();
+  eval->add_option(
+      "--model", run, "Run directory written by train (model.pt, bins.json, config.json)");
+  eval->add_option("--split", split, "Split to evaluate")->capture_default_str();
+  int threads = 2;
+  app.add_option("--threads", threads, "CPU threads of LibTorch (train and eval)")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  CLI11_PARSE(app, argc, argv);
+  try {
+    ConfigureCpuRuntime(threads);
+    if (*eval) {
+      const nbv::store::StoreReader reader(store_dir);
+      std::cout << EvaluationJson(Evaluate(reader, split, run), split) << "\n";
+      return 0;
+    }
+    parameter_cli.Apply(&parameters);
+    if (epochs > 0) parameters.Set("epochs=" + std::to_string(epochs));
+    if (parameter_cli.print_config) {
+      std::cout << parameters.ToYaml();
+      return 0;
+    }
+    if (store_dir.empty() || out.empty()) throw nbv::ConfigError("train needs --store and --out");
+    std::string error;
+    if (!options.Check(&error)) throw nbv::ConfigError(error);
+    const nbv::store::StoreReader reader(store_dir);
+    std::fprintf(stderr,
+                 "[nbv_vin] VIN v3: %lld trainable parameters (+%d monotone bin values)\n",
+                 static_cast<long long>(VinModel(options.model)->NumParameters()),
+                 options.num_classes);
+    const bool terminal = isatty(STDERR_FILENO) != 0;
+    TrainCallbacks callbacks;
+    callbacks.on_progress = [terminal](const TrainProgress& p) {
+      // On a terminal the line is redrawn; in a log, one line per quarter epoch.
+      if (!terminal && p.snippet != p.snippets && p.snippet % std::max(1, p.snippets / 4) != 0)
+        return;
+      std::fprintf(stderr,
+                   "%s[nbv_vin] epoch %d/%d, snippet %d/%d, loss %.4f, ETA %.0f s%s",
+                   terminal ? "\r" : "",
+                   p.epoch,
+                   p.epochs,
+                   p.snippet,
+                   p.snippets,
+                   p.running_loss,
+                   p.eta_seconds,
+                   terminal ? "   " : "\n");
+    };
+    callbacks.on_epoch = [terminal, &options](const EpochMetrics& m) {
+      std::fprintf(stderr,
+                   "%s[nbv_vin] epoch %d/%d: lr %.2g, train loss %.4f, val loss %.4f (CORAL rel "
+                   "%.3f), Spearman %.3f, "
+                   "top-3 %.3f, %.0f s (%.1f s per 1000 snippets)\n",
+                   terminal ? "\r" : "",
+                   m.epoch,
+                   options.epochs,
+                   m.learning_rate,
+                   m.train_loss,
+                   m.val_loss,
+                   m.val_coral_relative,
+                   m.val_spearman,
+                   m.val_top3,
+                   m.seconds,
+                   m.seconds_per_1000_snippets);
+    };
+    const std::vector<EpochMetrics> history = Train(reader, options, out, callbacks);
+    std::cout << "{\"run\": \"" << out << "\", \"epochs\": " << history.size() << "}\n";
+  } catch (const std::exception& error) {
+    std::cerr << "nbv_vin: error: " << error.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,136 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "vin/training/vin_evaluation.h"
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <filesystem>
+#include <map>
+#include <nlohmann/json.hpp>
+
+#include "oracle/rri_binning.h"
+#include "util/atomic_file.h"
+#include "util/errors.h"
+#include "util/random.h"
+#include "vin/features/ranking_metrics.h"
+#include "vin/features/view_heuristics.h"
+#include "vin/training/vin_training.h"
+
+namespace nbv::vin {
+
+std::vector<MethodResult> Evaluate(const store::StoreReader& reader,
+                                   const std::string& split,
+                                   const std::string& run_dir,
+                                   uint64_t seed) {
+  std::vector<size_t> positions = reader.Split(split);
+  if (positions.empty()) throw ConfigError(reader.directory() + ": split '" + split + "' is empty");
+  std::optional<oracle::RriBinner> binner;
+  VinModel model{nullptr};
+  // Without a run the heuristics read the features at the store's own grid.
+  RunShape shape = StoreRunShape(reader, positions.front(), VinModelOptions{});
+  if (!run_dir.empty()) {
+    TrainedRun run = LoadTrainedRun(run_dir);
+    model = run.model;
+    binner = std::move(run.bins);
+    shape = run.shape;
+  }
+  const oracle::RriBinner labels_binner = binner ? *binner : oracle::RriBinner::Fit({0.0, 1.0}, 15);
+  std::map<std::string, std::vector<double>> scores;
+  std::map<std::string, std::vector<double>> picks;
+  std::vector<double> rris;
+  std::vector<float> probabilities;
+  std::vector<int> labels;
+  Rng rng(seed);
+  torch::NoGradGuard no_grad;
+  for (const size_t position : positions) {
+    const store::LoadedSample sample = reader.Load(position);
+    const VinExample example = LoadExample(reader, sample, labels_binner, shape);
+    const torch::Tensor mask = example.valid.reshape({-1}).contiguous();
+    const torch::Tensor rri = example.rri.reshape({-1}).index({mask}).to(torch::kDouble);
+    if (rri.numel() == 0) continue;
+    std::vector<double> snippet_rri(rri.data_ptr<double>(), rri.data_ptr<double>() + rri.numel());
+    rris.insert(rris.end(), snippet_rri.begin(), snippet_rri.end());
+    std::map<std::string, std::vector<double>> snippet_scores;
+    snippet_scores["oracle"] = snippet_rri;
+    snippet_scores[kRandomBaseline] = RandomScores(snippet_rri.size(), &rng);
+    const torch::Tensor stats =
+        example.inputs.semidense_stats.reshape({-1, ProjectionStats::kCount})
+            .index({mask})
+            .contiguous();
+    std::vector<std::array<float, ProjectionStats::kCount>> valid_stats(stats.size(0));
+    std::copy_n(stats.data_ptr<float>(), stats.numel(), valid_stats.front().data());
+    snippet_scores[kSemidenseEmptinessBaseline] = SemidenseEmptinessScores(valid_stats);
+    const torch::Tensor field = example.inputs.scene_field[0].contiguous();
+    const geometry::Rigid3d T_world_voxel =
+        geometry::Rigid3d::FromRowMajor3x4(sample.Values<double>("vin_T_world_voxel").data());
+    const std::vector<double> cams = sample.Values<double>("candidates_T_world_cam");
+    std::vector<geometry::Rigid3d> valid_cams;
+    const bool* valid = mask.data_ptr<bool>();
+    for (int64_t c = 0; c < mask.numel(); ++c) {
+      if (valid[c]) valid_cams.push_back(geometry::Rigid3d::FromRowMajor3x4(&cams[12 * c]));
+    }
+    snippet_scores[kCoverageBaseline] = CoverageScores(field.data_ptr<float>(),
+                                                       static_cast<int>(field.size(1)),
+                                                       shape.half_extent_m,
+                                                       T_world_voxel,
+                                                       valid_cams);
+    if (model) {
+      const VinOutputs out = model->forward(example.inputs);
+      const torch::Tensor expected =
+          out.expected_normalized.reshape({-1}).index({mask}).to(torch::kDouble).contiguous();
+      snippet_scores["model"].assign(expected.data_ptr<double>(),
+                                     expected.data_ptr<double>() + expected.numel());
+      const torch::Tensor p =
+          out.probabilities.reshape({-1, binner->num_classes}).index({mask}).contiguous();
+      probabilities.insert(
+          probabilities.end(), p.data_ptr<float>(), p.data_ptr<float>() + p.numel());
+    }
+    const torch::Tensor y = example.labels.reshape({-1}).index({mask});
+    for (int64_t c = 0; c < y.numel(); ++c)
+      labels.push_back(static_cast<int>(y[c].item<int64_t>()));
+    for (const auto& [method, values] : snippet_scores) {
+      scores[method].insert(scores[method].end(), values.begin(), values.end());
+      if (const auto fraction = BestPickFraction(values, snippet_rri))
+        picks[method].push_back(*fraction);
+    }
+  }
+  std::vector<MethodResult> results;
+  for (const std::string method :
+       {"model", kRandomBaseline, kCoverageBaseline, kSemidenseEmptinessBaseline, "oracle"}) {
+    if (scores.count(method) == 0) continue;
+    MethodResult result;
+    result.method = method;
+    result.spearman = Spearman(scores[method], rris);
+    double total = 0;
+    for (const double p : picks[method]) total += p;
+    result.best_pick_fraction = picks[method].empty() ? NAN : total / picks[method].size();
+    result.candidates = rris.size();
+    // Top-3 bin accuracy (eq. 49) for the methods that predict bins: the model's class
+    // probabilities, and the oracle's own bin (its exact RRI binned, as one-hot probabilities).
+    if (method == "model")
+      result.top3 = TopKAccuracy(probabilities, labels, binner->num_classes, 3);
+    if (method == "oracle" && binner) {
+      std::vector<float> own(labels.size() * binner->num_classes, 0.0f);
+      for (size_t i = 0; i < rris.size(); ++i)
+        own[i * binner->num_classes + static_cast<size_t>(binner->Label(rris[i]))] = 1.0f;
+      result.top3 = TopKAccuracy(own, labels, binner->num_classes, 3);
+    }
+    results.push_back(result);
+  }
+  return results;
+}
+
+std::string EvaluationJson(const std::vector<MethodResult>& results, const std::string& split) {
+  nlohmann::json table = nlohmann::json::array();
+  for (const MethodResult& r : results) {
+    table.push_back({{"method", r.method},
+                     {"spearman", r.spearman},
+                     {"top3_accuracy", r.top3 ? nlohmann::json(*r.top3) : nlohmann::json(nullptr)},
+                     {"best_pick_fraction", r.best_pick_fraction},
+                     {"candidates", r.candidates}});
+  }
+  return nlohmann::json{{"split", split}, {"methods", table}}.dump(2);
+}
+
+}  // namespace nbv::vin

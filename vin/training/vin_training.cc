@@ -1,0 +1,663 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "vin/training/vin_training.h"
+
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <future>
+#include <nlohmann/json.hpp>
+#include <numeric>
+#include <optional>
+#include <random>
+#include <sstream>
+#include <stdexcept>
+
+#include "dataset/labeled_sample.h"
+#include "dataset/train_bins.h"
+#include "util/atomic_file.h"
+#include "util/errors.h"
+#include "util/options_check.h"
+#include "util/random.h"
+#include "vin/features/ranking_metrics.h"
+#include "viz/charts.h"
+
+namespace nbv::vin {
+
+namespace {
+
+void RequireVinFeatures(const store::StoreReader& reader) {
+  if (std::find(reader.blocks().begin(), reader.blocks().end(), "vin_features") ==
+      reader.blocks().end()) {
+    throw ConfigError(
+        reader.directory() +
+        " has no vin_features block: rebuild it with nbv_label --store-blocks vin_features");
+  }
+}
+
+// The example of `sample` with the features in `stored` (the stored ones or recomputed).
+VinExample ExampleOf(const store::StoreReader& reader,
+                     const store::LoadedSample& sample,
+                     const dataset::StoredVinFeatures& stored,
+                     const oracle::RriBinner& binner,
+                     const RunShape& shape) {
+  if (stored.features.field.size != shape.grid_size) {
+    throw ConfigError(reader.directory() + ": " + sample.record.key + " has a scene field of " +
+                      std::to_string(stored.features.field.size) + "^3 voxels, the run " +
+                      std::to_string(shape.grid_size) + "^3");
+  }
+  VinExample example;
+  example.inputs = MakeInputs(stored.features,
+                              shape.pool_grid,
+                              stored.T_world_reference,
+                              stored.T_world_frames,
+                              stored.T_world_cams);
+  const torch::Tensor rri = TensorFromNpy(sample.Array("rri"));
+  example.rri = rri.to(torch::kFloat).unsqueeze(0);
+  std::vector<int64_t> labels;
+  for (int64_t c = 0; c < rri.size(0); ++c) labels.push_back(binner.Label(rri[c].item<double>()));
+  example.labels = torch::tensor(labels, torch::kLong).unsqueeze(0);
+  example.valid = TensorFromNpy(sample.Array("candidates_valid")).to(torch::kBool).unsqueeze(0) &
+                  torch::isfinite(example.rri);
+  example.voxel_evidence = torch::tensor(stored.features.voxel_valid).unsqueeze(0);
+  return example;
+}
+
+}  // namespace
+
+RunShape StoreRunShape(const store::StoreReader& reader,
+                       size_t position,
+                       const VinModelOptions& model) {
+  RunShape shape = RunShape::Of(FeatureOptions{}, model);
+  shape.grid_size = static_cast<int>(reader.Load(position).Array("vin_scene_field").shape.at(1));
+  return shape;
+}
+
+VinExample LoadExample(const store::StoreReader& reader,
+                       const store::LoadedSample& sample,
+                       const oracle::RriBinner& binner,
+                       const RunShape& shape,
+                       const PointAugmentation* augmentation) {
+  RequireVinFeatures(reader);
+  dataset::StoredVinFeatures stored = dataset::ReadVinFeatures(sample, shape.half_extent_m);
+  if (augmentation) {
+    const dataset::LabeledSnippet labeled = dataset::ReadLabeledSample(sample);
+    stored.features = ComputeSnippetFeatures(
+        PerturbedPoints(
+            labeled.snippet, augmentation->dropout, augmentation->noise_m, augmentation->seed),
+        stored.T_world_cams,
+        labeled.camera,
+        shape.Features());
+  }
+  return ExampleOf(reader, sample, stored, binner, shape);
+}
+
+aria::Snippet PerturbedPoints(const aria::Snippet& snippet,
+                              double dropout,
+                              double noise_m,
+                              uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::bernoulli_distribution keep(1.0 - dropout);
+  std::normal_distribution<float> normal;
+  aria::Snippet perturbed = snippet;
+  perturbed.point_uids.clear();
+  perturbed.points_world.clear();
+  perturbed.inv_dist_std.clear();
+  perturbed.dist_std.clear();
+  perturbed.num_observations.clear();
+  perturbed.occupancy_bounds.setEmpty();
+  for (size_t i = 0; i < snippet.num_points(); ++i) {
+    // Always draw both, so that a point's fate does not depend on the other option.
+    const bool kept = keep(rng);
+    const Eigen::Vector3f offset =
+        static_cast<float>(noise_m) * Eigen::Vector3f(normal(rng), normal(rng), normal(rng));
+    if (!kept && !(i + 1 == snippet.num_points() && perturbed.points_world.empty())) continue;
+    perturbed.point_uids.push_back(snippet.point_uids[i]);
+    perturbed.points_world.push_back(snippet.points_world[i] + offset);
+    perturbed.inv_dist_std.push_back(snippet.inv_dist_std[i]);
+    perturbed.dist_std.push_back(snippet.dist_std[i]);
+    perturbed.num_observations.push_back(snippet.num_observations[i]);
+    perturbed.occupancy_bounds.extend(perturbed.points_world.back().cast<double>());
+  }
+  return perturbed;
+}
+
+bool TrainOptions::Check(std::string* error) const {
+  if (!model.Check(error)) return false;
+  OptionsCheck check("TrainOptions", error);
+  check.Require(epochs >= 1, "epochs", "epochs >= 1", epochs)
+      .Require(snippets_per_step >= 1, "snippets_per_step", ">= 1", snippets_per_step)
+      .Require(learning_rate > 0, "learning_rate", "learning_rate > 0", learning_rate)
+      .Require(num_classes >= 3, "num_classes", "num_classes >= 3", num_classes)
+      .Require(aux_weight >= 0 && aux_min_weight >= 0 && aux_decay > 0 && aux_decay <= 1,
+               "aux_weight, aux_min_weight, aux_decay",
+               "weights >= 0, 0 < decay <= 1",
+               aux_weight,
+               aux_min_weight,
+               aux_decay)
+      .Require(coverage_strength >= 0 && coverage_strength <= 1 && coverage_anneal_epochs >= 1,
+               "coverage_strength, coverage_anneal_epochs",
+               "strength in [0, 1], epochs >= 1",
+               coverage_strength,
+               coverage_anneal_epochs)
+      .Require(point_dropout >= 0 && point_dropout < 1,
+               "point_dropout",
+               "0 <= point_dropout < 1",
+               point_dropout)
+      .Require(point_noise_m >= 0 && point_noise_m < 1,
+               "point_noise_m",
+               "0 <= point_noise_m < 1 m",
+               point_noise_m)
+      .Require(coverage_floor >= 0 && coverage_floor <= 1,
+               "coverage_floor",
+               "0 <= coverage_floor <= 1",
+               coverage_floor)
+      .Require(lr_factor > 0 && lr_factor < 1 && lr_patience >= 0 && lr_cooldown >= 0,
+               "lr_factor, lr_patience, lr_cooldown",
+               "0 < factor < 1, patience and cooldown >= 0",
+               lr_factor,
+               lr_patience,
+               lr_cooldown)
+      .Require(std::isfinite(lr_threshold) && lr_threshold >= 0,
+               "lr_threshold",
+               "finite, >= 0",
+               lr_threshold)
+      .Require(min_lr >= 0 && min_lr <= learning_rate,
+               "min_lr, learning_rate",
+               "0 <= min_lr <= learning_rate",
+               min_lr,
+               learning_rate)
+      .Require(std::isfinite(weight_decay) && weight_decay >= 0,
+               "weight_decay",
+               "finite, >= 0",
+               weight_decay)
+      .Require(std::isfinite(grad_clip) && grad_clip > 0, "grad_clip", "finite, > 0", grad_clip)
+      .Require(std::isfinite(focal_gamma) && focal_gamma >= 0,
+               "focal_gamma",
+               "finite, >= 0 (0: plain cross-entropy)",
+               focal_gamma)
+      .Require(std::isfinite(coverage_power) && coverage_power > 0,
+               "coverage_power",
+               "finite, > 0",
+               coverage_power)
+      .Require(early_stopping_patience >= 1,
+               "early_stopping_patience",
+               "early_stopping_patience >= 1",
+               early_stopping_patience);
+  return check.ok();
+}
+
+void RegisterTrainOptions(TrainOptions* o, ParameterSet* p) {
+  p->Add("epochs", &o->epochs, "maximum number of epochs");
+  p->Add("snippets_per_step",
+         &o->snippets_per_step,
+         "snippets per optimiser step (gradient accumulation)");
+  p->Add("learning_rate", &o->learning_rate, "AdamW learning rate");
+  p->Add("weight_decay", &o->weight_decay, "AdamW weight decay");
+  p->Add("grad_clip", &o->grad_clip, "gradient norm clip");
+  p->Add("num_classes", &o->num_classes, "ordinal bins K (quantiles of the train RRI)");
+  p->Add("seed", &o->seed, "seed of initialisation and shuffling");
+  p->Add("shuffle_candidates", &o->shuffle_candidates, "permute candidates within each snippet");
+  p->Add("early_stopping_patience",
+         &o->early_stopping_patience,
+         "epochs without a better validation loss before stopping");
+  p->AddEnum("loss", &o->loss, ThresholdLossNames(), "threshold loss");
+  p->Add("focal_gamma", &o->focal_gamma, "focal loss exponent");
+  p->Add("aux_weight",
+         &o->aux_weight,
+         "initial weight of the auxiliary Huber loss on the expected RRI (0: off)");
+  p->Add("aux_decay", &o->aux_decay, "per-epoch decay of the auxiliary weight");
+  p->Add("aux_min_weight", &o->aux_min_weight, "floor of the decayed auxiliary weight");
+  p->Add("coverage_strength",
+         &o->coverage_strength,
+         "initial coverage-weight strength lambda_0 (0: off)");
+  p->Add("coverage_anneal_epochs",
+         &o->coverage_anneal_epochs,
+         "epochs over which the strength falls to 0");
+  p->Add("coverage_floor",
+         &o->coverage_floor,
+         "weight of a candidate with no voxel evidence at full strength");
+  p->Add("coverage_power", &o->coverage_power, "exponent of the voxel evidence in the weight");
+  p->Add("point_dropout",
+         &o->point_dropout,
+         "augmentation: fraction of semi-dense points dropped per example and epoch (0: off)");
+  p->Add("point_noise_m",
+         &o->point_noise_m,
+         "augmentation: Gaussian noise on the kept points, m (0: off)");
+  p->Add("lr_factor", &o->lr_factor, "ReduceLROnPlateau factor");
+  p->Add("lr_patience", &o->lr_patience, "ReduceLROnPlateau patience, epochs");
+  p->Add("lr_threshold", &o->lr_threshold, "ReduceLROnPlateau relative improvement threshold");
+  p->Add("lr_cooldown", &o->lr_cooldown, "ReduceLROnPlateau cooldown, epochs");
+  p->Add("min_lr", &o->min_lr, "smallest learning rate");
+  p->Add("model.head_dropout", &o->model.head_dropout, "dropout of the scoring head");
+  p->Add(
+      "model.trajectory_encoder",
+      &o->model.trajectory_encoder,
+      "trajectory context: the candidates attend to the snippet's rig poses (97,274 parameters)");
+}
+
+namespace {
+
+// ReduceLROnPlateau (mode min, relative threshold), as PyTorch's.
+class PlateauSchedule {
+ public:
+  explicit PlateauSchedule(const TrainOptions& options)
+      : options_(options), lr_(options.learning_rate) {}
+  // The learning rate for the next epoch after a validation loss.
+  double Step(double loss) {
+    if (loss < best_ * (1 - options_.lr_threshold)) {
+      best_ = loss;
+      bad_epochs_ = 0;
+    } else {
+      ++bad_epochs_;
+    }
+    if (cooldown_ > 0) {
+      --cooldown_;
+      bad_epochs_ = 0;
+    }
+    if (bad_epochs_ > options_.lr_patience) {
+      lr_ = std::max(lr_ * options_.lr_factor, options_.min_lr);
+      cooldown_ = options_.lr_cooldown;
+      bad_epochs_ = 0;
+    }
+    return lr_;
+  }
+
+ private:
+  const TrainOptions& options_;
+  double lr_, best_ = INFINITY;
+  int bad_epochs_ = 0, cooldown_ = 0;
+};
+
+VinExample ShuffledCandidates(VinExample e) {
+  const torch::Tensor permutation = torch::randperm(e.labels.size(1));
+  e.inputs.T_rig_cam = e.inputs.T_rig_cam.index_select(1, permutation);
+  e.inputs.semidense_stats = e.inputs.semidense_stats.index_select(1, permutation);
+  e.inputs.semidense_grid = e.inputs.semidense_grid.index_select(1, permutation);
+  e.inputs.voxel_stats = e.inputs.voxel_stats.index_select(1, permutation);
+  e.rri = e.rri.index_select(1, permutation);
+  e.labels = e.labels.index_select(1, permutation);
+  e.valid = e.valid.index_select(1, permutation);
+  e.voxel_evidence = e.voxel_evidence.index_select(1, permutation);
+  return e;
+}
+
+// The objective of one snippet over its valid candidates: the (coverage-weighted) threshold loss
+// plus the weighted auxiliary Huber loss.
+struct Objective {
+  ThresholdLoss kind;
+  torch::Tensor priors;  // P(y > k) of the train labels
+  double focal_gamma = 2;
+
+  struct Terms {
+    torch::Tensor total, threshold, huber;
+  };
+  Terms operator()(const VinOutputs& out,
+                   const VinExample& e,
+                   MonotoneBinValues& bin_values,
+                   double coverage_strength,
+                   double aux_weight,
+                   const TrainOptions& options) const {
+    const torch::Tensor mask = e.valid.reshape({-1});
+    const torch::Tensor logits = out.logits.reshape({-1, out.logits.size(-1)}).index({mask});
+    const torch::Tensor per_sample = ThresholdLossPerSample(
+        logits, e.labels.reshape({-1}).index({mask}), kind, priors, focal_gamma);
+    Terms terms;
+    if (coverage_strength > 0) {
+      const torch::Tensor coverage = e.voxel_evidence.reshape({-1}).index({mask}).clamp(0, 1);
+      const torch::Tensor base = options.coverage_floor + (1 - options.coverage_floor) *
+                                                              coverage.pow(options.coverage_power);
+      const torch::Tensor weights = 1 + coverage_strength * (base - 1);
+      terms.threshold = (weights * per_sample).sum() / weights.sum().clamp_min(1e-12);
+    } else {
+      terms.threshold = per_sample.mean();
+    }
+    terms.total = terms.threshold;
+    if (aux_weight > 0) {
+      const torch::Tensor predicted = bin_values->ExpectedRri(
+          out.probabilities.reshape({-1, out.probabilities.size(-1)}).index({mask}));
+      terms.huber = torch::nn::functional::huber_loss(predicted, e.rri.reshape({-1}).index({mask}));
+      terms.total = terms.total + aux_weight * terms.huber;
+    }
+    return terms;
+  }
+};
+
+std::vector<double> ToVector(const torch::Tensor& t) {
+  const torch::Tensor d = t.to(torch::kDouble).contiguous().reshape({-1});
+  return std::vector<double>(d.data_ptr<double>(), d.data_ptr<double>() + d.numel());
+}
+
+void WriteFigures(const std::string& dir,
+                  const std::vector<EpochMetrics>& history,
+                  const std::vector<std::vector<double>>& confusion,
+                  const std::vector<double>& label_counts,
+                  const std::vector<float>& train_rri,
+                  const oracle::RriBinner& bins) {
+  std::filesystem::create_directories(dir);
+  std::vector<double> epochs;
+  std::vector<double> train_loss, val_loss, spearman, top3, relative;
+  for (const EpochMetrics& m : history) {
+    epochs.push_back(m.epoch);
+    train_loss.push_back(m.train_loss);
+    val_loss.push_back(m.val_loss);
+    relative.push_back(m.val_coral_relative);
+    spearman.push_back(m.val_spearman);
+    top3.push_back(m.val_top3);
+  }
+  viz::SaveLineChart(dir + "/learning_curves.png",
+                     epochs,
+                     {{"train loss", train_loss}, {"val loss", val_loss}},
+                     {{"val CORAL rel", relative}, {"val Spearman", spearman}, {"val top-3", top3}},
+                     "VIN v3 training",
+                     "epoch");
+  viz::SaveMatrix(dir + "/confusion_matrix.png",
+                  confusion,
+                  "validation confusion (best epoch), rows: true bin, columns: CORAL-decoded bin",
+                  "predicted bin",
+                  "true bin");
+  viz::SaveBarChart(
+      dir + "/label_histogram.png", label_counts, "train labels per ordinal bin", "bin");
+  // RRI is heavy-tailed (most candidates add little), so the histogram is over log10 RRI.
+  constexpr double kSmallest = 1e-6;
+  std::vector<float> log_rri;
+  for (const float r : train_rri)
+    log_rri.push_back(static_cast<float>(std::log10(std::max<double>(r, kSmallest))));
+  std::vector<double> log_edges;
+  for (const double e : bins.edges) log_edges.push_back(std::log10(std::max(e, kSmallest)));
+  viz::SaveHistogramWithMarkers(dir + "/rri_distribution.png",
+                                log_rri,
+                                60,
+                                log_edges,
+                                "train oracle RRI with the bin edges (log10, RRI below 1e-6 at -6)",
+                                "log10 RRI");
+}
+
+// Examples are read from the store when they are used, not held: the scene fields of a
+// 300-scene store take several GB. The read of the next example overlaps the use of the current
+// one (one at a time, so the reader is never used concurrently); the examples and their order are
+// those of a pass over memory, so results do not change. With an augmentation seed, each example's
+// points are perturbed (TrainOptions::point_dropout, point_noise_m) and its features recomputed.
+class ExampleStream {
+ public:
+  ExampleStream(const store::StoreReader& reader,
+                const oracle::RriBinner& binner,
+                const RunShape& shape,
+                const TrainOptions& options)
+      : reader_(reader), binner_(binner), shape_(shape), options_(options) {}
+
+  void ForEach(const std::vector<size_t>& positions,
+               const std::function<void(size_t, const VinExample&)>& use,
+               std::optional<uint64_t> augmentation_seed = std::nullopt) const {
+    if (positions.empty()) return;
+    VinExample current = Load(positions[0], augmentation_seed);
+    for (size_t i = 0; i < positions.size(); ++i) {
+      std::future<VinExample> next;
+      if (i + 1 < positions.size()) {
+        next = std::async(std::launch::async, [this, p = positions[i + 1], augmentation_seed] {
+          return Load(p, augmentation_seed);
+        });
+      }
+      use(i, current);
+      if (next.valid()) current = next.get();
+    }
+  }
+
+ private:
+  VinExample Load(size_t position, std::optional<uint64_t> augmentation_seed) const {
+    if (!augmentation_seed) return LoadExample(reader_, reader_.Load(position), binner_, shape_);
+    const PointAugmentation augmentation{
+        options_.point_dropout, options_.point_noise_m, DeriveSeed(*augmentation_seed, position)};
+    return LoadExample(reader_, reader_.Load(position), binner_, shape_, &augmentation);
+  }
+  const store::StoreReader& reader_;
+  const oracle::RriBinner& binner_;
+  const RunShape& shape_;
+  const TrainOptions& options_;
+};
+
+}  // namespace
+
+std::vector<EpochMetrics> Train(const store::StoreReader& reader,
+                                const TrainOptions& options,
+                                const std::string& out_dir,
+                                const TrainCallbacks& callbacks) {
+  std::string error;
+  if (!options.Check(&error)) throw ConfigError(error);
+  torch::manual_seed(options.seed);
+  std::mt19937_64 shuffle_rng(options.seed);
+  std::vector<size_t> train = reader.Split("train"), val = reader.Split("val");
+  if (train.empty()) throw ConfigError(reader.directory() + ": the train split is empty");
+  if (val.empty()) val = train;  // tiny stores: validate on train, and say so in config.json
+  const oracle::RriBinner binner = dataset::FitBinsOnTrain(reader, options.num_classes);
+  const int K = options.num_classes;
+  VinModelOptions model_options = options.model;
+  model_options.num_classes = K;
+  VinModel model(model_options);
+  const RunShape shape = StoreRunShape(reader, train.front(), model_options);
+  MonotoneBinValues bin_values(
+      std::vector<double>(binner.bin_means.begin(), binner.bin_means.end()));
+  const ExampleStream examples(reader, binner, shape, options);
+  const bool augment = options.point_dropout > 0 || options.point_noise_m > 0;
+
+  // Class priors P(y > k) of the train labels: the CORAL bias starts at their logits, and the
+  // balanced and focal losses weight thresholds by them.
+  std::vector<double> label_counts(K, 0.0);
+  std::vector<float> train_rri;
+  examples.ForEach(train, [&](size_t, const VinExample& e) {
+    for (const double y : ToVector(e.labels.masked_select(e.valid)))
+      label_counts[static_cast<size_t>(y)] += 1;
+    for (const double r : ToVector(e.rri.masked_select(e.valid)))
+      train_rri.push_back(static_cast<float>(r));
+  });
+  const double total =
+      std::max(1.0, std::accumulate(label_counts.begin(), label_counts.end(), 0.0));
+  std::vector<float> priors;
+  for (int k = 0; k + 1 < K; ++k) {
+    const double above = std::accumulate(label_counts.begin() + k + 1, label_counts.end(), 0.0);
+    priors.push_back(static_cast<float>(std::clamp(above / total, 1e-4, 1 - 1e-4)));
+  }
+  {
+    torch::NoGradGuard no_grad;
+    for (const auto& named : model->named_parameters()) {
+      if (named.key() != "coral_bias") continue;
+      for (int k = 0; k + 1 < K; ++k) named.value()[k] = std::log(priors[k] / (1 - priors[k]));
+    }
+  }
+  const Objective objective{options.loss, torch::tensor(priors), options.focal_gamma};
+
+  std::vector<torch::Tensor> parameters = model->parameters();
+  for (const torch::Tensor& p : bin_values->parameters()) parameters.push_back(p);
+  torch::optim::AdamW optimizer(
+      parameters,
+      torch::optim::AdamWOptions(options.learning_rate).weight_decay(options.weight_decay));
+  PlateauSchedule schedule(options);
+  double learning_rate = options.learning_rate;
+
+  // Bins and configuration first, so that the best model so far is a loadable run even if training
+  // is interrupted.
+  std::filesystem::create_directories(out_dir);
+  WriteFileAtomically(out_dir + "/bins.json", dataset::BinsJsonWithProvenance(binner, reader));
+  ParameterSet parameters_set;
+  TrainOptions recorded = options;
+  RegisterTrainOptions(&recorded, &parameters_set);
+  nlohmann::json config{
+      {"shape", nlohmann::json::parse(shape.ToJson())},
+      {"validated_on", reader.Split("val").empty() ? "train (no val split)" : "val"},
+      {"parameters", model->NumParameters()},
+      {"store", reader.directory()}};
+  for (const auto& [key, value] : parameters_set.Values()) config["train"][key] = value;
+  WriteFileAtomically(out_dir + "/config.json", config.dump(2) + "\n");
+  std::vector<EpochMetrics> history;
+  std::vector<std::vector<double>> best_confusion(K, std::vector<double>(K, 0.0));
+  double best_val = INFINITY;
+  int since_best = 0;
+  std::string metrics_lines;
+  const auto start = std::chrono::steady_clock::now();
+  const double work_per_epoch = static_cast<double>(train.size() + val.size());
+  for (int epoch = 1; epoch <= options.epochs; ++epoch) {
+    const auto epoch_start = std::chrono::steady_clock::now();
+    EpochMetrics m;
+    m.epoch = epoch;
+    m.learning_rate = learning_rate;
+    m.coverage_strength =
+        options.coverage_strength *
+        std::max(0.0, 1.0 - static_cast<double>(epoch - 1) / options.coverage_anneal_epochs);
+    m.aux_weight = options.aux_weight > 0
+                       ? std::max(options.aux_weight * std::pow(options.aux_decay, epoch - 1),
+                                  options.aux_min_weight)
+                       : 0.0;
+    for (auto& group : optimizer.param_groups())
+      static_cast<torch::optim::AdamWOptions&>(group.options()).lr(learning_rate);
+
+    model->train();
+    std::vector<size_t> order = train;
+    std::shuffle(order.begin(), order.end(), shuffle_rng);
+    optimizer.zero_grad();
+    double loss_sum = 0, norm_sum = 0;
+    int steps = 0;
+    std::vector<double> train_scores, train_rris;
+    const std::optional<uint64_t> augmentation =
+        augment ? std::optional<uint64_t>(DeriveSeed(options.seed ^ 0xA0637ull, epoch))
+                : std::nullopt;
+    examples.ForEach(
+        order,
+        [&](size_t i, const VinExample& loaded) {
+          const VinExample e = options.shuffle_candidates ? ShuffledCandidates(loaded) : loaded;
+          const VinOutputs out = model->forward(e.inputs);
+          const torch::Tensor loss =
+              objective(out, e, bin_values, m.coverage_strength, m.aux_weight, options).total;
+          (loss / options.snippets_per_step).backward();
+          loss_sum += loss.item<double>();
+          for (const double s : ToVector(out.expected_normalized.detach().masked_select(e.valid)))
+            train_scores.push_back(s);
+          for (const double r : ToVector(e.rri.masked_select(e.valid))) train_rris.push_back(r);
+          if ((i + 1) % options.snippets_per_step == 0 || i + 1 == order.size()) {
+            norm_sum += torch::nn::utils::clip_grad_norm_(parameters, options.grad_clip);
+            optimizer.step();
+            optimizer.zero_grad();
+            ++steps;
+          }
+          if (callbacks.on_progress) {
+            const double elapsed =
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+            const double done = (epoch - 1) * work_per_epoch + static_cast<double>(i + 1);
+            callbacks.on_progress({epoch,
+                                   options.epochs,
+                                   static_cast<int>(i + 1),
+                                   static_cast<int>(order.size()),
+                                   loss_sum / (i + 1),
+                                   elapsed / done * (options.epochs * work_per_epoch - done)});
+          }
+        },
+        augmentation);
+    m.train_loss = loss_sum / order.size();
+    m.train_spearman = Spearman(train_scores, train_rris);
+    m.grad_norm = norm_sum / std::max(steps, 1);
+
+    model->eval();
+    torch::NoGradGuard no_grad;
+    std::vector<double> scores, rris;
+    std::vector<float> probabilities, logits;
+    std::vector<int> labels;
+    double candidates = 0, valid = 0;
+    examples.ForEach(val, [&](size_t, const VinExample& e) {
+      const VinOutputs out = model->forward(e.inputs);
+      const Objective::Terms terms = objective(out, e, bin_values, 0.0, m.aux_weight, options);
+      m.val_loss += terms.total.item<double>();
+      if (terms.huber.defined()) m.val_aux_huber += terms.huber.item<double>();
+      const torch::Tensor mask = e.valid.reshape({-1});
+      const torch::Tensor l = out.logits.reshape({-1, K - 1}).index({mask}).contiguous();
+      const torch::Tensor y = e.labels.reshape({-1}).index({mask});
+      m.val_coral += ThresholdLossPerSample(l, y, ThresholdLoss::kCoral).mean().item<double>();
+      m.val_balanced_bce +=
+          ThresholdLossPerSample(l, y, ThresholdLoss::kBalancedBce, objective.priors)
+              .mean()
+              .item<double>();
+      m.val_focal +=
+          ThresholdLossPerSample(l, y, ThresholdLoss::kFocal, objective.priors, options.focal_gamma)
+              .mean()
+              .item<double>();
+      for (const double s : ToVector(out.expected_normalized.masked_select(e.valid)))
+        scores.push_back(s);
+      for (const double r : ToVector(e.rri.masked_select(e.valid))) rris.push_back(r);
+      const torch::Tensor p = out.probabilities.reshape({-1, K}).index({mask}).contiguous();
+      probabilities.insert(
+          probabilities.end(), p.data_ptr<float>(), p.data_ptr<float>() + p.numel());
+      logits.insert(logits.end(), l.data_ptr<float>(), l.data_ptr<float>() + l.numel());
+      for (const double v : ToVector(y)) labels.push_back(static_cast<int>(v));
+      candidates += static_cast<double>(e.valid.numel());
+      valid += e.valid.sum().item<double>();
+      m.val_voxel_evidence_mean += e.voxel_evidence.masked_select(e.valid).sum().item<double>();
+      m.val_semidense_visibility_mean +=
+          e.inputs.semidense_stats.select(-1, ProjectionStats::kVisibility)
+              .masked_select(e.valid)
+              .sum()
+              .item<double>();
+    });
+    const double snippets = static_cast<double>(val.size());
+    m.val_loss /= snippets;
+    m.val_aux_huber /= snippets;
+    m.val_coral /= snippets;
+    m.val_balanced_bce /= snippets;
+    m.val_focal /= snippets;
+    m.val_coral_relative = m.val_coral / ((K - 1) * std::log(2.0));
+    m.val_spearman = Spearman(scores, rris);
+    m.val_top3 = TopKAccuracy(probabilities, labels, K, 3);
+    m.val_monotonicity_violations = MonotonicityViolationRate(logits, K - 1);
+    m.val_candidate_valid_fraction = valid / std::max(candidates, 1.0);
+    m.val_voxel_evidence_mean /= std::max(valid, 1.0);
+    m.val_semidense_visibility_mean /= std::max(valid, 1.0);
+    m.seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - epoch_start).count();
+    m.seconds_per_1000_snippets = m.seconds * 1000.0 / std::max(work_per_epoch, 1.0);
+    history.push_back(m);
+    metrics_lines +=
+        nlohmann::json{{"epoch", m.epoch},
+                       {"learning_rate", m.learning_rate},
+                       {"coverage_strength", m.coverage_strength},
+                       {"aux_weight", m.aux_weight},
+                       {"seconds", m.seconds},
+                       {"seconds_per_1000_snippets", m.seconds_per_1000_snippets},
+                       {"train_loss", m.train_loss},
+                       {"train_spearman", m.train_spearman},
+                       {"grad_norm", m.grad_norm},
+                       {"val_loss", m.val_loss},
+                       {"val_coral", m.val_coral},
+                       {"val_coral_relative", m.val_coral_relative},
+                       {"val_balanced_bce", m.val_balanced_bce},
+                       {"val_focal", m.val_focal},
+                       {"val_aux_huber", m.val_aux_huber},
+                       {"val_spearman", m.val_spearman},
+                       {"val_top3", m.val_top3},
+                       {"val_monotonicity_violations", m.val_monotonicity_violations},
+                       {"val_candidate_valid_fraction", m.val_candidate_valid_fraction},
+                       {"val_voxel_evidence_mean", m.val_voxel_evidence_mean},
+                       {"val_semidense_visibility_mean", m.val_semidense_visibility_mean}}
+            .dump() +
+        "\n";
+    WriteFileAtomically(out_dir + "/metrics.jsonl", metrics_lines);
+    if (callbacks.on_epoch) callbacks.on_epoch(m);
+    learning_rate = schedule.Step(m.val_loss);
+    if (m.val_loss < best_val - 1e-9) {
+      best_val = m.val_loss;
+      since_best = 0;
+      for (auto& row : best_confusion) std::fill(row.begin(), row.end(), 0.0);
+      // Predicted: the class CORAL decodes (thresholds passed), as the paper's eq. 50.
+      const std::vector<int> predicted = CoralDecodedClasses(logits, K - 1);
+      for (size_t i = 0; i < labels.size(); ++i) best_confusion[labels[i]][predicted[i]] += 1;
+      // Atomic writes, so that an interrupted run never leaves a half-written model.
+      std::ostringstream model_bytes, bin_value_bytes;
+      torch::save(model, model_bytes);
+      torch::save(bin_values, bin_value_bytes);
+      WriteFileAtomically(out_dir + "/model.pt", model_bytes.str());
+      WriteFileAtomically(out_dir + "/bin_values.pt", bin_value_bytes.str());
+    } else if (++since_best >= options.early_stopping_patience) {
+      break;
+    }
+  }
+  WriteFigures(out_dir + "/figures", history, best_confusion, label_counts, train_rri, binner);
+  return history;
+}
+
+}  // namespace nbv::vin

@@ -1,0 +1,308 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "vin/training/vin_training.h"
+
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <numeric>
+
+#include "aria/scene.h"
+#include "aria/snippetizer.h"
+#include "dataset/labeled_sample.h"
+#include "dataset/train_bins.h"
+#include "geometry/ply_io.h"
+#include "oracle/oracle_labeler.h"
+#include "store/store_writer.h"
+#include "tests/support/fake_sample.h"
+#include "tests/support/synthetic_scene.h"
+#include "tests/support/temp_dir.h"
+#include "util/atomic_file.h"
+#include "util/sha256.h"
+#include "vin/net/vin_scorer.h"
+#include "vin/training/vin_evaluation.h"
+
+namespace nbv::vin {
+namespace {
+
+TEST_CASE("VIN training: a short run on a tiny store lowers the loss and writes the run", "[vin]") {
+  testing::TempDir dir;
+  store::StoreOptions store_options;
+  store_options.blocks = {"depths", "vin_features"};
+  store_options.train_fraction = 1.0;
+  store_options.val_fraction = 0.0;
+  {
+    store::StoreWriter writer(dir.File("store"), store_options);
+    for (int i = 0; i < 6; ++i)
+      writer.Add(testing::FakeSample("scene" + std::to_string(i % 2), i, true));
+    writer.Finalize();
+  }
+  const store::StoreReader reader(dir.File("store"));
+  TrainOptions options;
+  options.epochs = 12;
+  options.learning_rate = 5e-3;
+  options.snippets_per_step = 2;
+  options.num_classes = 5;
+  options.model.head_dropout = 0.0;
+  const std::vector<EpochMetrics> history = Train(reader, options, dir.File("run"));
+  REQUIRE(history.size() == 12);
+  CHECK(history.back().train_loss < 0.8 * history.front().train_loss);
+  for (const char* name : {"model.pt",
+                           "bin_values.pt",
+                           "bins.json",
+                           "metrics.jsonl",
+                           "config.json",
+                           "figures/learning_curves.png",
+                           "figures/confusion_matrix.png",
+                           "figures/label_histogram.png",
+                           "figures/rri_distribution.png"}) {
+    CHECK(std::filesystem::exists(dir.File(std::string("run/") + name)));
+  }
+  // The coverage curriculum anneals to 0 over its epochs; the plateau schedule only ever lowers the
+  // rate.
+  CHECK(history[0].coverage_strength == Approx(0.6));
+  CHECK(history[6].coverage_strength == 0.0);
+  for (size_t e = 1; e < history.size(); ++e)
+    CHECK(history[e].learning_rate <= history[e - 1].learning_rate);
+  CHECK(history.back().val_candidate_valid_fraction > 0.0);
+  // The evaluation table compares the saved model with the baselines and the oracle.
+  const std::vector<MethodResult> results = Evaluate(reader, "train", dir.File("run"));
+  REQUIRE(results.size() == 5);
+  CHECK(results[0].method == "model");
+  CHECK(results[0].top3.has_value());
+  CHECK(results.back().method == "oracle");
+  CHECK(results.back().spearman == Approx(1.0));
+  CHECK(results.back().best_pick_fraction == Approx(1.0));
+  CHECK(EvaluationJson(results, "train").find("\"semidense_emptiness\"") != std::string::npos);
+
+  // The online scorer loads the same run and scores a snippet's kept candidates.
+  VinScorer scorer(dir.File("run"));
+  const testing::FakeLabeledSnippet fake = testing::MakeFakeLabeledSnippet("scene0", 0);
+  std::vector<geometry::Rigid3d> poses;
+  for (const int index : fake.labels.candidate_set.kept) {
+    poses.push_back(fake.labels.candidate_set.shell.at(static_cast<size_t>(index)).T_world_cam);
+  }
+  REQUIRE_FALSE(poses.empty());
+  const CandidateScores scores =
+      scorer.Score(fake.snippet, fake.labels.candidate_set.T_world_reference, poses, fake.camera);
+  REQUIRE(scores.expected_score.size() == poses.size());
+  REQUIRE(scores.probabilities.size() == poses.size() * 5);
+  for (size_t c = 0; c < poses.size(); ++c) {
+    CHECK(scores.expected_score[c] >= 0.0f);
+    CHECK(scores.expected_score[c] <= 1.0f);
+    const auto first = scores.probabilities.begin() + static_cast<long>(c * 5);
+    CHECK(std::accumulate(first, first + 5, 0.0) == Approx(1.0).margin(1e-4));
+  }
+  CHECK(scores.best_index < static_cast<int>(poses.size()));
+  CHECK(scorer.model_id().rfind("run@", 0) == 0);
+
+  // Focal loss with the auxiliary Huber term trains too and learns the bin values.
+  TrainOptions focal = options;
+  focal.epochs = 3;
+  focal.loss = ThresholdLoss::kFocal;
+  focal.aux_weight = 10;
+  const std::vector<EpochMetrics> focal_history = Train(reader, focal, dir.File("focal_run"));
+  REQUIRE(focal_history.size() == 3);
+  CHECK(focal_history[1].aux_weight == Approx(9.0));
+  CHECK(focal_history[0].val_aux_huber > 0.0);
+  CHECK(std::isfinite(focal_history.back().val_loss));
+  TrainOptions bad = options;
+  bad.epochs = 0;
+  CHECK_THROWS_WITH(Train(reader, bad, dir.File("bad_run")), Catch::Contains("epochs"));
+  ParameterSet parameters;  // a loss name outside the one table is refused by the loader
+  RegisterTrainOptions(&bad, &parameters);
+  CHECK_THROWS_WITH(parameters.Set("loss=hinge"), Catch::Contains("coral, balanced_bce, focal"));
+
+  // A run whose config disagrees with its bins is refused with the file named.
+  std::ofstream(dir.File("run/config.json")) << R"({"num_classes": 7})";
+  CHECK_THROWS_WITH(VinScorer(dir.File("run")), Catch::Contains("config.json"));
+}
+
+TEST_CASE("PerturbedPoints drops and moves points by seed, keeping at least one", "[vin]") {
+  aria::Snippet snippet;
+  for (int i = 0; i < 4000; ++i) {
+    snippet.point_uids.push_back(static_cast<uint64_t>(i + 1));
+    snippet.points_world.push_back(Eigen::Vector3f(0.001f * i, 1.0f, 2.0f));
+    snippet.inv_dist_std.push_back(0.001f * (i % 7));
+    snippet.dist_std.push_back(0.01f);
+    snippet.num_observations.push_back(3 + i % 5);
+  }
+  const aria::Snippet dropped = PerturbedPoints(snippet, 0.25, 0.0, 7);
+  CHECK(dropped.num_points() == Approx(3000).margin(150));
+  // Kept points keep their attributes and positions; uids stay ordered.
+  for (size_t i = 0; i < dropped.num_points(); ++i) {
+    const size_t source = dropped.point_uids[i] - 1;
+    CHECK(dropped.points_world[i] == snippet.points_world[source]);
+    CHECK(dropped.num_observations[i] == snippet.num_observations[source]);
+    CHECK(dropped.inv_dist_std[i] == snippet.inv_dist_std[source]);
+    if (i > 0) CHECK(dropped.point_uids[i] > dropped.point_uids[i - 1]);
+  }
+  CHECK(PerturbedPoints(snippet, 0.25, 0.0, 7).point_uids == dropped.point_uids);
+  CHECK(PerturbedPoints(snippet, 0.25, 0.0, 8).point_uids != dropped.point_uids);
+  // Noise of 2 cm: every point moves, with that standard deviation per axis.
+  const aria::Snippet moved = PerturbedPoints(snippet, 0.0, 0.02, 7);
+  REQUIRE(moved.num_points() == snippet.num_points());
+  double sum2 = 0;
+  for (size_t i = 0; i < moved.num_points(); ++i)
+    sum2 += (moved.points_world[i] - snippet.points_world[i]).squaredNorm();
+  CHECK(std::sqrt(sum2 / (3.0 * moved.num_points())) == Approx(0.02).epsilon(0.05));
+  aria::Snippet one = snippet;
+  one.point_uids.resize(1);
+  one.points_world.resize(1);
+  one.inv_dist_std.resize(1);
+  one.dist_std.resize(1);
+  one.num_observations.resize(1);
+  CHECK(PerturbedPoints(one, 0.99, 0.0, 3).num_points() == 1);
+}
+
+TEST_CASE("Point augmentation recomputes the stored features from the points and perturbs them",
+          "[vin]") {
+  testing::TempDir dir;
+  store::StoreOptions store_options;
+  store_options.blocks = {"vin_features"};
+  store_options.train_fraction = 1.0;
+  store_options.val_fraction = 0.0;
+  {
+    store::StoreWriter writer(dir.File("store"), store_options);
+    for (int i = 0; i < 4; ++i) writer.Add(testing::FakeSample("scene", i, true));
+    writer.Finalize();
+  }
+  const store::StoreReader reader(dir.File("store"));
+  const oracle::RriBinner binner = dataset::FitBinsOnTrain(reader, 5);
+  RunShape shape;
+  shape.grid_size = static_cast<int>(reader.Load(0).Array("vin_scene_field").shape.at(1));
+  const store::LoadedSample sample = reader.Load(1);
+  const VinExample stored = LoadExample(reader, sample, binner, shape);
+  // Nothing perturbed: the features the store holds, recomputed from its points and poses.
+  const PointAugmentation none{0.0, 0.0, 5};
+  const VinExample recomputed = LoadExample(reader, sample, binner, shape, &none);
+  CHECK(torch::equal(recomputed.inputs.scene_field, stored.inputs.scene_field));
+  CHECK(torch::equal(recomputed.inputs.semidense_stats, stored.inputs.semidense_stats));
+  CHECK(torch::equal(recomputed.inputs.semidense_grid, stored.inputs.semidense_grid));
+  // Half the points dropped: other features, the same labels; the same seed, the same features.
+  const PointAugmentation half{0.5, 0.01, 5};
+  const VinExample augmented = LoadExample(reader, sample, binner, shape, &half);
+  CHECK_FALSE(torch::equal(augmented.inputs.scene_field, stored.inputs.scene_field));
+  const auto occupied = [](const VinExample& e) {
+    return e.inputs.scene_field.select(1, kOccupiedByPoints).sum().item<double>();
+  };
+  CHECK(occupied(augmented) < occupied(stored));
+  CHECK(torch::equal(augmented.labels, stored.labels));
+  CHECK(torch::equal(augmented.rri, stored.rri));
+  CHECK(torch::equal(LoadExample(reader, sample, binner, shape, &half).inputs.scene_field,
+                     augmented.inputs.scene_field));
+
+  // Training with it runs, records it, and is refused out of range.
+  TrainOptions options;
+  options.epochs = 2;
+  options.num_classes = 5;
+  options.point_dropout = 0.3;
+  options.point_noise_m = 0.005;
+  const std::vector<EpochMetrics> history = Train(reader, options, dir.File("run"));
+  REQUIRE(history.size() == 2);
+  CHECK(std::isfinite(history.back().train_loss));
+  const nlohmann::json config = nlohmann::json::parse(ReadFile(dir.File("run/config.json")));
+  CHECK(config["train"]["point_dropout"] == "0.3");
+  options.point_dropout = 1.0;
+  CHECK_THROWS_WITH(Train(reader, options, dir.File("bad")), Catch::Contains("point_dropout"));
+}
+
+TEST_CASE("The committed default model loads with its parameter count and monotone bin values",
+          "[vin]") {
+  const TrainedRun run = LoadTrainedRun(DefaultModelDir());
+  CHECK(run.model->NumParameters() == 74104);
+  CHECK(run.bins.num_classes == 15);
+  const torch::Tensor u = run.bin_values->values();
+  CHECK((u.slice(0, 1) >= u.slice(0, 0, 14)).all().item<bool>());
+}
+
+// The evaluation of the committed model on a fixed store built here (the small synthetic scene's
+// snippets, labeled and featured by the product's own code), against the numbers recorded beside
+// the model (vin/models/default/fixture_eval.json) for its model.pt's SHA-256: any change to
+// features, labels, inference or evaluation that moves them fails, and so does a new model whose
+// numbers were not recorded.
+TEST_CASE("The committed default model evaluates on a fixed fixture store to its recorded numbers",
+          "[vin]") {
+  const aria::AriaScene scene = aria::LoadAriaScene(testing::SmallSyntheticScene());
+  const geometry::TriangleMesh mesh = geometry::ReadPly(*scene.mesh_path);
+  const oracle::OracleLabeler labeler(mesh, scene.RgbCamera(), oracle::OracleOptions{});
+  const aria::Snippetizer snippetizer(scene, aria::SnippetOptions{});
+  testing::TempDir dir;
+  store::StoreOptions options;
+  options.blocks = {"vin_features"};
+  options.train_fraction = 0.0;  // every sample in the test split
+  options.val_fraction = 0.0;
+  {
+    store::StoreWriter writer(dir.File("store"), options);
+    for (int i = 0; i < snippetizer.num_snippets(); ++i) {
+      const aria::Snippet snippet = snippetizer.Make(i);
+      const oracle::SnippetLabels labels = labeler.Label(snippet);
+      if (labels.valid)
+        writer.Add(dataset::MakeSample(snippet, labels, labeler.camera(), options.blocks));
+    }
+    writer.Finalize();
+  }
+  const store::StoreReader reader(dir.File("store"));
+  nlohmann::json measured = {{"model_sha256", Sha256OfFile(DefaultModelDir() + "/model.pt")},
+                             {"snippets", reader.records().size()},
+                             {"methods", nlohmann::json::object()}};
+  for (const MethodResult& r : Evaluate(reader, "test", DefaultModelDir())) {
+    measured["methods"][r.method] = {{"spearman", r.spearman},
+                                     {"best_pick_fraction", r.best_pick_fraction}};
+  }
+  INFO("measured (record it in vin/models/default/fixture_eval.json with a new model):\n"
+       << measured.dump(2));
+  const nlohmann::json recorded =
+      nlohmann::json::parse(ReadFile(DefaultModelDir() + "/fixture_eval.json"));
+  REQUIRE(recorded.at("model_sha256") == measured.at("model_sha256"));
+  CHECK(recorded.at("snippets") == measured.at("snippets"));
+  for (const auto& [method, values] : recorded.at("methods").items()) {
+    INFO(method);
+    for (const char* metric : {"spearman", "best_pick_fraction"}) {
+      CHECK(measured.at("methods").at(method).at(metric).get<double>() ==
+            Approx(values.at(metric).get<double>()).margin(1e-4));
+    }
+  }
+  // And the model ranks better than every heuristic on it.
+  for (const char* heuristic : {"random", "coverage", "semidense_emptiness"}) {
+    CHECK(measured.at("methods").at("model").at("spearman").get<double>() >
+          measured.at("methods").at(heuristic).at("spearman").get<double>());
+  }
+}
+
+// The committed model's scores of the small synthetic scene's first snippet's kept candidates,
+// against those recorded beside the model (vin/models/default/fixture_scores.json). A regression
+// guard: the recorded scores come from this code, so a faster feature or network path must give
+// the same scores to 1e-5.
+TEST_CASE(
+    "The committed default model scores the fixture snippet's candidates as recorded, to 1e-5",
+    "[vin]") {
+  const aria::AriaScene scene = aria::LoadAriaScene(testing::SmallSyntheticScene());
+  const geometry::TriangleMesh mesh = geometry::ReadPly(*scene.mesh_path);
+  const oracle::OracleLabeler labeler(mesh, scene.RgbCamera(), oracle::OracleOptions{});
+  const aria::Snippet snippet = aria::Snippetizer(scene, aria::SnippetOptions{}).Make(0);
+  const oracle::SnippetLabels labels = labeler.Label(snippet);
+  REQUIRE(labels.valid);
+  std::vector<geometry::Rigid3d> poses;
+  for (const int index : labels.candidate_set.kept)
+    poses.push_back(labels.candidate_set.shell.at(static_cast<size_t>(index)).T_world_cam);
+  VinScorer scorer(DefaultModelDir());
+  const CandidateScores scores =
+      scorer.Score(snippet, labels.candidate_set.T_world_reference, poses, labeler.camera());
+  const nlohmann::json measured = {{"model_sha256", Sha256OfFile(DefaultModelDir() + "/model.pt")},
+                                   {"expected_score", scores.expected_score}};
+  INFO("measured (record it in vin/models/default/fixture_scores.json with a new model):\n"
+       << measured.dump());
+  const nlohmann::json recorded =
+      nlohmann::json::parse(ReadFile(DefaultModelDir() + "/fixture_scores.json"));
+  REQUIRE(recorded.at("model_sha256") == measured.at("model_sha256"));
+  const std::vector<float> expected = recorded.at("expected_score").get<std::vector<float>>();
+  REQUIRE(scores.expected_score.size() == expected.size());
+  for (size_t c = 0; c < expected.size(); ++c)
+    CHECK(scores.expected_score[c] == Approx(expected[c]).margin(1e-5));
+}
+
+}  // namespace
+}  // namespace nbv::vin
