@@ -213,6 +213,48 @@ TEST_CASE(
   CheckSameAsReference(store);
 }
 
+// The finalise window: store_writer killed right after sensor_replay announced the dataset
+// complete, under the launch of bringup/, which restarts it. The launch must end by itself, with
+// the store finalised: the replay stays until the store reports that it is finalised, so the
+// restarted writer still receives the completed dataset.
+TEST_CASE(
+    "DDS pipeline: store_writer SIGKILLed right after the dataset completes, restarted by the "
+    "launch: the launch ends by itself with the same store",
+    "[dds]") {
+  const PipelineFixture& fixture = PipelineScenes();
+  IsolateDds("finalise_window");
+  TempDir out;
+  const std::string store = out.File("store");
+  setenv("NBV_ROOT", NBV_SOURCE_DIR, 1);
+  setenv(
+      "NBV_SCENES", SceneList(fixture.scenes).substr(std::string("scene_dirs=").size()).c_str(), 1);
+  setenv("NBV_STORE", store.c_str(), 1);
+  ChildProcess launch({"/usr/bin/timeout",
+                       "240",
+                       testing::BinDir() + "/nbv_launch",
+                       std::string(NBV_SOURCE_DIR) + "/bringup/label_pipeline.launch.yaml"});
+  pid_t writer = -1;
+  bool killed = false;
+  std::string output;
+  for (std::string line; launch.ReadLine(&line);) {
+    output += line + "\n";
+    const std::string started = "[launch] started store_writer (pid ";
+    if (const size_t at = line.find(started); at != std::string::npos)
+      writer = std::stoi(line.substr(at + started.size()));
+    if (!killed && line.find("[sensor_replay]") != std::string::npos &&
+        line.find("dataset complete") != std::string::npos) {
+      REQUIRE(writer > 0);
+      kill(writer, SIGKILL);
+      killed = true;
+    }
+  }
+  INFO(output);
+  CHECK(launch.Wait() == 0);  // 124: timeout's code for a launch that never ended
+  REQUIRE(killed);
+  CHECK(output.find("restarting store_writer") != std::string::npos);
+  CheckSameAsReference(store);
+}
+
 TEST_CASE(
     "DDS pipeline: two mesh_oracle workers share the snippets, and when one is killed for good "
     "the other takes over its share",

@@ -39,6 +39,9 @@ StoreWriterNode::StoreWriterNode(Runtime* runtime,
 
 int StoreWriterNode::Run() {
   const std::string& signature = options_.signatures.at("labeler_config_sha256");
+  // A store finalised before this start (a writer killed after finalising): it only has to tell
+  // the sources still waiting for that, and they are still announcing their datasets.
+  const auto reopened_deadline = std::chrono::steady_clock::now() + kReopenedWait;
   while (!runtime_->ShouldStop()) {
     waitset_.Wait(std::chrono::milliseconds(200));
     snippet_reader_.Take(
@@ -83,6 +86,13 @@ int StoreWriterNode::Run() {
                         " samples, " + std::to_string(summary.shards) + " shards");
       ReportFinalized();
       runtime_->Heartbeat("finished", summary.samples, errors_, last_error_, true);
+      return 0;
+    }
+    if (writer_.finalized() && std::chrono::steady_clock::now() > reopened_deadline) {
+      runtime_->Log("info",
+                    "store " + store_dir_ + " was finalised before this start and no dataset " +
+                        "source is waiting for it: exiting");
+      runtime_->Heartbeat("finished", writer_.size(), errors_, last_error_, true);
       return 0;
     }
   }

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
 
+#include <chrono>
 #include <string>
 
 #include "aria/snippetizer.h"
@@ -32,6 +33,10 @@ class StoreWriterNode {
   int Run();
 
  private:
+  // How long a writer that finds its store finalised listens for sources still waiting for it
+  // (their announcements are transient-local: discovery on one host takes well under a second).
+  static constexpr std::chrono::seconds kReopenedWait{5};
+
   struct Labels {
     oracle::SnippetLabels labels;  // without candidates until both have arrived
     geometry::CameraModel camera;
