@@ -49,6 +49,10 @@ struct Snippet {
   int episode_step = 0;
   int episode_start = 0;
 
+  // geometry::ContentSha256 of the scene's GT mesh, as the source that read the scene computed it
+  // ("" when unknown or meshless): two scenes that share an id are told apart by it at every join.
+  std::string mesh_sha256;
+
   const geometry::Rigid3d& last_T_world_rig() const { return T_world_rig.back(); }
   geometry::Rigid3d last_T_world_rgb() const { return T_world_rig.back() * T_rig_rgb; }
   size_t num_points() const { return points_world.size(); }

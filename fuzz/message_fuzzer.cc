@@ -71,6 +71,7 @@ void Snippet(FuzzedDataProvider* f, bool w) {
   m.episode_start = f->ConsumeIntegral<int32_t>();
   m.point_filter.input = Raw<int64_t>(f);
   m.point_filter.removed_voxel = Raw<int64_t>(f);
+  m.mesh_sha256 = s.String(f->ConsumeRandomLengthString(64));
   nbv::components::FromMessage(m);
 }
 
@@ -88,6 +89,7 @@ void CandidateSet(FuzzedDataProvider* f, bool w) {
   s.Set(&m.shell_rejection, rejection);
   s.Set(&m.kept, Values<int32_t>(f, Count(f), w));
   m.config_sha256 = s.String(f->ConsumeRandomLengthString(64));
+  m.mesh_sha256 = s.String(f->ConsumeRandomLengthString(64));
   nbv::components::FromMessage(m);
 }
 

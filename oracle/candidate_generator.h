@@ -78,6 +78,7 @@ struct CandidateSet {
   geometry::Rigid3d T_world_sampling;   // its gravity-aligned version (or itself)
   std::vector<Candidate> shell;         // every draw, in draw order, with its rejection reason
   std::vector<int> kept;                // shell indices of the kept candidates, in draw order
+  std::string mesh_sha256;  // of the mesh the shell was pruned against ("" when unknown)
   int count(RejectionReason reason) const;
 };
 

@@ -392,12 +392,37 @@ TEST_CASE(
     "each sample's mesh",
     "[store]") {
   TempDir dir;
+  testing::FakeLabeledSnippet other = testing::MakeFakeLabeledSnippet("scene0", 1);
+  other.labels.mesh_sha256 = Sha256Hex("another mesh");
+  const Sample other_sample = dataset::MakeSample(other.snippet, other.labels, other.camera, {});
   {
     StoreWriter writer(dir.File("two"), SmallShards());
     writer.Add(testing::FakeSample("scene0", 0));
-    testing::FakeLabeledSnippet other = testing::MakeFakeLabeledSnippet("scene0", 1);
-    other.labels.mesh_sha256 = Sha256Hex("another mesh");
-    writer.Add(dataset::MakeSample(other.snippet, other.labels, other.camera, {}));
+    CHECK(writer.SceneMeshSha256("scene0") == Sha256Hex("mesh of scene scene0"));
+    CHECK(writer.SceneMeshSha256("scene") == "");  // a prefix of the id is another scene
+    // Refused when it is added, nothing written.
+    CHECK_THROWS_WITH(writer.Add(other_sample),
+                      Catch::Contains("scene 'scene0': scene0_000001 was labeled on the mesh") &&
+                          Catch::Contains("two scenes share this id"));
+    CHECK_FALSE(writer.Contains("scene0_000001"));
+    // A key the store holds already, from the other scene: refused too, not taken as stored.
+    testing::FakeLabeledSnippet twin = testing::MakeFakeLabeledSnippet("scene0", 0);
+    twin.labels.mesh_sha256 = Sha256Hex("another mesh");
+    CHECK_THROWS_WITH(writer.Add(dataset::MakeSample(twin.snippet, twin.labels, twin.camera, {})),
+                      Catch::Contains("two scenes share this id"));
+    CHECK_THROWS_WITH(writer.CheckSceneMesh("scene0", Sha256Hex("another mesh"), "the newcomer"),
+                      Catch::Contains("the newcomer was labeled on the mesh"));
+  }
+  {  // ... and found after a restart, from the pending sample on disk.
+    StoreWriter writer(dir.File("two"), SmallShards());
+    CHECK_THROWS_WITH(writer.Add(other_sample), Catch::Contains("two scenes share this id"));
+  }
+  // A pending sample of the other mesh that an older writer let in: Finalize refuses the store.
+  std::vector<std::pair<std::string, std::string>> members(other_sample.members.begin(),
+                                                           other_sample.members.end());
+  WriteTar(dir.File("two/pending/scene0_000001.tar"), members);
+  {
+    StoreWriter writer(dir.File("two"), SmallShards());
     CHECK_THROWS_WITH(
         writer.Finalize(),
         Catch::Contains("scene 'scene0' has samples labeled on two different meshes") &&

@@ -142,6 +142,9 @@ void StoreWriter::OpenFinalized(const json& wanted) {
   fs::remove(root / kWriting);
   const StoreReader reader(directory_);
   for (const IndexRecord& record : reader.records()) stored_.insert(record.key);
+  const json scene_meshes = manifest.value("scene_mesh_sha256", json::object());
+  for (const auto& [scene_id, mesh] : scene_meshes.items())
+    scene_meshes_[scene_id] = mesh.get<std::string>();
   finalized_.emplace();
   finalized_->samples = manifest.at("samples").get<size_t>();
   finalized_->shards = manifest.at("shards").size();
@@ -149,7 +152,44 @@ void StoreWriter::OpenFinalized(const json& wanted) {
     finalized_->per_split[split] = count.get<size_t>();
 }
 
+std::string StoreWriter::SceneMeshSha256(const std::string& scene_id) {
+  if (const auto known = scene_meshes_.find(scene_id); known != scene_meshes_.end())
+    return known->second;
+  if (finalized_) return "";  // OpenFinalized read every scene's from the manifest
+  // A key of this scene is the scene id, '_' and the snippet index's digits.
+  for (auto it = stored_.lower_bound(scene_id + "_"); it != stored_.end(); ++it) {
+    const std::string& key = *it;
+    if (key.compare(0, scene_id.size() + 1, scene_id + "_") != 0) break;
+    const std::string index = key.substr(scene_id.size() + 1);
+    if (index.empty() || index.find_first_not_of("0123456789") != std::string::npos) continue;
+    for (const auto& [name, bytes] : ReadTar(PendingPath(directory_, key))) {
+      if (name == key + ".meta.json")
+        return scene_meshes_[scene_id] = json::parse(bytes).value("mesh_sha256", "");
+    }
+    throw ParseError(PendingPath(directory_, key), "no member " + key + ".meta.json");
+  }
+  return "";
+}
+
+void StoreWriter::CheckSceneMesh(const std::string& scene_id,
+                                 const std::string& mesh_sha256,
+                                 const std::string& what) {
+  if (mesh_sha256.empty()) return;
+  const std::string stored = SceneMeshSha256(scene_id);
+  if (!stored.empty() && stored != mesh_sha256) {
+    throw ConfigError(directory_ + ": scene '" + scene_id + "': " + what +
+                      " was labeled on the mesh " + mesh_sha256.substr(0, 12) +
+                      "..., the store's samples of this scene on " + stored.substr(0, 12) +
+                      "...: two scenes share this id; give them distinct ids or write a new store");
+  }
+  scene_meshes_.emplace(scene_id, mesh_sha256);
+}
+
 bool StoreWriter::Add(const Sample& sample) {
+  if (const auto meta = sample.members.find(sample.key + ".meta.json");
+      meta != sample.members.end()) {
+    CheckSceneMesh(sample.scene_id, json::parse(meta->second).value("mesh_sha256", ""), sample.key);
+  }
   if (Contains(sample.key)) return false;
   if (finalized_) {
     throw ConfigError(directory_ + " is a finalised store without " + sample.key +

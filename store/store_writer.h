@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
 
+#include <map>
 #include <memory>
 #include <nlohmann/json_fwd.hpp>
 #include <optional>
@@ -41,8 +42,18 @@ class StoreWriter {
   // or finalised with other options or signatures (naming the one that differs).
   StoreWriter(const std::string& directory, const StoreOptions& options);
 
-  // Returns false (and writes nothing) if the key is already stored.
+  // Returns false (and writes nothing) if the key is already stored. Throws ConfigError for a
+  // sample labeled on another mesh than the stored samples of its scene (its meta's mesh_sha256),
+  // stored key or not: two scenes that share an id never mix in a store.
   bool Add(const Sample& sample);
+  // The mesh (meta mesh_sha256) the stored samples of `scene_id` were labeled on; "" when the store
+  // holds no sample of that scene.
+  std::string SceneMeshSha256(const std::string& scene_id);
+  // Throws ConfigError when the store holds samples of `scene_id` labeled on another mesh than
+  // `mesh_sha256` (`what` names the newcomer in the message), and remembers the scene's mesh.
+  void CheckSceneMesh(const std::string& scene_id,
+                      const std::string& mesh_sha256,
+                      const std::string& what);
   bool Contains(const std::string& key) const { return stored_.count(key) > 0; }
   size_t size() const { return stored_.size(); }
 
@@ -56,6 +67,7 @@ class StoreWriter {
   StoreOptions options_;
   std::unique_ptr<FileLock> lock_;  // one writer per store: <directory>.lock
   std::set<std::string> stored_;
+  std::map<std::string, std::string> scene_meshes_;  // SceneMeshSha256's answers, as found
   std::optional<FinalizeSummary> finalized_;
 };
 

@@ -18,6 +18,7 @@
 #include <thread>
 
 #include "scene_gen/scene_generator.h"
+#include "store/store_reader.h"
 #include "store/store_verify.h"
 #include "tests/support/child_process.h"
 #include "tests/support/dds_processes.h"
@@ -26,6 +27,7 @@
 #include "tests/support/temp_dir.h"
 #include "util/atomic_file.h"
 #include "util/random.h"
+#include "util/tar_io.h"
 
 namespace nbv {
 namespace {
@@ -321,6 +323,49 @@ TEST_CASE(
   CHECK(duplicate.find("taken by " + fixture.scenes[0]) != std::string::npos);
   CHECK(last.at("complete") == true);
   CHECK(last.at("scenes").size() == 2);
+}
+
+// Two sensor_replays whose scenes share a directory name, hence a scene id, but not a mesh: no
+// component may label or store one scene's snippet with the other's parts, and store_writer ends
+// the run loudly (it exits non-zero with the reason, again when restarted) instead of finalising a
+// store that mixes them.
+TEST_CASE(
+    "DDS pipeline: two replays of different scenes that share an id never mix; store_writer "
+    "refuses them and exits non-zero",
+    "[dds]") {
+  const PipelineFixture& fixture = PipelineScenes();
+  IsolateDds("shared_scene_id");
+  TempDir out;
+  const std::string name = fs::path(fixture.scenes[0]).filename().string();
+  const std::string twin = out.File("twin/" + name);  // scene 2's files under scene 1's name
+  fs::create_directories(out.File("twin"));
+  fs::copy(fixture.scenes[1], twin, fs::copy_options::recursive);
+  std::string output;
+  REQUIRE(testing::RunCommand(testing::BinDir() + "/nbv_label --scene " + twin + " --store " +
+                                  out.File("twin_reference"),
+                              &output) == 0);
+  const std::string store = out.File("store");
+  auto writer =
+      testing::StartComponent("store_writer", {"store_dir=" + store, "expected_datasets=2"});
+  auto oracle = testing::StartComponent("mesh_oracle", {"expected_datasets=2"});
+  auto candidates = testing::StartComponent("candidate_generator", {"expected_datasets=2"});
+  auto first = testing::StartComponent(
+      "sensor_replay", {SceneList({fixture.scenes[0]}), "node_name=replay_a", "max_in_flight=4"});
+  auto second = testing::StartComponent(
+      "sensor_replay", {SceneList({twin}), "node_name=replay_b", "max_in_flight=4"});
+  CHECK(WaitOrKill(writer.get(), std::chrono::seconds(120)) == 1);
+  CHECK_FALSE(fs::exists(store + "/manifest.json"));
+  // Whatever was stored before the refusal is one scene's own sample, byte for byte.
+  const store::StoreReader scene_a(fixture.reference_store), scene_b(out.File("twin_reference"));
+  std::error_code error;
+  for (const auto& entry : fs::directory_iterator(store + "/pending", error)) {
+    if (entry.path().extension() != ".tar") continue;
+    const std::string key = entry.path().stem().string();
+    INFO(key);
+    std::map<std::string, std::string> members;
+    for (const auto& [member, bytes] : ReadTar(entry.path().string())) members[member] = bytes;
+    CHECK((members == scene_a.Load(key).members || members == scene_b.Load(key).members));
+  }
 }
 
 TEST_CASE("DDS pipeline: one nbv_container process builds the same store as separate processes",

@@ -136,6 +136,43 @@ TEST_CASE("nbv_label: two scene directories of the same name are refused before 
   CHECK_FALSE(std::filesystem::exists(dir.File("store/manifest.json")));
 }
 
+TEST_CASE(
+    "nbv_label --store: another scene of a stored scene's id is refused, also when its keys are "
+    "all stored",
+    "[cli]") {
+  TempDir dir;
+  const std::string name = std::filesystem::path(testing::SmallSyntheticScene()).filename();
+  const std::string store = dir.File("store"), cache = " --set mesh.cache_dir=" + dir.File("cache");
+  int code = 0;
+  std::string log = Label("--scene " + testing::SmallSyntheticScene() +
+                              " --snippets 0:2 --no-finalize --store " + store + cache,
+                          &code);
+  INFO(log);
+  REQUIRE(code == 0);
+  // Another scene under the same directory name: the same scene id, another mesh.
+  const std::string twin = dir.File("other/" + name);
+  REQUIRE(
+      RunCommand(testing::BinDir() + "/nbv_sim --out " + twin + " --seed 9 --rooms 1 --duration 5",
+                 &log) == 0);
+  for (const char* range : {"0:2", "2:4"}) {  // keys all stored already; keys still missing
+    INFO(range);
+    log = Label(
+        "--scene " + twin + " --snippets " + range + " --no-finalize --store " + store + cache,
+        &code);
+    CHECK(code == 1);
+    CHECK(log.find("scene '" + name + "'") != std::string::npos);
+    CHECK(log.find("two scenes share this id") != std::string::npos);
+  }
+  // The store holds the first scene's two samples only, and finalises.
+  log = Label(
+      "--scene " + testing::SmallSyntheticScene() + " --snippets 0:2 --store " + store + cache,
+      &code);
+  REQUIRE(code == 0);
+  REQUIRE(RunCommand(testing::BinDir() + "/nbv_store verify " + store, &log) == 0);
+  REQUIRE(RunCommand(testing::BinDir() + "/nbv_store info " + store, &log) == 0);
+  CHECK(nlohmann::json::parse(log.substr(log.find('{'))).at("samples") == 2);
+}
+
 TEST_CASE("nbv_label: a scene given only as mesh + trajectory + points", "[cli]") {
   TempDir dir;
   testing::FixtureOptions options;
@@ -166,6 +203,18 @@ TEST_CASE("nbv_label: bad input is reported with file, line or key, and leaves n
       Label("--scene " + dir.File("missing") + " --out " + dir.File("l.jsonl"), &code);
   CHECK(code == 1);
   CHECK(log.find("not a directory") != std::string::npos);
+  // Refused inputs leave no store behind: a file for a scene, a scene that fails to load.
+  testing::WriteText(dir.File("a_file"), "not a scene\n");
+  log = Label("--scene " + dir.File("a_file") + " --store " + dir.File("s1"), &code);
+  CHECK(code == 1);
+  CHECK(log.find(dir.File("a_file") + ": not a directory") != std::string::npos);
+  CHECK_FALSE(std::filesystem::exists(dir.File("s1")));
+  log = Label("--scene " + testing::SmallSyntheticScene() +
+                  " --set scene.world_bound_m=1 --store " + dir.File("s2"),
+              &code);
+  CHECK(code == 1);
+  CHECK(log.find("trajectory.csv:") != std::string::npos);
+  CHECK_FALSE(std::filesystem::exists(dir.File("s2")));
   testing::WriteText(dir.File("bad.yaml"), "candidates:\n  num_candidate: 5\n");
   log = Label("--scene " + testing::SmallSyntheticScene() + " --config " + dir.File("bad.yaml") +
                   " --out " + dir.File("l.jsonl"),

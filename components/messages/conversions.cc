@@ -67,9 +67,11 @@ geometry::CameraModel CameraFromMessage(const nbv_msgs_msg_dds__CameraModel_& ms
 std::unique_ptr<Outgoing<nbv_msgs_msg_dds__SceneMesh_>> ToMessage(
     const std::string& scene_id,
     const geometry::TriangleMesh& mesh,
-    const geometry::CameraCalibration& rgb) {
+    const geometry::CameraCalibration& rgb,
+    const std::string& mesh_sha256) {
   auto out = std::make_unique<Outgoing<nbv_msgs_msg_dds__SceneMesh_>>();
   out->msg.scene_id = out->storage.String(scene_id);
+  out->msg.mesh_sha256 = out->storage.String(mesh_sha256);
   std::vector<float> vertices;
   vertices.reserve(3 * mesh.num_vertices());
   for (const Eigen::Vector3f& v : mesh.vertices)
@@ -154,6 +156,7 @@ std::unique_ptr<Outgoing<nbv_msgs_msg_dds__Snippet_>> ToMessage(const aria::Snip
                     filter.removed_statistical,
                     filter.removed_radius,
                     filter.removed_voxel};
+  m.mesh_sha256 = out->storage.String(snippet.mesh_sha256);
   return out;
 }
 
@@ -207,6 +210,7 @@ aria::Snippet FromMessage(const nbv_msgs_msg_dds__Snippet_& m) {
   Require(snippet.point_filter.Consistent(),
           message,
           "point filter counts that are negative or remove more points than the input");
+  snippet.mesh_sha256 = m.mesh_sha256;
   return snippet;
 }
 
@@ -231,6 +235,7 @@ std::unique_ptr<Outgoing<nbv_msgs_msg_dds__CandidateSet_>> ToMessage(
   out->storage.Set(&m.shell_rejection, rejections);
   out->storage.Set(&m.kept, std::vector<int32_t>(set.kept.begin(), set.kept.end()));
   m.config_sha256 = out->storage.String(config_sha256);
+  m.mesh_sha256 = out->storage.String(set.mesh_sha256);
   return out;
 }
 
@@ -260,6 +265,7 @@ oracle::CandidateSet FromMessage(const nbv_msgs_msg_dds__CandidateSet_& m) {
   }
   const std::vector<int32_t> kept = Values(m.kept);
   set.kept.assign(kept.begin(), kept.end());
+  set.mesh_sha256 = m.mesh_sha256;
   return set;
 }
 

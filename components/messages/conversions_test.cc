@@ -12,29 +12,64 @@
 namespace nbv::components {
 namespace {
 
+bool SamePose(const geometry::Rigid3d& a, const geometry::Rigid3d& b) {
+  return a.rotation.coeffs() == b.rotation.coeffs() && a.translation == b.translation;
+}
+
+// Every field of aria::Snippet, so that a snippet that crosses the wire is the same snippet.
+#if defined(__GLIBCXX__) && defined(__x86_64__)
+static_assert(sizeof(aria::Snippet) == 448,
+              "aria::Snippet changed: compare its new field in \"snippets round-trip exactly\" "
+              "below, then update this size");
+#endif
+void CheckSameSnippet(const aria::Snippet& back, const aria::Snippet& sent) {
+  CHECK(back.scene_id == sent.scene_id);
+  CHECK(back.index == sent.index);
+  CHECK(back.timestamps_us == sent.timestamps_us);
+  REQUIRE(back.T_world_rig.size() == sent.T_world_rig.size());
+  for (size_t f = 0; f < back.T_world_rig.size(); ++f)
+    CHECK(SamePose(back.T_world_rig[f], sent.T_world_rig[f]));
+  CHECK(back.gravity_world == sent.gravity_world);
+  CHECK(SamePose(back.T_rig_rgb, sent.T_rig_rgb));
+  CHECK(back.point_uids == sent.point_uids);
+  CHECK(back.points_world == sent.points_world);
+  CHECK(back.inv_dist_std == sent.inv_dist_std);
+  CHECK(back.dist_std == sent.dist_std);
+  CHECK(back.num_observations == sent.num_observations);
+  CHECK(back.point_source == sent.point_source);
+  CHECK(back.occupancy_bounds.min() == sent.occupancy_bounds.min());
+  CHECK(back.occupancy_bounds.max() == sent.occupancy_bounds.max());
+  CHECK(back.point_filter == sent.point_filter);
+  CHECK(back.episode_step == sent.episode_step);
+  CHECK(back.episode_start == sent.episode_start);
+  CHECK(back.mesh_sha256 == sent.mesh_sha256);
+}
+
 TEST_CASE("Conversions: snippets round-trip exactly", "[components]") {
   testing::FakeLabeledSnippet fake = testing::MakeFakeLabeledSnippet("scene", 3);
+  // Every field away from its default, so that a field the conversion drops cannot pass.
   fake.snippet.point_filter = {100, 1, 2, 3, 4, 5};
-  const auto message = ToMessage(fake.snippet);
-  const aria::Snippet back = FromMessage(message->msg);
-  CHECK(back.scene_id == "scene");
-  CHECK(back.index == 3);
-  CHECK(back.timestamps_us == fake.snippet.timestamps_us);
-  REQUIRE(back.T_world_rig.size() == fake.snippet.T_world_rig.size());
-  for (size_t f = 0; f < back.T_world_rig.size(); ++f) {
-    CHECK(back.T_world_rig[f].rotation.coeffs() == fake.snippet.T_world_rig[f].rotation.coeffs());
-    CHECK(back.T_world_rig[f].translation == fake.snippet.T_world_rig[f].translation);
-  }
-  CHECK(back.points_world == fake.snippet.points_world);
-  CHECK(back.inv_dist_std == fake.snippet.inv_dist_std);
-  CHECK(back.num_observations == fake.snippet.num_observations);
-  CHECK(back.occupancy_bounds.min() == fake.snippet.occupancy_bounds.min());
-  CHECK(back.point_filter == fake.snippet.point_filter);
+  fake.snippet.gravity_world = {0.1, -9.8, 0.2};
+  fake.snippet.T_rig_rgb = geometry::Rigid3d(Eigen::Quaterniond(0.9, 0.1, 0.3, 0.3).normalized(),
+                                             Eigen::Vector3d(0.01, -0.02, 0.03));
+  fake.snippet.point_source = aria::SnippetPointSource::kFrustum;
+  fake.snippet.mesh_sha256 = std::string(64, 'a');
+  REQUIRE(!fake.snippet.point_uids.empty());
+  REQUIRE(!fake.snippet.dist_std.empty());
+  CheckSameSnippet(FromMessage(ToMessage(fake.snippet)->msg), fake.snippet);
+  // An episode state (closed loop) too.
+  fake.snippet.episode_start = 3;
+  fake.snippet.episode_step = 2;
+  fake.snippet.index = aria::EpisodeSnippetIndex(3, 2);
+  CheckSameSnippet(FromMessage(ToMessage(fake.snippet)->msg), fake.snippet);
 }
 
 TEST_CASE("Conversions: candidates and labels rebuild the same labels line", "[components]") {
   const testing::FakeLabeledSnippet fake = testing::MakeFakeLabeledSnippet("scene", 4);
-  const auto candidates = ToMessage("scene", 4, fake.labels.candidate_set, "sig");
+  oracle::CandidateSet sent = fake.labels.candidate_set;
+  sent.mesh_sha256 = std::string(64, 'b');
+  const auto candidates = ToMessage("scene", 4, sent, "sig");
+  CHECK(FromMessage(candidates->msg).mesh_sha256 == sent.mesh_sha256);
   const auto labels = ToMessage(fake.labels, fake.camera);
   oracle::SnippetLabels back = FromMessage(labels->msg);
   AttachCandidates(FromMessage(candidates->msg), &back);
@@ -93,7 +128,8 @@ TEST_CASE("Conversions: meshes and calibrations", "[components]") {
   mesh.vertices = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0.5f}};
   mesh.faces = {{0, 1, 2}};
   const geometry::CameraCalibration rgb = aria::AseRgbCalibration();
-  const auto message = ToMessage("s", mesh, rgb);
+  const auto message = ToMessage("s", mesh, rgb, geometry::ContentSha256(mesh));
+  CHECK(std::string(message->msg.mesh_sha256) == geometry::ContentSha256(mesh));
   const geometry::TriangleMesh back = MeshFromMessage(message->msg);
   CHECK(back.vertices == mesh.vertices);
   CHECK(back.faces == mesh.faces);

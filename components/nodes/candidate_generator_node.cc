@@ -33,6 +33,7 @@ int CandidateGeneratorNode::Run() {
           Scene& scene = scenes_[msg.scene_id];
           scene.mesh = PreparedMeshFromMessage(msg, labeler_.mesh);
           scene.raycaster = std::make_unique<geometry::MeshRaycaster>(*scene.mesh);
+          scene.mesh_sha256 = msg.mesh_sha256;
         },
         [&](const nbv_msgs_msg_dds__SceneMesh_& msg) { scenes_.erase(msg.scene_id); });
     snippet_reader_.Take(
@@ -43,23 +44,30 @@ int CandidateGeneratorNode::Run() {
           waiting_.Erase({key.scene_id, key.snippet_id});
           DisposeSnippet(&candidates_writer_.writer(), {key.scene_id, key.snippet_id});
         });
-    waiting_.TakeComplete(
-        [&](const SnippetKey& key, aria::Snippet& snippet) {
-          Publish(snippet, *scenes_.at(key.first).raycaster);
-        },
-        [&](const SnippetKey& key) { return scenes_.count(key.first) > 0; },
-        [&] { return runtime_->ShouldStop(); });
+    waiting_.TakeComplete([&](const SnippetKey& key,
+                              aria::Snippet& snippet) { Publish(snippet, scenes_.at(key.first)); },
+                          [&](const SnippetKey& key) { return scenes_.count(key.first) > 0; },
+                          [&] { return runtime_->ShouldStop(); });
     if (datasets_.Finished(processed_, errors_, last_error_)) return 0;  // leftovers are moot
     runtime_->Heartbeat("running", processed_, errors_, last_error_);
   }
   return 0;
 }
 
-void CandidateGeneratorNode::Publish(const aria::Snippet& snippet,
-                                     const geometry::MeshRaycaster& raycaster) {
+void CandidateGeneratorNode::Publish(const aria::Snippet& snippet, const Scene& scene) {
+  const std::string mismatch =
+      MeshMismatch({snippet.scene_id, snippet.index},
+                   {{"snippet", snippet.mesh_sha256}, {"mesh", scene.mesh_sha256}});
+  if (!mismatch.empty()) {  // never prune one scene's candidates against another's mesh
+    ++errors_;
+    last_error_ = mismatch;
+    runtime_->Log("error", last_error_);
+    return;
+  }
   oracle::CandidateSet set;
   try {
-    set = oracle::GenerateSnippetCandidates(snippet, raycaster, labeler_.oracle.candidates);
+    set = oracle::GenerateSnippetCandidates(snippet, *scene.raycaster, labeler_.oracle.candidates);
+    set.mesh_sha256 = scene.mesh_sha256;
   } catch (const std::exception& error) {
     ++errors_;
     last_error_ = snippet.scene_id + "/" + std::to_string(snippet.index) + ": " + error.what();

@@ -30,9 +30,10 @@ class CandidateGeneratorNode {
   struct Scene {
     std::unique_ptr<geometry::TriangleMesh> mesh;
     std::unique_ptr<geometry::MeshRaycaster> raycaster;
+    std::string mesh_sha256;  // of the source's mesh, as its SceneMesh message says
   };
 
-  void Publish(const aria::Snippet& snippet, const geometry::MeshRaycaster& raycaster);
+  void Publish(const aria::Snippet& snippet, const Scene& scene);
 
   Runtime* runtime_;
   oracle::LabelerOptions labeler_;

@@ -117,6 +117,7 @@ int MeshOracleNode::Run() {
           scene.mesh = PreparedMeshFromMessage(msg, labeler_options_.mesh);
           scene.labeler = std::make_unique<oracle::OracleLabeler>(
               *scene.mesh, CalibrationFromMessage(msg.rgb), labeler_options_.oracle);
+          scene.mesh_sha256 = msg.mesh_sha256;
         },
         [&](const nbv_msgs_msg_dds__SceneMesh_& msg) { scenes_.erase(msg.scene_id); });
     // Every worker keeps every live snippet: it may own it later, when another worker's lease
@@ -151,7 +152,16 @@ int MeshOracleNode::Run() {
     if (settled) {
       work_.TakeComplete(
           [&](const SnippetKey& key, aria::Snippet& snippet, oracle::CandidateSet& candidates) {
-            Label(snippet, candidates, *scenes_.at(key.first).labeler);
+            const Scene& scene = scenes_.at(key.first);
+            const std::string mismatch = MeshMismatch(key,
+                                                      {{"snippet", snippet.mesh_sha256},
+                                                       {"candidate set", candidates.mesh_sha256},
+                                                       {"mesh", scene.mesh_sha256}});
+            if (!mismatch.empty()) {  // never label one scene's snippet on another's mesh
+              Fail(mismatch);
+              return;
+            }
+            Label(snippet, candidates, *scene.labeler);
             labeled_.insert(key);
             ReturnFreeMemoryAbove(kMaxFreeHeldBytes);
           },

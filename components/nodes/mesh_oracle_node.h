@@ -41,6 +41,7 @@ class MeshOracleNode {
   struct Scene {
     std::unique_ptr<geometry::TriangleMesh> mesh;
     std::unique_ptr<oracle::OracleLabeler> labeler;
+    std::string mesh_sha256;  // of the source's mesh, as its SceneMesh message says
   };
 
   void Label(const aria::Snippet& snippet,

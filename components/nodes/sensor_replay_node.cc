@@ -68,15 +68,18 @@ void SensorReplayNode::ReplayScene(const std::string& dir,
   const int end = range.end < 0 ? snippetizer->num_snippets()
                                 : std::min(range.end, snippetizer->num_snippets());
   const int first = std::min(range.first, end);
-  auto mesh_message = ToMessage(scene->scene_id, mesh, scene->RgbCamera());
+  const std::string mesh_sha256 = geometry::ContentSha256(mesh);
+  auto mesh_message = ToMessage(scene->scene_id, mesh, scene->RgbCamera(), mesh_sha256);
   if (!mesh_writer_.Publish(mesh_message.get())) return;
-  source_.BeginScene(scene->scene_id, end - first);
+  source_.BeginScene(scene->scene_id, end - first, mesh_sha256);
   runtime_->Log("info",
                 "scene " + scene->scene_id + ": " + std::to_string(end - first) + " of " +
                     std::to_string(snippetizer->num_snippets()) + " snippets");
   for (int i = first; i < end; ++i) {
     if (!source_.WaitForRoom()) return;
-    auto message = ToMessage(snippetizer->Make(i));
+    aria::Snippet snippet = snippetizer->Make(i);
+    snippet.mesh_sha256 = mesh_sha256;
+    auto message = ToMessage(snippet);
     if (!snippet_writer_.Publish(message.get())) return;
     source_.Published({scene->scene_id, i});
   }

@@ -74,6 +74,11 @@ int StoreWriterNode::Run() {
         runtime_->Log("error", last_error_);
       }
     });
+    datasets_.Take();
+    // Two sources that announce one scene id would mix their samples: refused, loudly, before
+    // more is stored (a restarted writer refuses again, so a launch ends with the reason).
+    if (const std::string shared = datasets_.SharedSceneId(); !shared.empty())
+      throw ConfigError("store " + store_dir_ + ": " + shared);
     work_.TakeComplete([&](const SnippetKey& key,
                            aria::Snippet& snippet,
                            oracle::CandidateSet& candidates,
@@ -120,6 +125,14 @@ void StoreWriterNode::Store(const SnippetKey& key,
                             const aria::Snippet& snippet,
                             const oracle::CandidateSet& candidates,
                             Labels& labels) {
+  const std::string mismatch = MeshMismatch(
+      key, {{"snippet", snippet.mesh_sha256}, {"candidate set", candidates.mesh_sha256}});
+  if (!mismatch.empty()) {  // parts of two scenes that share an id: store nothing
+    ++errors_;
+    last_error_ = mismatch;
+    runtime_->Log("error", last_error_);
+    return;
+  }
   try {
     AttachCandidates(candidates, &labels.labels);
   } catch (const ConfigError& error) {  // inconsistent messages: refuse loudly, store nothing
@@ -129,7 +142,7 @@ void StoreWriterNode::Store(const SnippetKey& key,
     return;
   }
   const bool stored = labels.labels.valid;
-  if (stored) {  // durable on return
+  if (stored) {  // durable on return; throws for a sample of another mesh than the scene's stored
     writer_.Add(
         dataset::MakeSample(snippet, labels.labels, labels.camera, options_.blocks, features_));
   }

@@ -55,5 +55,20 @@ TEST_CASE("SnippetJoin waits for the ready condition, forgets erased keys, stops
   CHECK(taken == 2);
 }
 
+TEST_CASE("MeshMismatch: the parts of a snippet must name one mesh; unnamed parts are not compared",
+          "[components]") {
+  const SnippetKey key{"5", 2};
+  const std::string a(64, 'a'), b(64, 'b');
+  CHECK(MeshMismatch(key, {{"snippet", a}, {"candidate set", a}, {"mesh", a}}).empty());
+  CHECK(MeshMismatch(key, {{"snippet", ""}, {"candidate set", a}, {"mesh", a}}).empty());
+  CHECK(MeshMismatch(key, {{"snippet", ""}, {"mesh", ""}}).empty());
+  const std::string why = MeshMismatch(key, {{"snippet", a}, {"candidate set", ""}, {"mesh", b}});
+  CHECK(why.find("5/2: refused") == 0);
+  CHECK(why.find("the snippet is of a scene with mesh aaaaaaaaaaaa") != std::string::npos);
+  CHECK(why.find("the mesh of one with mesh bbbbbbbbbbbb") != std::string::npos);
+  CHECK(why.find("two scenes share the id '5'") != std::string::npos);
+  CHECK_FALSE(MeshMismatch(key, {{"snippet", a}, {"candidate set", a}, {"mesh", b}}).empty());
+}
+
 }  // namespace
 }  // namespace nbv::components

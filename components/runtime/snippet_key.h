@@ -3,6 +3,7 @@
 
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "components/dds/dds.h"
 
@@ -10,6 +11,26 @@ namespace nbv::components {
 
 // Topics are keyed by (scene id, snippet id).
 using SnippetKey = std::pair<std::string, int>;
+
+// Two scenes that share an id are told apart by the hashes of their meshes (ContentSha256): the
+// parts of one snippet that name a mesh (`what`, hash; "" names none) must all name the same.
+// Returns why they do not, or "" when they agree.
+inline std::string MeshMismatch(const SnippetKey& key,
+                                const std::vector<std::pair<std::string, std::string>>& parts) {
+  const std::pair<std::string, std::string>* first = nullptr;
+  for (const auto& part : parts) {
+    if (part.second.empty()) continue;
+    if (first == nullptr) {
+      first = &part;
+    } else if (part.second != first->second) {
+      return key.first + "/" + std::to_string(key.second) + ": refused: the " + first->first +
+             " is of a scene with mesh " + first->second.substr(0, 12) + "..., the " + part.first +
+             " of one with mesh " + part.second.substr(0, 12) + "...: two scenes share the id '" +
+             key.first + "'; give them distinct ids";
+    }
+  }
+  return "";
+}
 
 // Disposes the instance of `key` on a writer of any snippet-keyed message type.
 template <typename Message>

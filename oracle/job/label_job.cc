@@ -60,7 +60,7 @@ LabelJobSummary RunLabelJob(const LabelJobOptions& job,
                  prepared.cache_path.c_str());
   }
   const OracleLabeler labeler(prepared.mesh, scene.RgbCamera(), oracle);
-  if (sink != nullptr && sink->begin) sink->begin();
+  if (sink != nullptr && sink->begin) sink->begin(scene.scene_id, labeler.mesh_sha256());
   const bool write_jsonl = !job.out_path.empty();
   const std::string out_dir = write_jsonl ? fs::path(job.out_path).parent_path().string() : "";
   for (const std::string& dir : {out_dir, job.dump_dir, job.figures_dir}) {

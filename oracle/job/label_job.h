@@ -39,9 +39,11 @@ using ProgressCallback = std::function<void(int, int, double)>;
 // snippet is already stored (it is then skipped: a resumed job redoes only what is missing),
 // `consume` receives each valid labeled snippet.
 struct LabelSink {
-  // Called once the scene and its mesh have loaded, before any output is created: a sink that
-  // creates its own output (a store) does it here, so that refused inputs leave nothing behind.
-  std::function<void()> begin;
+  // Called once the scene and its mesh have loaded, with the scene id and the labeler's mesh hash
+  // (OracleLabeler::mesh_sha256), before any output is created: a sink that creates its own output
+  // (a store) does it here, so that refused inputs leave nothing behind, and refuses a scene that
+  // shares its id with another one already in it.
+  std::function<void(const std::string& scene_id, const std::string& mesh_sha256)> begin;
   std::function<bool(const std::string& scene_id, int snippet_index)> done;
   std::function<void(const aria::Snippet&, const SnippetLabels&, const geometry::CameraModel&)>
       consume;

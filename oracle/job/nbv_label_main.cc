@@ -115,7 +115,9 @@ int main(int argc, char** argv) {
     if (!store_dir.empty()) {
       store_options.signatures["labeler_config_sha256"] =
           oracle::LabelerConfigSignature(parameters);
-      sink.begin = [&] { open_store(); };
+      sink.begin = [&](const std::string& scene_id, const std::string& mesh_sha256) {
+        open_store().CheckSceneMesh(scene_id, mesh_sha256, "scene " + scene_id + " of this run");
+      };
       sink.done = [&](const std::string& scene_id, int index) {
         return open_store().Contains(store::SampleKey(scene_id, index));
       };

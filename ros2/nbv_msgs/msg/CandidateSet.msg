@@ -8,3 +8,4 @@ float64[] shell_t_world_cam  # 7 per draw, RDF camera frame
 byte[] shell_rejection  # per draw: 0 kept, 1 outside occupancy, 2 too close, 3 path, 4 over cap
 int32[] kept  # shell indices of the kept candidates
 string config_sha256  # of the labeler configuration
+string mesh_sha256  # of the mesh the shell was pruned against

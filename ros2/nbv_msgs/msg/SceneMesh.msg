@@ -4,3 +4,4 @@ Header header
 float32[] vertices  # x, y, z per vertex, m, world frame
 uint32[] faces  # three vertex indices per face
 Calibration rgb
+string mesh_sha256  # geometry::ContentSha256 of the mesh: tells apart scenes of one id

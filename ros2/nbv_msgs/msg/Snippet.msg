@@ -20,3 +20,4 @@ float64[6] occupancy_bounds  # min xyz, max xyz
 int32 episode_step
 int32 episode_start
 PointFilterReport point_filter  # of the snippet's scene
+string mesh_sha256  # of the scene's GT mesh as the source read it; "" without
