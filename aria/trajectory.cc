@@ -3,10 +3,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "geometry/rig_frames.h"
 #include "util/csv_reader.h"
 #include "util/errors.h"
+#include "util/statistics.h"
 
 namespace nbv::aria {
 namespace {
@@ -35,8 +37,7 @@ double Trajectory::median_rate_hz() const {
   steps.reserve(poses.size() - 1);
   for (size_t i = 1; i < poses.size(); ++i)
     steps.push_back(poses[i].timestamp_us - poses[i - 1].timestamp_us);
-  std::nth_element(steps.begin(), steps.begin() + steps.size() / 2, steps.end());
-  return 1e6 / static_cast<double>(steps[steps.size() / 2]);
+  return 1e6 / static_cast<double>(UpperMedian(std::move(steps)));
 }
 
 Trajectory ReadTrajectoryCsv(const std::string& path, double world_bound_m) {

@@ -76,8 +76,7 @@ SceneFigures BenchScene(vin::VinScorer* scorer,
     const aria::Snippet snippet = snippetizer.Make(i * stride);
     const oracle::CandidateSet set =
         oracle::GenerateSnippetCandidates(snippet, raycaster, oracle::CandidateOptions{});
-    std::vector<geometry::Rigid3d> poses;
-    for (const int index : set.kept) poses.push_back(set.shell[index].T_world_cam);
+    const std::vector<geometry::Rigid3d> poses = set.KeptPoses();
     if (poses.empty()) continue;
     if (figures.snippets == 0)
       scorer->Score(snippet, set.T_world_reference, poses, camera);  // warm-up (allocations)

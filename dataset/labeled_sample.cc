@@ -139,7 +139,7 @@ store::Sample MakeSample(const aria::Snippet& snippet,
       }
       put("vin_semidense_stats", NpyBytes<float>({count, 5}, stats));
       put("vin_semidense_grid", NpyBytes<float>({count, 3, g, g}, features.semidense_grids));
-      put("vin_voxel_valid", NpyBytes<float>({count}, features.voxel_valid));
+      put("vin_voxel_valid", NpyBytes<float>({count}, features.voxel_evidence));
       put("vin_voxel_stats", NpyBytes<float>({count, 5}, voxel_stats));
     } else {
       throw ConfigError("unknown optional store block '" + block +
@@ -354,9 +354,9 @@ StoredVinFeatures ReadVinFeatures(const store::LoadedSample& sample, double half
   const std::vector<float> stats = sample.Values<float>("vin_semidense_stats");
   const std::vector<float> voxel_stats = sample.Values<float>("vin_voxel_stats");
   features.semidense_grids = sample.Values<float>("vin_semidense_grid");
-  features.voxel_valid = sample.Values<float>("vin_voxel_valid");
+  features.voxel_evidence = sample.Values<float>("vin_voxel_valid");
   if (stats.size() != 5 * count || voxel_stats.size() != 5 * count ||
-      features.voxel_valid.size() != count ||
+      features.voxel_evidence.size() != count ||
       features.semidense_grids.size() % (3 * std::max<size_t>(1, count)) != 0) {
     throw ParseError(
         where,

@@ -143,6 +143,13 @@ bool CandidateOptions::Check(std::string* error) const {
   return check.ok();
 }
 
+std::vector<geometry::Rigid3d> CandidateSet::KeptPoses() const {
+  std::vector<geometry::Rigid3d> poses;
+  poses.reserve(kept.size());
+  for (const int index : kept) poses.push_back(shell.at(static_cast<size_t>(index)).T_world_cam);
+  return poses;
+}
+
 int CandidateSet::count(RejectionReason reason) const {
   int n = 0;
   for (const Candidate& candidate : shell) n += candidate.rejection == reason ? 1 : 0;

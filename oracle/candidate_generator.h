@@ -80,6 +80,8 @@ struct CandidateSet {
   std::vector<int> kept;                // shell indices of the kept candidates, in draw order
   std::string mesh_sha256;  // of the mesh the shell was pruned against ("" when unknown)
   int count(RejectionReason reason) const;
+  // The kept candidates' camera poses (T_world_cam, RDF), in kept order.
+  std::vector<geometry::Rigid3d> KeptPoses() const;
 };
 
 // Draws the shell around the snippet's last rig pose and prunes it. `world_up` (a unit vector,

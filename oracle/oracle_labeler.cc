@@ -104,9 +104,7 @@ SnippetLabels OracleLabeler::LabelImpl(const aria::Snippet& snippet,
   if (labels.candidate_set.kept.empty()) return invalid(LabelStatus::kNoValidCandidates);
 
   stage = Clock::now();
-  std::vector<geometry::Rigid3d> poses;
-  for (const int index : labels.candidate_set.kept)
-    poses.push_back(labels.candidate_set.shell[index].T_world_cam);
+  const std::vector<geometry::Rigid3d> poses = labels.candidate_set.KeptPoses();
   labels.renders =
       RenderCandidates(*raycaster_, camera_, poses, options_.render, options_.num_threads);
   labels.times.render_ms = MillisecondsSince(stage);

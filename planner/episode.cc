@@ -9,18 +9,10 @@
 #include "util/errors.h"
 #include "util/options_check.h"
 #include "util/random.h"
+#include "util/statistics.h"
 
 namespace nbv::planner {
 namespace {
-
-// Captured points join R with the median fields of the start's P_t, so that the VIN reads them as
-// typical points of the reconstruction (docs/closed_loop.md); 0 for an empty start.
-template <typename T>
-T Median(std::vector<T> values) {
-  if (values.empty()) return T{};
-  std::nth_element(values.begin(), values.begin() + values.size() / 2, values.end());
-  return values[values.size() / 2];
-}
 
 // Captured points get uids above every real one (the top bit set), in capture order.
 constexpr uint64_t kCapturedUidBase = uint64_t{1} << 63;
@@ -99,9 +91,11 @@ Episode::Episode(const EpisodeWorld& world, const aria::Snippet& start, const st
                       (start.T_world_rig.empty() ? " has no frames to start from"
                                                  : " is an episode state, not a start"));
   }
-  inv_dist_std_ = Median(start.inv_dist_std);
-  dist_std_ = Median(start.dist_std);
-  observations_ = Median(start.num_observations);
+  // Captured points join R with the median fields of the start's P_t, so that the VIN reads them
+  // as typical points of the reconstruction (docs/closed_loop.md); 0 for an empty start.
+  inv_dist_std_ = UpperMedian(start.inv_dist_std);
+  dist_std_ = UpperMedian(start.dist_std);
+  observations_ = UpperMedian(start.num_observations);
   evaluator_ = std::make_unique<ReconstructionEvaluator>(
       world.region(), start.points_world, world.options().metrics, world.oracle().num_threads);
   episode_seed_ = DeriveSeed(DeriveSeed(world.options().seed, HashString(start.scene_id)),
@@ -191,9 +185,7 @@ EpisodeResult RunEpisode(const EpisodeWorld& world,
       episode.EndEarly("no_valid_candidates");
       break;
     }
-    std::vector<geometry::Rigid3d> T_world_cams;
-    for (const int index : candidates.kept)
-      T_world_cams.push_back(candidates.shell[index].T_world_cam);
+    const std::vector<geometry::Rigid3d> T_world_cams = candidates.KeptPoses();
     const PlannerState state{episode.reconstruction(),
                              candidates,
                              T_world_cams,

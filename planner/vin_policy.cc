@@ -45,11 +45,8 @@ void AddVinScores(const PolicyOptions& options,
                   viz::ViewerData* data) {
   vin::VinScorer scorer(options.vin_run_dir.empty() ? vin::DefaultModelDir() : options.vin_run_dir,
                         options.features);
-  std::vector<geometry::Rigid3d> T_world_cams;
-  for (const int index : candidates.kept)
-    T_world_cams.push_back(candidates.shell[index].T_world_cam);
   const vin::CandidateScores scores =
-      scorer.Score(snippet, candidates.T_world_reference, T_world_cams, camera);
+      scorer.Score(snippet, candidates.T_world_reference, candidates.KeptPoses(), camera);
   data->vin_model = scorer.model_id();
   const size_t classes = scores.expected_score.empty()
                              ? 0

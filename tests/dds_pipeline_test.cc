@@ -26,6 +26,7 @@
 #include "tests/support/synthetic_scene.h"
 #include "tests/support/temp_dir.h"
 #include "util/atomic_file.h"
+#include "util/file_lock.h"
 #include "util/random.h"
 #include "util/tar_io.h"
 
@@ -366,6 +367,17 @@ TEST_CASE(
     for (const auto& [member, bytes] : ReadTar(entry.path().string())) members[member] = bytes;
     CHECK((members == scene_a.Load(key).members || members == scene_b.Load(key).members));
   }
+}
+
+TEST_CASE("store_writer on a store another writer holds exits 1 with the holder, at once",
+          "[dds]") {
+  IsolateDds("locked_store");
+  TempDir out;
+  const std::string store = out.File("store");
+  const FileLock holder(store + ".lock", "store " + store);  // this process is the other writer
+  auto writer = testing::StartComponent("store_writer", {"store_dir=" + store});
+  CHECK(WaitOrKill(writer.get(), std::chrono::seconds(20)) == 1);
+  CHECK_FALSE(fs::exists(store));
 }
 
 TEST_CASE("DDS pipeline: one nbv_container process builds the same store as separate processes",

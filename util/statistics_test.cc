@@ -14,3 +14,10 @@ TEST_CASE("QuantileOfSorted interpolates linearly like numpy", "[util]") {
   CHECK(std::isnan(nbv::QuantileOfSorted({}, 0.5)));
   CHECK(nbv::QuantileOfSorted({5.0}, 0.3) == 5.0);
 }
+
+TEST_CASE("UpperMedian is the middle element, the upper one of an even count", "[util]") {
+  CHECK(nbv::UpperMedian(std::vector<int>{5, 1, 3}) == 3);
+  CHECK(nbv::UpperMedian(std::vector<int>{4, 1, 3, 2}) == 3);
+  CHECK(nbv::UpperMedian(std::vector<float>{2.5f}) == 2.5f);
+  CHECK(nbv::UpperMedian(std::vector<double>{}) == 0.0);
+}

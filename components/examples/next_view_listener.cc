@@ -75,8 +75,8 @@ class NextViewListener : public Component {
       candidates.Take([&](const nbv_msgs_msg_dds__CandidateSet_& msg) {
         const nbv::oracle::CandidateSet set = FromMessage(msg);
         KeptPositions kept;
-        for (const int index : set.kept)
-          kept.positions.push_back(set.shell[index].T_world_cam.translation);
+        for (const nbv::geometry::Rigid3d& pose : set.KeptPoses())
+          kept.positions.push_back(pose.translation);
         snippets.Set({msg.scene_id, msg.snippet_id}, kept);
       });
       labels.Take([&](const nbv_msgs_msg_dds__OracleLabels_& msg) {

@@ -68,10 +68,8 @@ void VinScorerNode::Publish(const SnippetKey& key,
                             const aria::Snippet& snippet,
                             const oracle::CandidateSet& set,
                             const geometry::CameraModel& camera) {
-  std::vector<geometry::Rigid3d> poses;
-  for (const int index : set.kept)
-    poses.push_back(set.shell.at(static_cast<size_t>(index)).T_world_cam);
-  const vin::CandidateScores scores = scorer_.Score(snippet, set.T_world_reference, poses, camera);
+  const vin::CandidateScores scores =
+      scorer_.Score(snippet, set.T_world_reference, set.KeptPoses(), camera);
   Outgoing<nbv_msgs_msg_dds__VinScores_> out;
   out.msg.scene_id = out.storage.String(key.first);
   out.msg.snippet_id = key.second;

@@ -627,7 +627,7 @@ SnippetFeatures ComputeSnippetFeatures(const aria::Snippet& snippet,
                    3 * static_cast<size_t>(options.semidense_grid * options.semidense_grid);
   features.semidense_stats.resize(count);
   features.semidense_grids.resize(count * grid_values);
-  features.voxel_valid.resize(count);
+  features.voxel_evidence.resize(count);
   features.voxel_stats.resize(count);
   // Most points lie outside a candidate's view: cells of them are dismissed by one cone test.
   const PointCells cells(points, 0.25);
@@ -655,7 +655,7 @@ SnippetFeatures ComputeSnippetFeatures(const aria::Snippet& snippet,
     std::copy(grid.begin(),
               grid.end(),
               features.semidense_grids.begin() + static_cast<std::ptrdiff_t>(c * grid_values));
-    features.voxel_valid[c] =
+    features.voxel_evidence[c] =
         static_cast<float>(features.field.Sample(kCountsNorm, T_world_cam.translation));
     features.voxel_stats[c] =
         ProjectPoints(pooled, {}, camera, T_world_cam, options.semidense_grid, nullptr).ToArray();

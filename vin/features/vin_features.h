@@ -154,8 +154,9 @@ struct SnippetFeatures {
   SceneField field;
   std::vector<std::array<float, 5>> semidense_stats;  // per candidate
   std::vector<float> semidense_grids;                 // per candidate 3 x G x G
-  std::vector<float> voxel_valid;                     // per candidate: counts_norm at the centre
-  std::vector<std::array<float, 5>> voxel_stats;      // per candidate
+  std::vector<float>
+      voxel_evidence;  // per candidate: counts_norm at the centre (v_q; stored as vin_voxel_valid)
+  std::vector<std::array<float, 5>> voxel_stats;  // per candidate
 };
 
 SnippetFeatures ComputeSnippetFeatures(const aria::Snippet& snippet,

@@ -160,8 +160,8 @@ TEST_CASE("VIN features: reliability weights and per-candidate features", "[vin]
   REQUIRE(features.semidense_stats.size() == 2);
   CHECK(features.semidense_grids.size() == 2u * 3 * 144);
   CHECK(features.semidense_stats[0][2] == Approx(1.0));  // both points visible
-  CHECK(features.voxel_valid[0] == Approx(1.0f));        // in view of every frame
-  CHECK(features.voxel_valid[1] == 0.0f);                // outside the cube
+  CHECK(features.voxel_evidence[0] == Approx(1.0f));     // in view of every frame
+  CHECK(features.voxel_evidence[1] == 0.0f);             // outside the cube
   CHECK(features.voxel_stats[0][0] > 0.0f);              // pooled centres ahead are in view
 }
 
@@ -189,7 +189,7 @@ TEST_CASE("VIN features: an external scene field in the .npy contract replaces t
   CHECK((features.field.T_world_voxel.translation - computed.T_world_voxel.translation).norm() <
         1e-9);
   // v_q comes from the external counts channel: 1 - computed counts at the camera centre.
-  CHECK(features.voxel_valid[0] ==
+  CHECK(features.voxel_evidence[0] ==
         Approx(1.0 - computed.Sample(kCountsNorm, Device().translation)).margin(1e-5));
 
   // Contract violations name the file and the field.
@@ -240,7 +240,7 @@ TEST_CASE("VIN features: identical for 1 and 2 threads", "[vin]") {
   CHECK(a.field.channels == b.field.channels);
   CHECK(a.semidense_stats == b.semidense_stats);
   CHECK(a.semidense_grids == b.semidense_grids);
-  CHECK(a.voxel_valid == b.voxel_valid);
+  CHECK(a.voxel_evidence == b.voxel_evidence);
   CHECK(a.voxel_stats == b.voxel_stats);
   CHECK(a.semidense_stats[4][2] >
         0.0f);  // some points are visible, so the comparison is not vacuous

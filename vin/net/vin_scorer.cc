@@ -50,7 +50,7 @@ CandidateScores VinScorer::Score(const aria::Snippet& snippet,
       std::chrono::duration<double, std::milli>(Clock::now() - features_done).count();
   float best = -1;
   for (size_t c = 0; c < T_world_cams.size(); ++c) {
-    const bool valid = features.voxel_valid[c] > 0 &&
+    const bool valid = features.voxel_evidence[c] > 0 &&
                        features.semidense_stats[c][ProjectionStats::kVisibility] > 0;
     scores.valid.push_back(valid);
     if (valid && scores.expected_score[c] > best) {

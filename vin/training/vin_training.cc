@@ -59,7 +59,7 @@ VinExample ExampleOf(const store::StoreReader& reader,
   example.labels = torch::tensor(labels, torch::kLong).unsqueeze(0);
   example.valid = TensorFromNpy(sample.Array("candidates_valid")).to(torch::kBool).unsqueeze(0) &
                   torch::isfinite(example.rri);
-  example.voxel_evidence = torch::tensor(stored.features.voxel_valid).unsqueeze(0);
+  example.voxel_evidence = torch::tensor(stored.features.voxel_evidence).unsqueeze(0);
   return example;
 }
 

@@ -285,9 +285,7 @@ TEST_CASE(
   const aria::Snippet snippet = aria::Snippetizer(scene, aria::SnippetOptions{}).Make(0);
   const oracle::SnippetLabels labels = labeler.Label(snippet);
   REQUIRE(labels.valid);
-  std::vector<geometry::Rigid3d> poses;
-  for (const int index : labels.candidate_set.kept)
-    poses.push_back(labels.candidate_set.shell.at(static_cast<size_t>(index)).T_world_cam);
+  const std::vector<geometry::Rigid3d> poses = labels.candidate_set.KeptPoses();
   VinScorer scorer(DefaultModelDir());
   const CandidateScores scores =
       scorer.Score(snippet, labels.candidate_set.T_world_reference, poses, labeler.camera());
