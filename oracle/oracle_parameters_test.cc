@@ -28,5 +28,24 @@ TEST_CASE("LabelerConfigSignature covers what changes a label and nothing else",
   CHECK(Signature({"snippets.stride_frames=5"}, false) != base);
 }
 
+TEST_CASE("LabelerOptions::Check checks every part and the world bound", "[oracle]") {
+  std::string error;
+  CHECK(LabelerOptions{}.Check(&error));
+  auto refused = [](const std::string& assignment) {
+    LabelerOptions labeler;
+    ParameterSet parameters;
+    RegisterParameters(&labeler, &parameters);
+    parameters.Set(assignment);
+    std::string error;
+    CHECK_FALSE(labeler.Check(&error));
+    return error;
+  };
+  CHECK(refused("candidates.max_radius_m=0.1").find("CandidateOptions::max_radius_m") == 0);
+  CHECK(refused("mesh.keep_ratio=0").find("keep_ratio") != std::string::npos);
+  CHECK(refused("snippets.frames_per_snippet=0").find("frames_per_snippet") != std::string::npos);
+  CHECK(refused("scene.world_bound_m=-1") ==
+        "LabelerOptions::scene.world_bound_m = -1; violated: finite, > 0");
+}
+
 }  // namespace
 }  // namespace nbv::oracle

@@ -46,6 +46,18 @@ aria::Snippet TwoPointSnippet() {
   return snippet;
 }
 
+TEST_CASE("FeatureOptions::Check refuses a carving range that is not a positive distance",
+          "[vin]") {
+  std::string error;
+  CHECK(FeatureOptions{}.Check(&error));
+  for (const double range : {0.0, -1.0, std::nan(""), HUGE_VAL}) {
+    FeatureOptions options;
+    options.carve_range_m = range;
+    CHECK_FALSE(options.Check(&error));
+    CHECK(error.find("FeatureOptions::carve_range_m") == 0);
+  }
+}
+
 TEST_CASE("VIN features: the voxel frame is left / forward / down at the last rig pose", "[vin]") {
   const Eigen::Matrix3d R = VoxelFrame(Device(), geometry::kWorldUp).RotationMatrix();
   CHECK((R.col(0) - (-Vector3d::UnitX())).norm() < 1e-9);  // left

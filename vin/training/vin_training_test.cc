@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <numeric>
@@ -115,9 +116,41 @@ TEST_CASE("VIN training: a short run on a tiny store lowers the loss and writes 
   RegisterTrainOptions(&bad, &parameters);
   CHECK_THROWS_WITH(parameters.Set("loss=hinge"), Catch::Contains("coral, balanced_bce, focal"));
 
-  // A run whose config disagrees with its bins is refused with the file named.
+  // A run whose config disagrees with its bins is refused with the file and field named: the
+  // run's own config with only the shape's class count changed.
+  nlohmann::json config = nlohmann::json::parse(ReadFile(dir.File("run/config.json")));
+  REQUIRE(config.at("shape").at("num_classes") == options.num_classes);
+  config["shape"]["num_classes"] = options.num_classes + 2;
+  std::ofstream(dir.File("run/config.json")) << config.dump();
+  CHECK_THROWS_WITH(VinScorer(dir.File("run")),
+                    Catch::Contains("config.json") && Catch::Contains("shape.num_classes") &&
+                        Catch::Contains("does not match the " +
+                                        std::to_string(options.num_classes) + " classes of"));
+  // And without a shape, as a run of an older version: refused for that.
   std::ofstream(dir.File("run/config.json")) << R"({"num_classes": 7})";
-  CHECK_THROWS_WITH(VinScorer(dir.File("run")), Catch::Contains("config.json"));
+  CHECK_THROWS_WITH(VinScorer(dir.File("run")),
+                    Catch::Contains("config.json") && Catch::Contains("shape"));
+}
+
+TEST_CASE("TrainOptions::Check names each field it refuses", "[vin]") {
+  std::string error;
+  CHECK(TrainOptions{}.Check(&error));
+  const std::vector<std::pair<std::function<void(TrainOptions*)>, std::string>> cases = {
+      {[](TrainOptions* o) { o->grad_clip = 0; }, "grad_clip"},
+      {[](TrainOptions* o) { o->grad_clip = std::nan(""); }, "grad_clip"},
+      {[](TrainOptions* o) { o->weight_decay = -0.1; }, "weight_decay"},
+      {[](TrainOptions* o) { o->focal_gamma = -1; }, "focal_gamma"},
+      {[](TrainOptions* o) { o->min_lr = 1.0; }, "min_lr, learning_rate"},
+      {[](TrainOptions* o) { o->lr_threshold = std::nan(""); }, "lr_threshold"},
+      {[](TrainOptions* o) { o->coverage_power = 0; }, "coverage_power"},
+      {[](TrainOptions* o) { o->early_stopping_patience = 0; }, "early_stopping_patience"}};
+  for (const auto& [change, field] : cases) {
+    INFO(field);
+    TrainOptions options;
+    change(&options);
+    CHECK_FALSE(options.Check(&error));
+    CHECK(error.find("TrainOptions::" + field + " = ") == 0);
+  }
 }
 
 TEST_CASE("PerturbedPoints drops and moves points by seed, keeping at least one", "[vin]") {
