@@ -122,6 +122,52 @@ TEST_CASE("Policies: unknown names and unusable VIN runs are refused", "[planner
   CHECK(ArgMax({1.0, 3.0, 3.0}) == 1);
 }
 
+// Hand-made episodes: the summary's numbers computed by hand, not by the formula under test.
+EpisodeResult HandMadeEpisode(const std::string& policy,
+                              std::vector<double> chamfer,
+                              std::vector<double> fscore) {
+  EpisodeResult episode;
+  episode.policy = policy;
+  for (size_t k = 0; k < chamfer.size(); ++k) {
+    StepRecord step;
+    step.step = static_cast<int>(k);
+    step.metrics.chamfer = chamfer[k];
+    step.metrics.fscore = fscore[k];
+    step.path_length_m = 1.5 * static_cast<double>(k);
+    episode.steps.push_back(step);
+  }
+  return episode;
+}
+
+TEST_CASE("Summary: gap closed, final means and the F-score area on hand-computed numbers",
+          "[planner]") {
+  const std::vector<EpisodeResult> episodes = {
+      HandMadeEpisode("random", {2.0, 1.4, 1.2}, {0.1, 0.2, 0.3}),
+      HandMadeEpisode("oracle", {2.0, 0.8, 0.2}, {0.1, 0.5, 0.7}),
+      HandMadeEpisode("coverage", {2.0, 1.0, 0.5}, {0.1, 0.3, 0.5}),
+      HandMadeEpisode("coverage", {2.0, 1.2, 0.9}, {0.1, 0.3, 0.3})};
+  const std::vector<PolicySummary> summary = Summarize(episodes, 2);
+  REQUIRE(summary.size() == 3);
+  CHECK(summary[2].policy == "coverage");
+  CHECK(summary[2].episodes == 2);
+  CHECK(summary[2].final_chamfer == Approx(0.7));  // (0.5 + 0.9) / 2
+  CHECK(summary[2].final_fscore == Approx(0.4));   // (0.5 + 0.3) / 2
+  // Trapezoids over two steps, / 2: (0.2 + 0.4) / 2 = 0.3 and (0.2 + 0.3) / 2 = 0.25.
+  CHECK(summary[2].fscore_auc == Approx(0.275));
+  CHECK(summary[2].final_path_length_m == Approx(3.0));
+  // (CD_random - CD) / (CD_random - CD_oracle) = (1.2 - 0.7) / (1.2 - 0.2) = 0.5.
+  REQUIRE(summary[2].gap_closed.has_value());
+  CHECK(*summary[2].gap_closed == Approx(0.5));
+  // Without the random baseline there is no gap to close.
+  CHECK_FALSE(Summarize({episodes[1], episodes[2]}, 2)[1].gap_closed.has_value());
+}
+
+TEST_CASE("VinPick: the best valid candidate, else the highest expected score", "[planner]") {
+  CHECK(VinPick(2, {0.9, 0.1, 0.5}) == 2);   // the scorer's best valid one, even if not the max
+  CHECK(VinPick(-1, {0.2, 0.9, 0.5}) == 1);  // none valid: the highest score
+  CHECK(VinPick(-1, {}) == -1);
+}
+
 TEST_CASE("Summary: gap closed is 0 for random and 1 for the oracle", "[planner]") {
   const std::vector<EpisodeResult> episodes = {Run("oracle", 2), Run("random", 2)};
   const std::vector<PolicySummary> summary = Summarize(episodes, 3);

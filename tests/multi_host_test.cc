@@ -5,13 +5,15 @@
 // network Cyclone configuration (bringup/cyclonedds_network.xml, multicast discovery on eth0).
 // The store must equal `nbv_label --store` in a clean run, when the link of one worker host goes
 // down for 30 s and comes back, and when one worker host is lost for good. Needs root
-// (CAP_NET_ADMIN): without it every case exits 77, which CTest reports as skipped.
+// (CAP_NET_ADMIN): without it every case exits 77, which CTest reports as skipped; with it a
+// failed set-up fails the case.
 #include <signal.h>
 #include <unistd.h>
 
 #include <catch2/catch.hpp>
 #include <chrono>
 #include <cstdlib>
+#include <fstream>
 #include <iostream>
 #include <memory>
 #include <mutex>
@@ -34,16 +36,34 @@ using Clock = std::chrono::steady_clock;
 
 const std::string kScript = std::string(NBV_SOURCE_DIR) + "/bringup/netns_hosts.sh";
 
+// True when this process may create network namespaces and links (CAP_NET_ADMIN, bit 12 of the
+// effective capabilities in /proc/self/status).
+bool HasNetAdmin() {
+  std::ifstream status("/proc/self/status");
+  for (std::string line; std::getline(status, line);) {
+    if (line.rfind("CapEff:", 0) == 0) {
+      const unsigned long long effective = std::stoull(line.substr(7), nullptr, 16);
+      return (effective >> 12) & 1ull;
+    }
+  }
+  return false;
+}
+
 // Simulated hosts for one test case; removed when it ends, however it ends.
 class Hosts {
  public:
   Hosts(const std::string& test_name, int count)
       : prefix_("nbv" + std::to_string(getpid() % 100000) + test_name.substr(0, 1)), count_(count) {
+    if (!HasNetAdmin()) {
+      std::cerr << "network namespaces need CAP_NET_ADMIN, which this process lacks: skipped\n";
+      std::exit(77);
+    }
+    // With the capability a failed set-up is a failure of the test, not a skip.
     std::string output;
     if (testing::RunCommand(Script("up", std::to_string(count)), &output) != 0) {
-      testing::RunCommand(Script("down", std::to_string(count)), &output);
-      std::cerr << "network namespaces unavailable (needs root): skipped\n" << output;
-      std::exit(77);
+      std::string cleanup;
+      testing::RunCommand(Script("down", std::to_string(count)), &cleanup);
+      FAIL("bringup/netns_hosts.sh up failed:\n" + output);
     }
     testing::IsolateDds("multi_host_" + test_name);
   }

@@ -53,6 +53,21 @@ TEST_CASE("VIN inputs: token positions are centred on the voxel grid, in [-1, 1]
   CHECK(in.token_positions.abs().max().item<float>() < 0.8f + 1e-6f);
 }
 
+TEST_CASE("RunShape::CheckFeatures: the scorer refuses features other than the run's", "[vin]") {
+  const RunShape shape = RunShape::Of(FeatureOptions{}, VinModelOptions{});
+  CHECK_NOTHROW(shape.CheckFeatures(FeatureOptions{}, "RUN"));
+  FeatureOptions grid;
+  grid.grid_size = 32;
+  CHECK_THROWS_WITH(shape.CheckFeatures(grid, "RUN"),
+                    Catch::Contains("vin.grid_size = 32") && Catch::Contains("the run RUN") &&
+                        Catch::Contains("trained with 48"));
+  FeatureOptions extent;
+  extent.half_extent_m = 3.0;
+  CHECK_THROWS_WITH(shape.CheckFeatures(extent, "RUN"), Catch::Contains("vin.half_extent_m"));
+  // The online scorer loads the committed run through it.
+  CHECK_THROWS_WITH(VinScorer(DefaultModelDir(), grid), Catch::Contains("vin.grid_size = 32"));
+}
+
 TEST_CASE("VIN v3: the paper's configuration has 74,104 trainable parameters", "[vin]") {
   VinModel model;
   CHECK(model->NumParameters() == 74104);
