@@ -280,6 +280,20 @@ bool SceneField::VoxelOf(const Eigen::Vector3d& p, int* x, int* y, int* z) const
   return VoxelIndices(p, size, half_extent_m, x, y, z);
 }
 
+std::vector<Eigen::Vector3d> SceneField::PooledCellCentres(int pool_grid) const {
+  const double half = half_extent_m, coarse = 2.0 * half / pool_grid;
+  std::vector<Eigen::Vector3d> centres;
+  centres.reserve(static_cast<size_t>(pool_grid) * pool_grid * pool_grid);
+  for (int z = 0; z < pool_grid; ++z) {
+    for (int y = 0; y < pool_grid; ++y) {
+      for (int x = 0; x < pool_grid; ++x)
+        centres.emplace_back(
+            -half + (x + 0.5) * coarse, (y + 0.5) * coarse, -half + (z + 0.5) * coarse);
+    }
+  }
+  return centres;
+}
+
 Eigen::Vector3d SceneField::VoxelCentre(int x, int y, int z) const {
   const double voxel = 2.0 * half_extent_m / size;
   return Eigen::Vector3d(
@@ -609,18 +623,10 @@ SnippetFeatures ComputeSnippetFeatures(const aria::Snippet& snippet,
                           snippet.inv_dist_std.empty() ? 0.0f : snippet.inv_dist_std[i],
                           options));
   }
-  // Pooled voxel centres: the centres of the G_pool^3 coarse cells of the cube, in the world frame.
+  // Pooled voxel centres in the world frame.
   std::vector<Eigen::Vector3f> pooled;
-  const double half = features.field.half_extent_m, coarse = 2.0 * half / options.pool_grid;
-  for (int z = 0; z < options.pool_grid; ++z) {
-    for (int y = 0; y < options.pool_grid; ++y) {
-      for (int x = 0; x < options.pool_grid; ++x) {
-        const Eigen::Vector3d centre(
-            -half + (x + 0.5) * coarse, (y + 0.5) * coarse, -half + (z + 0.5) * coarse);
-        pooled.push_back((features.field.T_world_voxel * centre).cast<float>());
-      }
-    }
-  }
+  for (const Eigen::Vector3d& centre : features.field.PooledCellCentres(options.pool_grid))
+    pooled.push_back((features.field.T_world_voxel * centre).cast<float>());
   // Candidates in parallel, each into its own slots.
   const size_t count = T_world_cams.size(),
                grid_values =

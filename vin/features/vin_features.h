@@ -90,6 +90,10 @@ struct SceneField {
   // Voxel indices of a voxel-frame point, false when outside the cube.
   bool VoxelOf(const Eigen::Vector3d& p_voxel, int* x, int* y, int* z) const;
   Eigen::Vector3d VoxelCentre(int x, int y, int z) const;  // in the voxel frame
+  // The centres of the pool_grid^3 coarse cells of the cube in the voxel frame, z outermost, then
+  // y, then x: the order of the network's pooled tokens, which the FiLM statistics and the token
+  // positions must share.
+  std::vector<Eigen::Vector3d> PooledCellCentres(int pool_grid) const;
   // Trilinear sample of a channel at a world point; 0 outside the cube.
   double Sample(int channel, const Eigen::Vector3d& p_world) const;
 };

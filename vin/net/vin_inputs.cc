@@ -29,25 +29,17 @@ VinInputs MakeInputs(const SnippetFeatures& features,
   // Pooled voxel centres relative to the grid's centre, rotated into the reference frame and
   // normalised by the half extent (the original's pos_grid_from_pts_world): each in [-1, 1]^3.
   const SceneField& field = features.field;
-  const double cell = 2.0 * field.half_extent_m / pool_grid;
   const Eigen::Matrix3d R_reference_world = T_reference_world.RotationMatrix();
   const Eigen::Vector3d grid_centre_world =
       field.T_world_voxel * Eigen::Vector3d(0.0, field.half_extent_m, 0.0);
   std::vector<float> positions;
-  for (int z = 0; z < pool_grid; ++z) {
-    for (int y = 0; y < pool_grid; ++y) {
-      for (int x = 0; x < pool_grid; ++x) {
-        const Eigen::Vector3d centre(-field.half_extent_m + (x + 0.5) * cell,
-                                     (y + 0.5) * cell,
-                                     -field.half_extent_m + (z + 0.5) * cell);
-        const Eigen::Vector3d p = R_reference_world *
-                                  (field.T_world_voxel * centre - grid_centre_world) /
-                                  field.half_extent_m;
-        positions.insert(
-            positions.end(),
-            {static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z())});
-      }
-    }
+  for (const Eigen::Vector3d& centre : field.PooledCellCentres(pool_grid)) {
+    const Eigen::Vector3d p = R_reference_world *
+                              (field.T_world_voxel * centre - grid_centre_world) /
+                              field.half_extent_m;
+    positions.insert(
+        positions.end(),
+        {static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z())});
   }
   std::vector<float> stats, voxel_stats;
   for (int64_t c = 0; c < count; ++c) {
