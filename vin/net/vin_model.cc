@@ -146,41 +146,6 @@ torch::Tensor CoralProbabilities(const torch::Tensor& logits) {
   return probabilities / probabilities.sum(-1, true).clamp_min(1e-12);
 }
 
-torch::Tensor CoralLoss(const torch::Tensor& logits, const torch::Tensor& labels) {
-  return ThresholdLossPerSample(logits, labels, ThresholdLoss::kCoral).mean();
-}
-
-const EnumNames<ThresholdLoss>& ThresholdLossNames() {
-  static const EnumNames<ThresholdLoss> kNames("threshold loss",
-                                               {{ThresholdLoss::kCoral, "coral"},
-                                                {ThresholdLoss::kBalancedBce, "balanced_bce"},
-                                                {ThresholdLoss::kFocal, "focal"}});
-  return kNames;
-}
-
-ThresholdLoss ThresholdLossFromName(const std::string& name) {
-  return ThresholdLossNames().Parse(name);
-}
-
-torch::Tensor ThresholdLossPerSample(const torch::Tensor& logits,
-                                     const torch::Tensor& labels,
-                                     ThresholdLoss kind,
-                                     const torch::Tensor& priors,
-                                     double focal_gamma) {
-  const torch::Tensor t = CoralLevels(labels, static_cast<int>(logits.size(-1)) + 1);
-  // log s = logsigmoid(l) and log(1 - s) = logsigmoid(l) - l, stable for any logit.
-  const torch::Tensor log_p = F::logsigmoid(logits), log_not_p = log_p - logits;
-  if (kind == ThresholdLoss::kCoral) return -(t * log_p + (1 - t) * log_not_p).sum(-1);
-  if (!priors.defined())
-    throw ConfigError("balanced and focal threshold losses need the priors P(y > k)");
-  const torch::Tensor pi = priors.to(logits.dtype()).clamp(1e-4, 1 - 1e-4);
-  if (kind == ThresholdLoss::kBalancedBce)
-    return -((1 - pi) / pi * t * log_p + (1 - t) * log_not_p).mean(-1);
-  const torch::Tensor log_p_t = t * log_p + (1 - t) * log_not_p;
-  const torch::Tensor alpha_t = (1 - pi) * t + pi * (1 - t);
-  return -(alpha_t * (1 - torch::exp(log_p_t)).pow(focal_gamma) * log_p_t).mean(-1);
-}
-
 MonotoneBinValuesImpl::MonotoneBinValuesImpl(const std::vector<double>& bin_means) {
   if (bin_means.size() < 2) throw ConfigError("MonotoneBinValues: needs at least two bins");
   std::vector<double> means = bin_means;

@@ -72,21 +72,6 @@ torch::Tensor CoralLevels(const torch::Tensor& labels, int num_classes);
 // Class marginals from threshold logits: pi_0 = 1 - s_0, pi_k = s_{k-1} - s_k, pi_{K-1} = s_{K-2},
 // clamped at 0 and renormalised.
 torch::Tensor CoralProbabilities(const torch::Tensor& logits);
-// Per-sample sum over thresholds of binary cross-entropy (eq. 41), averaged over samples.
-torch::Tensor CoralLoss(const torch::Tensor& logits, const torch::Tensor& labels);
-
-// The threshold losses of paper VIII-D and appendix XVIII-B, per sample ([N, K-1] logits -> [N]):
-// CORAL (eq. 54, a sum over thresholds), balanced BCE (eq. 58, positive weights (1 - pi_k) / pi_k)
-// and focal (eq. 60, alpha_k = 1 - pi_k), both means over thresholds. pi_k = P(y > k) are the train
-// priors ([K-1]); CORAL does not use them.
-enum class ThresholdLoss { kCoral, kBalancedBce, kFocal };
-const EnumNames<ThresholdLoss>& ThresholdLossNames();  // coral | balanced_bce | focal
-ThresholdLoss ThresholdLossFromName(const std::string& name);
-torch::Tensor ThresholdLossPerSample(const torch::Tensor& logits,
-                                     const torch::Tensor& labels,
-                                     ThresholdLoss kind,
-                                     const torch::Tensor& priors = {},
-                                     double focal_gamma = 2.0);
 
 // Monotone representative values of the K bins (eq. 45): u_k = u_0 + sum_{j<=k} softplus(delta_j),
 // initialised from the bin means (empty bins continue their neighbours). They decode the expected

@@ -12,6 +12,7 @@
 #include "vin/net/vin_inputs.h"
 #include "vin/net/vin_model.h"
 #include "vin/net/vin_run.h"
+#include "vin/training/threshold_losses.h"
 
 namespace nbv::vin {
 
