@@ -9,13 +9,17 @@ target_link_libraries(nbv_test_support PUBLIC nbv_util)
 add_library(nbv_aria_fixtures STATIC support/aria_fixtures.cc)
 target_link_libraries(nbv_aria_fixtures PUBLIC nbv_test_support nbv_geometry)
 
+add_library(nbv_figure_check STATIC support/figure_check.cc)
+target_include_directories(nbv_figure_check PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(nbv_figure_check PUBLIC Catch2::Catch2 PRIVATE opencv_core opencv_imgcodecs)
+
 add_library(nbv_synthetic_scene STATIC support/synthetic_scene.cc)
 target_link_libraries(nbv_synthetic_scene PUBLIC nbv_test_support nbv_scene_gen)
 
 nbv_add_test(nbv_cli_test
   SOURCES atek_cli_test.cc nbv_label_cli_test.cc nbv_rollout_cli_test.cc nbv_scene_cli_test.cc
           point_cloud_cli_test.cc
-  DEPS nbv_aria_fixtures nbv_synthetic_scene nlohmann_json::nlohmann_json)
+  DEPS nbv_aria_fixtures nbv_figure_check nbv_synthetic_scene nlohmann_json::nlohmann_json)
 # PCL's reader checks the PCD files the tools write.
 target_include_directories(nbv_cli_test SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_link_libraries(nbv_cli_test PRIVATE ${PCL_IO_LIBRARY} ${PCL_COMMON_LIBRARY})

@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "tests/support/aria_fixtures.h"
+#include "tests/support/figure_check.h"
 #include "tests/support/synthetic_scene.h"
 #include "tests/support/temp_dir.h"
 #include "util/atomic_file.h"
@@ -58,8 +59,9 @@ TEST_CASE("nbv_label: labels a synthetic scene, same bytes for 1 and 2 threads",
   for (const char* name : {"fig/topview_000001.png",
                            "fig/depth_grid_000001.png",
                            "fig/depth_hist_000001.png",
-                           "fig/rri_000001.png",
-                           "fig/view_000001.html",
+                           "fig/rri_000001.png"})
+    testing::CheckFigure(out.File(name));
+  for (const char* name : {"fig/view_000001.html",
                            "fig/view_000001.data.js",
                            "fig/nbv_viewer/viewer.js",
                            "dump/points_000001.ply",

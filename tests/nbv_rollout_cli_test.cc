@@ -5,6 +5,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "tests/support/figure_check.h"
 #include "tests/support/synthetic_scene.h"
 #include "tests/support/temp_dir.h"
 #include "util/atomic_file.h"
@@ -54,9 +55,10 @@ TEST_CASE("nbv_rollout: episodes, summary and figures, same bytes for 1 and 2 th
   CHECK(summary["policies"][0]["gap_closed"].get<double>() == Approx(1.0));
   CHECK(summary["policies"][2]["gap_closed"].get<double>() == Approx(0.0));
   const std::string scene_id = std::filesystem::path(testing::SmallSyntheticScene()).filename();
-  for (const std::string name : {"curves.png", "episodes.timings.jsonl", "config.yaml"})
+  for (const std::string name : {"episodes.timings.jsonl", "config.yaml"})
     CHECK(std::filesystem::exists(out.File("a/" + name)));
-  CHECK(std::filesystem::exists(out.File("a/paths_" + scene_id + "_1.png")));
+  testing::CheckFigure(out.File("a/curves.png"));
+  testing::CheckFigure(out.File("a/paths_" + scene_id + "_1.png"));
   CHECK(std::filesystem::exists(out.File("a/view_" + scene_id + "_1.html")));
   CHECK(ReadFile(out.File("a/view_" + scene_id + "_1.data.js")) ==
         ReadFile(out.File("b/view_" + scene_id + "_1.data.js")));

@@ -18,6 +18,7 @@
 #include "oracle/oracle_labeler.h"
 #include "store/store_writer.h"
 #include "tests/support/fake_sample.h"
+#include "tests/support/figure_check.h"
 #include "tests/support/synthetic_scene.h"
 #include "tests/support/temp_dir.h"
 #include "util/atomic_file.h"
@@ -50,17 +51,15 @@ TEST_CASE("VIN training: a short run on a tiny store lowers the loss and writes 
   const std::vector<EpochMetrics> history = Train(reader, options, dir.File("run"));
   REQUIRE(history.size() == 12);
   CHECK(history.back().train_loss < 0.8 * history.front().train_loss);
-  for (const char* name : {"model.pt",
-                           "bin_values.pt",
-                           "bins.json",
-                           "metrics.jsonl",
-                           "config.json",
-                           "figures/learning_curves.png",
-                           "figures/confusion_matrix.png",
-                           "figures/label_histogram.png",
-                           "figures/rri_distribution.png"}) {
+  for (const char* name :
+       {"model.pt", "bin_values.pt", "bins.json", "metrics.jsonl", "config.json"}) {
     CHECK(std::filesystem::exists(dir.File(std::string("run/") + name)));
   }
+  for (const char* name : {"learning_curves.png",
+                           "confusion_matrix.png",
+                           "label_histogram.png",
+                           "rri_distribution.png"})
+    testing::CheckFigure(dir.File(std::string("run/figures/") + name));
   // The coverage curriculum anneals to 0 over its epochs; the plateau schedule only ever lowers the
   // rate.
   CHECK(history[0].coverage_strength == Approx(0.6));
