@@ -1,11 +1,13 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "planner/rollout_report.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <map>
 #include <nlohmann/json.hpp>
 
+#include "util/statistics.h"
 #include "viz/charts.h"
 #include "viz/top_view.h"
 
@@ -30,7 +32,9 @@ nlohmann::json PoseJson(const geometry::Rigid3d& pose) {
   return nlohmann::json(pose.ToRowMajor4x4());
 }
 
-// Per policy and step: mean and standard deviation over episodes of a metric.
+// Per policy and step, over episodes: the mean of a metric, and the band between its 25th and 75th
+// percentiles (values the metric takes, so the band stays inside the metric's range, as mean +- std
+// did not: a Chamfer band below zero).
 struct Curve {
   std::vector<double> mean, low, high;
 };
@@ -42,19 +46,16 @@ std::map<std::string, Curve> Curves(const std::vector<EpisodeResult>& episodes,
   for (const std::string& policy : PolicyOrder(episodes)) {
     Curve& curve = curves[policy];
     for (int k = 0; k <= steps; ++k) {
-      double sum = 0, squares = 0;
-      int n = 0;
+      std::vector<double> values;
       for (const EpisodeResult& e : episodes) {
-        if (e.policy != policy) continue;
-        const double v = metric(StepAt(e, k));
-        sum += v;
-        squares += v * v;
-        ++n;
+        if (e.policy == policy) values.push_back(metric(StepAt(e, k)));
       }
-      const double mean = sum / n, std = std::sqrt(std::max(0.0, squares / n - mean * mean));
-      curve.mean.push_back(mean);
-      curve.low.push_back(mean - std);
-      curve.high.push_back(mean + std);
+      double sum = 0;
+      for (const double v : values) sum += v;
+      std::sort(values.begin(), values.end());
+      curve.mean.push_back(sum / static_cast<double>(values.size()));
+      curve.low.push_back(QuantileOfSorted(values, 0.25));
+      curve.high.push_back(QuantileOfSorted(values, 0.75));
     }
   }
   return curves;
@@ -220,8 +221,8 @@ void SaveCurves(const std::string& path,
   char title[160];
   std::snprintf(title,
                 sizeof(title),
-                "F-score@%.0fcm (left) and Chamfer m^2 (right) vs step: mean +- std over %zu "
-                "episodes per policy",
+                "F-score@%.0fcm (left) and Chamfer m^2 (right) vs step: mean, band 25th-75th "
+                "percentile over %zu episodes per policy",
                 tau_m * 100,
                 episodes.size() / std::max<size_t>(1, left.size()));
   viz::SaveLineChart(path, x, left, right, title, "step");
