@@ -41,5 +41,5 @@ nbv_add_executable(nbv_launch SOURCES launch/nbv_launch_main.cc DEPS nbv_launch_
 nbv_add_test(nbv_components_test
   SOURCES messages/conversions_test.cc runtime/runtime_test.cc runtime/snippet_join_test.cc
           nodes/dataset_source_test.cc nodes/worker_pool_test.cc
-  DEPS nbv_components nbv_fake_sample)
+  DEPS nbv_components nbv_dds_test_support nbv_fake_sample)
 target_compile_definitions(nbv_components_test PRIVATE NBV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

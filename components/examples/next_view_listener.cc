@@ -33,6 +33,7 @@ namespace {
 // The parts of one snippet the listener joins (nbv::components::SnippetJoin needs distinct types).
 struct KeptPositions {
   std::vector<Eigen::Vector3d> positions;  // from nbv/candidates, in kept order
+  std::vector<int> shell_indices;          // each one's draw in the shell (the viewer's #number)
 };
 struct OracleRris {
   std::vector<double> rri;  // from nbv/oracle_labels (NaN: invalid candidate)
@@ -77,6 +78,7 @@ class NextViewListener : public Component {
         KeptPositions kept;
         for (const nbv::geometry::Rigid3d& pose : set.KeptPoses())
           kept.positions.push_back(pose.translation);
+        kept.shell_indices = set.kept;
         snippets.Set({msg.scene_id, msg.snippet_id}, kept);
       });
       labels.Take([&](const nbv_msgs_msg_dds__OracleLabels_& msg) {
@@ -111,9 +113,16 @@ class NextViewListener : public Component {
               const VinPick& vin) {
             std::printf("%s/%d: %s", key.first.c_str(), key.second, vin.text.c_str());
             const int pick = vin.best_index;
+            // People meet a candidate by both numbers: its place among the kept candidates (the
+            // scores' order) and its shell draw (#, as nbv_view and the label figures name it).
+            auto shell = [&](int c) {
+              return c >= 0 && c < static_cast<int>(kept.shell_indices.size())
+                         ? kept.shell_indices[c]
+                         : -1;
+            };
             if (pick >= 0 && pick < static_cast<int>(kept.positions.size())) {
               const Eigen::Vector3d& p = kept.positions[pick];
-              std::printf(" at (%.2f, %.2f, %.2f) m", p.x(), p.y(), p.z());
+              std::printf(" = shell #%d at (%.2f, %.2f, %.2f) m", shell(pick), p.x(), p.y(), p.z());
             }
             if (compare_with_oracle) {
               int best = -1;
@@ -125,11 +134,12 @@ class NextViewListener : public Component {
                 fraction_sum += *fraction;
                 ++compared;
                 std::printf(
-                    "; oracle RRI of the pick %.4f, oracle's best: candidate %d (RRI %.4f), "
-                    "%.0f %% of it",
+                    "; oracle RRI of the pick %.4f, oracle's best: candidate %d = shell #%d "
+                    "(RRI %.4f), %.0f %% of it",
                     pick >= 0 && pick < static_cast<int>(oracle.rri.size()) ? oracle.rri[pick]
                                                                             : NAN,
                     best,
+                    shell(best),
                     oracle.rri[best],
                     100 * *fraction);
               } else {

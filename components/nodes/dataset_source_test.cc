@@ -3,26 +3,16 @@
 // back-pressure, pacing and the store's finalisation report.
 #include "components/nodes/dataset_source.h"
 
-#include <unistd.h>
-
 #include <atomic>
 #include <catch2/catch.hpp>
 #include <chrono>
-#include <cstdlib>
 #include <thread>
 
+#include "tests/support/dds_processes.h"
 #include "util/errors.h"
 
 namespace nbv::components {
 namespace {
-
-void IsolateDds(int domain) {
-  setenv("CYCLONEDDS_URI",
-         ("file://" + std::string(NBV_SOURCE_DIR) + "/bringup/cyclonedds_loopback.xml").c_str(),
-         1);
-  setenv("NBV_DDS_DOMAIN", std::to_string(domain).c_str(), 1);
-  setenv("NBV_DDS_TAG", ("dataset_source_test_" + std::to_string(getpid())).c_str(), 1);
-}
 
 void Ack(Publisher<nbv_msgs_msg_dds__StoreAck_>* writer,
          const std::string& scene_id,
@@ -56,7 +46,7 @@ TEST_CASE(
     "DatasetSource: at most max_in_flight unacknowledged, paced to rate_hz, and it stays until "
     "the store reports its dataset finalised",
     "[components][dds]") {
-  IsolateDds(104);
+  testing::IsolateDds("dataset_source");
   RuntimeOptions runtime_options;
   runtime_options.domain_id = DefaultDomainId();
   runtime_options.node_name = "replay_under_test";

@@ -44,6 +44,12 @@
     (typeof value === 'number' ? Number(value.toPrecision(digits || 6)).toString() : String(value));
 
   // Blue (low) to red (high), the convention of the project's PNG figures.
+  // A candidate's name for people: its shell draw, and for a kept one its place among the kept
+  // candidates, the number next_view_listener and the labels' order use ("#80 (kept 45)").
+  function candidateName(c) {
+    return '#' + c.shell_index + (c.kept ? ' (kept ' + c.kept_index + ')' : '');
+  }
+
   function ramp(t) {
     const clamped = Math.min(1, Math.max(0, isFinite(t) ? t : 0));
     return new THREE.Color().setHSL(0.66 * (1 - clamped), 0.9, 0.5);
@@ -212,7 +218,7 @@
     for (const other of frusta.values()) {
       if (other !== entry) other.group.matrix.copy(matrix(other.candidate.T_world_cam));
     }
-    let html = '<h2>Candidate ' + c.shell_index + '</h2><table>' + row('shell index', 'shell_index', c.shell_index);
+    let html = '<h2>Candidate ' + candidateName(c) + '</h2><table>' + row('shell index', 'shell_index', c.shell_index);
     if (!c.kept) {
       html += row('rejected', 'rejection', c.rejection);
     } else {
@@ -311,8 +317,8 @@
                    (pointPositions.length / 3) + ' points in P<sub>t</sub>, ' + (meshGeometry.index.count / 3) + ' mesh faces shown'];
   if (candidates.length > 0) {
     summary.push(kept.length + ' kept of ' + candidates.length + ' drawn candidates');
-    if (oracleBest) summary.push('oracle best: #' + oracleBest.shell_index + ' (RRI ' + format(oracleBest.rri, 4) + ')');
-    if (vinPick) summary.push('VIN pick: #' + vinPick.shell_index + ' (RRI ' + format(vinPick.rri, 4) + ', model ' + data.vin_model + ')');
+    if (oracleBest) summary.push('oracle best: ' + candidateName(oracleBest) + ' (RRI ' + format(oracleBest.rri, 4) + ')');
+    if (vinPick) summary.push('VIN pick: ' + candidateName(vinPick) + ' (RRI ' + format(vinPick.rri, 4) + ', model ' + data.vin_model + ')');
   }
   document.getElementById('summary').innerHTML = summary.join('<br>');
   document.getElementById('colouring').hidden = candidates.length === 0;
@@ -352,7 +358,7 @@
     const c = pick(e);
     tooltip.style.display = c ? 'block' : 'none';
     if (!c) return;
-    tooltip.textContent = '#' + c.shell_index + (c.kept ? (c.valid ? ': RRI ' + format(c.rri, 4) : ': ' + c.status)
+    tooltip.textContent = candidateName(c) + (c.kept ? (c.valid ? ': RRI ' + format(c.rri, 4) : ': ' + c.status)
                                                         : ': rejected (' + c.rejection + ')');
     tooltip.style.left = (e.clientX + 12) + 'px';
     tooltip.style.top = (e.clientY + 12) + 'px';
