@@ -7,7 +7,11 @@
 #include "aria/scene.h"
 #include "geometry/ply_io.h"
 #include "oracle/labels_json.h"
+#include "oracle/mesh_crop.h"
+#include "oracle/mesh_preparation.h"
+#include "oracle/rri_scorer.h"
 #include "tests/support/synthetic_scene.h"
+#include "tests/support/temp_dir.h"
 
 namespace nbv::oracle {
 namespace {
@@ -43,6 +47,59 @@ TEST_CASE("OracleLabeler: labels a synthetic snippet, identically for 1 and 2 th
     CHECK(label.hit_ratio >= 0.0);
   }
   CHECK(improving > 0);
+}
+
+// End to end against brute force: the labeler's Chamfer terms before, and after each of a few
+// candidates' rendered points, equal BruteForceChamfer (every point against every face of the same
+// crop), and its RRI is (CD_before - CD_after) / CD_before of those numbers.
+TEST_CASE("OracleLabeler: CD terms and RRI equal brute force on a small scene", "[oracle]") {
+  const aria::AriaScene scene = aria::LoadAriaScene(testing::SmallSyntheticScene());
+  const aria::Snippetizer snippetizer(scene, aria::SnippetOptions{});
+  // The mesh nbv_label labels on (decimated), and every 16th point of P_t, so that brute force
+  // (O(|P| |F|)) takes seconds, not minutes.
+  const testing::TempDir cache;
+  MeshOptions mesh_options;
+  mesh_options.cache_dir = cache.path();
+  const geometry::TriangleMesh mesh = PrepareMesh(*scene.mesh_path, mesh_options).mesh;
+  const aria::Snippet full = snippetizer.Make(1);
+  aria::Snippet snippet = full;
+  snippet.point_uids.clear();
+  snippet.points_world.clear();
+  snippet.inv_dist_std.clear();
+  snippet.dist_std.clear();
+  snippet.num_observations.clear();
+  snippet.occupancy_bounds.setEmpty();
+  for (size_t i = 0; i < full.num_points(); i += 16) {
+    snippet.point_uids.push_back(full.point_uids[i]);
+    snippet.points_world.push_back(full.points_world[i]);
+    snippet.inv_dist_std.push_back(full.inv_dist_std[i]);
+    snippet.dist_std.push_back(full.dist_std[i]);
+    snippet.num_observations.push_back(full.num_observations[i]);
+    snippet.occupancy_bounds.extend(full.points_world[i].cast<double>());
+  }
+  const OracleLabeler labeler(mesh, scene.cameras[0], OracleOptions{});
+  const SnippetLabels labels = labeler.Label(snippet);
+  REQUIRE(labels.valid);
+  const CroppedMesh crop = CropMesh(mesh, labels.scoring_box);
+  const ChamferTerms before = BruteForceChamfer(snippet.points_world, crop.mesh);
+  CHECK(labels.before.accuracy == Approx(before.accuracy).epsilon(1e-9));
+  CHECK(labels.before.completeness == Approx(before.completeness).epsilon(1e-9));
+  int checked = 0;
+  for (size_t c = 0; c < labels.candidates.size() && checked < 2; c += 7) {
+    const CandidateLabel& label = labels.candidates[c];
+    if (!label.valid) continue;
+    INFO("kept candidate " << c);
+    std::vector<Eigen::Vector3f> fused = snippet.points_world;
+    fused.insert(
+        fused.end(), labels.renders[c].points_world.begin(), labels.renders[c].points_world.end());
+    const ChamferTerms after = BruteForceChamfer(fused, crop.mesh);
+    CHECK(label.after.accuracy == Approx(after.accuracy).epsilon(1e-9));
+    CHECK(label.after.completeness == Approx(after.completeness).epsilon(1e-9));
+    CHECK(label.rri ==
+          Approx((before.chamfer() - after.chamfer()) / before.chamfer()).epsilon(1e-9));
+    ++checked;
+  }
+  CHECK(checked >= 2);
 }
 
 TEST_CASE("OracleLabeler: bad snippets are reported, not thrown", "[oracle]") {
