@@ -62,18 +62,15 @@ std::vector<MethodResult> Evaluate(const store::StoreReader& reader,
     std::copy_n(stats.data_ptr<float>(), stats.numel(), valid_stats.front().data());
     snippet_scores[kSemidenseEmptinessBaseline] = SemidenseEmptinessScores(valid_stats);
     const torch::Tensor field = example.inputs.scene_field[0].contiguous();
-    const geometry::Rigid3d T_world_voxel =
-        geometry::Rigid3d::FromRowMajor3x4(sample.Values<double>("vin_T_world_voxel").data());
-    const std::vector<double> cams = sample.Values<double>("candidates_T_world_cam");
     std::vector<geometry::Rigid3d> valid_cams;
     const bool* valid = mask.data_ptr<bool>();
     for (int64_t c = 0; c < mask.numel(); ++c) {
-      if (valid[c]) valid_cams.push_back(geometry::Rigid3d::FromRowMajor3x4(&cams[12 * c]));
+      if (valid[c]) valid_cams.push_back(example.T_world_cams.at(static_cast<size_t>(c)));
     }
     snippet_scores[kCoverageBaseline] = CoverageScores(field.data_ptr<float>(),
                                                        static_cast<int>(field.size(1)),
                                                        shape.half_extent_m,
-                                                       T_world_voxel,
+                                                       example.T_world_voxel,
                                                        valid_cams);
     if (model) {
       const VinOutputs out = model->forward(example.inputs);

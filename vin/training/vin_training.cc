@@ -60,6 +60,8 @@ VinExample ExampleOf(const store::StoreReader& reader,
   example.valid = TensorFromNpy(sample.Array("candidates_valid")).to(torch::kBool).unsqueeze(0) &
                   torch::isfinite(example.rri);
   example.voxel_evidence = torch::tensor(stored.features.voxel_evidence).unsqueeze(0);
+  example.T_world_voxel = stored.features.field.T_world_voxel;
+  example.T_world_cams = stored.T_world_cams;
   return example;
 }
 

@@ -24,6 +24,10 @@ struct VinExample {
   torch::Tensor labels;          // [1, C] long, ordinal bins
   torch::Tensor valid;           // [1, C] bool
   torch::Tensor voxel_evidence;  // [1, C] float: v_q, the coverage of the curriculum
+  // What the features were computed for, as stored: the scene field's frame and every candidate's
+  // pose (valid or not), for the heuristics evaluated on the same example.
+  geometry::Rigid3d T_world_voxel;
+  std::vector<geometry::Rigid3d> T_world_cams;
 };
 
 // `snippet` with a seeded `dropout` fraction of its semi-dense points removed and Gaussian noise of
