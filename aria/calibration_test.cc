@@ -1,7 +1,9 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "aria/calibration.h"
 
+#include <array>
 #include <catch2/catch.hpp>
+#include <cmath>
 
 #include "tests/support/temp_dir.h"
 #include "util/errors.h"
@@ -12,8 +14,42 @@ namespace {
 using testing::TempDir;
 using testing::WriteText;
 
+// Fisheye624 written out from its formula (FisheyeRadTanThinPrism: KB3 radial, tangential, thin
+// prism; ../shared/reference/aria_formats.md 4.3), apart from geometry::CameraModel's code.
+Eigen::Vector2d PlainFisheye624(
+    const std::array<double, geometry::CameraModel::kFisheye624NumParams>& p,
+    const Eigen::Vector3d& point) {
+  const double f = p[0], cu = p[1], cv = p[2];
+  const double a = point.x() / point.z(), b = point.y() / point.z();
+  const double r = std::sqrt(a * a + b * b), theta = std::atan(r);
+  double theta_d = theta, power = theta;
+  for (int i = 0; i < 6; ++i) {
+    power *= theta * theta;
+    theta_d += p[3 + i] * power;
+  }
+  const double scale = r < 1e-12 ? 1.0 : theta_d / r;
+  const double xr = scale * a, yr = scale * b, rd2 = xr * xr + yr * yr;
+  const double p0 = p[9], p1 = p[10], s0 = p[11], s1 = p[12], s2 = p[13], s3 = p[14];
+  const double ud = xr + (2 * xr * xr + rd2) * p0 + 2 * xr * yr * p1 + s0 * rd2 + s1 * rd2 * rd2;
+  const double vd = yr + (2 * yr * yr + rd2) * p1 + 2 * xr * yr * p0 + s2 * rd2 + s3 * rd2 * rd2;
+  return {f * ud + cu, f * vd + cv};
+}
+
+// The vectors are those of ../shared/reference/aria_formats.md 4.3, where projectaria_tools' own
+// C++ Fisheye624 gives the same values to every printed digit; the plain formula above checks
+// them independently of the model's implementation.
 TEST_CASE("ASE RGB calibration: published Fisheye624 test vectors", "[aria]") {
   const geometry::CameraModel camera = AseRgbCalibration().model;
+  REQUIRE(camera.num_params() == 15);
+  for (const Eigen::Vector3d& point : {Eigen::Vector3d(0.1, -0.2, 1.0),
+                                       Eigen::Vector3d(0.5, 0.3, 0.8),
+                                       Eigen::Vector3d(-0.7, 0.4, 0.6)}) {
+    const Eigen::Vector2d plain = PlainFisheye624(camera.params(), point);
+    const Eigen::Vector2d model = camera.ProjectUnchecked(point);
+    CHECK(model.x() == Approx(plain.x()).margin(1e-9));
+    CHECK(model.y() == Approx(plain.y()).margin(1e-9));
+  }
+  CHECK(PlainFisheye624(camera.params(), {0.1, -0.2, 1.0}).x() == Approx(387.465509).margin(1e-6));
   const Eigen::Vector2d a = camera.ProjectUnchecked(Eigen::Vector3d(0.1, -0.2, 1.0));
   CHECK(a.x() == Approx(387.465509).margin(1e-6));
   CHECK(a.y() == Approx(289.600546).margin(1e-6));
