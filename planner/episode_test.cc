@@ -2,6 +2,8 @@
 #include "planner/episode.h"
 
 #include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "aria/scene.h"
 #include "geometry/ply_io.h"
@@ -160,6 +162,28 @@ TEST_CASE("Summary: gap closed, final means and the F-score area on hand-compute
   CHECK(*summary[2].gap_closed == Approx(0.5));
   // Without the random baseline there is no gap to close.
   CHECK_FALSE(Summarize({episodes[1], episodes[2]}, 2)[1].gap_closed.has_value());
+}
+
+TEST_CASE("EpisodeTimingLines: one line per step taken, with its wall times", "[planner]") {
+  EpisodeResult episode = HandMadeEpisode("coverage", {2.0, 1.0, 0.5}, {0.1, 0.3, 0.5});
+  episode.scene_id = "s";
+  episode.start_snippet = 4;
+  episode.steps[1].decision_ms = 12.5;
+  episode.steps[1].step_ms = 40;
+  episode.steps[2].decision_ms = 7;
+  episode.steps[2].step_ms = 30.25;
+  std::istringstream lines(EpisodeTimingLines(episode));
+  std::vector<nlohmann::json> parsed;
+  for (std::string line; std::getline(lines, line);) parsed.push_back(nlohmann::json::parse(line));
+  REQUIRE(parsed.size() == 2);  // step 0 is the start: nothing was decided or taken
+  CHECK(parsed[0] == nlohmann::json{{"scene_id", "s"},
+                                    {"start_snippet", 4},
+                                    {"policy", "coverage"},
+                                    {"step", 1},
+                                    {"decision_ms", 12.5},
+                                    {"step_ms", 40.0}});
+  CHECK(parsed[1].at("step") == 2);
+  CHECK(parsed[1].at("step_ms") == 30.25);
 }
 
 TEST_CASE("VinPick: the best valid candidate, else the highest expected score", "[planner]") {

@@ -3,7 +3,9 @@
 
 #include <atomic>
 #include <catch2/catch.hpp>
+#include <chrono>
 #include <stdexcept>
+#include <thread>
 #include <vector>
 
 namespace nbv {
@@ -24,14 +26,23 @@ TEST_CASE("ParallelFor runs every index exactly once, for any thread count and c
 }
 
 TEST_CASE("ParallelFor rethrows a worker's exception after every thread joined", "[util]") {
-  std::atomic<int> finished{0};
+  std::atomic<int> finished{0}, inside{0};
   CHECK_THROWS_WITH(ParallelFor(64,
                                 4,
                                 [&](size_t i) {
-                                  if (i == 5) throw std::runtime_error("index 5 failed");
+                                  ++inside;
+                                  if (i == 5) {
+                                    --inside;
+                                    throw std::runtime_error("index 5 failed");
+                                  }
+                                  // Slow items: a worker still running when the exception
+                                  // reached the caller would be caught inside one.
+                                  std::this_thread::sleep_for(std::chrono::milliseconds(2));
                                   ++finished;
+                                  --inside;
                                 }),
                     "index 5 failed");
+  CHECK(inside.load() == 0);    // no worker is still inside an item: all joined
   CHECK(finished.load() >= 1);  // the other workers were not cut short by the throw
 }
 

@@ -530,7 +530,11 @@ TEST_CASE("VIN features: a yawed and shifted copy of the whole snippet gives the
       CHECK(a.voxel_stats[c][k] == Approx(b.voxel_stats[c][k]).margin(1e-5));
     }
   }
-  CHECK(a.semidense_grids.size() == b.semidense_grids.size());
+  REQUIRE(a.semidense_grids.size() == b.semidense_grids.size());
+  size_t differing = 0;
+  for (size_t i = 0; i < a.semidense_grids.size(); ++i)
+    differing += std::abs(a.semidense_grids[i] - b.semidense_grids[i]) > 1e-4f ? 1 : 0;
+  CHECK(differing == 0);
 }
 
 }  // namespace
