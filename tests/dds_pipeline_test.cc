@@ -6,6 +6,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <chrono>
 #include <cstdlib>
@@ -159,7 +160,12 @@ TEST_CASE("store_replay: a store replayed and recorded again is the same store",
   // The replay starts first: its samples wait for the late recorder (transient-local).
   auto replay = testing::StartComponent(
       "store_replay", {"store_dir=" + fixture.reference_store, "max_in_flight=3"});
-  std::this_thread::sleep_for(std::chrono::seconds(1));
+  std::string published;  // the recorder starts once the replay's first samples are out
+  REQUIRE(testing::RunCommand(
+              testing::BinDir() + "/nbv_topic echo --json --timeout 60 --count 3 nbv/oracle_labels",
+              &published,
+              false) == 0);
+  REQUIRE(std::count(published.begin(), published.end(), '\n') >= 3);  // not a timeout
   auto writer = testing::StartComponent("store_writer", {"store_dir=" + out.File("again")});
   CHECK(WaitOrKill(writer.get(), std::chrono::seconds(120)) == 0);
   CHECK(WaitOrKill(replay.get(), std::chrono::seconds(60)) == 0);
@@ -185,7 +191,14 @@ TEST_CASE("DDS pipeline: a store_writer started late still receives everything",
   auto candidates = testing::StartComponent("candidate_generator");
   auto replay =
       testing::StartComponent("sensor_replay", {SceneList(fixture.scenes), "max_in_flight=3"});
-  std::this_thread::sleep_for(std::chrono::seconds(4));  // snippets, candidates and labels are out
+  // The writer starts once the first snippets' labels are out (all max_in_flight of them).
+  std::string labeled;
+  REQUIRE(
+      testing::RunCommand(
+          testing::BinDir() + "/nbv_topic echo --json --timeout 120 --count 3 nbv/oracle_labels",
+          &labeled,
+          false) == 0);
+  REQUIRE(std::count(labeled.begin(), labeled.end(), '\n') >= 3);  // not a timeout
   auto writer = testing::StartComponent("store_writer", {"store_dir=" + out.File("store")});
   CHECK(WaitOrKill(writer.get(), std::chrono::seconds(240)) == 0);
   CheckSameAsReference(out.File("store"));
