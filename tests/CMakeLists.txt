@@ -58,7 +58,12 @@ target_compile_definitions(nbv_dds_test_support PRIVATE NBV_SOURCE_DIR="${PROJEC
 add_library(nbv_pipeline_fixture STATIC support/pipeline_fixture.cc)
 target_link_libraries(nbv_pipeline_fixture PUBLIC nbv_synthetic_scene nbv_store Catch2::Catch2)
 
-nbv_add_test(nbv_dds_pipeline_test SOURCES dds_pipeline_test.cc DEPS nbv_pipeline_fixture nbv_dds_test_support nlohmann_json::nlohmann_json)
+add_library(nbv_vin_reference STATIC support/vin_reference.cc)
+target_include_directories(nbv_vin_reference PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(nbv_vin_reference PRIVATE nbv_vin_net)
+
+nbv_add_test(nbv_dds_pipeline_test SOURCES dds_pipeline_test.cc
+  DEPS nbv_pipeline_fixture nbv_dds_test_support nbv_vin_reference nlohmann_json::nlohmann_json)
 target_compile_definitions(nbv_dds_pipeline_test PRIVATE NBV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(nbv_dds_pipeline_test sensor_replay candidate_generator mesh_oracle store_writer nbv_container nbv_launch nbv_label vin_scorer nbv_vin_tool nbv_topic)
 

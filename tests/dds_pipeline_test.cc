@@ -26,6 +26,7 @@
 #include "tests/support/pipeline_fixture.h"
 #include "tests/support/synthetic_scene.h"
 #include "tests/support/temp_dir.h"
+#include "tests/support/vin_reference.h"
 #include "util/atomic_file.h"
 #include "util/file_lock.h"
 #include "util/random.h"
@@ -510,18 +511,29 @@ TEST_CASE("DDS pipeline: vin_scorer publishes one score set per snippet from a t
                               &echoed,
                               false) == 0);
   std::set<int> scored;
+  std::map<int, nlohmann::json> received;
   std::istringstream lines(echoed);
   for (std::string line; std::getline(lines, line);) {
     const nlohmann::json sample = nlohmann::json::parse(line.substr(line.find('{')));
     CHECK(sample.at("scene_id") == fs::path(scene).filename().string());
     CHECK(sample.at("model_id").get<std::string>().rfind("run@", 0) == 0);
-    const auto& scores = sample.at("expected_score");
-    for (const auto& score : scores)
-      CHECK((score.get<double>() >= 0.0 && score.get<double>() <= 1.0));
-    CHECK(sample.at("best_index").get<int>() < static_cast<int>(scores.size()));
     scored.insert(sample.at("snippet_id").get<int>());
+    received[sample.at("snippet_id").get<int>()] = sample;
   }
   CHECK(scored == expected);
+  // The scores that crossed the wire are those VinScorer::Score gives in this process for the
+  // same snippet, candidates and camera, exactly.
+  for (const int index : {0, num_snippets - 1}) {
+    INFO("snippet " << index);
+    const testing::ReferenceScores mine = testing::ScoreInProcess(scene, out.File("run"), index);
+    const nlohmann::json& wire = received.at(index);
+    REQUIRE(wire.at("expected_score").size() == mine.expected_score.size());
+    for (size_t c = 0; c < mine.expected_score.size(); ++c) {
+      CHECK(wire.at("expected_score")[c].get<float>() == mine.expected_score[c]);
+      CHECK(wire.at("expected_rri")[c].get<float>() == mine.expected_rri[c]);
+    }
+    CHECK(wire.at("best_index").get<int>() == mine.best_index);
+  }
 
   // The documented example subscriber prints one next view per snippet, joined with its candidates.
   std::string views;
