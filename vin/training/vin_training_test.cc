@@ -250,13 +250,17 @@ TEST_CASE("The committed default model loads with its parameter count and monoto
   CHECK((u.slice(0, 1) >= u.slice(0, 0, 14)).all().item<bool>());
 }
 
-// The evaluation of the committed model on a fixed store built here (the small synthetic scene's
-// snippets, labeled and featured by the product's own code), against the numbers recorded beside
-// the model (vin/models/default/fixture_eval.json) for its model.pt's SHA-256: any change to
-// features, labels, inference or evaluation that moves them fails, and so does a new model whose
-// numbers were not recorded.
-TEST_CASE("The committed default model evaluates on a fixed fixture store to its recorded numbers",
-          "[vin]") {
+// A regression guard, not a correctness check: the evaluation of the committed model on a fixed
+// store built here (the small synthetic scene's snippets, labeled and featured by the product's
+// own code), against the numbers recorded from this code beside the model
+// (vin/models/default/fixture_eval.json) for its model.pt's SHA-256: any change to features,
+// labels, inference or evaluation that moves them fails, and so does a new model whose numbers
+// were not recorded. The metrics themselves are checked against hand-computed values in
+// ranking_metrics_test.cc.
+TEST_CASE(
+    "Regression guard: the committed default model evaluates on a fixed fixture store to its "
+    "recorded numbers",
+    "[vin]") {
   const aria::AriaScene scene = aria::LoadAriaScene(testing::SmallSyntheticScene());
   const geometry::TriangleMesh mesh = geometry::ReadPly(*scene.mesh_path);
   const oracle::OracleLabeler labeler(mesh, scene.RgbCamera(), oracle::OracleOptions{});
@@ -309,7 +313,8 @@ TEST_CASE("The committed default model evaluates on a fixed fixture store to its
 // guard: the recorded scores come from this code, so a faster feature or network path must give
 // the same scores to 1e-5.
 TEST_CASE(
-    "The committed default model scores the fixture snippet's candidates as recorded, to 1e-5",
+    "Regression guard: the committed default model scores the fixture snippet's candidates as "
+    "recorded, to 1e-5",
     "[vin]") {
   const aria::AriaScene scene = aria::LoadAriaScene(testing::SmallSyntheticScene());
   const geometry::TriangleMesh mesh = geometry::ReadPly(*scene.mesh_path);
