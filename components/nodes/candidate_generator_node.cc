@@ -54,14 +54,18 @@ int CandidateGeneratorNode::Run() {
   return 0;
 }
 
+void CandidateGeneratorNode::Fail(const std::string& error) {
+  ++errors_;
+  last_error_ = error;
+  runtime_->Log("error", error);
+}
+
 void CandidateGeneratorNode::Publish(const aria::Snippet& snippet, const Scene& scene) {
   const std::string mismatch =
       MeshMismatch({snippet.scene_id, snippet.index},
                    {{"snippet", snippet.mesh_sha256}, {"mesh", scene.mesh_sha256}});
   if (!mismatch.empty()) {  // never prune one scene's candidates against another's mesh
-    ++errors_;
-    last_error_ = mismatch;
-    runtime_->Log("error", last_error_);
+    Fail(mismatch);
     return;
   }
   oracle::CandidateSet set;
@@ -69,9 +73,7 @@ void CandidateGeneratorNode::Publish(const aria::Snippet& snippet, const Scene& 
     set = oracle::GenerateSnippetCandidates(snippet, *scene.raycaster, labeler_.oracle.candidates);
     set.mesh_sha256 = scene.mesh_sha256;
   } catch (const std::exception& error) {
-    ++errors_;
-    last_error_ = snippet.scene_id + "/" + std::to_string(snippet.index) + ": " + error.what();
-    runtime_->Log("error", last_error_);
+    Fail(snippet.scene_id + "/" + std::to_string(snippet.index) + ": " + error.what());
   }
   auto out = ToMessage(snippet.scene_id, snippet.index, set, config_sha256_);
   if (candidates_writer_.Publish(out.get())) ++processed_;

@@ -33,6 +33,8 @@ class CandidateGeneratorNode {
     std::string mesh_sha256;  // of the source's mesh, as its SceneMesh message says
   };
 
+  // A refused or failed snippet: logged and counted in the heartbeat.
+  void Fail(const std::string& error);
   void Publish(const aria::Snippet& snippet, const Scene& scene);
 
   Runtime* runtime_;

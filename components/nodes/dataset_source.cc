@@ -52,12 +52,9 @@ void DatasetSource::Skip(const std::string& what) {
   PublishDataset();
 }
 
-void DatasetSource::BeginScene(const std::string& scene_id,
-                               int snippets,
-                               const std::string& mesh_sha256) {
+void DatasetSource::BeginScene(const std::string& scene_id, int snippets) {
   current_scene_ = scene_id;
   scenes_.push_back(scene_id);
-  scene_meshes_.push_back(mesh_sha256);
   counts_.push_back(snippets);
   PublishDataset();
 }
@@ -143,7 +140,6 @@ void DatasetSource::PublishDataset() {
   Outgoing<nbv_msgs_msg_dds__Dataset_> out;
   out.msg.source = out.storage.String(runtime_->name());
   out.storage.Strings(&out.msg.scene_ids, scenes_);
-  out.storage.Strings(&out.msg.scene_mesh_sha256, scene_meshes_);
   out.storage.Set(&out.msg.snippets_per_scene, counts_);
   out.storage.Strings(&out.msg.skipped_scenes, skipped_);
   out.msg.complete = complete_;

@@ -44,9 +44,8 @@ class DatasetSource {
 
   // A scene that is not published, with why (reported in the dataset's skipped_scenes).
   void Skip(const std::string& what);
-  // Announces a scene with `snippets` snippets to come, with its mesh's ContentSha256 ("" when the
-  // source does not know it), by which the store tells apart two scenes that share an id.
-  void BeginScene(const std::string& scene_id, int snippets, const std::string& mesh_sha256);
+  // Announces a scene with `snippets` snippets to come.
+  void BeginScene(const std::string& scene_id, int snippets);
   // Waits until another snippet may be published; false when the component is stopping.
   bool WaitForRoom();
   // Counts a snippet of the current scene as published and paces to rate_hz.
@@ -73,7 +72,7 @@ class DatasetSource {
   std::set<std::string> finalized_stores_;  // those that reported this dataset finalised
   std::map<std::string, int> unacknowledged_in_scene_;
   std::string current_scene_;  // the scene being published (on_scene_stored waits for its end)
-  std::vector<std::string> scenes_, scene_meshes_, skipped_;
+  std::vector<std::string> scenes_, skipped_;
   std::vector<int32_t> counts_;
   uint64_t acknowledged_ = 0;
   bool complete_ = false, all_published_ = false;

@@ -65,7 +65,7 @@ TEST_CASE(
       [&](const SnippetKey& key) { stored.push_back(key); },
       [&](const std::string& scene) { scenes_stored.push_back(scene); });
 
-  source.BeginScene("s", 3, "");
+  source.BeginScene("s", 3);
   const auto start = std::chrono::steady_clock::now();
   REQUIRE(source.WaitForRoom());
   source.Published({"s", 0});

@@ -71,7 +71,7 @@ void SensorReplayNode::ReplayScene(const std::string& dir,
   const std::string mesh_sha256 = geometry::ContentSha256(mesh);
   auto mesh_message = ToMessage(scene->scene_id, mesh, scene->RgbCamera(), mesh_sha256);
   if (!mesh_writer_.Publish(mesh_message.get())) return;
-  source_.BeginScene(scene->scene_id, end - first, mesh_sha256);
+  source_.BeginScene(scene->scene_id, end - first);
   runtime_->Log("info",
                 "scene " + scene->scene_id + ": " + std::to_string(end - first) + " of " +
                     std::to_string(snippetizer->num_snippets()) + " snippets");

@@ -52,8 +52,7 @@ int StoreReplayNode::Run() {
                 "store " + options_.store_dir + ": replaying " + std::to_string(positions.size()) +
                     " samples of " + std::to_string(scenes.size()) + " scenes");
   for (const auto& [scene_id, samples] : scenes) {
-    // The store holds the prepared meshes' hashes, not the source meshes': unknown here.
-    source_.BeginScene(scene_id, static_cast<int>(samples.size()), "");
+    source_.BeginScene(scene_id, static_cast<int>(samples.size()));
     for (const size_t position : samples) {
       if (!source_.WaitForRoom()) return 0;
       const dataset::LabeledSnippet sample = dataset::ReadLabeledSample(reader.Load(position));

@@ -54,11 +54,9 @@ int StoreWriterNode::Run() {
     candidates_reader_.Take([&](const nbv_msgs_msg_dds__CandidateSet_& msg) {
       const SnippetKey key{msg.scene_id, msg.snippet_id};
       if (signature != msg.config_sha256) {
-        ++errors_;
-        last_error_ = key.first + "/" + std::to_string(key.second) +
-                      ": refused: candidates computed with labeler configuration " +
-                      msg.config_sha256 + ", the store's is " + signature;
-        runtime_->Log("error", last_error_);
+        Fail(key.first + "/" + std::to_string(key.second) +
+             ": refused: candidates computed with labeler configuration " + msg.config_sha256 +
+             ", the store's is " + signature);
         return;
       }
       work_.Set(key, FromMessage(msg));
@@ -68,10 +66,8 @@ int StoreWriterNode::Run() {
         work_.Set({msg.scene_id, msg.snippet_id},
                   Labels{FromMessage(msg), CameraFromMessage(msg.camera)});
       } catch (const ConfigError& error) {  // a malformed message: refuse it, store nothing
-        ++errors_;
-        last_error_ =
-            std::string(msg.scene_id) + "/" + std::to_string(msg.snippet_id) + ": " + error.what();
-        runtime_->Log("error", last_error_);
+        Fail(std::string(msg.scene_id) + "/" + std::to_string(msg.snippet_id) + ": " +
+             error.what());
       }
     });
     datasets_.Take();
@@ -104,6 +100,12 @@ int StoreWriterNode::Run() {
   return 0;
 }
 
+void StoreWriterNode::Fail(const std::string& error) {
+  ++errors_;
+  last_error_ = error;
+  runtime_->Log("error", error);
+}
+
 void StoreWriterNode::ReportFinalized() {
   for (const std::string& source : datasets_.sources()) {
     Outgoing<nbv_msgs_msg_dds__StoreAck_> report;
@@ -128,17 +130,13 @@ void StoreWriterNode::Store(const SnippetKey& key,
   const std::string mismatch = MeshMismatch(
       key, {{"snippet", snippet.mesh_sha256}, {"candidate set", candidates.mesh_sha256}});
   if (!mismatch.empty()) {  // parts of two scenes that share an id: store nothing
-    ++errors_;
-    last_error_ = mismatch;
-    runtime_->Log("error", last_error_);
+    Fail(mismatch);
     return;
   }
   try {
     AttachCandidates(candidates, &labels.labels);
   } catch (const ConfigError& error) {  // inconsistent messages: refuse loudly, store nothing
-    ++errors_;
-    last_error_ = error.what();
-    runtime_->Log("error", last_error_);
+    Fail(error.what());
     return;
   }
   const bool stored = labels.labels.valid;

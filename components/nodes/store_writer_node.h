@@ -42,6 +42,8 @@ class StoreWriterNode {
     geometry::CameraModel camera;
   };
 
+  // A refused message: logged, counted in the heartbeat, nothing stored.
+  void Fail(const std::string& error);
   // Tells every dataset source that the store is finalised (StoreAck_::finalized).
   void ReportFinalized();
   void Store(const SnippetKey& key,

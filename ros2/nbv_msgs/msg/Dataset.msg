@@ -6,4 +6,3 @@ int32[] snippets_per_scene
 string[] skipped_scenes  # unreadable scenes, with the reason after ": "
 bool complete  # every snippet is stored or reported
 bool all_published  # every scene and snippet of the dataset is out
-string[] scene_mesh_sha256  # per scene_ids entry: its mesh's ContentSha256
