@@ -418,6 +418,243 @@ class ExampleStream {
   const TrainOptions& options_;
 };
 
+// Class priors P(y > k) of the train labels: the CORAL bias starts at their logits, and the
+// balanced and focal losses weight thresholds by them. Also the label counts and RRI values, for
+// the figures.
+struct TrainLabels {
+  std::vector<double> counts;  // per ordinal bin
+  std::vector<float> rri;
+  std::vector<float> priors;  // P(y > k), k = 0..K-2
+};
+
+TrainLabels SummariseTrainLabels(const ExampleStream& examples,
+                                 const std::vector<size_t>& train,
+                                 int num_classes) {
+  TrainLabels labels;
+  labels.counts.assign(num_classes, 0.0);
+  examples.ForEach(train, [&](size_t, const VinExample& e) {
+    for (const double y : ToVector(e.labels.masked_select(e.valid)))
+      labels.counts[static_cast<size_t>(y)] += 1;
+    for (const double r : ToVector(e.rri.masked_select(e.valid)))
+      labels.rri.push_back(static_cast<float>(r));
+  });
+  const double total =
+      std::max(1.0, std::accumulate(labels.counts.begin(), labels.counts.end(), 0.0));
+  for (int k = 0; k + 1 < num_classes; ++k) {
+    const double above = std::accumulate(labels.counts.begin() + k + 1, labels.counts.end(), 0.0);
+    labels.priors.push_back(static_cast<float>(std::clamp(above / total, 1e-4, 1 - 1e-4)));
+  }
+  return labels;
+}
+
+void StartCoralBiasAtPriors(VinModel& model, const std::vector<float>& priors) {
+  torch::NoGradGuard no_grad;
+  for (const auto& named : model->named_parameters()) {
+    if (named.key() != "coral_bias") continue;
+    for (size_t k = 0; k < priors.size(); ++k)
+      named.value()[k] = std::log(priors[k] / (1 - priors[k]));
+  }
+}
+
+// Bins and configuration are written before the first epoch, so that the best model so far is a
+// loadable run even if training is interrupted.
+void WriteRunConfig(const std::string& out_dir,
+                    const store::StoreReader& reader,
+                    const oracle::RriBinner& binner,
+                    const RunShape& shape,
+                    int64_t num_parameters,
+                    const TrainOptions& options) {
+  std::filesystem::create_directories(out_dir);
+  WriteFileAtomically(out_dir + "/bins.json", dataset::BinsJsonWithProvenance(binner, reader));
+  ParameterSet parameters;
+  TrainOptions recorded = options;
+  RegisterTrainOptions(&recorded, &parameters);
+  nlohmann::json config{
+      {"shape", nlohmann::json::parse(shape.ToJson())},
+      {"validated_on", reader.Split("val").empty() ? "train (no val split)" : "val"},
+      {"parameters", num_parameters},
+      {"store", reader.directory()}};
+  for (const auto& [key, value] : parameters.Values()) config["train"][key] = value;
+  WriteFileAtomically(out_dir + "/config.json", config.dump(2) + "\n");
+}
+
+// What every epoch works on: the model, its optimiser and objective, and where examples come from.
+struct Trainee {
+  const TrainOptions& options;
+  const ExampleStream& examples;
+  VinModel& model;
+  MonotoneBinValues& bin_values;
+  const Objective& objective;
+  const std::vector<torch::Tensor>& parameters;  // model and bin values, as the optimiser has them
+  torch::optim::AdamW& optimizer;
+};
+
+// The epoch's learning rate and annealed loss weights.
+EpochMetrics StartEpoch(int epoch, double learning_rate, const TrainOptions& options) {
+  EpochMetrics m;
+  m.epoch = epoch;
+  m.learning_rate = learning_rate;
+  m.coverage_strength =
+      options.coverage_strength *
+      std::max(0.0, 1.0 - static_cast<double>(epoch - 1) / options.coverage_anneal_epochs);
+  m.aux_weight = options.aux_weight > 0
+                     ? std::max(options.aux_weight * std::pow(options.aux_decay, epoch - 1),
+                                options.aux_min_weight)
+                     : 0.0;
+  return m;
+}
+
+// One pass over the train split in `order`, stepping the optimiser every snippets_per_step
+// snippets; fills the train metrics of m.
+void TrainOneEpoch(const Trainee& t,
+                   const std::vector<size_t>& order,
+                   std::optional<uint64_t> augmentation_seed,
+                   const std::function<void(int done, double running_loss)>& on_snippet,
+                   EpochMetrics* m) {
+  const TrainOptions& options = t.options;
+  for (auto& group : t.optimizer.param_groups())
+    static_cast<torch::optim::AdamWOptions&>(group.options()).lr(m->learning_rate);
+  t.model->train();
+  t.optimizer.zero_grad();
+  double loss_sum = 0, norm_sum = 0;
+  int steps = 0;
+  std::vector<double> scores, rris;
+  t.examples.ForEach(
+      order,
+      [&](size_t i, const VinExample& loaded) {
+        const VinExample e = options.shuffle_candidates ? ShuffledCandidates(loaded) : loaded;
+        const VinOutputs out = t.model->forward(e.inputs);
+        const torch::Tensor loss =
+            t.objective(out, e, t.bin_values, m->coverage_strength, m->aux_weight, options).total;
+        (loss / options.snippets_per_step).backward();
+        loss_sum += loss.item<double>();
+        for (const double s : ToVector(out.expected_normalized.detach().masked_select(e.valid)))
+          scores.push_back(s);
+        for (const double r : ToVector(e.rri.masked_select(e.valid))) rris.push_back(r);
+        if ((i + 1) % options.snippets_per_step == 0 || i + 1 == order.size()) {
+          norm_sum += torch::nn::utils::clip_grad_norm_(t.parameters, options.grad_clip);
+          t.optimizer.step();
+          t.optimizer.zero_grad();
+          ++steps;
+        }
+        on_snippet(static_cast<int>(i + 1), loss_sum / (i + 1));
+      },
+      augmentation_seed);
+  m->train_loss = loss_sum / order.size();
+  m->train_spearman = Spearman(scores, rris);
+  m->grad_norm = norm_sum / std::max(steps, 1);
+}
+
+// The validation predictions the confusion matrix of the best epoch is made from.
+struct ValidationPredictions {
+  std::vector<float> logits;  // (valid candidates, K-1), row-major
+  std::vector<int> labels;
+};
+
+// Fills the validation metrics of m.
+ValidationPredictions Validate(const Trainee& t, const std::vector<size_t>& val, EpochMetrics* m) {
+  const int K = t.options.num_classes;
+  const Objective& objective = t.objective;
+  t.model->eval();
+  torch::NoGradGuard no_grad;
+  std::vector<double> scores, rris;
+  std::vector<float> probabilities;
+  ValidationPredictions predictions;
+  double candidates = 0, valid = 0;
+  t.examples.ForEach(val, [&](size_t, const VinExample& e) {
+    const VinOutputs out = t.model->forward(e.inputs);
+    const Objective::Terms terms = objective(out, e, t.bin_values, 0.0, m->aux_weight, t.options);
+    m->val_loss += terms.total.item<double>();
+    if (terms.huber.defined()) m->val_aux_huber += terms.huber.item<double>();
+    const torch::Tensor mask = e.valid.reshape({-1});
+    const torch::Tensor l = out.logits.reshape({-1, K - 1}).index({mask}).contiguous();
+    const torch::Tensor y = e.labels.reshape({-1}).index({mask});
+    m->val_coral += ThresholdLossPerSample(l, y, ThresholdLoss::kCoral).mean().item<double>();
+    m->val_balanced_bce +=
+        ThresholdLossPerSample(l, y, ThresholdLoss::kBalancedBce, objective.priors)
+            .mean()
+            .item<double>();
+    m->val_focal +=
+        ThresholdLossPerSample(l, y, ThresholdLoss::kFocal, objective.priors, t.options.focal_gamma)
+            .mean()
+            .item<double>();
+    for (const double s : ToVector(out.expected_normalized.masked_select(e.valid)))
+      scores.push_back(s);
+    for (const double r : ToVector(e.rri.masked_select(e.valid))) rris.push_back(r);
+    const torch::Tensor p = out.probabilities.reshape({-1, K}).index({mask}).contiguous();
+    probabilities.insert(probabilities.end(), p.data_ptr<float>(), p.data_ptr<float>() + p.numel());
+    predictions.logits.insert(
+        predictions.logits.end(), l.data_ptr<float>(), l.data_ptr<float>() + l.numel());
+    for (const double v : ToVector(y)) predictions.labels.push_back(static_cast<int>(v));
+    candidates += static_cast<double>(e.valid.numel());
+    valid += e.valid.sum().item<double>();
+    m->val_voxel_evidence_mean += e.voxel_evidence.masked_select(e.valid).sum().item<double>();
+    m->val_semidense_visibility_mean +=
+        e.inputs.semidense_stats.select(-1, ProjectionStats::kVisibility)
+            .masked_select(e.valid)
+            .sum()
+            .item<double>();
+  });
+  const double snippets = static_cast<double>(val.size());
+  m->val_loss /= snippets;
+  m->val_aux_huber /= snippets;
+  m->val_coral /= snippets;
+  m->val_balanced_bce /= snippets;
+  m->val_focal /= snippets;
+  m->val_coral_relative = m->val_coral / ((K - 1) * std::log(2.0));
+  m->val_spearman = Spearman(scores, rris);
+  m->val_top3 = TopKAccuracy(probabilities, predictions.labels, K, 3);
+  m->val_monotonicity_violations = MonotonicityViolationRate(predictions.logits, K - 1);
+  m->val_candidate_valid_fraction = valid / std::max(candidates, 1.0);
+  m->val_voxel_evidence_mean /= std::max(valid, 1.0);
+  m->val_semidense_visibility_mean /= std::max(valid, 1.0);
+  return predictions;
+}
+
+std::string MetricsLine(const EpochMetrics& m) {
+  return nlohmann::json{{"epoch", m.epoch},
+                        {"learning_rate", m.learning_rate},
+                        {"coverage_strength", m.coverage_strength},
+                        {"aux_weight", m.aux_weight},
+                        {"seconds", m.seconds},
+                        {"seconds_per_1000_snippets", m.seconds_per_1000_snippets},
+                        {"train_loss", m.train_loss},
+                        {"train_spearman", m.train_spearman},
+                        {"grad_norm", m.grad_norm},
+                        {"val_loss", m.val_loss},
+                        {"val_coral", m.val_coral},
+                        {"val_coral_relative", m.val_coral_relative},
+                        {"val_balanced_bce", m.val_balanced_bce},
+                        {"val_focal", m.val_focal},
+                        {"val_aux_huber", m.val_aux_huber},
+                        {"val_spearman", m.val_spearman},
+                        {"val_top3", m.val_top3},
+                        {"val_monotonicity_violations", m.val_monotonicity_violations},
+                        {"val_candidate_valid_fraction", m.val_candidate_valid_fraction},
+                        {"val_voxel_evidence_mean", m.val_voxel_evidence_mean},
+                        {"val_semidense_visibility_mean", m.val_semidense_visibility_mean}}
+             .dump() +
+         "\n";
+}
+
+// Rows: true bin; columns: the class CORAL decodes (thresholds passed), as the paper's eq. 50.
+std::vector<std::vector<double>> ConfusionMatrix(const ValidationPredictions& predictions, int K) {
+  std::vector<std::vector<double>> confusion(K, std::vector<double>(K, 0.0));
+  const std::vector<int> decoded = CoralDecodedClasses(predictions.logits, K - 1);
+  for (size_t i = 0; i < predictions.labels.size(); ++i)
+    confusion[predictions.labels[i]][decoded[i]] += 1;
+  return confusion;
+}
+
+// Atomic writes, so that an interrupted run never leaves a half-written model.
+void SaveCheckpoint(const std::string& out_dir, VinModel& model, MonotoneBinValues& bin_values) {
+  std::ostringstream model_bytes, bin_value_bytes;
+  torch::save(model, model_bytes);
+  torch::save(bin_values, bin_value_bytes);
+  WriteFileAtomically(out_dir + "/model.pt", model_bytes.str());
+  WriteFileAtomically(out_dir + "/bin_values.pt", bin_value_bytes.str());
+}
+
 }  // namespace
 
 std::vector<EpochMetrics> Train(const store::StoreReader& reader,
@@ -442,223 +679,70 @@ std::vector<EpochMetrics> Train(const store::StoreReader& reader,
   const ExampleStream examples(reader, binner, shape, options);
   const bool augment = options.point_dropout > 0 || options.point_noise_m > 0;
 
-  // Class priors P(y > k) of the train labels: the CORAL bias starts at their logits, and the
-  // balanced and focal losses weight thresholds by them.
-  std::vector<double> label_counts(K, 0.0);
-  std::vector<float> train_rri;
-  examples.ForEach(train, [&](size_t, const VinExample& e) {
-    for (const double y : ToVector(e.labels.masked_select(e.valid)))
-      label_counts[static_cast<size_t>(y)] += 1;
-    for (const double r : ToVector(e.rri.masked_select(e.valid)))
-      train_rri.push_back(static_cast<float>(r));
-  });
-  const double total =
-      std::max(1.0, std::accumulate(label_counts.begin(), label_counts.end(), 0.0));
-  std::vector<float> priors;
-  for (int k = 0; k + 1 < K; ++k) {
-    const double above = std::accumulate(label_counts.begin() + k + 1, label_counts.end(), 0.0);
-    priors.push_back(static_cast<float>(std::clamp(above / total, 1e-4, 1 - 1e-4)));
-  }
-  {
-    torch::NoGradGuard no_grad;
-    for (const auto& named : model->named_parameters()) {
-      if (named.key() != "coral_bias") continue;
-      for (int k = 0; k + 1 < K; ++k) named.value()[k] = std::log(priors[k] / (1 - priors[k]));
-    }
-  }
-  const Objective objective{options.loss, torch::tensor(priors), options.focal_gamma};
-
+  const TrainLabels train_labels = SummariseTrainLabels(examples, train, K);
+  StartCoralBiasAtPriors(model, train_labels.priors);
+  const Objective objective{options.loss, torch::tensor(train_labels.priors), options.focal_gamma};
   std::vector<torch::Tensor> parameters = model->parameters();
   for (const torch::Tensor& p : bin_values->parameters()) parameters.push_back(p);
   torch::optim::AdamW optimizer(
       parameters,
       torch::optim::AdamWOptions(options.learning_rate).weight_decay(options.weight_decay));
+  const Trainee trainee{options, examples, model, bin_values, objective, parameters, optimizer};
   PlateauSchedule schedule(options);
-  double learning_rate = options.learning_rate;
+  WriteRunConfig(out_dir, reader, binner, shape, model->NumParameters(), options);
 
-  // Bins and configuration first, so that the best model so far is a loadable run even if training
-  // is interrupted.
-  std::filesystem::create_directories(out_dir);
-  WriteFileAtomically(out_dir + "/bins.json", dataset::BinsJsonWithProvenance(binner, reader));
-  ParameterSet parameters_set;
-  TrainOptions recorded = options;
-  RegisterTrainOptions(&recorded, &parameters_set);
-  nlohmann::json config{
-      {"shape", nlohmann::json::parse(shape.ToJson())},
-      {"validated_on", reader.Split("val").empty() ? "train (no val split)" : "val"},
-      {"parameters", model->NumParameters()},
-      {"store", reader.directory()}};
-  for (const auto& [key, value] : parameters_set.Values()) config["train"][key] = value;
-  WriteFileAtomically(out_dir + "/config.json", config.dump(2) + "\n");
   std::vector<EpochMetrics> history;
   std::vector<std::vector<double>> best_confusion(K, std::vector<double>(K, 0.0));
-  double best_val = INFINITY;
+  double best_val = INFINITY, learning_rate = options.learning_rate;
   int since_best = 0;
   std::string metrics_lines;
   const auto start = std::chrono::steady_clock::now();
   const double work_per_epoch = static_cast<double>(train.size() + val.size());
   for (int epoch = 1; epoch <= options.epochs; ++epoch) {
     const auto epoch_start = std::chrono::steady_clock::now();
-    EpochMetrics m;
-    m.epoch = epoch;
-    m.learning_rate = learning_rate;
-    m.coverage_strength =
-        options.coverage_strength *
-        std::max(0.0, 1.0 - static_cast<double>(epoch - 1) / options.coverage_anneal_epochs);
-    m.aux_weight = options.aux_weight > 0
-                       ? std::max(options.aux_weight * std::pow(options.aux_decay, epoch - 1),
-                                  options.aux_min_weight)
-                       : 0.0;
-    for (auto& group : optimizer.param_groups())
-      static_cast<torch::optim::AdamWOptions&>(group.options()).lr(learning_rate);
-
-    model->train();
+    EpochMetrics m = StartEpoch(epoch, learning_rate, options);
     std::vector<size_t> order = train;
     std::shuffle(order.begin(), order.end(), shuffle_rng);
-    optimizer.zero_grad();
-    double loss_sum = 0, norm_sum = 0;
-    int steps = 0;
-    std::vector<double> train_scores, train_rris;
     const std::optional<uint64_t> augmentation =
         augment ? std::optional<uint64_t>(DeriveSeed(options.seed ^ 0xA0637ull, epoch))
                 : std::nullopt;
-    examples.ForEach(
+    TrainOneEpoch(
+        trainee,
         order,
-        [&](size_t i, const VinExample& loaded) {
-          const VinExample e = options.shuffle_candidates ? ShuffledCandidates(loaded) : loaded;
-          const VinOutputs out = model->forward(e.inputs);
-          const torch::Tensor loss =
-              objective(out, e, bin_values, m.coverage_strength, m.aux_weight, options).total;
-          (loss / options.snippets_per_step).backward();
-          loss_sum += loss.item<double>();
-          for (const double s : ToVector(out.expected_normalized.detach().masked_select(e.valid)))
-            train_scores.push_back(s);
-          for (const double r : ToVector(e.rri.masked_select(e.valid))) train_rris.push_back(r);
-          if ((i + 1) % options.snippets_per_step == 0 || i + 1 == order.size()) {
-            norm_sum += torch::nn::utils::clip_grad_norm_(parameters, options.grad_clip);
-            optimizer.step();
-            optimizer.zero_grad();
-            ++steps;
-          }
-          if (callbacks.on_progress) {
-            const double elapsed =
-                std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-            const double done = (epoch - 1) * work_per_epoch + static_cast<double>(i + 1);
-            callbacks.on_progress({epoch,
-                                   options.epochs,
-                                   static_cast<int>(i + 1),
-                                   static_cast<int>(order.size()),
-                                   loss_sum / (i + 1),
-                                   elapsed / done * (options.epochs * work_per_epoch - done)});
-          }
+        augmentation,
+        [&](int done_in_epoch, double running_loss) {
+          if (!callbacks.on_progress) return;
+          const double elapsed =
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+          const double done = (epoch - 1) * work_per_epoch + done_in_epoch;
+          callbacks.on_progress({epoch,
+                                 options.epochs,
+                                 done_in_epoch,
+                                 static_cast<int>(order.size()),
+                                 running_loss,
+                                 elapsed / done * (options.epochs * work_per_epoch - done)});
         },
-        augmentation);
-    m.train_loss = loss_sum / order.size();
-    m.train_spearman = Spearman(train_scores, train_rris);
-    m.grad_norm = norm_sum / std::max(steps, 1);
-
-    model->eval();
-    torch::NoGradGuard no_grad;
-    std::vector<double> scores, rris;
-    std::vector<float> probabilities, logits;
-    std::vector<int> labels;
-    double candidates = 0, valid = 0;
-    examples.ForEach(val, [&](size_t, const VinExample& e) {
-      const VinOutputs out = model->forward(e.inputs);
-      const Objective::Terms terms = objective(out, e, bin_values, 0.0, m.aux_weight, options);
-      m.val_loss += terms.total.item<double>();
-      if (terms.huber.defined()) m.val_aux_huber += terms.huber.item<double>();
-      const torch::Tensor mask = e.valid.reshape({-1});
-      const torch::Tensor l = out.logits.reshape({-1, K - 1}).index({mask}).contiguous();
-      const torch::Tensor y = e.labels.reshape({-1}).index({mask});
-      m.val_coral += ThresholdLossPerSample(l, y, ThresholdLoss::kCoral).mean().item<double>();
-      m.val_balanced_bce +=
-          ThresholdLossPerSample(l, y, ThresholdLoss::kBalancedBce, objective.priors)
-              .mean()
-              .item<double>();
-      m.val_focal +=
-          ThresholdLossPerSample(l, y, ThresholdLoss::kFocal, objective.priors, options.focal_gamma)
-              .mean()
-              .item<double>();
-      for (const double s : ToVector(out.expected_normalized.masked_select(e.valid)))
-        scores.push_back(s);
-      for (const double r : ToVector(e.rri.masked_select(e.valid))) rris.push_back(r);
-      const torch::Tensor p = out.probabilities.reshape({-1, K}).index({mask}).contiguous();
-      probabilities.insert(
-          probabilities.end(), p.data_ptr<float>(), p.data_ptr<float>() + p.numel());
-      logits.insert(logits.end(), l.data_ptr<float>(), l.data_ptr<float>() + l.numel());
-      for (const double v : ToVector(y)) labels.push_back(static_cast<int>(v));
-      candidates += static_cast<double>(e.valid.numel());
-      valid += e.valid.sum().item<double>();
-      m.val_voxel_evidence_mean += e.voxel_evidence.masked_select(e.valid).sum().item<double>();
-      m.val_semidense_visibility_mean +=
-          e.inputs.semidense_stats.select(-1, ProjectionStats::kVisibility)
-              .masked_select(e.valid)
-              .sum()
-              .item<double>();
-    });
-    const double snippets = static_cast<double>(val.size());
-    m.val_loss /= snippets;
-    m.val_aux_huber /= snippets;
-    m.val_coral /= snippets;
-    m.val_balanced_bce /= snippets;
-    m.val_focal /= snippets;
-    m.val_coral_relative = m.val_coral / ((K - 1) * std::log(2.0));
-    m.val_spearman = Spearman(scores, rris);
-    m.val_top3 = TopKAccuracy(probabilities, labels, K, 3);
-    m.val_monotonicity_violations = MonotonicityViolationRate(logits, K - 1);
-    m.val_candidate_valid_fraction = valid / std::max(candidates, 1.0);
-    m.val_voxel_evidence_mean /= std::max(valid, 1.0);
-    m.val_semidense_visibility_mean /= std::max(valid, 1.0);
+        &m);
+    const ValidationPredictions predictions = Validate(trainee, val, &m);
     m.seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - epoch_start).count();
     m.seconds_per_1000_snippets = m.seconds * 1000.0 / std::max(work_per_epoch, 1.0);
     history.push_back(m);
-    metrics_lines +=
-        nlohmann::json{{"epoch", m.epoch},
-                       {"learning_rate", m.learning_rate},
-                       {"coverage_strength", m.coverage_strength},
-                       {"aux_weight", m.aux_weight},
-                       {"seconds", m.seconds},
-                       {"seconds_per_1000_snippets", m.seconds_per_1000_snippets},
-                       {"train_loss", m.train_loss},
-                       {"train_spearman", m.train_spearman},
-                       {"grad_norm", m.grad_norm},
-                       {"val_loss", m.val_loss},
-                       {"val_coral", m.val_coral},
-                       {"val_coral_relative", m.val_coral_relative},
-                       {"val_balanced_bce", m.val_balanced_bce},
-                       {"val_focal", m.val_focal},
-                       {"val_aux_huber", m.val_aux_huber},
-                       {"val_spearman", m.val_spearman},
-                       {"val_top3", m.val_top3},
-                       {"val_monotonicity_violations", m.val_monotonicity_violations},
-                       {"val_candidate_valid_fraction", m.val_candidate_valid_fraction},
-                       {"val_voxel_evidence_mean", m.val_voxel_evidence_mean},
-                       {"val_semidense_visibility_mean", m.val_semidense_visibility_mean}}
-            .dump() +
-        "\n";
+    metrics_lines += MetricsLine(m);
     WriteFileAtomically(out_dir + "/metrics.jsonl", metrics_lines);
     if (callbacks.on_epoch) callbacks.on_epoch(m);
     learning_rate = schedule.Step(m.val_loss);
     if (m.val_loss < best_val - 1e-9) {
       best_val = m.val_loss;
       since_best = 0;
-      for (auto& row : best_confusion) std::fill(row.begin(), row.end(), 0.0);
-      // Predicted: the class CORAL decodes (thresholds passed), as the paper's eq. 50.
-      const std::vector<int> predicted = CoralDecodedClasses(logits, K - 1);
-      for (size_t i = 0; i < labels.size(); ++i) best_confusion[labels[i]][predicted[i]] += 1;
-      // Atomic writes, so that an interrupted run never leaves a half-written model.
-      std::ostringstream model_bytes, bin_value_bytes;
-      torch::save(model, model_bytes);
-      torch::save(bin_values, bin_value_bytes);
-      WriteFileAtomically(out_dir + "/model.pt", model_bytes.str());
-      WriteFileAtomically(out_dir + "/bin_values.pt", bin_value_bytes.str());
+      best_confusion = ConfusionMatrix(predictions, K);
+      SaveCheckpoint(out_dir, model, bin_values);
     } else if (++since_best >= options.early_stopping_patience) {
       break;
     }
   }
-  WriteFigures(out_dir + "/figures", history, best_confusion, label_counts, train_rri, binner);
+  WriteFigures(
+      out_dir + "/figures", history, best_confusion, train_labels.counts, train_labels.rri, binner);
   return history;
 }
 
