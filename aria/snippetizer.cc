@@ -3,12 +3,12 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 #include <numeric>
 #include <stdexcept>
 #include <unordered_map>
 
 #include "util/errors.h"
+#include "util/hash.h"
 #include "util/options_check.h"
 
 namespace nbv::aria {
@@ -17,9 +17,7 @@ namespace {
 // Hash of the exact bit pattern of a point, for removing exact duplicates.
 struct ExactPointHash {
   size_t operator()(const Eigen::Vector3d& p) const {
-    uint64_t bits[3];
-    std::memcpy(bits, p.data(), sizeof(bits));
-    return std::hash<uint64_t>()(bits[0] ^ (bits[1] * 0x9E3779B97F4A7C15ull) ^ (bits[2] << 1));
+    return HashCombine(HashCombine(BitsOf(p.x()), BitsOf(p.y())), BitsOf(p.z()));
   }
 };
 struct ExactPointEqual {

@@ -15,6 +15,7 @@
 #include "geometry/rig_frames.h"
 #include "util/atomic_file.h"
 #include "util/errors.h"
+#include "util/hash.h"
 #include "util/npy.h"
 #include "util/options_check.h"
 #include "util/parallel.h"
@@ -79,8 +80,8 @@ class PointCells {
     struct CellHash {
       size_t operator()(const std::array<int64_t, 3>& key) const {
         uint64_t hash = 0;
-        for (const int64_t k : key) hash = hash * 0x9E3779B97F4A7C15ull + static_cast<uint64_t>(k);
-        return static_cast<size_t>(hash ^ (hash >> 29));
+        for (const int64_t k : key) hash = HashCombine(hash, static_cast<uint64_t>(k));
+        return static_cast<size_t>(hash);
       }
     };
     std::unordered_map<std::array<int64_t, 3>, uint32_t, CellHash> cell_ids;

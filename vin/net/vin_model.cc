@@ -13,6 +13,7 @@
 
 #include "util/allocator.h"
 #include "util/errors.h"
+#include "util/hash.h"
 #include "util/options_check.h"
 
 namespace nbv::vin {
@@ -50,14 +51,12 @@ std::optional<DistinctVoxels> FindDistinctVoxels(const float* field,
   distinct.id.resize(static_cast<size_t>(voxels));
   float key[kMaxChannels];
   for (int64_t v = 0; v < voxels; ++v) {
-    uint32_t hash = 0;
+    uint64_t hash = 0;
     for (int64_t c = 0; c < channels; ++c) {
       key[c] = field[c * voxels + v];
-      uint32_t key_bits;
-      std::memcpy(&key_bits, &key[c], sizeof(float));
-      hash = (hash ^ key_bits) * 0x9E3779B1u;
+      hash = HashCombine(hash, BitsOf(key[c]));
     }
-    size_t slot = hash >> (32 - bits);
+    size_t slot = hash >> (64 - bits);
     int32_t id = table[slot];
     while (id >= 0 &&
            std::memcmp(&distinct.rows[static_cast<size_t>(id) * channels], key, key_bytes) != 0) {
