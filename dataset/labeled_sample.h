@@ -17,6 +17,10 @@ namespace nbv::dataset {
 // the optional blocks to include ("depths" needs labels.renders); `features` configures the
 // vin_features block. The one encoder of labeled snippets: nbv_label --store and the DDS
 // store_writer both call it, so their stores are byte-identical.
+// The vin_features block is computed here, not passed in, on purpose: it is a pure function of the
+// snippet, the labeled candidates' poses, the camera and `features`, and computing it in the one
+// encoder is what guarantees that a block always matches the sample's own points and candidates
+// (a caller cannot pass features of another snippet) and that both writers store identical bytes.
 store::Sample MakeSample(const aria::Snippet& snippet,
                          const oracle::SnippetLabels& labels,
                          const geometry::CameraModel& camera,
