@@ -1,7 +1,9 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "planner/episode.h"
 
+#include <algorithm>
 #include <catch2/catch.hpp>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -70,8 +72,8 @@ TEST_CASE("Episode: the reconstruction only grows, and the rig moves to the chos
 }
 
 TEST_CASE(
-    "Episode: the oracle takes the best exact RRI of each step and beats the others at "
-    "step 1",
+    "Episode: from the same start the oracle's first view is at least as good as every other "
+    "policy's",
     "[planner]") {
   const EpisodeResult oracle = Run("oracle", 2);
   for (const std::string name : {"vin", "coverage", "semidense_emptiness", "random"}) {
@@ -81,6 +83,52 @@ TEST_CASE(
     CHECK(oracle.steps[1].candidates == other.steps[1].candidates);
   }
   CHECK(oracle.steps[1].rri > 0);
+}
+
+// Brute force over the candidates: at each step of the oracle's episode, every kept candidate is
+// taken in turn from the oracle's state before that step (its earlier views taken again), and the
+// step RRI each one records (the episode's own metrics, not the policy's scorer) is compared.
+TEST_CASE(
+    "Episode: at every step the oracle's pick has the largest RRI of taking each kept candidate "
+    "in turn",
+    "[planner]") {
+  const Fixture& f = Shared();
+  EpisodeOptions options;
+  options.steps = 3;
+  oracle::OracleOptions oracle_options;
+  oracle_options.num_threads = 2;
+  const EpisodeWorld world(f.mesh, f.scene.RgbCamera(), oracle_options, options);
+  const std::unique_ptr<Policy> policy = MakePolicy("oracle", PolicyOptions{});
+  const EpisodeResult result = RunEpisode(world, f.start, policy.get());
+  REQUIRE(result.steps.size() == 4);
+  for (size_t k = 1; k < result.steps.size(); ++k) {
+    INFO("step " << k);
+    const auto state_before_step = [&] {
+      auto episode = std::make_unique<Episode>(world, f.start, "oracle");
+      for (size_t j = 1; j < k; ++j) {
+        const StepRecord& s = result.steps[j];
+        episode->Take(s.T_world_cam, s.candidates, s.chosen_index, s.shell_index);
+      }
+      return episode;
+    };
+    const oracle::CandidateSet candidates = state_before_step()->NextCandidates();
+    REQUIRE(static_cast<int>(candidates.kept.size()) == result.steps[k].candidates);
+    REQUIRE(candidates.kept.size() > 1);
+    std::vector<double> rri;
+    for (size_t c = 0; c < candidates.kept.size(); ++c) {
+      const int shell_index = candidates.kept[c];
+      rri.push_back(state_before_step()
+                        ->Take(candidates.shell[shell_index].T_world_cam,
+                               result.steps[k].candidates,
+                               static_cast<int>(c),
+                               shell_index)
+                        .rri);
+    }
+    const double best = *std::max_element(rri.begin(), rri.end());
+    CHECK(rri[result.steps[k].chosen_index] == best);
+    CHECK(result.steps[k].rri == best);
+    CHECK(best > *std::min_element(rri.begin(), rri.end()));  // the choice mattered
+  }
 }
 
 TEST_CASE("Episode: semidense capture adds fewer points than dense, deterministically",
