@@ -64,9 +64,11 @@ add_subdirectory(viz)
 add_subdirectory(aria)
 add_subdirectory(scene_gen)
 add_subdirectory(oracle)
+add_subdirectory(mapping)
 add_subdirectory(store)
 add_subdirectory(dataset)
 add_subdirectory(vin)
+add_subdirectory(guidance)
 add_subdirectory(idl)
 add_subdirectory(components)
 add_subdirectory(planner)
@@ -78,7 +80,7 @@ endif()
 
 include(cmake/nbv_layering.cmake)
 nbv_write_library_links(${CMAKE_BINARY_DIR}/library_links.txt
-  util geometry viz aria scene_gen oracle store dataset vin idl components planner)
+  util geometry viz aria scene_gen oracle mapping store dataset vin guidance idl components planner)
 add_test(NAME "library layering: links equal the graph in docs/architecture.md, none upward"
          COMMAND ${CMAKE_COMMAND} -DLINKS=${CMAKE_BINARY_DIR}/library_links.txt
                  -DDOC=${PROJECT_SOURCE_DIR}/docs/architecture.md -P ${PROJECT_SOURCE_DIR}/cmake/check_layering.cmake)

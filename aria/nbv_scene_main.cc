@@ -1,10 +1,14 @@
 // SPDX-License-Identifier: Apache-2.0
 // nbv_scene: inspect an Aria scene (ASE or MPS layout) and its 2 s snippets.
 #include <CLI/CLI.hpp>
+#include <filesystem>
 #include <iostream>
 
+#include "aria/mps_export.h"
 #include "aria/scene_info.h"
 #include "geometry/point_cloud_io/point_cloud_io.h"
+#include "util/atomic_file.h"
+#include "util/errors.h"
 #include "util/parameter_cli.h"
 #include "viz/top_view.h"
 
@@ -75,6 +79,16 @@ int main(int argc, char** argv) {
   topview->add_option("--out", out, "Output PNG path")->required();
   topview->add_option("--snippet", index, "Draw only this snippet's points and cameras");
   topview->add_option("--mesh", mesh, "GT mesh PLY (default: scene_ply_<id>.ply in DIR)");
+  CLI::App* export_mps = app.add_subcommand(
+      "export-mps",
+      "Write the scene as an Aria MPS SLAM folder (OUT/slam/: 1 kHz closed-loop trajectory, "
+      "semidense points and observations, online calibration), without its mesh, as a real "
+      "recording has none");
+  std::string mesh_out;
+  export_mps->add_option("DIR", directory, "Scene directory")->required();
+  export_mps->add_option("--out", out, "Output recording directory")->required();
+  export_mps->add_option(
+      "--mesh-out", mesh_out, "Also copy the scene's GT mesh here (kept apart: only for grading)");
   // The snippet options, filters included (docs/file_formats.md), for every subcommand.
   SnippetOptions snippet_options;
   nbv::ParameterSet parameters;
@@ -82,7 +96,7 @@ int main(int argc, char** argv) {
   SceneLoadOptions options;
   RegisterParameters(&options, &parameters);
   nbv::ParameterCli parameter_cli;
-  for (CLI::App* command : {info, snippet, topview})
+  for (CLI::App* command : {info, snippet, topview, export_mps})
     parameter_cli.AddTo(command, "snippet parameters (snippets.*) and scene.world_bound_m");
   CLI11_PARSE(app, argc, argv);
 
@@ -98,6 +112,15 @@ int main(int argc, char** argv) {
     const Snippetizer snippetizer(scene, snippet_options);
     if (*info) {
       std::cout << SceneInfoJson(scene, snippetizer) << "\n";
+    } else if (*export_mps) {
+      if (std::filesystem::exists(out) && !std::filesystem::is_empty(out))
+        throw nbv::ConfigError(out + ": exists and is not empty; give a new directory");
+      if (!mesh_out.empty() && !scene.mesh_path)
+        throw nbv::ParseError(directory, "no GT mesh to copy to --mesh-out");
+      WriteMpsLayout(scene, out);
+      if (!mesh_out.empty()) nbv::WriteFileAtomically(mesh_out, nbv::ReadFile(*scene.mesh_path));
+      std::cout << "{\"out\": \"" << out << "\", \"layout\": \"mps\", \"mesh\": \"" << mesh_out
+                << "\"}\n";
     } else if (*topview) {
       WriteTopView(scene, snippetizer, topview->count("--snippet") > 0 ? index : -1, out);
       std::cout << "{\"out\": \"" << out << "\"}\n";

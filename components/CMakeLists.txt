@@ -20,8 +20,9 @@ nbv_add_library(components
   SOURCES nodes/candidate_generator_node.cc nodes/dataset_source.cc nodes/mesh_oracle_node.cc
           nodes/sensor_replay_node.cc nodes/store_replay_node.cc nodes/store_writer_node.cc
           nodes/worker_pool.cc
-  DEPS nbv_messages nbv_dataset)
-nbv_add_library(components_vin SOURCES vin_scorer/vin_scorer_node.cc DEPS nbv_messages nbv_vin_net)
+  DEPS nbv_messages nbv_dataset nbv_mapping)
+nbv_add_library(components_vin SOURCES vin_scorer/next_view_message.cc vin_scorer/vin_scorer_node.cc
+  DEPS nbv_guidance nbv_messages nbv_vin_net)
 
 foreach(component sensor_replay candidate_generator mesh_oracle store_writer store_replay)
   nbv_add_executable(${component} SOURCES nodes/${component}_main.cc DEPS nbv_components)

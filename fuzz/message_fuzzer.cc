@@ -1,11 +1,11 @@
 // SPDX-License-Identifier: Apache-2.0
 // libFuzzer harness of the conversions of received IDL samples (components/messages/conversions.h):
-// the input drives the fields of a Snippet, CandidateSet, OracleLabels (with its camera) or
-// SceneMesh, every sequence a buffer of exactly its _length (what Cyclone hands a reader), values
-// raw bits (NaN, infinities, huge counts) or, at the input's choice, well-formed ones (unit
-// quaternions, matching lengths) so that the checks past the first one are reached too. A
-// conversion may refuse a message (ConfigError, ParseError, CheckError); it must never read outside
-// a buffer, crash or hang.
+// the input drives the fields of a Snippet, CandidateSet, OracleLabels (with its camera),
+// SceneMesh or SceneCalibration, every sequence a buffer of exactly its _length (what Cyclone hands
+// a reader), values raw bits (NaN, infinities, huge counts) or, at the input's choice, well-formed
+// ones (unit quaternions, matching lengths) so that the checks past the first one are reached too.
+// A conversion may refuse a message (ConfigError, ParseError, CheckError); it must never read
+// outside a buffer, crash or hang.
 #include <fuzzer/FuzzedDataProvider.h>
 
 #include <cstring>
@@ -146,12 +146,18 @@ void SceneMesh(FuzzedDataProvider* f, bool w) {
   std::vector<uint32_t> faces = Values<uint32_t>(f, 3 * Count(f), false);
   for (uint32_t& index : faces) index = w && vertices > 0 ? index % vertices : index;
   s.Set(&m.faces, faces);
+  nbv::components::MeshFromMessage(m);
+}
+
+void SceneCalibration(FuzzedDataProvider* f, bool w) {
+  nbv_msgs_msg_dds__SceneCalibration_ m{};
+  MessageStorage s;
+  m.scene_id = s.String(f->ConsumeRandomLengthString(16));
   m.rgb.label = s.String(f->ConsumeRandomLengthString(16));
   m.rgb.serial_number = s.String(f->ConsumeRandomLengthString(16));
   Camera(f, w, &s, &m.rgb.model);
   const std::vector<double> pose = Poses(f, 1, true);
   std::copy(pose.begin(), pose.end(), m.rgb.t_device_camera);
-  nbv::components::MeshFromMessage(m);
   nbv::components::CalibrationFromMessage(m.rgb);
 }
 
@@ -159,7 +165,7 @@ void SceneMesh(FuzzedDataProvider* f, bool w) {
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   FuzzedDataProvider f(data, size);
-  const int kind = f.ConsumeIntegralInRange<int>(0, 3);
+  const int kind = f.ConsumeIntegralInRange<int>(0, 4);
   const bool well_formed = f.ConsumeBool();
   try {
     switch (kind) {
@@ -172,8 +178,11 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       case 2:
         OracleLabels(&f, well_formed);
         break;
-      default:
+      case 3:
         SceneMesh(&f, well_formed);
+        break;
+      default:
+        SceneCalibration(&f, well_formed);
         break;
     }
   } catch (const std::exception&) {

@@ -12,9 +12,10 @@ target_link_libraries(nbv_oracle PRIVATE CGAL::CGAL)
 set_source_files_properties(mesh_decimation.cc PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
 
 # job/: the labeling job of nbv_label: a scene's snippets labeled in order, with its optional outputs
-# (--dump for outside tools, --figures drawn with viz/: PNGs and the 3D page).
+# (--dump for outside tools, --figures drawn with viz/: PNGs and the 3D page) and, with
+# candidates.pruning = points, the point map of mapping/ (a layer above the oracle).
 nbv_add_library(oracle_job SOURCES job/label_dump.cc job/label_figures.cc job/label_job.cc job/label_viewer.cc
-  DEPS nbv_oracle nbv_point_cloud_io nbv_viz)
+  DEPS nbv_mapping nbv_oracle nbv_point_cloud_io nbv_viz)
 
 nbv_add_test(nbv_oracle_test
   SOURCES candidate_generator_test.cc depth_renderer_test.cc mesh_preparation_test.cc

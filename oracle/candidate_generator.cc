@@ -140,7 +140,7 @@ bool CandidateOptions::Check(std::string* error) const {
       .Require(path_samples >= 2, "path_samples", "path_samples >= 2", path_samples)
       .Require(
           path_clearance_m >= 0, "path_clearance_m", "path_clearance_m >= 0", path_clearance_m);
-  return check.ok();
+  return check.ok() && points.Check(error);
 }
 
 std::vector<geometry::Rigid3d> CandidateSet::KeptPoses() const {
@@ -160,12 +160,27 @@ Rigid3d LufToRdf(const Rigid3d& T_world_luf) {
   return T_world_luf * Rigid3d(geometry::RotationZ(M_PI), Vector3d::Zero());
 }
 
+CandidateRules MeshRules(const Eigen::AlignedBox3d& occupancy_bounds,
+                         const geometry::MeshRaycaster& raycaster,
+                         const CandidateOptions& options) {
+  CandidateRules rules;
+  if (options.ensure_free_space) rules.push_back(std::make_unique<FreeSpaceRule>(occupancy_bounds));
+  if (options.min_distance_to_mesh_m > 0) {
+    rules.push_back(
+        std::make_unique<MinDistanceToMeshRule>(raycaster, options.min_distance_to_mesh_m));
+  }
+  if (options.ensure_collision_free) {
+    rules.push_back(std::make_unique<PathCollisionRule>(
+        raycaster, options.path_samples, options.path_clearance_m));
+  }
+  return rules;
+}
+
 CandidateSet GenerateCandidates(const Rigid3d& T_world_last_rig,
                                 const Vector3d& world_up,
-                                const Eigen::AlignedBox3d& occupancy_bounds,
                                 const std::string& scene_id,
                                 int snippet_index,
-                                const geometry::MeshRaycaster& raycaster,
+                                const CandidateRules& rules,
                                 const CandidateOptions& options) {
   std::string error;
   if (!options.Check(&error)) throw ConfigError(error);
@@ -176,17 +191,6 @@ CandidateSet GenerateCandidates(const Rigid3d& T_world_last_rig,
                                 ? geometry::GravityAlign(result.T_world_reference, world_up)
                                 : result.T_world_reference;
   const Vector3d reference = result.T_world_reference.translation;
-
-  std::vector<std::unique_ptr<CandidateRule>> rules;
-  if (options.ensure_free_space) rules.push_back(std::make_unique<FreeSpaceRule>(occupancy_bounds));
-  if (options.min_distance_to_mesh_m > 0) {
-    rules.push_back(
-        std::make_unique<MinDistanceToMeshRule>(raycaster, options.min_distance_to_mesh_m));
-  }
-  if (options.ensure_collision_free) {
-    rules.push_back(std::make_unique<PathCollisionRule>(
-        raycaster, options.path_samples, options.path_clearance_m));
-  }
 
   const uint64_t seed = options.seed_mode == SeedMode::kSharedShell
                             ? options.seed
@@ -228,7 +232,7 @@ CandidateSet GenerateCandidates(const Rigid3d& T_world_last_rig,
     candidate.shell_index = i;
     candidate.T_world_cam = LufToRdf(Rigid3d(LookAlong(forward, world_up) * delta, centre));
     for (const auto& rule : rules) {
-      if (!rule->Accept(centre, reference)) {
+      if (!rule->Accept(candidate.T_world_cam, reference)) {
         candidate.rejection = rule->reason();
         break;
       }
@@ -248,16 +252,18 @@ CandidateSet GenerateCandidates(const Rigid3d& T_world_last_rig,
 CandidateSet GenerateSnippetCandidates(const aria::Snippet& snippet,
                                        const geometry::MeshRaycaster& raycaster,
                                        const CandidateOptions& options) {
+  return GenerateSnippetCandidates(
+      snippet, MeshRules(snippet.occupancy_bounds, raycaster, options), options);
+}
+
+CandidateSet GenerateSnippetCandidates(const aria::Snippet& snippet,
+                                       const CandidateRules& rules,
+                                       const CandidateOptions& options) {
   if (snippet.T_world_rig.empty()) throw ConfigError("snippet has no frames");
   const Vector3d world_up = geometry::UpFromGravity(snippet.gravity_world);
   if (snippet.episode_step == 0) {
-    return GenerateCandidates(snippet.last_T_world_rig(),
-                              world_up,
-                              snippet.occupancy_bounds,
-                              snippet.scene_id,
-                              snippet.index,
-                              raycaster,
-                              options);
+    return GenerateCandidates(
+        snippet.last_T_world_rig(), world_up, snippet.scene_id, snippet.index, rules, options);
   }
   if (snippet.episode_step < 0 || snippet.episode_step > aria::kMaxEpisodeSteps ||
       snippet.episode_start < 0 ||
@@ -271,10 +277,9 @@ CandidateSet GenerateSnippetCandidates(const aria::Snippet& snippet,
   step_options.seed = DeriveSeed(options.seed, static_cast<uint64_t>(snippet.episode_step + 1));
   return GenerateCandidates(snippet.last_T_world_rig(),
                             world_up,
-                            snippet.occupancy_bounds,
                             snippet.scene_id,
                             snippet.episode_start,
-                            raycaster,
+                            rules,
                             step_options);
 }
 

@@ -61,6 +61,9 @@ struct CandidateOptions {
   double path_clearance_m = 0.1;
   uint64_t seed = 0;
   SeedMode seed_mode = SeedMode::kPerSnippet;
+  // What the rules prune against (the rules above are the mesh's), and the point rules.
+  CandidatePruning pruning = CandidatePruning::kAuto;
+  PointPruningOptions points;
 
   bool Check(std::string* error) const;
 };
@@ -84,15 +87,22 @@ struct CandidateSet {
   std::vector<geometry::Rigid3d> KeptPoses() const;
 };
 
-// Draws the shell around the snippet's last rig pose and prunes it. `world_up` (a unit vector,
-// UpFromGravity) levels the sampling frame and the candidates' roll; `raycaster` serves the mesh
-// rules; `occupancy_bounds` the free-space rule. Deterministic for given inputs and options.
+// The mesh rules of `options`, in order: free space (inside `occupancy_bounds`), clearance from
+// the mesh, collision-free path. `raycaster` must outlive them.
+CandidateRules MeshRules(const Eigen::AlignedBox3d& occupancy_bounds,
+                         const geometry::MeshRaycaster& raycaster,
+                         const CandidateOptions& options);
+
+// Draws the shell around the snippet's last rig pose and prunes it by `rules` (MeshRules, or the
+// point rules of mapping/point_rules.h). `world_up` (a unit vector, UpFromGravity) levels the
+// sampling frame and the candidates' roll. The shell depends on the options, scene id and snippet
+// index only, never on the rules: mesh and point pruning draw the same poses, so a shell index
+// names the same view under either. Deterministic for given inputs and options.
 CandidateSet GenerateCandidates(const geometry::Rigid3d& T_world_last_rig,
                                 const Eigen::Vector3d& world_up,
-                                const Eigen::AlignedBox3d& occupancy_bounds,
                                 const std::string& scene_id,
                                 int snippet_index,
-                                const geometry::MeshRaycaster& raycaster,
+                                const CandidateRules& rules,
                                 const CandidateOptions& options);
 
 // The candidates of a snippet: GenerateCandidates around its last rig pose within its occupancy
@@ -101,6 +111,10 @@ CandidateSet GenerateCandidates(const geometry::Rigid3d& T_world_last_rig,
 // that snippet, with the seed DeriveSeed(seed, k + 1), so that step 1 offers the start snippet's
 // own (labeled) shell and every later step a shell of its own. Throws ConfigError for a snippet
 // without frames or with episode fields that do not match its index.
+CandidateSet GenerateSnippetCandidates(const aria::Snippet& snippet,
+                                       const CandidateRules& rules,
+                                       const CandidateOptions& options);
+// With the mesh rules (MeshRules of the snippet's occupancy bounds).
 CandidateSet GenerateSnippetCandidates(const aria::Snippet& snippet,
                                        const geometry::MeshRaycaster& raycaster,
                                        const CandidateOptions& options);

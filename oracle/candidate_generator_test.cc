@@ -47,8 +47,8 @@ TEST_CASE("Candidates: centres respect radius, azimuth and elevation caps", "[or
   const geometry::MeshRaycaster raycaster(mesh);
   CandidateOptions options;
   options.num_candidates = 2000;
-  const CandidateSet set =
-      GenerateCandidates(Device(), geometry::kWorldUp, kHuge, "scene", 0, raycaster, options);
+  const CandidateSet set = GenerateCandidates(
+      Device(), geometry::kWorldUp, "scene", 0, MeshRules(kHuge, raycaster, options), options);
   REQUIRE(set.shell.size() == 4000);
   CHECK(set.kept.size() == 2000);
   CHECK(set.count(RejectionReason::kOverCap) == 2000);
@@ -78,8 +78,8 @@ TEST_CASE("Candidates: look-away orientation with box-uniform jitter, roll-free"
   CandidateOptions options;
   options.num_candidates = 500;
   options.oversample_factor = 1.0;
-  const CandidateSet set =
-      GenerateCandidates(Device(), geometry::kWorldUp, kHuge, "scene", 3, raycaster, options);
+  const CandidateSet set = GenerateCandidates(
+      Device(), geometry::kWorldUp, "scene", 3, MeshRules(kHuge, raycaster, options), options);
   double max_yaw = 0, max_pitch = 0;
   for (const Candidate& candidate : set.shell) {
     const Eigen::Matrix3d R = candidate.T_world_cam.RotationMatrix();
@@ -105,8 +105,8 @@ TEST_CASE("Candidates: look-away orientation with box-uniform jitter, roll-free"
   CHECK(max_yaw > 55.0);  // the full range is used (the original's reading)
   CHECK(max_pitch > 27.0);
   options.yaw_jitter_deg = options.pitch_jitter_deg = 0;
-  const CandidateSet straight =
-      GenerateCandidates(Device(), geometry::kWorldUp, kHuge, "scene", 3, raycaster, options);
+  const CandidateSet straight = GenerateCandidates(
+      Device(), geometry::kWorldUp, "scene", 3, MeshRules(kHuge, raycaster, options), options);
   for (const Candidate& candidate : straight.shell) {
     const Vector3d radial =
         (candidate.T_world_cam.translation - straight.T_world_reference.translation).normalized();
@@ -126,8 +126,8 @@ TEST_CASE("Candidates: pruning rules record why a candidate was rejected", "[ora
   CandidateOptions options;
   options.num_candidates = 400;
   const Eigen::AlignedBox3d bounds(Vector3d(-3, -3, -0.5), Vector3d(3, 3, 0.5));
-  const CandidateSet set =
-      GenerateCandidates(device, geometry::kWorldUp, bounds, "scene", 1, raycaster, options);
+  const CandidateSet set = GenerateCandidates(
+      device, geometry::kWorldUp, "scene", 1, MeshRules(bounds, raycaster, options), options);
   CHECK(set.count(RejectionReason::kOutsideOccupancy) > 0);
   CHECK(set.count(RejectionReason::kTooCloseToMesh) > 0);
   CHECK(set.count(RejectionReason::kPathCollision) > 0);
@@ -164,19 +164,19 @@ TEST_CASE("Candidates: seeding per snippet or one shared shell, deterministic", 
       centres.push_back(set.T_world_sampling.Inverse() * c.T_world_cam.translation);
     return centres;
   };
-  const auto a = local_centres(
-      GenerateCandidates(Device(), geometry::kWorldUp, kHuge, "scene", 0, raycaster, options));
-  const auto a_again = local_centres(
-      GenerateCandidates(Device(), geometry::kWorldUp, kHuge, "scene", 0, raycaster, options));
-  const auto b = local_centres(
-      GenerateCandidates(Device(), geometry::kWorldUp, kHuge, "scene", 1, raycaster, options));
+  const auto a = local_centres(GenerateCandidates(
+      Device(), geometry::kWorldUp, "scene", 0, MeshRules(kHuge, raycaster, options), options));
+  const auto a_again = local_centres(GenerateCandidates(
+      Device(), geometry::kWorldUp, "scene", 0, MeshRules(kHuge, raycaster, options), options));
+  const auto b = local_centres(GenerateCandidates(
+      Device(), geometry::kWorldUp, "scene", 1, MeshRules(kHuge, raycaster, options), options));
   CHECK(a == a_again);
   CHECK((a[0] - b[0]).norm() > 1e-6);
   options.seed_mode = SeedMode::kSharedShell;
-  const auto shared0 = local_centres(
-      GenerateCandidates(Device(), geometry::kWorldUp, kHuge, "scene", 0, raycaster, options));
-  const auto shared1 = local_centres(
-      GenerateCandidates(Device(), geometry::kWorldUp, kHuge, "other", 7, raycaster, options));
+  const auto shared0 = local_centres(GenerateCandidates(
+      Device(), geometry::kWorldUp, "scene", 0, MeshRules(kHuge, raycaster, options), options));
+  const auto shared1 = local_centres(GenerateCandidates(
+      Device(), geometry::kWorldUp, "other", 7, MeshRules(kHuge, raycaster, options), options));
   for (size_t i = 0; i < shared0.size(); ++i) CHECK((shared0[i] - shared1[i]).norm() < 1e-12);
 }
 
@@ -204,8 +204,8 @@ TEST_CASE("Candidates: forward Power Spherical concentrates around the heading",
   options.oversample_factor = 1.0;
   auto mean_abs_azimuth = [&](SamplingStrategy strategy) {
     options.sampling = strategy;
-    const CandidateSet set =
-        GenerateCandidates(Device(), geometry::kWorldUp, kHuge, "scene", 0, raycaster, options);
+    const CandidateSet set = GenerateCandidates(
+        Device(), geometry::kWorldUp, "scene", 0, MeshRules(kHuge, raycaster, options), options);
     double sum = 0;
     for (const Candidate& c : set.shell) {
       const Vector3d local = set.T_world_sampling.Inverse() * c.T_world_cam.translation;

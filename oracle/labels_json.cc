@@ -61,6 +61,14 @@ std::string SnippetLabelsJsonLine(const SnippetLabels& labels,
                                        RejectionReason::kOverCap}) {
     rejected[ToString(reason)] = set.count(reason);
   }
+  // The point rules' own reasons only where they rejected something: mesh-pruned labels keep the
+  // bytes they always had.
+  for (const RejectionReason reason : {RejectionReason::kUnobservedSpace,
+                                       RejectionReason::kOutsideFloorCeiling,
+                                       RejectionReason::kTooCloseToPoints,
+                                       RejectionReason::kFacingSurface}) {
+    if (set.count(reason) > 0) rejected[ToString(reason)] = set.count(reason);
+  }
   line["shell"] = {{"draws", set.shell.size()}, {"kept", set.kept.size()}, {"rejected", rejected}};
   if (labels.valid) {
     line["crop_faces"] = labels.crop_faces;

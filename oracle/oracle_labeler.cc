@@ -62,6 +62,7 @@ const EnumNames<LabelStatus>& LabelStatusNames() {
        {LabelStatus::kNoValidCandidates, "no_valid_candidates"},
        {LabelStatus::kEmptyCrop, "empty_crop"},
        {LabelStatus::kNoCandidatesGenerated, "no_candidates_generated"},
+       {LabelStatus::kNoGtMesh, "no_gt_mesh"},
        {LabelStatus::kNoHits, "no_hits"},
        {LabelStatus::kNonFinite, "non_finite"}});
   return kNames;

@@ -40,6 +40,7 @@ enum class LabelStatus {
   kNoCandidatesGenerated,
   kNoHits,
   kNonFinite,
+  kNoGtMesh,  // the snippet's scene has no GT mesh (a real recording): nothing to label against
 };
 const EnumNames<LabelStatus>& LabelStatusNames();
 std::string ToString(LabelStatus status);

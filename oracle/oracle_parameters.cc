@@ -67,6 +67,41 @@ void RegisterParameters(OracleOptions* oracle, MeshOptions* mesh, ParameterSet* 
          "reject blocked straight paths");
   p->Add("candidates.path_samples", &c->path_samples, "samples on the path, both ends included");
   p->Add("candidates.path_clearance_m", &c->path_clearance_m, "clearance of every path sample, m");
+  p->AddEnum("candidates.pruning",
+             &c->pruning,
+             CandidatePruningNames(),
+             "prune against the GT mesh or the device's own point map (auto: the mesh when the "
+             "scene has one)");
+  PointPruningOptions* points = &c->points;
+  p->Add("candidates.points.map_resolution_m", &points->map_resolution_m, "octree leaf edge, m");
+  p->Add("candidates.points.map_max_range_m",
+         &points->map_max_range_m,
+         "rays from the observing camera carve free space up to this length, m");
+  p->Add("candidates.points.window_s",
+         &points->window_s,
+         "point queries use the points of the snippets ending this many recording seconds before "
+         "the newest (and the newest)");
+  p->Add("candidates.points.extent_margin_m",
+         &points->extent_margin_m,
+         "centres inside the points' extent grown by this, m");
+  p->Add("candidates.points.floor_margin_m",
+         &points->floor_margin_m,
+         "centres this far above the floor and below the ceiling, m");
+  p->Add("candidates.points.path_margin_m",
+         &points->path_margin_m,
+         "within this of the rig's own path counts as free space, m");
+  p->Add("candidates.points.min_clearance_m",
+         &points->min_clearance_m,
+         "no point or occupied voxel this close to the centre, m");
+  p->Add("candidates.points.path_clearance_m",
+         &points->path_clearance_m,
+         "no point this close to the straight path from the rig, m");
+  p->Add("candidates.points.min_view_distance_m",
+         &points->min_view_distance_m,
+         "no point in the view cone closer than this, m");
+  p->Add("candidates.points.view_cone_half_angle_deg",
+         &points->view_cone_half_angle_deg,
+         "half angle of that cone about the optical axis, deg");
   p->Add("candidates.seed", &c->seed, "base seed of the candidate shells");
   p->AddEnum(
       "candidates.seed_mode",

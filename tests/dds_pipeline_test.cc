@@ -79,13 +79,15 @@ TEST_CASE(
   std::string listing;
   REQUIRE(testing::RunCommand(
               testing::BinDir() + "/nbv_topic discover --timeout 4", &listing, false) == 0);
-  const std::map<std::string, std::string> expected = {{"rt/nbv/scene_mesh", "SceneMesh"},
-                                                       {"rt/nbv/dataset", "Dataset"},
-                                                       {"rt/nbv/snippets", "Snippet"},
-                                                       {"rt/nbv/candidates", "CandidateSet"},
-                                                       {"rt/nbv/oracle_labels", "OracleLabels"},
-                                                       {"rt/nbv/store_acks", "StoreAck"},
-                                                       {"rt/nbv/status", "ComponentStatus"}};
+  const std::map<std::string, std::string> expected = {
+      {"rt/nbv/scene_calibration", "SceneCalibration"},
+      {"rt/nbv/scene_mesh", "SceneMesh"},
+      {"rt/nbv/dataset", "Dataset"},
+      {"rt/nbv/snippets", "Snippet"},
+      {"rt/nbv/candidates", "CandidateSet"},
+      {"rt/nbv/oracle_labels", "OracleLabels"},
+      {"rt/nbv/store_acks", "StoreAck"},
+      {"rt/nbv/status", "ComponentStatus"}};
   std::map<std::string, std::string> seen;
   std::istringstream lines(listing);
   for (std::string line; std::getline(lines, line);) {

@@ -11,12 +11,14 @@ namespace nbv::dds {
 // the same.
 
 // ROS 2 naming: topic /nbv/x is DDS topic rt/nbv/x.
+inline constexpr char kSceneCalibrationTopic[] = "rt/nbv/scene_calibration";
 inline constexpr char kSceneMeshTopic[] = "rt/nbv/scene_mesh";
 inline constexpr char kDatasetTopic[] = "rt/nbv/dataset";
 inline constexpr char kSnippetTopic[] = "rt/nbv/snippets";
 inline constexpr char kCandidatesTopic[] = "rt/nbv/candidates";
 inline constexpr char kOracleLabelsTopic[] = "rt/nbv/oracle_labels";
 inline constexpr char kVinScoresTopic[] = "rt/nbv/vin_scores";
+inline constexpr char kNextViewTopic[] = "rt/nbv/next_view";
 inline constexpr char kStoreAckTopic[] = "rt/nbv/store_acks";
 inline constexpr char kEpisodeStepsTopic[] = "rt/nbv/episode_steps";
 inline constexpr char kWorkersTopic[] = "rt/nbv/workers";

@@ -64,10 +64,23 @@ geometry::CameraModel CameraFromMessage(const nbv_msgs_msg_dds__CameraModel_& ms
                                            msg.max_solid_angle_rad);
 }
 
+std::unique_ptr<Outgoing<nbv_msgs_msg_dds__SceneCalibration_>> ToMessage(
+    const std::string& scene_id,
+    const geometry::CameraCalibration& rgb,
+    const std::string& mesh_sha256) {
+  auto out = std::make_unique<Outgoing<nbv_msgs_msg_dds__SceneCalibration_>>();
+  out->msg.scene_id = out->storage.String(scene_id);
+  out->msg.mesh_sha256 = out->storage.String(mesh_sha256);
+  out->msg.rgb.label = out->storage.String(rgb.label);
+  out->msg.rgb.serial_number = out->storage.String(rgb.serial_number);
+  CameraToMessage(rgb.model, &out->msg.rgb.model, &out->storage);
+  PoseTo7(rgb.T_device_camera, out->msg.rgb.t_device_camera);
+  return out;
+}
+
 std::unique_ptr<Outgoing<nbv_msgs_msg_dds__SceneMesh_>> ToMessage(
     const std::string& scene_id,
     const geometry::TriangleMesh& mesh,
-    const geometry::CameraCalibration& rgb,
     const std::string& mesh_sha256) {
   auto out = std::make_unique<Outgoing<nbv_msgs_msg_dds__SceneMesh_>>();
   out->msg.scene_id = out->storage.String(scene_id);
@@ -81,10 +94,6 @@ std::unique_ptr<Outgoing<nbv_msgs_msg_dds__SceneMesh_>> ToMessage(
   faces.reserve(3 * mesh.num_faces());
   for (const auto& f : mesh.faces) faces.insert(faces.end(), f.begin(), f.end());
   out->storage.Set(&out->msg.faces, faces);
-  out->msg.rgb.label = out->storage.String(rgb.label);
-  out->msg.rgb.serial_number = out->storage.String(rgb.serial_number);
-  CameraToMessage(rgb.model, &out->msg.rgb.model, &out->storage);
-  PoseTo7(rgb.T_device_camera, out->msg.rgb.t_device_camera);
   return out;
 }
 

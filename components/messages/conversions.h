@@ -24,11 +24,15 @@ namespace nbv::components {
 inline constexpr int kPoseSize = 7;
 void PoseTo7(const geometry::Rigid3d& pose, double* out);
 geometry::Rigid3d PoseFrom7(const double* in);
-// `mesh_sha256`: geometry::ContentSha256(mesh), computed once by the source.
+// `mesh_sha256`: geometry::ContentSha256(mesh), computed once by the source ("" in a calibration:
+// the scene has no mesh).
+std::unique_ptr<Outgoing<nbv_msgs_msg_dds__SceneCalibration_>> ToMessage(
+    const std::string& scene_id,
+    const geometry::CameraCalibration& rgb,
+    const std::string& mesh_sha256);
 std::unique_ptr<Outgoing<nbv_msgs_msg_dds__SceneMesh_>> ToMessage(
     const std::string& scene_id,
     const geometry::TriangleMesh& mesh,
-    const geometry::CameraCalibration& rgb,
     const std::string& mesh_sha256);
 geometry::TriangleMesh MeshFromMessage(const nbv_msgs_msg_dds__SceneMesh_& msg);
 // The scene's mesh prepared (decimated, cached) as the offline labeler prepares it.

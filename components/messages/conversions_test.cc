@@ -112,7 +112,8 @@ TEST_CASE("Conversions: received messages whose parts disagree are refused, not 
   candidates->msg.kept._buffer[0] = 1 << 20;
   CHECK_THROWS_WITH(FromMessage(candidates->msg), Catch::Contains("kept index outside"));
   candidates = ToMessage("scene", 5, fake.labels.candidate_set, "sig");
-  candidates->msg.shell_rejection._buffer[0] = 7;
+  candidates->msg.shell_rejection._buffer[0] =
+      static_cast<uint8_t>(oracle::kLastRejectionReason) + 1;
   CHECK_THROWS_WITH(FromMessage(candidates->msg), Catch::Contains("names no reason"));
 
   auto labels = ToMessage(fake.labels, fake.camera);
@@ -128,12 +129,16 @@ TEST_CASE("Conversions: meshes and calibrations", "[components]") {
   mesh.vertices = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0.5f}};
   mesh.faces = {{0, 1, 2}};
   const geometry::CameraCalibration rgb = aria::AseRgbCalibration();
-  const auto message = ToMessage("s", mesh, rgb, geometry::ContentSha256(mesh));
+  const auto message = ToMessage("s", mesh, geometry::ContentSha256(mesh));
   CHECK(std::string(message->msg.mesh_sha256) == geometry::ContentSha256(mesh));
   const geometry::TriangleMesh back = MeshFromMessage(message->msg);
   CHECK(back.vertices == mesh.vertices);
   CHECK(back.faces == mesh.faces);
-  const geometry::CameraCalibration calibration = CalibrationFromMessage(message->msg.rgb);
+  const auto calibration_message = ToMessage("s", rgb, "");
+  CHECK(std::string(calibration_message->msg.scene_id) == "s");
+  CHECK(std::string(calibration_message->msg.mesh_sha256).empty());
+  const geometry::CameraCalibration calibration =
+      CalibrationFromMessage(calibration_message->msg.rgb);
   CHECK(calibration.label == "camera-rgb");
   CHECK(calibration.model.params() == rgb.model.params());
   CHECK(calibration.model.valid_radius_px() == rgb.model.valid_radius_px());

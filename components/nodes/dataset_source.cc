@@ -61,14 +61,29 @@ void DatasetSource::BeginScene(const std::string& scene_id, int snippets) {
 
 bool DatasetSource::WaitForRoom() {
   while (static_cast<int>(pending_.size()) >= options_.max_in_flight) {
+    if (options_.live) {
+      ProcessAcks(std::chrono::milliseconds(0));
+      while (!publication_order_.empty() && pending_.count(publication_order_.front()) == 0)
+        publication_order_.pop_front();
+      if (static_cast<int>(pending_.size()) >= options_.max_in_flight)
+        Drop(publication_order_.front());
+      continue;
+    }
     ProcessAcks(std::chrono::milliseconds(200));
     if (runtime_->ShouldStop()) return false;
   }
   return !runtime_->ShouldStop();
 }
 
+void DatasetSource::Drop(const SnippetKey& key) {
+  if (pending_.erase(key) == 0) return;
+  ++dropped_;
+  Release(key);
+}
+
 void DatasetSource::Published(const SnippetKey& key) {
   pending_.insert(key);
+  if (options_.live) publication_order_.push_back(key);
   ++unacknowledged_in_scene_[key.first];
   ProcessAcks(std::chrono::milliseconds(0));
   if (options_.rate_hz > 0)
@@ -84,13 +99,21 @@ void DatasetSource::EndScene() {
 int DatasetSource::Finish() {
   all_published_ = true;
   PublishDataset();
-  while (!pending_.empty() && !runtime_->ShouldStop()) ProcessAcks(std::chrono::milliseconds(200));
+  const auto linger_until = std::chrono::steady_clock::now() + kLiveLinger;
+  while (!pending_.empty() && !runtime_->ShouldStop()) {
+    ProcessAcks(std::chrono::milliseconds(200));
+    if (options_.live && std::chrono::steady_clock::now() > linger_until) {
+      for (const SnippetKey& key : std::set<SnippetKey>(pending_)) Drop(key);
+    }
+  }
   if (runtime_->ShouldStop()) return 0;
   complete_ = true;
   PublishDataset();
   runtime_->Log(
       "info",
-      "dataset complete: " + std::to_string(acknowledged_) + " snippets stored or reported");
+      "dataset complete: " + std::to_string(acknowledged_) + " snippets stored or reported" +
+          (dropped_ > 0 ? ", " + std::to_string(dropped_) + " dropped unacknowledged (live replay)"
+                        : ""));
   runtime_->Heartbeat("finished", acknowledged_, skipped_.size(), "", true);
   // Stay until every store that acknowledged a snippet reports that it is finalised: the completed
   // dataset (transient-local) leaves with this writer, and a store writer that restarts before it
@@ -127,13 +150,17 @@ void DatasetSource::ProcessAcks(std::chrono::milliseconds wait) {
     if (pending_.erase(key) == 0) return;
     stores_.insert(ack.store);
     ++acknowledged_;
-    if (options_.keep_stored) return;
-    on_stored_(key);  // stored: late joiners no longer need it
-    // A scene's last parts go once all its snippets are published and acknowledged.
-    if (--unacknowledged_in_scene_[key.first] == 0 && key.first != current_scene_)
-      on_scene_stored_(key.first);
+    Release(key);
   });
   runtime_->Heartbeat("running", acknowledged_, skipped_.size(), "");
+}
+
+void DatasetSource::Release(const SnippetKey& key) {
+  if (options_.keep_stored) return;
+  on_stored_(key);  // stored: late joiners no longer need it
+  // A scene's last parts go once all its snippets are published and acknowledged.
+  if (--unacknowledged_in_scene_[key.first] == 0 && key.first != current_scene_)
+    on_scene_stored_(key.first);
 }
 
 void DatasetSource::PublishDataset() {

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <chrono>
+#include <deque>
 #include <functional>
 #include <map>
 #include <set>
@@ -20,6 +21,11 @@ struct DatasetSourceOptions {
   // Keep stored snippets alive and stay after the dataset is complete, until stopped (the closed
   // loop with a store still needs its start snippets, docs/closed_loop.md).
   bool keep_stored = false;
+  // A live source (sensor_replay at the recording's pace, as a device): it never waits for the
+  // store. The oldest unacknowledged snippet leaves the bus (disposed, reported as dropped) once
+  // max_in_flight newer ones are out, and Finish waits at most kLiveLinger for the last ones. Set
+  // by the source, not a parameter.
+  bool live = false;
 
   // max_in_flight >= 1 (0 would wait forever for room), rate_hz finite and >= 0.
   bool Check(std::string* error) const;
@@ -46,7 +52,8 @@ class DatasetSource {
   void Skip(const std::string& what);
   // Announces a scene with `snippets` snippets to come.
   void BeginScene(const std::string& scene_id, int snippets);
-  // Waits until another snippet may be published; false when the component is stopping.
+  // Waits until another snippet may be published (live: drops the oldest unacknowledged one
+  // instead); false when the component is stopping.
   bool WaitForRoom();
   // Counts a snippet of the current scene as published and paces to rate_hz.
   void Published(const SnippetKey& key);
@@ -56,9 +63,16 @@ class DatasetSource {
   // none, until the announcement is acknowledged); with keep_stored, stays until stopped.
   int Finish();
 
+  // How long a live source waits for its last snippets to be acknowledged before it drops them.
+  static constexpr std::chrono::seconds kLiveLinger{2};
+  uint64_t dropped() const { return dropped_; }
+
  private:
   void ProcessAcks(std::chrono::milliseconds wait);
   void PublishDataset();
+  // `key` is done (acknowledged, or dropped by a live source): its parts leave the bus.
+  void Release(const SnippetKey& key);
+  void Drop(const SnippetKey& key);
 
   Runtime* runtime_;
   DatasetSourceOptions options_;
@@ -68,13 +82,14 @@ class DatasetSource {
   dds::Reader<nbv_msgs_msg_dds__StoreAck_> ack_reader_;
   dds::WaitSet waitset_;
   std::set<SnippetKey> pending_;
-  std::set<std::string> stores_;            // the stores that acknowledged a snippet
-  std::set<std::string> finalized_stores_;  // those that reported this dataset finalised
+  std::deque<SnippetKey> publication_order_;  // live: the pending snippets, oldest first
+  std::set<std::string> stores_;              // the stores that acknowledged a snippet
+  std::set<std::string> finalized_stores_;    // those that reported this dataset finalised
   std::map<std::string, int> unacknowledged_in_scene_;
   std::string current_scene_;  // the scene being published (on_scene_stored waits for its end)
   std::vector<std::string> scenes_, skipped_;
   std::vector<int32_t> counts_;
-  uint64_t acknowledged_ = 0;
+  uint64_t acknowledged_ = 0, dropped_ = 0;
   bool complete_ = false, all_published_ = false;
 };
 

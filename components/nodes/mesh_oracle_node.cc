@@ -32,6 +32,7 @@ MeshOracleNode::MeshOracleNode(Runtime* runtime,
                      &nbv_msgs_msg_dds__WorkerLease__desc,
                      dds::kWorkersTopic,
                      dds::LeaseQos()),
+      calibration_reader_(runtime->participant(), topics_.scene_calibration, dds::WorkItemQos()),
       mesh_reader_(runtime->participant(), topics_.scene_mesh, dds::WorkItemQos()),
       snippet_reader_(runtime->participant(), topics_.snippets, dds::WorkItemQos()),
       candidates_reader_(runtime->participant(), topics_.candidates, dds::WorkItemQos()),
@@ -40,7 +41,8 @@ MeshOracleNode::MeshOracleNode(Runtime* runtime,
       lease_writer_(runtime, workers_topic_, dds::LeaseQos()),
       datasets_(runtime, topics_.dataset),
       waitset_(runtime->MakeWaitSet()) {
-  for (const dds_entity_t reader : {mesh_reader_.get(),
+  for (const dds_entity_t reader : {calibration_reader_.get(),
+                                    mesh_reader_.get(),
                                     snippet_reader_.get(),
                                     candidates_reader_.get(),
                                     lease_reader_.get(),
@@ -111,13 +113,20 @@ int MeshOracleNode::Run() {
     }
     // A scene's mesh is disposed once all its snippets are stored (or its replay went away: a
     // replay that returns publishes it again), so memory follows the live scenes, not all seen.
+    calibration_reader_.Take(
+        [&](const nbv_msgs_msg_dds__SceneCalibration_& msg) {
+          Scene& scene = scenes_[msg.scene_id];
+          scene.rgb = CalibrationFromMessage(msg.rgb);
+          scene.calibration_mesh_sha256 = msg.mesh_sha256;
+          CompleteScene(&scene);
+        },
+        [&](const nbv_msgs_msg_dds__SceneCalibration_& msg) { scenes_.erase(msg.scene_id); });
     mesh_reader_.Take(
         [&](const nbv_msgs_msg_dds__SceneMesh_& msg) {
           Scene& scene = scenes_[msg.scene_id];
           scene.mesh = PreparedMeshFromMessage(msg, labeler_options_.mesh);
-          scene.labeler = std::make_unique<oracle::OracleLabeler>(
-              *scene.mesh, CalibrationFromMessage(msg.rgb), labeler_options_.oracle);
           scene.mesh_sha256 = msg.mesh_sha256;
+          CompleteScene(&scene);
         },
         [&](const nbv_msgs_msg_dds__SceneMesh_& msg) { scenes_.erase(msg.scene_id); });
     // Every worker keeps every live snippet: it may own it later, when another worker's lease
@@ -152,20 +161,27 @@ int MeshOracleNode::Run() {
     if (settled) {
       work_.TakeComplete(
           [&](const SnippetKey& key, aria::Snippet& snippet, oracle::CandidateSet& candidates) {
-            const Scene& scene = scenes_.at(key.first);
-            const std::string mismatch = MeshMismatch(key,
-                                                      {{"snippet", snippet.mesh_sha256},
-                                                       {"candidate set", candidates.mesh_sha256},
-                                                       {"mesh", scene.mesh_sha256}});
+            Scene& scene = scenes_.at(key.first);
+            std::string mismatch =
+                SceneMeshDisagreement(key, snippet.mesh_sha256, scene.calibration_mesh_sha256);
+            if (mismatch.empty()) {
+              mismatch = MeshMismatch(key,
+                                      {{"snippet", snippet.mesh_sha256},
+                                       {"candidate set", candidates.mesh_sha256},
+                                       {"mesh", scene.labeler ? scene.mesh_sha256 : ""}});
+            }
             if (!mismatch.empty()) {  // never label one scene's snippet on another's mesh
               Fail(mismatch);
               return;
             }
-            Label(snippet, candidates, *scene.labeler);
+            Label(snippet, candidates, &scene);
             labeled_.insert(key);
             ReturnFreeMemoryAbove(kMaxFreeHeldBytes);
           },
-          [&](const SnippetKey& key) { return scenes_.count(key.first) > 0 && pool_.Owns(key); },
+          [&](const SnippetKey& key) {
+            const auto scene = scenes_.find(key.first);
+            return scene != scenes_.end() && scene->second.ready() && pool_.Owns(key);
+          },
           [&] {
             TakeLeases();  // a worker that lapsed while this one labeled hands over its share now
             return runtime_->ShouldStop();
@@ -183,23 +199,41 @@ void MeshOracleNode::Fail(const std::string& error) {
   runtime_->Log("error", error);
 }
 
+void MeshOracleNode::CompleteScene(Scene* scene) {
+  if (!scene->rgb || !scene->mesh || scene->labeler) return;
+  scene->labeler =
+      std::make_unique<oracle::OracleLabeler>(*scene->mesh, *scene->rgb, labeler_options_.oracle);
+}
+
 void MeshOracleNode::Label(const aria::Snippet& snippet,
                            const oracle::CandidateSet& candidates,
-                           const oracle::OracleLabeler& labeler) {
+                           Scene* scene) {
   oracle::SnippetLabels labels;
-  if (candidates.shell.empty()) {  // the candidate generator failed on this snippet
-    labels.scene_id = snippet.scene_id;
-    labels.snippet_index = snippet.index;
+  labels.scene_id = snippet.scene_id;
+  labels.snippet_index = snippet.index;
+  if (!scene->labeler) {  // a recording without a GT mesh: reported, so that the dataset completes
+    labels.reason = oracle::LabelStatus::kNoGtMesh;
+    if (!scene->reported_no_mesh) {
+      runtime_->Log("warning",
+                    "scene " + snippet.scene_id +
+                        " has no GT mesh: its snippets cannot be labeled and are reported as "
+                        "no_gt_mesh (vin_scorer scores them without one)");
+      scene->reported_no_mesh = true;
+    }
+  } else if (candidates.shell.empty()) {  // the candidate generator failed on this snippet
     labels.reason = oracle::LabelStatus::kNoCandidatesGenerated;
   } else {
-    labels = labeler.Label(snippet, candidates);
+    labels = scene->labeler->Label(snippet, candidates);
   }
   if (!labels.valid) {
     ++errors_;
     last_error_ =
         snippet.scene_id + "/" + std::to_string(snippet.index) + ": " + ToString(labels.reason);
   }
-  auto out = ToMessage(labels, labeler.camera());
+  const geometry::CameraModel camera =
+      scene->labeler ? scene->labeler->camera()
+                     : oracle::CandidateCamera(*scene->rgb, labeler_options_.oracle.render);
+  auto out = ToMessage(labels, camera);
   if (labels_writer_.Publish(out.get())) ++processed_;
 }
 

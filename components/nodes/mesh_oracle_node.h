@@ -5,6 +5,7 @@
 #include <chrono>
 #include <map>
 #include <memory>
+#include <optional>
 #include <set>
 #include <string>
 #include <thread>
@@ -38,15 +39,21 @@ class MeshOracleNode {
   int Run();
 
  private:
+  // A scene is labeled once its calibration and mesh have both arrived (the labeler needs both);
+  // a scene whose calibration says it has no mesh gets invalid labels, kNoGtMesh.
   struct Scene {
+    std::optional<geometry::CameraCalibration> rgb;
+    std::string calibration_mesh_sha256;  // "" in the calibration: the scene has no mesh
     std::unique_ptr<geometry::TriangleMesh> mesh;
     std::unique_ptr<oracle::OracleLabeler> labeler;
     std::string mesh_sha256;  // of the source's mesh, as its SceneMesh message says
+    bool reported_no_mesh = false;
+    bool ready() const { return labeler || (rgb && calibration_mesh_sha256.empty()); }
   };
 
-  void Label(const aria::Snippet& snippet,
-             const oracle::CandidateSet& candidates,
-             const oracle::OracleLabeler& labeler);
+  // Builds the scene's labeler once it has both its calibration and its mesh.
+  void CompleteScene(Scene* scene);
+  void Label(const aria::Snippet& snippet, const oracle::CandidateSet& candidates, Scene* scene);
   // The lease is renewed from a thread of its own, so a long mesh preparation or labeling does not
   // let it lapse: it says the process is alive and connected.
   void RenewLeases();
@@ -60,6 +67,7 @@ class MeshOracleNode {
   WorkerPool pool_;
   PipelineTopics topics_;
   dds::Topic workers_topic_;
+  dds::Reader<nbv_msgs_msg_dds__SceneCalibration_> calibration_reader_;
   dds::Reader<nbv_msgs_msg_dds__SceneMesh_> mesh_reader_;
   dds::Reader<nbv_msgs_msg_dds__Snippet_> snippet_reader_;
   dds::Reader<nbv_msgs_msg_dds__CandidateSet_> candidates_reader_;

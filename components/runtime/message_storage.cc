@@ -33,9 +33,13 @@ void FillHeader(nbv_msgs_msg_dds__Header_* header,
                 uint64_t seq) {
   header->source = storage->String(source);
   header->seq = seq;
-  header->stamp_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
-                         std::chrono::system_clock::now().time_since_epoch())
-                         .count();
+  header->stamp_ns = WallClockNs();
+}
+
+int64_t WallClockNs() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::system_clock::now().time_since_epoch())
+      .count();
 }
 
 }  // namespace nbv::components

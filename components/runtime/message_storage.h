@@ -38,8 +38,12 @@ struct Outgoing {
   MessageStorage storage;
 };
 
+// The wall clock of headers, ns since the epoch: comparable between processes of one host (a
+// latency from a sample's stamp to now).
+int64_t WallClockNs();
+
 // Sets header fields: `source` names the writer's node, `seq` counts that writer's samples from 1
-// (components::Publisher does both).
+// (components::Publisher does both); the stamp is WallClockNs().
 void FillHeader(nbv_msgs_msg_dds__Header_* header,
                 MessageStorage* storage,
                 const std::string& source,

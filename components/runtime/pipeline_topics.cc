@@ -7,7 +7,11 @@
 namespace nbv::components {
 
 PipelineTopics::PipelineTopics(const dds::Participant& p)
-    : scene_mesh(p, &nbv_msgs_msg_dds__SceneMesh__desc, dds::kSceneMeshTopic, dds::WorkItemQos()),
+    : scene_calibration(p,
+                        &nbv_msgs_msg_dds__SceneCalibration__desc,
+                        dds::kSceneCalibrationTopic,
+                        dds::WorkItemQos()),
+      scene_mesh(p, &nbv_msgs_msg_dds__SceneMesh__desc, dds::kSceneMeshTopic, dds::WorkItemQos()),
       dataset(p, &nbv_msgs_msg_dds__Dataset__desc, dds::kDatasetTopic, dds::WorkItemQos()),
       snippets(p, &nbv_msgs_msg_dds__Snippet__desc, dds::kSnippetTopic, dds::WorkItemQos()),
       candidates(
@@ -15,6 +19,7 @@ PipelineTopics::PipelineTopics(const dds::Participant& p)
       oracle_labels(
           p, &nbv_msgs_msg_dds__OracleLabels__desc, dds::kOracleLabelsTopic, dds::WorkItemQos()),
       vin_scores(p, &nbv_msgs_msg_dds__VinScores__desc, dds::kVinScoresTopic, dds::WorkItemQos()),
+      next_view(p, &nbv_msgs_msg_dds__NextView__desc, dds::kNextViewTopic, dds::WorkItemQos()),
       store_acks(p, &nbv_msgs_msg_dds__StoreAck__desc, dds::kStoreAckTopic, dds::WorkItemQos()),
       episode_steps(
           p, &nbv_msgs_msg_dds__EpisodeStep__desc, dds::kEpisodeStepsTopic, dds::WorkItemQos()) {}

@@ -11,8 +11,8 @@ namespace nbv::components {
 struct PipelineTopics {
   explicit PipelineTopics(const dds::Participant& participant);
 
-  dds::Topic scene_mesh, dataset, snippets, candidates, oracle_labels, vin_scores, store_acks,
-      episode_steps;
+  dds::Topic scene_calibration, scene_mesh, dataset, snippets, candidates, oracle_labels,
+      vin_scores, next_view, store_acks, episode_steps;
 };
 
 }  // namespace nbv::components

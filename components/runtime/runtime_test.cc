@@ -99,12 +99,14 @@ TEST_CASE("RequestStop wakes a waiting waitset at once", "[components][dds]") {
 }
 
 TEST_CASE("The topic registry lists every pipeline topic by its wire name", "[components]") {
-  for (const char* name : {dds::kSceneMeshTopic,
+  for (const char* name : {dds::kSceneCalibrationTopic,
+                           dds::kSceneMeshTopic,
                            dds::kDatasetTopic,
                            dds::kSnippetTopic,
                            dds::kCandidatesTopic,
                            dds::kOracleLabelsTopic,
                            dds::kVinScoresTopic,
+                           dds::kNextViewTopic,
                            dds::kStoreAckTopic,
                            dds::kEpisodeStepsTopic,
                            dds::kWorkersTopic,
@@ -118,7 +120,7 @@ TEST_CASE("The topic registry lists every pipeline topic by its wire name", "[co
   CHECK(FindTopic("/nbv/snippets") == FindTopic("rt/nbv/snippets"));
   CHECK(FindTopic("nbv/snippets") == FindTopic("rt/nbv/snippets"));
   CHECK(FindTopic("nbv/nothing") == nullptr);
-  CHECK(Topics().size() == 10);
+  CHECK(Topics().size() == 12);
 }
 
 TEST_CASE("RunContainerMain refuses unknown nodes and bad arguments before starting any",

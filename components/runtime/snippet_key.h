@@ -32,6 +32,22 @@ inline std::string MeshMismatch(const SnippetKey& key,
   return "";
 }
 
+// A snippet and its scene's calibration come from one source, so they name the same mesh exactly,
+// "" included (a scene without a mesh): a snippet without a mesh of a scene id that has one (or the
+// reverse) is another scene of the same id. Returns why they disagree, or "".
+inline std::string SceneMeshDisagreement(const SnippetKey& key,
+                                         const std::string& snippet_mesh_sha256,
+                                         const std::string& calibration_mesh_sha256) {
+  if (snippet_mesh_sha256 == calibration_mesh_sha256) return "";
+  const auto name = [](const std::string& sha256) {
+    return sha256.empty() ? std::string("no mesh") : "mesh " + sha256.substr(0, 12) + "...";
+  };
+  return key.first + "/" + std::to_string(key.second) +
+         ": refused: the snippet is of a scene with " + name(snippet_mesh_sha256) +
+         ", the scene calibration of one with " + name(calibration_mesh_sha256) +
+         ": two scenes share the id '" + key.first + "'; give them distinct ids";
+}
+
 // Disposes the instance of `key` on a writer of any snippet-keyed message type.
 template <typename Message>
 void DisposeSnippet(dds::Writer<Message>* writer, const SnippetKey& key) {

@@ -20,16 +20,22 @@ json Values(const Sequence& s) {
   return values;
 }
 
+json ToJson(const nbv_msgs_msg_dds__SceneCalibration_& m) {
+  return {{"scene_id", m.scene_id},
+          {"header", Header(m.header)},
+          {"rgb",
+           {{"label", m.rgb.label},
+            {"model", m.rgb.model.model},
+            {"width", m.rgb.model.width},
+            {"height", m.rgb.model.height}}},
+          {"mesh_sha256", m.mesh_sha256}};
+}
 json ToJson(const nbv_msgs_msg_dds__SceneMesh_& m) {
   return {{"scene_id", m.scene_id},
           {"header", Header(m.header)},
           {"vertices", m.vertices._length / 3},
           {"faces", m.faces._length / 3},
-          {"rgb",
-           {{"label", m.rgb.label},
-            {"model", m.rgb.model.model},
-            {"width", m.rgb.model.width},
-            {"height", m.rgb.model.height}}}};
+          {"mesh_sha256", m.mesh_sha256}};
 }
 json ToJson(const nbv_msgs_msg_dds__Dataset_& m) {
   json scenes = json::array();
@@ -89,6 +95,30 @@ json ToJson(const nbv_msgs_msg_dds__VinScores_& m) {
           {"best_index", m.best_index},
           {"expected_score", Values(m.expected_score)},
           {"expected_rri", Values(m.expected_rri)}};
+}
+json ToJson(const nbv_msgs_msg_dds__ViewOption_& o) {
+  return {{"shell_index", o.shell_index},
+          {"kept_index", o.kept_index},
+          {"expected_score", o.expected_score},
+          {"expected_rri", o.expected_rri},
+          {"yaw_left_deg", o.yaw_left_deg},
+          {"pitch_up_deg", o.pitch_up_deg},
+          {"forward_m", o.forward_m},
+          {"left_m", o.left_m},
+          {"up_m", o.up_m}};
+}
+json ToJson(const nbv_msgs_msg_dds__NextView_& m) {
+  json out{{"scene_id", m.scene_id},
+           {"snippet_id", m.snippet_id},
+           {"header", Header(m.header)},
+           {"timestamp_us", m.timestamp_us},
+           {"valid", m.valid},
+           {"reason", m.reason},
+           {"candidates_kept", m.candidates_kept},
+           {"model_id", m.model_id},
+           {"latency_ms", m.latency_ms}};
+  if (m.valid) out["best"] = ToJson(m.best);
+  return out;
 }
 json ToJson(const nbv_msgs_msg_dds__StoreAck_& m) {
   return {{"scene_id", m.scene_id},
@@ -156,6 +186,11 @@ const std::vector<TopicInfo>& Topics() {
   static const char* kWorkItem =
       "reliable, transient-local, keep-last 1 per key (+ durability service 1)";
   static const std::vector<TopicInfo> kTopics = {
+      Make<nbv_msgs_msg_dds__SceneCalibration_>(dds::kSceneCalibrationTopic,
+                                                &nbv_msgs_msg_dds__SceneCalibration__desc,
+                                                "scene_id",
+                                                kWorkItem,
+                                                dds::WorkItemQos),
       Make<nbv_msgs_msg_dds__SceneMesh_>(dds::kSceneMeshTopic,
                                          &nbv_msgs_msg_dds__SceneMesh__desc,
                                          "scene_id",
@@ -186,6 +221,11 @@ const std::vector<TopicInfo>& Topics() {
                                          "scene_id, snippet_id",
                                          kWorkItem,
                                          dds::WorkItemQos),
+      Make<nbv_msgs_msg_dds__NextView_>(dds::kNextViewTopic,
+                                        &nbv_msgs_msg_dds__NextView__desc,
+                                        "scene_id, snippet_id",
+                                        kWorkItem,
+                                        dds::WorkItemQos),
       Make<nbv_msgs_msg_dds__StoreAck_>(dds::kStoreAckTopic,
                                         &nbv_msgs_msg_dds__StoreAck__desc,
                                         "scene_id, snippet_id",

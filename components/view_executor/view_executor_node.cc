@@ -61,6 +61,7 @@ ViewExecutorNode::ViewExecutorNode(Runtime* runtime,
       config_sha256_(labeler_sha256),
       journal_(JournalPath(options.state_dir, Sha256Hex(labeler_sha256 + planner_parameters))),
       topics_(runtime->participant()),
+      calibration_reader_(runtime->participant(), topics_.scene_calibration, dds::WorkItemQos()),
       mesh_reader_(runtime->participant(), topics_.scene_mesh, dds::WorkItemQos()),
       dataset_reader_(runtime->participant(), topics_.dataset, dds::WorkItemQos()),
       snippet_reader_(runtime->participant(), topics_.snippets, dds::WorkItemQos()),
@@ -73,7 +74,8 @@ ViewExecutorNode::ViewExecutorNode(Runtime* runtime,
       waitset_(runtime->MakeWaitSet()) {
   std::string error;
   if (!options.episode.Check(&error) || !options.labeler.Check(&error)) throw ConfigError(error);
-  for (const dds_entity_t reader : {mesh_reader_.get(),
+  for (const dds_entity_t reader : {calibration_reader_.get(),
+                                    mesh_reader_.get(),
                                     dataset_reader_.get(),
                                     snippet_reader_.get(),
                                     candidates_reader_.get(),
@@ -86,15 +88,26 @@ ViewExecutorNode::ViewExecutorNode(Runtime* runtime,
   if (options_.record_to_store) PublishDataset(false);
 }
 
+void ViewExecutorNode::CompleteScene(Scene* scene) {
+  if (!scene->rgb || !scene->mesh || scene->world) return;
+  scene->world = std::make_unique<planner::EpisodeWorld>(
+      *scene->mesh, *scene->rgb, options_.labeler.oracle, options_.episode);
+}
+
 int ViewExecutorNode::Run() {
   while (!runtime_->ShouldStop()) {
     waitset_.Wait(std::chrono::milliseconds(200));
-    mesh_reader_.Take([&](const nbv_msgs_msg_dds__SceneMesh_& msg) {
-      if (scenes_.count(msg.scene_id) > 0) return;  // a scene is prepared once
+    calibration_reader_.Take([&](const nbv_msgs_msg_dds__SceneCalibration_& msg) {
       Scene& scene = scenes_[msg.scene_id];
+      if (scene.rgb) return;  // a scene is prepared once
+      scene.rgb = CalibrationFromMessage(msg.rgb);
+      CompleteScene(&scene);
+    });
+    mesh_reader_.Take([&](const nbv_msgs_msg_dds__SceneMesh_& msg) {
+      Scene& scene = scenes_[msg.scene_id];
+      if (scene.mesh) return;
       scene.mesh = PreparedMeshFromMessage(msg, options_.labeler.mesh);
-      scene.world = std::make_unique<planner::EpisodeWorld>(
-          *scene.mesh, CalibrationFromMessage(msg.rgb), options_.labeler.oracle, options_.episode);
+      CompleteScene(&scene);
     });
     dataset_reader_.Take([&](const nbv_msgs_msg_dds__Dataset_& msg) {
       if (std::string(msg.source) == runtime_->name()) return;  // its own announcement
@@ -129,7 +142,10 @@ int ViewExecutorNode::Run() {
     });
     waiting_starts_.TakeComplete(
         [&](const SnippetKey&, aria::Snippet& start) { StartEpisode(start); },
-        [&](const SnippetKey& key) { return scenes_.count(key.first) > 0; });
+        [&](const SnippetKey& key) {
+          const auto scene = scenes_.find(key.first);
+          return scene != scenes_.end() && scene->second.world != nullptr;
+        });
     // A state that is no episode's current one is stale (a replayed or repeated sample): dropped.
     // Only a start's candidates wait, until its episode has begun.
     choices_.TakeComplete(

@@ -3,6 +3,7 @@
 
 #include <map>
 #include <memory>
+#include <optional>
 #include <set>
 #include <string>
 #include <vector>
@@ -46,10 +47,13 @@ class ViewExecutorNode {
   int Run();
 
  private:
+  // Prepared once, when both the scene's calibration and its mesh have arrived.
   struct Scene {
+    std::optional<geometry::CameraCalibration> rgb;
     std::unique_ptr<geometry::TriangleMesh> mesh;
     std::unique_ptr<planner::EpisodeWorld> world;
   };
+  void CompleteScene(Scene* scene);
   struct Scores {
     int best_index = -1;
     std::vector<double> expected_score;
@@ -73,6 +77,7 @@ class ViewExecutorNode {
   std::string config_sha256_;
   planner::EpisodeJournal journal_;
   PipelineTopics topics_;
+  dds::Reader<nbv_msgs_msg_dds__SceneCalibration_> calibration_reader_;
   dds::Reader<nbv_msgs_msg_dds__SceneMesh_> mesh_reader_;
   dds::Reader<nbv_msgs_msg_dds__Dataset_> dataset_reader_;
   dds::Reader<nbv_msgs_msg_dds__Snippet_> snippet_reader_;

@@ -4,6 +4,7 @@
 #include <cstdlib>
 
 #include "components/messages/conversions.h"
+#include "components/vin_scorer/next_view_message.h"
 #include "oracle/oracle_parameters.h"
 
 namespace nbv::components {
@@ -16,13 +17,14 @@ VinScorerNode::VinScorerNode(Runtime* runtime,
       render_(render),
       scorer_(model_dir, features),
       topics_(runtime->participant()),
-      mesh_reader_(runtime->participant(), topics_.scene_mesh, dds::WorkItemQos()),
+      calibration_reader_(runtime->participant(), topics_.scene_calibration, dds::WorkItemQos()),
       snippet_reader_(runtime->participant(), topics_.snippets, dds::WorkItemQos()),
       candidates_reader_(runtime->participant(), topics_.candidates, dds::WorkItemQos()),
       scores_writer_(runtime, topics_.vin_scores, dds::WorkItemQos()),
+      next_view_writer_(runtime, topics_.next_view, dds::WorkItemQos()),
       waitset_(runtime->MakeWaitSet()) {
   for (const dds_entity_t reader :
-       {mesh_reader_.get(), snippet_reader_.get(), candidates_reader_.get()}) {
+       {calibration_reader_.get(), snippet_reader_.get(), candidates_reader_.get()}) {
     waitset_.Attach(reader);
   }
   runtime_->Log("info", "model " + scorer_.model_id());
@@ -37,18 +39,21 @@ VinScorerNode::VinScorerNode(Runtime* runtime,
 int VinScorerNode::Run() {
   while (!runtime_->ShouldStop()) {
     waitset_.Wait(std::chrono::milliseconds(200));
-    mesh_reader_.Take([&](const nbv_msgs_msg_dds__SceneMesh_& msg) {
+    calibration_reader_.Take([&](const nbv_msgs_msg_dds__SceneCalibration_& msg) {
       cameras_.insert_or_assign(msg.scene_id,
                                 oracle::CandidateCamera(CalibrationFromMessage(msg.rgb), render_));
     });
     snippet_reader_.Take(
         [&](const nbv_msgs_msg_dds__Snippet_& msg) {
           work_.Set({msg.scene_id, msg.snippet_id}, FromMessage(msg));
+          published_ns_[{msg.scene_id, msg.snippet_id}] = msg.header.stamp_ns;
         },
         [&](const nbv_msgs_msg_dds__Snippet_& msg) {
           const SnippetKey key{msg.scene_id, msg.snippet_id};
           work_.Erase(key);
+          published_ns_.erase(key);
           DisposeSnippet(&scores_writer_.writer(), key);
+          DisposeSnippet(&next_view_writer_.writer(), key);
         });
     candidates_reader_.Take([&](const nbv_msgs_msg_dds__CandidateSet_& msg) {
       work_.Set({msg.scene_id, msg.snippet_id}, FromMessage(msg));
@@ -68,8 +73,17 @@ void VinScorerNode::Publish(const SnippetKey& key,
                             const aria::Snippet& snippet,
                             const oracle::CandidateSet& set,
                             const geometry::CameraModel& camera) {
-  const vin::CandidateScores scores =
-      scorer_.Score(snippet, set.T_world_reference, set.KeptPoses(), camera);
+  vin::CandidateScores scores;
+  if (!set.kept.empty())
+    scores = scorer_.Score(snippet, set.T_world_reference, set.KeptPoses(), camera);
+  guidance::Recommendation next_view = guidance::Recommend(
+      snippet, set, {scores.expected_score, scores.expected_rri, scores.valid}, scorer_.model_id());
+  const auto published = published_ns_.find(key);
+  if (published != published_ns_.end()) {
+    next_view.latency_ms = (WallClockNs() - published->second) * 1e-6;
+    published_ns_.erase(published);
+  }
+  next_view_writer_.Publish(ToMessage(next_view).get());
   Outgoing<nbv_msgs_msg_dds__VinScores_> out;
   out.msg.scene_id = out.storage.String(key.first);
   out.msg.snippet_id = key.second;

@@ -15,7 +15,10 @@
 namespace nbv::components {
 
 // vin_scorer: scores every snippet's candidates with a trained VIN v3 model (vin::VinScorer) and
-// publishes the predictions on nbv/vin_scores, for any subscriber that picks the next view.
+// publishes the predictions on nbv/vin_scores, for any subscriber that picks the next view, and
+// the recommendation a person can follow on nbv/next_view (guidance::Recommend, the call nbv_guide
+// makes; one per snippet, invalid with its reason when there is none). Reads only the scene
+// calibrations, snippets and candidates: no GT mesh is needed.
 class VinScorerNode {
  public:
   VinScorerNode(Runtime* runtime,
@@ -34,13 +37,15 @@ class VinScorerNode {
   oracle::RenderOptions render_;
   vin::VinScorer scorer_;
   PipelineTopics topics_;
-  dds::Reader<nbv_msgs_msg_dds__SceneMesh_> mesh_reader_;
+  dds::Reader<nbv_msgs_msg_dds__SceneCalibration_> calibration_reader_;
   dds::Reader<nbv_msgs_msg_dds__Snippet_> snippet_reader_;
   dds::Reader<nbv_msgs_msg_dds__CandidateSet_> candidates_reader_;
   Publisher<nbv_msgs_msg_dds__VinScores_> scores_writer_;
+  Publisher<nbv_msgs_msg_dds__NextView_> next_view_writer_;
   dds::WaitSet waitset_;
   std::map<std::string, geometry::CameraModel> cameras_;
   SnippetJoin<aria::Snippet, oracle::CandidateSet> work_;
+  std::map<SnippetKey, int64_t> published_ns_;  // each waiting snippet's publication (its header)
   uint64_t processed_ = 0;
 };
 

@@ -8,6 +8,7 @@
 #include <optional>
 
 #include "aria/scene.h"
+#include "mapping/point_rules.h"
 #include "oracle/job/label_dump.h"
 #include "oracle/job/label_figures.h"
 #include "oracle/job/label_viewer.h"
@@ -72,16 +73,35 @@ LabelJobSummary RunLabelJob(const LabelJobOptions& job,
     times_file = std::make_unique<AtomicFile>(Stem(job.out_path) + ".timings.jsonl");
   }
   std::optional<geometry::TriangleMesh> display_mesh;  // drawn on every page of --figures
+  // Point pruning: the map of the recording up to each snippet, every earlier snippet inserted
+  // (those outside the range or already stored included), so that a snippet's candidates do not
+  // depend on the range or on resuming.
+  const bool point_pruning =
+      ResolvePruning(oracle.candidates.pruning, true) == CandidatePruning::kPoints;
+  std::optional<mapping::PointMap> map;
+  if (point_pruning) {
+    map.emplace(oracle.candidates.points);
+    for (int index = 0; index < job.first_snippet; ++index) map->Insert(snippetizer.Make(index));
+  }
   LabelJobSummary summary;
   summary.scene_id = scene.scene_id;
   const int total = end - job.first_snippet;
   for (int index = job.first_snippet; index < end; ++index) {
-    if (sink != nullptr && sink->done && sink->done(scene.scene_id, index)) {
+    const bool stored = sink != nullptr && sink->done && sink->done(scene.scene_id, index);
+    if (stored && !point_pruning) {
       ++summary.skipped;
       continue;
     }
     const aria::Snippet snippet = snippetizer.Make(index);
-    const SnippetLabels labels = labeler.Label(snippet);
+    if (stored) {  // point pruning: into the map all the same
+      map->Insert(snippet);
+      ++summary.skipped;
+      continue;
+    }
+    const SnippetLabels labels = map ? labeler.Label(snippet,
+                                                     mapping::GeneratePointPrunedCandidates(
+                                                         &*map, snippet, oracle.candidates))
+                                     : labeler.Label(snippet);
     if (write_jsonl) {
       labels_file->Write(SnippetLabelsJsonLine(labels, snippet, labeler.camera()) + "\n");
       times_file->Write(SnippetTimesJsonLine(labels) + "\n");

@@ -1,0 +1,45 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "guidance/guide.h"
+
+#include <catch2/catch.hpp>
+
+#include "geometry/ply_io.h"
+#include "oracle/oracle_labeler.h"
+#include "tests/support/synthetic_scene.h"
+
+namespace nbv::guidance {
+namespace {
+
+TEST_CASE("Guide: mesh-free, a recommendation per snippet whose shell index names nbv_label's pose",
+          "[guidance]") {
+  const std::string scene_dir = testing::SmallSyntheticScene();
+  Guide guide(scene_dir, "", GuideOptions{});
+  REQUIRE(guide.pruning() == oracle::CandidatePruning::kPoints);
+  Guide again(scene_dir, "", GuideOptions{});
+  // The mesh labeler of the same scene and candidate options draws the same shells.
+  const aria::AriaScene& scene = guide.scene();
+  const geometry::TriangleMesh mesh = geometry::ReadPly(*scene.mesh_path);
+  const oracle::OracleLabeler labeler(mesh, scene.RgbCamera(), oracle::OracleOptions{});
+  const aria::Snippetizer snippetizer(scene, aria::SnippetOptions{});
+  int valid = 0;
+  for (int i = 0; i < guide.num_snippets(); ++i) {
+    const Recommendation r = guide.Update(i);
+    CHECK(RecommendationJson(r, false) == RecommendationJson(again.Update(i), false));
+    CHECK(r.snippet_id == i);
+    if (!r.valid) {
+      CHECK_FALSE(r.reason.empty());
+      continue;
+    }
+    ++valid;
+    const oracle::SnippetLabels labels = labeler.Label(snippetizer.Make(i));
+    const geometry::Rigid3d& labeled =
+        labels.candidate_set.shell.at(r.best.shell_index).T_world_cam;
+    CHECK(labeled.translation == r.best.T_world_cam.translation);
+    CHECK(labeled.rotation.coeffs() == r.best.T_world_cam.rotation.coeffs());
+  }
+  CHECK(valid == guide.num_snippets());
+  CHECK(guide.map().num_leaves() > 0);
+}
+
+}  // namespace
+}  // namespace nbv::guidance

@@ -1,0 +1,203 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "mapping/point_map.h"
+
+#include <catch2/catch.hpp>
+#include <cmath>
+
+#include "aria/scene.h"
+#include "aria/snippetizer.h"
+#include "geometry/mesh_raycaster.h"
+#include "geometry/ply_io.h"
+#include "mapping/point_rules.h"
+#include "oracle/candidate_generator.h"
+#include "tests/support/synthetic_scene.h"
+#include "tests/support/temp_dir.h"
+#include "util/atomic_file.h"
+#include "util/errors.h"
+#include "util/random.h"
+
+namespace nbv::mapping {
+namespace {
+
+using Eigen::Vector3d;
+using Eigen::Vector3f;
+
+// A closed box room [0, 4] x [0, 4] x [0, 2.5] m seen from a rig standing at (2, 2, 1.5): points
+// spread over its six faces, uids 1..n.
+aria::Snippet BoxRoomSnippet(int points_per_face) {
+  aria::Snippet snippet;
+  snippet.scene_id = "box";
+  snippet.timestamps_us = {0, 100000};
+  snippet.T_world_rig = {geometry::Rigid3d(Eigen::Quaterniond::Identity(), Vector3d(2, 2, 1.5)),
+                         geometry::Rigid3d(Eigen::Quaterniond::Identity(), Vector3d(2.1, 2, 1.5))};
+  snippet.gravity_world = Vector3d(0, 0, -9.81);
+  Rng rng(3);
+  const Vector3d size(4, 4, 2.5);
+  for (int axis = 0; axis < 3; ++axis) {
+    for (const double side : {0.0, 1.0}) {
+      for (int i = 0; i < points_per_face; ++i) {
+        Vector3d p(rng.Uniform() * size.x(), rng.Uniform() * size.y(), rng.Uniform() * size.z());
+        p[axis] = side * size[axis];
+        snippet.points_world.push_back(p.cast<float>());
+        snippet.point_uids.push_back(snippet.point_uids.size() + 1);
+      }
+    }
+  }
+  return snippet;
+}
+
+oracle::PointPruningOptions Options() {
+  oracle::PointPruningOptions options;
+  options.map_resolution_m = 0.1;
+  return options;
+}
+
+TEST_CASE("PointMap: the rays carve the room free, its walls occupied, beyond them unknown",
+          "[mapping]") {
+  PointMap map(Options());
+  map.Insert(BoxRoomSnippet(4000));
+  CHECK(map.At(Vector3d(2, 2, 1.2)) == Occupancy::kFree);
+  CHECK(map.At(Vector3d(1, 3, 0.8)) == Occupancy::kFree);
+  CHECK(map.At(Vector3d(0.02, 2, 1.2)) == Occupancy::kOccupied);  // the wall x = 0
+  CHECK(map.At(Vector3d(-1, 2, 1.2)) == Occupancy::kUnknown);     // behind it
+  CHECK(map.OccupiedNear(Vector3d(0.15, 2, 1.2), 0.2));
+  CHECK_FALSE(map.OccupiedNear(Vector3d(2, 2, 1.2), 0.2));
+  CHECK(map.SegmentCrossesOccupied(Vector3d(2, 2, 1.2), Vector3d(-0.5, 2, 1.2)));
+  CHECK_FALSE(map.SegmentCrossesOccupied(Vector3d(2, 2, 1.2), Vector3d(1, 1, 1)));
+  // The nearest point to the room centre is a wall, at least 1.25 m (the ceiling) away.
+  CHECK(map.SquaredDistanceToPoints(Vector3d(2, 2, 1.25), Vector3d(2, 2, 1.25), INFINITY) >=
+        1.25 * 1.25 * 0.95);
+  const auto floor_ceiling = map.FloorAndCeiling();
+  REQUIRE(floor_ceiling);
+  CHECK(floor_ceiling->first == Approx(0).margin(0.03));
+  CHECK(floor_ceiling->second == Approx(2.5).margin(0.03));
+  CHECK(map.extent().min().isApprox(Vector3d(0, 0, 0), 1e-2));
+  CHECK(map.PointInCone(Vector3d(0.3, 2, 1.2), Vector3d(-1, 0, 0), 0.3, 0.4));
+  CHECK_FALSE(map.PointInCone(Vector3d(0.3, 2, 1.2), Vector3d(1, 0, 0), 0.3, 0.4));
+}
+
+TEST_CASE("PointMap: the window holds the latest snippets' points; a point is inserted once",
+          "[mapping]") {
+  oracle::PointPruningOptions options = Options();
+  options.window_s = 0.15;  // the newest snippet and the one 0.1 s before it
+  PointMap map(options);
+  aria::Snippet snippet = BoxRoomSnippet(100);
+  const auto later = [](aria::Snippet s, int64_t by_us) {
+    for (int64_t& t : s.timestamps_us) t += by_us;
+    return s;
+  };
+  map.Insert(snippet);
+  const size_t leaves = map.num_leaves();
+  map.Insert(later(snippet, 100000));  // the same points again: nothing new for the octree
+  CHECK(map.num_leaves() == leaves);
+  CHECK(map.num_window_points() == 600);
+  aria::Snippet other = later(snippet, 200000);
+  for (uint64_t& uid : other.point_uids) uid += 10000;
+  map.Insert(other);  // the snippet 0.2 s before has left the window, the one 0.1 s before not
+  CHECK(map.num_window_points() == 1200);
+  map.Insert(later(other, 100000));  // now both copies of the first points have left
+  CHECK(map.num_window_points() == 600);
+}
+
+TEST_CASE("PointMap: the same snippets give the same map bytes; it saves as OctoMap .bt",
+          "[mapping]") {
+  testing::TempDir dir;
+  const aria::Snippet snippet = BoxRoomSnippet(500);
+  PointMap a(Options()), b(Options());
+  a.Insert(snippet);
+  b.Insert(snippet);
+  a.Save(dir.path() + "/a.bt");
+  b.Save(dir.path() + "/b.bt");
+  const std::string bytes = ReadFile(dir.path() + "/a.bt");
+  CHECK(bytes == ReadFile(dir.path() + "/b.bt"));
+  CHECK(bytes.rfind("# Octomap OcTree binary file", 0) == 0);
+}
+
+TEST_CASE("PointMap: snippets without frames or with non-finite points are refused", "[mapping]") {
+  PointMap map(Options());
+  aria::Snippet snippet = BoxRoomSnippet(10);
+  snippet.points_world[3].x() = NAN;
+  CHECK_THROWS_WITH(map.Insert(snippet), Catch::Contains("point 3 not finite"));
+  snippet.T_world_rig.clear();
+  CHECK_THROWS_WITH(map.Insert(snippet), Catch::Contains("no frames"));
+  oracle::PointPruningOptions bad = Options();
+  bad.map_resolution_m = 0;
+  CHECK_THROWS_WITH(PointMap(bad), Catch::Contains("map_resolution_m"));
+}
+
+// Each point rule on hand-placed candidates in the box room, looking towards +x.
+TEST_CASE("PointRules: each rule rejects the candidate it is for, with its reason", "[mapping]") {
+  PointMap map(Options());
+  map.Insert(BoxRoomSnippet(4000));
+  const oracle::CandidateRules rules = PointRules(map, Options());
+  const Vector3d reference(2, 2, 1.5);
+  const auto reason = [&](const Vector3d& centre, const Eigen::Matrix3d& R) {
+    const geometry::Rigid3d T_world_cam(Eigen::Quaterniond(R), centre);
+    for (const auto& rule : rules) {
+      if (!rule->Accept(T_world_cam, reference)) return rule->reason();
+    }
+    return oracle::RejectionReason::kNone;
+  };
+  // RDF camera looking along +x: z_cam = +x, x_cam = -y, y_cam = -z.
+  Eigen::Matrix3d look_x;
+  look_x.col(0) = Vector3d(0, -1, 0);
+  look_x.col(1) = Vector3d(0, 0, -1);
+  look_x.col(2) = Vector3d(1, 0, 0);
+  using R = oracle::RejectionReason;
+  CHECK(reason(Vector3d(2.5, 2.2, 1.4), look_x) == R::kNone);
+  CHECK(reason(Vector3d(6, 2, 1.4), look_x) == R::kOutsideOccupancy);
+  CHECK(reason(Vector3d(2, 2, 0.1), look_x) == R::kOutsideFloorCeiling);
+  CHECK(reason(Vector3d(2, 2, 2.45), look_x) == R::kOutsideFloorCeiling);
+  CHECK(reason(Vector3d(-0.2, 2, 1.4), look_x) == R::kUnobservedSpace);  // behind the wall
+  CHECK(reason(Vector3d(0.12, 2, 1.4), -look_x) == R::kTooCloseToPoints);
+  CHECK(reason(Vector3d(3.7, 2, 1.4), look_x) == R::kFacingSurface);  // 0.3 m from the wall x = 4
+}
+
+// The point rules against the mesh rules on a real (synthetic) scene, snippet by snippet as a
+// recording is replayed: the same shells, pruned by each. The unsafe views the mesh rejects
+// (clearance, path) must be rejected from the points too in most cases, and most mesh-kept views
+// kept. Figures over many scenes: docs/guidance.md.
+TEST_CASE("PointRules: on a synthetic scene they reject what the mesh rejects as unsafe",
+          "[mapping]") {
+  const aria::AriaScene scene = aria::LoadAriaScene(testing::SmallSyntheticScene());
+  const geometry::TriangleMesh mesh = geometry::ReadPly(*scene.mesh_path);
+  const geometry::MeshRaycaster raycaster(mesh);
+  const aria::Snippetizer snippetizer(scene, aria::SnippetOptions{});
+  oracle::CandidateOptions options;
+  PointMap map(options.points);
+  int unsafe = 0, unsafe_rejected = 0, kept = 0, kept_too = 0;
+  for (int i = 0; i < snippetizer.num_snippets(); ++i) {
+    const aria::Snippet snippet = snippetizer.Make(i);
+    map.Insert(snippet);
+    const oracle::CandidateSet by_mesh =
+        oracle::GenerateSnippetCandidates(snippet, raycaster, options);
+    const oracle::CandidateSet by_points =
+        oracle::GenerateSnippetCandidates(snippet, PointRules(map, options.points), options);
+    REQUIRE(by_points.shell.size() == by_mesh.shell.size());
+    for (size_t d = 0; d < by_mesh.shell.size(); ++d) {
+      REQUIRE(by_points.shell[d].T_world_cam.translation ==
+              by_mesh.shell[d].T_world_cam.translation);
+      const oracle::RejectionReason mesh_reason = by_mesh.shell[d].rejection;
+      const bool points_reject = by_points.shell[d].rejection != oracle::RejectionReason::kNone &&
+                                 by_points.shell[d].rejection != oracle::RejectionReason::kOverCap;
+      if (mesh_reason == oracle::RejectionReason::kTooCloseToMesh ||
+          mesh_reason == oracle::RejectionReason::kPathCollision) {
+        ++unsafe;
+        unsafe_rejected += points_reject;
+      } else if (mesh_reason == oracle::RejectionReason::kNone ||
+                 mesh_reason == oracle::RejectionReason::kOverCap) {
+        ++kept;
+        kept_too += !points_reject;
+      }
+    }
+  }
+  INFO("unsafe " << unsafe << ", rejected from the points " << unsafe_rejected << "; mesh-kept "
+                 << kept << ", kept from the points " << kept_too);
+  REQUIRE(unsafe > 20);
+  REQUIRE(kept > 20);
+  CHECK(static_cast<double>(unsafe_rejected) / unsafe >= 0.9);
+  CHECK(static_cast<double>(kept_too) / kept >= 0.5);
+}
+
+}  // namespace
+}  // namespace nbv::mapping
