@@ -7,12 +7,14 @@
 #include <chrono>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <sstream>
 #include <thread>
 
 #include "components/dds/qos_profiles.h"
 #include "components/runtime/runtime.h"
 #include "components/vin_scorer/next_view_message.h"
+#include "tests/support/child_process.h"
 #include "tests/support/dds_processes.h"
 #include "tests/support/synthetic_scene.h"
 #include "tests/support/temp_dir.h"
@@ -82,6 +84,89 @@ TEST_CASE(
     valid += nlohmann::json::parse(line).at("valid").get<bool>();
   }
   CHECK(valid == static_cast<int>(expected.size()));
+}
+
+// Chromium in headless mode (SwiftShader WebGL) loads the live page and dumps its DOM 3 s later;
+// #nbv-state is what the page shows.
+nlohmann::json PageState(const TempDir& dir, int port) {
+  for (int attempt = 0; attempt < 5; ++attempt) {  // until the page has had its first event
+    std::string dom;
+    REQUIRE(testing::RunCommand(
+                "timeout 60 chromium --headless --no-sandbox --use-gl=angle "
+                "--use-angle=swiftshader-webgl --enable-unsafe-swiftshader --window-size=1280,800 "
+                "--user-data-dir=" +
+                    dir.File("chromium-profile") +
+                    " --timeout=3000 --dump-dom http://127.0.0.1:" + std::to_string(port) + "/",
+                &dom,
+                false) == 0);
+    const std::string open = "<pre id=\"nbv-state\" hidden=\"\">";
+    const size_t begin = dom.find(open);
+    REQUIRE(begin != std::string::npos);
+    std::string text =
+        dom.substr(begin + open.size(), dom.find("</pre>", begin) - begin - open.size());
+    for (const auto& [entity, character] : std::vector<std::pair<std::string, std::string>>{
+             {"&lt;", "<"}, {"&gt;", ">"}, {"&quot;", "\""}, {"&amp;", "&"}}) {
+      for (size_t at; (at = text.find(entity)) != std::string::npos;)
+        text.replace(at, entity.size(), character);
+    }
+    if (!text.empty()) return nlohmann::json::parse(text);
+  }
+  FAIL("the page never showed a state");
+  return {};
+}
+
+TEST_CASE(
+    "Guidance page: in Chromium, the instruction and the highlighted candidate follow the stream "
+    "and match nbv/next_view",
+    "[dds][guidance]") {
+  testing::IsolateDds("guidance_page");
+  TempDir out;
+  const std::string recording = out.File("recording");
+  std::string exported;
+  REQUIRE(testing::RunCommand(testing::BinDir() + "/nbv_scene export-mps " +
+                                  testing::SmallSyntheticScene() + " --out " + recording,
+                              &exported) == 0);
+  // What the page must say for each snippet: nbv_guide's line and pick for it.
+  std::string text;
+  REQUIRE(testing::RunCommand(
+              testing::BinDir() + "/nbv_guide --scene " + recording, &text, false) == 0);
+  std::vector<std::string> instruction;
+  std::istringstream lines(text);
+  for (std::string line; std::getline(lines, line);) instruction.push_back(line);
+  const std::map<int, std::string> expected = GuideLines(recording, "");
+  REQUIRE(instruction.size() == expected.size());
+
+  testing::ChildProcess server(
+      {"/bin/sh", "-c", "exec " + testing::BinDir() + "/guidance_server --set port=0 2>&1"});
+  int port = -1;
+  for (std::string line; port < 0 && server.ReadLine(&line);) {
+    const size_t at = line.find("guidance page on http://127.0.0.1:");
+    if (at != std::string::npos) port = std::stoi(line.substr(at + 34));
+  }
+  REQUIRE(port > 0);
+  CHECK(PageState(out, port).at("status") == "waiting for the first snippet");
+  auto scorer = testing::StartComponent("vin_scorer");
+  auto candidates = testing::StartComponent("candidate_generator");
+  // One update per recording second, replayed at half speed: an update every 2 s.
+  auto replay = testing::StartComponent(
+      "sensor_replay",
+      {"scene_dirs=" + recording, "pace=realtime", "speed=0.5", "max_in_flight=64"});
+  std::set<int> seen;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (seen.size() < 2 && std::chrono::steady_clock::now() < deadline) {
+    const nlohmann::json state = PageState(out, port);
+    if (!state.contains("snippet_id") || state.at("stale").get<bool>() ||
+        state.at("status").get<std::string>().rfind("waiting", 0) == 0)
+      continue;
+    const int snippet = state.at("snippet_id").get<int>();
+    INFO("snippet " << snippet);
+    CHECK(state.at("status") == instruction.at(snippet));
+    CHECK(state.at("best_shell_index") ==
+          nlohmann::json::parse(expected.at(snippet)).at("best").at("shell_index"));
+    seen.insert(snippet);
+  }
+  CHECK(seen.size() >= 2);  // the page followed the stream
+  CHECK(testing::WaitOrKill(replay.get(), std::chrono::seconds(60)) == 0);
 }
 
 }  // namespace
