@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
 #include <catch2/catch.hpp>
+#include <filesystem>
 
 #include "aria/scene.h"
 #include "aria/semidense.h"
@@ -239,6 +240,11 @@ TEST_CASE("LoadAriaScene: ASE and MPS layouts", "[aria]") {
                     Catch::Contains("online_calibration.jsonl") &&
                         Catch::Contains("no camera labelled camera-rgb") &&
                         Catch::Contains("camera-slam-left"));
+
+  // An MPS recording without its calibration is refused, naming the folder (ASE has a fixed one).
+  std::filesystem::remove(dir.File("mps_run/slam/online_calibration.jsonl"));
+  CHECK_THROWS_WITH(LoadAriaScene(dir.File("mps_run")),
+                    Catch::Contains("mps_run") && Catch::Contains("no online_calibration.jsonl"));
 
   CHECK_THROWS_WITH(LoadAriaScene(dir.File("missing")), Catch::Contains("not a directory"));
   testing::TempDir empty;

@@ -138,12 +138,15 @@ AriaScene LoadAriaScene(const std::string& directory, const SceneLoadOptions& op
   } else if (const auto online = FindFile(folders, {"online_calibration.jsonl"})) {
     scene.cameras = ReadOnlineCalibrationJsonl(*online);
     scene.calibration_source = "online_calibration.jsonl";
+  } else if (scene.layout == "mps") {
+    // A real device's cameras differ from the simulator's: guessing would score views that camera
+    // never takes.
+    throw ParseError(directory,
+                     "no online_calibration.jsonl (in the folder, slam/ or trajectory/): an MPS "
+                     "recording needs its own calibration");
   } else {
     scene.cameras = {AseRgbCalibration()};
     scene.calibration_source = "ase-fixed-rgb";
-    if (scene.layout == "mps") {
-      scene.warnings.push_back("no online_calibration.jsonl: using the fixed ASE RGB calibration");
-    }
   }
 
   const auto observations_path =

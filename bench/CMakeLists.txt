@@ -11,3 +11,6 @@ target_link_libraries(nbv_bench_points PRIVATE ${PCL_KDTREE_LIBRARY} ${PCL_COMMO
 # RSS of every pipeline component while it labels many snippets (memory at scale).
 nbv_add_executable(nbv_bench_memory SOURCES memory_bench.cc DEPS nbv_viz CLI11::CLI11)
 target_compile_definitions(nbv_bench_memory PRIVATE NBV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# Live guidance at 10 Hz through DDS: latency, dropped updates, CPU and RSS per process.
+nbv_add_executable(nbv_bench_guidance SOURCES guidance_bench.cc DEPS nbv_components_vin nbv_viz CLI11::CLI11)
+target_compile_definitions(nbv_bench_guidance PRIVATE NBV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -88,5 +88,20 @@ echo "[demo] closed loop on scene $(basename "$first"): every policy, 5 steps fr
 # The 3D page (docs/viewer.md) of the first start: its candidates, labels, VIN scores and rollouts.
 "$bin/nbv_view" --scene "${first%/}" --snippet 0 --rollout "$out/closed_loop" --out "$out/viewer/snippet_0.html" \
   2> "$out/viewer.log" > /dev/null || { cat "$out/viewer.log"; exit 1; }
+# Next-view guidance on a recording without a mesh (docs/guidance.md): the second scene written in
+# MPS layout, its mesh left out; replayed at 4x its own pace through sensor_replay,
+# candidate_generator, vin_scorer and guidance_server (bringup/guidance.launch.yaml).
+second=$(ls -d "$out"/scenes/*/ | sed -n 2p)
+second=${second:-$first}
+rm -rf "$out/recording"
+"$bin/nbv_scene" export-mps "${second%/}" --out "$out/recording" > /dev/null
+port="${NBV_GUIDANCE_PORT:-8765}"
+echo "[demo] guidance on ${out}/recording (MPS layout, no mesh), live page on http://127.0.0.1:${port}/ while it runs; first recommendations:"
+NBV_ROOT="$root" NBV_SCENES="$out/recording" NBV_SPEED=4 NBV_GUIDANCE_PORT="$port" \
+  "$bin/nbv_launch" bringup/guidance.launch.yaml > "$out/guidance.log" 2>&1 &
+launch_pid=$!
+timeout 60 "$bin/nbv_topic" echo nbv/next_view --count 4 --json > "$out/next_view_echo.txt" 2>/dev/null || true
+wait "$launch_pid" || { tail -n 20 "$out/guidance.log"; exit 1; }
+"$bin/nbv_guide" --scene "$out/recording" --snippets 0:4 2> /dev/null | sed 's/^/[demo]   /'
 echo "[demo] done: scenes in ${out}/scenes, store in ${out}/store, figures in ${out}/figures/"
 echo "[demo] open in a browser (3D view of snippet 0, its candidates and the rollouts): ${out}/viewer/snippet_0.html"

@@ -47,7 +47,7 @@ nbv_add_library(components_guidance
 # cpp-httplib is private: only guidance_server_node.cc includes it. Debian builds it as a library
 # with TLS and compression on; pkg-config carries the defines its class layout depends on.
 find_package(PkgConfig REQUIRED)
-pkg_check_modules(CPP_HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+pkg_check_modules(CPP_HTTPLIB REQUIRED IMPORTED_TARGET GLOBAL cpp-httplib)
 target_link_libraries(nbv_components_guidance PRIVATE PkgConfig::CPP_HTTPLIB)
 nbv_add_executable(guidance_server SOURCES guidance_server/guidance_server_main.cc DEPS nbv_components_guidance)
 nbv_add_executable(view_executor SOURCES view_executor/view_executor_main.cc DEPS nbv_components_planner)

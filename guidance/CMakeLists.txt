@@ -7,3 +7,4 @@ nbv_add_executable(nbv_guide SOURCES nbv_guide_main.cc DEPS nbv_guidance CLI11::
 
 nbv_add_test(nbv_guidance_test SOURCES recommendation_test.cc guide_test.cc
   DEPS nbv_guidance nbv_synthetic_scene)
+add_dependencies(nbv_guidance_test nbv_guide nbv_scene)

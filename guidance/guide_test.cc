@@ -2,10 +2,12 @@
 #include "guidance/guide.h"
 
 #include <catch2/catch.hpp>
+#include <filesystem>
 
 #include "geometry/ply_io.h"
 #include "oracle/oracle_labeler.h"
 #include "tests/support/synthetic_scene.h"
+#include "tests/support/temp_dir.h"
 
 namespace nbv::guidance {
 namespace {
@@ -39,6 +41,28 @@ TEST_CASE("Guide: mesh-free, a recommendation per snippet whose shell index name
   }
   CHECK(valid == guide.num_snippets());
   CHECK(guide.map().num_leaves() > 0);
+}
+
+TEST_CASE("Guide: unusable recordings are refused naming the file; nbv_guide exits 1 with it",
+          "[guidance]") {
+  testing::TempDir dir;
+  std::string output;
+  REQUIRE(testing::RunCommand(testing::BinDir() + "/nbv_scene export-mps " +
+                                  testing::SmallSyntheticScene() + " --out " + dir.File("rec"),
+                              &output) == 0);
+  std::filesystem::remove(dir.File("rec/slam/online_calibration.jsonl"));
+  CHECK_THROWS_WITH(Guide(dir.File("rec"), "", GuideOptions{}),
+                    Catch::Contains("no online_calibration.jsonl"));
+  CHECK(testing::RunCommand(testing::BinDir() + "/nbv_guide --scene " + dir.File("rec"), &output) ==
+        1);
+  CHECK_THAT(output, Catch::Contains("nbv_guide: error:") && Catch::Contains("rec"));
+  CHECK(testing::RunCommand(testing::BinDir() + "/nbv_guide --scene " + dir.File("none"),
+                            &output) == 1);
+  CHECK_THAT(output, Catch::Contains("not a directory"));
+  GuideOptions mesh_pruned;
+  mesh_pruned.labeler.oracle.candidates.pruning = oracle::CandidatePruning::kMesh;
+  CHECK_THROWS_WITH(Guide(testing::SmallSyntheticScene(), "", mesh_pruned),
+                    Catch::Contains("has no GT mesh"));
 }
 
 }  // namespace

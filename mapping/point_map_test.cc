@@ -129,7 +129,10 @@ TEST_CASE("PointMap: snippets without frames or with non-finite points are refus
 TEST_CASE("PointRules: each rule rejects the candidate it is for, with its reason", "[mapping]") {
   PointMap map(Options());
   map.Insert(BoxRoomSnippet(4000));
-  const oracle::CandidateRules rules = PointRules(map, Options());
+  oracle::CandidateOptions candidates;
+  candidates.points = Options();
+  const oracle::CandidateRules rules =
+      PointRules(map, Eigen::AlignedBox3d(Vector3d(0, 0, 0), Vector3d(4, 4, 2.5)), candidates);
   const Vector3d reference(2, 2, 1.5);
   const auto reason = [&](const Vector3d& centre, const Eigen::Matrix3d& R) {
     const geometry::Rigid3d T_world_cam(Eigen::Quaterniond(R), centre);
@@ -148,9 +151,34 @@ TEST_CASE("PointRules: each rule rejects the candidate it is for, with its reaso
   CHECK(reason(Vector3d(6, 2, 1.4), look_x) == R::kOutsideOccupancy);
   CHECK(reason(Vector3d(2, 2, 0.1), look_x) == R::kOutsideFloorCeiling);
   CHECK(reason(Vector3d(2, 2, 2.45), look_x) == R::kOutsideFloorCeiling);
-  CHECK(reason(Vector3d(-0.2, 2, 1.4), look_x) == R::kUnobservedSpace);  // behind the wall
+  CHECK(reason(Vector3d(-0.2, 2, 1.4), look_x) == R::kOutsideOccupancy);  // behind the wall
   CHECK(reason(Vector3d(0.12, 2, 1.4), -look_x) == R::kTooCloseToPoints);
   CHECK(reason(Vector3d(3.7, 2, 1.4), look_x) == R::kFacingSurface);  // 0.3 m from the wall x = 4
+
+  // With points on the wall x = 4 only, no ray crosses the room's other half.
+  aria::Snippet far_wall = BoxRoomSnippet(4000);
+  std::vector<Vector3f> kept_points;
+  std::vector<uint64_t> kept_uids;
+  for (size_t i = 0; i < far_wall.points_world.size(); ++i) {
+    if (far_wall.points_world[i].x() != 4.0f) continue;
+    kept_points.push_back(far_wall.points_world[i]);
+    kept_uids.push_back(far_wall.point_uids[i]);
+  }
+  far_wall.points_world = kept_points;
+  far_wall.point_uids = kept_uids;
+  PointMap partial(Options());
+  partial.Insert(far_wall);
+  const oracle::CandidateRules partial_rules =
+      PointRules(partial, Eigen::AlignedBox3d(Vector3d(0, 0, 0), Vector3d(4, 4, 2.5)), candidates);
+  const geometry::Rigid3d unobserved(Eigen::Quaterniond(look_x), Vector3d(0.5, 0.5, 1.4));
+  oracle::RejectionReason partial_reason = R::kNone;
+  for (const auto& rule : partial_rules) {
+    if (!rule->Accept(unobserved, reference)) {
+      partial_reason = rule->reason();
+      break;
+    }
+  }
+  CHECK(partial_reason == R::kUnobservedSpace);
 }
 
 // The point rules against the mesh rules on a real (synthetic) scene, snippet by snippet as a
@@ -168,11 +196,10 @@ TEST_CASE("PointRules: on a synthetic scene they reject what the mesh rejects as
   int unsafe = 0, unsafe_rejected = 0, kept = 0, kept_too = 0;
   for (int i = 0; i < snippetizer.num_snippets(); ++i) {
     const aria::Snippet snippet = snippetizer.Make(i);
-    map.Insert(snippet);
     const oracle::CandidateSet by_mesh =
         oracle::GenerateSnippetCandidates(snippet, raycaster, options);
     const oracle::CandidateSet by_points =
-        oracle::GenerateSnippetCandidates(snippet, PointRules(map, options.points), options);
+        mapping::GeneratePointPrunedCandidates(&map, snippet, options);
     REQUIRE(by_points.shell.size() == by_mesh.shell.size());
     for (size_t d = 0; d < by_mesh.shell.size(); ++d) {
       REQUIRE(by_points.shell[d].T_world_cam.translation ==

@@ -10,23 +10,6 @@ namespace {
 
 using oracle::RejectionReason;
 
-class ExtentRule : public oracle::CandidateRule {
- public:
-  ExtentRule(const PointMap& map, double margin) : map_(map), margin_(margin) {}
-  RejectionReason reason() const override { return RejectionReason::kOutsideOccupancy; }
-  bool Accept(const geometry::Rigid3d& T_world_cam, const Eigen::Vector3d&) const override {
-    const Eigen::AlignedBox3d& box = map_.extent();
-    if (box.isEmpty()) return false;
-    const Eigen::Vector3d grow = Eigen::Vector3d::Constant(margin_);
-    return Eigen::AlignedBox3d(box.min() - grow, box.max() + grow)
-        .contains(T_world_cam.translation);
-  }
-
- private:
-  const PointMap& map_;
-  double margin_;
-};
-
 class FloorCeilingRule : public oracle::CandidateRule {
  public:
   FloorCeilingRule(const PointMap& map, double margin) : map_(map), margin_(margin) {}
@@ -109,9 +92,13 @@ class FacingSurfaceRule : public oracle::CandidateRule {
 
 }  // namespace
 
-oracle::CandidateRules PointRules(const PointMap& map, const oracle::PointPruningOptions& options) {
+oracle::CandidateRules PointRules(const PointMap& map,
+                                  const Eigen::AlignedBox3d& occupancy_bounds,
+                                  const oracle::CandidateOptions& candidates) {
+  const oracle::PointPruningOptions& options = candidates.points;
   oracle::CandidateRules rules;
-  rules.push_back(std::make_unique<ExtentRule>(map, options.extent_margin_m));
+  if (candidates.ensure_free_space)
+    rules.push_back(std::make_unique<oracle::FreeSpaceRule>(occupancy_bounds));
   rules.push_back(std::make_unique<FloorCeilingRule>(map, options.floor_margin_m));
   rules.push_back(std::make_unique<ObservedFreeRule>(map, options.path_margin_m));
   rules.push_back(std::make_unique<PointClearanceRule>(map, options.min_clearance_m));
@@ -125,7 +112,8 @@ oracle::CandidateSet GeneratePointPrunedCandidates(PointMap* map,
                                                    const aria::Snippet& snippet,
                                                    const oracle::CandidateOptions& options) {
   map->Insert(snippet);
-  return oracle::GenerateSnippetCandidates(snippet, PointRules(*map, options.points), options);
+  return oracle::GenerateSnippetCandidates(
+      snippet, PointRules(*map, snippet.occupancy_bounds, options), options);
 }
 
 }  // namespace nbv::mapping

@@ -74,7 +74,6 @@ bool PointPruningOptions::Check(std::string* error) const {
                "window_s",
                "0 <= window_s <= 3600",
                window_s)
-      .Require(non_negative(extent_margin_m), "extent_margin_m", "finite, >= 0", extent_margin_m)
       .Require(non_negative(floor_margin_m), "floor_margin_m", "finite, >= 0", floor_margin_m)
       .Require(non_negative(path_margin_m), "path_margin_m", "finite, >= 0", path_margin_m)
       .Require(non_negative(min_clearance_m), "min_clearance_m", "finite, >= 0", min_clearance_m)

@@ -47,9 +47,8 @@ struct PointPruningOptions {
   double map_resolution_m = 0.1;  // octree leaf edge
   double map_max_range_m = 6.0;   // rays carve free space up to this length
   double window_s = 20.0;         // the point queries use the snippets of this much recording time
-  double extent_margin_m = 0.3;   // the centre lies inside the points' extent grown by this
   double floor_margin_m = 0.3;    // above the floor by this, below the ceiling by this
-  double path_margin_m = 0.6;     // within this of the rig's own path counts as free space
+  double path_margin_m = 1.0;     // within this of the rig's own path counts as free space
   double min_clearance_m = 0.2;   // no point or occupied voxel this close to the centre
   double path_clearance_m =
       0.1;  // no point this close to the straight path (no occupied voxel on it)

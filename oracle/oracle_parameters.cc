@@ -81,9 +81,6 @@ void RegisterParameters(OracleOptions* oracle, MeshOptions* mesh, ParameterSet* 
          &points->window_s,
          "point queries use the points of the snippets ending this many recording seconds before "
          "the newest (and the newest)");
-  p->Add("candidates.points.extent_margin_m",
-         &points->extent_margin_m,
-         "centres inside the points' extent grown by this, m");
   p->Add("candidates.points.floor_margin_m",
          &points->floor_margin_m,
          "centres this far above the floor and below the ceiling, m");

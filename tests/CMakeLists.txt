@@ -70,8 +70,9 @@ add_dependencies(nbv_dds_pipeline_test sensor_replay candidate_generator mesh_or
 # Mesh-free guidance over DDS against nbv_guide (links vin_scorer's library for the NextView
 # conversion, and with it LibTorch).
 nbv_add_test(nbv_guidance_dds_test SOURCES guidance_test.cc
-  DEPS nbv_components_vin nbv_dds_test_support nbv_synthetic_scene nlohmann_json::nlohmann_json)
-add_dependencies(nbv_guidance_dds_test sensor_replay candidate_generator vin_scorer guidance_server nbv_guide nbv_scene)
+  DEPS nbv_components_vin nbv_dds_test_support nbv_synthetic_scene nlohmann_json::nlohmann_json
+       PkgConfig::CPP_HTTPLIB)
+add_dependencies(nbv_guidance_dds_test sensor_replay candidate_generator vin_scorer guidance_server nbv_guide nbv_scene nbv_sim)
 
 # Across simulated hosts (network namespaces; skipped, exit 77, without CAP_NET_ADMIN).
 nbv_add_test(nbv_multi_host_test SOURCES multi_host_test.cc DEPS nbv_pipeline_fixture nbv_dds_test_support nlohmann_json::nlohmann_json)

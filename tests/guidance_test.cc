@@ -3,9 +3,13 @@
 // at its own pace into candidate_generator and vin_scorer (real processes on loopback), gives a
 // recommendation on nbv/next_view for every snippet, and each equals nbv_guide's for the same
 // recording, byte for byte (latency aside).
+#include <signal.h>
+
 #include <catch2/catch.hpp>
 #include <chrono>
+#include <functional>
 #include <map>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
@@ -18,6 +22,8 @@
 #include "tests/support/dds_processes.h"
 #include "tests/support/synthetic_scene.h"
 #include "tests/support/temp_dir.h"
+// Last: it includes <resolv.h>, whose _res macro breaks Eigen headers included after it.
+#include <httplib.h>  // NOLINT(build/include_order)
 
 namespace nbv {
 namespace {
@@ -166,6 +172,109 @@ TEST_CASE(
     seen.insert(snippet);
   }
   CHECK(seen.size() >= 2);  // the page followed the stream
+  CHECK(testing::WaitOrKill(replay.get(), std::chrono::seconds(60)) == 0);
+}
+
+// The page's state from guidance_server's /state (null while the server is down).
+nlohmann::json ServerState(int port) {
+  httplib::Client client("127.0.0.1", port);
+  client.set_connection_timeout(0, 200000);
+  const httplib::Result result = client.Get("/state");
+  if (!result || result->status != 200) return nullptr;
+  return nlohmann::json::parse(result->body);
+}
+
+// Faults mid-stream: each of candidate_generator, vin_scorer and guidance_server is SIGKILLed while
+// a recording streams at 10 Hz and started again (as nbv_launch's restart: on-failure would). The
+// page must go stale (or, for the server, be unreachable), then show a recommendation again, and
+// never one for a snippet older than a snippet it showed before. How long each takes is reported
+// by bench/guidance_bench.sh, not asserted here.
+TEST_CASE(
+    "Guidance faults: a killed candidate_generator, vin_scorer or guidance_server makes the page "
+    "stale, then it recovers",
+    "[dds][guidance]") {
+  testing::IsolateDds("guidance_faults");
+  TempDir out;
+  // A one-room walk of 20 s, long enough for three faults.
+  const std::string recording = out.File("recording");
+  std::string made;
+  REQUIRE(testing::RunCommand(testing::BinDir() + "/nbv_sim --out " + out.File("scene") +
+                                  " --seed 11 --rooms 1 --duration 20",
+                              &made) == 0);
+  REQUIRE(testing::RunCommand(testing::BinDir() + "/nbv_scene export-mps " + out.File("scene") +
+                                  " --out " + recording,
+                              &made) == 0);
+  const auto start_server = [&](int port) {
+    return std::make_unique<testing::ChildProcess>(std::vector<std::string>{
+        "/bin/sh",
+        "-c",
+        "exec " + testing::BinDir() + "/guidance_server --set port=" + std::to_string(port) +
+            " 2>&1"});
+  };
+  std::unique_ptr<testing::ChildProcess> server = start_server(0);
+  int port = -1;
+  for (std::string line; port < 0 && server->ReadLine(&line);) {
+    const size_t at = line.find("guidance page on http://127.0.0.1:");
+    if (at != std::string::npos) port = std::stoi(line.substr(at + 34));
+  }
+  REQUIRE(port > 0);
+  std::map<std::string, std::unique_ptr<testing::ChildProcess>> components;
+  components["vin_scorer"] = testing::StartComponent("vin_scorer");
+  components["candidate_generator"] =
+      testing::StartComponent("candidate_generator", {"snippets.stride_frames=1"});
+  // 10 updates per recording second at half its pace: about 40 s of stream.
+  auto replay = testing::StartComponent("sensor_replay",
+                                        {"scene_dirs=" + recording,
+                                         "pace=realtime",
+                                         "speed=0.5",
+                                         "snippets.stride_frames=1",
+                                         "max_in_flight=16"});
+  int newest_shown = -1;
+  // Polls the page state until `done` holds (false after 20 s).
+  const auto wait_for = [&](const std::function<bool(const nlohmann::json&)>& done) {
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+    while (std::chrono::steady_clock::now() < deadline) {
+      const nlohmann::json state = ServerState(port);
+      if (!state.is_null() && !state.at("recommendation").is_null()) {
+        const int shown = state.at("recommendation").at("snippet_id").get<int>();
+        CHECK(shown == state.at("snippet_id").get<int>());
+        CHECK(shown >= newest_shown);  // never a recommendation for an older pose
+        newest_shown = std::max(newest_shown, shown);
+      }
+      if (done(state)) return true;
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
+    return false;
+  };
+  const auto recommending = [](const nlohmann::json& state) {
+    return !state.is_null() && !state.at("stale").get<bool>() &&
+           !state.at("recommendation").is_null() &&
+           state.at("recommendation").at("valid").get<bool>();
+  };
+  REQUIRE(wait_for(recommending));
+  for (const std::string name : {"candidate_generator", "vin_scorer"}) {
+    INFO(name);
+    components[name]->Kill(SIGKILL);
+    components[name]->Wait();
+    CHECK(wait_for([](const nlohmann::json& state) {
+      return !state.is_null() && state.at("stale").get<bool>();
+    }));
+    components[name] =
+        testing::StartComponent(name,
+                                name == std::string("candidate_generator")
+                                    ? std::vector<std::string>{"snippets.stride_frames=1"}
+                                    : std::vector<std::string>{});
+    const int before = newest_shown;
+    CHECK(wait_for([&](const nlohmann::json& state) {
+      return recommending(state) && state.at("snippet_id").get<int>() > before;
+    }));
+  }
+  server->Kill(SIGKILL);
+  server->Wait();
+  CHECK(ServerState(port).is_null());  // the page shows the server unreachable
+  newest_shown = -1;                   // a new server: its own history
+  server = start_server(port);
+  CHECK(wait_for(recommending));
   CHECK(testing::WaitOrKill(replay.get(), std::chrono::seconds(60)) == 0);
 }
 

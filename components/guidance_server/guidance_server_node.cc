@@ -1,8 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "components/guidance_server/guidance_server_node.h"
 
-#include <httplib.h>
-
 #include <chrono>
 #include <cmath>
 #include <thread>
@@ -13,6 +11,8 @@
 #include "util/atomic_file.h"
 #include "util/errors.h"
 #include "util/options_check.h"
+// Last: it includes <resolv.h>, whose _res macro breaks Eigen headers included after it.
+#include <httplib.h>  // NOLINT(build/include_order)
 
 namespace nbv::components {
 
@@ -77,8 +77,11 @@ int GuidanceServerNode::Run() {
           if (runtime_->ShouldStop()) return false;
           std::string event = ": alive\n\n";  // a comment keeps the connection open
           if (json_version_ != sent) {
+            // The first event also asks the page to reconnect 0.5 s after a lost connection (a
+            // restarted server), not after the browser's default of about 3 s.
+            event =
+                std::string(sent == UINT64_MAX ? "retry: 500\n" : "") + "data: " + json_ + "\n\n";
             sent = json_version_;
-            event = "data: " + json_ + "\n\n";
           }
           lock.unlock();
           return sink.write(event.data(), event.size());

@@ -35,7 +35,6 @@ void GuidanceState::OnSnippet(const aria::Snippet& snippet, Clock::time_point ar
   n.scene_id = snippet.scene_id;
   n.snippet_id = snippet.index;
   n.end_us = end_us;
-  n.arrived = arrived;
   const size_t step = std::max<size_t>(1, (snippet.num_points() + max_points_ - 1) / max_points_);
   for (size_t i = 0; i < snippet.num_points(); i += step) {
     const Eigen::Vector3f& p = snippet.points_world[i];
@@ -47,6 +46,7 @@ void GuidanceState::OnSnippet(const aria::Snippet& snippet, Clock::time_point ar
   n.camera = snippet.last_T_world_rgb();
   const std::pair<std::string, int> key{n.scene_id, n.snippet_id};
   newest_ = std::move(n);
+  if (!waiting_since_) waiting_since_ = arrived;
   if (const auto c = early_candidates_.find(key); c != early_candidates_.end())
     OnCandidates(key.first, key.second, c->second);
   if (const auto s = early_scores_.find(key); s != early_scores_.end())
@@ -97,12 +97,13 @@ void GuidanceState::OnNextView(const guidance::Recommendation& r) {
     return;  // never shown for a pose older than the newest snippet's
   }
   newest_->recommendation = r;
+  waiting_since_.reset();
   Tick(Clock::now());
   Changed();
 }
 
 bool GuidanceState::Tick(Clock::time_point now) {
-  const bool stale = newest_ && !newest_->recommendation && now - newest_->arrived > stale_after_;
+  const bool stale = waiting_since_ && now - *waiting_since_ > stale_after_;
   if (stale == stale_) return false;
   stale_ = stale;
   Changed();

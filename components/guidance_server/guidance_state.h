@@ -17,8 +17,10 @@ namespace nbv::components {
 // What the guidance page shows, kept from the pipeline's topics (no DDS here): the newest snippet
 // of the newest scene with its points, rig path and RGB camera, its kept candidates with their VIN
 // scores, and its recommendation. A recommendation is shown only for the newest snippet: one for an
-// older pose never is. The guidance is stale when the newest snippet has waited longer than
-// `stale_after` for its recommendation (a component upstream is down, or slow).
+// older pose never is. The guidance is stale when no recommendation has been shown for
+// `stale_after` since the first snippet still waiting for one arrived (a component upstream is
+// down, or slow): at 10 Hz each snippet is soon replaced by the next, so the wait is counted from
+// the first snippet after the last one answered, not from the newest.
 class GuidanceState {
  public:
   using Clock = std::chrono::steady_clock;
@@ -48,7 +50,6 @@ class GuidanceState {
     std::string scene_id;
     int snippet_id = -1;
     int64_t end_us = 0;
-    Clock::time_point arrived;
     std::vector<float> points;
     std::vector<double> path;
     geometry::Rigid3d camera;
@@ -66,6 +67,7 @@ class GuidanceState {
   std::map<std::pair<std::string, int>, oracle::CandidateSet> early_candidates_;
   std::map<std::pair<std::string, int>, std::vector<float>> early_scores_;
   std::map<std::pair<std::string, int>, guidance::Recommendation> early_views_;
+  std::optional<Clock::time_point> waiting_since_;  // the first unanswered snippet's arrival
   bool stale_ = false;
   uint64_t version_ = 0;
 };

@@ -69,6 +69,13 @@ TEST_CASE("GuidanceState: a recommendation is shown for the newest snippet only,
   // An older snippet arriving late changes nothing.
   state.OnSnippet(Snippet(6), t0 + milliseconds(3100));
   CHECK(Json(state).at("snippet_id") == 7);
+  // At 10 Hz each unanswered snippet is soon replaced by the next: the wait counts from the
+  // first of them.
+  for (int i = 8; i <= 11; ++i)
+    state.OnSnippet(Snippet(i), t0 + milliseconds(4000 + 300 * (i - 8)));
+  CHECK_FALSE(state.Tick(t0 + milliseconds(4900)));
+  CHECK(state.Tick(t0 + milliseconds(5100)));
+  CHECK(state.stale());
 }
 
 TEST_CASE("GuidanceState: an invalid recommendation says why", "[components]") {

@@ -1,0 +1,258 @@
+// SPDX-License-Identifier: Apache-2.0
+// Live guidance at 10 Hz through DDS (docs/guidance.md, "Speed"): a recording replayed at its own
+// pace with one update per frame (sensor_replay pace=realtime, snippets.stride_frames=1) into
+// candidate_generator, vin_scorer and guidance_server as separate processes on loopback. Per update
+// the end-to-end latency from the snippet's publication to nbv/next_view's arrival here, updates
+// that never came (dropped), and every process's CPU share and RSS over time. Targets on 2 cores:
+// p99 <= 100 ms, nothing dropped, RSS flat within 10 % after the first minute. Writes
+// latency.csv, processes.csv and processes.png (RSS and CPU per process over time) into --out.
+//   nbv_bench_guidance --recording DIR --out DIR [--stride 1] [--speed 1]
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <set>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "bench/proc_status.h"
+#include "components/dds/qos_profiles.h"
+#include "components/runtime/message_storage.h"
+#include "components/runtime/runtime.h"
+#include "components/vin_scorer/next_view_message.h"
+#include "util/statistics.h"
+#include "viz/charts.h"
+
+extern char** environ;
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Process {
+  Process(std::string process, pid_t id) : name(std::move(process)), pid(id) {}
+  std::string name;
+  pid_t pid = -1;
+  bool running = true;
+  double last_cpu_s = 0;
+  std::vector<double> rss_mb, cpu_percent;
+};
+
+pid_t Spawn(const std::vector<std::string>& argv) {
+  std::vector<char*> args;
+  for (const std::string& arg : argv) args.push_back(const_cast<char*>(arg.c_str()));
+  args.push_back(nullptr);
+  pid_t pid = -1;
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, 2, "/dev/null", O_WRONLY, 0);
+  if (posix_spawn(&pid, args[0], &actions, nullptr, args.data(), environ) != 0) {
+    std::cerr << "nbv_bench_guidance: cannot start " << argv[0] << "\n";
+    std::exit(1);
+  }
+  posix_spawn_file_actions_destroy(&actions);
+  return pid;
+}
+
+// User + system CPU seconds of a process (/proc/PID/stat fields 14 and 15); 0 once it is gone.
+double CpuSeconds(pid_t pid) {
+  std::ifstream stat("/proc/" + std::to_string(pid) + "/stat");
+  std::string text;
+  std::getline(stat, text);
+  const size_t close = text.rfind(')');
+  if (close == std::string::npos) return 0;
+  std::istringstream fields(text.substr(close + 2));
+  std::string field;
+  double utime = 0, stime = 0;
+  for (int i = 3; i <= 15 && fields >> field; ++i) {
+    if (i == 14) utime = std::stod(field);
+    if (i == 15) stime = std::stod(field);
+  }
+  return (utime + stime) / static_cast<double>(sysconf(_SC_CLK_TCK));
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"Live guidance at 10 Hz through DDS: latency, dropped updates, CPU and RSS."};
+  std::string recording, out_dir;
+  int stride = 1;
+  double speed = 1.0;
+  app.add_option("--recording", recording, "Recording directory (e.g. nbv_scene export-mps)")
+      ->required();
+  app.add_option("--out", out_dir, "Output directory: latency.csv, processes.csv, processes.png")
+      ->required();
+  app.add_option("--stride", stride, "Frames between updates (1: 10 Hz)")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--speed", speed, "Replay speed (1: the recording's own pace)")
+      ->check(CLI::PositiveNumber);
+  CLI11_PARSE(app, argc, argv);
+  fs::create_directories(out_dir);
+
+  const std::string bin = fs::canonical("/proc/self/exe").parent_path().string();
+  setenv("CYCLONEDDS_URI",
+         ("file://" + std::string(NBV_SOURCE_DIR) + "/bringup/cyclonedds_loopback.xml").c_str(),
+         1);
+  if (getenv("NBV_DDS_DOMAIN") == nullptr) setenv("NBV_DDS_DOMAIN", "83", 1);
+  setenv("NBV_DDS_TAG", ("guidance" + std::to_string(getpid())).c_str(), 1);
+  setenv("GOMP_SPINCOUNT", "20000", 1);
+  const std::string stride_set = "snippets.stride_frames=" + std::to_string(stride);
+
+  // This process subscribes before anything is published.
+  nbv::dds::Participant participant(nbv::components::DefaultDomainId());
+  nbv::dds::Topic topic(participant,
+                        &nbv_msgs_msg_dds__NextView__desc,
+                        nbv::dds::kNextViewTopic,
+                        nbv::dds::WorkItemQos());
+  nbv::dds::Reader<nbv_msgs_msg_dds__NextView_> reader(participant, topic, nbv::dds::WorkItemQos());
+  nbv::dds::Topic dataset_topic(participant,
+                                &nbv_msgs_msg_dds__Dataset__desc,
+                                nbv::dds::kDatasetTopic,
+                                nbv::dds::WorkItemQos());
+  nbv::dds::Reader<nbv_msgs_msg_dds__Dataset_> datasets(
+      participant, dataset_topic, nbv::dds::WorkItemQos());
+
+  std::vector<Process> processes = {
+      {"vin_scorer", Spawn({bin + "/vin_scorer", "--set", stride_set})},
+      {"candidate_generator", Spawn({bin + "/candidate_generator", "--set", stride_set})},
+      {"guidance_server", Spawn({bin + "/guidance_server", "--set", "port=0"})}};
+  std::this_thread::sleep_for(std::chrono::seconds(3));  // the model loads, readers are matched
+  processes.emplace_back("sensor_replay",
+                         Spawn({bin + "/sensor_replay",
+                                "--set",
+                                "scene_dirs=" + recording,
+                                "--set",
+                                "pace=realtime",
+                                "--set",
+                                "speed=" + std::to_string(speed),
+                                "--set",
+                                stride_set}));
+  Process& replay = processes.back();
+
+  std::vector<double> latency_ms, seconds;
+  std::set<int> updated;
+  int announced = 0, invalid = 0;
+  std::ofstream latency_csv(out_dir + "/latency.csv");
+  latency_csv << "snippet_id,valid,end_to_end_ms,scorer_ms\n";
+  const auto start = std::chrono::steady_clock::now();
+  auto next_sample = start;
+  while (replay.running || std::chrono::steady_clock::now() < next_sample) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    const int64_t now_ns = nbv::components::WallClockNs();
+    reader.Take([&](const nbv_msgs_msg_dds__NextView_& msg) {
+      const nbv::guidance::Recommendation r = nbv::components::RecommendationFromMessage(msg);
+      // The recommendation's own latency is from the snippet's publication to its writing; the
+      // delivery to this subscriber is added.
+      const double end_to_end = r.latency_ms + (now_ns - msg.header.stamp_ns) * 1e-6;
+      latency_ms.push_back(end_to_end);
+      updated.insert(r.snippet_id);
+      invalid += !r.valid;
+      latency_csv << r.snippet_id << "," << r.valid << "," << end_to_end << "," << r.latency_ms
+                  << "\n";
+    });
+    datasets.Take([&](const nbv_msgs_msg_dds__Dataset_& msg) {
+      announced = 0;
+      for (uint32_t i = 0; i < msg.snippets_per_scene._length; ++i)
+        announced += msg.snippets_per_scene._buffer[i];
+    });
+    if (std::chrono::steady_clock::now() < next_sample) continue;
+    next_sample += std::chrono::seconds(1);
+    seconds.push_back(
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+    for (Process& p : processes) {
+      if (p.running && waitpid(p.pid, nullptr, WNOHANG) == p.pid) p.running = false;
+      const double cpu = p.running ? CpuSeconds(p.pid) : p.last_cpu_s;
+      p.cpu_percent.push_back(100.0 * (cpu - p.last_cpu_s));
+      p.last_cpu_s = cpu;
+      p.rss_mb.push_back(p.running ? nbv::bench::ProcStatusMb(
+                                         "/proc/" + std::to_string(p.pid) + "/status", "VmRSS")
+                                   : 0.0);
+    }
+    if (seconds.size() % 30 == 0) {
+      std::fprintf(stderr,
+                   "[nbv_bench_guidance] %.0f s: %zu updates of %d\n",
+                   seconds.back(),
+                   updated.size(),
+                   announced);
+    }
+  }
+  for (Process& p : processes) {
+    if (p.running) kill(p.pid, SIGTERM);
+  }
+  for (Process& p : processes) waitpid(p.pid, nullptr, 0);
+
+  std::ofstream csv(out_dir + "/processes.csv");
+  csv << "seconds";
+  for (const Process& p : processes) csv << "," << p.name << "_rss_mb," << p.name << "_cpu_percent";
+  csv << "\n";
+  for (size_t i = 0; i < seconds.size(); ++i) {
+    csv << seconds[i];
+    for (const Process& p : processes) csv << "," << p.rss_mb[i] << "," << p.cpu_percent[i];
+    csv << "\n";
+  }
+  std::vector<double> sorted = latency_ms;
+  std::sort(sorted.begin(), sorted.end());
+  const auto quantile = [&](double q) {
+    return sorted.empty() ? 0.0 : nbv::QuantileOfSorted(sorted, q);
+  };
+  std::printf(
+      "%s: %d snippets announced, %zu updated (%d dropped, %d invalid), stride %d, speed %.2f\n",
+      recording.c_str(),
+      announced,
+      updated.size(),
+      announced - static_cast<int>(updated.size()),
+      invalid,
+      stride,
+      speed);
+  std::printf(
+      "latency from the snippet's publication to nbv/next_view here: p50 %.1f ms, p99 %.1f "
+      "ms, max %.1f ms\n",
+      quantile(0.5),
+      quantile(0.99),
+      sorted.empty() ? 0.0 : sorted.back());
+  std::printf("%-20s %12s %16s %14s %10s\n",
+              "process",
+              "mean CPU %",
+              "RSS after 60 s",
+              "RSS at end",
+              "ratio");
+  std::vector<nbv::viz::Series> rss, cpu;
+  for (const Process& p : processes) {
+    double cpu_sum = 0, rss_end = 0;
+    size_t samples = 0, minute = std::min<size_t>(60, p.rss_mb.size() - 1);
+    for (size_t i = 0; i < p.rss_mb.size(); ++i) {
+      if (p.rss_mb[i] <= 0) continue;
+      cpu_sum += p.cpu_percent[i];
+      ++samples;
+      rss_end = p.rss_mb[i];
+    }
+    const double rss_minute = p.rss_mb.empty() ? 0 : p.rss_mb[minute];
+    std::printf("%-20s %12.1f %16.1f %14.1f %10.3f\n",
+                p.name.c_str(),
+                samples ? cpu_sum / samples : 0.0,
+                rss_minute,
+                rss_end,
+                rss_minute > 0 ? rss_end / rss_minute : 0.0);
+    rss.push_back({p.name, p.rss_mb});
+    cpu.push_back({p.name, p.cpu_percent});
+  }
+  nbv::viz::SaveLineChart(
+      out_dir + "/processes.png",
+      seconds,
+      rss,
+      cpu,
+      "Live guidance at 10 Hz: RSS (left, MB) and CPU share (right, % of a core)",
+      "seconds");
+  return 0;
+}
