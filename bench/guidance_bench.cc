@@ -34,8 +34,6 @@
 #include "util/statistics.h"
 #include "viz/charts.h"
 
-extern char** environ;
-
 namespace {
 
 namespace fs = std::filesystem;
@@ -48,22 +46,6 @@ struct Process {
   double last_cpu_s = 0;
   std::vector<double> rss_mb, cpu_percent;
 };
-
-pid_t Spawn(const std::vector<std::string>& argv) {
-  std::vector<char*> args;
-  for (const std::string& arg : argv) args.push_back(const_cast<char*>(arg.c_str()));
-  args.push_back(nullptr);
-  pid_t pid = -1;
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, 2, "/dev/null", O_WRONLY, 0);
-  if (posix_spawn(&pid, args[0], &actions, nullptr, args.data(), environ) != 0) {
-    std::cerr << "nbv_bench_guidance: cannot start " << argv[0] << "\n";
-    std::exit(1);
-  }
-  posix_spawn_file_actions_destroy(&actions);
-  return pid;
-}
 
 // User + system CPU seconds of a process (/proc/PID/stat fields 14 and 15); 0 once it is gone.
 double CpuSeconds(pid_t pid) {
@@ -124,20 +106,21 @@ int main(int argc, char** argv) {
       participant, dataset_topic, nbv::dds::WorkItemQos());
 
   std::vector<Process> processes = {
-      {"vin_scorer", Spawn({bin + "/vin_scorer", "--set", stride_set})},
-      {"candidate_generator", Spawn({bin + "/candidate_generator", "--set", stride_set})},
-      {"guidance_server", Spawn({bin + "/guidance_server", "--set", "port=0"})}};
+      {"vin_scorer", nbv::bench::Spawn({bin + "/vin_scorer", "--set", stride_set})},
+      {"candidate_generator",
+       nbv::bench::Spawn({bin + "/candidate_generator", "--set", stride_set})},
+      {"guidance_server", nbv::bench::Spawn({bin + "/guidance_server", "--set", "port=0"})}};
   std::this_thread::sleep_for(std::chrono::seconds(3));  // the model loads, readers are matched
   processes.emplace_back("sensor_replay",
-                         Spawn({bin + "/sensor_replay",
-                                "--set",
-                                "scene_dirs=" + recording,
-                                "--set",
-                                "pace=realtime",
-                                "--set",
-                                "speed=" + std::to_string(speed),
-                                "--set",
-                                stride_set}));
+                         nbv::bench::Spawn({bin + "/sensor_replay",
+                                            "--set",
+                                            "scene_dirs=" + recording,
+                                            "--set",
+                                            "pace=realtime",
+                                            "--set",
+                                            "speed=" + std::to_string(speed),
+                                            "--set",
+                                            stride_set}));
   Process& replay = processes.back();
 
   std::vector<double> latency_ms, seconds;

@@ -27,8 +27,6 @@
 #include "bench/proc_status.h"
 #include "viz/charts.h"
 
-extern char** environ;
-
 namespace {
 
 namespace fs = std::filesystem;
@@ -40,22 +38,6 @@ struct Component {
   bool running = true;
   std::vector<double> rss_mb;  // one per sample
 };
-
-pid_t Spawn(const std::vector<std::string>& argv) {
-  std::vector<char*> args;
-  for (const std::string& arg : argv) args.push_back(const_cast<char*>(arg.c_str()));
-  args.push_back(nullptr);
-  pid_t pid = -1;
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, 2, "/dev/null", O_WRONLY, 0);
-  if (posix_spawn(&pid, args[0], &actions, nullptr, args.data(), environ) != 0) {
-    std::cerr << "nbv_bench_memory: cannot start " << argv[0] << "\n";
-    std::exit(1);
-  }
-  posix_spawn_file_actions_destroy(&actions);
-  return pid;
-}
 
 // VmRSS of a running process in MB; 0 once it is gone.
 double RssMb(pid_t pid) {
@@ -109,10 +91,11 @@ int main(int argc, char** argv) {
   if (getenv("NBV_DDS_DOMAIN") == nullptr) setenv("NBV_DDS_DOMAIN", "79", 1);
   setenv("NBV_DDS_TAG", ("memory" + std::to_string(getpid())).c_str(), 1);
   std::vector<Component> components = {
-      {"store_writer", Spawn({bin + "/store_writer", "--set", "store_dir=" + store})},
-      {"mesh_oracle", Spawn({bin + "/mesh_oracle"})},
-      {"candidate_generator", Spawn({bin + "/candidate_generator"})},
-      {"sensor_replay", Spawn({bin + "/sensor_replay", "--set", "scene_dirs=" + scene_list})}};
+      {"store_writer", nbv::bench::Spawn({bin + "/store_writer", "--set", "store_dir=" + store})},
+      {"mesh_oracle", nbv::bench::Spawn({bin + "/mesh_oracle"})},
+      {"candidate_generator", nbv::bench::Spawn({bin + "/candidate_generator"})},
+      {"sensor_replay",
+       nbv::bench::Spawn({bin + "/sensor_replay", "--set", "scene_dirs=" + scene_list})}};
 
   std::vector<double> stored, seconds;
   const auto start = std::chrono::steady_clock::now();

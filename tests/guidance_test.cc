@@ -47,17 +47,39 @@ std::map<int, std::string> GuideLines(const std::string& recording, const std::s
   return lines;
 }
 
+// `scene` written as an MPS recording without its mesh, at out/recording.
+std::string ExportRecording(const TempDir& out, const std::string& scene) {
+  const std::string recording = out.File("recording");
+  std::string output;
+  REQUIRE(testing::RunCommand(
+              testing::BinDir() + "/nbv_scene export-mps " + scene + " --out " + recording,
+              &output) == 0);
+  return recording;
+}
+
+// guidance_server on `port` (0: any free one); `*port` is the one it serves on.
+std::unique_ptr<testing::ChildProcess> StartGuidanceServer(int* port) {
+  auto server = std::make_unique<testing::ChildProcess>(std::vector<std::string>{
+      "/bin/sh",
+      "-c",
+      "exec " + testing::BinDir() + "/guidance_server --set port=" + std::to_string(*port) +
+          " 2>&1"});
+  *port = -1;
+  for (std::string line; *port < 0 && server->ReadLine(&line);) {
+    const size_t at = line.find("guidance page on http://127.0.0.1:");
+    if (at != std::string::npos) *port = std::stoi(line.substr(at + 34));
+  }
+  REQUIRE(*port > 0);
+  return server;
+}
+
 TEST_CASE(
     "Guidance over DDS: a mesh-free MPS recording gets a recommendation for every snippet, equal "
     "to nbv_guide's",
     "[dds][guidance]") {
   testing::IsolateDds("guidance");
   TempDir out;
-  const std::string recording = out.File("recording");
-  std::string exported;
-  REQUIRE(testing::RunCommand(testing::BinDir() + "/nbv_scene export-mps " +
-                                  testing::SmallSyntheticScene() + " --out " + recording,
-                              &exported) == 0);
+  const std::string recording = ExportRecording(out, testing::SmallSyntheticScene());
   const std::map<int, std::string> expected = GuideLines(recording, "");
   REQUIRE(expected.size() >= 3);
 
@@ -127,11 +149,7 @@ TEST_CASE(
     "[dds][guidance]") {
   testing::IsolateDds("guidance_page");
   TempDir out;
-  const std::string recording = out.File("recording");
-  std::string exported;
-  REQUIRE(testing::RunCommand(testing::BinDir() + "/nbv_scene export-mps " +
-                                  testing::SmallSyntheticScene() + " --out " + recording,
-                              &exported) == 0);
+  const std::string recording = ExportRecording(out, testing::SmallSyntheticScene());
   // What the page must say for each snippet: nbv_guide's line and pick for it.
   std::string text;
   REQUIRE(testing::RunCommand(
@@ -142,14 +160,8 @@ TEST_CASE(
   const std::map<int, std::string> expected = GuideLines(recording, "");
   REQUIRE(instruction.size() == expected.size());
 
-  testing::ChildProcess server(
-      {"/bin/sh", "-c", "exec " + testing::BinDir() + "/guidance_server --set port=0 2>&1"});
-  int port = -1;
-  for (std::string line; port < 0 && server.ReadLine(&line);) {
-    const size_t at = line.find("guidance page on http://127.0.0.1:");
-    if (at != std::string::npos) port = std::stoi(line.substr(at + 34));
-  }
-  REQUIRE(port > 0);
+  int port = 0;
+  const std::unique_ptr<testing::ChildProcess> server = StartGuidanceServer(&port);
   CHECK(PageState(out, port).at("status") == "waiting for the first snippet");
   auto scorer = testing::StartComponent("vin_scorer");
   auto candidates = testing::StartComponent("candidate_generator");
@@ -196,28 +208,13 @@ TEST_CASE(
   testing::IsolateDds("guidance_faults");
   TempDir out;
   // A one-room walk of 20 s, long enough for three faults.
-  const std::string recording = out.File("recording");
   std::string made;
   REQUIRE(testing::RunCommand(testing::BinDir() + "/nbv_sim --out " + out.File("scene") +
                                   " --seed 11 --rooms 1 --duration 20",
                               &made) == 0);
-  REQUIRE(testing::RunCommand(testing::BinDir() + "/nbv_scene export-mps " + out.File("scene") +
-                                  " --out " + recording,
-                              &made) == 0);
-  const auto start_server = [&](int port) {
-    return std::make_unique<testing::ChildProcess>(std::vector<std::string>{
-        "/bin/sh",
-        "-c",
-        "exec " + testing::BinDir() + "/guidance_server --set port=" + std::to_string(port) +
-            " 2>&1"});
-  };
-  std::unique_ptr<testing::ChildProcess> server = start_server(0);
-  int port = -1;
-  for (std::string line; port < 0 && server->ReadLine(&line);) {
-    const size_t at = line.find("guidance page on http://127.0.0.1:");
-    if (at != std::string::npos) port = std::stoi(line.substr(at + 34));
-  }
-  REQUIRE(port > 0);
+  const std::string recording = ExportRecording(out, out.File("scene"));
+  int port = 0;
+  std::unique_ptr<testing::ChildProcess> server = StartGuidanceServer(&port);
   std::map<std::string, std::unique_ptr<testing::ChildProcess>> components;
   components["vin_scorer"] = testing::StartComponent("vin_scorer");
   components["candidate_generator"] =
@@ -273,7 +270,9 @@ TEST_CASE(
   server->Wait();
   CHECK(ServerState(port).is_null());  // the page shows the server unreachable
   newest_shown = -1;                   // a new server: its own history
-  server = start_server(port);
+  const int same_port = port;
+  server = StartGuidanceServer(&port);
+  CHECK(port == same_port);
   CHECK(wait_for(recommending));
   CHECK(testing::WaitOrKill(replay.get(), std::chrono::seconds(60)) == 0);
 }
