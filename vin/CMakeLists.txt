@@ -17,6 +17,7 @@ set_target_properties(nbv_vin_tool PROPERTIES OUTPUT_NAME nbv_vin)
 
 nbv_add_test(nbv_vin_test
   SOURCES features/ranking_metrics_test.cc features/view_heuristics_test.cc features/vin_features_test.cc
-          net/vin_model_test.cc training/threshold_losses_test.cc training/vin_training_test.cc
+          net/vin_model_reference_test.cc net/vin_model_test.cc training/threshold_losses_test.cc
+          training/vin_training_test.cc
   DEPS nbv_vin nbv_vin_training nbv_fake_sample nbv_figure_check nbv_synthetic_scene)
 target_compile_definitions(nbv_vin_net PRIVATE NBV_DEFAULT_MODEL_DIR="${CMAKE_CURRENT_SOURCE_DIR}/models/default")
