@@ -5,7 +5,7 @@
 nbv_add_library(planner
   SOURCES capture.cc episode.cc episode_journal.cc policies.cc reconstruction_metrics.cc rollout_report.cc
           rollout_viewer.cc tool_parameters.cc vin_policy.cc
-  DEPS nbv_oracle nbv_oracle_job nbv_vin nbv_vin_net nbv_viz nlohmann_json::nlohmann_json)
+  DEPS nbv_mapping nbv_oracle nbv_oracle_job nbv_vin nbv_vin_net nbv_viz nlohmann_json::nlohmann_json)
 
 nbv_add_executable(nbv_rollout SOURCES nbv_rollout_main.cc DEPS nbv_planner CLI11::CLI11)
 # nbv_view lives here because a page can hold rollouts, which it replays with the planner.

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <chrono>
 
+#include "mapping/point_rules.h"
 #include "planner/policies.h"
 #include "util/check.h"
 #include "util/errors.h"
@@ -111,8 +112,14 @@ Episode::Episode(const EpisodeWorld& world, const aria::Snippet& start, const st
 Episode::~Episode() = default;
 
 oracle::CandidateSet Episode::NextCandidates() const {
-  return oracle::GenerateSnippetCandidates(
-      reconstruction_, world_.raycaster(), world_.oracle().candidates);
+  const oracle::CandidateOptions& options = world_.oracle().candidates;
+  if (oracle::ResolvePruning(options.pruning, true) == oracle::CandidatePruning::kPoints) {
+    // The map of R_k itself, built afresh: the same state gives the same candidates, resumed
+    // from a journal or not.
+    mapping::PointMap map(options.points);
+    return mapping::GeneratePointPrunedCandidates(&map, reconstruction_, options);
+  }
+  return oracle::GenerateSnippetCandidates(reconstruction_, world_.raycaster(), options);
 }
 
 uint64_t Episode::NextStepSeed() const {

@@ -114,7 +114,10 @@ class Episode {
   bool done() const { return step() >= world_.options().steps || !result_.ended_early.empty(); }
   const EpisodeResult& result() const { return result_; }
 
-  // The candidates of step k + 1 (oracle::GenerateSnippetCandidates of reconstruction()).
+  // The candidates of step k + 1 (oracle::GenerateSnippetCandidates of reconstruction()), pruned
+  // against the mesh, or with candidates.pruning = points against the point map of R_k (every
+  // point so far, mapping::PointMap): policies then choose among views the device could judge
+  // safe, while capture and metrics still use the mesh.
   oracle::CandidateSet NextCandidates() const;
   // The seeds of step k + 1: the policy's, and the capture's.
   uint64_t NextStepSeed() const;

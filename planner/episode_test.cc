@@ -9,6 +9,7 @@
 
 #include "aria/scene.h"
 #include "geometry/ply_io.h"
+#include "oracle/candidate_rules.h"
 #include "planner/episode_journal.h"
 #include "planner/policies.h"
 #include "planner/rollout_report.h"
@@ -129,6 +130,43 @@ TEST_CASE(
     CHECK(result.steps[k].rri == best);
     CHECK(best > *std::min_element(rri.begin(), rri.end()));  // the choice mattered
   }
+}
+
+// Point pruning in the closed loop: policies choose among the views the point rules keep; the
+// mesh (which still captures and grades) judges each view taken by its own rules (too close, or a
+// path through geometry from the rig's position before the step). The target is none; on this
+// scene one of the 8 views taken is one (docs/guidance.md, "Limits"), and one episode ends a step
+// early: a regression guard of that figure, so that it can only get better.
+TEST_CASE(
+    "Regression guard: with point pruning, at most 1 of the closed-loop views taken is one the "
+    "mesh rejects as unsafe",
+    "[planner]") {
+  const Fixture& f = Shared();
+  oracle::OracleOptions oracle_options;
+  oracle_options.candidates.pruning = oracle::CandidatePruning::kPoints;
+  EpisodeOptions options;
+  options.steps = 3;
+  const EpisodeWorld world(f.mesh, f.scene.RgbCamera(), oracle_options, options);
+  const oracle::CandidateOptions& c = oracle_options.candidates;
+  const oracle::MinDistanceToMeshRule clearance(world.raycaster(), c.min_distance_to_mesh_m);
+  const oracle::PathCollisionRule path(world.raycaster(), c.path_samples, c.path_clearance_m);
+  int steps = 0, unsafe = 0;
+  for (const std::string name : {"random", "coverage", "vin"}) {
+    INFO(name);
+    const std::unique_ptr<Policy> policy = MakePolicy(name, PolicyOptions{});
+    const EpisodeResult result = RunEpisode(world, f.start, policy.get());
+    REQUIRE(result.steps.size() >= 2);
+    CHECK(EpisodeJsonLines(result) == EpisodeJsonLines(RunEpisode(world, f.start, policy.get())));
+    for (size_t k = 1; k < result.steps.size(); ++k) {
+      const Eigen::Vector3d& from = result.steps[k - 1].T_world_rig.translation;
+      ++steps;
+      unsafe += !clearance.Accept(result.steps[k].T_world_cam, from) ||
+                !path.Accept(result.steps[k].T_world_cam, from);
+    }
+  }
+  INFO(steps << " steps taken, " << unsafe << " unsafe");
+  CHECK(steps >= 6);  // an episode ends early when no view passes the point rules (here: 1 of 9)
+  CHECK(unsafe <= 1);
 }
 
 TEST_CASE("Episode: semidense capture adds fewer points than dense, deterministically",
