@@ -187,11 +187,13 @@ int main(int argc, char** argv) {
     }
     if (!save_map.empty()) {
       guide.map().Save(save_map);
-      std::fprintf(stderr,
-                   "[nbv_guide] map: %zu leaves, %.1f MB, written to %s\n",
-                   guide.map().num_leaves(),
-                   guide.map().memory_bytes() / 1e6,
-                   save_map.c_str());
+      std::fprintf(
+          stderr,
+          "[nbv_guide] map: %zu leaves, %zu points in the window, %.1f MB, written to %s\n",
+          guide.map().num_leaves(),
+          guide.map().num_window_points(),
+          guide.map().memory_bytes() / 1e6,
+          save_map.c_str());
     }
   } catch (const std::exception& error) {
     std::cerr << "nbv_guide: error: " << error.what() << "\n";

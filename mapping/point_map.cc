@@ -46,7 +46,6 @@ struct PointMap::Impl {
   std::unique_ptr<oracle::PointCloudTree> point_tree;
   std::vector<Eigen::Vector3f> points;  // window_points' positions, for the cone query
   std::vector<Eigen::Vector3d> path;
-  Eigen::AlignedBox3d extent;
   std::optional<Eigen::Vector3d> up;
   std::map<int64_t, int64_t> height_bins;
   int64_t heights = 0;
@@ -91,7 +90,6 @@ void PointMap::Insert(const aria::Snippet& snippet) {
       if ((cameras[c] - q).squaredNorm() < (cameras[nearest] - q).squaredNorm()) nearest = c;
     }
     clouds[nearest].push_back(p.x(), p.y(), p.z());
-    m.extent.extend(q);
     m.height_bins[static_cast<int64_t>(std::floor(q.dot(*m.up) / kHeightBinM))] += 1;
     ++m.heights;
   }
@@ -182,8 +180,6 @@ double PointMap::SquaredDistanceToPath(const Eigen::Vector3d& point) const {
   for (const Eigen::Vector3d& p : impl_->path) best = std::min(best, (p - point).squaredNorm());
   return best;
 }
-
-const Eigen::AlignedBox3d& PointMap::extent() const { return impl_->extent; }
 
 const Eigen::Vector3d& PointMap::up() const {
   static const Eigen::Vector3d kUnset = geometry::kWorldUp;

@@ -56,8 +56,6 @@ class PointMap {
   // Squared distance to the nearest kept rig position (infinity before the first snippet).
   double SquaredDistanceToPath(const Eigen::Vector3d& point) const;
 
-  // The box of every point inserted (empty before the first point).
-  const Eigen::AlignedBox3d& extent() const;
   // The world up of the recording (from the first snippet's gravity).
   const Eigen::Vector3d& up() const;
   // Floor and ceiling heights along up(): the 1st and 99th percentiles of the inserted points'

@@ -71,7 +71,6 @@ TEST_CASE("PointMap: the rays carve the room free, its walls occupied, beyond th
   REQUIRE(floor_ceiling);
   CHECK(floor_ceiling->first == Approx(0).margin(0.03));
   CHECK(floor_ceiling->second == Approx(2.5).margin(0.03));
-  CHECK(map.extent().min().isApprox(Vector3d(0, 0, 0), 1e-2));
   CHECK(map.PointInCone(Vector3d(0.3, 2, 1.2), Vector3d(-1, 0, 0), 0.3, 0.4));
   CHECK_FALSE(map.PointInCone(Vector3d(0.3, 2, 1.2), Vector3d(1, 0, 0), 0.3, 0.4));
 }

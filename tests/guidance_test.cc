@@ -165,12 +165,14 @@ TEST_CASE(
   CHECK(PageState(out, port).at("status") == "waiting for the first snippet");
   auto scorer = testing::StartComponent("vin_scorer");
   auto candidates = testing::StartComponent("candidate_generator");
-  // One update per recording second, replayed at half speed: an update every 2 s.
+  // One update per recording second, replayed at a fifth of its pace: an update every 5 s, longer
+  // than a page load in Chromium even on a loaded machine, so that successive loads see successive
+  // updates.
   auto replay = testing::StartComponent(
       "sensor_replay",
-      {"scene_dirs=" + recording, "pace=realtime", "speed=0.5", "max_in_flight=64"});
+      {"scene_dirs=" + recording, "pace=realtime", "speed=0.2", "max_in_flight=64"});
   std::set<int> seen;
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(90);
   while (seen.size() < 2 && std::chrono::steady_clock::now() < deadline) {
     const nlohmann::json state = PageState(out, port);
     if (!state.contains("snippet_id") || state.at("stale").get<bool>() ||
