@@ -21,17 +21,6 @@ bool Kept(oracle::RejectionReason reason) {
   return reason == oracle::RejectionReason::kNone || reason == oracle::RejectionReason::kOverCap;
 }
 
-Recommendation Pick(vin::VinScorer& scorer,
-                    const aria::Snippet& snippet,
-                    const oracle::CandidateSet& set,
-                    const geometry::CameraModel& camera) {
-  if (set.kept.empty()) return Recommend(snippet, set, {{}, {}, {}}, scorer.model_id());
-  const vin::CandidateScores scores =
-      scorer.Score(snippet, set.T_world_reference, set.KeptPoses(), camera);
-  return Recommend(
-      snippet, set, {scores.expected_score, scores.expected_rri, scores.valid}, scorer.model_id());
-}
-
 }  // namespace
 
 GuidanceEval EvaluateGuidance(const std::string& scene_dir,
@@ -75,8 +64,9 @@ GuidanceEval EvaluateGuidance(const std::string& scene_dir,
         eval.mesh_kept_kept_by_points += points_keep;
       }
     }
-    const Recommendation points_pick = Pick(scorer, snippet, by_points, labeler.camera());
-    const Recommendation mesh_pick = Pick(scorer, snippet, by_mesh, labeler.camera());
+    const Recommendation points_pick =
+        ScoreAndRecommend(scorer, snippet, by_points, labeler.camera());
+    const Recommendation mesh_pick = ScoreAndRecommend(scorer, snippet, by_mesh, labeler.camera());
     if (!points_pick.valid || !mesh_pick.valid) {
       eval.no_recommendation += !points_pick.valid;
       continue;

@@ -10,6 +10,20 @@
 
 namespace nbv::guidance {
 
+Recommendation ScoreAndRecommend(vin::VinScorer& scorer,
+                                 const aria::Snippet& snippet,
+                                 const oracle::CandidateSet& candidates,
+                                 const geometry::CameraModel& camera) {
+  if (candidates.kept.empty())
+    return Recommend(snippet, candidates, {{}, {}, {}}, scorer.model_id());
+  const vin::CandidateScores scores =
+      scorer.Score(snippet, candidates.T_world_reference, candidates.KeptPoses(), camera);
+  return Recommend(snippet,
+                   candidates,
+                   {scores.expected_score, scores.expected_rri, scores.valid},
+                   scorer.model_id());
+}
+
 bool GuideOptions::Check(std::string* error) const {
   return labeler.Check(error) && features.Check(error);
 }
@@ -56,23 +70,18 @@ Guide::~Guide() = default;
 
 const std::string& Guide::model_id() const { return scorer_->vin.model_id(); }
 
-int64_t Guide::SnippetEndUs(int index) const {
-  return snippetizer_->Make(index).timestamps_us.back();
+void Guide::Skip(const aria::Snippet& snippet) {
+  if (pruning_ == oracle::CandidatePruning::kPoints) map_.Insert(snippet);
 }
 
-Recommendation Guide::Update(int index) {
-  const aria::Snippet snippet = snippetizer_->Make(index);
+Recommendation Guide::Update(const aria::Snippet& snippet) {
   const oracle::CandidateOptions& candidates = options_.labeler.oracle.candidates;
   try {
     const oracle::CandidateSet set =
         pruning_ == oracle::CandidatePruning::kMesh
             ? oracle::GenerateSnippetCandidates(snippet, *scorer_->raycaster, candidates)
             : mapping::GeneratePointPrunedCandidates(&map_, snippet, candidates);
-    if (set.kept.empty()) return Recommend(snippet, set, {{}, {}, {}}, model_id());
-    const vin::CandidateScores scores =
-        scorer_->vin.Score(snippet, set.T_world_reference, set.KeptPoses(), scorer_->camera);
-    return Recommend(
-        snippet, set, {scores.expected_score, scores.expected_rri, scores.valid}, model_id());
+    return ScoreAndRecommend(scorer_->vin, snippet, set, scorer_->camera);
   } catch (const std::exception& error) {
     return NoRecommendation(snippet, error.what());
   }

@@ -12,6 +12,10 @@
 #include "oracle/oracle_parameters.h"
 #include "vin/features/vin_features.h"
 
+namespace nbv::vin {
+class VinScorer;
+}
+
 namespace nbv::guidance {
 
 struct GuideOptions {
@@ -23,6 +27,13 @@ struct GuideOptions {
 
   bool Check(std::string* error) const;
 };
+
+// The VIN's scores of the set's kept candidates (none scored when none is kept) and the
+// recommendation from them: what nbv_guide and nbv_guide eval make of a pruned set.
+Recommendation ScoreAndRecommend(vin::VinScorer& scorer,
+                                 const aria::Snippet& snippet,
+                                 const oracle::CandidateSet& candidates,
+                                 const geometry::CameraModel& camera);
 
 // Registers the labeler's and the features' parameters (the keys candidate_generator and
 // vin_scorer read, so one YAML file configures both paths).
@@ -46,12 +57,13 @@ class Guide {
   const mapping::PointMap& map() const { return map_; }
   // The recording time of the first trajectory frame (instruction lines count from it).
   int64_t start_us() const { return start_us_; }
-  // The snippet's last frame time (when a device would have it).
-  int64_t SnippetEndUs(int index) const;
+  aria::Snippet MakeSnippet(int index) const { return snippetizer_->Make(index); }
 
-  // The recommendation for snippet `index`; call with increasing indices (the point map grows with
-  // each). Never throws for a snippet it cannot score: the recommendation says why.
-  Recommendation Update(int index);
+  // The recommendation for `snippet`; call with the recording's snippets in order (the point map
+  // grows with each). Never throws for a snippet it cannot score: the recommendation says why.
+  Recommendation Update(const aria::Snippet& snippet);
+  // Adds a snippet to the point map without scoring it (the snippets before an update range).
+  void Skip(const aria::Snippet& snippet);
 
  private:
   struct Scorer;

@@ -22,18 +22,18 @@ TEST_CASE("Guide: mesh-free, a recommendation per snippet whose shell index name
   const aria::AriaScene& scene = guide.scene();
   const geometry::TriangleMesh mesh = geometry::ReadPly(*scene.mesh_path);
   const oracle::OracleLabeler labeler(mesh, scene.RgbCamera(), oracle::OracleOptions{});
-  const aria::Snippetizer snippetizer(scene, aria::SnippetOptions{});
   int valid = 0;
   for (int i = 0; i < guide.num_snippets(); ++i) {
-    const Recommendation r = guide.Update(i);
-    CHECK(RecommendationJson(r, false) == RecommendationJson(again.Update(i), false));
+    const aria::Snippet snippet = guide.MakeSnippet(i);
+    const Recommendation r = guide.Update(snippet);
+    CHECK(RecommendationJson(r, false) == RecommendationJson(again.Update(snippet), false));
     CHECK(r.snippet_id == i);
     if (!r.valid) {
       CHECK_FALSE(r.reason.empty());
       continue;
     }
     ++valid;
-    const oracle::SnippetLabels labels = labeler.Label(snippetizer.Make(i));
+    const oracle::SnippetLabels labels = labeler.Label(snippet);
     const geometry::Rigid3d& labeled =
         labels.candidate_set.shell.at(r.best.shell_index).T_world_cam;
     CHECK(labeled.translation == r.best.T_world_cam.translation);

@@ -169,15 +169,16 @@ int main(int argc, char** argv) {
                  guide.pruning() == oracle::CandidatePruning::kMesh ? "mesh" : "points",
                  guide.model_id().c_str());
     const auto wall_start = std::chrono::steady_clock::now();
-    for (int i = 0; i < range.first && i < end; ++i)
-      guide.Update(i);  // the map of what came before
+    // The map of what came before the range: its snippets are mapped, not scored.
+    for (int i = 0; i < range.first && i < end; ++i) guide.Skip(guide.MakeSnippet(i));
     for (int i = range.first; i < end; ++i) {
+      const aria::Snippet snippet = guide.MakeSnippet(i);
       if (realtime) {
-        const double due_s = (guide.SnippetEndUs(i) - guide.start_us()) * 1e-6 / speed;
+        const double due_s = (snippet.timestamps_us.back() - guide.start_us()) * 1e-6 / speed;
         std::this_thread::sleep_until(wall_start + std::chrono::duration<double>(due_s));
       }
       const auto update_start = std::chrono::steady_clock::now();
-      guidance::Recommendation r = guide.Update(i);
+      guidance::Recommendation r = guide.Update(snippet);
       r.latency_ms =
           std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - update_start)
               .count();

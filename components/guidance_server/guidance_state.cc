@@ -9,11 +9,6 @@ namespace {
 
 constexpr size_t kMaxEarly = 64;  // parts kept for snippets not seen yet
 
-template <typename Map>
-void Bound(Map* map) {
-  while (map->size() > kMaxEarly) map->erase(map->begin());
-}
-
 nlohmann::json Qt(const geometry::Rigid3d& pose) {
   const std::array<double, 7> qt = pose.ToQt();
   return std::vector<double>(qt.begin(), qt.end());
@@ -58,16 +53,23 @@ void GuidanceState::OnSnippet(const aria::Snippet& snippet, Clock::time_point ar
   Changed();
 }
 
+template <typename Part>
+bool GuidanceState::ForNewest(const std::string& scene_id,
+                              int snippet_id,
+                              const Part& part,
+                              std::map<std::pair<std::string, int>, Part>* early) {
+  if (newest_ && newest_->scene_id == scene_id && newest_->snippet_id == snippet_id) return true;
+  if (!newest_ || snippet_id > newest_->snippet_id || scene_id != newest_->scene_id) {
+    (*early)[{scene_id, snippet_id}] = part;
+    while (early->size() > kMaxEarly) early->erase(early->begin());
+  }
+  return false;
+}
+
 void GuidanceState::OnCandidates(const std::string& scene_id,
                                  int snippet_id,
                                  const oracle::CandidateSet& set) {
-  if (!newest_ || newest_->scene_id != scene_id || newest_->snippet_id != snippet_id) {
-    if (!newest_ || snippet_id > newest_->snippet_id || scene_id != newest_->scene_id) {
-      early_candidates_[{scene_id, snippet_id}] = set;
-      Bound(&early_candidates_);
-    }
-    return;
-  }
+  if (!ForNewest(scene_id, snippet_id, set, &early_candidates_)) return;
   newest_->candidates.clear();
   for (const int shell : set.kept)
     newest_->candidates.emplace_back(shell, set.shell.at(shell).T_world_cam);
@@ -77,28 +79,17 @@ void GuidanceState::OnCandidates(const std::string& scene_id,
 void GuidanceState::OnScores(const std::string& scene_id,
                              int snippet_id,
                              const std::vector<float>& scores) {
-  if (!newest_ || newest_->scene_id != scene_id || newest_->snippet_id != snippet_id) {
-    if (!newest_ || snippet_id > newest_->snippet_id || scene_id != newest_->scene_id) {
-      early_scores_[{scene_id, snippet_id}] = scores;
-      Bound(&early_scores_);
-    }
-    return;
-  }
+  if (!ForNewest(scene_id, snippet_id, scores, &early_scores_)) return;
   newest_->scores = scores;
   Changed();
 }
 
 void GuidanceState::OnNextView(const guidance::Recommendation& r) {
-  if (!newest_ || newest_->scene_id != r.scene_id || newest_->snippet_id != r.snippet_id) {
-    if (!newest_ || r.snippet_id > newest_->snippet_id || r.scene_id != newest_->scene_id) {
-      early_views_[{r.scene_id, r.snippet_id}] = r;
-      Bound(&early_views_);
-    }
-    return;  // never shown for a pose older than the newest snippet's
-  }
+  // Never shown for a pose older than the newest snippet's.
+  if (!ForNewest(r.scene_id, r.snippet_id, r, &early_views_)) return;
   newest_->recommendation = r;
   waiting_since_.reset();
-  Tick(Clock::now());
+  stale_ = false;
   Changed();
 }
 

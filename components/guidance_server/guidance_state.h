@@ -58,6 +58,14 @@ class GuidanceState {
     std::optional<guidance::Recommendation> recommendation;
   };
   void Changed() { ++version_; }
+  // Whether a part of (scene_id, snippet_id) is for the snippet shown. One for a snippet not seen
+  // yet (newer, or of another scene) is kept in `early` until it arrives; one for an older snippet
+  // is dropped.
+  template <typename Part>
+  bool ForNewest(const std::string& scene_id,
+                 int snippet_id,
+                 const Part& part,
+                 std::map<std::pair<std::string, int>, Part>* early);
 
   std::chrono::milliseconds stale_after_;
   size_t max_points_;
