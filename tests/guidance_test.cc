@@ -114,21 +114,24 @@ TEST_CASE(
   CHECK(valid == static_cast<int>(expected.size()));
 }
 
-// Chromium in headless mode (SwiftShader WebGL) loads the live page and dumps its DOM 3 s later;
-// #nbv-state is what the page shows.
-nlohmann::json PageState(const TempDir& dir, int port) {
-  for (int attempt = 0; attempt < 5; ++attempt) {  // until the page has had its first event
+// Chromium in headless mode (SwiftShader WebGL) loads the live page and dumps its DOM after
+// *wait_ms; #nbv-state is what the page shows once its first event has arrived. On a loaded machine
+// loading three.js and starting WebGL can take longer than the wait: the wait doubles (up to 32 s)
+// until the page shows a state, and the next call starts from the wait that worked.
+nlohmann::json PageState(const TempDir& dir, int port, int* wait_ms) {
+  for (; *wait_ms <= 32000; *wait_ms *= 2) {
     std::string dom;
     REQUIRE(testing::RunCommand(
-                "timeout 60 chromium --headless --no-sandbox --use-gl=angle "
+                "timeout 90 chromium --headless --no-sandbox --use-gl=angle "
                 "--use-angle=swiftshader-webgl --enable-unsafe-swiftshader --window-size=1280,800 "
                 "--user-data-dir=" +
-                    dir.File("chromium-profile") +
-                    " --timeout=3000 --dump-dom http://127.0.0.1:" + std::to_string(port) + "/",
+                    dir.File("chromium-profile") + " --timeout=" + std::to_string(*wait_ms) +
+                    " --dump-dom http://127.0.0.1:" + std::to_string(port) + "/",
                 &dom,
                 false) == 0);
     const std::string open = "<pre id=\"nbv-state\" hidden=\"\">";
     const size_t begin = dom.find(open);
+    INFO("the page after " << *wait_ms << " ms:\n" << dom.substr(0, 2000));
     REQUIRE(begin != std::string::npos);
     std::string text =
         dom.substr(begin + open.size(), dom.find("</pre>", begin) - begin - open.size());
@@ -139,7 +142,7 @@ nlohmann::json PageState(const TempDir& dir, int port) {
     }
     if (!text.empty()) return nlohmann::json::parse(text);
   }
-  FAIL("the page never showed a state");
+  FAIL("the page never showed a state, not even after 32 s");
   return {};
 }
 
@@ -162,19 +165,19 @@ TEST_CASE(
 
   int port = 0;
   const std::unique_ptr<testing::ChildProcess> server = StartGuidanceServer(&port);
-  CHECK(PageState(out, port).at("status") == "waiting for the first snippet");
+  int wait_ms = 3000;
+  CHECK(PageState(out, port, &wait_ms).at("status") == "waiting for the first snippet");
   auto scorer = testing::StartComponent("vin_scorer");
   auto candidates = testing::StartComponent("candidate_generator");
-  // One update per recording second, replayed at a fifth of its pace: an update every 5 s, longer
-  // than a page load in Chromium even on a loaded machine, so that successive loads see successive
-  // updates.
+  // One update per recording second, replayed at a tenth of its pace: an update every 10 s, about
+  // a page load in Chromium on a loaded machine, so that successive loads see successive updates.
   auto replay = testing::StartComponent(
       "sensor_replay",
-      {"scene_dirs=" + recording, "pace=realtime", "speed=0.2", "max_in_flight=64"});
+      {"scene_dirs=" + recording, "pace=realtime", "speed=0.1", "max_in_flight=64"});
   std::set<int> seen;
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(90);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(150);
   while (seen.size() < 2 && std::chrono::steady_clock::now() < deadline) {
-    const nlohmann::json state = PageState(out, port);
+    const nlohmann::json state = PageState(out, port, &wait_ms);
     if (!state.contains("snippet_id") || state.at("stale").get<bool>() ||
         state.at("status").get<std::string>().rfind("waiting", 0) == 0)
       continue;
