@@ -122,6 +122,18 @@ oracle::CandidateSet Episode::NextCandidates() const {
   return oracle::GenerateSnippetCandidates(reconstruction_, world_.raycaster(), options);
 }
 
+std::string Episode::MeshRejection(const geometry::Rigid3d& T_world_cam,
+                                   const Eigen::Vector3d& rig_before) const {
+  const oracle::CandidateOptions& c = world_.oracle().candidates;
+  const oracle::MinDistanceToMeshRule clearance(world_.raycaster(), c.min_distance_to_mesh_m);
+  const oracle::PathCollisionRule path(world_.raycaster(), c.path_samples, c.path_clearance_m);
+  for (const oracle::CandidateRule* rule : {static_cast<const oracle::CandidateRule*>(&clearance),
+                                            static_cast<const oracle::CandidateRule*>(&path)}) {
+    if (!rule->Accept(T_world_cam, rig_before)) return oracle::ToString(rule->reason());
+  }
+  return "";
+}
+
 uint64_t Episode::NextStepSeed() const {
   return DeriveSeed(episode_seed_, static_cast<uint64_t>(step() + 1));
 }
@@ -171,6 +183,7 @@ const StepRecord& Episode::Take(const geometry::Rigid3d& T_world_cam,
   record.rri = oracle::RelativeReconstructionImprovement(chamfer_before, record.metrics.chamfer);
   record.path_length_m =
       previous.path_length_m + (T_world_rig.translation - previous.T_world_rig.translation).norm();
+  record.mesh_rejection = MeshRejection(T_world_cam, previous.T_world_rig.translation);
   record.decision_ms = decision_ms;
   record.step_ms = candidates_ms + decision_ms + MillisecondsSince(step_start);
   result_.steps.push_back(record);

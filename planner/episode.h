@@ -82,6 +82,10 @@ struct StepRecord {
   int64_t reconstruction_points = 0;  // |R_k|, inside the region or not
   ReconstructionMetrics metrics;
   double path_length_m = 0;  // rig travel since the start
+  // The mesh rule that rejects the view taken, judged from the rig's position before the step
+  // (too_close_to_mesh, path_collision), "" when the mesh keeps it. Always "" when the candidates
+  // were pruned against the mesh; with point pruning, a step through geometry the points missed.
+  std::string mesh_rejection;
   // Wall times (reported beside the episode's bytes, never in them): the policy's choice, and the
   // whole step (candidates, choice, capture, metrics).
   double decision_ms = 0;
@@ -135,6 +139,10 @@ class Episode {
   void EndEarly(const std::string& reason) { result_.ended_early = reason; }
 
  private:
+  // StepRecord::mesh_rejection of the view T_world_cam taken from rig_before.
+  std::string MeshRejection(const geometry::Rigid3d& T_world_cam,
+                            const Eigen::Vector3d& rig_before) const;
+
   const EpisodeWorld& world_;
   aria::Snippet reconstruction_;
   std::unique_ptr<ReconstructionEvaluator> evaluator_;

@@ -160,9 +160,16 @@ TEST_CASE(
     for (size_t k = 1; k < result.steps.size(); ++k) {
       const Eigen::Vector3d& from = result.steps[k - 1].T_world_rig.translation;
       ++steps;
-      unsafe += !clearance.Accept(result.steps[k].T_world_cam, from) ||
-                !path.Accept(result.steps[k].T_world_cam, from);
+      const bool rejected = !clearance.Accept(result.steps[k].T_world_cam, from) ||
+                            !path.Accept(result.steps[k].T_world_cam, from);
+      unsafe += rejected;
+      CHECK(result.steps[k].mesh_rejection.empty() == !rejected);  // what episodes.jsonl says
     }
+    const std::vector<PolicySummary> summary = Summarize({result}, options.steps);
+    CHECK(summary[0].unsafe_steps ==
+          std::count_if(result.steps.begin(), result.steps.end(), [](const StepRecord& s) {
+            return !s.mesh_rejection.empty();
+          }));
   }
   INFO(steps << " steps taken, " << unsafe << " unsafe");
   CHECK(steps >= 6);  // an episode ends early when no view passes the point rules (here: 1 of 9)
@@ -243,6 +250,8 @@ TEST_CASE("Summary: gap closed, final means and the F-score area on hand-compute
   // Trapezoids over two steps, / 2: (0.2 + 0.4) / 2 = 0.3 and (0.2 + 0.3) / 2 = 0.25.
   CHECK(summary[2].fscore_auc == Approx(0.275));
   CHECK(summary[2].final_path_length_m == Approx(3.0));
+  CHECK(summary[2].steps_taken == 4);
+  CHECK(summary[2].unsafe_steps == 0);
   // (CD_random - CD) / (CD_random - CD_oracle) = (1.2 - 0.7) / (1.2 - 0.2) = 0.5.
   REQUIRE(summary[2].gap_closed.has_value());
   CHECK(*summary[2].gap_closed == Approx(0.5));

@@ -85,6 +85,12 @@ int main(int argc, char** argv) {
                  starts,
                  "Start snippets A:B (half-open), A: or :B (default: four spread over each scene)");
   app.add_option("--steps", steps, "Steps K per episode (same as --set planner.steps=K)");
+  std::string pruning;
+  app.add_option(
+      "--pruning",
+      pruning,
+      "Prune each step's candidates against the mesh or the points (mesh, points, auto; "
+      "same as --set candidates.pruning=...; captures and metrics use the mesh either way)");
   app.add_option("--policies", policies_text, "Comma-separated policies")->capture_default_str();
   app.add_option("--model", tool.policy.vin_run_dir, "VIN run directory (default: committed)");
   app.add_option("--out", out_dir, "Output directory");
@@ -96,6 +102,7 @@ int main(int argc, char** argv) {
     parameter_cli.Apply(&parameters);
     tool.SetThreads(threads);
     if (app.count("--steps") > 0) parameters.Set("planner.steps=" + std::to_string(steps));
+    if (app.count("--pruning") > 0) parameters.Set("candidates.pruning=" + pruning);
     if (parameter_cli.print_config) {
       std::cout << parameters.ToYaml();
       return 0;

@@ -76,6 +76,7 @@ std::vector<PolicySummary> Summarize(const std::vector<EpisodeResult>& episodes,
       s.final_chamfer += last.metrics.chamfer;
       s.final_fscore += last.metrics.fscore;
       s.final_path_length_m += last.path_length_m;
+      for (const StepRecord& step : e.steps) s.unsafe_steps += !step.mesh_rejection.empty();
       double area = 0;
       for (int k = 0; k < steps; ++k)
         area += 0.5 * (StepAt(e, k).metrics.fscore + StepAt(e, k + 1).metrics.fscore);
@@ -91,6 +92,7 @@ std::vector<PolicySummary> Summarize(const std::vector<EpisodeResult>& episodes,
     s.fscore_auc /= s.episodes;
     s.mean_episode_s /= s.episodes;
     s.mean_decision_ms = decisions > 0 ? s.mean_decision_ms / decisions : 0.0;
+    s.steps_taken = decisions;
     summaries.push_back(s);
   }
   const auto find = [&](const std::string& name) -> const PolicySummary* {
@@ -124,6 +126,7 @@ std::string EpisodeJsonLines(const EpisodeResult& episode) {
       line["chosen_shell_index"] = s.shell_index;
       line["T_world_cam"] = PoseJson(s.T_world_cam);
       line["rri"] = s.rri;
+      line["mesh_rejection"] = s.mesh_rejection;
     }
     line["T_world_rig"] = PoseJson(s.T_world_rig);
     line["added_points"] = s.added_points;
@@ -167,7 +170,9 @@ std::string SummaryJson(const std::vector<PolicySummary>& summaries, int steps, 
                         {"final_fscore", s.final_fscore},
                         {"fscore_auc", s.fscore_auc},
                         {"gap_closed", s.gap_closed ? nlohmann::json(*s.gap_closed) : nullptr},
-                        {"final_path_length_m", s.final_path_length_m}});
+                        {"final_path_length_m", s.final_path_length_m},
+                        {"steps_taken", s.steps_taken},
+                        {"unsafe_steps", s.unsafe_steps}});
   }
   return nlohmann::json{{"steps", steps}, {"fscore_threshold_m", tau_m}, {"policies", policies}}
              .dump(2) +
@@ -176,19 +181,19 @@ std::string SummaryJson(const std::vector<PolicySummary>& summaries, int steps, 
 
 std::string SummaryMarkdown(const std::vector<PolicySummary>& summaries, double tau_m) {
   char buffer[512];
-  std::snprintf(
-      buffer,
-      sizeof(buffer),
-      "| policy | episodes | final Chamfer (m^2) | final F-score@%.0fcm | F-score AUC | "
-      "gap closed | path (m) | ms/decision | s/episode |\n|---|---|---|---|---|---|---|---|---|\n",
-      tau_m * 100);
+  std::snprintf(buffer,
+                sizeof(buffer),
+                "| policy | episodes | final Chamfer (m^2) | final F-score@%.0fcm | F-score AUC | "
+                "gap closed | path (m) | unsafe steps | ms/decision | s/episode |\n"
+                "|---|---|---|---|---|---|---|---|---|---|\n",
+                tau_m * 100);
   std::string table = buffer;
   for (const PolicySummary& s : summaries) {
     char gap[32] = "n/a";
     if (s.gap_closed) std::snprintf(gap, sizeof(gap), "%.1f %%", 100 * *s.gap_closed);
     std::snprintf(buffer,
                   sizeof(buffer),
-                  "| %s | %d | %.5f | %.3f | %.3f | %s | %.2f | %.1f | %.2f |\n",
+                  "| %s | %d | %.5f | %.3f | %.3f | %s | %.2f | %d of %d | %.1f | %.2f |\n",
                   s.policy.c_str(),
                   s.episodes,
                   s.final_chamfer,
@@ -196,6 +201,8 @@ std::string SummaryMarkdown(const std::vector<PolicySummary>& summaries, double 
                   s.fscore_auc,
                   gap,
                   s.final_path_length_m,
+                  s.unsafe_steps,
+                  s.steps_taken,
                   s.mean_decision_ms,
                   s.mean_episode_s);
     table += buffer;

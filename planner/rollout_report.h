@@ -24,6 +24,10 @@ struct PolicySummary {
   // without both baselines in the run or when oracle and random end equal.
   std::optional<double> gap_closed;
   double final_path_length_m = 0;
+  // Steps taken over all episodes, and those the mesh rejects (StepRecord::mesh_rejection: a step
+  // through geometry, possible only when the candidates were pruned against the points).
+  int steps_taken = 0;
+  int unsafe_steps = 0;
   // Wall times, printed, never in summary.json: per decision, and per episode (all its steps).
   double mean_decision_ms = 0;
   double mean_episode_s = 0;
