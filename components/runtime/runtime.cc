@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "components/runtime/runtime.h"
 
+#include <malloc.h>
 #include <pthread.h>
 
 #include <CLI/CLI.hpp>
@@ -133,6 +134,9 @@ void Runtime::Heartbeat(const std::string& state,
   out.msg.errors = errors;
   out.msg.last_error = out.storage.String(last_error);
   status_writer_.Write(out.msg);
+#if defined(__GLIBC__)
+  malloc_trim(0);
+#endif
 }
 
 namespace {
