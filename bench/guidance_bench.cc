@@ -6,20 +6,29 @@
 // that never came (dropped), and every process's CPU share and RSS over time. Targets on 2 cores:
 // p99 <= 100 ms, nothing dropped, RSS flat within 10 % after the first minute. Writes
 // latency.csv, processes.csv and processes.png (RSS and CPU per process over time) into --out.
-//   nbv_bench_guidance --recording DIR --out DIR [--stride 1] [--speed 1]
+// With --fault-every S, candidate_generator, vin_scorer and guidance_server are SIGKILLed in turn
+// S, 2S and 3S seconds into the replay and started again at once (as the launch's restart:
+// on-failure does); per fault, from guidance_server's /state, the time until the page is stale
+// (target 1 s) and until it shows a recommendation for a newer snippet again (target 2 s after
+// the restart).
+//   nbv_bench_guidance --recording DIR --out DIR [--stride 1] [--speed 1] [--fault-every S]
 #include <fcntl.h>
+#include <netinet/in.h>
 #include <signal.h>
 #include <spawn.h>
+#include <sys/socket.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <set>
 #include <sstream>
 #include <string>
@@ -33,6 +42,10 @@
 #include "components/vin_scorer/next_view_message.h"
 #include "util/statistics.h"
 #include "viz/charts.h"
+// After the Eigen users: httplib pulls in resolv.h, whose _res macro breaks Eigen.
+#include <httplib.h>
+
+#include <nlohmann/json.hpp>
 
 namespace {
 
@@ -64,6 +77,42 @@ double CpuSeconds(pid_t pid) {
   return (utime + stime) / static_cast<double>(sysconf(_SC_CLK_TCK));
 }
 
+// A TCP port free on loopback now (the kernel's pick), for guidance_server to listen on again after
+// its restart.
+int FreeLoopbackPort() {
+  const int socket_fd = socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in address{};
+  address.sin_family = AF_INET;
+  address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  socklen_t length = sizeof(address);
+  if (socket_fd < 0 || bind(socket_fd, reinterpret_cast<sockaddr*>(&address), length) != 0 ||
+      getsockname(socket_fd, reinterpret_cast<sockaddr*>(&address), &length) != 0) {
+    std::cerr << "nbv_bench_guidance: no free loopback port\n";
+    std::exit(1);
+  }
+  close(socket_fd);
+  return ntohs(address.sin_port);
+}
+
+// guidance_server's /state, or null while it is unreachable.
+nlohmann::json PageState(int port) {
+  httplib::Client client("127.0.0.1", port);
+  client.set_connection_timeout(0, 200000);
+  client.set_read_timeout(1, 0);
+  const httplib::Result result = client.Get("/state");
+  if (!result || result->status != 200) return nullptr;
+  return nlohmann::json::parse(result->body);
+}
+
+// One SIGKILL and restart, timed from the page's state.
+struct Fault {
+  std::string component;
+  double at_s = 0;        // after the start of the replay
+  int newest_shown = -1;  // the newest snippet with a recommendation shown before the kill
+  std::chrono::steady_clock::time_point killed;
+  double stale_s = NAN, recovered_s = NAN;  // after the kill (the restart follows at once)
+};
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -79,6 +128,13 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   app.add_option("--speed", speed, "Replay speed (1: the recording's own pace)")
       ->check(CLI::PositiveNumber);
+  double fault_every_s = 0;
+  app.add_option(
+         "--fault-every",
+         fault_every_s,
+         "SIGKILL and restart candidate_generator, vin_scorer, guidance_server in turn, this "
+         "many seconds apart, and time stale and recovery (0: no faults)")
+      ->check(CLI::NonNegativeNumber);
   CLI11_PARSE(app, argc, argv);
   fs::create_directories(out_dir);
 
@@ -105,11 +161,60 @@ int main(int argc, char** argv) {
   nbv::dds::Reader<nbv_msgs_msg_dds__Dataset_> datasets(
       participant, dataset_topic, nbv::dds::WorkItemQos());
 
-  std::vector<Process> processes = {
-      {"vin_scorer", nbv::bench::Spawn({bin + "/vin_scorer", "--set", stride_set})},
-      {"candidate_generator",
-       nbv::bench::Spawn({bin + "/candidate_generator", "--set", stride_set})},
-      {"guidance_server", nbv::bench::Spawn({bin + "/guidance_server", "--set", "port=0"})}};
+  const int port = FreeLoopbackPort();
+  const std::map<std::string, std::vector<std::string>> commands = {
+      {"vin_scorer", {bin + "/vin_scorer", "--set", stride_set}},
+      {"candidate_generator", {bin + "/candidate_generator", "--set", stride_set}},
+      {"guidance_server", {bin + "/guidance_server", "--set", "port=" + std::to_string(port)}}};
+  std::vector<Process> processes;
+  for (const char* name : {"vin_scorer", "candidate_generator", "guidance_server"})
+    processes.emplace_back(name, nbv::bench::Spawn(commands.at(name)));
+  std::vector<Fault> faults;
+  if (fault_every_s > 0) {
+    for (const char* name : {"candidate_generator", "vin_scorer", "guidance_server"}) {
+      Fault f;
+      f.component = name;
+      f.at_s = fault_every_s * static_cast<double>(faults.size() + 1);
+      faults.push_back(f);
+    }
+  }
+  size_t fault = 0;  // the next fault to inject or to time
+  bool fault_active = false;
+  const auto fault_step = [&](std::chrono::steady_clock::time_point start) {
+    const auto now = std::chrono::steady_clock::now();
+    const auto since = [&](std::chrono::steady_clock::time_point t) {
+      return std::chrono::duration<double>(now - t).count();
+    };
+    if (fault >= faults.size()) return;
+    Fault& f = faults[fault];
+    if (!fault_active) {
+      if (since(start) < f.at_s) return;
+      const nlohmann::json state = PageState(port);
+      if (!state.is_null() && !state.at("recommendation").is_null())
+        f.newest_shown = state.at("recommendation").at("snippet_id").get<int>();
+      for (Process& p : processes) {
+        if (p.name != f.component) continue;
+        kill(p.pid, SIGKILL);
+        waitpid(p.pid, nullptr, 0);
+        f.killed = std::chrono::steady_clock::now();
+        p.pid = nbv::bench::Spawn(commands.at(p.name));
+        p.last_cpu_s = 0;
+      }
+      fault_active = true;
+      return;
+    }
+    const nlohmann::json state = PageState(port);
+    if (std::isnan(f.stale_s) && (state.is_null() || state.at("stale").get<bool>()))
+      f.stale_s = since(f.killed);
+    const bool recovered = !state.is_null() && !state.at("stale").get<bool>() &&
+                           !state.at("recommendation").is_null() &&
+                           state.at("recommendation").at("snippet_id").get<int>() > f.newest_shown;
+    if (!std::isnan(f.stale_s) && recovered) f.recovered_s = since(f.killed);
+    if (!std::isnan(f.recovered_s) || since(f.killed) > 30) {
+      fault_active = false;
+      ++fault;
+    }
+  };
   std::this_thread::sleep_for(std::chrono::seconds(3));  // the model loads, readers are matched
   processes.emplace_back("sensor_replay",
                          nbv::bench::Spawn({bin + "/sensor_replay",
@@ -130,7 +235,11 @@ int main(int argc, char** argv) {
   latency_csv << "snippet_id,valid,end_to_end_ms,scorer_ms\n";
   const auto start = std::chrono::steady_clock::now();
   auto next_sample = start;
-  while (replay.running || std::chrono::steady_clock::now() < next_sample) {
+  auto next_fault_poll = start;
+  // Samples once a second until two samples after the replay has ended (its last
+  // recommendations arrive).
+  int samples_after_replay = 0;
+  while (samples_after_replay < 2) {
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
     const int64_t now_ns = nbv::components::WallClockNs();
     reader.Take([&](const nbv_msgs_msg_dds__NextView_& msg) {
@@ -149,6 +258,10 @@ int main(int argc, char** argv) {
       for (uint32_t i = 0; i < msg.snippets_per_scene._length; ++i)
         announced += msg.snippets_per_scene._buffer[i];
     });
+    if (replay.running && std::chrono::steady_clock::now() >= next_fault_poll) {
+      fault_step(start);
+      next_fault_poll = std::chrono::steady_clock::now() + std::chrono::milliseconds(20);
+    }
     if (std::chrono::steady_clock::now() < next_sample) continue;
     next_sample += std::chrono::seconds(1);
     seconds.push_back(
@@ -162,6 +275,7 @@ int main(int argc, char** argv) {
                                          "/proc/" + std::to_string(p.pid) + "/status", "VmRSS")
                                    : 0.0);
     }
+    samples_after_replay += !replay.running;
     if (seconds.size() % 30 == 0) {
       std::fprintf(stderr,
                    "[nbv_bench_guidance] %.0f s: %zu updates of %d\n",
@@ -229,6 +343,20 @@ int main(int argc, char** argv) {
                 rss_minute > 0 ? rss_end / rss_minute : 0.0);
     rss.push_back({p.name, p.rss_mb});
     cpu.push_back({p.name, p.cpu_percent});
+  }
+  for (const Fault& f : faults) {
+    const auto seconds_or = [](double s) {
+      char text[32] = "not within 30 s";
+      if (!std::isnan(s)) std::snprintf(text, sizeof(text), "%.2f s", s);
+      return std::string(text);
+    };
+    std::printf(
+        "fault at %.0f s: SIGKILL of %s, page stale after %s, recommending again %s after "
+        "the kill (restarted at once)\n",
+        f.at_s,
+        f.component.c_str(),
+        seconds_or(f.stale_s).c_str(),
+        seconds_or(f.recovered_s).c_str());
   }
   nbv::viz::SaveLineChart(
       out_dir + "/processes.png",
