@@ -8,9 +8,10 @@
 // latency.csv, processes.csv and processes.png (RSS and CPU per process over time) into --out.
 // With --fault-every S, candidate_generator, vin_scorer and guidance_server are SIGKILLed in turn
 // S, 2S and 3S seconds into the replay and started again at once (as the launch's restart:
-// on-failure does); per fault, from guidance_server's /state, the time until the page is stale
-// (target 1 s) and until it shows a recommendation for a newer snippet again (target 2 s after
-// the restart).
+// on-failure does); per fault, the time until the page (guidance_server's /state) is stale
+// (target 1 s; never, when no pause reaches stale_after_s), the longest pause in nbv/next_view
+// after the kill and when it ended (target: within 2 s of the restart), and when the page shows a
+// recommendation for a newer snippet again.
 //   nbv_bench_guidance --recording DIR --out DIR [--stride 1] [--speed 1] [--fault-every S]
 #include <fcntl.h>
 #include <netinet/in.h>
@@ -104,13 +105,17 @@ nlohmann::json PageState(int port) {
   return nlohmann::json::parse(result->body);
 }
 
-// One SIGKILL and restart, timed from the page's state.
+// One SIGKILL and restart (at once); times after the kill, NaN when it did not happen within
+// kFaultWindowS.
+constexpr double kFaultWindowS = 10;
 struct Fault {
   std::string component;
   double at_s = 0;        // after the start of the replay
-  int newest_shown = -1;  // the newest snippet with a recommendation shown before the kill
+  int newest_shown = -1;  // the newest snippet with a recommendation on the page at the kill
   std::chrono::steady_clock::time_point killed;
-  double stale_s = NAN, recovered_s = NAN;  // after the kill (the restart follows at once)
+  double stale_s = NAN;      // the page says stale (or the server is unreachable)
+  double page_back_s = NAN;  // the page shows a recommendation for a newer snippet, not stale
+  double longest_pause_s = 0, resumed_s = NAN;  // in nbv/next_view as this process receives it
 };
 
 }  // namespace
@@ -206,11 +211,11 @@ int main(int argc, char** argv) {
     const nlohmann::json state = PageState(port);
     if (std::isnan(f.stale_s) && (state.is_null() || state.at("stale").get<bool>()))
       f.stale_s = since(f.killed);
-    const bool recovered = !state.is_null() && !state.at("stale").get<bool>() &&
-                           !state.at("recommendation").is_null() &&
-                           state.at("recommendation").at("snippet_id").get<int>() > f.newest_shown;
-    if (!std::isnan(f.stale_s) && recovered) f.recovered_s = since(f.killed);
-    if (!std::isnan(f.recovered_s) || since(f.killed) > 30) {
+    const bool fresh = !state.is_null() && !state.at("stale").get<bool>() &&
+                       !state.at("recommendation").is_null() &&
+                       state.at("recommendation").at("snippet_id").get<int>() > f.newest_shown;
+    if (std::isnan(f.page_back_s) && fresh) f.page_back_s = since(f.killed);
+    if (since(f.killed) > kFaultWindowS) {
       fault_active = false;
       ++fault;
     }
@@ -229,6 +234,7 @@ int main(int argc, char** argv) {
   Process& replay = processes.back();
 
   std::vector<double> latency_ms, seconds;
+  std::vector<std::chrono::steady_clock::time_point> arrivals;  // of each nbv/next_view
   std::set<int> updated;
   int announced = 0, invalid = 0;
   std::ofstream latency_csv(out_dir + "/latency.csv");
@@ -248,6 +254,7 @@ int main(int argc, char** argv) {
       // delivery to this subscriber is added.
       const double end_to_end = r.latency_ms + (now_ns - msg.header.stamp_ns) * 1e-6;
       latency_ms.push_back(end_to_end);
+      arrivals.push_back(std::chrono::steady_clock::now());
       updated.insert(r.snippet_id);
       invalid += !r.valid;
       latency_csv << r.snippet_id << "," << r.valid << "," << end_to_end << "," << r.latency_ms
@@ -344,19 +351,33 @@ int main(int argc, char** argv) {
     rss.push_back({p.name, p.rss_mb});
     cpu.push_back({p.name, p.cpu_percent});
   }
-  for (const Fault& f : faults) {
-    const auto seconds_or = [](double s) {
-      char text[32] = "not within 30 s";
-      if (!std::isnan(s)) std::snprintf(text, sizeof(text), "%.2f s", s);
+  for (Fault& f : faults) {
+    auto previous = f.killed;
+    for (const auto& arrival : arrivals) {
+      const double after = std::chrono::duration<double>(arrival - f.killed).count();
+      if (after <= 0 || after > kFaultWindowS) continue;
+      const double pause = std::chrono::duration<double>(arrival - previous).count();
+      if (pause > f.longest_pause_s) {
+        f.longest_pause_s = pause;
+        f.resumed_s = after;
+      }
+      previous = arrival;
+    }
+    const auto seconds_or = [](double s, const char* otherwise) {
+      if (std::isnan(s)) return std::string(otherwise);
+      char text[32];
+      std::snprintf(text, sizeof(text), "after %.2f s", s);
       return std::string(text);
     };
     std::printf(
-        "fault at %.0f s: SIGKILL of %s, page stale after %s, recommending again %s after "
-        "the kill (restarted at once)\n",
+        "fault at %.0f s: SIGKILL of %s (restarted at once): page stale %s; longest pause in "
+        "nbv/next_view %.2f s, ended %s; page recommending again %s\n",
         f.at_s,
         f.component.c_str(),
-        seconds_or(f.stale_s).c_str(),
-        seconds_or(f.recovered_s).c_str());
+        seconds_or(f.stale_s, "never (no pause reached stale_after_s)").c_str(),
+        f.longest_pause_s,
+        seconds_or(f.resumed_s, "-").c_str(),
+        seconds_or(f.page_back_s, "not within 10 s").c_str());
   }
   nbv::viz::SaveLineChart(
       out_dir + "/processes.png",
