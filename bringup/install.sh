@@ -14,7 +14,7 @@ PACKAGES=(
   zlib1g-dev libeigen3-dev nlohmann-json3-dev libcli11-dev catch2
   libembree-dev libopencv-dev libpcl-dev libyaml-cpp-dev libssl-dev libcgal-dev libarchive-dev
   cyclonedds-dev cyclonedds-tools libtorch-dev libopenblas0-pthread python3 python3-numpy libjs-three
-  liboctomap-dev libcpp-httplib-dev
+  liboctomap-dev libdynamicedt3d-dev libcpp-httplib-dev
 )
 if [ "${1:-}" = "--tests" ]; then
   PACKAGES+=(chromium clang python3-rosidl python3-empy python3-torch python3-pil iproute2)
