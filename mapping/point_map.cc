@@ -32,6 +32,18 @@ octomap::point3d ToOcto(const Eigen::Vector3d& p) {
 
 struct PointMap::Impl {
   explicit Impl(const oracle::PointPruningOptions& o) : options(o), tree(o.map_resolution_m) {}
+  Impl(const Impl& o)
+      : options(o.options),
+        tree(o.tree),
+        window(o.window),
+        window_points(o.window_points),
+        // The same points in the same order make the same tree.
+        point_tree(o.points.empty() ? nullptr : std::make_unique<oracle::PointCloudTree>(o.points)),
+        points(o.points),
+        path(o.path),
+        up(o.up),
+        height_bins(o.height_bins),
+        heights(o.heights) {}
 
   oracle::PointPruningOptions options;
   octomap::OcTree tree;
@@ -57,6 +69,7 @@ PointMap::PointMap(const oracle::PointPruningOptions& options) {
   impl_ = std::make_unique<Impl>(options);
 }
 PointMap::~PointMap() = default;
+PointMap::PointMap(const PointMap& other) : impl_(std::make_unique<Impl>(*other.impl_)) {}
 PointMap::PointMap(PointMap&&) noexcept = default;
 PointMap& PointMap::operator=(PointMap&&) noexcept = default;
 

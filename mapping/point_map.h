@@ -31,6 +31,8 @@ class PointMap {
   ~PointMap();
   PointMap(PointMap&&) noexcept;
   PointMap& operator=(PointMap&&) noexcept;
+  // A deep copy: the closed loop extends a copy of the walk's map at every step.
+  PointMap(const PointMap& other);
 
   // Adds the snippet's frames to the rig path and its points (those not already in the window)
   // to the map. Throws ConfigError for a snippet without frames or with non-finite values.

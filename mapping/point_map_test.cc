@@ -112,6 +112,30 @@ TEST_CASE("PointMap: the same snippets give the same map bytes; it saves as Octo
   CHECK(bytes.rfind("# Octomap OcTree binary file", 0) == 0);
 }
 
+TEST_CASE("PointMap: a copy is the same map and grows on its own", "[mapping]") {
+  testing::TempDir dir;
+  PointMap original(Options());
+  original.Insert(BoxRoomSnippet(300));
+  PointMap copy(original);
+  const Vector3d centre(2, 2, 1.2), wall(0.05, 2, 1.2);
+  CHECK(copy.num_window_points() == original.num_window_points());
+  CHECK(copy.At(centre) == original.At(centre));
+  CHECK(copy.SquaredDistanceToPoints(wall, wall, 1.0) ==
+        original.SquaredDistanceToPoints(wall, wall, 1.0));
+  original.Save(dir.path() + "/original.bt");
+  copy.Save(dir.path() + "/copy.bt");
+  CHECK(ReadFile(dir.path() + "/copy.bt") == ReadFile(dir.path() + "/original.bt"));
+  // A later snippet with a point of its own goes into the copy only.
+  aria::Snippet later = BoxRoomSnippet(300);
+  later.timestamps_us = {200000, 300000};
+  later.point_uids.push_back(1000000);
+  later.points_world.push_back(Vector3f(2, 2, 0.8));
+  copy.Insert(later);
+  CHECK(copy.num_window_points() == original.num_window_points() + 1);
+  CHECK(copy.SquaredDistanceToPoints(centre, centre, 10.0) == Approx(0.16).epsilon(1e-6));
+  CHECK(original.SquaredDistanceToPoints(centre, centre, 10.0) > 0.5);
+}
+
 TEST_CASE("PointMap: snippets without frames or with non-finite points are refused", "[mapping]") {
   PointMap map(Options());
   aria::Snippet snippet = BoxRoomSnippet(10);

@@ -82,8 +82,14 @@ geometry::Rigid3d EpisodeWorld::RigPoseOf(const geometry::Rigid3d& T_world_cam) 
   return T_world_cam * T_camera_device_;
 }
 
-Episode::Episode(const EpisodeWorld& world, const aria::Snippet& start, const std::string& policy)
-    : world_(world), reconstruction_(start), history_(start.T_world_rig.size()) {
+Episode::Episode(const EpisodeWorld& world,
+                 const aria::Snippet& start,
+                 const std::string& policy,
+                 const mapping::PointMap* walk_map)
+    : world_(world),
+      walk_map_(walk_map),
+      reconstruction_(start),
+      history_(start.T_world_rig.size()) {
   result_.scene_id = start.scene_id;
   result_.start_snippet = start.index;
   result_.policy = policy;
@@ -114,9 +120,9 @@ Episode::~Episode() = default;
 oracle::CandidateSet Episode::NextCandidates() const {
   const oracle::CandidateOptions& options = world_.oracle().candidates;
   if (oracle::ResolvePruning(options.pruning, true) == oracle::CandidatePruning::kPoints) {
-    // The map of R_k itself, built afresh: the same state gives the same candidates, resumed
-    // from a journal or not.
-    mapping::PointMap map(options.points);
+    // The walk's map and R_k, built afresh from them: the same state gives the same candidates,
+    // resumed from a journal or not.
+    mapping::PointMap map = walk_map_ ? *walk_map_ : mapping::PointMap(options.points);
     return mapping::GeneratePointPrunedCandidates(&map, reconstruction_, options);
   }
   return oracle::GenerateSnippetCandidates(reconstruction_, world_.raycaster(), options);
@@ -196,8 +202,9 @@ const StepRecord& Episode::Take(const geometry::Rigid3d& T_world_cam,
 EpisodeResult RunEpisode(const EpisodeWorld& world,
                          const aria::Snippet& start,
                          Policy* policy,
-                         aria::Snippet* reconstruction) {
-  Episode episode(world, start, policy->name());
+                         aria::Snippet* reconstruction,
+                         const mapping::PointMap* walk_map) {
+  Episode episode(world, start, policy->name(), walk_map);
   while (!episode.done()) {
     const auto step_start = std::chrono::steady_clock::now();
     const oracle::CandidateSet candidates = episode.NextCandidates();
@@ -229,6 +236,15 @@ EpisodeResult RunEpisode(const EpisodeWorld& world,
   }
   if (reconstruction != nullptr) *reconstruction = episode.reconstruction();
   return episode.result();
+}
+
+mapping::PointMap WalkMapBefore(const aria::Snippetizer& snippetizer,
+                                int start,
+                                const oracle::PointPruningOptions& options) {
+  mapping::PointMap map(options);
+  for (int index = 0; index < std::min(start, snippetizer.num_snippets()); ++index)
+    map.Insert(snippetizer.Make(index));
+  return map;
 }
 
 }  // namespace nbv::planner

@@ -14,6 +14,10 @@
 #include "planner/reconstruction_metrics.h"
 #include "util/parameters.h"
 
+namespace nbv::mapping {
+class PointMap;
+}
+
 namespace nbv::planner {
 
 class Policy;
@@ -107,7 +111,12 @@ struct EpisodeResult {
 class Episode {
  public:
   // Throws ConfigError when the start has no frame or no point inside the evaluation region.
-  Episode(const EpisodeWorld& world, const aria::Snippet& start, const std::string& policy);
+  // `walk_map` (optional; must outlive the episode): the device's point map of the recording
+  // before the start, which point pruning extends by R_k at every step (WalkMapBefore).
+  Episode(const EpisodeWorld& world,
+          const aria::Snippet& start,
+          const std::string& policy,
+          const mapping::PointMap* walk_map = nullptr);
   ~Episode();
 
   // R_k as the snippet the next choice reads: every point so far with its fields, the last poses,
@@ -120,8 +129,9 @@ class Episode {
 
   // The candidates of step k + 1 (oracle::GenerateSnippetCandidates of reconstruction()), pruned
   // against the mesh, or with candidates.pruning = points against the point map of R_k (every
-  // point so far, mapping::PointMap): policies then choose among views the device could judge
-  // safe, while capture and metrics still use the mesh.
+  // point so far, mapping::PointMap), added to a copy of the walk's map when there is one:
+  // policies then choose among views the device could judge safe, while capture and metrics
+  // still use the mesh.
   oracle::CandidateSet NextCandidates() const;
   // The seeds of step k + 1: the policy's, and the capture's.
   uint64_t NextStepSeed() const;
@@ -144,6 +154,7 @@ class Episode {
                             const Eigen::Vector3d& rig_before) const;
 
   const EpisodeWorld& world_;
+  const mapping::PointMap* walk_map_;
   aria::Snippet reconstruction_;
   std::unique_ptr<ReconstructionEvaluator> evaluator_;
   EpisodeResult result_;
@@ -160,6 +171,14 @@ class Episode {
 EpisodeResult RunEpisode(const EpisodeWorld& world,
                          const aria::Snippet& start,
                          Policy* policy,
-                         aria::Snippet* reconstruction = nullptr);
+                         aria::Snippet* reconstruction = nullptr,
+                         const mapping::PointMap* walk_map = nullptr);
+
+// The point map a device has when a walk reaches snippet `start`: snippets 0 .. start - 1 of the
+// snippetizer inserted in order (the map nbv_guide holds there). What Episode's point pruning
+// extends; empty for the first snippet.
+mapping::PointMap WalkMapBefore(const aria::Snippetizer& snippetizer,
+                                int start,
+                                const oracle::PointPruningOptions& options);
 
 }  // namespace nbv::planner

@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "aria/scene.h"
+#include "mapping/point_map.h"
 #include "oracle/job/label_viewer.h"
 #include "oracle/oracle_parameters.h"
 #include "planner/episode.h"
@@ -33,6 +34,8 @@ struct SceneTask {
   aria::AriaScene scene;
   oracle::PreparedMesh mesh;
   std::vector<aria::Snippet> starts;
+  // With point pruning: per start, the device's map of the walk before it (WalkMapBefore).
+  std::vector<mapping::PointMap> walk_maps;
 };
 
 // Without --starts: four snippets spread evenly over the scene (all of them when it has fewer).
@@ -136,6 +139,11 @@ int main(int argc, char** argv) {
                                " has no semi-dense point to start a reconstruction from");
         }
         task.starts.push_back(std::move(snippet));
+        if (oracle::ResolvePruning(labeler.oracle.candidates.pruning, true) ==
+            oracle::CandidatePruning::kPoints) {
+          task.walk_maps.push_back(
+              planner::WalkMapBefore(snippetizer, index, labeler.oracle.candidates.points));
+        }
       }
       task.mesh =
           oracle::PrepareMesh(*task.scene.mesh_path, labeler.mesh, labeler.scene.world_bound_m);
@@ -153,13 +161,16 @@ int main(int argc, char** argv) {
       const planner::EpisodeWorld world(
           task.mesh.mesh, task.scene.RgbCamera(), labeler.oracle, episode_options);
       const geometry::TriangleMesh display_mesh = oracle::DisplayMesh(task.mesh.mesh);
-      for (const aria::Snippet& start : task.starts) {
+      for (size_t s = 0; s < task.starts.size(); ++s) {
+        const aria::Snippet& start = task.starts[s];
+        const mapping::PointMap* walk_map = task.walk_maps.empty() ? nullptr : &task.walk_maps[s];
         std::vector<planner::EpisodeResult> of_start;
         viz::ViewerData page =
             oracle::SnippetViewerData(start, nullptr, display_mesh, world.camera());
         for (const auto& policy : policies) {
           aria::Snippet reconstruction;
-          of_start.push_back(planner::RunEpisode(world, start, policy.get(), &reconstruction));
+          of_start.push_back(
+              planner::RunEpisode(world, start, policy.get(), &reconstruction, walk_map));
           page.episodes.push_back(planner::ViewerEpisodeOf(of_start.back(), reconstruction));
           lines += planner::EpisodeJsonLines(of_start.back());
           timing_lines += planner::EpisodeTimingLines(of_start.back());
