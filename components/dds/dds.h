@@ -147,7 +147,10 @@ class Reader {
   }
 
   // Takes everything available. `on_data` gets each valid sample (loaned: copy what you keep),
-  // `on_dispose` (optional) each disposed instance's key fields. Returns the number taken.
+  // `on_dispose` (optional) each disposed instance's key fields. A sample whose instance was
+  // disposed before it was taken goes to both, on_data first: Cyclone then sends no separate
+  // dispose, and a reader that only saw the data would keep the item forever. Returns the number
+  // taken.
   size_t Take(const std::function<void(const T&)>& on_data,
               const std::function<void(const T&)>& on_dispose = {}) {
     size_t total = 0;
@@ -168,6 +171,8 @@ class Reader {
         const T& sample = *static_cast<const T*>(samples[i]);
         if (infos[i].valid_data) {
           on_data(sample);
+          if (on_dispose && infos[i].instance_state == DDS_IST_NOT_ALIVE_DISPOSED)
+            on_dispose(sample);
         } else if (on_dispose && infos[i].instance_state != DDS_IST_ALIVE) {
           on_dispose(sample);
         }

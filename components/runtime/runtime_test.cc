@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "components/runtime/pipeline_topics.h"
+#include "components/runtime/snippet_key.h"
 #include "components/runtime/topic_registry.h"
 #include "util/errors.h"
 
@@ -77,6 +78,61 @@ TEST_CASE("Publisher: seq counts per writer, source names the node", "[component
   CHECK(ack_seqs == std::vector<uint64_t>{1, 2, 3});
   CHECK(dataset_seqs == std::vector<uint64_t>{1});  // its own count, not the process's
   CHECK(ack_writer.published() == 3);
+}
+
+// A work item disposed before its reader took it (a live replay drops the oldest snippet while a
+// slow scorer still holds it unread): Cyclone delivers the sample with the instance disposed and
+// no separate dispose sample, so Take must report the disposal as well, or the reader's
+// bookkeeping (and what it published for the item) would never be released.
+TEST_CASE("Reader::Take reports the disposal of an item disposed before it was taken",
+          "[components][dds]") {
+  IsolateDds(104);
+  RuntimeOptions options;
+  options.domain_id = DefaultDomainId();
+  Runtime runtime("sensor_replay", options);
+  const PipelineTopics topics(runtime.participant());
+  dds::Reader<nbv_msgs_msg_dds__StoreAck_> reader(
+      runtime.participant(), topics.store_acks, dds::WorkItemQos());
+  Publisher<nbv_msgs_msg_dds__StoreAck_> writer(&runtime, topics.store_acks, dds::WorkItemQos());
+  const auto publish = [&](int snippet) {
+    Outgoing<nbv_msgs_msg_dds__StoreAck_> ack;
+    ack.msg.scene_id = ack.storage.String("scene");
+    ack.msg.snippet_id = snippet;
+    ack.msg.store = ack.storage.String("s");
+    REQUIRE(writer.Publish(&ack));
+  };
+  publish(1);  // disposed unread
+  publish(2);  // taken, then disposed
+  const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+  while (reader.MatchedWriters() < 1 && std::chrono::steady_clock::now() < end)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  std::vector<std::string> events;
+  const auto take = [&] {
+    reader.Take(
+        [&](const nbv_msgs_msg_dds__StoreAck_& m) {
+          events.push_back("data " + std::to_string(m.snippet_id));
+        },
+        [&](const nbv_msgs_msg_dds__StoreAck_& m) {
+          events.push_back("disposed " + std::to_string(m.snippet_id));
+        });
+  };
+  DisposeSnippet(&writer.writer(), {"scene", 1});
+  while (events.size() < 3 && std::chrono::steady_clock::now() < end) {
+    take();
+    if (events == std::vector<std::string>{"data 1", "disposed 1", "data 2"} ||
+        events == std::vector<std::string>{"data 2", "data 1", "disposed 1"})
+      break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  INFO(Catch::StringMaker<std::vector<std::string>>::convert(events));
+  REQUIRE(events.size() == 3);
+  DisposeSnippet(&writer.writer(), {"scene", 2});
+  while (events.size() < 4 && std::chrono::steady_clock::now() < end) {
+    take();
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  CHECK(events.back() == "disposed 2");
+  CHECK(events.size() == 4);  // each disposal once
 }
 
 TEST_CASE("RequestStop wakes a waiting waitset at once", "[components][dds]") {
