@@ -9,6 +9,7 @@
 
 #include "aria/scene.h"
 #include "geometry/ply_io.h"
+#include "mapping/point_map.h"
 #include "oracle/candidate_rules.h"
 #include "planner/episode_journal.h"
 #include "planner/policies.h"
@@ -134,12 +135,14 @@ TEST_CASE(
 
 // Point pruning in the closed loop: policies choose among the views the point rules keep; the
 // mesh (which still captures and grades) judges each view taken by its own rules (too close, or a
-// path through geometry from the rig's position before the step). The target is none; on this
-// scene one of the 8 views taken is one (docs/guidance.md, "Limits"), and one episode ends a step
-// early: a regression guard of that figure, so that it can only get better.
+// path through geometry from the rig's position before the step). The target is none. With the
+// map of R_k alone (view_executor's loop) one of the 8 views taken on this scene is one, and one
+// episode ends a step early; with the map of the walk before the start as well (nbv_rollout's,
+// WalkMapBefore) none of the 8 is (docs/guidance.md). A regression guard of those figures, so
+// that they can only get better.
 TEST_CASE(
     "Regression guard: with point pruning, at most 1 of the closed-loop views taken is one the "
-    "mesh rejects as unsafe",
+    "mesh rejects as unsafe, none with the walk's map",
     "[planner]") {
   const Fixture& f = Shared();
   oracle::OracleOptions oracle_options;
@@ -150,30 +153,37 @@ TEST_CASE(
   const oracle::CandidateOptions& c = oracle_options.candidates;
   const oracle::MinDistanceToMeshRule clearance(world.raycaster(), c.min_distance_to_mesh_m);
   const oracle::PathCollisionRule path(world.raycaster(), c.path_samples, c.path_clearance_m);
-  int steps = 0, unsafe = 0;
-  for (const std::string name : {"random", "coverage", "vin"}) {
-    INFO(name);
-    const std::unique_ptr<Policy> policy = MakePolicy(name, PolicyOptions{});
-    const EpisodeResult result = RunEpisode(world, f.start, policy.get());
-    REQUIRE(result.steps.size() >= 2);
-    CHECK(EpisodeJsonLines(result) == EpisodeJsonLines(RunEpisode(world, f.start, policy.get())));
-    for (size_t k = 1; k < result.steps.size(); ++k) {
-      const Eigen::Vector3d& from = result.steps[k - 1].T_world_rig.translation;
-      ++steps;
-      const bool rejected = !clearance.Accept(result.steps[k].T_world_cam, from) ||
-                            !path.Accept(result.steps[k].T_world_cam, from);
-      unsafe += rejected;
-      CHECK(result.steps[k].mesh_rejection.empty() == !rejected);  // what episodes.jsonl says
+  const mapping::PointMap walk_map =
+      WalkMapBefore(aria::Snippetizer(f.scene, aria::SnippetOptions{}), f.start.index, c.points);
+  for (const mapping::PointMap* walk :
+       {static_cast<const mapping::PointMap*>(nullptr), &walk_map}) {
+    INFO((walk ? "with the walk's map" : "R_k alone"));
+    int steps = 0, unsafe = 0;
+    for (const std::string name : {"random", "coverage", "vin"}) {
+      INFO(name);
+      const std::unique_ptr<Policy> policy = MakePolicy(name, PolicyOptions{});
+      const EpisodeResult result = RunEpisode(world, f.start, policy.get(), nullptr, walk);
+      REQUIRE(result.steps.size() >= 2);
+      CHECK(EpisodeJsonLines(result) ==
+            EpisodeJsonLines(RunEpisode(world, f.start, policy.get(), nullptr, walk)));
+      for (size_t k = 1; k < result.steps.size(); ++k) {
+        const Eigen::Vector3d& from = result.steps[k - 1].T_world_rig.translation;
+        ++steps;
+        const bool rejected = !clearance.Accept(result.steps[k].T_world_cam, from) ||
+                              !path.Accept(result.steps[k].T_world_cam, from);
+        unsafe += rejected;
+        CHECK(result.steps[k].mesh_rejection.empty() == !rejected);  // what episodes.jsonl says
+      }
+      const std::vector<PolicySummary> summary = Summarize({result}, options.steps);
+      CHECK(summary[0].unsafe_steps ==
+            std::count_if(result.steps.begin(), result.steps.end(), [](const StepRecord& s) {
+              return !s.mesh_rejection.empty();
+            }));
     }
-    const std::vector<PolicySummary> summary = Summarize({result}, options.steps);
-    CHECK(summary[0].unsafe_steps ==
-          std::count_if(result.steps.begin(), result.steps.end(), [](const StepRecord& s) {
-            return !s.mesh_rejection.empty();
-          }));
+    INFO(steps << " steps taken, " << unsafe << " unsafe");
+    CHECK(steps >= 6);  // an episode ends early when no view passes the point rules (1 of 9)
+    CHECK(unsafe <= (walk ? 0 : 1));
   }
-  INFO(steps << " steps taken, " << unsafe << " unsafe");
-  CHECK(steps >= 6);  // an episode ends early when no view passes the point rules (here: 1 of 9)
-  CHECK(unsafe <= 1);
 }
 
 TEST_CASE("Episode: semidense capture adds fewer points than dense, deterministically",
