@@ -111,7 +111,8 @@ int main(int argc, char** argv) {
     const AriaScene scene = LoadAriaScene(directory, options);
     const Snippetizer snippetizer(scene, snippet_options);
     if (*info) {
-      std::cout << SceneInfoJson(scene, snippetizer) << "\n";
+      std::cout << SceneInfoJson(scene, snippetizer, ReadEntities(directory, options.world_bound_m))
+                << "\n";
     } else if (*export_mps) {
       if (std::filesystem::exists(out) && !std::filesystem::is_empty(out))
         throw nbv::ConfigError(out + ": exists and is not empty; give a new directory");

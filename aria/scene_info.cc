@@ -74,7 +74,9 @@ nlohmann::json SemidenseStatistics(const AriaScene& scene) {
 
 }  // namespace
 
-std::string SceneInfoJson(const AriaScene& scene, const Snippetizer& snippetizer) {
+std::string SceneInfoJson(const AriaScene& scene,
+                          const Snippetizer& snippetizer,
+                          const std::vector<Entity>& entities) {
   nlohmann::json info;
   std::vector<std::string> warnings = scene.warnings;
   info["scene_id"] = scene.scene_id;
@@ -130,6 +132,7 @@ std::string SceneInfoJson(const AriaScene& scene, const Snippetizer& snippetizer
     warnings.push_back("no GT mesh (scene_ply_<id>.ply) found");
   }
   info["warnings"] = warnings;
+  info["entities"] = {{"count", entities.size()}, {"per_class", CountByClass(entities)}};
   return info.dump(2);
 }
 

@@ -2,11 +2,14 @@
 // End-to-end runs of the nbv_scene executable on scenes written to disk.
 #include <catch2/catch.hpp>
 #include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
 
 #include "geometry/ply_io.h"
 #include "tests/support/aria_fixtures.h"
+#include "tests/support/synthetic_scene.h"
 #include "tests/support/temp_dir.h"
+#include "util/atomic_file.h"
 
 namespace nbv {
 namespace {
@@ -48,6 +51,38 @@ TEST_CASE("nbv_scene info: ASE layout figures", "[cli]") {
   CHECK(stats["nominal_quality_fraction"].get<double>() == Approx(1.0 / 3.0));
   CHECK(stats["inv_dist_std_per_m"]["p50"].get<double>() == Approx(0.003));
   CHECK(stats["observation_distance_m"]["p50"].get<double>() > 0.0);
+}
+
+TEST_CASE("nbv_scene info: a synthetic scene's objects, per class, as its generator counted them",
+          "[cli]") {
+  const std::string scene = testing::SmallSyntheticScene();
+  const nlohmann::json info = Info(scene);
+  std::ifstream summary(scene + "/scene.json");
+  const nlohmann::json generated = nlohmann::json::parse(summary);
+  REQUIRE(generated["counts"]["objects"].get<int>() > 0);
+  CHECK(info["entities"]["count"] == generated["counts"]["objects"]);
+  int per_class = 0;
+  for (const auto& [name, count] : info["entities"]["per_class"].items()) {
+    CHECK(!name.empty());  // every generated object has a class
+    per_class += count.get<int>();
+  }
+  CHECK(per_class == generated["counts"]["objects"].get<int>());
+}
+
+TEST_CASE("nbv_scene info: a bad object box exits non-zero naming the file and line", "[cli]") {
+  TempDir dir;
+  testing::WriteAseFixture(dir.File("1234"));
+  WriteFileAtomically(
+      dir.File("1234/scene_objects.csv"),
+      "object_uid,timestamp[ns],t_wo_x[m],t_wo_y[m],t_wo_z[m],q_wo_w,q_wo_x,q_wo_y,q_wo_z\n"
+      "4,-1,0,0,0,1,0,0,0\n");
+  WriteFileAtomically(dir.File("1234/3d_bounding_box.csv"),
+                      "object_uid,timestamp[ns],p_local_obj_xmin[m],p_local_obj_xmax[m],p_local_"
+                      "obj_ymin[m],p_local_obj_ymax[m],p_local_obj_zmin[m],p_local_obj_zmax[m]\n"
+                      "4,-1,0,0,0,1,0,1\n");
+  std::string output;
+  CHECK(RunCommand(testing::BinDir() + "/nbv_scene info " + dir.File("1234"), &output) != 0);
+  CHECK_THAT(output, Catch::Contains("3d_bounding_box.csv:2") && Catch::Contains("extent"));
 }
 
 TEST_CASE("nbv_scene info: MPS layout, mesh given on the command line", "[cli]") {
