@@ -18,6 +18,7 @@ namespace {
 // cameras.
 void WriteTopView(const nbv::aria::AriaScene& scene,
                   const nbv::aria::Snippetizer& snippetizer,
+                  const std::vector<nbv::aria::Entity>& entities,
                   int snippet_index,
                   const std::string& out) {
   Eigen::AlignedBox2d bounds;
@@ -52,6 +53,12 @@ void WriteTopView(const nbv::aria::AriaScene& scene,
     view.DrawText("scene " + scene.scene_id + ": " + std::to_string(points.size()) + " points, " +
                       std::to_string(scene.trajectory.poses.size()) + " poses",
                   0);
+  }
+  // Each entity's footprint over the rest: the bottom face of its oriented box (corners 0, 1, 3,
+  // 2 of WorldCorners), closed.
+  for (const nbv::aria::Entity& entity : entities) {
+    const std::vector<Eigen::Vector3d> corners = entity.WorldCorners();
+    view.DrawPath({corners[0], corners[1], corners[3], corners[2], corners[0]}, {230, 140, 20}, 2);
   }
   view.Save(out);
 }
@@ -123,7 +130,11 @@ int main(int argc, char** argv) {
       std::cout << "{\"out\": \"" << out << "\", \"layout\": \"mps\", \"mesh\": \"" << mesh_out
                 << "\"}\n";
     } else if (*topview) {
-      WriteTopView(scene, snippetizer, topview->count("--snippet") > 0 ? index : -1, out);
+      WriteTopView(scene,
+                   snippetizer,
+                   ReadEntities(directory, options.world_bound_m),
+                   topview->count("--snippet") > 0 ? index : -1,
+                   out);
       std::cout << "{\"out\": \"" << out << "\"}\n";
     } else {
       const Snippet selected = snippetizer.Make(index);
