@@ -6,6 +6,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "geometry/rig_frames.h"
 #include "util/csv_reader.h"
 #include "util/errors.h"
 
@@ -128,10 +129,10 @@ std::vector<Entity> ReadEntities(const std::string& scene_dir, double world_boun
     const auto name = classes.find(std::to_string(id));
     if (name != classes.end()) entity.class_name = name->second;
     for (const Eigen::Vector3d& corner : entity.WorldCorners()) {
-      if (corner.cwiseAbs().maxCoeff() > world_bound_m)
+      if (geometry::OutsideWorld(corner, world_bound_m))
         csv.Fail(t[0],
-                 "object " + std::to_string(id) + "'s box reaches beyond the world bound of " +
-                     std::to_string(world_bound_m) + " m");
+                 "object " + std::to_string(id) + "'s box: " +
+                     geometry::OutsideWorldMessage(corner.cwiseAbs().maxCoeff(), world_bound_m));
     }
     entities.emplace(id, entity);
     boxes.erase(box);

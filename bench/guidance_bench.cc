@@ -351,6 +351,12 @@ int main(int argc, char** argv) {
     rss.push_back({p.name, p.rss_mb});
     cpu.push_back({p.name, p.cpu_percent});
   }
+  const auto seconds_or = [](double s, const char* otherwise) {
+    if (std::isnan(s)) return std::string(otherwise);
+    char text[32];
+    std::snprintf(text, sizeof(text), "after %.2f s", s);
+    return std::string(text);
+  };
   for (Fault& f : faults) {
     auto previous = f.killed;
     for (const auto& arrival : arrivals) {
@@ -363,12 +369,6 @@ int main(int argc, char** argv) {
       }
       previous = arrival;
     }
-    const auto seconds_or = [](double s, const char* otherwise) {
-      if (std::isnan(s)) return std::string(otherwise);
-      char text[32];
-      std::snprintf(text, sizeof(text), "after %.2f s", s);
-      return std::string(text);
-    };
     std::printf(
         "fault at %.0f s: SIGKILL of %s (restarted at once): page stale %s; longest pause in "
         "nbv/next_view %.2f s, ended %s; page recommending again %s\n",

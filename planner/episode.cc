@@ -132,11 +132,9 @@ std::string Episode::MeshRejection(const geometry::Rigid3d& T_world_cam,
                                    const Eigen::Vector3d& rig_before) const {
   const oracle::CandidateOptions& c = world_.oracle().candidates;
   const oracle::MinDistanceToMeshRule clearance(world_.raycaster(), c.min_distance_to_mesh_m);
+  if (!clearance.Accept(T_world_cam, rig_before)) return oracle::ToString(clearance.reason());
   const oracle::PathCollisionRule path(world_.raycaster(), c.path_samples, c.path_clearance_m);
-  for (const oracle::CandidateRule* rule : {static_cast<const oracle::CandidateRule*>(&clearance),
-                                            static_cast<const oracle::CandidateRule*>(&path)}) {
-    if (!rule->Accept(T_world_cam, rig_before)) return oracle::ToString(rule->reason());
-  }
+  if (!path.Accept(T_world_cam, rig_before)) return oracle::ToString(path.reason());
   return "";
 }
 
@@ -238,13 +236,19 @@ EpisodeResult RunEpisode(const EpisodeWorld& world,
   return episode.result();
 }
 
-mapping::PointMap WalkMapBefore(const aria::Snippetizer& snippetizer,
-                                int start,
-                                const oracle::PointPruningOptions& options) {
+std::vector<mapping::PointMap> WalkMapsBefore(const aria::Snippetizer& snippetizer,
+                                              const std::vector<int>& starts,
+                                              const oracle::PointPruningOptions& options) {
+  NBV_CHECK(std::is_sorted(starts.begin(), starts.end())) << "starts must be ascending";
+  std::vector<mapping::PointMap> maps;
   mapping::PointMap map(options);
-  for (int index = 0; index < std::min(start, snippetizer.num_snippets()); ++index)
-    map.Insert(snippetizer.Make(index));
-  return map;
+  int inserted = 0;
+  for (const int start : starts) {
+    for (; inserted < std::min(start, snippetizer.num_snippets()); ++inserted)
+      map.Insert(snippetizer.Make(inserted));
+    maps.push_back(map);
+  }
+  return maps;
 }
 
 }  // namespace nbv::planner

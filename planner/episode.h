@@ -112,7 +112,7 @@ class Episode {
  public:
   // Throws ConfigError when the start has no frame or no point inside the evaluation region.
   // `walk_map` (optional; must outlive the episode): the device's point map of the recording
-  // before the start, which point pruning extends by R_k at every step (WalkMapBefore).
+  // before the start, which point pruning extends by R_k at every step (WalkMapsBefore).
   Episode(const EpisodeWorld& world,
           const aria::Snippet& start,
           const std::string& policy,
@@ -174,11 +174,11 @@ EpisodeResult RunEpisode(const EpisodeWorld& world,
                          aria::Snippet* reconstruction = nullptr,
                          const mapping::PointMap* walk_map = nullptr);
 
-// The point map a device has when a walk reaches snippet `start`: snippets 0 .. start - 1 of the
-// snippetizer inserted in order (the map nbv_guide holds there). What Episode's point pruning
-// extends; empty for the first snippet.
-mapping::PointMap WalkMapBefore(const aria::Snippetizer& snippetizer,
-                                int start,
-                                const oracle::PointPruningOptions& options);
+// The point maps a device has when a walk reaches each of `starts` (ascending): snippets
+// 0 .. start - 1 of the snippetizer inserted in order (the map nbv_guide holds there), each
+// snippet once for all starts. What Episode's point pruning extends; empty for the first snippet.
+std::vector<mapping::PointMap> WalkMapsBefore(const aria::Snippetizer& snippetizer,
+                                              const std::vector<int>& starts,
+                                              const oracle::PointPruningOptions& options);
 
 }  // namespace nbv::planner

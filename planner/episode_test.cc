@@ -138,7 +138,7 @@ TEST_CASE(
 // path through geometry from the rig's position before the step). The target is none. With the
 // map of R_k alone (view_executor's loop) one of the 8 views taken on this scene is one, and one
 // episode ends a step early; with the map of the walk before the start as well (nbv_rollout's,
-// WalkMapBefore) none of the 8 is (docs/guidance.md). A regression guard of those figures, so
+// WalkMapsBefore) none of the 8 is (docs/guidance.md). A regression guard of those figures, so
 // that they can only get better.
 TEST_CASE(
     "Regression guard: with point pruning, at most 1 of the closed-loop views taken is one the "
@@ -153,8 +153,8 @@ TEST_CASE(
   const oracle::CandidateOptions& c = oracle_options.candidates;
   const oracle::MinDistanceToMeshRule clearance(world.raycaster(), c.min_distance_to_mesh_m);
   const oracle::PathCollisionRule path(world.raycaster(), c.path_samples, c.path_clearance_m);
-  const mapping::PointMap walk_map =
-      WalkMapBefore(aria::Snippetizer(f.scene, aria::SnippetOptions{}), f.start.index, c.points);
+  const mapping::PointMap walk_map = WalkMapsBefore(
+      aria::Snippetizer(f.scene, aria::SnippetOptions{}), {f.start.index}, c.points)[0];
   for (const mapping::PointMap* walk :
        {static_cast<const mapping::PointMap*>(nullptr), &walk_map}) {
     INFO((walk ? "with the walk's map" : "R_k alone"));

@@ -34,7 +34,7 @@ struct SceneTask {
   aria::AriaScene scene;
   oracle::PreparedMesh mesh;
   std::vector<aria::Snippet> starts;
-  // With point pruning: per start, the device's map of the walk before it (WalkMapBefore).
+  // With point pruning: per start, the device's map of the walk before it (WalkMapsBefore).
   std::vector<mapping::PointMap> walk_maps;
 };
 
@@ -131,7 +131,8 @@ int main(int argc, char** argv) {
       if (!task.scene.mesh_path) throw ParseError(dir, "no GT mesh scene_ply_<id>.ply");
       const aria::Snippetizer snippetizer(task.scene, labeler.snippets);
       if (snippetizer.num_snippets() == 0) throw ParseError(dir, "the scene has no whole snippet");
-      for (const int index : StartIndices(starts, snippetizer.num_snippets(), dir)) {
+      const std::vector<int> start_indices = StartIndices(starts, snippetizer.num_snippets(), dir);
+      for (const int index : start_indices) {
         aria::Snippet snippet = snippetizer.Make(index);
         if (snippet.points_world.empty()) {
           throw ParseError(dir,
@@ -139,11 +140,11 @@ int main(int argc, char** argv) {
                                " has no semi-dense point to start a reconstruction from");
         }
         task.starts.push_back(std::move(snippet));
-        if (oracle::ResolvePruning(labeler.oracle.candidates.pruning, true) ==
-            oracle::CandidatePruning::kPoints) {
-          task.walk_maps.push_back(
-              planner::WalkMapBefore(snippetizer, index, labeler.oracle.candidates.points));
-        }
+      }
+      if (oracle::ResolvePruning(labeler.oracle.candidates.pruning, true) ==
+          oracle::CandidatePruning::kPoints) {
+        task.walk_maps =
+            planner::WalkMapsBefore(snippetizer, start_indices, labeler.oracle.candidates.points);
       }
       task.mesh =
           oracle::PrepareMesh(*task.scene.mesh_path, labeler.mesh, labeler.scene.world_bound_m);
