@@ -3,6 +3,7 @@
 // the speed-up over the brute-force Chamfer reference on the same snippet.
 //
 //   build/bin/nbv_bench_oracle [--scene DIR] [--snippets N] [--keep-ratio R] [--scale-check]
+//                              [--entities N]
 //
 // Without an existing --scene it generates a default synthetic scene with 3x denser SLAM points (so
 // that snippets carry >= 20k semi-dense points, like real ASE snippets), into --scene or a
@@ -17,9 +18,11 @@
 #include <fstream>
 #include <iostream>
 #include <limits>
+#include <map>
 #include <random>
 #include <unordered_map>
 
+#include "aria/entities.h"
 #include "aria/scene.h"
 #include "bench/proc_status.h"
 #include "oracle/depth_renderer.h"
@@ -222,6 +225,85 @@ void ScaleCheck(const aria::AriaScene& scene,
   std::printf("%-34s %10.0f %12.0f\n", "label: total", labels.times.total_ms, label_mb);
 }
 
+// What entity labels add to a snippet's labeling (2 threads): the labeler with up to `max_entities`
+// entities per snippet (the nearest, whatever their distance) against the same snippets without,
+// and each entity of the scene near a snippet labeled alone, by class (crops differ in size).
+void EntityCost(const aria::AriaScene& scene,
+                const std::string& scene_dir,
+                const geometry::TriangleMesh& mesh,
+                const std::vector<aria::Snippet>& snippets,
+                int max_entities) {
+  const std::vector<aria::Entity> entities = aria::ReadEntities(scene_dir, scene.world_bound_m);
+  if (entities.empty()) throw ConfigError(scene_dir + ": no entity (object files) to label");
+  oracle::OracleOptions options;
+  options.num_threads = 2;
+  const oracle::OracleLabeler scene_only(mesh, scene.cameras[0], options);
+  options.entities.max_per_snippet = max_entities;
+  options.entities.radius_m = 1e3;
+  const oracle::OracleLabeler with_entities(mesh, scene.cameras[0], options, entities);
+  struct ClassCost {
+    int count = 0, labeled = 0;
+    double ms = 0, faces = 0, share = 0;
+  };
+  std::map<std::string, ClassCost> by_class;
+  const geometry::MeshRaycaster raycaster(mesh);
+  double scene_ms = 0, entities_ms = 0, labeled = 0;
+  for (const aria::Snippet& snippet : snippets) {
+    const oracle::SnippetLabels labels = scene_only.Label(snippet);
+    if (!labels.valid) continue;
+    scene_ms += labels.times.total_ms;
+    const oracle::SnippetLabels entity_labels = with_entities.Label(snippet);
+    entities_ms += entity_labels.times.entities_ms;
+    labeled += static_cast<double>(entity_labels.entities.size());
+    std::vector<bool> valid;
+    for (const oracle::CandidateLabel& candidate : labels.candidates)
+      valid.push_back(candidate.valid);
+    const Eigen::Vector3d rig = snippet.last_T_world_rig().translation;
+    for (const aria::Entity& entity : entities) {
+      const oracle::EntityRegion region =
+          oracle::EntityRegion::Of(entity, options.entities.margin_m);
+      if (region.Distance(rig) > 3.0) continue;
+      const auto start = Clock::now();
+      const oracle::EntityLabel label = oracle::LabelEntity(
+          entity, region, mesh, raycaster, snippet.points_world, labels.renders, valid, 2);
+      ClassCost& cost = by_class[entity.class_name.empty() ? "(unnamed)" : entity.class_name];
+      const double ms = 1000 * Seconds(start);
+      ++cost.count;
+      cost.labeled += label.status == oracle::EntityLabelStatus::kOk ? 1 : 0;
+      cost.ms += ms;
+      cost.faces += label.crop_faces;
+      cost.share += ms / labels.times.total_ms;
+    }
+  }
+  const double n = static_cast<double>(snippets.size());
+  std::printf(
+      "entities (2 threads, up to %d per snippet, nearest first): scene labels %.1f ms per "
+      "snippet, "
+      "entity labels +%.1f ms for %.1f entities = +%.1f ms (%.1f %%) per entity\n",
+      max_entities,
+      scene_ms / n,
+      entities_ms / n,
+      labeled / n,
+      entities_ms / std::max(labeled, 1.0),
+      100 * (entities_ms / std::max(labeled, 1.0)) / (scene_ms / n));
+  std::printf("%-16s %8s %8s %10s %12s %14s\n",
+              "class (<= 3 m)",
+              "labels",
+              "ok",
+              "crop faces",
+              "ms/entity",
+              "% of snippet");
+  for (const auto& [name, cost] : by_class) {
+    std::printf("%-16s %8d %8d %10.0f %12.2f %14.1f\n",
+                name.c_str(),
+                cost.count,
+                cost.labeled,
+                cost.faces / cost.count,
+                cost.ms / cost.count,
+                100 * cost.share / cost.count);
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -243,6 +325,11 @@ int main(int argc, char** argv) {
                scale_check,
                "Also label a 100k-point snippet on the undecimated mesh subdivided to 1M+ faces "
                "(time and peak RSS per stage)");
+  int entities = 0;
+  app.add_option("--entities",
+                 entities,
+                 "Also time entity labels (RRI_e) for up to N entities per snippet, and per class")
+      ->check(CLI::NonNegativeNumber);
   CLI11_PARSE(app, argc, argv);
   try {
     const std::string temporary =
@@ -376,6 +463,7 @@ int main(int argc, char** argv) {
                     before.chamfer());
       }
     }
+    if (entities > 0) EntityCost(scene, scene_dir, prepared.mesh, selected, entities);
     if (scale_check) ScaleCheck(scene, temporary + "/cache", selected);
     std::filesystem::remove_all(temporary);
   } catch (const std::exception& error) {

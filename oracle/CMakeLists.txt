@@ -2,7 +2,7 @@
 # The oracle core: candidates, rendering, exact Chamfer / RRI, binning, mesh preparation. It draws
 # nothing, so it does not link viz/ or OpenCV.
 nbv_add_library(oracle
-  SOURCES candidate_generator.cc candidate_rules.cc depth_renderer.cc labels_json.cc mesh_crop.cc
+  SOURCES candidate_generator.cc candidate_rules.cc depth_renderer.cc entity_labels.cc labels_json.cc mesh_crop.cc
           mesh_decimation.cc mesh_preparation.cc oracle_labeler.cc oracle_parameters.cc point_cloud_tree.cc
           rri_binning.cc rri_scorer.cc
   DEPS nbv_aria nbv_geometry nlohmann_json::nlohmann_json Threads::Threads)
@@ -19,7 +19,7 @@ nbv_add_library(oracle_job SOURCES job/label_dump.cc job/label_figures.cc job/la
 
 nbv_add_test(nbv_oracle_test
   SOURCES candidate_generator_test.cc depth_renderer_test.cc mesh_preparation_test.cc
-          oracle_labeler_test.cc oracle_parameters_test.cc point_cloud_tree_test.cc rri_binning_test.cc
+          entity_labels_test.cc oracle_labeler_test.cc oracle_parameters_test.cc point_cloud_tree_test.cc rri_binning_test.cc
           rri_scorer_test.cc
   DEPS nbv_oracle nbv_synthetic_scene)
 

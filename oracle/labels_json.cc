@@ -82,6 +82,19 @@ std::string SnippetLabelsJsonLine(const SnippetLabels& labels,
                              labels.scoring_box.max().z()}}};
     line["before"] = TermsJson(labels.before);
   }
+  // Only with entity labels on, so scene labels keep the bytes they always had.
+  if (labels.entities_labeled) {
+    json entities = json::array();
+    for (const EntityLabel& entity : labels.entities) {
+      entities.push_back({{"uid", entity.uid},
+                          {"class", entity.class_name},
+                          {"status", ToString(entity.status)},
+                          {"distance_m", entity.distance_m},
+                          {"crop_faces", entity.crop_faces},
+                          {"before", TermsJson(entity.before)}});
+    }
+    line["entities"] = entities;
+  }
   json candidates = json::array();
   for (const CandidateLabel& candidate : labels.candidates) {
     candidates.push_back({{"shell_index", candidate.shell_index},
@@ -92,6 +105,23 @@ std::string SnippetLabelsJsonLine(const SnippetLabels& labels,
                           {"after", TermsJson(candidate.after)},
                           {"num_points", candidate.num_points},
                           {"hit_ratio", candidate.hit_ratio}});
+    if (labels.entities_labeled) {
+      const size_t c = candidates.size() - 1;
+      json per_entity = json::array();
+      for (const EntityLabel& entity : labels.entities) {
+        if (entity.status != EntityLabelStatus::kOk) {
+          per_entity.push_back({{"status", ToString(entity.status)}});
+          continue;
+        }
+        const EntityCandidateLabel& label = entity.candidates[c];
+        per_entity.push_back({{"status", ToString(label.status)},
+                              {"rri", label.rri},
+                              {"after", TermsJson(label.after)},
+                              {"num_points", label.num_points}});
+      }
+      candidates.back()["entities"] = per_entity;
+      candidates.back()["rri_total"] = candidate.rri_total;
+    }
   }
   line["candidates"] = candidates;
   return line.dump();
@@ -106,6 +136,7 @@ std::string SnippetTimesJsonLine(const SnippetLabels& labels) {
                 {"render", t.render_ms},
                 {"point_to_mesh", t.point_to_mesh_ms},
                 {"mesh_to_points", t.mesh_to_points_ms},
+                {"entities", t.entities_ms},
                 {"total", t.total_ms}}}}
       .dump();
 }

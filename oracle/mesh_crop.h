@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "geometry/rigid3d.h"
 #include "geometry/triangle_mesh.h"
 
 namespace nbv::oracle {
@@ -22,5 +23,11 @@ struct CroppedMesh {
 // RRI can turn strongly negative. Every face with a vertex inside is kept here too, so the crop is
 // a superset of the original's. The result may be empty; the caller decides what that means.
 CroppedMesh CropMesh(const geometry::TriangleMesh& mesh, const Eigen::AlignedBox3d& box);
+
+// The same for an oriented box (an entity's region): `box_in_box` is axis-aligned in the frame
+// T_world_box, and a face is kept when the bounding box of its vertices in that frame meets it.
+CroppedMesh CropMesh(const geometry::TriangleMesh& mesh,
+                     const geometry::Rigid3d& T_world_box,
+                     const Eigen::AlignedBox3d& box_in_box);
 
 }  // namespace nbv::oracle

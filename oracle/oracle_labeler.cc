@@ -31,7 +31,7 @@ bool AllFinite(const aria::Snippet& snippet) {
 }  // namespace
 
 bool OracleOptions::Check(std::string* error) const {
-  if (!candidates.Check(error) || !render.Check(error)) return false;
+  if (!candidates.Check(error) || !render.Check(error) || !entities.Check(error)) return false;
   return OptionsCheck("OracleOptions", error)
       .Require(crop_margin_m >= 0, "crop_margin_m", "crop_margin_m >= 0", crop_margin_m)
       .Require(num_threads >= 1, "num_threads", "num_threads >= 1", num_threads)
@@ -40,13 +40,18 @@ bool OracleOptions::Check(std::string* error) const {
 
 OracleLabeler::OracleLabeler(const geometry::TriangleMesh& mesh,
                              const geometry::CameraCalibration& rgb,
-                             const OracleOptions& options)
+                             const OracleOptions& options,
+                             std::vector<aria::Entity> entities)
     : mesh_(mesh),
       options_(options),
       camera_(CandidateCamera(rgb, options.render)),
-      mesh_sha256_(geometry::ContentSha256(mesh)) {
+      mesh_sha256_(geometry::ContentSha256(mesh)),
+      entities_(std::move(entities)) {
   std::string error;
   if (!options.Check(&error)) throw ConfigError(error);
+  // A named uid the scene lacks is refused here rather than at every snippet.
+  if (options.entities.enabled())
+    SelectEntities(entities_, Eigen::Vector3d::Zero(), options.entities);
   raycaster_ = std::make_unique<geometry::MeshRaycaster>(mesh_);
 }
 
@@ -157,6 +162,32 @@ SnippetLabels OracleLabeler::LabelImpl(const aria::Snippet& snippet,
     label.reason = label.num_points == 0      ? LabelStatus::kNoHits
                    : std::isfinite(label.rri) ? LabelStatus::kOk
                                               : LabelStatus::kNonFinite;
+  }
+
+  if (options_.entities.enabled()) {
+    stage = Clock::now();
+    labels.entities_labeled = true;
+    std::vector<bool> candidate_valid(count);
+    for (size_t c = 0; c < count; ++c) candidate_valid[c] = labels.candidates[c].valid;
+    const Eigen::Vector3d rig_position = snippet.last_T_world_rig().translation;
+    for (const aria::Entity* entity : SelectEntities(entities_, rig_position, options_.entities)) {
+      const EntityRegion region = EntityRegion::Of(*entity, options_.entities.margin_m);
+      EntityLabel label = LabelEntity(*entity,
+                                      region,
+                                      mesh_,
+                                      *raycaster_,
+                                      snippet.points_world,
+                                      labels.renders,
+                                      candidate_valid,
+                                      options_.num_threads);
+      label.distance_m = region.Distance(rig_position);
+      labels.entities.push_back(std::move(label));
+    }
+    for (size_t c = 0; c < count; ++c) {
+      labels.candidates[c].rri_total =
+          TotalRri(labels.entities, c, labels.candidates[c].rri, options_.entities);
+    }
+    labels.times.entities_ms = MillisecondsSince(stage);
   }
 
   labels.valid = true;

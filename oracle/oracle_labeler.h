@@ -10,6 +10,7 @@
 #include "geometry/mesh_raycaster.h"
 #include "oracle/candidate_generator.h"
 #include "oracle/depth_renderer.h"
+#include "oracle/entity_labels.h"
 #include "oracle/rri_scorer.h"
 #include "util/enum_names.h"
 
@@ -21,7 +22,8 @@ struct OracleOptions {
   // The scoring box (union of occupancy bounds, candidate points and semi-dense points) grows by
   // this margin on every side before the mesh is cropped to it (m; the original uses none).
   double crop_margin_m = 0.0;
-  int num_threads = 2;  // rendering and scoring threads; labels are identical for any value
+  EntityOptions entities;  // per-entity RRI (off by default)
+  int num_threads = 2;     // rendering and scoring threads; labels are identical for any value
 
   bool Check(std::string* error) const;
 };
@@ -55,11 +57,12 @@ struct CandidateLabel {
   double rri = 0.0;
   int num_points = 0;      // |P_q|
   double hit_ratio = 0.0;  // valid pixels / camera pixels
+  double rri_total = 0.0;  // eq. 51 over the snippet's entity labels (= rri * scene_weight + ...)
 };
 
 struct StageTimes {
   double candidates_ms = 0, render_ms = 0, point_to_mesh_ms = 0, mesh_to_points_ms = 0,
-         total_ms = 0;
+         entities_ms = 0, total_ms = 0;
 };
 
 // Oracle labels of one snippet (paper VI): candidates, their renders' scores and the shared terms.
@@ -76,7 +79,11 @@ struct SnippetLabels {
   Eigen::AlignedBox3d scoring_box;
   std::vector<CandidateLabel> candidates;  // one per kept candidate, in draw order
   std::vector<CandidateRender> renders;  // same order (depth maps, points); for --dump and figures
-  StageTimes times;                      // wall-clock; reported beside, never inside, the labels
+  // With options.entities enabled (entities_labeled): the selected entities' RRI_e, in uid order
+  // (docs/entities.md), and each candidate's rri_total.
+  bool entities_labeled = false;
+  std::vector<EntityLabel> entities;
+  StageTimes times;  // wall-clock; reported beside, never inside, the labels
 };
 
 // Labels snippets of one scene against its (prepared) GT mesh. Construction builds the mesh BVH
@@ -84,10 +91,12 @@ struct SnippetLabels {
 // The mesh must outlive the labeler.
 class OracleLabeler {
  public:
-  // rgb: the calibration the candidate camera is derived from. Throws ConfigError for bad options.
+  // rgb: the calibration the candidate camera is derived from; entities: the scene's objects, which
+  // options.entities selects from. Throws ConfigError for bad options.
   OracleLabeler(const geometry::TriangleMesh& mesh,
                 const geometry::CameraCalibration& rgb,
-                const OracleOptions& options);
+                const OracleOptions& options,
+                std::vector<aria::Entity> entities = {});
   ~OracleLabeler();
 
   // Never throws for bad snippet data: returns valid = false with a reason (no semi-dense
@@ -109,6 +118,7 @@ class OracleLabeler {
   OracleOptions options_;
   geometry::CameraModel camera_;
   std::string mesh_sha256_;
+  std::vector<aria::Entity> entities_;
   std::unique_ptr<geometry::MeshRaycaster> raycaster_;
 };
 

@@ -126,6 +126,20 @@ void RegisterParameters(OracleOptions* oracle, MeshOptions* mesh, ParameterSet* 
   p->Add("scoring.crop_margin_m",
          &oracle->crop_margin_m,
          "margin added to the scoring box before cropping, m");
+
+  EntityOptions* e = &oracle->entities;
+  p->Add(
+      "entities.max_per_snippet",
+      &e->max_per_snippet,
+      "label RRI_e for up to this many entities near the last rig pose, nearest first (0 and none "
+      "named: no entity labels)");
+  p->Add("entities.radius_m", &e->radius_m, "entities whose region comes this close, m");
+  p->Add("entities.uids", &e->uids, "comma-separated object uids always labeled");
+  p->Add("entities.classes", &e->classes, "comma-separated class names always labeled");
+  p->Add("entities.margin_m", &e->margin_m, "the entity's box grows by this on every side, m");
+  p->Add("entities.entity_weight", &e->entity_weight, "eq. 51: weight of each RRI_e in rri_total");
+  p->Add(
+      "entities.scene_weight", &e->scene_weight, "eq. 51: lambda_scene, weight of the scene RRI");
   p->Add("num_threads", &oracle->num_threads, "worker threads; labels are identical for any value");
 }
 
@@ -144,7 +158,7 @@ std::string LabelerConfigSignature(const ParameterSet& parameters) {
   for (const auto& [key, value] : parameters.Values()) {
     const bool labeler = key.rfind("mesh.", 0) == 0 || key.rfind("candidates.", 0) == 0 ||
                          key.rfind("render.", 0) == 0 || key.rfind("scoring.", 0) == 0 ||
-                         key.rfind("snippets.", 0) == 0;
+                         key.rfind("snippets.", 0) == 0 || key.rfind("entities.", 0) == 0;
     if (labeler && key != "mesh.cache_dir") text += key + "=" + value + "\n";
   }
   return Sha256Hex(text);

@@ -9,8 +9,8 @@
 namespace nbv::oracle {
 
 // Registers every field of the oracle's options (mesh.*, candidates.*, render.*, scoring.*,
-// num_threads) with its default taken from the structs; shared by nbv_label and the mesh_oracle
-// and candidate_generator components, so parameters are declared once.
+// entities.*, num_threads) with its default taken from the structs; shared by nbv_label and the
+// mesh_oracle and candidate_generator components, so parameters are declared once.
 void RegisterParameters(OracleOptions* oracle, MeshOptions* mesh, ParameterSet* parameters);
 
 // Everything that decides a label: the oracle's options (above) and the snippet options
@@ -28,8 +28,9 @@ struct LabelerOptions {
 void RegisterParameters(LabelerOptions* options, ParameterSet* parameters);
 
 // SHA-256 over every registered parameter that can change a label (mesh.*, candidates.*,
-// render.*, scoring.*, snippets.*; not the thread count or the cache directory): the signature a
-// store records, equal for nbv_label and the DDS pipeline when their configurations agree.
+// render.*, scoring.*, snippets.*, entities.*; not the thread count or the cache directory): the
+// signature a store records, equal for nbv_label and the DDS pipeline when their configurations
+// agree.
 std::string LabelerConfigSignature(const ParameterSet& parameters);
 
 }  // namespace nbv::oracle

@@ -26,6 +26,7 @@ TEST_CASE("LabelerConfigSignature covers what changes a label and nothing else",
   CHECK(Signature({"candidates.num_candidates=31"}, false) != base);
   CHECK(Signature({"mesh.keep_ratio=0.2"}, false) != base);
   CHECK(Signature({"snippets.stride_frames=5"}, false) != base);
+  CHECK(Signature({"entities.max_per_snippet=2"}, false) != base);
 }
 
 TEST_CASE("LabelerOptions::Check checks every part and the world bound", "[oracle]") {
@@ -43,6 +44,7 @@ TEST_CASE("LabelerOptions::Check checks every part and the world bound", "[oracl
   CHECK(refused("candidates.max_radius_m=0.1").find("CandidateOptions::max_radius_m") == 0);
   CHECK(refused("mesh.keep_ratio=0").find("keep_ratio") != std::string::npos);
   CHECK(refused("snippets.frames_per_snippet=0").find("frames_per_snippet") != std::string::npos);
+  CHECK(refused("entities.margin_m=-1").find("EntityOptions::margin_m") == 0);
   CHECK(refused("scene.world_bound_m=-1") ==
         "LabelerOptions::scene.world_bound_m = -1; violated: finite, > 0");
 }

@@ -257,6 +257,11 @@ ComponentInfo MeshOracleComponent() {
                .ok()) {
         throw ConfigError(error);
       }
+      if (labeler_.oracle.entities.enabled()) {
+        throw ConfigError(
+            "entities.*: entity labels are computed by nbv_label; the DDS pipeline does not carry "
+            "the scenes' object boxes yet (docs/entities.md)");
+      }
       // Workers on several hosts are told apart in logs, headers and heartbeats.
       if (!runtime->HasConfiguredName()) runtime->SetName(HostQualifiedName(runtime->name()));
       KeepFreedBuffers();

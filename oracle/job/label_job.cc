@@ -7,6 +7,7 @@
 #include <memory>
 #include <optional>
 
+#include "aria/entities.h"
 #include "aria/scene.h"
 #include "mapping/point_rules.h"
 #include "oracle/job/label_dump.h"
@@ -60,7 +61,12 @@ LabelJobSummary RunLabelJob(const LabelJobOptions& job,
                  "rebuilt it\n",
                  prepared.cache_path.c_str());
   }
-  const OracleLabeler labeler(prepared.mesh, scene.RgbCamera(), oracle);
+  const OracleLabeler labeler(prepared.mesh,
+                              scene.RgbCamera(),
+                              oracle,
+                              oracle.entities.enabled()
+                                  ? aria::ReadEntities(job.scene_dir, load.world_bound_m)
+                                  : std::vector<aria::Entity>{});
   if (sink != nullptr && sink->begin) sink->begin(scene.scene_id, labeler.mesh_sha256());
   const bool write_jsonl = !job.out_path.empty();
   const std::string out_dir = write_jsonl ? fs::path(job.out_path).parent_path().string() : "";
