@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "dataset/labeled_sample.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <nlohmann/json.hpp>
@@ -141,11 +142,45 @@ store::Sample MakeSample(const aria::Snippet& snippet,
       put("vin_semidense_grid", NpyBytes<float>({count, 3, g, g}, features.semidense_grids));
       put("vin_voxel_valid", NpyBytes<float>({count}, features.voxel_evidence));
       put("vin_voxel_stats", NpyBytes<float>({count, 5}, voxel_stats));
+    } else if (block == "entities") {
+      if (!labels.entities_labeled) {
+        throw ConfigError(
+            "store block entities: snippet " + sample.key +
+            " has no entity labels (set entities.max_per_snippet, .uids or .classes)");
+      }
+      const int64_t e = static_cast<int64_t>(labels.entities.size());
+      std::vector<int64_t> uids;
+      std::vector<geometry::Rigid3d> object_poses;
+      std::vector<double> boxes, entity_rri(static_cast<size_t>(count * e), 0.0), total;
+      for (int64_t k = 0; k < e; ++k) {
+        const oracle::EntityLabel& entity = labels.entities[static_cast<size_t>(k)];
+        uids.push_back(entity.entity.uid);
+        object_poses.push_back(entity.entity.T_world_object);
+        const Eigen::AlignedBox3d& box = entity.entity.box_in_object;
+        boxes.insert(boxes.end(),
+                     {box.min().x(),
+                      box.min().y(),
+                      box.min().z(),
+                      box.max().x(),
+                      box.max().y(),
+                      box.max().z()});
+        if (entity.status != oracle::EntityLabelStatus::kOk) continue;
+        for (int64_t c = 0; c < count; ++c)
+          entity_rri[static_cast<size_t>(c * e + k)] =
+              entity.candidates[static_cast<size_t>(c)].rri;
+      }
+      for (const oracle::CandidateLabel& c : labels.candidates) total.push_back(c.rri_total);
+      put("entity_uid", NpyBytes<int64_t>({e}, uids));
+      put_qt("entity_T_world_object_qt", object_poses);
+      put("entity_box_in_object", NpyBytes<double>({e, 2, 3}, boxes));
+      put("entity_rri", NpyBytes<double>({count, e}, entity_rri));
+      put("rri_total", NpyBytes<double>({count}, total));
     } else {
       throw ConfigError("unknown optional store block '" + block +
-                        "'; known: depths, vin_features");
+                        "'; known: depths, vin_features, entities");
     }
   }
+  const bool entity_block = std::find(blocks.begin(), blocks.end(), "entities") != blocks.end();
 
   // meta.json: the labels line (ids, camera, shell counts, CD before, per-candidate reasons).
   nlohmann::json meta =
@@ -153,6 +188,16 @@ store::Sample MakeSample(const aria::Snippet& snippet,
   meta["key"] = sample.key;
   for (nlohmann::json& candidate : meta["candidates"]) {
     candidate.erase("T_world_cam");  // in candidates_T_world_cam.npy
+    if (!entity_block) {
+      candidate.erase("entities");
+      candidate.erase("rri_total");
+    }
+  }
+  // Entity labels travel with their block only (the object poses exactly, in its .npy members).
+  if (!entity_block) {
+    meta.erase("entities");
+  } else {
+    for (nlohmann::json& entity : meta["entities"]) entity.erase("T_world_object");
   }
   sample.members[sample.key + ".meta.json"] = meta.dump() + "\n";
   return sample;
@@ -198,6 +243,67 @@ geometry::CameraModel CameraFrom(const nlohmann::json& camera) {
       camera.at("height").get<int>(),
       camera.at("valid_radius_px").get<double>(),
       camera.at("max_solid_angle_rad").get<double>());
+}
+
+// The entities block and meta.json's entity labels into `labels` (the candidates already read).
+void ReadEntityLabels(const store::LoadedSample& sample,
+                      const nlohmann::json& meta,
+                      oracle::SnippetLabels* labels) {
+  const std::string where = sample.record.shard + ":" + sample.record.key;
+  const std::vector<int64_t> uids = sample.Values<int64_t>("entity_uid");
+  const std::vector<geometry::Rigid3d> poses =
+      ReadQt(sample, "entity_T_world_object_qt", static_cast<int64_t>(uids.size()));
+  const std::vector<double> boxes = sample.Values<double>("entity_box_in_object");
+  const std::vector<double> totals = sample.Values<double>("rri_total");
+  const size_t count = labels->candidates.size();
+  if (boxes.size() != 6 * uids.size() || totals.size() != count)
+    throw ParseError(
+        where, 0, "entity_*", "entity arrays do not match the entities and candidates");
+  for (const double value : boxes) {
+    if (!std::isfinite(value)) throw ParseError(where, 0, "entity_box_in_object", "not finite");
+  }
+  labels->entities_labeled = true;
+  try {
+    const nlohmann::json& entities = meta.at("entities");
+    if (entities.size() != uids.size())
+      throw ConfigError(std::to_string(entities.size()) + " entities for " +
+                        std::to_string(uids.size()) + " in entity_uid");
+    for (size_t k = 0; k < uids.size(); ++k) {
+      const nlohmann::json& entry = entities[k];
+      oracle::EntityLabel entity;
+      entity.entity.uid = entry.at("uid").get<int64_t>();
+      if (entity.entity.uid != uids[k])
+        throw ConfigError("entity " + std::to_string(k) + " is not object " +
+                          std::to_string(uids[k]));
+      entity.entity.class_name = entry.at("class").get<std::string>();
+      entity.entity.T_world_object = poses[k];
+      entity.entity.box_in_object = Eigen::AlignedBox3d(
+          Eigen::Vector3d(boxes[6 * k], boxes[6 * k + 1], boxes[6 * k + 2]),
+          Eigen::Vector3d(boxes[6 * k + 3], boxes[6 * k + 4], boxes[6 * k + 5]));
+      entity.status = oracle::EntityLabelStatusNames().Parse(entry.at("status").get<std::string>());
+      entity.distance_m = entry.at("distance_m").get<double>();
+      entity.crop_faces = entry.at("crop_faces").get<int>();
+      entity.before = TermsFrom(entry.at("before"));
+      if (entity.status == oracle::EntityLabelStatus::kOk) {
+        for (size_t c = 0; c < count; ++c) {
+          const nlohmann::json& term = meta.at("candidates")[c].at("entities").at(k);
+          oracle::EntityCandidateLabel candidate;
+          candidate.status =
+              oracle::EntityLabelStatusNames().Parse(term.at("status").get<std::string>());
+          candidate.rri = term.at("rri").get<double>();
+          candidate.after = TermsFrom(term.at("after"));
+          candidate.num_points = term.at("num_points").get<int>();
+          entity.candidates.push_back(candidate);
+        }
+      }
+      labels->entities.push_back(std::move(entity));
+    }
+    for (size_t c = 0; c < count; ++c) labels->candidates[c].rri_total = totals[c];
+  } catch (const nlohmann::json::exception& error) {
+    throw ParseError(where, 0, "meta.json entities", error.what());
+  } catch (const ConfigError& error) {
+    throw ParseError(where, 0, "meta.json entities", error.what());
+  }
 }
 
 }  // namespace
@@ -328,6 +434,7 @@ LabeledSnippet ReadLabeledSample(const store::LoadedSample& sample) {
   } catch (const ConfigError& error) {
     throw ParseError(where, 0, "meta.json candidates", error.what());
   }
+  if (meta.contains("entities")) ReadEntityLabels(sample, meta, &labels);
   return out;
 }
 

@@ -108,8 +108,7 @@ EntityLabel LabelEntity(const aria::Entity& entity,
                         int num_threads) {
   NBV_CHECK(renders.size() == candidate_valid.size()) << "one validity per render";
   EntityLabel label;
-  label.uid = entity.uid;
-  label.class_name = entity.class_name;
+  label.entity = entity;
   const CroppedMesh crop = CropMesh(mesh, region.T_world_region, region.box);
   label.crop_faces = static_cast<int>(crop.mesh.num_faces());
   std::vector<Eigen::Vector3f> base;

@@ -74,8 +74,7 @@ struct EntityCandidateLabel {
 };
 
 struct EntityLabel {
-  int64_t uid = 0;
-  std::string class_name;
+  aria::Entity entity;
   EntityLabelStatus status = EntityLabelStatus::kOk;  // kOk, kEmptyCrop or kNoRegionPoints
   double distance_m = 0.0;  // from the snippet's last rig position to the region
   int crop_faces = 0;

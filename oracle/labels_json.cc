@@ -86,8 +86,13 @@ std::string SnippetLabelsJsonLine(const SnippetLabels& labels,
   if (labels.entities_labeled) {
     json entities = json::array();
     for (const EntityLabel& entity : labels.entities) {
-      entities.push_back({{"uid", entity.uid},
-                          {"class", entity.class_name},
+      const Eigen::AlignedBox3d& box = entity.entity.box_in_object;
+      entities.push_back({{"uid", entity.entity.uid},
+                          {"class", entity.entity.class_name},
+                          {"T_world_object", MatrixJson(entity.entity.T_world_object)},
+                          {"box_in_object",
+                           {{"min", {box.min().x(), box.min().y(), box.min().z()}},
+                            {"max", {box.max().x(), box.max().y(), box.max().z()}}}},
                           {"status", ToString(entity.status)},
                           {"distance_m", entity.distance_m},
                           {"crop_faces", entity.crop_faces},

@@ -90,12 +90,29 @@ const std::vector<FieldSpec>& SampleFields() {
        {"C", "5"},
        "vin_features",
        "projection statistics of the pooled voxel centres"},
+      {"entity_uid", "<i8", {"E"}, "entities", "labeled entities' object uids, in uid order"},
+      {"entity_T_world_object_qt",
+       "<f8",
+       {"E", "7"},
+       "entities",
+       "each entity's object frame, exact (qw qx qy qz tx ty tz)"},
+      {"entity_box_in_object",
+       "<f8",
+       {"E", "2", "3"},
+       "entities",
+       "each entity's box in its object frame: min row, max row, m"},
+      {"entity_rri",
+       "<f8",
+       {"C", "E"},
+       "entities",
+       "RRI_e per candidate and entity (0 where not ok; statuses in meta.json)"},
+      {"rri_total", "<f8", {"C"}, "entities", "eq. 51: the weighted sum of RRI_e and RRI"},
   };
   return kFields;
 }
 
 const std::vector<std::string>& OptionalBlocks() {
-  static const std::vector<std::string> kBlocks = {"depths", "vin_features"};
+  static const std::vector<std::string> kBlocks = {"depths", "vin_features", "entities"};
   return kBlocks;
 }
 

@@ -11,11 +11,14 @@ namespace nbv::store {
 // 2: per-member SHA-256 in the index, split file hashes. 3: point uids and the whole candidate
 // shell, so that a sample holds everything its pipeline messages carried (store_replay republishes
 // them). 4: the RGB extrinsic of the snippet (T_rig_rgb_qt), and vin_features on a voxel grid
-// anchored at the last RGB pose.
-constexpr int kStoreFormatVersion = 4;
+// anchored at the last RGB pose. 5: the optional entities block (per-entity RRI_e; a version 4
+// store is a version 5 store without it, and stays readable).
+constexpr int kStoreFormatVersion = 5;
+constexpr int kOldestReadableStoreVersion = 4;
 
 // One .npy member of a sample: `<key>.<name>.npy`. Shapes use symbolic sizes: N = semi-dense
-// points, F = frames (20), S = shell draws, C = kept candidates, H x W = candidate image size.
+// points, F = frames (20), S = shell draws, C = kept candidates, H x W = candidate image size,
+// E = labeled entities.
 struct FieldSpec {
   std::string name;
   std::string dtype;               // numpy descriptor, e.g. "<f4"
@@ -24,7 +27,8 @@ struct FieldSpec {
   std::string description;
 };
 
-// Every field of the current format version. Optional blocks: "depths", "vin_features".
+// Every field of the current format version. Optional blocks: "depths", "vin_features",
+// "entities".
 const std::vector<FieldSpec>& SampleFields();
 // The optional blocks a store may declare in its manifest.
 const std::vector<std::string>& OptionalBlocks();

@@ -52,15 +52,16 @@ void RegisterParameters(StoreOptions* o, ParameterSet* p) {
         std::vector<std::string> blocks;
         for (const std::string& block : SplitList(text)) {
           if (!IsOptionalBlock(block)) {
-            throw std::invalid_argument("'" + block +
-                                        "' is not an optional block (depths, vin_features)");
+            throw std::invalid_argument(
+                "'" + block + "' is not an optional block (depths, vin_features, entities)");
           }
           blocks.push_back(block);
         }
         o->blocks = blocks;
       },
       {},
-      "optional blocks to materialise, comma-separated: depths, vin_features (none by default)");
+      "optional blocks to materialise, comma-separated: depths, vin_features, entities (none by "
+      "default)");
 }
 
 std::string SplitOf(const StoreOptions& options,

@@ -125,10 +125,12 @@ StoreReader::StoreReader(const std::string& directory) : directory_(directory) {
                             ? static_cast<int>(IntegerField(
                                   m.at("version"), "version", manifest_path, 0, 0, INT32_MAX))
                             : -1;
-    if (version != kStoreFormatVersion) {
+    if (version < kOldestReadableStoreVersion || version > kStoreFormatVersion) {
       throw ParseError(manifest_path,
                        "store format version " + std::to_string(version) +
-                           ", this build reads version " + std::to_string(kStoreFormatVersion) +
+                           ", this build reads versions " +
+                           std::to_string(kOldestReadableStoreVersion) + " to " +
+                           std::to_string(kStoreFormatVersion) +
                            ": rebuild the store with this version of nbv_label --store");
     }
     for (const nlohmann::json& field : m.at("schema")) {

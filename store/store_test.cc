@@ -198,6 +198,15 @@ TEST_CASE("Store: readers refuse an unknown version or schema", "[store]") {
   WriteFileAtomically(manifest_path, newer.dump());
   CHECK_THROWS_WITH(StoreReader(dir.File("s")),
                     Catch::Contains("version 99") && Catch::Contains("rebuild the store"));
+  // Version 5 added an optional block only: a version 4 store reads; version 3 lacks fields.
+  nlohmann::json older = manifest;
+  older["version"] = 4;
+  WriteFileAtomically(manifest_path, older.dump());
+  CHECK(StoreReader(dir.File("s")).records().size() == 1);
+  older["version"] = 3;
+  WriteFileAtomically(manifest_path, older.dump());
+  CHECK_THROWS_WITH(StoreReader(dir.File("s")),
+                    Catch::Contains("version 3") && Catch::Contains("versions 4 to 5"));
   // Found by fuzz/ (nbv_fuzz_store_manifest): a schema entry without its name escaped as JSON's
   // out_of_range; a manifest of another shape is a ParseError naming it.
   for (const auto& edit : std::vector<std::function<void(nlohmann::json*)>>{

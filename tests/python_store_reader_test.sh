@@ -13,6 +13,13 @@ trap 'rm -rf "$work"' EXIT
 output=$(/usr/bin/python3 "$source/docs/examples/read_store.py" "$work/store")
 echo "$output"
 grep -q "summary: 4 samples read by offset, 4 by tar iteration" <<< "$output"
+# A store with the entities block: RRI_e per candidate and entity.
+"$bin/nbv_label" --scene "$work/scene" --snippets 0:2 --store "$work/entity_store" --store-blocks entities \
+  --set mesh.cache_dir="$work/cache" --set entities.max_per_snippet=2 --set entities.radius_m=10 > /dev/null 2>&1
+"$bin/nbv_store" verify "$work/entity_store" > /dev/null
+entity_output=$(/usr/bin/python3 "$source/docs/examples/read_store.py" "$work/entity_store")
+echo "$entity_output"
+[ "$(grep -c ", entities: 2 (" <<< "$entity_output")" = 2 ]
 
 # A flipped byte inside a member is refused, not returned.
 python3 - "$work/store" <<'PY'

@@ -26,7 +26,7 @@ class Store:
         self.directory = directory
         with open(os.path.join(directory, "manifest.json")) as f:
             self.manifest = json.load(f)
-        if self.manifest.get("format") != "nbv-store" or self.manifest.get("version") != 4:
+        if self.manifest.get("format") != "nbv-store" or self.manifest.get("version") not in (4, 5):
             raise ValueError(f"{directory}: unsupported store (format {self.manifest.get('format')}, "
                              f"version {self.manifest.get('version')}); rebuild it with this version of nbv_label")
         with open(os.path.join(directory, "index.jsonl"), "rb") as f:
@@ -100,9 +100,18 @@ def main():
         assert sample["candidates_T_world_cam"].shape == (rri.shape[0], 3, 4)
         rris.extend(rri[valid].tolist())
         best = int(np.argmax(np.where(valid, rri, -np.inf)))
-        print(f"{record['key']}: {points.shape[0]} points, {rri.shape[0]} candidates, "
-              f"best shell #{sample['candidates_shell_index'][best]} rri {rri[best]:.4f}, "
-              f"CD before {sample['meta']['before']['chamfer']:.4f}")
+        line = (f"{record['key']}: {points.shape[0]} points, {rri.shape[0]} candidates, "
+                f"best shell #{sample['candidates_shell_index'][best]} rri {rri[best]:.4f}, "
+                f"CD before {sample['meta']['before']['chamfer']:.4f}")
+        if "entity_rri" in sample:  # the entities block (version 5): RRI_e per candidate and entity
+            entity_rri, entities = sample["entity_rri"], sample["meta"]["entities"]
+            assert entity_rri.shape == (rri.shape[0], len(entities))
+            assert sample["entity_uid"].tolist() == [e["uid"] for e in entities]
+            line += f", entities: {len(entities)} (" + ", ".join(
+                f"{e['class'] or e['uid']} best rri_e {entity_rri[:, k].max():.4f}"
+                if e["status"] == "ok" else f"{e['class'] or e['uid']} {e['status']}"
+                for k, e in enumerate(entities)) + ")"
+        print(line)
     tar_samples = sum(1 for shard in store.manifest["shards"]
                       for _ in iterate_tar(store, os.path.join(args.store, shard["name"])))
     assert tar_samples == len(store.records), (tar_samples, len(store.records))

@@ -52,8 +52,9 @@ int main(int argc, char** argv) {
   app.add_option("--store",
                  store_dir,
                  "Write the labeled snippets into this offline store (resumes an unfinished one)");
-  app.add_option(
-      "--store-blocks", store_options.blocks, "Optional store blocks to materialise (depths)");
+  app.add_option("--store-blocks",
+                 store_options.blocks,
+                 "Optional store blocks to materialise (depths, vin_features, entities)");
   app.add_flag("--no-finalize",
                no_finalize,
                "Leave the store open for more scenes (finalise with a later run)");
@@ -98,6 +99,13 @@ int main(int argc, char** argv) {
     std::string error;
     if (!labeler.Check(&error) || !feature_options.Check(&error) || !store_options.Check(&error)) {
       throw ConfigError(error);
+    }
+    if (std::find(store_options.blocks.begin(), store_options.blocks.end(), "entities") !=
+            store_options.blocks.end() &&
+        !labeler.oracle.entities.enabled()) {
+      throw ConfigError(
+          "--store-blocks entities needs entity labels: set entities.max_per_snippet, "
+          "entities.uids or entities.classes");
     }
     for (const std::string& scene : scenes) {
       if (!std::filesystem::is_directory(scene))
