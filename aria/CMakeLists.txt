@@ -5,7 +5,7 @@ nbv_add_library(aria
   DEPS nbv_geometry nlohmann_json::nlohmann_json)
 # PCL's filters are private: only point_filter.cc includes them (no VTK: libpcl_io is not linked).
 target_include_directories(nbv_aria SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
-target_link_libraries(nbv_aria PRIVATE ${PCL_FILTERS_LIBRARY} ${PCL_SEARCH_LIBRARY}
+target_link_libraries(nbv_aria PRIVATE yaml-cpp ${PCL_FILTERS_LIBRARY} ${PCL_SEARCH_LIBRARY}
   ${PCL_KDTREE_LIBRARY} ${PCL_COMMON_LIBRARY})
 
 nbv_add_executable(nbv_scene SOURCES nbv_scene_main.cc DEPS nbv_aria nbv_point_cloud_io nbv_viz CLI11::CLI11)

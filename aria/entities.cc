@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "aria/entities.h"
 
+#include <yaml-cpp/yaml.h>
+
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -147,6 +149,120 @@ std::vector<Entity> ReadEntities(const std::string& scene_dir, double world_boun
   std::vector<Entity> out;
   for (auto& [id, entity] : entities) out.push_back(std::move(entity));
   return out;
+}
+
+namespace {
+
+// An upright box from its parts; `fail(field, message)` throws.
+template <typename Fail>
+Entity UprightBox(const Eigen::Vector3d& centre,
+                  const Eigen::Vector3d& size,
+                  double yaw_deg,
+                  const std::string& class_name,
+                  int64_t uid,
+                  double world_bound_m,
+                  const Fail& fail) {
+  if (!centre.allFinite()) fail("centre", "not finite");
+  if (!size.allFinite() || !(size.array() > 0).all()) fail("size", "every size must be > 0");
+  if (!std::isfinite(yaw_deg)) fail("yaw_deg", "not finite");
+  Entity entity;
+  entity.uid = uid;
+  entity.class_name = class_name;
+  entity.T_world_object = geometry::Rigid3d(
+      Eigen::Quaterniond(Eigen::AngleAxisd(yaw_deg * M_PI / 180.0, Eigen::Vector3d::UnitZ())),
+      centre);
+  entity.box_in_object = Eigen::AlignedBox3d(-size / 2, size / 2);
+  for (const Eigen::Vector3d& corner : entity.WorldCorners()) {
+    if (geometry::OutsideWorld(corner, world_bound_m))
+      fail("centre", geometry::OutsideWorldMessage(corner.cwiseAbs().maxCoeff(), world_bound_m));
+  }
+  return entity;
+}
+
+}  // namespace
+
+Entity ParseEntityBox(const std::string& text,
+                      int64_t uid,
+                      const std::string& where,
+                      double world_bound_m) {
+  const std::vector<std::string> parts = SplitList(text);
+  auto fail = [&](const std::string& field, const std::string& message) {
+    throw ConfigError(where + " '" + text + "': " + field + ": " + message);
+  };
+  if (parts.size() < 6 || parts.size() > 8)
+    fail("box", "expected cx,cy,cz,sx,sy,sz[,yaw_deg[,class]]");
+  const char* names[7] = {"cx", "cy", "cz", "sx", "sy", "sz", "yaw_deg"};
+  double values[7] = {0, 0, 0, 0, 0, 0, 0};
+  for (size_t i = 0; i < std::min<size_t>(parts.size(), 7); ++i) {
+    const std::optional<double> value = ParseDouble(parts[i]);
+    if (!value) fail(names[i], "'" + parts[i] + "' is not a number");
+    values[i] = *value;
+  }
+  return UprightBox(Eigen::Vector3d(values[0], values[1], values[2]),
+                    Eigen::Vector3d(values[3], values[4], values[5]),
+                    values[6],
+                    parts.size() == 8 ? parts[7] : "",
+                    uid,
+                    world_bound_m,
+                    fail);
+}
+
+std::vector<Entity> ReadEntityBoxesYaml(const std::string& path, double world_bound_m) {
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::BadFile&) {
+    throw ParseError(path, "cannot read the boxes file");
+  } catch (const YAML::Exception& error) {
+    throw ParseError(path, error.mark.line + 1, "yaml", error.msg);
+  }
+  const YAML::Node list = root.IsMap() ? root["entities"] : YAML::Node();
+  if (!list || !list.IsSequence())
+    throw ParseError(path, "expected a list of boxes under 'entities'");
+  std::vector<Entity> entities;
+  for (size_t i = 0; i < list.size(); ++i) {
+    const YAML::Node& box = list[i];
+    const int64_t line = box.Mark().line + 1;
+    const std::string field_prefix = "entities[" + std::to_string(i) + "].";
+    auto fail = [&](const std::string& field, const std::string& message) {
+      throw ParseError(path, line, field_prefix + field, message);
+    };
+    if (!box.IsMap()) fail("", "expected a map with centre and size");
+    auto vector = [&](const char* name) {
+      const YAML::Node node = box[name];
+      if (!node || !node.IsSequence() || node.size() != 3) fail(name, "expected [x, y, z]");
+      Eigen::Vector3d value;
+      for (int k = 0; k < 3; ++k) {
+        const std::optional<double> parsed =
+            node[k].IsScalar() ? ParseDouble(node[k].Scalar()) : std::nullopt;
+        if (!parsed) fail(name, "not a number");
+        value[k] = *parsed;
+      }
+      return value;
+    };
+    double yaw_deg = 0;
+    if (box["yaw_deg"]) {
+      const std::optional<double> parsed =
+          box["yaw_deg"].IsScalar() ? ParseDouble(box["yaw_deg"].Scalar()) : std::nullopt;
+      if (!parsed) fail("yaw_deg", "not a number");
+      yaw_deg = *parsed;
+    }
+    const std::string class_name =
+        box["class"] && box["class"].IsScalar() ? box["class"].Scalar() : "";
+    for (const auto& item : box) {
+      const std::string key = item.first.Scalar();
+      if (key != "centre" && key != "size" && key != "yaw_deg" && key != "class")
+        fail(key, "unknown field (centre, size, yaw_deg, class)");
+    }
+    entities.push_back(UprightBox(vector("centre"),
+                                  vector("size"),
+                                  yaw_deg,
+                                  class_name,
+                                  -1 - static_cast<int64_t>(i),
+                                  world_bound_m,
+                                  fail));
+  }
+  return entities;
 }
 
 std::map<std::string, int> CountByClass(const std::vector<Entity>& entities) {

@@ -33,6 +33,20 @@ struct Entity {
 // world_bound_m. Ordered by uid.
 std::vector<Entity> ReadEntities(const std::string& scene_dir, double world_bound_m);
 
+// A user's own box, upright (turned by yaw about world z, the gravity axis of Aria's world frame):
+// "cx,cy,cz,sx,sy,sz[,yaw_deg[,class]]", centre and full size in metres. User boxes take negative
+// uids (-1, -2, ... in the order given) so that they never share an id with a scene's objects.
+// Throws ConfigError naming `where` and the field for a bad number, a size <= 0 or a box beyond
+// world_bound_m.
+Entity ParseEntityBox(const std::string& text,
+                      int64_t uid,
+                      const std::string& where,
+                      double world_bound_m);
+// The same boxes from a YAML file: a list under "entities" of maps with centre: [x, y, z],
+// size: [sx, sy, sz], optional yaw_deg and class. uids -1, -2, ... in file order. Throws ParseError
+// naming the file, line and field.
+std::vector<Entity> ReadEntityBoxesYaml(const std::string& path, double world_bound_m);
+
 // How many entities of each class ("" for unnamed ones).
 std::map<std::string, int> CountByClass(const std::vector<Entity>& entities);
 

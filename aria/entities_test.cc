@@ -87,5 +87,58 @@ TEST_CASE("ReadEntities: bad boxes are refused naming the file, line and field",
   CHECK_THROWS_WITH(ReadEntities(alone.path(), 100), Catch::Contains("scene_objects.csv"));
 }
 
+TEST_CASE("ParseEntityBox: a user's upright box, turned by yaw", "[aria]") {
+  const Entity box = ParseEntityBox("1,2,0.5,2,1,1,90,machine", -1, "--focus", 100);
+  CHECK(box.uid == -1);
+  CHECK(box.class_name == "machine");
+  // 2 m along its own x, turned 90 deg: by hand, x in [0.5, 1.5], y in [1, 3], z in [0, 1].
+  Eigen::AlignedBox3d world;
+  for (const Eigen::Vector3d& corner : box.WorldCorners()) world.extend(corner);
+  CHECK(world.min().isApprox(Eigen::Vector3d(0.5, 1, 0), 1e-9));
+  CHECK(world.max().isApprox(Eigen::Vector3d(1.5, 3, 1), 1e-9));
+  CHECK(ParseEntityBox("0,0,0,1,1,1", -2, "--focus", 100).class_name.empty());
+  const std::vector<std::pair<std::string, std::string>> bad = {{"0,0,0,1,1", "expected cx,cy,cz"},
+                                                                {"0,0,x,1,1,1", "cz"},
+                                                                {"0,0,0,1,0,1", "size"},
+                                                                {"0,0,0,1,1,1,nan", "yaw_deg"},
+                                                                {"500,0,0,1,1,1", "world bound"}};
+  for (const auto& [text, field] : bad) {
+    CHECK_THROWS_WITH(ParseEntityBox(text, -1, "--focus", 100),
+                      Catch::Contains("--focus") && Catch::Contains(field));
+  }
+}
+
+TEST_CASE("ReadEntityBoxesYaml: boxes from a file, errors name the line and field", "[aria]") {
+  TempDir dir;
+  WriteFileAtomically(dir.File("boxes.yaml"),
+                      "entities:\n"
+                      "  - centre: [1, 2, 0.5]\n"
+                      "    size: [2, 1, 1]\n"
+                      "    yaw_deg: 90\n"
+                      "    class: machine\n"
+                      "  - centre: [0, 0, 1]\n"
+                      "    size: [0.5, 0.5, 0.5]\n");
+  const std::vector<Entity> boxes = ReadEntityBoxesYaml(dir.File("boxes.yaml"), 100);
+  REQUIRE(boxes.size() == 2);
+  CHECK(boxes[0].uid == -1);
+  CHECK(boxes[1].uid == -2);
+  CHECK(boxes[0].T_world_object.ToQt() ==
+        ParseEntityBox("1,2,0.5,2,1,1,90,machine", -1, "", 100).T_world_object.ToQt());
+  WriteFileAtomically(dir.File("bad.yaml"),
+                      "entities:\n"
+                      "  - centre: [1, 2, 0.5]\n"
+                      "    size: [2, 1, 1]\n"
+                      "  - centre: [0, 0, 1]\n"
+                      "    size: [0.5, -1, 0.5]\n");
+  CHECK_THROWS_WITH(ReadEntityBoxesYaml(dir.File("bad.yaml"), 100),
+                    Catch::Contains("bad.yaml:4") && Catch::Contains("entities[1].size"));
+  WriteFileAtomically(dir.File("typo.yaml"),
+                      "entities:\n  - centre: [1, 2, 0.5]\n    sise: [1, 1, 1]\n");
+  CHECK_THROWS_WITH(ReadEntityBoxesYaml(dir.File("typo.yaml"), 100), Catch::Contains("size"));
+  WriteFileAtomically(dir.File("list.yaml"), "- 1\n");
+  CHECK_THROWS_WITH(ReadEntityBoxesYaml(dir.File("list.yaml"), 100),
+                    Catch::Contains("list.yaml") && Catch::Contains("entities"));
+}
+
 }  // namespace
 }  // namespace nbv::aria

@@ -5,6 +5,7 @@
 #include <chrono>
 
 #include "mapping/point_rules.h"
+#include "planner/focus.h"
 #include "planner/policies.h"
 #include "util/check.h"
 #include "util/errors.h"
@@ -85,9 +86,11 @@ geometry::Rigid3d EpisodeWorld::RigPoseOf(const geometry::Rigid3d& T_world_cam) 
 Episode::Episode(const EpisodeWorld& world,
                  const aria::Snippet& start,
                  const std::string& policy,
-                 const mapping::PointMap* walk_map)
+                 const mapping::PointMap* walk_map,
+                 const Focus* focus)
     : world_(world),
       walk_map_(walk_map),
+      focus_(focus),
       reconstruction_(start),
       history_(start.T_world_rig.size()) {
   result_.scene_id = start.scene_id;
@@ -105,6 +108,11 @@ Episode::Episode(const EpisodeWorld& world,
   observations_ = UpperMedian(start.num_observations);
   evaluator_ = std::make_unique<ReconstructionEvaluator>(
       world.region(), start.points_world, world.options().metrics, world.oracle().num_threads);
+  if (focus != nullptr) {
+    result_.focus = focus->entity;
+    focus_evaluator_ = std::make_unique<ReconstructionEvaluator>(
+        *focus->region, start.points_world, world.options().metrics, world.oracle().num_threads);
+  }
   episode_seed_ = DeriveSeed(DeriveSeed(world.options().seed, HashString(start.scene_id)),
                              static_cast<uint64_t>(start.index));
   next_uid_ = kCapturedUidBase;
@@ -112,6 +120,7 @@ Episode::Episode(const EpisodeWorld& world,
   record.T_world_rig = start.last_T_world_rig();
   record.reconstruction_points = static_cast<int64_t>(reconstruction_.num_points());
   record.metrics = evaluator_->metrics();
+  if (focus_evaluator_) record.focus_metrics = focus_evaluator_->metrics();
   result_.steps.push_back(record);
 }
 
@@ -165,6 +174,7 @@ const StepRecord& Episode::Take(const geometry::Rigid3d& T_world_cam,
     reconstruction_.num_observations.push_back(observations_);
     reconstruction_.occupancy_bounds.extend(p.cast<double>());
   }
+  if (focus_evaluator_) focus_evaluator_->Add(captured);
   evaluator_->Add(std::move(captured));
   const geometry::Rigid3d T_world_rig = world_.RigPoseOf(T_world_cam);
   reconstruction_.T_world_rig.push_back(T_world_rig);
@@ -185,6 +195,11 @@ const StepRecord& Episode::Take(const geometry::Rigid3d& T_world_cam,
   record.reconstruction_points = static_cast<int64_t>(reconstruction_.num_points());
   record.metrics = evaluator_->metrics();
   record.rri = oracle::RelativeReconstructionImprovement(chamfer_before, record.metrics.chamfer);
+  if (focus_evaluator_) {
+    record.focus_metrics = focus_evaluator_->metrics();
+    record.focus_rri = oracle::RelativeReconstructionImprovement(previous.focus_metrics->chamfer,
+                                                                 record.focus_metrics->chamfer);
+  }
   record.path_length_m =
       previous.path_length_m + (T_world_rig.translation - previous.T_world_rig.translation).norm();
   record.mesh_rejection = MeshRejection(T_world_cam, previous.T_world_rig.translation);
@@ -201,8 +216,9 @@ EpisodeResult RunEpisode(const EpisodeWorld& world,
                          const aria::Snippet& start,
                          Policy* policy,
                          aria::Snippet* reconstruction,
-                         const mapping::PointMap* walk_map) {
-  Episode episode(world, start, policy->name(), walk_map);
+                         const mapping::PointMap* walk_map,
+                         const Focus* focus) {
+  Episode episode(world, start, policy->name(), walk_map, focus);
   while (!episode.done()) {
     const auto step_start = std::chrono::steady_clock::now();
     const oracle::CandidateSet candidates = episode.NextCandidates();
@@ -218,7 +234,9 @@ EpisodeResult RunEpisode(const EpisodeWorld& world,
                              episode.evaluator(),
                              episode.step() + 1,
                              episode.NextStepSeed(),
-                             episode.NextCaptureSeed()};
+                             episode.NextCaptureSeed(),
+                             episode.focus(),
+                             episode.focus_evaluator()};
     const auto decision_start = std::chrono::steady_clock::now();
     const PolicyChoice choice = policy->Choose(state);
     const double decision_ms = MillisecondsSince(decision_start);

@@ -3,9 +3,11 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "aria/entities.h"
 #include "aria/snippetizer.h"
 #include "geometry/camera_model.h"
 #include "geometry/mesh_raycaster.h"
@@ -21,6 +23,7 @@ class PointMap;
 namespace nbv::planner {
 
 class Policy;
+struct Focus;
 
 // One closed-loop episode (docs/closed_loop.md): the reconstruction R_0 is a snippet's P_t and the
 // rig stands at its last pose; each step generates and prunes candidates around the rig, a policy
@@ -85,6 +88,9 @@ struct StepRecord {
   int64_t added_points = 0;
   int64_t reconstruction_points = 0;  // |R_k|, inside the region or not
   ReconstructionMetrics metrics;
+  // With a focus: the metrics against the entity's region, and the step's RRI_e there.
+  std::optional<ReconstructionMetrics> focus_metrics;
+  double focus_rri = 0;
   double path_length_m = 0;  // rig travel since the start
   // The mesh rule that rejects the view taken, judged from the rig's position before the step
   // (too_close_to_mesh, path_collision), "" when the mesh keeps it. Always "" when the candidates
@@ -100,7 +106,8 @@ struct EpisodeResult {
   std::string scene_id;
   int start_snippet = 0;
   std::string policy;
-  std::vector<StepRecord> steps;  // step 0 .. the last step taken
+  std::optional<aria::Entity> focus;  // the entity the episode focused on, when it had one
+  std::vector<StepRecord> steps;      // step 0 .. the last step taken
   // Why the episode stopped before K steps ("" when it ran them all): no_valid_candidates.
   std::string ended_early;
 };
@@ -110,19 +117,25 @@ struct EpisodeResult {
 // RunEpisode drives it with a Policy. The world must outlive it.
 class Episode {
  public:
-  // Throws ConfigError when the start has no frame or no point inside the evaluation region.
-  // `walk_map` (optional; must outlive the episode): the device's point map of the recording
-  // before the start, which point pruning extends by R_k at every step (WalkMapsBefore).
+  // Throws ConfigError when the start has no frame or no point inside the evaluation region (or
+  // the focus's). `walk_map` (optional; must outlive the episode): the device's point map of the
+  // recording before the start, which point pruning extends by R_k at every step
+  // (WalkMapsBefore). `focus` (optional; must outlive the episode): an entity measured beside the
+  // scene at every step, which the oracle policy optimises (eq. 51).
   Episode(const EpisodeWorld& world,
           const aria::Snippet& start,
           const std::string& policy,
-          const mapping::PointMap* walk_map = nullptr);
+          const mapping::PointMap* walk_map = nullptr,
+          const Focus* focus = nullptr);
   ~Episode();
 
   // R_k as the snippet the next choice reads: every point so far with its fields, the last poses,
   // index EpisodeSnippetIndex(start, k) and episode_step k (the start snippet itself at k = 0).
   const aria::Snippet& reconstruction() const { return reconstruction_; }
   const ReconstructionEvaluator& evaluator() const { return *evaluator_; }
+  const Focus* focus() const { return focus_; }
+  // R_k against the focus's region; nullptr without a focus.
+  const ReconstructionEvaluator* focus_evaluator() const { return focus_evaluator_.get(); }
   int step() const { return static_cast<int>(result_.steps.size()) - 1; }
   bool done() const { return step() >= world_.options().steps || !result_.ended_early.empty(); }
   const EpisodeResult& result() const { return result_; }
@@ -155,8 +168,10 @@ class Episode {
 
   const EpisodeWorld& world_;
   const mapping::PointMap* walk_map_;
+  const Focus* focus_;
   aria::Snippet reconstruction_;
   std::unique_ptr<ReconstructionEvaluator> evaluator_;
+  std::unique_ptr<ReconstructionEvaluator> focus_evaluator_;
   EpisodeResult result_;
   size_t history_ = 0;
   float inv_dist_std_ = 0, dist_std_ = 0;
@@ -172,7 +187,8 @@ EpisodeResult RunEpisode(const EpisodeWorld& world,
                          const aria::Snippet& start,
                          Policy* policy,
                          aria::Snippet* reconstruction = nullptr,
-                         const mapping::PointMap* walk_map = nullptr);
+                         const mapping::PointMap* walk_map = nullptr,
+                         const Focus* focus = nullptr);
 
 // The point maps a device has when a walk reaches each of `starts` (ascending): snippets
 // 0 .. start - 1 of the snippetizer inserted in order (the map nbv_guide holds there), each

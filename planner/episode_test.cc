@@ -7,17 +7,21 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "aria/entities.h"
 #include "aria/scene.h"
 #include "geometry/ply_io.h"
 #include "mapping/point_map.h"
 #include "oracle/candidate_rules.h"
 #include "planner/episode_journal.h"
+#include "planner/focus.h"
 #include "planner/policies.h"
 #include "planner/rollout_report.h"
 #include "tests/support/synthetic_scene.h"
 #include "tests/support/temp_dir.h"
 #include "util/atomic_file.h"
+#include "util/check.h"
 #include "util/errors.h"
+#include "util/random.h"
 
 namespace nbv::planner {
 namespace {
@@ -36,7 +40,8 @@ const Fixture& Shared() {
 EpisodeResult Run(const std::string& policy_name,
                   int threads,
                   EpisodeOptions episode = {},
-                  oracle::OracleOptions oracle = {}) {
+                  oracle::OracleOptions oracle = {},
+                  const Focus* focus = nullptr) {
   const Fixture& f = Shared();
   if (episode.steps == EpisodeOptions{}.steps) episode.steps = 3;
   oracle.num_threads = threads;
@@ -44,17 +49,92 @@ EpisodeResult Run(const std::string& policy_name,
   policy_options.features.num_threads = threads;
   const EpisodeWorld world(f.mesh, f.scene.RgbCamera(), oracle, episode);
   const std::unique_ptr<Policy> policy = MakePolicy(policy_name, policy_options);
-  return RunEpisode(world, f.start, policy.get());
+  return RunEpisode(world, f.start, policy.get(), nullptr, nullptr, focus);
+}
+
+// The small scene's nearest object the start sees, as nbv_rollout --focus near:1 picks it.
+const Focus& NearestFocus() {
+  static const Focus focus = [] {
+    const Fixture& f = Shared();
+    std::vector<std::string> skipped;
+    const std::vector<aria::Entity> entities =
+        ResolveFocus({"near:1"},
+                     aria::ReadEntities(testing::SmallSyntheticScene(), f.scene.world_bound_m),
+                     {},
+                     f.start,
+                     f.mesh,
+                     0.1,
+                     f.scene.world_bound_m,
+                     &skipped);
+    NBV_CHECK(entities.size() == 1) << "the small scene's start sees no object";
+    return MakeFocus(entities[0], f.mesh, 0.1, MetricsOptions{}, 7);
+  }();
+  return focus;
 }
 
 TEST_CASE("Episode: every policy gives identical bytes for 1 and 2 threads", "[planner]") {
   for (const std::string& name : PolicyNames()) {
     INFO(name);
-    const EpisodeResult one = Run(name, 1), two = Run(name, 2);
+    if (name != "entity_coverage") {
+      const EpisodeResult one = Run(name, 1), two = Run(name, 2);
+      REQUIRE(one.steps.size() == 4);
+      CHECK(one.ended_early.empty());
+      CHECK(EpisodeJsonLines(one) == EpisodeJsonLines(two));
+    }
+    INFO("with a focus");
+    const EpisodeResult one = Run(name, 1, {}, {}, &NearestFocus()),
+                        two = Run(name, 2, {}, {}, &NearestFocus());
     REQUIRE(one.steps.size() == 4);
-    CHECK(one.ended_early.empty());
+    CHECK(one.focus->uid == NearestFocus().entity.uid);
     CHECK(EpisodeJsonLines(one) == EpisodeJsonLines(two));
   }
+}
+
+// A focus whose region holds the whole mesh, with the samples of the scene's region, measures
+// what the scene measures, and the oracle focused on it (entity weight 1, scene weight 0) takes
+// the views it takes unfocused.
+TEST_CASE("Episode: a focus holding the whole scene is the scene", "[planner][entities]") {
+  const Fixture& f = Shared();
+  aria::Entity everything;
+  everything.uid = -1;
+  everything.box_in_object =
+      Eigen::AlignedBox3d(Eigen::Vector3d::Constant(-90), Eigen::Vector3d::Constant(90));
+  EpisodeOptions options;
+  const Focus focus =
+      MakeFocus(everything, f.mesh, 0, options.metrics, DeriveSeed(options.seed, 1));
+  const EpisodeResult plain = Run("oracle", 2), focused = Run("oracle", 2, {}, {}, &focus);
+  REQUIRE(focused.steps.size() == plain.steps.size());
+  for (size_t k = 0; k < plain.steps.size(); ++k) {
+    INFO("step " << k);
+    CHECK(focused.steps[k].T_world_cam.ToQt() == plain.steps[k].T_world_cam.ToQt());
+    CHECK(focused.steps[k].focus_metrics->chamfer == plain.steps[k].metrics.chamfer);
+    CHECK(focused.steps[k].focus_metrics->fscore == plain.steps[k].metrics.fscore);
+    CHECK(focused.steps[k].focus_rri == plain.steps[k].rri);
+  }
+}
+
+TEST_CASE("Episode: focused, the oracle's first view improves the entity most",
+          "[planner][entities]") {
+  const EpisodeResult oracle = Run("oracle", 2, {}, {}, &NearestFocus());
+  CHECK(oracle.steps[1].focus_rri > 0);
+  for (const std::string name : {"oracle_unfocused", "entity_coverage", "coverage", "random"}) {
+    INFO(name);
+    const EpisodeResult other = name == std::string("oracle_unfocused")
+                                    ? Run("oracle", 2, {}, {}, nullptr)
+                                    : Run(name, 2, {}, {}, &NearestFocus());
+    // Same start, same shell at step 1 (the focus changes no candidate).
+    CHECK(oracle.steps[1].candidates == other.steps[1].candidates);
+    if (other.focus) CHECK(oracle.steps[1].focus_rri >= other.steps[1].focus_rri);
+  }
+  // The unfocused oracle, measured on the entity by an episode that replays its first view.
+  const Fixture& f = Shared();
+  EpisodeOptions options;
+  options.steps = 3;
+  const EpisodeWorld world(f.mesh, f.scene.RgbCamera(), oracle::OracleOptions{}, options);
+  const EpisodeResult unfocused = Run("oracle", 2, {}, {}, nullptr);
+  Episode replay(world, f.start, "oracle", nullptr, &NearestFocus());
+  replay.Take(unfocused.steps[1].T_world_cam, 0, 0, 0);
+  CHECK(oracle.steps[1].focus_rri >= replay.result().steps[1].focus_rri);
 }
 
 TEST_CASE("Episode: the reconstruction only grows, and the rig moves to the chosen view",

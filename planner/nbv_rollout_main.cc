@@ -10,11 +10,13 @@
 #include <memory>
 #include <sstream>
 
+#include "aria/entities.h"
 #include "aria/scene.h"
 #include "mapping/point_map.h"
 #include "oracle/job/label_viewer.h"
 #include "oracle/oracle_parameters.h"
 #include "planner/episode.h"
+#include "planner/focus.h"
 #include "planner/policies.h"
 #include "planner/rollout_report.h"
 #include "planner/rollout_viewer.h"
@@ -24,6 +26,7 @@
 #include "util/errors.h"
 #include "util/index_range.h"
 #include "util/parameter_cli.h"
+#include "util/random.h"
 
 namespace {
 
@@ -36,6 +39,8 @@ struct SceneTask {
   std::vector<aria::Snippet> starts;
   // With point pruning: per start, the device's map of the walk before it (WalkMapsBefore).
   std::vector<mapping::PointMap> walk_maps;
+  // With --focus: per start, the entities to focus on (ResolveFocus).
+  std::vector<std::vector<aria::Entity>> focus;
 };
 
 // Without --starts: four snippets spread evenly over the scene (all of them when it has fewer).
@@ -98,6 +103,23 @@ int main(int argc, char** argv) {
   app.add_option("--model", tool.policy.vin_run_dir, "VIN run directory (default: committed)");
   app.add_option("--out", out_dir, "Output directory");
   app.add_option("--threads", threads, "Worker threads (num_threads and vin.num_threads)");
+  std::vector<std::string> focus_specs;
+  std::string focus_boxes;
+  double focus_weight = 0, scene_weight = 0;
+  app.add_option(
+      "--focus",
+      focus_specs,
+      "Entities to focus on, each its own episodes (repeatable): UID, CLASS (the nearest "
+      "of that class), near:N (the N nearest of different classes) or "
+      "box:cx,cy,cz,sx,sy,sz[,yaw_deg[,class]] (docs/entities.md)");
+  app.add_option("--focus-boxes", focus_boxes, "YAML file of boxes to focus on (docs/entities.md)");
+  app.add_option("--focus-weight",
+                 focus_weight,
+                 "eq. 51's weight of RRI_e in the oracle's score (same as --set "
+                 "entities.entity_weight=W; default 1)");
+  app.add_option("--scene-weight",
+                 scene_weight,
+                 "eq. 51's lambda_scene (same as --set entities.scene_weight=L; default 0)");
   parameter_cli.AddTo(&app);
   CLI11_PARSE(app, argc, argv);
 
@@ -106,6 +128,10 @@ int main(int argc, char** argv) {
     tool.SetThreads(threads);
     if (app.count("--steps") > 0) parameters.Set("planner.steps=" + std::to_string(steps));
     if (app.count("--pruning") > 0) parameters.Set("candidates.pruning=" + pruning);
+    if (app.count("--focus-weight") > 0)
+      parameters.Set("entities.entity_weight=" + std::to_string(focus_weight));
+    if (app.count("--scene-weight") > 0)
+      parameters.Set("entities.scene_weight=" + std::to_string(scene_weight));
     if (parameter_cli.print_config) {
       std::cout << parameters.ToYaml();
       return 0;
@@ -124,6 +150,15 @@ int main(int argc, char** argv) {
       policies.push_back(planner::MakePolicy(name, policy_options));
     }
     if (policies.empty()) throw ConfigError("--policies is empty");
+    const bool focused = !focus_specs.empty() || !focus_boxes.empty();
+    for (const auto& policy : policies) {
+      if (policy->name() == "entity_coverage" && !focused)
+        throw ConfigError("--policies entity_coverage needs --focus or --focus-boxes");
+    }
+    const std::vector<aria::Entity> user_boxes =
+        focus_boxes.empty() ? std::vector<aria::Entity>{}
+                            : aria::ReadEntityBoxesYaml(focus_boxes, labeler.scene.world_bound_m);
+    std::vector<std::string> skipped_focus;
     std::vector<SceneTask> tasks;
     for (const std::string& dir : scenes) {
       SceneTask task;
@@ -148,12 +183,32 @@ int main(int argc, char** argv) {
       }
       task.mesh =
           oracle::PrepareMesh(*task.scene.mesh_path, labeler.mesh, labeler.scene.world_bound_m);
+      if (focused) {
+        const std::vector<aria::Entity> entities =
+            aria::ReadEntities(dir, labeler.scene.world_bound_m);
+        for (const aria::Snippet& start : task.starts) {
+          task.focus.push_back(planner::ResolveFocus(focus_specs,
+                                                     entities,
+                                                     user_boxes,
+                                                     start,
+                                                     task.mesh.mesh,
+                                                     labeler.oracle.entities.margin_m,
+                                                     labeler.scene.world_bound_m,
+                                                     &skipped_focus));
+        }
+      }
       tasks.push_back(std::move(task));
     }
 
-    std::filesystem::create_directories(out_dir);
+    for (const std::string& line : skipped_focus) std::cerr << "[nbv_rollout] " << line << "\n";
     size_t total = 0, done = 0;
-    for (const SceneTask& task : tasks) total += task.starts.size() * policies.size();
+    for (const SceneTask& task : tasks) {
+      for (size_t s = 0; s < task.starts.size(); ++s)
+        total += (focused ? task.focus[s].size() : 1) * policies.size();
+    }
+    if (total == 0)
+      throw ConfigError("no episode to run: no start can focus on what --focus names");
+    std::filesystem::create_directories(out_dir);
     const bool terminal = isatty(STDERR_FILENO) != 0;
     const auto begin = std::chrono::steady_clock::now();
     std::vector<planner::EpisodeResult> episodes;
@@ -165,37 +220,53 @@ int main(int argc, char** argv) {
       for (size_t s = 0; s < task.starts.size(); ++s) {
         const aria::Snippet& start = task.starts[s];
         const mapping::PointMap* walk_map = task.walk_maps.empty() ? nullptr : &task.walk_maps[s];
-        std::vector<planner::EpisodeResult> of_start;
-        viz::ViewerData page =
-            oracle::SnippetViewerData(start, nullptr, display_mesh, world.camera());
-        for (const auto& policy : policies) {
-          aria::Snippet reconstruction;
-          of_start.push_back(
-              planner::RunEpisode(world, start, policy.get(), &reconstruction, walk_map));
-          page.episodes.push_back(planner::ViewerEpisodeOf(of_start.back(), reconstruction));
-          lines += planner::EpisodeJsonLines(of_start.back());
-          timing_lines += planner::EpisodeTimingLines(of_start.back());
-          ++done;
-          const double seconds =
-              std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
-          std::fprintf(stderr,
-                       "%s[nbv_rollout] %zu/%zu episodes (%s, start %d, %s), ETA %.0f s%s",
-                       terminal ? "\r" : "",
-                       done,
-                       total,
-                       start.scene_id.c_str(),
-                       start.index,
-                       policy->name().c_str(),
-                       seconds / done * (total - done),
-                       terminal && done != total ? "   " : "\n");
+        // One group of episodes per focus target (one group without a focus).
+        std::vector<std::optional<planner::Focus>> targets;
+        if (!focused) targets.emplace_back();
+        for (const aria::Entity& entity : focused ? task.focus[s] : std::vector<aria::Entity>{}) {
+          targets.emplace_back(planner::MakeFocus(entity,
+                                                  task.mesh.mesh,
+                                                  labeler.oracle.entities.margin_m,
+                                                  episode_options.metrics,
+                                                  DeriveSeed(episode_options.seed, 1)));
         }
-        const std::string name = SafeName(start.scene_id) + "_" + std::to_string(start.index);
-        planner::SavePaths(
-            out_dir + "/paths_" + name + ".png", task.mesh.mesh, start.points_world, of_start);
-        page.title =
-            "rollouts from snippet " + std::to_string(start.index) + " of scene " + start.scene_id;
-        viz::WriteViewerPage(out_dir + "/view_" + name + ".html", page, viz::ViewerPageOptions());
-        episodes.insert(episodes.end(), of_start.begin(), of_start.end());
+        for (const std::optional<planner::Focus>& target : targets) {
+          const planner::Focus* focus = target ? &*target : nullptr;
+          std::vector<planner::EpisodeResult> of_start;
+          viz::ViewerData page =
+              oracle::SnippetViewerData(start, nullptr, display_mesh, world.camera());
+          for (const auto& policy : policies) {
+            aria::Snippet reconstruction;
+            of_start.push_back(
+                planner::RunEpisode(world, start, policy.get(), &reconstruction, walk_map, focus));
+            page.episodes.push_back(planner::ViewerEpisodeOf(of_start.back(), reconstruction));
+            lines += planner::EpisodeJsonLines(of_start.back());
+            timing_lines += planner::EpisodeTimingLines(of_start.back());
+            ++done;
+            const double seconds =
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
+            std::fprintf(stderr,
+                         "%s[nbv_rollout] %zu/%zu episodes (%s, start %d%s, %s), ETA %.0f s%s",
+                         terminal ? "\r" : "",
+                         done,
+                         total,
+                         start.scene_id.c_str(),
+                         start.index,
+                         focus ? (", focus " + planner::FocusName(focus->entity)).c_str() : "",
+                         policy->name().c_str(),
+                         seconds / done * (total - done),
+                         terminal && done != total ? "   " : "\n");
+          }
+          std::string name = SafeName(start.scene_id) + "_" + std::to_string(start.index);
+          if (focus) name += "_focus_" + SafeName(std::to_string(focus->entity.uid));
+          planner::SavePaths(
+              out_dir + "/paths_" + name + ".png", task.mesh.mesh, start.points_world, of_start);
+          page.title = "rollouts from snippet " + std::to_string(start.index) + " of scene " +
+                       start.scene_id +
+                       (focus ? ", focus " + planner::FocusName(focus->entity) : "");
+          viz::WriteViewerPage(out_dir + "/view_" + name + ".html", page, viz::ViewerPageOptions());
+          episodes.insert(episodes.end(), of_start.begin(), of_start.end());
+        }
       }
     }
     const double tau = episode_options.metrics.fscore_threshold_m;
@@ -207,6 +278,9 @@ int main(int argc, char** argv) {
                         planner::SummaryJson(summaries, episode_options.steps, tau));
     WriteFileAtomically(out_dir + "/config.yaml", parameters.ToYaml());
     planner::SaveCurves(out_dir + "/curves.png", episodes, episode_options.steps, tau);
+    if (focused)
+      planner::SaveCurves(
+          out_dir + "/curves_focus.png", episodes, episode_options.steps, tau, true);
     std::cout << planner::SummaryMarkdown(summaries, tau);
   } catch (const std::exception& error) {
     std::cerr << "\nnbv_rollout: error: " << error.what() << "\n";

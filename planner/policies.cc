@@ -1,7 +1,9 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "planner/policies.h"
 
+#include "oracle/point_cloud_tree.h"
 #include "planner/episode.h"
+#include "planner/focus.h"
 #include "planner/reconstruction_metrics.h"
 #include "planner/vin_policy.h"
 #include "util/check.h"
@@ -15,7 +17,8 @@ namespace nbv::planner {
 namespace {
 
 // Greedy with the exact answer: the RRI of R_{k-1} u P_q against the evaluation region, with P_q
-// captured exactly as the step will capture it.
+// captured exactly as the step will capture it. With a focus, eq. 51 instead:
+// entity_weight * RRI_e + scene_weight * RRI (entities.* weights), RRI_e against the focus region.
 class OraclePolicy : public Policy {
  public:
   const std::string& name() const override { return name_; }
@@ -23,13 +26,32 @@ class OraclePolicy : public Policy {
     const std::vector<oracle::CandidateRender> renders = state.world.Render(state.T_world_cams);
     const oracle::RriScorer& scorer = state.evaluator.scorer();
     const double before = scorer.before().chamfer();
+    const oracle::EntityOptions& weights = state.world.oracle().entities;
+    const bool focus = state.focus_evaluator != nullptr;
+    const bool scene_term = !focus || weights.scene_weight != 0;
     PolicyChoice choice;
     choice.scores.resize(renders.size());
     ParallelFor(renders.size(), state.world.oracle().num_threads, [&](size_t c) {
-      const CapturedPoints inside =
-          state.evaluator.region().Select(state.world.Capture(renders[c], state.capture_seed));
-      choice.scores[c] = oracle::RelativeReconstructionImprovement(
-          before, scorer.After(inside.points_world, &inside.faces).chamfer());
+      const CapturedPoints captured = state.world.Capture(renders[c], state.capture_seed);
+      double scene_rri = 0;
+      if (scene_term) {
+        const CapturedPoints inside = state.evaluator.region().Select(captured);
+        scene_rri = oracle::RelativeReconstructionImprovement(
+            before, scorer.After(inside.points_world, &inside.faces).chamfer());
+      }
+      if (!focus) {
+        choice.scores[c] = scene_rri;
+        return;
+      }
+      const CapturedPoints in_focus = state.focus_evaluator->region().Select(captured);
+      const oracle::RriScorer& focus_scorer = state.focus_evaluator->scorer();
+      const double entity_rri =
+          in_focus.size() == 0
+              ? 0.0
+              : oracle::RelativeReconstructionImprovement(
+                    focus_scorer.before().chamfer(),
+                    focus_scorer.After(in_focus.points_world, &in_focus.faces).chamfer());
+      choice.scores[c] = weights.entity_weight * entity_rri + weights.scene_weight * scene_rri;
     });
     choice.index = ArgMax(choice.scores);
     return choice;
@@ -37,6 +59,48 @@ class OraclePolicy : public Policy {
 
  private:
   std::string name_ = "oracle";
+};
+
+// The entity coverage baseline (docs/entities.md): the share of the focus box's surface samples
+// that lie in the candidate's view (projecting into its image within the render's depth range)
+// and have no point of R_{k-1} within kObservedRadiusM. Occlusion is not modelled: a heuristic
+// knows only the points.
+class EntityCoveragePolicy : public Policy {
+ public:
+  static constexpr double kSampleSpacingM = 0.05;
+  static constexpr double kObservedRadiusM = 0.1;
+
+  const std::string& name() const override { return name_; }
+  PolicyChoice Choose(const PlannerState& state) override {
+    NBV_CHECK(state.focus != nullptr) << "entity_coverage needs a focus (nbv_rollout --focus)";
+    const std::vector<Eigen::Vector3d> samples =
+        BoxSurfaceSamples(state.focus->entity, kSampleSpacingM);
+    const oracle::PointCloudTree tree(state.reconstruction.points_world);
+    const double radius_squared = kObservedRadiusM * kObservedRadiusM;
+    std::vector<Eigen::Vector3d> unobserved;
+    for (const Eigen::Vector3d& s : samples) {
+      if (tree.NearestSquaredDistance(s, s, s, radius_squared) >= radius_squared)
+        unobserved.push_back(s);
+    }
+    const oracle::RenderOptions& render = state.world.oracle().render;
+    const geometry::CameraModel& camera = state.world.camera();
+    PolicyChoice choice;
+    choice.scores.resize(state.T_world_cams.size());
+    ParallelFor(state.T_world_cams.size(), state.world.oracle().num_threads, [&](size_t c) {
+      const geometry::Rigid3d T_cam_world = state.T_world_cams[c].Inverse();
+      int in_view = 0;
+      for (const Eigen::Vector3d& s : unobserved) {
+        const Eigen::Vector3d p = T_cam_world * s;
+        if (p.z() > render.z_near_m && p.z() < render.z_far_m && camera.Project(p)) ++in_view;
+      }
+      choice.scores[c] = static_cast<double>(in_view) / static_cast<double>(samples.size());
+    });
+    choice.index = ArgMax(choice.scores);
+    return choice;
+  }
+
+ private:
+  std::string name_ = "entity_coverage";
 };
 
 // nbv_vin eval's coverage baseline: the unobserved space in the view cone (vin::CoverageHeuristic).
@@ -112,7 +176,7 @@ int VinPick(int best_valid_index, const std::vector<double>& expected_score) {
 
 namespace {
 
-enum class PolicyKind { kOracle, kVin, kCoverage, kSemidenseEmptiness, kRandom };
+enum class PolicyKind { kOracle, kVin, kCoverage, kSemidenseEmptiness, kRandom, kEntityCoverage };
 
 const EnumNames<PolicyKind>& PolicyKindNames() {
   static const EnumNames<PolicyKind> kNames(
@@ -121,7 +185,8 @@ const EnumNames<PolicyKind>& PolicyKindNames() {
        {PolicyKind::kVin, "vin"},
        {PolicyKind::kCoverage, vin::kCoverageBaseline},
        {PolicyKind::kSemidenseEmptiness, vin::kSemidenseEmptinessBaseline},
-       {PolicyKind::kRandom, vin::kRandomBaseline}});
+       {PolicyKind::kRandom, vin::kRandomBaseline},
+       {PolicyKind::kEntityCoverage, "entity_coverage"}});
   return kNames;
 }
 
@@ -144,6 +209,8 @@ std::unique_ptr<Policy> MakePolicy(const std::string& name, const PolicyOptions&
       return std::make_unique<SemidenseEmptinessPolicy>(options.features);
     case PolicyKind::kRandom:
       return std::make_unique<RandomPolicy>();
+    case PolicyKind::kEntityCoverage:
+      return std::make_unique<EntityCoveragePolicy>();
   }
   NBV_CHECK(false) << "a policy kind without a constructor";
   return nullptr;

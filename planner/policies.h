@@ -16,6 +16,7 @@ namespace nbv::planner {
 
 class EpisodeWorld;
 class ReconstructionEvaluator;
+struct Focus;
 
 // What a policy sees when it picks the view of step k (1-based).
 struct PlannerState {
@@ -29,6 +30,9 @@ struct PlannerState {
   int step = 1;
   uint64_t seed = 0;          // this episode and step's seed, for policies that draw
   uint64_t capture_seed = 0;  // the seed the step's capture uses (EpisodeWorld::Capture)
+  // With a focus: the entity, and R_{k-1} against its region (both nullptr without one).
+  const Focus* focus = nullptr;
+  const ReconstructionEvaluator* focus_evaluator = nullptr;
 };
 
 struct PolicyChoice {
@@ -60,7 +64,8 @@ struct PolicyOptions {
   vin::FeatureOptions features;  // features of the vin, coverage and semidense_emptiness policies
 };
 
-// The names MakePolicy knows: oracle, vin, coverage, semidense_emptiness, random.
+// The names MakePolicy knows: oracle, vin, coverage, semidense_emptiness, random, and
+// entity_coverage (for episodes with a focus).
 const std::vector<std::string>& PolicyNames();
 // Throws ConfigError for an unknown name, and for a VIN run that cannot score with these features
 // (so bad input fails before any episode starts).

@@ -120,21 +120,46 @@ void RegisterParameters(MetricsOptions* options, ParameterSet* parameters) {
 
 EvaluationRegion::EvaluationRegion(const geometry::TriangleMesh& mesh,
                                    const MetricsOptions& options,
-                                   uint64_t seed)
-    : box_(options.Box()) {
+                                   uint64_t seed) {
   std::string error;
   if (!options.Check(&error)) throw ConfigError(error);
   Eigen::AlignedBox3d crop_box;
-  if (box_) {
-    crop_box = *box_;
+  if (const std::optional<Eigen::AlignedBox3d> box = options.Box()) {
+    box_.emplace();
+    box_->box = crop_box = *box;
   } else {
     for (const Eigen::Vector3f& v : mesh.vertices) crop_box.extend(v.cast<double>());
   }
   crop_ = oracle::CropMesh(mesh, crop_box);
   if (crop_.mesh.num_faces() == 0)
     throw ConfigError("the evaluation region (planner.metrics.box) holds no face of the mesh");
+  SampleRegionSurface(options, seed);
+}
+
+EvaluationRegion::EvaluationRegion(const geometry::TriangleMesh& mesh,
+                                   const oracle::EntityRegion& region,
+                                   const MetricsOptions& options,
+                                   uint64_t seed)
+    : box_(region) {
+  std::string error;
+  if (!options.Check(&error)) throw ConfigError(error);
+  crop_ = oracle::CropMesh(mesh, region.T_world_region, region.box);
+  if (crop_.mesh.num_faces() == 0)
+    throw ConfigError("the entity's region holds no face of the mesh");
+  SampleRegionSurface(options, seed);
+}
+
+void EvaluationRegion::SampleRegionSurface(const MetricsOptions& options, uint64_t seed) {
   samples_ =
       SampleSurface(crop_.mesh, options.recall_samples_per_m2, options.max_recall_samples, seed);
+  // The crop keeps whole faces that cross the region's border (a floor triangle metres long under
+  // an object); their samples outside it could never be recalled by the points inside.
+  if (box_) {
+    samples_.erase(std::remove_if(samples_.begin(),
+                                  samples_.end(),
+                                  [this](const Eigen::Vector3f& s) { return !box_->Contains(s); }),
+                   samples_.end());
+  }
 }
 
 CapturedPoints EvaluationRegion::Select(CapturedPoints points) const {
@@ -143,7 +168,7 @@ CapturedPoints EvaluationRegion::Select(CapturedPoints points) const {
   if (!box_) return points;
   CapturedPoints selected;
   for (size_t i = 0; i < points.size(); ++i) {
-    if (!box_->contains(points.points_world[i].cast<double>())) continue;
+    if (!box_->Contains(points.points_world[i])) continue;
     selected.points_world.push_back(points.points_world[i]);
     if (with_faces) selected.faces.push_back(points.faces[i]);
   }

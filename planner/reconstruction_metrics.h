@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "geometry/triangle_mesh.h"
+#include "oracle/entity_labels.h"
 #include "oracle/mesh_crop.h"
 #include "oracle/rri_scorer.h"
 #include "planner/capture.h"
@@ -39,16 +40,25 @@ class EvaluationRegion {
   EvaluationRegion(const geometry::TriangleMesh& mesh,
                    const MetricsOptions& options,
                    uint64_t seed);
+  // An entity's region (a focus, docs/entities.md) instead of options.box: its mesh crop, and only
+  // the points inside the oriented box.
+  EvaluationRegion(const geometry::TriangleMesh& mesh,
+                   const oracle::EntityRegion& region,
+                   const MetricsOptions& options,
+                   uint64_t seed);
 
   const oracle::CroppedMesh& crop() const { return crop_; }
-  // Area-weighted uniform samples of the region's surface (the recall reference).
+  // Area-weighted uniform samples of the region's surface (the recall reference): of the crop's
+  // faces, the parts inside the region.
   const std::vector<Eigen::Vector3f>& surface_samples() const { return samples_; }
   // The points inside the region with their faces (faces may be empty: unknown). Without a box
   // that is all of them, handed through without a copy.
   CapturedPoints Select(CapturedPoints points) const;
 
  private:
-  std::optional<Eigen::AlignedBox3d> box_;
+  void SampleRegionSurface(const MetricsOptions& options, uint64_t seed);
+
+  std::optional<oracle::EntityRegion> box_;  // axis-aligned boxes have the identity pose
   oracle::CroppedMesh crop_;
   std::vector<Eigen::Vector3f> samples_;
 };

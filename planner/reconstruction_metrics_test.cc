@@ -133,7 +133,12 @@ TEST_CASE("Metrics: a box region keeps its faces and only the points inside it",
       region.Select({{Vector3f(0.2f, 0.2f, 0.0f), Vector3f(0.9f, 0.9f, 0.0f)}, {}});
   REQUIRE(inside.size() == 1);
   CHECK(inside.points_world[0].x() == 0.2f);
-  for (const Vector3f& s : region.surface_samples()) CHECK(s.x() <= 0.5f + 1.0f / 8);
+  // Samples of the faces that cross the box's border lie inside it only.
+  REQUIRE_FALSE(region.surface_samples().empty());
+  for (const Vector3f& s : region.surface_samples()) {
+    CHECK(s.x() <= 0.5f);
+    CHECK(s.y() <= 0.5f);
+  }
 }
 
 TEST_CASE("Metrics: bad boxes and regions are refused, naming the parameter", "[planner]") {

@@ -93,6 +93,23 @@ std::vector<PolicySummary> Summarize(const std::vector<EpisodeResult>& episodes,
     s.mean_episode_s /= s.episodes;
     s.mean_decision_ms = decisions > 0 ? s.mean_decision_ms / decisions : 0.0;
     s.steps_taken = decisions;
+    int focused = 0;
+    double chamfer = 0, fscore = 0, auc = 0;
+    for (const EpisodeResult& e : episodes) {
+      if (e.policy != policy || !e.focus) continue;
+      ++focused;
+      chamfer += StepAt(e, steps).focus_metrics->chamfer;
+      fscore += StepAt(e, steps).focus_metrics->fscore;
+      double area = 0;
+      for (int k = 0; k < steps; ++k)
+        area += 0.5 * (StepAt(e, k).focus_metrics->fscore + StepAt(e, k + 1).focus_metrics->fscore);
+      auc += area / steps;
+    }
+    if (focused > 0) {
+      s.focus_final_chamfer = chamfer / focused;
+      s.focus_final_fscore = fscore / focused;
+      s.focus_fscore_auc = auc / focused;
+    }
     summaries.push_back(s);
   }
   const auto find = [&](const std::string& name) -> const PolicySummary* {
@@ -107,6 +124,16 @@ std::vector<PolicySummary> Summarize(const std::vector<EpisodeResult>& episodes,
     if (std::abs(gap) > 1e-12 * std::max(1e-12, random->final_chamfer)) {
       for (PolicySummary& s : summaries)
         s.gap_closed = (random->final_chamfer - s.final_chamfer) / gap;
+    }
+    if (random->focus_final_chamfer && oracle->focus_final_chamfer) {
+      const double focus_gap = *random->focus_final_chamfer - *oracle->focus_final_chamfer;
+      if (std::abs(focus_gap) > 1e-12 * std::max(1e-12, *random->focus_final_chamfer)) {
+        for (PolicySummary& s : summaries) {
+          if (s.focus_final_chamfer)
+            s.focus_gap_closed =
+                (*random->focus_final_chamfer - *s.focus_final_chamfer) / focus_gap;
+        }
+      }
     }
   }
   return summaries;
@@ -139,6 +166,19 @@ std::string EpisodeJsonLines(const EpisodeResult& episode) {
     line["recall"] = s.metrics.recall;
     line["fscore"] = s.metrics.fscore;
     line["path_length_m"] = s.path_length_m;
+    if (episode.focus) {
+      const ReconstructionMetrics& f = *s.focus_metrics;
+      line["focus"] = {{"uid", episode.focus->uid},
+                       {"class", episode.focus->class_name},
+                       {"points_in_region", f.num_points},
+                       {"accuracy", f.accuracy},
+                       {"completeness", f.completeness},
+                       {"chamfer", f.chamfer},
+                       {"precision", f.precision},
+                       {"recall", f.recall},
+                       {"fscore", f.fscore}};
+      if (s.step > 0) line["focus"]["rri"] = s.focus_rri;
+    }
     if (i + 1 == episode.steps.size() && !episode.ended_early.empty())
       line["ended_early"] = episode.ended_early;
     lines += line.dump() + "\n";
@@ -173,6 +213,13 @@ std::string SummaryJson(const std::vector<PolicySummary>& summaries, int steps, 
                         {"final_path_length_m", s.final_path_length_m},
                         {"steps_taken", s.steps_taken},
                         {"unsafe_steps", s.unsafe_steps}});
+    if (s.focus_final_fscore) {
+      policies.back()["focus"] = {
+          {"final_chamfer", *s.focus_final_chamfer},
+          {"final_fscore", *s.focus_final_fscore},
+          {"fscore_auc", *s.focus_fscore_auc},
+          {"gap_closed", s.focus_gap_closed ? nlohmann::json(*s.focus_gap_closed) : nullptr}};
+    }
   }
   return nlohmann::json{{"steps", steps}, {"fscore_threshold_m", tau_m}, {"policies", policies}}
              .dump(2) +
@@ -180,56 +227,96 @@ std::string SummaryJson(const std::vector<PolicySummary>& summaries, int steps, 
 }
 
 std::string SummaryMarkdown(const std::vector<PolicySummary>& summaries, double tau_m) {
+  const bool focus = std::any_of(summaries.begin(), summaries.end(), [](const PolicySummary& s) {
+    return s.focus_final_fscore.has_value();
+  });
   char buffer[512];
   std::snprintf(buffer,
                 sizeof(buffer),
                 "| policy | episodes | final Chamfer (m^2) | final F-score@%.0fcm | F-score AUC | "
-                "gap closed | path (m) | unsafe steps | ms/decision | s/episode |\n"
-                "|---|---|---|---|---|---|---|---|---|---|\n",
+                "gap closed | path (m) | unsafe steps | ms/decision | s/episode |",
                 tau_m * 100);
   std::string table = buffer;
-  for (const PolicySummary& s : summaries) {
-    char gap[32] = "n/a";
-    if (s.gap_closed) std::snprintf(gap, sizeof(gap), "%.1f %%", 100 * *s.gap_closed);
+  if (focus) {
     std::snprintf(buffer,
                   sizeof(buffer),
-                  "| %s | %d | %.5f | %.3f | %.3f | %s | %.2f | %d of %d | %.1f | %.2f |\n",
+                  " focus Chamfer (m^2) | focus F-score@%.0fcm | focus AUC | focus gap closed |",
+                  tau_m * 100);
+    table += buffer;
+  }
+  table += "\n|---|---|---|---|---|---|---|---|---|---|";
+  table += focus ? "---|---|---|---|\n" : "\n";
+  const auto percent = [](const std::optional<double>& value) {
+    char text[32] = "n/a";
+    if (value) std::snprintf(text, sizeof(text), "%.1f %%", 100 * *value);
+    return std::string(text);
+  };
+  for (const PolicySummary& s : summaries) {
+    std::snprintf(buffer,
+                  sizeof(buffer),
+                  "| %s | %d | %.5f | %.3f | %.3f | %s | %.2f | %d of %d | %.1f | %.2f |",
                   s.policy.c_str(),
                   s.episodes,
                   s.final_chamfer,
                   s.final_fscore,
                   s.fscore_auc,
-                  gap,
+                  percent(s.gap_closed).c_str(),
                   s.final_path_length_m,
                   s.unsafe_steps,
                   s.steps_taken,
                   s.mean_decision_ms,
                   s.mean_episode_s);
     table += buffer;
+    if (focus && s.focus_final_fscore) {
+      std::snprintf(buffer,
+                    sizeof(buffer),
+                    " %.5f | %.3f | %.3f | %s |",
+                    *s.focus_final_chamfer,
+                    *s.focus_final_fscore,
+                    *s.focus_fscore_auc,
+                    percent(s.focus_gap_closed).c_str());
+      table += buffer;
+    } else if (focus) {
+      table += " n/a | n/a | n/a | n/a |";
+    }
+    table += "\n";
   }
   return table;
 }
 
 void SaveCurves(const std::string& path,
-                const std::vector<EpisodeResult>& episodes,
+                const std::vector<EpisodeResult>& all_episodes,
                 int steps,
-                double tau_m) {
+                double tau_m,
+                bool focus) {
+  std::vector<EpisodeResult> focused;
+  if (focus) {
+    for (const EpisodeResult& e : all_episodes) {
+      if (e.focus) focused.push_back(e);
+    }
+  }
+  const std::vector<EpisodeResult>& episodes = focus ? focused : all_episodes;
+  const auto metrics = [focus](const StepRecord& s) -> const ReconstructionMetrics& {
+    return focus ? *s.focus_metrics : s.metrics;
+  };
   std::vector<double> x;
   for (int k = 0; k <= steps; ++k) x.push_back(k);
-  const auto fscore = Curves(episodes, steps, [](const StepRecord& s) { return s.metrics.fscore; });
+  const auto fscore =
+      Curves(episodes, steps, [&](const StepRecord& s) { return metrics(s).fscore; });
   const auto chamfer =
-      Curves(episodes, steps, [](const StepRecord& s) { return s.metrics.chamfer; });
+      Curves(episodes, steps, [&](const StepRecord& s) { return metrics(s).chamfer; });
   std::vector<viz::Series> left, right;
   for (const std::string& policy : PolicyOrder(episodes)) {
     const Curve &f = fscore.at(policy), &c = chamfer.at(policy);
     left.push_back({policy, f.mean, f.low, f.high});
     right.push_back({policy, c.mean, c.low, c.high});
   }
-  char title[160];
+  char title[200];
   std::snprintf(title,
                 sizeof(title),
-                "F-score@%.0fcm (left) and Chamfer m^2 (right) vs step: mean, band 25th-75th "
+                "%sF-score@%.0fcm (left) and Chamfer m^2 (right) vs step: mean, band 25th-75th "
                 "percentile over %zu episodes per policy",
+                focus ? "Focus region: " : "",
                 tau_m * 100,
                 episodes.size() / std::max<size_t>(1, left.size()));
   viz::SaveLineChart(path, x, left, right, title, "step");

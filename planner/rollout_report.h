@@ -28,6 +28,9 @@ struct PolicySummary {
   // through geometry, possible only when the candidates were pruned against the points).
   int steps_taken = 0;
   int unsafe_steps = 0;
+  // Over the episodes with a focus (nullopt without any): the same figures against the entity's
+  // region; focus_gap_closed from the focus's final mean Chamfer distances.
+  std::optional<double> focus_final_chamfer, focus_final_fscore, focus_fscore_auc, focus_gap_closed;
   // Wall times, printed, never in summary.json: per decision, and per episode (all its steps).
   double mean_decision_ms = 0;
   double mean_episode_s = 0;
@@ -46,11 +49,13 @@ std::string SummaryJson(const std::vector<PolicySummary>& summaries, int steps, 
 std::string SummaryMarkdown(const std::vector<PolicySummary>& summaries, double tau_m);
 
 // curves.png: F-score and Chamfer vs step, one line per policy, mean +- one standard deviation
-// over episodes as a band.
+// over episodes as a band. With `focus`, the same against the focus regions (episodes with a
+// focus only; curves_focus.png).
 void SaveCurves(const std::string& path,
                 const std::vector<EpisodeResult>& episodes,
                 int steps,
-                double tau_m);
+                double tau_m,
+                bool focus = false);
 // paths_<scene>_<start>.png: plan view of the mesh, the start's points, and every policy's rig
 // path with its chosen views. `episodes` are the policies' episodes of that one start.
 void SavePaths(const std::string& path,

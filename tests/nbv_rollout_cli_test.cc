@@ -64,6 +64,32 @@ TEST_CASE("nbv_rollout: episodes, summary and figures, same bytes for 1 and 2 th
         ReadFile(out.File("b/view_" + scene_id + "_1.data.js")));
 }
 
+TEST_CASE("nbv_rollout --focus: episodes per entity with the focus region's metrics", "[cli]") {
+  TempDir out;
+  int code = 0;
+  const std::string log = Rollout("--scene " + testing::SmallSyntheticScene() +
+                                      " --starts 2:3 --steps 2 --policies oracle,entity_coverage,"
+                                      "random --focus near:2 --set mesh.cache_dir=" +
+                                      out.File("cache") + " --out " + out.File("f"),
+                                  &code);
+  INFO(log);
+  REQUIRE(code == 0);
+  CHECK_THAT(log, Catch::Contains("6/6 episodes") && Catch::Contains("focus F-score@5cm"));
+  std::ifstream stream(out.File("f/episodes.jsonl"));
+  std::vector<nlohmann::json> lines;
+  for (std::string line; std::getline(stream, line);) lines.push_back(nlohmann::json::parse(line));
+  REQUIRE(lines.size() == 2 * 3 * 3);  // two entities, three policies, steps 0..2
+  CHECK(lines[0]["focus"]["uid"] != lines[9]["focus"]["uid"]);
+  CHECK(lines[0]["focus"]["chamfer"].get<double>() > 0);
+  CHECK(lines[1]["focus"].count("rri") == 1);
+  // The focused oracle's first step improves the entity at least as much as the others' do.
+  CHECK(lines[1]["focus"]["rri"].get<double>() >= lines[4]["focus"]["rri"].get<double>());
+  CHECK(lines[1]["focus"]["rri"].get<double>() >= lines[7]["focus"]["rri"].get<double>());
+  const nlohmann::json summary = nlohmann::json::parse(ReadFile(out.File("f/summary.json")));
+  CHECK(summary["policies"][0]["focus"]["gap_closed"].get<double>() == Approx(1.0));
+  testing::CheckFigure(out.File("f/curves_focus.png"));
+}
+
 TEST_CASE("nbv_rollout: bad input fails before any work, naming what is wrong", "[cli]") {
   TempDir out;
   const std::string scene = " --scene " + testing::SmallSyntheticScene() + " --out " +
@@ -77,6 +103,12 @@ TEST_CASE("nbv_rollout: bad input fails before any work, naming what is wrong", 
       {"--starts 2-3", "--starts '2-3'"},
       {"--policies vin --model /nonexistent/run", "/nonexistent/run"},
       {"--set planner.metrics.box=1,2", "planner.metrics.box"},
+      {"--policies entity_coverage", "needs --focus"},
+      {"--focus 99999", "no object 99999"},
+      {"--focus near:x", "near:N"},
+      {"--focus box:1,2,3", "expected cx,cy,cz"},
+      {"--focus-boxes /nonexistent/boxes.yaml", "/nonexistent/boxes.yaml"},
+      {"--focus bed", "no episode to run"},
   };
   for (const auto& [arguments, message] : cases) {
     INFO(arguments);
