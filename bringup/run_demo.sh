@@ -85,6 +85,13 @@ first=$(ls -d "$out"/scenes/*/ | head -n 1)
 echo "[demo] closed loop on scene $(basename "$first"): every policy, 5 steps from 4 starts (figures in ${out}/closed_loop/)"
 "$bin/nbv_rollout" --scene "${first%/}" --steps 5 --out "$out/closed_loop" 2> "$out/closed_loop.log" \
   | sed 's/^/[demo]   /'
+# Focus on one object (docs/entities.md): from the first start, the nearest object it sees; the
+# oracle greedy on that object's RRI_e, its heuristic, and the scene-level VIN and random beside.
+echo "[demo] focus on the object nearest the first start: 5 steps (figures in ${out}/focus/)"
+"$bin/nbv_rollout" --scene "${first%/}" --starts 0:1 --steps 5 --focus near:1 \
+  --policies oracle,entity_coverage,vin,random --out "$out/focus" 2> "$out/focus.log" \
+  | sed 's/^/[demo]   /' || { cat "$out/focus.log"; exit 1; }
+python3 -c 'import json, sys; f = json.loads(open(sys.argv[1]).readline())["focus"]; print("[demo]   (focus: object %d, %s)" % (f["uid"], f["class"] or "unnamed"))' "$out/focus/episodes.jsonl"
 # The 3D page (docs/viewer.md) of the first start: its candidates, labels, VIN scores and rollouts.
 "$bin/nbv_view" --scene "${first%/}" --snippet 0 --rollout "$out/closed_loop" --out "$out/viewer/snippet_0.html" \
   2> "$out/viewer.log" > /dev/null || { cat "$out/viewer.log"; exit 1; }

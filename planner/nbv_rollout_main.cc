@@ -235,6 +235,7 @@ int main(int argc, char** argv) {
           std::vector<planner::EpisodeResult> of_start;
           viz::ViewerData page =
               oracle::SnippetViewerData(start, nullptr, display_mesh, world.camera());
+          if (focus) page.entities.push_back(oracle::ViewerEntityOf(focus->entity));
           for (const auto& policy : policies) {
             aria::Snippet reconstruction;
             of_start.push_back(

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <iostream>
 
+#include "aria/entities.h"
 #include "aria/scene.h"
 #include "oracle/job/label_viewer.h"
 #include "planner/rollout_viewer.h"
@@ -88,7 +89,13 @@ int main(int argc, char** argv) {
         *scene.mesh_path, labeler_options.mesh, labeler_options.scene.world_bound_m);
     std::cerr << "[nbv_view] labeling snippet " << snippet_index << " of scene " << scene.scene_id
               << "\n";
-    const oracle::OracleLabeler labeler(prepared.mesh, scene.RgbCamera(), labeler_options.oracle);
+    const oracle::OracleLabeler labeler(
+        prepared.mesh,
+        scene.RgbCamera(),
+        labeler_options.oracle,
+        labeler_options.oracle.entities.enabled()
+            ? aria::ReadEntities(scene_dir, labeler_options.scene.world_bound_m)
+            : std::vector<aria::Entity>{});
     const oracle::SnippetLabels labels = labeler.Label(snippet);
     viz::ViewerData data = oracle::SnippetViewerData(
         snippet, &labels, oracle::DisplayMesh(prepared.mesh), labeler.camera());

@@ -316,7 +316,7 @@ void SaveCurves(const std::string& path,
                 sizeof(title),
                 "%sF-score@%.0fcm (left) and Chamfer m^2 (right) vs step: mean, band 25th-75th "
                 "percentile over %zu episodes per policy",
-                focus ? "Focus region: " : "",
+                focus ? "Focus: " : "",
                 tau_m * 100,
                 episodes.size() / std::max<size_t>(1, left.size()));
   viz::SaveLineChart(path, x, left, right, title, "step");

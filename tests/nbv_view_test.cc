@@ -170,6 +170,32 @@ TEST_CASE("nbv_view: a single-file page works alone, without its folder", "[view
   CHECK(!status["selected"].contains("vin_expected_score"));
 }
 
+TEST_CASE("nbv_view: entity boxes are drawn, and one is selected by a link", "[viewer][browser]") {
+  TempDir out;
+  const std::string page = out.File("entities.html");
+  RequireRun("nbv_view",
+             "--scene " + testing::SmallSyntheticScene() +
+                 " --snippet 2 --no-vin --set entities.max_per_snippet=2 --set "
+                 "entities.radius_m=10 --set mesh.cache_dir=" +
+                 out.File("cache") + " --out " + page);
+  const std::string data = ReadFile(out.File("entities.data.js"));
+  const size_t at = data.find("\"entities\":[{");
+  REQUIRE(at != std::string::npos);
+  // The second entity's uid, as the data lists it.
+  const size_t second = data.find("\"uid\":", data.find("\"uid\":", at) + 6);
+  REQUIRE(second != std::string::npos);
+  const int uid = std::stoi(data.substr(second + 6));
+  int code = 0;
+  const nlohmann::json status = PageStatus(
+      Chromium(out, "--dump-dom 'file://" + page + "#entity=" + std::to_string(uid) + "'", &code));
+  REQUIRE(code == 0);
+  INFO(status.dump(1));
+  CHECK(status["ready"] == true);
+  CHECK(status["errors"].empty());
+  CHECK(status["entities"] == 2);
+  CHECK(status["selected_entity"] == uid);
+}
+
 TEST_CASE("nbv_view: bad input is refused with the file, line or option named, and no page",
           "[viewer][cli]") {
   TempDir out;

@@ -129,7 +129,31 @@ json CandidateJson(const ViewerCandidate& c, const ViewerData& data) {
   }
   if (!c.depth.empty())
     out["depth"] = DepthImage(c.depth, data.image_width, data.image_height, what + " depth");
+  if (!c.entity_rri.empty()) {
+    if (c.entity_rri.size() != data.entities.size())
+      throw ConfigError("viewer data: " + what + " has " + std::to_string(c.entity_rri.size()) +
+                        " entity RRIs for " + std::to_string(data.entities.size()) + " entities");
+    json rri = json::array();
+    for (const std::optional<double>& value : c.entity_rri)
+      rri.push_back(value ? Number(*value, what + " entity RRI") : json(nullptr));
+    out["entity_rri"] = rri;
+  }
   return out;
+}
+
+json EntityJson(const ViewerEntity& e) {
+  const std::string what = "entity " + std::to_string(e.uid);
+  json low = json::array(), high = json::array();
+  for (int k = 0; k < 3; ++k) {
+    low.push_back(Number(e.box_min[k], what + " box"));
+    high.push_back(Number(e.box_max[k], what + " box"));
+  }
+  return {{"uid", e.uid},
+          {"class", e.class_name},
+          {"status", e.status},
+          {"T_world_object", Pose(e.T_world_object, what + " pose")},
+          {"min", low},
+          {"max", high}};
 }
 
 json EpisodeJson(const ViewerEpisode& episode) {
@@ -295,6 +319,11 @@ std::string ViewerDataScript(const ViewerData& data) {
               {"vin_model", data.vin_model},
               {"vin_pick", data.vin_pick},
               {"episodes", episodes}};
+  if (!data.entities.empty()) {
+    json entities = json::array();
+    for (const ViewerEntity& e : data.entities) entities.push_back(EntityJson(e));
+    out["entities"] = entities;
+  }
   if (data.chamfer_before) {
     out["before"] = {
         {"accuracy", Number(data.accuracy_before.value_or(0), "accuracy before")},

@@ -36,6 +36,17 @@ struct ViewerCandidate {
   std::vector<double> vin_probabilities;  // per ordinal class
   // The rendered depth (width x height, row-major, metres, 0 = invalid), when the labels kept it.
   std::vector<float> depth;
+  // Per ViewerData::entities, the candidate's RRI_e (nullopt where that entity has no labels).
+  std::vector<std::optional<double>> entity_rri;
+};
+
+// An object's box (docs/entities.md): drawn, and clicked to colour the candidates by its RRI_e.
+struct ViewerEntity {
+  int64_t uid = 0;
+  std::string class_name;
+  std::string status;  // the entity label's status ("ok", "no_region_points", ...), "" unlabeled
+  geometry::Rigid3d T_world_object;
+  Eigen::Vector3d box_min = Eigen::Vector3d::Zero(), box_max = Eigen::Vector3d::Zero();
 };
 
 // One step of a policy's episode: step 0 is the start (no chosen view).
@@ -73,6 +84,7 @@ struct ViewerData {
   std::string vin_model;                    // model id, when VIN scores are present
   int vin_pick = -1;                    // shell index of the VIN's best valid candidate (-1: none)
   std::vector<ViewerEpisode> episodes;  // one per policy, from the same start
+  std::vector<ViewerEntity> entities;   // labeled entities, or an episode's focus
 };
 
 // The three.js folder this build found (CMake's NBV_THREE_JS_DIR).

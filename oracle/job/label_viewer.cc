@@ -13,6 +13,17 @@ geometry::TriangleMesh DisplayMesh(const geometry::TriangleMesh& mesh, size_t ma
   return DecimateMesh(mesh, static_cast<double>(max_faces) / static_cast<double>(mesh.num_faces()));
 }
 
+viz::ViewerEntity ViewerEntityOf(const aria::Entity& entity, const std::string& status) {
+  viz::ViewerEntity out;
+  out.uid = entity.uid;
+  out.class_name = entity.class_name;
+  out.status = status;
+  out.T_world_object = entity.T_world_object;
+  out.box_min = entity.box_in_object.min();
+  out.box_max = entity.box_in_object.max();
+  return out;
+}
+
 viz::ViewerData SnippetViewerData(const aria::Snippet& snippet,
                                   const SnippetLabels* labels_or_null,
                                   const geometry::TriangleMesh& display_mesh,
@@ -38,6 +49,8 @@ viz::ViewerData SnippetViewerData(const aria::Snippet& snippet,
     data.completeness_before = labels.before.completeness;
     data.chamfer_before = labels.before.chamfer();
   }
+  for (const EntityLabel& label : labels.entities)
+    data.entities.push_back(ViewerEntityOf(label.entity, ToString(label.status)));
   const CandidateSet& set = labels.candidate_set;
   std::vector<int> kept_of_shell(set.shell.size(), -1);
   for (size_t k = 0; k < labels.candidates.size(); ++k) {
@@ -64,6 +77,11 @@ viz::ViewerData SnippetViewerData(const aria::Snippet& snippet,
       c.num_points = label.num_points;
       c.hit_ratio = label.hit_ratio;
       if (static_cast<size_t>(k) < labels.renders.size()) c.depth = labels.renders[k].depth_m;
+      for (const EntityLabel& entity : labels.entities) {
+        c.entity_rri.push_back(entity.status == EntityLabelStatus::kOk
+                                   ? std::optional<double>(entity.candidates[k].rri)
+                                   : std::nullopt);
+      }
     }
     data.candidates.push_back(std::move(c));
   }

@@ -7,7 +7,7 @@
 
   const status = {
     ready: false, errors: [], warnings: [], candidates: 0, kept_frusta: 0, rejected_frusta: 0,
-    episodes: 0, steps: 0, step: 0, selected: null, load_ms: 0,
+    episodes: 0, steps: 0, step: 0, selected: null, load_ms: 0, entities: 0, selected_entity: null,
   };
   function publishStatus() {
     document.getElementById('nbv-status').textContent = JSON.stringify(status);
@@ -182,17 +182,71 @@
   status.candidates = candidates.length;
   scene.add(candidateGroup, rejectedGroup);
 
+  // --- Entities (docs/entities.md) --------------------------------------------------------
+  // Each box as edges in its object frame, with a transparent shape to click; a click selects the
+  // entity and colours the candidates by its RRI_e (where the labels have it).
+  const entities = data.entities || [];
+  const entityGroup = new THREE.Group();
+  const entityPickables = [];
+  const entityMaterials = [];
+  entities.forEach(function (e, index) {
+    const size = [0, 1, 2].map((k) => e.max[k] - e.min[k]);
+    const box = new THREE.BoxBufferGeometry(size[0], size[1], size[2]);
+    const material = new THREE.LineBasicMaterial({ color: 0xe07000 });
+    const edges = new THREE.LineSegments(new THREE.EdgesGeometry(box), material);
+    const picker = new THREE.Mesh(box, pickMaterial);
+    picker.userData.entityIndex = index;
+    const holder = new THREE.Group();
+    holder.matrixAutoUpdate = false;
+    holder.matrix.copy(matrix(e.T_world_object).multiply(new THREE.Matrix4().makeTranslation(
+      (e.min[0] + e.max[0]) / 2, (e.min[1] + e.max[1]) / 2, (e.min[2] + e.max[2]) / 2)));
+    holder.add(edges, picker);
+    entityGroup.add(holder);
+    entityPickables.push(picker);
+    entityMaterials.push(material);
+  });
+  scene.add(entityGroup);
+  status.entities = entities.length;
+  const entityName = (e) => (e.uid < 0 ? 'box ' : 'uid ') + e.uid + (e['class'] ? ' (' + e['class'] + ')' : '');
+  const entitySelect = document.getElementById('entity-select');
+  entities.forEach(function (e, index) {
+    const option = document.createElement('option');
+    option.value = index;
+    option.textContent = entityName(e) + (e.status && e.status !== 'ok' ? ': ' + e.status : '');
+    entitySelect.appendChild(option);
+  });
+  const hasEntityRri = kept.some((c) => (c.entity_rri || []).some((v) => v !== null));
+  document.getElementById('colour-entity').disabled = !hasEntityRri;
+  entitySelect.disabled = entities.length === 0;
+  function selectEntity(index, recolour) {
+    if (index < 0 || index >= entities.length) return false;
+    entitySelect.value = index;
+    entityMaterials.forEach((m, i) => m.color.set(i === index ? 0xff2000 : 0xe07000));
+    status.selected_entity = entities[index].uid;
+    if (hasEntityRri && recolour !== false) {
+      document.getElementById('colour-entity').checked = true;
+      colourCandidates('entity');
+    }
+    publishStatus();
+    return true;
+  }
+
   function candidateValue(c, mode) {
+    if (mode === 'entity') {
+      const value = (c.entity_rri || [])[Number(entitySelect.value)];
+      return value === null || value === undefined ? NaN : value;
+    }
     return mode === 'vin' ? c.vin_expected_score : c.rri;
   }
   function colourCandidates(mode) {
-    const values = kept.filter((c) => c.valid).map((c) => candidateValue(c, mode));
+    const values = kept.filter((c) => c.valid).map((c) => candidateValue(c, mode)).filter((v) => isFinite(v));
     const [lo, hi] = range(values);
     for (const entry of frusta.values()) {
       const c = entry.candidate;
       if (!c.kept) continue;
-      entry.material.color.copy(c.valid ? ramp((candidateValue(c, mode) - lo) / Math.max(hi - lo, 1e-12))
-                                        : new THREE.Color(0x505050));
+      const value = candidateValue(c, mode);
+      entry.material.color.copy(c.valid && isFinite(value) ? ramp((value - lo) / Math.max(hi - lo, 1e-12))
+                                                           : new THREE.Color(0x505050));
     }
     document.getElementById('colour-min').textContent = format(lo, 3);
     document.getElementById('colour-max').textContent = format(hi, 3);
@@ -331,6 +385,8 @@
   bind('show-rig', 'change', (e) => { rig.visible = e.target.checked; });
   bind('show-candidates', 'change', (e) => { candidateGroup.visible = e.target.checked; });
   bind('show-rejected', 'change', (e) => { rejectedGroup.visible = e.target.checked; });
+  bind('show-entities', 'change', (e) => { entityGroup.visible = e.target.checked; });
+  bind('entity-select', 'change', (e) => selectEntity(Number(e.target.value)));
   for (const radio of document.querySelectorAll('input[name="candidate-colour"]')) {
     radio.addEventListener('change', (e) => colourCandidates(e.target.value));
   }
@@ -346,12 +402,25 @@
     const hit = raycaster.intersectObjects(visible, false)[0];
     return hit ? frusta.get(hit.object.userData.shellIndex).candidate : null;
   }
+  function pickEntity(event) {
+    if (!entityGroup.visible) return -1;
+    const rect = renderer.domElement.getBoundingClientRect();
+    raycaster.setFromCamera(new THREE.Vector2((event.clientX - rect.left) / rect.width * 2 - 1,
+                                              -(event.clientY - rect.top) / rect.height * 2 + 1), camera);
+    const hit = raycaster.intersectObjects(entityPickables, false)[0];
+    return hit ? hit.object.userData.entityIndex : -1;
+  }
   let downAt = null;
   renderer.domElement.addEventListener('pointerdown', (e) => { downAt = [e.clientX, e.clientY]; });
   renderer.domElement.addEventListener('pointerup', function (e) {
     if (!downAt || Math.hypot(e.clientX - downAt[0], e.clientY - downAt[1]) > 4) return;
     const c = pick(e);
-    if (c && selectCandidate(c.shell_index)) history.replaceState(null, '', '#select=' + c.shell_index);
+    if (c && selectCandidate(c.shell_index)) {
+      history.replaceState(null, '', '#select=' + c.shell_index);
+      return;
+    }
+    const entity = pickEntity(e);
+    if (entity >= 0 && selectEntity(entity)) history.replaceState(null, '', '#entity=' + entities[entity].uid);
   });
   const tooltip = document.getElementById('tooltip');
   renderer.domElement.addEventListener('pointermove', function (e) {
@@ -386,8 +455,8 @@
   window.addEventListener('resize', resize);
   resize();
 
-  // Deep links: #select=<shell index>&step=<k>&hide=<layer>,<layer> (mesh, points, rig,
-  // candidates, rejected).
+  // Deep links: #select=<shell index>&step=<k>&entity=<uid>&hide=<layer>,<layer> (mesh, points,
+  // rig, candidates, rejected, entities).
   const hash = new URLSearchParams(location.hash.slice(1));
   for (const layer of (hash.get('hide') || '').split(',').filter((name) => name)) {
     const box = document.getElementById('show-' + layer);
@@ -399,6 +468,12 @@
   stepSlider.value = status.step;
   if (hash.has('select')) selectCandidate(Number(hash.get('select')));
   else if (oracleBest) selectCandidate(oracleBest.shell_index);
+  if (hash.has('entity')) {
+    const index = entities.findIndex((e) => e.uid === Number(hash.get('entity')));
+    if (index < 0 || !selectEntity(index)) console.warn('no entity ' + hash.get('entity'));
+  } else if (entities.length > 0) {
+    selectEntity(0, false);
+  }
 
   // The first frame is drawn before the page's load event, so a reader that waits for it (a
   // headless browser's --dump-dom) sees the page complete.
