@@ -1,11 +1,11 @@
 // SPDX-License-Identifier: Apache-2.0
 // libFuzzer harness of the conversions of received IDL samples (components/messages/conversions.h):
 // the input drives the fields of a Snippet, CandidateSet, OracleLabels (with its camera),
-// SceneMesh or SceneCalibration, every sequence a buffer of exactly its _length (what Cyclone hands
-// a reader), values raw bits (NaN, infinities, huge counts) or, at the input's choice, well-formed
-// ones (unit quaternions, matching lengths) so that the checks past the first one are reached too.
-// A conversion may refuse a message (ConfigError, ParseError, CheckError); it must never read
-// outside a buffer, crash or hang.
+// SceneMesh or SceneCalibration (entity boxes and labels included), every sequence a buffer of
+// exactly its _length (what Cyclone hands a reader), values raw bits (NaN, infinities, huge counts)
+// or, at the input's choice, well-formed ones (unit quaternions, matching lengths) so that the
+// checks past the first one are reached too. A conversion may refuse a message (ConfigError,
+// ParseError, CheckError); it must never read outside a buffer, crash or hang.
 #include <fuzzer/FuzzedDataProvider.h>
 
 #include <cstring>
@@ -106,6 +106,21 @@ void Camera(FuzzedDataProvider* f, bool w, MessageStorage* s, nbv_msgs_msg_dds__
   m->max_solid_angle_rad = Raw<double>(f);
 }
 
+// Entity boxes (nbv/scene_calibration's and nbv/oracle_labels' fields of the same names).
+template <typename Message>
+size_t Entities(FuzzedDataProvider* f, bool w, MessageStorage* s, Message* m) {
+  const size_t e = Count(f);
+  s->Set(&m->entity_uid, Values<int64_t>(f, e, w));
+  std::vector<std::string> classes(w ? e : Count(f));
+  for (std::string& name : classes) name = f->ConsumeRandomLengthString(12);
+  s->Strings(&m->entity_class, classes);
+  s->Set(&m->entity_t_world_object, Poses(f, e, w));
+  std::vector<double> boxes = Values<double>(f, w ? 6 * e : Count(f), w);
+  for (size_t k = 0; w && k < e; ++k) boxes[6 * k + 3] = boxes[6 * k] + 1 + boxes[6 * k + 3];
+  s->Set(&m->entity_box, boxes);
+  return e;
+}
+
 void OracleLabels(FuzzedDataProvider* f, bool w) {
   nbv_msgs_msg_dds__OracleLabels_ m{};
   MessageStorage s;
@@ -133,6 +148,25 @@ void OracleLabels(FuzzedDataProvider* f, bool w) {
   s.Set(&m.num_points, Values<int32_t>(f, w ? n : Count(f), w));
   s.Set(&m.hit_ratio, Values<double>(f, w ? n : Count(f), w));
   for (double& t : m.timings_ms) t = Raw<double>(f);
+  m.entities_labeled = f->ConsumeBool();
+  const size_t e = Entities(f, w, &s, &m);
+  auto strings = [&](dds_sequence_string* sequence, size_t count, const char* well_formed) {
+    std::vector<std::string> texts(w ? count : Count(f));
+    for (std::string& text : texts) text = w ? well_formed : f->ConsumeRandomLengthString(20);
+    s.Strings(sequence, texts);
+  };
+  strings(&m.entity_status, e, "ok");
+  s.Set(&m.entity_distance_m, Values<double>(f, w ? e : Count(f), w));
+  s.Set(&m.entity_crop_faces, Values<int32_t>(f, w ? e : Count(f), w));
+  s.Set(&m.entity_accuracy_before, Values<double>(f, w ? e : Count(f), w));
+  s.Set(&m.entity_completeness_before, Values<double>(f, w ? e : Count(f), w));
+  s.Set(&m.entity_points_before, Values<int64_t>(f, w ? e : Count(f), w));
+  strings(&m.entity_candidate_status, n * e, "misses_region");
+  s.Set(&m.entity_rri, Values<double>(f, w ? n * e : Count(f), w));
+  s.Set(&m.entity_accuracy_after, Values<double>(f, w ? n * e : Count(f), w));
+  s.Set(&m.entity_completeness_after, Values<double>(f, w ? n * e : Count(f), w));
+  s.Set(&m.entity_num_points, Values<int32_t>(f, w ? n * e : Count(f), w));
+  s.Set(&m.rri_total, Values<double>(f, w ? n : Count(f), w));
   nbv::components::FromMessage(m);
   nbv::components::CameraFromMessage(m.camera);
 }
@@ -158,6 +192,11 @@ void SceneCalibration(FuzzedDataProvider* f, bool w) {
   Camera(f, w, &s, &m.rgb.model);
   const std::vector<double> pose = Poses(f, 1, true);
   std::copy(pose.begin(), pose.end(), m.rgb.t_device_camera);
+  Entities(f, w, &s, &m);
+  try {  // the boxes are checked whether or not the camera is refused
+    nbv::components::EntitiesFromMessage(m);
+  } catch (const std::exception&) {
+  }
   nbv::components::CalibrationFromMessage(m.rgb);
 }
 

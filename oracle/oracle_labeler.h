@@ -62,7 +62,7 @@ struct CandidateLabel {
 
 struct StageTimes {
   double candidates_ms = 0, render_ms = 0, point_to_mesh_ms = 0, mesh_to_points_ms = 0,
-         entities_ms = 0, total_ms = 0;
+         total_ms = 0, entities_ms = 0;  // entities_ms: part of total_ms
 };
 
 // Oracle labels of one snippet (paper VI): candidates, their renders' scores and the shared terms.

@@ -445,6 +445,32 @@ TEST_CASE("DDS pipeline: store.blocks=vin_features gives the store nbv_label --s
   CHECK(ReadFile(out.File("store/manifest.json")).find("vin_scene_field") != std::string::npos);
 }
 
+// The scenes' object boxes travel on nbv/scene_calibration, entity labels on nbv/oracle_labels.
+TEST_CASE("DDS pipeline: entity labels give the store nbv_label --store-blocks entities gives",
+          "[dds][entities]") {
+  const PipelineFixture& fixture = PipelineScenes();
+  IsolateDds("entities");
+  TempDir out;
+  const std::vector<std::string> entities = {"entities.max_per_snippet=2", "entities.radius_m=10"};
+  std::string output;
+  REQUIRE(testing::RunCommand(testing::BinDir() + "/nbv_label --scene " + fixture.scenes[0] +
+                                  " --store " + out.File("reference") +
+                                  " --store-blocks entities --set " + entities[0] + " --set " +
+                                  entities[1],
+                              &output) == 0);
+  std::vector<std::string> writer_parameters = entities;
+  writer_parameters.insert(writer_parameters.end(),
+                           {"store_dir=" + out.File("store"), "store.blocks=entities"});
+  auto writer = testing::StartComponent("store_writer", writer_parameters);
+  auto oracle = testing::StartComponent("mesh_oracle", entities);
+  auto candidates = testing::StartComponent("candidate_generator", entities);
+  auto replay =
+      testing::StartComponent("sensor_replay", {SceneList({fixture.scenes[0]}), "max_in_flight=4"});
+  CHECK(WaitOrKill(writer.get(), std::chrono::seconds(240)) == 0);
+  CheckSameAsReference(out.File("store"), out.File("reference"));
+  CHECK(ReadFile(out.File("store/manifest.json")).find("entity_rri") != std::string::npos);
+}
+
 TEST_CASE("DDS pipeline: workers refuse candidate sets of another labeler configuration", "[dds]") {
   const PipelineFixture& fixture = PipelineScenes();
   IsolateDds("config_mismatch");

@@ -53,7 +53,66 @@ void CameraToMessage(const geometry::CameraModel& camera,
   msg->max_solid_angle_rad = camera.max_solid_angle_rad();
 }
 
+// Entity boxes on the wire (nbv/scene_calibration and nbv/oracle_labels have the same fields).
+template <typename Message>
+void EntitiesToMessage(const std::vector<aria::Entity>& entities,
+                       Message* m,
+                       MessageStorage* storage) {
+  std::vector<int64_t> uids;
+  std::vector<std::string> classes;
+  std::vector<double> poses, boxes;
+  for (const aria::Entity& e : entities) {
+    uids.push_back(e.uid);
+    classes.push_back(e.class_name);
+    const std::array<double, kPoseSize> qt = e.T_world_object.ToQt();
+    poses.insert(poses.end(), qt.begin(), qt.end());
+    boxes.insert(boxes.end(),
+                 {e.box_in_object.min().x(),
+                  e.box_in_object.min().y(),
+                  e.box_in_object.min().z(),
+                  e.box_in_object.max().x(),
+                  e.box_in_object.max().y(),
+                  e.box_in_object.max().z()});
+  }
+  storage->Set(&m->entity_uid, uids);
+  storage->Strings(&m->entity_class, classes);
+  storage->Set(&m->entity_t_world_object, poses);
+  storage->Set(&m->entity_box, boxes);
+}
+
+template <typename Message>
+std::vector<aria::Entity> EntitiesFrom(const Message& m, const std::string& what) {
+  const uint32_t count = m.entity_uid._length;
+  // In 64 bits: a received count near 2^32 / 7 must not wrap to the length of a short buffer.
+  Require(m.entity_class._length == count &&
+              m.entity_t_world_object._length == uint64_t{kPoseSize} * count &&
+              m.entity_box._length == uint64_t{6} * count,
+          what,
+          "entity fields of different lengths");
+  RequireUnitPoses(m.entity_t_world_object._buffer, count, what + " entity");
+  std::vector<aria::Entity> entities;
+  for (uint32_t i = 0; i < count; ++i) {
+    const double* box = m.entity_box._buffer + 6 * i;
+    const Eigen::Vector3d low(box[0], box[1], box[2]), high(box[3], box[4], box[5]);
+    Require(low.allFinite() && high.allFinite() && (low.array() < high.array()).all(),
+            what,
+            "entity " + std::to_string(m.entity_uid._buffer[i]) +
+                "'s box is not finite with a positive extent");
+    aria::Entity entity;
+    entity.uid = m.entity_uid._buffer[i];
+    entity.class_name = m.entity_class._buffer[i];
+    entity.T_world_object = PoseFrom7(m.entity_t_world_object._buffer + kPoseSize * i);
+    entity.box_in_object = Eigen::AlignedBox3d(low, high);
+    entities.push_back(entity);
+  }
+  return entities;
+}
+
 }  // namespace
+
+std::vector<aria::Entity> EntitiesFromMessage(const nbv_msgs_msg_dds__SceneCalibration_& msg) {
+  return EntitiesFrom(msg, std::string("calibration of scene ") + msg.scene_id);
+}
 
 geometry::CameraModel CameraFromMessage(const nbv_msgs_msg_dds__CameraModel_& msg) {
   return geometry::CameraModel::FromParams(geometry::CameraModelTypeFromString(msg.model),
@@ -67,8 +126,10 @@ geometry::CameraModel CameraFromMessage(const nbv_msgs_msg_dds__CameraModel_& ms
 std::unique_ptr<Outgoing<nbv_msgs_msg_dds__SceneCalibration_>> ToMessage(
     const std::string& scene_id,
     const geometry::CameraCalibration& rgb,
-    const std::string& mesh_sha256) {
+    const std::string& mesh_sha256,
+    const std::vector<aria::Entity>& entities) {
   auto out = std::make_unique<Outgoing<nbv_msgs_msg_dds__SceneCalibration_>>();
+  EntitiesToMessage(entities, &out->msg, &out->storage);
   out->msg.scene_id = out->storage.String(scene_id);
   out->msg.mesh_sha256 = out->storage.String(mesh_sha256);
   out->msg.rgb.label = out->storage.String(rgb.label);
@@ -278,6 +339,101 @@ oracle::CandidateSet FromMessage(const nbv_msgs_msg_dds__CandidateSet_& m) {
   return set;
 }
 
+namespace {
+
+void EntityLabelsToMessage(const oracle::SnippetLabels& labels,
+                           nbv_msgs_msg_dds__OracleLabels_* m,
+                           MessageStorage* storage) {
+  std::vector<aria::Entity> entities;
+  std::vector<std::string> status, candidate_status;
+  std::vector<double> distance, accuracy_before, completeness_before, rri, accuracy_after,
+      completeness_after, total;
+  std::vector<int32_t> crop_faces, num_points;
+  std::vector<int64_t> points_before;
+  for (const oracle::EntityLabel& e : labels.entities) {
+    entities.push_back(e.entity);
+    status.push_back(ToString(e.status));
+    distance.push_back(e.distance_m);
+    crop_faces.push_back(e.crop_faces);
+    accuracy_before.push_back(e.before.accuracy);
+    completeness_before.push_back(e.before.completeness);
+    points_before.push_back(e.before.num_points);
+  }
+  for (size_t c = 0; c < labels.candidates.size(); ++c) {
+    for (const oracle::EntityLabel& e : labels.entities) {
+      const bool ok = e.status == oracle::EntityLabelStatus::kOk;
+      const oracle::EntityCandidateLabel none;
+      const oracle::EntityCandidateLabel& label = ok ? e.candidates.at(c) : none;
+      candidate_status.push_back(ok ? ToString(label.status) : "");
+      rri.push_back(label.rri);
+      accuracy_after.push_back(label.after.accuracy);
+      completeness_after.push_back(label.after.completeness);
+      num_points.push_back(label.num_points);
+    }
+    total.push_back(labels.candidates[c].rri_total);
+  }
+  EntitiesToMessage(entities, m, storage);
+  storage->Strings(&m->entity_status, status);
+  storage->Set(&m->entity_distance_m, distance);
+  storage->Set(&m->entity_crop_faces, crop_faces);
+  storage->Set(&m->entity_accuracy_before, accuracy_before);
+  storage->Set(&m->entity_completeness_before, completeness_before);
+  storage->Set(&m->entity_points_before, points_before);
+  storage->Strings(&m->entity_candidate_status, candidate_status);
+  storage->Set(&m->entity_rri, rri);
+  storage->Set(&m->entity_accuracy_after, accuracy_after);
+  storage->Set(&m->entity_completeness_after, completeness_after);
+  storage->Set(&m->entity_num_points, num_points);
+  storage->Set(&m->rri_total, total);
+}
+
+void EntityLabelsFromMessage(const nbv_msgs_msg_dds__OracleLabels_& m,
+                             const std::string& what,
+                             oracle::SnippetLabels* labels) {
+  const std::vector<aria::Entity> entities = EntitiesFrom(m, what);
+  const uint32_t e = static_cast<uint32_t>(entities.size());
+  const uint32_t count = static_cast<uint32_t>(labels->candidates.size());
+  const uint64_t cells = uint64_t{count} * e;  // 64 bits: a product that wraps is refused
+  Require(m.entity_status._length == e && m.entity_distance_m._length == e &&
+              m.entity_crop_faces._length == e && m.entity_accuracy_before._length == e &&
+              m.entity_completeness_before._length == e && m.entity_points_before._length == e &&
+              m.entity_candidate_status._length == cells && m.entity_rri._length == cells &&
+              m.entity_accuracy_after._length == cells &&
+              m.entity_completeness_after._length == cells &&
+              m.entity_num_points._length == cells && m.rri_total._length == count,
+          what,
+          "entity label fields of different lengths");
+  labels->entities_labeled = true;
+  for (uint32_t k = 0; k < e; ++k) {
+    oracle::EntityLabel label;
+    label.entity = entities[k];
+    label.status = oracle::EntityLabelStatusNames().Parse(m.entity_status._buffer[k]);
+    label.distance_m = m.entity_distance_m._buffer[k];
+    label.crop_faces = m.entity_crop_faces._buffer[k];
+    label.before = {m.entity_accuracy_before._buffer[k],
+                    m.entity_completeness_before._buffer[k],
+                    m.entity_points_before._buffer[k]};
+    if (label.status == oracle::EntityLabelStatus::kOk) {
+      for (uint32_t c = 0; c < count; ++c) {
+        const uint64_t i = uint64_t{c} * e + k;
+        oracle::EntityCandidateLabel candidate;
+        candidate.status =
+            oracle::EntityLabelStatusNames().Parse(m.entity_candidate_status._buffer[i]);
+        candidate.rri = m.entity_rri._buffer[i];
+        candidate.num_points = m.entity_num_points._buffer[i];
+        candidate.after = {m.entity_accuracy_after._buffer[i],
+                           m.entity_completeness_after._buffer[i],
+                           label.before.num_points + candidate.num_points};
+        label.candidates.push_back(candidate);
+      }
+    }
+    labels->entities.push_back(std::move(label));
+  }
+  for (uint32_t c = 0; c < count; ++c) labels->candidates[c].rri_total = m.rri_total._buffer[c];
+}
+
+}  // namespace
+
 std::unique_ptr<Outgoing<nbv_msgs_msg_dds__OracleLabels_>> ToMessage(
     const oracle::SnippetLabels& labels, const geometry::CameraModel& camera) {
   auto out = std::make_unique<Outgoing<nbv_msgs_msg_dds__OracleLabels_>>();
@@ -321,6 +477,8 @@ std::unique_ptr<Outgoing<nbv_msgs_msg_dds__OracleLabels_>> ToMessage(
   const double times[5] = {
       t.candidates_ms, t.render_ms, t.point_to_mesh_ms, t.mesh_to_points_ms, t.total_ms};
   std::copy(times, times + 5, m.timings_ms);
+  m.entities_labeled = labels.entities_labeled;
+  if (labels.entities_labeled) EntityLabelsToMessage(labels, &m, &out->storage);
   return out;
 }
 
@@ -357,6 +515,8 @@ oracle::SnippetLabels FromMessage(const nbv_msgs_msg_dds__OracleLabels_& m) {
   }
   labels.times = {
       m.timings_ms[0], m.timings_ms[1], m.timings_ms[2], m.timings_ms[3], m.timings_ms[4]};
+  if (m.entities_labeled)
+    EntityLabelsFromMessage(m, "labels " + SnippetName(m.scene_id, m.snippet_id), &labels);
   return labels;
 }
 

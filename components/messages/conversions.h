@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "aria/entities.h"
 #include "aria/snippetizer.h"
 #include "components/runtime/message_storage.h"
 #include "geometry/camera_model.h"
@@ -26,10 +27,15 @@ void PoseTo7(const geometry::Rigid3d& pose, double* out);
 geometry::Rigid3d PoseFrom7(const double* in);
 // `mesh_sha256`: geometry::ContentSha256(mesh), computed once by the source ("" in a calibration:
 // the scene has no mesh).
+// `entities`: the scene's objects (aria::ReadEntities), none without object files.
 std::unique_ptr<Outgoing<nbv_msgs_msg_dds__SceneCalibration_>> ToMessage(
     const std::string& scene_id,
     const geometry::CameraCalibration& rgb,
-    const std::string& mesh_sha256);
+    const std::string& mesh_sha256,
+    const std::vector<aria::Entity>& entities = {});
+// The calibration's entities; throws ConfigError for lengths that disagree, a pose that is not
+// finite with a unit quaternion, or a box that is not finite with a positive extent.
+std::vector<aria::Entity> EntitiesFromMessage(const nbv_msgs_msg_dds__SceneCalibration_& msg);
 std::unique_ptr<Outgoing<nbv_msgs_msg_dds__SceneMesh_>> ToMessage(
     const std::string& scene_id,
     const geometry::TriangleMesh& mesh,

@@ -81,6 +81,81 @@ TEST_CASE("Conversions: candidates and labels rebuild the same labels line", "[c
   CHECK_THROWS_AS(AttachCandidates(short_set, &back), ConfigError);
 }
 
+// Two entities by hand: one labeled (with every candidate status), one the snippet cannot label.
+void AddEntityLabels(oracle::SnippetLabels* labels) {
+  labels->entities_labeled = true;
+  oracle::EntityLabel seen;
+  seen.entity.uid = 12;
+  seen.entity.class_name = "chair";
+  seen.entity.T_world_object = geometry::Rigid3d(
+      Eigen::Quaterniond(0.8, 0.1, 0.2, 0.3).normalized(), Eigen::Vector3d(1.5, -0.25, 0.125));
+  seen.entity.box_in_object =
+      Eigen::AlignedBox3d(Eigen::Vector3d(-0.3, -0.2, 0), Eigen::Vector3d(0.3, 0.2, 0.9));
+  seen.distance_m = 1.25;
+  seen.crop_faces = 321;
+  seen.before = {1e-4, 2e-3, 400};
+  const oracle::EntityLabelStatus statuses[3] = {oracle::EntityLabelStatus::kOk,
+                                                 oracle::EntityLabelStatus::kMissesRegion,
+                                                 oracle::EntityLabelStatus::kCandidateInvalid};
+  for (size_t c = 0; c < labels->candidates.size(); ++c) {
+    oracle::EntityCandidateLabel candidate;
+    candidate.status = statuses[c % 3];
+    if (candidate.status == oracle::EntityLabelStatus::kOk) {
+      candidate.num_points = 50 + static_cast<int>(c);
+      candidate.after = {9e-5, 1e-3 / (1.0 + c), 400 + candidate.num_points};
+      candidate.rri = 0.25 + 0.01 * c;
+    } else {
+      candidate.after = seen.before;
+    }
+    seen.candidates.push_back(candidate);
+    labels->candidates[c].rri_total = 0.5 * candidate.rri + 0.1 * labels->candidates[c].rri;
+  }
+  oracle::EntityLabel unseen;
+  unseen.entity = seen.entity;
+  unseen.entity.uid = 40;
+  unseen.entity.class_name = "";
+  unseen.status = oracle::EntityLabelStatus::kNoRegionPoints;
+  unseen.crop_faces = 7;
+  labels->entities = {seen, unseen};
+}
+
+TEST_CASE("Conversions: entity boxes and entity labels round-trip exactly", "[components]") {
+  testing::FakeLabeledSnippet fake = testing::MakeFakeLabeledSnippet("scene", 6);
+  REQUIRE(fake.labels.candidates.size() >= 3);
+  AddEntityLabels(&fake.labels);
+  const auto candidates = ToMessage("scene", 6, fake.labels.candidate_set, "sig");
+  const auto labels = ToMessage(fake.labels, fake.camera);
+  oracle::SnippetLabels back = FromMessage(labels->msg);
+  AttachCandidates(FromMessage(candidates->msg), &back);
+  CHECK(oracle::SnippetLabelsJsonLine(back, fake.snippet, fake.camera) ==
+        oracle::SnippetLabelsJsonLine(fake.labels, fake.snippet, fake.camera));
+  REQUIRE(back.entities.size() == 2);
+  CHECK(SamePose(back.entities[0].entity.T_world_object,
+                 fake.labels.entities[0].entity.T_world_object));
+  CHECK(back.entities[1].candidates.empty());
+
+  const std::vector<aria::Entity> boxes = {fake.labels.entities[0].entity,
+                                           fake.labels.entities[1].entity};
+  auto calibration = ToMessage("scene", aria::AseRgbCalibration(), "", boxes);
+  const std::vector<aria::Entity> received = EntitiesFromMessage(calibration->msg);
+  REQUIRE(received.size() == 2);
+  CHECK(received[0].uid == 12);
+  CHECK(received[0].class_name == "chair");
+  CHECK(SamePose(received[0].T_world_object, boxes[0].T_world_object));
+  CHECK(received[0].box_in_object.min() == boxes[0].box_in_object.min());
+  CHECK(received[0].box_in_object.max() == boxes[0].box_in_object.max());
+  calibration->msg.entity_box._buffer[3] = -1;  // max x below min x
+  CHECK_THROWS_WITH(EntitiesFromMessage(calibration->msg),
+                    Catch::Contains("entity 12") && Catch::Contains("positive extent"));
+  calibration = ToMessage("scene", aria::AseRgbCalibration(), "", boxes);
+  --calibration->msg.entity_class._length;
+  CHECK_THROWS_WITH(EntitiesFromMessage(calibration->msg), Catch::Contains("different lengths"));
+  auto broken = ToMessage(fake.labels, fake.camera);
+  --broken->msg.entity_rri._length;
+  CHECK_THROWS_WITH(FromMessage(broken->msg),
+                    Catch::Contains("labels scene/6") && Catch::Contains("entity label fields"));
+}
+
 TEST_CASE("Conversions: received messages whose parts disagree are refused, not indexed",
           "[components]") {
   const testing::FakeLabeledSnippet fake = testing::MakeFakeLabeledSnippet("scene", 5);

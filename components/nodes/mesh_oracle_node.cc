@@ -118,6 +118,7 @@ int MeshOracleNode::Run() {
           Scene& scene = scenes_[msg.scene_id];
           scene.rgb = CalibrationFromMessage(msg.rgb);
           scene.calibration_mesh_sha256 = msg.mesh_sha256;
+          scene.entities = EntitiesFromMessage(msg);
           CompleteScene(&scene);
         },
         [&](const nbv_msgs_msg_dds__SceneCalibration_& msg) { scenes_.erase(msg.scene_id); });
@@ -201,8 +202,8 @@ void MeshOracleNode::Fail(const std::string& error) {
 
 void MeshOracleNode::CompleteScene(Scene* scene) {
   if (!scene->rgb || !scene->mesh || scene->labeler) return;
-  scene->labeler =
-      std::make_unique<oracle::OracleLabeler>(*scene->mesh, *scene->rgb, labeler_options_.oracle);
+  scene->labeler = std::make_unique<oracle::OracleLabeler>(
+      *scene->mesh, *scene->rgb, labeler_options_.oracle, scene->entities);
 }
 
 void MeshOracleNode::Label(const aria::Snippet& snippet,
@@ -256,11 +257,6 @@ ComponentInfo MeshOracleComponent() {
                    lease_s_ >= 0.3 && lease_s_ <= 600, "lease_s", "0.3 <= lease_s <= 600", lease_s_)
                .ok()) {
         throw ConfigError(error);
-      }
-      if (labeler_.oracle.entities.enabled()) {
-        throw ConfigError(
-            "entities.*: entity labels are computed by nbv_label; the DDS pipeline does not carry "
-            "the scenes' object boxes yet (docs/entities.md)");
       }
       // Workers on several hosts are told apart in logs, headers and heartbeats.
       if (!runtime->HasConfiguredName()) runtime->SetName(HostQualifiedName(runtime->name()));

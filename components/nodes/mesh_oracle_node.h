@@ -44,6 +44,7 @@ class MeshOracleNode {
   struct Scene {
     std::optional<geometry::CameraCalibration> rgb;
     std::string calibration_mesh_sha256;  // "" in the calibration: the scene has no mesh
+    std::vector<aria::Entity> entities;   // the calibration's, for entity labels
     std::unique_ptr<geometry::TriangleMesh> mesh;
     std::unique_ptr<oracle::OracleLabeler> labeler;
     std::string mesh_sha256;  // of the source's mesh, as its SceneMesh message says

@@ -7,6 +7,7 @@
 #include <optional>
 #include <thread>
 
+#include "aria/entities.h"
 #include "aria/scene.h"
 #include "components/messages/conversions.h"
 #include "geometry/ply_io.h"
@@ -77,6 +78,7 @@ void SensorReplayNode::ReplayScene(const std::string& dir,
   std::unique_ptr<aria::Snippetizer> snippetizer;
   std::optional<geometry::TriangleMesh> mesh;
   geometry::CameraCalibration rgb;
+  std::vector<aria::Entity> entities;
   try {
     aria::SceneLoadOptions load = options_.scene;
     if (!mesh_path.empty()) load.mesh_path = mesh_path;
@@ -87,6 +89,7 @@ void SensorReplayNode::ReplayScene(const std::string& dir,
       if (mesh->num_faces() == 0) throw ParseError(*scene->mesh_path, "the GT mesh has no faces");
     }
     snippetizer = std::make_unique<aria::Snippetizer>(*scene, options_.snippets);
+    entities = aria::ReadEntities(dir, load.world_bound_m);
   } catch (const std::exception& error) {
     source_.Skip(dir + ": " + error.what());
     return;
@@ -95,7 +98,8 @@ void SensorReplayNode::ReplayScene(const std::string& dir,
                                 : std::min(range.end, snippetizer->num_snippets());
   const int first = std::min(range.first, end);
   const std::string mesh_sha256 = mesh ? geometry::ContentSha256(*mesh) : "";
-  if (!calibration_writer_.Publish(ToMessage(scene->scene_id, rgb, mesh_sha256).get())) return;
+  if (!calibration_writer_.Publish(ToMessage(scene->scene_id, rgb, mesh_sha256, entities).get()))
+    return;
   if (mesh) {
     if (!mesh_writer_.Publish(ToMessage(scene->scene_id, *mesh, mesh_sha256).get())) return;
     scenes_with_mesh_.insert(scene->scene_id);

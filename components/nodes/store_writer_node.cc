@@ -175,12 +175,7 @@ ComponentInfo StoreWriterComponent() {
             "store.blocks = depths: candidate depth maps do not travel over DDS; record them "
             "with nbv_label --store-blocks depths");
       }
-      if (std::find(store_options_.blocks.begin(), store_options_.blocks.end(), "entities") !=
-          store_options_.blocks.end()) {
-        throw ConfigError(
-            "store.blocks = entities: entity labels do not travel over DDS yet; record them with "
-            "nbv_label --store-blocks entities --set entities.max_per_snippet=N");
-      }
+
       store_options_.signatures["labeler_config_sha256"] =
           oracle::LabelerConfigSignature(*parameters_);
       return StoreWriterNode(runtime, store_dir_, store_options_, features_).Run();
