@@ -6,6 +6,7 @@
 #include <set>
 
 #include "oracle/mesh_crop.h"
+#include "oracle/point_cloud_tree.h"
 #include "util/check.h"
 #include "util/csv_reader.h"
 #include "util/errors.h"
@@ -152,6 +153,62 @@ EntityLabel LabelEntity(const aria::Entity& entity,
         RelativeReconstructionImprovement(label.before.chamfer(), candidate.after.chamfer());
   });
   return label;
+}
+
+std::vector<Eigen::Vector3d> BoxSurfaceSamples(const aria::Entity& entity, double spacing_m) {
+  const Eigen::AlignedBox3d& box = entity.box_in_object;
+  const Eigen::Vector3d size = box.sizes();
+  std::vector<Eigen::Vector3d> samples;
+  for (int axis = 0; axis < 3; ++axis) {
+    const int u = (axis + 1) % 3, v = (axis + 2) % 3;
+    const int nu = std::max(1, static_cast<int>(std::ceil(size[u] / spacing_m)));
+    const int nv = std::max(1, static_cast<int>(std::ceil(size[v] / spacing_m)));
+    for (const double side : {box.min()[axis], box.max()[axis]}) {
+      for (int i = 0; i < nu; ++i) {
+        for (int j = 0; j < nv; ++j) {
+          Eigen::Vector3d local;
+          local[axis] = side;
+          local[u] = box.min()[u] + (i + 0.5) * size[u] / nu;
+          local[v] = box.min()[v] + (j + 0.5) * size[v] / nv;
+          samples.push_back(entity.T_world_object * local);
+        }
+      }
+    }
+  }
+  return samples;
+}
+
+std::vector<double> EntityCoverageScores(const aria::Entity& entity,
+                                         const std::vector<Eigen::Vector3f>& points,
+                                         const std::vector<geometry::Rigid3d>& T_world_cams,
+                                         const geometry::CameraModel& camera,
+                                         double z_near_m,
+                                         double z_far_m,
+                                         int num_threads) {
+  constexpr double kSampleSpacingM = 0.05, kObservedRadiusM = 0.1;
+  const std::vector<Eigen::Vector3d> samples = BoxSurfaceSamples(entity, kSampleSpacingM);
+  const double radius_squared = kObservedRadiusM * kObservedRadiusM;
+  std::vector<Eigen::Vector3d> unobserved;
+  if (points.empty()) {
+    unobserved = samples;
+  } else {
+    const PointCloudTree tree(points);
+    for (const Eigen::Vector3d& s : samples) {
+      if (tree.NearestSquaredDistance(s, s, s, radius_squared) >= radius_squared)
+        unobserved.push_back(s);
+    }
+  }
+  std::vector<double> scores(T_world_cams.size());
+  ParallelFor(T_world_cams.size(), num_threads, [&](size_t c) {
+    const geometry::Rigid3d T_cam_world = T_world_cams[c].Inverse();
+    int in_view = 0;
+    for (const Eigen::Vector3d& s : unobserved) {
+      const Eigen::Vector3d p = T_cam_world * s;
+      if (p.z() > z_near_m && p.z() < z_far_m && camera.Project(p)) ++in_view;
+    }
+    scores[c] = static_cast<double>(in_view) / static_cast<double>(samples.size());
+  });
+  return scores;
 }
 
 double TotalRri(const std::vector<EntityLabel>& entities,

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "aria/entities.h"
+#include "geometry/camera_model.h"
 #include "geometry/mesh_raycaster.h"
 #include "geometry/rigid3d.h"
 #include "oracle/depth_renderer.h"
@@ -93,6 +94,23 @@ EntityLabel LabelEntity(const aria::Entity& entity,
                         const std::vector<CandidateRender>& renders,
                         const std::vector<bool>& candidate_valid,
                         int num_threads);
+
+// Samples of an entity's box surface (its six faces, no margin) on a regular grid about spacing_m
+// apart.
+std::vector<Eigen::Vector3d> BoxSurfaceSamples(const aria::Entity& entity, double spacing_m);
+
+// The entity coverage baseline (docs/entities.md; the planner's `entity_coverage` policy and
+// nbv_vin eval-entities): per candidate, the share of the entity box's surface samples (5 cm apart)
+// that lie in its view, projecting into `camera` with depth in (z_near_m, z_far_m), and have no
+// point of `points` within 0.1 m. It reads no mesh, and so models no occlusion: a heuristic knows
+// only the points.
+std::vector<double> EntityCoverageScores(const aria::Entity& entity,
+                                         const std::vector<Eigen::Vector3f>& points,
+                                         const std::vector<geometry::Rigid3d>& T_world_cams,
+                                         const geometry::CameraModel& camera,
+                                         double z_near_m,
+                                         double z_far_m,
+                                         int num_threads);
 
 // Eq. 51 for one candidate: entity_weight * sum of RRI_e over the entities labeled kOk, plus
 // scene_weight * the scene RRI.

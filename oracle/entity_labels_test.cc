@@ -195,6 +195,42 @@ TEST_CASE("LabelEntity: RRI_e equals brute force on the cropped region", "[oracl
   }
 }
 
+TEST_CASE("BoxSurfaceSamples: a regular grid on the six faces", "[oracle][entities]") {
+  aria::Entity entity = MakeEntity(
+      1, CubePose(), Eigen::AlignedBox3d(Vector3d::Constant(-0.5), Vector3d::Constant(0.5)));
+  const std::vector<Vector3d> samples = BoxSurfaceSamples(entity, 0.5);
+  CHECK(samples.size() == 6 * 2 * 2);  // by hand: a 1 m face at 0.5 m spacing is 2 x 2
+  for (const Vector3d& s : samples) {
+    const Vector3d local = entity.T_world_object.Inverse() * s;
+    CHECK(local.cwiseAbs().maxCoeff() == Approx(0.5));
+    CHECK(local.cwiseAbs().minCoeff() == Approx(0.25));
+  }
+}
+
+// A unit cube 3 m in front of a camera at the origin (RDF: looking along +z), whose field of view
+// holds it whole; by hand with the heuristic's 5 cm samples (20 x 20 per face, 2400) and 0.1 m.
+TEST_CASE("EntityCoverageScores: the unobserved share of the box in view", "[oracle][entities]") {
+  const aria::Entity cube =
+      MakeEntity(1,
+                 geometry::Rigid3d(Eigen::Quaterniond::Identity(), Vector3d(0, 0, 3)),
+                 Eigen::AlignedBox3d(Vector3d::Constant(-0.5), Vector3d::Constant(0.5)));
+  const geometry::CameraModel camera =
+      geometry::CameraModel::Pinhole(100, 100, 49.5, 49.5, 100, 100);
+  const geometry::Rigid3d facing,
+      away(Eigen::Quaterniond(Eigen::AngleAxisd(M_PI, Vector3d::UnitY())), Vector3d::Zero());
+  CHECK(EntityCoverageScores(cube, {}, {facing, away}, camera, 0.01, 20, 2) ==
+        std::vector<double>{1.0, 0.0});
+  // Points on the front face's sample grid observe it (400) and the two nearest rows of each side
+  // face (the rows 0.025 and 0.075 m behind it are within 0.1 m of the edge's points; 4 x 2 x 20).
+  std::vector<Vector3f> front;
+  for (int i = 0; i < 20; ++i) {
+    for (int j = 0; j < 20; ++j) front.emplace_back(-0.475f + 0.05f * i, -0.475f + 0.05f * j, 2.5f);
+  }
+  const std::vector<double> scores =
+      EntityCoverageScores(cube, front, {facing}, camera, 0.01, 20, 1);
+  CHECK(scores[0] == Approx((2400.0 - 400 - 160) / 2400));
+}
+
 TEST_CASE("EntityRegion: containment and distance in the entity's own frame",
           "[oracle][entities]") {
   const aria::Entity entity = MakeEntity(

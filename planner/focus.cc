@@ -2,7 +2,6 @@
 #include "planner/focus.h"
 
 #include <algorithm>
-#include <cmath>
 #include <set>
 
 #include "oracle/entity_labels.h"
@@ -110,29 +109,6 @@ std::vector<aria::Entity> ResolveFocus(const std::vector<std::string>& specs,
   }
   for (const aria::Entity& box : user_boxes) add(box);
   return focus;
-}
-
-std::vector<Eigen::Vector3d> BoxSurfaceSamples(const aria::Entity& entity, double spacing_m) {
-  const Eigen::AlignedBox3d& box = entity.box_in_object;
-  std::vector<Eigen::Vector3d> samples;
-  for (int axis = 0; axis < 3; ++axis) {
-    const int u = (axis + 1) % 3, v = (axis + 2) % 3;
-    const Eigen::Vector3d size = box.sizes();
-    const int nu = std::max(1, static_cast<int>(std::ceil(size[u] / spacing_m)));
-    const int nv = std::max(1, static_cast<int>(std::ceil(size[v] / spacing_m)));
-    for (const double side : {box.min()[axis], box.max()[axis]}) {
-      for (int i = 0; i < nu; ++i) {
-        for (int j = 0; j < nv; ++j) {
-          Eigen::Vector3d local;
-          local[axis] = side;
-          local[u] = box.min()[u] + (i + 0.5) * size[u] / nu;
-          local[v] = box.min()[v] + (j + 0.5) * size[v] / nv;
-          samples.push_back(entity.T_world_object * local);
-        }
-      }
-    }
-  }
-  return samples;
 }
 
 Focus MakeFocus(const aria::Entity& entity,

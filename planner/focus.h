@@ -43,10 +43,6 @@ Focus MakeFocus(const aria::Entity& entity,
                 const MetricsOptions& options,
                 uint64_t seed);
 
-// Samples of the entity's box surface (its six faces, no margin) on a regular grid about
-// spacing_m apart: what the entity coverage heuristic looks for in a view.
-std::vector<Eigen::Vector3d> BoxSurfaceSamples(const aria::Entity& entity, double spacing_m);
-
 // "uid 12 (chair)", "box -1", as reports name a focus.
 std::string FocusName(const aria::Entity& entity);
 

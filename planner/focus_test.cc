@@ -92,17 +92,5 @@ TEST_CASE("ResolveFocus: uids, the nearest of a class, near:N of different class
   CHECK_THROWS_AS(resolve({"box:1,2"}, &skipped), ConfigError);
 }
 
-TEST_CASE("BoxSurfaceSamples: a regular grid on the six faces", "[planner][entities]") {
-  aria::Entity entity = Cube(1, {1, 2, 3}, "");
-  entity.T_world_object.rotation = Eigen::AngleAxisd(0.3, Vector3d::UnitZ());
-  const std::vector<Vector3d> samples = BoxSurfaceSamples(entity, 0.5);
-  CHECK(samples.size() == 6 * 2 * 2);  // by hand: a 1 m face at 0.5 m spacing is 2 x 2
-  for (const Vector3d& s : samples) {
-    const Vector3d local = entity.T_world_object.Inverse() * s;
-    CHECK(local.cwiseAbs().maxCoeff() == Approx(0.5));
-    CHECK(local.cwiseAbs().minCoeff() == Approx(0.25));
-  }
-}
-
 }  // namespace
 }  // namespace nbv::planner

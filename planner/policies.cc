@@ -1,7 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "planner/policies.h"
 
-#include "oracle/point_cloud_tree.h"
 #include "planner/episode.h"
 #include "planner/focus.h"
 #include "planner/reconstruction_metrics.h"
@@ -61,46 +60,27 @@ class OraclePolicy : public Policy {
   std::string name_ = "oracle";
 };
 
-// The entity coverage baseline (docs/entities.md): the share of the focus box's surface samples
-// that lie in the candidate's view (projecting into its image within the render's depth range)
-// and have no point of R_{k-1} within kObservedRadiusM. Occlusion is not modelled: a heuristic
-// knows only the points.
+// The entity coverage baseline (oracle::EntityCoverageScores) of the focus against R_{k-1}.
 class EntityCoveragePolicy : public Policy {
  public:
-  static constexpr double kSampleSpacingM = 0.05;
-  static constexpr double kObservedRadiusM = 0.1;
-
   const std::string& name() const override { return name_; }
   PolicyChoice Choose(const PlannerState& state) override {
     NBV_CHECK(state.focus != nullptr) << "entity_coverage needs a focus (nbv_rollout --focus)";
-    const std::vector<Eigen::Vector3d> samples =
-        BoxSurfaceSamples(state.focus->entity, kSampleSpacingM);
-    const oracle::PointCloudTree tree(state.reconstruction.points_world);
-    const double radius_squared = kObservedRadiusM * kObservedRadiusM;
-    std::vector<Eigen::Vector3d> unobserved;
-    for (const Eigen::Vector3d& s : samples) {
-      if (tree.NearestSquaredDistance(s, s, s, radius_squared) >= radius_squared)
-        unobserved.push_back(s);
-    }
     const oracle::RenderOptions& render = state.world.oracle().render;
-    const geometry::CameraModel& camera = state.world.camera();
     PolicyChoice choice;
-    choice.scores.resize(state.T_world_cams.size());
-    ParallelFor(state.T_world_cams.size(), state.world.oracle().num_threads, [&](size_t c) {
-      const geometry::Rigid3d T_cam_world = state.T_world_cams[c].Inverse();
-      int in_view = 0;
-      for (const Eigen::Vector3d& s : unobserved) {
-        const Eigen::Vector3d p = T_cam_world * s;
-        if (p.z() > render.z_near_m && p.z() < render.z_far_m && camera.Project(p)) ++in_view;
-      }
-      choice.scores[c] = static_cast<double>(in_view) / static_cast<double>(samples.size());
-    });
+    choice.scores = oracle::EntityCoverageScores(state.focus->entity,
+                                                 state.reconstruction.points_world,
+                                                 state.T_world_cams,
+                                                 state.world.camera(),
+                                                 render.z_near_m,
+                                                 render.z_far_m,
+                                                 state.world.oracle().num_threads);
     choice.index = ArgMax(choice.scores);
     return choice;
   }
 
  private:
-  std::string name_ = "entity_coverage";
+  std::string name_ = vin::kEntityCoverageBaseline;
 };
 
 // nbv_vin eval's coverage baseline: the unobserved space in the view cone (vin::CoverageHeuristic).
@@ -186,7 +166,7 @@ const EnumNames<PolicyKind>& PolicyKindNames() {
        {PolicyKind::kCoverage, vin::kCoverageBaseline},
        {PolicyKind::kSemidenseEmptiness, vin::kSemidenseEmptinessBaseline},
        {PolicyKind::kRandom, vin::kRandomBaseline},
-       {PolicyKind::kEntityCoverage, "entity_coverage"}});
+       {PolicyKind::kEntityCoverage, vin::kEntityCoverageBaseline}});
   return kNames;
 }
 

@@ -15,6 +15,8 @@ namespace nbv::vin {
 inline constexpr char kCoverageBaseline[] = "coverage";
 inline constexpr char kSemidenseEmptinessBaseline[] = "semidense_emptiness";
 inline constexpr char kRandomBaseline[] = "random";
+// The entity coverage heuristic lives with the entity labels (oracle::EntityCoverageScores).
+inline constexpr char kEntityCoverageBaseline[] = "entity_coverage";
 
 // The coverage heuristic of the baselines (nbv_vin eval and the planner's `coverage` policy): the
 // mean `unknown` evidence (SceneChannel kUnknown) along 9 x 9 rays spread over the candidate's

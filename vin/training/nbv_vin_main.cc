@@ -43,6 +43,14 @@ int main(int argc, char** argv) {
   eval->add_option(
       "--model", run, "Run directory written by train (model.pt, bins.json, config.json)");
   eval->add_option("--split", split, "Split to evaluate")->capture_default_str();
+  CLI::App* eval_entities = app.add_subcommand(
+      "eval-entities",
+      "The same comparison on entity labels, RRI_e (docs/entities.md; JSON table)");
+  eval_entities
+      ->add_option("--store", store_dir, "Offline store with the vin_features and entities blocks")
+      ->required();
+  eval_entities->add_option("--model", run, "Run directory of the scene-level model");
+  eval_entities->add_option("--split", split, "Split to evaluate")->capture_default_str();
   int threads = 2;
   app.add_option("--threads", threads, "CPU threads of LibTorch (train and eval)")
       ->capture_default_str()
@@ -53,6 +61,11 @@ int main(int argc, char** argv) {
     if (*eval) {
       const nbv::store::StoreReader reader(store_dir);
       std::cout << EvaluationJson(Evaluate(reader, split, run), split) << "\n";
+      return 0;
+    }
+    if (*eval_entities) {
+      const nbv::store::StoreReader reader(store_dir);
+      std::cout << EvaluationJson(EvaluateEntities(reader, split, run), split) << "\n";
       return 0;
     }
     parameter_cli.Apply(&parameters);

@@ -9,6 +9,8 @@
 #include <map>
 #include <nlohmann/json.hpp>
 
+#include "dataset/labeled_sample.h"
+#include "oracle/entity_labels.h"
 #include "oracle/rri_binning.h"
 #include "util/atomic_file.h"
 #include "util/errors.h"
@@ -118,6 +120,108 @@ std::vector<MethodResult> Evaluate(const store::StoreReader& reader,
   return results;
 }
 
+std::vector<MethodResult> EvaluateEntities(const store::StoreReader& reader,
+                                           const std::string& split,
+                                           const std::string& run_dir,
+                                           uint64_t seed) {
+  std::vector<size_t> positions = reader.Split(split);
+  if (positions.empty()) throw ConfigError(reader.directory() + ": split '" + split + "' is empty");
+  const std::vector<std::string>& blocks = reader.blocks();
+  if (std::find(blocks.begin(), blocks.end(), "entities") == blocks.end())
+    throw ConfigError(reader.directory() +
+                      ": no entities block (nbv_label --store-blocks vin_features,entities "
+                      "with entities.* set)");
+  VinModel model{nullptr};
+  std::optional<oracle::RriBinner> binner;
+  RunShape shape = StoreRunShape(reader, positions.front(), VinModelOptions{});
+  if (!run_dir.empty()) {
+    TrainedRun run = LoadTrainedRun(run_dir);
+    model = run.model;
+    binner = std::move(run.bins);
+    shape = run.shape;
+  }
+  const oracle::RriBinner labels_binner = binner ? *binner : oracle::RriBinner::Fit({0.0, 1.0}, 15);
+  const oracle::RenderOptions render;
+  std::map<std::string, std::vector<double>> scores, picks;
+  std::vector<double> rris;
+  Rng rng(seed);
+  torch::NoGradGuard no_grad;
+  for (const size_t position : positions) {
+    const store::LoadedSample sample = reader.Load(position);
+    const VinExample example = LoadExample(reader, sample, labels_binner, shape);
+    const dataset::LabeledSnippet labeled = dataset::ReadLabeledSample(sample);
+    const torch::Tensor mask = example.valid.reshape({-1}).contiguous();
+    const bool* valid = mask.data_ptr<bool>();
+    std::vector<size_t> kept;
+    std::vector<geometry::Rigid3d> valid_cams;
+    for (int64_t c = 0; c < mask.numel(); ++c) {
+      if (!valid[c]) continue;
+      kept.push_back(static_cast<size_t>(c));
+      valid_cams.push_back(example.T_world_cams.at(static_cast<size_t>(c)));
+    }
+    if (kept.empty()) continue;
+    std::vector<double> model_scores;
+    if (model) {
+      const VinOutputs out = model->forward(example.inputs);
+      const torch::Tensor expected =
+          out.expected_normalized.reshape({-1}).index({mask}).to(torch::kDouble).contiguous();
+      model_scores.assign(expected.data_ptr<double>(),
+                          expected.data_ptr<double>() + expected.numel());
+    }
+    const torch::Tensor field = example.inputs.scene_field[0].contiguous();
+    const std::vector<double> coverage = CoverageScores(field.data_ptr<float>(),
+                                                        static_cast<int>(field.size(1)),
+                                                        shape.half_extent_m,
+                                                        example.T_world_voxel,
+                                                        valid_cams);
+    for (const oracle::EntityLabel& entity : labeled.labels.entities) {
+      if (entity.status != oracle::EntityLabelStatus::kOk) continue;
+      std::vector<double> entity_rri;
+      for (const size_t c : kept) entity_rri.push_back(entity.candidates.at(c).rri);
+      rris.insert(rris.end(), entity_rri.begin(), entity_rri.end());
+      std::map<std::string, std::vector<double>> ranking;
+      ranking["oracle"] = entity_rri;
+      ranking[kRandomBaseline] = RandomScores(entity_rri.size(), &rng);
+      ranking[kCoverageBaseline] = coverage;
+      ranking[kEntityCoverageBaseline] = oracle::EntityCoverageScores(entity.entity,
+                                                                      labeled.snippet.points_world,
+                                                                      valid_cams,
+                                                                      labeled.camera,
+                                                                      render.z_near_m,
+                                                                      render.z_far_m,
+                                                                      1);
+      if (model) ranking["model"] = model_scores;
+      for (const auto& [method, values] : ranking) {
+        scores[method].insert(scores[method].end(), values.begin(), values.end());
+        if (const auto fraction = BestPickFraction(values, entity_rri))
+          picks[method].push_back(*fraction);
+      }
+    }
+  }
+  if (rris.empty()) throw ConfigError(reader.directory() + ": no entity labels in split " + split);
+  std::vector<MethodResult> results;
+  for (const std::string method :
+       {"model", kRandomBaseline, kCoverageBaseline, kEntityCoverageBaseline, "oracle"}) {
+    if (scores.count(method) == 0) continue;
+    MethodResult result;
+    result.method = method;
+    result.spearman = Spearman(scores[method], rris);
+    double total = 0;
+    for (const double p : picks[method]) total += p;
+    result.best_pick_fraction = picks[method].empty() ? NAN : total / picks[method].size();
+    result.candidates = rris.size();
+    std::vector<double> seen_scores, seen_rris;
+    for (size_t i = 0; i < rris.size(); ++i) {
+      if (rris[i] == 0.0) continue;
+      seen_scores.push_back(scores[method][i]);
+      seen_rris.push_back(rris[i]);
+    }
+    result.spearman_seen = Spearman(seen_scores, seen_rris);
+    results.push_back(result);
+  }
+  return results;
+}
+
 std::string EvaluationJson(const std::vector<MethodResult>& results, const std::string& split) {
   nlohmann::json table = nlohmann::json::array();
   for (const MethodResult& r : results) {
@@ -126,6 +230,7 @@ std::string EvaluationJson(const std::vector<MethodResult>& results, const std::
                      {"top3_accuracy", r.top3 ? nlohmann::json(*r.top3) : nlohmann::json(nullptr)},
                      {"best_pick_fraction", r.best_pick_fraction},
                      {"candidates", r.candidates}});
+    if (r.spearman_seen) table.back()["spearman_seen"] = *r.spearman_seen;
   }
   return nlohmann::json{{"split", split}, {"methods", table}}.dump(2);
 }

@@ -16,6 +16,9 @@ struct MethodResult {
   std::optional<double> top3;     // ordinal methods only (model, oracle)
   double best_pick_fraction = 0;  // mean of BestPickFraction over snippets that have one
   size_t candidates = 0;
+  // Entity evaluation only: Spearman over the pairs whose candidate sees the entity (RRI_e != 0),
+  // where most pairs (views that miss the entity, RRI_e = 0) do not swamp the ranking.
+  std::optional<double> spearman_seen;
 };
 
 // Compares on the same candidates: the trained model in run_dir (model.pt, bins.json, config.json;
@@ -27,6 +30,18 @@ std::vector<MethodResult> Evaluate(const store::StoreReader& reader,
                                    const std::string& split,
                                    const std::string& run_dir,
                                    uint64_t seed = 0);
+
+// The same comparison on entity labels (docs/entities.md; a store with the vin_features and
+// entities blocks): every (snippet, labeled entity) is one ranking of the snippet's valid
+// candidates by RRI_e. Methods: the scene-level model (its scores do not depend on the entity),
+// the entity coverage heuristic (oracle::EntityCoverageScores of P_t), the scene coverage
+// heuristic, random, and the oracle's RRI_e. Spearman over all (entity, candidate) pairs; the
+// best-pick fraction over the rankings that have an improving candidate. Throws ConfigError for a
+// store without either block.
+std::vector<MethodResult> EvaluateEntities(const store::StoreReader& reader,
+                                           const std::string& split,
+                                           const std::string& run_dir,
+                                           uint64_t seed = 0);
 
 std::string EvaluationJson(const std::vector<MethodResult>& results, const std::string& split);
 

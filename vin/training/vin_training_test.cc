@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <numeric>
 
+#include "aria/entities.h"
 #include "aria/scene.h"
 #include "aria/snippetizer.h"
 #include "dataset/labeled_sample.h"
@@ -306,6 +307,64 @@ TEST_CASE(
     CHECK(measured.at("methods").at("model").at("spearman").get<double>() >
           measured.at("methods").at(heuristic).at("spearman").get<double>());
   }
+}
+
+// The entity evaluation on the small scene's own objects: the oracle ranks its own RRI_e
+// perfectly; every method scores the same (entity, candidate) pairs, and the entity heuristic
+// (which knows where the entity is) ranks them better than the scene-level model and random; a
+// store without the entities block is refused naming it.
+TEST_CASE("EvaluateEntities: rankings of RRI_e by the scene model and the heuristics",
+          "[vin][entities]") {
+  const aria::AriaScene scene = aria::LoadAriaScene(testing::SmallSyntheticScene());
+  const geometry::TriangleMesh mesh = geometry::ReadPly(*scene.mesh_path);
+  oracle::OracleOptions oracle_options;
+  oracle_options.entities.max_per_snippet = 3;
+  oracle_options.entities.radius_m = 10;
+  const oracle::OracleLabeler labeler(
+      mesh,
+      scene.RgbCamera(),
+      oracle_options,
+      aria::ReadEntities(testing::SmallSyntheticScene(), scene.world_bound_m));
+  const aria::Snippetizer snippetizer(scene, aria::SnippetOptions{});
+  testing::TempDir dir;
+  store::StoreOptions options;
+  options.blocks = {"vin_features", "entities"};
+  options.train_fraction = 0.0;
+  options.val_fraction = 0.0;
+  {
+    store::StoreWriter writer(dir.File("store"), options);
+    for (int i = 0; i < snippetizer.num_snippets(); ++i) {
+      const aria::Snippet snippet = snippetizer.Make(i);
+      const oracle::SnippetLabels labels = labeler.Label(snippet);
+      if (labels.valid)
+        writer.Add(dataset::MakeSample(snippet, labels, labeler.camera(), options.blocks));
+    }
+    writer.Finalize();
+  }
+  const store::StoreReader reader(dir.File("store"));
+  std::map<std::string, MethodResult> by_method;
+  for (const MethodResult& r : EvaluateEntities(reader, "test", DefaultModelDir()))
+    by_method[r.method] = r;
+  REQUIRE(by_method.size() == 5);
+  CHECK(by_method["oracle"].spearman == Approx(1.0));
+  CHECK(by_method["oracle"].best_pick_fraction == Approx(1.0));
+  for (const auto& [method, r] : by_method) CHECK(r.candidates == by_method["oracle"].candidates);
+  CHECK(by_method["entity_coverage"].spearman > by_method["model"].spearman);
+  CHECK(by_method["entity_coverage"].spearman > by_method["random"].spearman);
+  CHECK(by_method["entity_coverage"].spearman_seen.has_value());
+
+  testing::TempDir plain;
+  options.blocks = {"vin_features"};
+  {
+    store::StoreWriter writer(plain.File("store"), options);
+    const oracle::OracleLabeler scene_only(mesh, scene.RgbCamera(), oracle::OracleOptions{});
+    const aria::Snippet snippet = snippetizer.Make(0);
+    writer.Add(dataset::MakeSample(
+        snippet, scene_only.Label(snippet), scene_only.camera(), options.blocks));
+    writer.Finalize();
+  }
+  CHECK_THROWS_WITH(EvaluateEntities(store::StoreReader(plain.File("store")), "test", ""),
+                    Catch::Contains("no entities block"));
 }
 
 // The committed model's scores of the small synthetic scene's first snippet's kept candidates,
