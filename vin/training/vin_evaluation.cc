@@ -20,6 +20,53 @@
 #include "vin/training/vin_training.h"
 
 namespace nbv::vin {
+namespace {
+
+// Every method's scores of the same rankings (a snippet's candidates, or an entity's), pooled, and
+// each ranking's best-pick fraction.
+struct Rankings {
+  std::map<std::string, std::vector<double>> scores, picks;
+  std::vector<double> truth;
+
+  void Add(const std::map<std::string, std::vector<double>>& ranking,
+           const std::vector<double>& ranking_truth) {
+    truth.insert(truth.end(), ranking_truth.begin(), ranking_truth.end());
+    for (const auto& [method, values] : ranking) {
+      scores[method].insert(scores[method].end(), values.begin(), values.end());
+      if (const auto fraction = BestPickFraction(values, ranking_truth))
+        picks[method].push_back(*fraction);
+    }
+  }
+  // Spearman over all pairs and the mean best-pick fraction; nullopt for a method never scored.
+  std::optional<MethodResult> Result(const std::string& method) const {
+    if (scores.count(method) == 0) return std::nullopt;
+    MethodResult result;
+    result.method = method;
+    result.spearman = Spearman(scores.at(method), truth);
+    const auto p = picks.find(method);
+    double total = 0;
+    if (p != picks.end()) {
+      for (const double fraction : p->second) total += fraction;
+    }
+    result.best_pick_fraction =
+        p == picks.end() || p->second.empty() ? NAN : total / p->second.size();
+    result.candidates = truth.size();
+    return result;
+  }
+};
+
+// The model's expected scores of the valid candidates (`mask`).
+std::vector<double> ModelScores(VinModel& model,
+                                const VinExample& example,
+                                const torch::Tensor& mask,
+                                VinOutputs* outputs) {
+  *outputs = model->forward(example.inputs);
+  const torch::Tensor expected =
+      outputs->expected_normalized.reshape({-1}).index({mask}).to(torch::kDouble).contiguous();
+  return {expected.data_ptr<double>(), expected.data_ptr<double>() + expected.numel()};
+}
+
+}  // namespace
 
 std::vector<MethodResult> Evaluate(const store::StoreReader& reader,
                                    const std::string& split,
@@ -38,9 +85,7 @@ std::vector<MethodResult> Evaluate(const store::StoreReader& reader,
     shape = run.shape;
   }
   const oracle::RriBinner labels_binner = binner ? *binner : oracle::RriBinner::Fit({0.0, 1.0}, 15);
-  std::map<std::string, std::vector<double>> scores;
-  std::map<std::string, std::vector<double>> picks;
-  std::vector<double> rris;
+  Rankings rankings;
   std::vector<float> probabilities;
   std::vector<int> labels;
   Rng rng(seed);
@@ -52,7 +97,6 @@ std::vector<MethodResult> Evaluate(const store::StoreReader& reader,
     const torch::Tensor rri = example.rri.reshape({-1}).index({mask}).to(torch::kDouble);
     if (rri.numel() == 0) continue;
     std::vector<double> snippet_rri(rri.data_ptr<double>(), rri.data_ptr<double>() + rri.numel());
-    rris.insert(rris.end(), snippet_rri.begin(), snippet_rri.end());
     std::map<std::string, std::vector<double>> snippet_scores;
     snippet_scores["oracle"] = snippet_rri;
     snippet_scores[kRandomBaseline] = RandomScores(snippet_rri.size(), &rng);
@@ -75,11 +119,8 @@ std::vector<MethodResult> Evaluate(const store::StoreReader& reader,
                                                        example.T_world_voxel,
                                                        valid_cams);
     if (model) {
-      const VinOutputs out = model->forward(example.inputs);
-      const torch::Tensor expected =
-          out.expected_normalized.reshape({-1}).index({mask}).to(torch::kDouble).contiguous();
-      snippet_scores["model"].assign(expected.data_ptr<double>(),
-                                     expected.data_ptr<double>() + expected.numel());
+      VinOutputs out;
+      snippet_scores["model"] = ModelScores(model, example, mask, &out);
       const torch::Tensor p =
           out.probabilities.reshape({-1, binner->num_classes}).index({mask}).contiguous();
       probabilities.insert(
@@ -88,23 +129,15 @@ std::vector<MethodResult> Evaluate(const store::StoreReader& reader,
     const torch::Tensor y = example.labels.reshape({-1}).index({mask});
     for (int64_t c = 0; c < y.numel(); ++c)
       labels.push_back(static_cast<int>(y[c].item<int64_t>()));
-    for (const auto& [method, values] : snippet_scores) {
-      scores[method].insert(scores[method].end(), values.begin(), values.end());
-      if (const auto fraction = BestPickFraction(values, snippet_rri))
-        picks[method].push_back(*fraction);
-    }
+    rankings.Add(snippet_scores, snippet_rri);
   }
+  const std::vector<double>& rris = rankings.truth;
   std::vector<MethodResult> results;
   for (const std::string method :
        {"model", kRandomBaseline, kCoverageBaseline, kSemidenseEmptinessBaseline, "oracle"}) {
-    if (scores.count(method) == 0) continue;
-    MethodResult result;
-    result.method = method;
-    result.spearman = Spearman(scores[method], rris);
-    double total = 0;
-    for (const double p : picks[method]) total += p;
-    result.best_pick_fraction = picks[method].empty() ? NAN : total / picks[method].size();
-    result.candidates = rris.size();
+    std::optional<MethodResult> scored = rankings.Result(method);
+    if (!scored) continue;
+    MethodResult& result = *scored;
     // Top-3 bin accuracy (eq. 49) for the methods that predict bins: the model's class
     // probabilities, and the oracle's own bin (its exact RRI binned, as one-hot probabilities).
     if (method == "model")
@@ -142,8 +175,7 @@ std::vector<MethodResult> EvaluateEntities(const store::StoreReader& reader,
   }
   const oracle::RriBinner labels_binner = binner ? *binner : oracle::RriBinner::Fit({0.0, 1.0}, 15);
   const oracle::RenderOptions render;
-  std::map<std::string, std::vector<double>> scores, picks;
-  std::vector<double> rris;
+  Rankings rankings;
   Rng rng(seed);
   torch::NoGradGuard no_grad;
   for (const size_t position : positions) {
@@ -162,11 +194,8 @@ std::vector<MethodResult> EvaluateEntities(const store::StoreReader& reader,
     if (kept.empty()) continue;
     std::vector<double> model_scores;
     if (model) {
-      const VinOutputs out = model->forward(example.inputs);
-      const torch::Tensor expected =
-          out.expected_normalized.reshape({-1}).index({mask}).to(torch::kDouble).contiguous();
-      model_scores.assign(expected.data_ptr<double>(),
-                          expected.data_ptr<double>() + expected.numel());
+      VinOutputs out;
+      model_scores = ModelScores(model, example, mask, &out);
     }
     const torch::Tensor field = example.inputs.scene_field[0].contiguous();
     const std::vector<double> coverage = CoverageScores(field.data_ptr<float>(),
@@ -178,7 +207,6 @@ std::vector<MethodResult> EvaluateEntities(const store::StoreReader& reader,
       if (entity.status != oracle::EntityLabelStatus::kOk) continue;
       std::vector<double> entity_rri;
       for (const size_t c : kept) entity_rri.push_back(entity.candidates.at(c).rri);
-      rris.insert(rris.end(), entity_rri.begin(), entity_rri.end());
       std::map<std::string, std::vector<double>> ranking;
       ranking["oracle"] = entity_rri;
       ranking[kRandomBaseline] = RandomScores(entity_rri.size(), &rng);
@@ -191,33 +219,24 @@ std::vector<MethodResult> EvaluateEntities(const store::StoreReader& reader,
                                                                       render.z_far_m,
                                                                       1);
       if (model) ranking["model"] = model_scores;
-      for (const auto& [method, values] : ranking) {
-        scores[method].insert(scores[method].end(), values.begin(), values.end());
-        if (const auto fraction = BestPickFraction(values, entity_rri))
-          picks[method].push_back(*fraction);
-      }
+      rankings.Add(ranking, entity_rri);
     }
   }
+  const std::vector<double>& rris = rankings.truth;
   if (rris.empty()) throw ConfigError(reader.directory() + ": no entity labels in split " + split);
   std::vector<MethodResult> results;
   for (const std::string method :
        {"model", kRandomBaseline, kCoverageBaseline, kEntityCoverageBaseline, "oracle"}) {
-    if (scores.count(method) == 0) continue;
-    MethodResult result;
-    result.method = method;
-    result.spearman = Spearman(scores[method], rris);
-    double total = 0;
-    for (const double p : picks[method]) total += p;
-    result.best_pick_fraction = picks[method].empty() ? NAN : total / picks[method].size();
-    result.candidates = rris.size();
+    std::optional<MethodResult> result = rankings.Result(method);
+    if (!result) continue;
     std::vector<double> seen_scores, seen_rris;
     for (size_t i = 0; i < rris.size(); ++i) {
       if (rris[i] == 0.0) continue;
-      seen_scores.push_back(scores[method][i]);
+      seen_scores.push_back(rankings.scores.at(method)[i]);
       seen_rris.push_back(rris[i]);
     }
-    result.spearman_seen = Spearman(seen_scores, seen_rris);
-    results.push_back(result);
+    result->spearman_seen = Spearman(seen_scores, seen_rris);
+    results.push_back(*result);
   }
   return results;
 }

@@ -251,6 +251,25 @@ TEST_CASE("The committed default model loads with its parameter count and monoto
   CHECK((u.slice(0, 1) >= u.slice(0, 0, 14)).all().item<bool>());
 }
 
+// Every valid snippet of `scene` labeled into a store at `path`, all in the test split.
+void WriteTestStore(const aria::AriaScene& scene,
+                    const oracle::OracleLabeler& labeler,
+                    const std::vector<std::string>& blocks,
+                    const std::string& path) {
+  const aria::Snippetizer snippetizer(scene, aria::SnippetOptions{});
+  store::StoreOptions options;
+  options.blocks = blocks;
+  options.train_fraction = 0.0;  // every sample in the test split
+  options.val_fraction = 0.0;
+  store::StoreWriter writer(path, options);
+  for (int i = 0; i < snippetizer.num_snippets(); ++i) {
+    const aria::Snippet snippet = snippetizer.Make(i);
+    const oracle::SnippetLabels labels = labeler.Label(snippet);
+    if (labels.valid) writer.Add(dataset::MakeSample(snippet, labels, labeler.camera(), blocks));
+  }
+  writer.Finalize();
+}
+
 // A regression guard, not a correctness check: the evaluation of the committed model on a fixed
 // store built here (the small synthetic scene's snippets, labeled and featured by the product's
 // own code), against the numbers recorded from this code beside the model
@@ -265,22 +284,8 @@ TEST_CASE(
   const aria::AriaScene scene = aria::LoadAriaScene(testing::SmallSyntheticScene());
   const geometry::TriangleMesh mesh = geometry::ReadPly(*scene.mesh_path);
   const oracle::OracleLabeler labeler(mesh, scene.RgbCamera(), oracle::OracleOptions{});
-  const aria::Snippetizer snippetizer(scene, aria::SnippetOptions{});
   testing::TempDir dir;
-  store::StoreOptions options;
-  options.blocks = {"vin_features"};
-  options.train_fraction = 0.0;  // every sample in the test split
-  options.val_fraction = 0.0;
-  {
-    store::StoreWriter writer(dir.File("store"), options);
-    for (int i = 0; i < snippetizer.num_snippets(); ++i) {
-      const aria::Snippet snippet = snippetizer.Make(i);
-      const oracle::SnippetLabels labels = labeler.Label(snippet);
-      if (labels.valid)
-        writer.Add(dataset::MakeSample(snippet, labels, labeler.camera(), options.blocks));
-    }
-    writer.Finalize();
-  }
+  WriteTestStore(scene, labeler, {"vin_features"}, dir.File("store"));
   const store::StoreReader reader(dir.File("store"));
   nlohmann::json measured = {{"model_sha256", Sha256OfFile(DefaultModelDir() + "/model.pt")},
                              {"snippets", reader.records().size()},
@@ -325,22 +330,8 @@ TEST_CASE("EvaluateEntities: rankings of RRI_e by the scene model and the heuris
       scene.RgbCamera(),
       oracle_options,
       aria::ReadEntities(testing::SmallSyntheticScene(), scene.world_bound_m));
-  const aria::Snippetizer snippetizer(scene, aria::SnippetOptions{});
   testing::TempDir dir;
-  store::StoreOptions options;
-  options.blocks = {"vin_features", "entities"};
-  options.train_fraction = 0.0;
-  options.val_fraction = 0.0;
-  {
-    store::StoreWriter writer(dir.File("store"), options);
-    for (int i = 0; i < snippetizer.num_snippets(); ++i) {
-      const aria::Snippet snippet = snippetizer.Make(i);
-      const oracle::SnippetLabels labels = labeler.Label(snippet);
-      if (labels.valid)
-        writer.Add(dataset::MakeSample(snippet, labels, labeler.camera(), options.blocks));
-    }
-    writer.Finalize();
-  }
+  WriteTestStore(scene, labeler, {"vin_features", "entities"}, dir.File("store"));
   const store::StoreReader reader(dir.File("store"));
   std::map<std::string, MethodResult> by_method;
   for (const MethodResult& r : EvaluateEntities(reader, "test", DefaultModelDir()))
@@ -354,15 +345,8 @@ TEST_CASE("EvaluateEntities: rankings of RRI_e by the scene model and the heuris
   CHECK(by_method["entity_coverage"].spearman_seen.has_value());
 
   testing::TempDir plain;
-  options.blocks = {"vin_features"};
-  {
-    store::StoreWriter writer(plain.File("store"), options);
-    const oracle::OracleLabeler scene_only(mesh, scene.RgbCamera(), oracle::OracleOptions{});
-    const aria::Snippet snippet = snippetizer.Make(0);
-    writer.Add(dataset::MakeSample(
-        snippet, scene_only.Label(snippet), scene_only.camera(), options.blocks));
-    writer.Finalize();
-  }
+  const oracle::OracleLabeler scene_only(mesh, scene.RgbCamera(), oracle::OracleOptions{});
+  WriteTestStore(scene, scene_only, {"vin_features"}, plain.File("store"));
   CHECK_THROWS_WITH(EvaluateEntities(store::StoreReader(plain.File("store")), "test", ""),
                     Catch::Contains("no entities block"));
 }
