@@ -6,6 +6,7 @@
 #include <cmath>
 #include <filesystem>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <set>
 
 #include "aria/scene.h"
@@ -218,6 +219,74 @@ Frames ReadFrames(const RawSample& sample, double world_bound_m) {
 }
 
 // The mean over distinct values, accumulated as the Snippetizer merges duplicates.
+// The EFM ground-truth boxes of one sample into `entities` (by uid).
+void ReadGtBoxes(const RawSample& sample,
+                 double world_bound_m,
+                 std::map<int64_t, Entity>* entities) {
+  constexpr char kPrefix[] = "gt_data#efm_gt+", kPoses[] = "+ts_world_object.pth";
+  nlohmann::json gt;
+  for (const auto& [field, bytes] : sample.fields) {
+    if (field.rfind(kPrefix, 0) != 0 || field.size() < sizeof(kPoses) ||
+        field.compare(field.size() - (sizeof(kPoses) - 1), sizeof(kPoses) - 1, kPoses) != 0)
+      continue;
+    const std::string base = field.substr(0, field.size() - (sizeof(kPoses) - 1)) + "+";
+    const std::vector<int64_t> uids = sample.Ints(base + "instance_ids.pth", {-1});
+    const int64_t n = static_cast<int64_t>(uids.size());
+    const std::vector<double> dims = sample.Floats(base + "object_dimensions.pth", {n, 3});
+    const std::vector<double> poses = sample.Floats(field, {n, 3, 4});
+    // gt_data.json at the same path: efm_gt -> <timestamp> -> <camera> -> category_names.
+    std::vector<std::string> names;
+    if (gt.is_null()) {
+      gt = nlohmann::json::parse(sample.Member("gt_data.json"), nullptr, false);
+      if (gt.is_discarded()) sample.Fail("gt_data.json", "not JSON");
+    }
+    const std::string path = base.substr(sizeof(kPrefix) - 1);  // "<timestamp>+<camera>+"
+    const size_t plus = path.find('+');
+    const nlohmann::json* node = &gt;
+    for (const std::string& key : {std::string("efm_gt"),
+                                   path.substr(0, plus),
+                                   path.substr(plus + 1, path.size() - plus - 2)}) {
+      node = node->is_object() && node->contains(key) ? &(*node)[key] : nullptr;
+      if (node == nullptr) break;
+    }
+    if (node != nullptr && node->is_object() && node->contains("category_names")) {
+      const nlohmann::json& list = (*node)["category_names"];
+      if (list.is_array() && static_cast<int64_t>(list.size()) == n &&
+          std::all_of(
+              list.begin(), list.end(), [](const nlohmann::json& v) { return v.is_string(); }))
+        names = list.get<std::vector<std::string>>();
+    }
+    for (int64_t i = 0; i < n; ++i) {
+      Entity entity;
+      entity.uid = uids[i];
+      entity.class_name = names.empty() ? "" : names[i];
+      const Eigen::Vector3d size(dims[3 * i], dims[3 * i + 1], dims[3 * i + 2]);
+      if (!size.allFinite() || !(size.array() > 0).all())
+        sample.Fail(base + "object_dimensions.pth",
+                    "object " + std::to_string(entity.uid) + ": a size that is not finite and > 0");
+      entity.T_world_object =
+          Pose(sample, field, poses, static_cast<size_t>(12 * i), world_bound_m);
+      entity.box_in_object = Eigen::AlignedBox3d(-size / 2, size / 2);
+      for (const Eigen::Vector3d& corner : entity.WorldCorners()) {
+        if (geometry::OutsideWorld(corner, world_bound_m))
+          sample.Fail(
+              field,
+              "object " + std::to_string(entity.uid) + "'s box: " +
+                  geometry::OutsideWorldMessage(corner.cwiseAbs().maxCoeff(), world_bound_m));
+      }
+      const auto [seen, inserted] = entities->emplace(entity.uid, entity);
+      if (!inserted &&
+          ((seen->second.T_world_object.translation - entity.T_world_object.translation).norm() >
+               0.01 ||
+           (seen->second.box_in_object.sizes() - size).norm() > 0.01)) {
+        sample.Fail(field,
+                    "object " + std::to_string(entity.uid) +
+                        " moves between samples; only static objects are read");
+      }
+    }
+  }
+}
+
 struct Merged {
   std::set<std::pair<float, float>> values;  // distinct (inv_dist_std, dist_std)
   uint64_t uid = 0;                          // rank in (x, y, z) order, once all are seen
@@ -251,6 +320,7 @@ AtekShards ReadAtekShards(const std::string& directory, double world_bound_m) {
   AtekShards out;
   std::vector<Frames> frames;
   std::map<std::array<float, 3>, Merged> table;  // every point of every sample, by coordinates
+  std::map<int64_t, Entity> entities;
   std::set<std::string> keys;
   std::string first_key;
   auto reduce = [&](const RawSample& sample) {
@@ -265,6 +335,7 @@ AtekShards ReadAtekShards(const std::string& directory, double world_bound_m) {
                   "a camera other than the first sample's (" + first_key + ")");
     }
     frames.push_back(ReadFrames(sample, world_bound_m));
+    ReadGtBoxes(sample, world_bound_m, &entities);
     for (const Frames::Seen& s : frames.back().seen)
       table[s.p].values.insert({s.inv_dist_std, s.dist_std});
   };
@@ -319,6 +390,7 @@ AtekShards ReadAtekShards(const std::string& directory, double world_bound_m) {
     out.snippets.push_back(std::move(snippet));
   }
   for (auto& [stamp, pose] : poses) out.poses.push_back(pose);
+  for (auto& [uid, entity] : entities) out.entities.push_back(std::move(entity));
   return out;
 }
 

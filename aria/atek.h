@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "aria/entities.h"
 #include "aria/semidense.h"
 #include "aria/snippet.h"
 #include "aria/trajectory.h"
@@ -37,12 +38,19 @@ struct AtekShards {
   // are ranks over all samples' points, so a point has the same uid in every snippet.
   std::vector<TrajectoryPose> poses;
   std::vector<SemidensePoint> points;
+  // The objects of the samples' EFM ground truth (gt_data#efm_gt+<ts>+<camera>+{instance_ids,
+  // object_dimensions, ts_world_object}.pth, category_names in gt_data.json when it lists one per
+  // instance), in uid order: the box-centred frame ts_world_object (float32, taken to the nearest
+  // rotation) and the box +-dimensions / 2 in it. An object seen in several samples must keep its
+  // box (within 1 cm): a moving object is refused, as ReadEntities refuses dynamic ones.
+  std::vector<Entity> entities;
 };
 
 // Reads every sample of every shard. Throws ParseError naming the shard, the sample key and the
 // field for a missing member, a tensor of another dtype or shape, non-finite or non-rigid poses,
-// lengths that do not add up, a truncated tar, a sample whose camera differs from the first's, or
-// poses and points beyond the world bound.
+// lengths that do not add up, a truncated tar, a sample whose camera differs from the first's,
+// poses, points and boxes beyond the world bound, or a box that is not finite with a positive
+// extent or that moves.
 AtekShards ReadAtekShards(const std::string& directory,
                           double world_bound_m = geometry::kMaxWorldCoordinateM);
 

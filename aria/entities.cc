@@ -8,6 +8,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "aria/atek.h"
 #include "geometry/rig_frames.h"
 #include "util/csv_reader.h"
 #include "util/errors.h"
@@ -80,6 +81,7 @@ std::vector<Eigen::Vector3d> Entity::WorldCorners() const {
 }
 
 std::vector<Entity> ReadEntities(const std::string& scene_dir, double world_bound_m) {
+  if (IsAtekDirectory(scene_dir)) return ReadAtekShards(scene_dir, world_bound_m).entities;
   const std::string poses_path = scene_dir + "/" + kPoses, boxes_path = scene_dir + "/" + kBoxes;
   const bool has_poses = fs::exists(poses_path), has_boxes = fs::exists(boxes_path);
   if (!has_poses && !has_boxes) return {};

@@ -30,7 +30,8 @@ struct Entity {
 // an object with a timestamp other than -1 (dynamic objects are refused: their box moves), a
 // uid twice in a file, a box whose object has no pose or a pose without a box, a non-finite value,
 // a quaternion that is not unit, an extent that is zero or negative, a corner beyond
-// world_bound_m. Ordered by uid.
+// world_bound_m. Ordered by uid. An ATEK-EFM directory's objects come from its shards' EFM ground
+// truth instead (AtekShards::entities).
 std::vector<Entity> ReadEntities(const std::string& scene_dir, double world_bound_m);
 
 // A user's own box, upright (turned by yaw about world z, the gravity axis of Aria's world frame):

@@ -74,6 +74,9 @@ TEST_CASE("ATEK shards: nbv_scene and nbv_label read them, and label them as the
   CHECK(info.at("frames") == ase.at("frames"));
   CHECK(info.at("point_source") == "observations");
   CHECK(info.at("cameras").at(0).at("width") == 240);
+  // The EFM ground-truth boxes: the scene's objects, each class as often.
+  REQUIRE(ase.at("entities").at("count").get<int>() > 0);
+  CHECK(info.at("entities") == ase.at("entities"));
 
   // P_t: the same points with the same fields and observation counts.
   const auto ase_rows = SnippetRows(scene, out.File("ase.pcd"));

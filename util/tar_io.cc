@@ -67,49 +67,65 @@ std::vector<TarMember> WriteTar(const std::string& path,
   return ListTar(path);
 }
 
-std::vector<TarMember> ListTar(const std::string& path) {
+namespace {
+
+// Every member of the tar in order: its entry and, with `data`, its bytes as libarchive decodes
+// them (which follows PAX and GNU long-name headers; offsets alone do not).
+template <typename OnMember>
+void ReadMembers(const std::string& path, bool keep_data, const OnMember& on_member) {
   std::unique_ptr<archive, ArchiveDeleter> reader(archive_read_new());
   archive_read_support_format_tar(reader.get());
   if (archive_read_open_filename(reader.get(), path.c_str(), 1 << 16) != ARCHIVE_OK) {
     throw ParseError(path, std::string("cannot open tar: ") + archive_error_string(reader.get()));
   }
-  std::vector<TarMember> members;
   archive_entry* entry = nullptr;
-  while (true) {
+  for (size_t count = 0;; ++count) {
     const int status = archive_read_next_header(reader.get(), &entry);
     if (status == ARCHIVE_EOF) break;
     if (status != ARCHIVE_OK) {
       throw ParseError(path,
-                       "corrupt or truncated tar after " + std::to_string(members.size()) +
+                       "corrupt or truncated tar after " + std::to_string(count) +
                            " members: " + archive_error_string(reader.get()));
     }
     TarMember member;
     member.name = archive_entry_pathname(entry);
     member.size = archive_entry_size(entry);
-    member.data_offset = archive_read_header_position(reader.get()) + kBlock;
+    // A one-block ustar header precedes the data only for names that fit it; a longer name takes
+    // an extended header first, and the data is then not at this offset.
+    member.data_offset =
+        member.name.size() <= 99 ? archive_read_header_position(reader.get()) + kBlock : -1;
     // Read through the data so that truncation inside a member is detected here too.
+    std::string data;
     char buffer[1 << 16];
     int64_t read = 0;
     la_ssize_t n = 0;
-    while ((n = archive_read_data(reader.get(), buffer, sizeof(buffer))) > 0) read += n;
+    while ((n = archive_read_data(reader.get(), buffer, sizeof(buffer))) > 0) {
+      read += n;
+      if (keep_data) data.append(buffer, static_cast<size_t>(n));
+    }
     if (n < 0 || read != member.size) {
       throw ParseError(path,
                        "member " + member.name + " is truncated (" + std::to_string(read) + " of " +
                            std::to_string(member.size) + " bytes)");
     }
-    members.push_back(member);
+    on_member(member, std::move(data));
   }
+}
+
+}  // namespace
+
+std::vector<TarMember> ListTar(const std::string& path) {
+  std::vector<TarMember> members;
+  ReadMembers(
+      path, false, [&](const TarMember& member, std::string) { members.push_back(member); });
   return members;
 }
 
 std::vector<std::pair<std::string, std::string>> ReadTar(const std::string& path) {
-  const std::string bytes = ReadFile(path);
   std::vector<std::pair<std::string, std::string>> members;
-  for (const TarMember& member : ListTar(path)) {
-    members.push_back(
-        {member.name,
-         bytes.substr(static_cast<size_t>(member.data_offset), static_cast<size_t>(member.size))});
-  }
+  ReadMembers(path, true, [&](const TarMember& member, std::string data) {
+    members.push_back({member.name, std::move(data)});
+  });
   return members;
 }
 

@@ -10,7 +10,9 @@ namespace nbv {
 // One member of an uncompressed tar file.
 struct TarMember {
   std::string name;
-  int64_t data_offset = 0;  // byte offset of the member's data in the file (memory-mappable)
+  // Byte offset of the member's data in the file (memory-mappable), for names of up to 99 bytes
+  // (what WriteTar writes); -1 for a longer name, whose data follows an extended header.
+  int64_t data_offset = 0;
   int64_t size = 0;
 };
 

@@ -78,6 +78,49 @@ def jpeg():
     return buffer.getvalue()
 
 
+def objects(scene):
+    """The scene's static objects as ATEK's obb3 processor stores them: box-centred frames
+    T_world_objcenter = T_world_object * Trans((min + max) / 2) and full extents (max - min)."""
+    poses_path = os.path.join(scene, 'scene_objects.csv')
+    if not os.path.exists(poses_path):
+        return []
+    boxes = {int(r['object_uid']): r for r in read_csv(os.path.join(scene, '3d_bounding_box.csv'))}
+    classes_path = os.path.join(scene, 'object_instances_to_classes.json')
+    classes = json.load(open(classes_path)) if os.path.exists(classes_path) else {}
+    out = []
+    for r in read_csv(poses_path):
+        uid = int(r['object_uid'])
+        b = boxes[uid]
+        low = [float(b[f'p_local_obj_{a}min[m]']) for a in 'xyz']
+        high = [float(b[f'p_local_obj_{a}max[m]']) for a in 'xyz']
+        centre = [(l + h) / 2 for l, h in zip(low, high)]
+        rotation = quaternion_matrix(float(r['q_wo_w']), float(r['q_wo_x']), float(r['q_wo_y']),
+                                     float(r['q_wo_z']))
+        t = [float(r['t_wo_x[m]']), float(r['t_wo_y[m]']), float(r['t_wo_z[m]'])]
+        t_centre = [t[i] + sum(rotation[i][k] * centre[k] for k in range(3)) for i in range(3)]
+        out.append((uid, classes.get(str(uid), ''), [h - l for l, h in zip(low, high)],
+                    [rotation[i] + [t_centre[i]] for i in range(3)]))
+    return sorted(out)
+
+
+def gt_data(objs, timestamp_ns):
+    """EFM GT at one timestamp of the sample (every object: visibility is not simulated):
+    gt_data.json keeps the non-tensor leaves, the tensors go to gt_data#<path joined by '+'>.pth."""
+    if not objs:
+        return {'gt_data.json': b'{}'}
+    prefix = f'gt_data#efm_gt+{timestamp_ns}+camera-rgb+'
+    names = [o[1] for o in objs]
+    return {
+        'gt_data.json': json.dumps({'efm_gt': {str(timestamp_ns): {'camera-rgb': {
+            'category_names': names}}}}).encode(),
+        prefix + 'instance_ids.pth': save(torch.tensor([o[0] for o in objs], dtype=torch.int64)),
+        prefix + 'category_ids.pth': save(torch.tensor(
+            [sorted(set(names)).index(n) for n in names], dtype=torch.int64)),
+        prefix + 'object_dimensions.pth': save(torch.tensor([o[2] for o in objs]).float()),
+        prefix + 'ts_world_object.pth': save(torch.tensor([o[3] for o in objs]).float()),
+    }
+
+
 def samples(scene):
     poses = read_csv(os.path.join(scene, 'trajectory.csv'))
     points = {int(p['uid']): p for p in read_csv(os.path.join(scene, 'semidense_points.csv.gz'))}
@@ -85,6 +128,7 @@ def samples(scene):
     for row in read_csv(os.path.join(scene, 'semidense_observations.csv.gz')):
         seen_at.setdefault(int(row['frame_tracking_timestamp_us']), []).append(int(row['uid']))
     camera, image = rgb_camera(scene), jpeg()
+    objs = objects(scene)
     sequence = os.path.basename(os.path.normpath(scene))
     for start in range(0, len(poses) - FRAMES + 1, STRIDE):
         frames = poses[start:start + FRAMES]
@@ -128,9 +172,9 @@ def samples(scene):
             'msdpd#points_inv_dist_std+stacked.pth': save(torch.cat(inv_dist_std, dim=0)),
             'msdpd#points_world_lengths.pth': save(torch.tensor([len(p) for p in points_world],
                                                                 dtype=torch.int64)),
-            'gt_data.json': b'{}',
             'sequence_name.txt': sequence.encode(),
         }
+        sample.update(gt_data(objs, int(stamps_ns[FRAMES // 2])))
         for name, tensor in camera.items():
             sample[f'mfcd#camera-rgb+{name}.pth'] = save(tensor)
         for i in range(FRAMES):
