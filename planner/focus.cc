@@ -30,11 +30,7 @@ std::string Unfocusable(const aria::Entity& entity,
 }  // namespace
 
 std::string FocusName(const aria::Entity& entity) {
-  if (entity.uid < 0) {
-    return "box " + std::to_string(entity.uid) +
-           (entity.class_name.empty() ? "" : " (" + entity.class_name + ")");
-  }
-  return "uid " + std::to_string(entity.uid) +
+  return (entity.uid < 0 ? "box " : "uid ") + std::to_string(entity.uid) +
          (entity.class_name.empty() ? "" : " (" + entity.class_name + ")");
 }
 
@@ -48,13 +44,13 @@ std::vector<aria::Entity> ResolveFocus(const std::vector<std::string>& specs,
                                        std::vector<std::string>* skipped) {
   const Eigen::Vector3d rig = start.last_T_world_rig().translation;
   // The scene's entities nearest first (ties by uid).
-  std::vector<const aria::Entity*> by_distance;
-  for (const aria::Entity& entity : scene_entities) by_distance.push_back(&entity);
+  std::vector<std::pair<double, const aria::Entity*>> near;
+  for (const aria::Entity& entity : scene_entities)
+    near.emplace_back(oracle::EntityRegion::Of(entity, margin_m).Distance(rig), &entity);
   std::stable_sort(
-      by_distance.begin(), by_distance.end(), [&](const aria::Entity* a, const aria::Entity* b) {
-        return oracle::EntityRegion::Of(*a, margin_m).Distance(rig) <
-               oracle::EntityRegion::Of(*b, margin_m).Distance(rig);
-      });
+      near.begin(), near.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::vector<const aria::Entity*> by_distance;
+  for (const auto& [distance, entity] : near) by_distance.push_back(entity);
   std::vector<aria::Entity> focus;
   std::set<int64_t> taken;
   const std::string at = "start snippet " + std::to_string(start.index) + " of " + start.scene_id;
@@ -82,7 +78,8 @@ std::vector<aria::Entity> ResolveFocus(const std::vector<std::string>& specs,
         if (classes.count(entity->class_name) > 0 || taken.count(entity->uid) > 0) continue;
         if (!Unfocusable(*entity, start, mesh, margin_m).empty()) continue;
         classes.insert(entity->class_name);
-        add(*entity);
+        taken.insert(entity->uid);
+        focus.push_back(*entity);  // checked just above: not through add(), which checks again
         ++found;
       }
       if (found < *count)
