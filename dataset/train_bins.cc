@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "dataset/train_bins.h"
 
+#include <cmath>
 #include <nlohmann/json.hpp>
 
 #include "store/store_info.h"
@@ -18,6 +19,48 @@ oracle::RriBinner FitBinsOnTrain(const store::StoreReader& reader, int num_class
   if (rris.empty()) {
     throw ConfigError(reader.directory() +
                       ": the train split has no valid candidates to fit bins on");
+  }
+  return oracle::RriBinner::Fit(rris, num_classes);
+}
+
+std::vector<EntityTargets> EntityTargetsOf(const LabeledSnippet& labeled) {
+  std::vector<EntityTargets> targets;
+  const std::vector<oracle::CandidateLabel>& candidates = labeled.labels.candidates;
+  for (size_t k = 0; k < labeled.labels.entities.size(); ++k) {
+    const oracle::EntityLabel& entity = labeled.labels.entities[k];
+    if (entity.status != oracle::EntityLabelStatus::kOk) continue;
+    if (entity.candidates.size() != candidates.size()) {
+      throw ConfigError("entity " + std::to_string(entity.entity.uid) + " has labels for " +
+                        std::to_string(entity.candidates.size()) + " of " +
+                        std::to_string(candidates.size()) + " candidates");
+    }
+    EntityTargets target;
+    target.entity = k;
+    for (size_t c = 0; c < candidates.size(); ++c) {
+      const double rri = entity.candidates[c].rri;
+      target.rri.push_back(rri);
+      target.valid.push_back(
+          candidates[c].valid && std::isfinite(candidates[c].rri) && std::isfinite(rri) &&
+          entity.candidates[c].status != oracle::EntityLabelStatus::kCandidateInvalid);
+    }
+    targets.push_back(std::move(target));
+  }
+  return targets;
+}
+
+oracle::RriBinner FitEntityBinsOnTrain(const store::StoreReader& reader, int num_classes) {
+  std::vector<double> rris;
+  for (const size_t position : reader.Split("train")) {
+    for (const EntityTargets& target : EntityTargetsOf(ReadLabeledSample(reader.Load(position)))) {
+      for (size_t c = 0; c < target.rri.size(); ++c) {
+        if (target.valid[c] && target.rri[c] != 0.0) rris.push_back(target.rri[c]);
+      }
+    }
+  }
+  if (rris.empty()) {
+    throw ConfigError(reader.directory() +
+                      ": the train split has no entity label whose candidates see the entity "
+                      "(label with --store-blocks vin_features entities and entities.* set)");
   }
   return oracle::RriBinner::Fit(rris, num_classes);
 }

@@ -3,6 +3,7 @@
 
 #include <string>
 
+#include "dataset/labeled_sample.h"
 #include "oracle/rri_binning.h"
 #include "store/store_reader.h"
 
@@ -11,6 +12,22 @@ namespace nbv::dataset {
 // Fits the ordinal bins on the valid candidate RRIs of the train split only (paper VI-F; the
 // original also fits on validation data). Throws ConfigError for an empty train split.
 oracle::RriBinner FitBinsOnTrain(const store::StoreReader& reader, int num_classes);
+
+// The RRI_e targets of one labeled entity (docs/entities.md, "The entity VIN"): per candidate its
+// RRI_e, and whether it is a target: a candidate whose scene label is valid (one that misses the
+// entity is a target with RRI_e = 0). Only entities labeled kOk have targets.
+struct EntityTargets {
+  size_t entity = 0;  // index in the snippet's entity labels
+  std::vector<double> rri;
+  std::vector<bool> valid;
+};
+std::vector<EntityTargets> EntityTargetsOf(const LabeledSnippet& labeled);
+
+// Bins of an entity model, fitted on the train split's RRI_e targets of candidates that see their
+// entity (RRI_e != 0): the views that miss it, most of the pairs, would otherwise fill most
+// quantiles with the one value 0; they fall in bin 0. Throws ConfigError for a train split
+// without such targets.
+oracle::RriBinner FitEntityBinsOnTrain(const store::StoreReader& reader, int num_classes);
 
 // The bins as JSON with the store they were fitted on (manifest SHA-256, split, sample count).
 std::string BinsJsonWithProvenance(const oracle::RriBinner& binner,

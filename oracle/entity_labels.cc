@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numeric>
 #include <set>
 
 #include "oracle/mesh_crop.h"
@@ -178,6 +179,44 @@ std::vector<Eigen::Vector3d> BoxSurfaceSamples(const aria::Entity& entity, doubl
   return samples;
 }
 
+EntityView ViewOfEntity(const aria::Entity& entity,
+                        const std::vector<Eigen::Vector3f>& points,
+                        const std::vector<geometry::Rigid3d>& T_world_cams,
+                        const geometry::CameraModel& camera,
+                        double z_near_m,
+                        double z_far_m,
+                        int num_threads) {
+  constexpr double kSampleSpacingM = 0.05, kObservedRadiusM = 0.1;
+  const std::vector<Eigen::Vector3d> samples = BoxSurfaceSamples(entity, kSampleSpacingM);
+  const double radius_squared = kObservedRadiusM * kObservedRadiusM;
+  std::vector<uint8_t> unobserved(samples.size(), 1);
+  if (!points.empty()) {
+    const PointCloudTree tree(points);
+    for (size_t i = 0; i < samples.size(); ++i) {
+      const Eigen::Vector3d& s = samples[i];
+      unobserved[i] = tree.NearestSquaredDistance(s, s, s, radius_squared) >= radius_squared;
+    }
+  }
+  const double total = static_cast<double>(samples.size());
+  EntityView view;
+  view.observed_share = 1.0 - std::accumulate(unobserved.begin(), unobserved.end(), 0.0) / total;
+  view.in_view.resize(T_world_cams.size());
+  view.unobserved_in_view.resize(T_world_cams.size());
+  ParallelFor(T_world_cams.size(), num_threads, [&](size_t c) {
+    const geometry::Rigid3d T_cam_world = T_world_cams[c].Inverse();
+    int in_view = 0, unobserved_in_view = 0;
+    for (size_t i = 0; i < samples.size(); ++i) {
+      const Eigen::Vector3d p = T_cam_world * samples[i];
+      if (!(p.z() > z_near_m && p.z() < z_far_m && camera.Project(p))) continue;
+      ++in_view;
+      unobserved_in_view += unobserved[i];
+    }
+    view.in_view[c] = in_view / total;
+    view.unobserved_in_view[c] = unobserved_in_view / total;
+  });
+  return view;
+}
+
 std::vector<double> EntityCoverageScores(const aria::Entity& entity,
                                          const std::vector<Eigen::Vector3f>& points,
                                          const std::vector<geometry::Rigid3d>& T_world_cams,
@@ -185,30 +224,8 @@ std::vector<double> EntityCoverageScores(const aria::Entity& entity,
                                          double z_near_m,
                                          double z_far_m,
                                          int num_threads) {
-  constexpr double kSampleSpacingM = 0.05, kObservedRadiusM = 0.1;
-  const std::vector<Eigen::Vector3d> samples = BoxSurfaceSamples(entity, kSampleSpacingM);
-  const double radius_squared = kObservedRadiusM * kObservedRadiusM;
-  std::vector<Eigen::Vector3d> unobserved;
-  if (points.empty()) {
-    unobserved = samples;
-  } else {
-    const PointCloudTree tree(points);
-    for (const Eigen::Vector3d& s : samples) {
-      if (tree.NearestSquaredDistance(s, s, s, radius_squared) >= radius_squared)
-        unobserved.push_back(s);
-    }
-  }
-  std::vector<double> scores(T_world_cams.size());
-  ParallelFor(T_world_cams.size(), num_threads, [&](size_t c) {
-    const geometry::Rigid3d T_cam_world = T_world_cams[c].Inverse();
-    int in_view = 0;
-    for (const Eigen::Vector3d& s : unobserved) {
-      const Eigen::Vector3d p = T_cam_world * s;
-      if (p.z() > z_near_m && p.z() < z_far_m && camera.Project(p)) ++in_view;
-    }
-    scores[c] = static_cast<double>(in_view) / static_cast<double>(samples.size());
-  });
-  return scores;
+  return ViewOfEntity(entity, points, T_world_cams, camera, z_near_m, z_far_m, num_threads)
+      .unobserved_in_view;
 }
 
 double TotalRri(const std::vector<EntityLabel>& entities,

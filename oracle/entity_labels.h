@@ -99,11 +99,25 @@ EntityLabel LabelEntity(const aria::Entity& entity,
 // apart.
 std::vector<Eigen::Vector3d> BoxSurfaceSamples(const aria::Entity& entity, double spacing_m);
 
+// How an entity's box looks from each candidate, from the points alone (no mesh, so no
+// occlusion): its box surface samples (5 cm apart) in the candidate's view (projecting into
+// `camera` with depth in (z_near_m, z_far_m)), and those of them with no point of `points` within
+// 0.1 m (unobserved). Shares of all the box's samples.
+struct EntityView {
+  double observed_share = 0;               // samples with a point within 0.1 m
+  std::vector<double> in_view;             // per candidate
+  std::vector<double> unobserved_in_view;  // per candidate
+};
+EntityView ViewOfEntity(const aria::Entity& entity,
+                        const std::vector<Eigen::Vector3f>& points,
+                        const std::vector<geometry::Rigid3d>& T_world_cams,
+                        const geometry::CameraModel& camera,
+                        double z_near_m,
+                        double z_far_m,
+                        int num_threads);
+
 // The entity coverage baseline (docs/entities.md; the planner's `entity_coverage` policy and
-// nbv_vin eval-entities): per candidate, the share of the entity box's surface samples (5 cm apart)
-// that lie in its view, projecting into `camera` with depth in (z_near_m, z_far_m), and have no
-// point of `points` within 0.1 m. It reads no mesh, and so models no occlusion: a heuristic knows
-// only the points.
+// nbv_vin eval-entities): per candidate, ViewOfEntity's unobserved share in view.
 std::vector<double> EntityCoverageScores(const aria::Entity& entity,
                                          const std::vector<Eigen::Vector3f>& points,
                                          const std::vector<geometry::Rigid3d>& T_world_cams,

@@ -62,6 +62,22 @@ VinInputs MakeInputs(const SnippetFeatures& features,
   return in;
 }
 
+void AddEntityInputs(const EntityFeatures& entity, VinInputs* inputs) {
+  const int64_t v = inputs->scene_field.size(2), count = inputs->T_rig_cam.size(1);
+  if (static_cast<int64_t>(entity.box_mask.size()) != v * v * v ||
+      static_cast<int64_t>(entity.candidates.size()) != count) {
+    throw ConfigError("entity features for " + std::to_string(entity.candidates.size()) +
+                      " candidates and " + std::to_string(entity.box_mask.size()) +
+                      " voxels, the inputs have " + std::to_string(count) + " and " +
+                      std::to_string(v * v * v));
+  }
+  const torch::Tensor mask = torch::tensor(entity.box_mask).reshape({1, 1, v, v, v});
+  inputs->scene_field = torch::cat({inputs->scene_field, mask}, 1);
+  std::vector<float> rows;
+  for (const auto& row : entity.candidates) rows.insert(rows.end(), row.begin(), row.end());
+  inputs->entity_features = torch::tensor(rows).reshape({1, count, EntityFeatures::kCount});
+}
+
 torch::Tensor TensorFromNpy(const NpyArray& array) {
   std::vector<int64_t> shape(array.shape.begin(), array.shape.end());
   static const std::map<std::string, torch::Dtype> kDtypes = {{"<f4", torch::kFloat},

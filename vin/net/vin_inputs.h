@@ -5,6 +5,7 @@
 
 #include "geometry/rigid3d.h"
 #include "util/npy.h"
+#include "vin/features/entity_features.h"
 #include "vin/features/vin_features.h"
 #include "vin/net/vin_model.h"
 
@@ -19,6 +20,11 @@ VinInputs MakeInputs(const SnippetFeatures& features,
                      const geometry::Rigid3d& T_world_reference,
                      const std::vector<geometry::Rigid3d>& T_world_frames,
                      const std::vector<geometry::Rigid3d>& T_world_cams);
+
+// Conditions `inputs` (B = 1) on one entity for an entity model: its box mask becomes the scene
+// field's seventh channel and its per-candidate features the inputs' entity_features. Throws
+// ConfigError when the features are not of the inputs' field size and candidates.
+void AddEntityInputs(const EntityFeatures& entity, VinInputs* inputs);
 
 // A parsed .npy array as a tensor of the same dtype and shape.
 torch::Tensor TensorFromNpy(const NpyArray& array);

@@ -122,6 +122,7 @@ bool VinModelOptions::Check(std::string* error) const {
       .Require(num_classes >= 2, "num_classes", "num_classes >= 2", num_classes)
       .Require(semidense_grid >= 3, "semidense_grid", "semidense_grid >= 3", semidense_grid)
       .Require(head_dropout >= 0 && head_dropout < 1, "head_dropout", "0 <= p < 1", head_dropout)
+      .Require(entity_features >= 0, "entity_features", "entity_features >= 0", entity_features)
       .Require(!trajectory_encoder || (pose_dim % 4 == 0 && pose_dim % attention_heads == 0),
                "pose_dim",
                "with the trajectory encoder, divisible by 4 and by attention_heads",
@@ -235,9 +236,10 @@ VinModelImpl::VinModelImpl(const VinModelOptions& options) : options_(options) {
     trajectory_norm_ =
         register_module("trajectory_norm", torch::nn::GroupNorm(4, options.pose_dim));
   }
-  // 77 with the defaults, 109 with the trajectory context.
+  // 77 with the defaults, 109 with the trajectory context, 84 for an entity model.
   const int head_input = options.pose_dim + fd + 5 + options.grid_dim +
-                         (options.trajectory_encoder ? options.pose_dim : 0);
+                         (options.trajectory_encoder ? options.pose_dim : 0) +
+                         options.entity_features;
   head_fc1_ = register_module("head_fc1", torch::nn::Linear(head_input, options.head_hidden));
   head_fc2_ =
       register_module("head_fc2", torch::nn::Linear(options.head_hidden, options.head_hidden));
@@ -407,6 +409,14 @@ VinOutputs VinModelImpl::forward(const VinInputs& in) {
             .transpose(0, 1);
     head_inputs.push_back(trajectory_norm_(context.reshape({batch * candidates, -1}))
                               .reshape({batch, candidates, -1}));
+  }
+  if (options_.entity_features > 0) {
+    if (!in.entity_features.defined() || in.entity_features.size(0) != batch ||
+        in.entity_features.size(1) != candidates ||
+        in.entity_features.size(2) != options_.entity_features)
+      throw ConfigError("VIN entity model: the inputs carry no entity features of size " +
+                        std::to_string(options_.entity_features));
+    head_inputs.push_back(in.entity_features);
   }
   torch::Tensor hidden = torch::cat(head_inputs, -1);
   hidden = dropout_(F::gelu(head_fc1_(hidden)));

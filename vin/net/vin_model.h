@@ -34,6 +34,10 @@ struct VinModelOptions {
   // second pose encoder over the snippet's rig poses, attended by each candidate's pose encoding
   // (4 heads), GroupNorm(4), appended to the head input; 97,274 parameters with it.
   bool trajectory_encoder = false;
+  // An entity model (docs/entities.md): this many per-candidate entity features (the inputs'
+  // entity_features) are appended to the head's input, and the scene field carries the entity's
+  // box as one more channel (scene_channels 7). 0: the scene model.
+  int entity_features = 0;
 
   bool Check(std::string* error) const;
 };
@@ -57,6 +61,7 @@ struct VinInputs {
   torch::Tensor semidense_grid;   // [B, Nq, 3, G_sem, G_sem]
   torch::Tensor voxel_stats;      // [B, Nq, 5]
   torch::Tensor T_rig_frames;     // [B, F, 4, 4] the snippet's rig poses in the reference frame
+  torch::Tensor entity_features;  // [B, Nq, entity_features]: an entity model's only
 };
 
 struct VinOutputs {

@@ -78,6 +78,31 @@ TEST_CASE("VIN v3: the paper's configuration has 74,104 trainable parameters", "
   VinModelOptions trajectory;
   trajectory.trajectory_encoder = true;  // the original's derived count with use_traj_encoder
   CHECK(VinModel(trajectory)->NumParameters() == 97274);
+  VinModelOptions entity;  // the box channel (24 more field weights) and 7 more head inputs
+  entity.scene_channels = 7;
+  entity.entity_features = 7;
+  CHECK(VinModel(entity)->NumParameters() == 74104 + 24 + 7 * 192);
+}
+
+TEST_CASE("VIN v3: an entity model reads its entity features and the box channel", "[vin]") {
+  torch::manual_seed(5);
+  VinModelOptions options;
+  options.scene_channels = 7;
+  options.entity_features = 7;
+  VinModel model(options);
+  model->eval();
+  VinInputs in = RandomInputs(1, 5);
+  in.scene_field =
+      torch::cat({in.scene_field, torch::zeros_like(in.scene_field.slice(1, 0, 1))}, 1);
+  in.entity_features = torch::rand({1, 5, 7});
+  const torch::Tensor a = model->forward(in).logits;
+  in.entity_features.index_put_({0, 2, 0}, 5.0);
+  const torch::Tensor b = model->forward(in).logits;
+  // Candidate 2 alone changes: the entity features are per candidate.
+  CHECK(!torch::allclose(a[0][2], b[0][2]));
+  CHECK(torch::allclose(a[0][0], b[0][0]));
+  in.entity_features = torch::Tensor();
+  CHECK_THROWS_WITH(model->forward(in), Catch::Contains("no entity features of size 7"));
 }
 
 TEST_CASE("VIN v3: the trajectory encoder makes scores depend on the snippet's rig poses",

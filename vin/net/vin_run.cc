@@ -23,6 +23,7 @@ RunShape RunShape::Of(const FeatureOptions& features, const VinModelOptions& mod
   shape.semidense_grid = model.semidense_grid;
   shape.num_classes = model.num_classes;
   shape.trajectory_encoder = model.trajectory_encoder;
+  shape.entity_features = model.entity_features;
   return shape;
 }
 
@@ -62,6 +63,7 @@ RunShape RunShape::FromConfig(const std::string& config_text, const std::string&
       throw ParseError(config_path, 0, "shape.trajectory_encoder", "expected true or false");
     shape.trajectory_encoder = json["trajectory_encoder"].get<bool>();
   }
+  if (json.contains("entity_features")) shape.entity_features = integer("entity_features", 0);
   return shape;
 }
 
@@ -71,7 +73,8 @@ std::string RunShape::ToJson() const {
                         {"pool_grid", pool_grid},
                         {"semidense_grid", semidense_grid},
                         {"num_classes", num_classes},
-                        {"trajectory_encoder", trajectory_encoder}}
+                        {"trajectory_encoder", trajectory_encoder},
+                        {"entity_features", entity_features}}
       .dump();
 }
 
@@ -115,6 +118,8 @@ TrainedRun LoadTrainedRun(const std::string& run_dir) {
   options.pool_grid = run.shape.pool_grid;
   options.semidense_grid = run.shape.semidense_grid;
   options.trajectory_encoder = run.shape.trajectory_encoder;
+  options.entity_features = run.shape.entity_features;
+  options.scene_channels = run.shape.scene_channels();
   run.model = VinModel(options);
   run.bin_values =
       MonotoneBinValues(std::vector<double>(run.bins.bin_means.begin(), run.bins.bin_means.end()));

@@ -19,6 +19,12 @@ struct RunShape {
   int semidense_grid = 12;          // G_sem
   int num_classes = 15;             // K
   bool trajectory_encoder = false;  // the model's (runs written before it have none: false)
+  // An entity model's per-candidate entity features (EntityFeatures::kCount), its field then
+  // carrying the box channel; 0: a scene model (runs written before entity models: 0).
+  int entity_features = 0;
+
+  bool entity_model() const { return entity_features > 0; }
+  int scene_channels() const { return kNumSceneChannels + (entity_model() ? 1 : 0); }
 
   // The shape that `features` and `model` produce and expect.
   static RunShape Of(const FeatureOptions& features, const VinModelOptions& model);

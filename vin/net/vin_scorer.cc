@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 
+#include "util/errors.h"
 #include "util/sha256.h"
 #include "vin/net/vin_inputs.h"
 #include "vin/net/vin_run.h"
@@ -12,6 +13,7 @@
 namespace nbv::vin {
 
 std::string DefaultModelDir() { return NBV_DEFAULT_MODEL_DIR; }
+std::string DefaultEntityModelDir() { return NBV_ENTITY_MODEL_DIR; }
 
 VinScorer::VinScorer(const std::string& run_dir, const FeatureOptions& features)
     : features_(features) {
@@ -28,7 +30,13 @@ VinScorer::VinScorer(const std::string& run_dir, const FeatureOptions& features)
 CandidateScores VinScorer::Score(const aria::Snippet& snippet,
                                  const geometry::Rigid3d& T_world_reference,
                                  const std::vector<geometry::Rigid3d>& T_world_cams,
-                                 const geometry::CameraModel& camera) {
+                                 const geometry::CameraModel& camera,
+                                 const aria::Entity* entity) {
+  if (shape_.entity_model() != (entity != nullptr)) {
+    throw ConfigError(model_id_ + (entity
+                                       ? " is a scene model: it scores no entity"
+                                       : " is an entity model: it needs an entity to score for"));
+  }
   CandidateScores scores;
   if (T_world_cams.empty()) return scores;
   using Clock = std::chrono::steady_clock;
@@ -37,8 +45,18 @@ CandidateScores VinScorer::Score(const aria::Snippet& snippet,
   const auto features_done = Clock::now();
   // Inference mode, not only no-grad: no version counters or views tracked (~5 % of the forward).
   const c10::InferenceMode inference;
-  const VinOutputs out = model_->forward(
-      MakeInputs(features, shape_.pool_grid, T_world_reference, snippet.T_world_rig, T_world_cams));
+  VinInputs inputs =
+      MakeInputs(features, shape_.pool_grid, T_world_reference, snippet.T_world_rig, T_world_cams);
+  if (entity) {
+    AddEntityInputs(ComputeEntityFeatures(*entity,
+                                          features.field,
+                                          snippet.points_world,
+                                          T_world_cams,
+                                          camera,
+                                          features_.num_threads),
+                    &inputs);
+  }
+  const VinOutputs out = model_->forward(inputs);
   const torch::Tensor score = out.expected_normalized.reshape({-1}).contiguous();
   const torch::Tensor p = out.probabilities.reshape({-1, bins_.num_classes}).contiguous();
   scores.expected_score.assign(score.data_ptr<float>(), score.data_ptr<float>() + score.numel());

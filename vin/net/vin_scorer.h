@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "aria/entities.h"
 #include "aria/snippetizer.h"
 #include "geometry/camera_model.h"
 #include "oracle/rri_binning.h"
@@ -25,20 +26,25 @@ struct CandidateScores {
 
 // The committed default run, vin/models/default (trained by bringup/train_vin.sh; docs/vin.md).
 std::string DefaultModelDir();
+// The committed entity model, vin/models/entity (trained by bringup/train_vin_entity.sh).
+std::string DefaultEntityModelDir();
 
 // A trained scorer loaded from a run directory (model.pt, bin_values.pt, bins.json, config.json, as
 // nbv_vin train writes). Refuses a run whose config and bins disagree, or a model or bin-values
 // file that does not load, with a message naming the file, and feature options whose shapes differ
 // from the run's (RunShape). `features` also carry an external scene-field directory and the
-// threads. Not thread-safe.
+// threads. An entity model (nbv_vin train --set target=entity) scores candidates for one entity,
+// given to Score; a scene model for none. Not thread-safe.
 class VinScorer {
  public:
   explicit VinScorer(const std::string& run_dir, const FeatureOptions& features = {});
   CandidateScores Score(const aria::Snippet& snippet,
                         const geometry::Rigid3d& T_world_reference,
                         const std::vector<geometry::Rigid3d>& T_world_cams,
-                        const geometry::CameraModel& camera);
+                        const geometry::CameraModel& camera,
+                        const aria::Entity* entity = nullptr);
   const std::string& model_id() const { return model_id_; }
+  bool entity_model() const { return shape_.entity_model(); }
   const oracle::RriBinner& bins() const { return bins_; }
 
  private:

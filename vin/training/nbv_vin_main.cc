@@ -49,7 +49,12 @@ int main(int argc, char** argv) {
   eval_entities
       ->add_option("--store", store_dir, "Offline store with the vin_features and entities blocks")
       ->required();
-  eval_entities->add_option("--model", run, "Run directory of the scene-level model");
+  std::string entity_run;
+  eval_entities->add_option("--model", run, "Run directory of the scene-level model (\"vin\")");
+  eval_entities->add_option("--entity-model",
+                            entity_run,
+                            "Run directory of an entity model (\"vin_entity\"; train --set "
+                            "target=entity)");
   eval_entities->add_option("--split", split, "Split to evaluate")->capture_default_str();
   int threads = 2;
   app.add_option("--threads", threads, "CPU threads of LibTorch (train and eval)")
@@ -65,7 +70,7 @@ int main(int argc, char** argv) {
     }
     if (*eval_entities) {
       const nbv::store::StoreReader reader(store_dir);
-      std::cout << EvaluationJson(EvaluateEntities(reader, split, run), split) << "\n";
+      std::cout << EvaluationJson(EvaluateEntities(reader, split, run, entity_run), split) << "\n";
       return 0;
     }
     parameter_cli.Apply(&parameters);
@@ -79,8 +84,10 @@ int main(int argc, char** argv) {
     if (!options.Check(&error)) throw nbv::ConfigError(error);
     const nbv::store::StoreReader reader(store_dir);
     std::fprintf(stderr,
-                 "[nbv_vin] VIN v3: %lld trainable parameters (+%d monotone bin values)\n",
-                 static_cast<long long>(VinModel(options.model)->NumParameters()),
+                 "[nbv_vin] VIN v3 (%s target): %lld trainable parameters (+%d monotone bin "
+                 "values)\n",
+                 TrainTargetNames().Name(options.target).c_str(),
+                 static_cast<long long>(VinModel(TrainedModelOptions(options))->NumParameters()),
                  options.num_classes);
     const bool terminal = isatty(STDERR_FILENO) != 0;
     TrainCallbacks callbacks;

@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "dataset/labeled_sample.h"
+#include "dataset/train_bins.h"
 #include "oracle/entity_labels.h"
 #include "oracle/rri_binning.h"
 #include "util/atomic_file.h"
@@ -155,7 +156,8 @@ std::vector<MethodResult> Evaluate(const store::StoreReader& reader,
 
 std::vector<MethodResult> EvaluateEntities(const store::StoreReader& reader,
                                            const std::string& split,
-                                           const std::string& run_dir,
+                                           const std::string& scene_run_dir,
+                                           const std::string& entity_run_dir,
                                            uint64_t seed) {
   std::vector<size_t> positions = reader.Split(split);
   if (positions.empty()) throw ConfigError(reader.directory() + ": split '" + split + "' is empty");
@@ -164,69 +166,103 @@ std::vector<MethodResult> EvaluateEntities(const store::StoreReader& reader,
     throw ConfigError(reader.directory() +
                       ": no entities block (nbv_label --store-blocks vin_features,entities "
                       "with entities.* set)");
-  VinModel model{nullptr};
-  std::optional<oracle::RriBinner> binner;
+  std::optional<TrainedRun> scene_run, entity_run;
   RunShape shape = StoreRunShape(reader, positions.front(), VinModelOptions{});
-  if (!run_dir.empty()) {
-    TrainedRun run = LoadTrainedRun(run_dir);
-    model = run.model;
-    binner = std::move(run.bins);
-    shape = run.shape;
+  if (!scene_run_dir.empty()) {
+    scene_run = LoadTrainedRun(scene_run_dir);
+    if (scene_run->shape.entity_model())
+      throw ConfigError(scene_run_dir + " is an entity model (give it as the entity model)");
+    shape = scene_run->shape;
   }
-  const oracle::RriBinner labels_binner = binner ? *binner : oracle::RriBinner::Fit({0.0, 1.0}, 15);
+  if (!entity_run_dir.empty()) {
+    entity_run = LoadTrainedRun(entity_run_dir);
+    if (!entity_run->shape.entity_model())
+      throw ConfigError(entity_run_dir +
+                        " is a scene model, not an entity model (its config.json "
+                        "shape has no entity_features)");
+  }
+  const oracle::RriBinner labels_binner =
+      scene_run ? scene_run->bins : oracle::RriBinner::Fit({0.0, 1.0}, 15);
   const oracle::RenderOptions render;
   Rankings rankings;
+  std::vector<float> entity_probabilities;  // the entity model's, for its top-3 on its own bins
+  std::vector<int> entity_labels;
   Rng rng(seed);
   torch::NoGradGuard no_grad;
   for (const size_t position : positions) {
     const store::LoadedSample sample = reader.Load(position);
     const VinExample example = LoadExample(reader, sample, labels_binner, shape);
     const dataset::LabeledSnippet labeled = dataset::ReadLabeledSample(sample);
-    const torch::Tensor mask = example.valid.reshape({-1}).contiguous();
-    const bool* valid = mask.data_ptr<bool>();
-    std::vector<size_t> kept;
-    std::vector<geometry::Rigid3d> valid_cams;
-    for (int64_t c = 0; c < mask.numel(); ++c) {
-      if (!valid[c]) continue;
-      kept.push_back(static_cast<size_t>(c));
-      valid_cams.push_back(example.T_world_cams.at(static_cast<size_t>(c)));
-    }
-    if (kept.empty()) continue;
-    std::vector<double> model_scores;
-    if (model) {
+    const std::vector<dataset::EntityTargets> targets = dataset::EntityTargetsOf(labeled);
+    if (targets.empty()) continue;
+    std::vector<double> scene_scores;
+    if (scene_run) {
       VinOutputs out;
-      model_scores = ModelScores(model, example, mask, &out);
+      scene_scores = ModelScores(scene_run->model, example, example.valid.reshape({-1}), &out);
     }
-    const torch::Tensor field = example.inputs.scene_field[0].contiguous();
-    const std::vector<double> coverage = CoverageScores(field.data_ptr<float>(),
-                                                        static_cast<int>(field.size(1)),
-                                                        shape.half_extent_m,
-                                                        example.T_world_voxel,
-                                                        valid_cams);
-    for (const oracle::EntityLabel& entity : labeled.labels.entities) {
-      if (entity.status != oracle::EntityLabelStatus::kOk) continue;
-      std::vector<double> entity_rri;
-      for (const size_t c : kept) entity_rri.push_back(entity.candidates.at(c).rri);
+    for (const dataset::EntityTargets& target : targets) {
+      // The entity's targets; the scene-level scores are of the scene-valid candidates, a
+      // superset (a candidate valid for the scene is valid for every entity).
+      std::vector<double> entity_rri, scene_model;
+      std::vector<geometry::Rigid3d> cams;
+      const bool* scene_valid = example.valid.data_ptr<bool>();
+      size_t scene_index = 0;
+      for (size_t c = 0; c < target.rri.size(); ++c) {
+        if (target.valid[c]) {
+          entity_rri.push_back(target.rri[c]);
+          cams.push_back(example.T_world_cams.at(c));
+          if (scene_run) scene_model.push_back(scene_scores.at(scene_index));
+        }
+        if (scene_valid[c]) ++scene_index;
+      }
+      if (entity_rri.empty()) continue;
+      const torch::Tensor field = example.inputs.scene_field[0].contiguous();
       std::map<std::string, std::vector<double>> ranking;
       ranking["oracle"] = entity_rri;
       ranking[kRandomBaseline] = RandomScores(entity_rri.size(), &rng);
-      ranking[kCoverageBaseline] = coverage;
-      ranking[kEntityCoverageBaseline] = oracle::EntityCoverageScores(entity.entity,
-                                                                      labeled.snippet.points_world,
-                                                                      valid_cams,
-                                                                      labeled.camera,
-                                                                      render.z_near_m,
-                                                                      render.z_far_m,
-                                                                      1);
-      if (model) ranking["model"] = model_scores;
+      ranking[kCoverageBaseline] = CoverageScores(field.data_ptr<float>(),
+                                                  static_cast<int>(field.size(1)),
+                                                  shape.half_extent_m,
+                                                  example.T_world_voxel,
+                                                  cams);
+      ranking[kEntityCoverageBaseline] =
+          oracle::EntityCoverageScores(labeled.labels.entities[target.entity].entity,
+                                       labeled.snippet.points_world,
+                                       cams,
+                                       labeled.camera,
+                                       render.z_near_m,
+                                       render.z_far_m,
+                                       1);
+      if (scene_run) ranking[kSceneModel] = scene_model;
+      if (entity_run) {
+        const VinExample conditioned = LoadExample(reader,
+                                                   sample,
+                                                   entity_run->bins,
+                                                   entity_run->shape,
+                                                   nullptr,
+                                                   static_cast<int>(target.entity));
+        const torch::Tensor mask = conditioned.valid.reshape({-1}).contiguous();
+        VinOutputs out;
+        ranking[kEntityModel] = ModelScores(entity_run->model, conditioned, mask, &out);
+        const torch::Tensor p = out.probabilities.reshape({-1, entity_run->bins.num_classes})
+                                    .index({mask})
+                                    .contiguous();
+        entity_probabilities.insert(
+            entity_probabilities.end(), p.data_ptr<float>(), p.data_ptr<float>() + p.numel());
+        for (const double r : entity_rri) entity_labels.push_back(entity_run->bins.Label(r));
+      }
       rankings.Add(ranking, entity_rri);
     }
   }
   const std::vector<double>& rris = rankings.truth;
   if (rris.empty()) throw ConfigError(reader.directory() + ": no entity labels in split " + split);
   std::vector<MethodResult> results;
-  for (const std::string method :
-       {"model", kRandomBaseline, kCoverageBaseline, kEntityCoverageBaseline, "oracle"}) {
+  for (const std::string& method : {std::string(kEntityModel),
+                                    std::string(kSceneModel),
+                                    std::string(kRandomBaseline),
+                                    std::string(kCoverageBaseline),
+                                    std::string(kEntityCoverageBaseline),
+                                    std::string("oracle")}) {
     std::optional<MethodResult> result = rankings.Result(method);
     if (!result) continue;
     std::vector<double> seen_scores, seen_rris;
@@ -236,6 +272,9 @@ std::vector<MethodResult> EvaluateEntities(const store::StoreReader& reader,
       seen_rris.push_back(rris[i]);
     }
     result->spearman_seen = Spearman(seen_scores, seen_rris);
+    if (method == kEntityModel)
+      result->top3 =
+          TopKAccuracy(entity_probabilities, entity_labels, entity_run->bins.num_classes, 3);
     results.push_back(*result);
   }
   return results;

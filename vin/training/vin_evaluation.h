@@ -31,16 +31,22 @@ std::vector<MethodResult> Evaluate(const store::StoreReader& reader,
                                    const std::string& run_dir,
                                    uint64_t seed = 0);
 
+// The method names of the entity evaluation's models (the rollout's policy names).
+inline constexpr char kSceneModel[] = "vin";
+inline constexpr char kEntityModel[] = "vin_entity";
+
 // The same comparison on entity labels (docs/entities.md; a store with the vin_features and
-// entities blocks): every (snippet, labeled entity) is one ranking of the snippet's valid
-// candidates by RRI_e. Methods: the scene-level model (its scores do not depend on the entity),
-// the entity coverage heuristic (oracle::EntityCoverageScores of P_t), the scene coverage
-// heuristic, random, and the oracle's RRI_e. Spearman over all (entity, candidate) pairs; the
-// best-pick fraction over the rankings that have an improving candidate. Throws ConfigError for a
-// store without either block.
+// entities blocks): every (snippet, entity labeled kOk) is one ranking of its valid candidates
+// (dataset::EntityTargetsOf) by RRI_e. Methods: the entity model in entity_run_dir ("vin_entity",
+// empty: skipped), the scene-level model in scene_run_dir ("vin", whose scores do not depend on
+// the entity; empty: skipped), the entity coverage heuristic (oracle::EntityCoverageScores of
+// P_t), the scene coverage heuristic, random, and the oracle's RRI_e. Spearman over all (entity,
+// candidate) pairs; the best-pick fraction over the rankings that have an improving candidate.
+// Throws ConfigError for a store without either block, or a run of the other kind.
 std::vector<MethodResult> EvaluateEntities(const store::StoreReader& reader,
                                            const std::string& split,
-                                           const std::string& run_dir,
+                                           const std::string& scene_run_dir,
+                                           const std::string& entity_run_dir = "",
                                            uint64_t seed = 0);
 
 std::string EvaluationJson(const std::vector<MethodResult>& results, const std::string& split);

@@ -79,19 +79,80 @@ VinExample LoadExample(const store::StoreReader& reader,
                        const store::LoadedSample& sample,
                        const oracle::RriBinner& binner,
                        const RunShape& shape,
-                       const PointAugmentation* augmentation) {
+                       const PointAugmentation* augmentation,
+                       int entity) {
   RequireVinFeatures(reader);
+  if (shape.entity_model() != (entity >= 0)) {
+    throw ConfigError(reader.directory() + ": " + sample.record.key + ": " +
+                      (entity >= 0 ? "an entity example for a scene model"
+                                   : "a scene example for an entity model"));
+  }
   dataset::StoredVinFeatures stored = dataset::ReadVinFeatures(sample, shape.half_extent_m);
+  std::optional<dataset::LabeledSnippet> labeled;
+  if (augmentation || entity >= 0) labeled = dataset::ReadLabeledSample(sample);
   if (augmentation) {
-    const dataset::LabeledSnippet labeled = dataset::ReadLabeledSample(sample);
     stored.features = ComputeSnippetFeatures(
         PerturbedPoints(
-            labeled.snippet, augmentation->dropout, augmentation->noise_m, augmentation->seed),
+            labeled->snippet, augmentation->dropout, augmentation->noise_m, augmentation->seed),
         stored.T_world_cams,
-        labeled.camera,
+        labeled->camera,
         shape.Features());
   }
-  return ExampleOf(reader, sample, stored, binner, shape);
+  VinExample example = ExampleOf(reader, sample, stored, binner, shape);
+  if (entity < 0) return example;
+  const std::vector<dataset::EntityTargets> targets = dataset::EntityTargetsOf(*labeled);
+  const auto target = std::find_if(targets.begin(), targets.end(), [&](const auto& t) {
+    return t.entity == static_cast<size_t>(entity);
+  });
+  if (target == targets.end()) {
+    throw ConfigError(reader.directory() + ": " + sample.record.key + " has no entity label " +
+                      std::to_string(entity) + " with status ok");
+  }
+  const int64_t count = static_cast<int64_t>(target->rri.size());
+  if (count != example.rri.size(1)) {
+    throw ConfigError(reader.directory() + ": " + sample.record.key + ": entity labels for " +
+                      std::to_string(count) + " candidates, the features for " +
+                      std::to_string(example.rri.size(1)));
+  }
+  std::vector<int64_t> labels;
+  std::vector<uint8_t> valid;
+  for (int64_t c = 0; c < count; ++c) {
+    labels.push_back(binner.Label(target->rri[c]));
+    valid.push_back(target->valid[c]);
+  }
+  example.rri = torch::tensor(target->rri, torch::kDouble).to(torch::kFloat).unsqueeze(0);
+  example.labels = torch::tensor(labels, torch::kLong).unsqueeze(0);
+  example.valid = torch::tensor(valid, torch::kUInt8).to(torch::kBool).unsqueeze(0);
+  AddEntityInputs(ComputeEntityFeatures(labeled->labels.entities[entity].entity,
+                                        stored.features.field,
+                                        labeled->snippet.points_world,
+                                        stored.T_world_cams,
+                                        labeled->camera,
+                                        1),
+                  &example.inputs);
+  return example;
+}
+
+std::vector<ExampleRef> ExampleRefs(const store::StoreReader& reader,
+                                    const std::vector<size_t>& positions,
+                                    TrainTarget target) {
+  std::vector<ExampleRef> refs;
+  for (const size_t position : positions) {
+    if (target == TrainTarget::kScene) {
+      refs.push_back({position, -1});
+      continue;
+    }
+    for (const dataset::EntityTargets& t :
+         dataset::EntityTargetsOf(dataset::ReadLabeledSample(reader.Load(position))))
+      refs.push_back({position, static_cast<int>(t.entity)});
+  }
+  return refs;
+}
+
+const EnumNames<TrainTarget>& TrainTargetNames() {
+  static const EnumNames<TrainTarget> kNames(
+      "training target", {{TrainTarget::kScene, "scene"}, {TrainTarget::kEntity, "entity"}});
+  return kNames;
 }
 
 aria::Snippet PerturbedPoints(const aria::Snippet& snippet,
@@ -128,6 +189,11 @@ bool TrainOptions::Check(std::string* error) const {
   if (!model.Check(error)) return false;
   OptionsCheck check("TrainOptions", error);
   check.Require(epochs >= 1, "epochs", "epochs >= 1", epochs)
+      .Require(target == TrainTarget::kScene || (point_dropout == 0 && point_noise_m == 0),
+               "point_dropout, point_noise_m",
+               "0 for an entity target (point augmentation recomputes scene features only)",
+               point_dropout,
+               point_noise_m)
       .Require(snippets_per_step >= 1, "snippets_per_step", ">= 1", snippets_per_step)
       .Require(learning_rate > 0, "learning_rate", "learning_rate > 0", learning_rate)
       .Require(num_classes >= 3, "num_classes", "num_classes >= 3", num_classes)
@@ -189,7 +255,18 @@ bool TrainOptions::Check(std::string* error) const {
   return check.ok();
 }
 
+VinModelOptions TrainedModelOptions(const TrainOptions& options) {
+  VinModelOptions model = options.model;
+  model.num_classes = options.num_classes;
+  if (options.target == TrainTarget::kEntity) {
+    model.entity_features = EntityFeatures::kCount;
+    model.scene_channels = kNumSceneChannels + 1;
+  }
+  return model;
+}
+
 void RegisterTrainOptions(TrainOptions* o, ParameterSet* p) {
+  p->AddEnum("target", &o->target, TrainTargetNames(), "scene RRI or entity RRI_e");
   p->Add("epochs", &o->epochs, "maximum number of epochs");
   p->Add("snippets_per_step",
          &o->snippets_per_step,
@@ -277,6 +354,8 @@ VinExample ShuffledCandidates(VinExample e) {
   e.inputs.semidense_stats = e.inputs.semidense_stats.index_select(1, permutation);
   e.inputs.semidense_grid = e.inputs.semidense_grid.index_select(1, permutation);
   e.inputs.voxel_stats = e.inputs.voxel_stats.index_select(1, permutation);
+  if (e.inputs.entity_features.defined())
+    e.inputs.entity_features = e.inputs.entity_features.index_select(1, permutation);
   e.rri = e.rri.index_select(1, permutation);
   e.labels = e.labels.index_select(1, permutation);
   e.valid = e.valid.index_select(1, permutation);
@@ -388,16 +467,16 @@ class ExampleStream {
                 const TrainOptions& options)
       : reader_(reader), binner_(binner), shape_(shape), options_(options) {}
 
-  void ForEach(const std::vector<size_t>& positions,
+  void ForEach(const std::vector<ExampleRef>& refs,
                const std::function<void(size_t, const VinExample&)>& use,
                std::optional<uint64_t> augmentation_seed = std::nullopt) const {
-    if (positions.empty()) return;
-    VinExample current = Load(positions[0], augmentation_seed);
-    for (size_t i = 0; i < positions.size(); ++i) {
+    if (refs.empty()) return;
+    VinExample current = Load(refs[0], augmentation_seed);
+    for (size_t i = 0; i < refs.size(); ++i) {
       std::future<VinExample> next;
-      if (i + 1 < positions.size()) {
-        next = std::async(std::launch::async, [this, p = positions[i + 1], augmentation_seed] {
-          return Load(p, augmentation_seed);
+      if (i + 1 < refs.size()) {
+        next = std::async(std::launch::async, [this, ref = refs[i + 1], augmentation_seed] {
+          return Load(ref, augmentation_seed);
         });
       }
       use(i, current);
@@ -406,11 +485,14 @@ class ExampleStream {
   }
 
  private:
-  VinExample Load(size_t position, std::optional<uint64_t> augmentation_seed) const {
-    if (!augmentation_seed) return LoadExample(reader_, reader_.Load(position), binner_, shape_);
-    const PointAugmentation augmentation{
-        options_.point_dropout, options_.point_noise_m, DeriveSeed(*augmentation_seed, position)};
-    return LoadExample(reader_, reader_.Load(position), binner_, shape_, &augmentation);
+  VinExample Load(const ExampleRef& ref, std::optional<uint64_t> augmentation_seed) const {
+    const store::LoadedSample sample = reader_.Load(ref.position);
+    if (!augmentation_seed)
+      return LoadExample(reader_, sample, binner_, shape_, nullptr, ref.entity);
+    const PointAugmentation augmentation{options_.point_dropout,
+                                         options_.point_noise_m,
+                                         DeriveSeed(*augmentation_seed, ref.position)};
+    return LoadExample(reader_, sample, binner_, shape_, &augmentation, ref.entity);
   }
   const store::StoreReader& reader_;
   const oracle::RriBinner& binner_;
@@ -428,7 +510,7 @@ struct TrainLabels {
 };
 
 TrainLabels SummariseTrainLabels(const ExampleStream& examples,
-                                 const std::vector<size_t>& train,
+                                 const std::vector<ExampleRef>& train,
                                  int num_classes) {
   TrainLabels labels;
   labels.counts.assign(num_classes, 0.0);
@@ -507,7 +589,7 @@ EpochMetrics StartEpoch(int epoch, double learning_rate, const TrainOptions& opt
 // One pass over the train split in `order`, stepping the optimiser every snippets_per_step
 // snippets; fills the train metrics of m.
 void TrainOneEpoch(const Trainee& t,
-                   const std::vector<size_t>& order,
+                   const std::vector<ExampleRef>& order,
                    std::optional<uint64_t> augmentation_seed,
                    const std::function<void(int done, double running_loss)>& on_snippet,
                    EpochMetrics* m) {
@@ -552,7 +634,9 @@ struct ValidationPredictions {
 };
 
 // Fills the validation metrics of m.
-ValidationPredictions Validate(const Trainee& t, const std::vector<size_t>& val, EpochMetrics* m) {
+ValidationPredictions Validate(const Trainee& t,
+                               const std::vector<ExampleRef>& val,
+                               EpochMetrics* m) {
   const int K = t.options.num_classes;
   const Objective& objective = t.objective;
   t.model->eval();
@@ -665,15 +749,21 @@ std::vector<EpochMetrics> Train(const store::StoreReader& reader,
   if (!options.Check(&error)) throw ConfigError(error);
   torch::manual_seed(options.seed);
   std::mt19937_64 shuffle_rng(options.seed);
-  std::vector<size_t> train = reader.Split("train"), val = reader.Split("val");
-  if (train.empty()) throw ConfigError(reader.directory() + ": the train split is empty");
-  if (val.empty()) val = train;  // tiny stores: validate on train, and say so in config.json
-  const oracle::RriBinner binner = dataset::FitBinsOnTrain(reader, options.num_classes);
+  const bool entity = options.target == TrainTarget::kEntity;
+  std::vector<size_t> train_positions = reader.Split("train"), val_positions = reader.Split("val");
+  if (train_positions.empty()) throw ConfigError(reader.directory() + ": the train split is empty");
+  // Tiny stores: validate on train, and say so in config.json.
+  if (val_positions.empty()) val_positions = train_positions;
+  const std::vector<ExampleRef> train = ExampleRefs(reader, train_positions, options.target),
+                                val = ExampleRefs(reader, val_positions, options.target);
+  const oracle::RriBinner binner = entity
+                                       ? dataset::FitEntityBinsOnTrain(reader, options.num_classes)
+                                       : dataset::FitBinsOnTrain(reader, options.num_classes);
+  if (val.empty()) throw ConfigError(reader.directory() + ": no validation example");
   const int K = options.num_classes;
-  VinModelOptions model_options = options.model;
-  model_options.num_classes = K;
+  const VinModelOptions model_options = TrainedModelOptions(options);
   VinModel model(model_options);
-  const RunShape shape = StoreRunShape(reader, train.front(), model_options);
+  const RunShape shape = StoreRunShape(reader, train_positions.front(), model_options);
   MonotoneBinValues bin_values(
       std::vector<double>(binner.bin_means.begin(), binner.bin_means.end()));
   const ExampleStream examples(reader, binner, shape, options);
@@ -701,7 +791,7 @@ std::vector<EpochMetrics> Train(const store::StoreReader& reader,
   for (int epoch = 1; epoch <= options.epochs; ++epoch) {
     const auto epoch_start = std::chrono::steady_clock::now();
     EpochMetrics m = StartEpoch(epoch, learning_rate, options);
-    std::vector<size_t> order = train;
+    std::vector<ExampleRef> order = train;
     std::shuffle(order.begin(), order.end(), shuffle_rng);
     const std::optional<uint64_t> augmentation =
         augment ? std::optional<uint64_t>(DeriveSeed(options.seed ^ 0xA0637ull, epoch))

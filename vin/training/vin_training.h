@@ -16,6 +16,22 @@
 
 namespace nbv::vin {
 
+// What a model learns to predict: the scene's RRI (the paper's VIN) or one entity's RRI_e (an
+// entity model, docs/entities.md; one example per snippet and labeled entity).
+enum class TrainTarget { kScene, kEntity };
+const EnumNames<TrainTarget>& TrainTargetNames();  // scene | entity
+
+// One example of a store: a sample and, for an entity model, one of its entity labels.
+struct ExampleRef {
+  size_t position = 0;  // in the store's records
+  int entity = -1;      // index in the sample's entity labels; -1: the scene
+};
+// The examples of `positions` for `target`: one per sample, or one per sample and entity labeled
+// kOk (a sample without such entities gives none).
+std::vector<ExampleRef> ExampleRefs(const store::StoreReader& reader,
+                                    const std::vector<size_t>& positions,
+                                    TrainTarget target);
+
 // One snippet of a store as network inputs (B = 1) with its labels. Needs the store's
 // vin_features block (nbv_label --store-blocks vin_features).
 struct VinExample {
@@ -54,18 +70,25 @@ RunShape StoreRunShape(const store::StoreReader& reader,
 
 // The example of a sample loaded from `reader`, for a network of `shape`: the stored features, or
 // with `augmentation` features recomputed from the perturbed points (the labels stay the stored
-// ones). Throws ConfigError naming the store and what to rebuild when the vin_features block is
-// missing or of another shape.
+// ones). With `entity` >= 0 (an entity model's shape), the example of the sample's entity label
+// of that index: its RRI_e targets (dataset::EntityTargetsOf) and the entity's inputs
+// (ComputeEntityFeatures, AddEntityInputs). Throws ConfigError naming the store and what to
+// rebuild when the vin_features block is missing or of another shape, and for an entity that is
+// not labeled kOk or a shape that does not match the kind of example.
 VinExample LoadExample(const store::StoreReader& reader,
                        const store::LoadedSample& sample,
                        const oracle::RriBinner& binner,
                        const RunShape& shape,
-                       const PointAugmentation* augmentation = nullptr);
+                       const PointAugmentation* augmentation = nullptr,
+                       int entity = -1);
 
 // Training configuration: the defaults are the Jan 2026 VIN v3 run (paper table 9, original HEAD
 // config), except the gradient accumulation that suits our smaller stores. All keys can be set from
 // a YAML file (nbv_vin train --config FILE) or --set key=value; RegisterTrainOptions lists them.
 struct TrainOptions {
+  // scene: the paper's VIN on the scene RRI. entity: an entity model on RRI_e, with the box
+  // channel and entity features (docs/entities.md), bins fitted on the train split's RRI_e.
+  TrainTarget target = TrainTarget::kScene;
   int epochs = 55;
   int snippets_per_step = 4;    // gradient accumulation over this many snippets
   double learning_rate = 8e-4;  // AdamW
@@ -106,6 +129,10 @@ struct TrainOptions {
   bool Check(std::string* error) const;
 };
 
+// The model a training run builds: options.model with its classes and, for an entity target, the
+// box channel and entity features.
+VinModelOptions TrainedModelOptions(const TrainOptions& options);
+
 // Registers every TrainOptions field under its name (and model.head_dropout).
 void RegisterTrainOptions(TrainOptions* options, ParameterSet* parameters);
 
@@ -135,12 +162,11 @@ struct TrainCallbacks {
   std::function<void(const EpochMetrics&)> on_epoch;
 };
 
-// Trains on the store's train split (bins fitted on train only, CORAL bias initialised to the
-// class priors), validates on val (train if val is empty), and writes into out_dir: model.pt and
-// bin_values.pt (best validation loss), bins.json, config.json (with the RunShape), metrics.jsonl
-// and figures/
-// (learning curves, validation confusion matrix, label histogram, RRI distribution with bin edges).
-// Seeded.
+// Trains on the store's train split (for an entity target, its (snippet, entity) examples) (bins
+// fitted on train only, CORAL bias initialised to the class priors), validates on val (train if val
+// is empty), and writes into out_dir: model.pt and bin_values.pt (best validation loss), bins.json,
+// config.json (with the RunShape), metrics.jsonl and figures/ (learning curves, validation
+// confusion matrix, label histogram, RRI distribution with bin edges). Seeded.
 std::vector<EpochMetrics> Train(const store::StoreReader& reader,
                                 const TrainOptions& options,
                                 const std::string& out_dir,

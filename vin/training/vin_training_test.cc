@@ -255,11 +255,12 @@ TEST_CASE("The committed default model loads with its parameter count and monoto
 void WriteTestStore(const aria::AriaScene& scene,
                     const oracle::OracleLabeler& labeler,
                     const std::vector<std::string>& blocks,
-                    const std::string& path) {
+                    const std::string& path,
+                    double train_fraction = 0.0) {  // 0: every sample in the test split
   const aria::Snippetizer snippetizer(scene, aria::SnippetOptions{});
   store::StoreOptions options;
   options.blocks = blocks;
-  options.train_fraction = 0.0;  // every sample in the test split
+  options.train_fraction = train_fraction;
   options.val_fraction = 0.0;
   store::StoreWriter writer(path, options);
   for (int i = 0; i < snippetizer.num_snippets(); ++i) {
@@ -314,6 +315,18 @@ TEST_CASE(
   }
 }
 
+oracle::OracleLabeler EntityLabeler(const aria::AriaScene& scene,
+                                    const geometry::TriangleMesh& mesh) {
+  oracle::OracleOptions oracle_options;
+  oracle_options.entities.max_per_snippet = 3;
+  oracle_options.entities.radius_m = 10;
+  return oracle::OracleLabeler(
+      mesh,
+      scene.RgbCamera(),
+      oracle_options,
+      aria::ReadEntities(testing::SmallSyntheticScene(), scene.world_bound_m));
+}
+
 // The entity evaluation on the small scene's own objects: the oracle ranks its own RRI_e
 // perfectly; every method scores the same (entity, candidate) pairs, and the entity heuristic
 // (which knows where the entity is) ranks them better than the scene-level model and random; a
@@ -322,16 +335,9 @@ TEST_CASE("EvaluateEntities: rankings of RRI_e by the scene model and the heuris
           "[vin][entities]") {
   const aria::AriaScene scene = aria::LoadAriaScene(testing::SmallSyntheticScene());
   const geometry::TriangleMesh mesh = geometry::ReadPly(*scene.mesh_path);
-  oracle::OracleOptions oracle_options;
-  oracle_options.entities.max_per_snippet = 3;
-  oracle_options.entities.radius_m = 10;
-  const oracle::OracleLabeler labeler(
-      mesh,
-      scene.RgbCamera(),
-      oracle_options,
-      aria::ReadEntities(testing::SmallSyntheticScene(), scene.world_bound_m));
   testing::TempDir dir;
-  WriteTestStore(scene, labeler, {"vin_features", "entities"}, dir.File("store"));
+  WriteTestStore(
+      scene, EntityLabeler(scene, mesh), {"vin_features", "entities"}, dir.File("store"));
   const store::StoreReader reader(dir.File("store"));
   std::map<std::string, MethodResult> by_method;
   for (const MethodResult& r : EvaluateEntities(reader, "test", DefaultModelDir()))
@@ -340,7 +346,7 @@ TEST_CASE("EvaluateEntities: rankings of RRI_e by the scene model and the heuris
   CHECK(by_method["oracle"].spearman == Approx(1.0));
   CHECK(by_method["oracle"].best_pick_fraction == Approx(1.0));
   for (const auto& [method, r] : by_method) CHECK(r.candidates == by_method["oracle"].candidates);
-  CHECK(by_method["entity_coverage"].spearman > by_method["model"].spearman);
+  CHECK(by_method["entity_coverage"].spearman > by_method["vin"].spearman);
   CHECK(by_method["entity_coverage"].spearman > by_method["random"].spearman);
   CHECK(by_method["entity_coverage"].spearman_seen.has_value());
 
@@ -349,6 +355,95 @@ TEST_CASE("EvaluateEntities: rankings of RRI_e by the scene model and the heuris
   WriteTestStore(scene, scene_only, {"vin_features"}, plain.File("store"));
   CHECK_THROWS_WITH(EvaluateEntities(store::StoreReader(plain.File("store")), "test", ""),
                     Catch::Contains("no entities block"));
+}
+
+// An entity model trained on the small scene's RRI_e: one example per (snippet, entity labeled
+// ok); bins fitted on the RRI_e of the candidates that see their entity, as RriBinner::Fit of the
+// labeler's own values; the run's shape says it is an entity model, and it scores only for an
+// entity, the scene model for none.
+TEST_CASE("Entity VIN: trained on RRI_e, its own run, scores for an entity", "[vin][entities]") {
+  const aria::AriaScene scene = aria::LoadAriaScene(testing::SmallSyntheticScene());
+  const geometry::TriangleMesh mesh = geometry::ReadPly(*scene.mesh_path);
+  const oracle::OracleLabeler labeler = EntityLabeler(scene, mesh);
+  testing::TempDir dir;
+  WriteTestStore(scene, labeler, {"vin_features", "entities"}, dir.File("store"), 1.0);
+  const store::StoreReader reader(dir.File("store"));
+
+  // The reference: the labeler's entity labels of the same snippets.
+  size_t ok_entities = 0;
+  std::vector<double> seen;
+  const aria::Snippetizer snippetizer(scene, aria::SnippetOptions{});
+  for (int i = 0; i < snippetizer.num_snippets(); ++i) {
+    const oracle::SnippetLabels labels = labeler.Label(snippetizer.Make(i));
+    if (!labels.valid) continue;
+    for (const oracle::EntityLabel& entity : labels.entities) {
+      if (entity.status != oracle::EntityLabelStatus::kOk) continue;
+      ++ok_entities;
+      for (size_t c = 0; c < entity.candidates.size(); ++c) {
+        if (labels.candidates[c].valid && entity.candidates[c].rri != 0)
+          seen.push_back(entity.candidates[c].rri);
+      }
+    }
+  }
+  REQUIRE(ok_entities > reader.records().size());  // several entities per snippet
+  CHECK(ExampleRefs(reader, reader.Split("train"), TrainTarget::kEntity).size() == ok_entities);
+  CHECK(ExampleRefs(reader, reader.Split("train"), TrainTarget::kScene).size() ==
+        reader.records().size());
+  CHECK(dataset::FitEntityBinsOnTrain(reader, 5).edges == oracle::RriBinner::Fit(seen, 5).edges);
+
+  TrainOptions options;
+  options.target = TrainTarget::kEntity;
+  options.epochs = 4;
+  options.learning_rate = 5e-3;
+  options.num_classes = 5;
+  options.model.head_dropout = 0.0;
+  const std::vector<EpochMetrics> history = Train(reader, options, dir.File("run"));
+  REQUIRE(history.size() == 4);
+  CHECK(history.back().train_loss < history.front().train_loss);
+  const TrainedRun run = LoadTrainedRun(dir.File("run"));
+  CHECK(run.shape.entity_features == EntityFeatures::kCount);
+  CHECK(run.bins.edges == oracle::RriBinner::Fit(seen, 5).edges);
+  CHECK(run.model->options().scene_channels == kNumSceneChannels + 1);
+  options.point_dropout = 0.2;  // augmentation recomputes scene features only
+  CHECK_THROWS_WITH(Train(reader, options, dir.File("bad")), Catch::Contains("point_dropout"));
+
+  // Evaluated next to the scene model and the heuristics on the same pairs.
+  std::map<std::string, MethodResult> by_method;
+  for (const MethodResult& r :
+       EvaluateEntities(reader, "train", DefaultModelDir(), dir.File("run")))
+    by_method[r.method] = r;
+  REQUIRE(by_method.count("vin_entity") == 1);
+  CHECK(by_method["vin_entity"].candidates == by_method["oracle"].candidates);
+  CHECK(by_method["vin_entity"].top3.has_value());
+  CHECK_THROWS_WITH(EvaluateEntities(reader, "train", dir.File("run")),
+                    Catch::Contains("is an entity model"));
+  CHECK_THROWS_WITH(EvaluateEntities(reader, "train", "", DefaultModelDir()),
+                    Catch::Contains("not an entity model"));
+
+  // The online scorer: an entity model needs the entity, the scene model refuses one.
+  const aria::Snippet snippet = snippetizer.Make(0);
+  const oracle::SnippetLabels labels = labeler.Label(snippet);
+  REQUIRE(labels.valid);
+  REQUIRE_FALSE(labels.entities.empty());
+  const std::vector<geometry::Rigid3d> poses = labels.candidate_set.KeptPoses();
+  VinScorer entity_scorer(dir.File("run"));
+  CHECK(entity_scorer.entity_model());
+  const CandidateScores scores = entity_scorer.Score(snippet,
+                                                     labels.candidate_set.T_world_reference,
+                                                     poses,
+                                                     labeler.camera(),
+                                                     &labels.entities[0].entity);
+  CHECK(scores.expected_score.size() == poses.size());
+  CHECK_THROWS_WITH(
+      entity_scorer.Score(snippet, labels.candidate_set.T_world_reference, poses, labeler.camera()),
+      Catch::Contains("needs an entity"));
+  VinScorer scene_scorer(DefaultModelDir());
+  CHECK_THROWS_WITH(scene_scorer.Score(snippet,
+                                       labels.candidate_set.T_world_reference,
+                                       poses,
+                                       labeler.camera(),
+                                       &labels.entities[0].entity),
+                    Catch::Contains("scores no entity"));
 }
 
 // The committed model's scores of the small synthetic scene's first snippet's kept candidates,
