@@ -22,6 +22,14 @@ struct Entity {
   std::vector<Eigen::Vector3d> WorldCorners() const;
 };
 
+// An entity to capture well with eq. 51's weights (nbv/focus): RRI_total = entity_weight * RRI_e +
+// scene_weight * RRI.
+struct EntityFocus {
+  Entity entity;
+  double entity_weight = 1.0;
+  double scene_weight = 0.0;
+};
+
 // The scene's static objects from the ADT-format files that synthetic scenes and ATEK's ASE
 // exports carry: scene_objects.csv (T_world_object, quaternion w, x, y, z), 3d_bounding_box.csv
 // (the box in the object's frame: x/y/z min and max) and, optionally,

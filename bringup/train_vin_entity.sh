@@ -12,6 +12,7 @@
 #   NBV_VIN_RANGES  generator ranges (default scene_gen/configs/training_ranges.yaml)
 #   NBV_VIN_SCENE_DIR  where the scenes are (default out/vin_experiment/scenes, train_vin.sh's)
 #   NBV_VIN_EPOCHS  training epochs (default: vin/configs/default.yaml's)
+#   NBV_BIN_DIR  where the binaries are (default build/bin)
 # Existing scenes are kept; a finished store is reused. Output: OUT/run (an entity run directory:
 # model.pt, bins.json fitted on the train split's RRI_e, config.json whose shape has
 # entity_features, metrics.jsonl, figures/) and OUT/eval_test.json. To make it the committed
@@ -23,7 +24,7 @@ count="${NBV_VIN_SCENES:-300}"
 seed="${NBV_VIN_SEED:-1000}"
 ranges="${NBV_VIN_RANGES:-$root/scene_gen/configs/training_ranges.yaml}"
 scenes="${NBV_VIN_SCENE_DIR:-out/vin_experiment/scenes}"
-bin="$root/build/bin"
+bin="${NBV_BIN_DIR:-$root/build/bin}"
 mkdir -p "$out" "$scenes"
 
 echo "[train_vin_entity] ${count} synthetic scenes (seeds ${seed}..$((seed + count - 1))) in ${scenes}"

@@ -52,7 +52,7 @@ target_link_libraries(nbv_components_guidance PRIVATE PkgConfig::CPP_HTTPLIB)
 nbv_add_executable(guidance_server SOURCES guidance_server/guidance_server_main.cc DEPS nbv_components_guidance)
 nbv_add_executable(view_executor SOURCES view_executor/view_executor_main.cc DEPS nbv_components_planner)
 nbv_add_executable(nbv_container SOURCES nbv_container_main.cc DEPS nbv_components nbv_components_vin)
-nbv_add_executable(nbv_topic SOURCES runtime/nbv_topic_main.cc DEPS nbv_component_runtime CLI11::CLI11)
+nbv_add_executable(nbv_topic SOURCES runtime/nbv_topic_main.cc DEPS nbv_component_runtime nbv_messages CLI11::CLI11)
 # The documented example of a score subscriber (docs/pipeline.md, "Subscribing to the scores").
 nbv_add_executable(next_view_listener SOURCES examples/next_view_listener.cc DEPS nbv_messages nbv_vin)
 

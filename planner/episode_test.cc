@@ -75,7 +75,7 @@ const Focus& NearestFocus() {
 TEST_CASE("Episode: every policy gives identical bytes for 1 and 2 threads", "[planner]") {
   for (const std::string& name : PolicyNames()) {
     INFO(name);
-    if (name != "entity_coverage") {
+    if (name != "entity_coverage" && name != "vin_entity") {  // these two need a focus
       const EpisodeResult one = Run(name, 1), two = Run(name, 2);
       REQUIRE(one.steps.size() == 4);
       CHECK(one.ended_early.empty());
@@ -84,7 +84,11 @@ TEST_CASE("Episode: every policy gives identical bytes for 1 and 2 threads", "[p
     INFO("with a focus");
     const EpisodeResult one = Run(name, 1, {}, {}, &NearestFocus()),
                         two = Run(name, 2, {}, {}, &NearestFocus());
-    REQUIRE(one.steps.size() == 4);
+    // Focused, a policy may walk into a corner beside its object and end with no valid candidate
+    // (docs/entities.md); the bytes must still agree.
+    INFO("ended early: " << one.ended_early);
+    REQUIRE(one.steps.size() >= 2);
+    if (one.steps.size() < 4) CHECK(one.ended_early == "no_valid_candidates");
     CHECK(one.focus->uid == NearestFocus().entity.uid);
     CHECK(EpisodeJsonLines(one) == EpisodeJsonLines(two));
   }

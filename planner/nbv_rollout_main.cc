@@ -101,6 +101,9 @@ int main(int argc, char** argv) {
       "same as --set candidates.pruning=...; captures and metrics use the mesh either way)");
   app.add_option("--policies", policies_text, "Comma-separated policies")->capture_default_str();
   app.add_option("--model", tool.policy.vin_run_dir, "VIN run directory (default: committed)");
+  app.add_option("--entity-model",
+                 tool.policy.vin_entity_run_dir,
+                 "Entity VIN run directory of vin_entity (default: committed, vin/models/entity)");
   app.add_option("--out", out_dir, "Output directory");
   app.add_option("--threads", threads, "Worker threads (num_threads and vin.num_threads)");
   std::vector<std::string> focus_specs;
@@ -152,8 +155,8 @@ int main(int argc, char** argv) {
     if (policies.empty()) throw ConfigError("--policies is empty");
     const bool focused = !focus_specs.empty() || !focus_boxes.empty();
     for (const auto& policy : policies) {
-      if (policy->name() == "entity_coverage" && !focused)
-        throw ConfigError("--policies entity_coverage needs --focus or --focus-boxes");
+      if ((policy->name() == "entity_coverage" || policy->name() == "vin_entity") && !focused)
+        throw ConfigError("--policies " + policy->name() + " needs --focus or --focus-boxes");
     }
     const std::vector<aria::Entity> user_boxes =
         focus_boxes.empty() ? std::vector<aria::Entity>{}

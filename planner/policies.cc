@@ -156,7 +156,15 @@ int VinPick(int best_valid_index, const std::vector<double>& expected_score) {
 
 namespace {
 
-enum class PolicyKind { kOracle, kVin, kCoverage, kSemidenseEmptiness, kRandom, kEntityCoverage };
+enum class PolicyKind {
+  kOracle,
+  kVin,
+  kCoverage,
+  kSemidenseEmptiness,
+  kRandom,
+  kEntityCoverage,
+  kVinEntity
+};
 
 const EnumNames<PolicyKind>& PolicyKindNames() {
   static const EnumNames<PolicyKind> kNames(
@@ -166,7 +174,8 @@ const EnumNames<PolicyKind>& PolicyKindNames() {
        {PolicyKind::kCoverage, vin::kCoverageBaseline},
        {PolicyKind::kSemidenseEmptiness, vin::kSemidenseEmptinessBaseline},
        {PolicyKind::kRandom, vin::kRandomBaseline},
-       {PolicyKind::kEntityCoverage, vin::kEntityCoverageBaseline}});
+       {PolicyKind::kEntityCoverage, vin::kEntityCoverageBaseline},
+       {PolicyKind::kVinEntity, "vin_entity"}});
   return kNames;
 }
 
@@ -182,7 +191,7 @@ std::unique_ptr<Policy> MakePolicy(const std::string& name, const PolicyOptions&
     case PolicyKind::kOracle:
       return std::make_unique<OraclePolicy>();
     case PolicyKind::kVin:
-      return MakeVinPolicy(options);
+      return MakeVinPolicy(options, false);
     case PolicyKind::kCoverage:
       return std::make_unique<CoveragePolicy>(options.features);
     case PolicyKind::kSemidenseEmptiness:
@@ -191,6 +200,8 @@ std::unique_ptr<Policy> MakePolicy(const std::string& name, const PolicyOptions&
       return std::make_unique<RandomPolicy>();
     case PolicyKind::kEntityCoverage:
       return std::make_unique<EntityCoveragePolicy>();
+    case PolicyKind::kVinEntity:
+      return MakeVinPolicy(options, true);
   }
   NBV_CHECK(false) << "a policy kind without a constructor";
   return nullptr;

@@ -60,12 +60,14 @@ int VinPick(int best_valid_index, const std::vector<double>& expected_score);
 
 // What the policies need beyond the state.
 struct PolicyOptions {
-  std::string vin_run_dir;       // empty: the committed default model (vin::DefaultModelDir())
+  std::string vin_run_dir;  // empty: the committed default model (vin::DefaultModelDir())
+  // vin_entity's entity model; empty: the committed one (vin::DefaultEntityModelDir()).
+  std::string vin_entity_run_dir;
   vin::FeatureOptions features;  // features of the vin, coverage and semidense_emptiness policies
 };
 
 // The names MakePolicy knows: oracle, vin, coverage, semidense_emptiness, random, and
-// entity_coverage (for episodes with a focus).
+// entity_coverage and vin_entity (for episodes with a focus).
 const std::vector<std::string>& PolicyNames();
 // Throws ConfigError for an unknown name, and for a VIN run that cannot score with these features
 // (so bad input fails before any episode starts).

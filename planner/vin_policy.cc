@@ -2,25 +2,46 @@
 #include "planner/vin_policy.h"
 
 #include "planner/episode.h"
+#include "planner/focus.h"
 #include "util/check.h"
+#include "util/errors.h"
 #include "vin/net/vin_scorer.h"
 
 namespace nbv::planner {
 namespace {
 
+std::string RunDir(const PolicyOptions& options, bool entity) {
+  if (entity)
+    return options.vin_entity_run_dir.empty() ? vin::DefaultEntityModelDir()
+                                              : options.vin_entity_run_dir;
+  return options.vin_run_dir.empty() ? vin::DefaultModelDir() : options.vin_run_dir;
+}
+
+// `vin` scores with a scene model; `vin_entity` with an entity model, for the episode's focus.
 class VinPolicy : public Policy {
  public:
-  explicit VinPolicy(const PolicyOptions& options)
-      : scorer_(options.vin_run_dir.empty() ? vin::DefaultModelDir() : options.vin_run_dir,
-                options.features) {
+  VinPolicy(const PolicyOptions& options, bool entity)
+      : name_(entity ? "vin_entity" : "vin"), scorer_(RunDir(options, entity), options.features) {
+    if (scorer_.entity_model() != entity) {
+      throw ConfigError(RunDir(options, entity) + (entity
+                                                       ? " is a scene model: vin_entity needs an "
+                                                         "entity model (nbv_vin train --set "
+                                                         "target=entity)"
+                                                       : " is an entity model: vin needs a "
+                                                         "scene model"));
+    }
     vin::ConfigureCpuRuntime(options.features.num_threads);  // as vin_scorer does
   }
   const std::string& name() const override { return name_; }
   PolicyChoice Choose(const PlannerState& state) override {
-    const vin::CandidateScores scores = scorer_.Score(state.reconstruction,
-                                                      state.candidates.T_world_reference,
-                                                      state.T_world_cams,
-                                                      state.world.camera());
+    NBV_CHECK(!scorer_.entity_model() || state.focus != nullptr)
+        << "vin_entity needs a focus (nbv_rollout --focus)";
+    const vin::CandidateScores scores =
+        scorer_.Score(state.reconstruction,
+                      state.candidates.T_world_reference,
+                      state.T_world_cams,
+                      state.world.camera(),
+                      scorer_.entity_model() ? &state.focus->entity : nullptr);
     PolicyChoice choice;
     choice.scores.assign(scores.expected_score.begin(), scores.expected_score.end());
     choice.index = VinPick(scores.best_index, choice.scores);
@@ -28,14 +49,14 @@ class VinPolicy : public Policy {
   }
 
  private:
-  std::string name_ = "vin";
+  std::string name_;
   vin::VinScorer scorer_;
 };
 
 }  // namespace
 
-std::unique_ptr<Policy> MakeVinPolicy(const PolicyOptions& options) {
-  return std::make_unique<VinPolicy>(options);
+std::unique_ptr<Policy> MakeVinPolicy(const PolicyOptions& options, bool entity) {
+  return std::make_unique<VinPolicy>(options, entity);
 }
 
 void AddVinScores(const PolicyOptions& options,

@@ -79,7 +79,7 @@ nbv_add_test(nbv_multi_host_test SOURCES multi_host_test.cc DEPS nbv_pipeline_fi
 target_compile_definitions(nbv_multi_host_test PRIVATE NBV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(nbv_multi_host_test sensor_replay candidate_generator mesh_oracle store_writer nbv_label nbv_topic)
 
-nbv_add_test(nbv_closed_loop_test SOURCES closed_loop_test.cc DEPS nbv_synthetic_scene nbv_dds_test_support nlohmann_json::nlohmann_json)
+nbv_add_test(nbv_closed_loop_test SOURCES closed_loop_test.cc DEPS nbv_aria nbv_synthetic_scene nbv_dds_test_support nlohmann_json::nlohmann_json)
 add_dependencies(nbv_closed_loop_test sensor_replay candidate_generator vin_scorer view_executor nbv_rollout nbv_topic)
 
 nbv_add_test(nbv_launch_test SOURCES nbv_launch_test.cc DEPS nbv_test_support nbv_launch_description)

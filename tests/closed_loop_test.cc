@@ -4,13 +4,19 @@
 // writes for the same episodes, also when view_executor is killed mid-episode and restarted.
 #include <signal.h>
 
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <chrono>
+#include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <thread>
 
+#include "aria/entities.h"
+#include "aria/scene.h"
+#include "aria/snippetizer.h"
 #include "tests/support/dds_processes.h"
 #include "tests/support/synthetic_scene.h"
 #include "tests/support/temp_dir.h"
@@ -167,6 +173,84 @@ TEST_CASE(
   // The two starts and the states after steps 1 .. K-1 of both episodes (the last state is not
   // published: no step follows it).
   CHECK(nlohmann::json::parse(log)["samples"] == 2 + 2 * (kSteps - 1));
+}
+
+// The scene's object nearest the starts' last rig positions as a user's box spec,
+// cx,cy,cz,sx,sy,sz,yaw_deg (its rotation is a yaw, as the generator's objects are).
+std::string NearestObjectAsBox() {
+  const aria::AriaScene scene = aria::LoadAriaScene(testing::SmallSyntheticScene());
+  const aria::Snippetizer snippetizer(scene, aria::SnippetOptions{});
+  const Eigen::Vector3d rig = 0.5 * (snippetizer.Make(1).T_world_rig.back().translation +
+                                     snippetizer.Make(2).T_world_rig.back().translation);
+  const std::vector<aria::Entity> entities =
+      aria::ReadEntities(testing::SmallSyntheticScene(), 1e4);
+  if (entities.empty()) throw std::runtime_error("the small scene has no object");
+  const auto centre = [](const aria::Entity& e) {
+    return Eigen::Vector3d(e.T_world_object * e.box_in_object.center());
+  };
+  const aria::Entity& e = *std::min_element(
+      entities.begin(), entities.end(), [&](const aria::Entity& a, const aria::Entity& b) {
+        return (centre(a) - rig).norm() < (centre(b) - rig).norm();
+      });
+  const Eigen::Matrix3d R = e.T_world_object.RotationMatrix();
+  if (std::abs(R(2, 2) - 1) > 1e-9) throw std::runtime_error("the object is not upright");
+  const Eigen::Vector3d size = e.box_in_object.sizes();
+  char spec[256];
+  std::snprintf(spec,
+                sizeof(spec),
+                "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g",
+                centre(e).x(),
+                centre(e).y(),
+                centre(e).z(),
+                size.x(),
+                size.y(),
+                size.z(),
+                std::atan2(R(1, 0), R(0, 0)) * 180 / M_PI);
+  return spec;
+}
+
+// With a focus set before the loop starts (nbv_topic focus), vin_scorer scores with the entity
+// model and view_executor's episodes measure the focus: the steps are the bytes nbv_rollout
+// --policies vin_entity --focus writes for the same entity.
+TEST_CASE(
+    "Closed loop: with a focus the DDS loop takes the steps nbv_rollout --policies vin_entity "
+    "takes",
+    "[dds][closed_loop][entities]") {
+  const std::string box = NearestObjectAsBox();
+  TempDir reference;
+  setenv("NBV_CACHE_DIR", reference.File("cache").c_str(), 1);
+  std::string output;
+  const int code = testing::RunCommand(
+      testing::BinDir() + "/nbv_rollout --scene " + testing::SmallSyntheticScene() +
+          " --policies vin_entity --focus box:" + box + " --starts " + kStarts + " --steps " +
+          std::to_string(kSteps) + " --out " + reference.File("rollout"),
+      &output);
+  INFO(output);
+  REQUIRE(code == 0);
+  const std::string expected = ReadFile(reference.File("rollout/episodes.jsonl"));
+  REQUIRE(expected.find("\"focus\"") != std::string::npos);
+
+  testing::IsolateDds("closed_loop_focus");
+  TempDir out;
+  ChildProcess focus({testing::BinDir() + "/nbv_topic",
+                      "focus",
+                      "--scene",
+                      fs::path(testing::SmallSyntheticScene()).filename().string(),
+                      "--box",
+                      box});
+  std::string line;
+  REQUIRE(focus.ReadLine(&line));  // published
+  auto executor = StartComponent("view_executor", ExecutorSets(out));
+  auto candidates = StartComponent("candidate_generator");
+  auto scorer = StartComponent("vin_scorer");
+  // Both readers of the latched focus are up before the first snippet exists.
+  std::this_thread::sleep_for(std::chrono::seconds(3));
+  auto replay = StartComponent("sensor_replay",
+                               {"scene_dirs=" + testing::SmallSyntheticScene(),
+                                std::string("snippet_range=") + kStarts,
+                                "max_in_flight=1000"});
+  REQUIRE(WaitOrKill(executor.get(), std::chrono::seconds(180)) == 0);
+  CHECK(ReadFile(out.File("loop/episodes.jsonl")) == expected);
 }
 
 }  // namespace

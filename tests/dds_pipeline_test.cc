@@ -11,6 +11,7 @@
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -18,6 +19,7 @@
 #include <sstream>
 #include <thread>
 
+#include "aria/entities.h"
 #include "scene_gen/scene_generator.h"
 #include "store/store_reader.h"
 #include "store/store_verify.h"
@@ -584,6 +586,87 @@ TEST_CASE("DDS pipeline: vin_scorer publishes one score set per snippet from a t
       CHECK(line.find(" m") != std::string::npos);  // the pick's position from nbv/candidates
   }
   CHECK(listed == expected);
+}
+
+// nbv/focus while the pipeline runs: snippets come at a realtime pace, a focus set after the first
+// scores turns vin_scorer to the entity model for that entity (the scores say which model and
+// entity), and stopping `nbv_topic focus` clears it, so later snippets are scored by the scene
+// model again.
+TEST_CASE("DDS pipeline: a focus set mid-run turns vin_scorer's scores to the entity model's",
+          "[dds][vin][entities]") {
+  const PipelineFixture& fixture = PipelineScenes();
+  IsolateDds("vin_scorer_focus");
+  TempDir out;
+  std::string output;
+  const std::string& scene = fixture.scenes[0];
+  const std::string scene_id = fs::path(scene).filename().string();
+  REQUIRE(testing::RunCommand(testing::BinDir() + "/nbv_label --scene " + scene + " --store " +
+                                  out.File("store") +
+                                  " --store-blocks vin_features entities --set "
+                                  "entities.max_per_snippet=3 --set entities.radius_m=10 --set "
+                                  "store.train_fraction=1 --set store.val_fraction=0",
+                              &output,
+                              false) == 0);
+  REQUIRE(testing::RunCommand(testing::BinDir() + "/nbv_vin train --epochs 1 --store " +
+                                  out.File("store") + " --out " + out.File("entity_run") +
+                                  " --set target=entity",
+                              &output) == 0);
+  const std::vector<aria::Entity> entities = aria::ReadEntities(scene, 1e4);
+  REQUIRE_FALSE(entities.empty());
+  const int64_t uid = entities.front().uid;
+
+  // 21 snippets (stride 2 frames), one every 1.6 s of wall time.
+  auto scorer =
+      testing::StartComponent("vin_scorer", {"entity_model_dir=" + out.File("entity_run")});
+  auto candidates = testing::StartComponent("candidate_generator");
+  auto replay = testing::StartComponent(
+      "sensor_replay",
+      {SceneList({scene}), "pace=realtime", "speed=0.125", "snippets.stride_frames=2"});
+  // Every score set as it arrives (live replay disposes the snippets, and so their scores, when it
+  // ends).
+  testing::ChildProcess echo(
+      {testing::BinDir() + "/nbv_topic", "echo", "--json", "--timeout", "240", "nbv/vin_scores"});
+  std::map<int, nlohmann::json> scores;
+  int focused_seen = 0;
+  std::unique_ptr<testing::ChildProcess> focus;
+  for (std::string line; scores.size() < 21 && echo.ReadLine(&line);) {
+    const nlohmann::json sample = nlohmann::json::parse(line.substr(line.find('{')));
+    scores[sample.at("snippet_id").get<int>()] = sample;
+    if (sample.at("focused").get<bool>()) ++focused_seen;
+    if (scores.size() == 2 && !focus) {
+      focus = std::make_unique<testing::ChildProcess>(
+          std::vector<std::string>{testing::BinDir() + "/nbv_topic",
+                                   "focus",
+                                   "--scene",
+                                   scene_id,
+                                   "--entity",
+                                   std::to_string(uid)});
+    }
+    if (focused_seen == 2 && sample.at("focused").get<bool>()) {  // the second focused one
+      focus->Kill(SIGTERM);
+      CHECK(focus->Wait() == 0);
+    }
+  }
+  REQUIRE(scores.size() == 21);
+  CHECK(WaitOrKill(replay.get(), std::chrono::seconds(120)) == 0);
+
+  // In snippet order: the scene model, then the entity model while the focus held, then the scene
+  // model again.
+  std::string phases;
+  for (const auto& [snippet, sample] : scores) {
+    INFO("snippet " << snippet << ": " << sample.dump());
+    const bool focused = sample.at("focused").get<bool>();
+    const std::string model = sample.at("model_id").get<std::string>();
+    if (focused) {
+      CHECK(model.rfind("entity_run@", 0) == 0);
+      CHECK(sample.at("focus_entity_uid").get<int64_t>() == uid);
+    } else {
+      CHECK(model.rfind("default@", 0) == 0);
+      CHECK(sample.at("focus_entity_uid").get<int64_t>() == 0);
+    }
+    if (phases.empty() || phases.back() != (focused ? 'F' : 'S')) phases += focused ? 'F' : 'S';
+  }
+  CHECK(phases == "SFS");
 }
 
 }  // namespace

@@ -21,10 +21,12 @@ inline constexpr char kVinScoresTopic[] = "rt/nbv/vin_scores";
 inline constexpr char kNextViewTopic[] = "rt/nbv/next_view";
 inline constexpr char kStoreAckTopic[] = "rt/nbv/store_acks";
 inline constexpr char kEpisodeStepsTopic[] = "rt/nbv/episode_steps";
+inline constexpr char kFocusTopic[] = "rt/nbv/focus";
 inline constexpr char kWorkersTopic[] = "rt/nbv/workers";
 inline constexpr char kStatusTopic[] = "rt/nbv/status";
 
-// Work items and their results (meshes, dataset, snippets, candidates, labels, scores, acks):
+// Work items and their results (meshes, dataset, snippets, candidates, labels, scores, acks), and
+// the latched per-scene focus:
 //  - RELIABLE, max_blocking_time 10 s: nothing is dropped; a full history blocks the writer
 //    (back-pressure) instead of losing samples;
 //  - TRANSIENT_LOCAL with a durability service of the same depth: a component that starts (or

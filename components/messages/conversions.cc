@@ -114,6 +114,32 @@ std::vector<aria::Entity> EntitiesFromMessage(const nbv_msgs_msg_dds__SceneCalib
   return EntitiesFrom(msg, std::string("calibration of scene ") + msg.scene_id);
 }
 
+std::unique_ptr<Outgoing<nbv_msgs_msg_dds__Focus_>> ToMessage(const std::string& scene_id,
+                                                              const aria::EntityFocus& focus) {
+  auto out = std::make_unique<Outgoing<nbv_msgs_msg_dds__Focus_>>();
+  out->msg.scene_id = out->storage.String(scene_id);
+  EntitiesToMessage({focus.entity}, &out->msg, &out->storage);
+  out->msg.entity_weight = focus.entity_weight;
+  out->msg.scene_weight = focus.scene_weight;
+  return out;
+}
+
+aria::EntityFocus FocusFromMessage(const nbv_msgs_msg_dds__Focus_& msg) {
+  const std::string what = std::string("focus of scene ") + msg.scene_id;
+  Require(msg.entity_uid._length == 1, what, "not exactly one entity");
+  Require(std::isfinite(msg.entity_weight) && msg.entity_weight > 0,
+          what,
+          "entity_weight is not finite and > 0");
+  Require(std::isfinite(msg.scene_weight) && msg.scene_weight >= 0,
+          what,
+          "scene_weight is not finite and >= 0");
+  aria::EntityFocus focus;
+  focus.entity = EntitiesFrom(msg, what).front();
+  focus.entity_weight = msg.entity_weight;
+  focus.scene_weight = msg.scene_weight;
+  return focus;
+}
+
 geometry::CameraModel CameraFromMessage(const nbv_msgs_msg_dds__CameraModel_& msg) {
   return geometry::CameraModel::FromParams(geometry::CameraModelTypeFromString(msg.model),
                                            Values(msg.params),

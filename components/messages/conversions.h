@@ -36,6 +36,12 @@ std::unique_ptr<Outgoing<nbv_msgs_msg_dds__SceneCalibration_>> ToMessage(
 // The calibration's entities; throws ConfigError for lengths that disagree, a pose that is not
 // finite with a unit quaternion, or a box that is not finite with a positive extent.
 std::vector<aria::Entity> EntitiesFromMessage(const nbv_msgs_msg_dds__SceneCalibration_& msg);
+// nbv/focus: one scene's focus.
+std::unique_ptr<Outgoing<nbv_msgs_msg_dds__Focus_>> ToMessage(const std::string& scene_id,
+                                                              const aria::EntityFocus& focus);
+// Throws ConfigError for anything but exactly one entity as EntitiesFromMessage reads it, an
+// entity weight that is not finite and > 0 or a scene weight that is not finite and >= 0.
+aria::EntityFocus FocusFromMessage(const nbv_msgs_msg_dds__Focus_& msg);
 std::unique_ptr<Outgoing<nbv_msgs_msg_dds__SceneMesh_>> ToMessage(
     const std::string& scene_id,
     const geometry::TriangleMesh& mesh,

@@ -3,6 +3,7 @@
 #include "components/messages/conversions.h"
 
 #include <catch2/catch.hpp>
+#include <cmath>
 
 #include "aria/calibration.h"
 #include "oracle/labels_json.h"
@@ -150,6 +151,25 @@ TEST_CASE("Conversions: entity boxes and entity labels round-trip exactly", "[co
   calibration = ToMessage("scene", aria::AseRgbCalibration(), "", boxes);
   --calibration->msg.entity_class._length;
   CHECK_THROWS_WITH(EntitiesFromMessage(calibration->msg), Catch::Contains("different lengths"));
+  // A focus: one entity with eq. 51's weights.
+  const aria::EntityFocus focus{boxes[1], 2.0, 0.5};
+  auto focus_message = ToMessage("scene", focus);
+  const aria::EntityFocus focus_back = FocusFromMessage(focus_message->msg);
+  CHECK(focus_back.entity.uid == boxes[1].uid);
+  CHECK(SamePose(focus_back.entity.T_world_object, boxes[1].T_world_object));
+  CHECK(focus_back.entity.box_in_object.max() == boxes[1].box_in_object.max());
+  CHECK(focus_back.entity_weight == 2.0);
+  CHECK(focus_back.scene_weight == 0.5);
+  focus_message->msg.entity_weight = 0;
+  CHECK_THROWS_WITH(FocusFromMessage(focus_message->msg),
+                    Catch::Contains("focus of scene scene") && Catch::Contains("entity_weight"));
+  focus_message = ToMessage("scene", focus);
+  focus_message->msg.scene_weight = NAN;
+  CHECK_THROWS_WITH(FocusFromMessage(focus_message->msg), Catch::Contains("scene_weight"));
+  focus_message = ToMessage("scene", focus);
+  focus_message->msg.entity_uid._length = 2;
+  CHECK_THROWS_WITH(FocusFromMessage(focus_message->msg), Catch::Contains("exactly one entity"));
+
   auto broken = ToMessage(fake.labels, fake.camera);
   --broken->msg.entity_rri._length;
   CHECK_THROWS_WITH(FromMessage(broken->msg),

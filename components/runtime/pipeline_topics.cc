@@ -22,6 +22,7 @@ PipelineTopics::PipelineTopics(const dds::Participant& p)
       next_view(p, &nbv_msgs_msg_dds__NextView__desc, dds::kNextViewTopic, dds::WorkItemQos()),
       store_acks(p, &nbv_msgs_msg_dds__StoreAck__desc, dds::kStoreAckTopic, dds::WorkItemQos()),
       episode_steps(
-          p, &nbv_msgs_msg_dds__EpisodeStep__desc, dds::kEpisodeStepsTopic, dds::WorkItemQos()) {}
+          p, &nbv_msgs_msg_dds__EpisodeStep__desc, dds::kEpisodeStepsTopic, dds::WorkItemQos()),
+      focus(p, &nbv_msgs_msg_dds__Focus__desc, dds::kFocusTopic, dds::WorkItemQos()) {}
 
 }  // namespace nbv::components

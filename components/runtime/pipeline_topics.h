@@ -12,7 +12,7 @@ struct PipelineTopics {
   explicit PipelineTopics(const dds::Participant& participant);
 
   dds::Topic scene_calibration, scene_mesh, dataset, snippets, candidates, oracle_labels,
-      vin_scores, next_view, store_acks, episode_steps;
+      vin_scores, next_view, store_acks, episode_steps, focus;
 };
 
 }  // namespace nbv::components

@@ -93,8 +93,19 @@ json ToJson(const nbv_msgs_msg_dds__VinScores_& m) {
           {"header", Header(m.header)},
           {"model_id", m.model_id},
           {"best_index", m.best_index},
+          {"focused", m.focused},
+          {"focus_entity_uid", m.focus_entity_uid},
           {"expected_score", Values(m.expected_score)},
           {"expected_rri", Values(m.expected_rri)}};
+}
+json ToJson(const nbv_msgs_msg_dds__Focus_& m) {
+  return {{"scene_id", m.scene_id},
+          {"header", Header(m.header)},
+          {"entity_uid", Values(m.entity_uid)},
+          {"entity_t_world_object", Values(m.entity_t_world_object)},
+          {"entity_box", Values(m.entity_box)},
+          {"entity_weight", m.entity_weight},
+          {"scene_weight", m.scene_weight}};
 }
 json ToJson(const nbv_msgs_msg_dds__ViewOption_& o) {
   return {{"shell_index", o.shell_index},
@@ -236,6 +247,11 @@ const std::vector<TopicInfo>& Topics() {
                                            "scene_id, start_snippet, step",
                                            kWorkItem,
                                            dds::WorkItemQos),
+      Make<nbv_msgs_msg_dds__Focus_>(dds::kFocusTopic,
+                                     &nbv_msgs_msg_dds__Focus__desc,
+                                     "scene_id",
+                                     kWorkItem,
+                                     dds::WorkItemQos),
       Make<nbv_msgs_msg_dds__WorkerLease_>(dds::kWorkersTopic,
                                            &nbv_msgs_msg_dds__WorkerLease__desc,
                                            "worker",

@@ -8,6 +8,7 @@
 #include "planner/rollout_report.h"
 #include "util/atomic_file.h"
 #include "util/errors.h"
+#include "util/random.h"
 #include "util/sha256.h"
 
 namespace nbv::components {
@@ -67,6 +68,7 @@ ViewExecutorNode::ViewExecutorNode(Runtime* runtime,
       snippet_reader_(runtime->participant(), topics_.snippets, dds::WorkItemQos()),
       candidates_reader_(runtime->participant(), topics_.candidates, dds::WorkItemQos()),
       scores_reader_(runtime->participant(), topics_.vin_scores, dds::WorkItemQos()),
+      focus_reader_(runtime->participant(), topics_.focus, dds::WorkItemQos()),
       snippet_writer_(runtime, topics_.snippets, dds::WorkItemQos()),
       step_writer_(runtime, topics_.episode_steps, dds::WorkItemQos()),
       dataset_writer_(runtime, topics_.dataset, dds::WorkItemQos()),
@@ -80,6 +82,7 @@ ViewExecutorNode::ViewExecutorNode(Runtime* runtime,
                                     snippet_reader_.get(),
                                     candidates_reader_.get(),
                                     scores_reader_.get(),
+                                    focus_reader_.get(),
                                     ack_reader_.get()}) {
     waitset_.Attach(reader);
   }
@@ -118,6 +121,15 @@ int ViewExecutorNode::Run() {
         announced_[scene_id] = msg.snippets_per_scene._buffer[i];
       }
     });
+    focus_reader_.Take(
+        [&](const nbv_msgs_msg_dds__Focus_& msg) {
+          try {
+            focus_.insert_or_assign(msg.scene_id, FocusFromMessage(msg));
+          } catch (const ConfigError& error) {
+            runtime_->Log("warning", std::string("focus refused: ") + error.what());
+          }
+        },
+        [&](const nbv_msgs_msg_dds__Focus_& msg) { focus_.erase(msg.scene_id); });
     snippet_reader_.Take([&](const nbv_msgs_msg_dds__Snippet_& msg) {
       // Episode states are this component's own output; recorded snippets start episodes.
       if (msg.episode_step == 0 && episodes_.count({msg.scene_id, msg.snippet_id}) == 0)
@@ -182,8 +194,32 @@ int ViewExecutorNode::Run() {
 
 void ViewExecutorNode::StartEpisode(const aria::Snippet& start) {
   const SnippetKey key{start.scene_id, start.index};
-  auto episode =
-      std::make_unique<planner::Episode>(*scenes_.at(start.scene_id).world, start, "vin");
+  const Scene& scene = scenes_.at(start.scene_id);
+  const auto focus = focus_.find(start.scene_id);
+  if (focus != focus_.end()) {
+    episode_focus_[key] = std::make_unique<planner::Focus>(
+        planner::MakeFocus(focus->second.entity,
+                           *scene.mesh,
+                           options_.labeler.oracle.entities.margin_m,
+                           options_.episode.metrics,
+                           DeriveSeed(options_.episode.seed, 1)));  // as nbv_rollout's
+    runtime_->Log("info",
+                  "episode " + key.first + "/" + std::to_string(key.second) + ": focus on " +
+                      planner::FocusName(focus->second.entity));
+  }
+  std::unique_ptr<planner::Episode> episode;
+  if (focus != focus_.end()) {
+    try {
+      episode = std::make_unique<planner::Episode>(
+          *scene.world, start, "vin_entity", nullptr, episode_focus_.at(key).get());
+    } catch (const ConfigError& error) {  // e.g. the start has no point in the entity's region
+      runtime_->Log("warning",
+                    "episode " + key.first + "/" + std::to_string(key.second) +
+                        ": not focused: " + error.what());
+      episode_focus_.erase(key);
+    }
+  }
+  if (!episode) episode = std::make_unique<planner::Episode>(*scene.world, start, "vin");
   planner::Replay(journal_.EntriesOf(start.scene_id, start.index), episode.get());
   if (episode->step() > 0) {
     runtime_->Log("info",

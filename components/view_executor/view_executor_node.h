@@ -14,6 +14,7 @@
 #include "oracle/oracle_parameters.h"
 #include "planner/episode.h"
 #include "planner/episode_journal.h"
+#include "planner/focus.h"
 
 namespace nbv::components {
 
@@ -33,7 +34,10 @@ struct ViewExecutorOptions {
 // nbv/vin_scores among the candidates on nbv/candidates, captures it against the scene mesh,
 // publishes the step on nbv/episode_steps and the next state as a snippet on nbv/snippets, so that
 // candidate_generator -> vin_scorer -> view_executor run as a closed loop of processes. Each step
-// is journaled (fsync) before it is published; a restart replays the journal and goes on. Exits
+// is journaled (fsync) before it is published; a restart replays the journal and goes on. While a
+// scene has a focus (nbv/focus), vin_scorer's scores and so the picks follow the focus's entity,
+// and an episode that starts then measures the entity's region beside the scene (policy
+// vin_entity, its focus in episodes.jsonl; a restart takes the focus then latched). Exits
 // (0) when the replay has published every snippet and every episode is done, after writing
 // out_dir/episodes.jsonl (the bytes nbv_rollout --policies vin writes for the same episodes).
 class ViewExecutorNode {
@@ -83,6 +87,7 @@ class ViewExecutorNode {
   dds::Reader<nbv_msgs_msg_dds__Snippet_> snippet_reader_;
   dds::Reader<nbv_msgs_msg_dds__CandidateSet_> candidates_reader_;
   dds::Reader<nbv_msgs_msg_dds__VinScores_> scores_reader_;
+  dds::Reader<nbv_msgs_msg_dds__Focus_> focus_reader_;
   Publisher<nbv_msgs_msg_dds__Snippet_> snippet_writer_;
   Publisher<nbv_msgs_msg_dds__EpisodeStep_> step_writer_;
   Publisher<nbv_msgs_msg_dds__Dataset_> dataset_writer_;
@@ -90,10 +95,13 @@ class ViewExecutorNode {
   std::set<SnippetKey> unacknowledged_;  // published states the store has not acknowledged
   dds::WaitSet waitset_;
   std::map<std::string, Scene> scenes_;
-  std::vector<std::string> scene_order_;       // as the dataset announces them
-  std::map<std::string, int> announced_;       // snippets per scene
-  std::map<std::string, bool> all_published_;  // per dataset source
-  SnippetJoin<aria::Snippet> waiting_starts_;  // starts whose mesh has not arrived
+  std::vector<std::string> scene_order_;            // as the dataset announces them
+  std::map<std::string, int> announced_;            // snippets per scene
+  std::map<std::string, bool> all_published_;       // per dataset source
+  SnippetJoin<aria::Snippet> waiting_starts_;       // starts whose mesh has not arrived
+  std::map<std::string, aria::EntityFocus> focus_;  // by scene, as nbv/focus has it now
+  // The focus each focused episode measures (declared first: episodes_ refer to them).
+  std::map<SnippetKey, std::unique_ptr<planner::Focus>> episode_focus_;
   std::map<SnippetKey, std::unique_ptr<planner::Episode>> episodes_;  // by start snippet
   SnippetJoin<oracle::CandidateSet, Scores> choices_;
   uint64_t steps_ = 0, errors_ = 0;

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <map>
+#include <optional>
 #include <string>
 
 #include "aria/snippetizer.h"
@@ -18,11 +19,14 @@ namespace nbv::components {
 // publishes the predictions on nbv/vin_scores, for any subscriber that picks the next view, and
 // the recommendation a person can follow on nbv/next_view (guidance::Recommend, the call nbv_guide
 // makes; one per snippet, invalid with its reason when there is none). Reads only the scene
-// calibrations, snippets and candidates: no GT mesh is needed.
+// calibrations, snippets and candidates: no GT mesh is needed. While a scene has a focus
+// (nbv/focus), its snippets are scored for the focus's entity with the entity model (eq. 51 with
+// the scene model mixed in when the focus has a scene weight), and the scores say so.
 class VinScorerNode {
  public:
   VinScorerNode(Runtime* runtime,
                 const std::string& model_dir,
+                const std::string& entity_model_dir,
                 const vin::FeatureOptions& features,
                 const oracle::RenderOptions& render);
   int Run();
@@ -36,7 +40,14 @@ class VinScorerNode {
   Runtime* runtime_;
   oracle::RenderOptions render_;
   vin::VinScorer scorer_;
+  // Loaded at the first focus: a second model in the process changes where the scene model's
+  // tensors are allocated, and with it the last bits of its scores.
+  std::string entity_model_dir_;
+  vin::FeatureOptions features_;
+  std::optional<vin::VinScorer> entity_scorer_;
   PipelineTopics topics_;
+  dds::Reader<nbv_msgs_msg_dds__Focus_> focus_reader_;
+  std::map<std::string, aria::EntityFocus> focus_;  // by scene
   dds::Reader<nbv_msgs_msg_dds__SceneCalibration_> calibration_reader_;
   dds::Reader<nbv_msgs_msg_dds__Snippet_> snippet_reader_;
   dds::Reader<nbv_msgs_msg_dds__CandidateSet_> candidates_reader_;

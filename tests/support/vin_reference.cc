@@ -22,6 +22,9 @@ ReferenceScores ScoreInProcess(const std::string& scene_dir,
       oracle::GenerateSnippetCandidates(made, raycaster, oracle::CandidateOptions{});
   const geometry::CameraModel camera =
       oracle::CandidateCamera(scene.RgbCamera(), oracle::RenderOptions{});
+  // The process-wide setup vin_scorer runs with: the BLAS underneath LibTorch single-threaded,
+  // whose thread count moves the last bits of a product on some CPUs.
+  vin::ConfigureCpuRuntime(vin::FeatureOptions{}.num_threads);
   const vin::CandidateScores scores =
       vin::VinScorer(run_dir).Score(made, set.T_world_reference, set.KeptPoses(), camera);
   return {scores.expected_score, scores.expected_rri, scores.best_index};

@@ -219,5 +219,31 @@ TEST_CASE("VIN v3: gradients reach every parameter and a small fit lowers the lo
   CHECK(loss < 0.5 * first.item<double>());
 }
 
+// Eq. 51 on predictions, by hand.
+TEST_CASE("WeightedScores: eq. 51 mixes the entity and scene predictions", "[vin][entities]") {
+  CandidateScores entity, scene;
+  entity.expected_score = {0.2f, 0.8f};
+  entity.expected_rri = {0.1f, 0.4f};
+  entity.valid = {true, true};
+  entity.best_index = 1;
+  scene.expected_score = {0.9f, 0.1f};
+  scene.expected_rri = {0.5f, 0.05f};
+  scene.valid = {true, true};
+  const CandidateScores mixed = WeightedScores(entity, 1.0, &scene, 1.0);
+  CHECK(mixed.expected_score[0] == Approx(0.55));
+  CHECK(mixed.expected_score[1] == Approx(0.45));
+  CHECK(mixed.expected_rri[0] == Approx(0.6));
+  CHECK(mixed.expected_rri[1] == Approx(0.45));
+  CHECK(mixed.best_index == 0);
+  const CandidateScores alone = WeightedScores(entity, 2.0, nullptr, 0.0);
+  CHECK(alone.expected_score == entity.expected_score);
+  CHECK(alone.expected_rri[1] == Approx(0.8));
+  CHECK(alone.best_index == 1);
+  entity.valid[1] = false;
+  CHECK(WeightedScores(entity, 1.0, nullptr, 0.0).best_index == 0);
+  scene.expected_score.pop_back();
+  CHECK_THROWS_WITH(WeightedScores(entity, 1.0, &scene, 1.0), Catch::Contains("same 2"));
+}
+
 }  // namespace
 }  // namespace nbv::vin

@@ -12,6 +12,46 @@
 
 namespace nbv::vin {
 
+namespace {
+
+// The highest expected score among the valid candidates, -1 if none is valid.
+int BestValidIndex(const CandidateScores& scores) {
+  int best = -1;
+  for (size_t c = 0; c < scores.expected_score.size(); ++c) {
+    if (scores.valid[c] && (best < 0 || scores.expected_score[c] > scores.expected_score[best]))
+      best = static_cast<int>(c);
+  }
+  return best;
+}
+
+}  // namespace
+
+CandidateScores WeightedScores(const CandidateScores& entity,
+                               double entity_weight,
+                               const CandidateScores* scene,
+                               double scene_weight) {
+  const size_t count = entity.expected_score.size();
+  if (scene_weight > 0 && (scene == nullptr || scene->expected_score.size() != count))
+    throw ConfigError("eq. 51 with a scene weight needs the scene model's scores of the same " +
+                      std::to_string(count) + " candidates");
+  CandidateScores total = entity;
+  const double norm = entity_weight + scene_weight;
+  for (size_t c = 0; c < count; ++c) {
+    const double scene_score = scene_weight > 0 ? scene->expected_score[c] : 0.0;
+    const double scene_rri = scene_weight > 0 ? scene->expected_rri[c] : 0.0;
+    total.expected_score[c] = static_cast<float>(
+        (entity_weight * entity.expected_score[c] + scene_weight * scene_score) / norm);
+    total.expected_rri[c] =
+        static_cast<float>(entity_weight * entity.expected_rri[c] + scene_weight * scene_rri);
+  }
+  if (scene_weight > 0) {
+    total.features_ms += scene->features_ms;
+    total.network_ms += scene->network_ms;
+  }
+  total.best_index = BestValidIndex(total);
+  return total;
+}
+
 std::string DefaultModelDir() { return NBV_DEFAULT_MODEL_DIR; }
 std::string DefaultEntityModelDir() { return NBV_ENTITY_MODEL_DIR; }
 
@@ -66,16 +106,11 @@ CandidateScores VinScorer::Score(const aria::Snippet& snippet,
   scores.features_ms = std::chrono::duration<double, std::milli>(features_done - start).count();
   scores.network_ms =
       std::chrono::duration<double, std::milli>(Clock::now() - features_done).count();
-  float best = -1;
   for (size_t c = 0; c < T_world_cams.size(); ++c) {
-    const bool valid = features.voxel_evidence[c] > 0 &&
-                       features.semidense_stats[c][ProjectionStats::kVisibility] > 0;
-    scores.valid.push_back(valid);
-    if (valid && scores.expected_score[c] > best) {
-      best = scores.expected_score[c];
-      scores.best_index = static_cast<int>(c);
-    }
+    scores.valid.push_back(features.voxel_evidence[c] > 0 &&
+                           features.semidense_stats[c][ProjectionStats::kVisibility] > 0);
   }
+  scores.best_index = BestValidIndex(scores);
   return scores;
 }
 

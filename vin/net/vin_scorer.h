@@ -24,6 +24,16 @@ struct CandidateScores {
   double features_ms = 0, network_ms = 0;  // where the time went
 };
 
+// Eq. 51 on predictions, for a focus (nbv/focus): expected_rri = entity_weight * the entity
+// model's + scene_weight * the scene model's, expected_score the same weighted mean of the scores
+// (/ (entity_weight + scene_weight), in [0, 1]), the entity model's probabilities and validity,
+// best_index recomputed; `scene` may be nullptr when scene_weight is 0. Throws ConfigError for
+// predictions of different candidates.
+CandidateScores WeightedScores(const CandidateScores& entity,
+                               double entity_weight,
+                               const CandidateScores* scene,
+                               double scene_weight);
+
 // The committed default run, vin/models/default (trained by bringup/train_vin.sh; docs/vin.md).
 std::string DefaultModelDir();
 // The committed entity model, vin/models/entity (trained by bringup/train_vin_entity.sh).

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "vin/training/vin_training.h"
 
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <filesystem>
@@ -471,6 +472,51 @@ TEST_CASE(
   const nlohmann::json recorded =
       nlohmann::json::parse(ReadFile(DefaultModelDir() + "/fixture_scores.json"));
   REQUIRE(recorded.at("model_sha256") == measured.at("model_sha256"));
+  const std::vector<float> expected = recorded.at("expected_score").get<std::vector<float>>();
+  REQUIRE(scores.expected_score.size() == expected.size());
+  for (size_t c = 0; c < expected.size(); ++c)
+    CHECK(scores.expected_score[c] == Approx(expected[c]).margin(1e-5));
+}
+
+// The committed entity model (vin/models/entity, bringup/train_vin_entity.sh): its run's shape is
+// an entity model's (checked as the scene model's is), and its scores of the fixture snippet's
+// kept candidates for the snippet's nearest labeled entity are those recorded beside it
+// (fixture_scores.json). A regression guard, as the scene model's: the recorded scores come from
+// this code.
+TEST_CASE(
+    "Regression guard: the committed entity model is an entity run and scores the fixture snippet "
+    "as recorded, to 1e-5",
+    "[vin][entities]") {
+  const TrainedRun run = LoadTrainedRun(DefaultEntityModelDir());
+  CHECK(run.shape.entity_features == EntityFeatures::kCount);
+  CHECK(run.model->NumParameters() == 74104 + 24 + 7 * 192);
+  const aria::AriaScene scene = aria::LoadAriaScene(testing::SmallSyntheticScene());
+  const geometry::TriangleMesh mesh = geometry::ReadPly(*scene.mesh_path);
+  const oracle::OracleLabeler labeler = EntityLabeler(scene, mesh);
+  const aria::Snippet snippet = aria::Snippetizer(scene, aria::SnippetOptions{}).Make(0);
+  const oracle::SnippetLabels labels = labeler.Label(snippet);
+  REQUIRE(labels.valid);
+  const auto nearest = std::min_element(
+      labels.entities.begin(), labels.entities.end(), [](const auto& a, const auto& b) {
+        return a.distance_m < b.distance_m;
+      });
+  REQUIRE(nearest != labels.entities.end());
+  VinScorer scorer(DefaultEntityModelDir());
+  const CandidateScores scores = scorer.Score(snippet,
+                                              labels.candidate_set.T_world_reference,
+                                              labels.candidate_set.KeptPoses(),
+                                              labeler.camera(),
+                                              &nearest->entity);
+  const nlohmann::json measured = {
+      {"model_sha256", Sha256OfFile(DefaultEntityModelDir() + "/model.pt")},
+      {"entity_uid", nearest->entity.uid},
+      {"expected_score", scores.expected_score}};
+  INFO("measured (record it in vin/models/entity/fixture_scores.json with a new model):\n"
+       << measured.dump());
+  const nlohmann::json recorded =
+      nlohmann::json::parse(ReadFile(DefaultEntityModelDir() + "/fixture_scores.json"));
+  REQUIRE(recorded.at("model_sha256") == measured.at("model_sha256"));
+  CHECK(recorded.at("entity_uid") == measured.at("entity_uid"));
   const std::vector<float> expected = recorded.at("expected_score").get<std::vector<float>>();
   REQUIRE(scores.expected_score.size() == expected.size());
   for (size_t c = 0; c < expected.size(); ++c)
