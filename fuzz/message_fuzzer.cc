@@ -1,10 +1,10 @@
 // SPDX-License-Identifier: Apache-2.0
 // libFuzzer harness of the conversions of received IDL samples (components/messages/conversions.h):
 // the input drives the fields of a Snippet, CandidateSet, OracleLabels (with its camera),
-// SceneMesh or SceneCalibration (entity boxes and labels included), every sequence a buffer of
-// exactly its _length (what Cyclone hands a reader), values raw bits (NaN, infinities, huge counts)
-// or, at the input's choice, well-formed ones (unit quaternions, matching lengths) so that the
-// checks past the first one are reached too. A conversion may refuse a message (ConfigError,
+// SceneMesh, SceneCalibration or Focus (entity boxes and labels included), every sequence a buffer
+// of exactly its _length (what Cyclone hands a reader), values raw bits (NaN, infinities, huge
+// counts) or, at the input's choice, well-formed ones (unit quaternions, matching lengths) so that
+// the checks past the first one are reached too. A conversion may refuse a message (ConfigError,
 // ParseError, CheckError); it must never read outside a buffer, crash or hang.
 #include <fuzzer/FuzzedDataProvider.h>
 
@@ -200,11 +200,21 @@ void SceneCalibration(FuzzedDataProvider* f, bool w) {
   nbv::components::CalibrationFromMessage(m.rgb);
 }
 
+void Focus(FuzzedDataProvider* f, bool w) {
+  nbv_msgs_msg_dds__Focus_ m{};
+  MessageStorage s;
+  m.scene_id = s.String(f->ConsumeRandomLengthString(16));
+  Entities(f, w, &s, &m);
+  m.entity_weight = w ? f->ConsumeIntegralInRange<int>(0, 3) : Raw<double>(f);
+  m.scene_weight = w ? f->ConsumeIntegralInRange<int>(0, 3) : Raw<double>(f);
+  nbv::components::FocusFromMessage(m);
+}
+
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   FuzzedDataProvider f(data, size);
-  const int kind = f.ConsumeIntegralInRange<int>(0, 4);
+  const int kind = f.ConsumeIntegralInRange<int>(0, 5);
   const bool well_formed = f.ConsumeBool();
   try {
     switch (kind) {
@@ -220,8 +230,11 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       case 3:
         SceneMesh(&f, well_formed);
         break;
-      default:
+      case 4:
         SceneCalibration(&f, well_formed);
+        break;
+      default:
+        Focus(&f, well_formed);
         break;
     }
   } catch (const std::exception&) {

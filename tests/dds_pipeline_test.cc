@@ -633,6 +633,17 @@ TEST_CASE("DDS pipeline: a focus set mid-run turns vin_scorer's scores to the en
     const nlohmann::json sample = nlohmann::json::parse(line.substr(line.find('{')));
     scores[sample.at("snippet_id").get<int>()] = sample;
     if (sample.at("focused").get<bool>()) ++focused_seen;
+    if (scores.size() == 1 && !focus) {  // bad focuses are refused naming what is wrong
+      std::string refused;
+      CHECK(testing::RunCommand(
+                testing::BinDir() + "/nbv_topic focus --scene " + scene_id + " --entity 999999",
+                &refused) != 0);
+      CHECK(refused.find("has no object 999999") != std::string::npos);
+      CHECK(testing::RunCommand(
+                testing::BinDir() + "/nbv_topic focus --scene nowhere --entity 1 --wait 1",
+                &refused) != 0);
+      CHECK(refused.find("no calibration of scene nowhere") != std::string::npos);
+    }
     if (scores.size() == 2 && !focus) {
       focus = std::make_unique<testing::ChildProcess>(
           std::vector<std::string>{testing::BinDir() + "/nbv_topic",
