@@ -3,8 +3,9 @@
 #   dds/            nbv_dds                the RAII Cyclone wrapper and the QoS profiles; knows no project type
 #   runtime/        nbv_component_runtime  parameters, logs, heartbeat, shutdown, Publisher, message
 #                                          storage, the topic table and registry, snippet keys and joins,
-#                                          RunComponentMain / RunContainerMain; nbv_topic
-#   messages/       nbv_messages           IDL <-> library conversions (the one place they meet)
+#                                          RunComponentMain / RunContainerMain
+#   messages/       nbv_messages           IDL <-> library conversions (the one place they meet); nbv_topic
+#                                          (its `focus` converts an entity to nbv/focus)
 #   nodes/          nbv_components         the labeling nodes and their executables
 #   vin_scorer/     nbv_components_vin     the VIN scorer node (LibTorch)
 #   view_executor/  nbv_components_planner view_executor, the closed loop's capture (above planner/)
@@ -52,7 +53,7 @@ target_link_libraries(nbv_components_guidance PRIVATE PkgConfig::CPP_HTTPLIB)
 nbv_add_executable(guidance_server SOURCES guidance_server/guidance_server_main.cc DEPS nbv_components_guidance)
 nbv_add_executable(view_executor SOURCES view_executor/view_executor_main.cc DEPS nbv_components_planner)
 nbv_add_executable(nbv_container SOURCES nbv_container_main.cc DEPS nbv_components nbv_components_vin)
-nbv_add_executable(nbv_topic SOURCES runtime/nbv_topic_main.cc DEPS nbv_component_runtime nbv_messages CLI11::CLI11)
+nbv_add_executable(nbv_topic SOURCES messages/nbv_topic_main.cc DEPS nbv_messages CLI11::CLI11)
 # The documented example of a score subscriber (docs/pipeline.md, "Subscribing to the scores").
 nbv_add_executable(next_view_listener SOURCES examples/next_view_listener.cc DEPS nbv_messages nbv_vin)
 

@@ -165,6 +165,7 @@ TEST_CASE("The topic registry lists every pipeline topic by its wire name", "[co
                            dds::kNextViewTopic,
                            dds::kStoreAckTopic,
                            dds::kEpisodeStepsTopic,
+                           dds::kFocusTopic,
                            dds::kWorkersTopic,
                            dds::kStatusTopic}) {
     const TopicInfo* topic = FindTopic(name);
@@ -176,7 +177,7 @@ TEST_CASE("The topic registry lists every pipeline topic by its wire name", "[co
   CHECK(FindTopic("/nbv/snippets") == FindTopic("rt/nbv/snippets"));
   CHECK(FindTopic("nbv/snippets") == FindTopic("rt/nbv/snippets"));
   CHECK(FindTopic("nbv/nothing") == nullptr);
-  CHECK(Topics().size() == 12);
+  CHECK(Topics().size() == 13);
 }
 
 TEST_CASE("RunContainerMain refuses unknown nodes and bad arguments before starting any",

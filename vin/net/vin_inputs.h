@@ -5,8 +5,8 @@
 
 #include "geometry/rigid3d.h"
 #include "util/npy.h"
-#include "vin/features/entity_features.h"
 #include "vin/features/vin_features.h"
+#include "vin/net/entity_features.h"
 #include "vin/net/vin_model.h"
 
 namespace nbv::vin {

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: Apache-2.0
-#include "vin/features/entity_features.h"
+#include "vin/net/entity_features.h"
 
 #include <algorithm>
 #include <cmath>
