@@ -48,23 +48,6 @@ std::vector<EntityTargets> EntityTargetsOf(const LabeledSnippet& labeled) {
   return targets;
 }
 
-oracle::RriBinner FitEntityBinsOnTrain(const store::StoreReader& reader, int num_classes) {
-  std::vector<double> rris;
-  for (const size_t position : reader.Split("train")) {
-    for (const EntityTargets& target : EntityTargetsOf(ReadLabeledSample(reader.Load(position)))) {
-      for (size_t c = 0; c < target.rri.size(); ++c) {
-        if (target.valid[c] && target.rri[c] != 0.0) rris.push_back(target.rri[c]);
-      }
-    }
-  }
-  if (rris.empty()) {
-    throw ConfigError(reader.directory() +
-                      ": the train split has no entity label whose candidates see the entity "
-                      "(label with --store-blocks vin_features entities and entities.* set)");
-  }
-  return oracle::RriBinner::Fit(rris, num_classes);
-}
-
 std::string BinsJsonWithProvenance(const oracle::RriBinner& binner,
                                    const store::StoreReader& reader) {
   nlohmann::json json = nlohmann::json::parse(binner.ToJson());

@@ -23,12 +23,6 @@ struct EntityTargets {
 };
 std::vector<EntityTargets> EntityTargetsOf(const LabeledSnippet& labeled);
 
-// Bins of an entity model, fitted on the train split's RRI_e targets of candidates that see their
-// entity (RRI_e != 0): the views that miss it, most of the pairs, would otherwise fill most
-// quantiles with the one value 0; they fall in bin 0. Throws ConfigError for a train split
-// without such targets.
-oracle::RriBinner FitEntityBinsOnTrain(const store::StoreReader& reader, int num_classes);
-
 // The bins as JSON with the store they were fitted on (manifest SHA-256, split, sample count).
 std::string BinsJsonWithProvenance(const oracle::RriBinner& binner,
                                    const store::StoreReader& reader);

@@ -18,6 +18,7 @@
 #include "components/runtime/runtime.h"
 #include "components/runtime/topic_registry.h"
 #include "geometry/rig_frames.h"
+#include "util/csv_reader.h"
 #include "util/errors.h"
 
 namespace {
@@ -51,12 +52,10 @@ nbv::aria::Entity ResolveFocusEntity(Runtime& runtime,
                            "scene_calibration within " + std::to_string(wait.count()) +
                            " s (is sensor_replay running on this domain?)");
   std::vector<const nbv::aria::Entity*> matches;
-  char* end = nullptr;
-  const long long uid = std::strtoll(entity_spec.c_str(), &end, 10);
-  const bool by_uid = end != entity_spec.c_str() && *end == '\0';
+  const std::optional<int64_t> uid = nbv::ParseInt64(entity_spec);
   std::string uids;
   for (const nbv::aria::Entity& e : *entities) {
-    if (by_uid ? e.uid == uid : e.class_name == entity_spec) {
+    if (uid ? e.uid == *uid : e.class_name == entity_spec) {
       matches.push_back(&e);
       uids += (uids.empty() ? "" : ", ") + std::to_string(e.uid);
     }

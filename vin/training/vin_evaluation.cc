@@ -200,12 +200,13 @@ std::vector<MethodResult> EvaluateEntities(const store::StoreReader& reader,
       VinOutputs out;
       scene_scores = ModelScores(scene_run->model, example, example.valid.reshape({-1}), &out);
     }
+    const bool* scene_valid = example.valid.data_ptr<bool>();
+    const torch::Tensor field = example.inputs.scene_field[0].contiguous();
     for (const dataset::EntityTargets& target : targets) {
       // The entity's targets; the scene-level scores are of the scene-valid candidates, a
       // superset (a candidate valid for the scene is valid for every entity).
       std::vector<double> entity_rri, scene_model;
       std::vector<geometry::Rigid3d> cams;
-      const bool* scene_valid = example.valid.data_ptr<bool>();
       size_t scene_index = 0;
       for (size_t c = 0; c < target.rri.size(); ++c) {
         if (target.valid[c]) {
@@ -216,7 +217,6 @@ std::vector<MethodResult> EvaluateEntities(const store::StoreReader& reader,
         if (scene_valid[c]) ++scene_index;
       }
       if (entity_rri.empty()) continue;
-      const torch::Tensor field = example.inputs.scene_field[0].contiguous();
       std::map<std::string, std::vector<double>> ranking;
       ranking["oracle"] = entity_rri;
       ranking[kRandomBaseline] = RandomScores(entity_rri.size(), &rng);

@@ -135,7 +135,8 @@ VinExample LoadExample(const store::StoreReader& reader,
 
 std::vector<ExampleRef> ExampleRefs(const store::StoreReader& reader,
                                     const std::vector<size_t>& positions,
-                                    TrainTarget target) {
+                                    TrainTarget target,
+                                    std::vector<double>* seen_rri) {
   std::vector<ExampleRef> refs;
   for (const size_t position : positions) {
     if (target == TrainTarget::kScene) {
@@ -143,8 +144,12 @@ std::vector<ExampleRef> ExampleRefs(const store::StoreReader& reader,
       continue;
     }
     for (const dataset::EntityTargets& t :
-         dataset::EntityTargetsOf(dataset::ReadLabeledSample(reader.Load(position))))
+         dataset::EntityTargetsOf(dataset::ReadLabeledSample(reader.Load(position)))) {
       refs.push_back({position, static_cast<int>(t.entity)});
+      for (size_t c = 0; seen_rri && c < t.rri.size(); ++c) {
+        if (t.valid[c] && t.rri[c] != 0.0) seen_rri->push_back(t.rri[c]);
+      }
+    }
   }
   return refs;
 }
@@ -754,11 +759,17 @@ std::vector<EpochMetrics> Train(const store::StoreReader& reader,
   if (train_positions.empty()) throw ConfigError(reader.directory() + ": the train split is empty");
   // Tiny stores: validate on train, and say so in config.json.
   if (val_positions.empty()) val_positions = train_positions;
-  const std::vector<ExampleRef> train = ExampleRefs(reader, train_positions, options.target),
-                                val = ExampleRefs(reader, val_positions, options.target);
-  const oracle::RriBinner binner = entity
-                                       ? dataset::FitEntityBinsOnTrain(reader, options.num_classes)
-                                       : dataset::FitBinsOnTrain(reader, options.num_classes);
+  std::vector<double> seen_rri;  // an entity model's bins are fitted on these (docs/entities.md)
+  const std::vector<ExampleRef> train =
+      ExampleRefs(reader, train_positions, options.target, &seen_rri);
+  const std::vector<ExampleRef> val = ExampleRefs(reader, val_positions, options.target);
+  if (entity && seen_rri.empty()) {
+    throw ConfigError(reader.directory() +
+                      ": the train split has no entity label whose candidates see the entity "
+                      "(label with --store-blocks vin_features entities and entities.* set)");
+  }
+  const oracle::RriBinner binner = entity ? oracle::RriBinner::Fit(seen_rri, options.num_classes)
+                                          : dataset::FitBinsOnTrain(reader, options.num_classes);
   if (val.empty()) throw ConfigError(reader.directory() + ": no validation example");
   const int K = options.num_classes;
   const VinModelOptions model_options = TrainedModelOptions(options);

@@ -27,10 +27,13 @@ struct ExampleRef {
   int entity = -1;      // index in the sample's entity labels; -1: the scene
 };
 // The examples of `positions` for `target`: one per sample, or one per sample and entity labeled
-// kOk (a sample without such entities gives none).
+// kOk (a sample without such entities gives none). For an entity target, `seen_rri` (optional)
+// receives the RRI_e targets of the views that see their entity (RRI_e != 0), what an entity
+// model's bins are fitted on, from the same pass over the samples.
 std::vector<ExampleRef> ExampleRefs(const store::StoreReader& reader,
                                     const std::vector<size_t>& positions,
-                                    TrainTarget target);
+                                    TrainTarget target,
+                                    std::vector<double>* seen_rri = nullptr);
 
 // One snippet of a store as network inputs (B = 1) with its labels. Needs the store's
 // vin_features block (nbv_label --store-blocks vin_features).

@@ -390,7 +390,9 @@ TEST_CASE("Entity VIN: trained on RRI_e, its own run, scores for an entity", "[v
   CHECK(ExampleRefs(reader, reader.Split("train"), TrainTarget::kEntity).size() == ok_entities);
   CHECK(ExampleRefs(reader, reader.Split("train"), TrainTarget::kScene).size() ==
         reader.records().size());
-  CHECK(dataset::FitEntityBinsOnTrain(reader, 5).edges == oracle::RriBinner::Fit(seen, 5).edges);
+  std::vector<double> seen_in_pass;
+  ExampleRefs(reader, reader.Split("train"), TrainTarget::kEntity, &seen_in_pass);
+  CHECK(oracle::RriBinner::Fit(seen_in_pass, 5).edges == oracle::RriBinner::Fit(seen, 5).edges);
 
   TrainOptions options;
   options.target = TrainTarget::kEntity;
