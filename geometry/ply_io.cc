@@ -368,13 +368,18 @@ TriangleMesh ReadPly(const std::string& path, PlyReadSummary* summary, double wo
           polygon.clear();
           for (int64_t k = 0; k < count; ++k) {
             const double index = cursor.Read(property.type, element.name);
-            if (index < 0 || index >= static_cast<double>(mesh.vertices.size())) {
+            // An ASCII body may hold any number here (NaN, 1e300, 2.5), so the check comes before
+            // any cast and the message prints the number as read.
+            if (!(index >= 0 && index < static_cast<double>(mesh.vertices.size())) ||
+                index != std::floor(index)) {
+              std::ostringstream shown;
+              shown << index;
               throw ParseError(path,
                                0,
                                "face " + std::to_string(f),
-                               "vertex index " + std::to_string(static_cast<int64_t>(index)) +
-                                   " out of range (" + std::to_string(mesh.vertices.size()) +
-                                   " vertices)");
+                               "vertex index " + shown.str() +
+                                   " out of range: not an integer in [0, " +
+                                   std::to_string(mesh.vertices.size()) + ")");
             }
             polygon.push_back(static_cast<uint32_t>(index));
           }

@@ -127,6 +127,13 @@ TEST_CASE("PLY: malformed files name the file and the problem", "[geometry]") {
       Catch::Contains("count.ply") && Catch::Contains("face") && Catch::Contains("list count"));
   WriteText(dir.File("fraction.ply"), header + "0 0 0\n1 0 0\n0 1 0\n2.5 0 1 2\n");
   CHECK_THROWS_WITH(ReadPly(dir.File("fraction.ply")), Catch::Contains("list count"));
+  // Found by the ply fuzzer: a huge index was cast to an integer for the message (undefined).
+  for (const char* index : {"1e300", "nan", "1.5", "-1"}) {
+    WriteText(dir.File("index.ply"), header + "0 0 0\n1 0 0\n0 1 0\n3 0 " + index + " 2\n");
+    CHECK_THROWS_WITH(
+        ReadPly(dir.File("index.ply")),
+        Catch::Contains("face 0") && Catch::Contains("out of range") && Catch::Contains("[0, 3)"));
+  }
   WriteText(dir.File("room.ply"), header + "0 0 0\n0 0 12\n0 1 0\n3 0 1 2\n");
   CHECK(ReadPly(dir.File("room.ply")).num_faces() == 1);
   CHECK_THROWS_WITH(
