@@ -62,6 +62,8 @@ GuidanceEval EvaluateGuidance(const std::string& scene_dir,
       } else if (Kept(mesh_reason)) {
         ++eval.mesh_kept;
         eval.mesh_kept_kept_by_points += points_keep;
+        if (!points_keep)
+          ++eval.mesh_kept_rejected_by[static_cast<size_t>(by_points.shell[d].rejection)];
       }
     }
     const Recommendation points_pick =
@@ -72,8 +74,11 @@ GuidanceEval EvaluateGuidance(const std::string& scene_dir,
       continue;
     }
     // The oracle's RRI of every mesh-kept candidate and of the mesh-free pick, in one labeling.
+    // The pick may be a draw the mesh rules accept but that the mesh pipeline's cap left out (the
+    // points rejected earlier draws): it is labeled too, and counts towards the best.
     oracle::CandidateSet graded = by_mesh;
-    if (!Kept(by_mesh.shell[points_pick.best.shell_index].rejection)) {
+    if (std::find(graded.kept.begin(), graded.kept.end(), points_pick.best.shell_index) ==
+        graded.kept.end()) {
       graded.kept.push_back(points_pick.best.shell_index);
       std::sort(graded.kept.begin(), graded.kept.end());
     }
@@ -87,12 +92,16 @@ GuidanceEval EvaluateGuidance(const std::string& scene_dir,
     }
     if (best <= 0) continue;
     ++eval.picks;
+    const oracle::RejectionReason mesh_pick_by_points =
+        by_points.shell[mesh_pick.best.shell_index].rejection;
+    if (!Kept(mesh_pick_by_points))
+      ++eval.mesh_pick_rejected_by[static_cast<size_t>(mesh_pick_by_points)];
     const bool unsafe = !Kept(by_mesh.shell[points_pick.best.shell_index].rejection) &&
                         by_mesh.shell[points_pick.best.shell_index].rejection !=
                             oracle::RejectionReason::kOutsideOccupancy;
     eval.unsafe_picks += unsafe;
-    eval.points_ratio_sum += unsafe ? 0.0 : rri[points_pick.best.shell_index] / best;
-    eval.mesh_ratio_sum += rri[mesh_pick.best.shell_index] / best;
+    eval.points_ratio_sum += unsafe ? 0.0 : rri.at(points_pick.best.shell_index) / best;
+    eval.mesh_ratio_sum += rri.at(mesh_pick.best.shell_index) / best;
   }
   eval.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return eval;

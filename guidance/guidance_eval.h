@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
 
+#include <array>
 #include <string>
 
 #include "guidance/guide.h"
@@ -19,6 +20,10 @@ struct GuidanceEval {
   // cap), how many the points keep.
   int mesh_unsafe = 0, mesh_unsafe_rejected_by_points = 0;
   int mesh_kept = 0, mesh_kept_kept_by_points = 0;
+  // Where the mesh-free figures are lost, by the point rule that rejects: the mesh-kept draws the
+  // points reject, and the picks of the mesh-pruned pipeline the points reject (of `picks`).
+  using ReasonCounts = std::array<int, static_cast<size_t>(oracle::kLastRejectionReason) + 1>;
+  ReasonCounts mesh_kept_rejected_by{}, mesh_pick_rejected_by{};
   // Picks (snippets where both pipelines recommend and the oracle's best over the mesh-kept
   // candidates is > 0): the oracle RRI of the mesh-free and of the mesh-pruned pipeline's pick,
   // each over that best (an unsafe mesh-free pick counts 0), summed; unsafe mesh-free picks.

@@ -42,6 +42,18 @@ int RunEval(const std::vector<std::string>& scenes,
     total->points_ratio_sum += e.points_ratio_sum;
     total->mesh_ratio_sum += e.mesh_ratio_sum;
     total->seconds += e.seconds;
+    for (size_t r = 0; r < e.mesh_kept_rejected_by.size(); ++r) {
+      total->mesh_kept_rejected_by[r] += e.mesh_kept_rejected_by[r];
+      total->mesh_pick_rejected_by[r] += e.mesh_pick_rejected_by[r];
+    }
+  };
+  // Only the reasons that occur, by name.
+  const auto by_reason = [](const GuidanceEval::ReasonCounts& counts) {
+    nlohmann::json out = nlohmann::json::object();
+    for (size_t r = 0; r < counts.size(); ++r)
+      if (counts[r] > 0)
+        out[nbv::oracle::ToString(static_cast<nbv::oracle::RejectionReason>(r))] = counts[r];
+    return out;
   };
   const auto share = [](double part, double whole) { return whole > 0 ? part / whole : 0.0; };
   const auto json = [&](const std::string& name, const GuidanceEval& e) {
@@ -53,9 +65,11 @@ int RunEval(const std::vector<std::string>& scenes,
         {"unsafe_rejected_by_points", share(e.mesh_unsafe_rejected_by_points, e.mesh_unsafe)},
         {"mesh_kept", e.mesh_kept},
         {"kept_by_points", share(e.mesh_kept_kept_by_points, e.mesh_kept)},
+        {"mesh_kept_rejected_by", by_reason(e.mesh_kept_rejected_by)},
         {"picks", e.picks},
         {"points_pick_rri_over_best", share(e.points_ratio_sum, e.picks)},
         {"mesh_pick_rri_over_best", share(e.mesh_ratio_sum, e.picks)},
+        {"mesh_pick_rejected_by", by_reason(e.mesh_pick_rejected_by)},
         {"unsafe_pick_share", share(e.unsafe_picks, e.picks)},
         {"no_recommendation", e.no_recommendation},
         {"seconds", e.seconds}};
@@ -97,6 +111,12 @@ int RunEval(const std::vector<std::string>& scenes,
                 t.unsafe_picks,
                 t.picks);
   }
+  const GuidanceEval& all = totals.at("(all)");
+  std::printf(
+      "\nThe point rules that reject mesh-kept draws: %s\n"
+      "and the mesh-pruned pipeline's picks: %s\n",
+      by_reason(all.mesh_kept_rejected_by).dump().c_str(),
+      by_reason(all.mesh_pick_rejected_by).dump().c_str());
   if (!out_path.empty()) nbv::WriteFileAtomically(out_path, lines);
   return 0;
 }
