@@ -4,7 +4,8 @@
 # configures and builds into build/ (binaries in build/bin/). Used by both README commands; with
 # --tests also what only the tests need (Chromium for the viewer's browser test, clang for the
 # fuzz harnesses, rosidl for the ROS 2 message package's test, torch and PIL to write ATEK shards,
-# iproute2 for the network namespaces of the multi-host test).
+# iproute2 for the network namespaces of the multi-host test, the zstd tool as the codec test's
+# reference).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -14,10 +15,10 @@ PACKAGES=(
   zlib1g-dev libeigen3-dev nlohmann-json3-dev libcli11-dev catch2
   libembree-dev libopencv-dev libpcl-dev libyaml-cpp-dev libssl-dev libcgal-dev libarchive-dev
   cyclonedds-dev cyclonedds-tools libtorch-dev libopenblas0-pthread python3 python3-numpy libjs-three
-  liboctomap-dev libdynamicedt3d-dev libcpp-httplib-dev
+  liboctomap-dev libdynamicedt3d-dev libcpp-httplib-dev libzstd-dev python3-zstandard
 )
 if [ "${1:-}" = "--tests" ]; then
-  PACKAGES+=(chromium clang python3-rosidl python3-empy python3-torch python3-pil iproute2)
+  PACKAGES+=(chromium clang python3-rosidl python3-empy python3-torch python3-pil iproute2 zstd)
 fi
 
 missing=()

@@ -4,7 +4,7 @@
 # library is compiled with ASan, UBSan and libFuzzer's coverage.
 set(NBV_FUZZ_READERS
     ply trajectory_csv points_csv points_csv_gz observations_csv calibration_json calibration_jsonl
-    npy pth tar store_manifest store_index yaml)
+    npy npy_zst pth tar store_manifest store_index yaml)
 add_custom_target(nbv_fuzzers)
 foreach(reader ${NBV_FUZZ_READERS})
   add_executable(nbv_fuzz_${reader} reader_fuzzer.cc)

@@ -124,6 +124,15 @@ const Harness kHarnesses[] = {
      ".jsonl",
      [](const std::string& p) { nbv::aria::ReadOnlineCalibrationJsonl(p); }},
     {"npy", ".npy", nullptr, [](const std::string& b) { nbv::ParseNpy(b, "input.npy"); }},
+    // A compressed store member as LoadedSample::Array reads it (a frame, then the .npy in it).
+    {"npy_zst",
+     ".npy.zst",
+     nullptr,
+     [](const std::string& b) {
+       nbv::store::LoadedSample sample;
+       sample.members["field.npy.zst"] = b;
+       sample.Array("field");
+     }},
     {"pth", ".pth", nullptr, [](const std::string& b) { nbv::ParsePth(b, "input.pth"); }},
     {"tar", ".tar", [](const std::string& p) { nbv::ReadTar(p); }},
     {"store_manifest", ".json", OpenStore},

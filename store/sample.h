@@ -2,8 +2,11 @@
 #pragma once
 
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
+
+#include "store/store_options.h"
 
 namespace nbv::store {
 
@@ -15,6 +18,17 @@ struct Sample {
   int snippet_id = 0;
   std::map<std::string, std::string> members;  // member name -> bytes (sorted: deterministic tars)
 };
+
+// The sample with the members of the compressed blocks (IsCompressedBlock) as zstd frames,
+// `<key>.<field>.npy.zst`, under kZstd; unchanged under kNone.
+Sample CompressMembers(Sample sample, StoreCompression compression);
+
+// The .npy bytes of `field` ("rri") among a loaded sample's members (named "rri.npy" or, zstd
+// compressed, "rri.npy.zst"); nullopt when it has neither. Throws ParseError naming `where` and
+// the member for a frame that does not decompress within kMaxDecompressedMemberBytes.
+std::optional<std::string> NpyMemberBytes(const std::map<std::string, std::string>& members,
+                                          const std::string& field,
+                                          const std::string& where);
 
 // The store key of a snippet. Scene ids may not contain '.', '/' or whitespace (ConfigError).
 std::string SampleKey(const std::string& scene_id, int snippet_id);

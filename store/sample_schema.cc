@@ -116,6 +116,10 @@ const std::vector<std::string>& OptionalBlocks() {
   return kBlocks;
 }
 
+bool IsCompressedBlock(const std::string& block) {
+  return block == "depths" || block == "vin_features";
+}
+
 bool IsOptionalBlock(const std::string& block) {
   return std::find(OptionalBlocks().begin(), OptionalBlocks().end(), block) !=
          OptionalBlocks().end();

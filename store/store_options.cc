@@ -21,6 +21,16 @@ std::string ToString(SplitLevel level) { return SplitLevelNames().Name(level); }
 
 SplitLevel SplitLevelFromString(const std::string& name) { return SplitLevelNames().Parse(name); }
 
+const EnumNames<StoreCompression>& StoreCompressionNames() {
+  static const EnumNames<StoreCompression> kNames(
+      "store compression", {{StoreCompression::kNone, "none"}, {StoreCompression::kZstd, "zstd"}});
+  return kNames;
+}
+
+std::string ToString(StoreCompression compression) {
+  return StoreCompressionNames().Name(compression);
+}
+
 bool StoreOptions::Check(std::string* error) const {
   return OptionsCheck("StoreOptions", error)
       .Require(samples_per_shard >= 1, "samples_per_shard", ">= 1", samples_per_shard)
@@ -62,6 +72,11 @@ void RegisterParameters(StoreOptions* o, ParameterSet* p) {
       {},
       "optional blocks to materialise, comma-separated: depths, vin_features, entities (none by "
       "default)");
+  p->AddEnum("store.compression",
+             &o->compression,
+             StoreCompressionNames(),
+             "zstd (default): the depths and vin_features members as zstd frames (.npy.zst), "
+             "about 25x smaller; none: plain .npy");
 }
 
 std::string SplitOf(const StoreOptions& options,

@@ -14,6 +14,12 @@ const EnumNames<SplitLevel>& SplitLevelNames();
 std::string ToString(SplitLevel level);
 SplitLevel SplitLevelFromString(const std::string& name);  // throws ConfigError
 
+// How the members of the compressed blocks (IsCompressedBlock) are stored: plain .npy, or one zstd
+// frame each (`.npy.zst`, level kStoreZstdLevel).
+enum class StoreCompression { kNone, kZstd };
+const EnumNames<StoreCompression>& StoreCompressionNames();
+std::string ToString(StoreCompression compression);
+
 struct StoreOptions {
   int samples_per_shard = 16;
   // kScene (default): a hash of the scene id decides the split, so no scene is in two splits.
@@ -22,6 +28,7 @@ struct StoreOptions {
   double train_fraction = 0.8;  // the rest goes to val and test
   double val_fraction = 0.1;
   std::vector<std::string> blocks;  // optional blocks to materialise ("depths")
+  StoreCompression compression = StoreCompression::kZstd;
   // Signatures of the configurations that produced the samples (e.g. "oracle_config" ->
   // sha256 of its YAML); a store resumes only with the same options and signatures.
   std::map<std::string, std::string> signatures;
@@ -29,7 +36,8 @@ struct StoreOptions {
   bool Check(std::string* error) const;
 };
 
-// Registers store.samples_per_shard, store.split_level, store.train_fraction, store.val_fraction.
+// Registers store.samples_per_shard, store.split_level, store.train_fraction, store.val_fraction,
+// store.blocks, store.compression.
 void RegisterParameters(StoreOptions* options, ParameterSet* parameters);
 
 // The split of a sample ("train", "val" or "test") under the options' policy.

@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
+#include "store/sample.h"
 #include "store/sample_schema.h"
 #include "util/atomic_file.h"
 #include "util/errors.h"
@@ -96,10 +97,14 @@ bool IsSha256Hex(const std::string& text) {
 }  // namespace
 
 NpyArray LoadedSample::Array(const std::string& field) const {
-  const auto it = members.find(field + ".npy");
-  if (it == members.end())
-    throw ParseError(record.shard, 0, record.key, "no member '" + field + ".npy'");
-  return ParseNpy(it->second, record.shard + ":" + record.key + "." + field + ".npy");
+  const std::string where = record.shard + ":" + record.key;
+  const std::optional<std::string> bytes = NpyMemberBytes(members, field, where);
+  if (!bytes) throw ParseError(record.shard, 0, record.key, "no member '" + field + ".npy'");
+  return ParseNpy(*bytes, where + "." + field + ".npy");
+}
+
+bool LoadedSample::Has(const std::string& field) const {
+  return members.count(field + ".npy") > 0 || members.count(field + ".npy.zst") > 0;
 }
 
 const std::string& LoadedSample::Meta() const {
@@ -150,6 +155,19 @@ StoreReader::StoreReader(const std::string& directory) : directory_(directory) {
       }
     }
     blocks_ = m.at("options").at("blocks").get<std::vector<std::string>>();
+    if (m.at("options").contains("compression")) {
+      const nlohmann::json& compression = m.at("options").at("compression");
+      try {
+        if (!compression.is_string()) throw ConfigError("not a name");
+        compression_ = StoreCompressionNames().Parse(compression.get<std::string>());
+      } catch (const ConfigError&) {
+        throw ParseError(
+            manifest_path,
+            0,
+            "options.compression",
+            compression.dump() + " is not a compression this build reads (none, zstd)");
+      }
+    }
     index_sha256 = m.at("index_sha256").get<std::string>();
   } catch (const nlohmann::json::exception& error) {
     throw ParseError(manifest_path, std::string("not a valid store manifest: ") + error.what());

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "store/store_options.h"
 #include "util/npy.h"
 
 namespace nbv::store {
@@ -29,8 +30,10 @@ struct IndexRecord {
 struct LoadedSample {
   IndexRecord record;
   std::map<std::string, std::string> members;
-  // The .npy member `field` ("rri"), parsed; throws ParseError if absent.
+  // The .npy member `field` ("rri"), decompressed when the store holds it as a zstd frame
+  // ("rri.npy.zst"), parsed; throws ParseError if absent.
   NpyArray Array(const std::string& field) const;
+  bool Has(const std::string& field) const;  // whether the sample holds `field`, in either form
   // The elements of the .npy member `field`; throws ParseError if absent or not of dtype T.
   template <typename T>
   std::vector<T> Values(const std::string& field) const {
@@ -43,7 +46,9 @@ struct LoadedSample {
 // format version, or a schema it does not know, with a message saying what to rebuild, and an
 // index that does not match the manifest's SHA-256. Members are read with one positioned read
 // each (shards are uncompressed) and checked against their SHA-256 in the index, so a reader
-// never returns bytes that changed after the store was finalised. Const methods are thread-safe.
+// never returns bytes that changed after the store was finalised. Versions 4 to 6 are read; the
+// compressed members of version 6 are decompressed by LoadedSample::Array. Const methods are
+// thread-safe.
 class StoreReader {
  public:
   explicit StoreReader(const std::string& directory);
@@ -59,6 +64,8 @@ class StoreReader {
   LoadedSample Load(const std::string& key) const;  // throws ConfigError for an unknown key
   const nlohmann::json& manifest() const;
   const std::vector<std::string>& blocks() const { return blocks_; }
+  // The manifest's options.compression; kNone for stores before version 6, which have none.
+  StoreCompression compression() const { return compression_; }
 
  private:
   std::string directory_;
@@ -66,6 +73,7 @@ class StoreReader {
   std::vector<IndexRecord> records_;
   std::map<std::string, size_t> position_of_;
   std::vector<std::string> blocks_;
+  StoreCompression compression_ = StoreCompression::kNone;
 };
 
 }  // namespace nbv::store

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <set>
 
+#include "store/sample_schema.h"
 #include "store/store_reader.h"
 #include "store/store_verify.h"
 #include "store/store_writer.h"
@@ -18,6 +19,7 @@
 #include "util/errors.h"
 #include "util/sha256.h"
 #include "util/tar_io.h"
+#include "util/zstd_codec.h"
 
 namespace nbv::store {
 namespace {
@@ -43,14 +45,24 @@ void BuildStore(const std::string& dir,
   writer.Finalize();
 }
 
-TEST_CASE("Store: every field round-trips through the shards", "[store]") {
+bool InCompressedBlock(const std::string& field) {
+  for (const FieldSpec& spec : SampleFields())
+    if (spec.name == field) return IsCompressedBlock(spec.block);
+  return false;
+}
+
+TEST_CASE("Store: every field round-trips through the shards, compressed or not", "[store]") {
+  const StoreCompression compression = GENERATE(StoreCompression::kZstd, StoreCompression::kNone);
+  INFO(ToString(compression));
   TempDir dir;
   StoreOptions options = SmallShards();
   options.blocks = {"depths", "vin_features"};
+  options.compression = compression;
   BuildStore(dir.File("s"), {0, 1, 2, 3, 4, 5, 6}, 4, options);
   const StoreReader reader(dir.File("s"));
   REQUIRE(reader.records().size() == 7);
   CHECK(reader.manifest()["shards"].size() == 3);
+  CHECK(reader.compression() == compression);
   for (int i = 0; i < 7; ++i) {
     const testing::FakeLabeledSnippet fake =
         testing::MakeFakeLabeledSnippet("scene" + std::to_string(i % 4), i);
@@ -59,7 +71,19 @@ TEST_CASE("Store: every field round-trips through the shards", "[store]") {
     const LoadedSample loaded = reader.Load(expected.key);
     REQUIRE(loaded.members.size() == expected.members.size());
     for (const auto& [name, bytes] : expected.members) {
-      CHECK(loaded.members.at(name.substr(expected.key.size() + 1)) == bytes);
+      const std::string member = name.substr(expected.key.size() + 1);
+      if (member == "meta.json") {
+        CHECK(loaded.members.at(member) == bytes);
+        continue;
+      }
+      const std::string field = member.substr(0, member.size() - 4);  // less ".npy"
+      INFO(field);
+      // The bulky blocks are zstd frames (the zstd tool reads them: util's test), the rest
+      // stays plain .npy; either way the bytes come back exact.
+      const bool zstd = compression == StoreCompression::kZstd && InCompressedBlock(field);
+      CHECK(loaded.members.count(member + ".zst") == (zstd ? 1u : 0u));
+      CHECK(loaded.Has(field));
+      CHECK(NpyMemberBytes(loaded.members, field, expected.key) == bytes);
     }
     const std::vector<float> xyz = loaded.Values<float>("points_world");
     REQUIRE(xyz.size() == 3 * fake.snippet.num_points());
@@ -206,7 +230,16 @@ TEST_CASE("Store: readers refuse an unknown version or schema", "[store]") {
   older["version"] = 3;
   WriteFileAtomically(manifest_path, older.dump());
   CHECK_THROWS_WITH(StoreReader(dir.File("s")),
-                    Catch::Contains("version 3") && Catch::Contains("versions 4 to 5"));
+                    Catch::Contains("version 3") && Catch::Contains("versions 4 to 6"));
+  // Version 6 added compression: a version 5 store has no compression option and reads as none.
+  older["version"] = 5;
+  older["options"].erase("compression");
+  WriteFileAtomically(manifest_path, older.dump());
+  CHECK(StoreReader(dir.File("s")).compression() == StoreCompression::kNone);
+  older["options"]["compression"] = "lz4";
+  WriteFileAtomically(manifest_path, older.dump());
+  CHECK_THROWS_WITH(StoreReader(dir.File("s")),
+                    Catch::Contains("options.compression") && Catch::Contains("lz4"));
   // Found by fuzz/ (nbv_fuzz_store_manifest): a schema entry without its name escaped as JSON's
   // out_of_range; a manifest of another shape is a ParseError naming it.
   for (const auto& edit : std::vector<std::function<void(nlohmann::json*)>>{
@@ -286,6 +319,49 @@ TEST_CASE(
     CHECK(problems.find("two shards") != std::string::npos);
   }
   CHECK(Problems(fresh("clean")).empty());
+}
+
+TEST_CASE("Store: verify decompresses every zstd member and knows which form each block takes",
+          "[store]") {
+  TempDir dir;
+  StoreOptions options = SmallShards();
+  options.blocks = {"vin_features"};
+  const auto fresh = [&](const std::string& name) {
+    BuildStore(dir.File(name), {0, 1, 2}, 4, options);
+    return dir.File(name);
+  };
+  CHECK(Problems(fresh("clean")).empty());
+  const auto rewrite_first_shard = [](const std::string& s, const auto& edit) {
+    auto members = ReadTar(s + "/shards/shard-000000.tar");
+    for (auto& member : members) edit(&member);
+    WriteTar(s + "/shards/shard-000000.tar", members);
+  };
+  {
+    // A frame's payload garbled: reported with the member, not thrown, and not a crash.
+    const std::string s = fresh("garbled");
+    rewrite_first_shard(s, [](std::pair<std::string, std::string>* member) {
+      if (member->first == "scene0_000000.vin_scene_field.npy.zst")
+        member->second = member->second.substr(0, member->second.size() / 2);
+    });
+    const std::string problems = Problems(s);
+    INFO(problems);
+    CHECK(problems.find("scene0_000000.vin_scene_field.npy.zst") != std::string::npos);
+    CHECK(problems.find("corrupt zstd frame") != std::string::npos);
+  }
+  {
+    // A member in the other form than the manifest's compression says.
+    const std::string s = fresh("plain");
+    rewrite_first_shard(s, [](std::pair<std::string, std::string>* member) {
+      if (member->first == "scene0_000000.vin_voxel_valid.npy.zst") {
+        member->first = "scene0_000000.vin_voxel_valid.npy";
+        member->second = ZstdDecompress(member->second, "test", 1 << 20);
+      }
+    });
+    const std::string problems = Problems(s);
+    INFO(problems);
+    CHECK(problems.find("scene0_000000.vin_voxel_valid.npy: the store's compression (zstd)") !=
+          std::string::npos);
+  }
 }
 
 TEST_CASE("Store: a reader returns the stored bytes or refuses, whatever byte of a shard flipped",

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <set>
 
+#include "store/sample.h"
 #include "store/sample_schema.h"
 #include "store/store_reader.h"
 #include "util/atomic_file.h"
@@ -20,10 +21,13 @@ namespace {
 namespace fs = std::filesystem;
 
 // Checks one sample's members against the schema; sizes N, C, F, H, W must agree across fields.
+// With `compressed`, the compressed blocks' members must be zstd frames (.npy.zst), the others
+// plain .npy.
 void CheckSample(const std::string& shard,
                  const std::string& key,
                  const std::map<std::string, std::string>& members,
                  const std::vector<std::string>& blocks,
+                 bool compressed,
                  const nlohmann::json& scene_meshes,
                  const nlohmann::json& scene_point_filters,
                  std::vector<StoreProblem>* problems) {
@@ -32,14 +36,23 @@ void CheckSample(const std::string& shard,
     const bool optional = IsOptionalBlock(field.block);
     const bool declared =
         !optional || std::find(blocks.begin(), blocks.end(), field.block) != blocks.end();
-    const auto it = members.find(field.name + ".npy");
-    if (it == members.end()) {
-      if (declared)
-        problems->push_back({shard, key, "missing member " + key + "." + field.name + ".npy"});
+    const bool zstd = compressed && IsCompressedBlock(field.block);
+    const std::string member = field.name + (zstd ? ".npy.zst" : ".npy");
+    const std::string other = field.name + (zstd ? ".npy" : ".npy.zst");
+    if (members.count(other) > 0) {
+      problems->push_back({shard,
+                           key,
+                           "member " + key + "." + other + ": the store's compression (" +
+                               (compressed ? "zstd" : "none") + ") stores it as " + member});
+      continue;
+    }
+    if (members.count(member) == 0) {
+      if (declared) problems->push_back({shard, key, "missing member " + key + "." + member});
       continue;
     }
     try {
-      const NpyArray array = ParseNpy(it->second, key + "." + field.name + ".npy");
+      const NpyArray array =
+          ParseNpy(*NpyMemberBytes(members, field.name, key), key + "." + field.name + ".npy");
       if (array.descriptor != field.dtype) {
         problems->push_back(
             {shard,
@@ -170,6 +183,7 @@ std::vector<StoreProblem> VerifyStore(const std::string& directory) {
   const nlohmann::json scene_meshes = manifest.value("scene_mesh_sha256", nlohmann::json::object());
   const nlohmann::json scene_point_filters =
       manifest.value("scene_point_filter", nlohmann::json::object());
+  const bool compressed = reader->compression() == StoreCompression::kZstd;
   for (const nlohmann::json& shard_entry : manifest.at("shards")) {
     const std::string name =
         fs::path(shard_entry.at("name").get<std::string>()).filename().string();
@@ -217,8 +231,14 @@ std::vector<StoreProblem> VerifyStore(const std::string& directory) {
     for (const auto& [key, fields] : by_key) {
       if (!seen_keys.insert(key).second)
         problems.push_back({name, key, "duplicate key: the sample is in two shards"});
-      CheckSample(
-          name, key, fields, reader->blocks(), scene_meshes, scene_point_filters, &problems);
+      CheckSample(name,
+                  key,
+                  fields,
+                  reader->blocks(),
+                  compressed,
+                  scene_meshes,
+                  scene_point_filters,
+                  &problems);
       ++samples;
     }
     if (by_key.size() != shard_entry.value("samples", size_t{0})) {

@@ -37,20 +37,25 @@ json OptionsJson(const StoreOptions& o) {
             {"val", o.val_fraction},
             {"test", 1.0 - o.train_fraction - o.val_fraction}}},
           {"blocks", o.blocks},
+          {"compression", ToString(o.compression)},
           {"signatures", o.signatures}};
 }
 
-json SchemaJson(const std::vector<std::string>& blocks) {
+json SchemaJson(const std::vector<std::string>& blocks, StoreCompression compression) {
   json fields = json::array();
   for (const FieldSpec& field : SampleFields()) {
     const bool optional = IsOptionalBlock(field.block);
     if (optional && std::find(blocks.begin(), blocks.end(), field.block) == blocks.end()) continue;
-    fields.push_back({{"name", field.name},
-                      {"member", "<key>." + field.name + ".npy"},
-                      {"dtype", field.dtype},
-                      {"shape", field.shape},
-                      {"block", field.block},
-                      {"description", field.description}});
+    fields.push_back(
+        {{"name", field.name},
+         {"member",
+          "<key>." + field.name + ".npy" +
+              (compression == StoreCompression::kZstd && IsCompressedBlock(field.block) ? ".zst"
+                                                                                        : "")},
+         {"dtype", field.dtype},
+         {"shape", field.shape},
+         {"block", field.block},
+         {"description", field.description}});
   }
   fields.push_back(
       {{"name", "meta"},
@@ -95,6 +100,12 @@ StoreWriter::StoreWriter(const std::string& directory, const StoreOptions& optio
   const fs::path writing = fs::path(directory) / kWriting;
   if (fs::exists(writing)) {
     const json existing = json::parse(ReadFile(writing.string()));
+    if (existing.value("version", json()) != wanted["version"]) {
+      throw ConfigError(directory + " was started by store format version " +
+                        existing.value("version", json()).dump() + ", this is version " +
+                        std::to_string(kStoreFormatVersion) +
+                        ": finish it with that version of the tools or write a new store");
+    }
     if (existing != wanted) {
       std::string differs = "options";
       for (const auto& [name, value] : wanted["options"].items()) {
@@ -195,8 +206,9 @@ bool StoreWriter::Add(const Sample& sample) {
     throw ConfigError(directory_ + " is a finalised store without " + sample.key +
                       "; stores are immutable: write a new one");
   }
-  std::vector<std::pair<std::string, std::string>> members(sample.members.begin(),
-                                                           sample.members.end());
+  const Sample stored = CompressMembers(sample, options_.compression);
+  std::vector<std::pair<std::string, std::string>> members(stored.members.begin(),
+                                                           stored.members.end());
   WriteTar(PendingPath(directory_, sample.key), members);  // durable once this returns
   stored_.insert(sample.key);
   return true;
@@ -313,7 +325,7 @@ FinalizeSummary StoreWriter::Finalize() {
   json manifest = {{"format", "nbv-store"},
                    {"version", kStoreFormatVersion},
                    {"options", OptionsJson(options_)},
-                   {"schema", SchemaJson(options_.blocks)},
+                   {"schema", SchemaJson(options_.blocks, options_.compression)},
                    {"samples", keys.size()},
                    {"splits", counts},
                    {"index", "index.jsonl"},

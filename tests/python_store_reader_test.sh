@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: Apache-2.0
 # Builds a small store with the real tools and reads it with docs/examples/read_store.py using
-# Debian's python3 and python3-numpy.   python_store_reader_test.sh BIN_DIR SOURCE_DIR
+# Debian's python3, python3-numpy and python3-zstandard.   python_store_reader_test.sh BIN_DIR SOURCE_DIR
 set -euo pipefail
 bin="$1"
 source="$2"
@@ -20,6 +20,33 @@ grep -q "summary: 4 samples read by offset, 4 by tar iteration" <<< "$output"
 entity_output=$(/usr/bin/python3 "$source/docs/examples/read_store.py" "$work/entity_store")
 echo "$entity_output"
 [ "$(grep -c ", entities: 2 (" <<< "$entity_output")" = 2 ]
+# The vin_features block, zstd-compressed (the default) and plain: python-zstandard decompresses
+# the C++ writer's frames to the very arrays the uncompressed store holds.
+for compression in zstd none; do
+  "$bin/nbv_label" --scene "$work/scene" --snippets 0:2 --store "$work/vin_$compression" --store-blocks vin_features \
+    --set mesh.cache_dir="$work/cache" --set store.compression=$compression > /dev/null 2>&1
+  "$bin/nbv_store" verify "$work/vin_$compression" > /dev/null
+done
+grep -q '"member": "<key>.vin_scene_field.npy.zst"' "$work/vin_zstd/manifest.json"
+vin_output=$(/usr/bin/python3 "$source/docs/examples/read_store.py" "$work/vin_zstd")
+echo "$vin_output"
+[ "$(grep -c ", scene field 6x48x48x48" <<< "$vin_output")" = 2 ]
+/usr/bin/python3 - "$source/docs/examples" "$work/vin_zstd" "$work/vin_none" <<'PY'
+import sys
+import numpy as np
+sys.path.insert(0, sys.argv[1])
+import read_store
+compressed, plain = read_store.Store(sys.argv[2]), read_store.Store(sys.argv[3])
+assert any(f.endswith(".npy.zst") for f in compressed.records[0]["members"])
+assert not any(f.endswith(".zst") for f in plain.records[0]["members"])
+for a, b in zip(compressed.records, plain.records):
+    x, y = compressed.load(a), plain.load(b)
+    assert sorted(x) == sorted(y), (sorted(x), sorted(y))
+    for name in x:
+        if name != "meta":
+            assert x[name].dtype == y[name].dtype and np.array_equal(x[name], y[name]), name
+print("zstd and plain stores hold the same arrays")
+PY
 
 # A flipped byte inside a member is refused, not returned.
 python3 - "$work/store" <<'PY'

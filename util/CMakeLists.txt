@@ -1,12 +1,13 @@
 # SPDX-License-Identifier: Apache-2.0
 nbv_add_library(util
   SOURCES allocator.cc atomic_file.cc csv_reader.cc file_lock.cc index_range.cc line_reader.cc npy.cc parameters.cc sha256.cc statistics.cc
-          pth.cc tar_io.cc
+          pth.cc tar_io.cc zstd_codec.cc
   DEPS ZLIB::ZLIB)
-# yaml-cpp and libarchive are private: only parameters.cc and tar_io.cc include them.
+# yaml-cpp, libarchive and zstd are private: only parameters.cc, tar_io.cc and zstd_codec.cc
+# include them.
 find_package(LibArchive REQUIRED)
-target_link_libraries(nbv_util PRIVATE yaml-cpp OpenSSL::Crypto LibArchive::LibArchive)
+target_link_libraries(nbv_util PRIVATE yaml-cpp OpenSSL::Crypto LibArchive::LibArchive zstd::libzstd_shared)
 
 nbv_add_test(nbv_util_test
-  SOURCES atomic_file_test.cc csv_reader_test.cc npy_test.cc parallel_test.cc options_check_test.cc parameters_test.cc pth_test.cc sha256_test.cc statistics_test.cc
+  SOURCES atomic_file_test.cc csv_reader_test.cc npy_test.cc parallel_test.cc options_check_test.cc parameters_test.cc pth_test.cc sha256_test.cc statistics_test.cc zstd_codec_test.cc
   DEPS nbv_util nbv_test_support)

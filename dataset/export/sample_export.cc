@@ -43,7 +43,7 @@ void ExportSample(const store::StoreReader& reader,
   const LabeledSnippet labeled = ReadLabeledSample(sample);
   std::vector<float> depths;
   if (options.candidate_clouds) {
-    if (sample.members.count("depths.npy") == 0)
+    if (!sample.Has("depths"))
       throw ConfigError("sample " + key +
                         " has no depths block: candidate clouds need a store written with "
                         "--store-blocks depths");

@@ -1,13 +1,15 @@
 #!/usr/bin/env python3
 # SPDX-License-Identifier: Apache-2.0
-"""Read an nbv offline store with numpy and the standard library only.
+"""Read an nbv offline store with numpy, the standard library and, for compressed members, zstandard.
 
     python3 read_store.py STORE_DIR [--split train]
 
 Shows both access paths: random access through index.jsonl offsets (a member is a contiguous byte
 range of an uncompressed tar, so it can be memory-mapped), and plain sequential iteration of the
 WebDataset-style tar shards. Every read is checked against the store's hash chain (manifest ->
-index.jsonl -> each member's SHA-256), so changed bytes raise instead of being returned. Prints one
+index.jsonl -> each member's SHA-256), so changed bytes raise instead of being returned. Since store
+format version 6 the bulky blocks (depths, vin_features) are zstd frames, `<key>.<field>.npy.zst`
+(Debian's python3-zstandard decompresses them); the minimal payload stays plain .npy. Prints one
 line per sample and a summary.
 """
 import argparse
@@ -26,7 +28,7 @@ class Store:
         self.directory = directory
         with open(os.path.join(directory, "manifest.json")) as f:
             self.manifest = json.load(f)
-        if self.manifest.get("format") != "nbv-store" or self.manifest.get("version") not in (4, 5):
+        if self.manifest.get("format") != "nbv-store" or self.manifest.get("version") not in (4, 5, 6):
             raise ValueError(f"{directory}: unsupported store (format {self.manifest.get('format')}, "
                              f"version {self.manifest.get('version')}); rebuild it with this version of nbv_label")
         with open(os.path.join(directory, "index.jsonl"), "rb") as f:
@@ -52,15 +54,34 @@ class Store:
         return data
 
     def load(self, record):
-        """A sample as a dict: every .npy member as an array, plus 'meta'."""
+        """A sample as a dict: every .npy (or .npy.zst) member as an array, plus 'meta'."""
         sample = {}
         for field in record["members"]:
             data = self._member(record, field)
-            if field.endswith(".npy"):
+            if field.endswith(".npy.zst"):
+                sample[field[:-8]] = np.load(io.BytesIO(decompress(data, f"{record['key']}.{field}")))
+            elif field.endswith(".npy"):
                 sample[field[:-4]] = np.load(io.BytesIO(data))
             else:
                 sample["meta"] = json.loads(data)
         return sample
+
+
+# The C++ reader's bound: a frame's header declares its size, and a sane member is far smaller.
+MAX_DECOMPRESSED_MEMBER_BYTES = 1 << 30
+
+
+def decompress(frame, what):
+    """One zstd frame that declares its size, bounded before anything is allocated."""
+    try:
+        import zstandard
+    except ImportError:
+        raise SystemExit(f"{what} is zstd-compressed: install Debian's python3-zstandard")
+    size = zstandard.frame_content_size(frame)
+    if size < 0 or size > MAX_DECOMPRESSED_MEMBER_BYTES:
+        raise ValueError(f"{what}: the zstd frame declares no size or more than "
+                         f"{MAX_DECOMPRESSED_MEMBER_BYTES} bytes")
+    return zstandard.ZstdDecompressor().decompress(frame, max_output_size=size)
 
 
 def iterate_tar(store, path):
@@ -111,6 +132,8 @@ def main():
                 f"{e['class'] or e['uid']} best rri_e {entity_rri[:, k].max():.4f}"
                 if e["status"] == "ok" else f"{e['class'] or e['uid']} {e['status']}"
                 for k, e in enumerate(entities)) + ")"
+        if "vin_scene_field" in sample:  # the vin_features block (zstd frames since version 6)
+            line += f", scene field {'x'.join(map(str, sample['vin_scene_field'].shape))}"
         print(line)
     tar_samples = sum(1 for shard in store.manifest["shards"]
                       for _ in iterate_tar(store, os.path.join(args.store, shard["name"])))
