@@ -8,6 +8,8 @@
 #   bringup/train_vin.sh [OUT=out/vin_experiment]      (build first: bringup/install.sh)
 #   NBV_VIN_SCENES  number of scenes (default 300)     NBV_VIN_SEED  first scene seed (default 1000)
 #   NBV_VIN_RANGES  generator ranges (default scene_gen/configs/training_ranges.yaml)
+#   NBV_VIN_TRAIN_SCENES  train on the first N train scenes only (train_scenes; nested subsets of
+#                   one store, the same val and test: a learning curve's points; default all)
 # Existing scenes are kept; an interrupted labeling resumes; a finished store is reused.
 # Output: OUT/scenes.jsonl (each scene's drawn settings), OUT/run (model.pt, bin_values.pt,
 # bins.json, config.json, metrics.jsonl, figures/) and OUT/eval_test.json. To make it the default
@@ -18,6 +20,7 @@ out="${1:-out/vin_experiment}"
 count="${NBV_VIN_SCENES:-300}"
 seed="${NBV_VIN_SEED:-1000}"
 ranges="${NBV_VIN_RANGES:-$root/scene_gen/configs/training_ranges.yaml}"
+train_scenes="${NBV_VIN_TRAIN_SCENES:-0}"
 bin="$root/build/bin"
 mkdir -p "$out/scenes"
 
@@ -35,7 +38,8 @@ python3 -c "import json,sys; d=json.load(open(sys.argv[1])); print('[train_vin] 
 
 echo "[train_vin] training (log: ${out}/train.log)"
 rm -rf "$out/run"
-"$bin/nbv_vin" train --store "$out/store" --out "$out/run" --config "$root/vin/configs/default.yaml" 2> "$out/train.log"
+"$bin/nbv_vin" train --store "$out/store" --out "$out/run" --config "$root/vin/configs/default.yaml" \
+  --set train_scenes="$train_scenes" 2> "$out/train.log"
 "$bin/nbv_vin" eval --store "$out/store" --model "$out/run" --split test > "$out/eval_test.json"
 python3 - "$out/eval_test.json" <<'PY'
 import json, sys
@@ -45,4 +49,7 @@ print("| method | Spearman | top-3 | best-pick fraction |\n|---|---|---|---|")
 for m in table["methods"]:
     top3 = "" if m["top3_accuracy"] is None else f"{m['top3_accuracy']:.3f}"
     print(f"| {m['method']} | {m['spearman']:.3f} | {top3} | {m['best_pick_fraction']:.3f} |")
+model = next(m for m in table["methods"] if m["method"] == "model")
+print("[train_vin] the model by stage of the walk (Spearman / best-pick): " + ", ".join(
+    f"{s['stage']} {s['spearman']:.3f} / {s['best_pick_fraction']:.3f}" for s in model["by_stage"]))
 PY

@@ -11,8 +11,14 @@
 namespace nbv::dataset {
 
 oracle::RriBinner FitBinsOnTrain(const store::StoreReader& reader, int num_classes) {
+  return FitBins(reader, reader.Split("train"), num_classes);
+}
+
+oracle::RriBinner FitBins(const store::StoreReader& reader,
+                          const std::vector<size_t>& positions,
+                          int num_classes) {
   std::vector<double> rris;
-  for (const size_t position : reader.Split("train")) {
+  for (const size_t position : positions) {
     const std::vector<double> values = store::ValidRris(reader.Load(position));
     rris.insert(rris.end(), values.begin(), values.end());
   }
@@ -49,12 +55,13 @@ std::vector<EntityTargets> EntityTargetsOf(const LabeledSnippet& labeled) {
 }
 
 std::string BinsJsonWithProvenance(const oracle::RriBinner& binner,
-                                   const store::StoreReader& reader) {
+                                   const store::StoreReader& reader,
+                                   size_t samples) {
   nlohmann::json json = nlohmann::json::parse(binner.ToJson());
   json["fitted_on"] = {
       {"store_manifest_sha256", Sha256OfFile(reader.directory() + "/manifest.json")},
       {"split", "train"},
-      {"samples", reader.Split("train").size()}};
+      {"samples", samples > 0 ? samples : reader.Split("train").size()}};
   return json.dump(2) + "\n";
 }
 

@@ -12,6 +12,10 @@ namespace nbv::dataset {
 // Fits the ordinal bins on the valid candidate RRIs of the train split only (paper VI-F; the
 // original also fits on validation data). Throws ConfigError for an empty train split.
 oracle::RriBinner FitBinsOnTrain(const store::StoreReader& reader, int num_classes);
+// The same on the samples at `positions` (a subset of the train split, for a learning curve).
+oracle::RriBinner FitBins(const store::StoreReader& reader,
+                          const std::vector<size_t>& positions,
+                          int num_classes);
 
 // The RRI_e targets of one labeled entity (docs/entities.md, "The entity VIN"): per candidate its
 // RRI_e, and whether it is a target: a candidate whose scene label is valid (one that misses the
@@ -23,8 +27,10 @@ struct EntityTargets {
 };
 std::vector<EntityTargets> EntityTargetsOf(const LabeledSnippet& labeled);
 
-// The bins as JSON with the store they were fitted on (manifest SHA-256, split, sample count).
+// The bins as JSON with the store they were fitted on (manifest SHA-256, split, sample count:
+// `samples`, or the whole train split's when it is 0).
 std::string BinsJsonWithProvenance(const oracle::RriBinner& binner,
-                                   const store::StoreReader& reader);
+                                   const store::StoreReader& reader,
+                                   size_t samples = 0);
 
 }  // namespace nbv::dataset

@@ -3,13 +3,60 @@
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <cstdio>
 #include <iostream>
 
+#include "util/atomic_file.h"
 #include "util/errors.h"
 #include "util/parameter_cli.h"
 #include "vin/training/vin_evaluation.h"
+#include "vin/training/vin_sweep.h"
 #include "vin/training/vin_training.h"
+
+namespace {
+
+// Progress of a training run on stderr: on a terminal the line is redrawn; in a log, one line per
+// quarter epoch and one per epoch.
+nbv::vin::TrainCallbacks ProgressCallbacks(const int* epochs) {
+  using namespace nbv::vin;
+  const bool terminal = isatty(STDERR_FILENO) != 0;
+  TrainCallbacks callbacks;
+  callbacks.on_progress = [terminal](const TrainProgress& p) {
+    if (!terminal && p.snippet != p.snippets && p.snippet % std::max(1, p.snippets / 4) != 0)
+      return;
+    std::fprintf(stderr,
+                 "%s[nbv_vin] epoch %d/%d, snippet %d/%d, loss %.4f, ETA %.0f s%s",
+                 terminal ? "\r" : "",
+                 p.epoch,
+                 p.epochs,
+                 p.snippet,
+                 p.snippets,
+                 p.running_loss,
+                 p.eta_seconds,
+                 terminal ? "   " : "\n");
+  };
+  callbacks.on_epoch = [terminal, epochs](const EpochMetrics& m) {
+    std::fprintf(stderr,
+                 "%s[nbv_vin] epoch %d/%d: lr %.2g, train loss %.4f, val loss %.4f (CORAL rel "
+                 "%.3f), Spearman %.3f, "
+                 "top-3 %.3f, %.0f s (%.1f s per 1000 snippets)\n",
+                 terminal ? "\r" : "",
+                 m.epoch,
+                 *epochs,
+                 m.learning_rate,
+                 m.train_loss,
+                 m.val_loss,
+                 m.val_coral_relative,
+                 m.val_spearman,
+                 m.val_top3,
+                 m.seconds,
+                 m.seconds_per_1000_snippets);
+  };
+  return callbacks;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   using namespace nbv::vin;
@@ -56,6 +103,17 @@ int main(int argc, char** argv) {
                             "Run directory of an entity model (\"vin_entity\"; train --set "
                             "target=entity)");
   eval_entities->add_option("--split", split, "Split to evaluate")->capture_default_str();
+  CLI::App* sweep = app.add_subcommand(
+      "sweep",
+      "Train one run per point of a parameter space (grid or seeded random), resumable; rank "
+      "them by validation Spearman (results.md, figures/)");
+  std::string space_path;
+  sweep->add_option("--store", store_dir, "Offline store with the vin_features block")->required();
+  sweep->add_option("--space", space_path, "YAML space: method, trials, seed, parameters")
+      ->required();
+  sweep->add_option("--out", out, "Sweep directory: trial-NNN/run, results.md, ...")->required();
+  nbv::ParameterCli sweep_parameter_cli;
+  sweep_parameter_cli.AddTo(sweep, "base training parameters, which every trial starts from");
   int threads = 2;
   app.add_option("--threads", threads, "CPU threads of LibTorch (train and eval)")
       ->capture_default_str()
@@ -71,6 +129,35 @@ int main(int argc, char** argv) {
     if (*eval_entities) {
       const nbv::store::StoreReader reader(store_dir);
       std::cout << EvaluationJson(EvaluateEntities(reader, split, run, entity_run), split) << "\n";
+      return 0;
+    }
+    if (*sweep) {
+      sweep_parameter_cli.Apply(&parameters);
+      if (sweep_parameter_cli.print_config) {
+        std::cout << parameters.ToYaml();
+        return 0;
+      }
+      const SweepSpace space = ReadSweepSpace(space_path);
+      const nbv::store::StoreReader reader(store_dir);
+      int trial_epochs = options.epochs;
+      SweepCallbacks callbacks;
+      callbacks.train = ProgressCallbacks(&trial_epochs);
+      callbacks.on_trial =
+          [&](int trial, int trials, const std::vector<std::string>& assignment, bool done) {
+            std::string text;
+            for (const std::string& a : assignment) text += " " + a;
+            std::fprintf(stderr,
+                         "[nbv_vin sweep] trial %d/%d:%s%s\n",
+                         trial + 1,
+                         trials,
+                         text.c_str(),
+                         done ? " (done before: kept)" : "");
+            for (const std::string& a : assignment) {
+              if (a.rfind("epochs=", 0) == 0) trial_epochs = std::stoi(a.substr(7));
+            }
+          };
+      const std::vector<TrialResult> results = RunSweep(reader, options, space, out, callbacks);
+      std::cout << nbv::ReadFile(out + "/results.md");
       return 0;
     }
     parameter_cli.Apply(&parameters);
@@ -89,41 +176,8 @@ int main(int argc, char** argv) {
                  TrainTargetNames().Name(options.target).c_str(),
                  static_cast<long long>(VinModel(TrainedModelOptions(options))->NumParameters()),
                  options.num_classes);
-    const bool terminal = isatty(STDERR_FILENO) != 0;
-    TrainCallbacks callbacks;
-    callbacks.on_progress = [terminal](const TrainProgress& p) {
-      // On a terminal the line is redrawn; in a log, one line per quarter epoch.
-      if (!terminal && p.snippet != p.snippets && p.snippet % std::max(1, p.snippets / 4) != 0)
-        return;
-      std::fprintf(stderr,
-                   "%s[nbv_vin] epoch %d/%d, snippet %d/%d, loss %.4f, ETA %.0f s%s",
-                   terminal ? "\r" : "",
-                   p.epoch,
-                   p.epochs,
-                   p.snippet,
-                   p.snippets,
-                   p.running_loss,
-                   p.eta_seconds,
-                   terminal ? "   " : "\n");
-    };
-    callbacks.on_epoch = [terminal, &options](const EpochMetrics& m) {
-      std::fprintf(stderr,
-                   "%s[nbv_vin] epoch %d/%d: lr %.2g, train loss %.4f, val loss %.4f (CORAL rel "
-                   "%.3f), Spearman %.3f, "
-                   "top-3 %.3f, %.0f s (%.1f s per 1000 snippets)\n",
-                   terminal ? "\r" : "",
-                   m.epoch,
-                   options.epochs,
-                   m.learning_rate,
-                   m.train_loss,
-                   m.val_loss,
-                   m.val_coral_relative,
-                   m.val_spearman,
-                   m.val_top3,
-                   m.seconds,
-                   m.seconds_per_1000_snippets);
-    };
-    const std::vector<EpochMetrics> history = Train(reader, options, out, callbacks);
+    const std::vector<EpochMetrics> history =
+        Train(reader, options, out, ProgressCallbacks(&options.epochs));
     std::cout << "{\"run\": \"" << out << "\", \"epochs\": " << history.size() << "}\n";
   } catch (const std::exception& error) {
     std::cerr << "nbv_vin: error: " << error.what() << "\n";

@@ -9,6 +9,7 @@
 #include <map>
 #include <nlohmann/json.hpp>
 
+#include "aria/snippet.h"
 #include "dataset/labeled_sample.h"
 #include "dataset/train_bins.h"
 #include "oracle/entity_labels.h"
@@ -87,6 +88,14 @@ std::vector<MethodResult> Evaluate(const store::StoreReader& reader,
   }
   const oracle::RriBinner labels_binner = binner ? *binner : oracle::RriBinner::Fit({0.0, 1.0}, 15);
   Rankings rankings;
+  std::array<Rankings, 3> stages;          // first, middle and last third of each walk
+  std::map<std::string, int> walk_length;  // per scene, its last recorded snippet index + 1
+  for (const store::IndexRecord& record : reader.records()) {
+    if (record.snippet_id >= 0 && record.snippet_id < aria::kEpisodeIndexStride) {
+      int& length = walk_length[record.scene_id];
+      length = std::max(length, record.snippet_id + 1);
+    }
+  }
   std::vector<float> probabilities;
   std::vector<int> labels;
   Rng rng(seed);
@@ -131,6 +140,13 @@ std::vector<MethodResult> Evaluate(const store::StoreReader& reader,
     for (int64_t c = 0; c < y.numel(); ++c)
       labels.push_back(static_cast<int>(y[c].item<int64_t>()));
     rankings.Add(snippet_scores, snippet_rri);
+    const store::IndexRecord& record = reader.records()[position];
+    if (const auto length = walk_length.find(record.scene_id);
+        length != walk_length.end() && record.snippet_id < aria::kEpisodeIndexStride) {
+      const int64_t stage = 3 * static_cast<int64_t>(record.snippet_id) / length->second;
+      stages[static_cast<size_t>(std::clamp<int64_t>(stage, 0, 2))].Add(snippet_scores,
+                                                                        snippet_rri);
+    }
   }
   const std::vector<double>& rris = rankings.truth;
   std::vector<MethodResult> results;
@@ -139,6 +155,15 @@ std::vector<MethodResult> Evaluate(const store::StoreReader& reader,
     std::optional<MethodResult> scored = rankings.Result(method);
     if (!scored) continue;
     MethodResult& result = *scored;
+    for (const Rankings& stage : stages) {
+      const std::optional<MethodResult> in_stage = stage.Result(method);
+      if (in_stage) {
+        result.by_stage.push_back(
+            {in_stage->spearman, in_stage->best_pick_fraction, in_stage->candidates});
+      } else {
+        result.by_stage.push_back({NAN, NAN, 0});
+      }
+    }
     // Top-3 bin accuracy (eq. 49) for the methods that predict bins: the model's class
     // probabilities, and the oracle's own bin (its exact RRI binned, as one-hot probabilities).
     if (method == "model")
@@ -289,6 +314,18 @@ std::string EvaluationJson(const std::vector<MethodResult>& results, const std::
                      {"best_pick_fraction", r.best_pick_fraction},
                      {"candidates", r.candidates}});
     if (r.spearman_seen) table.back()["spearman_seen"] = *r.spearman_seen;
+    if (!r.by_stage.empty()) {
+      nlohmann::json stages = nlohmann::json::array();
+      const char* names[] = {"first third", "middle third", "last third"};
+      for (size_t s = 0; s < r.by_stage.size(); ++s) {
+        const StageResult& stage = r.by_stage[s];
+        stages.push_back({{"stage", names[s]},
+                          {"spearman", stage.spearman},
+                          {"best_pick_fraction", stage.best_pick_fraction},
+                          {"candidates", stage.candidates}});
+      }
+      table.back()["by_stage"] = stages;
+    }
   }
   return nlohmann::json{{"split", split}, {"methods", table}}.dump(2);
 }

@@ -9,6 +9,13 @@
 
 namespace nbv::vin {
 
+// A method's ranking of the snippets of one stage of their walks (paper XII.B).
+struct StageResult {
+  double spearman = 0;
+  double best_pick_fraction = 0;
+  size_t candidates = 0;
+};
+
 // One row of the evaluation table (paper IX): how a method ranks the candidates of a split.
 struct MethodResult {
   std::string method;
@@ -19,6 +26,9 @@ struct MethodResult {
   // Entity evaluation only: Spearman over the pairs whose candidate sees the entity (RRI_e != 0),
   // where most pairs (views that miss the entity, RRI_e = 0) do not swamp the ranking.
   std::optional<double> spearman_seen;
+  // Evaluate only: the same by the snippet's position in its walk, first, middle and last third
+  // (snippet index * 3 / the scene's snippet count in the store).
+  std::vector<StageResult> by_stage;
 };
 
 // Compares on the same candidates: the trained model in run_dir (model.pt, bins.json, config.json;

@@ -6,10 +6,12 @@
 #include <cstring>
 #include <filesystem>
 #include <future>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <numeric>
 #include <optional>
 #include <random>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 
@@ -19,6 +21,7 @@
 #include "util/errors.h"
 #include "util/options_check.h"
 #include "util/random.h"
+#include "util/sha256.h"
 #include "vin/features/ranking_metrics.h"
 #include "viz/charts.h"
 
@@ -256,8 +259,34 @@ bool TrainOptions::Check(std::string* error) const {
       .Require(early_stopping_patience >= 1,
                "early_stopping_patience",
                "early_stopping_patience >= 1",
-               early_stopping_patience);
+               early_stopping_patience)
+      .Require(train_scenes >= 0, "train_scenes", ">= 0 (0: every train scene)", train_scenes);
   return check.ok();
+}
+
+std::vector<size_t> TrainPositions(const store::StoreReader& reader, int train_scenes) {
+  std::vector<size_t> positions = reader.Split("train");
+  if (train_scenes == 0) return positions;
+  std::map<std::string, std::string> order_of;  // scene id -> its subset hash
+  for (const size_t position : positions) {
+    const std::string& scene = reader.records()[position].scene_id;
+    if (order_of.count(scene) == 0) order_of[scene] = Sha256Hex("subset|" + scene);
+  }
+  if (static_cast<size_t>(train_scenes) > order_of.size()) {
+    throw ConfigError(reader.directory() + ": train_scenes = " + std::to_string(train_scenes) +
+                      ", but the train split has " + std::to_string(order_of.size()) + " scenes");
+  }
+  std::vector<std::pair<std::string, std::string>> ranked;  // (hash, scene)
+  for (const auto& [scene, hash] : order_of) ranked.emplace_back(hash, scene);
+  std::sort(ranked.begin(), ranked.end());
+  std::set<std::string> kept;
+  for (int i = 0; i < train_scenes; ++i) kept.insert(ranked[static_cast<size_t>(i)].second);
+  positions.erase(
+      std::remove_if(positions.begin(),
+                     positions.end(),
+                     [&](size_t p) { return kept.count(reader.records()[p].scene_id) == 0; }),
+      positions.end());
+  return positions;
 }
 
 VinModelOptions TrainedModelOptions(const TrainOptions& options) {
@@ -285,6 +314,9 @@ void RegisterTrainOptions(TrainOptions* o, ParameterSet* p) {
   p->Add("early_stopping_patience",
          &o->early_stopping_patience,
          "epochs without a better validation loss before stopping");
+  p->Add("train_scenes",
+         &o->train_scenes,
+         "train on the first N train scenes only, nested by sha256('subset|' + id) (0: all)");
   p->AddEnum("loss", &o->loss, ThresholdLossNames(), "threshold loss");
   p->Add("focal_gamma", &o->focal_gamma, "focal loss exponent");
   p->Add("aux_weight",
@@ -550,9 +582,11 @@ void WriteRunConfig(const std::string& out_dir,
                     const oracle::RriBinner& binner,
                     const RunShape& shape,
                     int64_t num_parameters,
+                    size_t train_snippets,
                     const TrainOptions& options) {
   std::filesystem::create_directories(out_dir);
-  WriteFileAtomically(out_dir + "/bins.json", dataset::BinsJsonWithProvenance(binner, reader));
+  WriteFileAtomically(out_dir + "/bins.json",
+                      dataset::BinsJsonWithProvenance(binner, reader, train_snippets));
   ParameterSet parameters;
   TrainOptions recorded = options;
   RegisterTrainOptions(&recorded, &parameters);
@@ -560,6 +594,7 @@ void WriteRunConfig(const std::string& out_dir,
       {"shape", nlohmann::json::parse(shape.ToJson())},
       {"validated_on", reader.Split("val").empty() ? "train (no val split)" : "val"},
       {"parameters", num_parameters},
+      {"train_snippets", train_snippets},
       {"store", reader.directory()}};
   for (const auto& [key, value] : parameters.Values()) config["train"][key] = value;
   WriteFileAtomically(out_dir + "/config.json", config.dump(2) + "\n");
@@ -755,7 +790,8 @@ std::vector<EpochMetrics> Train(const store::StoreReader& reader,
   torch::manual_seed(options.seed);
   std::mt19937_64 shuffle_rng(options.seed);
   const bool entity = options.target == TrainTarget::kEntity;
-  std::vector<size_t> train_positions = reader.Split("train"), val_positions = reader.Split("val");
+  const std::vector<size_t> train_positions = TrainPositions(reader, options.train_scenes);
+  std::vector<size_t> val_positions = reader.Split("val");
   if (train_positions.empty()) throw ConfigError(reader.directory() + ": the train split is empty");
   // Tiny stores: validate on train, and say so in config.json.
   if (val_positions.empty()) val_positions = train_positions;
@@ -768,8 +804,9 @@ std::vector<EpochMetrics> Train(const store::StoreReader& reader,
                       ": the train split has no entity label whose candidates see the entity "
                       "(label with --store-blocks vin_features entities and entities.* set)");
   }
-  const oracle::RriBinner binner = entity ? oracle::RriBinner::Fit(seen_rri, options.num_classes)
-                                          : dataset::FitBinsOnTrain(reader, options.num_classes);
+  const oracle::RriBinner binner =
+      entity ? oracle::RriBinner::Fit(seen_rri, options.num_classes)
+             : dataset::FitBins(reader, train_positions, options.num_classes);
   if (val.empty()) throw ConfigError(reader.directory() + ": no validation example");
   const int K = options.num_classes;
   const VinModelOptions model_options = TrainedModelOptions(options);
@@ -790,7 +827,8 @@ std::vector<EpochMetrics> Train(const store::StoreReader& reader,
       torch::optim::AdamWOptions(options.learning_rate).weight_decay(options.weight_decay));
   const Trainee trainee{options, examples, model, bin_values, objective, parameters, optimizer};
   PlateauSchedule schedule(options);
-  WriteRunConfig(out_dir, reader, binner, shape, model->NumParameters(), options);
+  WriteRunConfig(
+      out_dir, reader, binner, shape, model->NumParameters(), train_positions.size(), options);
 
   std::vector<EpochMetrics> history;
   std::vector<std::vector<double>> best_confusion(K, std::vector<double>(K, 0.0));

@@ -101,6 +101,10 @@ struct TrainOptions {
   uint64_t seed = 0;
   bool shuffle_candidates = true;
   int early_stopping_patience = 15;  // epochs without a better validation loss
+  // Train on the first N scenes of the train split only (0: all), in the order of
+  // sha256("subset|" + scene id), so that smaller subsets nest in larger ones: the points of a
+  // learning curve. Bins are fitted on the subset; validation and test are unchanged.
+  int train_scenes = 0;
   // Threshold loss (paper VIII-D): coral | balanced_bce | focal.
   ThresholdLoss loss = ThresholdLoss::kCoral;
   double focal_gamma = 2.0;
@@ -131,6 +135,10 @@ struct TrainOptions {
 
   bool Check(std::string* error) const;
 };
+
+// The train split's positions, restricted to its first `train_scenes` scenes (TrainOptions; 0:
+// all), in position order.
+std::vector<size_t> TrainPositions(const store::StoreReader& reader, int train_scenes);
 
 // The model a training run builds: options.model with its classes and, for an entity target, the
 // box channel and entity features.

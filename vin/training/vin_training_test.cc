@@ -10,6 +10,7 @@
 #include <map>
 #include <nlohmann/json.hpp>
 #include <numeric>
+#include <set>
 
 #include "aria/entities.h"
 #include "aria/scene.h"
@@ -78,6 +79,19 @@ TEST_CASE("VIN training: a short run on a tiny store lowers the loss and writes 
   CHECK(results.back().spearman == Approx(1.0));
   CHECK(results.back().best_pick_fraction == Approx(1.0));
   CHECK(EvaluationJson(results, "train").find("\"semidense_emptiness\"") != std::string::npos);
+  // By stage: scene0 holds snippets 0, 2, 4 of a walk of 5, scene1 1, 3, 5 of 6, so each third
+  // of the walks holds two snippets (index * 3 / length: 0 1 2 and 0 1 2), all their candidates.
+  for (const MethodResult& r : results) {
+    REQUIRE(r.by_stage.size() == 3);
+    size_t in_stages = 0;
+    for (const StageResult& stage : r.by_stage) in_stages += stage.candidates;
+    CHECK(in_stages == r.candidates);
+  }
+  for (const StageResult& stage : results.back().by_stage) {
+    CHECK(stage.candidates > 0);
+    CHECK(stage.spearman == Approx(1.0));
+  }
+  CHECK(EvaluationJson(results, "train").find("\"middle third\"") != std::string::npos);
 
   // The online scorer loads the same run and scores a snippet's kept candidates.
   VinScorer scorer(dir.File("run"));
@@ -189,6 +203,41 @@ TEST_CASE("PerturbedPoints drops and moves points by seed, keeping at least one"
   one.dist_std.resize(1);
   one.num_observations.resize(1);
   CHECK(PerturbedPoints(one, 0.99, 0.0, 3).num_points() == 1);
+}
+
+TEST_CASE("TrainPositions: the first N train scenes by their subset hash, nested, all for 0",
+          "[vin]") {
+  testing::TempDir dir;
+  store::StoreOptions store_options;
+  store_options.train_fraction = 1.0;
+  store_options.val_fraction = 0.0;
+  {
+    store::StoreWriter writer(dir.File("store"), store_options);
+    for (int i = 0; i < 10; ++i) writer.Add(testing::FakeSample("s" + std::to_string(i % 5), i));
+    writer.Finalize();
+  }
+  const store::StoreReader reader(dir.File("store"));
+  CHECK(TrainPositions(reader, 0) == reader.Split("train"));
+  // By hand: the scenes ranked by sha256("subset|" + id).
+  std::vector<std::pair<std::string, std::string>> ranked;
+  for (int s = 0; s < 5; ++s) {
+    const std::string id = "s" + std::to_string(s);
+    ranked.emplace_back(Sha256Hex("subset|" + id), id);
+  }
+  std::sort(ranked.begin(), ranked.end());
+  std::set<std::string> previous;
+  for (int n = 1; n <= 5; ++n) {
+    std::set<std::string> scenes;
+    for (const size_t p : TrainPositions(reader, n)) scenes.insert(reader.records()[p].scene_id);
+    std::set<std::string> expected;
+    for (int i = 0; i < n; ++i) expected.insert(ranked[static_cast<size_t>(i)].second);
+    CHECK(scenes == expected);
+    CHECK(std::includes(scenes.begin(), scenes.end(), previous.begin(), previous.end()));
+    CHECK(TrainPositions(reader, n).size() == 2u * n);  // both snippets of each scene
+    previous = scenes;
+  }
+  CHECK_THROWS_WITH(TrainPositions(reader, 6),
+                    Catch::Contains("train_scenes = 6") && Catch::Contains("has 5 scenes"));
 }
 
 TEST_CASE("Point augmentation recomputes the stored features from the points and perturbs them",
