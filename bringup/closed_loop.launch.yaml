@@ -23,7 +23,9 @@ processes:
     command: [vin_scorer, --params, "${NBV_ROOT}/bringup/params/pipeline.yaml"]
     restart: on-failure
   - name: candidate_generator
-    command: [candidate_generator, --params, "${NBV_ROOT}/bringup/params/pipeline.yaml"]
+    # With candidates.pruning=points, episode states are pruned against the walk's map.
+    command: [candidate_generator, --params, "${NBV_ROOT}/bringup/params/pipeline.yaml",
+              --set, "episode_walk_maps=true"]
     restart: on-failure
   # No store acknowledges the starts, so every start is in flight at once (max_in_flight).
   - name: sensor_replay

@@ -28,7 +28,7 @@ processes:
     restart: on-failure
   - name: candidate_generator
     command: [candidate_generator, --params, "${NBV_ROOT}/bringup/params/pipeline.yaml",
-              --set, "expected_datasets=2"]
+              --set, "expected_datasets=2", --set, "episode_walk_maps=true"]
     restart: on-failure
   - name: sensor_replay
     command: [sensor_replay, --params, "${NBV_ROOT}/bringup/params/pipeline.yaml",

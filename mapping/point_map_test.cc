@@ -249,5 +249,75 @@ TEST_CASE("PointRules: on a synthetic scene they reject what the mesh rejects as
   CHECK(static_cast<double>(kept_too) / kept >= 0.5);
 }
 
+// Rejection reasons of every draw, and the kept draws: what a candidate set decides.
+std::vector<int> Decisions(const oracle::CandidateSet& set) {
+  std::vector<int> decisions;
+  for (const oracle::Candidate& c : set.shell) decisions.push_back(static_cast<int>(c.rejection));
+  decisions.insert(decisions.end(), set.kept.begin(), set.kept.end());
+  return decisions;
+}
+
+TEST_CASE(
+    "RecordingPointPruning: an episode state is pruned against the map before its start and "
+    "never enters the recording's map",
+    "[mapping]") {
+  const aria::AriaScene scene = aria::LoadAriaScene(testing::SmallSyntheticScene());
+  const aria::Snippetizer snippetizer(scene, aria::SnippetOptions{});
+  REQUIRE(snippetizer.num_snippets() >= 3);
+  const oracle::CandidateOptions options;
+  const aria::Snippet s0 = snippetizer.Make(0), s1 = snippetizer.Make(1), s2 = snippetizer.Make(2);
+  // A state of the episode from s1: its points and a dense cloud of "captured" points around the
+  // rig's place in s2, which would turn s2's candidates away if they reached the recording's map.
+  aria::Snippet state = s1;
+  state.episode_start = 1;
+  state.episode_step = 1;
+  state.index = aria::EpisodeSnippetIndex(1, 1);
+  Rng rng(5);
+  const Eigen::Vector3d around = s2.last_T_world_rig().translation;
+  for (int i = 0; i < 3000; ++i) {
+    const Eigen::Vector3d p =
+        around +
+        Eigen::Vector3d(rng.Uniform(-1.5, 1.5), rng.Uniform(-1.5, 1.5), rng.Uniform(-1, 1));
+    state.points_world.push_back(p.cast<float>());
+    state.point_uids.push_back((uint64_t{1} << 40) + i);
+    state.inv_dist_std.push_back(1.0f);
+    state.dist_std.push_back(0.01f);
+    state.num_observations.push_back(3);
+  }
+
+  // By hand: the recording's maps, and R_k on a copy of the map before its start.
+  PointMap before_s1(options.points);
+  GeneratePointPrunedCandidates(&before_s1, s0, options);
+  PointMap walk_state = before_s1;
+  const oracle::CandidateSet state_reference =
+      GeneratePointPrunedCandidates(&walk_state, state, options);
+  PointMap recording = before_s1;
+  GeneratePointPrunedCandidates(&recording, s1, options);
+  PointMap contaminated = recording;
+  contaminated.Insert(state);
+  const oracle::CandidateSet s2_reference = GeneratePointPrunedCandidates(&recording, s2, options);
+  // The test can fail: a map the state had entered would decide s2's draws otherwise.
+  REQUIRE(Decisions(GeneratePointPrunedCandidates(&contaminated, s2, options)) !=
+          Decisions(s2_reference));
+
+  RecordingPointPruning pruning(options, true);
+  pruning.Candidates(s0);
+  pruning.Candidates(s1);
+  CHECK(pruning.HasWalkMap(1));
+  CHECK(Decisions(pruning.Candidates(state)) == Decisions(state_reference));
+  CHECK(Decisions(pruning.Candidates(s2)) == Decisions(s2_reference));
+  CHECK(Decisions(pruning.Candidates(state)) == Decisions(state_reference));  // after s2 too
+
+  // Without the walk's maps: R_k alone, and still nothing reaches the recording.
+  RecordingPointPruning alone(options, false);
+  alone.Candidates(s0);
+  alone.Candidates(s1);
+  PointMap empty(options.points);
+  CHECK(Decisions(alone.Candidates(state)) ==
+        Decisions(GeneratePointPrunedCandidates(&empty, state, options)));
+  CHECK_FALSE(alone.HasWalkMap(1));
+  CHECK(Decisions(alone.Candidates(s2)) == Decisions(s2_reference));
+}
+
 }  // namespace
 }  // namespace nbv::mapping

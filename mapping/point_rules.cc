@@ -116,4 +116,21 @@ oracle::CandidateSet GeneratePointPrunedCandidates(PointMap* map,
       snippet, PointRules(*map, snippet.occupancy_bounds, options), options);
 }
 
+RecordingPointPruning::RecordingPointPruning(const oracle::CandidateOptions& options,
+                                             bool keep_walk_maps)
+    : options_(options), keep_walk_maps_(keep_walk_maps), recording_(options.points) {}
+
+oracle::CandidateSet RecordingPointPruning::Candidates(const aria::Snippet& snippet) {
+  if (snippet.episode_step == 0) {
+    if (keep_walk_maps_) {
+      before_.erase(snippet.index);
+      before_.emplace(snippet.index, recording_);
+    }
+    return GeneratePointPrunedCandidates(&recording_, snippet, options_);
+  }
+  const auto walk = keep_walk_maps_ ? before_.find(snippet.episode_start) : before_.end();
+  PointMap map = walk != before_.end() ? walk->second : PointMap(options_.points);
+  return GeneratePointPrunedCandidates(&map, snippet, options_);
+}
+
 }  // namespace nbv::mapping

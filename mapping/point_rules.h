@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
 
+#include <map>
+
 #include "mapping/point_map.h"
 #include "oracle/candidate_generator.h"
 #include "oracle/candidate_rules.h"
@@ -29,5 +31,30 @@ oracle::CandidateRules PointRules(const PointMap& map,
 oracle::CandidateSet GeneratePointPrunedCandidates(PointMap* map,
                                                    const aria::Snippet& snippet,
                                                    const oracle::CandidateOptions& options);
+
+// Point pruning of one scene's recording and of the closed-loop episode states that branch off it,
+// as candidate_generator runs it. The recording's snippets (episode_step 0), in time order, go
+// into the recording's map (GeneratePointPrunedCandidates). An episode state R_k is pruned against
+// a copy of the map the recording had before the episode's start, extended by R_k, and never
+// enters the recording's map: no episode's captured points reach the recording or another
+// episode, whatever order their states arrive in. That is what planner::Episode does with
+// planner::WalkMapsBefore, so with every snippet before the starts replayed the DDS loop takes
+// nbv_rollout's steps. With keep_walk_maps false, states are pruned against R_k alone (no copy of
+// the map is kept per recorded snippet: for a live recording, which starts no episodes).
+class RecordingPointPruning {
+ public:
+  RecordingPointPruning(const oracle::CandidateOptions& options, bool keep_walk_maps);
+  // Throws ConfigError for a snippet PointMap::Insert refuses.
+  oracle::CandidateSet Candidates(const aria::Snippet& snippet);
+  // Whether an episode that started at recorded snippet `start` is pruned against the walk's map
+  // (false: against R_k alone, also when its start never came, e.g. before a restart).
+  bool HasWalkMap(int start) const { return before_.count(start) > 0; }
+
+ private:
+  oracle::CandidateOptions options_;
+  bool keep_walk_maps_;
+  PointMap recording_;
+  std::map<int, PointMap> before_;  // per recorded snippet, the recording's map before it
+};
 
 }  // namespace nbv::mapping

@@ -220,7 +220,7 @@ TEST_CASE(
 // Point pruning in the closed loop: policies choose among the views the point rules keep; the
 // mesh (which still captures and grades) judges each view taken by its own rules (too close, or a
 // path through geometry from the rig's position before the step). The target is none. With the
-// map of R_k alone (view_executor's loop) one of the 8 views taken on this scene is one, and one
+// map of R_k alone one of the 8 views taken on this scene is one, and one
 // episode ends a step early; with the map of the walk before the start as well (nbv_rollout's,
 // WalkMapsBefore) none of the 8 is (docs/guidance.md). A regression guard of those figures, so
 // that they can only get better.

@@ -118,6 +118,37 @@ TEST_CASE("Closed loop: the DDS loop takes the steps nbv_rollout --policies vin 
   CHECK(last == 2);
 }
 
+// With point pruning the replay must hold every snippet before the starts (the walk's map), so
+// these episodes start at 0 and 1; candidate_generator keeps the map before each recorded snippet.
+TEST_CASE(
+    "Closed loop: with point pruning the DDS loop takes the steps nbv_rollout --pruning points "
+    "takes",
+    "[dds][closed_loop]") {
+  TempDir reference;
+  setenv("NBV_CACHE_DIR", reference.File("cache").c_str(), 1);
+  std::string output;
+  REQUIRE(testing::RunCommand(testing::BinDir() + "/nbv_rollout --scene " +
+                                  testing::SmallSyntheticScene() +
+                                  " --policies vin --pruning points --starts 0:2 --steps " +
+                                  std::to_string(kSteps) + " --out " + reference.File("rollout"),
+                              &output) == 0);
+  INFO(output);
+  const std::string episodes = ReadFile(reference.File("rollout/episodes.jsonl"));
+  testing::IsolateDds("closed_loop_points");
+  TempDir out;
+  std::vector<std::string> sets = ExecutorSets(out);
+  sets.push_back("candidates.pruning=points");
+  auto executor = StartComponent("view_executor", sets);
+  auto candidates = StartComponent("candidate_generator",
+                                   {"candidates.pruning=points", "episode_walk_maps=true"});
+  auto scorer = StartComponent("vin_scorer");
+  auto replay = StartComponent(
+      "sensor_replay",
+      {"scene_dirs=" + testing::SmallSyntheticScene(), "snippet_range=0:2", "max_in_flight=1000"});
+  REQUIRE(WaitOrKill(executor.get(), std::chrono::seconds(180)) == 0);
+  CHECK(ReadFile(out.File("loop/episodes.jsonl")) == episodes);
+}
+
 TEST_CASE("Closed loop: view_executor killed mid-episode and restarted finishes the same episodes",
           "[dds][closed_loop]") {
   const Reference& reference = Rollout();

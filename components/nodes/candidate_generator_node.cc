@@ -10,10 +10,12 @@ namespace nbv::components {
 
 CandidateGeneratorNode::CandidateGeneratorNode(Runtime* runtime,
                                                const oracle::LabelerOptions& labeler,
-                                               const std::string& config_sha256)
+                                               const std::string& config_sha256,
+                                               bool episode_walk_maps)
     : runtime_(runtime),
       labeler_(labeler),
       config_sha256_(config_sha256),
+      episode_walk_maps_(episode_walk_maps),
       topics_(runtime->participant()),
       calibration_reader_(runtime->participant(), topics_.scene_calibration, dds::WorkItemQos()),
       mesh_reader_(runtime->participant(), topics_.scene_mesh, dds::WorkItemQos()),
@@ -103,8 +105,18 @@ void CandidateGeneratorNode::Publish(const aria::Snippet& snippet, Scene* scene)
       set = oracle::GenerateSnippetCandidates(snippet, *scene->raycaster, options);
       set.mesh_sha256 = scene->mesh_sha256;
     } else if (pruning == oracle::CandidatePruning::kPoints) {
-      if (!scene->map) scene->map = std::make_unique<mapping::PointMap>(options.points);
-      set = mapping::GeneratePointPrunedCandidates(scene->map.get(), snippet, options);
+      if (!scene->points) {
+        scene->points =
+            std::make_unique<mapping::RecordingPointPruning>(options, episode_walk_maps_);
+      }
+      if (episode_walk_maps_ && snippet.episode_step == 1 &&
+          !scene->points->HasWalkMap(snippet.episode_start)) {
+        runtime_->Log("warning",
+                      key.first + "/" + std::to_string(snippet.episode_start) +
+                          ": the episode's start was not seen: its states are pruned against R_k "
+                          "alone, without the walk's map");
+      }
+      set = scene->points->Candidates(snippet);
     }
   } catch (const std::exception& error) {
     Fail(key.first + "/" + std::to_string(key.second) + ": " + error.what());
@@ -118,15 +130,24 @@ ComponentInfo CandidateGeneratorComponent() {
    public:
     void RegisterParameters(ParameterSet* p) override {
       oracle::RegisterParameters(&labeler_, p);
+      p->Add("episode_walk_maps",
+             &episode_walk_maps_,
+             "with point pruning, keep the map before each recorded snippet, so that closed-loop "
+             "episode states are pruned against the walk's map (nbv_rollout --pruning points); "
+             "memory grows with the snippets replayed, so only for the closed loop");
       parameters_ = p;
     }
     int Run(Runtime* runtime) override {
-      return CandidateGeneratorNode(runtime, labeler_, oracle::LabelerConfigSignature(*parameters_))
+      return CandidateGeneratorNode(runtime,
+                                    labeler_,
+                                    oracle::LabelerConfigSignature(*parameters_),
+                                    episode_walk_maps_)
           .Run();
     }
 
    private:
     oracle::LabelerOptions labeler_;
+    bool episode_walk_maps_ = false;
     const ParameterSet* parameters_ = nullptr;
   };
   return {"candidate_generator", "Sample and prune candidate views for every snippet.", [] {

@@ -11,7 +11,7 @@
 #include "components/runtime/runtime.h"
 #include "components/runtime/snippet_join.h"
 #include "geometry/mesh_raycaster.h"
-#include "mapping/point_map.h"
+#include "mapping/point_rules.h"
 #include "oracle/oracle_parameters.h"
 
 namespace nbv::components {
@@ -19,23 +19,26 @@ namespace nbv::components {
 // candidate_generator: samples and prunes candidate poses around each snippet's last rig pose
 // (oracle::GenerateCandidates) against the scene's prepared mesh, or, for a scene without one
 // (candidates.pruning auto) or with pruning = points, against the device's own map of the
-// recording (mapping::PointMap, the scene's snippets inserted in the order they arrive: in index
-// order from one replay); each candidate set carries the labeler configuration's signature.
+// recording (mapping::RecordingPointPruning: the scene's snippets inserted in the order they
+// arrive, in index order from one replay; a closed-loop episode state against a copy of the map
+// before its start, with episode_walk_maps, or against R_k alone); each candidate set carries the
+// labeler configuration's signature.
 // Disposes a snippet's candidates when the snippet is disposed. Exits (0) once every replayed
 // dataset is complete (every snippet is stored or reported).
 class CandidateGeneratorNode {
  public:
   CandidateGeneratorNode(Runtime* runtime,
                          const oracle::LabelerOptions& labeler,
-                         const std::string& config_sha256);
+                         const std::string& config_sha256,
+                         bool episode_walk_maps = false);
   int Run();
 
  private:
   struct Scene {
     std::unique_ptr<geometry::TriangleMesh> mesh;
     std::unique_ptr<geometry::MeshRaycaster> raycaster;
-    std::string mesh_sha256;                 // of the source's mesh, as its SceneMesh message says
-    std::unique_ptr<mapping::PointMap> map;  // for point pruning, of the snippets so far
+    std::string mesh_sha256;  // of the source's mesh, as its SceneMesh message says
+    std::unique_ptr<mapping::RecordingPointPruning> points;  // point pruning of its snippets
   };
 
   // A refused or failed snippet: logged and counted in the heartbeat.
@@ -47,6 +50,7 @@ class CandidateGeneratorNode {
   Runtime* runtime_;
   oracle::LabelerOptions labeler_;
   std::string config_sha256_;
+  bool episode_walk_maps_;
   PipelineTopics topics_;
   dds::Reader<nbv_msgs_msg_dds__SceneCalibration_> calibration_reader_;
   dds::Reader<nbv_msgs_msg_dds__SceneMesh_> mesh_reader_;
