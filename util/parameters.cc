@@ -1,8 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "util/parameters.h"
 
-#include <yaml-cpp/yaml.h>
-
 #include <algorithm>
 #include <charconv>
 #include <cstdio>
@@ -11,6 +9,7 @@
 
 #include "util/csv_reader.h"
 #include "util/errors.h"
+#include "util/yaml_file.h"
 
 namespace nbv {
 namespace {
@@ -149,21 +148,6 @@ void ParameterSet::Apply(const std::string& key,
   }
 }
 
-namespace {
-
-YAML::Node LoadFile(const std::string& path) {
-  try {
-    return YAML::LoadFile(path);
-  } catch (const YAML::BadFile&) {
-    throw ConfigError(path + ": cannot open");
-  } catch (const YAML::Exception& error) {
-    throw ConfigError(path + ":" + std::to_string(error.mark.line + 1) +
-                      ": invalid YAML: " + error.msg);
-  }
-}
-
-}  // namespace
-
 void ParameterSet::ApplyNode(const std::string& path, const void* opaque) {
   const YAML::Node& root = *static_cast<const YAML::Node*>(opaque);
   if (root.IsNull()) return;
@@ -181,12 +165,12 @@ void ParameterSet::ApplyNode(const std::string& path, const void* opaque) {
 }
 
 void ParameterSet::LoadYaml(const std::string& path) {
-  const YAML::Node root = LoadFile(path);
+  const YAML::Node root = LoadYamlFile(path);
   ApplyNode(path, &root);
 }
 
 void ParameterSet::LoadRosYaml(const std::string& path, const std::string& node) {
-  const YAML::Node root = LoadFile(path);
+  const YAML::Node root = LoadYamlFile(path);
   if (root.IsNull()) return;
   if (!root.IsMap())
     throw ConfigError(path + ": expected '<node>: ros__parameters: {...}' sections");

@@ -1,11 +1,10 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "components/launch/launch_description.h"
 
-#include <yaml-cpp/yaml.h>
-
 #include <cstdlib>
 
 #include "util/errors.h"
+#include "util/yaml_file.h"
 
 namespace nbv::launch {
 namespace {
@@ -71,15 +70,7 @@ std::string ExpandVariables(const std::string& text) {
 }
 
 LaunchDescription LoadLaunchDescription(const std::string& path) {
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::BadFile&) {
-    throw ConfigError(path + ": cannot open");
-  } catch (const YAML::Exception& error) {
-    throw ConfigError(path + ":" + std::to_string(error.mark.line + 1) +
-                      ": invalid YAML: " + error.msg);
-  }
+  const YAML::Node root = LoadYamlFile(path);
   LaunchDescription description;
   if (root["environment"]) {
     for (const auto& item : root["environment"]) {

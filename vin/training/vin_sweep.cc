@@ -1,8 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "vin/training/vin_sweep.h"
 
-#include <yaml-cpp/yaml.h>
-
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
@@ -12,6 +10,7 @@
 #include "util/errors.h"
 #include "util/parameters.h"
 #include "util/random.h"
+#include "util/yaml_file.h"
 #include "viz/charts.h"
 
 namespace nbv::vin {
@@ -88,15 +87,7 @@ TrialResult FromJson(const nlohmann::json& j, const std::string& path) {
 }  // namespace
 
 SweepSpace ReadSweepSpace(const std::string& path) {
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::BadFile&) {
-    throw ConfigError(path + ": cannot open");
-  } catch (const YAML::Exception& error) {
-    throw ConfigError(path + ":" + std::to_string(error.mark.line + 1) +
-                      ": invalid YAML: " + error.msg);
-  }
+  const YAML::Node root = LoadYamlFile(path);
   if (!root.IsMap()) throw ConfigError(path + ": expected a mapping (method, parameters, ...)");
   SweepSpace space;
   bool has_trials = false;
