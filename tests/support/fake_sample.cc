@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "tests/support/fake_sample.h"
 
+#include "store/store_writer.h"
 #include "util/random.h"
 #include "util/sha256.h"
 
@@ -75,6 +76,17 @@ store::Sample FakeSample(const std::string& scene_id, int snippet_index, bool wi
                              fake.camera,
                              with_blocks ? std::vector<std::string>{"depths", "vin_features"}
                                          : std::vector<std::string>{});
+}
+
+void WriteFakeTrainStore(const std::string& dir, int samples, int scenes) {
+  store::StoreOptions options;
+  options.blocks = {"vin_features"};
+  options.train_fraction = 1.0;
+  options.val_fraction = 0.0;
+  store::StoreWriter writer(dir, options);
+  for (int i = 0; i < samples; ++i)
+    writer.Add(FakeSample("scene" + std::to_string(i % scenes), i, true));
+  writer.Finalize();
 }
 
 }  // namespace nbv::testing

@@ -22,4 +22,8 @@ FakeLabeledSnippet MakeFakeLabeledSnippet(const std::string& scene_id, int snipp
 // MakeSample of the fake snippet (with the optional depths and vin_features blocks when asked).
 store::Sample FakeSample(const std::string& scene_id, int snippet_index, bool with_blocks = false);
 
+// A finalised store at `dir` of `samples` fake samples, snippet i of scene "scene<i % scenes>",
+// every one in the train split (no val: training validates on train), with the vin_features block.
+void WriteFakeTrainStore(const std::string& dir, int samples, int scenes);
+
 }  // namespace nbv::testing

@@ -61,5 +61,84 @@ TEST_CASE("CoverageHeuristic: unobserved space in view, outside the field includ
   CHECK(CoverageHeuristic(observed.data(), kSize, kHalf, identity, into_field) < 0.5 * into);
 }
 
+// By hand: an 8^3 field (0.5 m voxels) observed free everywhere but a wall of points at y in
+// [2.5, 3.0) m; a camera at y = 0.25 m. Its central ray forward samples y = 0.25 + 0.2 k: free
+// up to k = 11, the wall at k = 12 (y = 2.65). Backward, the first sample (y = 0.05) is inside,
+// the other 19 leave the cube: unknown.
+TEST_CASE("ViewRayFeatures: first surface, free and unobserved lengths, by hand", "[vin]") {
+  constexpr int kSize = 8;
+  std::vector<float> channels = Field(kSize, false);
+  const size_t voxels = static_cast<size_t>(kSize) * kSize * kSize;
+  for (int z = 0; z < kSize; ++z) {
+    for (int y = 0; y < kSize; ++y) {
+      for (int x = 0; x < kSize; ++x) {
+        const size_t v = (static_cast<size_t>(z) * kSize + y) * kSize + x;
+        if (y == 5) {
+          channels[kOccupiedByPoints * voxels + v] = 1.0f;
+        } else {
+          channels[kFree * voxels + v] = 1.0f;
+        }
+      }
+    }
+  }
+  const geometry::Rigid3d identity;
+  const Eigen::Vector3d centre(0.1, 0.25, 0.1);  // off the voxel faces
+  const auto forward = MarchViewRays(
+      channels.data(), kSize, 2.0, identity, Looking(centre, Eigen::Vector3d::UnitY()), 1);
+  REQUIRE(forward.size() == 1);
+  CHECK(forward[0].hit_step == 12);
+  CHECK(forward[0].free == 11.0);
+  CHECK(forward[0].unknown == 0.0);
+  CHECK_FALSE(forward[0].left_field);
+  const auto backward = MarchViewRays(
+      channels.data(), kSize, 2.0, identity, Looking(centre, -Eigen::Vector3d::UnitY()), 1);
+  CHECK(backward[0].hit_step == 0);
+  CHECK(backward[0].free == 1.0);
+  CHECK(backward[0].unknown == 19.0);
+  CHECK(backward[0].left_field);
+  double all = 0, first = 1.0 / 400;  // sum of (k / 20)^2 for k = 1..20, and k = 1's
+  for (int k = 1; k <= 20; ++k) all += k * k / 400.0;
+  CHECK(backward[0].unknown_volume == Approx(all - first));
+
+  const auto features = ViewRayFeaturesOf(
+      channels.data(),
+      kSize,
+      2.0,
+      identity,
+      {Looking(centre, Eigen::Vector3d::UnitY()), Looking(centre, -Eigen::Vector3d::UnitY())},
+      1);
+  REQUIRE(features.size() == 2);
+  CHECK(features[0][ViewRayFeatures::kHitDepthMean] == Approx(0.6));
+  CHECK(features[0][ViewRayFeatures::kFreeLength] == Approx(0.55));
+  CHECK(features[0][ViewRayFeatures::kHitFraction] == 1.0f);
+  CHECK(features[0][ViewRayFeatures::kUnobservedLength] == 0.0f);
+  CHECK(features[0][ViewRayFeatures::kFrontierHitFraction] == 0.0f);
+  CHECK(features[1][ViewRayFeatures::kHitDepthMean] == 1.0f);
+  CHECK(features[1][ViewRayFeatures::kUnobservedLength] == Approx(0.95));
+  CHECK(features[1][ViewRayFeatures::kLeftFieldFraction] == 1.0f);
+  CHECK(features[1][ViewRayFeatures::kUnobservedVolume] == Approx((all - first) / all));
+
+  // Many rays: each feature is its rays' statistic, brute force over MarchViewRays' rays; and the
+  // coverage heuristic is the 9 x 9 march's mean unknown per sample.
+  const geometry::Rigid3d side = Looking(centre, Eigen::Vector3d(1, 1, 0.3));
+  const auto rays = MarchViewRays(channels.data(), kSize, 2.0, identity, side, 16);
+  REQUIRE(rays.size() == 256);
+  double hits = 0, depth = 0;
+  for (const ViewRay& ray : rays) {
+    hits += ray.hit_step > 0;
+    depth += ray.hit_step > 0 ? ray.hit_step / 20.0 : 1.0;
+  }
+  const auto many = ViewRayFeaturesOf(channels.data(), kSize, 2.0, identity, {side}, 16);
+  CHECK(many[0][ViewRayFeatures::kHitFraction] == Approx(hits / 256));
+  CHECK(many[0][ViewRayFeatures::kHitDepthMean] == Approx(depth / 256));
+  CHECK(hits > 0);
+  CHECK(hits < 256);
+  double unknown = 0;
+  for (const ViewRay& ray : MarchViewRays(channels.data(), kSize, 2.0, identity, side, 9))
+    unknown += ray.unknown;
+  CHECK(CoverageHeuristic(channels.data(), kSize, 2.0, identity, side) ==
+        Approx(unknown / (81 * 20)));
+}
+
 }  // namespace
 }  // namespace nbv::vin

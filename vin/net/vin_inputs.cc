@@ -6,6 +6,7 @@
 #include <map>
 
 #include "util/errors.h"
+#include "vin/features/view_heuristics.h"
 
 namespace nbv::vin {
 
@@ -76,6 +77,23 @@ void AddEntityInputs(const EntityFeatures& entity, VinInputs* inputs) {
   std::vector<float> rows;
   for (const auto& row : entity.candidates) rows.insert(rows.end(), row.begin(), row.end());
   inputs->entity_features = torch::tensor(rows).reshape({1, count, EntityFeatures::kCount});
+}
+
+void AddViewRayInputs(const SceneField& field,
+                      const std::vector<geometry::Rigid3d>& T_world_cams,
+                      int rays_per_side,
+                      VinInputs* inputs) {
+  std::vector<float> rows;
+  for (const auto& row : ViewRayFeaturesOf(field.channels.data(),
+                                           field.size,
+                                           field.half_extent_m,
+                                           field.T_world_voxel,
+                                           T_world_cams,
+                                           rays_per_side))
+    rows.insert(rows.end(), row.begin(), row.end());
+  inputs->view_rays = torch::tensor(rows).reshape({1,
+                                                   static_cast<int64_t>(T_world_cams.size()),
+                                                   static_cast<int64_t>(ViewRayFeatures::kCount)});
 }
 
 torch::Tensor TensorFromNpy(const NpyArray& array) {

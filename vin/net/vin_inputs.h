@@ -26,6 +26,13 @@ VinInputs MakeInputs(const SnippetFeatures& features,
 // ConfigError when the features are not of the inputs' field size and candidates.
 void AddEntityInputs(const EntityFeatures& entity, VinInputs* inputs);
 
+// The view-ray branch's inputs: ViewRayFeaturesOf the field for each candidate, as the inputs'
+// view_rays [1, Nq, ViewRayFeatures::kCount].
+void AddViewRayInputs(const SceneField& field,
+                      const std::vector<geometry::Rigid3d>& T_world_cams,
+                      int rays_per_side,
+                      VinInputs* inputs);
+
 // A parsed .npy array as a tensor of the same dtype and shape.
 torch::Tensor TensorFromNpy(const NpyArray& array);
 

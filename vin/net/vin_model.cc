@@ -123,6 +123,11 @@ bool VinModelOptions::Check(std::string* error) const {
       .Require(semidense_grid >= 3, "semidense_grid", "semidense_grid >= 3", semidense_grid)
       .Require(head_dropout >= 0 && head_dropout < 1, "head_dropout", "0 <= p < 1", head_dropout)
       .Require(entity_features >= 0, "entity_features", "entity_features >= 0", entity_features)
+      .Require(view_ray_features >= 0 && view_ray_grid >= 1,
+               "view_ray_features, view_ray_grid",
+               ">= 0 and >= 1",
+               view_ray_features,
+               view_ray_grid)
       .Require(!trajectory_encoder || (pose_dim % 4 == 0 && pose_dim % attention_heads == 0),
                "pose_dim",
                "with the trajectory encoder, divisible by 4 and by attention_heads",
@@ -239,7 +244,7 @@ VinModelImpl::VinModelImpl(const VinModelOptions& options) : options_(options) {
   // 77 with the defaults, 109 with the trajectory context, 84 for an entity model.
   const int head_input = options.pose_dim + fd + 5 + options.grid_dim +
                          (options.trajectory_encoder ? options.pose_dim : 0) +
-                         options.entity_features;
+                         options.entity_features + options.view_ray_features;
   head_fc1_ = register_module("head_fc1", torch::nn::Linear(head_input, options.head_hidden));
   head_fc2_ =
       register_module("head_fc2", torch::nn::Linear(options.head_hidden, options.head_hidden));
@@ -417,6 +422,14 @@ VinOutputs VinModelImpl::forward(const VinInputs& in) {
       throw ConfigError("VIN entity model: the inputs carry no entity features of size " +
                         std::to_string(options_.entity_features));
     head_inputs.push_back(in.entity_features);
+  }
+  if (options_.view_ray_features > 0) {
+    if (!in.view_rays.defined() || in.view_rays.size(0) != batch ||
+        in.view_rays.size(1) != candidates || in.view_rays.size(2) != options_.view_ray_features)
+      throw ConfigError(
+          "VIN with the view-ray branch: the inputs carry no view-ray features of size " +
+          std::to_string(options_.view_ray_features));
+    head_inputs.push_back(in.view_rays);
   }
   torch::Tensor hidden = torch::cat(head_inputs, -1);
   hidden = dropout_(F::gelu(head_fc1_(hidden)));

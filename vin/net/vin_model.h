@@ -38,6 +38,11 @@ struct VinModelOptions {
   // entity_features) are appended to the head's input, and the scene field carries the entity's
   // box as one more channel (scene_channels 7). 0: the scene model.
   int entity_features = 0;
+  // The view-ray branch (issue 31, docs/vin.md): this many per-candidate view-ray features
+  // (ViewRayFeatures::kCount, the inputs' view_rays, from view_ray_grid^2 rays through the scene
+  // field) are appended to the head's input. 0: the paper's v3 inputs only.
+  int view_ray_features = 0;
+  int view_ray_grid = 16;
 
   bool Check(std::string* error) const;
 };
@@ -62,6 +67,7 @@ struct VinInputs {
   torch::Tensor voxel_stats;      // [B, Nq, 5]
   torch::Tensor T_rig_frames;     // [B, F, 4, 4] the snippet's rig poses in the reference frame
   torch::Tensor entity_features;  // [B, Nq, entity_features]: an entity model's only
+  torch::Tensor view_rays;        // [B, Nq, view_ray_features]: with the view-ray branch only
 };
 
 struct VinOutputs {

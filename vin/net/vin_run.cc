@@ -24,6 +24,8 @@ RunShape RunShape::Of(const FeatureOptions& features, const VinModelOptions& mod
   shape.num_classes = model.num_classes;
   shape.trajectory_encoder = model.trajectory_encoder;
   shape.entity_features = model.entity_features;
+  shape.view_ray_features = model.view_ray_features;
+  shape.view_ray_grid = model.view_ray_grid;
   return shape;
 }
 
@@ -64,6 +66,10 @@ RunShape RunShape::FromConfig(const std::string& config_text, const std::string&
     shape.trajectory_encoder = json["trajectory_encoder"].get<bool>();
   }
   if (json.contains("entity_features")) shape.entity_features = integer("entity_features", 0);
+  if (json.contains("view_ray_features")) {
+    shape.view_ray_features = integer("view_ray_features", 0);
+    shape.view_ray_grid = integer("view_ray_grid", 1);
+  }
   return shape;
 }
 
@@ -74,7 +80,9 @@ std::string RunShape::ToJson() const {
                         {"semidense_grid", semidense_grid},
                         {"num_classes", num_classes},
                         {"trajectory_encoder", trajectory_encoder},
-                        {"entity_features", entity_features}}
+                        {"entity_features", entity_features},
+                        {"view_ray_features", view_ray_features},
+                        {"view_ray_grid", view_ray_grid}}
       .dump();
 }
 
@@ -119,6 +127,8 @@ TrainedRun LoadTrainedRun(const std::string& run_dir) {
   options.semidense_grid = run.shape.semidense_grid;
   options.trajectory_encoder = run.shape.trajectory_encoder;
   options.entity_features = run.shape.entity_features;
+  options.view_ray_features = run.shape.view_ray_features;
+  options.view_ray_grid = run.shape.view_ray_grid;
   options.scene_channels = run.shape.scene_channels();
   run.model = VinModel(options);
   run.bin_values =

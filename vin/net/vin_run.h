@@ -22,6 +22,9 @@ struct RunShape {
   // An entity model's per-candidate entity features (EntityFeatures::kCount), its field then
   // carrying the box channel; 0: a scene model (runs written before entity models: 0).
   int entity_features = 0;
+  // The view-ray branch's per-candidate features and rays per side (runs before it: 0 and 16).
+  int view_ray_features = 0;
+  int view_ray_grid = 16;
 
   bool entity_model() const { return entity_features > 0; }
   int scene_channels() const { return kNumSceneChannels + (entity_model() ? 1 : 0); }

@@ -6,7 +6,6 @@
 #include <nlohmann/json.hpp>
 #include <set>
 
-#include "store/store_writer.h"
 #include "tests/support/fake_sample.h"
 #include "tests/support/figure_check.h"
 #include "tests/support/temp_dir.h"
@@ -60,16 +59,7 @@ TEST_CASE("Sweep space: a grid in file order, a seeded sample of it, errors with
 TEST_CASE("Sweep: one run per trial, ranked by validation Spearman, resumable after a kill",
           "[vin]") {
   testing::TempDir dir;
-  store::StoreOptions store_options;
-  store_options.blocks = {"vin_features"};
-  store_options.train_fraction = 1.0;
-  store_options.val_fraction = 0.0;
-  {
-    store::StoreWriter writer(dir.File("store"), store_options);
-    for (int i = 0; i < 4; ++i)
-      writer.Add(testing::FakeSample("scene" + std::to_string(i % 2), i, true));
-    writer.Finalize();
-  }
+  testing::WriteFakeTrainStore(dir.File("store"), 4, 2);
   const store::StoreReader reader(dir.File("store"));
   TrainOptions base;
   base.epochs = 2;

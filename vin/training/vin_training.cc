@@ -23,6 +23,7 @@
 #include "util/random.h"
 #include "util/sha256.h"
 #include "vin/features/ranking_metrics.h"
+#include "vin/features/view_heuristics.h"
 #include "viz/charts.h"
 
 namespace nbv::vin {
@@ -55,6 +56,10 @@ VinExample ExampleOf(const store::StoreReader& reader,
                               stored.T_world_reference,
                               stored.T_world_frames,
                               stored.T_world_cams);
+  if (shape.view_ray_features > 0) {
+    AddViewRayInputs(
+        stored.features.field, stored.T_world_cams, shape.view_ray_grid, &example.inputs);
+  }
   const torch::Tensor rri = TensorFromNpy(sample.Array("rri"));
   example.rri = rri.to(torch::kFloat).unsqueeze(0);
   std::vector<int64_t> labels;
@@ -296,6 +301,7 @@ VinModelOptions TrainedModelOptions(const TrainOptions& options) {
     model.entity_features = EntityFeatures::kCount;
     model.scene_channels = kNumSceneChannels + 1;
   }
+  if (options.view_rays) model.view_ray_features = ViewRayFeatures::kCount;
   return model;
 }
 
@@ -346,6 +352,11 @@ void RegisterTrainOptions(TrainOptions* o, ParameterSet* p) {
   p->Add("lr_cooldown", &o->lr_cooldown, "ReduceLROnPlateau cooldown, epochs");
   p->Add("min_lr", &o->min_lr, "smallest learning rate");
   p->Add("model.head_dropout", &o->model.head_dropout, "dropout of the scoring head");
+  p->Add("model.view_rays",
+         &o->view_rays,
+         "the view-ray branch: per-candidate evidence of rays through the scene field in the head "
+         "(docs/vin.md; off: the paper's v3 inputs)");
+  p->Add("model.view_ray_grid", &o->model.view_ray_grid, "view-ray branch: rays per side");
   p->Add(
       "model.trajectory_encoder",
       &o->model.trajectory_encoder,
@@ -393,6 +404,8 @@ VinExample ShuffledCandidates(VinExample e) {
   e.inputs.voxel_stats = e.inputs.voxel_stats.index_select(1, permutation);
   if (e.inputs.entity_features.defined())
     e.inputs.entity_features = e.inputs.entity_features.index_select(1, permutation);
+  if (e.inputs.view_rays.defined())
+    e.inputs.view_rays = e.inputs.view_rays.index_select(1, permutation);
   e.rri = e.rri.index_select(1, permutation);
   e.labels = e.labels.index_select(1, permutation);
   e.valid = e.valid.index_select(1, permutation);

@@ -132,6 +132,8 @@ struct TrainOptions {
   int lr_cooldown = 1;
   double min_lr = 8e-7;
   VinModelOptions model;
+  // The view-ray branch (model.view_ray_features = ViewRayFeatures::kCount): model.view_rays.
+  bool view_rays = false;
 
   bool Check(std::string* error) const;
 };

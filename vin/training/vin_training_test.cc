@@ -26,6 +26,8 @@
 #include "tests/support/temp_dir.h"
 #include "util/atomic_file.h"
 #include "util/sha256.h"
+#include "vin/features/view_heuristics.h"
+#include "vin/net/vin_run.h"
 #include "vin/net/vin_scorer.h"
 #include "vin/training/vin_evaluation.h"
 
@@ -240,18 +242,45 @@ TEST_CASE("TrainPositions: the first N train scenes by their subset hash, nested
                     Catch::Contains("train_scenes = 6") && Catch::Contains("has 5 scenes"));
 }
 
+TEST_CASE("VIN view-ray branch: an option of the run's shape, trained and scored like v3",
+          "[vin]") {
+  TrainOptions plain;
+  TrainOptions with_rays = plain;
+  with_rays.view_rays = true;
+  const VinModelOptions model = TrainedModelOptions(with_rays);
+  CHECK(model.view_ray_features == ViewRayFeatures::kCount);
+  // The head's first layer takes the 8 features more: 8 x head_hidden weights.
+  CHECK(VinModel(model)->NumParameters() - VinModel(TrainedModelOptions(plain))->NumParameters() ==
+        ViewRayFeatures::kCount * model.head_hidden);
+
+  testing::TempDir dir;
+  testing::WriteFakeTrainStore(dir.File("store"), 3, 1);
+  const store::StoreReader reader(dir.File("store"));
+  with_rays.epochs = 2;
+  with_rays.num_classes = 5;
+  with_rays.model.view_ray_grid = 6;
+  REQUIRE(Train(reader, with_rays, dir.File("run")).size() == 2);
+  const RunShape shape = LoadTrainedRun(dir.File("run")).shape;
+  CHECK(shape.view_ray_features == ViewRayFeatures::kCount);
+  CHECK(shape.view_ray_grid == 6);
+  CHECK(LoadTrainedRun(DefaultModelDir()).shape.view_ray_features == 0);  // v3 stays v3
+  VinScorer scorer(dir.File("run"));
+  const testing::FakeLabeledSnippet fake = testing::MakeFakeLabeledSnippet("scene0", 0);
+  std::vector<geometry::Rigid3d> poses;
+  for (const int index : fake.labels.candidate_set.kept)
+    poses.push_back(fake.labels.candidate_set.shell.at(static_cast<size_t>(index)).T_world_cam);
+  const CandidateScores scores =
+      scorer.Score(fake.snippet, fake.labels.candidate_set.T_world_reference, poses, fake.camera);
+  CHECK(scores.expected_score.size() == poses.size());
+  const std::vector<MethodResult> results = Evaluate(reader, "train", dir.File("run"));
+  CHECK(results.front().method == "model");
+  CHECK(std::isfinite(results.front().spearman));
+}
+
 TEST_CASE("Point augmentation recomputes the stored features from the points and perturbs them",
           "[vin]") {
   testing::TempDir dir;
-  store::StoreOptions store_options;
-  store_options.blocks = {"vin_features"};
-  store_options.train_fraction = 1.0;
-  store_options.val_fraction = 0.0;
-  {
-    store::StoreWriter writer(dir.File("store"), store_options);
-    for (int i = 0; i < 4; ++i) writer.Add(testing::FakeSample("scene", i, true));
-    writer.Finalize();
-  }
+  testing::WriteFakeTrainStore(dir.File("store"), 4, 1);
   const store::StoreReader reader(dir.File("store"));
   const oracle::RriBinner binner = dataset::FitBinsOnTrain(reader, 5);
   RunShape shape;
