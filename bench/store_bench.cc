@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <map>
 
+#include "store/sample.h"
 #include "store/sample_schema.h"
 #include "store/store_reader.h"
 #include "util/sha256.h"
@@ -49,10 +50,8 @@ int main(int argc, char** argv) {
           for (const auto& [name, block] : block_of) {
             if (!sample.Has(name)) continue;
             const nbv::NpyArray array = sample.Array(name);
-            const auto member = sample.members.find(name + ".npy");
-            const auto stored = member != sample.members.end()
-                                    ? member->second.size()
-                                    : sample.members.at(name + ".npy.zst").size();
+            const bool zstd = sample.members.count(nbv::store::NpyMemberName(name, true)) > 0;
+            const size_t stored = sample.members.at(nbv::store::NpyMemberName(name, zstd)).size();
             block_bytes[block].first += static_cast<double>(stored);
             block_bytes[block].second += static_cast<double>(array.data.size());
           }

@@ -61,7 +61,7 @@ std::string BinsJsonWithProvenance(const oracle::RriBinner& binner,
   json["fitted_on"] = {
       {"store_manifest_sha256", Sha256OfFile(reader.directory() + "/manifest.json")},
       {"split", "train"},
-      {"samples", samples > 0 ? samples : reader.Split("train").size()}};
+      {"samples", samples}};
   return json.dump(2) + "\n";
 }
 

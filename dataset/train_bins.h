@@ -27,10 +27,10 @@ struct EntityTargets {
 };
 std::vector<EntityTargets> EntityTargetsOf(const LabeledSnippet& labeled);
 
-// The bins as JSON with the store they were fitted on (manifest SHA-256, split, sample count:
-// `samples`, or the whole train split's when it is 0).
+// The bins as JSON with the store they were fitted on (manifest SHA-256, split, and how many of
+// its train samples: all, or a subset's).
 std::string BinsJsonWithProvenance(const oracle::RriBinner& binner,
                                    const store::StoreReader& reader,
-                                   size_t samples = 0);
+                                   size_t samples);
 
 }  // namespace nbv::dataset

@@ -3,19 +3,26 @@
 
 #include <cstdio>
 
-#include "store/sample_schema.h"
 #include "util/errors.h"
 #include "util/zstd_codec.h"
 
 namespace nbv::store {
 
+std::string NpyMemberName(const std::string& field, bool zstd) {
+  return field + (zstd ? ".npy.zst" : ".npy");
+}
+
+bool StoredAsZstd(const FieldSpec& field, StoreCompression compression) {
+  return compression == StoreCompression::kZstd && IsCompressedBlock(field.block);
+}
+
 Sample CompressMembers(Sample sample, StoreCompression compression) {
-  if (compression == StoreCompression::kNone) return sample;
   for (const FieldSpec& field : SampleFields()) {
-    if (!IsCompressedBlock(field.block)) continue;
-    const auto member = sample.members.find(sample.key + "." + field.name + ".npy");
+    if (!StoredAsZstd(field, compression)) continue;
+    const auto member = sample.members.find(sample.key + "." + NpyMemberName(field.name, false));
     if (member == sample.members.end()) continue;
-    sample.members[member->first + ".zst"] = ZstdCompress(member->second, kStoreZstdLevel);
+    sample.members[sample.key + "." + NpyMemberName(field.name, true)] =
+        ZstdCompress(member->second, kStoreZstdLevel);
     sample.members.erase(member);
   }
   return sample;
@@ -24,8 +31,9 @@ Sample CompressMembers(Sample sample, StoreCompression compression) {
 std::optional<std::string> NpyMemberBytes(const std::map<std::string, std::string>& members,
                                           const std::string& field,
                                           const std::string& where) {
-  if (const auto plain = members.find(field + ".npy"); plain != members.end()) return plain->second;
-  const auto compressed = members.find(field + ".npy.zst");
+  if (const auto plain = members.find(NpyMemberName(field, false)); plain != members.end())
+    return plain->second;
+  const auto compressed = members.find(NpyMemberName(field, true));
   if (compressed == members.end()) return std::nullopt;
   return ZstdDecompress(
       compressed->second, where + "." + compressed->first, kMaxDecompressedMemberBytes);

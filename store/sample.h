@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "store/sample_schema.h"
 #include "store/store_options.h"
 
 namespace nbv::store {
@@ -18,6 +19,13 @@ struct Sample {
   int snippet_id = 0;
   std::map<std::string, std::string> members;  // member name -> bytes (sorted: deterministic tars)
 };
+
+// The member name of `field` ("rri") in a sample, without the key: "rri.npy", or "rri.npy.zst"
+// for a zstd frame.
+std::string NpyMemberName(const std::string& field, bool zstd);
+// Whether a store with `compression` holds `field`'s member as a zstd frame: the compressed blocks'
+// (IsCompressedBlock) under kZstd.
+bool StoredAsZstd(const FieldSpec& field, StoreCompression compression);
 
 // The sample with the members of the compressed blocks (IsCompressedBlock) as zstd frames,
 // `<key>.<field>.npy.zst`, under kZstd; unchanged under kNone.

@@ -104,7 +104,8 @@ NpyArray LoadedSample::Array(const std::string& field) const {
 }
 
 bool LoadedSample::Has(const std::string& field) const {
-  return members.count(field + ".npy") > 0 || members.count(field + ".npy.zst") > 0;
+  return members.count(NpyMemberName(field, false)) > 0 ||
+         members.count(NpyMemberName(field, true)) > 0;
 }
 
 const std::string& LoadedSample::Meta() const {

@@ -21,13 +21,12 @@ namespace {
 namespace fs = std::filesystem;
 
 // Checks one sample's members against the schema; sizes N, C, F, H, W must agree across fields.
-// With `compressed`, the compressed blocks' members must be zstd frames (.npy.zst), the others
-// plain .npy.
+// Each member must be in the form the store's compression gives its block (StoredAsZstd).
 void CheckSample(const std::string& shard,
                  const std::string& key,
                  const std::map<std::string, std::string>& members,
                  const std::vector<std::string>& blocks,
-                 bool compressed,
+                 StoreCompression compression,
                  const nlohmann::json& scene_meshes,
                  const nlohmann::json& scene_point_filters,
                  std::vector<StoreProblem>* problems) {
@@ -36,14 +35,14 @@ void CheckSample(const std::string& shard,
     const bool optional = IsOptionalBlock(field.block);
     const bool declared =
         !optional || std::find(blocks.begin(), blocks.end(), field.block) != blocks.end();
-    const bool zstd = compressed && IsCompressedBlock(field.block);
-    const std::string member = field.name + (zstd ? ".npy.zst" : ".npy");
-    const std::string other = field.name + (zstd ? ".npy" : ".npy.zst");
+    const bool zstd = StoredAsZstd(field, compression);
+    const std::string member = NpyMemberName(field.name, zstd);
+    const std::string other = NpyMemberName(field.name, !zstd);
     if (members.count(other) > 0) {
       problems->push_back({shard,
                            key,
                            "member " + key + "." + other + ": the store's compression (" +
-                               (compressed ? "zstd" : "none") + ") stores it as " + member});
+                               ToString(compression) + ") stores it as " + member});
       continue;
     }
     if (members.count(member) == 0) {
@@ -183,7 +182,6 @@ std::vector<StoreProblem> VerifyStore(const std::string& directory) {
   const nlohmann::json scene_meshes = manifest.value("scene_mesh_sha256", nlohmann::json::object());
   const nlohmann::json scene_point_filters =
       manifest.value("scene_point_filter", nlohmann::json::object());
-  const bool compressed = reader->compression() == StoreCompression::kZstd;
   for (const nlohmann::json& shard_entry : manifest.at("shards")) {
     const std::string name =
         fs::path(shard_entry.at("name").get<std::string>()).filename().string();
@@ -235,7 +233,7 @@ std::vector<StoreProblem> VerifyStore(const std::string& directory) {
                   key,
                   fields,
                   reader->blocks(),
-                  compressed,
+                  reader->compression(),
                   scene_meshes,
                   scene_point_filters,
                   &problems);

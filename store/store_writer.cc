@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
+#include "store/sample.h"
 #include "store/sample_schema.h"
 #include "store/store_reader.h"
 #include "util/atomic_file.h"
@@ -48,10 +49,7 @@ json SchemaJson(const std::vector<std::string>& blocks, StoreCompression compres
     if (optional && std::find(blocks.begin(), blocks.end(), field.block) == blocks.end()) continue;
     fields.push_back(
         {{"name", field.name},
-         {"member",
-          "<key>." + field.name + ".npy" +
-              (compression == StoreCompression::kZstd && IsCompressedBlock(field.block) ? ".zst"
-                                                                                        : "")},
+         {"member", "<key>." + NpyMemberName(field.name, StoredAsZstd(field, compression))},
          {"dtype", field.dtype},
          {"shape", field.shape},
          {"block", field.block},

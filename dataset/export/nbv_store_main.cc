@@ -63,7 +63,8 @@ int main(int argc, char** argv) {
       std::cout << "{\"key\": \"" << key << "\", \"out\": \"" << out << "\"}\n";
     } else {
       const nbv::oracle::RriBinner binner = nbv::dataset::FitBinsOnTrain(reader, classes);
-      nbv::WriteFileAtomically(out, nbv::dataset::BinsJsonWithProvenance(binner, reader));
+      nbv::WriteFileAtomically(
+          out, nbv::dataset::BinsJsonWithProvenance(binner, reader, reader.Split("train").size()));
       std::cout << "{\"bins\": \"" << out << "\", \"classes\": " << classes << "}\n";
     }
   } catch (const std::exception& error) {

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <iostream>
+#include <memory>
 
 #include "util/atomic_file.h"
 #include "util/errors.h"
@@ -17,12 +18,14 @@
 namespace {
 
 // Progress of a training run on stderr: on a terminal the line is redrawn; in a log, one line per
-// quarter epoch and one per epoch.
-nbv::vin::TrainCallbacks ProgressCallbacks(const int* epochs) {
+// quarter epoch and one per epoch. The epoch count is the run's own, as its progress reports it.
+nbv::vin::TrainCallbacks ProgressCallbacks() {
   using namespace nbv::vin;
   const bool terminal = isatty(STDERR_FILENO) != 0;
+  const auto epochs = std::make_shared<int>(0);
   TrainCallbacks callbacks;
-  callbacks.on_progress = [terminal](const TrainProgress& p) {
+  callbacks.on_progress = [terminal, epochs](const TrainProgress& p) {
+    *epochs = p.epochs;
     if (!terminal && p.snippet != p.snippets && p.snippet % std::max(1, p.snippets / 4) != 0)
       return;
     std::fprintf(stderr,
@@ -139,11 +142,10 @@ int main(int argc, char** argv) {
       }
       const SweepSpace space = ReadSweepSpace(space_path);
       const nbv::store::StoreReader reader(store_dir);
-      int trial_epochs = options.epochs;
       SweepCallbacks callbacks;
-      callbacks.train = ProgressCallbacks(&trial_epochs);
+      callbacks.train = ProgressCallbacks();
       callbacks.on_trial =
-          [&](int trial, int trials, const std::vector<std::string>& assignment, bool done) {
+          [](int trial, int trials, const std::vector<std::string>& assignment, bool done) {
             std::string text;
             for (const std::string& a : assignment) text += " " + a;
             std::fprintf(stderr,
@@ -152,9 +154,6 @@ int main(int argc, char** argv) {
                          trials,
                          text.c_str(),
                          done ? " (done before: kept)" : "");
-            for (const std::string& a : assignment) {
-              if (a.rfind("epochs=", 0) == 0) trial_epochs = std::stoi(a.substr(7));
-            }
           };
       const std::vector<TrialResult> results = RunSweep(reader, options, space, out, callbacks);
       std::cout << nbv::ReadFile(out + "/results.md");
@@ -176,8 +175,7 @@ int main(int argc, char** argv) {
                  TrainTargetNames().Name(options.target).c_str(),
                  static_cast<long long>(VinModel(TrainedModelOptions(options))->NumParameters()),
                  options.num_classes);
-    const std::vector<EpochMetrics> history =
-        Train(reader, options, out, ProgressCallbacks(&options.epochs));
+    const std::vector<EpochMetrics> history = Train(reader, options, out, ProgressCallbacks());
     std::cout << "{\"run\": \"" << out << "\", \"epochs\": " << history.size() << "}\n";
   } catch (const std::exception& error) {
     std::cerr << "nbv_vin: error: " << error.what() << "\n";

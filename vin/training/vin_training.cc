@@ -6,7 +6,6 @@
 #include <cstring>
 #include <filesystem>
 #include <future>
-#include <map>
 #include <nlohmann/json.hpp>
 #include <numeric>
 #include <optional>
@@ -272,17 +271,14 @@ bool TrainOptions::Check(std::string* error) const {
 std::vector<size_t> TrainPositions(const store::StoreReader& reader, int train_scenes) {
   std::vector<size_t> positions = reader.Split("train");
   if (train_scenes == 0) return positions;
-  std::map<std::string, std::string> order_of;  // scene id -> its subset hash
-  for (const size_t position : positions) {
-    const std::string& scene = reader.records()[position].scene_id;
-    if (order_of.count(scene) == 0) order_of[scene] = Sha256Hex("subset|" + scene);
-  }
-  if (static_cast<size_t>(train_scenes) > order_of.size()) {
+  std::set<std::string> scenes;
+  for (const size_t position : positions) scenes.insert(reader.records()[position].scene_id);
+  if (static_cast<size_t>(train_scenes) > scenes.size()) {
     throw ConfigError(reader.directory() + ": train_scenes = " + std::to_string(train_scenes) +
-                      ", but the train split has " + std::to_string(order_of.size()) + " scenes");
+                      ", but the train split has " + std::to_string(scenes.size()) + " scenes");
   }
-  std::vector<std::pair<std::string, std::string>> ranked;  // (hash, scene)
-  for (const auto& [scene, hash] : order_of) ranked.emplace_back(hash, scene);
+  std::vector<std::pair<std::string, std::string>> ranked;  // (subset hash, scene)
+  for (const std::string& scene : scenes) ranked.emplace_back(Sha256Hex("subset|" + scene), scene);
   std::sort(ranked.begin(), ranked.end());
   std::set<std::string> kept;
   for (int i = 0; i < train_scenes; ++i) kept.insert(ranked[static_cast<size_t>(i)].second);
