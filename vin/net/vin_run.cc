@@ -26,6 +26,12 @@ RunShape RunShape::Of(const FeatureOptions& features, const VinModelOptions& mod
   shape.entity_features = model.entity_features;
   shape.view_ray_features = model.view_ray_features;
   shape.view_ray_grid = model.view_ray_grid;
+  shape.field_dim = model.field_dim;
+  shape.pose_hidden = model.pose_hidden;
+  shape.pose_dim = model.pose_dim;
+  shape.grid_channels = model.grid_channels;
+  shape.grid_dim = model.grid_dim;
+  shape.head_hidden = model.head_hidden;
   return shape;
 }
 
@@ -70,6 +76,16 @@ RunShape RunShape::FromConfig(const std::string& config_text, const std::string&
     shape.view_ray_features = integer("view_ray_features", 0);
     shape.view_ray_grid = integer("view_ray_grid", 1);
   }
+  if (json.contains("field_dim")) {
+    shape.field_dim = integer("field_dim", 1);
+    shape.pose_hidden = integer("pose_hidden", 1);
+    shape.pose_dim = integer("pose_dim", 1);
+    shape.grid_channels = integer("grid_channels", 1);
+    shape.grid_dim = integer("grid_dim", 1);
+    shape.head_hidden = integer("head_hidden", 1);
+  }
+  std::string error;
+  if (!shape.Model().Check(&error)) throw ParseError(config_path, 0, "shape", error);
   return shape;
 }
 
@@ -82,7 +98,13 @@ std::string RunShape::ToJson() const {
                         {"trajectory_encoder", trajectory_encoder},
                         {"entity_features", entity_features},
                         {"view_ray_features", view_ray_features},
-                        {"view_ray_grid", view_ray_grid}}
+                        {"view_ray_grid", view_ray_grid},
+                        {"field_dim", field_dim},
+                        {"pose_hidden", pose_hidden},
+                        {"pose_dim", pose_dim},
+                        {"grid_channels", grid_channels},
+                        {"grid_dim", grid_dim},
+                        {"head_hidden", head_hidden}}
       .dump();
 }
 
@@ -93,6 +115,25 @@ FeatureOptions RunShape::Features() const {
   features.pool_grid = pool_grid;
   features.semidense_grid = semidense_grid;
   return features;
+}
+
+VinModelOptions RunShape::Model() const {
+  VinModelOptions options;
+  options.num_classes = num_classes;
+  options.pool_grid = pool_grid;
+  options.semidense_grid = semidense_grid;
+  options.trajectory_encoder = trajectory_encoder;
+  options.entity_features = entity_features;
+  options.view_ray_features = view_ray_features;
+  options.view_ray_grid = view_ray_grid;
+  options.scene_channels = scene_channels();
+  options.field_dim = field_dim;
+  options.pose_hidden = pose_hidden;
+  options.pose_dim = pose_dim;
+  options.grid_channels = grid_channels;
+  options.grid_dim = grid_dim;
+  options.head_hidden = head_hidden;
+  return options;
 }
 
 void RunShape::CheckFeatures(const FeatureOptions& features, const std::string& run_dir) const {
@@ -121,16 +162,7 @@ TrainedRun LoadTrainedRun(const std::string& run_dir) {
                      std::to_string(run.shape.num_classes) + " does not match the " +
                          std::to_string(run.bins.num_classes) + " classes of " + bins_path);
   }
-  VinModelOptions options;
-  options.num_classes = run.shape.num_classes;
-  options.pool_grid = run.shape.pool_grid;
-  options.semidense_grid = run.shape.semidense_grid;
-  options.trajectory_encoder = run.shape.trajectory_encoder;
-  options.entity_features = run.shape.entity_features;
-  options.view_ray_features = run.shape.view_ray_features;
-  options.view_ray_grid = run.shape.view_ray_grid;
-  options.scene_channels = run.shape.scene_channels();
-  run.model = VinModel(options);
+  run.model = VinModel(run.shape.Model());
   run.bin_values =
       MonotoneBinValues(std::vector<double>(run.bins.bin_means.begin(), run.bins.bin_means.end()));
   try {

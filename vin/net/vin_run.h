@@ -25,6 +25,9 @@ struct RunShape {
   // The view-ray branch's per-candidate features and rays per side (runs before it: 0 and 16).
   int view_ray_features = 0;
   int view_ray_grid = 16;
+  // The network's widths (VinModelOptions; runs before they were recorded: the defaults).
+  int field_dim = 24, pose_hidden = 128, pose_dim = 32, grid_channels = 8, grid_dim = 16,
+      head_hidden = 192;
 
   bool entity_model() const { return entity_features > 0; }
   int scene_channels() const { return kNumSceneChannels + (entity_model() ? 1 : 0); }
@@ -40,6 +43,8 @@ struct RunShape {
   // The default feature options with this shape's grid, extent, pool grid and image grid: what
   // nbv_label computes the stored vin_features block with for a run of this shape.
   FeatureOptions Features() const;
+  // The model options of this shape (the defaults for everything a shape does not record).
+  VinModelOptions Model() const;
 };
 
 // A run directory written by Train (model.pt, bin_values.pt, bins.json, config.json), loaded for

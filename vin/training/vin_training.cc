@@ -206,6 +206,7 @@ bool TrainOptions::Check(std::string* error) const {
                "0 for an entity target (point augmentation recomputes scene features only)",
                point_dropout,
                point_noise_m)
+      .Require(model_width >= 1 && model_width <= 8, "model.width", "1 <= width <= 8", model_width)
       .Require(snippets_per_step >= 1, "snippets_per_step", ">= 1", snippets_per_step)
       .Require(learning_rate > 0, "learning_rate", "learning_rate > 0", learning_rate)
       .Require(num_classes >= 3, "num_classes", "num_classes >= 3", num_classes)
@@ -298,6 +299,14 @@ VinModelOptions TrainedModelOptions(const TrainOptions& options) {
     model.scene_channels = kNumSceneChannels + 1;
   }
   if (options.view_rays) model.view_ray_features = ViewRayFeatures::kCount;
+  for (int* width : {&model.field_dim,
+                     &model.pose_hidden,
+                     &model.pose_dim,
+                     &model.grid_channels,
+                     &model.grid_dim,
+                     &model.head_hidden}) {
+    *width *= options.model_width;
+  }
   return model;
 }
 
@@ -353,6 +362,9 @@ void RegisterTrainOptions(TrainOptions* o, ParameterSet* p) {
          "the view-ray branch: per-candidate evidence of rays through the scene field in the head "
          "(docs/vin.md; off: the paper's v3 inputs)");
   p->Add("model.view_ray_grid", &o->model.view_ray_grid, "view-ray branch: rays per side");
+  p->Add("model.width",
+         &o->model_width,
+         "width multiplier of the network's layers (1: the paper's 74,104 parameters)");
   p->Add(
       "model.trajectory_encoder",
       &o->model.trajectory_encoder,

@@ -277,6 +277,36 @@ TEST_CASE("VIN view-ray branch: an option of the run's shape, trained and scored
   CHECK(std::isfinite(results.front().spearman));
 }
 
+TEST_CASE("VIN width x2: the widths recorded in the run's shape rebuild the same network",
+          "[vin]") {
+  TrainOptions wide;
+  wide.model_width = 2;
+  const VinModelOptions model = TrainedModelOptions(wide);
+  CHECK(model.field_dim == 48);
+  CHECK(model.head_hidden == 384);
+  // The head's second layer alone is 384 x 384 + 384 weights: more than 2x the paper's 74,104.
+  CHECK(VinModel(model)->NumParameters() > 2 * 74104);
+
+  testing::TempDir dir;
+  testing::WriteFakeTrainStore(dir.File("store"), 3, 1);
+  const store::StoreReader reader(dir.File("store"));
+  wide.epochs = 1;
+  wide.num_classes = 5;
+  REQUIRE(Train(reader, wide, dir.File("run")).size() == 1);
+  const TrainedRun run = LoadTrainedRun(dir.File("run"));
+  CHECK(run.shape.field_dim == 48);
+  CHECK(run.shape.pose_dim == 64);
+  CHECK(run.model->NumParameters() == VinModel(TrainedModelOptions(wide))->NumParameters());
+  // The committed v3 model's config.json records no widths: the paper's.
+  CHECK(LoadTrainedRun(DefaultModelDir()).model->NumParameters() == 74104);
+
+  // A recorded width the network cannot take (GroupNorm(6) of 25 channels) names the field.
+  nlohmann::json config = nlohmann::json::parse(ReadFile(dir.File("run/config.json")));
+  config["shape"]["field_dim"] = 25;
+  CHECK_THROWS_WITH(RunShape::FromConfig(config.dump(), "config.json"),
+                    Catch::Contains("config.json") && Catch::Contains("field_dim"));
+}
+
 TEST_CASE("Point augmentation recomputes the stored features from the points and perturbs them",
           "[vin]") {
   testing::TempDir dir;
