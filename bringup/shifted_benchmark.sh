@@ -6,6 +6,7 @@
 # (every scene in its test split) and evaluated with `nbv_vin eval` next to the heuristics.
 #   bringup/shifted_benchmark.sh [RUN=vin/models/default] [OUT=out/shifted_benchmark]
 #   NBV_SHIFTED_SCENES  scenes per setting, >= 2 (default 10)
+#   NBV_SHIFTED_SETTINGS  comma-separated names of the settings to run (default: all)
 # Each setting keeps the training ranges for every key it does not shift. Existing scenes and
 # finished stores are reused. Output: OUT/<setting>/eval.json and OUT/shifted.json (all settings).
 set -euo pipefail
@@ -27,7 +28,22 @@ settings=(
   "large_high_rooms|5002000|layout.floor_plan.min_room_area_m2: {uniform: [22, 28]};layout.floor_plan.max_room_area_m2: {uniform: [30, 40]};layout.floor_plan.min_wall_height_m: {uniform: [3.0, 3.2]};layout.floor_plan.max_wall_height_m: {uniform: [3.3, 3.6]}"
   "sparse_noisy_points|5003000|slam.wall_density_per_m2: {uniform: [5, 12]};slam.floor_density_per_m2: {uniform: [15, 40]};slam.furniture_density_per_m2: {uniform: [80, 200]};slam.clutter_density_per_m2: {uniform: [200, 500]};slam.bearing_std_rad: {uniform: [0.0008, 0.0012]};slam.pixel_noise_px: {uniform: [0.4, 0.6]}"
   "restless_head|5004000|walk.look_around_deg: {uniform: [70, 90]};walk.pause_probability: {uniform: [0.0, 0.2]}"
+  "empty_rooms_long_walks|5005000|layout.furnished: {choice: [false]};walk.duration_s: {uniform: [30, 60]}"
 )
+if [ -n "${NBV_SHIFTED_SETTINGS:-}" ]; then
+  chosen=()
+  IFS=',' read -ra wanted <<< "$NBV_SHIFTED_SETTINGS"
+  for name in "${wanted[@]}"; do
+    match=""
+    for entry in "${settings[@]}"; do [ "${entry%%|*}" = "$name" ] && match="$entry"; done
+    if [ -z "$match" ]; then
+      echo "shifted_benchmark.sh: NBV_SHIFTED_SETTINGS names an unknown setting '$name'" >&2
+      exit 2
+    fi
+    chosen+=("$match")
+  done
+  settings=("${chosen[@]}")
+fi
 
 mkdir -p "$out"
 for entry in "${settings[@]}"; do

@@ -95,6 +95,9 @@ void RegisterParameters(SceneGeneratorOptions* o, ParameterSet* p) {
   p->Add("layout.furniture.clutter",
          &o->layout.furniture.clutter,
          "scales the number of small items, 0-4");
+  p->Add("layout.furnished",
+         &o->layout.furnished,
+         "false: walls, floor, ceiling, doors and windows only (no furniture, no clutter)");
   p->Add("layout.wall_max_edge_m", &o->layout.wall_max_edge_m, "wall, floor, ceiling triangles, m");
   p->Add("layout.door_clearance_m", &o->layout.door_clearance_m, "no furniture this near doors, m");
   WalkOptions& w = o->walk;

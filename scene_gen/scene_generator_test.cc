@@ -12,9 +12,12 @@
 #include "aria/snippetizer.h"
 #include "geometry/mesh_raycaster.h"
 #include "geometry/ply_io.h"
+#include "scene_gen/scene_layout.h"
 #include "tests/support/temp_dir.h"
 #include "util/atomic_file.h"
 #include "util/errors.h"
+#include "util/parameters.h"
+#include "util/random.h"
 
 namespace nbv::scene_gen {
 namespace {
@@ -64,6 +67,26 @@ TEST_CASE("nbv_sim scene: readable by the Aria reader with sensible figures", "[
   std::nth_element(areas.begin(), areas.begin() + areas.size() / 2, areas.end());
   CHECK(areas[areas.size() / 2] < 0.01);
   CHECK(*std::max_element(areas.begin(), areas.end()) > 0.1);
+}
+
+TEST_CASE("nbv_sim scene: layout.furnished=false gives the rooms' shell only, and a walk",
+          "[scene_gen]") {
+  SceneGeneratorOptions options = SmallScene();
+  ParameterSet parameters;
+  RegisterParameters(&options, &parameters);
+  parameters.Set("layout.furnished=false");
+  Rng rng(3);
+  const SceneGeometry empty = BuildSceneGeometry(options.layout, &rng);
+  CHECK(empty.objects.empty());
+  CHECK(empty.footprints.empty());
+  for (const Material material : empty.builder.face_materials())
+    CHECK((material == Material::kWall || material == Material::kFloor ||
+           material == Material::kCeiling));
+  testing::TempDir dir;
+  GenerateScene(options, 3, dir.File("3"));
+  const aria::AriaScene scene = aria::LoadAriaScene(dir.File("3"));
+  CHECK(scene.trajectory.poses.size() == 150);
+  CHECK(scene.points.size() > 500);  // walls, floor, ceiling and their outlines
 }
 
 TEST_CASE("nbv_sim scene: the walk keeps 0.3 m clearance and stays indoors", "[scene_gen]") {

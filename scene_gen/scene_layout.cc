@@ -106,6 +106,8 @@ SceneGeometry BuildSceneGeometry(const SceneLayoutOptions& options, Rng* rng) {
                   options.wall_max_edge_m,
                   Material::kCeiling);
 
+  if (!options.furnished) return scene;
+
   // Keep-out zones in front of and behind each door.
   std::vector<AlignedBox2d> keep_out;
   for (const Door& door : plan.doors) {

@@ -17,6 +17,9 @@ struct SceneLayoutOptions {
   FurnitureDetail furniture;
   double wall_max_edge_m = 1.0;   // walls, floor and ceiling: few large faces
   double door_clearance_m = 1.0;  // no furniture this deep on either side of a door
+  // false: walls, floor, ceiling, doors and windows only, as ASE's layout-only meshes (the
+  // shifted benchmark's empty rooms).
+  bool furnished = true;
 
   bool Check(std::string* error) const;
 };
