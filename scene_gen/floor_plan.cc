@@ -15,6 +15,9 @@ constexpr double kOpeningMargin = 0.35;  // windows: from wall ends and other op
 // Doors keep more distance from the walls that meet theirs, so that a walker passes them with
 // clearance to spare.
 constexpr double kDoorMargin = 0.65;
+// Wall above a door, m. Compared with a micrometre's slack: the training ranges draw ceilings from
+// 2.3 m, which is 2.1 + 0.2 in decimal but not in binary (2.1 + 0.2 > 2.3 as doubles).
+constexpr double kMinLintelM = 0.2, kLintelSlackM = 1e-6;
 
 // Shared boundary of two rooms: axis (0: vertical line x = c, 1: horizontal y = c), the line
 // coordinate and the interval along it. Returns false when they do not touch.
@@ -99,7 +102,8 @@ bool FloorPlanOptions::Check(std::string* error) const {
                "wall_thickness_m",
                "0 < t < 0.5",
                wall_thickness_m)
-      .Require(min_wall_height_m >= door_height_m + 0.2 && max_wall_height_m >= min_wall_height_m,
+      .Require(min_wall_height_m >= door_height_m + kMinLintelM - kLintelSlackM &&
+                   max_wall_height_m >= min_wall_height_m,
                "min_wall_height_m, max_wall_height_m",
                "door_height_m + 0.2 <= min <= max",
                min_wall_height_m,

@@ -187,6 +187,14 @@ TEST_CASE("SceneGeneratorOptions::Check rejects broken options", "[scene_gen]") 
   options.layout.floor_plan.num_rooms = 0;
   CHECK_FALSE(options.Check(&error));
   CHECK(error.find("num_rooms = 0") != std::string::npos);
+  // Seed 5005004 of the shifted benchmark drew a 2.3 m ceiling over 2.1 m doors: 0.2 m of wall
+  // above them is allowed, as decimal arithmetic says (2.1 + 0.2 > 2.3 as doubles), 0.19 is not.
+  options = SceneGeneratorOptions{};
+  options.layout.floor_plan.door_height_m = 2.1;
+  options.layout.floor_plan.min_wall_height_m = 2.3;
+  CHECK(options.Check(&error));
+  options.layout.floor_plan.min_wall_height_m = 2.29;
+  CHECK_FALSE(options.Check(&error));
   options = SceneGeneratorOptions{};
   options.walk.duration_s = -1;
   CHECK_FALSE(options.Check(&error));
