@@ -39,6 +39,11 @@ GuidanceEval EvaluateGuidance(const std::string& scene_dir,
   vin::VinScorer scorer(options.model_dir.empty() ? vin::DefaultModelDir() : options.model_dir,
                         options.features);
   const oracle::CandidateOptions& candidates = options.labeler.oracle.candidates;
+  // Safety is the mesh's clearance and path rules on every draw: without the free-space rule,
+  // which would name a draw outside the snippet's occupancy bounds and test nothing else (the
+  // point rules' bounds also take the map's window, so they keep such draws).
+  oracle::CandidateOptions safety = candidates;
+  safety.ensure_free_space = false;
   mapping::PointMap map(candidates.points);
 
   GuidanceEval eval;
@@ -49,14 +54,21 @@ GuidanceEval EvaluateGuidance(const std::string& scene_dir,
     ++eval.snippets;
     const oracle::CandidateSet by_mesh =
         oracle::GenerateSnippetCandidates(snippet, raycaster, candidates);
+    const oracle::CandidateSet by_mesh_safety =
+        oracle::GenerateSnippetCandidates(snippet, raycaster, safety);
     const oracle::CandidateSet by_points =
         mapping::GeneratePointPrunedCandidates(&map, snippet, candidates);
-    NBV_CHECK(by_mesh.shell.size() == by_points.shell.size());
+    NBV_CHECK(by_mesh.shell.size() == by_points.shell.size() &&
+              by_mesh.shell.size() == by_mesh_safety.shell.size());
+    const auto mesh_unsafe = [&](size_t d) {
+      const oracle::RejectionReason reason = by_mesh_safety.shell[d].rejection;
+      return reason == oracle::RejectionReason::kTooCloseToMesh ||
+             reason == oracle::RejectionReason::kPathCollision;
+    };
     for (size_t d = 0; d < by_mesh.shell.size(); ++d) {
       const oracle::RejectionReason mesh_reason = by_mesh.shell[d].rejection;
       const bool points_keep = Kept(by_points.shell[d].rejection);
-      if (mesh_reason == oracle::RejectionReason::kTooCloseToMesh ||
-          mesh_reason == oracle::RejectionReason::kPathCollision) {
+      if (mesh_unsafe(d)) {
         ++eval.mesh_unsafe;
         eval.mesh_unsafe_rejected_by_points += !points_keep;
       } else if (Kept(mesh_reason)) {
@@ -96,9 +108,7 @@ GuidanceEval EvaluateGuidance(const std::string& scene_dir,
         by_points.shell[mesh_pick.best.shell_index].rejection;
     if (!Kept(mesh_pick_by_points))
       ++eval.mesh_pick_rejected_by[static_cast<size_t>(mesh_pick_by_points)];
-    const bool unsafe = !Kept(by_mesh.shell[points_pick.best.shell_index].rejection) &&
-                        by_mesh.shell[points_pick.best.shell_index].rejection !=
-                            oracle::RejectionReason::kOutsideOccupancy;
+    const bool unsafe = mesh_unsafe(static_cast<size_t>(points_pick.best.shell_index));
     eval.unsafe_picks += unsafe;
     eval.points_ratio_sum += unsafe ? 0.0 : rri.at(points_pick.best.shell_index) / best;
     eval.mesh_ratio_sum += rri.at(mesh_pick.best.shell_index) / best;

@@ -16,8 +16,9 @@ struct GuidanceEval {
   std::string scene_id, kind;
   int snippets = 0;
   // Pruning agreement over every draw: of the draws the mesh rejects as unsafe (too close to the
-  // mesh, path collision), how many the points reject; of the mesh-kept draws (kept or over the
-  // cap), how many the points keep.
+  // mesh, path collision; the mesh rules without the free-space rule, so that every draw is
+  // tested), how many the points reject; of the mesh-kept draws (kept or over the cap), how many
+  // the points keep.
   int mesh_unsafe = 0, mesh_unsafe_rejected_by_points = 0;
   int mesh_kept = 0, mesh_kept_kept_by_points = 0;
   // Where the mesh-free figures are lost, by the point rule that rejects: the mesh-kept draws the

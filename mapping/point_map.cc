@@ -4,6 +4,7 @@
 #include <octomap/OcTree.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <deque>
 #include <limits>
@@ -21,11 +22,48 @@ namespace nbv::mapping {
 namespace {
 
 constexpr double kPathSpacingM = 0.1;
+constexpr double kRecallVoxelM = 0.05;
 constexpr double kHeightBinM = 0.02;
 
 octomap::point3d ToOcto(const Eigen::Vector3d& p) {
   return octomap::point3d(
       static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()));
+}
+
+using VoxelKey = std::array<int64_t, 3>;
+
+VoxelKey RecallKey(const Eigen::Vector3f& p) {
+  VoxelKey key;
+  for (int a = 0; a < 3; ++a) key[a] = static_cast<int64_t>(std::floor(p[a] / kRecallVoxelM));
+  return key;
+}
+
+// Appends the recalled points within `radius` of `centre` that are not in the window (which
+// holds them already). The map is ordered by x first: only the slab of x keys within the radius
+// is visited.
+struct RecalledPoint {
+  uint64_t uid;
+  Eigen::Vector3f position;
+};
+
+template <typename Window>
+void AddRecalled(const Eigen::Vector3d& centre,
+                 double radius,
+                 const std::map<VoxelKey, RecalledPoint>& recall,
+                 const Window& window_points,
+                 std::vector<Eigen::Vector3f>* points) {
+  if (radius <= 0 || recall.empty()) return;
+  const Eigen::Vector3f c = centre.cast<float>();
+  const auto squared = static_cast<float>(radius * radius);
+  const VoxelKey low = RecallKey((c.array() - static_cast<float>(radius)).matrix());
+  const int64_t high_x = RecallKey((c.array() + static_cast<float>(radius)).matrix())[0];
+  const VoxelKey from{
+      low[0], std::numeric_limits<int64_t>::min(), std::numeric_limits<int64_t>::min()};
+  for (auto it = recall.lower_bound(from); it != recall.end() && it->first[0] <= high_x; ++it) {
+    const RecalledPoint& p = it->second;
+    if ((p.position - c).squaredNorm() <= squared && window_points.count(p.uid) == 0)
+      points->push_back(p.position);
+  }
 }
 
 }  // namespace
@@ -40,6 +78,7 @@ struct PointMap::Impl {
         // The same points in the same order make the same tree.
         point_tree(o.points.empty() ? nullptr : std::make_unique<oracle::PointCloudTree>(o.points)),
         points(o.points),
+        recall(o.recall),
         path(o.path),
         up(o.up),
         height_bins(o.height_bins),
@@ -56,7 +95,9 @@ struct PointMap::Impl {
   std::deque<WindowSnippet> window;
   std::map<uint64_t, std::pair<Eigen::Vector3f, int>> window_points;
   std::unique_ptr<oracle::PointCloudTree> point_tree;
-  std::vector<Eigen::Vector3f> points;  // window_points' positions, for the cone query
+  std::vector<Eigen::Vector3f> points;  // window_points' and the recalled positions
+  // Every point of the recording, the first of each kRecallVoxelM voxel, by voxel (x, y, z).
+  std::map<VoxelKey, RecalledPoint> recall;
   std::vector<Eigen::Vector3d> path;
   std::optional<Eigen::Vector3d> up;
   std::map<int64_t, int64_t> height_bins;
@@ -94,6 +135,8 @@ void PointMap::Insert(const aria::Snippet& snippet) {
   for (size_t i = 0; i < snippet.points_world.size(); ++i) {
     const Eigen::Vector3f& p = snippet.points_world[i];
     if (!p.allFinite()) throw ConfigError(where + ": point " + std::to_string(i) + " not finite");
+    if (m.options.recall_radius_m > 0)
+      m.recall.try_emplace(RecallKey(p), RecalledPoint{snippet.point_uids[i], p});
     auto [entry, added] = m.window_points.try_emplace(snippet.point_uids[i], p, 0);
     ++entry->second.second;
     if (!added) continue;
@@ -125,6 +168,7 @@ void PointMap::Insert(const aria::Snippet& snippet) {
   m.points.clear();
   m.points.reserve(m.window_points.size());
   for (const auto& [uid, entry] : m.window_points) m.points.push_back(entry.first);
+  AddRecalled(cameras.back(), m.options.recall_radius_m, m.recall, m.window_points, &m.points);
   m.point_tree = m.points.empty() ? nullptr : std::make_unique<oracle::PointCloudTree>(m.points);
 }
 
@@ -214,13 +258,21 @@ std::optional<std::pair<double, double>> PointMap::FloorAndCeiling() const {
   return std::make_pair(quantile(0.01), quantile(0.99));
 }
 
+Eigen::AlignedBox3d PointMap::PointBounds() const {
+  Eigen::AlignedBox3d bounds;
+  for (const Eigen::Vector3f& p : impl_->points) bounds.extend(p.cast<double>());
+  return bounds;
+}
+
 size_t PointMap::num_window_points() const { return impl_->points.size(); }
+size_t PointMap::num_recall_voxels() const { return impl_->recall.size(); }
 size_t PointMap::num_leaves() const { return impl_->tree.getNumLeafNodes(); }
 
 size_t PointMap::memory_bytes() const {
   const Impl& m = *impl_;
   size_t bytes = m.tree.memoryUsage() + m.path.size() * sizeof(Eigen::Vector3d) +
-                 m.points.size() * (sizeof(Eigen::Vector3f) * 3 + 64) + m.height_bins.size() * 48;
+                 m.points.size() * (sizeof(Eigen::Vector3f) * 3 + 64) + m.height_bins.size() * 48 +
+                 m.recall.size() * 64;  // a map node and its key and point
   for (const Impl::WindowSnippet& s : m.window) bytes += s.uids.size() * sizeof(uint64_t);
   return bytes;
 }

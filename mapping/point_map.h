@@ -22,7 +22,9 @@ enum class Occupancy { kUnknown, kFree, kOccupied };
 // latest snippets for the distance queries. Snippets are inserted in time order; the octree keeps
 // everything (it grows with the space explored, not with time), the point queries see the
 // snippets that end within options.window_s of the newest (so the window does not depend on the
-// snippet stride) and the rig path is kept at 10 cm spacing. Deterministic:
+// snippet stride) and the earlier points within options.recall_radius_m of the newest camera,
+// recalled from every point of the recording thinned to one per 5 cm voxel (also bounded by the
+// space explored), and the rig path is kept at 10 cm spacing. Deterministic:
 // the same snippets in the same order give the same map, for any thread count. OctoMap stays in
 // point_map.cc.
 class PointMap {
@@ -64,7 +66,10 @@ class PointMap {
   // heights; none before the first point.
   std::optional<std::pair<double, double>> FloorAndCeiling() const;
 
-  size_t num_window_points() const;
+  // The axis-aligned extent of the points the queries see (empty without points).
+  Eigen::AlignedBox3d PointBounds() const;
+  size_t num_window_points() const;  // the points the queries see: the window's and recalled
+  size_t num_recall_voxels() const;
   size_t num_leaves() const;
   size_t memory_bytes() const;
   // Writes the octree as an OctoMap binary file (.bt, readable by octovis and ROS tools),

@@ -1,8 +1,11 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "mapping/point_map.h"
 
+#include <array>
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <limits>
+#include <map>
 
 #include "aria/scene.h"
 #include "aria/snippetizer.h"
@@ -79,6 +82,7 @@ TEST_CASE("PointMap: the window holds the latest snippets' points; a point is in
           "[mapping]") {
   oracle::PointPruningOptions options = Options();
   options.window_s = 0.15;  // the newest snippet and the one 0.1 s before it
+  options.recall_radius_m = 0;
   PointMap map(options);
   aria::Snippet snippet = BoxRoomSnippet(100);
   const auto later = [](aria::Snippet s, int64_t by_us) {
@@ -96,6 +100,52 @@ TEST_CASE("PointMap: the window holds the latest snippets' points; a point is in
   CHECK(map.num_window_points() == 1200);
   map.Insert(later(other, 100000));  // now both copies of the first points have left
   CHECK(map.num_window_points() == 600);
+}
+
+TEST_CASE(
+    "PointMap: points that left the window are recalled near the newest camera, one per "
+    "5 cm voxel",
+    "[mapping]") {
+  oracle::PointPruningOptions options = Options();
+  options.window_s = 1.0;
+  options.recall_radius_m = 4.0;
+  const aria::Snippet room = BoxRoomSnippet(100);
+  // A snippet 10 s later, without points, with the rig at `x`.
+  const auto empty_at = [&](double x) {
+    aria::Snippet s = room;
+    s.timestamps_us = {10000000, 10100000};
+    for (geometry::Rigid3d& T : s.T_world_rig) T.translation.x() = x;
+    s.points_world.clear();
+    s.point_uids.clear();
+    return s;
+  };
+  // Brute force: the room's points, the first of each 5 cm voxel, within 4 m of (2, 2, 1.5).
+  std::map<std::array<int64_t, 3>, Vector3f> first;
+  for (const Vector3f& p : room.points_world) {
+    first.try_emplace({static_cast<int64_t>(std::floor(p.x() / 0.05)),
+                       static_cast<int64_t>(std::floor(p.y() / 0.05)),
+                       static_cast<int64_t>(std::floor(p.z() / 0.05))},
+                      p);
+  }
+  const Vector3d wall(0.05, 2, 1.2);
+  double nearest = std::numeric_limits<double>::infinity();
+  for (const auto& [key, p] : first)
+    nearest = std::min(nearest, (p.cast<double>() - wall).squaredNorm());
+
+  PointMap map(options);
+  map.Insert(room);
+  map.Insert(empty_at(2.0));  // the room's snippet has left the window
+  CHECK(map.num_recall_voxels() == first.size());
+  CHECK(map.num_window_points() == first.size());  // all within 3.3 m of the camera
+  CHECK(map.SquaredDistanceToPoints(wall, wall, 10.0) == Approx(nearest).epsilon(1e-6));
+  map.Insert(empty_at(30.0));  // 26 m away: nothing within 4 m
+  CHECK(map.num_window_points() == 0);
+  options.recall_radius_m = 0;  // the window's points only
+  PointMap window_only(options);
+  window_only.Insert(room);
+  window_only.Insert(empty_at(2.0));
+  CHECK(window_only.num_window_points() == 0);
+  CHECK(window_only.num_recall_voxels() == 0);
 }
 
 TEST_CASE("PointMap: the same snippets give the same map bytes; it saves as OctoMap .bt",
@@ -177,6 +227,22 @@ TEST_CASE("PointRules: each rule rejects the candidate it is for, with its reaso
   CHECK(reason(Vector3d(-0.2, 2, 1.4), look_x) == R::kOutsideOccupancy);  // behind the wall
   CHECK(reason(Vector3d(0.12, 2, 1.4), -look_x) == R::kTooCloseToPoints);
   CHECK(reason(Vector3d(3.7, 2, 1.4), look_x) == R::kFacingSurface);  // 0.3 m from the wall x = 4
+
+  // A snippet that sees one wall has bounds too thin for a shell; the map's window holds the
+  // room, so a centre inside it passes the free-space rule, and one outside the room does not.
+  const oracle::CandidateRules thin_rules =
+      PointRules(map, Eigen::AlignedBox3d(Vector3d(3.9, 0, 0), Vector3d(4, 4, 2.5)), candidates);
+  const auto thin_reason = [&](const Vector3d& centre) {
+    const geometry::Rigid3d T_world_cam(Eigen::Quaterniond(look_x), centre);
+    for (const auto& rule : thin_rules) {
+      if (!rule->Accept(T_world_cam, reference)) return rule->reason();
+    }
+    return oracle::RejectionReason::kNone;
+  };
+  CHECK(thin_reason(Vector3d(2.5, 2.2, 1.4)) == R::kNone);
+  CHECK(thin_reason(Vector3d(6, 2, 1.4)) == R::kOutsideOccupancy);
+  CHECK((map.PointBounds().min() - Vector3d(0, 0, 0)).norm() < 1e-3);
+  CHECK((map.PointBounds().max() - Vector3d(4, 4, 2.5)).norm() < 1e-3);
 
   // With points on the wall x = 4 only, no ray crosses the room's other half.
   aria::Snippet far_wall = BoxRoomSnippet(4000);

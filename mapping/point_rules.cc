@@ -97,8 +97,12 @@ oracle::CandidateRules PointRules(const PointMap& map,
                                   const oracle::CandidateOptions& candidates) {
   const oracle::PointPruningOptions& options = candidates.points;
   oracle::CandidateRules rules;
+  // The extent of the map's points too: a snippet that sees one wall of a doorway (or, revisiting
+  // a room, few new points) has bounds too thin for any shell, while the room it stands in is
+  // mapped.
   if (candidates.ensure_free_space)
-    rules.push_back(std::make_unique<oracle::FreeSpaceRule>(occupancy_bounds));
+    rules.push_back(
+        std::make_unique<oracle::FreeSpaceRule>(occupancy_bounds.merged(map.PointBounds())));
   rules.push_back(std::make_unique<FloorCeilingRule>(map, options.floor_margin_m));
   rules.push_back(std::make_unique<ObservedFreeRule>(map, options.path_margin_m));
   rules.push_back(std::make_unique<PointClearanceRule>(map, options.min_clearance_m));

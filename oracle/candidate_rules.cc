@@ -74,6 +74,7 @@ bool PointPruningOptions::Check(std::string* error) const {
                "window_s",
                "0 <= window_s <= 3600",
                window_s)
+      .Require(non_negative(recall_radius_m), "recall_radius_m", "finite, >= 0", recall_radius_m)
       .Require(non_negative(floor_margin_m), "floor_margin_m", "finite, >= 0", floor_margin_m)
       .Require(non_negative(path_margin_m), "path_margin_m", "finite, >= 0", path_margin_m)
       .Require(non_negative(min_clearance_m), "min_clearance_m", "finite, >= 0", min_clearance_m)

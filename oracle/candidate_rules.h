@@ -47,9 +47,12 @@ struct PointPruningOptions {
   double map_resolution_m = 0.1;  // octree leaf edge
   double map_max_range_m = 6.0;   // rays carve free space up to this length
   double window_s = 20.0;         // the point queries use the snippets of this much recording time
-  double floor_margin_m = 0.3;    // above the floor by this, below the ceiling by this
-  double path_margin_m = 1.0;     // within this of the rig's own path counts as free space
-  double min_clearance_m = 0.2;   // no point or occupied voxel this close to the centre
+  // ... and the recording's earlier points within this of the newest camera, thinned to one per
+  // 5 cm voxel (0: the window's only): a room walked through minutes ago keeps its walls.
+  double recall_radius_m = 4.0;
+  double floor_margin_m = 0.3;   // above the floor by this, below the ceiling by this
+  double path_margin_m = 1.0;    // within this of the rig's own path counts as free space
+  double min_clearance_m = 0.2;  // no point or occupied voxel this close to the centre
   double path_clearance_m =
       0.1;  // no point this close to the straight path (no occupied voxel on it)
   double min_view_distance_m = 0.4;      // no point in the view cone closer than this

@@ -81,6 +81,10 @@ void RegisterParameters(OracleOptions* oracle, MeshOptions* mesh, ParameterSet* 
          &points->window_s,
          "point queries use the points of the snippets ending this many recording seconds before "
          "the newest (and the newest)");
+  p->Add("candidates.points.recall_radius_m",
+         &points->recall_radius_m,
+         "the point queries also see the recording's earlier points within this of the newest "
+         "camera, one per 5 cm voxel (0: the window's only), m");
   p->Add("candidates.points.floor_margin_m",
          &points->floor_margin_m,
          "centres this far above the floor and below the ceiling, m");
