@@ -48,8 +48,9 @@ struct PointPruningOptions {
   double map_max_range_m = 6.0;   // rays carve free space up to this length
   double window_s = 20.0;         // the point queries use the snippets of this much recording time
   // ... and the recording's earlier points within this of the newest camera, thinned to one per
-  // 5 cm voxel (0: the window's only): a room walked through minutes ago keeps its walls.
-  double recall_radius_m = 4.0;
+  // 5 cm voxel (0: the window's only): a room walked through minutes ago keeps its walls. 2.5 m
+  // covers the default shell (1.8 m) plus the clearance and the view-cone distance.
+  double recall_radius_m = 2.5;
   double floor_margin_m = 0.3;   // above the floor by this, below the ceiling by this
   double path_margin_m = 1.0;    // within this of the rig's own path counts as free space
   double min_clearance_m = 0.2;  // no point or occupied voxel this close to the centre
