@@ -38,27 +38,30 @@ VoxelKey RecallKey(const Eigen::Vector3f& p) {
   return key;
 }
 
-// Appends the recalled points within `radius` of `centre` that are not in the window (which
-// holds them already). The map is ordered by x first: only the slab of x keys within the radius
-// is visited.
 struct RecalledPoint {
   uint64_t uid;
   Eigen::Vector3f position;
 };
 
-template <typename Window>
+// The window's points by uid: position and how many window snippets hold it.
+using WindowPoints = std::map<uint64_t, std::pair<Eigen::Vector3f, int>>;
+
+// Appends the recalled points within `radius` of `centre` that are not in the window (which
+// holds them already). The map is ordered by x first: only the slab of x keys within the radius
+// is visited.
 void AddRecalled(const Eigen::Vector3d& centre,
                  double radius,
                  const std::map<VoxelKey, RecalledPoint>& recall,
-                 const Window& window_points,
+                 const WindowPoints& window_points,
                  std::vector<Eigen::Vector3f>* points) {
   if (radius <= 0 || recall.empty()) return;
   const Eigen::Vector3f c = centre.cast<float>();
   const auto squared = static_cast<float>(radius * radius);
-  const VoxelKey low = RecallKey((c.array() - static_cast<float>(radius)).matrix());
-  const int64_t high_x = RecallKey((c.array() + static_cast<float>(radius)).matrix())[0];
-  const VoxelKey from{
-      low[0], std::numeric_limits<int64_t>::min(), std::numeric_limits<int64_t>::min()};
+  const auto offset = static_cast<float>(radius);
+  const VoxelKey from{RecallKey((c.array() - offset).matrix())[0],
+                      std::numeric_limits<int64_t>::min(),
+                      std::numeric_limits<int64_t>::min()};
+  const int64_t high_x = RecallKey((c.array() + offset).matrix())[0];
   for (auto it = recall.lower_bound(from); it != recall.end() && it->first[0] <= high_x; ++it) {
     const RecalledPoint& p = it->second;
     if ((p.position - c).squaredNorm() <= squared && window_points.count(p.uid) == 0)
@@ -93,7 +96,7 @@ struct PointMap::Impl {
     std::vector<uint64_t> uids;
   };
   std::deque<WindowSnippet> window;
-  std::map<uint64_t, std::pair<Eigen::Vector3f, int>> window_points;
+  WindowPoints window_points;
   std::unique_ptr<oracle::PointCloudTree> point_tree;
   std::vector<Eigen::Vector3f> points;  // window_points' and the recalled positions
   // Every point of the recording, the first of each kRecallVoxelM voxel, by voxel (x, y, z).
@@ -135,11 +138,11 @@ void PointMap::Insert(const aria::Snippet& snippet) {
   for (size_t i = 0; i < snippet.points_world.size(); ++i) {
     const Eigen::Vector3f& p = snippet.points_world[i];
     if (!p.allFinite()) throw ConfigError(where + ": point " + std::to_string(i) + " not finite");
-    if (m.options.recall_radius_m > 0)
-      m.recall.try_emplace(RecallKey(p), RecalledPoint{snippet.point_uids[i], p});
     auto [entry, added] = m.window_points.try_emplace(snippet.point_uids[i], p, 0);
     ++entry->second.second;
-    if (!added) continue;
+    if (!added) continue;  // in the window, so in the octree and the recall store already
+    if (m.options.recall_radius_m > 0)
+      m.recall.try_emplace(RecallKey(p), RecalledPoint{snippet.point_uids[i], p});
     const Eigen::Vector3d q = p.cast<double>();
     size_t nearest = 0;
     for (size_t c = 1; c < cameras.size(); ++c) {
