@@ -10,6 +10,14 @@ namespace {
 constexpr double kViewHalfAngleDeg = 50.0;
 constexpr double kViewRangeM = 4.0;
 
+// Sum of (d / range)^2 over one ray's samples: the unknown volume of a ray that sees nothing.
+double RayVolumeWeight() {
+  double weight = 0;
+  for (int k = 1; k <= kViewRaySteps; ++k)
+    weight += static_cast<double>(k * k) / (kViewRaySteps * kViewRaySteps);
+  return weight;
+}
+
 }  // namespace
 
 std::vector<ViewRay> MarchViewRays(const float* channels,
@@ -65,9 +73,7 @@ std::vector<std::array<float, ViewRayFeatures::kCount>> ViewRayFeaturesOf(
     const geometry::Rigid3d& T_world_voxel,
     const std::vector<geometry::Rigid3d>& T_world_cams,
     int rays_per_side) {
-  double volume_weight = 0;  // sum of (d / range)^2 over one ray's samples
-  for (int k = 1; k <= kViewRaySteps; ++k)
-    volume_weight += static_cast<double>(k * k) / (kViewRaySteps * kViewRaySteps);
+  const double volume_weight = RayVolumeWeight();
   std::vector<std::array<float, ViewRayFeatures::kCount>> features;
   features.reserve(T_world_cams.size());
   for (const geometry::Rigid3d& T_world_cam : T_world_cams) {
@@ -101,6 +107,37 @@ std::vector<std::array<float, ViewRayFeatures::kCount>> ViewRayFeaturesOf(
     features.push_back(f);
   }
   return features;
+}
+
+std::vector<float> ViewRayMapOf(const float* channels,
+                                int size,
+                                double half_extent_m,
+                                const geometry::Rigid3d& T_world_voxel,
+                                const std::vector<geometry::Rigid3d>& T_world_cams,
+                                int rays_per_side) {
+  const double volume_weight = RayVolumeWeight();
+  const size_t rays_per_view = static_cast<size_t>(rays_per_side) * rays_per_side;
+  std::vector<float> map(T_world_cams.size() * ViewRayMap::kCount * rays_per_view);
+  float* out = map.data();
+  for (const geometry::Rigid3d& T_world_cam : T_world_cams) {
+    const std::vector<ViewRay> rays =
+        MarchViewRays(channels, size, half_extent_m, T_world_voxel, T_world_cam, rays_per_side);
+    for (size_t r = 0; r < rays_per_view; ++r) {
+      const ViewRay& ray = rays[r];
+      out[ViewRayMap::kUnobservedLength * rays_per_view + r] =
+          static_cast<float>(ray.unknown / kViewRaySteps);
+      out[ViewRayMap::kFreeLength * rays_per_view + r] =
+          static_cast<float>(ray.free / kViewRaySteps);
+      out[ViewRayMap::kHitDepth * rays_per_view + r] =
+          ray.hit_step > 0 ? static_cast<float>(ray.hit_step) / kViewRaySteps : 1.0f;
+      out[ViewRayMap::kLeftField * rays_per_view + r] =
+          ray.left_field && ray.hit_step == 0 ? 1.0f : 0.0f;
+      out[ViewRayMap::kUnobservedVolume * rays_per_view + r] =
+          static_cast<float>(ray.unknown_volume / volume_weight);
+    }
+    out += ViewRayMap::kCount * rays_per_view;
+  }
+  return map;
 }
 
 double CoverageHeuristic(const float* channels,

@@ -65,6 +65,26 @@ std::vector<std::array<float, ViewRayFeatures::kCount>> ViewRayFeaturesOf(
     const std::vector<geometry::Rigid3d>& T_world_cams,
     int rays_per_side);
 
+// The same rays as an image (issue 31, the network's optional view-ray map): per candidate, each
+// ray's evidence in a channel of its own, [Nq][kCount][rays_per_side][rays_per_side] in row order
+// (MarchViewRays'), each in [0, 1]: the layout the pooled features average away.
+struct ViewRayMap {
+  enum Channel {
+    kUnobservedLength,  // unknown / steps
+    kFreeLength,        // free / steps
+    kHitDepth,          // hit_step / steps (1 without a surface)
+    kLeftField,         // 1 when the ray left the field before any surface
+    kUnobservedVolume,  // unknown_volume / sum of (d / range)^2
+    kCount
+  };
+};
+std::vector<float> ViewRayMapOf(const float* channels,
+                                int size,
+                                double half_extent_m,
+                                const geometry::Rigid3d& T_world_voxel,
+                                const std::vector<geometry::Rigid3d>& T_world_cams,
+                                int rays_per_side);
+
 // The coverage heuristic of the baselines (nbv_vin eval and the planner's `coverage` policy): the
 // mean `unknown` evidence (SceneChannel kUnknown) along 9 x 9 rays spread over the candidate's
 // view cone (50 deg half angle, about the 120 px pinhole's field of view), sampled every 0.2 m to

@@ -118,6 +118,27 @@ TEST_CASE("ViewRayFeatures: first surface, free and unobserved lengths, by hand"
   CHECK(features[1][ViewRayFeatures::kLeftFieldFraction] == 1.0f);
   CHECK(features[1][ViewRayFeatures::kUnobservedVolume] == Approx((all - first) / all));
 
+  // The map keeps each ray in its own cell: the hand-counted rays above, forward then backward.
+  const auto map = ViewRayMapOf(
+      channels.data(),
+      kSize,
+      2.0,
+      identity,
+      {Looking(centre, Eigen::Vector3d::UnitY()), Looking(centre, -Eigen::Vector3d::UnitY())},
+      1);
+  REQUIRE(map.size() == 2 * ViewRayMap::kCount);
+  CHECK(map[ViewRayMap::kUnobservedLength] == 0.0f);
+  CHECK(map[ViewRayMap::kFreeLength] == Approx(0.55));
+  CHECK(map[ViewRayMap::kHitDepth] == Approx(0.6));
+  CHECK(map[ViewRayMap::kLeftField] == 0.0f);
+  CHECK(map[ViewRayMap::kUnobservedVolume] == 0.0f);
+  const float* back = map.data() + ViewRayMap::kCount;
+  CHECK(back[ViewRayMap::kUnobservedLength] == Approx(0.95));
+  CHECK(back[ViewRayMap::kFreeLength] == Approx(0.05));
+  CHECK(back[ViewRayMap::kHitDepth] == 1.0f);
+  CHECK(back[ViewRayMap::kLeftField] == 1.0f);
+  CHECK(back[ViewRayMap::kUnobservedVolume] == Approx((all - first) / all));
+
   // Many rays: each feature is its rays' statistic, brute force over MarchViewRays' rays; and the
   // coverage heuristic is the 9 x 9 march's mean unknown per sample.
   const geometry::Rigid3d side = Looking(centre, Eigen::Vector3d(1, 1, 0.3));
@@ -133,6 +154,18 @@ TEST_CASE("ViewRayFeatures: first surface, free and unobserved lengths, by hand"
   CHECK(many[0][ViewRayFeatures::kHitDepthMean] == Approx(depth / 256));
   CHECK(hits > 0);
   CHECK(hits < 256);
+  // The map's channel planes are the rays in row order; pooled, its hit depth is the feature's.
+  const auto side_map = ViewRayMapOf(channels.data(), kSize, 2.0, identity, {side}, 16);
+  REQUIRE(side_map.size() == ViewRayMap::kCount * 256);
+  double map_depth = 0;
+  for (size_t r = 0; r < 256; ++r) {
+    const ViewRay& ray = rays[r];
+    CHECK(side_map[ViewRayMap::kUnobservedLength * 256 + r] == Approx(ray.unknown / 20));
+    CHECK(side_map[ViewRayMap::kLeftField * 256 + r] ==
+          (ray.left_field && ray.hit_step == 0 ? 1.0f : 0.0f));
+    map_depth += side_map[ViewRayMap::kHitDepth * 256 + r];
+  }
+  CHECK(map_depth / 256 == Approx(many[0][ViewRayFeatures::kHitDepthMean]));
   double unknown = 0;
   for (const ViewRay& ray : MarchViewRays(channels.data(), kSize, 2.0, identity, side, 9))
     unknown += ray.unknown;

@@ -79,21 +79,32 @@ void AddEntityInputs(const EntityFeatures& entity, VinInputs* inputs) {
   inputs->entity_features = torch::tensor(rows).reshape({1, count, EntityFeatures::kCount});
 }
 
-void AddViewRayInputs(const SceneField& field,
+void AddViewRayInputs(const RunShape& shape,
+                      const SceneField& field,
                       const std::vector<geometry::Rigid3d>& T_world_cams,
-                      int rays_per_side,
                       VinInputs* inputs) {
-  std::vector<float> rows;
-  for (const auto& row : ViewRayFeaturesOf(field.channels.data(),
-                                           field.size,
-                                           field.half_extent_m,
-                                           field.T_world_voxel,
-                                           T_world_cams,
-                                           rays_per_side))
-    rows.insert(rows.end(), row.begin(), row.end());
-  inputs->view_rays = torch::tensor(rows).reshape({1,
-                                                   static_cast<int64_t>(T_world_cams.size()),
-                                                   static_cast<int64_t>(ViewRayFeatures::kCount)});
+  const int64_t count = static_cast<int64_t>(T_world_cams.size()), n = shape.view_ray_grid;
+  if (shape.view_ray_features > 0) {
+    std::vector<float> rows;
+    for (const auto& row : ViewRayFeaturesOf(field.channels.data(),
+                                             field.size,
+                                             field.half_extent_m,
+                                             field.T_world_voxel,
+                                             T_world_cams,
+                                             shape.view_ray_grid))
+      rows.insert(rows.end(), row.begin(), row.end());
+    inputs->view_rays =
+        torch::tensor(rows).reshape({1, count, static_cast<int64_t>(ViewRayFeatures::kCount)});
+  }
+  if (shape.view_ray_map_channels > 0) {
+    inputs->view_ray_map = torch::tensor(ViewRayMapOf(field.channels.data(),
+                                                      field.size,
+                                                      field.half_extent_m,
+                                                      field.T_world_voxel,
+                                                      T_world_cams,
+                                                      shape.view_ray_grid))
+                               .reshape({1, count, ViewRayMap::kCount, n, n});
+  }
 }
 
 torch::Tensor TensorFromNpy(const NpyArray& array) {

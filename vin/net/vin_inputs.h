@@ -8,6 +8,7 @@
 #include "vin/features/vin_features.h"
 #include "vin/net/entity_features.h"
 #include "vin/net/vin_model.h"
+#include "vin/net/vin_run.h"
 
 namespace nbv::vin {
 
@@ -26,11 +27,13 @@ VinInputs MakeInputs(const SnippetFeatures& features,
 // ConfigError when the features are not of the inputs' field size and candidates.
 void AddEntityInputs(const EntityFeatures& entity, VinInputs* inputs);
 
-// The view-ray branch's inputs: ViewRayFeaturesOf the field for each candidate, as the inputs'
-// view_rays [1, Nq, ViewRayFeatures::kCount].
-void AddViewRayInputs(const SceneField& field,
+// The view-ray inputs a run of `shape` takes (none, the pooled features, the map or both): for
+// each candidate, ViewRayFeaturesOf the field as the inputs' view_rays [1, Nq,
+// ViewRayFeatures::kCount] and ViewRayMapOf it as view_ray_map [1, Nq, ViewRayMap::kCount, G, G],
+// G = shape.view_ray_grid.
+void AddViewRayInputs(const RunShape& shape,
+                      const SceneField& field,
                       const std::vector<geometry::Rigid3d>& T_world_cams,
-                      int rays_per_side,
                       VinInputs* inputs);
 
 // A parsed .npy array as a tensor of the same dtype and shape.

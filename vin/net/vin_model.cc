@@ -128,6 +128,11 @@ bool VinModelOptions::Check(std::string* error) const {
                ">= 0 and >= 1",
                view_ray_features,
                view_ray_grid)
+      .Require(view_ray_map_channels >= 0 && (view_ray_map_channels == 0 || view_ray_grid >= 3),
+               "view_ray_map_channels, view_ray_grid",
+               ">= 0, and with the map at least 3 rays per side",
+               view_ray_map_channels,
+               view_ray_grid)
       .Require(!trajectory_encoder || (pose_dim % 4 == 0 && pose_dim % attention_heads == 0),
                "pose_dim",
                "with the trajectory encoder, divisible by 4 and by attention_heads",
@@ -226,6 +231,19 @@ VinModelImpl::VinModelImpl(const VinModelOptions& options) : options_(options) {
       torch::nn::Conv2d(torch::nn::Conv2dOptions(options.grid_channels, options.grid_channels, 3)));
   grid_fc_ =
       register_module("grid_fc", torch::nn::Linear(4 * options.grid_channels, options.grid_dim));
+  if (options.view_ray_map_channels > 0) {
+    ray_conv1_ = register_module(
+        "ray_conv1",
+        torch::nn::Conv2d(
+            torch::nn::Conv2dOptions(options.view_ray_map_channels, options.grid_channels, 3)
+                .padding(1)));
+    ray_conv2_ = register_module(
+        "ray_conv2",
+        torch::nn::Conv2d(
+            torch::nn::Conv2dOptions(options.grid_channels, options.grid_channels, 3).stride(2)));
+    ray_fc_ =
+        register_module("ray_fc", torch::nn::Linear(4 * options.grid_channels, options.grid_dim));
+  }
   if (options.trajectory_encoder) {
     trajectory_log_scales_ = register_parameter("trajectory_log_scales", torch::zeros({2}));
     trajectory_frequencies_ =
@@ -244,7 +262,8 @@ VinModelImpl::VinModelImpl(const VinModelOptions& options) : options_(options) {
   // 77 with the defaults, 109 with the trajectory context, 84 for an entity model.
   const int head_input = options.pose_dim + fd + 5 + options.grid_dim +
                          (options.trajectory_encoder ? options.pose_dim : 0) +
-                         options.entity_features + options.view_ray_features;
+                         options.entity_features + options.view_ray_features +
+                         (options.view_ray_map_channels > 0 ? options.grid_dim : 0);
   head_fc1_ = register_module("head_fc1", torch::nn::Linear(head_input, options.head_hidden));
   head_fc2_ =
       register_module("head_fc2", torch::nn::Linear(options.head_hidden, options.head_hidden));
@@ -430,6 +449,22 @@ VinOutputs VinModelImpl::forward(const VinInputs& in) {
           "VIN with the view-ray branch: the inputs carry no view-ray features of size " +
           std::to_string(options_.view_ray_features));
     head_inputs.push_back(in.view_rays);
+  }
+  if (options_.view_ray_map_channels > 0) {
+    const int64_t n = options_.view_ray_grid;
+    if (!in.view_ray_map.defined() || in.view_ray_map.dim() != 5 ||
+        in.view_ray_map.size(0) != batch || in.view_ray_map.size(1) != candidates ||
+        in.view_ray_map.size(2) != options_.view_ray_map_channels || in.view_ray_map.size(3) != n ||
+        in.view_ray_map.size(4) != n)
+      throw ConfigError("VIN with the view-ray map: the inputs carry no map of " +
+                        std::to_string(options_.view_ray_map_channels) + " x " + std::to_string(n) +
+                        " x " + std::to_string(n));
+    torch::Tensor rays =
+        in.view_ray_map.reshape({batch * candidates, options_.view_ray_map_channels, n, n});
+    rays = F::gelu(ray_conv2_(F::gelu(ray_conv1_(rays))));
+    head_inputs.push_back(
+        ray_fc_(F::adaptive_avg_pool2d(rays, F::AdaptiveAvgPool2dFuncOptions(2)).flatten(1))
+            .reshape({batch, candidates, -1}));
   }
   torch::Tensor hidden = torch::cat(head_inputs, -1);
   hidden = dropout_(F::gelu(head_fc1_(hidden)));

@@ -43,6 +43,10 @@ struct VinModelOptions {
   // field) are appended to the head's input. 0: the paper's v3 inputs only.
   int view_ray_features = 0;
   int view_ray_grid = 16;
+  // The view-ray map (issue 31): the same rays as an image of this many channels
+  // (ViewRayMap::kCount, the inputs' view_ray_map), encoded per candidate by a small CNN as the
+  // semi-dense grid is (grid_channels, grid_dim) and appended to the head's input. 0: none.
+  int view_ray_map_channels = 0;
 
   bool Check(std::string* error) const;
 };
@@ -68,6 +72,7 @@ struct VinInputs {
   torch::Tensor T_rig_frames;     // [B, F, 4, 4] the snippet's rig poses in the reference frame
   torch::Tensor entity_features;  // [B, Nq, entity_features]: an entity model's only
   torch::Tensor view_rays;        // [B, Nq, view_ray_features]: with the view-ray branch only
+  torch::Tensor view_ray_map;     // [B, Nq, view_ray_map_channels, G_ray, G_ray]: with the map only
 };
 
 struct VinOutputs {
@@ -135,6 +140,9 @@ class VinModelImpl : public torch::nn::Module {
   // Semi-dense grid CNN.
   torch::nn::Conv2d grid_conv1_{nullptr}, grid_conv2_{nullptr};
   torch::nn::Linear grid_fc_{nullptr};
+  // View-ray map CNN (options.view_ray_map_channels).
+  torch::nn::Conv2d ray_conv1_{nullptr}, ray_conv2_{nullptr};
+  torch::nn::Linear ray_fc_{nullptr};
   // Head and CORAL layer.
   torch::nn::Linear head_fc1_{nullptr}, head_fc2_{nullptr}, coral_weight_{nullptr};
   torch::Tensor coral_bias_;

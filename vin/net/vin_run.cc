@@ -26,6 +26,7 @@ RunShape RunShape::Of(const FeatureOptions& features, const VinModelOptions& mod
   shape.entity_features = model.entity_features;
   shape.view_ray_features = model.view_ray_features;
   shape.view_ray_grid = model.view_ray_grid;
+  shape.view_ray_map_channels = model.view_ray_map_channels;
   shape.field_dim = model.field_dim;
   shape.pose_hidden = model.pose_hidden;
   shape.pose_dim = model.pose_dim;
@@ -76,6 +77,8 @@ RunShape RunShape::FromConfig(const std::string& config_text, const std::string&
     shape.view_ray_features = integer("view_ray_features", 0);
     shape.view_ray_grid = integer("view_ray_grid", 1);
   }
+  if (json.contains("view_ray_map_channels"))
+    shape.view_ray_map_channels = integer("view_ray_map_channels", 0);
   if (json.contains("field_dim")) {
     shape.field_dim = integer("field_dim", 1);
     shape.pose_hidden = integer("pose_hidden", 1);
@@ -99,6 +102,7 @@ std::string RunShape::ToJson() const {
                         {"entity_features", entity_features},
                         {"view_ray_features", view_ray_features},
                         {"view_ray_grid", view_ray_grid},
+                        {"view_ray_map_channels", view_ray_map_channels},
                         {"field_dim", field_dim},
                         {"pose_hidden", pose_hidden},
                         {"pose_dim", pose_dim},
@@ -126,6 +130,7 @@ VinModelOptions RunShape::Model() const {
   options.entity_features = entity_features;
   options.view_ray_features = view_ray_features;
   options.view_ray_grid = view_ray_grid;
+  options.view_ray_map_channels = view_ray_map_channels;
   options.scene_channels = scene_channels();
   options.field_dim = field_dim;
   options.pose_hidden = pose_hidden;

@@ -25,6 +25,8 @@ struct RunShape {
   // The view-ray branch's per-candidate features and rays per side (runs before it: 0 and 16).
   int view_ray_features = 0;
   int view_ray_grid = 16;
+  // The view-ray map's channels (runs before it: 0).
+  int view_ray_map_channels = 0;
   // The network's widths (VinModelOptions; runs before they were recorded: the defaults).
   int field_dim = 24, pose_hidden = 128, pose_dim = 32, grid_channels = 8, grid_dim = 16,
       head_hidden = 192;

@@ -87,8 +87,7 @@ CandidateScores VinScorer::Score(const aria::Snippet& snippet,
   const c10::InferenceMode inference;
   VinInputs inputs =
       MakeInputs(features, shape_.pool_grid, T_world_reference, snippet.T_world_rig, T_world_cams);
-  if (shape_.view_ray_features > 0)
-    AddViewRayInputs(features.field, T_world_cams, shape_.view_ray_grid, &inputs);
+  AddViewRayInputs(shape_, features.field, T_world_cams, &inputs);
   if (entity) {
     AddEntityInputs(ComputeEntityFeatures(*entity,
                                           features.field,

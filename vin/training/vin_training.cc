@@ -55,10 +55,7 @@ VinExample ExampleOf(const store::StoreReader& reader,
                               stored.T_world_reference,
                               stored.T_world_frames,
                               stored.T_world_cams);
-  if (shape.view_ray_features > 0) {
-    AddViewRayInputs(
-        stored.features.field, stored.T_world_cams, shape.view_ray_grid, &example.inputs);
-  }
+  AddViewRayInputs(shape, stored.features.field, stored.T_world_cams, &example.inputs);
   const torch::Tensor rri = TensorFromNpy(sample.Array("rri"));
   example.rri = rri.to(torch::kFloat).unsqueeze(0);
   std::vector<int64_t> labels;
@@ -299,6 +296,7 @@ VinModelOptions TrainedModelOptions(const TrainOptions& options) {
     model.scene_channels = kNumSceneChannels + 1;
   }
   if (options.view_rays) model.view_ray_features = ViewRayFeatures::kCount;
+  if (options.view_ray_map) model.view_ray_map_channels = ViewRayMap::kCount;
   for (int* width : {&model.field_dim,
                      &model.pose_hidden,
                      &model.pose_dim,
@@ -361,7 +359,11 @@ void RegisterTrainOptions(TrainOptions* o, ParameterSet* p) {
          &o->view_rays,
          "the view-ray branch: per-candidate evidence of rays through the scene field in the head "
          "(docs/vin.md; off: the paper's v3 inputs)");
-  p->Add("model.view_ray_grid", &o->model.view_ray_grid, "view-ray branch: rays per side");
+  p->Add("model.view_ray_map",
+         &o->view_ray_map,
+         "the view-ray map: the same rays as a per-candidate image, encoded by a small CNN into "
+         "the head (docs/vin.md; off: the paper's v3 inputs)");
+  p->Add("model.view_ray_grid", &o->model.view_ray_grid, "view-ray branch and map: rays per side");
   p->Add("model.width",
          &o->model_width,
          "width multiplier of the network's layers (1: the paper's 74,104 parameters)");
@@ -414,6 +416,8 @@ VinExample ShuffledCandidates(VinExample e) {
     e.inputs.entity_features = e.inputs.entity_features.index_select(1, permutation);
   if (e.inputs.view_rays.defined())
     e.inputs.view_rays = e.inputs.view_rays.index_select(1, permutation);
+  if (e.inputs.view_ray_map.defined())
+    e.inputs.view_ray_map = e.inputs.view_ray_map.index_select(1, permutation);
   e.rri = e.rri.index_select(1, permutation);
   e.labels = e.labels.index_select(1, permutation);
   e.valid = e.valid.index_select(1, permutation);

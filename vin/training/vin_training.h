@@ -134,6 +134,8 @@ struct TrainOptions {
   VinModelOptions model;
   // The view-ray branch (model.view_ray_features = ViewRayFeatures::kCount): model.view_rays.
   bool view_rays = false;
+  // The view-ray map (model.view_ray_map_channels = ViewRayMap::kCount): model.view_ray_map.
+  bool view_ray_map = false;
   // Width x N (issue 31's ablation): model.field_dim, pose_hidden, pose_dim, grid_channels,
   // grid_dim and head_hidden times this (recorded in the run's shape); 1: the paper's widths.
   int model_width = 1;

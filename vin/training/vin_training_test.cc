@@ -277,6 +277,40 @@ TEST_CASE("VIN view-ray branch: an option of the run's shape, trained and scored
   CHECK(std::isfinite(results.front().spearman));
 }
 
+TEST_CASE("VIN view-ray map: a CNN over the rays' image, recorded in the run's shape", "[vin]") {
+  TrainOptions plain;
+  TrainOptions with_map = plain;
+  with_map.view_ray_map = true;
+  const VinModelOptions model = TrainedModelOptions(with_map);
+  CHECK(model.view_ray_map_channels == ViewRayMap::kCount);
+  // By hand: conv 5 -> 8 (3 x 3, 368), conv 8 -> 8 (3 x 3, 584), linear 4 * 8 -> 16 (528), and
+  // the head's first layer takes 16 inputs more (16 x 192).
+  CHECK(VinModel(model)->NumParameters() - VinModel(TrainedModelOptions(plain))->NumParameters() ==
+        368 + 584 + 528 + 16 * 192);
+
+  testing::TempDir dir;
+  testing::WriteFakeTrainStore(dir.File("store"), 3, 1);
+  const store::StoreReader reader(dir.File("store"));
+  with_map.epochs = 2;
+  with_map.num_classes = 5;
+  with_map.model.view_ray_grid = 6;
+  REQUIRE(Train(reader, with_map, dir.File("run")).size() == 2);
+  const TrainedRun run = LoadTrainedRun(dir.File("run"));
+  CHECK(run.shape.view_ray_map_channels == ViewRayMap::kCount);
+  CHECK(run.shape.view_ray_features == 0);
+  CHECK(run.shape.view_ray_grid == 6);
+  CHECK(LoadTrainedRun(DefaultModelDir()).shape.view_ray_map_channels == 0);  // v3 stays v3
+  VinScorer scorer(dir.File("run"));
+  const testing::FakeLabeledSnippet fake = testing::MakeFakeLabeledSnippet("scene0", 0);
+  std::vector<geometry::Rigid3d> poses;
+  for (const int index : fake.labels.candidate_set.kept)
+    poses.push_back(fake.labels.candidate_set.shell.at(static_cast<size_t>(index)).T_world_cam);
+  const CandidateScores scores =
+      scorer.Score(fake.snippet, fake.labels.candidate_set.T_world_reference, poses, fake.camera);
+  REQUIRE(scores.expected_score.size() == poses.size());
+  for (const double score : scores.expected_score) CHECK(std::isfinite(score));
+}
+
 TEST_CASE("VIN width x2: the widths recorded in the run's shape rebuild the same network",
           "[vin]") {
   TrainOptions wide;
