@@ -349,6 +349,13 @@ TEST_CASE("Summary: gap closed, final means and the F-score area on hand-compute
   // (CD_random - CD) / (CD_random - CD_oracle) = (1.2 - 0.7) / (1.2 - 0.2) = 0.5.
   REQUIRE(summary[2].gap_closed.has_value());
   CHECK(*summary[2].gap_closed == Approx(0.5));
+  // (F - F_random) / (F_oracle - F_random) = (0.4 - 0.3) / (0.7 - 0.3) = 0.25.
+  REQUIRE(summary[2].fscore_gap_closed.has_value());
+  CHECK(*summary[2].fscore_gap_closed == Approx(0.25));
+  CHECK(*summary[0].fscore_gap_closed == Approx(0.0));
+  CHECK(*summary[1].fscore_gap_closed == Approx(1.0));
+  CHECK_THAT(SummaryJson(summary, 2, 0.05), Catch::Contains("\"fscore_gap_closed\""));
+  CHECK_THAT(SummaryMarkdown(summary, 0.05), Catch::Contains("| 50.0 % | 25.0 % |"));
   // Without the random baseline there is no gap to close.
   CHECK_FALSE(Summarize({episodes[1], episodes[2]}, 2)[1].gap_closed.has_value());
 }

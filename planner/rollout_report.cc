@@ -125,6 +125,11 @@ std::vector<PolicySummary> Summarize(const std::vector<EpisodeResult>& episodes,
       for (PolicySummary& s : summaries)
         s.gap_closed = (random->final_chamfer - s.final_chamfer) / gap;
     }
+    const double fscore_gap = oracle->final_fscore - random->final_fscore;
+    if (std::abs(fscore_gap) > 1e-12) {
+      for (PolicySummary& s : summaries)
+        s.fscore_gap_closed = (s.final_fscore - random->final_fscore) / fscore_gap;
+    }
     if (random->focus_final_chamfer && oracle->focus_final_chamfer) {
       const double focus_gap = *random->focus_final_chamfer - *oracle->focus_final_chamfer;
       if (std::abs(focus_gap) > 1e-12 * std::max(1e-12, *random->focus_final_chamfer)) {
@@ -210,6 +215,8 @@ std::string SummaryJson(const std::vector<PolicySummary>& summaries, int steps, 
                         {"final_fscore", s.final_fscore},
                         {"fscore_auc", s.fscore_auc},
                         {"gap_closed", s.gap_closed ? nlohmann::json(*s.gap_closed) : nullptr},
+                        {"fscore_gap_closed",
+                         s.fscore_gap_closed ? nlohmann::json(*s.fscore_gap_closed) : nullptr},
                         {"final_path_length_m", s.final_path_length_m},
                         {"steps_taken", s.steps_taken},
                         {"unsafe_steps", s.unsafe_steps}});
@@ -234,7 +241,8 @@ std::string SummaryMarkdown(const std::vector<PolicySummary>& summaries, double 
   std::snprintf(buffer,
                 sizeof(buffer),
                 "| policy | episodes | final Chamfer (m^2) | final F-score@%.0fcm | F-score AUC | "
-                "gap closed | path (m) | unsafe steps | ms/decision | s/episode |",
+                "gap closed | F-score gap closed | path (m) | unsafe steps | ms/decision | "
+                "s/episode |",
                 tau_m * 100);
   std::string table = buffer;
   if (focus) {
@@ -244,7 +252,7 @@ std::string SummaryMarkdown(const std::vector<PolicySummary>& summaries, double 
                   tau_m * 100);
     table += buffer;
   }
-  table += "\n|---|---|---|---|---|---|---|---|---|---|";
+  table += "\n|---|---|---|---|---|---|---|---|---|---|---|";
   table += focus ? "---|---|---|---|\n" : "\n";
   const auto percent = [](const std::optional<double>& value) {
     char text[32] = "n/a";
@@ -254,13 +262,14 @@ std::string SummaryMarkdown(const std::vector<PolicySummary>& summaries, double 
   for (const PolicySummary& s : summaries) {
     std::snprintf(buffer,
                   sizeof(buffer),
-                  "| %s | %d | %.5f | %.3f | %.3f | %s | %.2f | %d of %d | %.1f | %.2f |",
+                  "| %s | %d | %.5f | %.3f | %.3f | %s | %s | %.2f | %d of %d | %.1f | %.2f |",
                   s.policy.c_str(),
                   s.episodes,
                   s.final_chamfer,
                   s.final_fscore,
                   s.fscore_auc,
                   percent(s.gap_closed).c_str(),
+                  percent(s.fscore_gap_closed).c_str(),
                   s.final_path_length_m,
                   s.unsafe_steps,
                   s.steps_taken,

@@ -7,4 +7,4 @@ target_link_libraries(nbv_scene_gen PRIVATE opencv_core opencv_imgcodecs yaml-cp
 
 nbv_add_executable(nbv_sim SOURCES nbv_sim_main.cc DEPS nbv_scene_gen CLI11::CLI11)
 
-nbv_add_test(nbv_scene_gen_test SOURCES scene_generator_test.cc setting_ranges_test.cc slam_simulator_test.cc DEPS nbv_scene_gen nbv_test_support)
+nbv_add_test(nbv_scene_gen_test SOURCES floor_plan_test.cc scene_generator_test.cc setting_ranges_test.cc slam_simulator_test.cc DEPS nbv_scene_gen nbv_test_support)

@@ -90,7 +90,7 @@ double WallCoordinate(const Wall& wall, const Eigen::Vector2d& p) {
 
 bool FloorPlanOptions::Check(std::string* error) const {
   return OptionsCheck("FloorPlanOptions", error)
-      .Require(num_rooms >= 1 && num_rooms <= 8, "num_rooms", "1 <= num_rooms <= 8", num_rooms)
+      .Require(num_rooms >= 1 && num_rooms <= 10, "num_rooms", "1 <= num_rooms <= 10", num_rooms)
       .Require(min_room_side_m >= 2.0, "min_room_side_m", "min_room_side_m >= 2", min_room_side_m)
       .Require(min_room_area_m2 >= min_room_side_m * min_room_side_m &&
                    max_room_area_m2 >= min_room_area_m2,

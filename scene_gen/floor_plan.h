@@ -11,7 +11,7 @@
 namespace nbv::scene_gen {
 
 struct FloorPlanOptions {
-  int num_rooms = 3;               // rooms on the plan, [1, 8]
+  int num_rooms = 3;               // rooms on the plan, [1, 10]
   double min_room_side_m = 2.8;    // no room is narrower
   double min_room_area_m2 = 12.0;  // room areas are drawn in [min, max]
   double max_room_area_m2 = 22.0;
@@ -66,7 +66,9 @@ struct FloorPlan {
   std::vector<Door> doors;
 };
 
-// A rectangular house split into rooms by recursive cuts, doors along a random spanning tree of
+// A rectangular house split into rooms by recursive cuts (at most num_rooms: a plan whose rooms
+// are all too narrow to split again holds fewer: over seeds 1-200, 7.5 % of 3-room plans, 28 % of
+// 5-room and 4-26 % of 6-10 room ones), doors along a random spanning tree of
 // the room adjacency (so every room is reachable) plus possibly one more, windows on exterior
 // walls. World frame: z up, floor at z = 0, metres.
 FloorPlan GenerateFloorPlan(const FloorPlanOptions& options, Rng* rng);

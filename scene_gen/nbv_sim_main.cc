@@ -28,9 +28,9 @@ int main(int argc, char** argv) {
   app.add_option("--seed", seed, "Seed of the (first) scene");
   app.add_option("--rooms",
                  rooms,
-                 "Rooms per scene, 1-8 (default: layout.floor_plan.num_rooms when set, else drawn "
+                 "Rooms per scene, 1-10 (default: layout.floor_plan.num_rooms when set, else drawn "
                  "in 2-5 per seed)")
-      ->check(CLI::Range(1, 8));
+      ->check(CLI::Range(1, 10));
   app.add_option("--duration", duration, "Walk duration in seconds (same as --set walk.duration_s)")
       ->default_str(std::to_string(options.walk.duration_s));
   app.add_option("--clutter", clutter, "Small items and extra objects: low, medium (default), high")
@@ -96,10 +96,16 @@ int main(int argc, char** argv) {
                 << "): " << scene.mesh_faces << " faces, " << scene.points << " points, "
                 << scene.observations << " observations; " << elapsed << " s elapsed, ETA "
                 << elapsed / (i + 1) * (count - i - 1) << " s\n";
+      if (static_cast<int>(scene.rooms) != options.layout.floor_plan.num_rooms) {
+        std::cerr << "[nbv_sim] seed " << scene_seed << ": the floor plan holds " << scene.rooms
+                  << " of the " << options.layout.floor_plan.num_rooms
+                  << " rooms asked (no room was wide enough to split again)\n";
+      }
       std::cout << "{\"scene_id\": \"" << scene.scene_id << "\", \"directory\": \""
                 << scene.directory << "\", \"faces\": " << scene.mesh_faces
-                << ", \"objects\": " << scene.objects << ", \"frames\": " << scene.frames
-                << ", \"points\": " << scene.points << ", \"observations\": " << scene.observations
+                << ", \"rooms\": " << scene.rooms << ", \"objects\": " << scene.objects
+                << ", \"frames\": " << scene.frames << ", \"points\": " << scene.points
+                << ", \"observations\": " << scene.observations
                 << ", \"drawn_settings\": " << drawn.dump() << "}" << std::endl;
     } catch (const std::exception& error) {
       std::cerr << "nbv_sim: error: seed " << scene_seed << ": " << error.what() << "\n";

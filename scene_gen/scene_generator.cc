@@ -79,7 +79,7 @@ bool SceneGeneratorOptions::Check(std::string* error) const {
 
 void RegisterParameters(SceneGeneratorOptions* o, ParameterSet* p) {
   FloorPlanOptions& f = o->layout.floor_plan;
-  p->Add("layout.floor_plan.num_rooms", &f.num_rooms, "rooms on the plan, 1-8");
+  p->Add("layout.floor_plan.num_rooms", &f.num_rooms, "rooms on the plan, 1-10");
   p->Add("layout.floor_plan.min_room_side_m", &f.min_room_side_m, "no room is narrower, m");
   p->Add("layout.floor_plan.min_room_area_m2", &f.min_room_area_m2, "room areas drawn from, m^2");
   p->Add("layout.floor_plan.max_room_area_m2", &f.max_room_area_m2, "room areas drawn to, m^2");
@@ -254,6 +254,7 @@ GeneratedScene GenerateScene(const SceneGeneratorOptions& options,
   summary.mesh_vertices = mesh.num_vertices();
   summary.mesh_faces = mesh.num_faces();
   summary.objects = scene.objects.size();
+  summary.rooms = scene.plan.rooms.size();
   summary.frames = frames.size();
   summary.candidate_features = static_cast<size_t>(slam.candidate_features);
   summary.points = slam.points.size();

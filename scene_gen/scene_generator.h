@@ -53,6 +53,7 @@ struct GeneratedScene {
   std::string directory;
   size_t mesh_vertices = 0, mesh_faces = 0, objects = 0, frames = 0;
   size_t candidate_features = 0, points = 0, observations = 0;
+  size_t rooms = 0;  // on the floor plan: at most the layout's num_rooms (GenerateFloorPlan)
 };
 
 // The cameras of the synthetic rig: the fixed ASE RGB camera and two Gen1-like SLAM cameras
