@@ -18,6 +18,19 @@ double RayVolumeWeight() {
   return weight;
 }
 
+// One ray's evidence as the map's channels (ViewRayMap), each in [0, 1]: the per-ray values the
+// pooled features average too.
+std::array<double, ViewRayMap::kCount> NormalizedRay(const ViewRay& ray, double volume_weight) {
+  std::array<double, ViewRayMap::kCount> r{};
+  r[ViewRayMap::kUnobservedLength] = ray.unknown / kViewRaySteps;
+  r[ViewRayMap::kFreeLength] = ray.free / kViewRaySteps;
+  r[ViewRayMap::kHitDepth] =
+      ray.hit_step > 0 ? static_cast<double>(ray.hit_step) / kViewRaySteps : 1.0;
+  r[ViewRayMap::kLeftField] = ray.left_field && ray.hit_step == 0 ? 1.0 : 0.0;
+  r[ViewRayMap::kUnobservedVolume] = ray.unknown_volume / volume_weight;
+  return r;
+}
+
 }  // namespace
 
 std::vector<ViewRay> MarchViewRays(const float* channels,
@@ -82,15 +95,15 @@ std::vector<std::array<float, ViewRayFeatures::kCount>> ViewRayFeaturesOf(
     double unknown = 0, free = 0, depth = 0, depth2 = 0, hits = 0, left = 0, frontier = 0,
            volume = 0;
     for (const ViewRay& ray : rays) {
-      unknown += ray.unknown / kViewRaySteps;
-      free += ray.free / kViewRaySteps;
-      const double d = ray.hit_step > 0 ? static_cast<double>(ray.hit_step) / kViewRaySteps : 1.0;
-      depth += d;
-      depth2 += d * d;
+      const std::array<double, ViewRayMap::kCount> r = NormalizedRay(ray, volume_weight);
+      unknown += r[ViewRayMap::kUnobservedLength];
+      free += r[ViewRayMap::kFreeLength];
+      depth += r[ViewRayMap::kHitDepth];
+      depth2 += r[ViewRayMap::kHitDepth] * r[ViewRayMap::kHitDepth];
       hits += ray.hit_step > 0;
-      left += ray.left_field && ray.hit_step == 0;
+      left += r[ViewRayMap::kLeftField];
       frontier += ray.hit_step > 0 && ray.unknown >= 1.0;
-      volume += ray.unknown_volume / volume_weight;
+      volume += r[ViewRayMap::kUnobservedVolume];
     }
     const double count = static_cast<double>(rays.size());
     const double mean_depth = depth / count;
@@ -123,17 +136,9 @@ std::vector<float> ViewRayMapOf(const float* channels,
     const std::vector<ViewRay> rays =
         MarchViewRays(channels, size, half_extent_m, T_world_voxel, T_world_cam, rays_per_side);
     for (size_t r = 0; r < rays_per_view; ++r) {
-      const ViewRay& ray = rays[r];
-      out[ViewRayMap::kUnobservedLength * rays_per_view + r] =
-          static_cast<float>(ray.unknown / kViewRaySteps);
-      out[ViewRayMap::kFreeLength * rays_per_view + r] =
-          static_cast<float>(ray.free / kViewRaySteps);
-      out[ViewRayMap::kHitDepth * rays_per_view + r] =
-          ray.hit_step > 0 ? static_cast<float>(ray.hit_step) / kViewRaySteps : 1.0f;
-      out[ViewRayMap::kLeftField * rays_per_view + r] =
-          ray.left_field && ray.hit_step == 0 ? 1.0f : 0.0f;
-      out[ViewRayMap::kUnobservedVolume * rays_per_view + r] =
-          static_cast<float>(ray.unknown_volume / volume_weight);
+      const std::array<double, ViewRayMap::kCount> channel = NormalizedRay(rays[r], volume_weight);
+      for (int c = 0; c < ViewRayMap::kCount; ++c)
+        out[c * rays_per_view + r] = static_cast<float>(channel[static_cast<size_t>(c)]);
     }
     out += ViewRayMap::kCount * rays_per_view;
   }

@@ -100,13 +100,10 @@ TEST_CASE("ViewRayFeatures: first surface, free and unobserved lengths, by hand"
   for (int k = 1; k <= 20; ++k) all += k * k / 400.0;
   CHECK(backward[0].unknown_volume == Approx(all - first));
 
-  const auto features = ViewRayFeaturesOf(
-      channels.data(),
-      kSize,
-      2.0,
-      identity,
-      {Looking(centre, Eigen::Vector3d::UnitY()), Looking(centre, -Eigen::Vector3d::UnitY())},
-      1);
+  const std::vector<geometry::Rigid3d> forward_and_backward = {
+      Looking(centre, Eigen::Vector3d::UnitY()), Looking(centre, -Eigen::Vector3d::UnitY())};
+  const auto features =
+      ViewRayFeaturesOf(channels.data(), kSize, 2.0, identity, forward_and_backward, 1);
   REQUIRE(features.size() == 2);
   CHECK(features[0][ViewRayFeatures::kHitDepthMean] == Approx(0.6));
   CHECK(features[0][ViewRayFeatures::kFreeLength] == Approx(0.55));
@@ -119,13 +116,7 @@ TEST_CASE("ViewRayFeatures: first surface, free and unobserved lengths, by hand"
   CHECK(features[1][ViewRayFeatures::kUnobservedVolume] == Approx((all - first) / all));
 
   // The map keeps each ray in its own cell: the hand-counted rays above, forward then backward.
-  const auto map = ViewRayMapOf(
-      channels.data(),
-      kSize,
-      2.0,
-      identity,
-      {Looking(centre, Eigen::Vector3d::UnitY()), Looking(centre, -Eigen::Vector3d::UnitY())},
-      1);
+  const auto map = ViewRayMapOf(channels.data(), kSize, 2.0, identity, forward_and_backward, 1);
   REQUIRE(map.size() == 2 * ViewRayMap::kCount);
   CHECK(map[ViewRayMap::kUnobservedLength] == 0.0f);
   CHECK(map[ViewRayMap::kFreeLength] == Approx(0.55));

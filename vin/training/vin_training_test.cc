@@ -34,6 +34,20 @@
 namespace nbv::vin {
 namespace {
 
+// `scorer` on the fake snippet's kept candidates (at least one).
+struct FakeSnippetScores {
+  size_t candidates = 0;
+  CandidateScores scores;
+};
+FakeSnippetScores ScoreFakeSnippet(VinScorer* scorer) {
+  const testing::FakeLabeledSnippet fake = testing::MakeFakeLabeledSnippet("scene0", 0);
+  const std::vector<geometry::Rigid3d> poses = fake.labels.candidate_set.KeptPoses();
+  REQUIRE_FALSE(poses.empty());
+  return {
+      poses.size(),
+      scorer->Score(fake.snippet, fake.labels.candidate_set.T_world_reference, poses, fake.camera)};
+}
+
 TEST_CASE("VIN training: a short run on a tiny store lowers the loss and writes the run", "[vin]") {
   testing::TempDir dir;
   store::StoreOptions store_options;
@@ -97,23 +111,16 @@ TEST_CASE("VIN training: a short run on a tiny store lowers the loss and writes 
 
   // The online scorer loads the same run and scores a snippet's kept candidates.
   VinScorer scorer(dir.File("run"));
-  const testing::FakeLabeledSnippet fake = testing::MakeFakeLabeledSnippet("scene0", 0);
-  std::vector<geometry::Rigid3d> poses;
-  for (const int index : fake.labels.candidate_set.kept) {
-    poses.push_back(fake.labels.candidate_set.shell.at(static_cast<size_t>(index)).T_world_cam);
-  }
-  REQUIRE_FALSE(poses.empty());
-  const CandidateScores scores =
-      scorer.Score(fake.snippet, fake.labels.candidate_set.T_world_reference, poses, fake.camera);
-  REQUIRE(scores.expected_score.size() == poses.size());
-  REQUIRE(scores.probabilities.size() == poses.size() * 5);
-  for (size_t c = 0; c < poses.size(); ++c) {
+  const auto [candidates, scores] = ScoreFakeSnippet(&scorer);
+  REQUIRE(scores.expected_score.size() == candidates);
+  REQUIRE(scores.probabilities.size() == candidates * 5);
+  for (size_t c = 0; c < candidates; ++c) {
     CHECK(scores.expected_score[c] >= 0.0f);
     CHECK(scores.expected_score[c] <= 1.0f);
     const auto first = scores.probabilities.begin() + static_cast<long>(c * 5);
     CHECK(std::accumulate(first, first + 5, 0.0) == Approx(1.0).margin(1e-4));
   }
-  CHECK(scores.best_index < static_cast<int>(poses.size()));
+  CHECK(scores.best_index < static_cast<int>(candidates));
   CHECK(scorer.model_id().rfind("run@", 0) == 0);
 
   // Focal loss with the auxiliary Huber term trains too and learns the bin values.
@@ -265,13 +272,8 @@ TEST_CASE("VIN view-ray branch: an option of the run's shape, trained and scored
   CHECK(shape.view_ray_grid == 6);
   CHECK(LoadTrainedRun(DefaultModelDir()).shape.view_ray_features == 0);  // v3 stays v3
   VinScorer scorer(dir.File("run"));
-  const testing::FakeLabeledSnippet fake = testing::MakeFakeLabeledSnippet("scene0", 0);
-  std::vector<geometry::Rigid3d> poses;
-  for (const int index : fake.labels.candidate_set.kept)
-    poses.push_back(fake.labels.candidate_set.shell.at(static_cast<size_t>(index)).T_world_cam);
-  const CandidateScores scores =
-      scorer.Score(fake.snippet, fake.labels.candidate_set.T_world_reference, poses, fake.camera);
-  CHECK(scores.expected_score.size() == poses.size());
+  const auto [candidates, scores] = ScoreFakeSnippet(&scorer);
+  CHECK(scores.expected_score.size() == candidates);
   const std::vector<MethodResult> results = Evaluate(reader, "train", dir.File("run"));
   CHECK(results.front().method == "model");
   CHECK(std::isfinite(results.front().spearman));
@@ -301,13 +303,8 @@ TEST_CASE("VIN view-ray map: a CNN over the rays' image, recorded in the run's s
   CHECK(run.shape.view_ray_grid == 6);
   CHECK(LoadTrainedRun(DefaultModelDir()).shape.view_ray_map_channels == 0);  // v3 stays v3
   VinScorer scorer(dir.File("run"));
-  const testing::FakeLabeledSnippet fake = testing::MakeFakeLabeledSnippet("scene0", 0);
-  std::vector<geometry::Rigid3d> poses;
-  for (const int index : fake.labels.candidate_set.kept)
-    poses.push_back(fake.labels.candidate_set.shell.at(static_cast<size_t>(index)).T_world_cam);
-  const CandidateScores scores =
-      scorer.Score(fake.snippet, fake.labels.candidate_set.T_world_reference, poses, fake.camera);
-  REQUIRE(scores.expected_score.size() == poses.size());
+  const auto [candidates, scores] = ScoreFakeSnippet(&scorer);
+  REQUIRE(scores.expected_score.size() == candidates);
   for (const double score : scores.expected_score) CHECK(std::isfinite(score));
 }
 
