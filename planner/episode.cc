@@ -212,6 +212,14 @@ const StepRecord& Episode::Take(const geometry::Rigid3d& T_world_cam,
   return result_.steps.back();
 }
 
+void Episode::EndForWantOfCandidates(const oracle::CandidateSet& candidates) {
+  EndEarly("no_valid_candidates");
+  for (const oracle::Candidate& candidate : candidates.shell) {
+    if (candidate.rejection != oracle::RejectionReason::kNone)
+      ++result_.ended_early_rejections[oracle::ToString(candidate.rejection)];
+  }
+}
+
 EpisodeResult RunEpisode(const EpisodeWorld& world,
                          const aria::Snippet& start,
                          Policy* policy,
@@ -223,7 +231,7 @@ EpisodeResult RunEpisode(const EpisodeWorld& world,
     const auto step_start = std::chrono::steady_clock::now();
     const oracle::CandidateSet candidates = episode.NextCandidates();
     if (candidates.kept.empty()) {
-      episode.EndEarly("no_valid_candidates");
+      episode.EndForWantOfCandidates(candidates);
       break;
     }
     const std::vector<geometry::Rigid3d> T_world_cams = candidates.KeptPoses();

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstdint>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -110,6 +111,9 @@ struct EpisodeResult {
   std::vector<StepRecord> steps;      // step 0 .. the last step taken
   // Why the episode stopped before K steps ("" when it ran them all): no_valid_candidates.
   std::string ended_early;
+  // For no_valid_candidates: how many of the last shell's draws each pruning rule rejected
+  // (ToString(RejectionReason) -> count), so a user sees which rule left nothing.
+  std::map<std::string, int> ended_early_rejections;
 };
 
 // One episode as a state machine, for callers that choose views themselves (view_executor takes
@@ -160,6 +164,8 @@ class Episode {
                          double candidates_ms = 0);
   // Ends the episode before K steps, e.g. "no_valid_candidates".
   void EndEarly(const std::string& reason) { result_.ended_early = reason; }
+  // Ends it with no_valid_candidates, recording the rejections of the shell that had none.
+  void EndForWantOfCandidates(const oracle::CandidateSet& candidates);
 
  private:
   // StepRecord::mesh_rejection of the view T_world_cam taken from rig_before.

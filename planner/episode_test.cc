@@ -288,6 +288,16 @@ TEST_CASE("Episode: a step without a valid candidate ends the episode early and 
   CHECK(result.steps.size() == 1);
   CHECK(result.ended_early == "no_valid_candidates");
   CHECK_THAT(EpisodeJsonLines(result), Catch::Contains("\"ended_early\":\"no_valid_candidates\""));
+  // Every draw of the last shell is accounted for, by the two rules that can reject it first.
+  int rejected = 0;
+  for (const auto& [reason, count] : result.ended_early_rejections) {
+    INFO(reason);
+    CHECK((reason == "outside_occupancy_bounds" || reason == "too_close_to_mesh"));
+    rejected += count;
+  }
+  CHECK(rejected == 120);  // ceil(N_q 60 x oversample 2.0) draws
+  CHECK(result.ended_early_rejections.at("too_close_to_mesh") > 0);
+  CHECK_THAT(EpisodeJsonLines(result), Catch::Contains("\"ended_early_rejections\":{"));
   const std::vector<PolicySummary> summary = Summarize({result}, 3);
   CHECK(summary[0].final_chamfer == result.steps[0].metrics.chamfer);
 }

@@ -184,8 +184,11 @@ std::string EpisodeJsonLines(const EpisodeResult& episode) {
                        {"fscore", f.fscore}};
       if (s.step > 0) line["focus"]["rri"] = s.focus_rri;
     }
-    if (i + 1 == episode.steps.size() && !episode.ended_early.empty())
+    if (i + 1 == episode.steps.size() && !episode.ended_early.empty()) {
       line["ended_early"] = episode.ended_early;
+      if (!episode.ended_early_rejections.empty())
+        line["ended_early_rejections"] = episode.ended_early_rejections;
+    }
     lines += line.dump() + "\n";
   }
   return lines;

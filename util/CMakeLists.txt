@@ -9,5 +9,5 @@ find_package(LibArchive REQUIRED)
 target_link_libraries(nbv_util PRIVATE yaml-cpp OpenSSL::Crypto LibArchive::LibArchive zstd::libzstd_shared)
 
 nbv_add_test(nbv_util_test
-  SOURCES atomic_file_test.cc csv_reader_test.cc npy_test.cc parallel_test.cc options_check_test.cc parameters_test.cc pth_test.cc sha256_test.cc statistics_test.cc zstd_codec_test.cc
+  SOURCES atomic_file_test.cc csv_reader_test.cc npy_test.cc parallel_test.cc options_check_test.cc parameters_test.cc pth_test.cc random_test.cc sha256_test.cc statistics_test.cc zstd_codec_test.cc
   DEPS nbv_util nbv_test_support)

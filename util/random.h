@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstdint>
 #include <string_view>
+#include <utility>
+#include <vector>
 
 namespace nbv {
 
@@ -36,6 +38,11 @@ class Rng {
     return static_cast<uint64_t>(Uniform() * static_cast<double>(n)) % n;
   }
   bool Bernoulli(double p) { return Uniform() < p; }
+  // Fisher-Yates; std::shuffle's order is implementation-defined.
+  template <typename T>
+  void Shuffle(std::vector<T>* items) {
+    for (size_t i = items->size(); i > 1; --i) std::swap((*items)[i - 1], (*items)[UniformInt(i)]);
+  }
   // Standard normal by the Box-Muller transform (one value per call).
   double Normal() {
     const double u1 = 1.0 - Uniform();  // (0, 1]

@@ -162,9 +162,7 @@ std::vector<std::vector<std::string>> SweepTrials(const SweepSpace& space) {
     trials.push_back(assignment);
   }
   if (space.method == SweepSpace::Method::kRandom) {
-    Rng rng(space.seed);
-    for (size_t i = trials.size(); i > 1; --i)  // Fisher-Yates, seeded
-      std::swap(trials[i - 1], trials[rng.UniformInt(i)]);
+    Rng(space.seed).Shuffle(&trials);
     trials.resize(std::min(trials.size(), static_cast<size_t>(space.trials)));
   }
   return trials;

@@ -9,7 +9,6 @@
 #include <nlohmann/json.hpp>
 #include <numeric>
 #include <optional>
-#include <random>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -168,9 +167,7 @@ aria::Snippet PerturbedPoints(const aria::Snippet& snippet,
                               double dropout,
                               double noise_m,
                               uint64_t seed) {
-  std::mt19937_64 rng(seed);
-  std::bernoulli_distribution keep(1.0 - dropout);
-  std::normal_distribution<float> normal;
+  Rng rng(seed);
   aria::Snippet perturbed = snippet;
   perturbed.point_uids.clear();
   perturbed.points_world.clear();
@@ -180,12 +177,13 @@ aria::Snippet PerturbedPoints(const aria::Snippet& snippet,
   perturbed.occupancy_bounds.setEmpty();
   for (size_t i = 0; i < snippet.num_points(); ++i) {
     // Always draw both, so that a point's fate does not depend on the other option.
-    const bool kept = keep(rng);
-    const Eigen::Vector3f offset =
-        static_cast<float>(noise_m) * Eigen::Vector3f(normal(rng), normal(rng), normal(rng));
+    const bool kept = rng.Bernoulli(1.0 - dropout);
+    // One draw per statement: the order of evaluation of function arguments is unspecified.
+    Eigen::Vector3d offset;
+    for (int axis = 0; axis < 3; ++axis) offset[axis] = noise_m * rng.Normal();
     if (!kept && !(i + 1 == snippet.num_points() && perturbed.points_world.empty())) continue;
     perturbed.point_uids.push_back(snippet.point_uids[i]);
-    perturbed.points_world.push_back(snippet.points_world[i] + offset);
+    perturbed.points_world.push_back(snippet.points_world[i] + offset.cast<float>());
     perturbed.inv_dist_std.push_back(snippet.inv_dist_std[i]);
     perturbed.dist_std.push_back(snippet.dist_std[i]);
     perturbed.num_observations.push_back(snippet.num_observations[i]);
@@ -813,7 +811,7 @@ std::vector<EpochMetrics> Train(const store::StoreReader& reader,
   std::string error;
   if (!options.Check(&error)) throw ConfigError(error);
   torch::manual_seed(options.seed);
-  std::mt19937_64 shuffle_rng(options.seed);
+  Rng shuffle_rng(options.seed);
   const bool entity = options.target == TrainTarget::kEntity;
   const std::vector<size_t> train_positions = TrainPositions(reader, options.train_scenes);
   std::vector<size_t> val_positions = reader.Split("val");
@@ -866,7 +864,7 @@ std::vector<EpochMetrics> Train(const store::StoreReader& reader,
     const auto epoch_start = std::chrono::steady_clock::now();
     EpochMetrics m = StartEpoch(epoch, learning_rate, options);
     std::vector<ExampleRef> order = train;
-    std::shuffle(order.begin(), order.end(), shuffle_rng);
+    shuffle_rng.Shuffle(&order);
     const std::optional<uint64_t> augmentation =
         augment ? std::optional<uint64_t>(DeriveSeed(options.seed ^ 0xA0637ull, epoch))
                 : std::nullopt;
