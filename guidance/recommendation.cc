@@ -126,11 +126,7 @@ Recommendation Recommend(const aria::Snippet& snippet,
   r.model_id = model_id;
   r.candidates_drawn = static_cast<int>(candidates.shell.size());
   r.candidates_kept = static_cast<int>(candidates.kept.size());
-  for (unsigned code = 1; code <= static_cast<unsigned>(oracle::kLastRejectionReason); ++code) {
-    const auto reason = static_cast<oracle::RejectionReason>(code);
-    if (candidates.count(reason) > 0)
-      r.rejections.emplace_back(ToString(reason), candidates.count(reason));
-  }
+  r.rejections = candidates.RejectionCounts();
   if (snippet.points_world.empty()) {
     r.reason = "no semi-dense points in the snippet";
     return r;

@@ -156,6 +156,15 @@ int CandidateSet::count(RejectionReason reason) const {
   return n;
 }
 
+std::vector<std::pair<std::string, int>> CandidateSet::RejectionCounts() const {
+  std::vector<std::pair<std::string, int>> counts;
+  for (unsigned code = 1; code <= static_cast<unsigned>(kLastRejectionReason); ++code) {
+    const auto reason = static_cast<RejectionReason>(code);
+    if (const int n = count(reason); n > 0) counts.emplace_back(ToString(reason), n);
+  }
+  return counts;
+}
+
 Rigid3d LufToRdf(const Rigid3d& T_world_luf) {
   return T_world_luf * Rigid3d(geometry::RotationZ(M_PI), Vector3d::Zero());
 }

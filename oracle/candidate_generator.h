@@ -5,6 +5,7 @@
 #include <Eigen/Geometry>
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "aria/snippetizer.h"
@@ -83,6 +84,9 @@ struct CandidateSet {
   std::vector<int> kept;                // shell indices of the kept candidates, in draw order
   std::string mesh_sha256;  // of the mesh the shell was pruned against ("" when unknown)
   int count(RejectionReason reason) const;
+  // The reasons that rejected at least one draw (ToString names) with their counts, in reason
+  // order.
+  std::vector<std::pair<std::string, int>> RejectionCounts() const;
   // The kept candidates' camera poses (T_world_cam, RDF), in kept order.
   std::vector<geometry::Rigid3d> KeptPoses() const;
 };

@@ -214,10 +214,8 @@ const StepRecord& Episode::Take(const geometry::Rigid3d& T_world_cam,
 
 void Episode::EndForWantOfCandidates(const oracle::CandidateSet& candidates) {
   EndEarly("no_valid_candidates");
-  for (const oracle::Candidate& candidate : candidates.shell) {
-    if (candidate.rejection != oracle::RejectionReason::kNone)
-      ++result_.ended_early_rejections[oracle::ToString(candidate.rejection)];
-  }
+  for (const auto& [reason, count] : candidates.RejectionCounts())
+    result_.ended_early_rejections[reason] = count;
 }
 
 EpisodeResult RunEpisode(const EpisodeWorld& world,
