@@ -6,12 +6,15 @@
 # 60 s walks), dense capture. Run after bringup/install.sh has built the project.
 #   NBV_CLOSED_LOOP_OUT    output folder (default out/closed_loop)
 #   NBV_CLOSED_LOOP_PARTS  which results: "standard large" (default), "standard" or "large"
+#   NBV_CLOSED_LOOP_MODEL  the VIN run the vin policy uses (default: the committed vin/models/default)
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 cd "$root"
 out="$root/${NBV_CLOSED_LOOP_OUT:-out/closed_loop}"
 parts="${NBV_CLOSED_LOOP_PARTS:-standard large}"
 bin=build/bin
+model=()
+if [ -n "${NBV_CLOSED_LOOP_MODEL:-}" ]; then model=(--model "$NBV_CLOSED_LOOP_MODEL"); fi
 mkdir -p "$out/scenes"
 if [[ " $parts " == *" standard "* ]]; then
   echo "[closed_loop] scenes 5000-5004 in $out/scenes"
@@ -21,7 +24,7 @@ if [[ " $parts " == *" standard "* ]]; then
   for mode in dense semidense; do
     echo "[closed_loop] capture mode $mode -> $out/$mode"
     mkdir -p "$out/$mode"
-    "$bin/nbv_rollout" "${scenes[@]}" --steps 10 --set planner.capture.mode="$mode" \
+    "$bin/nbv_rollout" "${scenes[@]}" "${model[@]}" --steps 10 --set planner.capture.mode="$mode" \
       --out "$out/$mode" > "$out/$mode/table.md"
     cat "$out/$mode/table.md"
   done
@@ -38,7 +41,7 @@ if [[ " $parts " == *" large "* ]]; then
     fi
     scenes+=(--scene "$out/large_scenes/$seed")
   done
-  "$bin/nbv_rollout" "${scenes[@]}" --steps 10 --set planner.capture.mode=dense \
+  "$bin/nbv_rollout" "${scenes[@]}" "${model[@]}" --steps 10 --set planner.capture.mode=dense \
     --out "$out/large" > "$out/large/table.md"
   cat "$out/large/table.md"
 fi

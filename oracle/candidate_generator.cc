@@ -284,12 +284,25 @@ CandidateSet GenerateSnippetCandidates(const aria::Snippet& snippet,
   }
   CandidateOptions step_options = options;
   step_options.seed = DeriveSeed(options.seed, static_cast<uint64_t>(snippet.episode_step + 1));
-  return GenerateCandidates(snippet.last_T_world_rig(),
-                            world_up,
-                            snippet.scene_id,
-                            snippet.episode_start,
-                            rules,
-                            step_options);
+  const auto draw_around = [&](const Rigid3d& T_world_rig) {
+    return GenerateCandidates(
+        T_world_rig, world_up, snippet.scene_id, snippet.episode_start, rules, step_options);
+  };
+  CandidateSet at_last_pose = draw_around(snippet.last_T_world_rig());
+  for (size_t back = 2; at_last_pose.kept.empty() && back <= snippet.T_world_rig.size(); ++back) {
+    CandidateSet earlier = draw_around(snippet.T_world_rig[snippet.T_world_rig.size() - back]);
+    if (!earlier.kept.empty()) return earlier;
+  }
+  return at_last_pose;
+}
+
+int RetracedPoses(const aria::Snippet& snippet, const CandidateSet& candidates) {
+  const Vector3d& origin = candidates.T_world_reference.translation;
+  for (size_t back = 0; back < snippet.T_world_rig.size(); ++back) {
+    if (snippet.T_world_rig[snippet.T_world_rig.size() - 1 - back].translation == origin)
+      return static_cast<int>(back);
+  }
+  return -1;
 }
 
 }  // namespace nbv::oracle

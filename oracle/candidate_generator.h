@@ -113,8 +113,12 @@ CandidateSet GenerateCandidates(const geometry::Rigid3d& T_world_last_rig,
 // bounds, levelled against its gravity. For a closed-loop episode state (episode_step = k >= 1)
 // they are the candidates of step k + 1 of the episode from snippet episode_start: drawn as for
 // that snippet, with the seed DeriveSeed(seed, k + 1), so that step 1 offers the start snippet's
-// own (labeled) shell and every later step a shell of its own. Throws ConfigError for a snippet
-// without frames or with episode fields that do not match its index.
+// own (labeled) shell and every later step a shell of its own. An episode state whose shell keeps
+// nothing backs out of the dead end: the same draws are made around each earlier pose of its
+// history, most recent first (the rig can retrace the way it came), and the first shell that keeps
+// a candidate is the state's; when none does, the last pose's (empty) shell. A recorded snippet
+// (episode_step 0) never backs out, so the labels of recordings do not depend on it. Throws
+// ConfigError for a snippet without frames or with episode fields that do not match its index.
 CandidateSet GenerateSnippetCandidates(const aria::Snippet& snippet,
                                        const CandidateRules& rules,
                                        const CandidateOptions& options);
@@ -122,6 +126,11 @@ CandidateSet GenerateSnippetCandidates(const aria::Snippet& snippet,
 CandidateSet GenerateSnippetCandidates(const aria::Snippet& snippet,
                                        const geometry::MeshRaycaster& raycaster,
                                        const CandidateOptions& options);
+
+// How many poses of the snippet's history the rig retraces to reach the pose `candidates` were
+// drawn around (their reference's position, compared exactly): 0 for the last pose, k for
+// T_world_rig[size - 1 - k] (the most recent such pose), -1 when no pose of the history is it.
+int RetracedPoses(const aria::Snippet& snippet, const CandidateSet& candidates);
 
 // LUF <-> RDF camera frames (a 180 deg turn about z).
 geometry::Rigid3d LufToRdf(const geometry::Rigid3d& T_world_luf);

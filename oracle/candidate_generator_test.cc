@@ -6,6 +6,7 @@
 
 #include "geometry/rig_frames.h"
 #include "util/errors.h"
+#include "util/random.h"
 
 namespace nbv::oracle {
 namespace {
@@ -152,6 +153,81 @@ TEST_CASE("Candidates: pruning rules record why a candidate was rejected", "[ora
         break;
     }
   }
+}
+
+// A state of the episode from snippet 0 whose rig has walked to within 5 cm of the wall x = 0.8,
+// where every path starts inside the path clearance, after poses 2.8 m and 1.8 m from it.
+aria::Snippet WedgedState(int episode_step) {
+  aria::Snippet state;
+  state.scene_id = "scene";
+  state.episode_step = episode_step;
+  state.index = aria::EpisodeSnippetIndex(0, episode_step);
+  for (const double x : {-2.0, -1.0, 0.75}) {
+    state.T_world_rig.push_back(Rigid3d(Device().rotation, Vector3d(x, 0, 1.5)));
+    state.timestamps_us.push_back(static_cast<int64_t>(state.timestamps_us.size()) * 100000);
+  }
+  state.occupancy_bounds = kHuge;
+  return state;
+}
+
+TEST_CASE("Candidates: an episode state in a dead end backs out along its history", "[oracle]") {
+  const geometry::TriangleMesh mesh = Wall();
+  const geometry::MeshRaycaster raycaster(mesh);
+  const CandidateOptions options;
+  const aria::Snippet state = WedgedState(1);
+  // Around the last pose every draw fails: the path's first sample is the rig, 5 cm from the wall.
+  CandidateOptions step_options = options;
+  step_options.seed = DeriveSeed(options.seed, 2);
+  const CandidateSet wedged = GenerateCandidates(state.T_world_rig[2],
+                                                 geometry::kWorldUp,
+                                                 "scene",
+                                                 0,
+                                                 MeshRules(kHuge, raycaster, options),
+                                                 step_options);
+  REQUIRE(wedged.kept.empty());
+  CHECK(wedged.count(RejectionReason::kTooCloseToMesh) +
+            wedged.count(RejectionReason::kPathCollision) ==
+        static_cast<int>(wedged.shell.size()));
+
+  // The state's candidates are the same draws around the pose before (1.8 m from the wall).
+  const CandidateSet backed_out = GenerateSnippetCandidates(state, raycaster, options);
+  const CandidateSet reference = GenerateCandidates(state.T_world_rig[1],
+                                                    geometry::kWorldUp,
+                                                    "scene",
+                                                    0,
+                                                    MeshRules(kHuge, raycaster, options),
+                                                    step_options);
+  REQUIRE_FALSE(backed_out.kept.empty());
+  CHECK(backed_out.kept == reference.kept);
+  CHECK(backed_out.T_world_reference.ToQt() == reference.T_world_reference.ToQt());
+  CHECK(RetracedPoses(state, backed_out) == 1);
+  CHECK(RetracedPoses(state, wedged) == 0);
+  CHECK(RetracedPoses(state,
+                      GenerateCandidates(Device(),
+                                         geometry::kWorldUp,
+                                         "scene",
+                                         0,
+                                         MeshRules(kHuge, raycaster, options),
+                                         options)) == -1);
+
+  // A recorded snippet in the same place keeps its own (empty) shell: labels never back out.
+  aria::Snippet recorded = state;
+  recorded.episode_step = 0;
+  recorded.index = 0;
+  const CandidateSet own = GenerateSnippetCandidates(recorded, raycaster, options);
+  CHECK(own.kept.empty());
+  CHECK(RetracedPoses(recorded, own) == 0);
+
+  // With every pose of the history walled in, the state keeps the last pose's shell and its
+  // rejections.
+  aria::Snippet walled = state;
+  for (Rigid3d& pose : walled.T_world_rig) pose.translation.x() = 0.75;
+  walled.T_world_rig[0].translation.y() = 0.5;
+  walled.T_world_rig[1].translation.y() = -0.5;
+  const CandidateSet none = GenerateSnippetCandidates(walled, raycaster, options);
+  CHECK(none.kept.empty());
+  CHECK(RetracedPoses(walled, none) == 0);
+  CHECK(none.count(RejectionReason::kPathCollision) > 0);
 }
 
 TEST_CASE("Candidates: seeding per snippet or one shared shell, deterministic", "[oracle]") {

@@ -157,11 +157,28 @@ const StepRecord& Episode::Take(const geometry::Rigid3d& T_world_cam,
                                 int candidates,
                                 int chosen_index,
                                 int shell_index,
+                                int retraced_poses,
                                 double decision_ms,
                                 double candidates_ms) {
   const auto step_start = std::chrono::steady_clock::now();
   NBV_CHECK(!done()) << "episode " << result_.scene_id << "/" << result_.start_snippet
                      << " is done";
+  std::vector<geometry::Rigid3d>& history = reconstruction_.T_world_rig;
+  if (retraced_poses < 0 || retraced_poses >= static_cast<int>(history.size())) {
+    throw ConfigError("episode " + result_.scene_id + "/" + std::to_string(result_.start_snippet) +
+                      " step " + std::to_string(step() + 1) + ": cannot retrace " +
+                      std::to_string(retraced_poses) + " of its " + std::to_string(history.size()) +
+                      " poses");
+  }
+  // The way back, newest first: the rig walks it before the view is taken.
+  const std::vector<geometry::Rigid3d> way_back(history.rbegin() + 1,
+                                                history.rbegin() + 1 + retraced_poses);
+  double retraced_m = 0;
+  Eigen::Vector3d rig_before = history.back().translation;
+  for (const geometry::Rigid3d& pose : way_back) {
+    retraced_m += (pose.translation - rig_before).norm();
+    rig_before = pose.translation;
+  }
   CapturedPoints captured = world_.Capture(world_.Render({T_world_cam}).front(), NextCaptureSeed());
   const StepRecord& previous = result_.steps.back();
   const double chamfer_before = previous.metrics.chamfer;
@@ -177,11 +194,17 @@ const StepRecord& Episode::Take(const geometry::Rigid3d& T_world_cam,
   if (focus_evaluator_) focus_evaluator_->Add(captured);
   evaluator_->Add(std::move(captured));
   const geometry::Rigid3d T_world_rig = world_.RigPoseOf(T_world_cam);
-  reconstruction_.T_world_rig.push_back(T_world_rig);
-  reconstruction_.timestamps_us.push_back(reconstruction_.timestamps_us.back() + kStepPeriodUs);
-  if (reconstruction_.T_world_rig.size() > history_) {
-    reconstruction_.T_world_rig.erase(reconstruction_.T_world_rig.begin());
-    reconstruction_.timestamps_us.erase(reconstruction_.timestamps_us.begin());
+  std::vector<int64_t>& timestamps = reconstruction_.timestamps_us;
+  for (const geometry::Rigid3d& pose : way_back) {
+    history.push_back(pose);
+    timestamps.push_back(timestamps.back() + kStepPeriodUs);
+  }
+  history.push_back(T_world_rig);
+  timestamps.push_back(timestamps.back() + kStepPeriodUs);
+  if (history.size() > history_) {
+    const auto excess = static_cast<std::ptrdiff_t>(history.size() - history_);
+    history.erase(history.begin(), history.begin() + excess);
+    timestamps.erase(timestamps.begin(), timestamps.begin() + excess);
   }
 
   StepRecord record;
@@ -200,9 +223,10 @@ const StepRecord& Episode::Take(const geometry::Rigid3d& T_world_cam,
     record.focus_rri = oracle::RelativeReconstructionImprovement(previous.focus_metrics->chamfer,
                                                                  record.focus_metrics->chamfer);
   }
+  record.retraced_poses = retraced_poses;
   record.path_length_m =
-      previous.path_length_m + (T_world_rig.translation - previous.T_world_rig.translation).norm();
-  record.mesh_rejection = MeshRejection(T_world_cam, previous.T_world_rig.translation);
+      previous.path_length_m + retraced_m + (T_world_rig.translation - rig_before).norm();
+  record.mesh_rejection = MeshRejection(T_world_cam, rig_before);
   record.decision_ms = decision_ms;
   record.step_ms = candidates_ms + decision_ms + MillisecondsSince(step_start);
   result_.steps.push_back(record);
@@ -213,9 +237,9 @@ const StepRecord& Episode::Take(const geometry::Rigid3d& T_world_cam,
 }
 
 void Episode::EndForWantOfCandidates(const oracle::CandidateSet& candidates) {
-  EndEarly("no_valid_candidates");
-  for (const auto& [reason, count] : candidates.RejectionCounts())
-    result_.ended_early_rejections[reason] = count;
+  std::map<std::string, int> rejections;
+  for (const auto& [reason, count] : candidates.RejectionCounts()) rejections[reason] = count;
+  EndEarly("no_valid_candidates", rejections);
 }
 
 EpisodeResult RunEpisode(const EpisodeWorld& world,
@@ -249,10 +273,13 @@ EpisodeResult RunEpisode(const EpisodeWorld& world,
     NBV_CHECK(choice.index >= 0 && choice.index < static_cast<int>(T_world_cams.size()))
         << "policy " << policy->name() << " chose candidate " << choice.index << " of "
         << T_world_cams.size();
+    const int retraced_poses = oracle::RetracedPoses(episode.reconstruction(), candidates);
+    NBV_CHECK(retraced_poses >= 0) << "the candidates were not drawn around the episode's history";
     episode.Take(T_world_cams[choice.index],
                  static_cast<int>(T_world_cams.size()),
                  choice.index,
                  candidates.kept[choice.index],
+                 retraced_poses,
                  decision_ms,
                  MillisecondsSince(step_start) - decision_ms);
   }

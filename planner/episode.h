@@ -92,7 +92,10 @@ struct StepRecord {
   // With a focus: the metrics against the entity's region, and the step's RRI_e there.
   std::optional<ReconstructionMetrics> focus_metrics;
   double focus_rri = 0;
-  double path_length_m = 0;  // rig travel since the start
+  double path_length_m = 0;  // rig travel since the start, retraced stretches included
+  // How many poses of the state's history the rig retraced before the step because the shell
+  // around its pose kept nothing (oracle::GenerateSnippetCandidates backs out); 0 normally.
+  int retraced_poses = 0;
   // The mesh rule that rejects the view taken, judged from the rig's position before the step
   // (too_close_to_mesh, path_collision), "" when the mesh keeps it. Always "" when the candidates
   // were pruned against the mesh; with point pruning, a step through geometry the points missed.
@@ -144,7 +147,8 @@ class Episode {
   bool done() const { return step() >= world_.options().steps || !result_.ended_early.empty(); }
   const EpisodeResult& result() const { return result_; }
 
-  // The candidates of step k + 1 (oracle::GenerateSnippetCandidates of reconstruction()), pruned
+  // The candidates of step k + 1 (oracle::GenerateSnippetCandidates of reconstruction(), backing
+  // out along the history when the rig's own shell keeps nothing), pruned
   // against the mesh, or with candidates.pruning = points against the point map of R_k (every
   // point so far, mapping::PointMap), added to a copy of the walk's map when there is one:
   // policies then choose among views the device could judge safe, while capture and metrics
@@ -154,16 +158,24 @@ class Episode {
   uint64_t NextStepSeed() const;
   uint64_t NextCaptureSeed() const;
   // Takes view T_world_cam (kept candidate chosen_index of `candidates` offered; shell_index in
-  // the shell) as step k + 1: captures it, grows R and records the step. The wall times of the
-  // choice and of making the candidates go into the record's timings.
+  // the shell) as step k + 1: the rig first retraces `retraced_poses` poses of the state's history
+  // (oracle::RetracedPoses of the step's candidates: 0 unless the shell backed out of a dead end),
+  // each joining the history as a frame, then it captures the view, grows R and records the step.
+  // The wall times of the choice and of making the candidates go into the record's timings.
+  // Throws ConfigError when retraced_poses is not an index into the history.
   const StepRecord& Take(const geometry::Rigid3d& T_world_cam,
                          int candidates,
                          int chosen_index,
                          int shell_index,
+                         int retraced_poses = 0,
                          double decision_ms = 0,
                          double candidates_ms = 0);
-  // Ends the episode before K steps, e.g. "no_valid_candidates".
-  void EndEarly(const std::string& reason) { result_.ended_early = reason; }
+  // Ends the episode before K steps, e.g. "no_valid_candidates", with the rejections behind it
+  // (EpisodeResult::ended_early_rejections; a journal's replay passes the logged ones).
+  void EndEarly(const std::string& reason, const std::map<std::string, int>& rejections = {}) {
+    result_.ended_early = reason;
+    result_.ended_early_rejections = rejections;
+  }
   // Ends it with no_valid_candidates, recording the rejections of the shell that had none.
   void EndForWantOfCandidates(const oracle::CandidateSet& candidates);
 

@@ -20,11 +20,14 @@ nlohmann::json ToJson(const JournalEntry& e) {
       {"scene_id", e.scene_id}, {"start_snippet", e.start_snippet}, {"step", e.step}};
   if (!e.ended_early.empty()) {
     line["ended_early"] = e.ended_early;
+    if (!e.ended_early_rejections.empty())
+      line["ended_early_rejections"] = e.ended_early_rejections;
     return line;
   }
   line["candidates"] = e.candidates;
   line["chosen_index"] = e.chosen_index;
   line["shell_index"] = e.shell_index;
+  if (e.retraced_poses > 0) line["retraced_poses"] = e.retraced_poses;
   line["T_world_cam_qt"] = e.T_world_cam.ToQt();
   line["decision_ms"] = e.decision_ms;
   return line;
@@ -37,11 +40,19 @@ JournalEntry FromJson(const nlohmann::json& line) {
   e.step = line.at("step").get<int>();
   if (line.contains("ended_early")) {
     e.ended_early = line.at("ended_early").get<std::string>();
+    if (line.contains("ended_early_rejections")) {
+      e.ended_early_rejections =
+          line.at("ended_early_rejections").get<std::map<std::string, int>>();
+      for (const auto& [reason, count] : e.ended_early_rejections) {
+        if (count < 0) throw ConfigError("ended_early_rejections: " + reason + " is negative");
+      }
+    }
     return e;
   }
   e.candidates = line.at("candidates").get<int>();
   e.chosen_index = line.at("chosen_index").get<int>();
   e.shell_index = line.at("shell_index").get<int>();
+  e.retraced_poses = line.value("retraced_poses", 0);
   const std::vector<double> qt = line.at("T_world_cam_qt").get<std::vector<double>>();
   if (qt.size() != 7) throw ConfigError("T_world_cam_qt needs 7 numbers");
   for (const double v : qt) {
@@ -49,8 +60,9 @@ JournalEntry FromJson(const nlohmann::json& line) {
   }
   e.T_world_cam = geometry::Rigid3d::FromQt(qt.data());
   e.decision_ms = line.at("decision_ms").get<double>();
-  if (e.step < 1 || e.candidates < 1 || e.chosen_index < 0 || e.chosen_index >= e.candidates)
-    throw ConfigError("step, candidates or chosen_index out of range");
+  if (e.step < 1 || e.candidates < 1 || e.chosen_index < 0 || e.chosen_index >= e.candidates ||
+      e.retraced_poses < 0)
+    throw ConfigError("step, candidates, chosen_index or retraced_poses out of range");
   return e;
 }
 
@@ -108,13 +120,14 @@ void Replay(const std::vector<JournalEntry>& entries, Episode* episode) {
                         " follows step " + std::to_string(episode->step()));
     }
     if (!entry.ended_early.empty()) {
-      episode->EndEarly(entry.ended_early);
+      episode->EndEarly(entry.ended_early, entry.ended_early_rejections);
       break;
     }
     episode->Take(entry.T_world_cam,
                   entry.candidates,
                   entry.chosen_index,
                   entry.shell_index,
+                  entry.retraced_poses,
                   entry.decision_ms);
   }
 }

@@ -19,9 +19,11 @@ struct JournalEntry {
   int start_snippet = 0;
   int step = 0;
   int candidates = 0, chosen_index = -1, shell_index = -1;
+  int retraced_poses = 0;  // StepRecord::retraced_poses; written only when > 0
   geometry::Rigid3d T_world_cam;
   double decision_ms = 0;
   std::string ended_early;
+  std::map<std::string, int> ended_early_rejections;  // EpisodeResult's, with ended_early
 };
 
 // The durable log of a closed loop's steps (view_executor): one JSON line per step, fsynced
@@ -51,7 +53,8 @@ class EpisodeJournal {
 };
 
 // Brings a fresh episode to the state its journal entries describe (Take of each logged view, or
-// EndEarly). Throws ConfigError when an entry's step is not the episode's next.
+// EndEarly with the logged rejections). Throws ConfigError when an entry's step is not the
+// episode's next.
 void Replay(const std::vector<JournalEntry>& entries, Episode* episode);
 
 }  // namespace nbv::planner

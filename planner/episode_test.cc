@@ -193,7 +193,7 @@ TEST_CASE(
       auto episode = std::make_unique<Episode>(world, f.start, "oracle");
       for (size_t j = 1; j < k; ++j) {
         const StepRecord& s = result.steps[j];
-        episode->Take(s.T_world_cam, s.candidates, s.chosen_index, s.shell_index);
+        episode->Take(s.T_world_cam, s.candidates, s.chosen_index, s.shell_index, s.retraced_poses);
       }
       return episode;
     };
@@ -280,6 +280,86 @@ TEST_CASE("Episode: semidense capture adds fewer points than dense, deterministi
   CHECK(EpisodeJsonLines(semidense) == EpisodeJsonLines(Run("random", 1, options)));
 }
 
+// The rig is put 3 cm in front of the first surface the start's rig sees straight ahead, where
+// every path from it starts inside the path clearance: the next shell is drawn around the pose
+// before, the rig walks back there first, and a journal replays the step to the same bytes.
+TEST_CASE("Episode: a rig wedged against the mesh backs out along its way", "[planner]") {
+  const Fixture& f = Shared();
+  EpisodeOptions options;
+  options.steps = 3;
+  const EpisodeWorld world(f.mesh, f.scene.RgbCamera(), oracle::OracleOptions{}, options);
+  const geometry::Rigid3d start_rig = f.start.last_T_world_rig();
+  Eigen::Vector3d ahead = f.start.last_T_world_rgb().RotationMatrix().col(2);  // RDF: +z ahead
+  ahead.z() = 0;
+  ahead.normalize();
+  const auto hit =
+      world.raycaster().Intersect(start_rig.translation.cast<float>(), ahead.cast<float>());
+  REQUIRE(hit.has_value());
+  REQUIRE(hit->distance > 0.5);
+  const geometry::Rigid3d wedged_rig(start_rig.rotation,
+                                     start_rig.translation + (hit->distance - 0.03) * ahead);
+  const geometry::Rigid3d wedged_cam = wedged_rig * f.scene.RgbCamera().T_device_camera;
+
+  Episode episode(world, f.start, "random");
+  episode.Take(wedged_cam, 1, 0, 0);
+  REQUIRE(
+      (episode.reconstruction().last_T_world_rig().translation - wedged_rig.translation).norm() <
+      1e-9);
+  const oracle::CandidateSet candidates = episode.NextCandidates();
+  REQUIRE_FALSE(candidates.kept.empty());
+  const int retraced = oracle::RetracedPoses(episode.reconstruction(), candidates);
+  REQUIRE(retraced == 1);  // the start's last pose, where the rig stood before
+  CHECK((candidates.T_world_reference.translation - start_rig.translation).norm() == 0);
+  CHECK_THROWS_AS(Episode(world, f.start, "random").Take(wedged_cam, 1, 0, 0, 20), ConfigError);
+
+  const size_t history = episode.reconstruction().T_world_rig.size();
+  const int64_t last_time = episode.reconstruction().timestamps_us.back();
+  const geometry::Rigid3d view = candidates.shell[candidates.kept[0]].T_world_cam;
+  const StepRecord& step =
+      episode.Take(view, static_cast<int>(candidates.kept.size()), 0, candidates.kept[0], retraced);
+  CHECK(step.retraced_poses == 1);
+  CHECK(step.mesh_rejection.empty());  // judged from where the rig backed out to
+  // Travel: in, back out the same way, then to the view.
+  const Eigen::Vector3d view_rig = world.RigPoseOf(view).translation;
+  const double way_in = (wedged_rig.translation - start_rig.translation).norm();
+  CHECK(step.path_length_m ==
+        Approx(2 * way_in + (view_rig - start_rig.translation).norm()).epsilon(1e-12));
+  // The history holds the way back as a frame of its own, then the view's pose.
+  const std::vector<geometry::Rigid3d>& poses = episode.reconstruction().T_world_rig;
+  REQUIRE(poses.size() == history);
+  CHECK(poses[history - 3].translation == wedged_rig.translation);
+  CHECK(poses[history - 2].translation == start_rig.translation);
+  CHECK((poses[history - 1].translation - view_rig).norm() < 1e-9);
+  CHECK(episode.reconstruction().timestamps_us.back() == last_time + 200000);
+  const std::string lines = EpisodeJsonLines(episode.result());
+  CHECK_THAT(lines, Catch::Contains("\"retraced_poses\":1"));
+  CHECK(Summarize({episode.result()}, options.steps)[0].backed_out_steps == 1);
+
+  // Journaled and replayed, the step is the same.
+  const testing::TempDir dir;
+  {
+    EpisodeJournal journal(dir.path() + "/journal.jsonl");
+    for (size_t k = 1; k < episode.result().steps.size(); ++k) {
+      const StepRecord& s = episode.result().steps[k];
+      JournalEntry entry;
+      entry.scene_id = episode.result().scene_id;
+      entry.start_snippet = episode.result().start_snippet;
+      entry.step = s.step;
+      entry.candidates = s.candidates;
+      entry.chosen_index = s.chosen_index;
+      entry.shell_index = s.shell_index;
+      entry.retraced_poses = s.retraced_poses;
+      entry.T_world_cam = s.T_world_cam;
+      journal.Append(entry);
+    }
+  }
+  Episode replayed(world, f.start, "random");
+  Replay(EpisodeJournal(dir.path() + "/journal.jsonl")
+             .EntriesOf(episode.result().scene_id, episode.result().start_snippet),
+         &replayed);
+  CHECK(EpisodeJsonLines(replayed.result()) == lines);
+}
+
 TEST_CASE("Episode: a step without a valid candidate ends the episode early and says so",
           "[planner]") {
   oracle::OracleOptions oracle;
@@ -300,6 +380,22 @@ TEST_CASE("Episode: a step without a valid candidate ends the episode early and 
   CHECK_THAT(EpisodeJsonLines(result), Catch::Contains("\"ended_early_rejections\":{"));
   const std::vector<PolicySummary> summary = Summarize({result}, 3);
   CHECK(summary[0].final_chamfer == result.steps[0].metrics.chamfer);
+
+  // Journaled (as view_executor does) and replayed, the end and its rejections are the same.
+  const testing::TempDir dir;
+  JournalEntry end;
+  end.scene_id = result.scene_id;
+  end.start_snippet = result.start_snippet;
+  end.step = 1;
+  end.ended_early = result.ended_early;
+  end.ended_early_rejections = result.ended_early_rejections;
+  EpisodeJournal(dir.File("journal.jsonl")).Append(end);
+  const Fixture& f = Shared();
+  const EpisodeWorld world(f.mesh, f.scene.RgbCamera(), oracle, EpisodeOptions{});
+  Episode replayed(world, f.start, "random");
+  Replay(EpisodeJournal(dir.File("journal.jsonl")).EntriesOf(result.scene_id, result.start_snippet),
+         &replayed);
+  CHECK(EpisodeJsonLines(replayed.result()) == EpisodeJsonLines(result));
 }
 
 TEST_CASE("Episode: the random policy follows its seed", "[planner]") {
@@ -428,9 +524,11 @@ TEST_CASE("Journal: replaying the logged steps rebuilds the identical episode", 
                       s.candidates,
                       s.chosen_index,
                       s.shell_index,
+                      s.retraced_poses,
                       s.T_world_cam,
                       s.decision_ms,
-                      ""});
+                      "",
+                      {}});
     }
   }
   // A crash in the middle of the next append leaves a torn line: it is dropped.

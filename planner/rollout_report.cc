@@ -76,7 +76,10 @@ std::vector<PolicySummary> Summarize(const std::vector<EpisodeResult>& episodes,
       s.final_chamfer += last.metrics.chamfer;
       s.final_fscore += last.metrics.fscore;
       s.final_path_length_m += last.path_length_m;
-      for (const StepRecord& step : e.steps) s.unsafe_steps += !step.mesh_rejection.empty();
+      for (const StepRecord& step : e.steps) {
+        s.unsafe_steps += !step.mesh_rejection.empty();
+        s.backed_out_steps += step.retraced_poses > 0;
+      }
       double area = 0;
       for (int k = 0; k < steps; ++k)
         area += 0.5 * (StepAt(e, k).metrics.fscore + StepAt(e, k + 1).metrics.fscore);
@@ -159,6 +162,7 @@ std::string EpisodeJsonLines(const EpisodeResult& episode) {
       line["T_world_cam"] = PoseJson(s.T_world_cam);
       line["rri"] = s.rri;
       line["mesh_rejection"] = s.mesh_rejection;
+      if (s.retraced_poses > 0) line["retraced_poses"] = s.retraced_poses;
     }
     line["T_world_rig"] = PoseJson(s.T_world_rig);
     line["added_points"] = s.added_points;
@@ -222,7 +226,8 @@ std::string SummaryJson(const std::vector<PolicySummary>& summaries, int steps, 
                          s.fscore_gap_closed ? nlohmann::json(*s.fscore_gap_closed) : nullptr},
                         {"final_path_length_m", s.final_path_length_m},
                         {"steps_taken", s.steps_taken},
-                        {"unsafe_steps", s.unsafe_steps}});
+                        {"unsafe_steps", s.unsafe_steps},
+                        {"backed_out_steps", s.backed_out_steps}});
     if (s.focus_final_fscore) {
       policies.back()["focus"] = {
           {"final_chamfer", *s.focus_final_chamfer},
@@ -241,12 +246,13 @@ std::string SummaryMarkdown(const std::vector<PolicySummary>& summaries, double 
     return s.focus_final_fscore.has_value();
   });
   char buffer[512];
-  std::snprintf(buffer,
-                sizeof(buffer),
-                "| policy | episodes | final Chamfer (m^2) | final F-score@%.0fcm | F-score AUC | "
-                "gap closed | F-score gap closed | path (m) | unsafe steps | ms/decision | "
-                "s/episode |",
-                tau_m * 100);
+  std::snprintf(
+      buffer,
+      sizeof(buffer),
+      "| policy | episodes | final Chamfer (m^2) | final F-score@%.0fcm | F-score AUC | "
+      "gap closed | F-score gap closed | path (m) | unsafe steps | backed out | ms/decision | "
+      "s/episode |",
+      tau_m * 100);
   std::string table = buffer;
   if (focus) {
     std::snprintf(buffer,
@@ -255,7 +261,7 @@ std::string SummaryMarkdown(const std::vector<PolicySummary>& summaries, double 
                   tau_m * 100);
     table += buffer;
   }
-  table += "\n|---|---|---|---|---|---|---|---|---|---|---|";
+  table += "\n|---|---|---|---|---|---|---|---|---|---|---|---|";
   table += focus ? "---|---|---|---|\n" : "\n";
   const auto percent = [](const std::optional<double>& value) {
     char text[32] = "n/a";
@@ -265,7 +271,7 @@ std::string SummaryMarkdown(const std::vector<PolicySummary>& summaries, double 
   for (const PolicySummary& s : summaries) {
     std::snprintf(buffer,
                   sizeof(buffer),
-                  "| %s | %d | %.5f | %.3f | %.3f | %s | %s | %.2f | %d of %d | %.1f | %.2f |",
+                  "| %s | %d | %.5f | %.3f | %.3f | %s | %s | %.2f | %d of %d | %d | %.1f | %.2f |",
                   s.policy.c_str(),
                   s.episodes,
                   s.final_chamfer,
@@ -276,6 +282,7 @@ std::string SummaryMarkdown(const std::vector<PolicySummary>& summaries, double 
                   s.final_path_length_m,
                   s.unsafe_steps,
                   s.steps_taken,
+                  s.backed_out_steps,
                   s.mean_decision_ms,
                   s.mean_episode_s);
     table += buffer;

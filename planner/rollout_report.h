@@ -32,6 +32,8 @@ struct PolicySummary {
   // through geometry, possible only when the candidates were pruned against the points).
   int steps_taken = 0;
   int unsafe_steps = 0;
+  // Steps taken after backing out of a dead end (StepRecord::retraced_poses > 0).
+  int backed_out_steps = 0;
   // Over the episodes with a focus (nullopt without any): the same figures against the entity's
   // region; focus_gap_closed from the focus's final mean Chamfer distances.
   std::optional<double> focus_final_chamfer, focus_final_fscore, focus_fscore_auc, focus_gap_closed;

@@ -112,6 +112,12 @@ std::vector<EpisodeResult> ReadEpisodesJsonl(const std::string& path) {
       step.chosen_index = static_cast<int>(record.Integer("chosen_index"));
       step.shell_index = static_cast<int>(record.Integer("chosen_shell_index"));
       step.rri = record.Number("rri");
+      if (record.Has("retraced_poses")) {
+        const int64_t retraced = record.Integer("retraced_poses");
+        if (retraced < 0 || retraced > aria::kMaxEpisodeSteps)
+          throw ParseError(path, number, "retraced_poses", std::to_string(retraced));
+        step.retraced_poses = static_cast<int>(retraced);
+      }
     }
     step.added_points = record.Integer("added_points");
     step.reconstruction_points = record.Integer("reconstruction_points");
@@ -142,8 +148,11 @@ aria::Snippet ReplayEpisode(const EpisodeWorld& world,
   Episode episode(world, start, recorded.policy);
   for (size_t k = 1; k < recorded.steps.size(); ++k) {
     const StepRecord& step = recorded.steps[k];
-    const StepRecord& replayed =
-        episode.Take(step.T_world_cam, step.candidates, step.chosen_index, step.shell_index);
+    const StepRecord& replayed = episode.Take(step.T_world_cam,
+                                              step.candidates,
+                                              step.chosen_index,
+                                              step.shell_index,
+                                              step.retraced_poses);
     const double tolerance = 1e-6 * std::max(1.0, std::abs(step.metrics.chamfer));
     if (std::abs(replayed.metrics.chamfer - step.metrics.chamfer) > tolerance) {
       throw ConfigError("replaying " + recorded.policy + " from snippet " +

@@ -257,9 +257,10 @@ void ViewExecutorNode::Step(planner::Episode& episode,
   entry.start_snippet = episode.result().start_snippet;
   entry.step = episode.step() + 1;
   if (candidates.kept.empty()) {
-    entry.ended_early = "no_valid_candidates";
-    journal_.Append(entry);
-    episode.EndEarly(entry.ended_early);
+    episode.EndForWantOfCandidates(candidates);
+    entry.ended_early = episode.result().ended_early;
+    entry.ended_early_rejections = episode.result().ended_early_rejections;
+    journal_.Append(entry);  // durable before the end is published
   } else {
     if (scores.expected_score.size() != candidates.kept.size()) {
       ++errors_;
@@ -269,12 +270,24 @@ void ViewExecutorNode::Step(planner::Episode& episode,
       runtime_->Log("error", last_error_);
       return;  // the state stays current: matching samples may follow
     }
+    entry.retraced_poses = oracle::RetracedPoses(episode.reconstruction(), candidates);
+    if (entry.retraced_poses < 0) {
+      ++errors_;
+      last_error_ = state_key.first + "/" + std::to_string(state_key.second) +
+                    ": the candidates were drawn around no pose of the state's history";
+      runtime_->Log("error", last_error_);
+      return;
+    }
     entry.candidates = static_cast<int>(candidates.kept.size());
     entry.chosen_index = planner::VinPick(scores.best_index, scores.expected_score);
     entry.shell_index = candidates.kept[entry.chosen_index];
     entry.T_world_cam = candidates.shell.at(entry.shell_index).T_world_cam;
     journal_.Append(entry);  // durable before anyone sees the step
-    episode.Take(entry.T_world_cam, entry.candidates, entry.chosen_index, entry.shell_index);
+    episode.Take(entry.T_world_cam,
+                 entry.candidates,
+                 entry.chosen_index,
+                 entry.shell_index,
+                 entry.retraced_poses);
   }
   ++steps_;
   auto out = ToMessage(episode.result(), episode.result().steps.back(), episode.done());
