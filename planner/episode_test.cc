@@ -464,6 +464,17 @@ TEST_CASE("Summary: gap closed, final means and the F-score area on hand-compute
   CHECK_THAT(SummaryMarkdown(summary, 0.05), Catch::Contains("| 50.0 % | 25.0 % |"));
   // Without the random baseline there is no gap to close.
   CHECK_FALSE(Summarize({episodes[1], episodes[2]}, 2)[1].gap_closed.has_value());
+  // Baselines that end within 0.001 of F-score leave no F-score gap (the ratio would be noise),
+  // while their Chamfer gap still counts.
+  const std::vector<PolicySummary> level =
+      Summarize({HandMadeEpisode("random", {2.0, 1.2}, {0.1, 0.3094}),
+                 HandMadeEpisode("oracle", {2.0, 0.2}, {0.1, 0.3090}),
+                 HandMadeEpisode("coverage", {2.0, 0.7}, {0.1, 0.35})},
+                1);
+  CHECK_FALSE(level[2].fscore_gap_closed.has_value());
+  REQUIRE(level[2].gap_closed.has_value());
+  CHECK(*level[2].gap_closed == Approx(0.5));
+  CHECK_THAT(SummaryMarkdown(level, 0.05), Catch::Contains("| 50.0 % | n/a |"));
 }
 
 TEST_CASE("EpisodeTimingLines: one line per step taken, with its wall times", "[planner]") {

@@ -128,8 +128,10 @@ std::vector<PolicySummary> Summarize(const std::vector<EpisodeResult>& episodes,
       for (PolicySummary& s : summaries)
         s.gap_closed = (random->final_chamfer - s.final_chamfer) / gap;
     }
+    // Below a thousandth of F-score the two baselines end level and the ratio is noise.
+    constexpr double kMinFscoreGap = 1e-3;
     const double fscore_gap = oracle->final_fscore - random->final_fscore;
-    if (std::abs(fscore_gap) > 1e-12) {
+    if (std::abs(fscore_gap) >= kMinFscoreGap) {
       for (PolicySummary& s : summaries)
         s.fscore_gap_closed = (s.final_fscore - random->final_fscore) / fscore_gap;
     }

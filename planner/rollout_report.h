@@ -24,8 +24,9 @@ struct PolicySummary {
   // without both baselines in the run or when oracle and random end equal.
   std::optional<double> gap_closed;
   // The same on F-score@tau: (F_policy - F_random) / (F_oracle - F_random) of the final mean
-  // F-scores. Chamfer over a whole multi-room mesh is dominated by rooms no policy reached; the
-  // F-score counts what each policy did reconstruct.
+  // F-scores (nullopt when they end within 0.001 of each other). Chamfer over a whole multi-room
+  // mesh is dominated by rooms no policy reached; the F-score counts what each policy did
+  // reconstruct.
   std::optional<double> fscore_gap_closed;
   double final_path_length_m = 0;
   // Steps taken over all episodes, and those the mesh rejects (StepRecord::mesh_rejection: a step
