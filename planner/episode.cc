@@ -224,6 +224,7 @@ const StepRecord& Episode::Take(const geometry::Rigid3d& T_world_cam,
                                                                  record.focus_metrics->chamfer);
   }
   record.retraced_poses = retraced_poses;
+  for (const geometry::Rigid3d& pose : way_back) record.way_back.push_back(pose.translation);
   record.path_length_m =
       previous.path_length_m + retraced_m + (T_world_rig.translation - rig_before).norm();
   record.mesh_rejection = MeshRejection(T_world_cam, rig_before);

@@ -96,6 +96,9 @@ struct StepRecord {
   // How many poses of the state's history the rig retraced before the step because the shell
   // around its pose kept nothing (oracle::GenerateSnippetCandidates backs out); 0 normally.
   int retraced_poses = 0;
+  // The positions it walked back through, newest first (figures draw the way; episodes.jsonl
+  // keeps only the count, from which a replay rebuilds them).
+  std::vector<Eigen::Vector3d> way_back;
   // The mesh rule that rejects the view taken, judged from the rig's position before the step
   // (too_close_to_mesh, path_collision), "" when the mesh keeps it. Always "" when the candidates
   // were pruned against the mesh; with point pruning, a step through geometry the points missed.

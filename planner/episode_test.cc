@@ -318,6 +318,8 @@ TEST_CASE("Episode: a rig wedged against the mesh backs out along its way", "[pl
   const StepRecord& step =
       episode.Take(view, static_cast<int>(candidates.kept.size()), 0, candidates.kept[0], retraced);
   CHECK(step.retraced_poses == 1);
+  REQUIRE(step.way_back.size() == 1);
+  CHECK(step.way_back[0] == start_rig.translation);
   CHECK(step.mesh_rejection.empty());  // judged from where the rig backed out to
   // Travel: in, back out the same way, then to the view.
   const Eigen::Vector3d view_rig = world.RigPoseOf(view).translation;

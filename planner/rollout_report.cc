@@ -364,7 +364,10 @@ void SavePaths(const std::string& path,
   for (size_t e = 0; e < episodes.size(); ++e) {
     const viz::Color colour = palette[e % (sizeof(palette) / sizeof(palette[0]))];
     std::vector<Eigen::Vector3d> positions;
-    for (const StepRecord& s : episodes[e].steps) positions.push_back(s.T_world_rig.translation);
+    for (const StepRecord& s : episodes[e].steps) {
+      positions.insert(positions.end(), s.way_back.begin(), s.way_back.end());
+      positions.push_back(s.T_world_rig.translation);
+    }
     view.DrawPath(positions, colour);
     for (size_t k = 1; k < episodes[e].steps.size(); ++k)
       view.DrawCamera(episodes[e].steps[k].T_world_cam, colour, 0.3);
