@@ -289,7 +289,8 @@ CandidateSet GenerateSnippetCandidates(const aria::Snippet& snippet,
         T_world_rig, world_up, snippet.scene_id, snippet.episode_start, rules, step_options);
   };
   CandidateSet at_last_pose = draw_around(snippet.last_T_world_rig());
-  for (size_t back = 2; at_last_pose.kept.empty() && back <= snippet.T_world_rig.size(); ++back) {
+  if (!at_last_pose.kept.empty()) return at_last_pose;
+  for (size_t back = 2; back <= snippet.T_world_rig.size(); ++back) {
     CandidateSet earlier = draw_around(snippet.T_world_rig[snippet.T_world_rig.size() - back]);
     if (!earlier.kept.empty()) return earlier;
   }

@@ -155,13 +155,13 @@ TEST_CASE("Candidates: pruning rules record why a candidate was rejected", "[ora
   }
 }
 
-// A state of the episode from snippet 0 whose rig has walked to within 5 cm of the wall x = 0.8,
+// State 1 of the episode from snippet 0: its rig has walked to within 5 cm of the wall x = 0.8,
 // where every path starts inside the path clearance, after poses 2.8 m and 1.8 m from it.
-aria::Snippet WedgedState(int episode_step) {
+aria::Snippet WedgedState() {
   aria::Snippet state;
   state.scene_id = "scene";
-  state.episode_step = episode_step;
-  state.index = aria::EpisodeSnippetIndex(0, episode_step);
+  state.episode_step = 1;
+  state.index = aria::EpisodeSnippetIndex(0, 1);
   for (const double x : {-2.0, -1.0, 0.75}) {
     state.T_world_rig.push_back(Rigid3d(Device().rotation, Vector3d(x, 0, 1.5)));
     state.timestamps_us.push_back(static_cast<int64_t>(state.timestamps_us.size()) * 100000);
@@ -174,16 +174,20 @@ TEST_CASE("Candidates: an episode state in a dead end backs out along its histor
   const geometry::TriangleMesh mesh = Wall();
   const geometry::MeshRaycaster raycaster(mesh);
   const CandidateOptions options;
-  const aria::Snippet state = WedgedState(1);
-  // Around the last pose every draw fails: the path's first sample is the rig, 5 cm from the wall.
+  const aria::Snippet state = WedgedState();
+  // The draws of step 2 (the state's next) around one pose of its history.
   CandidateOptions step_options = options;
   step_options.seed = DeriveSeed(options.seed, 2);
-  const CandidateSet wedged = GenerateCandidates(state.T_world_rig[2],
-                                                 geometry::kWorldUp,
-                                                 "scene",
-                                                 0,
-                                                 MeshRules(kHuge, raycaster, options),
-                                                 step_options);
+  const auto draw_around = [&](const Rigid3d& T_world_rig) {
+    return GenerateCandidates(T_world_rig,
+                              geometry::kWorldUp,
+                              "scene",
+                              0,
+                              MeshRules(kHuge, raycaster, options),
+                              step_options);
+  };
+  // Around the last pose every draw fails: the path's first sample is the rig, 5 cm from the wall.
+  const CandidateSet wedged = draw_around(state.T_world_rig[2]);
   REQUIRE(wedged.kept.empty());
   CHECK(wedged.count(RejectionReason::kTooCloseToMesh) +
             wedged.count(RejectionReason::kPathCollision) ==
@@ -191,12 +195,7 @@ TEST_CASE("Candidates: an episode state in a dead end backs out along its histor
 
   // The state's candidates are the same draws around the pose before (1.8 m from the wall).
   const CandidateSet backed_out = GenerateSnippetCandidates(state, raycaster, options);
-  const CandidateSet reference = GenerateCandidates(state.T_world_rig[1],
-                                                    geometry::kWorldUp,
-                                                    "scene",
-                                                    0,
-                                                    MeshRules(kHuge, raycaster, options),
-                                                    step_options);
+  const CandidateSet reference = draw_around(state.T_world_rig[1]);
   REQUIRE_FALSE(backed_out.kept.empty());
   CHECK(backed_out.kept == reference.kept);
   CHECK(backed_out.T_world_reference.ToQt() == reference.T_world_reference.ToQt());

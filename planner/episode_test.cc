@@ -72,6 +72,35 @@ const Focus& NearestFocus() {
   return focus;
 }
 
+// Appends an episode's steps to a journal as view_executor logs them: one entry per step taken,
+// then its early end with the rejections, if it had one.
+void JournalEpisode(const EpisodeResult& episode, const std::string& path) {
+  EpisodeJournal journal(path);
+  for (size_t k = 1; k < episode.steps.size(); ++k) {
+    const StepRecord& s = episode.steps[k];
+    journal.Append({episode.scene_id,
+                    episode.start_snippet,
+                    s.step,
+                    s.candidates,
+                    s.chosen_index,
+                    s.shell_index,
+                    s.retraced_poses,
+                    s.T_world_cam,
+                    s.decision_ms,
+                    "",
+                    {}});
+  }
+  if (!episode.ended_early.empty()) {
+    JournalEntry end;
+    end.scene_id = episode.scene_id;
+    end.start_snippet = episode.start_snippet;
+    end.step = static_cast<int>(episode.steps.size());
+    end.ended_early = episode.ended_early;
+    end.ended_early_rejections = episode.ended_early_rejections;
+    journal.Append(end);
+  }
+}
+
 TEST_CASE("Episode: every policy gives identical bytes for 1 and 2 threads", "[planner]") {
   for (const std::string& name : PolicyNames()) {
     INFO(name);
@@ -339,24 +368,9 @@ TEST_CASE("Episode: a rig wedged against the mesh backs out along its way", "[pl
 
   // Journaled and replayed, the step is the same.
   const testing::TempDir dir;
-  {
-    EpisodeJournal journal(dir.path() + "/journal.jsonl");
-    for (size_t k = 1; k < episode.result().steps.size(); ++k) {
-      const StepRecord& s = episode.result().steps[k];
-      JournalEntry entry;
-      entry.scene_id = episode.result().scene_id;
-      entry.start_snippet = episode.result().start_snippet;
-      entry.step = s.step;
-      entry.candidates = s.candidates;
-      entry.chosen_index = s.chosen_index;
-      entry.shell_index = s.shell_index;
-      entry.retraced_poses = s.retraced_poses;
-      entry.T_world_cam = s.T_world_cam;
-      journal.Append(entry);
-    }
-  }
+  JournalEpisode(episode.result(), dir.File("journal.jsonl"));
   Episode replayed(world, f.start, "random");
-  Replay(EpisodeJournal(dir.path() + "/journal.jsonl")
+  Replay(EpisodeJournal(dir.File("journal.jsonl"))
              .EntriesOf(episode.result().scene_id, episode.result().start_snippet),
          &replayed);
   CHECK(EpisodeJsonLines(replayed.result()) == lines);
@@ -385,13 +399,7 @@ TEST_CASE("Episode: a step without a valid candidate ends the episode early and 
 
   // Journaled (as view_executor does) and replayed, the end and its rejections are the same.
   const testing::TempDir dir;
-  JournalEntry end;
-  end.scene_id = result.scene_id;
-  end.start_snippet = result.start_snippet;
-  end.step = 1;
-  end.ended_early = result.ended_early;
-  end.ended_early_rejections = result.ended_early_rejections;
-  EpisodeJournal(dir.File("journal.jsonl")).Append(end);
+  JournalEpisode(result, dir.File("journal.jsonl"));
   const Fixture& f = Shared();
   const EpisodeWorld world(f.mesh, f.scene.RgbCamera(), oracle, EpisodeOptions{});
   Episode replayed(world, f.start, "random");
@@ -527,23 +535,7 @@ TEST_CASE("Journal: replaying the logged steps rebuilds the identical episode", 
   const EpisodeResult original = RunEpisode(world, f.start, policy.get());
   testing::TempDir dir;
   const std::string path = dir.File("journal.jsonl");
-  {
-    EpisodeJournal journal(path);
-    for (size_t k = 1; k < original.steps.size(); ++k) {
-      const StepRecord& s = original.steps[k];
-      journal.Append({f.start.scene_id,
-                      f.start.index,
-                      s.step,
-                      s.candidates,
-                      s.chosen_index,
-                      s.shell_index,
-                      s.retraced_poses,
-                      s.T_world_cam,
-                      s.decision_ms,
-                      "",
-                      {}});
-    }
-  }
+  JournalEpisode(original, path);
   // A crash in the middle of the next append leaves a torn line: it is dropped.
   WriteFileAtomically(path, ReadFile(path) + "{\"scene_id\": \"x\", \"sta");
   const EpisodeJournal journal(path);
