@@ -130,8 +130,9 @@ int main(int argc, char** argv) {
   std::string model = vin::DefaultModelDir();
   std::vector<std::string> scenes;
   int snippets = 10, threads = 2, repeats = 3;
-  app.add_option(
-         "--model", model, "Run directory (model.pt, bin_values.pt, bins.json, config.json)")
+  app.add_option("--model",
+                 model,
+                 "Run directory (model.pt, bin_values.pt, bins.json, config.json) or ensemble")
       ->capture_default_str();
   app.add_option("--scene",
                  scenes,

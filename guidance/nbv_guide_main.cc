@@ -142,7 +142,8 @@ int main(int argc, char** argv) {
   app.add_option("--mesh",
                  mesh_path,
                  "GT mesh PLY: prune against it instead of the points (candidates.pruning=auto)");
-  app.add_option("--model", options.model_dir, "VIN run directory (default: the committed model)");
+  app.add_option(
+      "--model", options.model_dir, "VIN run or ensemble directory (default: the committed model)");
   app.add_flag("--realtime", realtime, "Emit each update when its last frame's time has come");
   app.add_option("--speed", speed, "With --realtime: replay speed factor")
       ->check(CLI::PositiveNumber)

@@ -100,7 +100,8 @@ int main(int argc, char** argv) {
       "Prune each step's candidates against the mesh or the points (mesh, points, auto; "
       "same as --set candidates.pruning=...; captures and metrics use the mesh either way)");
   app.add_option("--policies", policies_text, "Comma-separated policies")->capture_default_str();
-  app.add_option("--model", tool.policy.vin_run_dir, "VIN run directory (default: committed)");
+  app.add_option(
+      "--model", tool.policy.vin_run_dir, "VIN run or ensemble directory (default: committed)");
   app.add_option("--entity-model",
                  tool.policy.vin_entity_run_dir,
                  "Entity VIN run directory of vin_entity (default: committed, vin/models/entity)");

@@ -37,7 +37,8 @@ int main(int argc, char** argv) {
                  rollout_dir,
                  "nbv_rollout output directory: show its episodes from this snippet (its "
                  "config.yaml is read first, so that the replay is the run's)");
-  app.add_option("--model", tool.policy.vin_run_dir, "VIN run directory (default: committed)");
+  app.add_option(
+      "--model", tool.policy.vin_run_dir, "VIN run or ensemble directory (default: committed)");
   app.add_flag("--no-vin", no_vin, "Leave the VIN scores out");
   app.add_flag("--single-file",
                page_options.single_file,

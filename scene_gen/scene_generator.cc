@@ -14,6 +14,7 @@
 #include "scene_gen/scene_files.h"
 #include "util/atomic_file.h"
 #include "util/errors.h"
+#include "util/temporary_directory.h"
 
 namespace nbv::scene_gen {
 namespace {
@@ -24,25 +25,6 @@ using geometry::Rigid3d;
 
 constexpr char kGeneratorVersion[] = "1.0";
 constexpr int kMaxWalkAttempts = 6;
-
-// Removes a directory tree on destruction unless released.
-class TemporaryDirectory {
- public:
-  explicit TemporaryDirectory(fs::path path) : path_(std::move(path)) {
-    fs::create_directories(path_);
-  }
-  ~TemporaryDirectory() {
-    if (!path_.empty()) {
-      std::error_code ignored;
-      fs::remove_all(path_, ignored);
-    }
-  }
-  const fs::path& path() const { return path_; }
-  void Release() { path_.clear(); }
-
- private:
-  fs::path path_;
-};
 
 bool WalkKeepsClearance(const std::vector<DeviceFrame>& frames,
                         const geometry::MeshRaycaster& raycaster,

@@ -6,7 +6,6 @@
 #include "components/messages/conversions.h"
 #include "components/vin_scorer/next_view_message.h"
 #include "oracle/oracle_parameters.h"
-#include "util/atomic_file.h"
 #include "util/errors.h"
 
 namespace nbv::components {
@@ -38,8 +37,7 @@ VinScorerNode::VinScorerNode(Runtime* runtime,
   if (scorer_.entity_model())
     throw ConfigError("model_dir " + model_dir +
                       " is an entity model; give it as entity_model_dir");
-  const std::string config = entity_model_dir + "/config.json";
-  if (!vin::RunShape::FromConfig(ReadFile(config), config).entity_model())
+  if (!vin::ModelShape(entity_model_dir).entity_model())
     throw ConfigError("entity_model_dir " + entity_model_dir +
                       " is a scene model (train one with nbv_vin train --set target=entity)");
   runtime_->Log("info", "model " + scorer_.model_id() + ", entity model " + entity_model_dir);
@@ -157,8 +155,8 @@ ComponentInfo VinScorerComponent() {
     void RegisterParameters(ParameterSet* p) override {
       p->Add("model_dir",
              &model_dir_,
-             "run directory of nbv_vin train (model.pt, bin_values.pt, bins.json, config.json); "
-             "default: the committed model");
+             "run directory of nbv_vin train (model.pt, bin_values.pt, bins.json, config.json) or "
+             "an ensemble of runs (nbv_vin ensemble); default: the committed model");
       p->Add("entity_model_dir",
              &entity_model_dir_,
              "entity model run directory (nbv_vin train --set target=entity), used while a "

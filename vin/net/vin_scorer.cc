@@ -3,10 +3,8 @@
 
 #include <chrono>
 #include <cmath>
-#include <filesystem>
 
 #include "util/errors.h"
-#include "util/sha256.h"
 #include "vin/net/vin_inputs.h"
 #include "vin/net/vin_run.h"
 
@@ -56,15 +54,8 @@ std::string DefaultModelDir() { return NBV_DEFAULT_MODEL_DIR; }
 std::string DefaultEntityModelDir() { return NBV_ENTITY_MODEL_DIR; }
 
 VinScorer::VinScorer(const std::string& run_dir, const FeatureOptions& features)
-    : features_(features) {
-  TrainedRun run = LoadTrainedRun(run_dir);
-  run.shape.CheckFeatures(features, run_dir);
-  shape_ = run.shape;
-  model_ = run.model;
-  bin_values_ = run.bin_values;
-  bins_ = std::move(run.bins);
-  model_id_ = std::filesystem::path(run_dir).filename().string() + "@" +
-              Sha256OfFile(run_dir + "/model.pt").substr(0, 12);
+    : model_(run_dir), features_(features) {
+  model_.shape().CheckFeatures(features, run_dir);
 }
 
 CandidateScores VinScorer::Score(const aria::Snippet& snippet,
@@ -72,10 +63,10 @@ CandidateScores VinScorer::Score(const aria::Snippet& snippet,
                                  const std::vector<geometry::Rigid3d>& T_world_cams,
                                  const geometry::CameraModel& camera,
                                  const aria::Entity* entity) {
-  if (shape_.entity_model() != (entity != nullptr)) {
-    throw ConfigError(model_id_ + (entity
-                                       ? " is a scene model: it scores no entity"
-                                       : " is an entity model: it needs an entity to score for"));
+  if (entity_model() != (entity != nullptr)) {
+    throw ConfigError(model_id() + (entity
+                                        ? " is a scene model: it scores no entity"
+                                        : " is an entity model: it needs an entity to score for"));
   }
   CandidateScores scores;
   if (T_world_cams.empty()) return scores;
@@ -85,9 +76,9 @@ CandidateScores VinScorer::Score(const aria::Snippet& snippet,
   const auto features_done = Clock::now();
   // Inference mode, not only no-grad: no version counters or views tracked (~5 % of the forward).
   const c10::InferenceMode inference;
-  VinInputs inputs =
-      MakeInputs(features, shape_.pool_grid, T_world_reference, snippet.T_world_rig, T_world_cams);
-  AddViewRayInputs(shape_, features.field, T_world_cams, &inputs);
+  VinInputs inputs = MakeInputs(
+      features, model_.shape().pool_grid, T_world_reference, snippet.T_world_rig, T_world_cams);
+  AddViewRayInputs(model_.shape(), features.field, T_world_cams, &inputs);
   if (entity) {
     AddEntityInputs(ComputeEntityFeatures(*entity,
                                           features.field,
@@ -97,12 +88,12 @@ CandidateScores VinScorer::Score(const aria::Snippet& snippet,
                                           features_.num_threads),
                     &inputs);
   }
-  const VinOutputs out = model_->forward(inputs);
+  const Prediction out = model_.Predict(inputs);
   const torch::Tensor score = out.expected_normalized.reshape({-1}).contiguous();
-  const torch::Tensor p = out.probabilities.reshape({-1, bins_.num_classes}).contiguous();
+  const torch::Tensor p = out.probabilities.reshape({-1, bins().num_classes}).contiguous();
   scores.expected_score.assign(score.data_ptr<float>(), score.data_ptr<float>() + score.numel());
   scores.probabilities.assign(p.data_ptr<float>(), p.data_ptr<float>() + p.numel());
-  const torch::Tensor rri = bin_values_->ExpectedRri(out.probabilities).reshape({-1}).contiguous();
+  const torch::Tensor rri = out.expected_rri.reshape({-1}).contiguous();
   scores.expected_rri.assign(rri.data_ptr<float>(), rri.data_ptr<float>() + rri.numel());
   scores.features_ms = std::chrono::duration<double, std::milli>(features_done - start).count();
   scores.network_ms =

@@ -9,8 +9,7 @@
 #include "geometry/camera_model.h"
 #include "oracle/rri_binning.h"
 #include "vin/features/vin_features.h"
-#include "vin/net/vin_model.h"
-#include "vin/net/vin_run.h"
+#include "vin/net/trained_model.h"
 
 namespace nbv::vin {
 
@@ -40,11 +39,11 @@ std::string DefaultModelDir();
 std::string DefaultEntityModelDir();
 
 // A trained scorer loaded from a run directory (model.pt, bin_values.pt, bins.json, config.json, as
-// nbv_vin train writes). Refuses a run whose config and bins disagree, or a model or bin-values
-// file that does not load, with a message naming the file, and feature options whose shapes differ
-// from the run's (RunShape). `features` also carry an external scene-field directory and the
-// threads. An entity model (nbv_vin train --set target=entity) scores candidates for one entity,
-// given to Score; a scene model for none. Not thread-safe.
+// nbv_vin train writes) or an ensemble of runs (TrainedModel). Refuses a run whose config and bins
+// disagree, or a model or bin-values file that does not load, with a message naming the file, and
+// feature options whose shapes differ from the run's (RunShape). `features` also carry an external
+// scene-field directory and the threads. An entity model (nbv_vin train --set target=entity) scores
+// candidates for one entity, given to Score; a scene model for none. Not thread-safe.
 class VinScorer {
  public:
   explicit VinScorer(const std::string& run_dir, const FeatureOptions& features = {});
@@ -53,17 +52,13 @@ class VinScorer {
                         const std::vector<geometry::Rigid3d>& T_world_cams,
                         const geometry::CameraModel& camera,
                         const aria::Entity* entity = nullptr);
-  const std::string& model_id() const { return model_id_; }
-  bool entity_model() const { return shape_.entity_model(); }
-  const oracle::RriBinner& bins() const { return bins_; }
+  const std::string& model_id() const { return model_.id(); }
+  bool entity_model() const { return model_.shape().entity_model(); }
+  const oracle::RriBinner& bins() const { return model_.bins(); }
 
  private:
-  RunShape shape_;
-  VinModel model_{nullptr};
-  MonotoneBinValues bin_values_{nullptr};
-  oracle::RriBinner bins_;
+  TrainedModel model_;
   FeatureOptions features_;
-  std::string model_id_;
 };
 
 }  // namespace nbv::vin

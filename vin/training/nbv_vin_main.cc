@@ -11,6 +11,7 @@
 #include "util/atomic_file.h"
 #include "util/errors.h"
 #include "util/parameter_cli.h"
+#include "vin/net/trained_model.h"
 #include "vin/training/vin_evaluation.h"
 #include "vin/training/vin_sweep.h"
 #include "vin/training/vin_training.h"
@@ -91,7 +92,7 @@ int main(int argc, char** argv) {
       "eval", "Compare the model with baselines and the oracle on a split (JSON table)");
   eval->add_option("--store", store_dir, "Offline store with the vin_features block")->required();
   eval->add_option(
-      "--model", run, "Run directory written by train (model.pt, bins.json, config.json)");
+      "--model", run, "Run directory written by train, or an ensemble of runs (nbv_vin ensemble)");
   eval->add_option("--split", split, "Split to evaluate")->capture_default_str();
   CLI::App* eval_entities = app.add_subcommand(
       "eval-entities",
@@ -117,6 +118,15 @@ int main(int argc, char** argv) {
   sweep->add_option("--out", out, "Sweep directory: trial-NNN/run, results.md, ...")->required();
   nbv::ParameterCli sweep_parameter_cli;
   sweep_parameter_cli.AddTo(sweep, "base training parameters, which every trial starts from");
+  std::vector<std::string> member_runs;
+  CLI::App* ensemble = app.add_subcommand(
+      "ensemble",
+      "Make an ensemble of trained runs of one shape and bins: a self-contained directory that "
+      "every --model and model_dir takes, predicting the mean of its members");
+  ensemble->add_option("runs", member_runs, "Two or more run directories of train")
+      ->required()
+      ->expected(2, kMaxEnsembleMembers);
+  ensemble->add_option("--out", out, "Ensemble directory: ensemble.json, members/")->required();
   int threads = 2;
   app.add_option("--threads", threads, "CPU threads of LibTorch (train and eval)")
       ->capture_default_str()
@@ -124,6 +134,12 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   try {
     ConfigureCpuRuntime(threads);
+    if (*ensemble) {
+      WriteEnsemble(member_runs, out);
+      std::cout << "{\"ensemble\": \"" << out << "\", \"id\": \"" << TrainedModel(out).id()
+                << "\", \"members\": " << member_runs.size() << "}\n";
+      return 0;
+    }
     if (*eval) {
       const nbv::store::StoreReader reader(store_dir);
       std::cout << EvaluationJson(Evaluate(reader, split, run), split) << "\n";

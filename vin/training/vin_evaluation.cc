@@ -19,6 +19,7 @@
 #include "util/random.h"
 #include "vin/features/ranking_metrics.h"
 #include "vin/features/view_heuristics.h"
+#include "vin/net/trained_model.h"
 #include "vin/training/vin_training.h"
 
 namespace nbv::vin {
@@ -58,11 +59,11 @@ struct Rankings {
 };
 
 // The model's expected scores of the valid candidates (`mask`).
-std::vector<double> ModelScores(VinModel& model,
+std::vector<double> ModelScores(TrainedModel& model,
                                 const VinExample& example,
                                 const torch::Tensor& mask,
-                                VinOutputs* outputs) {
-  *outputs = model->forward(example.inputs);
+                                Prediction* outputs) {
+  *outputs = model.Predict(example.inputs);
   const torch::Tensor expected =
       outputs->expected_normalized.reshape({-1}).index({mask}).to(torch::kDouble).contiguous();
   return {expected.data_ptr<double>(), expected.data_ptr<double>() + expected.numel()};
@@ -76,17 +77,15 @@ std::vector<MethodResult> Evaluate(const store::StoreReader& reader,
                                    uint64_t seed) {
   std::vector<size_t> positions = reader.Split(split);
   if (positions.empty()) throw ConfigError(reader.directory() + ": split '" + split + "' is empty");
-  std::optional<oracle::RriBinner> binner;
-  VinModel model{nullptr};
+  std::optional<TrainedModel> model;
   // Without a run the heuristics read the features at the store's own grid.
   RunShape shape = StoreRunShape(reader, positions.front(), VinModelOptions{});
   if (!run_dir.empty()) {
-    TrainedRun run = LoadTrainedRun(run_dir);
-    model = run.model;
-    binner = std::move(run.bins);
-    shape = run.shape;
+    model.emplace(run_dir);
+    shape = model->shape();
   }
-  const oracle::RriBinner labels_binner = binner ? *binner : oracle::RriBinner::Fit({0.0, 1.0}, 15);
+  const oracle::RriBinner labels_binner =
+      model ? model->bins() : oracle::RriBinner::Fit({0.0, 1.0}, 15);
   Rankings rankings;
   std::array<Rankings, 3> stages;          // first, middle and last third of each walk
   std::map<std::string, int> walk_length;  // per scene, its last recorded snippet index + 1
@@ -129,10 +128,10 @@ std::vector<MethodResult> Evaluate(const store::StoreReader& reader,
                                                        example.T_world_voxel,
                                                        valid_cams);
     if (model) {
-      VinOutputs out;
-      snippet_scores["model"] = ModelScores(model, example, mask, &out);
+      Prediction out;
+      snippet_scores["model"] = ModelScores(*model, example, mask, &out);
       const torch::Tensor p =
-          out.probabilities.reshape({-1, binner->num_classes}).index({mask}).contiguous();
+          out.probabilities.reshape({-1, labels_binner.num_classes}).index({mask}).contiguous();
       probabilities.insert(
           probabilities.end(), p.data_ptr<float>(), p.data_ptr<float>() + p.numel());
     }
@@ -167,12 +166,13 @@ std::vector<MethodResult> Evaluate(const store::StoreReader& reader,
     // Top-3 bin accuracy (eq. 49) for the methods that predict bins: the model's class
     // probabilities, and the oracle's own bin (its exact RRI binned, as one-hot probabilities).
     if (method == "model")
-      result.top3 = TopKAccuracy(probabilities, labels, binner->num_classes, 3);
-    if (method == "oracle" && binner) {
-      std::vector<float> own(labels.size() * binner->num_classes, 0.0f);
+      result.top3 = TopKAccuracy(probabilities, labels, labels_binner.num_classes, 3);
+    if (method == "oracle" && model) {
+      std::vector<float> own(labels.size() * labels_binner.num_classes, 0.0f);
       for (size_t i = 0; i < rris.size(); ++i)
-        own[i * binner->num_classes + static_cast<size_t>(binner->Label(rris[i]))] = 1.0f;
-      result.top3 = TopKAccuracy(own, labels, binner->num_classes, 3);
+        own[i * labels_binner.num_classes + static_cast<size_t>(labels_binner.Label(rris[i]))] =
+            1.0f;
+      result.top3 = TopKAccuracy(own, labels, labels_binner.num_classes, 3);
     }
     results.push_back(result);
   }
@@ -191,23 +191,23 @@ std::vector<MethodResult> EvaluateEntities(const store::StoreReader& reader,
     throw ConfigError(reader.directory() +
                       ": no entities block (nbv_label --store-blocks vin_features,entities "
                       "with entities.* set)");
-  std::optional<TrainedRun> scene_run, entity_run;
+  std::optional<TrainedModel> scene_run, entity_run;
   RunShape shape = StoreRunShape(reader, positions.front(), VinModelOptions{});
   if (!scene_run_dir.empty()) {
-    scene_run = LoadTrainedRun(scene_run_dir);
-    if (scene_run->shape.entity_model())
+    scene_run.emplace(scene_run_dir);
+    if (scene_run->shape().entity_model())
       throw ConfigError(scene_run_dir + " is an entity model (give it as the entity model)");
-    shape = scene_run->shape;
+    shape = scene_run->shape();
   }
   if (!entity_run_dir.empty()) {
-    entity_run = LoadTrainedRun(entity_run_dir);
-    if (!entity_run->shape.entity_model())
+    entity_run.emplace(entity_run_dir);
+    if (!entity_run->shape().entity_model())
       throw ConfigError(entity_run_dir +
                         " is a scene model, not an entity model (its config.json "
                         "shape has no entity_features)");
   }
   const oracle::RriBinner labels_binner =
-      scene_run ? scene_run->bins : oracle::RriBinner::Fit({0.0, 1.0}, 15);
+      scene_run ? scene_run->bins() : oracle::RriBinner::Fit({0.0, 1.0}, 15);
   const oracle::RenderOptions render;
   Rankings rankings;
   std::vector<float> entity_probabilities;  // the entity model's, for its top-3 on its own bins
@@ -222,8 +222,8 @@ std::vector<MethodResult> EvaluateEntities(const store::StoreReader& reader,
     if (targets.empty()) continue;
     std::vector<double> scene_scores;
     if (scene_run) {
-      VinOutputs out;
-      scene_scores = ModelScores(scene_run->model, example, example.valid.reshape({-1}), &out);
+      Prediction out;
+      scene_scores = ModelScores(*scene_run, example, example.valid.reshape({-1}), &out);
     }
     const bool* scene_valid = example.valid.data_ptr<bool>();
     const torch::Tensor field = example.inputs.scene_field[0].contiguous();
@@ -262,19 +262,19 @@ std::vector<MethodResult> EvaluateEntities(const store::StoreReader& reader,
       if (entity_run) {
         const VinExample conditioned = LoadExample(reader,
                                                    sample,
-                                                   entity_run->bins,
-                                                   entity_run->shape,
+                                                   entity_run->bins(),
+                                                   entity_run->shape(),
                                                    nullptr,
                                                    static_cast<int>(target.entity));
         const torch::Tensor mask = conditioned.valid.reshape({-1}).contiguous();
-        VinOutputs out;
-        ranking[kEntityModel] = ModelScores(entity_run->model, conditioned, mask, &out);
-        const torch::Tensor p = out.probabilities.reshape({-1, entity_run->bins.num_classes})
+        Prediction out;
+        ranking[kEntityModel] = ModelScores(*entity_run, conditioned, mask, &out);
+        const torch::Tensor p = out.probabilities.reshape({-1, entity_run->bins().num_classes})
                                     .index({mask})
                                     .contiguous();
         entity_probabilities.insert(
             entity_probabilities.end(), p.data_ptr<float>(), p.data_ptr<float>() + p.numel());
-        for (const double r : entity_rri) entity_labels.push_back(entity_run->bins.Label(r));
+        for (const double r : entity_rri) entity_labels.push_back(entity_run->bins().Label(r));
       }
       rankings.Add(ranking, entity_rri);
     }
@@ -299,7 +299,7 @@ std::vector<MethodResult> EvaluateEntities(const store::StoreReader& reader,
     result->spearman_seen = Spearman(seen_scores, seen_rris);
     if (method == kEntityModel)
       result->top3 =
-          TopKAccuracy(entity_probabilities, entity_labels, entity_run->bins.num_classes, 3);
+          TopKAccuracy(entity_probabilities, entity_labels, entity_run->bins().num_classes, 3);
     results.push_back(*result);
   }
   return results;
