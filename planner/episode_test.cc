@@ -487,6 +487,50 @@ TEST_CASE("Summary: gap closed, final means and the F-score area on hand-compute
   CHECK_THAT(SummaryMarkdown(level, 0.05), Catch::Contains("| 50.0 % | n/a |"));
 }
 
+// Two starts: a resample of two with replacement holds {a, a}, {a, b} or {b, b}, each often in
+// 2,000 draws, so the interval runs from the smallest of the three gaps to the largest, all by
+// hand.
+TEST_CASE("Summary: the 95 % intervals of the gaps closed span the resamples' gaps, by hand",
+          "[planner]") {
+  const auto at = [](EpisodeResult episode, const std::string& scene) {
+    episode.scene_id = scene;
+    return episode;
+  };
+  std::vector<EpisodeResult> episodes = {at(HandMadeEpisode("random", {3.0, 1.0}, {0.1, 0.3}), "a"),
+                                         at(HandMadeEpisode("oracle", {3.0, 0.2}, {0.1, 0.7}), "a"),
+                                         at(HandMadeEpisode("vin", {3.0, 0.4}, {0.1, 0.6}), "a"),
+                                         at(HandMadeEpisode("random", {3.0, 2.0}, {0.1, 0.2}), "b"),
+                                         at(HandMadeEpisode("oracle", {3.0, 1.0}, {0.1, 0.6}), "b"),
+                                         at(HandMadeEpisode("vin", {3.0, 1.8}, {0.1, 0.3}), "b")};
+  const std::vector<PolicySummary> summary = Summarize(episodes, 1);
+  REQUIRE(summary.size() == 3);
+  const PolicySummary& vin = summary[2];
+  // Both starts: means 1.5 / 0.6 / 1.1, so (1.5 - 1.1) / (1.5 - 0.6); F (0.45 - 0.25) / 0.4.
+  CHECK(*vin.gap_closed == Approx(0.4 / 0.9));
+  CHECK(*vin.fscore_gap_closed == Approx(0.5));
+  // {a, a}: (1 - 0.4) / 0.8 = 0.75 and F 0.3 / 0.4 = 0.75; {b, b}: 0.2 / 1 and F 0.1 / 0.4.
+  REQUIRE(vin.gap_closed_95.has_value());
+  CHECK((*vin.gap_closed_95)[0] == Approx(0.2));
+  CHECK((*vin.gap_closed_95)[1] == Approx(0.75));
+  REQUIRE(vin.fscore_gap_closed_95.has_value());
+  CHECK((*vin.fscore_gap_closed_95)[0] == Approx(0.25));
+  CHECK((*vin.fscore_gap_closed_95)[1] == Approx(0.75));
+  CHECK((*summary[1].gap_closed_95)[0] == Approx(1.0));  // the oracle closes its own gap always
+  CHECK((*summary[1].gap_closed_95)[1] == Approx(1.0));
+  CHECK_THAT(SummaryMarkdown(summary, 0.05),
+             Catch::Contains("| 44.4 % [20, 75] | 50.0 % [25, 75] |"));
+  const nlohmann::json json = nlohmann::json::parse(SummaryJson(summary, 1, 0.05));
+  CHECK(json["policies"][2]["gap_closed_95"][1].get<double>() == Approx(0.75));
+  CHECK(SummaryJson(Summarize(episodes, 1), 1, 0.05) == SummaryJson(summary, 1, 0.05));
+  // A policy without an episode of some start cannot be paired: no interval, the means stay.
+  episodes.pop_back();
+  const std::vector<PolicySummary> unpaired = Summarize(episodes, 1);
+  CHECK_FALSE(unpaired[2].gap_closed_95.has_value());
+  CHECK(unpaired[2].gap_closed.has_value());
+  CHECK(nlohmann::json::parse(SummaryJson(unpaired, 1, 0.05))["policies"][2]["gap_closed_95"]
+            .is_null());
+}
+
 TEST_CASE("EpisodeTimingLines: one line per step taken, with its wall times", "[planner]") {
   EpisodeResult episode = HandMadeEpisode("coverage", {2.0, 1.0, 0.5}, {0.1, 0.3, 0.5});
   episode.scene_id = "s";

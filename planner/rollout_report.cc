@@ -2,11 +2,13 @@
 #include "planner/rollout_report.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <map>
 #include <nlohmann/json.hpp>
 
+#include "util/random.h"
 #include "util/statistics.h"
 #include "viz/charts.h"
 #include "viz/top_view.h"
@@ -59,6 +61,88 @@ std::map<std::string, Curve> Curves(const std::vector<EpisodeResult>& episodes,
     }
   }
   return curves;
+}
+
+// (CD_random - CD) / (CD_random - CD_oracle); nullopt when the baselines end equal.
+std::optional<double> ChamferGapClosed(double random, double oracle, double policy) {
+  const double gap = random - oracle;
+  if (!(std::abs(gap) > 1e-12 * std::max(1e-12, random))) return std::nullopt;
+  return (random - policy) / gap;
+}
+
+// (F - F_random) / (F_oracle - F_random); below a thousandth of F-score the two baselines end
+// level and the ratio is noise.
+std::optional<double> FscoreGapClosed(double random, double oracle, double policy) {
+  constexpr double kMinFscoreGap = 1e-3;
+  const double gap = oracle - random;
+  if (!(std::abs(gap) >= kMinFscoreGap)) return std::nullopt;
+  return (policy - random) / gap;
+}
+
+// The 95 % intervals of the gaps closed (PolicySummary::gap_closed_95): every policy's episodes
+// of one start (scene, start snippet, focus) form one unit, kResamples resamples of the units
+// with replacement give each policy's final means and their gaps closed, and the interval lies
+// between the 2.5th and 97.5th percentiles. Left unset unless every policy has exactly one
+// episode of every unit and there are two units at least.
+void AddBootstrapIntervals(const std::vector<EpisodeResult>& episodes,
+                           int steps,
+                           std::vector<PolicySummary>* summaries) {
+  constexpr int kResamples = 2000;
+  constexpr uint64_t kSeed = 0x6761705f636c6f73ull;  // fixed: summary.json stays deterministic
+  std::map<std::string, size_t> units;
+  std::map<std::string, size_t> policies;
+  for (size_t p = 0; p < summaries->size(); ++p) policies[(*summaries)[p].policy] = p;
+  const auto unit_of = [](const EpisodeResult& e) {
+    return e.scene_id + "\n" + std::to_string(e.start_snippet) + "\n" +
+           (e.focus ? std::to_string(e.focus->uid) + "\n" + e.focus->class_name : "");
+  };
+  for (const EpisodeResult& e : episodes) units.emplace(unit_of(e), units.size());
+  if (units.size() < 2) return;
+  // final[p][u]: policy p's final Chamfer and F-score at unit u.
+  std::vector<std::vector<std::optional<std::array<double, 2>>>> final(
+      summaries->size(), std::vector<std::optional<std::array<double, 2>>>(units.size()));
+  for (const EpisodeResult& e : episodes) {
+    std::optional<std::array<double, 2>>& slot = final[policies.at(e.policy)][units.at(unit_of(e))];
+    if (slot) return;  // two episodes of one policy and start: no pairing
+    const StepRecord& last = StepAt(e, steps);
+    slot = std::array<double, 2>{last.metrics.chamfer, last.metrics.fscore};
+  }
+  for (const auto& row : final) {
+    for (const auto& slot : row) {
+      if (!slot) return;
+    }
+  }
+  const size_t random = policies.at("random"), oracle = policies.at("oracle");
+  std::vector<std::vector<double>> chamfer_gaps(summaries->size()), fscore_gaps(summaries->size());
+  Rng rng(kSeed);
+  std::vector<size_t> sample(units.size());
+  for (int r = 0; r < kResamples; ++r) {
+    for (size_t& u : sample) u = rng.UniformInt(units.size());
+    std::vector<std::array<double, 2>> mean(summaries->size(), {0.0, 0.0});
+    for (size_t p = 0; p < summaries->size(); ++p) {
+      for (const size_t u : sample) {
+        mean[p][0] += (*final[p][u])[0] / static_cast<double>(sample.size());
+        mean[p][1] += (*final[p][u])[1] / static_cast<double>(sample.size());
+      }
+    }
+    for (size_t p = 0; p < summaries->size(); ++p) {
+      if (const auto g = ChamferGapClosed(mean[random][0], mean[oracle][0], mean[p][0]))
+        chamfer_gaps[p].push_back(*g);
+      if (const auto g = FscoreGapClosed(mean[random][1], mean[oracle][1], mean[p][1]))
+        fscore_gaps[p].push_back(*g);
+    }
+  }
+  const auto interval = [](std::vector<double> values) -> std::optional<std::array<double, 2>> {
+    // Resamples whose baselines ended level have no gap; an interval of the rest would be biased
+    // when they are many.
+    if (values.size() < static_cast<size_t>(kResamples) * 9 / 10) return std::nullopt;
+    std::sort(values.begin(), values.end());
+    return std::array<double, 2>{QuantileOfSorted(values, 0.025), QuantileOfSorted(values, 0.975)};
+  };
+  for (size_t p = 0; p < summaries->size(); ++p) {
+    (*summaries)[p].gap_closed_95 = interval(chamfer_gaps[p]);
+    (*summaries)[p].fscore_gap_closed_95 = interval(fscore_gaps[p]);
+  }
 }
 
 }  // namespace
@@ -123,28 +207,20 @@ std::vector<PolicySummary> Summarize(const std::vector<EpisodeResult>& episodes,
   };
   const PolicySummary *random = find("random"), *oracle = find("oracle");
   if (random != nullptr && oracle != nullptr) {
-    const double gap = random->final_chamfer - oracle->final_chamfer;
-    if (std::abs(gap) > 1e-12 * std::max(1e-12, random->final_chamfer)) {
-      for (PolicySummary& s : summaries)
-        s.gap_closed = (random->final_chamfer - s.final_chamfer) / gap;
-    }
-    // Below a thousandth of F-score the two baselines end level and the ratio is noise.
-    constexpr double kMinFscoreGap = 1e-3;
-    const double fscore_gap = oracle->final_fscore - random->final_fscore;
-    if (std::abs(fscore_gap) >= kMinFscoreGap) {
-      for (PolicySummary& s : summaries)
-        s.fscore_gap_closed = (s.final_fscore - random->final_fscore) / fscore_gap;
+    for (PolicySummary& s : summaries) {
+      s.gap_closed =
+          ChamferGapClosed(random->final_chamfer, oracle->final_chamfer, s.final_chamfer);
+      s.fscore_gap_closed =
+          FscoreGapClosed(random->final_fscore, oracle->final_fscore, s.final_fscore);
     }
     if (random->focus_final_chamfer && oracle->focus_final_chamfer) {
-      const double focus_gap = *random->focus_final_chamfer - *oracle->focus_final_chamfer;
-      if (std::abs(focus_gap) > 1e-12 * std::max(1e-12, *random->focus_final_chamfer)) {
-        for (PolicySummary& s : summaries) {
-          if (s.focus_final_chamfer)
-            s.focus_gap_closed =
-                (*random->focus_final_chamfer - *s.focus_final_chamfer) / focus_gap;
-        }
+      for (PolicySummary& s : summaries) {
+        if (s.focus_final_chamfer)
+          s.focus_gap_closed = ChamferGapClosed(
+              *random->focus_final_chamfer, *oracle->focus_final_chamfer, *s.focus_final_chamfer);
       }
     }
+    AddBootstrapIntervals(episodes, steps, &summaries);
   }
   return summaries;
 }
@@ -218,18 +294,22 @@ std::string EpisodeTimingLines(const EpisodeResult& episode) {
 std::string SummaryJson(const std::vector<PolicySummary>& summaries, int steps, double tau_m) {
   nlohmann::json policies = nlohmann::json::array();
   for (const PolicySummary& s : summaries) {
-    policies.push_back({{"policy", s.policy},
-                        {"episodes", s.episodes},
-                        {"final_chamfer", s.final_chamfer},
-                        {"final_fscore", s.final_fscore},
-                        {"fscore_auc", s.fscore_auc},
-                        {"gap_closed", s.gap_closed ? nlohmann::json(*s.gap_closed) : nullptr},
-                        {"fscore_gap_closed",
-                         s.fscore_gap_closed ? nlohmann::json(*s.fscore_gap_closed) : nullptr},
-                        {"final_path_length_m", s.final_path_length_m},
-                        {"steps_taken", s.steps_taken},
-                        {"unsafe_steps", s.unsafe_steps},
-                        {"backed_out_steps", s.backed_out_steps}});
+    policies.push_back(
+        {{"policy", s.policy},
+         {"episodes", s.episodes},
+         {"final_chamfer", s.final_chamfer},
+         {"final_fscore", s.final_fscore},
+         {"fscore_auc", s.fscore_auc},
+         {"gap_closed", s.gap_closed ? nlohmann::json(*s.gap_closed) : nullptr},
+         {"fscore_gap_closed",
+          s.fscore_gap_closed ? nlohmann::json(*s.fscore_gap_closed) : nullptr},
+         {"gap_closed_95", s.gap_closed_95 ? nlohmann::json(*s.gap_closed_95) : nullptr},
+         {"fscore_gap_closed_95",
+          s.fscore_gap_closed_95 ? nlohmann::json(*s.fscore_gap_closed_95) : nullptr},
+         {"final_path_length_m", s.final_path_length_m},
+         {"steps_taken", s.steps_taken},
+         {"unsafe_steps", s.unsafe_steps},
+         {"backed_out_steps", s.backed_out_steps}});
     if (s.focus_final_fscore) {
       policies.back()["focus"] = {
           {"final_chamfer", *s.focus_final_chamfer},
@@ -248,13 +328,13 @@ std::string SummaryMarkdown(const std::vector<PolicySummary>& summaries, double 
     return s.focus_final_fscore.has_value();
   });
   char buffer[512];
-  std::snprintf(
-      buffer,
-      sizeof(buffer),
-      "| policy | episodes | final Chamfer (m^2) | final F-score@%.0fcm | F-score AUC | "
-      "gap closed | F-score gap closed | path (m) | unsafe steps | backed out | ms/decision | "
-      "s/episode |",
-      tau_m * 100);
+  std::snprintf(buffer,
+                sizeof(buffer),
+                "| policy | episodes | final Chamfer (m^2) | final F-score@%.0fcm | F-score AUC | "
+                "gap closed [95 %%] | F-score gap closed [95 %%] | path (m) | unsafe steps | "
+                "backed out | ms/decision | "
+                "s/episode |",
+                tau_m * 100);
   std::string table = buffer;
   if (focus) {
     std::snprintf(buffer,
@@ -265,9 +345,19 @@ std::string SummaryMarkdown(const std::vector<PolicySummary>& summaries, double 
   }
   table += "\n|---|---|---|---|---|---|---|---|---|---|---|---|";
   table += focus ? "---|---|---|---|\n" : "\n";
-  const auto percent = [](const std::optional<double>& value) {
-    char text[32] = "n/a";
-    if (value) std::snprintf(text, sizeof(text), "%.1f %%", 100 * *value);
+  const auto percent = [](const std::optional<double>& value,
+                          const std::optional<std::array<double, 2>>& interval = std::nullopt) {
+    char text[64] = "n/a";
+    if (value && interval) {
+      std::snprintf(text,
+                    sizeof(text),
+                    "%.1f %% [%.0f, %.0f]",
+                    100 * *value,
+                    100 * (*interval)[0],
+                    100 * (*interval)[1]);
+    } else if (value) {
+      std::snprintf(text, sizeof(text), "%.1f %%", 100 * *value);
+    }
     return std::string(text);
   };
   for (const PolicySummary& s : summaries) {
@@ -279,8 +369,8 @@ std::string SummaryMarkdown(const std::vector<PolicySummary>& summaries, double 
                   s.final_chamfer,
                   s.final_fscore,
                   s.fscore_auc,
-                  percent(s.gap_closed).c_str(),
-                  percent(s.fscore_gap_closed).c_str(),
+                  percent(s.gap_closed, s.gap_closed_95).c_str(),
+                  percent(s.fscore_gap_closed, s.fscore_gap_closed_95).c_str(),
                   s.final_path_length_m,
                   s.unsafe_steps,
                   s.steps_taken,

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
 
+#include <array>
 #include <optional>
 #include <string>
 #include <vector>
@@ -28,6 +29,12 @@ struct PolicySummary {
   // mesh is dominated by rooms no policy reached; the F-score counts what each policy did
   // reconstruct.
   std::optional<double> fscore_gap_closed;
+  // 95 % intervals of the two, [low, high]: a paired bootstrap over the starts (2,000 resamples of
+  // the starts with replacement, each start carrying every policy's episode of it; a fixed seed).
+  // Twenty episodes of five scenes leave these wide: read a difference between two runs against
+  // them. Unset without both baselines, with fewer than two starts, or when a policy lacks an
+  // episode of some start.
+  std::optional<std::array<double, 2>> gap_closed_95, fscore_gap_closed_95;
   double final_path_length_m = 0;
   // Steps taken over all episodes, and those the mesh rejects (StepRecord::mesh_rejection: a step
   // through geometry, possible only when the candidates were pruned against the points).
