@@ -7,14 +7,16 @@
 #   NBV_CLOSED_LOOP_OUT    output folder (default out/closed_loop)
 #   NBV_CLOSED_LOOP_PARTS  which results: "standard large" (default), "standard" or "large"
 #   NBV_CLOSED_LOOP_MODEL  the VIN run the vin policy uses (default: the committed vin/models/default)
+#   NBV_CLOSED_LOOP_SPREAD starts per scene, spread over its walk (default 4; more narrow the
+#                          intervals of the gaps closed, at that many times the time)
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 cd "$root"
 out="$root/${NBV_CLOSED_LOOP_OUT:-out/closed_loop}"
 parts="${NBV_CLOSED_LOOP_PARTS:-standard large}"
 bin=build/bin
-model=()
-if [ -n "${NBV_CLOSED_LOOP_MODEL:-}" ]; then model=(--model "$NBV_CLOSED_LOOP_MODEL"); fi
+model=(--spread "${NBV_CLOSED_LOOP_SPREAD:-4}")
+if [ -n "${NBV_CLOSED_LOOP_MODEL:-}" ]; then model+=(--model "$NBV_CLOSED_LOOP_MODEL"); fi
 mkdir -p "$out/scenes"
 if [[ " $parts " == *" standard "* ]]; then
   echo "[closed_loop] scenes 5000-5004 in $out/scenes"

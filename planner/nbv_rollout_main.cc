@@ -43,11 +43,14 @@ struct SceneTask {
   std::vector<std::vector<aria::Entity>> focus;
 };
 
-// Without --starts: four snippets spread evenly over the scene (all of them when it has fewer).
-std::vector<int> StartIndices(const std::string& starts, int num_snippets, const std::string& dir) {
+// Without --starts: `spread` snippets spread evenly over the scene (all of them when it has fewer).
+std::vector<int> StartIndices(const std::string& starts,
+                              int spread,
+                              int num_snippets,
+                              const std::string& dir) {
   std::vector<int> indices;
   if (starts.empty()) {
-    const int count = std::min(4, num_snippets);
+    const int count = std::min(spread, num_snippets);
     for (int i = 0; i < count; ++i) {
       const int index = count == 1 ? 0 : i * (num_snippets - 1) / (count - 1);
       if (indices.empty() || indices.back() != index) indices.push_back(index);
@@ -89,9 +92,18 @@ int main(int argc, char** argv) {
   int steps = 0, threads = 0;
   ParameterCli parameter_cli;
   app.add_option("--scene", scenes, "Scene directory (ASE or MPS layout); repeat for several");
-  app.add_option("--starts",
-                 starts,
-                 "Start snippets A:B (half-open), A: or :B (default: four spread over each scene)");
+  CLI::Option* starts_option = app.add_option(
+      "--starts",
+      starts,
+      "Start snippets A:B (half-open), A: or :B (default: --spread of them over each scene)");
+  int spread = 4;
+  app.add_option("--spread",
+                 spread,
+                 "Without --starts: this many start snippets spread evenly over each scene (more "
+                 "starts narrow the gaps' 95 % intervals)")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1000))
+      ->excludes(starts_option);
   app.add_option("--steps", steps, "Steps K per episode (same as --set planner.steps=K)");
   std::string pruning;
   app.add_option(
@@ -170,7 +182,8 @@ int main(int argc, char** argv) {
       if (!task.scene.mesh_path) throw ParseError(dir, "no GT mesh scene_ply_<id>.ply");
       const aria::Snippetizer snippetizer(task.scene, labeler.snippets);
       if (snippetizer.num_snippets() == 0) throw ParseError(dir, "the scene has no whole snippet");
-      const std::vector<int> start_indices = StartIndices(starts, snippetizer.num_snippets(), dir);
+      const std::vector<int> start_indices =
+          StartIndices(starts, spread, snippetizer.num_snippets(), dir);
       for (const int index : start_indices) {
         aria::Snippet snippet = snippetizer.Make(index);
         if (snippet.points_world.empty()) {

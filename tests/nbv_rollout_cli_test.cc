@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <set>
 
 #include "tests/support/figure_check.h"
 #include "tests/support/synthetic_scene.h"
@@ -20,6 +21,31 @@ std::string Rollout(const std::string& arguments, int* code) {
   std::string output;
   *code = RunCommand(testing::BinDir() + "/nbv_rollout " + arguments, &output);
   return output;
+}
+
+// --spread N: N starts from the first snippet to the last, each with every policy's episode, so the
+// summary has the gaps' intervals (one start has none).
+TEST_CASE("nbv_rollout: --spread spreads the starts over the walk and the summary has intervals",
+          "[cli]") {
+  TempDir out;
+  int code = 0;
+  const std::string log = Rollout("--scene " + testing::SmallSyntheticScene() +
+                                      " --spread 2 --steps 1 --policies oracle,random "
+                                      "--set mesh.cache_dir=" +
+                                      out.File("cache") + " --out " + out.File("a"),
+                                  &code);
+  INFO(log);
+  REQUIRE(code == 0);
+  std::ifstream stream(out.File("a/episodes.jsonl"));
+  std::set<int> starts;
+  for (std::string line; std::getline(stream, line);)
+    starts.insert(nlohmann::json::parse(line)["start_snippet"].get<int>());
+  REQUIRE(starts.size() == 2);
+  CHECK(*starts.begin() == 0);
+  CHECK(*starts.rbegin() > 1);
+  const nlohmann::json summary = nlohmann::json::parse(ReadFile(out.File("a/summary.json")));
+  CHECK(summary["policies"][0]["gap_closed_95"] == nlohmann::json({1.0, 1.0}));
+  CHECK(summary["policies"][1]["gap_closed_95"] == nlohmann::json({0.0, 0.0}));
 }
 
 TEST_CASE("nbv_rollout: episodes, summary and figures, same bytes for 1 and 2 threads", "[cli]") {
@@ -101,6 +127,8 @@ TEST_CASE("nbv_rollout: bad input fails before any work, naming what is wrong", 
       {"--steps 5000", "1 <= steps <= 2000"},
       {"--starts 40:41", "outside the snippets"},
       {"--starts 2-3", "--starts '2-3'"},
+      {"--spread 0", "--spread"},
+      {"--spread 2 --starts 1:2", "excludes"},
       {"--policies vin --model /nonexistent/run", "/nonexistent/run"},
       {"--set planner.metrics.box=1,2", "planner.metrics.box"},
       {"--policies entity_coverage", "needs --focus"},
