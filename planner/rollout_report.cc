@@ -98,16 +98,17 @@ void AddBootstrapIntervals(const std::vector<EpisodeResult>& episodes,
   };
   for (const EpisodeResult& e : episodes) units.emplace(unit_of(e), units.size());
   if (units.size() < 2) return;
-  // final[p][u]: policy p's final Chamfer and F-score at unit u.
-  std::vector<std::vector<std::optional<std::array<double, 2>>>> final(
+  // finals[p][u]: policy p's final Chamfer and F-score at unit u.
+  std::vector<std::vector<std::optional<std::array<double, 2>>>> finals(
       summaries->size(), std::vector<std::optional<std::array<double, 2>>>(units.size()));
   for (const EpisodeResult& e : episodes) {
-    std::optional<std::array<double, 2>>& slot = final[policies.at(e.policy)][units.at(unit_of(e))];
+    std::optional<std::array<double, 2>>& slot =
+        finals[policies.at(e.policy)][units.at(unit_of(e))];
     if (slot) return;  // two episodes of one policy and start: no pairing
     const StepRecord& last = StepAt(e, steps);
     slot = std::array<double, 2>{last.metrics.chamfer, last.metrics.fscore};
   }
-  for (const auto& row : final) {
+  for (const auto& row : finals) {
     for (const auto& slot : row) {
       if (!slot) return;
     }
@@ -121,8 +122,8 @@ void AddBootstrapIntervals(const std::vector<EpisodeResult>& episodes,
     std::vector<std::array<double, 2>> mean(summaries->size(), {0.0, 0.0});
     for (size_t p = 0; p < summaries->size(); ++p) {
       for (const size_t u : sample) {
-        mean[p][0] += (*final[p][u])[0] / static_cast<double>(sample.size());
-        mean[p][1] += (*final[p][u])[1] / static_cast<double>(sample.size());
+        mean[p][0] += (*finals[p][u])[0] / static_cast<double>(sample.size());
+        mean[p][1] += (*finals[p][u])[1] / static_cast<double>(sample.size());
       }
     }
     for (size_t p = 0; p < summaries->size(); ++p) {
@@ -332,8 +333,7 @@ std::string SummaryMarkdown(const std::vector<PolicySummary>& summaries, double 
                 sizeof(buffer),
                 "| policy | episodes | final Chamfer (m^2) | final F-score@%.0fcm | F-score AUC | "
                 "gap closed [95 %%] | F-score gap closed [95 %%] | path (m) | unsafe steps | "
-                "backed out | ms/decision | "
-                "s/episode |",
+                "backed out | ms/decision | s/episode |",
                 tau_m * 100);
   std::string table = buffer;
   if (focus) {

@@ -26,7 +26,11 @@ constexpr char kRunLog[] = "metrics.jsonl";
 
 bool IsEnsemble(const std::string& dir) { return fs::exists(fs::path(dir) / kEnsembleFile); }
 
-std::string DirectoryName(const std::string& dir) { return fs::path(dir).filename().string(); }
+// The last component of `dir`, also when it is given with a trailing slash.
+std::string DirectoryName(const std::string& dir) {
+  const fs::path path = fs::path(dir).lexically_normal();
+  return (path.has_filename() ? path : path.parent_path()).filename().string();
+}
 
 // The same classes and edges up to rounding: runs fitted on one split in another summation order
 // (a store rewritten in another format) differ in the last digits only.

@@ -121,6 +121,7 @@ TEST_CASE("An ensemble predicts the mean of its members' scores, RRIs and probab
   const std::string digests =
       Sha256OfFile(DefaultModelDir() + "/model.pt") + Sha256OfFile(other + "/model.pt");
   CHECK(TrainedModel(dir.File("pair")).id() == "pair@" + Sha256Hex(digests).substr(0, 12));
+  CHECK(TrainedModel(dir.File("pair/")).id() == TrainedModel(dir.File("pair")).id());
   WriteEnsemble({other, DefaultModelDir()}, dir.File("swapped"));
   CHECK(TrainedModel(dir.File("swapped")).id() != TrainedModel(dir.File("pair")).id());
   CHECK(MemberRunDirs(dir.File("pair")).size() == 2);
