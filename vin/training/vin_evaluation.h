@@ -31,11 +31,11 @@ struct MethodResult {
   std::vector<StageResult> by_stage;
 };
 
-// Compares on the same candidates: the trained model in run_dir (a run or an ensemble, TrainedModel;
-// empty: skipped), a seeded random ranking, a coverage heuristic (mean `unknown` evidence of the
-// voxels in the candidate's view cone), a semi-dense emptiness heuristic (the empty fraction of its
-// projection grid), and the oracle itself. Throws ConfigError for a missing vin_features
-// block or a run whose bins do not match its model.
+// Compares on the same candidates: the trained model in run_dir (a run or an ensemble,
+// TrainedModel; empty: skipped), a seeded random ranking, a coverage heuristic (mean `unknown`
+// evidence of the voxels in the candidate's view cone), a semi-dense emptiness heuristic (the
+// empty fraction of its projection grid), and the oracle itself. Throws ConfigError for a missing
+// vin_features block or a run whose bins do not match its model.
 std::vector<MethodResult> Evaluate(const store::StoreReader& reader,
                                    const std::string& split,
                                    const std::string& run_dir,
