@@ -16,6 +16,7 @@
 #include "planner/focus.h"
 #include "planner/policies.h"
 #include "planner/rollout_report.h"
+#include "planner/rollout_viewer.h"
 #include "tests/support/synthetic_scene.h"
 #include "tests/support/temp_dir.h"
 #include "util/atomic_file.h"
@@ -374,6 +375,22 @@ TEST_CASE("Episode: a rig wedged against the mesh backs out along its way", "[pl
              .EntriesOf(episode.result().scene_id, episode.result().start_snippet),
          &replayed);
   CHECK(EpisodeJsonLines(replayed.result()) == lines);
+
+  // Read back from episodes.jsonl (which keeps only the count) and replayed for the viewer, the
+  // step has its way back again, and the viewer's rig line runs through it.
+  WriteFileAtomically(dir.File("episodes.jsonl"), lines);
+  std::vector<EpisodeResult> read = ReadEpisodesJsonl(dir.File("episodes.jsonl"));
+  REQUIRE(read.size() == 1);
+  REQUIRE(read[0].steps.size() == 3);
+  CHECK(read[0].steps[2].way_back.empty());
+  const aria::Snippet reconstruction = ReplayEpisode(world, f.start, &read[0]);
+  REQUIRE(read[0].steps[2].way_back.size() == 1);
+  CHECK(read[0].steps[2].way_back[0] == start_rig.translation);
+  CHECK(read[0].steps[1].way_back.empty());
+  const viz::ViewerEpisode shown = ViewerEpisodeOf(read[0], reconstruction);
+  REQUIRE(shown.steps.size() == 3);
+  CHECK(shown.steps[2].way_back == step.way_back);
+  CHECK(shown.steps[1].way_back.empty());
 }
 
 TEST_CASE("Episode: a step without a valid candidate ends the episode early and says so",

@@ -108,11 +108,11 @@ int main(int argc, char** argv) {
     if (!episodes.empty()) {
       const planner::EpisodeWorld world(
           prepared.mesh, scene.RgbCamera(), labeler_options.oracle, tool.episode);
-      for (const planner::EpisodeResult& episode : episodes) {
+      for (planner::EpisodeResult& episode : episodes) {
         std::cerr << "[nbv_view] replaying the " << episode.policy << " episode ("
                   << episode.steps.size() - 1 << " steps)\n";
-        data.episodes.push_back(
-            planner::ViewerEpisodeOf(episode, planner::ReplayEpisode(world, snippet, episode)));
+        const aria::Snippet reconstruction = planner::ReplayEpisode(world, snippet, &episode);
+        data.episodes.push_back(planner::ViewerEpisodeOf(episode, reconstruction));
       }
     }
     viz::WriteViewerPage(out_path, data, page_options);

@@ -144,10 +144,11 @@ std::vector<EpisodeResult> ReadEpisodesJsonl(const std::string& path) {
 
 aria::Snippet ReplayEpisode(const EpisodeWorld& world,
                             const aria::Snippet& start,
-                            const EpisodeResult& recorded) {
+                            EpisodeResult* recorded_episode) {
+  EpisodeResult& recorded = *recorded_episode;
   Episode episode(world, start, recorded.policy);
   for (size_t k = 1; k < recorded.steps.size(); ++k) {
-    const StepRecord& step = recorded.steps[k];
+    StepRecord& step = recorded.steps[k];
     const StepRecord& replayed = episode.Take(step.T_world_cam,
                                               step.candidates,
                                               step.chosen_index,
@@ -162,6 +163,7 @@ aria::Snippet ReplayEpisode(const EpisodeWorld& world,
                         std::to_string(step.metrics.chamfer) +
                         " m (pass the run's config.yaml: the same oracle and planner options)");
     }
+    step.way_back = replayed.way_back;
   }
   return episode.reconstruction();
 }
@@ -178,6 +180,7 @@ viz::ViewerEpisode ViewerEpisodeOf(const EpisodeResult& episode,
     step.step = s.step;
     step.T_world_rig = s.T_world_rig;
     if (k > 0) step.T_world_cam = s.T_world_cam;
+    step.way_back = s.way_back;
     step.rri = s.rri;
     step.accuracy = s.metrics.accuracy;
     step.completeness = s.metrics.completeness;

@@ -18,12 +18,13 @@ namespace nbv::planner {
 std::vector<EpisodeResult> ReadEpisodesJsonl(const std::string& path);
 
 // Replays a recorded episode from `start` (the same scene, options and seed as the run: then
-// every capture is the recorded one) and returns the reconstruction R_K. Throws ConfigError when
-// a replayed step's Chamfer distance differs from the record by more than 1e-6 relative (other
-// options than the run's, or another start).
+// every capture is the recorded one) and returns the reconstruction R_K; fills in what
+// episodes.jsonl does not hold, each step's way back (StepRecord::way_back). Throws ConfigError
+// when a replayed step's Chamfer distance differs from the record by more than 1e-6 relative
+// (other options than the run's, or another start).
 aria::Snippet ReplayEpisode(const EpisodeWorld& world,
                             const aria::Snippet& start,
-                            const EpisodeResult& recorded);
+                            EpisodeResult* recorded);
 
 // A policy's episode as the viewer draws it: the recorded steps with the points each added, taken
 // from `reconstruction` (R_K, whose points grow in step order) and thinned to at most

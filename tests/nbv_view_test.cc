@@ -118,6 +118,7 @@ TEST_CASE(
         labels["shell"]["draws"]);
   CHECK(status["episodes"] == 2);
   CHECK(status["steps"] == 2);
+  CHECK(status["rig_path_points"] == 2 * 3);  // steps 0..2 of each, no step backed out
   const nlohmann::json& selected = status["selected"];
   CHECK(Shown(selected, "shell_index") == shell_index);
   CHECK(selected["status"] == candidate["reason"]);

@@ -170,6 +170,15 @@ json EpisodeJson(const ViewerEpisode& episode) {
                  {"reconstruction_points", s.reconstruction_points},
                  {"added_points", PointsBase64(s.added_points, what + " points")}};
     if (s.T_world_cam) step["T_world_cam"] = Pose(*s.T_world_cam, what + " view");
+    if (!s.way_back.empty()) {
+      json way_back = json::array();
+      for (const Eigen::Vector3d& p : s.way_back) {
+        way_back.push_back({Number(p.x(), what + " way back"),
+                            Number(p.y(), what + " way back"),
+                            Number(p.z(), what + " way back")});
+      }
+      step["way_back"] = way_back;
+    }
     steps.push_back(step);
   }
   return {{"policy", episode.policy}, {"ended_early", episode.ended_early}, {"steps", steps}};

@@ -54,6 +54,9 @@ struct ViewerStep {
   int step = 0;
   geometry::Rigid3d T_world_rig;
   std::optional<geometry::Rigid3d> T_world_cam;  // the view taken
+  // The positions the rig walked back through before this step, newest first (a step that
+  // backed out of a dead end; StepRecord::way_back): the rig's line runs through them.
+  std::vector<Eigen::Vector3d> way_back;
   double rri = 0, accuracy = 0, completeness = 0, chamfer = 0, fscore = 0;
   int64_t reconstruction_points = 0;
   // The points this step added (step 0: none, the start's P_t is ViewerData::points), already

@@ -7,7 +7,7 @@
 
   const status = {
     ready: false, errors: [], warnings: [], candidates: 0, kept_frusta: 0, rejected_frusta: 0,
-    episodes: 0, steps: 0, step: 0, selected: null, load_ms: 0, entities: 0, selected_entity: null,
+    episodes: 0, steps: 0, step: 0, rig_path_points: 0, selected: null, load_ms: 0, entities: 0, selected_entity: null,
   };
   function publishStatus() {
     document.getElementById('nbv-status').textContent = JSON.stringify(status);
@@ -311,7 +311,11 @@
   const episodes = data.episodes.map(function (episode, e) {
     const colour = palette[e % palette.length];
     const group = new THREE.Group();
-    const rigPath = new THREE.BufferGeometry().setFromPoints(episode.steps.map((s) => position(s.T_world_rig)));
+    // A step that backed out of a dead end walked back through way_back before its view.
+    const rigPoints = episode.steps.flatMap((s) =>
+      (s.way_back || []).map((p) => new THREE.Vector3(p[0], p[1], p[2])).concat([position(s.T_world_rig)]));
+    status.rig_path_points += rigPoints.length;
+    const rigPath = new THREE.BufferGeometry().setFromPoints(rigPoints);
     const line = new THREE.Line(rigPath, new THREE.LineBasicMaterial({ color: colour }));
     group.add(line);
     const stepObjects = episode.steps.map(function (s) {
