@@ -23,23 +23,37 @@ std::string Rollout(const std::string& arguments, int* code) {
   return output;
 }
 
+// nbv_rollout on the small synthetic scene (mesh cache in `out`), writing out/<name>; it must
+// succeed. Returns its log.
+std::string RolloutOnSmallScene(const TempDir& out,
+                                const std::string& arguments,
+                                const std::string& name) {
+  int code = 0;
+  const std::string log =
+      Rollout("--scene " + testing::SmallSyntheticScene() + " " + arguments +
+                  " --set mesh.cache_dir=" + out.File("cache") + " --out " + out.File(name),
+              &code);
+  INFO(log);
+  REQUIRE(code == 0);
+  return log;
+}
+
+std::vector<nlohmann::json> JsonLines(const std::string& path) {
+  std::ifstream stream(path);
+  std::vector<nlohmann::json> lines;
+  for (std::string line; std::getline(stream, line);) lines.push_back(nlohmann::json::parse(line));
+  return lines;
+}
+
 // --spread N: N starts from the first snippet to the last, each with every policy's episode, so the
 // summary has the gaps' intervals (one start has none).
 TEST_CASE("nbv_rollout: --spread spreads the starts over the walk and the summary has intervals",
           "[cli]") {
   TempDir out;
-  int code = 0;
-  const std::string log = Rollout("--scene " + testing::SmallSyntheticScene() +
-                                      " --spread 2 --steps 1 --policies oracle,random "
-                                      "--set mesh.cache_dir=" +
-                                      out.File("cache") + " --out " + out.File("a"),
-                                  &code);
-  INFO(log);
-  REQUIRE(code == 0);
-  std::ifstream stream(out.File("a/episodes.jsonl"));
+  RolloutOnSmallScene(out, "--spread 2 --steps 1 --policies oracle,random", "a");
   std::set<int> starts;
-  for (std::string line; std::getline(stream, line);)
-    starts.insert(nlohmann::json::parse(line)["start_snippet"].get<int>());
+  for (const nlohmann::json& line : JsonLines(out.File("a/episodes.jsonl")))
+    starts.insert(line["start_snippet"].get<int>());
   REQUIRE(starts.size() == 2);
   CHECK(*starts.begin() == 0);
   CHECK(*starts.rbegin() > 1);
@@ -50,24 +64,15 @@ TEST_CASE("nbv_rollout: --spread spreads the starts over the walk and the summar
 
 TEST_CASE("nbv_rollout: episodes, summary and figures, same bytes for 1 and 2 threads", "[cli]") {
   TempDir out;
-  int code = 0;
-  const std::string common = "--scene " + testing::SmallSyntheticScene() +
-                             " --starts 1:2 --steps 2 --policies oracle,semidense_emptiness,random "
-                             "--set mesh.cache_dir=" +
-                             out.File("cache");
-  const std::string log = Rollout(common + " --threads 1 --out " + out.File("a"), &code);
-  INFO(log);
-  REQUIRE(code == 0);
+  const std::string common = "--starts 1:2 --steps 2 --policies oracle,semidense_emptiness,random";
+  const std::string log = RolloutOnSmallScene(out, common + " --threads 1", "a");
   CHECK_THAT(log, Catch::Contains("| oracle | 1 |"));
   CHECK_THAT(log, Catch::Contains("3/3 episodes"));
-  REQUIRE(Rollout(common + " --threads 2 --out " + out.File("b"), &code).size() > 0);
-  REQUIRE(code == 0);
+  REQUIRE(RolloutOnSmallScene(out, common + " --threads 2", "b").size() > 0);
   CHECK(ReadFile(out.File("a/episodes.jsonl")) == ReadFile(out.File("b/episodes.jsonl")));
   CHECK(ReadFile(out.File("a/summary.json")) == ReadFile(out.File("b/summary.json")));
 
-  std::ifstream stream(out.File("a/episodes.jsonl"));
-  std::vector<nlohmann::json> lines;
-  for (std::string line; std::getline(stream, line);) lines.push_back(nlohmann::json::parse(line));
+  const std::vector<nlohmann::json> lines = JsonLines(out.File("a/episodes.jsonl"));
   REQUIRE(lines.size() == 3 * 3);  // three policies, steps 0..2
   CHECK(lines[0]["policy"] == "oracle");
   CHECK(lines[0]["step"] == 0);
@@ -92,18 +97,10 @@ TEST_CASE("nbv_rollout: episodes, summary and figures, same bytes for 1 and 2 th
 
 TEST_CASE("nbv_rollout --focus: episodes per entity with the focus region's metrics", "[cli]") {
   TempDir out;
-  int code = 0;
-  const std::string log = Rollout("--scene " + testing::SmallSyntheticScene() +
-                                      " --starts 2:3 --steps 2 --policies oracle,entity_coverage,"
-                                      "random --focus near:2 --set mesh.cache_dir=" +
-                                      out.File("cache") + " --out " + out.File("f"),
-                                  &code);
-  INFO(log);
-  REQUIRE(code == 0);
+  const std::string log = RolloutOnSmallScene(
+      out, "--starts 2:3 --steps 2 --policies oracle,entity_coverage,random --focus near:2", "f");
   CHECK_THAT(log, Catch::Contains("6/6 episodes") && Catch::Contains("focus F-score@5cm"));
-  std::ifstream stream(out.File("f/episodes.jsonl"));
-  std::vector<nlohmann::json> lines;
-  for (std::string line; std::getline(stream, line);) lines.push_back(nlohmann::json::parse(line));
+  const std::vector<nlohmann::json> lines = JsonLines(out.File("f/episodes.jsonl"));
   REQUIRE(lines.size() == 2 * 3 * 3);  // two entities, three policies, steps 0..2
   CHECK(lines[0]["focus"]["uid"] != lines[9]["focus"]["uid"]);
   CHECK(lines[0]["focus"]["chamfer"].get<double>() > 0);

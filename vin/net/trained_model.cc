@@ -43,6 +43,16 @@ bool SameBinEdges(const oracle::RriBinner& a, const oracle::RriBinner& b) {
   return true;
 }
 
+// TrainedModel::id() of `dir`, whose member runs (model.pt files) are `member_dirs`.
+std::string ModelId(const std::string& dir,
+                    const std::vector<std::string>& member_dirs,
+                    bool ensemble) {
+  if (!ensemble) return DirectoryName(dir) + "@" + Sha256OfFile(dir + "/model.pt").substr(0, 12);
+  std::string digests;
+  for (const std::string& member : member_dirs) digests += Sha256OfFile(member + "/model.pt");
+  return DirectoryName(dir) + "@" + Sha256Hex(digests).substr(0, 12);
+}
+
 }  // namespace
 
 std::vector<std::string> MemberRunDirs(const std::string& dir) {
@@ -101,13 +111,7 @@ TrainedModel::TrainedModel(const std::string& dir) {
                         " (bins.json): train the members on the same store and split");
     }
   }
-  if (!IsEnsemble(dir)) {
-    id_ = DirectoryName(dir) + "@" + Sha256OfFile(dir + "/model.pt").substr(0, 12);
-    return;
-  }
-  std::string digests;
-  for (const std::string& member : dirs) digests += Sha256OfFile(member + "/model.pt");
-  id_ = DirectoryName(dir) + "@" + Sha256Hex(digests).substr(0, 12);
+  id_ = ModelId(dir, dirs, IsEnsemble(dir));
 }
 
 Prediction TrainedModel::Predict(const VinInputs& inputs) {
@@ -128,7 +132,7 @@ Prediction TrainedModel::Predict(const VinInputs& inputs) {
   return {sum.probabilities / n, sum.expected_normalized / n, sum.expected_rri / n};
 }
 
-void WriteEnsemble(const std::vector<std::string>& runs, const std::string& out_dir) {
+std::string WriteEnsemble(const std::vector<std::string>& runs, const std::string& out_dir) {
   if (runs.size() < 2 || runs.size() > static_cast<size_t>(kMaxEnsembleMembers)) {
     throw ConfigError("an ensemble needs 2 to " + std::to_string(kMaxEnsembleMembers) +
                       " runs, got " + std::to_string(runs.size()));
@@ -173,6 +177,7 @@ void WriteEnsemble(const std::vector<std::string>& runs, const std::string& out_
   }
   fs::rename(temporary.path(), target);
   temporary.Release();
+  return ModelId(target.string(), runs, true);  // the copies have the runs' bytes
 }
 
 }  // namespace nbv::vin

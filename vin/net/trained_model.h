@@ -62,7 +62,7 @@ RunShape ModelShape(const std::string& dir);
 // out_dir/members/<index>-<run name>, and ensemble.json listing them, so that the directory is
 // self-contained. Loads the result before it appears: a failure (a member that is itself an
 // ensemble, shapes or bins that differ, a file that does not load) leaves nothing behind. Refuses
-// an existing out_dir and a run given twice.
-void WriteEnsemble(const std::vector<std::string>& runs, const std::string& out_dir);
+// an existing out_dir and a run given twice. Returns the ensemble's TrainedModel::id().
+std::string WriteEnsemble(const std::vector<std::string>& runs, const std::string& out_dir);
 
 }  // namespace nbv::vin

@@ -86,7 +86,7 @@ TEST_CASE("TrainedModel of a run predicts what the run's network gives, bit for 
 TEST_CASE("An ensemble predicts the mean of its members' scores, RRIs and probabilities", "[vin]") {
   testing::TempDir dir;
   const std::string other = PerturbedRun(dir.File("other"), 0.05);
-  WriteEnsemble({DefaultModelDir(), other}, dir.File("pair"));
+  const std::string written_id = WriteEnsemble({DefaultModelDir(), other}, dir.File("pair"));
   const CandidateScores a = ScoreFake(DefaultModelDir());
   const CandidateScores b = ScoreFake(other);
   const CandidateScores mean = ScoreFake(dir.File("pair"));
@@ -121,6 +121,7 @@ TEST_CASE("An ensemble predicts the mean of its members' scores, RRIs and probab
   const std::string digests =
       Sha256OfFile(DefaultModelDir() + "/model.pt") + Sha256OfFile(other + "/model.pt");
   CHECK(TrainedModel(dir.File("pair")).id() == "pair@" + Sha256Hex(digests).substr(0, 12));
+  CHECK(written_id == TrainedModel(dir.File("pair")).id());
   CHECK(TrainedModel(dir.File("pair/")).id() == TrainedModel(dir.File("pair")).id());
   WriteEnsemble({other, DefaultModelDir()}, dir.File("swapped"));
   CHECK(TrainedModel(dir.File("swapped")).id() != TrainedModel(dir.File("pair")).id());

@@ -135,8 +135,8 @@ int main(int argc, char** argv) {
   try {
     ConfigureCpuRuntime(threads);
     if (*ensemble) {
-      WriteEnsemble(member_runs, out);
-      std::cout << "{\"ensemble\": \"" << out << "\", \"id\": \"" << TrainedModel(out).id()
+      const std::string id = WriteEnsemble(member_runs, out);
+      std::cout << "{\"ensemble\": \"" << out << "\", \"id\": \"" << id
                 << "\", \"members\": " << member_runs.size() << "}\n";
       return 0;
     }
