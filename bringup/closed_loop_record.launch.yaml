@@ -2,7 +2,9 @@
 # closed_loop.launch.yaml, plus mesh_oracle labeling every episode state and store_writer storing
 # it into ${NBV_STORE}. view_executor announces its episodes on nbv/dataset (record_to_store) and
 # the workers wait for both datasets (expected_datasets=2), so store_writer finalises only once
-# every state is stored; the launch ends then.
+# every state is stored; the launch ends then. ${NBV_STORE_BLOCKS} (optional, comma-separated:
+# vin_features, depths, entities) adds store blocks: vin_features makes the states training data
+# for `nbv_vin train --extra-train-store` (docs/vin.md, "Training on closed-loop states").
 environment:
   CYCLONEDDS_URI: file://${NBV_ROOT}/bringup/cyclonedds_loopback.xml
   # LibTorch's OpenMP threads (vin_scorer) spin ~300k rounds after each forward pass by default
@@ -17,7 +19,7 @@ processes:
     required: true
   - name: store_writer
     command: [store_writer, --params, "${NBV_ROOT}/bringup/params/pipeline.yaml", --set, "store_dir=${NBV_STORE}",
-              --set, "expected_datasets=2"]
+              --set, "expected_datasets=2", --set, "store.blocks=${NBV_STORE_BLOCKS:-}"]
     restart: on-failure
     required: true
   - name: mesh_oracle

@@ -17,13 +17,21 @@ oracle::RriBinner FitBinsOnTrain(const store::StoreReader& reader, int num_class
 oracle::RriBinner FitBins(const store::StoreReader& reader,
                           const std::vector<size_t>& positions,
                           int num_classes) {
+  return FitBins(std::vector<const store::StoreReader*>{&reader}, {positions}, num_classes);
+}
+
+oracle::RriBinner FitBins(const std::vector<const store::StoreReader*>& readers,
+                          const std::vector<std::vector<size_t>>& positions,
+                          int num_classes) {
   std::vector<double> rris;
-  for (const size_t position : positions) {
-    const std::vector<double> values = store::ValidRris(reader.Load(position));
-    rris.insert(rris.end(), values.begin(), values.end());
+  for (size_t r = 0; r < readers.size(); ++r) {
+    for (const size_t position : positions.at(r)) {
+      const std::vector<double> values = store::ValidRris(readers[r]->Load(position));
+      rris.insert(rris.end(), values.begin(), values.end());
+    }
   }
   if (rris.empty()) {
-    throw ConfigError(reader.directory() +
+    throw ConfigError(readers.front()->directory() +
                       ": the train split has no valid candidates to fit bins on");
   }
   return oracle::RriBinner::Fit(rris, num_classes);
@@ -56,12 +64,17 @@ std::vector<EntityTargets> EntityTargetsOf(const LabeledSnippet& labeled) {
 
 std::string BinsJsonWithProvenance(const oracle::RriBinner& binner,
                                    const store::StoreReader& reader,
-                                   size_t samples) {
+                                   size_t samples,
+                                   const std::vector<const store::StoreReader*>& extra_train) {
   nlohmann::json json = nlohmann::json::parse(binner.ToJson());
   json["fitted_on"] = {
       {"store_manifest_sha256", Sha256OfFile(reader.directory() + "/manifest.json")},
       {"split", "train"},
       {"samples", samples}};
+  for (const store::StoreReader* extra : extra_train) {
+    json["fitted_on"]["extra_store_manifest_sha256s"].push_back(
+        Sha256OfFile(extra->directory() + "/manifest.json"));
+  }
   return json.dump(2) + "\n";
 }
 

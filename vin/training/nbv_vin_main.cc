@@ -80,6 +80,12 @@ int main(int argc, char** argv) {
       "--out",
       out,
       "Run directory: model.pt, bin_values.pt, bins.json, config.json, metrics.jsonl, figures/");
+  std::vector<std::string> extra_train_dirs;
+  train->add_option("--extra-train-store",
+                    extra_train_dirs,
+                    "Another store whose every sample trains too (repeatable): the states of "
+                    "recorded closed-loop episodes (docs/vin.md); none of its scenes may be in "
+                    "--store's val or test split");
   int epochs = 0;
   train->add_option(
       "--epochs",
@@ -185,13 +191,20 @@ int main(int argc, char** argv) {
     std::string error;
     if (!options.Check(&error)) throw nbv::ConfigError(error);
     const nbv::store::StoreReader reader(store_dir);
+    std::vector<std::unique_ptr<nbv::store::StoreReader>> extra_readers;
+    std::vector<const nbv::store::StoreReader*> extra_train;
+    for (const std::string& dir : extra_train_dirs) {
+      extra_readers.push_back(std::make_unique<nbv::store::StoreReader>(dir));
+      extra_train.push_back(extra_readers.back().get());
+    }
     std::fprintf(stderr,
                  "[nbv_vin] VIN v3 (%s target): %lld trainable parameters (+%d monotone bin "
                  "values)\n",
                  TrainTargetNames().Name(options.target).c_str(),
                  static_cast<long long>(VinModel(TrainedModelOptions(options))->NumParameters()),
                  options.num_classes);
-    const std::vector<EpochMetrics> history = Train(reader, options, out, ProgressCallbacks());
+    const std::vector<EpochMetrics> history =
+        Train(reader, options, out, ProgressCallbacks(), extra_train);
     std::cout << "{\"run\": \"" << out << "\", \"epochs\": " << history.size() << "}\n";
   } catch (const std::exception& error) {
     std::cerr << "nbv_vin: error: " << error.what() << "\n";

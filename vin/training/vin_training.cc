@@ -521,11 +521,12 @@ void WriteFigures(const std::string& dir,
 // points are perturbed (TrainOptions::point_dropout, point_noise_m) and its features recomputed.
 class ExampleStream {
  public:
-  ExampleStream(const store::StoreReader& reader,
+  // readers[ExampleRef::store]: the main store first, then the extra training stores.
+  ExampleStream(std::vector<const store::StoreReader*> readers,
                 const oracle::RriBinner& binner,
                 const RunShape& shape,
                 const TrainOptions& options)
-      : reader_(reader), binner_(binner), shape_(shape), options_(options) {}
+      : readers_(std::move(readers)), binner_(binner), shape_(shape), options_(options) {}
 
   void ForEach(const std::vector<ExampleRef>& refs,
                const std::function<void(size_t, const VinExample&)>& use,
@@ -546,15 +547,17 @@ class ExampleStream {
 
  private:
   VinExample Load(const ExampleRef& ref, std::optional<uint64_t> augmentation_seed) const {
-    const store::LoadedSample sample = reader_.Load(ref.position);
+    const store::StoreReader& reader = *readers_.at(ref.store);
+    const store::LoadedSample sample = reader.Load(ref.position);
     if (!augmentation_seed)
-      return LoadExample(reader_, sample, binner_, shape_, nullptr, ref.entity);
-    const PointAugmentation augmentation{options_.point_dropout,
-                                         options_.point_noise_m,
-                                         DeriveSeed(*augmentation_seed, ref.position)};
-    return LoadExample(reader_, sample, binner_, shape_, &augmentation, ref.entity);
+      return LoadExample(reader, sample, binner_, shape_, nullptr, ref.entity);
+    // The main store's seeds are those of a run without extra stores.
+    uint64_t seed = DeriveSeed(*augmentation_seed, ref.position);
+    if (ref.store > 0) seed = DeriveSeed(seed, ref.store);
+    const PointAugmentation augmentation{options_.point_dropout, options_.point_noise_m, seed};
+    return LoadExample(reader, sample, binner_, shape_, &augmentation, ref.entity);
   }
-  const store::StoreReader& reader_;
+  const std::vector<const store::StoreReader*> readers_;
   const oracle::RriBinner& binner_;
   const RunShape& shape_;
   const TrainOptions& options_;
@@ -606,10 +609,11 @@ void WriteRunConfig(const std::string& out_dir,
                     const RunShape& shape,
                     int64_t num_parameters,
                     size_t train_snippets,
+                    const std::vector<const store::StoreReader*>& extra_train,
                     const TrainOptions& options) {
   std::filesystem::create_directories(out_dir);
   WriteFileAtomically(out_dir + "/bins.json",
-                      dataset::BinsJsonWithProvenance(binner, reader, train_snippets));
+                      dataset::BinsJsonWithProvenance(binner, reader, train_snippets, extra_train));
   ParameterSet parameters;
   TrainOptions recorded = options;
   RegisterTrainOptions(&recorded, &parameters);
@@ -619,6 +623,8 @@ void WriteRunConfig(const std::string& out_dir,
       {"parameters", num_parameters},
       {"train_snippets", train_snippets},
       {"store", reader.directory()}};
+  for (const store::StoreReader* extra : extra_train)
+    config["extra_train_stores"].push_back(extra->directory());
   for (const auto& [key, value] : parameters.Values()) config["train"][key] = value;
   WriteFileAtomically(out_dir + "/config.json", config.dump(2) + "\n");
 }
@@ -793,6 +799,32 @@ std::vector<std::vector<double>> ConfusionMatrix(const ValidationPredictions& pr
   return confusion;
 }
 
+// An extra store that is the main store or another extra one would count its samples twice; a
+// scene of the main store's val or test split would leak its labels into what the run is chosen
+// and reported on.
+void CheckExtraTrainStores(const store::StoreReader& reader,
+                           const std::vector<const store::StoreReader*>& extra_train) {
+  std::set<std::filesystem::path> directories{
+      std::filesystem::weakly_canonical(reader.directory())};
+  std::set<std::string> held_out;
+  for (const store::IndexRecord& record : reader.records()) {
+    if (record.split != "train") held_out.insert(record.scene_id);
+  }
+  for (const store::StoreReader* extra : extra_train) {
+    if (!directories.insert(std::filesystem::weakly_canonical(extra->directory())).second) {
+      throw ConfigError(extra->directory() +
+                        ": given twice (as the store or an extra training store)");
+    }
+    for (const store::IndexRecord& record : extra->records()) {
+      if (held_out.count(record.scene_id) == 0) continue;
+      throw ConfigError(extra->directory() + ": sample " + record.key + " is of scene " +
+                        record.scene_id + ", which " + reader.directory() +
+                        " holds out for validation or test; an extra training store must hold "
+                        "other scenes");
+    }
+  }
+}
+
 // Atomic writes, so that an interrupted run never leaves a half-written model.
 void SaveCheckpoint(const std::string& out_dir, VinModel& model, MonotoneBinValues& bin_values) {
   std::ostringstream model_bytes, bin_value_bytes;
@@ -807,20 +839,37 @@ void SaveCheckpoint(const std::string& out_dir, VinModel& model, MonotoneBinValu
 std::vector<EpochMetrics> Train(const store::StoreReader& reader,
                                 const TrainOptions& options,
                                 const std::string& out_dir,
-                                const TrainCallbacks& callbacks) {
+                                const TrainCallbacks& callbacks,
+                                const std::vector<const store::StoreReader*>& extra_train) {
   std::string error;
   if (!options.Check(&error)) throw ConfigError(error);
+  CheckExtraTrainStores(reader, extra_train);
   torch::manual_seed(options.seed);
   Rng shuffle_rng(options.seed);
   const bool entity = options.target == TrainTarget::kEntity;
-  const std::vector<size_t> train_positions = TrainPositions(reader, options.train_scenes);
+  std::vector<const store::StoreReader*> readers{&reader};
+  readers.insert(readers.end(), extra_train.begin(), extra_train.end());
+  std::vector<std::vector<size_t>> train_positions{TrainPositions(reader, options.train_scenes)};
+  for (const store::StoreReader* extra : extra_train) {
+    std::vector<size_t> every(extra->records().size());
+    std::iota(every.begin(), every.end(), size_t{0});
+    train_positions.push_back(std::move(every));
+  }
   std::vector<size_t> val_positions = reader.Split("val");
-  if (train_positions.empty()) throw ConfigError(reader.directory() + ": the train split is empty");
+  if (train_positions.front().empty())
+    throw ConfigError(reader.directory() + ": the train split is empty");
   // Tiny stores: validate on train, and say so in config.json.
-  if (val_positions.empty()) val_positions = train_positions;
+  if (val_positions.empty()) val_positions = train_positions.front();
   std::vector<double> seen_rri;  // an entity model's bins are fitted on these (docs/entities.md)
-  const std::vector<ExampleRef> train =
-      ExampleRefs(reader, train_positions, options.target, &seen_rri);
+  std::vector<ExampleRef> train;
+  size_t train_snippets = 0;
+  for (size_t r = 0; r < readers.size(); ++r) {
+    for (ExampleRef ref : ExampleRefs(*readers[r], train_positions[r], options.target, &seen_rri)) {
+      ref.store = r;
+      train.push_back(ref);
+    }
+    train_snippets += train_positions[r].size();
+  }
   const std::vector<ExampleRef> val = ExampleRefs(reader, val_positions, options.target);
   if (entity && seen_rri.empty()) {
     throw ConfigError(reader.directory() +
@@ -829,15 +878,15 @@ std::vector<EpochMetrics> Train(const store::StoreReader& reader,
   }
   const oracle::RriBinner binner =
       entity ? oracle::RriBinner::Fit(seen_rri, options.num_classes)
-             : dataset::FitBins(reader, train_positions, options.num_classes);
+             : dataset::FitBins(readers, train_positions, options.num_classes);
   if (val.empty()) throw ConfigError(reader.directory() + ": no validation example");
   const int K = options.num_classes;
   const VinModelOptions model_options = TrainedModelOptions(options);
   VinModel model(model_options);
-  const RunShape shape = StoreRunShape(reader, train_positions.front(), model_options);
+  const RunShape shape = StoreRunShape(reader, train_positions.front().front(), model_options);
   MonotoneBinValues bin_values(
       std::vector<double>(binner.bin_means.begin(), binner.bin_means.end()));
-  const ExampleStream examples(reader, binner, shape, options);
+  const ExampleStream examples(readers, binner, shape, options);
   const bool augment = options.point_dropout > 0 || options.point_noise_m > 0;
 
   const TrainLabels train_labels = SummariseTrainLabels(examples, train, K);
@@ -851,7 +900,7 @@ std::vector<EpochMetrics> Train(const store::StoreReader& reader,
   const Trainee trainee{options, examples, model, bin_values, objective, parameters, optimizer};
   PlateauSchedule schedule(options);
   WriteRunConfig(
-      out_dir, reader, binner, shape, model->NumParameters(), train_positions.size(), options);
+      out_dir, reader, binner, shape, model->NumParameters(), train_snippets, extra_train, options);
 
   std::vector<EpochMetrics> history;
   std::vector<std::vector<double>> best_confusion(K, std::vector<double>(K, 0.0));

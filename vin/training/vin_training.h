@@ -25,6 +25,7 @@ const EnumNames<TrainTarget>& TrainTargetNames();  // scene | entity
 struct ExampleRef {
   size_t position = 0;  // in the store's records
   int entity = -1;      // index in the sample's entity labels; -1: the scene
+  size_t store = 0;     // which store of a training run: 0 the main one, i its i-th extra store
 };
 // The examples of `positions` for `target`: one per sample, or one per sample and entity labeled
 // kOk (a sample without such entities gives none). For an entity target, `seen_rri` (optional)
@@ -185,9 +186,17 @@ struct TrainCallbacks {
 // is empty), and writes into out_dir: model.pt and bin_values.pt (best validation loss), bins.json,
 // config.json (with the RunShape), metrics.jsonl and figures/ (learning curves, validation
 // confusion matrix, label histogram, RRI distribution with bin edges). Seeded.
+//
+// Every sample of each `extra_train` store, whatever its split, trains too, after the main train
+// split in the examples' order (bins and priors are fitted on all of them): the states of
+// recorded closed-loop episodes (bringup/closed_loop_record.launch.yaml), which the walks of the
+// main store never reach. Throws ConfigError when an extra store is the main store or another
+// extra one, or holds a scene of the main store's val or test split (its labels would leak into
+// the figures the run is chosen and reported on); train_scenes subsets the main store only.
 std::vector<EpochMetrics> Train(const store::StoreReader& reader,
                                 const TrainOptions& options,
                                 const std::string& out_dir,
-                                const TrainCallbacks& callbacks = {});
+                                const TrainCallbacks& callbacks = {},
+                                const std::vector<const store::StoreReader*>& extra_train = {});
 
 }  // namespace nbv::vin

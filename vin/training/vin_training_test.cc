@@ -382,6 +382,97 @@ TEST_CASE("Point augmentation recomputes the stored features from the points and
   CHECK_THROWS_WITH(Train(reader, options, dir.File("bad")), Catch::Contains("point_dropout"));
 }
 
+// The first `count` scene ids "<prefix><n>" that `options` puts into `split`.
+std::vector<std::string> ScenesOfSplit(const store::StoreOptions& options,
+                                       const std::string& prefix,
+                                       const std::string& split,
+                                       int count) {
+  std::vector<std::string> scenes;
+  for (int n = 0; static_cast<int>(scenes.size()) < count; ++n) {
+    REQUIRE(n < 1000);
+    const std::string scene = prefix + std::to_string(n);
+    if (store::SplitOf(options, scene, store::SampleKey(scene, 0)) == split)
+      scenes.push_back(scene);
+  }
+  return scenes;
+}
+
+TEST_CASE("Extra training stores train as if their samples were in the main store's train split",
+          "[vin]") {
+  testing::TempDir dir;
+  store::StoreOptions options;
+  options.blocks = {"vin_features"};
+  options.train_fraction = 0.5;
+  options.val_fraction = 0.5;
+  // Main: two train and two val scenes ("a..."); extra: two scenes ("b...", after "a..." in key
+  // order) that the main store's policy would put into train; together: one store of all six.
+  const std::vector<std::string> train_scenes = ScenesOfSplit(options, "a", "train", 2);
+  const std::vector<std::string> val_scenes = ScenesOfSplit(options, "a", "val", 2);
+  const std::vector<std::string> extra_scenes = ScenesOfSplit(options, "b", "train", 2);
+  const auto write = [&](const std::string& path, const std::vector<std::string>& scenes) {
+    store::StoreWriter writer(path, options);
+    for (const std::string& scene : scenes) {
+      for (int snippet = 0; snippet < 2; ++snippet)
+        writer.Add(testing::FakeSample(scene, snippet, true));
+    }
+    writer.Finalize();
+  };
+  std::vector<std::string> main_scenes = train_scenes;
+  main_scenes.insert(main_scenes.end(), val_scenes.begin(), val_scenes.end());
+  std::vector<std::string> all_scenes = main_scenes;
+  all_scenes.insert(all_scenes.end(), extra_scenes.begin(), extra_scenes.end());
+  write(dir.File("main"), main_scenes);
+  write(dir.File("extra"), extra_scenes);
+  write(dir.File("together"), all_scenes);
+  const store::StoreReader main(dir.File("main")), extra(dir.File("extra")),
+      together(dir.File("together"));
+  REQUIRE(main.Split("train").size() == 4);
+  REQUIRE(together.Split("train").size() == 8);
+  // The examples' order of both runs: the main store's train samples, then the extra store's.
+  std::vector<std::string> keys, together_keys;
+  for (const size_t p : main.Split("train")) keys.push_back(main.records()[p].key);
+  for (const store::IndexRecord& record : extra.records()) keys.push_back(record.key);
+  for (const size_t p : together.Split("train")) together_keys.push_back(together.records()[p].key);
+  REQUIRE(keys == together_keys);
+
+  TrainOptions train;
+  train.epochs = 3;
+  train.num_classes = 5;
+  train.snippets_per_step = 2;
+  train.model.head_dropout = 0.0;
+  const std::vector<EpochMetrics> with_extra =
+      Train(main, train, dir.File("run_extra"), {}, {&extra});
+  const std::vector<EpochMetrics> reference = Train(together, train, dir.File("run_together"));
+  REQUIRE(with_extra.size() == reference.size());
+  for (size_t e = 0; e < reference.size(); ++e) {
+    CHECK(with_extra[e].train_loss == reference[e].train_loss);
+    CHECK(with_extra[e].val_loss == reference[e].val_loss);
+    CHECK(with_extra[e].val_spearman == reference[e].val_spearman);
+  }
+  const auto json = [&](const std::string& file) {
+    return nlohmann::json::parse(ReadFile(dir.File(file)));
+  };
+  CHECK(json("run_extra/bins.json")["edges"] == json("run_together/bins.json")["edges"]);
+  CHECK(json("run_extra/bins.json")["bin_means"] == json("run_together/bins.json")["bin_means"]);
+  CHECK(json("run_extra/bins.json")["fitted_on"]["extra_store_manifest_sha256s"].size() == 1);
+  CHECK(json("run_extra/config.json")["train_snippets"] == 8);
+  CHECK(json("run_extra/config.json")["extra_train_stores"][0] == dir.File("extra"));
+  CHECK(json("run_together/config.json").count("extra_train_stores") == 0);
+  // Without the extra store the run learns from half the samples: other losses.
+  CHECK(Train(main, train, dir.File("run_main"))[0].train_loss != with_extra[0].train_loss);
+
+  // Refused: the main store again, one extra store twice, and an extra store holding a scene the
+  // main store validates on.
+  CHECK_THROWS_WITH(Train(main, train, dir.File("bad"), {}, {&main}),
+                    Catch::Contains("given twice"));
+  CHECK_THROWS_WITH(Train(main, train, dir.File("bad"), {}, {&extra, &extra}),
+                    Catch::Contains("given twice"));
+  CHECK_THROWS_WITH(
+      Train(main, train, dir.File("bad"), {}, {&together}),
+      Catch::Contains(dir.File("together")) && Catch::Contains("holds out for validation or test"));
+  CHECK_FALSE(std::filesystem::exists(dir.File("bad")));
+}
+
 TEST_CASE("The committed default model loads with its parameter count and monotone bin values",
           "[vin]") {
   const TrainedRun run = LoadTrainedRun(DefaultModelDir());
