@@ -184,8 +184,9 @@ TEST_CASE(
   sets.push_back("record_to_store=true");
   auto executor = StartComponent("view_executor", sets);
   // The workers wait for both datasets: the replay's and view_executor's.
-  auto writer =
-      StartComponent("store_writer", {"store_dir=" + out.File("store"), "expected_datasets=2"});
+  auto writer = StartComponent(
+      "store_writer",
+      {"store_dir=" + out.File("store"), "expected_datasets=2", "store.blocks=vin_features"});
   auto oracle = StartComponent("mesh_oracle", {"expected_datasets=2"});
   auto candidates = StartComponent("candidate_generator", {"expected_datasets=2"});
   auto scorer = StartComponent("vin_scorer");
@@ -203,7 +204,33 @@ TEST_CASE(
           0);
   // The two starts and the states after steps 1 .. K-1 of both episodes (the last state is not
   // published: no step follows it).
-  CHECK(nlohmann::json::parse(log)["samples"] == 2 + 2 * (kSteps - 1));
+  const int recorded = 2 + 2 * (kSteps - 1);
+  CHECK(nlohmann::json::parse(log)["samples"] == recorded);
+
+  // The recorded states train beside a labeled store of the walk (every scene in train: nothing
+  // held out that the states could leak into), and a store is not its own extra store.
+  REQUIRE(testing::RunCommand(testing::BinDir() + "/nbv_label --scene " +
+                                  testing::SmallSyntheticScene() + " --store " +
+                                  out.File("walk_store") +
+                                  " --store-blocks vin_features --set store.train_fraction=1 "
+                                  "--set store.val_fraction=0",
+                              &log) == 0);
+  REQUIRE(testing::RunCommand(testing::BinDir() + "/nbv_store info " + out.File("walk_store"),
+                              &log) == 0);
+  const int walk = nlohmann::json::parse(log)["samples"].get<int>();
+  REQUIRE(testing::RunCommand(testing::BinDir() + "/nbv_vin train --epochs 1 --store " +
+                                  out.File("walk_store") + " --extra-train-store " +
+                                  out.File("store") + " --out " + out.File("run"),
+                              &log) == 0);
+  const nlohmann::json config = nlohmann::json::parse(ReadFile(out.File("run/config.json")));
+  CHECK(config["train_snippets"] == walk + recorded);
+  CHECK(config["extra_train_stores"][0] == out.File("store"));
+  CHECK(testing::RunCommand(testing::BinDir() + "/nbv_vin train --epochs 1 --store " +
+                                out.File("store") + " --extra-train-store " + out.File("store") +
+                                " --out " + out.File("twice"),
+                            &log) != 0);
+  CHECK(log.find(out.File("store") + ": given twice") != std::string::npos);
+  CHECK_FALSE(fs::exists(out.File("twice")));
 }
 
 // The scene's object nearest the starts' last rig positions as a user's box spec,
