@@ -5,6 +5,7 @@
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cstdio>
+#include <deque>
 #include <iostream>
 #include <memory>
 
@@ -191,12 +192,10 @@ int main(int argc, char** argv) {
     std::string error;
     if (!options.Check(&error)) throw nbv::ConfigError(error);
     const nbv::store::StoreReader reader(store_dir);
-    std::vector<std::unique_ptr<nbv::store::StoreReader>> extra_readers;
+    std::deque<nbv::store::StoreReader> extra_readers;  // a deque keeps their addresses
     std::vector<const nbv::store::StoreReader*> extra_train;
-    for (const std::string& dir : extra_train_dirs) {
-      extra_readers.push_back(std::make_unique<nbv::store::StoreReader>(dir));
-      extra_train.push_back(extra_readers.back().get());
-    }
+    for (const std::string& dir : extra_train_dirs)
+      extra_train.push_back(&extra_readers.emplace_back(dir));
     std::fprintf(stderr,
                  "[nbv_vin] VIN v3 (%s target): %lld trainable parameters (+%d monotone bin "
                  "values)\n",
