@@ -2,6 +2,7 @@
 #include "vin/features/view_heuristics.h"
 
 #include <catch2/catch.hpp>
+#include <cmath>
 #include <vector>
 
 #include "vin/features/vin_features.h"
@@ -162,6 +163,121 @@ TEST_CASE("ViewRayFeatures: first surface, free and unobserved lengths, by hand"
     unknown += ray.unknown;
   CHECK(CoverageHeuristic(channels.data(), kSize, 2.0, identity, side) ==
         Approx(unknown / (81 * 20)));
+}
+
+// Brute force: a random 6^3 field in a rotated, shifted voxel frame, cameras in and around it.
+// The reference walks each ray in world coordinates as the header describes it (tangent-plane
+// grid over the 50 deg cone, 20 samples to 4 m) and finds each sample's voxel by testing it
+// against every voxel's box, the world point taken into the voxel frame by the inverse 4 x 4
+// matrix; the rays, their pooled features and their map must equal MarchViewRays' and its users'.
+TEST_CASE("ViewRayFeatures: equal a brute-force march over every voxel's box", "[vin]") {
+  constexpr int kSize = 6, kSide = 5, kSteps = kViewRaySteps;
+  constexpr double kHalf = 1.5, kVoxel = 2 * kHalf / kSize;
+  const size_t voxels = static_cast<size_t>(kSize) * kSize * kSize;
+  Rng rng(31);
+  std::vector<float> channels(kNumSceneChannels * voxels);
+  for (float& value : channels) value = static_cast<float>(rng.Uniform());
+  for (size_t v = 0; v < voxels; ++v)  // sparse surfaces, so that rays go on through the field
+    channels[kOccupiedByPoints * voxels + v] = rng.Bernoulli(0.08) ? 1.0f : 0.0f;
+  const geometry::Rigid3d T_world_voxel(
+      Eigen::Matrix3d(Eigen::AngleAxisd(0.7, Eigen::Vector3d(0.2, -0.4, 1).normalized())),
+      Eigen::Vector3d(0.3, -1.1, 0.8));
+  const Eigen::Matrix4d T_voxel_world = T_world_voxel.ToMatrix().inverse();
+  auto brute_voxel = [&](const Eigen::Vector3d& p_world) -> long {
+    const Eigen::Vector3d p = (T_voxel_world * p_world.homogeneous()).head<3>();
+    long found = -1;
+    for (int z = 0; z < kSize; ++z)
+      for (int y = 0; y < kSize; ++y)
+        for (int x = 0; x < kSize; ++x) {
+          const Eigen::Vector3d low(-kHalf + x * kVoxel, y * kVoxel, -kHalf + z * kVoxel);
+          if ((p.array() >= low.array()).all() && (p.array() < (low.array() + kVoxel)).all())
+            found = (static_cast<long>(z) * kSize + y) * kSize + x;
+        }
+    return found;
+  };
+  const double tan_half = std::tan(50.0 * M_PI / 180.0);
+  double volume_weight = 0;
+  for (int k = 1; k <= kSteps; ++k) volume_weight += std::pow(static_cast<double>(k) / kSteps, 2);
+
+  int hits = 0, left = 0;
+  std::vector<geometry::Rigid3d> cams;
+  for (int c = 0; c < 8; ++c) {
+    const Eigen::Vector3d in_cube(
+        rng.Uniform(-kHalf, kHalf), rng.Uniform(0, 2 * kHalf), rng.Uniform(-kHalf, kHalf));
+    const Eigen::Vector3d axis(rng.Normal(), rng.Normal(), rng.Normal());
+    cams.emplace_back(
+        Eigen::Matrix3d(Eigen::AngleAxisd(rng.Uniform(0, M_PI), axis.normalized())),
+        T_world_voxel *
+            (c % 4 == 3 ? Eigen::Vector3d(in_cube + Eigen::Vector3d(0, 3, 0)) : in_cube));
+  }
+  const auto features =
+      ViewRayFeaturesOf(channels.data(), kSize, kHalf, T_world_voxel, cams, kSide);
+  const auto map_of = ViewRayMapOf(channels.data(), kSize, kHalf, T_world_voxel, cams, kSide);
+  REQUIRE(features.size() == cams.size());
+  REQUIRE(map_of.size() == cams.size() * ViewRayMap::kCount * kSide * kSide);
+  for (size_t c = 0; c < cams.size(); ++c) {
+    const auto rays = MarchViewRays(channels.data(), kSize, kHalf, T_world_voxel, cams[c], kSide);
+    REQUIRE(rays.size() == kSide * kSide);
+    double unknown_sum = 0, free_sum = 0, depth_sum = 0, depth2_sum = 0, hit_rays = 0,
+           left_rays = 0, frontier_rays = 0, volume_sum = 0;
+    for (int j = 0; j < kSide; ++j) {
+      for (int i = 0; i < kSide; ++i) {
+        const double u = -1 + 2.0 * i / (kSide - 1), v = -1 + 2.0 * j / (kSide - 1);
+        const Eigen::Vector3d direction =
+            cams[c].RotationMatrix() * Eigen::Vector3d(tan_half * u, tan_half * v, 1).normalized();
+        double unknown = 0, free = 0, volume = 0;
+        int hit = 0;
+        bool outside = false;
+        for (int k = 1; k <= kSteps && hit == 0; ++k) {
+          const double d = static_cast<double>(k) / kSteps;
+          const long voxel = brute_voxel(cams[c].translation + direction * 4.0 * d);
+          if (voxel < 0) {
+            unknown += 1, volume += d * d, outside = true;
+            continue;
+          }
+          unknown += channels[kUnknown * voxels + voxel];
+          volume += channels[kUnknown * voxels + voxel] * d * d;
+          free += channels[kFree * voxels + voxel];
+          if (channels[kOccupiedByPoints * voxels + voxel] == 1.0f) hit = k;
+        }
+        const ViewRay& ray = rays[static_cast<size_t>(j) * kSide + i];
+        CHECK(ray.hit_step == hit);
+        CHECK(ray.left_field == outside);
+        CHECK(ray.unknown == Approx(unknown));
+        CHECK(ray.free == Approx(free).margin(1e-12));
+        CHECK(ray.unknown_volume == Approx(volume));
+        hits += hit > 0, left += outside;
+        const double depth = hit > 0 ? static_cast<double>(hit) / kSteps : 1.0;
+        const double left_first = outside && hit == 0 ? 1.0 : 0.0;
+        const float* cell = map_of.data() + c * ViewRayMap::kCount * kSide * kSide + j * kSide + i;
+        CHECK(cell[ViewRayMap::kUnobservedLength * kSide * kSide] == Approx(unknown / kSteps));
+        CHECK(cell[ViewRayMap::kFreeLength * kSide * kSide] == Approx(free / kSteps).margin(1e-6));
+        CHECK(cell[ViewRayMap::kHitDepth * kSide * kSide] == Approx(depth));
+        CHECK(cell[ViewRayMap::kLeftField * kSide * kSide] == left_first);
+        CHECK(cell[ViewRayMap::kUnobservedVolume * kSide * kSide] ==
+              Approx(volume / volume_weight));
+        unknown_sum += unknown / kSteps, free_sum += free / kSteps,
+            volume_sum += volume / volume_weight;
+        depth_sum += depth, depth2_sum += depth * depth, hit_rays += hit > 0;
+        left_rays += left_first, frontier_rays += hit > 0 && unknown >= 1.0;
+      }
+    }
+    constexpr double n = kSide * kSide;
+    const auto& f = features[c];
+    CHECK(f[ViewRayFeatures::kUnobservedLength] == Approx(unknown_sum / n));
+    CHECK(f[ViewRayFeatures::kFreeLength] == Approx(free_sum / n).margin(1e-6));
+    CHECK(f[ViewRayFeatures::kHitDepthMean] == Approx(depth_sum / n));
+    CHECK(
+        f[ViewRayFeatures::kHitDepthStd] ==
+        Approx(std::sqrt(std::max(0.0, depth2_sum / n - std::pow(depth_sum / n, 2)))).margin(1e-5));
+    CHECK(f[ViewRayFeatures::kHitFraction] == Approx(hit_rays / n));
+    CHECK(f[ViewRayFeatures::kLeftFieldFraction] == Approx(left_rays / n));
+    CHECK(f[ViewRayFeatures::kFrontierHitFraction] == Approx(frontier_rays / n));
+    CHECK(f[ViewRayFeatures::kUnobservedVolume] == Approx(volume_sum / n));
+  }
+  // The draw exercises every branch: rays that stop at a surface, rays that leave the cube.
+  CHECK(hits > 10);
+  CHECK(left > 10);
 }
 
 }  // namespace
