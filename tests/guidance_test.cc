@@ -117,7 +117,10 @@ TEST_CASE(
 // Chromium in headless mode (SwiftShader WebGL) loads the live page and dumps its DOM after
 // *wait_ms; #nbv-state is what the page shows once its first event has arrived. On a loaded machine
 // loading three.js and starting WebGL can take longer than the wait: the wait doubles (up to 32 s)
-// until the page shows a state, and the next call starts from the wait that worked.
+// until the page shows a state, and the next call starts from the wait that worked. The page's
+// "unreachable" state counts as none: when the wait runs out first, Chromium stops loading the
+// page, which also closes its event stream, and the page says so (the server never went away).
+constexpr char kStreamLost[] = "stale: the guidance server is unreachable";  // guidance.js
 nlohmann::json PageState(const TempDir& dir, int port, int* wait_ms) {
   for (; *wait_ms <= 32000; *wait_ms *= 2) {
     std::string dom;
@@ -140,7 +143,9 @@ nlohmann::json PageState(const TempDir& dir, int port, int* wait_ms) {
       for (size_t at; (at = text.find(entity)) != std::string::npos;)
         text.replace(at, entity.size(), character);
     }
-    if (!text.empty()) return nlohmann::json::parse(text);
+    if (text.empty()) continue;
+    nlohmann::json state = nlohmann::json::parse(text);
+    if (state.at("status").get<std::string>().rfind(kStreamLost, 0) != 0) return state;
   }
   FAIL("the page never showed a state, not even after 32 s");
   return {};
